@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(slimo VERSION 0.1.0 LANGUAGES CXX)
+
+# slimo: hybrid sliding-mode position control (U. Benz, EPFL thesis 862, 1990).
+# The host build is the default; the Cortex-M4F image uses toolchain/ (see README).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SLIMO_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# Warnings are errors for project code only (third-party headers are SYSTEM includes).
+add_library(slimo_warnings INTERFACE)
+target_compile_options(slimo_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                -Wno-sign-conversion -Werror)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+add_subdirectory(plant_models)
+add_subdirectory(sil)
+
+if(SLIMO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

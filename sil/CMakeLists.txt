@@ -1,0 +1,35 @@
+# Design library: host-only numerics that dimension the controller (thesis ch. 1-6).
+add_library(slimo_design
+  design/polynomial.cpp
+  design/pole_list.cpp
+  design/pole_placement.cpp
+  design/zero_order_hold.cpp
+  design/controller_structure.cpp
+  design/reference_gain.cpp
+  design/controller_design.cpp
+  design/speed_limit_segments.cpp
+  design/design_analysis.cpp
+  design/design_report.cpp)
+target_include_directories(slimo_design PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_design PUBLIC slimo_plant_models Eigen3::Eigen fmt::fmt
+                                          nlohmann_json::nlohmann_json
+                                   PRIVATE slimo_warnings)
+
+# Parameter and plant files (TOML).
+add_library(slimo_parameters
+  parameters/toml_reader.cpp
+  parameters/parameter_file.cpp
+  parameters/plant_file.cpp)
+target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_parameters PUBLIC slimo_design tomlplusplus::tomlplusplus
+                                       PRIVATE fmt::fmt slimo_warnings)
+
+# The command-line tool: build/bin/slimo.
+add_library(slimo_cli
+  cli/plant_options.cpp
+  cli/design_command.cpp)
+target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_cli PUBLIC slimo_parameters CLI11::CLI11 PRIVATE fmt::fmt slimo_warnings)
+
+add_executable(slimo cli/main.cpp)
+target_link_libraries(slimo PRIVATE slimo_cli slimo_warnings)

@@ -1,0 +1,24 @@
+// slimo: hybrid sliding-mode position control (U. Benz, EPFL thesis 862, 1990).
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "sil/cli/design_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"slimo - hybrid sliding-mode motor-drive controller: design, SIL, CAN tools"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  slimo::cli::add_design_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "slimo: error: " << e.what() << "\n";
+    return 2;
+  }
+  return exit_code;
+}

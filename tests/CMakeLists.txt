@@ -1,0 +1,37 @@
+# GoogleTest suite; tests/thesis is the reproduction suite (one test per figure or equation).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(slimo_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main slimo_cli slimo_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SLIMO_BINARY="$<TARGET_FILE:slimo>"
+    SLIMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SLIMO_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${SLIMO_TEST_PROPERTIES})
+endfunction()
+
+slimo_test(plant_models_test plant_models/plant_parameters_test.cpp)
+slimo_test(design_test
+  design/pole_placement_test.cpp
+  design/pole_list_test.cpp
+  design/zero_order_hold_test.cpp
+  design/reference_gain_test.cpp)
+slimo_test(thesis_chapter5_test thesis/chapter5_design_test.cpp)
+slimo_test(thesis_chapter6_test thesis/chapter6_design_test.cpp)
+slimo_test(parameters_test parameters/parameter_file_test.cpp)
+slimo_test(cli_test cli/design_cli_test.cpp)
+add_dependencies(cli_test slimo)
+
+# Independent peer: scipy (Debian's python3-scipy) computes pole placements and ZOH
+# discretizations of random systems; the C++ test compares. Not optional: a missing scipy
+# fails the setup test and with it the comparison.
+set(PEER_JSON ${CMAKE_CURRENT_BINARY_DIR}/scipy_peer.json)
+add_test(NAME peer_reference_scipy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/peer/scipy_peer.py ${PEER_JSON})
+set_tests_properties(peer_reference_scipy PROPERTIES FIXTURES_SETUP scipy_peer)
+set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED scipy_peer ENVIRONMENT SLIMO_PEER_JSON=${PEER_JSON})
+slimo_test(peer_test peer/peer_test.cpp)
+unset(SLIMO_TEST_PROPERTIES)

@@ -1,0 +1,157 @@
+// The command-line contract of `slimo design`, exercised through the real binary.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sil/parameters/parameter_file.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandRun {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+CommandRun slimo(const std::string& args) {
+  const fs::path dir = SLIMO_TEST_OUTPUT_DIR;
+  const fs::path out = dir / "cli_stdout.txt", err = dir / "cli_stderr.txt";
+  const std::string command = std::string(SLIMO_BINARY) + " " + args + " >" + out.string() +
+                              " 2>" + err.string();
+  const int raw = std::system(command.c_str());
+  CommandRun r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+nlohmann::json json_of(const CommandRun& r) { return nlohmann::json::parse(r.out); }
+
+TEST(DesignCli, ThesisBenchByDefault) {
+  const CommandRun r = slimo("design");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("K_n       = 39.907"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("K_R       = 1.0912"), std::string::npos) << r.out;
+}
+
+TEST(DesignCli, JsonContractRigid) {
+  const CommandRun r = slimo("design --plant rigid --structure position-integrator --te 0.0025 "
+                      "--poles=-53.333,-53.333+53.333j --kw zi --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = json_of(r);
+  for (const char* key : {"k_i", "K_n", "K_theta", "K_R", "K_w"}) {
+    EXPECT_TRUE(j["gains"].contains(key)) << key;
+  }
+  EXPECT_NEAR(j["gains"]["K_R"].get<double>(), 1.091, 0.005);
+  EXPECT_EQ(j["te"].get<double>(), 0.0025);
+  EXPECT_EQ(j["structure"], "position-integrator");
+  ASSERT_EQ(j["closed_loop_poles"].size(), 3u);
+  EXPECT_NEAR(j["closed_loop_poles"][0][0].get<double>(), -53.333, 1e-3);
+  EXPECT_TRUE(j.contains("limit_poles"));
+  EXPECT_TRUE(j.contains("warnings"));
+  EXPECT_FALSE(j.contains("continuous_gains"));
+}
+
+TEST(DesignCli, JsonContractContinuousAndTwoMass) {
+  const CommandRun c = slimo("design --plant rigid --structure position-integrator --te 0.0025 "
+                      "--poles=-53.333,-53.333+53.333j --method continuous --kw pi --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto cj = json_of(c);
+  EXPECT_NEAR(cj["continuous_gains"]["kR_over_Ti"].get<double>(), 532.74, 0.5);
+  EXPECT_NEAR(cj["continuous_gains"]["k_theta"].get<double>(), 19.98, 0.02);
+  EXPECT_NEAR(cj["gains"]["K_R"].get<double>(), 1.332, 0.002);
+  const CommandRun t = slimo("design --plant two-mass --structure two-mass-complete --te 0.0025 "
+                      "--poles=-148,-148+74j,-148+148j --json");
+  ASSERT_EQ(t.status, 0) << t.err;
+  const auto tj = json_of(t);
+  for (const char* key : {"K_mt", "K_nM", "K_nL", "K_thetaL", "K_R", "K_w"}) {
+    EXPECT_TRUE(tj["gains"].contains(key)) << key;
+  }
+  EXPECT_EQ(tj["closed_loop_poles"].size(), 7u);
+  EXPECT_TRUE(tj.contains("blocked_load_poles"));
+  EXPECT_TRUE(tj["limit_poles"].contains("speed"));
+}
+
+TEST(DesignCli, SetOverridesAParameter) {
+  const CommandRun r = slimo("design --set T_m=0.556 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NEAR(json_of(r)["gains"]["K_n"].get<double>(), 2 * 39.907, 0.05);
+}
+
+void expect_error(const std::string& args, const std::string& message) {
+  const CommandRun r = slimo(args);
+  EXPECT_EQ(r.status, 2) << args;
+  EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one clear line
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(DesignCli, ErrorsNameTheProblem) {
+  expect_error("design --set T_x=1", "unknown parameter 'T_x' for the rigid plant");
+  expect_error("design --set T_m=-1", "parameter T_m = -1 is out of range");
+  expect_error("design --plant three-mass", "unknown plant 'three-mass'");
+  expect_error("design --structure helical", "unknown structure 'helical'");
+  expect_error("design --plant rigid --structure two-mass-partial", "needs the two-mass plant");
+  expect_error("design --poles=-53,-53+53j,-20", "exactly 3 poles");
+  expect_error("design --poles=-53,-53+53", "malformed pole '-53+53'");
+  expect_error("design --poles=-53,-53+53jj", "malformed pole");
+  expect_error("design --te 0", "T_E = 0 s is out of range");
+  expect_error("design --te -0.001", "T_E = -0.001 s is out of range");
+  expect_error("design --poles=53,-53+53j", "is not stable");
+  expect_error("design --method fast", "unknown method 'fast'");
+  expect_error("design --kw zz", "malformed --kw 'zz'");
+  expect_error("design --plant two-mass --structure two-mass-complete "
+               "--poles=-180,-180+90j,-180+180j",
+               "the design is unstable: the non-imposed pole");
+}
+
+TEST(DesignCli, WarningsGoToStderrAndJson) {
+  const CommandRun r = slimo("design --te 0.0075 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: T_E = 0.0075 s is beyond T_ns/4"), std::string::npos) << r.err;
+  const auto j = json_of(r);
+  ASSERT_FALSE(j["warnings"].empty());
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("(3.22)"), std::string::npos);
+  const CommandRun q = slimo("design --poles=-200,-200+200j --json");  // K_n above 0.1/n_1q
+  EXPECT_NE(q.err.find("exceeds its quantization maximum"), std::string::npos) << q.err;
+}
+
+TEST(DesignCli, ParamsOutReadsBack) {
+  const fs::path file = fs::path(SLIMO_TEST_OUTPUT_DIR) / "cli_params.toml";
+  const CommandRun r = slimo("design --json --params-out " + file.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto set = parameters::read_parameter_file(file);
+  const auto j = json_of(r);
+  for (const auto& [name, value] : set.gains.values) {
+    EXPECT_EQ(value, j["gains"][name].get<double>()) << name;
+  }
+  EXPECT_EQ(set.speed_segments.size(), 6u);
+}
+
+TEST(DesignCli, DatasheetPlantFile) {
+  const CommandRun r = slimo("design --plant " + std::string(SLIMO_SOURCE_DIR) +
+                      "/scenarios/plants/maxon-f2260-881.toml --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json_of(r)["plant"]["preset"], "maxon-f2260-881");
+}
+
+}  // namespace
+}  // namespace slimo

@@ -1,0 +1,133 @@
+#include "sil/parameters/parameter_file.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "tests/support/designs.hpp"
+
+namespace slimo::parameters {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_file(const std::string& name, const std::string& content) {
+  const fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
+  std::ofstream(path) << content;
+  return path;
+}
+
+ParameterSet bench_set() {
+  const auto d = testing::make_design({.poles = testing::aligned3(160.0 / 3.0)});
+  design::Limits limits;
+  limits.speed_limit = design::SpeedLimitMode::Segments;
+  const auto a = design::analyse(d, limits, std::nullopt);
+  return from_design(d, a, limits);
+}
+
+std::string error_of(const fs::path& path) {
+  try {
+    (void)read_parameter_file(path);
+  } catch (const ParameterFileError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ParameterFile, ReadsBackToTheSameValues) {
+  const ParameterSet written = bench_set();
+  const fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / "bench.toml";
+  write_parameter_file(path, written);
+  const ParameterSet read = read_parameter_file(path);
+  EXPECT_EQ(read.structure, written.structure);
+  EXPECT_EQ(read.method, written.method);
+  EXPECT_EQ(read.speed_model, written.speed_model);
+  EXPECT_EQ(read.T_E, written.T_E);
+  EXPECT_EQ(read.kw, written.kw);
+  ASSERT_EQ(read.gains.values.size(), written.gains.values.size());
+  for (std::size_t i = 0; i < read.gains.values.size(); ++i) {
+    EXPECT_EQ(read.gains.values[i], written.gains.values[i]);  // bit for bit
+  }
+  for (const auto* d : plant_models::parameters_of(written.plant.kind)) {
+    EXPECT_EQ(get_parameter(read.plant, *d), get_parameter(written.plant, *d)) << d->name;
+  }
+  EXPECT_EQ(read.limits.i_max, written.limits.i_max);
+  EXPECT_EQ(read.limits.n_max, written.limits.n_max);
+  EXPECT_EQ(read.k_mn, written.k_mn);
+  ASSERT_EQ(read.speed_segments.size(), 6u);
+  for (std::size_t i = 0; i < read.speed_segments.size(); ++i) {
+    EXPECT_EQ(read.speed_segments[i].e_start, written.speed_segments[i].e_start);
+    EXPECT_EQ(read.speed_segments[i].c, written.speed_segments[i].c);
+    EXPECT_EQ(read.speed_segments[i].p, written.speed_segments[i].p);
+  }
+  EXPECT_EQ(to_toml(read), to_toml(written));
+}
+
+TEST(ParameterFile, ErrorsNameFileLineAndKey) {
+  const std::string good = to_toml(bench_set());
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  const auto line_of = [&](const std::string& text, const std::string& key) {
+    const auto at = text.find(key);
+    return std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n') + 1;
+  };
+  {
+    const std::string s = replaced("K_theta = ", "K_x = 1.0\nK_theta = ");
+    const auto e = error_of(temp_file("unknown.toml", s));
+    EXPECT_NE(e.find(fmt::format("unknown.toml:{}: unknown key 'K_x' in [controller.gains]",
+                                 line_of(s, "K_x"))),
+              std::string::npos)
+        << e;
+  }
+  {
+    const auto e = error_of(temp_file("missing.toml", replaced("T_a = ", "# T_a = ")));
+    EXPECT_NE(e.find("missing key 'T_a' in [plant]"), std::string::npos) << e;
+  }
+  {
+    const std::string s = replaced("te = 0.0025", "te = \"fast\"");
+    const auto e = error_of(temp_file("type.toml", s));
+    EXPECT_NE(e.find(fmt::format("type.toml:{}: 'te' in [controller] must be a number",
+                                 line_of(s, "te = "))),
+              std::string::npos)
+        << e;
+  }
+  {
+    const auto e = error_of(temp_file("structure.toml",
+                                      replaced("\"position-integrator\"", "\"two-mass-partial\"")));
+    EXPECT_NE(e.find("structure two-mass-partial does not fit the rigid plant"), std::string::npos)
+        << e;
+  }
+  {
+    const auto e = error_of(temp_file("range.toml", replaced("r_a = 0.0307", "r_a = -1.0")));
+    EXPECT_NE(e.find("parameter r_a = -1 is out of range"), std::string::npos) << e;
+  }
+  {
+    const auto e = error_of(temp_file("syntax.toml", replaced("[limits]", "[limits")));
+    EXPECT_NE(e.find("syntax.toml:"), std::string::npos) << e;
+  }
+  {
+    const auto e = error_of(temp_file("version.toml", replaced("format_version = 1", "format_version = 7")));
+    EXPECT_NE(e.find("format_version 7 is not supported"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of("/nonexistent/params.toml").find("cannot open"), std::string::npos);
+}
+
+TEST(ParameterFile, SegmentsMustBeOrdered) {
+  std::string s = to_toml(bench_set());
+  const auto first = s.find("e_start = 0.0");
+  ASSERT_NE(first, std::string::npos);
+  s.replace(first, 13, "e_start = 0.5");
+  const auto e = error_of(temp_file("segments.toml", s));
+  EXPECT_NE(e.find("speed_segments must start at e_start = 0"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace slimo::parameters

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs, from Debian's archive, whatever slimo needs that this machine lacks.
+# Idempotent: packages already installed are left alone, apt-get runs only when one is missing.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev            # linear algebra, matrix exponential (unsupported/MatrixFunctions)
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libtomlplusplus-dev      # parameter and scenario files
+  nlohmann-json3-dev       # JSON results
+  libcli11-dev libfmt-dev  # command line, formatting
+  python3 python3-numpy python3-scipy  # the independent peer of the design tests
+  gnuplot-nox              # plots
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} > 0)); then
+  echo "toolchain/setup.sh: installing ${missing[*]}"
+  as_root=()
+  if [ "$(id -u)" -ne 0 ]; then as_root=(sudo); fi
+  "${as_root[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}"
+fi
