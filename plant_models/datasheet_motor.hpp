@@ -12,17 +12,17 @@ namespace slimo::plant_models {
 
 struct DatasheetMotor {
   std::string name;
-  double R = 0.0;                 // terminal resistance [Ohm]
-  double L = 0.0;                 // terminal inductance [H]
-  double J = 0.0;                 // total inertia referred to the shaft [kg m^2]
-  double torque_constant = 0.0;   // K_T = C_m Phi [Nm/A] (= back-EMF constant in V s/rad)
-  double U_n = 0.0;               // nominal voltage [V]
-  double I_n = 0.0;               // nominal current [A]
-  double Omega_n_rpm = 0.0;       // nominal speed [rpm]
-  double Theta_n_turn = 1.0;      // nominal displacement [turn]
-  double counts_per_turn = 0.0;   // encoder counts per turn (after quadrature)
-  double bridge_voltage = 0.0;    // DC-link voltage U_e [V]; 0 means U_n
-  double delta_sh = 0.1;          // hysteresis threshold of the switching law (per-unit)
+  double R = 0.0;                // terminal resistance [Ohm]
+  double L = 0.0;                // terminal inductance [H]
+  double J = 0.0;                // total inertia referred to the shaft [kg m^2]
+  double torque_constant = 0.0;  // K_T = C_m Phi [Nm/A] (= back-EMF constant in V s/rad)
+  double U_n = 0.0;              // nominal voltage [V]
+  double I_n = 0.0;              // nominal current [A]
+  double Omega_n_rpm = 0.0;      // nominal speed [rpm]
+  double Theta_n_turn = 1.0;     // nominal displacement [turn]
+  double counts_per_turn = 0.0;  // encoder counts per turn (after quadrature)
+  double bridge_voltage = 0.0;   // DC-link voltage U_e [V]; 0 means U_n
+  double delta_sh = 0.1;         // hysteresis threshold of the switching law (per-unit)
 };
 
 // Converts to the per-unit rigid plant (5.9, 5.15, 5.16); returns an error naming the first

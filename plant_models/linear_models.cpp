@@ -29,16 +29,17 @@ LinearModel make(std::vector<std::string> states) {
 void two_mass_mechanics(const PlantParameters& p, Load load, LinearModel& m, Eigen::Index o,
                         Eigen::VectorXd& torque_input) {
   const bool blocked = load.condition == LoadCondition::Blocked;
-  const double a = blocked && load.damping == BlockedDamping::HoldRelativeDamping
-                       ? 2.0 * p.delta_0 * std::sqrt(p.k_t * p.T_M / p.T_theta)  // (6.57b), T_L -> inf
-                       : p.alpha_t();
+  const double a =
+      blocked && load.damping == BlockedDamping::HoldRelativeDamping
+          ? 2.0 * p.delta_0 * std::sqrt(p.k_t * p.T_M / p.T_theta)  // (6.57b), T_L -> inf
+          : p.alpha_t();
   const double inv_T_L = blocked ? 0.0 : 1.0 / p.T_L;  // T_L -> infinity (6.9.2)
   const Eigen::Index mt = o, nM = o + 1, nL = o + 2, thL = o + 3;
   m.A(mt, nM) = p.k_t / p.T_theta;  // (6.48a)
   m.A(mt, nL) = -p.k_t / p.T_theta;
   m.A(mt, mt) = -a * (1.0 / p.T_M + inv_T_L);
-  m.A(nM, mt) = -1.0 / p.T_M;     // (6.48b)
-  m.A(nL, mt) = inv_T_L;          // (6.48c)
+  m.A(nM, mt) = -1.0 / p.T_M;      // (6.48b)
+  m.A(nL, mt) = inv_T_L;           // (6.48c)
   m.A(thL, nL) = 1.0 / p.T_theta;  // (6.48e)
   torque_input = Eigen::VectorXd::Zero(m.order());
   torque_input(mt) = a / p.T_M;
@@ -59,7 +60,7 @@ LinearModel electromechanical_model(const PlantParameters& p, Load load) {
     LinearModel m = make({"i", "n", "theta"});
     m.A(0, 0) = -1.0 / p.T_a;  // (5.47)
     m.A(0, 1) = -p.phi / (p.r_a * p.T_a);
-    m.A(1, 0) = p.phi / p.T_m;  // (5.48)
+    m.A(1, 0) = p.phi / p.T_m;    // (5.48)
     m.A(2, 1) = 1.0 / p.T_theta;  // (5.49)
     m.b(0) = 1.0 / (p.r_a * p.T_a);
     m.b_v(1) = -1.0 / p.T_m;

@@ -14,8 +14,8 @@ namespace slimo::plant_models {
 
 struct LinearModel {
   Eigen::MatrixXd A;
-  Eigen::VectorXd b;    // control input
-  Eigen::VectorXd b_v;  // resistant torque m_r
+  Eigen::VectorXd b;     // control input
+  Eigen::VectorXd b_v;   // resistant torque m_r
   Eigen::RowVectorXd c;  // output (the controlled position)
   std::vector<std::string> states;
 

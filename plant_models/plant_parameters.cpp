@@ -22,9 +22,9 @@ TwoMassEigenfrequencies two_mass_eigenfrequencies(const PlantParameters& p) {
   f.omega_0 = std::sqrt(p.k_t / p.T_theta * (1.0 / p.T_M + 1.0 / p.T_L));  // (6.56)
   f.omega_0M = std::sqrt(p.k_t / p.T_theta / p.T_M);                       // (6.61)
   f.omega_0L = std::sqrt(p.k_t / p.T_theta / p.T_L);                       // (6.64)
-  f.delta_0 = a * p.T_theta / (2.0 * p.k_t) * f.omega_0;                    // (6.57a)
-  f.delta_0M = a * p.T_theta / (2.0 * p.k_t) * f.omega_0M;                  // (6.62)
-  f.delta_0L = a * p.T_theta / (2.0 * p.k_t) * f.omega_0L;                  // (6.65)
+  f.delta_0 = a * p.T_theta / (2.0 * p.k_t) * f.omega_0;                   // (6.57a)
+  f.delta_0M = a * p.T_theta / (2.0 * p.k_t) * f.omega_0M;                 // (6.62)
+  f.delta_0L = a * p.T_theta / (2.0 * p.k_t) * f.omega_0L;                 // (6.65)
   const auto damped = [](double w0, double d) { return w0 * std::sqrt(std::max(0.0, 1 - d * d)); };
   f.omega = damped(f.omega_0, f.delta_0);      // (6.59)
   f.omega_M = damped(f.omega_0M, f.delta_0M);  // (6.63)
@@ -44,8 +44,7 @@ const std::vector<ParameterDescriptor>& parameter_descriptors() {
       {"T_M", "motor-side mechanical time constant", "s", &P::T_M, nullptr, false, true},
       {"T_L", "load-side mechanical time constant", "s", &P::T_L, nullptr, false, true},
       {"k_t", "per-unit stiffness of the transmission", "1", &P::k_t, nullptr, false, true},
-      {"delta_0", "relative damping in free motion", "1", &P::delta_0, nullptr, false, true,
-       true},
+      {"delta_0", "relative damping in free motion", "1", &P::delta_0, nullptr, false, true, true},
       {"T_theta", "Theta_n / Omega_n", "s", &P::T_theta, nullptr, true, true},
       {"N_cap", "encoder counts per nominal displacement", "1", &P::N_cap, nullptr, true, true},
       {"delta_sh", "hysteresis threshold of the switching law", "1", &P::delta_sh, nullptr, true,
@@ -61,7 +60,7 @@ const std::vector<ParameterDescriptor>& parameter_descriptors() {
 std::vector<const ParameterDescriptor*> parameters_of(PlantKind kind) {
   std::vector<const ParameterDescriptor*> out;
   for (const auto& d : parameter_descriptors()) {
-    if (kind == PlantKind::Rigid ? d.rigid : d.two_mass) {
+    if ((kind == PlantKind::Rigid && d.rigid) || (kind == PlantKind::TwoMass && d.two_mass)) {
       out.push_back(&d);
     }
   }
@@ -72,7 +71,17 @@ double get_parameter(const PlantParameters& p, const ParameterDescriptor& d) {
   return d.member != nullptr ? p.*d.member : p.nominal.*d.nominal_member;
 }
 
-std::string_view kind_name(PlantKind kind) { return kind == PlantKind::Rigid ? "rigid" : "two-mass"; }
+std::string_view kind_name(PlantKind kind) {
+  switch (kind) {
+    case PlantKind::Rigid:
+      return "rigid";
+    case PlantKind::TwoMass:
+      return "two-mass";
+    case PlantKind::StateSpace:
+      return "state-space";
+  }
+  return {};
+}
 
 namespace {
 
@@ -80,8 +89,8 @@ std::optional<std::string> range_error(const ParameterDescriptor& d, double valu
   if (std::isfinite(value) && (value > 0.0 || (d.zero_allowed && value == 0.0))) {
     return std::nullopt;
   }
-  return fmt::format("parameter {} = {} is out of range: it must be finite and {} 0", d.name,
-                     value, d.zero_allowed ? ">=" : ">");
+  return fmt::format("parameter {} = {} is out of range: it must be finite and {} 0", d.name, value,
+                     d.zero_allowed ? ">=" : ">");
 }
 
 }  // namespace
@@ -106,8 +115,8 @@ std::optional<std::string> set_parameter(PlantParameters& p, std::string_view na
     known += known.empty() ? "" : ", ";
     known += d->name;
   }
-  return fmt::format("unknown parameter '{}' for the {} plant (known: {})", name,
-                     kind_name(p.kind), known);
+  return fmt::format("unknown parameter '{}' for the {} plant (known: {})", name, kind_name(p.kind),
+                     known);
 }
 
 std::optional<std::string> validate(const PlantParameters& p) {
@@ -142,6 +151,8 @@ std::optional<PlantParameters> preset(std::string_view name) {
   return std::nullopt;
 }
 
-std::vector<std::string_view> preset_names() { return {"rigid", "two-mass", "maxon-f2260-881"}; }
+std::vector<std::string_view> preset_names() {
+  return {"rigid", "two-mass", "maxon-f2260-881"};
+}
 
 }  // namespace slimo::plant_models

@@ -4,6 +4,7 @@
 // values so that results can be shown in SI units.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -11,13 +12,17 @@
 
 namespace slimo::plant_models {
 
-enum class PlantKind { Rigid, TwoMass };
+// Rigid DC-motor drive (5.2), two-mass elastic axis (6.3), or a general single-input linear
+// system given by its state-space matrices (for the design library, chapter 1).
+enum class PlantKind { Rigid, TwoMass, StateSpace };
+
+struct LinearModel;
 
 struct NominalValues {
-  double U_n = 200.0;          // nominal voltage [V]
-  double I_n = 20.0;           // nominal armature current [A]
+  double U_n = 200.0;           // nominal voltage [V]
+  double I_n = 20.0;            // nominal armature current [A]
   double Omega_n_rpm = 1900.0;  // nominal speed [rpm]
-  double Theta_n_turn = 0.2;   // nominal displacement [turn]
+  double Theta_n_turn = 0.2;    // nominal displacement [turn]
 };
 
 struct PlantParameters {
@@ -34,16 +39,19 @@ struct PlantParameters {
   double T_m = 278e-3;  // mechanical time constant [s]
 
   // Two-mass elastic mechanics (6.45-6.48).
-  double T_M = 266e-3;  // motor-side mechanical time constant [s]
-  double T_L = 12e-3;   // load-side mechanical time constant [s]
-  double k_t = 10.4;    // per-unit stiffness of the screw
-  double delta_0 = 0.4; // relative damping in free motion; alpha_t follows from (6.57b)
+  double T_M = 266e-3;   // motor-side mechanical time constant [s]
+  double T_L = 12e-3;    // load-side mechanical time constant [s]
+  double k_t = 10.4;     // per-unit stiffness of the screw
+  double delta_0 = 0.4;  // relative damping in free motion; alpha_t follows from (6.57b)
 
   double T_theta = 6.316e-3;  // Theta_n / Omega_n (5.15) [s]
   double N_cap = 1440.0;      // encoder counts per nominal displacement (5.16)
   double delta_sh = 0.1;      // hysteresis threshold of the switching law (1.76)
 
   NominalValues nominal;
+
+  // The model of a StateSpace plant (A, b, c, state names); null for the motor plants.
+  std::shared_ptr<const LinearModel> state_space;
 
   // alpha_t = 2 delta_0 sqrt(k_t T_M T_L / (T_theta (T_M + T_L)))  -- thesis (6.57b)
   [[nodiscard]] double alpha_t() const;
@@ -67,9 +75,9 @@ struct ParameterDescriptor {
   std::string_view unit;
   double PlantParameters::*member;
   double NominalValues::*nominal_member;  // set instead of member for nominal values
-  bool rigid;     // applies to the rigid plant
-  bool two_mass;  // applies to the two-mass plant
-  bool zero_allowed = false;  // the value may be 0 (an undamped screw, 6.8.4)
+  bool rigid;                             // applies to the rigid plant
+  bool two_mass;                          // applies to the two-mass plant
+  bool zero_allowed = false;              // the value may be 0 (an undamped screw, 6.8.4)
 };
 [[nodiscard]] const std::vector<ParameterDescriptor>& parameter_descriptors();
 [[nodiscard]] std::vector<const ParameterDescriptor*> parameters_of(PlantKind kind);

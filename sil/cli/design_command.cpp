@@ -54,6 +54,9 @@ std::string thesis_poles(design::Structure s) {
       return "-148+74j,-148+148j";
     case design::Structure::TwoMassLoad:
       return "-56,-56+56j";
+    case design::Structure::StateFeedback:
+    case design::Structure::StateFeedbackIntegrator:
+      break;
   }
   return {};
 }
@@ -71,7 +74,8 @@ design::Limits parse_limits(const DesignOptions& o, const design::DesignRequest&
   }
   // The bench of fig. 5.34 runs six segments (5.7.15); elsewhere a fixed limit is the
   // neutral default (the segments depend on m_r,max and n_max, which the user must choose).
-  const bool bench = r.plant.preset == "rigid" && r.structure == design::Structure::PositionIntegrator;
+  const bool bench =
+      r.plant.preset == "rigid" && r.structure == design::Structure::PositionIntegrator;
   const std::string mode = !o.speed_limit.empty() ? o.speed_limit : bench ? "segments:6" : "fixed";
   if (mode == "none") {
     l.speed_limit = design::SpeedLimitMode::None;
@@ -85,8 +89,8 @@ design::Limits parse_limits(const DesignOptions& o, const design::DesignRequest&
     }
     l.segment_count = static_cast<int>(n);
   } else {
-    throw design::DesignError(fmt::format(
-        "--speed-limit '{}': use none, fixed or segments:N", mode));
+    throw design::DesignError(
+        fmt::format("--speed-limit '{}': use none, fixed or segments:N", mode));
   }
   return l;
 }
@@ -94,15 +98,23 @@ design::Limits parse_limits(const DesignOptions& o, const design::DesignRequest&
 design::DesignRequest build_request(const DesignOptions& o) {
   design::DesignRequest r;
   r.plant = o.plant.build();
-  const std::string structure =
-      !o.structure.empty() ? o.structure
-                           : (r.plant.kind == plant_models::PlantKind::Rigid ? "position-integrator"
-                                                                              : "two-mass-partial");
+  const auto default_structure = [&] {
+    switch (r.plant.kind) {
+      case plant_models::PlantKind::Rigid:
+        return "position-integrator";
+      case plant_models::PlantKind::TwoMass:
+        return "two-mass-partial";
+      case plant_models::PlantKind::StateSpace:
+        return "state-feedback";
+    }
+    return "";
+  };
+  const std::string structure = !o.structure.empty() ? o.structure : default_structure();
   const auto s = design::parse_structure(structure);
   if (!s) {
     throw design::DesignError(fmt::format(
         "unknown structure '{}' (speed, position, position-integrator, two-mass-complete, "
-        "two-mass-partial, two-mass-load)",
+        "two-mass-partial, two-mass-load, state-feedback, state-feedback-integrator)",
         structure));
   }
   r.structure = *s;
@@ -113,12 +125,16 @@ design::DesignRequest build_request(const DesignOptions& o) {
   }
   const auto m = design::parse_method(o.method);
   if (!m) {
-    throw design::DesignError(fmt::format(
-        "unknown method '{}' (sampled, continuous, pseudo-continuous)", o.method));
+    throw design::DesignError(
+        fmt::format("unknown method '{}' (sampled, continuous, pseudo-continuous)", o.method));
   }
   r.method = *m;
   r.T_E = o.te;
-  r.poles = design::parse_pole_list(o.poles.empty() ? thesis_poles(r.structure) : o.poles);
+  const std::string poles = o.poles.empty() ? thesis_poles(r.structure) : o.poles;
+  if (poles.empty()) {
+    throw design::DesignError(fmt::format("--poles is required for the {} structure", structure));
+  }
+  r.poles = design::parse_pole_list(poles);
   r.kw = design::parse_reference_gain(o.kw);
   if (!o.speed_model.empty()) {
     r.speed_model = design::parse_speed_model(o.speed_model);
@@ -144,6 +160,10 @@ int run(const DesignOptions& o) {
     for (const auto& w : a.warnings) {
       std::cerr << "slimo design: warning: " << w << "\n";
     }
+    if (!o.params_out.empty() && request.plant.kind == plant_models::PlantKind::StateSpace) {
+      throw design::DesignError(
+          "--params-out needs a motor plant (rigid or two-mass): the firmware runs those");
+    }
     if (!o.params_out.empty()) {
       parameters::write_parameter_file(o.params_out, parameters::from_design(d, a, limits));
     }
@@ -163,13 +183,15 @@ int run(const DesignOptions& o) {
 
 void add_design_command(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<DesignOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "design", "dimension the hybrid sliding-mode controller (thesis ch. 1-6); with no "
-                "flags, the thesis bench (fig. 5.34)");
+  CLI::App* cmd =
+      app.add_subcommand("design",
+                         "dimension the hybrid sliding-mode controller (thesis ch. 1-6); with no "
+                         "flags, the thesis bench (fig. 5.34)");
   options->plant.add_to(*cmd);
   cmd->add_option("--structure", options->structure,
                   "speed, position, position-integrator, two-mass-complete, two-mass-partial, "
-                  "two-mass-load (default: position-integrator, or two-mass-partial)");
+                  "two-mass-load, state-feedback, state-feedback-integrator (default: "
+                  "position-integrator, two-mass-partial or state-feedback by plant)");
   cmd->add_option("--te", options->te, "sampling period T_E [s]")->capture_default_str();
   cmd->add_option("--poles", options->poles,
                   "continuous-time poles [rad/s], comma-separated, a+bj implies a-bj "

@@ -5,7 +5,7 @@
 
 #include "sil/cli/design_command.hpp"
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{"slimo - hybrid sliding-mode motor-drive controller: design, SIL, CAN tools"};
   app.require_subcommand(1);
   int exit_code = 0;
@@ -21,4 +21,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   return exit_code;
+} catch (const std::exception& e) {
+  std::cerr << "slimo: error: " << e.what() << "\n";
+  return 2;
 }

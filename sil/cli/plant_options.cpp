@@ -22,8 +22,10 @@ double parse_number(const std::string& text, const std::string& what) {
 }
 
 void PlantOptions::add_to(CLI::App& command) {
-  command.add_option("--plant", plant,
-                     "plant preset (rigid, two-mass, maxon-f2260-881) or a datasheet TOML file")
+  command
+      .add_option("--plant", plant,
+                  "plant preset (rigid, two-mass, maxon-f2260-881), or a datasheet or state-space "
+                  "TOML file")
       ->capture_default_str();
   command.add_option("--set", overrides, "override a plant parameter, NAME=VALUE (repeatable)");
 }
@@ -31,11 +33,7 @@ void PlantOptions::add_to(CLI::App& command) {
 plant_models::PlantParameters PlantOptions::build() const {
   std::optional<plant_models::PlantParameters> p = plant_models::preset(plant);
   if (!p && plant.ends_with(".toml")) {
-    p.emplace();
-    const auto sheet = parameters::read_datasheet_file(plant);
-    if (const auto problem = plant_models::to_per_unit(sheet, *p)) {
-      throw std::runtime_error(fmt::format("{}: {}", plant, *problem));
-    }
+    p = parameters::read_plant_file(plant);
   }
   if (!p) {
     std::string names;
@@ -44,7 +42,8 @@ plant_models::PlantParameters PlantOptions::build() const {
       names += n;
     }
     throw std::runtime_error(
-        fmt::format("unknown plant '{}' (presets: {}; or a datasheet .toml file)", plant, names));
+        fmt::format("unknown plant '{}' (presets: {}; or a datasheet or state-space .toml file)",
+                    plant, names));
   }
   for (const auto& o : overrides) {
     const auto eq = o.find('=');

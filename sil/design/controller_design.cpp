@@ -139,7 +139,9 @@ Eigen::Index index_in(const std::vector<std::string>& states, const std::string&
 }
 
 // Gain vector entry of a fed-back quantity: K_R multiplies -x_R in k^T = [k_s^T, -K_R] (1.7).
-double sign_of(const std::string& gain) { return gain == "K_R" ? -1.0 : 1.0; }
+double sign_of(const std::string& gain) {
+  return gain == "K_R" ? -1.0 : 1.0;
+}
 
 void fill_feedback_row(SampledLoop& loop, const Gains& gains) {
   loop.k.setZero();
@@ -180,8 +182,8 @@ void check_request(const DesignRequest& r) {
   }
   for (const auto& p : r.poles) {
     if (!(p.real() < 0.0)) {
-      throw DesignError(fmt::format("pole {} is not stable: every imposed pole needs Re < 0",
-                                    format_pole(p)));
+      throw DesignError(
+          fmt::format("pole {} is not stable: every imposed pole needs Re < 0", format_pole(p)));
     }
   }
   if (r.rigid_design_model && r.structure != Structure::TwoMassLoad) {
@@ -198,8 +200,9 @@ double slowest_real_pole(const Roots& poles) {
     }
   }
   if (!std::isfinite(slowest)) {
-    throw DesignError("k_w: the closed loop has no real stable pole to cancel; give zi:P, pi:P "
-                      "or a number with --kw");
+    throw DesignError(
+        "k_w: the closed loop has no real stable pole to cancel; give zi:P, pi:P "
+        "or a number with --kw");
   }
   return slowest;
 }
@@ -210,7 +213,14 @@ struct Placed {
   Roots resulting_poles;
 };
 
-Placed place_sampled(const DesignModel& dm, SampledLoop& loop, const Roots& poles, double T_E) {
+// k_i = 1 is the analog current feedback of the motor plants (1.38, 4.11); a general
+// state-space plant has no current loop.
+bool has_current_loop(const PlantParameters& p) {
+  return p.kind != PlantKind::StateSpace;
+}
+
+Placed place_sampled(const DesignModel& dm, SampledLoop& loop, const Roots& poles, double T_E,
+                     bool current_loop) {
   // Placement in the delta-operator form (F - 1)/T_E, h/T_E with poles (z - 1)/T_E: the same
   // gains as in z, far better conditioned when T_E is small against the dynamics.
   const Eigen::Index n = loop.F.rows();
@@ -220,10 +230,31 @@ Placed place_sampled(const DesignModel& dm, SampledLoop& loop, const Roots& pole
   for (const auto& p : poles) {
     delta_poles.push_back((std::exp(p * T_E) - 1.0) / T_E);  // z = e^{p T_E}
   }
-  const PlacementResult r = place_state_feedback(
-      A_delta, b_delta, delta_poles, zero_for_unmeasured(loop.states, dm.feedback, -1));
+  const auto imposed = zero_for_unmeasured(loop.states, dm.feedback, -1);
+  PlacementResult r;
+  try {
+    r = place_state_feedback(A_delta, b_delta, delta_poles, imposed);
+  } catch (const DesignError&) {
+    if (is_controllable(A_delta, b_delta)) {
+      throw;
+    }
+    Roots z;  // name the uncontrollable modes in the s-plane, as the poles were given
+    for (const auto& d : uncontrollable_modes(A_delta, b_delta)) {
+      z.push_back(1.0 + d * T_E);
+    }
+    std::string modes;
+    for (const auto& s : to_continuous(z, T_E)) {
+      modes += (modes.empty() ? "" : ", ") + format_pole(s);
+    }
+    throw DesignError(fmt::format(
+        "the sampled system is not controllable (Q_c (1.35) is singular; uncontrollable modes "
+        "at s = {}) and the free coefficients cannot impose the chosen poles",
+        modes));
+  }
   Placed out;
-  out.gains.values.emplace_back("k_i", 1.0);
+  if (current_loop) {
+    out.gains.values.emplace_back("k_i", 1.0);
+  }
   for (const auto& f : dm.feedback) {
     out.gains.values.emplace_back(f.gain, sign_of(f.gain) * r.k(index_in(loop.states, f.state)));
   }
@@ -265,12 +296,14 @@ double sampled_reference_gain(DesignResult& result, const DesignModel& dm) {
           loop.F.topLeftCorner(ns, ns), loop.h.head(ns), loop.c.head(ns), loop.k.head(ns));
     }
     case ReferenceGainChoice::Kind::CancelSampled: {
-      const double P = kw.pole_given ? kw.value : slowest_real_pole(result.sampled_closed_loop_poles);
+      const double P =
+          kw.pole_given ? kw.value : slowest_real_pole(result.sampled_closed_loop_poles);
       result.K_w_pole = P;
       return K_R / (1.0 - std::exp(P * T_E));  // (4.46)
     }
     case ReferenceGainChoice::Kind::CancelContinuous: {
-      const double P = kw.pole_given ? kw.value : slowest_real_pole(result.sampled_closed_loop_poles);
+      const double P =
+          kw.pole_given ? kw.value : slowest_real_pole(result.sampled_closed_loop_poles);
       result.K_w_pole = P;
       return -K_R / (P * T_E);  // (1.58) with k_R/T_i = K_R/T_E (3.21c)
     }
@@ -288,7 +321,7 @@ DesignResult design_sampled(const DesignRequest& r, SpeedModel speed) {
   const PlantParameters plant = r.rigid_design_model ? rigid_equivalent(r.plant) : r.plant;
   const DesignModel dm = sampled_design_model(s, plant, speed, r.T_E);
   SampledLoop loop = discretize(dm, r.T_E);
-  Placed placed = place_sampled(dm, loop, r.poles, r.T_E);
+  Placed placed = place_sampled(dm, loop, r.poles, r.T_E, has_current_loop(r.plant));
   result.resulting_poles = placed.resulting_poles;
   if (r.rigid_design_model) {
     // Gains of the rigid equivalent run on the elastic axis (6.14.2, columns a', b', c').
@@ -363,7 +396,9 @@ DesignResult design_continuous(const DesignRequest& r, SpeedModel speed) {
   result.resulting_poles = placed.resulting_poles;
   result.closed_loop_poles = without_origin(placed.closed_loop_poles);
   Gains continuous;
-  continuous.values.emplace_back("k_i", placed.k(0));
+  if (has_current_loop(r.plant)) {
+    continuous.values.emplace_back("k_i", placed.k(0));
+  }
   for (const auto& f : dm.feedback) {
     continuous.values.emplace_back(continuous_gain_name(f.gain),
                                    sign_of(f.gain) * placed.k(m.index_of(f.state)));
@@ -371,20 +406,20 @@ DesignResult design_continuous(const DesignRequest& r, SpeedModel speed) {
   // Digital gains: used as they are, or corrected by (3.21).
   const bool pseudo = r.method == Method::PseudoContinuous;
   const double K_R = dm.integrator ? continuous.get("kR_over_Ti") * r.T_E : 0.0;  // (3.21c)
-  const std::string position_gain = r.plant.kind == PlantKind::TwoMass ? "K_thetaL" : "K_theta";
   Gains digital;
-  digital.values.emplace_back("k_i", 1.0);
+  if (has_current_loop(r.plant)) {
+    digital.values.emplace_back("k_i", 1.0);
+  }
   for (const auto& f : dm.feedback) {
     double value = f.gain == "K_R" ? K_R : continuous.get(continuous_gain_name(f.gain));
-    if (pseudo && f.gain == position_gain) {
-      value += K_R / 2.0;  // K_s = k_s + K_R/2 c_s (3.21a)
+    if (pseudo && f.gain != "K_R") {
+      value += K_R / 2.0 * m.c(m.index_of(f.state));  // K_s = k_s + K_R/2 c_s (3.21a)
     }
     digital.values.emplace_back(f.gain, value);
   }
   result.gains = digital;
   result.loop = sampled_loop(r.structure, r.plant, speed, r.T_E, digital);
-  result.sampled_closed_loop_poles =
-      to_continuous(eigenvalues(result.loop.closed_loop()), r.T_E);
+  result.sampled_closed_loop_poles = to_continuous(eigenvalues(result.loop.closed_loop()), r.T_E);
   const double k_w = continuous_reference_gain(result, dm, placed.k);
   const double correction = pseudo && dm.integrator ? K_R / 2.0 : 0.0;  // (3.21b)
   if (std::isnan(k_w)) {

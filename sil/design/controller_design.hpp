@@ -63,8 +63,8 @@ struct DesignResult {
   SpeedModel speed_model = SpeedModel::Ideal;
   Gains gains;                            // what the digital controller runs
   std::optional<Gains> continuous_gains;  // k_n, k_theta, kR_over_Ti, k_w (chapter-1 methods)
-  Roots closed_loop_poles;  // of the design (sampled: ln z / T_E; continuous: A* without 0)
-  Roots resulting_poles;    // the poles that were not imposed
+  Roots closed_loop_poles;          // of the design (sampled: ln z / T_E; continuous: A* without 0)
+  Roots resulting_poles;            // the poles that were not imposed
   Roots sampled_closed_loop_poles;  // of the loop that runs, s = ln z / T_E
   SampledLoop loop;
   double K_w_pole = 0.0;  // the pole cancelled by K_w (rad/s); 0 when K_w cancels none

@@ -18,6 +18,9 @@ const std::vector<StructureInfo>& structures() {
       {Structure::TwoMassComplete, "two-mass-complete", PlantKind::TwoMass, true, false},
       {Structure::TwoMassPartial, "two-mass-partial", PlantKind::TwoMass, true, false},
       {Structure::TwoMassLoad, "two-mass-load", PlantKind::TwoMass, true, false},
+      {Structure::StateFeedback, "state-feedback", PlantKind::StateSpace, false, false},
+      {Structure::StateFeedbackIntegrator, "state-feedback-integrator", PlantKind::StateSpace, true,
+       false},
   };
   return table;
 }
@@ -83,7 +86,7 @@ std::string add_speed_lag(LinearModel& m, const std::string& speed, double T_E) 
   }
   A(at, at - 1) = 2.0 / T_E;
   A(at, at) = -2.0 / T_E;
-  const std::string name = speed.size() > 1 ? speed + "m" : speed + "_m";
+  std::string name = speed.size() > 1 ? speed + "m" : speed + "_m";
   m.states.insert(m.states.begin() + at, name);
   m.A = A;
   m.b = b;
@@ -127,8 +130,31 @@ std::vector<SpeedFeedback> speeds_of(Structure s) {
       return {{"n_M", "K_nM"}, {"n_L", "K_nL"}};
     case Structure::TwoMassLoad:
       return {{"n_L", "K_nL"}};
+    case Structure::StateFeedback:
+    case Structure::StateFeedbackIntegrator:
+      break;
   }
   return {};
+}
+
+// A general plant: every state is fed back with the gain K_<state>.
+DesignModel state_feedback_model(Structure s, const PlantParameters& p, bool continuous) {
+  if (!p.state_space) {
+    throw DesignError("a state-feedback structure needs a state-space plant");
+  }
+  DesignModel d;
+  d.integrator = info(s).integrator;
+  d.model = *p.state_space;
+  for (const auto& state : d.model.states) {
+    d.feedback.push_back({"K_" + state, state});
+  }
+  if (d.integrator && continuous) {
+    add_continuous_integrator(d.model);
+  }
+  if (d.integrator) {
+    d.feedback.push_back({"K_R", "x_R"});
+  }
+  return d;
 }
 
 void check_plant(Structure s, const PlantParameters& p) {
@@ -169,8 +195,8 @@ DesignModel finish(Structure s, LinearModel m, SpeedModel speed, double T_E, boo
     d.feedback.push_back({"K_mt", "m_t"});
   }
   for (const auto& f : speeds_of(s)) {
-    const std::string state = speed == SpeedModel::Difference ? add_speed_lag(m, f.state, T_E)
-                                                              : f.state;
+    const std::string state =
+        speed == SpeedModel::Difference ? add_speed_lag(m, f.state, T_E) : f.state;
     d.feedback.push_back({f.gain, state});
   }
   if (!info(s).speed_control) {
@@ -198,6 +224,9 @@ PlantParameters rigid_equivalent(const PlantParameters& p) {
 DesignModel sampled_design_model(Structure s, const PlantParameters& p, SpeedModel speed,
                                  double T_E, plant_models::Load load) {
   check_plant(s, p);
+  if (p.kind == PlantKind::StateSpace) {
+    return state_feedback_model(s, p, false);
+  }
   LinearModel m =
       s == Structure::Speed ? speed_subsystem(p) : plant_models::mechanical_subsystem(p, load);
   DesignModel d = finish(s, m, speed, T_E, false);
@@ -210,6 +239,9 @@ DesignModel sampled_design_model(Structure s, const PlantParameters& p, SpeedMod
 DesignModel continuous_design_model(Structure s, const PlantParameters& p, SpeedModel speed,
                                     double T_E, plant_models::Load load) {
   check_plant(s, p);
+  if (p.kind == PlantKind::StateSpace) {
+    return state_feedback_model(s, p, true);
+  }
   LinearModel m = s == Structure::Speed ? speed_electromechanical(p)
                                         : plant_models::electromechanical_model(p, load);
   return finish(s, m, speed, T_E, true);

@@ -29,6 +29,8 @@ enum class Structure {
   TwoMassComplete,
   TwoMassPartial,
   TwoMassLoad,
+  StateFeedback,            // a general state-space plant, every state fed back (chapter 1)
+  StateFeedbackIntegrator,  // the same with an integrator on the output (1.6, 4.39)
 };
 
 enum class SpeedModel {
@@ -83,6 +85,7 @@ struct DesignModel {
                                                   plant_models::Load load = {});
 
 // The equivalent rigid plant of a two-mass plant (1/k_t -> 0, T_m = T_M + T_L, 6.14.2).
-[[nodiscard]] plant_models::PlantParameters rigid_equivalent(const plant_models::PlantParameters& p);
+[[nodiscard]] plant_models::PlantParameters rigid_equivalent(
+    const plant_models::PlantParameters& p);
 
 }  // namespace slimo::design

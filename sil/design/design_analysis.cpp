@@ -104,7 +104,7 @@ std::vector<LimitationPoles> continuous_limit_poles(const DesignResult& d, const
   const auto& cg = *d.continuous_gains;
   const double k_mn = r.plant.kind == PlantKind::TwoMass
                           ? cg.find("k_nM").value_or(0.0) + cg.find("k_nL").value_or(0.0)  // (6.81)
-                          : cg.find("k_n").value_or(0.0);                                 // (5.73b)
+                          : cg.find("k_n").value_or(0.0);  // (5.73b)
   out.push_back({"current", 0.0, 0.0, {}, limited(false, 0.0)});
   if (position_structure) {
     std::vector<SpeedLimitSegment> segments = a.segments;
@@ -120,7 +120,7 @@ std::vector<LimitationPoles> continuous_limit_poles(const DesignResult& d, const
 
 void quantization(const DesignResult& d, DesignAnalysis& a) {
   const auto& p = d.request.plant;
-  const double theta_quantum = 1.0 / p.N_cap;                  // (5.16)
+  const double theta_quantum = 1.0 / p.N_cap;                          // (5.16)
   const double speed_quantum = p.T_theta / (p.N_cap * d.request.T_E);  // (3.9), m = 1
   for (const auto& [name, value] : d.gains.values) {
     double maximum = 0.0;
@@ -164,10 +164,10 @@ void sampling_conditions(const DesignResult& d, DesignAnalysis& a) {
     if (pole.imag() == 0.0) {
       const double T = 1.0 / std::abs(pole.real());
       if (T_E > T / 4.0) {
-        a.warnings.push_back(fmt::format(
-            "T_E = {:.4g} s is beyond T_ns/4 = {:.4g} s (3.22) for the pole {}: the "
-            "pseudo-continuous approximations (speed lag, 3.21) lose accuracy",
-            T_E, T / 4.0, format_pole(pole)));
+        a.warnings.push_back(
+            fmt::format("T_E = {:.4g} s is beyond T_ns/4 = {:.4g} s (3.22) for the pole {}: the "
+                        "pseudo-continuous approximations (speed lag, 3.21) lose accuracy",
+                        T_E, T / 4.0, format_pole(pole)));
       }
     } else if (pole.imag() > 0.0) {
       const double limit = std::numbers::pi / (4.0 * std::abs(pole));
@@ -223,6 +223,10 @@ DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optiona
   const bool position_structure = !info(r.structure).speed_control;
   if (!(limits.i_max > 0.0) || !std::isfinite(limits.i_max)) {
     throw DesignError(fmt::format("i_max = {} must be finite and > 0", limits.i_max));
+  }
+  if (p.kind == PlantKind::StateSpace) {  // no current loop, limiters or encoders to analyse
+    sampling_conditions(d, a);
+    return a;
   }
   if (two_mass) {
     a.eigenfrequencies = plant_models::two_mass_eigenfrequencies(p);

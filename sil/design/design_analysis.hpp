@@ -20,7 +20,7 @@ struct Limits {
   SpeedLimitMode speed_limit = SpeedLimitMode::None;
   double n_max = 0.6;
   int segment_count = 6;
-  double m_r_max = 1.0;  // resistant torque the segments must hold (5.6.8)
+  double m_r_max = 1.0;                     // resistant torque the segments must hold (5.6.8)
   std::vector<SpeedLimitSegment> segments;  // an explicit table; empty: generated (5.6.8)
 };
 
@@ -40,17 +40,17 @@ struct DesignAnalysis {
   double k_mn = 0.0;                     // speed-limiter coefficient (2.24, 5.73b, 6.81)
   std::vector<SpeedLimitSegment> segments;
 
-  double f_c_max_hz = 0.0;        // (1.77)
-  double f_c_at_n_max_hz = 0.0;   // (1.76) at u_eq = phi n_max
-  double t_hg_max_s = 0.0;        // out of sliding mode when entering current limitation (5.46)
+  double f_c_max_hz = 0.0;            // (1.77)
+  double f_c_at_n_max_hz = 0.0;       // (1.76) at u_eq = phi n_max
+  double t_hg_max_s = 0.0;            // out of sliding mode when entering current limitation (5.46)
   std::optional<double> t_hg_step_s;  // for the given step (5.37, 5.63)
 
   std::vector<std::pair<std::string, double>> quantization_maxima;  // (5.4.6, 6.96)
   double command_noise_bound = 0.0;                                 // (6.102), per-unit
 
   std::optional<plant_models::TwoMassEigenfrequencies> eigenfrequencies;
-  Roots blocked_load_poles;           // sampled, thesis damping convention (6.10.6)
-  Roots blocked_load_poles_physical;  // sampled, physical alpha_t held
+  Roots blocked_load_poles;             // sampled, thesis damping convention (6.10.6)
+  Roots blocked_load_poles_physical;    // sampled, physical alpha_t held
   Roots blocked_load_poles_continuous;  // (6.84) for chapter-1 designs
 
   std::vector<std::string> warnings;

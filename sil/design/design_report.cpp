@@ -76,7 +76,8 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
     plant[std::string(pd->name)] = plant_models::get_parameter(r.plant, *pd);
   }
   json out = {
-      {"plant", {{"preset", r.plant.preset}, {"kind", kind_name(r.plant.kind)}, {"parameters", plant}}},
+      {"plant",
+       {{"preset", r.plant.preset}, {"kind", kind_name(r.plant.kind)}, {"parameters", plant}}},
       {"structure", info(r.structure).name},
       {"method", method_name(r.method)},
       {"speed_model", speed_model_name(d.speed_model)},
@@ -103,6 +104,17 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
   };
   if (d.continuous_gains) {
     out["continuous_gains"] = gains_json(*d.continuous_gains);
+  }
+  if (r.plant.kind == plant_models::PlantKind::StateSpace) {
+    for (const char* motor_only : {"limits", "limit_poles", "integrator_correction_z", "switching",
+                                   "t_hg_max_s", "command_noise_bound"}) {
+      out.erase(motor_only);
+    }
+    out["plant"]["states"] = r.plant.state_space->states;
+    out["warnings"] = a.warnings;
+    return out;
+  }
+  if (d.continuous_gains) {
     out["limit_poles_continuous"] = limitation_json(a.limit_poles_continuous);
   }
   if (a.t_hg_step_s) {
@@ -146,7 +158,7 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
   const auto& r = d.request;
   std::string out;
   const auto add = [&out](const std::string& s) { out += s + "\n"; };
-  add(fmt::format("slimo design: {} plant ({}), structure {}, {} design, T_E = {} ms",
+  add(fmt::format("slimo design: {} plant ({}), structure {}, {} design, T_E = {:.6g} ms",
                   kind_name(r.plant.kind), r.plant.preset, info(r.structure).name,
                   method_name(r.method), r.T_E * 1e3));
   add(fmt::format("  speed model: {}{}", speed_model_name(d.speed_model),
@@ -158,7 +170,9 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
   }
   add(fmt::format("  imposed poles [rad/s]: {}", list(r.poles)));
   add("");
-  add("Gains of the digital controller (current loop analog, k_i = 1):");
+  add(r.plant.kind == plant_models::PlantKind::StateSpace
+          ? "Gains of the digital state feedback u = -K x + K_w w:"
+          : "Gains of the digital controller (current loop analog, k_i = 1):");
   for (const auto& [name, value] : d.gains.values) {
     add(fmt::format("  {:<9} = {:.6g}", name, value));
   }
@@ -175,6 +189,12 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
   if (r.method != Method::Sampled) {
     add(fmt::format("  of the sampled loop that runs (ln z / T_E): {}",
                     list(d.sampled_closed_loop_poles)));
+  }
+  if (r.plant.kind == plant_models::PlantKind::StateSpace) {
+    for (const auto& w : a.warnings) {
+      add("warning: " + w);
+    }
+    return out;
   }
   add("");
   add("In limitation (sampled loop, 4.53a; corrected integrator at z_0 = 1 - K_R/K_R = 0, 4.55):");
@@ -201,8 +221,9 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
                   a.f_c_max_hz, a.f_c_at_n_max_hz));
   add(fmt::format("Time out of sliding mode: t_hg <= {:.3g} ms at the current limit (5.46){}",
                   a.t_hg_max_s * 1e3,
-                  a.t_hg_step_s ? fmt::format(", {:.3g} ms for the step (5.63)", *a.t_hg_step_s * 1e3)
-                                : std::string()));
+                  a.t_hg_step_s
+                      ? fmt::format(", {:.3g} ms for the step (5.63)", *a.t_hg_step_s * 1e3)
+                      : std::string()));
   add(fmt::format("Command noise from encoder quantization: u_q,max = {:.3g} % (6.102)",
                   a.command_noise_bound * 100));
   std::string maxima;
@@ -212,14 +233,16 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
   add(fmt::format("Quantization maxima (5.4.6, 6.96): {}", maxima));
   if (a.eigenfrequencies) {
     const auto& f = *a.eigenfrequencies;
-    add(fmt::format("Axis: omega_0 = {:.4g}, omega_0M = {:.4g}, omega_0L = {:.4g} rad/s, "
+    add(
+        fmt::format("Axis: omega_0 = {:.4g}, omega_0M = {:.4g}, omega_0L = {:.4g} rad/s, "
                     "alpha_t = {:.4g} (6.56-6.66)",
                     f.omega_0, f.omega_0M, f.omega_0L, r.plant.alpha_t()));
     add(fmt::format("Load blocked by stiction (6.9, 6.10.6): {}", list(a.blocked_load_poles)));
     add(fmt::format("  with the physical alpha_t held instead of delta_0: {}",
                     list(a.blocked_load_poles_physical)));
     if (d.continuous_gains) {
-      add(fmt::format("  continuous sliding mode (6.84): {}", list(a.blocked_load_poles_continuous)));
+      add(fmt::format("  continuous sliding mode (6.84): {}",
+                      list(a.blocked_load_poles_continuous)));
     }
   }
   for (const auto& w : a.warnings) {

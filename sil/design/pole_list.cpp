@@ -104,13 +104,13 @@ Roots parse_pole_list(std::string_view text) {
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t comma = text.find(',', start);
-    const std::string_view item =
-        text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::string_view item = text.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     const auto pole = parse_one(item);
     if (!pole) {
-      throw DesignError(fmt::format(
-          "malformed pole '{}' in --poles: write a real number or a+bj (e.g. -80+80j)",
-          trim(item)));
+      throw DesignError(
+          fmt::format("malformed pole '{}' in --poles: write a real number or a+bj (e.g. -80+80j)",
+                      trim(item)));
     }
     given.push_back(*pole);
     if (comma == std::string_view::npos) {

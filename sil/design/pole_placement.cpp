@@ -103,8 +103,7 @@ Eigen::MatrixXd canonical_transformation(const Eigen::MatrixXd& A, const Eigen::
   const Eigen::MatrixXd Qc = controllability_matrix(A, b);
   Eigen::RowVectorXd last = Eigen::RowVectorXd::Zero(n);
   last(n - 1) = 1.0;
-  Eigen::RowVectorXd e1 =
-      Qc.transpose().fullPivLu().solve(last.transpose()).transpose();  // (1.34)
+  Eigen::RowVectorXd e1 = Qc.transpose().fullPivLu().solve(last.transpose()).transpose();  // (1.34)
   Eigen::MatrixXd E(rows, n);
   for (Eigen::Index i = 0; i < rows; ++i) {  // (1.33)
     E.row(i) = e1;
@@ -119,9 +118,8 @@ Eigen::MatrixXd sliding_mode_matrix(const Eigen::MatrixXd& A, const Eigen::Vecto
   if (std::abs(kb) < 1e-300) {
     throw DesignError("k^T b = 0: no sliding mode exists (1.15)");
   }
-  const Eigen::MatrixXd M =
-      Eigen::MatrixXd::Identity(A.rows(), A.cols()) - b * k / kb;  // (1.18)
-  return M * A;                                                    // (1.19a)
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(A.rows(), A.cols()) - b * k / kb;  // (1.18)
+  return M * A;                                                                          // (1.19a)
 }
 
 namespace {
@@ -140,11 +138,14 @@ void check_imposed(const std::vector<ImposedGain>& imposed, Eigen::Index n) {
   }
 }
 
-void check_pole_count(std::size_t given, Eigen::Index expected) {
+void check_pole_count(std::size_t given, Eigen::Index expected, bool origin_implied) {
   if (static_cast<Eigen::Index>(given) != expected) {
-    throw DesignError(fmt::format("{} poles were given but the structure has {} free "
-                                  "coefficients, so exactly {} poles are needed",
-                                  given, expected, expected));
+    throw DesignError(fmt::format(
+        "{} poles were given but the structure has {} free coefficients, so exactly {} poles "
+        "are needed{}",
+        given, expected, expected,
+        origin_implied ? " (the pole at the origin of the switching surface is implied, 1.37)"
+                       : ""));
   }
 }
 
@@ -217,8 +218,9 @@ PlacementResult place_canonical(const Eigen::MatrixXd& G, const Eigen::VectorXd&
   Eigen::RowVectorXd k = combine(V, delta);
   if (normalise_first) {
     if (std::abs(k(0)) < 1e-300) {
-      throw DesignError("c cannot be chosen so that k_1 = 1 (1.38): the first state does "
-                        "not enter the switching law");
+      throw DesignError(
+          "c cannot be chosen so that k_1 = 1 (1.38): the first state does "
+          "not enter the switching law");
     }
     k /= k(0);  // c = 1/([alpha^T 1] e_1) (1.38)
   }
@@ -264,8 +266,7 @@ Eigen::VectorXd quotient(Eigen::VectorXd P, const Eigen::VectorXd& Q) {
 
 // P(k) = c0 + C k must be divisible by Q; the imposed gains are fixed, the others solved.
 PlacementResult place_by_division(const Eigen::VectorXd& c0, const Eigen::MatrixXd& C,
-                                  const Eigen::VectorXd& Q,
-                                  const std::vector<ImposedGain>& imposed,
+                                  const Eigen::VectorXd& Q, const std::vector<ImposedGain>& imposed,
                                   const std::string& failure) {
   const Eigen::Index n = C.cols();
   std::vector<bool> is_imposed(static_cast<std::size_t>(n), false);
@@ -314,11 +315,12 @@ PlacementResult place_switching_law(const Eigen::MatrixXd& A, const Eigen::Vecto
   const Eigen::Index n = A.rows();
   check_imposed(imposed, n);
   const auto r = static_cast<Eigen::Index>(imposed.size());
-  check_pole_count(poles.size(), n - 1 - r);
+  check_pole_count(poles.size(), n - 1 - r, true);
   for (const auto& g : imposed) {
     if (g.index == 0) {
-      throw DesignError("the coefficient k_1 of the state driven by the input cannot be "
-                        "imposed: it only depends on c (1.5.3)");
+      throw DesignError(
+          "the coefficient k_1 of the state driven by the input cannot be "
+          "imposed: it only depends on c (1.5.3)");
     }
   }
   Roots q_roots = poles;
@@ -342,8 +344,8 @@ PlacementResult place_switching_law(const Eigen::MatrixXd& A, const Eigen::Vecto
     const Eigen::MatrixXd C = acp.adj_b * A.transpose() / b(0);
     std::vector<ImposedGain> fixed = imposed;
     fixed.push_back({0, 1.0});
-    result = place_by_division(acp.p0.tail(n), C.bottomRows(n), polynomial_from_roots(poles),
-                               fixed, uncontrollable_failure(A, b));
+    result = place_by_division(acp.p0.tail(n), C.bottomRows(n), polynomial_from_roots(poles), fixed,
+                               uncontrollable_failure(A, b));
   }
   for (const auto& g : imposed) {
     result.k(g.index) = g.value;  // exact, not rounded
@@ -357,7 +359,7 @@ PlacementResult place_state_feedback(const Eigen::MatrixXd& A, const Eigen::Vect
   const Eigen::Index n = A.rows();
   check_imposed(imposed, n);
   const auto r = static_cast<Eigen::Index>(imposed.size());
-  check_pole_count(poles.size(), n - r);
+  check_pole_count(poles.size(), n - r, false);
   const Eigen::VectorXd Q = polynomial_from_roots(poles);
   PlacementResult result;
   if (is_controllable(A, b)) {

@@ -38,8 +38,8 @@ struct ImposedGain {
 };
 
 struct PlacementResult {
-  Eigen::RowVectorXd k;   // gain row vector (switching law: k(0) = 1)
-  Roots resulting_poles;  // roots of R*, the poles that were not imposed (1.64)
+  Eigen::RowVectorXd k;     // gain row vector (switching law: k(0) = 1)
+  Roots resulting_poles;    // roots of R*, the poles that were not imposed (1.64)
   Roots closed_loop_poles;  // all poles, computed from the closed-loop matrix
 };
 
@@ -65,8 +65,7 @@ struct AffineCharacteristicPolynomial {
 // Rows e_1^T A^i for i = 0 .. rows-1 (1.33, 1.34); throws DesignError when (A, b) is not
 // controllable.
 [[nodiscard]] Eigen::MatrixXd canonical_transformation(const Eigen::MatrixXd& A,
-                                                       const Eigen::VectorXd& b,
-                                                       Eigen::Index rows);
+                                                       const Eigen::VectorXd& b, Eigen::Index rows);
 
 // Sliding-mode switching law: `poles` are the n - 1 - r chosen poles besides the origin.
 [[nodiscard]] PlacementResult place_switching_law(const Eigen::MatrixXd& A,

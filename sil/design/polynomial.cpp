@@ -57,7 +57,7 @@ Roots eigenvalues(const Eigen::MatrixXd& m) {
   if (solver.info() != Eigen::Success) {
     throw DesignError("the eigenvalue computation did not converge");
   }
-  const Eigen::VectorXcd ev = solver.eigenvalues();
+  const Eigen::VectorXcd& ev = solver.eigenvalues();
   Roots roots(ev.data(), ev.data() + ev.size());
   symmetrize(roots);
   return roots;

@@ -16,8 +16,8 @@ double parse_number(std::string_view s, std::string_view whole) {
   const auto* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(s.data(), end, v);
   if (s.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
-    throw DesignError(fmt::format(
-        "malformed --kw '{}': use xR, zi, zi:P, pi, pi:P or a number", whole));
+    throw DesignError(
+        fmt::format("malformed --kw '{}': use xR, zi, zi:P, pi, pi:P or a number", whole));
   }
   return v;
 }
@@ -42,7 +42,8 @@ ReferenceGainChoice parse_reference_gain(std::string_view text) {
     return c;
   }
   if (text == "zi" || text.starts_with("zi:")) {
-    return with_pole(ReferenceGainChoice::Kind::CancelSampled, text.substr(text.size() > 2 ? 3 : 2));
+    return with_pole(ReferenceGainChoice::Kind::CancelSampled,
+                     text.substr(text.size() > 2 ? 3 : 2));
   }
   if (text == "pi" || text.starts_with("pi:")) {
     return with_pole(ReferenceGainChoice::Kind::CancelContinuous,
@@ -123,9 +124,9 @@ double integrator_at_rest_reference_gain(const Eigen::MatrixXd& A_s, const Eigen
   if (!lu.isInvertible()) {
     throw DesignError("k_w cannot be computed: F (1.54) is singular");
   }
-  const Eigen::MatrixXd Finv = lu.inverse();            // (1.55)
+  const Eigen::MatrixXd Finv = lu.inverse();  // (1.55)
   const Eigen::VectorXd g_s = Finv.topRightCorner(n, 1);
-  return -k_s.dot(g_s);                                 // (1.57)
+  return -k_s.dot(g_s);  // (1.57)
 }
 
 double sampled_static_reference_gain(const Eigen::MatrixXd& F_G, const Eigen::VectorXd& h,

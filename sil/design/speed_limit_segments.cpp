@@ -13,19 +13,18 @@ double ideal_braking_error(double n, double T_m, double T_theta, double phi, dou
 }
 
 std::vector<SpeedLimitSegment> speed_limit_segments(const SegmentRequest& r) {
-  const std::pair<const char*, double> positive[] = {{"i_max", r.i_lim},     {"k_mn", r.k_mn},
-                                                     {"n_max", r.n_max},     {"T_m", r.T_m},
-                                                     {"T_theta", r.T_theta}, {"phi", r.phi},
-                                                     {"k_i", r.k_i}};
+  const std::pair<const char*, double> positive[] = {
+      {"i_max", r.i_lim},     {"k_mn", r.k_mn}, {"n_max", r.n_max}, {"T_m", r.T_m},
+      {"T_theta", r.T_theta}, {"phi", r.phi},   {"k_i", r.k_i}};
   for (const auto& [name, value] : positive) {
     if (!(value > 0.0) || !std::isfinite(value)) {
-      throw DesignError(fmt::format("speed-limit segments: {} = {} must be finite and > 0", name,
-                                    value));
+      throw DesignError(
+          fmt::format("speed-limit segments: {} = {} must be finite and > 0", name, value));
     }
   }
   if (r.count < 1 || r.count > 16) {
-    throw DesignError(fmt::format("speed-limit segments: {} segments requested, 1 to 16 allowed",
-                                  r.count));
+    throw DesignError(
+        fmt::format("speed-limit segments: {} segments requested, 1 to 16 allowed", r.count));
   }
   if (!(r.m_r_max >= 0.0) || !(r.current_margin > 0.0 && r.current_margin <= 1.0)) {
     throw DesignError("speed-limit segments: m_r_max must be >= 0 and the margin in (0, 1]");
@@ -38,8 +37,7 @@ std::vector<SpeedLimitSegment> speed_limit_segments(const SegmentRequest& r) {
   std::vector<std::pair<double, double>> corners{{0.0, n_min}};
   for (int j = r.count - 2; j >= 0; --j) {
     const double n = r.n_max / std::pow(2.0, j);
-    const double e =
-        ideal_braking_error(n, r.T_m, r.T_theta, r.phi, r.i_lim * r.current_margin);
+    const double e = ideal_braking_error(n, r.T_m, r.T_theta, r.phi, r.i_lim * r.current_margin);
     corners.emplace_back(e, n);
   }
   if (corners[1].second <= n_min) {

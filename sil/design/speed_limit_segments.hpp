@@ -21,13 +21,13 @@ struct SpeedLimitSegment {
 };
 
 struct SegmentRequest {
-  double i_lim = 1.0;     // current limit used for braking
-  double m_r_max = 1.0;   // largest resistant torque to hold
-  double k_i = 1.0;       // current coefficient
-  double k_mn = 0.0;      // speed-limiter coefficient: K_n (rigid) or K_nM + K_nL (6.81)
-  double n_max = 0.8;     // top speed limit
-  int count = 6;          // number of segments, the flat one included
-  double T_m = 0.278;     // inertia time constant (T_M + T_L for the two-mass axis)
+  double i_lim = 1.0;    // current limit used for braking
+  double m_r_max = 1.0;  // largest resistant torque to hold
+  double k_i = 1.0;      // current coefficient
+  double k_mn = 0.0;     // speed-limiter coefficient: K_n (rigid) or K_nM + K_nL (6.81)
+  double n_max = 0.8;    // top speed limit
+  int count = 6;         // number of segments, the flat one included
+  double T_m = 0.278;    // inertia time constant (T_M + T_L for the two-mass axis)
   double T_theta = 6.316e-3;
   double phi = 1.0;
   double current_margin = 0.9;  // braking planned with 90 % of i_lim (5.6.8)

@@ -1,15 +1,16 @@
-// A plant given as an SI datasheet in TOML (for --plant FILE.toml):
+// A plant given in a TOML file (for --plant FILE.toml), either an SI datasheet of a DC motor
+// (converted to the per-unit plant of 5.2.3) or a general single-input linear system:
 //
-//   [datasheet]
-//   name = "maxon-f2260-881"
-//   R = 0.381              # terminal resistance [Ohm]
-//   L = 0.14e-3            # inductance [H]
-//   J = 1.29e-4            # inertia [kg m^2]
-//   torque_constant = 0.0501   # [Nm/A]
-//   U_n = 15.0             # nominal voltage [V]
-//   I_n = 5.87             # nominal current [A]
-//   Omega_n = 2740.0       # nominal speed [rpm]
-//   Theta_n = 1.0          # nominal displacement [turn]
+//   [datasheet]                       |  [state_space]
+//   name = "maxon-f2260-881"          |  states = ["x1", "x2", "x3"]
+//   R = 0.381        # [Ohm]          |  A = [[0, 1, 0], [0, 0, 1], [-1, -2, -3]]
+//   L = 0.14e-3      # [H]            |  b = [0, 0, 1]
+//   J = 1.29e-4      # [kg m^2]       |  c = [1, 0, 0]   # the controlled output
+//   torque_constant = 0.0501  # [Nm/A]
+//   U_n = 15.0       # [V]
+//   I_n = 5.87       # [A]
+//   Omega_n = 2740.0 # [rpm]
+//   Theta_n = 1.0    # [turn]
 //   counts_per_turn = 2000.0
 //   bridge_voltage = 15.0  # optional, default U_n
 //   delta_sh = 0.1         # optional
@@ -18,10 +19,14 @@
 #include <filesystem>
 
 #include "plant_models/datasheet_motor.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::parameters {
 
 // Throws ParameterFileError with file:line and the key.
 [[nodiscard]] plant_models::DatasheetMotor read_datasheet_file(const std::filesystem::path& path);
+
+// Either kind of plant file; throws ParameterFileError.
+[[nodiscard]] plant_models::PlantParameters read_plant_file(const std::filesystem::path& path);
 
 }  // namespace slimo::parameters

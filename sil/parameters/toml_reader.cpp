@@ -25,8 +25,8 @@ void TomlReader::fail(const toml::node& n, const std::string& message) const {
 
 void TomlReader::missing(const toml::table& t, std::string_view section,
                          std::string_view key) const {
-  throw ParameterFileError(fmt::format("{}:{}: missing key '{}' in [{}]", file_,
-                                       t.source().begin.line, key, section));
+  throw ParameterFileError(
+      fmt::format("{}:{}: missing key '{}' in [{}]", file_, t.source().begin.line, key, section));
 }
 
 const toml::node& TomlReader::required(const toml::table& t, std::string_view key,
@@ -78,8 +78,7 @@ std::string TomlReader::text(const toml::table& t, std::string_view key,
   return *n.value<std::string>();
 }
 
-void TomlReader::only(const toml::table& t, std::string_view section,
-                      const KeySet& allowed) const {
+void TomlReader::only(const toml::table& t, std::string_view section, const KeySet& allowed) const {
   for (const auto& [key, node] : t) {
     if (!allowed.contains(key.str())) {
       fail(node, fmt::format("unknown key '{}' in [{}]", key.str(), section));

@@ -1,5 +1,6 @@
 // The command-line contract of `slimo design`, exercised through the real binary.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -31,19 +32,27 @@ std::string slurp(const fs::path& p) {
 }
 
 CommandRun slimo(const std::string& args) {
+  // ctest runs tests in parallel: every call gets its own output files.
+  static int call = 0;
+  const std::string tag = std::to_string(getpid()) + "_" + std::to_string(++call);
   const fs::path dir = SLIMO_TEST_OUTPUT_DIR;
-  const fs::path out = dir / "cli_stdout.txt", err = dir / "cli_stderr.txt";
-  const std::string command = std::string(SLIMO_BINARY) + " " + args + " >" + out.string() +
-                              " 2>" + err.string();
+  const fs::path out = dir / ("cli_stdout_" + tag + ".txt");
+  const fs::path err = dir / ("cli_stderr_" + tag + ".txt");
+  const std::string command =
+      std::string(SLIMO_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int raw = std::system(command.c_str());
   CommandRun r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
+  fs::remove(out);
+  fs::remove(err);
   return r;
 }
 
-nlohmann::json json_of(const CommandRun& r) { return nlohmann::json::parse(r.out); }
+nlohmann::json json_of(const CommandRun& r) {
+  return nlohmann::json::parse(r.out);
+}
 
 TEST(DesignCli, ThesisBenchByDefault) {
   const CommandRun r = slimo("design");
@@ -53,8 +62,9 @@ TEST(DesignCli, ThesisBenchByDefault) {
 }
 
 TEST(DesignCli, JsonContractRigid) {
-  const CommandRun r = slimo("design --plant rigid --structure position-integrator --te 0.0025 "
-                      "--poles=-53.333,-53.333+53.333j --kw zi --json");
+  const CommandRun r = slimo(
+      "design --plant rigid --structure position-integrator --te 0.0025 "
+      "--poles=-53.333,-53.333+53.333j --kw zi --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = json_of(r);
   for (const char* key : {"k_i", "K_n", "K_theta", "K_R", "K_w"}) {
@@ -71,15 +81,17 @@ TEST(DesignCli, JsonContractRigid) {
 }
 
 TEST(DesignCli, JsonContractContinuousAndTwoMass) {
-  const CommandRun c = slimo("design --plant rigid --structure position-integrator --te 0.0025 "
-                      "--poles=-53.333,-53.333+53.333j --method continuous --kw pi --json");
+  const CommandRun c = slimo(
+      "design --plant rigid --structure position-integrator --te 0.0025 "
+      "--poles=-53.333,-53.333+53.333j --method continuous --kw pi --json");
   ASSERT_EQ(c.status, 0) << c.err;
   const auto cj = json_of(c);
   EXPECT_NEAR(cj["continuous_gains"]["kR_over_Ti"].get<double>(), 532.74, 0.5);
   EXPECT_NEAR(cj["continuous_gains"]["k_theta"].get<double>(), 19.98, 0.02);
   EXPECT_NEAR(cj["gains"]["K_R"].get<double>(), 1.332, 0.002);
-  const CommandRun t = slimo("design --plant two-mass --structure two-mass-complete --te 0.0025 "
-                      "--poles=-148,-148+74j,-148+148j --json");
+  const CommandRun t = slimo(
+      "design --plant two-mass --structure two-mass-complete --te 0.0025 "
+      "--poles=-148,-148+74j,-148+148j --json");
   ASSERT_EQ(t.status, 0) << t.err;
   const auto tj = json_of(t);
   for (const char* key : {"K_mt", "K_nM", "K_nL", "K_thetaL", "K_R", "K_w"}) {
@@ -118,9 +130,60 @@ TEST(DesignCli, ErrorsNameTheProblem) {
   expect_error("design --poles=53,-53+53j", "is not stable");
   expect_error("design --method fast", "unknown method 'fast'");
   expect_error("design --kw zz", "malformed --kw 'zz'");
-  expect_error("design --plant two-mass --structure two-mass-complete "
-               "--poles=-180,-180+90j,-180+180j",
-               "the design is unstable: the non-imposed pole");
+  expect_error(
+      "design --plant two-mass --structure two-mass-complete "
+      "--poles=-180,-180+90j,-180+180j",
+      "the design is unstable: the non-imposed pole");
+}
+
+fs::path write_plant(const std::string& name, const std::string& body) {
+  const fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
+  std::ofstream(path) << body;
+  return path;
+}
+
+TEST(DesignCli, AnySingleInputStateSpacePlant) {
+  const fs::path plant = write_plant("triple.toml",
+                                     "[state_space]\nstates = [\"x1\", \"x2\", \"x3\"]\n"
+                                     "A = [[0, 1, 0], [0, 0, 1], [-1, -2, -3]]\n"
+                                     "b = [0, 0, 1]\nc = [1, 0, 0]\n");
+  const CommandRun s =
+      slimo("design --plant " + plant.string() + " --te 0.01 --poles=-2,-2+2j --json");
+  ASSERT_EQ(s.status, 0) << s.err;
+  const auto j = json_of(s);
+  EXPECT_EQ(j["structure"], "state-feedback");
+  EXPECT_TRUE(j["gains"].contains("K_x3"));
+  EXPECT_FALSE(j["gains"].contains("k_i"));
+  for (const auto& p : j["closed_loop_poles"]) {
+    EXPECT_NEAR(p[0].get<double>(), -2.0, 1e-9);
+  }
+  const CommandRun c = slimo("design --plant " + plant.string() +
+                             " --structure state-feedback-integrator --method continuous "
+                             "--poles=-2,-2+2j --kw xR --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(json_of(c)["continuous_gains"]["k_x1"].get<double>(), 1.0);  // (1.38)
+}
+
+TEST(DesignCli, UncontrollableSystemIsAnError) {
+  const fs::path plant = write_plant("uncontrollable.toml",
+                                     "[state_space]\nstates = [\"x1\", \"x2\"]\n"
+                                     "A = [[-1, 0], [0, -2]]\nb = [1, 0]\nc = [1, 1]\n");
+  expect_error("design --plant " + plant.string() + " --poles=-3,-4",
+               "the sampled system is not controllable (Q_c (1.35) is singular; uncontrollable "
+               "modes at s = -2)");
+  expect_error("design --plant " + plant.string() + " --poles=-3 --method continuous",
+               "the system is not controllable (Q_c (1.35) is singular; uncontrollable modes: -2)");
+}
+
+TEST(DesignCli, BadPlantFileNamesTheLine) {
+  const fs::path plant = write_plant("bad_a.toml",
+                                     "[state_space]\nstates = [\"x1\", \"x2\"]\n"
+                                     "A = [[0, 1], [0]]\nb = [1, 0]\nc = [1, 1]\n");
+  expect_error("design --plant " + plant.string() + " --poles=-3,-4",
+               "bad_a.toml:3: row 2 of 'A' must have 2 numbers");
+  const fs::path unknown = write_plant("bad_key.toml", "[datasheet]\nR = 1.0\nRR = 2.0\n");
+  expect_error("design --plant " + unknown.string(),
+               "bad_key.toml:3: unknown key 'RR' in [datasheet]");
 }
 
 TEST(DesignCli, WarningsGoToStderrAndJson) {
@@ -148,7 +211,7 @@ TEST(DesignCli, ParamsOutReadsBack) {
 
 TEST(DesignCli, DatasheetPlantFile) {
   const CommandRun r = slimo("design --plant " + std::string(SLIMO_SOURCE_DIR) +
-                      "/scenarios/plants/maxon-f2260-881.toml --json");
+                             "/scenarios/plants/maxon-f2260-881.toml --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(json_of(r)["plant"]["preset"], "maxon-f2260-881");
 }

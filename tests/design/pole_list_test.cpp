@@ -30,7 +30,8 @@ TEST(PoleList, ExplicitPairIsTakenOnce) {
 }
 
 TEST(PoleList, MalformedPolesAreNamed) {
-  for (const char* text : {"", "-80+", "abc", "-80+80", "-80++80j", "1,,2", "-80+80jj", "nan", "-inf"}) {
+  for (const char* text :
+       {"", "-80+", "abc", "-80+80", "-80++80j", "1,,2", "-80+80jj", "nan", "-inf"}) {
     try {
       (void)parse_pole_list(text);
       FAIL() << text;

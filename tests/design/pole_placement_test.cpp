@@ -88,8 +88,8 @@ TEST(StateFeedbackPlacement, UncontrollableModeStaysAndTheRestIsPlaced) {
   EXPECT_TRUE(contains_poles(uncontrollable_modes(A, b), {Complex(-2, 0)}, 1e-9));
   EXPECT_THROW((void)canonical_transformation(A, b, 3), DesignError);
   const auto r = place_state_feedback(A, b, {Complex(-1, 1), Complex(-1, -1)}, {{1, 0.0}});
-  EXPECT_TRUE(contains_poles(r.closed_loop_poles, {Complex(-1, 1), Complex(-1, -1), Complex(-2, 0)},
-                             1e-9));
+  EXPECT_TRUE(
+      contains_poles(r.closed_loop_poles, {Complex(-1, 1), Complex(-1, -1), Complex(-2, 0)}, 1e-9));
   // Asking for the fixed mode to move is impossible: a clear error.
   EXPECT_THROW((void)place_state_feedback(A, b, {Complex(-1, 0), Complex(-3, 0), Complex(-4, 0)}),
                DesignError);
@@ -117,10 +117,10 @@ TEST(SwitchingLawPlacement, OriginPoleImpliedAndFirstCoefficientOne) {
   b << 1 / (r_a * T_a), 0, 0;
   const auto r = place_switching_law(A, b, {Complex(-80, 80), Complex(-80, -80)});
   EXPECT_DOUBLE_EQ(r.k(0), 1.0);  // (1.38)
-  EXPECT_TRUE(contains_poles(r.closed_loop_poles, {Complex(0, 0), Complex(-80, 80), Complex(-80, -80)},
-                             1e-9, 1e-7));
-  EXPECT_NEAR(r.k(1), T_m * 160, 1e-9);             // (5.60b)
-  EXPECT_NEAR(r.k(2), T_m * T_th * 12800, 1e-9);    // (5.60c)
+  EXPECT_TRUE(contains_poles(r.closed_loop_poles,
+                             {Complex(0, 0), Complex(-80, 80), Complex(-80, -80)}, 1e-9, 1e-7));
+  EXPECT_NEAR(r.k(1), T_m * 160, 1e-9);           // (5.60b)
+  EXPECT_NEAR(r.k(2), T_m * T_th * 12800, 1e-9);  // (5.60c)
 }
 
 TEST(SwitchingLawPlacement, PartialWithImposedZeroAndDivisionFallbackAgree) {

@@ -100,8 +100,8 @@ TEST(ParameterFile, ErrorsNameFileLineAndKey) {
         << e;
   }
   {
-    const auto e = error_of(temp_file("structure.toml",
-                                      replaced("\"position-integrator\"", "\"two-mass-partial\"")));
+    const auto e = error_of(
+        temp_file("structure.toml", replaced("\"position-integrator\"", "\"two-mass-partial\"")));
     EXPECT_NE(e.find("structure two-mass-partial does not fit the rigid plant"), std::string::npos)
         << e;
   }
@@ -114,7 +114,8 @@ TEST(ParameterFile, ErrorsNameFileLineAndKey) {
     EXPECT_NE(e.find("syntax.toml:"), std::string::npos) << e;
   }
   {
-    const auto e = error_of(temp_file("version.toml", replaced("format_version = 1", "format_version = 7")));
+    const auto e =
+        error_of(temp_file("version.toml", replaced("format_version = 1", "format_version = 7")));
     EXPECT_NE(e.find("format_version 7 is not supported"), std::string::npos) << e;
   }
   EXPECT_NE(error_of("/nonexistent/params.toml").find("cannot open"), std::string::npos);

@@ -41,7 +41,7 @@ TEST(PlantParameters, OverrideByNameAndRejectBadValues) {
   auto p = *preset("two-mass");
   EXPECT_FALSE(set_parameter(p, "T_L", 24e-3));
   EXPECT_DOUBLE_EQ(p.T_L, 24e-3);
-  EXPECT_FALSE(set_parameter(p, "delta_0", 0.0));  // an undamped screw is allowed (6.8.4)
+  EXPECT_FALSE(set_parameter(p, "delta_0", 0.0));     // an undamped screw is allowed (6.8.4)
   const auto unknown = set_parameter(p, "T_m", 0.3);  // rigid only
   ASSERT_TRUE(unknown);
   EXPECT_NE(unknown->find("unknown parameter 'T_m' for the two-mass plant"), std::string::npos);
@@ -61,10 +61,10 @@ TEST(DatasheetMotor, MaxonF2260Winding881InPerUnit) {
   ASSERT_FALSE(to_per_unit(maxon_f2260_881(), p));
   const double omega_n = 2740.0 * 2 * std::numbers::pi / 60.0;
   const double M_n = 15.0 * 5.87 / omega_n;
-  EXPECT_NEAR(p.r_a, 0.381 * 5.87 / 15.0, 1e-12);          // (5.9)
-  EXPECT_NEAR(p.T_a, 0.14e-3 / 0.381, 1e-15);              // (5.9)
-  EXPECT_NEAR(p.phi, 50.1e-3 * omega_n / 15.0, 1e-12);     // (5.10)
-  EXPECT_NEAR(p.T_m, 1290e-7 * omega_n / M_n, 1e-12);      // (5.15)
+  EXPECT_NEAR(p.r_a, 0.381 * 5.87 / 15.0, 1e-12);       // (5.9)
+  EXPECT_NEAR(p.T_a, 0.14e-3 / 0.381, 1e-15);           // (5.9)
+  EXPECT_NEAR(p.phi, 50.1e-3 * omega_n / 15.0, 1e-12);  // (5.10)
+  EXPECT_NEAR(p.T_m, 1290e-7 * omega_n / M_n, 1e-12);   // (5.15)
   EXPECT_NEAR(p.T_theta, 2 * std::numbers::pi / omega_n, 1e-12);
   EXPECT_DOUBLE_EQ(p.N_cap, 2000.0);
   // The motor's own mechanical time constant (datasheet line 16: 20 ms) is R J / K_T^2.
@@ -73,8 +73,8 @@ TEST(DatasheetMotor, MaxonF2260Winding881InPerUnit) {
 }
 
 TEST(DatasheetMotor, ShippedTomlMatchesTheBuiltInPreset) {
-  const auto sheet = parameters::read_datasheet_file(
-      std::string(SLIMO_SOURCE_DIR) + "/scenarios/plants/maxon-f2260-881.toml");
+  const auto sheet = parameters::read_datasheet_file(std::string(SLIMO_SOURCE_DIR) +
+                                                     "/scenarios/plants/maxon-f2260-881.toml");
   PlantParameters from_file;
   ASSERT_FALSE(to_per_unit(sheet, from_file));
   const auto built_in = *preset("maxon-f2260-881");
@@ -118,7 +118,8 @@ TEST(LinearModels, TwoMassModelMatchesThesis_6_94) {
 
 TEST(LinearModels, BlockedLoadFollowsTheThesisLimit) {
   const auto p = *preset("two-mass");
-  const auto m = mechanical_subsystem(p, {LoadCondition::Blocked, BlockedDamping::HoldRelativeDamping});
+  const auto m =
+      mechanical_subsystem(p, {LoadCondition::Blocked, BlockedDamping::HoldRelativeDamping});
   const double a_blocked = 2 * p.delta_0 * std::sqrt(p.k_t * p.T_M / p.T_theta);
   EXPECT_NEAR(a_blocked, 16.74, 0.01);
   EXPECT_DOUBLE_EQ(m.A(0, 0), -a_blocked / p.T_M);

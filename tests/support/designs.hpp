@@ -41,12 +41,12 @@ inline std::string aligned3(double rho) {  // -rho, -rho +- j rho (fig. 5.25, 6.
   return std::to_string(-rho) + "," + std::to_string(-rho) + "+" + std::to_string(rho) + "j";
 }
 inline std::string aligned5(double rho) {  // -rho, -rho +- j rho/2, -rho +- j rho (fig. 6.5)
-  return std::to_string(-rho) + "," + std::to_string(-rho) + "+" + std::to_string(rho / 2) +
-         "j," + std::to_string(-rho) + "+" + std::to_string(rho) + "j";
+  return std::to_string(-rho) + "," + std::to_string(-rho) + "+" + std::to_string(rho / 2) + "j," +
+         std::to_string(-rho) + "+" + std::to_string(rho) + "j";
 }
 inline std::string aligned4(double rho) {  // fig. 6.5 without the real pole (6.12.2)
-  return std::to_string(-rho) + "+" + std::to_string(rho / 2) + "j," + std::to_string(-rho) +
-         "+" + std::to_string(rho) + "j";
+  return std::to_string(-rho) + "+" + std::to_string(rho / 2) + "j," + std::to_string(-rho) + "+" +
+         std::to_string(rho) + "j";
 }
 
 }  // namespace slimo::testing

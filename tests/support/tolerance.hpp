@@ -16,9 +16,9 @@ inline ::testing::AssertionResult near_relative(double actual, double expected, 
   if (error <= relative * std::abs(expected)) {
     return ::testing::AssertionSuccess();
   }
-  return ::testing::AssertionFailure() << actual << " differs from " << expected << " by "
-                                       << error / std::abs(expected) * 100 << " % (allowed "
-                                       << relative * 100 << " %)";
+  return ::testing::AssertionFailure()
+         << actual << " differs from " << expected << " by " << error / std::abs(expected) * 100
+         << " % (allowed " << relative * 100 << " %)";
 }
 
 // Every expected pole has a computed pole within `relative` of |expected| (or `absolute`).

@@ -22,7 +22,8 @@ using C = std::complex<double>;
 constexpr double kTol = 0.005;
 constexpr double kRho = 160.0 / 3.0;
 
-design::DesignResult continuous(Structure s, const std::string& poles, const std::string& kw = "zi") {
+design::DesignResult continuous(Structure s, const std::string& poles,
+                                const std::string& kw = "zi") {
   return make_design({.structure = s, .method = Method::Continuous, .poles = poles, .kw = kw});
 }
 
@@ -34,8 +35,10 @@ TEST(Thesis_5_4_6, SpeedControlPoleAtMinus160) {
 }
 
 TEST(Thesis_Fig_5_8, SpeedControlGainsScaleWithThePole) {
-  EXPECT_TRUE(near_relative(continuous(Structure::Speed, "-80").continuous_gains->get("k_n"), 22.24, kTol));
-  EXPECT_TRUE(near_relative(continuous(Structure::Speed, "-40").continuous_gains->get("k_n"), 11.12, kTol));
+  EXPECT_TRUE(
+      near_relative(continuous(Structure::Speed, "-80").continuous_gains->get("k_n"), 22.24, kTol));
+  EXPECT_TRUE(
+      near_relative(continuous(Structure::Speed, "-40").continuous_gains->get("k_n"), 11.12, kTol));
 }
 
 TEST(Thesis_5_5_6, PositionWithoutIntegrator) {
@@ -63,19 +66,21 @@ TEST(Thesis_5_7_10_2, PositionWithIntegratorContinuous) {
   EXPECT_TRUE(near_relative(g.get("k_w"), 19.98, kTol));  // x_R = 0 at rest (5.134)
   const auto pi = continuous(Structure::PositionIntegrator, aligned3(kRho), "pi");
   EXPECT_TRUE(near_relative(pi.continuous_gains->get("k_w"), 9.99, kTol));  // (5.135)
-  EXPECT_TRUE(contains_poles(pi.closed_loop_poles, {C(-kRho, 0), C(-kRho, kRho), C(-kRho, -kRho)},
-                             1e-6));
+  EXPECT_TRUE(
+      contains_poles(pi.closed_loop_poles, {C(-kRho, 0), C(-kRho, kRho), C(-kRho, -kRho)}, 1e-6));
 }
 
 TEST(Thesis_Fig_5_29, HybridCoefficientsUncorrectedAndPseudoContinuous) {
   const auto uncorrected = continuous(Structure::PositionIntegrator, aligned3(kRho), "pi");
-  EXPECT_TRUE(near_relative(uncorrected.gains.get("K_R"), 1.332, kTol));      // curve b
+  EXPECT_TRUE(near_relative(uncorrected.gains.get("K_R"), 1.332, kTol));  // curve b
   EXPECT_TRUE(near_relative(uncorrected.gains.get("K_theta"), 19.98, kTol));
   EXPECT_TRUE(near_relative(uncorrected.gains.get("K_w"), 9.99, kTol));
   for (const auto& [te, K_R, K_theta, K_w] :
        {std::tuple{2.5e-3, 1.332, 20.65, 10.66}, std::tuple{7.5e-3, 3.996, 21.98, 11.99}}) {
-    const auto d = make_design({.method = Method::PseudoContinuous, .te = te,
-                                .poles = aligned3(kRho), .kw = "pi"});  // curves c, e (3.21)
+    const auto d = make_design({.method = Method::PseudoContinuous,
+                                .te = te,
+                                .poles = aligned3(kRho),
+                                .kw = "pi"});  // curves c, e (3.21)
     EXPECT_TRUE(near_relative(d.gains.get("K_R"), K_R, kTol)) << te;
     EXPECT_TRUE(near_relative(d.gains.get("K_n"), 44.48, kTol)) << te;
     EXPECT_TRUE(near_relative(d.gains.get("K_theta"), K_theta, kTol)) << te;
@@ -85,7 +90,8 @@ TEST(Thesis_Fig_5_29, HybridCoefficientsUncorrectedAndPseudoContinuous) {
 
 TEST(Thesis_5_7_12_3, SampledDesign) {
   for (const auto& [te, K_R, K_n, K_theta, K_w] :
-       {std::tuple{2.5e-3, 1.091, 39.91, 17.50, 8.774}, std::tuple{7.5e-3, 2.208, 32.59, 13.47, 6.698}}) {
+       {std::tuple{2.5e-3, 1.091, 39.91, 17.50, 8.774},
+        std::tuple{7.5e-3, 2.208, 32.59, 13.47, 6.698}}) {
     const auto d = make_design({.te = te, .poles = aligned3(kRho), .kw = "zi"});
     EXPECT_TRUE(near_relative(d.gains.get("K_R"), K_R, kTol)) << te;
     EXPECT_TRUE(near_relative(d.gains.get("K_n"), K_n, kTol)) << te;
@@ -102,7 +108,8 @@ TEST(Thesis_Fig_5_30, UncorrectedRealPoleIsFasterAtSmallSamplingPeriods) {
   // Continuous coefficients in the sampled loop at T_E = 2.5 ms: the real pole moves left of
   // -rho (fig. 5.30 a), the pseudo-continuous correction moves it less (b).
   const auto a = continuous(Structure::PositionIntegrator, aligned3(kRho), "pi");
-  const auto b = make_design({.method = Method::PseudoContinuous, .poles = aligned3(kRho), .kw = "pi"});
+  const auto b =
+      make_design({.method = Method::PseudoContinuous, .poles = aligned3(kRho), .kw = "pi"});
   const auto real_pole = [](const design::Roots& poles) {
     for (const auto& p : poles) {
       if (p.imag() == 0.0) {
@@ -118,13 +125,14 @@ TEST(Thesis_Fig_5_30, UncorrectedRealPoleIsFasterAtSmallSamplingPeriods) {
 TEST(Thesis_Fig_5_22, IdealBrakingCharacteristicAndShiftedCorners) {
   const double T_m = 0.278, T_theta = 6.316e-3;
   const std::vector<std::tuple<double, double, double>> table = {
-      {1.0, 22.01, 24.2}, {0.9, 17.83, 19.6}, {0.8, 14.08, 15.5}, {0.7, 10.78, 11.9},
-      {0.6, 7.923, 8.7},  {0.5, 5.502, 6.1},  {0.4, 3.521, 3.9},  {0.3, 1.981, 2.2},
+      {1.0, 22.01, 24.2}, {0.9, 17.83, 19.6}, {0.8, 14.08, 15.5},  {0.7, 10.78, 11.9},
+      {0.6, 7.923, 8.7},  {0.5, 5.502, 6.1},  {0.4, 3.521, 3.9},   {0.3, 1.981, 2.2},
       {0.2, 0.880, 1.0},  {0.1, 0.220, 0.24}, {0.05, 0.055, 0.061}};
   for (const auto& [n, ideal, shifted] : table) {
     const double e = design::ideal_braking_error(n, T_m, T_theta, 1.0, 1.0);  // (5.93)
     EXPECT_TRUE(near_relative(e, ideal, kTol)) << n;
-    EXPECT_TRUE(near_relative(design::ideal_braking_error(n, T_m, T_theta, 1.0, 0.9), shifted, 0.05))
+    EXPECT_TRUE(
+        near_relative(design::ideal_braking_error(n, T_m, T_theta, 1.0, 0.9), shifted, 0.05))
         << n;  // shifted column within 5 %
   }
   // Generated segments for n_max = 0.8, k_n = 40, m_r,max = 1: corners of the 2/3/6 columns.
@@ -149,13 +157,13 @@ TEST(Thesis_Fig_5_22, IdealBrakingCharacteristicAndShiftedCorners) {
 TEST(Thesis_5_6_10, PolesOnTheSixSpeedSegments) {
   // Six segments of fig. 5.22 (table corners) with the design of 5.5.6 (k_n = 44.48).
   const auto d = continuous(Structure::Position, "-80+80j");
-  const std::vector<std::pair<double, double>> corners = {
-      {0, 0.025}, {0.061, 0.05}, {0.24, 0.1}, {1.0, 0.2}, {3.9, 0.4}, {15.5, 0.8}};
+  const std::vector<std::pair<double, double>> corners = {{0, 0.025}, {0.061, 0.05}, {0.24, 0.1},
+                                                          {1.0, 0.2}, {3.9, 0.4},    {15.5, 0.8}};
   design::Limits limits;
   limits.speed_limit = design::SpeedLimitMode::Segments;
   for (std::size_t j = 0; j + 1 < corners.size(); ++j) {
-    const double p = (corners[j + 1].second - corners[j].second) /
-                     (corners[j + 1].first - corners[j].first);
+    const double p =
+        (corners[j + 1].second - corners[j].second) / (corners[j + 1].first - corners[j].first);
     limits.segments.push_back({corners[j].first, corners[j].second - p * corners[j].first, p});
   }
   limits.segments.push_back({15.5, 0.8, 0.0});
@@ -184,8 +192,8 @@ TEST(Thesis_5_6_10, PolesOnTheSixSpeedSegments) {
 TEST(Thesis_5_4_8, TimeOutOfSlidingModeEstimates) {
   design::Limits limits;
   // (5.37): n_c = 0.02 for p_2 = -160 / -80 / -40 -> 0.72 / 0.36 / 0.18 ms.
-  for (const auto& [pole, t_hg] : {std::pair{"-160", 0.72e-3}, std::pair{"-80", 0.36e-3},
-                                   std::pair{"-40", 0.18e-3}}) {
+  for (const auto& [pole, t_hg] :
+       {std::pair{"-160", 0.72e-3}, std::pair{"-80", 0.36e-3}, std::pair{"-40", 0.18e-3}}) {
     const auto a = design::analyse(continuous(Structure::Speed, pole), limits, 0.02);
     EXPECT_TRUE(near_relative(*a.t_hg_step_s, t_hg, 0.02)) << pole;
   }
@@ -202,14 +210,17 @@ TEST(Thesis_5_4_8, TimeOutOfSlidingModeEstimates) {
 }
 
 TEST(Thesis_5_3, MaximumSwitchingFrequencyAboutThreeKilohertz) {
-  const auto a = design::analyse(continuous(Structure::Speed, "-160"), design::Limits{}, std::nullopt);
+  const auto a =
+      design::analyse(continuous(Structure::Speed, "-160"), design::Limits{}, std::nullopt);
   EXPECT_TRUE(near_relative(a.f_c_max_hz, 3000.0, 0.05));  // (1.77) with Delta_sh = 0.1
 }
 
 TEST(Thesis_5_4_6, QuantizationMaximaAtTwoMilliseconds) {
   // n_1q = T_theta/(N_cap T_E) = 2.19e-3 at T_E = 2 ms: k_n,max = 45.66, k_theta,max = 144.
-  const auto d = make_design({.structure = Structure::Position, .method = Method::Continuous,
-                              .te = 2e-3, .poles = "-80+80j"});
+  const auto d = make_design({.structure = Structure::Position,
+                              .method = Method::Continuous,
+                              .te = 2e-3,
+                              .poles = "-80+80j"});
   const auto a = design::analyse(d, design::Limits{}, std::nullopt);
   ASSERT_EQ(a.quantization_maxima.size(), 2u);
   EXPECT_TRUE(near_relative(a.quantization_maxima[0].second, 45.66, kTol));

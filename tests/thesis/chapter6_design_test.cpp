@@ -70,9 +70,9 @@ TEST(Thesis_6_10_5, CompleteStructureRho148) {
   ASSERT_EQ(d.resulting_poles.size(), 2u);
   EXPECT_TRUE(contains_poles(d.resulting_poles, {C(-120, 0), C(-800, 0)}, kTol));
   EXPECT_TRUE(near_relative(d.gains.get("K_w"), 3.885, kTol));  // cancels the -120 pole
-  EXPECT_TRUE(near_relative(two_mass(Structure::TwoMassComplete, aligned5(148), "zi:-148")
-                                .gains.get("K_w"),
-                            3.246, kTol));
+  EXPECT_TRUE(
+      near_relative(two_mass(Structure::TwoMassComplete, aligned5(148), "zi:-148").gains.get("K_w"),
+                    3.246, kTol));
   const auto a = analyse_fixed_limit(d);
   EXPECT_TRUE(contains_poles(speed_limit_poles(a),
                              {C(-304, 104), C(-304, -104), C(-125, 252), C(-125, -252), C(-800, 0)},
@@ -121,7 +121,8 @@ TEST(Thesis_6_14_2, LoadSideTable) {
   };
   for (const auto& col : table) {
     SCOPED_TRACE(::testing::Message() << "rho " << col.rho << (col.rigid ? " rigid" : " elastic"));
-    const auto d = make_design({.plant = "two-mass", .structure = Structure::TwoMassLoad,
+    const auto d = make_design({.plant = "two-mass",
+                                .structure = Structure::TwoMassLoad,
                                 .poles = aligned3(col.rho),
                                 .kw = "zi:" + std::to_string(-col.rho),
                                 .rigid_design_model = col.rigid});
@@ -129,10 +130,9 @@ TEST(Thesis_6_14_2, LoadSideTable) {
     EXPECT_TRUE(near_relative(d.gains.get("K_thetaL"), col.K_thetaL, kTol));
     EXPECT_TRUE(near_relative(d.gains.get("K_R"), col.K_R, kTol));
     EXPECT_TRUE(near_relative(d.gains.get("K_w"), col.K_w, kTol));
-    EXPECT_TRUE(contains_poles(d.closed_loop_poles,
-                               {col.p1, col.p23, std::conj(col.p23), col.p45, std::conj(col.p45),
-                                C(col.p6, 0)},
-                               kTol));
+    EXPECT_TRUE(contains_poles(
+        d.closed_loop_poles,
+        {col.p1, col.p23, std::conj(col.p23), col.p45, std::conj(col.p45), C(col.p6, 0)}, kTol));
   }
   // Speed-limitation poles of the elastic designs.
   const std::vector<std::tuple<double, double, C, double>> limitation = {
@@ -155,7 +155,8 @@ TEST(Thesis_6_10_6, BlockedLoadPolesOfTheThreeStructures) {
   EXPECT_TRUE(contains_poles(partial.blocked_load_poles,
                              {C(-35, 0), C(-299, 178), C(-299, -178), C(-800, 0)}, kBlocked));
   const auto load = analyse_fixed_limit(two_mass(Structure::TwoMassLoad, aligned3(56)));
-  EXPECT_TRUE(contains_poles(load.blocked_load_poles, {C(-32, 72), C(-32, -72), C(-800, 0)}, kBlocked));
+  EXPECT_TRUE(
+      contains_poles(load.blocked_load_poles, {C(-32, 72), C(-32, -72), C(-800, 0)}, kBlocked));
   for (const auto* a : {&complete, &partial, &load}) {
     int at_origin = 0;
     for (const auto& p : a->blocked_load_poles) {
@@ -177,8 +178,11 @@ TEST(Thesis_6_10_6, BlockedLoadPolesOfTheThreeStructures) {
 }
 
 design::DesignResult undamped_continuous(double rho) {
-  return make_design({.plant = "two-mass", .structure = Structure::TwoMassComplete,
-                      .method = Method::Continuous, .poles = aligned5(rho), .kw = "pi",
+  return make_design({.plant = "two-mass",
+                      .structure = Structure::TwoMassComplete,
+                      .method = Method::Continuous,
+                      .poles = aligned5(rho),
+                      .kw = "pi",
                       .delta_0 = 0.0});
 }
 
@@ -186,11 +190,15 @@ TEST(Thesis_6_8_4, UndampedContinuousCoefficients) {
   const auto p = *plant_models::preset("two-mass");
   const double rho = 148, T_M = p.T_M, T_L = p.T_L, T_th = p.T_theta, k_t = p.k_t;
   const auto& g = *undamped_continuous(rho).continuous_gains;
-  EXPECT_TRUE(near_relative(g.get("k_mt"), 45 * T_M * T_th / (4 * k_t) * rho * rho - (1 + T_M / T_L), 1e-9));
-  EXPECT_TRUE(near_relative(g.get("k_nM"), 5 * rho * T_M, 1e-9));                         // (6.76c)
-  EXPECT_TRUE(near_relative(g.get("k_nL"), 55 * std::pow(rho, 3) * T_M * T_L * T_th / (4 * k_t) - 5 * rho * T_M, 1e-9));
-  EXPECT_TRUE(near_relative(g.get("k_thetaL"), 9 * std::pow(rho, 4) * T_M * T_L * T_th * T_th / k_t, 1e-9));
-  EXPECT_TRUE(near_relative(g.get("kR_over_Ti"), 5 * std::pow(rho, 5) * T_M * T_L * T_th * T_th / (2 * k_t), 1e-9));
+  EXPECT_TRUE(near_relative(g.get("k_mt"),
+                            45 * T_M * T_th / (4 * k_t) * rho * rho - (1 + T_M / T_L), 1e-9));
+  EXPECT_TRUE(near_relative(g.get("k_nM"), 5 * rho * T_M, 1e-9));  // (6.76c)
+  EXPECT_TRUE(near_relative(
+      g.get("k_nL"), 55 * std::pow(rho, 3) * T_M * T_L * T_th / (4 * k_t) - 5 * rho * T_M, 1e-9));
+  EXPECT_TRUE(
+      near_relative(g.get("k_thetaL"), 9 * std::pow(rho, 4) * T_M * T_L * T_th * T_th / k_t, 1e-9));
+  EXPECT_TRUE(near_relative(g.get("kR_over_Ti"),
+                            5 * std::pow(rho, 5) * T_M * T_L * T_th * T_th / (2 * k_t), 1e-9));
 }
 
 TEST(Thesis_6_8_5, SpeedLimitationPoleRatios) {
@@ -198,9 +206,9 @@ TEST(Thesis_6_8_5, SpeedLimitationPoleRatios) {
     const auto a = analyse_fixed_limit(undamped_continuous(rho));
     for (const auto& l : a.limit_poles_continuous) {
       if (l.limiter == "speed") {
-        EXPECT_TRUE(contains_poles(l.s, {C(-2.723 * rho, 0), C(-1.139 * rho, 1.938 * rho),
-                                         C(-1.139 * rho, -1.938 * rho)},
-                                   0.005))
+        EXPECT_TRUE(contains_poles(
+            l.s, {C(-2.723 * rho, 0), C(-1.139 * rho, 1.938 * rho), C(-1.139 * rho, -1.938 * rho)},
+            0.005))
             << rho;  // (6.77)
       }
     }
@@ -212,7 +220,8 @@ TEST(Thesis_6_9_3_2, UndampedBlockedLoadBounds) {
   // unstable for rho < 110.
   const auto non_zero = [](double rho) {
     design::Roots out;
-    for (const auto& p : analyse_fixed_limit(undamped_continuous(rho)).blocked_load_poles_continuous) {
+    for (const auto& p :
+         analyse_fixed_limit(undamped_continuous(rho)).blocked_load_poles_continuous) {
       if (std::abs(p) > 0.5) {  // the four poles at the origin (6.85) scatter numerically
         out.push_back(p);
       }
@@ -233,8 +242,10 @@ TEST(Thesis_6_9_3_2, UndampedBlockedLoadBounds) {
 
 TEST(Thesis_6_10_3, QuantizationMaxima) {
   // (6.96): 45.66 is the chapter-5 value of n_1q at T_E = 2 ms; 144 and 6.93 do not depend on T_E.
-  const auto d = make_design({.plant = "two-mass", .structure = Structure::TwoMassComplete,
-                              .te = 2e-3, .poles = aligned5(100)});
+  const auto d = make_design({.plant = "two-mass",
+                              .structure = Structure::TwoMassComplete,
+                              .te = 2e-3,
+                              .poles = aligned5(100)});
   const auto a = design::analyse(d, design::Limits{}, std::nullopt);
   for (const auto& [name, value] : a.quantization_maxima) {
     const double expected = name == "K_mt" ? 6.93 : name == "K_thetaL" ? 144.0 : 45.66;
