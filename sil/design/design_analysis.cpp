@@ -215,6 +215,27 @@ void blocked_load(const DesignResult& d, DesignAnalysis& a) {
 
 }  // namespace
 
+std::string_view speed_limit_mode_name(SpeedLimitMode m) {
+  switch (m) {
+    case SpeedLimitMode::None:
+      return "none";
+    case SpeedLimitMode::Fixed:
+      return "fixed";
+    case SpeedLimitMode::Segments:
+      return "segments";
+  }
+  return {};
+}
+
+std::optional<SpeedLimitMode> parse_speed_limit_mode(std::string_view name) {
+  for (const auto m : {SpeedLimitMode::None, SpeedLimitMode::Fixed, SpeedLimitMode::Segments}) {
+    if (speed_limit_mode_name(m) == name) {
+      return m;
+    }
+  }
+  return std::nullopt;
+}
+
 DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optional<double> step) {
   const auto& r = d.request;
   const auto& p = r.plant;

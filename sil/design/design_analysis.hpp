@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "plant_models/plant_parameters.hpp"
@@ -13,6 +14,8 @@
 namespace slimo::design {
 
 enum class SpeedLimitMode { None, Fixed, Segments };
+[[nodiscard]] std::string_view speed_limit_mode_name(SpeedLimitMode m);
+[[nodiscard]] std::optional<SpeedLimitMode> parse_speed_limit_mode(std::string_view name);
 
 // The limits the controller will run with (part of the parameter set).
 struct Limits {

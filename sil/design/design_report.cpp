@@ -29,18 +29,6 @@ json gains_json(const Gains& g) {
   return out;
 }
 
-std::string_view limit_mode_name(SpeedLimitMode m) {
-  switch (m) {
-    case SpeedLimitMode::None:
-      return "none";
-    case SpeedLimitMode::Fixed:
-      return "fixed";
-    case SpeedLimitMode::Segments:
-      return "segments";
-  }
-  return {};
-}
-
 json limitation_json(const std::vector<LimitationPoles>& all) {
   json out = json::object();
   json segments = json::array();
@@ -92,7 +80,7 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
       {"kw_cancelled_pole", d.K_w_pole != 0.0 ? json(d.K_w_pole) : json(nullptr)},
       {"limits",
        {{"i_max", limits.i_max},
-        {"speed_limit", limit_mode_name(limits.speed_limit)},
+        {"speed_limit", speed_limit_mode_name(limits.speed_limit)},
         {"n_max", limits.n_max},
         {"m_r_max", limits.m_r_max},
         {"k_mn", a.k_mn}}},

@@ -10,22 +10,7 @@
 
 namespace slimo::parameters {
 
-using design::Gains;
-using design::SpeedLimitMode;
-
 namespace {
-
-std::string_view speed_limit_name(SpeedLimitMode m) {
-  switch (m) {
-    case SpeedLimitMode::None:
-      return "none";
-    case SpeedLimitMode::Fixed:
-      return "fixed";
-    case SpeedLimitMode::Segments:
-      return "segments";
-  }
-  return {};
-}
 
 // Shortest round-trip text of a double that TOML reads as a float.
 std::string number(double v) {
@@ -80,7 +65,7 @@ std::string to_toml(const ParameterSet& p) {
   }
   out += "\n[limits]\n";
   line("i_max", number(p.limits.i_max));
-  line("speed_limit", quoted(speed_limit_name(p.limits.speed_limit)));
+  line("speed_limit", quoted(design::speed_limit_mode_name(p.limits.speed_limit)));
   line("n_max", number(p.limits.n_max));
   line("segment_count", std::to_string(p.limits.segment_count));
   line("m_r_max", number(p.limits.m_r_max));
@@ -176,16 +161,12 @@ void read_limits(const TomlReader& r, const toml::table& t, ParameterSet& p) {
     r.fail(*t.get("i_max"), "i_max must be > 0");
   }
   const std::string mode = r.text(t, "speed_limit", "limits");
-  if (mode == "none") {
-    p.limits.speed_limit = SpeedLimitMode::None;
-  } else if (mode == "fixed") {
-    p.limits.speed_limit = SpeedLimitMode::Fixed;
-  } else if (mode == "segments") {
-    p.limits.speed_limit = SpeedLimitMode::Segments;
-  } else {
+  const auto parsed = design::parse_speed_limit_mode(mode);
+  if (!parsed) {
     r.fail(*t.get("speed_limit"),
            fmt::format("unknown speed_limit '{}' (none, fixed or segments)", mode));
   }
+  p.limits.speed_limit = *parsed;
   p.limits.n_max = r.real(t, "n_max", "limits");
   p.limits.segment_count = static_cast<int>(r.integer(t, "segment_count", "limits"));
   p.limits.m_r_max = r.real(t, "m_r_max", "limits");
