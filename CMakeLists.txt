@@ -26,6 +26,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 
+add_subdirectory(firmware)
 add_subdirectory(plant_models)
 add_subdirectory(sil)
 

@@ -19,15 +19,17 @@ target_link_libraries(slimo_design PUBLIC slimo_plant_models Eigen3::Eigen fmt::
 add_library(slimo_parameters
   parameters/toml_reader.cpp
   parameters/parameter_file.cpp
-  parameters/plant_file.cpp)
+  parameters/plant_file.cpp
+  parameters/firmware_parameters.cpp)
 target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_parameters PUBLIC slimo_design tomlplusplus::tomlplusplus
+target_link_libraries(slimo_parameters PUBLIC slimo_design slimo_firmware tomlplusplus::tomlplusplus
                                        PRIVATE fmt::fmt slimo_warnings)
 
 # The command-line tool: build/bin/slimo.
 add_library(slimo_cli
   cli/plant_options.cpp
-  cli/design_command.cpp)
+  cli/design_command.cpp
+  cli/params_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters CLI11::CLI11 PRIVATE fmt::fmt slimo_warnings)
 

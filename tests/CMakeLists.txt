@@ -23,6 +23,30 @@ slimo_test(thesis_chapter5_test thesis/chapter5_design_test.cpp)
 slimo_test(thesis_chapter6_test thesis/chapter6_design_test.cpp)
 slimo_test(parameters_test parameters/parameter_file_test.cpp)
 slimo_test(cli_test cli/design_cli_test.cpp)
+slimo_test(firmware_test
+  firmware/limiter_test.cpp
+  firmware/control_law_test.cpp
+  firmware/measurement_test.cpp
+  firmware/closed_loop_test.cpp
+  firmware/supervisor_test.cpp
+  firmware/drive_controller_test.cpp
+  firmware/parameter_validation_test.cpp
+  firmware/speed_observer_test.cpp)
+slimo_test(firmware_no_heap_test firmware/no_heap_test.cpp)
+target_compile_options(firmware_no_heap_test PRIVATE -fno-builtin)  # malloc stays a call
+target_link_options(firmware_no_heap_test PRIVATE
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+
+# Link check: the firmware library and the control step instantiated with the firmware's
+# flags reference no heap, exception, RTTI or stdio symbol.
+add_library(firmware_step_instance OBJECT firmware/instantiate_drive_controller.cpp)
+target_link_libraries(firmware_step_instance PRIVATE slimo_firmware)
+target_compile_options(firmware_step_instance PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra
+                                                      -Wdouble-promotion -Werror)
+add_test(NAME firmware_link_check_no_heap
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+                 "-DOBJECTS=$<TARGET_FILE:slimo_firmware>;$<TARGET_OBJECTS:firmware_step_instance>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_no_heap_symbols.cmake)
 add_dependencies(cli_test slimo)
 
 # Independent peer: scipy (Debian's python3-scipy) computes pole placements and ZOH
@@ -35,3 +59,11 @@ set_tests_properties(peer_reference_scipy PROPERTIES FIXTURES_SETUP scipy_peer)
 set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED scipy_peer ENVIRONMENT SLIMO_PEER_JSON=${PEER_JSON})
 slimo_test(peer_test peer/peer_test.cpp)
 unset(SLIMO_TEST_PROPERTIES)
+
+# Benchmarks (Google Benchmark): build/bin/slimo_benchmarks; the figures are in the README.
+# ctest runs them briefly so that they keep working.
+find_package(benchmark REQUIRED)
+add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp)
+target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_parameters slimo_warnings)
+add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)

@@ -4,12 +4,14 @@
 #include <CLI/CLI.hpp>
 
 #include "sil/cli/design_command.hpp"
+#include "sil/cli/params_command.hpp"
 
 int main(int argc, char** argv) try {
   CLI::App app{"slimo - hybrid sliding-mode motor-drive controller: design, SIL, CAN tools"};
   app.require_subcommand(1);
   int exit_code = 0;
   slimo::cli::add_design_command(app, exit_code);
+  slimo::cli::add_params_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

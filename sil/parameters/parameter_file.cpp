@@ -21,6 +21,22 @@ std::string number(double v) {
   return s;
 }
 
+std::string_view speed_source_name(firmware::SpeedSource s) {
+  switch (s) {
+    case firmware::SpeedSource::Difference:
+      return "difference";
+    case firmware::SpeedSource::Observer:
+      return "observer";
+    case firmware::SpeedSource::Sensor:
+      return "sensor";
+  }
+  return {};
+}
+
+std::string_view fault_action_name(firmware::FaultAction a) {
+  return a == firmware::FaultAction::Coast ? "coast" : "controlled-stop";
+}
+
 }  // namespace
 
 ParameterSet from_design(const design::DesignResult& d, const design::DesignAnalysis& a,
@@ -36,6 +52,11 @@ ParameterSet from_design(const design::DesignResult& d, const design::DesignAnal
   p.limits = limits;
   p.k_mn = a.k_mn;
   p.speed_segments = a.segments;
+  // A design on the instantaneous speed (chapter 5) runs with the digital observer, which
+  // gives it quasi-instantaneously (3.10); a design that modelled the difference runs with it.
+  p.measurement.speed_source = d.speed_model == design::SpeedModel::Difference
+                                   ? firmware::SpeedSource::Difference
+                                   : firmware::SpeedSource::Observer;
   return p;
 }
 
@@ -76,6 +97,19 @@ std::string to_toml(const ParameterSet& p) {
     line("c", number(s.c));
     line("p", number(s.p));
   }
+  out += "\n[measurement]\n";
+  line("speed_source", quoted(speed_source_name(p.measurement.speed_source)));
+  line("speed_difference_samples", std::to_string(p.measurement.difference_samples));
+  const auto& poles = p.measurement.observer_poles;
+  line("observer_poles",
+       fmt::format("[{}, {}, {}]", number(poles[0]), number(poles[1]), number(poles[2])));
+  out += "\n[supervisor]\n";
+  line("fault_action", quoted(fault_action_name(p.supervisor.fault_action)));
+  line("travel_min", number(p.supervisor.travel_min));
+  line("travel_max", number(p.supervisor.travel_max));
+  line("max_speed", number(p.supervisor.max_speed));
+  line("command_timeout", number(p.supervisor.command_timeout));
+  line("stop_ramp_time", number(p.supervisor.stop_ramp_time));
   return out;
 }
 
@@ -193,12 +227,72 @@ void read_limits(const TomlReader& r, const toml::table& t, ParameterSet& p) {
   }
 }
 
+void read_measurement(const TomlReader& r, const toml::table& t, ParameterSet& p) {
+  r.only(t, "measurement", {"speed_source", "speed_difference_samples", "observer_poles"});
+  const std::string source = r.text(t, "speed_source", "measurement");
+  bool known = false;
+  for (const auto s : {firmware::SpeedSource::Difference, firmware::SpeedSource::Observer,
+                       firmware::SpeedSource::Sensor}) {
+    if (speed_source_name(s) == source) {
+      p.measurement.speed_source = s;
+      known = true;
+    }
+  }
+  if (!known) {
+    r.fail(*t.get("speed_source"),
+           fmt::format("unknown speed_source '{}' (difference, observer or sensor)", source));
+  }
+  const auto m = r.integer(t, "speed_difference_samples", "measurement");
+  if (m < 1 || m > firmware::kMaxDifferenceSamples) {
+    r.fail(
+        *t.get("speed_difference_samples"),
+        fmt::format("speed_difference_samples must be 1 to {}", firmware::kMaxDifferenceSamples));
+  }
+  p.measurement.difference_samples = static_cast<int>(m);
+  const toml::node* poles = t.get("observer_poles");
+  if (poles == nullptr) {
+    r.missing(t, "measurement", "observer_poles");
+  }
+  const toml::array* a = poles->as_array();
+  if (a == nullptr || a->size() != 3) {
+    r.fail(*poles, "observer_poles must be an array of three poles [rad/s]");
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto v = a->get(i)->value<double>();
+    if (!v || !std::isfinite(*v) || *v >= 0.0) {
+      r.fail(*a->get(i), "observer_poles must be finite and < 0 (rad/s)");
+    }
+    p.measurement.observer_poles[i] = *v;
+  }
+}
+
+void read_supervisor(const TomlReader& r, const toml::table& t, ParameterSet& p) {
+  r.only(t, "supervisor",
+         {"fault_action", "travel_min", "travel_max", "max_speed", "command_timeout",
+          "stop_ramp_time"});
+  const std::string action = r.text(t, "fault_action", "supervisor");
+  if (action == "coast") {
+    p.supervisor.fault_action = firmware::FaultAction::Coast;
+  } else if (action == "controlled-stop") {
+    p.supervisor.fault_action = firmware::FaultAction::ControlledStop;
+  } else {
+    r.fail(*t.get("fault_action"),
+           fmt::format("unknown fault_action '{}' (coast or controlled-stop)", action));
+  }
+  p.supervisor.travel_min = r.real(t, "travel_min", "supervisor");
+  p.supervisor.travel_max = r.real(t, "travel_max", "supervisor");
+  p.supervisor.max_speed = r.real(t, "max_speed", "supervisor");
+  p.supervisor.command_timeout = r.real(t, "command_timeout", "supervisor");
+  p.supervisor.stop_ramp_time = r.real(t, "stop_ramp_time", "supervisor");
+}
+
 }  // namespace
 
 ParameterSet read_parameter_file(const std::filesystem::path& path) {
   const TomlReader r(path.string());
   const toml::table root = r.parse();
-  r.only(root, "top level", {"format_version", "plant", "controller", "limits"});
+  r.only(root, "top level",
+         {"format_version", "plant", "controller", "limits", "measurement", "supervisor"});
   const auto version = r.integer(root, "format_version", "top level");
   if (version != kFormatVersion) {
     r.fail(*root.get("format_version"),
@@ -209,6 +303,8 @@ ParameterSet read_parameter_file(const std::filesystem::path& path) {
   p.plant = read_plant(r, r.table(root, "plant", "top level"));
   read_controller(r, r.table(root, "controller", "top level"), p);
   read_limits(r, r.table(root, "limits", "top level"), p);
+  read_measurement(r, r.table(root, "measurement", "top level"), p);
+  read_supervisor(r, r.table(root, "supervisor", "top level"), p);
   return p;
 }
 

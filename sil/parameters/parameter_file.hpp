@@ -3,10 +3,12 @@
 // structure, T_E, the gains, the limits and the speed-limit segments.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "firmware/parameter_set.hpp"
 #include "plant_models/plant_parameters.hpp"
 #include "sil/design/controller_design.hpp"
 #include "sil/design/design_analysis.hpp"
@@ -15,6 +17,23 @@
 namespace slimo::parameters {
 
 inline constexpr int kFormatVersion = 1;
+
+// How the firmware measures speed (thesis 3.2.2-3.2.3).
+struct MeasurementSettings {
+  firmware::SpeedSource speed_source = firmware::SpeedSource::Difference;
+  int difference_samples = 1;                                    // m of (3.7)
+  std::array<double, 3> observer_poles{-600.0, -600.0, -600.0};  // rad/s
+};
+
+// The supervisor's limits and fault action (firmware/supervisor.hpp).
+struct SupervisorSettings {
+  firmware::FaultAction fault_action = firmware::FaultAction::ControlledStop;
+  double travel_min = -1000.0;  // per-unit position of the controlled axis
+  double travel_max = 1000.0;
+  double max_speed = 1.5;        // per-unit; larger encoder steps are faults
+  double command_timeout = 0.0;  // s; 0 = no watchdog
+  double stop_ramp_time = 0.2;   // s
+};
 
 struct ParameterSet {
   plant_models::PlantParameters plant;
@@ -27,6 +46,8 @@ struct ParameterSet {
   design::Limits limits;
   double k_mn = 0.0;  // speed-limiter coefficient (2.24, 6.81)
   std::vector<design::SpeedLimitSegment> speed_segments;
+  MeasurementSettings measurement;
+  SupervisorSettings supervisor;
 };
 
 // Builds the set from a design and its analysis (segments, k_mn).

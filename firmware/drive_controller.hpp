@@ -1,0 +1,412 @@
+// The T_E control step of the drive, and the command interface the CAN layer calls.
+//
+// A template over the board's hardware context (hal::DriveHal), so that the same code runs on
+// the Cortex-M4F and on the host HAL of the SIL. No heap, no exceptions, bounded loops.
+//
+// One step: read the encoders -> measure positions, speeds and m_t -> detect faults ->
+// supervisor -> control law (control_law.hpp) -> write w_1 to the DAC -> time the step.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+
+#include "firmware/control_law.hpp"
+#include "firmware/measurement.hpp"
+#include "firmware/parameter_set.hpp"
+#include "firmware/parameter_validation.hpp"
+#include "firmware/setpoint_queue.hpp"
+#include "firmware/speed_observer.hpp"
+#include "firmware/step_timing.hpp"
+#include "firmware/supervisor.hpp"
+#include "hal/drive_hal.hpp"
+
+namespace slimo::firmware {
+
+// What the drive reports (heartbeat and telemetry).
+struct Telemetry {
+  float time = 0.0F;  // controller clock: steps x T_E [s]
+  DriveState state = DriveState::Disabled;
+  FaultCode fault = FaultCode::None;
+  std::uint8_t limit_flags = 0;  // LimitFlag bits
+  float theta_M = 0.0F, theta_L = 0.0F;
+  Measurements measured;
+  float reference = 0.0F;  // theta_c (or n_c)
+  ControlOutput control;
+  float x_R = 0.0F;
+  std::int32_t dac_code = 0;
+  StepTiming timing;
+};
+
+struct ParameterLoad {
+  CommandStatus status = CommandStatus::Accepted;
+  ValidationResult validation;
+};
+
+template <hal::DriveHal Hal>
+class DriveController {
+ public:
+  explicit DriveController(Hal& hal) : hal_(hal) {
+    motor_.reset(hal_.motor_encoder().read_counts());
+    load_.reset(hal_.load_encoder().read_counts());
+    hal_.bridge().set_enabled(false);
+    hal_.current_reference().write_code(0);
+  }
+
+  // --- parameters: accepted only in DISABLED, and only when valid -----------------------
+  ParameterLoad load_parameters(const ParameterSet& p) {
+    ParameterLoad r;
+    if (supervisor_.state() != DriveState::Disabled) {
+      r.status = CommandStatus::RejectedState;
+      return r;
+    }
+    r.validation = validate(p);
+    if (!r.validation.ok()) {
+      r.status = CommandStatus::RejectedParameters;
+      return r;  // the previous set stays
+    }
+    parameters_ = p;
+    valid_ = true;
+    configure();
+    return r;
+  }
+
+  ParameterLoad load_from_storage() {
+    std::byte bytes[sizeof(ParameterSet)] = {};
+    const std::size_t n = hal_.parameter_storage().read(std::span<std::byte>(bytes));
+    ParameterSet p{};
+    if (n == sizeof(ParameterSet)) {
+      std::memcpy(&p, bytes, sizeof(ParameterSet));
+    }
+    return load_parameters(p);  // an empty or short blob fails on its magic or size
+  }
+
+  bool store_parameters() {
+    if (!valid_) {
+      return false;
+    }
+    std::byte bytes[sizeof(ParameterSet)];
+    std::memcpy(bytes, &parameters_, sizeof(ParameterSet));
+    return hal_.parameter_storage().write(std::span<const std::byte>(bytes));
+  }
+
+  [[nodiscard]] bool parameters_valid() const { return valid_; }
+  [[nodiscard]] const ParameterSet& parameters() const { return parameters_; }
+
+  // --- commands -----------------------------------------------------------------------------
+  CommandStatus enable() {
+    const CommandStatus s = supervisor_.enable(valid_);
+    if (s == CommandStatus::Accepted) {
+      hold_here();
+    }
+    apply_bridge();
+    return s;
+  }
+  CommandStatus disable() {
+    const CommandStatus s = supervisor_.disable();
+    apply_bridge();
+    return s;
+  }
+  CommandStatus controlled_stop() {
+    const CommandStatus s = supervisor_.controlled_stop();
+    stop_time_ = 0.0F;
+    return s;
+  }
+  CommandStatus clear_faults() {
+    const CommandStatus s = supervisor_.clear_faults(fault_cause_gone());
+    apply_bridge();
+    return s;
+  }
+  // A set point applied at the next step; it also feeds the command watchdog.
+  CommandStatus set_setpoint(float value) {
+    if (supervisor_.state() != DriveState::Ready && supervisor_.state() != DriveState::Running) {
+      return CommandStatus::RejectedState;
+    }
+    if (!setpoint_valid(value)) {
+      return CommandStatus::RejectedValue;
+    }
+    reference_ = value;
+    last_setpoint_time_ = time_;
+    supervisor_.on_setpoint();
+    return CommandStatus::Accepted;
+  }
+  // A set point due at controller time `time` (a sequence of them makes a profile); times
+  // must not decrease.
+  CommandStatus queue_setpoint(float time, float value) {
+    if (!valid_ || !setpoint_valid(value) || !std::isfinite(time)) {
+      return CommandStatus::RejectedValue;
+    }
+    if (queue_.full()) {
+      return CommandStatus::RejectedQueueFull;
+    }
+    return queue_.push(time, value) ? CommandStatus::Accepted : CommandStatus::RejectedValue;
+  }
+
+  // --- the control step ----------------------------------------------------------------------
+  void step() {
+    auto& timer = hal_.timer();
+    const std::uint32_t start = timer.now_ticks();
+    measure();
+    apply_due_setpoints();
+    detect_faults();
+    ControlOutput out;
+    if (supervisor_.controlling() && valid_) {
+      out = control();
+    } else {
+      track();
+    }
+    write_output(out);
+    const std::uint32_t end = timer.now_ticks();
+    const bool overrun = telemetry_.timing.record(start, end, deadline_ticks());
+    if (overrun && valid_) {
+      supervisor_.on_fault(FaultCode::ControlStepOverrun, parameters_.fault_action);
+      apply_bridge();
+    }
+    ++steps_;
+    time_ = valid_ ? static_cast<float>(steps_) * parameters_.T_E : 0.0F;  // no drift
+    report(out);
+  }
+
+  [[nodiscard]] const Telemetry& telemetry() const { return telemetry_; }
+  [[nodiscard]] DriveState state() const { return supervisor_.state(); }
+  [[nodiscard]] FaultCode fault() const { return supervisor_.fault(); }
+
+ private:
+  void configure() {
+    speed_M_.configure(parameters_);
+    speed_L_.configure(parameters_);
+    speed_M_.reset(motor_.counts());
+    speed_L_.reset(load_.counts());
+    if (parameters_.speed_source == SpeedSource::Observer) {
+      observer_M_.configure(parameters_);
+      observer_L_.configure(parameters_);
+      observer_M_.reset(position_of(motor_.counts(), parameters_.N_cap));
+      observer_L_.reset(position_of(load_.counts(), parameters_.N_cap));
+    }
+    queue_.clear();
+  }
+
+  [[nodiscard]] bool two_mass() const { return is_two_mass(parameters_.structure); }
+
+  [[nodiscard]] std::uint32_t deadline_ticks() const {
+    const float ticks = parameters_.T_E * static_cast<float>(hal_.timer().ticks_per_second());
+    return valid_ ? static_cast<std::uint32_t>(ticks) : 0xFFFFFFFFU;
+  }
+
+  // Largest encoder step that max_speed allows, plus one count of quantization.
+  [[nodiscard]] std::int32_t max_step_counts() const {
+    const float counts =
+        parameters_.max_speed * parameters_.N_cap * parameters_.T_E / parameters_.T_theta;
+    return static_cast<std::int32_t>(counts) + 1;
+  }
+
+  void measure() {
+    const std::int32_t step_M = motor_.update(hal_.motor_encoder().read_counts());
+    const std::int32_t step_L = load_.update(hal_.load_encoder().read_counts());
+    if (!valid_) {
+      return;
+    }
+    encoder_jump_ = FaultCode::None;
+    const std::int32_t limit = max_step_counts();
+    if (step_M > limit || step_M < -limit) {
+      encoder_jump_ = FaultCode::MotorEncoderJump;
+    } else if (two_mass() && (step_L > limit || step_L < -limit)) {
+      encoder_jump_ = FaultCode::LoadEncoderJump;
+    }
+    const float N = parameters_.N_cap;
+    theta_M_ = position_of(motor_.counts(), N);  // (5.16)
+    theta_L_ = position_of(load_.counts(), N);
+    Measurements m;
+    switch (parameters_.speed_source) {
+      case SpeedSource::Difference:  // (3.7)
+        m.n_M = speed_M_.update(motor_.counts());
+        m.n_L = speed_L_.update(load_.counts());
+        break;
+      case SpeedSource::Observer:  // (3.2.3)
+        m.n_M = observer_M_.correct(theta_M_);
+        m.n_L = observer_L_.correct(theta_L_);
+        break;
+      case SpeedSource::Sensor:
+        m.n_M = hal_.motor_speed_sensor().read_speed();
+        m.n_L = hal_.load_speed_sensor().read_speed();
+        break;
+    }
+    if (two_mass()) {
+      m.theta_y = theta_L_;
+      m.m_t = parameters_.k_t * (theta_M_ - theta_L_);  // (6.97)
+    } else {
+      m.theta_y = theta_M_;
+      m.n_L = 0.0F;
+    }
+    measured_ = m;
+  }
+
+  void apply_due_setpoints() {
+    float value = 0.0F;
+    if (queue_.pop_due(time_ + 0.5F * parameters_.T_E, value)) {  // the nearest sample
+      (void)set_setpoint(value);
+    }
+  }
+
+  [[nodiscard]] bool inside_travel() const {
+    return measured_.theta_y >= parameters_.travel_min &&
+           measured_.theta_y <= parameters_.travel_max;
+  }
+
+  [[nodiscard]] bool setpoint_valid(float value) const {
+    if (!std::isfinite(value)) {
+      return false;
+    }
+    if (is_speed_control(parameters_.structure)) {
+      return std::fabs(value) <= parameters_.max_speed;
+    }
+    return value >= parameters_.travel_min && value <= parameters_.travel_max;
+  }
+
+  [[nodiscard]] bool fault_cause_gone() const {
+    switch (supervisor_.fault()) {
+      case FaultCode::OverCurrentTrip:
+        return !hal_.fault_inputs().over_current_trip();
+      case FaultCode::TravelLimit:
+        return inside_travel();
+      case FaultCode::InvalidParameters:
+        return valid_;
+      default:
+        return true;  // events, not conditions
+    }
+  }
+
+  void detect_faults() {
+    if (!valid_) {
+      return;
+    }
+    const FaultAction action = parameters_.fault_action;
+    if (hal_.fault_inputs().over_current_trip()) {
+      supervisor_.on_fault(FaultCode::OverCurrentTrip, action);
+    }
+    if (encoder_jump_ != FaultCode::None) {
+      supervisor_.on_fault(encoder_jump_, action);
+    }
+    if (!inside_travel()) {
+      supervisor_.on_fault(FaultCode::TravelLimit, action);
+    }
+    if (supervisor_.state() == DriveState::Running && parameters_.command_timeout > 0.0F &&
+        time_ - last_setpoint_time_ > parameters_.command_timeout) {
+      supervisor_.on_fault(FaultCode::CommandTimeout, action);
+    }
+    apply_bridge();
+  }
+
+  // Reference and integrator that hold the present position without a bump.
+  void hold_here() {
+    reference_ = is_speed_control(parameters_.structure) ? 0.0F : measured_.theta_y;
+    state_.x_R = integrator_at_rest(parameters_, measured_.theta_y);
+    stop_time_ = 0.0F;
+  }
+
+  // Controlled stop (supervisor.hpp): the speed limit ramps to zero over stop_ramp_time.
+  [[nodiscard]] float stop_scale() const {
+    if (!supervisor_.stop_requested()) {
+      return 1.0F;
+    }
+    const float s = 1.0F - stop_time_ / parameters_.stop_ramp_time;
+    return s > 0.0F ? s : 0.0F;
+  }
+
+  ControlOutput control() {
+    ControlInputs in;
+    in.reference = reference_;
+    if (supervisor_.stop_requested()) {
+      stop_time_ += parameters_.T_E;
+      in.speed_limit_scale = stop_scale();
+      in.force_speed_limit = true;  // the stop ramps the limit even without speed limiting
+      if (is_speed_control(parameters_.structure)) {
+        in.reference = reference_ * in.speed_limit_scale;  // ramp the speed set point
+      }
+    }
+    const ControlOutput out = control_step(parameters_, state_, measured_, in);
+    state_.x_R = out.x_R_next;
+    if (supervisor_.stop_requested() && in.speed_limit_scale == 0.0F &&
+        std::fabs(measured_.n_M) <= standstill_speed()) {
+      hold_here();
+      supervisor_.on_stop_complete();
+    }
+    return out;
+  }
+
+  // One count per step: the speed quantum of (3.9) with m = 1.
+  [[nodiscard]] float standstill_speed() const {
+    return parameters_.T_theta / (parameters_.N_cap * parameters_.T_E);
+  }
+
+  // Bridge off: follow the plant so that enabling is bumpless.
+  void track() {
+    if (valid_) {
+      hold_here();
+    }
+  }
+
+  void write_output(const ControlOutput& out) {
+    auto& dac = hal_.current_reference();
+    std::int32_t code = 0;
+    if (supervisor_.controlling() && valid_) {
+      const float scaled = out.w1 / dac.full_scale() * static_cast<float>(dac.max_code());
+      const float max = static_cast<float>(dac.max_code());
+      code = static_cast<std::int32_t>(std::lround(scaled > max    ? max
+                                                   : scaled < -max ? -max
+                                                                   : scaled));
+    }
+    dac.write_code(code);
+    dac_code_ = code;
+    if (valid_ && parameters_.speed_source == SpeedSource::Observer) {
+      // In sliding mode the current equals its reference (4.11): i = w_1 / k_i.
+      const float dac_w1 =
+          static_cast<float>(code) * dac.full_scale() / static_cast<float>(dac.max_code());
+      const float current = supervisor_.controlling() ? dac_w1 / parameters_.k_i : 0.0F;
+      observer_M_.predict(current);
+      observer_L_.predict(current);
+    }
+  }
+
+  void apply_bridge() { hal_.bridge().set_enabled(supervisor_.bridge_enabled()); }
+
+  void report(const ControlOutput& out) {
+    telemetry_.time = time_;
+    telemetry_.state = supervisor_.state();
+    telemetry_.fault = supervisor_.fault();
+    const unsigned current = out.current.active ? unsigned{kCurrentLimitActive} : 0U;
+    const unsigned speed = out.speed.active ? unsigned{kSpeedLimitActive} : 0U;
+    telemetry_.limit_flags = static_cast<std::uint8_t>(current | speed);
+    telemetry_.theta_M = theta_M_;
+    telemetry_.theta_L = theta_L_;
+    telemetry_.measured = measured_;
+    telemetry_.reference = reference_;
+    telemetry_.control = out;
+    telemetry_.x_R = state_.x_R;
+    telemetry_.dac_code = dac_code_;
+  }
+
+  Hal& hal_;
+  ParameterSet parameters_{};
+  bool valid_ = false;
+  Supervisor supervisor_;
+  EncoderPosition motor_, load_;
+  SpeedByDifference speed_M_, speed_L_;
+  DigitalSpeedObserver observer_M_, observer_L_;
+  SetpointQueue queue_;
+  ControllerState state_;
+  Measurements measured_;
+  FaultCode encoder_jump_ = FaultCode::None;
+  float theta_M_ = 0.0F, theta_L_ = 0.0F;
+  float reference_ = 0.0F;
+  std::uint32_t steps_ = 0;
+  float time_ = 0.0F;
+  float last_setpoint_time_ = 0.0F;
+  float stop_time_ = 0.0F;
+  std::int32_t dac_code_ = 0;
+  Telemetry telemetry_;
+};
+
+}  // namespace slimo::firmware

@@ -1,0 +1,138 @@
+#include "firmware/supervisor.hpp"
+
+namespace slimo::firmware {
+
+CommandStatus Supervisor::enable(bool parameters_valid) {
+  if (state_ != DriveState::Disabled) {
+    return CommandStatus::RejectedState;
+  }
+  if (!parameters_valid) {
+    state_ = DriveState::Fault;
+    fault_ = FaultCode::InvalidParameters;
+    bridge_ = false;
+    return CommandStatus::RejectedParameters;
+  }
+  state_ = DriveState::Ready;
+  bridge_ = true;
+  return CommandStatus::Accepted;
+}
+
+CommandStatus Supervisor::disable() {
+  bridge_ = false;
+  if (state_ == DriveState::Fault) {
+    return CommandStatus::Accepted;  // the latch stays
+  }
+  if (pending_ != FaultCode::None) {  // disabled during a fault's controlled stop
+    state_ = DriveState::Fault;
+    fault_ = pending_;
+    pending_ = FaultCode::None;
+    return CommandStatus::Accepted;
+  }
+  state_ = DriveState::Disabled;
+  return CommandStatus::Accepted;
+}
+
+CommandStatus Supervisor::controlled_stop() {
+  if (state_ != DriveState::Ready && state_ != DriveState::Running) {
+    return CommandStatus::RejectedState;
+  }
+  state_ = DriveState::Stopping;
+  return CommandStatus::Accepted;
+}
+
+CommandStatus Supervisor::clear_faults(bool cause_gone) {
+  if (state_ != DriveState::Fault) {
+    return CommandStatus::RejectedState;
+  }
+  if (!cause_gone) {
+    return CommandStatus::RejectedCauseActive;
+  }
+  state_ = DriveState::Disabled;
+  fault_ = FaultCode::None;
+  bridge_ = false;
+  return CommandStatus::Accepted;
+}
+
+void Supervisor::on_setpoint() {
+  if (state_ == DriveState::Ready) {
+    state_ = DriveState::Running;
+  }
+}
+
+void Supervisor::on_fault(FaultCode code, FaultAction action) {
+  if (state_ == DriveState::Disabled || code == FaultCode::None) {
+    return;  // nothing runs: nothing to protect
+  }
+  const bool must_coast = code == FaultCode::OverCurrentTrip ||
+                          code == FaultCode::MotorEncoderJump || code == FaultCode::LoadEncoderJump;
+  if (state_ == DriveState::Fault) {
+    if (must_coast) {
+      bridge_ = false;  // a holding drive still coasts on a hardware fault
+    }
+    return;  // the first fault stays latched
+  }
+  if (must_coast || action == FaultAction::Coast) {
+    state_ = DriveState::Fault;
+    fault_ = pending_ != FaultCode::None ? pending_ : code;
+    pending_ = FaultCode::None;
+    bridge_ = false;
+    return;
+  }
+  if (pending_ == FaultCode::None) {
+    pending_ = code;
+  }
+  state_ = DriveState::Stopping;
+}
+
+void Supervisor::on_stop_complete() {
+  if (state_ != DriveState::Stopping) {
+    return;
+  }
+  if (pending_ != FaultCode::None) {
+    state_ = DriveState::Fault;  // holding, bridge on
+    fault_ = pending_;
+    pending_ = FaultCode::None;
+    return;
+  }
+  state_ = DriveState::Ready;
+}
+
+const char* state_name(DriveState s) {
+  switch (s) {
+    case DriveState::Disabled:
+      return "DISABLED";
+    case DriveState::Ready:
+      return "READY";
+    case DriveState::Running:
+      return "RUNNING";
+    case DriveState::Stopping:
+      return "STOPPING";
+    case DriveState::Fault:
+      return "FAULT";
+  }
+  return "UNKNOWN";
+}
+
+const char* fault_name(FaultCode f) {
+  switch (f) {
+    case FaultCode::None:
+      return "none";
+    case FaultCode::ControlStepOverrun:
+      return "control-step overrun";
+    case FaultCode::MotorEncoderJump:
+      return "motor encoder jump";
+    case FaultCode::LoadEncoderJump:
+      return "load encoder jump";
+    case FaultCode::OverCurrentTrip:
+      return "over-current trip";
+    case FaultCode::CommandTimeout:
+      return "command timeout";
+    case FaultCode::InvalidParameters:
+      return "invalid parameters";
+    case FaultCode::TravelLimit:
+      return "position outside the travel";
+  }
+  return "unknown";
+}
+
+}  // namespace slimo::firmware

@@ -1,0 +1,268 @@
+// The T_E step with the host HAL: commands, parameter handling, every fault and the stop.
+#include "firmware/drive_controller.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "hal/host/host_hal.hpp"
+#include "sil/design/zero_order_hold.hpp"
+#include "tests/support/firmware_sets.hpp"
+
+namespace slimo::firmware {
+namespace {
+
+using hal::host::HostHal;
+
+// The rigid bench's mechanics in sliding mode (i = w_1, 5.119), integrated exactly.
+struct RigidBench {
+  Eigen::Matrix2d F;
+  Eigen::Vector2d h;
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();  // n, theta
+  double N_cap = 1440.0;
+  explicit RigidBench(double T_E) {
+    Eigen::MatrixXd A(2, 2), B(2, 1);
+    A << 0, 0, 1 / 6.316e-3, 0;
+    B << 1 / 0.278, 0;
+    const auto d = design::zero_order_hold(A, B, T_E);
+    F = d.F;
+    h = d.H.col(0);
+  }
+  void sense(HostHal& hal) const {
+    const auto counts = static_cast<std::int64_t>(std::floor(x(1) * N_cap));
+    hal.motor.counts = static_cast<std::uint32_t>(counts);  // a wrapping hardware counter
+    hal.motor_speed.speed = static_cast<float>(x(0));
+  }
+  void advance(const HostHal& hal) {
+    const double w1 = hal.power.on ? static_cast<double>(hal.dac.value()) : 0.0;
+    x = F * x + h * w1;
+  }
+};
+
+struct Rig {
+  HostHal hal;
+  RigidBench plant{2.5e-3};
+  DriveController<HostHal> drive{hal};
+  explicit Rig(const ParameterSet& p) {
+    const auto r = drive.load_parameters(p);
+    EXPECT_EQ(r.status, CommandStatus::Accepted);
+  }
+  void run(int steps) {
+    for (int k = 0; k < steps; ++k) {
+      plant.sense(hal);
+      drive.step();
+      plant.advance(hal);
+    }
+  }
+};
+
+ParameterSet bench() {
+  return testing::firmware_set(testing::bench_spec());
+}
+
+TEST(DriveController, StepResponseOfTheBench) {
+  Rig rig(bench());
+  EXPECT_EQ(rig.drive.enable(), CommandStatus::Accepted);
+  rig.run(1);
+  EXPECT_EQ(rig.hal.dac.code, 0);  // bumpless at rest
+  EXPECT_EQ(rig.drive.set_setpoint(0.04F), CommandStatus::Accepted);
+  EXPECT_EQ(rig.drive.state(), DriveState::Running);
+  rig.run(400);
+  EXPECT_NEAR(rig.plant.x(1), 0.04, 2.0 / 1440.0);  // within two counts after 1 s
+  EXPECT_TRUE(rig.hal.power.on);
+  EXPECT_EQ(rig.drive.telemetry().timing.steps, 401U);
+}
+
+TEST(DriveController, ParametersOnlyWhenDisabledAndOnlyValid) {
+  Rig rig(bench());
+  ParameterSet bad = bench();
+  bad.K_R = -1.0F;
+  seal(bad);
+  const auto rejected = rig.drive.load_parameters(bad);
+  EXPECT_EQ(rejected.status, CommandStatus::RejectedParameters);
+  EXPECT_EQ(rejected.validation.field, ParameterField::K_R);
+  EXPECT_EQ(rig.drive.parameters().K_R, bench().K_R);  // the previous set stays
+  (void)rig.drive.enable();
+  EXPECT_EQ(rig.drive.load_parameters(bench()).status, CommandStatus::RejectedState);
+  (void)rig.drive.disable();
+  EXPECT_EQ(rig.drive.load_parameters(bench()).status, CommandStatus::Accepted);
+}
+
+TEST(DriveController, StorageRoundTripAndEmptyStorage) {
+  Rig rig(bench());
+  ASSERT_TRUE(rig.drive.store_parameters());
+  HostHal other;
+  DriveController<HostHal> fresh(other);
+  EXPECT_EQ(fresh.load_from_storage().validation.field, ParameterField::Magic);  // empty NVM
+  other.nvm = rig.hal.nvm;
+  EXPECT_EQ(fresh.load_from_storage().status, CommandStatus::Accepted);
+  EXPECT_EQ(fresh.parameters().crc, bench().crc);
+  other.nvm.bytes[40] ^= std::byte{0x01};  // a flipped bit in NVM
+  HostHal third;
+  third.nvm = other.nvm;
+  DriveController<HostHal> corrupt(third);
+  EXPECT_EQ(corrupt.load_from_storage().validation.error, ParameterError::BadCrc);
+}
+
+TEST(DriveController, EnableWithoutValidParametersFaults) {
+  HostHal hal;
+  DriveController<HostHal> drive(hal);
+  EXPECT_EQ(drive.enable(), CommandStatus::RejectedParameters);
+  EXPECT_EQ(drive.fault(), FaultCode::InvalidParameters);
+  EXPECT_FALSE(hal.power.on);
+  EXPECT_EQ(drive.clear_faults(), CommandStatus::RejectedCauseActive);
+  ASSERT_EQ(drive.load_parameters(bench()).status, CommandStatus::RejectedState);  // in FAULT
+}
+
+TEST(DriveController, OverCurrentTripCoastsAndClearsOnlyWhenGone) {
+  Rig rig(bench());
+  (void)rig.drive.enable();
+  (void)rig.drive.set_setpoint(1.0F);
+  rig.run(20);
+  rig.hal.faults.over_current = true;
+  rig.run(1);
+  EXPECT_EQ(rig.drive.state(), DriveState::Fault);
+  EXPECT_EQ(rig.drive.fault(), FaultCode::OverCurrentTrip);
+  EXPECT_FALSE(rig.hal.power.on);
+  EXPECT_EQ(rig.hal.dac.code, 0);
+  EXPECT_EQ(rig.drive.clear_faults(), CommandStatus::RejectedCauseActive);
+  rig.hal.faults.over_current = false;
+  EXPECT_EQ(rig.drive.clear_faults(), CommandStatus::Accepted);
+  EXPECT_EQ(rig.drive.state(), DriveState::Disabled);
+}
+
+TEST(DriveController, EncoderJumpBeyondThePhysicalSpeed) {
+  Rig rig(bench());
+  (void)rig.drive.enable();
+  rig.run(2);
+  rig.hal.motor.counts += 5000U;  // ~3.5 nominal displacements in 2.5 ms
+  rig.drive.step();
+  EXPECT_EQ(rig.drive.fault(), FaultCode::MotorEncoderJump);
+  EXPECT_FALSE(rig.hal.power.on);
+
+  HostHal hal;
+  DriveController<HostHal> drive(hal);
+  ASSERT_EQ(drive.load_parameters(testing::firmware_set(testing::two_mass_partial_spec())).status,
+            CommandStatus::Accepted);
+  (void)drive.enable();
+  drive.step();
+  hal.load.counts -= 5000U;
+  drive.step();
+  EXPECT_EQ(drive.fault(), FaultCode::LoadEncoderJump);
+}
+
+TEST(DriveController, CommandTimeoutStopsThenLatchesHolding) {
+  ParameterSet p = bench();
+  p.command_timeout = 0.05F;
+  p.fault_action = FaultAction::ControlledStop;
+  seal(p);
+  Rig rig(p);
+  (void)rig.drive.enable();
+  (void)rig.drive.set_setpoint(0.5F);
+  rig.run(19);
+  EXPECT_EQ(rig.drive.state(), DriveState::Running);
+  for (int k = 0; k < 19; ++k) {  // valid set points feed the watchdog
+    EXPECT_EQ(rig.drive.set_setpoint(0.5F), CommandStatus::Accepted);
+    rig.run(1);
+  }
+  EXPECT_EQ(rig.drive.state(), DriveState::Running);
+  EXPECT_EQ(rig.drive.set_setpoint(std::nanf("")), CommandStatus::RejectedValue);  // no feed
+  rig.run(25);
+  EXPECT_EQ(rig.drive.state(), DriveState::Stopping);
+  rig.run(400);
+  EXPECT_EQ(rig.drive.state(), DriveState::Fault);
+  EXPECT_EQ(rig.drive.fault(), FaultCode::CommandTimeout);
+  EXPECT_TRUE(rig.hal.power.on);  // holding
+  const double held = rig.plant.x(1);
+  rig.run(100);
+  EXPECT_NEAR(rig.plant.x(1), held, 2.0 / 1440.0);
+  EXPECT_NEAR(rig.plant.x(0), 0.0, 1e-3);
+  EXPECT_EQ(rig.drive.clear_faults(), CommandStatus::Accepted);
+  EXPECT_FALSE(rig.hal.power.on);
+}
+
+TEST(DriveController, TravelLimit) {
+  ParameterSet p = bench();
+  p.travel_min = -0.5F;
+  p.travel_max = 0.5F;
+  p.fault_action = FaultAction::Coast;
+  seal(p);
+  HostHal hal;
+  DriveController<HostHal> drive(hal);
+  ASSERT_EQ(drive.load_parameters(p).status, CommandStatus::Accepted);
+  (void)drive.enable();
+  EXPECT_EQ(drive.set_setpoint(0.8F), CommandStatus::RejectedValue);
+  EXPECT_EQ(drive.state(), DriveState::Ready);
+  for (int k = 0; k < 60 && drive.state() != DriveState::Fault; ++k) {
+    hal.motor.counts += 14U;  // pushed slowly out of the travel (0.5 = 720 counts)
+    drive.step();
+  }
+  EXPECT_EQ(drive.fault(), FaultCode::TravelLimit);
+  EXPECT_FALSE(hal.power.on);
+  EXPECT_EQ(drive.clear_faults(), CommandStatus::RejectedCauseActive);
+  for (int k = 0; k < 5; ++k) {
+    hal.motor.counts -= 14U;
+    drive.step();
+  }
+  EXPECT_EQ(drive.clear_faults(), CommandStatus::Accepted);
+}
+
+TEST(DriveController, ControlStepOverrun) {
+  ParameterSet p = bench();
+  p.fault_action = FaultAction::Coast;
+  seal(p);
+  Rig rig(p);
+  (void)rig.drive.enable();
+  rig.hal.clock.advance_per_read = 1'000'000;  // 1 ms per reading: 1 ms per step
+  rig.run(5);
+  EXPECT_EQ(rig.drive.state(), DriveState::Ready);
+  EXPECT_EQ(rig.drive.telemetry().timing.last_ticks, 1'000'000U);
+  rig.hal.clock.advance_per_read = 3'000'000;  // 3 ms > T_E
+  rig.run(1);
+  EXPECT_EQ(rig.drive.fault(), FaultCode::ControlStepOverrun);
+  EXPECT_EQ(rig.drive.telemetry().timing.overruns, 1U);
+  EXPECT_EQ(rig.drive.telemetry().timing.max_ticks, 3'000'000U);
+}
+
+TEST(DriveController, ControlledStopCommandEndsReadyAndHolding) {
+  Rig rig(bench());
+  (void)rig.drive.enable();
+  (void)rig.drive.set_setpoint(20.0F);
+  rig.run(60);  // accelerating in current limitation
+  ASSERT_GT(rig.plant.x(0), 0.3);
+  EXPECT_EQ(rig.drive.controlled_stop(), CommandStatus::Accepted);
+  EXPECT_EQ(rig.drive.set_setpoint(20.0F), CommandStatus::RejectedState);
+  rig.run(600);
+  EXPECT_EQ(rig.drive.state(), DriveState::Ready);
+  EXPECT_LT(std::abs(rig.plant.x(0)), 1e-3);
+  EXPECT_LT(rig.plant.x(1), 19.0);  // stopped short of the set point
+}
+
+TEST(DriveController, SetpointSequence) {
+  Rig rig(bench());
+  (void)rig.drive.enable();
+  EXPECT_EQ(rig.drive.queue_setpoint(0.1F, 0.02F), CommandStatus::Accepted);
+  EXPECT_EQ(rig.drive.queue_setpoint(0.5F, -0.02F), CommandStatus::Accepted);
+  EXPECT_EQ(rig.drive.queue_setpoint(0.4F, 0.0F), CommandStatus::RejectedValue);  // order
+  rig.run(39);
+  EXPECT_EQ(rig.drive.state(), DriveState::Ready);
+  rig.run(2);
+  EXPECT_EQ(rig.drive.state(), DriveState::Running);
+  EXPECT_FLOAT_EQ(rig.drive.telemetry().reference, 0.02F);
+  rig.run(400);
+  EXPECT_FLOAT_EQ(rig.drive.telemetry().reference, -0.02F);
+  EXPECT_NEAR(rig.plant.x(1), -0.02, 2.0 / 1440.0);
+}
+
+TEST(DriveController, DacCodeQuantizesAndSaturates) {
+  Rig rig(bench());
+  (void)rig.drive.enable();
+  (void)rig.drive.set_setpoint(25.0F);
+  rig.run(1);
+  // w_1 = k_i i_max = 1 in current limitation: 1 / 1.25 of the 12-bit range.
+  EXPECT_EQ(rig.hal.dac.code, std::lround(1.0 / 1.25 * 2047));
+  EXPECT_EQ(rig.drive.telemetry().limit_flags & kCurrentLimitActive, kCurrentLimitActive);
+}
+
+}  // namespace
+}  // namespace slimo::firmware

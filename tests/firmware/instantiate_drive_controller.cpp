@@ -1,0 +1,7 @@
+// Instantiates the control step with the host HAL under the firmware's own flags
+// (-fno-exceptions -fno-rtti), so that the link check sees its undefined symbols: no heap,
+// no exception machinery, no RTTI, no I/O.
+#include "firmware/drive_controller.hpp"
+#include "hal/host/host_hal.hpp"
+
+template class slimo::firmware::DriveController<slimo::hal::host::HostHal>;
