@@ -1,6 +1,8 @@
 add_library(slimo_plant_models
   plant_parameters.cpp
   datasheet_motor.cpp
-  linear_models.cpp)
+  linear_models.cpp
+  exact_propagation.cpp
+  rigid_motor_plant.cpp)
 target_include_directories(slimo_plant_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_plant_models PUBLIC Eigen3::Eigen PRIVATE fmt::fmt slimo_warnings)

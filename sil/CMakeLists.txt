@@ -25,13 +25,28 @@ target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_parameters PUBLIC slimo_design slimo_firmware tomlplusplus::tomlplusplus
                                        PRIVATE fmt::fmt slimo_warnings)
 
+# The SIL: plant and analog current loop on the exact trajectory, the firmware in lockstep.
+add_library(slimo_simulation
+  simulation/simulation_types.cpp
+  simulation/hysteresis_current_loop.cpp
+  simulation/hybrid_simulation.cpp
+  simulation/metrics.cpp
+  simulation/sil_outputs.cpp)
+target_include_directories(slimo_simulation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_simulation PUBLIC slimo_plant_models slimo_firmware Eigen3::Eigen
+                                              nlohmann_json::nlohmann_json fmt::fmt
+                                       PRIVATE slimo_warnings)
+
 # The command-line tool: build/bin/slimo.
 add_library(slimo_cli
   cli/plant_options.cpp
+  cli/design_options.cpp
   cli/design_command.cpp
+  cli/sil_command.cpp
   cli/params_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_cli PUBLIC slimo_parameters CLI11::CLI11 PRIVATE fmt::fmt slimo_warnings)
+target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation CLI11::CLI11
+                                PRIVATE fmt::fmt slimo_warnings)
 
 add_executable(slimo cli/main.cpp)
 target_link_libraries(slimo PRIVATE slimo_cli slimo_warnings)

@@ -5,6 +5,7 @@
 
 #include "sil/cli/design_command.hpp"
 #include "sil/cli/params_command.hpp"
+#include "sil/cli/sil_command.hpp"
 
 int main(int argc, char** argv) try {
   CLI::App app{"slimo - hybrid sliding-mode motor-drive controller: design, SIL, CAN tools"};
@@ -12,6 +13,7 @@ int main(int argc, char** argv) try {
   int exit_code = 0;
   slimo::cli::add_design_command(app, exit_code);
   slimo::cli::add_params_command(app, exit_code);
+  slimo::cli::add_sil_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,202 @@
+#include "plant_models/exact_propagation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace slimo::plant_models {
+
+namespace {
+
+// c_1 = A x0 + g, c_k = A c_{k-1} / k; N is the state dimension (a compile-time constant for
+// the common sizes, so the inner loops unroll). Stops once the terms are negligible at h.
+template <int N>
+int series(const double (&A)[ExactPropagator::kMaxStates][ExactPropagator::kMaxStates], int n,
+           double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates], double h) {
+  const int size = N > 0 ? N : n;
+  double scale = 1e-300;
+  for (int i = 0; i < size; ++i) {
+    scale = std::max(scale, std::abs(c[0][i]) + std::abs(c[1][i]) * h);
+  }
+  double power = h;  // h^k
+  for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
+    const double inv = 1.0 / k;
+    double largest = 0.0;
+    for (int i = 0; i < size; ++i) {
+      double v = 0.0;
+      for (int j = 0; j < size; ++j) {
+        v += A[i][j] * c[k - 1][j];
+      }
+      c[k][i] = v * inv;
+      largest = std::max(largest, std::abs(c[k][i]));
+    }
+    power *= h;
+    if (largest * power < 1e-18 * scale) {
+      return k;  // the remaining terms are below double rounding
+    }
+  }
+  return ExactPropagator::kTerms;
+}
+
+}  // namespace
+
+void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, double h) {
+  n_ = static_cast<int>(x0.size());
+  double A[kMaxStates][kMaxStates];
+  double norm = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    double row = 0.0;
+    for (int j = 0; j < n_; ++j) {
+      A[i][j] = d.A(i, j);
+      row += std::abs(A[i][j]);
+    }
+    norm = std::max(norm, row);
+    c_[0][i] = x0(i);
+  }
+  for (int i = 0; i < n_; ++i) {  // c_1 = A x0 + g
+    double v = d.g(i);
+    for (int j = 0; j < n_; ++j) {
+      v += A[i][j] * c_[0][j];
+    }
+    c_[1][i] = v;
+  }
+  horizon_ = norm > 0.0 ? 0.25 / norm : std::numeric_limits<double>::infinity();
+  const double span = std::min(h, horizon_);
+  switch (n_) {
+    case 3:
+      terms_ = series<3>(A, n_, c_, span);
+      break;
+    case 6:
+      terms_ = series<6>(A, n_, c_, span);
+      break;
+    default:
+      terms_ = series<0>(A, n_, c_, span);
+      break;
+  }
+}
+
+StateVector ExactPropagator::state_at(double t) const {
+  StateVector x(n_);
+  state_at(t, x);
+  return x;
+}
+
+void ExactPropagator::state_at(double t, StateVector& out) const {
+  out.resize(n_);
+  for (int i = 0; i < n_; ++i) {
+    double v = c_[terms_][i];
+    for (int k = terms_ - 1; k >= 0; --k) {  // Horner
+      v = v * t + c_[k][i];
+    }
+    out(i) = v;
+  }
+}
+
+StateVector ExactPropagator::derivative_at(double t) const {
+  StateVector v(n_);
+  for (int i = 0; i < n_; ++i) {
+    double s = c_[terms_][i] * terms_;
+    for (int k = terms_ - 1; k >= 1; --k) {
+      s = s * t + c_[k][i] * k;
+    }
+    v(i) = s;
+  }
+  return v;
+}
+
+double ExactPropagator::event_value(const std::array<double, kTerms + 1>& p, double t) const {
+  double v = p[static_cast<std::size_t>(terms_)];
+  for (int k = terms_ - 1; k >= 0; --k) {
+    v = v * t + p[k];
+  }
+  return v;
+}
+
+double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, double lo, double vlo,
+                               double hi, double vhi, double tolerance) const {
+  // Newton from the secant point, kept inside the bracket [lo, hi] that holds the crossing;
+  // the returned time is on the far side of the crossing (the event has happened there).
+  const bool before_negative = vlo < 0.0;
+  const auto on_before_side = [&](double v) { return before_negative ? v < 0.0 : v > 0.0; };
+  double t = lo - vlo * (hi - lo) / (vhi - vlo);
+  for (int it = 0; it < 60 && hi - lo > tolerance; ++it) {
+    const double v = event_value(p, t);
+    if (on_before_side(v)) {
+      lo = t;
+    } else {
+      hi = t;
+    }
+    double slope = 0.0;
+    for (int k = terms_; k >= 1; --k) {
+      slope = slope * t + p[static_cast<std::size_t>(k)] * k;
+    }
+    double next = slope != 0.0 ? t - v / slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) {
+      next = 0.5 * (lo + hi);
+    }
+    if (std::abs(next - t) < 0.25 * tolerance) {  // converged: close the bracket around it
+      const double after = next + 0.5 * tolerance;
+      if (after <= hi && !on_before_side(event_value(p, after))) {
+        return after;
+      }
+    }
+    t = next;
+  }
+  return hi;
+}
+
+std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEvent>& events,
+                                                     double h) const {
+  constexpr int kSamples = 8;           // sign changes searched on h / 8 sub-intervals
+  constexpr double kTolerance = 1e-12;  // s
+  std::optional<EventHit> best;
+  double best_t = h;
+  for (const auto& e : events) {
+    std::array<double, kTerms + 1> p{};  // the event function as a polynomial in t
+    for (int k = 0; k <= terms_; ++k) {
+      double v = 0.0;
+      for (int i = 0; i < n_; ++i) {
+        v += e.a(i) * c_[k][i];
+      }
+      p[static_cast<std::size_t>(k)] = v;
+    }
+    p[0] += e.b;
+    // No root in [0, best_t] when |p(0)| exceeds the bound of the other terms.
+    double bound = 0.0, power = 1.0;
+    for (int k = 1; k <= terms_; ++k) {
+      power *= best_t;
+      bound += std::abs(p[static_cast<std::size_t>(k)]) * power;
+    }
+    if (std::abs(p[0]) > bound) {
+      continue;
+    }
+    const auto crosses = [&](double before, double after) {
+      if (e.direction > 0) {
+        return before < 0.0 && after >= 0.0;
+      }
+      if (e.direction < 0) {
+        return before > 0.0 && after <= 0.0;
+      }
+      return (before < 0.0 && after >= 0.0) || (before > 0.0 && after <= 0.0);
+    };
+    double t0 = 0.0;
+    double v0 = event_value(p, 0.0);
+    for (int s = 1; s <= kSamples; ++s) {
+      const double t1 = best_t * s / kSamples;
+      const double v1 = event_value(p, t1);
+      if (crosses(v0, v1)) {
+        const double t_hit = locate(p, t0, v0, t1, v1, kTolerance);
+        if (!best || t_hit < best_t) {
+          best_t = t_hit;
+          best = EventHit{t_hit, e.id};
+        }
+        break;
+      }
+      t0 = t1;
+      v0 = v1;
+    }
+  }
+  return best;
+}
+
+}  // namespace slimo::plant_models

@@ -1,0 +1,74 @@
+// Exact propagation of a piecewise-affine system between events (thesis 7.4.3) and the
+// location of the next event on the exact trajectory.
+//
+// Between events the closed loop is dx/dt = A x + g with A, g constant, so
+//   x(t) = Phi(t) x0 + Psi(t) g = sum_k c_k t^k,  c_0 = x0, c_1 = A x0 + g, c_k = A c_{k-1} / k,
+// the state-transition matrix and its integral (7.7, 7.8) applied to x0 and g. On an interval
+// with ||A|| t <= 1/4 the series is summed until its terms fall below 1e-18 of the state (at
+// most 16 terms): the result is exact to double rounding, with no step-size error. Longer
+// spans are split into such intervals. Events are zero crossings of affine functions of the
+// state, a x(t) + b, located by safeguarded Newton iterations on the same series to 1e-12 s.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace slimo::plant_models {
+
+// Small state spaces without heap allocation: up to kMaxSimulationStates states.
+inline constexpr int kMaxSimulationStates = 10;
+using StateMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                  kMaxSimulationStates, kMaxSimulationStates>;
+using StateVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxSimulationStates, 1>;
+using StateRow = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxSimulationStates>;
+
+struct AffineDynamics {
+  StateMatrix A;
+  StateVector g;
+};
+
+// Fires when a x + b crosses zero in the given direction (+1 rising, -1 falling, 0 either).
+struct LinearEvent {
+  StateRow a;
+  double b = 0.0;
+  int direction = 0;
+  int id = 0;
+};
+
+struct EventHit {
+  double t = 0.0;  // from the start of the interval
+  int id = 0;
+};
+
+class ExactPropagator {
+ public:
+  static constexpr int kTerms = 16;
+  static constexpr int kMaxStates = kMaxSimulationStates;
+
+  // Prepares the series of x(t) from x0 under the dynamics, for use on [0, min(h, horizon)].
+  void start(const AffineDynamics& d, const StateVector& x0, double h);
+  // The longest t for which the series is exact (||A||_inf t <= 1/4); infinite if A = 0.
+  [[nodiscard]] double horizon() const { return horizon_; }
+  [[nodiscard]] StateVector state_at(double t) const;
+  void state_at(double t, StateVector& out) const;  // without allocating
+  [[nodiscard]] StateVector derivative_at(double t) const;
+  // The earliest event in (0, h], h <= horizon().
+  [[nodiscard]] std::optional<EventHit> first_event(const std::vector<LinearEvent>& events,
+                                                    double h) const;
+
+ private:
+  [[nodiscard]] double event_value(const std::array<double, kTerms + 1>& p, double t) const;
+  [[nodiscard]] double locate(const std::array<double, kTerms + 1>& p, double lo, double vlo,
+                              double hi, double vhi, double tolerance) const;
+  // Series coefficients in plain arrays: small systems, no allocation, no BLAS overhead.
+  double c_[kTerms + 1][kMaxStates] = {};
+  int n_ = 0;
+  int terms_ = kTerms;
+  double horizon_ = 0.0;
+};
+
+}  // namespace slimo::plant_models

@@ -1,0 +1,196 @@
+#include "sil/cli/sil_command.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "sil/cli/design_options.hpp"
+#include "sil/design/design_error.hpp"
+#include "sil/parameters/firmware_parameters.hpp"
+#include "sil/parameters/parameter_file.hpp"
+#include "sil/simulation/hybrid_simulation.hpp"
+#include "sil/simulation/metrics.hpp"
+#include "sil/simulation/sil_outputs.hpp"
+
+namespace slimo::cli {
+
+namespace {
+
+struct SilOptions {
+  DesignOptions design;
+  std::string params;
+  std::string gains;  // K=V,...
+  std::string mode = "hybrid-real";
+  std::optional<double> duration;
+  std::string speed = "ideal";
+  double torque = 0.0;
+  double delay = 0.0;
+  std::string trace;
+  std::string plot;
+  bool json = false;
+};
+
+sil::SimulationMode parse_mode(const std::string& m) {
+  for (const auto mode : {sil::SimulationMode::HybridReal, sil::SimulationMode::HybridIdeal,
+                          sil::SimulationMode::HybridPwm, sil::SimulationMode::ContinuousReal,
+                          sil::SimulationMode::ContinuousIdeal}) {
+    if (m == sil::mode_name(mode)) {
+      return mode;
+    }
+  }
+  throw std::runtime_error(
+      fmt::format("unknown --mode '{}' (hybrid-real, hybrid-ideal, hybrid-pwm, continuous-real, "
+                  "continuous-ideal)",
+                  m));
+}
+
+firmware::SpeedSource parse_speed(const std::string& s) {
+  if (s == "difference") {
+    return firmware::SpeedSource::Difference;
+  }
+  if (s == "observer") {
+    return firmware::SpeedSource::Observer;
+  }
+  if (s == "ideal") {
+    return firmware::SpeedSource::Sensor;  // the true speed, sampled
+  }
+  throw std::runtime_error(fmt::format("unknown --speed '{}' (difference, observer, ideal)", s));
+}
+
+// --gains K_n=39.91,K_theta=17.5: explicit values for gains of the structure.
+void apply_gains(const std::string& list, design::Gains& gains) {
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw std::runtime_error(fmt::format("--gains '{}': write NAME=VALUE,...", item));
+    }
+    const std::string name = item.substr(0, eq);
+    if (!gains.find(name)) {
+      std::string known;
+      for (const auto& [n, v] : gains.values) {
+        known += (known.empty() ? "" : ", ") + n;
+      }
+      throw std::runtime_error(
+          fmt::format("--gains: {} is not a gain of this structure (gains: {})", name, known));
+    }
+    gains.set(name, parse_number(item.substr(eq + 1), "--gains " + name));
+  }
+}
+
+parameters::ParameterSet parameter_set(const SilOptions& o) {
+  if (!o.params.empty()) {
+    return parameters::read_parameter_file(o.params);
+  }
+  const design::DesignRequest request = o.design.request();
+  const design::Limits limits = o.design.limits(request);
+  const design::DesignResult d = design::design_controller(request);
+  const design::DesignAnalysis a = design::analyse(d, limits, std::nullopt);
+  return parameters::from_design(d, a, limits);
+}
+
+double default_duration(const parameters::ParameterSet& p, double step) {
+  if (design::info(p.structure).speed_control) {
+    return 0.2;
+  }
+  // Travel at the speed limit plus time to settle.
+  const double n = p.limits.speed_limit == design::SpeedLimitMode::None ? 1.0 : p.limits.n_max;
+  return 0.5 + std::abs(step) * p.plant.T_theta / n;
+}
+
+int run(const SilOptions& o) {
+  try {
+    parameters::ParameterSet set = parameter_set(o);
+    if (!o.gains.empty()) {
+      apply_gains(o.gains, set.gains);
+    }
+    set.measurement.speed_source = parse_speed(o.speed);
+    const sil::SimulationMode mode = parse_mode(o.mode);
+    const double step =
+        o.design.step.value_or(design::info(set.structure).speed_control ? 0.02 : 25.0);
+    if (!std::isfinite(step)) {
+      throw std::runtime_error("--step must be a finite number");
+    }
+    sil::HybridSetup setup;
+    setup.plant = set.plant;
+    setup.parameters =
+        parameters::to_valid_firmware(set, o.params.empty() ? "the design" : o.params);
+    setup.setpoints = {{0.0, step}};
+    if (o.torque != 0.0) {
+      setup.resistant_torque = {{0.0, o.torque}};
+    }
+    setup.loop.kind = sil::loop_kind(mode);
+    setup.loop.delta_sh = set.plant.delta_sh;
+    setup.loop.u_max = set.plant.u_max;
+    setup.loop.u_min = set.plant.u_min();
+    setup.delay = o.delay;
+    setup.duration = o.duration.value_or(default_duration(set, step));
+    setup.progress = true;
+    if (!(setup.duration > 0.0) || !(o.delay >= 0.0) || o.delay >= set.T_E) {
+      throw std::runtime_error("--duration must be > 0 and --delay in [0, T_E)");
+    }
+    if (!sil::is_hybrid(mode)) {
+      throw std::runtime_error(fmt::format("--mode {}: not in this build", o.mode));
+    }
+    const sil::SimulationResult result = sil::run_hybrid(setup);
+    const sil::Metrics m = sil::compute_metrics(result);
+    if (!o.trace.empty()) {
+      sil::write_trace_csv(o.trace, result);
+    }
+    if (!o.plot.empty()) {
+      sil::write_plot(o.plot, result,
+                      fmt::format("slimo sil: {} {}, step {}, {}", kind_name(set.plant.kind),
+                                  design::info(set.structure).name, step, o.mode));
+    }
+    nlohmann::json j = sil::metrics_json(m);
+    j["mode"] = o.mode;
+    j["structure"] = design::info(set.structure).name;
+    j["step"] = step;
+    j["te"] = set.T_E;
+    if (o.json) {
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << sil::metrics_text(m, j);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "slimo sil: error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+void add_sil_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<SilOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sil",
+      "run the firmware against the plant and the emulated analog current loop; with "
+      "no flags, the bench of thesis fig. 5.34");
+  options->design.add_to(*cmd, "set point of the step (theta_c, or n_c for speed); default 25");
+  cmd->add_option("--params", options->params,
+                  "run this parameter set (TOML) instead of designing");
+  cmd->add_option("--gains", options->gains, "override gains: K_n=39.91,K_theta=17.5,...");
+  cmd->add_option("--mode", options->mode,
+                  "hybrid-real, hybrid-ideal, hybrid-pwm, continuous-real, continuous-ideal")
+      ->capture_default_str();
+  cmd->add_option("--duration", options->duration, "simulated time [s] (default from the step)");
+  cmd->add_option("--speed", options->speed, "fed-back speed: difference, observer, ideal")
+      ->capture_default_str();
+  cmd->add_option("--torque", options->torque, "constant resistant torque m_r (per-unit)");
+  cmd->add_option("--delay", options->delay, "computation delay sampling -> DAC [s]")
+      ->capture_default_str();
+  cmd->add_option("--trace", options->trace, "write the trace (CSV)");
+  cmd->add_option("--plot", options->plot, "render the plot with gnuplot (FILE.png, FILE.svg)");
+  cmd->add_flag("--json", options->json, "print the metrics as one JSON object");
+  cmd->callback([options, &exit_code] { exit_code = run(*options); });
+}
+
+}  // namespace slimo::cli

@@ -1,0 +1,281 @@
+#include "sil/simulation/hybrid_simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "firmware/drive_controller.hpp"
+#include "hal/host/host_hal.hpp"
+
+namespace slimo::sil {
+
+namespace {
+
+using plant_models::AffineDynamics;
+using plant_models::LinearEvent;
+using plant_models::RigidMotorPlant;
+
+constexpr int kLoopEvents = 0;       // ids 0..2: current loop
+constexpr int kFrictionEvents = 10;  // ids 10..12: stick and slip
+
+double value_at(const std::vector<TimedValue>& steps, double t, double before) {
+  double v = before;
+  for (const auto& s : steps) {
+    if (s.t <= t) {
+      v = s.value;
+    }
+  }
+  return v;
+}
+
+double next_change(const std::vector<TimedValue>& steps, double t) {
+  double next = std::numeric_limits<double>::infinity();
+  for (const auto& s : steps) {
+    if (s.t > t) {
+      next = std::min(next, s.t);
+    }
+  }
+  return next;
+}
+
+class HybridRun {
+ public:
+  explicit HybridRun(const HybridSetup& s)
+      : s_(s), rigid_(s.plant, s.friction), loop_(s.loop), drive_(hal_) {
+    hal_.dac.max = (1 << (s.dac.bits - 1)) - 1;
+    hal_.dac.scale = static_cast<float>(s.dac.full_scale);
+    (void)drive_.load_parameters(s.parameters);
+    (void)drive_.enable();
+    for (const auto& sp : s.setpoints) {
+      (void)drive_.queue_setpoint(static_cast<float>(sp.t), static_cast<float>(sp.value));
+    }
+    B_ = plant_models::StateVector::Zero(3);
+    B_(RigidMotorPlant::kI) = rigid_.current_input_gain();
+    tmp_ = plant_models::StateVector::Zero(3);
+    law_.a = plant_models::StateRow::Zero(3);
+    law_.a(RigidMotorPlant::kI) = -static_cast<double>(s.parameters.k_i);  // s = w_1 - k_i i
+    rigid_.settle_friction(m_r_);
+    result_.quantum = 1.0 / s.plant.N_cap;
+    result_.current_limit = static_cast<double>(s.parameters.k_i * s.parameters.i_max);
+    result_.speed_control = firmware::is_speed_control(s.parameters.structure);
+    if (!s.setpoints.empty()) {
+      result_.step_time = s.setpoints.front().t;
+      result_.target = s.setpoints.front().value;
+      result_.step_size = s.setpoints.front().value;
+    }
+  }
+
+  SimulationResult run() {
+    const auto wall_start = std::chrono::steady_clock::now();
+    const double T_E = static_cast<double>(s_.parameters.T_E);
+    long sample = 0;
+    double next_sample = 0.0;
+    double next_report = 2.0;  // s of wall time
+    record();
+    while (t_ < s_.duration) {
+      const double t_next = std::min({next_sample, dac_time_, loop_.next_edge(t_),
+                                      next_change(s_.resistant_torque, t_), s_.duration});
+      advance_to(t_next);
+      t_ = t_next;
+      if (t_ >= s_.duration) {
+        break;
+      }
+      if (t_ == next_sample) {
+        sense_and_step();
+        ++sample;
+        next_sample = static_cast<double>(sample) * T_E;
+      }
+      if (t_ >= dac_time_) {
+        apply_dac();
+      }
+      on_time_event();
+      if (s_.progress) {
+        report_progress(wall_start, next_report);
+      }
+    }
+    result_.sim_seconds = t_;
+    result_.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return std::move(result_);
+  }
+
+ private:
+  AffineDynamics plant_dynamics() const {
+    AffineDynamics d = rigid_.dynamics(0.0, m_r_);
+    if (!hal_.power.on) {
+      d.A.row(RigidMotorPlant::kI).setZero();  // bridge inhibited: no current flows
+    }
+    return d;
+  }
+
+  // The dynamics and events of the present configuration (bridge, friction structure,
+  // comparator or sliding state, w_1, PWM level); rebuilt only when one of them changes.
+  void refresh() {
+    if (!dirty_) {
+      return;
+    }
+    plant_ = plant_dynamics();
+    powered_ = hal_.power.on;
+    closed_ = powered_ ? loop_.dynamics(plant_, B_, law_, t_) : plant_;
+    events_.clear();
+    if (powered_) {
+      loop_.events(plant_, B_, law_, kLoopEvents, events_);
+    }
+    rigid_.friction_events(m_r_, kFrictionEvents, events_);
+    dirty_ = false;
+  }
+
+  void advance_to(double t_end) {
+    while (t_ < t_end) {
+      refresh();
+      propagator_.start(closed_, rigid_.state(), t_end - t_);
+      const double h = std::min(t_end - t_, propagator_.horizon());
+      const auto hit = propagator_.first_event(events_, h);
+      if (!hit) {
+        propagator_.state_at(h, rigid_.state());
+        t_ = h == t_end - t_ ? t_end : t_ + h;
+        record();
+        continue;
+      }
+      propagator_.state_at(hit->t, rigid_.state());
+      t_ += hit->t;
+      if (hit->id >= kFrictionEvents) {
+        rigid_.on_friction_event(hit->id - kFrictionEvents, m_r_);
+        dirty_ = true;
+        refresh();
+        loop_.on_law_change(plant_, B_, law_, rigid_.state());
+      } else {
+        loop_.on_event(hit->id - kLoopEvents, plant_, B_, law_, rigid_.state());
+      }
+      dirty_ = true;
+      record();
+    }
+    if (!hal_.power.on) {
+      rigid_.state()(RigidMotorPlant::kI) = 0.0;
+    }
+  }
+
+  double current_u() const {
+    if (!loop_.sliding()) {
+      return loop_.u(plant_, B_, law_, rigid_.state(), t_);
+    }
+    return u_eq_now();
+  }
+
+  // u_eq = -a (A x + g0) / (a B) (1.15), without allocating.
+  double u_eq_now() const {
+    tmp_.noalias() = plant_.A.lazyProduct(rigid_.state());
+    return -(law_.a.dot(tmp_) + law_.a.dot(plant_.g)) / law_.a.dot(B_);
+  }
+
+  void sense_and_step() {
+    const plant_models::StateVector& x = rigid_.state();
+    const double counts = std::floor(x(RigidMotorPlant::kTheta) * s_.plant.N_cap);
+    hal_.motor.counts = static_cast<std::uint32_t>(static_cast<std::int64_t>(counts));
+    hal_.load.counts = hal_.motor.counts;
+    hal_.motor_speed.speed = static_cast<float>(x(RigidMotorPlant::kN));
+    hal_.load_speed.speed = hal_.motor_speed.speed;
+    drive_.step();
+    pending_w1_ = static_cast<double>(hal_.dac.value());
+    dac_time_ = t_ + s_.delay;
+    if (s_.delay == 0.0) {
+      apply_dac();
+    }
+  }
+
+  void apply_dac() {
+    dac_time_ = std::numeric_limits<double>::infinity();
+    law_.b = pending_w1_;
+    dirty_ = true;
+    refresh();
+    if (hal_.power.on) {
+      loop_.on_law_change(plant_, B_, law_, rigid_.state());
+    }
+    dirty_ = true;
+    record();
+  }
+
+  void on_time_event() {
+    const double m_r = value_at(s_.resistant_torque, t_, 0.0);
+    if (m_r != m_r_) {
+      m_r_ = m_r;
+      rigid_.settle_friction(m_r_);
+      dirty_ = true;
+      refresh();
+      loop_.on_law_change(plant_, B_, law_, rigid_.state());
+    }
+    dirty_ = true;  // a PWM edge, a new w_1 or bridge state after the firmware step
+    if (loop_.settings().kind == CurrentLoopKind::Pwm) {
+      record();
+    }
+  }
+
+  void record() {
+    refresh();
+    const plant_models::StateVector& x = rigid_.state();
+    const auto& tel = drive_.telemetry();
+    TraceRow r;
+    r.t = t_;
+    r.i = x(RigidMotorPlant::kI);
+    r.n = x(RigidMotorPlant::kN);
+    r.theta = x(RigidMotorPlant::kTheta);
+    r.s = law_.at(x);
+    r.u_eq = u_eq_now();
+    r.u = !powered_ ? 0.0 : loop_.sliding() ? r.u_eq : loop_.u(plant_, B_, law_, x, t_);
+    r.w1 = law_.b;
+    r.reference = static_cast<double>(tel.reference);
+    r.e_n = static_cast<double>(tel.control.speed.e);
+    r.w_n = static_cast<double>(tel.control.speed.w);
+    r.e_1 = static_cast<double>(tel.control.current.e);
+    r.x_R = static_cast<double>(tel.x_R);
+    r.speed_limited = tel.control.speed.active;
+    r.current_limited = tel.control.current.active;
+    r.sliding = loop_.sliding();
+    if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
+      result_.switching_times.push_back(t_);  // a bridge transition
+    }
+    last_u_ = r.u;
+    result_.trace.push_back(r);
+  }
+
+  void report_progress(std::chrono::steady_clock::time_point start, double& next_report) const {
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (wall >= next_report) {
+      std::fprintf(stderr, "slimo sil: %.0f %% (%.3g of %.3g s simulated)\n",
+                   100.0 * t_ / s_.duration, t_, s_.duration);
+      next_report = wall + 2.0;
+    }
+  }
+
+  const HybridSetup& s_;
+  RigidMotorPlant rigid_;
+  HysteresisCurrentLoop loop_;
+  hal::host::HostHal hal_;
+  firmware::DriveController<hal::host::HostHal> drive_;
+  plant_models::ExactPropagator propagator_;
+  std::vector<LinearEvent> events_;
+  AffineDynamics plant_;   // u = 0 dynamics of the present configuration
+  AffineDynamics closed_;  // with the bridge and the current loop
+  bool powered_ = false;
+  bool dirty_ = true;
+  mutable plant_models::StateVector tmp_;
+  plant_models::StateVector B_;
+  SwitchingLaw law_;
+  double t_ = 0.0;
+  double m_r_ = 0.0;
+  double pending_w1_ = 0.0;
+  double last_u_ = 0.0;
+  double dac_time_ = std::numeric_limits<double>::infinity();
+  SimulationResult result_;
+};
+
+}  // namespace
+
+SimulationResult run_hybrid(const HybridSetup& setup) {
+  return HybridRun(setup).run();
+}
+
+}  // namespace slimo::sil

@@ -1,0 +1,26 @@
+// The SIL in lockstep virtual time: the plant and the emulated analog current loop run on
+// the exact piecewise-affine trajectory; at every sampling instant k T_E the unmodified
+// firmware step (DriveController<HostHal>) reads the quantized encoder counts, and its DAC
+// code becomes the analog loop's w_1 after the computation delay (5.7.14.2).
+#pragma once
+
+#include "sil/simulation/simulation_types.hpp"
+
+namespace slimo::sil {
+
+struct HybridSetup {
+  plant_models::PlantParameters plant;
+  plant_models::Friction friction;
+  std::vector<TimedValue> resistant_torque;  // m_r steps (t, value); m_r = 0 before the first
+  std::vector<TimedValue> setpoints;         // theta_c (or n_c) steps
+  firmware::ParameterSet parameters;
+  CurrentLoopSettings loop;
+  DacSettings dac;
+  double delay = 0.0;  // sampling to DAC update [s]
+  double duration = 1.0;
+  bool progress = false;  // report progress on stderr for long runs
+};
+
+[[nodiscard]] SimulationResult run_hybrid(const HybridSetup& setup);
+
+}  // namespace slimo::sil

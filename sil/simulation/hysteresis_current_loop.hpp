@@ -1,0 +1,85 @@
+// The emulated analog board: the switching law s, the comparator with hysteresis and the
+// two-state bridge (thesis 1.6.2, 5.2.2 eq. 5.6), in three variants.
+//
+//   real   s >= +Delta_sh -> u = u_max; s <= -Delta_sh -> u = u_min; in between: unchanged.
+//   pwm    the thesis bench drive: the comparator selects +-96 % duty of an asynchronous
+//          19.6 kHz PWM (1.6.3); the bridge switches at the PWM edges.
+//   ideal  infinite switching frequency: on s = 0 the loop slides with u = u_eq as long as
+//          u_min <= u_eq <= u_max (1.15-1.17), and leaves sliding mode when u_eq reaches a
+//          bound or the reference jumps; out of sliding mode u = u_max for s > 0, u_min else.
+//
+// The switching law is an affine function of the state, s = a x + b: w_1 - k_i i for the
+// hybrid controller (w_1 from the DAC), the whole -k^T x + k_w w of the continuous one. The
+// plant is dx/dt = A x + g0 + B u.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "plant_models/exact_propagation.hpp"
+
+namespace slimo::sil {
+
+enum class CurrentLoopKind { Real, Pwm, Ideal };
+
+struct SwitchingLaw {
+  plant_models::StateRow a;
+  double b = 0.0;
+  [[nodiscard]] double at(const plant_models::StateVector& x) const { return a.dot(x) + b; }
+};
+
+struct CurrentLoopSettings {
+  CurrentLoopKind kind = CurrentLoopKind::Real;
+  double delta_sh = 0.1;
+  double u_max = 1.0;
+  double u_min = -1.0;
+  double pwm_frequency = 19.6e3;  // Hz (1.6.3)
+  double pwm_duty = 0.96;         // |duty| selected by the comparator
+  double pwm_phase = 0.37;        // carrier phase at t = 0 (asynchronous to T_E)
+};
+
+class HysteresisCurrentLoop {
+ public:
+  explicit HysteresisCurrentLoop(CurrentLoopSettings s) : s_(s) {}
+
+  // The dynamics the plant follows now, from its u = 0 dynamics and input vector B.
+  [[nodiscard]] plant_models::AffineDynamics dynamics(const plant_models::AffineDynamics& plant,
+                                                      const plant_models::StateVector& B,
+                                                      const SwitchingLaw& law, double t) const;
+  // The state events of the loop (ids from first_id).
+  void events(const plant_models::AffineDynamics& plant, const plant_models::StateVector& B,
+              const SwitchingLaw& law, int first_id,
+              std::vector<plant_models::LinearEvent>& out) const;
+  // Applies event `which` (0 .. events-1 of events()) at state x.
+  void on_event(int which, const plant_models::AffineDynamics& plant,
+                const plant_models::StateVector& B, const SwitchingLaw& law,
+                const plant_models::StateVector& x);
+  // The switching law changed discontinuously (a new w_1, a limiter change): re-decide.
+  void on_law_change(const plant_models::AffineDynamics& plant, const plant_models::StateVector& B,
+                     const SwitchingLaw& law, const plant_models::StateVector& x);
+
+  // PWM edges: the next time > t the bridge changes by itself (infinity for real/ideal).
+  [[nodiscard]] double next_edge(double t) const;
+
+  // The bridge voltage (the equivalent one while sliding).
+  [[nodiscard]] double u(const plant_models::AffineDynamics& plant,
+                         const plant_models::StateVector& B, const SwitchingLaw& law,
+                         const plant_models::StateVector& x, double t) const;
+  [[nodiscard]] double u_eq(const plant_models::AffineDynamics& plant,
+                            const plant_models::StateVector& B, const SwitchingLaw& law,
+                            const plant_models::StateVector& x) const;
+  [[nodiscard]] bool sliding() const { return sliding_; }
+  [[nodiscard]] int comparator() const { return comparator_; }
+  [[nodiscard]] const CurrentLoopSettings& settings() const { return s_; }
+
+ private:
+  [[nodiscard]] double level(double t) const;  // bridge level of the real/pwm variants
+  void decide_ideal(const plant_models::AffineDynamics& plant, const plant_models::StateVector& B,
+                    const SwitchingLaw& law, const plant_models::StateVector& x);
+  CurrentLoopSettings s_;
+  int comparator_ = +1;  // +1: u_max (or +duty), -1: u_min (or -duty)
+  bool sliding_ = false;
+};
+
+}  // namespace slimo::sil

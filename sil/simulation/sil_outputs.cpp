@@ -1,0 +1,109 @@
+#include "sil/simulation/sil_outputs.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace slimo::sil {
+
+namespace {
+
+void write_rows(std::ostream& out, const SimulationResult& r, bool header) {
+  if (header) {
+    out << "t,i,n,theta,s,u,u_eq,w1,reference,e_n,w_n,e_1,x_R,speed_limited,current_limited,"
+           "sliding\n";
+  }
+  for (const auto& row : r.trace) {
+    out << fmt::format(
+        "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+        "{:.9g},{:.9g},{:.9g},{:d},{:d},{:d}\n",
+        row.t, row.i, row.n, row.theta, row.s, row.u, row.u_eq, row.w1, row.reference, row.e_n,
+        row.w_n, row.e_1, row.x_R, static_cast<int>(row.speed_limited),
+        static_cast<int>(row.current_limited), static_cast<int>(row.sliding));
+  }
+}
+
+std::string quote(const std::filesystem::path& p) {
+  std::string s = p.string();
+  std::string out = "'";
+  for (const char c : s) {
+    out += c == '\'' ? std::string("''") : std::string(1, c);
+  }
+  return out + "'";
+}
+
+}  // namespace
+
+void write_trace_csv(const std::filesystem::path& path, const SimulationResult& r) {
+  std::ofstream out(path);
+  write_rows(out, r, true);
+  if (!out) {
+    throw std::runtime_error(fmt::format("{}: cannot write the trace", path.string()));
+  }
+}
+
+void write_plot(const std::filesystem::path& path, const SimulationResult& r,
+                const std::string& title) {
+  std::filesystem::path data = path;
+  data.replace_extension(".plot.csv");
+  write_trace_csv(data, r);
+  const std::string ext = path.extension().string();
+  std::vector<std::pair<std::string, std::filesystem::path>> outputs;
+  if (ext == ".png" || ext == ".svg") {
+    outputs.emplace_back(ext.substr(1), path);
+  } else {
+    outputs.emplace_back("png", std::filesystem::path(path).concat(".png"));
+    outputs.emplace_back("svg", std::filesystem::path(path).concat(".svg"));
+  }
+  const double zoom_end = r.step_time + 3e-3;
+  for (const auto& [format, file] : outputs) {
+    std::filesystem::path script = file;
+    script.replace_extension(".gp");
+    std::ofstream gp(script);
+    gp << (format == "png" ? "set terminal pngcairo size 1000,1200 font ',9'\n"
+                           : "set terminal svg size 1000,1200 font 'sans,9'\n");
+    gp << "set output " << quote(file) << "\n"
+       << "set datafile separator ','\nset key top right\nset grid\n"
+       << "set multiplot layout 5,1 title " << quote(title) << "\n"
+       << "set ylabel 'theta'\nplot " << quote(data)
+       << " using 1:4 with lines title 'theta', '' using 1:9 with lines dt 2 title 'theta_c'\n"
+       << "set ylabel 'n'\nplot " << quote(data) << " using 1:3 with lines title 'n'\n"
+       << "set ylabel 'i, w_1'\nplot " << quote(data)
+       << " using 1:2 with lines title 'i', '' using 1:8 with steps title 'w_1'\n"
+       << "set ylabel 's'\nplot " << quote(data) << " using 1:5 with lines title 's'\n"
+       << "set xlabel 't [s]'\nset ylabel 'zoom: i, s'\nset xrange [" << r.step_time << ":"
+       << zoom_end << "]\nplot " << quote(data)
+       << " using 1:2 with lines title 'i', '' using 1:5 with lines title 's', '' using 1:6 with "
+          "steps title 'u'\n"
+       << "unset multiplot\n";
+    gp.close();
+    const std::string command = "gnuplot " + quote(script) + " 2>&1";
+    if (std::system(command.c_str()) != 0) {
+      throw std::runtime_error(fmt::format("gnuplot failed on {}", script.string()));
+    }
+  }
+}
+
+std::string metrics_text(const Metrics& m, const nlohmann::json& info) {
+  return fmt::format(
+      "slimo sil: {} {}, step {}, T_E = {} ms\n"
+      "  rise time          {:.4g} ms\n"
+      "  overshoot          {:.4g} %\n"
+      "  settling (2 %)     {:.4g} ms\n"
+      "  in position        {:.4g} ms\n"
+      "  t_hg               {:.4g} ms\n"
+      "  max switching      {:.0f} Hz\n"
+      "  current-limit reversals {}\n"
+      "  peak current {:.4g}, peak speed {:.4g}, final error {:.3g}\n"
+      "  {:.3g} s simulated in {:.3g} s ({:.0f} x real time)\n",
+      info["mode"].get<std::string>(), info["structure"].get<std::string>(),
+      info["step"].get<double>(), info["te"].get<double>() * 1e3, m.rise_time_s * 1e3,
+      m.overshoot_pct, m.settling_time_s * 1e3, m.in_position_time_s * 1e3, m.t_hg_s * 1e3,
+      m.max_switching_hz, m.current_limit_reversals, m.peak_current, m.peak_speed, m.final_error,
+      m.sim_seconds, m.wall_seconds, m.wall_seconds > 0 ? m.sim_seconds / m.wall_seconds : 0.0);
+}
+
+}  // namespace slimo::sil

@@ -1,0 +1,40 @@
+#include "sil/simulation/simulation_types.hpp"
+
+namespace slimo::sil {
+
+const char* mode_name(SimulationMode m) {
+  switch (m) {
+    case SimulationMode::HybridReal:
+      return "hybrid-real";
+    case SimulationMode::HybridIdeal:
+      return "hybrid-ideal";
+    case SimulationMode::HybridPwm:
+      return "hybrid-pwm";
+    case SimulationMode::ContinuousReal:
+      return "continuous-real";
+    case SimulationMode::ContinuousIdeal:
+      return "continuous-ideal";
+  }
+  return "";
+}
+
+bool is_hybrid(SimulationMode m) {
+  return m == SimulationMode::HybridReal || m == SimulationMode::HybridIdeal ||
+         m == SimulationMode::HybridPwm;
+}
+
+CurrentLoopKind loop_kind(SimulationMode m) {
+  switch (m) {
+    case SimulationMode::HybridIdeal:
+    case SimulationMode::ContinuousIdeal:
+      return CurrentLoopKind::Ideal;
+    case SimulationMode::HybridPwm:
+      return CurrentLoopKind::Pwm;
+    case SimulationMode::HybridReal:
+    case SimulationMode::ContinuousReal:
+      return CurrentLoopKind::Real;
+  }
+  return CurrentLoopKind::Real;
+}
+
+}  // namespace slimo::sil

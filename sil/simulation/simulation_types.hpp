@@ -1,0 +1,54 @@
+// What a SIL run takes and gives: the setup, the recorded trace and the metrics.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "firmware/parameter_set.hpp"
+#include "plant_models/plant_parameters.hpp"
+#include "plant_models/rigid_motor_plant.hpp"
+#include "sil/simulation/hysteresis_current_loop.hpp"
+
+namespace slimo::sil {
+
+// The simulation modes of SliMoDeSi (7.2.8).
+enum class SimulationMode { HybridReal, HybridIdeal, HybridPwm, ContinuousReal, ContinuousIdeal };
+[[nodiscard]] const char* mode_name(SimulationMode m);
+[[nodiscard]] bool is_hybrid(SimulationMode m);
+[[nodiscard]] CurrentLoopKind loop_kind(SimulationMode m);
+
+struct TimedValue {
+  double t = 0.0;
+  double value = 0.0;
+};
+
+struct DacSettings {
+  int bits = 12;             // signed: codes -(2^(bits-1)-1) .. 2^(bits-1)-1
+  double full_scale = 1.25;  // w_1 at the largest code
+};
+
+// One recorded instant.
+struct TraceRow {
+  double t = 0.0;
+  double i = 0.0, n = 0.0, theta = 0.0;
+  double s = 0.0, u = 0.0, u_eq = 0.0;
+  double w1 = 0.0;  // the current reference the analog loop receives
+  double reference = 0.0;
+  double e_n = 0.0, w_n = 0.0, e_1 = 0.0, x_R = 0.0;  // limiter chain and integrator
+  bool speed_limited = false, current_limited = false, sliding = false;
+};
+
+struct SimulationResult {
+  std::vector<TraceRow> trace;
+  std::vector<double> switching_times;  // bridge transitions
+  double step_time = 0.0;               // time of the set-point step
+  double step_size = 0.0;
+  double target = 0.0;
+  double sim_seconds = 0.0;
+  double wall_seconds = 0.0;
+  double quantum = 0.0;        // one encoder count (per-unit position)
+  double current_limit = 0.0;  // k_i i_max
+  bool speed_control = false;
+};
+
+}  // namespace slimo::sil
