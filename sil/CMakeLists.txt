@@ -30,10 +30,11 @@ add_library(slimo_simulation
   simulation/simulation_types.cpp
   simulation/hysteresis_current_loop.cpp
   simulation/hybrid_simulation.cpp
+  simulation/continuous_simulation.cpp
   simulation/metrics.cpp
   simulation/sil_outputs.cpp)
 target_include_directories(slimo_simulation PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_simulation PUBLIC slimo_plant_models slimo_firmware Eigen3::Eigen
+target_link_libraries(slimo_simulation PUBLIC slimo_design slimo_plant_models slimo_firmware Eigen3::Eigen
                                               nlohmann_json::nlohmann_json fmt::fmt
                                        PRIVATE slimo_warnings)
 

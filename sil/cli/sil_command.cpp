@@ -14,6 +14,7 @@
 #include "sil/design/design_error.hpp"
 #include "sil/parameters/firmware_parameters.hpp"
 #include "sil/parameters/parameter_file.hpp"
+#include "sil/simulation/continuous_simulation.hpp"
 #include "sil/simulation/hybrid_simulation.hpp"
 #include "sil/simulation/metrics.hpp"
 #include "sil/simulation/sil_outputs.hpp"
@@ -105,41 +106,82 @@ double default_duration(const parameters::ParameterSet& p, double step) {
   return 0.5 + std::abs(step) * p.plant.T_theta / n;
 }
 
+// The continuous regulator (chapter 1): designed with the continuous method, run by
+// run_continuous with its continuous coefficients.
+sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMode mode,
+                                          double step, std::optional<double>& duration_out,
+                                          parameters::ParameterSet& set_out) {
+  DesignOptions d = o.design;
+  if (d.method == "sampled") {
+    d.method = "continuous";  // the continuous modes run the chapter-1 coefficients
+  }
+  const design::DesignRequest request = d.request();
+  const design::Limits limits = d.limits(request);
+  design::DesignResult result = design::design_controller(request);
+  const design::DesignAnalysis a = design::analyse(result, limits, std::nullopt);
+  if (!o.gains.empty()) {
+    apply_gains(o.gains, *result.continuous_gains);
+  }
+  set_out = parameters::from_design(result, a, limits);
+  sil::ContinuousSetup setup = sil::continuous_setup(result, a.segments, a.k_mn, limits.i_max);
+  setup.step = step;
+  if (o.torque != 0.0) {
+    setup.resistant_torque = {{0.0, o.torque}};
+  }
+  setup.loop.kind = sil::loop_kind(mode);
+  setup.loop.delta_sh = request.plant.delta_sh;
+  setup.loop.u_max = request.plant.u_max;
+  setup.loop.u_min = request.plant.u_min();
+  setup.duration = duration_out.value_or(default_duration(set_out, step));
+  setup.progress = true;
+  duration_out = setup.duration;
+  return sil::run_continuous(setup);
+}
+
+sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode mode, double step,
+                                      parameters::ParameterSet& set) {
+  set = parameter_set(o);
+  if (!o.gains.empty()) {
+    apply_gains(o.gains, set.gains);
+  }
+  set.measurement.speed_source = parse_speed(o.speed);
+  sil::HybridSetup setup;
+  setup.plant = set.plant;
+  setup.parameters =
+      parameters::to_valid_firmware(set, o.params.empty() ? "the design" : o.params);
+  setup.setpoints = {{0.0, step}};
+  if (o.torque != 0.0) {
+    setup.resistant_torque = {{0.0, o.torque}};
+  }
+  setup.loop.kind = sil::loop_kind(mode);
+  setup.loop.delta_sh = set.plant.delta_sh;
+  setup.loop.u_max = set.plant.u_max;
+  setup.loop.u_min = set.plant.u_min();
+  setup.delay = o.delay;
+  setup.duration = o.duration.value_or(default_duration(set, step));
+  setup.progress = true;
+  if (!(o.delay >= 0.0) || o.delay >= set.T_E) {
+    throw std::runtime_error(fmt::format("--delay {} must be in [0, T_E)", o.delay));
+  }
+  return sil::run_hybrid(setup);
+}
+
 int run(const SilOptions& o) {
   try {
-    parameters::ParameterSet set = parameter_set(o);
-    if (!o.gains.empty()) {
-      apply_gains(o.gains, set.gains);
-    }
-    set.measurement.speed_source = parse_speed(o.speed);
     const sil::SimulationMode mode = parse_mode(o.mode);
-    const double step =
-        o.design.step.value_or(design::info(set.structure).speed_control ? 0.02 : 25.0);
+    if (o.duration && !(*o.duration > 0.0)) {
+      throw std::runtime_error("--duration must be > 0");
+    }
+    std::optional<double> duration = o.duration;
+    parameters::ParameterSet set;
+    const bool speed = o.design.structure == "speed";
+    const double step = o.design.step.value_or(speed ? 0.02 : 25.0);
     if (!std::isfinite(step)) {
       throw std::runtime_error("--step must be a finite number");
     }
-    sil::HybridSetup setup;
-    setup.plant = set.plant;
-    setup.parameters =
-        parameters::to_valid_firmware(set, o.params.empty() ? "the design" : o.params);
-    setup.setpoints = {{0.0, step}};
-    if (o.torque != 0.0) {
-      setup.resistant_torque = {{0.0, o.torque}};
-    }
-    setup.loop.kind = sil::loop_kind(mode);
-    setup.loop.delta_sh = set.plant.delta_sh;
-    setup.loop.u_max = set.plant.u_max;
-    setup.loop.u_min = set.plant.u_min();
-    setup.delay = o.delay;
-    setup.duration = o.duration.value_or(default_duration(set, step));
-    setup.progress = true;
-    if (!(setup.duration > 0.0) || !(o.delay >= 0.0) || o.delay >= set.T_E) {
-      throw std::runtime_error("--duration must be > 0 and --delay in [0, T_E)");
-    }
-    if (!sil::is_hybrid(mode)) {
-      throw std::runtime_error(fmt::format("--mode {}: not in this build", o.mode));
-    }
-    const sil::SimulationResult result = sil::run_hybrid(setup);
+    const sil::SimulationResult result = sil::is_hybrid(mode)
+                                             ? run_hybrid_mode(o, mode, step, set)
+                                             : run_continuous_mode(o, mode, step, duration, set);
     const sil::Metrics m = sil::compute_metrics(result);
     if (!o.trace.empty()) {
       sil::write_trace_csv(o.trace, result);

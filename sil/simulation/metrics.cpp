@@ -7,6 +7,8 @@ namespace slimo::sil {
 
 namespace {
 
+constexpr double kSignificantOvershootPct = 1.0;
+
 double output(const SimulationResult& r, const TraceRow& row) {
   return r.speed_control ? row.n : row.theta;
 }
@@ -43,7 +45,11 @@ Metrics compute_metrics(const SimulationResult& r) {
   }
   const bool overshoot = magnitude > 0.0 && peak > magnitude;
   m.overshoot_pct = overshoot ? (peak - magnitude) / magnitude * 100.0 : 0.0;
-  const double rise_level = overshoot ? magnitude : 0.9 * magnitude;
+  // The rise time counts to the first crossing when the response overshoots (5.5.7), to
+  // 90 % when it does not (5.4.8); a ripple-sized excess (< 1 % of the step, the switching
+  // ripple of the real modes) is not an overshoot for this choice.
+  const bool overshoots = m.overshoot_pct > kSignificantOvershootPct;
+  const double rise_level = overshoots ? magnitude : 0.9 * magnitude;
   for (std::size_t k = 1; k < tr.size(); ++k) {
     const double y0 = sign * output(r, tr[k - 1]), y1 = sign * output(r, tr[k]);
     if (tr[k].t >= r.step_time && y0 < rise_level && y1 >= rise_level) {
