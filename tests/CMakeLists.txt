@@ -34,6 +34,7 @@ slimo_test(firmware_test
   firmware/drive_controller_test.cpp
   firmware/parameter_validation_test.cpp
   firmware/speed_observer_test.cpp)
+slimo_test(simulation_test simulation/exact_propagation_test.cpp)
 slimo_test(firmware_no_heap_test firmware/no_heap_test.cpp)
 target_compile_options(firmware_no_heap_test PRIVATE -fno-builtin)  # malloc stays a call
 target_link_options(firmware_no_heap_test PRIVATE
