@@ -179,17 +179,31 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
       }
       return (before < 0.0 && after >= 0.0) || (before > 0.0 && after <= 0.0);
     };
+    const double v_start = p[0];
+    const double v_end = event_value(p, best_t);
+    // Monotonic on [0, best_t] when |p'(0)| exceeds the bound of the rest of p': then the
+    // end points decide, with a single crossing to locate.
+    double rest = 0.0;
+    power = 1.0;
+    for (int k = 2; k <= terms_; ++k) {
+      power *= best_t;
+      rest += k * std::abs(p[static_cast<std::size_t>(k)]) * power;  // k |p_k| h^(k-1)
+    }
+    if (std::abs(p[1]) > rest) {
+      if (crosses(v_start, v_end)) {
+        best_t = locate(p, 0.0, v_start, best_t, v_end, kTolerance);
+        best = EventHit{best_t, e.id};
+      }
+      continue;
+    }
     double t0 = 0.0;
-    double v0 = event_value(p, 0.0);
+    double v0 = v_start;
     for (int s = 1; s <= kSamples; ++s) {
       const double t1 = best_t * s / kSamples;
-      const double v1 = event_value(p, t1);
+      const double v1 = s == kSamples ? v_end : event_value(p, t1);
       if (crosses(v0, v1)) {
-        const double t_hit = locate(p, t0, v0, t1, v1, kTolerance);
-        if (!best || t_hit < best_t) {
-          best_t = t_hit;
-          best = EventHit{t_hit, e.id};
-        }
+        best_t = locate(p, t0, v0, t1, v1, kTolerance);
+        best = EventHit{best_t, e.id};
         break;
       }
       t0 = t1;

@@ -20,7 +20,8 @@ add_library(slimo_parameters
   parameters/toml_reader.cpp
   parameters/parameter_file.cpp
   parameters/plant_file.cpp
-  parameters/firmware_parameters.cpp)
+  parameters/firmware_parameters.cpp
+  parameters/scenario_file.cpp)
 target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_parameters PUBLIC slimo_design slimo_firmware tomlplusplus::tomlplusplus
                                        PRIVATE fmt::fmt slimo_warnings)

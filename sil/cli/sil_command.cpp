@@ -14,6 +14,7 @@
 #include "sil/design/design_error.hpp"
 #include "sil/parameters/firmware_parameters.hpp"
 #include "sil/parameters/parameter_file.hpp"
+#include "sil/parameters/scenario_file.hpp"
 #include "sil/simulation/continuous_simulation.hpp"
 #include "sil/simulation/hybrid_simulation.hpp"
 #include "sil/simulation/metrics.hpp"
@@ -24,7 +25,12 @@ namespace slimo::cli {
 namespace {
 
 struct SilOptions {
+  std::string scenario;
   DesignOptions design;
+  std::vector<sil::TimedValue> setpoints;  // from a scenario; else one --step at t = 0
+  std::vector<sil::TimedValue> torque_steps;
+  plant_models::Friction friction;
+  sil::DacSettings dac;
   std::string params;
   std::string gains;  // K=V,...
   std::string mode = "hybrid-real";
@@ -106,6 +112,18 @@ double default_duration(const parameters::ParameterSet& p, double step) {
   return 0.5 + std::abs(step) * p.plant.T_theta / n;
 }
 
+std::vector<sil::TimedValue> setpoints_of(const SilOptions& o, double step) {
+  return o.setpoints.empty() ? std::vector<sil::TimedValue>{{0.0, step}} : o.setpoints;
+}
+
+std::vector<sil::TimedValue> torque_of(const SilOptions& o) {
+  std::vector<sil::TimedValue> steps = o.torque_steps;
+  if (o.torque != 0.0) {
+    steps.insert(steps.begin(), {0.0, o.torque});
+  }
+  return steps;
+}
+
 // The continuous regulator (chapter 1): designed with the continuous method, run by
 // run_continuous with its continuous coefficients.
 sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMode mode,
@@ -124,10 +142,9 @@ sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMo
   }
   set_out = parameters::from_design(result, a, limits);
   sil::ContinuousSetup setup = sil::continuous_setup(result, a.segments, a.k_mn, limits.i_max);
-  setup.step = step;
-  if (o.torque != 0.0) {
-    setup.resistant_torque = {{0.0, o.torque}};
-  }
+  setup.setpoints = setpoints_of(o, step);
+  setup.resistant_torque = torque_of(o);
+  setup.friction = o.friction;
   setup.loop.kind = sil::loop_kind(mode);
   setup.loop.delta_sh = request.plant.delta_sh;
   setup.loop.u_max = request.plant.u_max;
@@ -149,10 +166,10 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   setup.plant = set.plant;
   setup.parameters =
       parameters::to_valid_firmware(set, o.params.empty() ? "the design" : o.params);
-  setup.setpoints = {{0.0, step}};
-  if (o.torque != 0.0) {
-    setup.resistant_torque = {{0.0, o.torque}};
-  }
+  setup.setpoints = setpoints_of(o, step);
+  setup.resistant_torque = torque_of(o);
+  setup.friction = o.friction;
+  setup.dac = o.dac;
   setup.loop.kind = sil::loop_kind(mode);
   setup.loop.delta_sh = set.plant.delta_sh;
   setup.loop.u_max = set.plant.u_max;
@@ -175,7 +192,8 @@ int run(const SilOptions& o) {
     std::optional<double> duration = o.duration;
     parameters::ParameterSet set;
     const bool speed = o.design.structure == "speed";
-    const double step = o.design.step.value_or(speed ? 0.02 : 25.0);
+    const double step = !o.setpoints.empty() ? o.setpoints.front().value
+                                             : o.design.step.value_or(speed ? 0.02 : 25.0);
     if (!std::isfinite(step)) {
       throw std::runtime_error("--step must be a finite number");
     }
@@ -208,6 +226,128 @@ int run(const SilOptions& o) {
   }
 }
 
+std::string gains_list(const std::vector<std::pair<std::string, double>>& gains) {
+  std::string out;
+  for (const auto& [name, value] : gains) {
+    out += fmt::format("{}{}={}", out.empty() ? "" : ",", name, value);
+  }
+  return out;
+}
+
+// The scenario's values, then every flag given on the command line over them.
+SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
+  const parameters::Scenario sc = parameters::read_scenario(cli.scenario);
+  SilOptions o;
+  o.scenario = cli.scenario;
+  DesignOptions& d = o.design;
+  d.plant.plant = sc.plant.value_or(d.plant.plant);
+  for (const auto& [name, value] : sc.plant_set) {
+    d.plant.overrides.push_back(fmt::format("{}={}", name, value));
+  }
+  d.structure = sc.structure.value_or(d.structure);
+  d.te = sc.te.value_or(d.te);
+  d.poles = sc.poles.value_or(d.poles);
+  d.kw = sc.kw.value_or(d.kw);
+  d.method = sc.method.value_or(d.method);
+  d.speed_model = sc.speed_model.value_or(d.speed_model);
+  d.design_model = sc.design_model.value_or(d.design_model);
+  d.i_max = sc.i_max.value_or(d.i_max);
+  d.n_max = sc.n_max.value_or(d.n_max);
+  d.m_r_max = sc.m_r_max.value_or(d.m_r_max);
+  d.speed_limit = sc.speed_limit.value_or(d.speed_limit);
+  o.gains = gains_list(sc.gains);
+  o.mode = sc.mode.value_or(o.mode);
+  o.duration = sc.duration ? sc.duration : o.duration;
+  o.speed = sc.speed.value_or(o.speed);
+  o.delay = sc.delay.value_or(o.delay);
+  o.dac.bits = sc.dac_bits.value_or(o.dac.bits);
+  o.dac.full_scale = sc.dac_full_scale.value_or(o.dac.full_scale);
+  for (const auto& p : sc.setpoints) {
+    o.setpoints.push_back({p.t, p.value});
+  }
+  for (const auto& m : sc.torque) {
+    o.torque_steps.push_back({m.t, m.value});
+  }
+  o.friction = {sc.viscous, sc.coulomb, sc.stiction};
+  o.trace = sc.trace.value_or("");
+  o.plot = sc.plot.value_or("");
+  o.json = sc.json;
+  const auto given = [&cmd](const char* flag) { return cmd.count(flag) > 0; };
+  if (given("--plant")) {
+    d.plant.plant = cli.design.plant.plant;
+  }
+  if (given("--set")) {
+    d.plant.overrides.insert(d.plant.overrides.end(), cli.design.plant.overrides.begin(), cli.design.plant.overrides.end());
+  }
+  if (given("--structure")) {
+    d.structure = cli.design.structure;
+  }
+  if (given("--te")) {
+    d.te = cli.design.te;
+  }
+  if (given("--poles")) {
+    d.poles = cli.design.poles;
+  }
+  if (given("--kw")) {
+    d.kw = cli.design.kw;
+  }
+  if (given("--method")) {
+    d.method = cli.design.method;
+  }
+  if (given("--speed-model")) {
+    d.speed_model = cli.design.speed_model;
+  }
+  if (given("--design-model")) {
+    d.design_model = cli.design.design_model;
+  }
+  if (given("--i-max")) {
+    d.i_max = cli.design.i_max;
+  }
+  if (given("--n-max")) {
+    d.n_max = cli.design.n_max;
+  }
+  if (given("--mr-max")) {
+    d.m_r_max = cli.design.m_r_max;
+  }
+  if (given("--speed-limit")) {
+    d.speed_limit = cli.design.speed_limit;
+  }
+  if (given("--step")) {
+    o.setpoints = {{0.0, *cli.design.step}};
+  }
+  if (given("--params")) {
+    o.params = cli.params;
+  }
+  if (given("--gains")) {
+    o.gains = o.gains.empty() ? cli.gains : o.gains + "," + cli.gains;
+  }
+  if (given("--mode")) {
+    o.mode = cli.mode;
+  }
+  if (given("--duration")) {
+    o.duration = cli.duration;
+  }
+  if (given("--speed")) {
+    o.speed = cli.speed;
+  }
+  if (given("--torque")) {
+    o.torque = cli.torque;
+  }
+  if (given("--delay")) {
+    o.delay = cli.delay;
+  }
+  if (given("--trace")) {
+    o.trace = cli.trace;
+  }
+  if (given("--plot")) {
+    o.plot = cli.plot;
+  }
+  if (given("--json")) {
+    o.json = true;
+  }
+  return o;
+}
+
 }  // namespace
 
 void add_sil_command(CLI::App& app, int& exit_code) {
@@ -216,6 +356,8 @@ void add_sil_command(CLI::App& app, int& exit_code) {
       "sil",
       "run the firmware against the plant and the emulated analog current loop; with "
       "no flags, the bench of thesis fig. 5.34");
+  cmd->add_option("--scenario", options->scenario,
+                  "a scenario TOML file (scenarios/); flags given here override it");
   options->design.add_to(*cmd, "set point of the step (theta_c, or n_c for speed); default 25");
   cmd->add_option("--params", options->params,
                   "run this parameter set (TOML) instead of designing");
@@ -232,7 +374,18 @@ void add_sil_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--trace", options->trace, "write the trace (CSV)");
   cmd->add_option("--plot", options->plot, "render the plot with gnuplot (FILE.png, FILE.svg)");
   cmd->add_flag("--json", options->json, "print the metrics as one JSON object");
-  cmd->callback([options, &exit_code] { exit_code = run(*options); });
+  cmd->callback([options, cmd, &exit_code] {
+    if (options->scenario.empty()) {
+      exit_code = run(*options);
+      return;
+    }
+    try {
+      exit_code = run(with_scenario(*options, *cmd));
+    } catch (const std::exception& e) {
+      std::cerr << "slimo sil: error: " << e.what() << "\n";
+      exit_code = 2;
+    }
+  });
 }
 
 }  // namespace slimo::cli

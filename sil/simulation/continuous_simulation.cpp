@@ -36,6 +36,14 @@ struct Chain {
   double e = 0.0, e_n = 0.0, lim_n = 0.0, w_n = 0.0, e_1 = 0.0, w_1 = 0.0, xdot_R = 0.0;
 };
 
+double value_at(const std::vector<TimedValue>& steps, double t) {
+  double v = 0.0;
+  for (const auto& s : steps) {
+    v = s.t <= t ? s.value : v;
+  }
+  return v;
+}
+
 class ContinuousRun {
  public:
   explicit ContinuousRun(const ContinuousSetup& s) : s_(s), rigid_(s.plant, s.friction), loop_(s.loop) {
@@ -47,8 +55,11 @@ class ContinuousRun {
     result_.quantum = 1.0 / s.plant.N_cap;
     result_.current_limit = s.k_i * s.i_max;
     result_.speed_control = s.speed_control;
-    result_.step_time = 0.0;
-    result_.step_size = result_.target = s.step;
+    if (!s.setpoints.empty()) {
+      result_.step_time = s.setpoints.front().t;
+      result_.step_size = result_.target = s.setpoints.front().value;
+    }
+    reference_ = value_at(s.setpoints, 0.0);
     config_ = decide(x_);
     rebuild();
     loop_.on_law_change(plant_, B_, law_, x_);
@@ -59,23 +70,21 @@ class ContinuousRun {
     double next_report = 2.0;
     record();
     while (t_ < s_.duration) {
-      double next_torque = std::numeric_limits<double>::infinity();
-      for (const auto& m : s_.resistant_torque) {
-        if (m.t > t_) {
-          next_torque = std::min(next_torque, m.t);
-        }
-      }
-      const double t_end = std::min({s_.duration, next_torque, loop_.next_edge(t_)});
+      const double t_end = std::min({s_.duration, next_time(s_.resistant_torque), next_time(s_.setpoints),
+                                     loop_.next_edge(t_)});
       advance_to(t_end);
       t_ = t_end;
       double m_r = 0.0;
       for (const auto& m : s_.resistant_torque) {
         m_r = m.t <= t_ ? m.value : m_r;
       }
-      if (m_r != m_r_) {
+      const double reference = value_at(s_.setpoints, t_);
+      if (m_r != m_r_ || reference != reference_) {
         m_r_ = m_r;
+        reference_ = reference;
         sync_plant();
         rigid_.settle_friction(m_r_);
+        config_ = decide(x_);
         rebuild();
         loop_.on_law_change(plant_, B_, law_, x_);
       }
@@ -99,7 +108,7 @@ class ContinuousRun {
   // The limiter chain at x, with the decisions taken from x or frozen to `fixed`.
   Chain chain(const StateVector& x, const Configuration* fixed, Configuration& decided) const {
     Chain c;
-    const double w = s_.step;
+    const double w = reference_;
     if (s_.speed_control) {
       c.e = w - x(kN);
       c.e_1 = s_.k_w * w - s_.k_n * x(kN);  // (5.23)
@@ -133,6 +142,16 @@ class ContinuousRun {
   }
 
   double k_ci() const { return s_.k_ci; }
+
+  double next_time(const std::vector<TimedValue>& steps) const {
+    double next = std::numeric_limits<double>::infinity();
+    for (const auto& m : steps) {
+      if (m.t > t_) {
+        next = std::min(next, m.t);
+      }
+    }
+    return next;
+  }
 
   Configuration decide(const StateVector& x) const {
     Configuration d;
@@ -307,7 +326,7 @@ class ContinuousRun {
     r.u_eq = loop_.u_eq(plant_, B_, law_, x_);
     r.u = loop_.sliding() ? r.u_eq : loop_.u(plant_, B_, law_, x_, t_);
     r.w1 = c.w_1;
-    r.reference = s_.step;
+    r.reference = reference_;
     r.e_n = c.e_n;
     r.w_n = c.w_n;
     r.e_1 = c.e_1;
@@ -335,6 +354,7 @@ class ContinuousRun {
   std::vector<LinearEvent> chain_events_, events_;
   double t_ = 0.0;
   double m_r_ = 0.0;
+  double reference_ = 0.0;
   double last_u_ = 0.0;
   SimulationResult result_;
 };

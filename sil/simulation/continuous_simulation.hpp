@@ -21,7 +21,7 @@ struct ContinuousSetup {
   plant_models::PlantParameters plant;
   plant_models::Friction friction;
   std::vector<TimedValue> resistant_torque;
-  double step = 0.0;  // theta_c (or n_c for speed control) from t = 0
+  std::vector<TimedValue> setpoints;  // theta_c (or n_c for speed control) steps
   bool speed_control = false;
   bool integrator = true;
   // Continuous coefficients (k_i, k_n, k_theta, kR_over_Ti, k_w).

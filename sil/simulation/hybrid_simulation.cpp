@@ -60,6 +60,8 @@ class HybridRun {
     result_.quantum = 1.0 / s.plant.N_cap;
     result_.current_limit = static_cast<double>(s.parameters.k_i * s.parameters.i_max);
     result_.speed_control = firmware::is_speed_control(s.parameters.structure);
+    // About one row per event: ~2 switchings per 0.3 ms plus the propagation intervals.
+    result_.trace.reserve(static_cast<std::size_t>(s.duration * 12000.0) + 16);
     if (!s.setpoints.empty()) {
       result_.step_time = s.setpoints.front().t;
       result_.target = s.setpoints.front().value;

@@ -57,21 +57,22 @@ Metrics compute_metrics(const SimulationResult& r) {
       break;
     }
   }
-  // Settling (+-2 %) and in-position (one count, positions only) times: last exits.
+  // Settling (+-2 % of the step) and in-position (one count, positions only) times: the
+  // last exits from the band around the reference in force, and the final error to it.
   const double band = 0.02 * magnitude;
   double last_out = r.step_time, last_far = r.step_time;
   for (const auto& row : tr) {
-    const double error = std::abs(step - output(r, row));
+    const double error = std::abs(row.reference - output(r, row));
     if (error > band) {
       last_out = row.t;
     }
-    if (!r.speed_control && std::abs(step - row.theta) > r.quantum) {
+    if (!r.speed_control && std::abs(row.reference - row.theta) > r.quantum) {
       last_far = row.t;
     }
   }
   m.settling_time_s = last_out - r.step_time;
   m.in_position_time_s = last_far - r.step_time;
-  m.final_error = step - output(r, tr.back());
+  m.final_error = tr.back().reference - output(r, tr.back());
   // t_hg: from the step until s first changes sign (reaches the switching surface).
   for (std::size_t k = 1; k < tr.size(); ++k) {
     if (tr[k].t > r.step_time && tr[k - 1].t >= r.step_time &&

@@ -54,4 +54,4 @@ BENCHMARK(BM_ControlStep_TwoMassPartial);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+

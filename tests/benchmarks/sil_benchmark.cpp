@@ -1,0 +1,40 @@
+// The SIL's speed (Google Benchmark): simulated seconds per wall-clock second for the bench
+// move of fig. 5.34 (theta_c = 25, six segments, T_E = 2.5 ms, Delta_sh = 0.1: about 3 kHz
+// switching) in hybrid-real, hybrid-ideal and hybrid-pwm, trace recording included.
+#include <benchmark/benchmark.h>
+
+#include "sil/simulation/hybrid_simulation.hpp"
+#include "tests/support/firmware_sets.hpp"
+
+namespace {
+
+void run(benchmark::State& state, slimo::sil::CurrentLoopKind kind) {
+  auto spec = slimo::testing::bench_spec();
+  spec.speed_limit = slimo::design::SpeedLimitMode::Segments;
+  slimo::sil::HybridSetup setup;
+  setup.plant = *slimo::plant_models::preset("rigid");
+  setup.parameters = slimo::testing::firmware_set(spec);
+  setup.setpoints = {{0.0, 25.0}};
+  setup.loop.kind = kind;
+  setup.duration = 0.8;
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const auto r = slimo::sil::run_hybrid(setup);
+    simulated += r.sim_seconds;
+    benchmark::DoNotOptimize(r.trace.size());
+  }
+  state.counters["sim_s_per_wall_s"] =
+      benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+
+void BM_Sil_HybridReal(benchmark::State& s) { run(s, slimo::sil::CurrentLoopKind::Real); }
+void BM_Sil_HybridIdeal(benchmark::State& s) { run(s, slimo::sil::CurrentLoopKind::Ideal); }
+void BM_Sil_HybridPwm(benchmark::State& s) { run(s, slimo::sil::CurrentLoopKind::Pwm); }
+
+BENCHMARK(BM_Sil_HybridReal)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Sil_HybridIdeal)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Sil_HybridPwm)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
