@@ -66,6 +66,9 @@ void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, doub
     case 3:
       terms_ = series<3>(A, n_, c_, span);
       break;
+    case 4:
+      terms_ = series<4>(A, n_, c_, span);
+      break;
     case 6:
       terms_ = series<6>(A, n_, c_, span);
       break;
@@ -81,14 +84,43 @@ StateVector ExactPropagator::state_at(double t) const {
   return x;
 }
 
+namespace {
+
+template <int N>
+void horner(const double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates], int n,
+            int terms, double t, double* out) {
+  const int size = N > 0 ? N : n;
+  double v[ExactPropagator::kMaxStates];
+  for (int i = 0; i < size; ++i) {
+    v[i] = c[terms][i];
+  }
+  for (int k = terms - 1; k >= 0; --k) {  // Horner
+    for (int i = 0; i < size; ++i) {
+      v[i] = v[i] * t + c[k][i];
+    }
+  }
+  for (int i = 0; i < size; ++i) {
+    out[i] = v[i];
+  }
+}
+
+}  // namespace
+
 void ExactPropagator::state_at(double t, StateVector& out) const {
   out.resize(n_);
-  for (int i = 0; i < n_; ++i) {
-    double v = c_[terms_][i];
-    for (int k = terms_ - 1; k >= 0; --k) {  // Horner
-      v = v * t + c_[k][i];
-    }
-    out(i) = v;
+  switch (n_) {
+    case 3:
+      horner<3>(c_, n_, terms_, t, out.data());
+      break;
+    case 4:
+      horner<4>(c_, n_, terms_, t, out.data());
+      break;
+    case 6:
+      horner<6>(c_, n_, terms_, t, out.data());
+      break;
+    default:
+      horner<0>(c_, n_, terms_, t, out.data());
+      break;
   }
 }
 
