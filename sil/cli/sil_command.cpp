@@ -164,8 +164,7 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   set.measurement.speed_source = parse_speed(o.speed);
   sil::HybridSetup setup;
   setup.plant = set.plant;
-  setup.parameters =
-      parameters::to_valid_firmware(set, o.params.empty() ? "the design" : o.params);
+  setup.parameters = parameters::to_valid_firmware(set, o.params.empty() ? "the design" : o.params);
   setup.setpoints = setpoints_of(o, step);
   setup.resistant_torque = torque_of(o);
   setup.friction = o.friction;
@@ -277,7 +276,8 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
     d.plant.plant = cli.design.plant.plant;
   }
   if (given("--set")) {
-    d.plant.overrides.insert(d.plant.overrides.end(), cli.design.plant.overrides.begin(), cli.design.plant.overrides.end());
+    d.plant.overrides.insert(d.plant.overrides.end(), cli.design.plant.overrides.begin(),
+                             cli.design.plant.overrides.end());
   }
   if (given("--structure")) {
     d.structure = cli.design.structure;

@@ -35,7 +35,8 @@ std::vector<std::pair<std::string, double>> numbers(const TomlReader& r, const t
   return out;
 }
 
-std::vector<ScenarioStep> steps(const TomlReader& r, const toml::table& root, std::string_view key) {
+std::vector<ScenarioStep> steps(const TomlReader& r, const toml::table& root,
+                                std::string_view key) {
   std::vector<ScenarioStep> out;
   const toml::node* n = root.get(key);
   if (n == nullptr) {
@@ -93,8 +94,9 @@ Scenario read_scenario(const std::filesystem::path& path) {
       r.fail(*t, "[friction] stiction must be >= coulomb");
     }
   }
-  if (const auto* t = section(r, root, "design", {"structure", "te", "poles", "kw", "method",
-                                                  "speed_model", "design_model", "gains"})) {
+  if (const auto* t = section(
+          r, root, "design",
+          {"structure", "te", "poles", "kw", "method", "speed_model", "design_model", "gains"})) {
     s.structure = text(r, *t, "structure", "design");
     s.te = real(r, *t, "te", "design");
     s.poles = text(r, *t, "poles", "design");
@@ -115,8 +117,8 @@ Scenario read_scenario(const std::filesystem::path& path) {
     s.m_r_max = real(r, *t, "m_r_max", "limits");
     s.speed_limit = text(r, *t, "speed_limit", "limits");
   }
-  if (const auto* t = section(r, root, "run", {"mode", "duration", "speed", "delay", "dac_bits",
-                                               "dac_full_scale"})) {
+  if (const auto* t = section(
+          r, root, "run", {"mode", "duration", "speed", "delay", "dac_bits", "dac_full_scale"})) {
     s.mode = text(r, *t, "mode", "run");
     s.duration = real(r, *t, "duration", "run");
     s.speed = text(r, *t, "speed", "run");
@@ -136,7 +138,8 @@ Scenario read_scenario(const std::filesystem::path& path) {
   s.setpoints = steps(r, root, "setpoint");
   s.torque = steps(r, root, "torque");
   if (s.setpoints.empty()) {
-    throw ParameterFileError(fmt::format("{}: a scenario needs at least one [[setpoint]]", r.file()));
+    throw ParameterFileError(
+        fmt::format("{}: a scenario needs at least one [[setpoint]]", r.file()));
   }
   if (const auto* t = section(r, root, "output", {"trace", "plot", "json"})) {
     s.trace = text(r, *t, "trace", "output");

@@ -46,7 +46,8 @@ double value_at(const std::vector<TimedValue>& steps, double t) {
 
 class ContinuousRun {
  public:
-  explicit ContinuousRun(const ContinuousSetup& s) : s_(s), rigid_(s.plant, s.friction), loop_(s.loop) {
+  explicit ContinuousRun(const ContinuousSetup& s)
+      : s_(s), rigid_(s.plant, s.friction), loop_(s.loop) {
     n_ = s.integrator ? 4 : 3;
     x_ = StateVector::Zero(n_);
     B_ = StateVector::Zero(n_);
@@ -70,8 +71,8 @@ class ContinuousRun {
     double next_report = 2.0;
     record();
     while (t_ < s_.duration) {
-      const double t_end = std::min({s_.duration, next_time(s_.resistant_torque), next_time(s_.setpoints),
-                                     loop_.next_edge(t_)});
+      const double t_end = std::min({s_.duration, next_time(s_.resistant_torque),
+                                     next_time(s_.setpoints), loop_.next_edge(t_)});
       advance_to(t_end);
       t_ = t_end;
       double m_r = 0.0;
@@ -288,16 +289,36 @@ class ContinuousRun {
   Configuration next_configuration(int which) const {
     Configuration c = config_;
     switch (which) {
-      case 0: c.current = 1; break;
-      case 1: c.current = -1; break;
-      case 2: c.current = 0; break;
-      case 3: c.speed = 1; break;
-      case 4: c.speed = -1; break;
-      case 5: c.speed = 0; break;
-      case 6: c.e_sign = -c.e_sign; c.segment = 0; break;
-      case 7: ++c.segment; break;
-      case 8: --c.segment; break;
-      default: break;
+      case 0:
+        c.current = 1;
+        break;
+      case 1:
+        c.current = -1;
+        break;
+      case 2:
+        c.current = 0;
+        break;
+      case 3:
+        c.speed = 1;
+        break;
+      case 4:
+        c.speed = -1;
+        break;
+      case 5:
+        c.speed = 0;
+        break;
+      case 6:
+        c.e_sign = -c.e_sign;
+        c.segment = 0;
+        break;
+      case 7:
+        ++c.segment;
+        break;
+      case 8:
+        --c.segment;
+        break;
+      default:
+        break;
     }
     if (which >= 3) {
       // The speed stage or the segment changed e_1 continuously: the current limiter keeps

@@ -37,9 +37,9 @@ struct ContinuousSetup {
 };
 
 // The setup from a design of the continuous method (its continuous coefficients).
-[[nodiscard]] ContinuousSetup continuous_setup(const design::DesignResult& d,
-                                               const std::vector<design::SpeedLimitSegment>& segments,
-                                               double k_mn, double i_max);
+[[nodiscard]] ContinuousSetup continuous_setup(
+    const design::DesignResult& d, const std::vector<design::SpeedLimitSegment>& segments,
+    double k_mn, double i_max);
 
 [[nodiscard]] SimulationResult run_continuous(const ContinuousSetup& setup);
 

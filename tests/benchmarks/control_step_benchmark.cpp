@@ -53,5 +53,3 @@ BENCHMARK(BM_ControlStep_PositionIntegratorObserver);
 BENCHMARK(BM_ControlStep_TwoMassPartial);
 
 }  // namespace
-
-

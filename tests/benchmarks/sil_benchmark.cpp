@@ -23,13 +23,18 @@ void run(benchmark::State& state, slimo::sil::CurrentLoopKind kind) {
     simulated += r.sim_seconds;
     benchmark::DoNotOptimize(r.trace.size());
   }
-  state.counters["sim_s_per_wall_s"] =
-      benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
-void BM_Sil_HybridReal(benchmark::State& s) { run(s, slimo::sil::CurrentLoopKind::Real); }
-void BM_Sil_HybridIdeal(benchmark::State& s) { run(s, slimo::sil::CurrentLoopKind::Ideal); }
-void BM_Sil_HybridPwm(benchmark::State& s) { run(s, slimo::sil::CurrentLoopKind::Pwm); }
+void BM_Sil_HybridReal(benchmark::State& s) {
+  run(s, slimo::sil::CurrentLoopKind::Real);
+}
+void BM_Sil_HybridIdeal(benchmark::State& s) {
+  run(s, slimo::sil::CurrentLoopKind::Ideal);
+}
+void BM_Sil_HybridPwm(benchmark::State& s) {
+  run(s, slimo::sil::CurrentLoopKind::Pwm);
+}
 
 BENCHMARK(BM_Sil_HybridReal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_HybridIdeal)->Unit(benchmark::kMillisecond);

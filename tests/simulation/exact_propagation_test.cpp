@@ -91,8 +91,8 @@ TEST(ExactPropagation, ARunDoesNotDependOnHowItsIntervalsAreCut) {
   EXPECT_GT(plain.switching_times.size(), 100u);
   EXPECT_EQ(plain.switching_times.size(), cut.switching_times.size());
   // What remains is the event location (switching instants agree to ~1e-11 s, far inside
-  // the 1 ns required): ~1e-10 relative on n and theta (tested to 1e-9), and on i, which the bridge moves
-  // at ~2500 /s, a few 1e-8.
+  // the 1 ns required): ~1e-10 relative on n and theta (tested to 1e-9), and on i, which the bridge
+  // moves at ~2500 /s, a few 1e-8.
   EXPECT_NEAR(plain.trace.back().n, cut.trace.back().n, 1e-9 * 0.02);
   EXPECT_NEAR(plain.trace.back().i, cut.trace.back().i, 5e-8);
   EXPECT_NEAR(plain.trace.back().theta, cut.trace.back().theta, 1e-9 * 0.14);

@@ -1,0 +1,110 @@
+// The command-line contract of `slimo sil`: outputs, scenarios and their errors.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/run_slimo.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_slimo;
+
+fs::path write(const std::string& name, const std::string& body) {
+  const fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
+  std::ofstream(path) << body;
+  return path;
+}
+
+TEST(SilCli, BenchByDefaultWithEveryMetric) {
+  const auto r = run_slimo("sil --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  for (const char* key : {"rise_time_s", "overshoot_pct", "settling_time_s", "in_position_time_s",
+                          "t_hg_s", "max_switching_hz", "current_limit_reversals", "peak_current",
+                          "peak_speed", "final_error", "sim_seconds", "wall_seconds"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_LE(j["current_limit_reversals"].get<int>(), 1);
+  EXPECT_LT(j["overshoot_pct"].get<double>(), 0.5);
+  EXPECT_EQ(j["structure"], "position-integrator");
+}
+
+TEST(SilCli, TraceAndPlot) {
+  const fs::path trace = fs::path(SLIMO_TEST_OUTPUT_DIR) / "sil_trace.csv";
+  const fs::path plot = fs::path(SLIMO_TEST_OUTPUT_DIR) / "sil_plot";
+  const auto r = run_slimo("sil --step 0.04 --duration 0.1 --trace " + trace.string() + " --plot " +
+                           plot.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream f(trace);
+  std::string header;
+  std::getline(f, header);
+  EXPECT_EQ(header,
+            "t,i,n,theta,s,u,u_eq,w1,reference,e_n,w_n,e_1,x_R,speed_limited,"
+            "current_limited,sliding");
+  EXPECT_GT(fs::file_size(fs::path(plot).concat(".png")), 1000u);
+  EXPECT_GT(fs::file_size(fs::path(plot).concat(".svg")), 1000u);
+}
+
+TEST(SilCli, ExplicitGainsAndAllModes) {
+  for (const char* mode : {"hybrid-real", "hybrid-ideal", "hybrid-pwm"}) {
+    const auto r = run_slimo(std::string("sil --json --step 0.04 --duration 0.2 --mode ") + mode +
+                             " --gains K_n=39.91,K_theta=17.5,K_R=1.091,K_w=8.774");
+    ASSERT_EQ(r.status, 0) << mode << r.err;
+    EXPECT_NEAR(r.json()["overshoot_pct"].get<double>(), 5.0, 1.5) << mode;
+  }
+  for (const char* mode : {"continuous-real", "continuous-ideal"}) {
+    const auto r = run_slimo(std::string("sil --json --structure position --poles=-80+80j "
+                                         "--step 0.04 --duration 0.2 --mode ") +
+                             mode);
+    ASSERT_EQ(r.status, 0) << mode << r.err;
+    EXPECT_NEAR(r.json()["overshoot_pct"].get<double>(), 4.3, 0.5) << mode;
+  }
+}
+
+TEST(SilCli, ScenarioFilesAndOverrides) {
+  const std::string scenario =
+      std::string(SLIMO_SOURCE_DIR) + "/scenarios/fig-5-33-bench-fixed-limit.toml";
+  const auto fixed = run_slimo("sil --scenario " + scenario + " --json");
+  ASSERT_EQ(fixed.status, 0) << fixed.err;
+  EXPECT_GE(fixed.json()["current_limit_reversals"].get<int>(), 2);
+  const auto cured = run_slimo("sil --scenario " + scenario + " --speed-limit segments:6 --json");
+  ASSERT_EQ(cured.status, 0) << cured.err;
+  EXPECT_LE(cured.json()["current_limit_reversals"].get<int>(), 1);
+}
+
+void expect_error(const std::string& args, const std::string& message) {
+  const auto r = run_slimo(args);
+  EXPECT_EQ(r.status, 2) << args;
+  EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+}
+
+TEST(SilCli, BadScenariosNameFileLineAndKey) {
+  const auto unknown = write("bad_key.toml", "[run]\nmode = \"hybrid-real\"\nspeeed = \"ideal\"\n");
+  expect_error("sil --scenario " + unknown.string(),
+               "bad_key.toml:3: unknown key 'speeed' in [run]");
+  const auto type =
+      write("bad_type.toml", "[limits]\nn_max = \"fast\"\n[[setpoint]]\nt = 0\nvalue = 1\n");
+  expect_error("sil --scenario " + type.string(),
+               "bad_type.toml:2: 'n_max' in [limits] must be a number");
+  const auto order = write("bad_order.toml",
+                           "[[setpoint]]\nt = 0.5\nvalue = 1\n[[setpoint]]\nt = 0.1\nvalue = 2\n");
+  expect_error("sil --scenario " + order.string(),
+               "bad_order.toml:4: [[setpoint]] times must be >= 0");
+  const auto none = write("no_setpoint.toml", "[run]\nmode = \"hybrid-real\"\n");
+  expect_error("sil --scenario " + none.string(), "a scenario needs at least one [[setpoint]]");
+  const auto friction =
+      write("bad_friction.toml", "[friction]\ncoulomb = -1\n[[setpoint]]\nt = 0\nvalue = 1\n");
+  expect_error("sil --scenario " + friction.string(),
+               "bad_friction.toml:2: 'coulomb' in [friction] must be >= 0");
+  expect_error("sil --mode turbo", "unknown --mode 'turbo'");
+  expect_error("sil --speed tacho", "unknown --speed 'tacho'");
+  expect_error("sil --gains K_x=1", "K_x is not a gain of this structure");
+  expect_error("sil --duration -1", "--duration must be > 0");
+  expect_error("sil --delay 0.01", "--delay 0.01 must be in [0, T_E)");
+}
+
+}  // namespace
+}  // namespace slimo
