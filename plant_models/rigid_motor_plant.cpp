@@ -4,7 +4,7 @@
 
 namespace slimo::plant_models {
 
-RigidMotorPlant::RigidMotorPlant(const PlantParameters& p, Friction friction)
+RigidMotorPlant::RigidMotorPlant(const PlantParameters& p, const Friction& friction)
     : p_(p), f_(friction) {
   settle_friction(0.0);
 }

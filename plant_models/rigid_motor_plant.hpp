@@ -30,7 +30,7 @@ class RigidMotorPlant {
  public:
   static constexpr int kI = 0, kN = 1, kTheta = 2;
 
-  RigidMotorPlant(const PlantParameters& p, Friction friction);
+  RigidMotorPlant(const PlantParameters& p, const Friction& friction);
 
   [[nodiscard]] const StateVector& state() const { return x_; }
   StateVector& state() { return x_; }

@@ -189,7 +189,7 @@ class ContinuousRun {
       plant_.A.row(kXR) = a;
       plant_.g(kXR) = b;
     }
-    const auto [a_s, b_s] = affine([this](const Chain& c) { return c.w_1; });
+    const auto [a_s, b_s] = affine([](const Chain& c) { return c.w_1; });
     law_.a = a_s;
     law_.a(kI) -= s_.k_i;  // s = w_1(x) - k_i i
     law_.b = b_s;
@@ -197,7 +197,7 @@ class ContinuousRun {
     add_chain_events();
   }
 
-  void add_event(std::pair<StateRow, double> f, int direction, int id) {
+  void add_event(const std::pair<StateRow, double>& f, int direction, int id) {
     LinearEvent e;
     e.a = f.first;
     e.b = f.second;

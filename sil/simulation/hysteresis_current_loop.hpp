@@ -41,7 +41,7 @@ struct CurrentLoopSettings {
 
 class HysteresisCurrentLoop {
  public:
-  explicit HysteresisCurrentLoop(CurrentLoopSettings s) : s_(s) {}
+  explicit HysteresisCurrentLoop(const CurrentLoopSettings& s) : s_(s) {}
 
   // The dynamics the plant follows now, from its u = 0 dynamics and input vector B.
   [[nodiscard]] plant_models::AffineDynamics dynamics(const plant_models::AffineDynamics& plant,

@@ -60,7 +60,9 @@ Metrics compute_metrics(const SimulationResult& r) {
   // Settling (+-2 % of the step) and in-position (one count, positions only) times: the
   // last exits from the band around the reference in force, and the final error to it.
   const double band = 0.02 * magnitude;
-  double last_out = r.step_time, last_far = r.step_time;
+  // cppcheck-suppress duplicateAssignExpression
+  double last_out = r.step_time;  // last time outside the 2 % band
+  double last_far = r.step_time;  // last time more than one count away
   for (const auto& row : tr) {
     const double error = std::abs(row.reference - output(r, row));
     if (error > band) {

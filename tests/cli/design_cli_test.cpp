@@ -1,6 +1,4 @@
 // The command-line contract of `slimo design`, exercised through the real binary.
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -13,41 +11,17 @@
 #include <nlohmann/json.hpp>
 
 #include "sil/parameters/parameter_file.hpp"
+#include "tests/support/run_slimo.hpp"
 
 namespace slimo {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using testing::CommandRun;
 
 CommandRun slimo(const std::string& args) {
-  // ctest runs tests in parallel: every call gets its own output files.
-  static int call = 0;
-  const std::string tag = std::to_string(getpid()) + "_" + std::to_string(++call);
-  const fs::path dir = SLIMO_TEST_OUTPUT_DIR;
-  const fs::path out = dir / ("cli_stdout_" + tag + ".txt");
-  const fs::path err = dir / ("cli_stderr_" + tag + ".txt");
-  const std::string command =
-      std::string(SLIMO_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int raw = std::system(command.c_str());
-  CommandRun r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  return testing::run_slimo(args);
 }
 
 nlohmann::json json_of(const CommandRun& r) {

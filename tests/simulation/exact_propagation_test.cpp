@@ -70,19 +70,24 @@ TEST(ExactPropagation, LocatesACrossingToBetterThanANanosecond) {
   EXPECT_GE(prop.state_at(hit->t)(0), 0.1);  // the event has happened at the returned time
 }
 
-TEST(ExactPropagation, ARunDoesNotDependOnHowItsIntervalsAreCut) {
-  // A continuous-real run has hundreds of events. Cutting its intervals at extra instants
-  // (negligible torque steps) must not change the end state: there is no step-size error.
-  const auto p = *plant_models::preset("rigid");
+// Speed control of the rigid bench (5.4.6) in continuous-real.
+sil::ContinuousSetup speed_control(double n_c, double duration) {
   sil::ContinuousSetup s;
-  s.plant = p;
+  s.plant = *plant_models::preset("rigid");
   s.speed_control = true;
   s.integrator = false;
   s.k_n = 44.48;
   s.k_w = 44.48;
-  s.setpoints = {{0.0, 0.02}};
-  s.duration = 0.05;
+  s.setpoints = {{0.0, n_c}};
+  s.duration = duration;
   s.loop.kind = sil::CurrentLoopKind::Real;
+  return s;
+}
+
+TEST(ExactPropagation, ARunDoesNotDependOnHowItsIntervalsAreCut) {
+  // A continuous-real run has hundreds of events. Cutting its intervals at extra instants
+  // (negligible torque steps) must not change the end state: there is no step-size error.
+  sil::ContinuousSetup s = speed_control(0.02, 0.05);
   const auto plain = sil::run_continuous(s);
   for (int k = 1; k < 40; ++k) {
     s.resistant_torque.push_back({0.05 * k / 40.0 + 1.3e-5, k % 2 == 0 ? 0.0 : 1e-300});
@@ -102,16 +107,8 @@ TEST(HysteresisCurrentLoop, SwitchingFrequencyFollowsEquation_1_76) {
   // Speed control at n = 0.5 (u_eq = phi n + r_a i): the measured frequency in steady state
   // against f_c = k^T b / (2 Delta_sh) (u_max - u_eq)(u_eq - u_min) / (u_max - u_min).
   const auto p = *plant_models::preset("rigid");
-  sil::ContinuousSetup s;
-  s.plant = p;
-  s.speed_control = true;
-  s.integrator = false;
-  s.k_n = 44.48;
-  s.k_w = 44.48;
-  s.setpoints = {{0.0, 0.5}};
+  sil::ContinuousSetup s = speed_control(0.5, 0.4);
   s.i_max = 5.0;
-  s.duration = 0.4;
-  s.loop.kind = sil::CurrentLoopKind::Real;
   const auto r = sil::run_continuous(s);
   int transitions = 0;
   for (const double t : r.switching_times) {
