@@ -40,40 +40,49 @@ int series(const double (&A)[ExactPropagator::kMaxStates][ExactPropagator::kMaxS
 
 }  // namespace
 
-void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, double h) {
-  n_ = static_cast<int>(x0.size());
-  double A[kMaxStates][kMaxStates];
-  double norm = 0.0;
+void ExactPropagator::set_matrix(const StateMatrix& A) {
+  n_ = static_cast<int>(A.rows());
+  norm_ = 0.0;
   for (int i = 0; i < n_; ++i) {
     double row = 0.0;
     for (int j = 0; j < n_; ++j) {
-      A[i][j] = d.A(i, j);
-      row += std::abs(A[i][j]);
+      A_[i][j] = A(i, j);
+      row += std::abs(A_[i][j]);
     }
-    norm = std::max(norm, row);
+    norm_ = std::max(norm_, row);
+  }
+  horizon_ = norm_ > 0.0 ? 0.25 / norm_ : std::numeric_limits<double>::infinity();
+}
+
+void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, double h) {
+  set_matrix(d.A);
+  start(d.g, x0, h);
+}
+
+void ExactPropagator::start(const StateVector& g, const StateVector& x0, double h) {
+  for (int i = 0; i < n_; ++i) {
     c_[0][i] = x0(i);
   }
   for (int i = 0; i < n_; ++i) {  // c_1 = A x0 + g
-    double v = d.g(i);
+    double v = g(i);
     for (int j = 0; j < n_; ++j) {
-      v += A[i][j] * c_[0][j];
+      v += A_[i][j] * c_[0][j];
     }
     c_[1][i] = v;
   }
-  horizon_ = norm > 0.0 ? 0.25 / norm : std::numeric_limits<double>::infinity();
   const double span = std::min(h, horizon_);
   switch (n_) {
     case 3:
-      terms_ = series<3>(A, n_, c_, span);
+      terms_ = series<3>(A_, n_, c_, span);
       break;
     case 4:
-      terms_ = series<4>(A, n_, c_, span);
+      terms_ = series<4>(A_, n_, c_, span);
       break;
     case 6:
-      terms_ = series<6>(A, n_, c_, span);
+      terms_ = series<6>(A_, n_, c_, span);
       break;
     default:
-      terms_ = series<0>(A, n_, c_, span);
+      terms_ = series<0>(A_, n_, c_, span);
       break;
   }
 }
@@ -152,15 +161,16 @@ double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, double l
   const auto on_before_side = [&](double v) { return before_negative ? v < 0.0 : v > 0.0; };
   double t = lo - vlo * (hi - lo) / (vhi - vlo);
   for (int it = 0; it < 60 && hi - lo > tolerance; ++it) {
-    const double v = event_value(p, t);
+    double v = p[static_cast<std::size_t>(terms_)];  // value and slope in one Horner pass
+    double slope = 0.0;
+    for (int k = terms_ - 1; k >= 0; --k) {
+      slope = slope * t + v;
+      v = v * t + p[static_cast<std::size_t>(k)];
+    }
     if (on_before_side(v)) {
       lo = t;
     } else {
       hi = t;
-    }
-    double slope = 0.0;
-    for (int k = terms_; k >= 1; --k) {
-      slope = slope * t + p[static_cast<std::size_t>(k)] * k;
     }
     double next = slope != 0.0 ? t - v / slope : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) {

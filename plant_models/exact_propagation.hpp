@@ -51,6 +51,10 @@ class ExactPropagator {
 
   // Prepares the series of x(t) from x0 under the dynamics, for use on [0, min(h, horizon)].
   void start(const AffineDynamics& d, const StateVector& x0, double h);
+  // The same in two parts, for a matrix that stays while g and x0 change (a bridge that
+  // switches between two voltages): set_matrix once, then start(g, x0, h).
+  void set_matrix(const StateMatrix& A);
+  void start(const StateVector& g, const StateVector& x0, double h);
   // The longest t for which the series is exact (||A||_inf t <= 1/4); infinite if A = 0.
   [[nodiscard]] double horizon() const { return horizon_; }
   [[nodiscard]] StateVector state_at(double t) const;
@@ -66,6 +70,8 @@ class ExactPropagator {
                               double hi, double vhi, double tolerance) const;
   // Series coefficients in plain arrays: small systems, no allocation, no BLAS overhead.
   double c_[kTerms + 1][kMaxStates] = {};
+  double A_[kMaxStates][kMaxStates] = {};
+  double norm_ = 0.0;  // ||A||_inf
   int n_ = 0;
   int terms_ = kTerms;
   double horizon_ = 0.0;

@@ -53,7 +53,6 @@ class HybridRun {
     }
     B_ = plant_models::StateVector::Zero(3);
     B_(RigidMotorPlant::kI) = rigid_.current_input_gain();
-    tmp_ = plant_models::StateVector::Zero(3);
     law_.a = plant_models::StateRow::Zero(3);
     law_.a(RigidMotorPlant::kI) = -static_cast<double>(s.parameters.k_i);  // s = w_1 - k_i i
     rigid_.settle_friction(m_r_);
@@ -118,21 +117,36 @@ class HybridRun {
     if (!dirty_) {
       return;
     }
-    plant_ = plant_dynamics();
-    powered_ = hal_.power.on;
-    closed_ = powered_ ? loop_.dynamics(plant_, B_, law_, t_) : plant_;
+    // The matrix changes with the bridge, the friction structure and sliding; a switching
+    // of the bridge only changes g.
+    const Structure now{hal_.power.on, rigid_.stuck(), loop_.sliding(), m_r_};
+    if (!(now == structure_) || rebuild_) {
+      plant_ = plant_dynamics();
+      powered_ = now.powered;
+      closed_ = powered_ ? loop_.dynamics(plant_, B_, law_, t_) : plant_;
+      propagator_.set_matrix(closed_.A);
+      structure_ = now;
+      rebuild_ = false;
+    } else if (powered_ && !now.sliding) {
+      closed_.g = plant_.g + B_ * loop_.u(plant_, B_, law_, rigid_.state(), t_);
+    } else if (powered_) {
+      closed_ = loop_.dynamics(plant_, B_, law_, t_);
+    }
     events_.clear();
     if (powered_) {
       loop_.events(plant_, B_, law_, kLoopEvents, events_);
     }
     rigid_.friction_events(m_r_, kFrictionEvents, events_);
+    ueq_row_.noalias() = law_.a * plant_.A;
+    ueq_constant_ = law_.a.dot(plant_.g);
+    ueq_gain_ = law_.a.dot(B_);
     dirty_ = false;
   }
 
   void advance_to(double t_end) {
     while (t_ < t_end) {
       refresh();
-      propagator_.start(closed_, rigid_.state(), t_end - t_);
+      propagator_.start(closed_.g, rigid_.state(), t_end - t_);
       const double h = std::min(t_end - t_, propagator_.horizon());
       const auto hit = propagator_.first_event(events_, h);
       if (!hit) {
@@ -145,7 +159,7 @@ class HybridRun {
       t_ += hit->t;
       if (hit->id >= kFrictionEvents) {
         rigid_.on_friction_event(hit->id - kFrictionEvents, m_r_);
-        dirty_ = true;
+        dirty_ = rebuild_ = true;
         refresh();
         loop_.on_law_change(plant_, B_, law_, rigid_.state());
       } else {
@@ -166,11 +180,8 @@ class HybridRun {
     return u_eq_now();
   }
 
-  // u_eq = -a (A x + g0) / (a B) (1.15), without allocating.
-  double u_eq_now() const {
-    tmp_.noalias() = plant_.A.lazyProduct(rigid_.state());
-    return -(law_.a.dot(tmp_) + law_.a.dot(plant_.g)) / law_.a.dot(B_);
-  }
+  // u_eq = -a (A x + g0) / (a B) (1.15), from terms kept by refresh().
+  double u_eq_now() const { return -(ueq_row_.dot(rigid_.state()) + ueq_constant_) / ueq_gain_; }
 
   void sense_and_step() {
     const plant_models::StateVector& x = rigid_.state();
@@ -204,7 +215,7 @@ class HybridRun {
     if (m_r != m_r_) {
       m_r_ = m_r;
       rigid_.settle_friction(m_r_);
-      dirty_ = true;
+      dirty_ = rebuild_ = true;
       refresh();
       loop_.on_law_change(plant_, B_, law_, rigid_.state());
     }
@@ -259,11 +270,20 @@ class HybridRun {
   firmware::DriveController<hal::host::HostHal> drive_;
   plant_models::ExactPropagator propagator_;
   std::vector<LinearEvent> events_;
+  struct Structure {
+    bool powered = false, stuck = false, sliding = false;
+    double m_r = 0.0;
+    bool operator==(const Structure&) const = default;
+  };
+  Structure structure_;
+  bool rebuild_ = true;
   AffineDynamics plant_;   // u = 0 dynamics of the present configuration
   AffineDynamics closed_;  // with the bridge and the current loop
   bool powered_ = false;
   bool dirty_ = true;
-  mutable plant_models::StateVector tmp_;
+  plant_models::StateRow ueq_row_;
+  double ueq_constant_ = 0.0;
+  double ueq_gain_ = 1.0;
   plant_models::StateVector B_;
   SwitchingLaw law_;
   double t_ = 0.0;
