@@ -57,6 +57,7 @@ class ExactPropagator {
   void start(const StateVector& g, const StateVector& x0, double h);
   // The longest t for which the series is exact (||A||_inf t <= 1/4); infinite if A = 0.
   [[nodiscard]] double horizon() const { return horizon_; }
+  [[nodiscard]] int terms() const { return terms_; }  // series terms in use
   [[nodiscard]] StateVector state_at(double t) const;
   void state_at(double t, StateVector& out) const;  // without allocating
   [[nodiscard]] StateVector derivative_at(double t) const;
