@@ -23,7 +23,6 @@ class DigitalSpeedObserver {
   void predict(float current);
 
   [[nodiscard]] float speed() const { return x_[1]; }
-  [[nodiscard]] float resistant_torque() const { return x_[2]; }
 
  private:
   float F_[3][3] = {};

@@ -133,18 +133,6 @@ void ExactPropagator::state_at(double t, StateVector& out) const {
   }
 }
 
-StateVector ExactPropagator::derivative_at(double t) const {
-  StateVector v(n_);
-  for (int i = 0; i < n_; ++i) {
-    double s = c_[terms_][i] * terms_;
-    for (int k = terms_ - 1; k >= 1; --k) {
-      s = s * t + c_[k][i] * k;
-    }
-    v(i) = s;
-  }
-  return v;
-}
-
 double ExactPropagator::event_value(const std::array<double, kTerms + 1>& p, double t) const {
   double v = p[static_cast<std::size_t>(terms_)];
   for (int k = terms_ - 1; k >= 0; --k) {

@@ -60,7 +60,6 @@ class ExactPropagator {
   [[nodiscard]] int terms() const { return terms_; }  // series terms in use
   [[nodiscard]] StateVector state_at(double t) const;
   void state_at(double t, StateVector& out) const;  // without allocating
-  [[nodiscard]] StateVector derivative_at(double t) const;
   // The earliest event in (0, h], h <= horizon().
   [[nodiscard]] std::optional<EventHit> first_event(const std::vector<LinearEvent>& events,
                                                     double h) const;

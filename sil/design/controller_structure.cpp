@@ -56,14 +56,6 @@ Stage stage_of(const std::string& gain) {
   return Stage::Speed;
 }
 
-std::vector<Eigen::Index> DesignModel::fed_back_indices() const {
-  std::vector<Eigen::Index> out;
-  for (const auto& f : feedback) {
-    out.push_back(model.index_of(f.state));
-  }
-  return out;
-}
-
 namespace {
 
 // Inserts the state `speed`m right after `speed`, with d n_m/dt = 2/T_E (n - n_m): the

@@ -66,8 +66,6 @@ struct DesignModel {
   plant_models::LinearModel model;  // continuous; x_R (if any) is the last state
   std::vector<Feedback> feedback;
   bool integrator = false;
-  // Index in `model` of each state; imposed-to-zero states are those not fed back.
-  [[nodiscard]] std::vector<Eigen::Index> fed_back_indices() const;
 };
 
 // The reduced model S'_b for the sampled design (4.3-4.4.3, 5.7.8, 6.10.2), without the

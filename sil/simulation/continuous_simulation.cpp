@@ -58,7 +58,7 @@ class ContinuousRun {
     result_.speed_control = s.speed_control;
     if (!s.setpoints.empty()) {
       result_.step_time = s.setpoints.front().t;
-      result_.step_size = result_.target = s.setpoints.front().value;
+      result_.target = s.setpoints.front().value;
     }
     reference_ = value_at(s.setpoints, 0.0);
     config_ = decide(x_);

@@ -64,7 +64,6 @@ class HybridRun {
     if (!s.setpoints.empty()) {
       result_.step_time = s.setpoints.front().t;
       result_.target = s.setpoints.front().value;
-      result_.step_size = s.setpoints.front().value;
     }
   }
 

@@ -42,7 +42,6 @@ struct SimulationResult {
   std::vector<TraceRow> trace;
   std::vector<double> switching_times;  // bridge transitions
   double step_time = 0.0;               // time of the set-point step
-  double step_size = 0.0;
   double target = 0.0;
   double sim_seconds = 0.0;
   double wall_seconds = 0.0;

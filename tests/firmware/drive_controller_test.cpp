@@ -222,6 +222,7 @@ TEST(DriveController, ControlStepOverrun) {
   EXPECT_EQ(rig.drive.fault(), FaultCode::ControlStepOverrun);
   EXPECT_EQ(rig.drive.telemetry().timing.overruns, 1U);
   EXPECT_EQ(rig.drive.telemetry().timing.max_ticks, 3'000'000U);
+  EXPECT_FLOAT_EQ(rig.drive.telemetry().timing.mean_ticks(), (5 * 1e6F + 3e6F) / 6.0F);
 }
 
 TEST(DriveController, ControlledStopCommandEndsReadyAndHolding) {
