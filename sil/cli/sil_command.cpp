@@ -158,6 +158,13 @@ sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMo
 sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode mode, double step,
                                       parameters::ParameterSet& set) {
   set = parameter_set(o);
+  if (set.plant.kind != plant_models::PlantKind::Rigid) {
+    // The SIL's plant model is the rigid drive (5.2); running another plant's design on it
+    // would be a silently wrong answer.
+    throw std::runtime_error(fmt::format(
+        "the SIL simulates the rigid drive only; the {} plant is not modelled in the SIL yet",
+        kind_name(set.plant.kind)));
+  }
   if (!o.gains.empty()) {
     apply_gains(o.gains, set.gains);
   }

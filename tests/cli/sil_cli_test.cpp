@@ -104,6 +104,7 @@ TEST(SilCli, BadScenariosNameFileLineAndKey) {
   expect_error("sil --gains K_x=1", "K_x is not a gain of this structure");
   expect_error("sil --duration -1", "--duration must be > 0");
   expect_error("sil --delay 0.01", "--delay 0.01 must be in [0, T_E)");
+  expect_error("sil --plant two-mass", "the SIL simulates the rigid drive only");
 }
 
 }  // namespace
