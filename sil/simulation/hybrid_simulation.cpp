@@ -124,6 +124,10 @@ class HybridRun {
       powered_ = now.powered;
       closed_ = powered_ ? loop_.dynamics(plant_, B_, law_, t_) : plant_;
       propagator_.set_matrix(closed_.A);
+      // u_eq's terms depend on the u = 0 dynamics only, not on w_1 or the bridge (1.15).
+      ueq_row_.noalias() = law_.a * plant_.A;
+      ueq_constant_ = law_.a.dot(plant_.g);
+      ueq_gain_ = law_.a.dot(B_);
       structure_ = now;
       rebuild_ = false;
     } else if (powered_ && !now.sliding) {
@@ -136,9 +140,6 @@ class HybridRun {
       loop_.events(plant_, B_, law_, kLoopEvents, events_);
     }
     rigid_.friction_events(m_r_, kFrictionEvents, events_);
-    ueq_row_.noalias() = law_.a * plant_.A;
-    ueq_constant_ = law_.a.dot(plant_.g);
-    ueq_gain_ = law_.a.dot(B_);
     dirty_ = false;
   }
 
