@@ -191,11 +191,14 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
       p[static_cast<std::size_t>(k)] = v;
     }
     p[0] += e.b;
-    // No root in [0, best_t] when |p(0)| exceeds the bound of the other terms.
-    double bound = 0.0, power = 1.0;
+    // One pass for two bounds on [0, best_t]: of the terms after p_0 (no root when |p(0)|
+    // exceeds it) and of p' after p_1 (monotonic when |p'(0)| exceeds it).
+    double bound = 0.0, rest = 0.0, power = 1.0;
     for (int k = 1; k <= terms_; ++k) {
+      const double term = std::abs(p[static_cast<std::size_t>(k)]) * power;  // |p_k| h^(k-1)
       power *= best_t;
-      bound += std::abs(p[static_cast<std::size_t>(k)]) * power;
+      bound += term * best_t;
+      rest += k > 1 ? k * term : 0.0;
     }
     if (std::abs(p[0]) > bound) {
       continue;
@@ -211,14 +214,7 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
     };
     const double v_start = p[0];
     const double v_end = event_value(p, best_t);
-    // Monotonic on [0, best_t] when |p'(0)| exceeds the bound of the rest of p': then the
-    // end points decide, with a single crossing to locate.
-    double rest = 0.0;
-    power = 1.0;
-    for (int k = 2; k <= terms_; ++k) {
-      power *= best_t;
-      rest += k * std::abs(p[static_cast<std::size_t>(k)]) * power;  // k |p_k| h^(k-1)
-    }
+    // Monotonic: the end points decide, with a single crossing to locate.
     if (std::abs(p[1]) > rest) {
       if (crosses(v_start, v_end)) {
         best_t = locate(p, 0.0, v_start, best_t, v_end, kTolerance);
