@@ -279,79 +279,42 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   o.plot = sc.plot.value_or("");
   o.json = sc.json;
   const auto given = [&cmd](const char* flag) { return cmd.count(flag) > 0; };
-  if (given("--plant")) {
-    d.plant.plant = cli.design.plant.plant;
-  }
+  const auto take = [&given](const char* flag, auto& target, const auto& value) {
+    if (given(flag)) {
+      target = value;
+    }
+  };
+  take("--plant", d.plant.plant, cli.design.plant.plant);
   if (given("--set")) {
     d.plant.overrides.insert(d.plant.overrides.end(), cli.design.plant.overrides.begin(),
                              cli.design.plant.overrides.end());
   }
-  if (given("--structure")) {
-    d.structure = cli.design.structure;
-  }
-  if (given("--te")) {
-    d.te = cli.design.te;
-  }
-  if (given("--poles")) {
-    d.poles = cli.design.poles;
-  }
-  if (given("--kw")) {
-    d.kw = cli.design.kw;
-  }
-  if (given("--method")) {
-    d.method = cli.design.method;
-  }
-  if (given("--speed-model")) {
-    d.speed_model = cli.design.speed_model;
-  }
-  if (given("--design-model")) {
-    d.design_model = cli.design.design_model;
-  }
-  if (given("--i-max")) {
-    d.i_max = cli.design.i_max;
-  }
-  if (given("--n-max")) {
-    d.n_max = cli.design.n_max;
-  }
-  if (given("--mr-max")) {
-    d.m_r_max = cli.design.m_r_max;
-  }
-  if (given("--speed-limit")) {
-    d.speed_limit = cli.design.speed_limit;
-  }
+  take("--structure", d.structure, cli.design.structure);
+  take("--te", d.te, cli.design.te);
+  take("--poles", d.poles, cli.design.poles);
+  take("--kw", d.kw, cli.design.kw);
+  take("--method", d.method, cli.design.method);
+  take("--speed-model", d.speed_model, cli.design.speed_model);
+  take("--design-model", d.design_model, cli.design.design_model);
+  take("--i-max", d.i_max, cli.design.i_max);
+  take("--n-max", d.n_max, cli.design.n_max);
+  take("--mr-max", d.m_r_max, cli.design.m_r_max);
+  take("--speed-limit", d.speed_limit, cli.design.speed_limit);
   if (given("--step")) {
     o.setpoints = {{0.0, *cli.design.step}};
   }
-  if (given("--params")) {
-    o.params = cli.params;
-  }
+  take("--params", o.params, cli.params);
   if (given("--gains")) {
     o.gains = o.gains.empty() ? cli.gains : o.gains + "," + cli.gains;
   }
-  if (given("--mode")) {
-    o.mode = cli.mode;
-  }
-  if (given("--duration")) {
-    o.duration = cli.duration;
-  }
-  if (given("--speed")) {
-    o.speed = cli.speed;
-  }
-  if (given("--torque")) {
-    o.torque = cli.torque;
-  }
-  if (given("--delay")) {
-    o.delay = cli.delay;
-  }
-  if (given("--trace")) {
-    o.trace = cli.trace;
-  }
-  if (given("--plot")) {
-    o.plot = cli.plot;
-  }
-  if (given("--json")) {
-    o.json = true;
-  }
+  take("--mode", o.mode, cli.mode);
+  take("--duration", o.duration, cli.duration);
+  take("--speed", o.speed, cli.speed);
+  take("--torque", o.torque, cli.torque);
+  take("--delay", o.delay, cli.delay);
+  take("--trace", o.trace, cli.trace);
+  take("--plot", o.plot, cli.plot);
+  take("--json", o.json, true);
   return o;
 }
 
