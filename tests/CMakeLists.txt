@@ -13,7 +13,7 @@ function(slimo_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${SLIMO_TEST_PROPERTIES})
 endfunction()
 
-slimo_test(plant_models_test plant_models/plant_parameters_test.cpp)
+slimo_test(plant_models_test plant_models/plant_parameters_test.cpp plant_models/two_mass_plant_test.cpp)
 slimo_test(design_test
   design/pole_placement_test.cpp
   design/pole_list_test.cpp
@@ -23,6 +23,8 @@ slimo_test(thesis_chapter5_test thesis/chapter5_design_test.cpp)
 slimo_test(thesis_chapter6_test thesis/chapter6_design_test.cpp)
 slimo_test(thesis_chapter5_sil_test thesis/chapter5_sil_test.cpp)
 add_dependencies(thesis_chapter5_sil_test slimo)
+slimo_test(thesis_chapter6_sil_test thesis/chapter6_sil_test.cpp)
+add_dependencies(thesis_chapter6_sil_test slimo)
 slimo_test(parameters_test parameters/parameter_file_test.cpp)
 slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp)
 slimo_test(firmware_test

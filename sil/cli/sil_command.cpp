@@ -1,5 +1,6 @@
 #include "sil/cli/sil_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -27,9 +28,12 @@ namespace {
 struct SilOptions {
   std::string scenario;
   DesignOptions design;
-  std::vector<sil::TimedValue> setpoints;  // from a scenario; else one --step at t = 0
-  std::vector<sil::TimedValue> torque_steps;
-  plant_models::Friction friction;
+  std::vector<sil::TimedValue> setpoints;      // from a scenario; else one --step at t = 0
+  std::vector<sil::TimedValue> torque_steps;   // from a scenario or --torque-step
+  std::vector<std::string> torque_step_flags;  // T0:M_R
+  plant_models::Friction friction;             // the load (rigid: the motor)
+  plant_models::Friction motor_friction;       // two-mass: the motor side
+  std::string friction_flag;                   // STATIC[,COULOMB]
   sil::DacSettings dac;
   std::string params;
   std::string gains;  // K=V,...
@@ -116,8 +120,45 @@ std::vector<sil::TimedValue> setpoints_of(const SilOptions& o, double step) {
   return o.setpoints.empty() ? std::vector<sil::TimedValue>{{0.0, step}} : o.setpoints;
 }
 
+// --torque-step T0:M_R: the load torque becomes M_R at t = T0.
+sil::TimedValue torque_step(const std::string& flag) {
+  const auto colon = flag.find(':');
+  if (colon == std::string::npos) {
+    throw std::runtime_error(fmt::format("--torque-step '{}': write T0:M_R", flag));
+  }
+  const double t0 = parse_number(flag.substr(0, colon), "--torque-step T0");
+  const double m_r = parse_number(flag.substr(colon + 1), "--torque-step M_R");
+  if (!(t0 >= 0.0)) {
+    throw std::runtime_error(fmt::format("--torque-step '{}': T0 must be >= 0", flag));
+  }
+  return {t0, m_r};
+}
+
+// --friction STATIC[,COULOMB]: dry friction on the load; COULOMB defaults to STATIC.
+plant_models::Friction friction_of(const SilOptions& o) {
+  plant_models::Friction f = o.friction;
+  if (o.friction_flag.empty()) {
+    return f;
+  }
+  const auto comma = o.friction_flag.find(',');
+  f.stiction = parse_number(o.friction_flag.substr(0, comma), "--friction STATIC");
+  f.coulomb = comma == std::string::npos
+                  ? f.stiction
+                  : parse_number(o.friction_flag.substr(comma + 1), "--friction COULOMB");
+  if (!(f.coulomb >= 0.0) || !(f.stiction >= f.coulomb)) {
+    throw std::runtime_error(fmt::format(
+        "--friction {}: needs STATIC >= COULOMB >= 0 (per-unit torques)", o.friction_flag));
+  }
+  return f;
+}
+
 std::vector<sil::TimedValue> torque_of(const SilOptions& o) {
   std::vector<sil::TimedValue> steps = o.torque_steps;
+  for (const auto& flag : o.torque_step_flags) {
+    steps.push_back(torque_step(flag));
+  }
+  std::stable_sort(steps.begin(), steps.end(),
+                   [](const auto& a, const auto& b) { return a.t < b.t; });
   if (o.torque != 0.0) {
     steps.insert(steps.begin(), {0.0, o.torque});
   }
@@ -134,6 +175,12 @@ sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMo
     d.method = "continuous";  // the continuous modes run the chapter-1 coefficients
   }
   const design::DesignRequest request = d.request();
+  if (request.plant.kind != plant_models::PlantKind::Rigid) {
+    throw std::runtime_error(fmt::format(
+        "the continuous modes run the rigid drive's continuous regulator (5.4-5.5, 5.7.10); "
+        "simulate the {} plant with --mode hybrid-real, hybrid-ideal or hybrid-pwm",
+        kind_name(request.plant.kind)));
+  }
   const design::Limits limits = d.limits(request);
   design::DesignResult result = design::design_controller(request);
   const design::DesignAnalysis a = design::analyse(result, limits, std::nullopt);
@@ -144,7 +191,7 @@ sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMo
   sil::ContinuousSetup setup = sil::continuous_setup(result, a.segments, a.k_mn, limits.i_max);
   setup.setpoints = setpoints_of(o, step);
   setup.resistant_torque = torque_of(o);
-  setup.friction = o.friction;
+  setup.friction = friction_of(o);
   setup.loop.kind = sil::loop_kind(mode);
   setup.loop.delta_sh = request.plant.delta_sh;
   setup.loop.u_max = request.plant.u_max;
@@ -158,13 +205,6 @@ sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMo
 sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode mode, double step,
                                       parameters::ParameterSet& set) {
   set = parameter_set(o);
-  if (set.plant.kind != plant_models::PlantKind::Rigid) {
-    // The SIL's plant model is the rigid drive (5.2); running another plant's design on it
-    // would be a silently wrong answer.
-    throw std::runtime_error(fmt::format(
-        "the SIL simulates the rigid drive only; the {} plant is not modelled in the SIL yet",
-        kind_name(set.plant.kind)));
-  }
   if (!o.gains.empty()) {
     apply_gains(o.gains, set.gains);
   }
@@ -174,7 +214,8 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   setup.parameters = parameters::to_valid_firmware(set, o.params.empty() ? "the design" : o.params);
   setup.setpoints = setpoints_of(o, step);
   setup.resistant_torque = torque_of(o);
-  setup.friction = o.friction;
+  setup.friction = friction_of(o);
+  setup.motor_friction = o.motor_friction;
   setup.dac = o.dac;
   setup.loop.kind = sil::loop_kind(mode);
   setup.loop.delta_sh = set.plant.delta_sh;
@@ -274,7 +315,8 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   for (const auto& m : sc.torque) {
     o.torque_steps.push_back({m.t, m.value});
   }
-  o.friction = {sc.viscous, sc.coulomb, sc.stiction};
+  o.friction = sc.friction;
+  o.motor_friction = sc.motor_friction;
   o.trace = sc.trace.value_or("");
   o.plot = sc.plot.value_or("");
   o.json = sc.json;
@@ -311,6 +353,11 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   take("--duration", o.duration, cli.duration);
   take("--speed", o.speed, cli.speed);
   take("--torque", o.torque, cli.torque);
+  if (given("--torque-step")) {
+    o.torque_steps.clear();
+    o.torque_step_flags = cli.torque_step_flags;
+  }
+  take("--friction", o.friction_flag, cli.friction_flag);
   take("--delay", o.delay, cli.delay);
   take("--trace", o.trace, cli.trace);
   take("--plot", o.plot, cli.plot);
@@ -339,6 +386,10 @@ void add_sil_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--speed", options->speed, "fed-back speed: difference, observer, ideal")
       ->capture_default_str();
   cmd->add_option("--torque", options->torque, "constant resistant torque m_r (per-unit)");
+  cmd->add_option("--torque-step", options->torque_step_flags,
+                  "T0:M_R: the load torque becomes M_R at t = T0 (repeatable)");
+  cmd->add_option("--friction", options->friction_flag,
+                  "STATIC[,COULOMB]: dry friction with stiction on the load (rigid: the motor)");
   cmd->add_option("--delay", options->delay, "computation delay sampling -> DAC [s]")
       ->capture_default_str();
   cmd->add_option("--trace", options->trace, "write the trace (CSV)");

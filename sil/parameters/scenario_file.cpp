@@ -69,31 +69,43 @@ const toml::table* section(const TomlReader& r, const toml::table& root, std::st
   return &t;
 }
 
+// [friction] (the load; rigid: the motor) or [motor_friction] (two-mass motor side).
+plant_models::Friction friction(const TomlReader& r, const toml::table& root,
+                                std::string_view key) {
+  plant_models::Friction f;
+  const auto* t = section(r, root, key, {"viscous", "coulomb", "stiction"});
+  if (t == nullptr) {
+    return f;
+  }
+  for (const char* name : {"viscous", "coulomb", "stiction"}) {
+    if (t->contains(name) && r.real(*t, name, key) < 0.0) {
+      r.fail(*t->get(name), fmt::format("'{}' in [{}] must be >= 0", name, key));
+    }
+  }
+  f.viscous = real(r, *t, "viscous", key).value_or(0.0);
+  f.coulomb = real(r, *t, "coulomb", key).value_or(0.0);
+  f.stiction = real(r, *t, "stiction", key).value_or(f.coulomb);
+  if (f.stiction < f.coulomb) {
+    r.fail(*t, fmt::format("[{}] stiction must be >= coulomb", key));
+  }
+  return f;
+}
+
 }  // namespace
 
 Scenario read_scenario(const std::filesystem::path& path) {
   const TomlReader r(path.string());
   const toml::table root = r.parse();
   r.only(root, "top level",
-         {"plant", "friction", "design", "limits", "run", "setpoint", "torque", "output"});
+         {"plant", "friction", "motor_friction", "design", "limits", "run", "setpoint", "torque",
+          "output"});
   Scenario s;
   if (const auto* t = section(r, root, "plant", {"preset", "set"})) {
     s.plant = text(r, *t, "preset", "plant");
     s.plant_set = numbers(r, *t, "set", "plant");
   }
-  if (const auto* t = section(r, root, "friction", {"viscous", "coulomb", "stiction"})) {
-    s.viscous = real(r, *t, "viscous", "friction").value_or(0.0);
-    s.coulomb = real(r, *t, "coulomb", "friction").value_or(0.0);
-    s.stiction = real(r, *t, "stiction", "friction").value_or(s.coulomb);
-    for (const char* key : {"viscous", "coulomb", "stiction"}) {
-      if (t->contains(key) && r.real(*t, key, "friction") < 0.0) {
-        r.fail(*t->get(key), fmt::format("'{}' in [friction] must be >= 0", key));
-      }
-    }
-    if (s.stiction < s.coulomb) {
-      r.fail(*t, "[friction] stiction must be >= coulomb");
-    }
-  }
+  s.friction = friction(r, root, "friction");
+  s.motor_friction = friction(r, root, "motor_friction");
   if (const auto* t = section(
           r, root, "design",
           {"structure", "te", "poles", "kw", "method", "speed_model", "design_model", "gains"})) {

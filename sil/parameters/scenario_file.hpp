@@ -1,7 +1,8 @@
 // SIL scenarios: TOML files in scenarios/ that say everything a run needs.
 //
 //   [plant]      preset = "rigid" (or a plant file), set = { T_m = 0.3, ... }
-//   [friction]   viscous, coulomb, stiction (per-unit torques)
+//   [friction]   viscous, coulomb, stiction (per-unit torques) on the load (rigid: the motor)
+//   [motor_friction] the same on the motor side of the two-mass axis
 //   [design]     structure, te, poles, kw, method, speed_model, design_model,
 //                gains = { K_n = 39.91, ... } (explicit values override the design)
 //   [limits]     i_max, n_max, speed_limit ("none", "fixed", "segments:N"), m_r_max
@@ -20,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "plant_models/dry_friction.hpp"
+
 namespace slimo::parameters {
 
 struct ScenarioStep {
@@ -30,7 +33,8 @@ struct ScenarioStep {
 struct Scenario {
   std::optional<std::string> plant;
   std::vector<std::pair<std::string, double>> plant_set;
-  double viscous = 0.0, coulomb = 0.0, stiction = 0.0;
+  plant_models::Friction friction;        // the load (rigid: the motor)
+  plant_models::Friction motor_friction;  // two-mass: the motor side
   std::optional<std::string> structure, poles, kw, method, speed_model, design_model;
   std::optional<double> te;
   std::vector<std::pair<std::string, double>> gains;

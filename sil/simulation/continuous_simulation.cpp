@@ -54,6 +54,7 @@ class ContinuousRun {
     B_(kI) = rigid_.current_input_gain();
     rigid_.settle_friction(0.0);
     result_.quantum = 1.0 / s.plant.N_cap;
+    result_.torque_step_time = first_torque_step(s.resistant_torque);
     result_.current_limit = s.k_i * s.i_max;
     result_.speed_control = s.speed_control;
     if (!s.setpoints.empty()) {
@@ -100,6 +101,7 @@ class ContinuousRun {
       }
     }
     result_.sim_seconds = t_;
+    result_.load_stick_slip_transitions = rigid_.load_stick_slip_transitions();
     result_.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return std::move(result_);

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 
 #include "firmware/drive_controller.hpp"
 #include "hal/host/host_hal.hpp"
+#include "plant_models/switched_plant.hpp"
 
 namespace slimo::sil {
 
@@ -15,7 +17,7 @@ namespace {
 
 using plant_models::AffineDynamics;
 using plant_models::LinearEvent;
-using plant_models::RigidMotorPlant;
+using plant_models::SwitchedPlant;
 
 constexpr int kLoopEvents = 0;       // ids 0..2: current loop
 constexpr int kFrictionEvents = 10;  // ids 10..12: stick and slip
@@ -43,7 +45,10 @@ double next_change(const std::vector<TimedValue>& steps, double t) {
 class HybridRun {
  public:
   explicit HybridRun(const HybridSetup& s)
-      : s_(s), rigid_(s.plant, s.friction), loop_(s.loop), drive_(hal_) {
+      : s_(s),
+        plant_model_(plant_models::make_switched_plant(s.plant, s.friction, s.motor_friction)),
+        loop_(s.loop),
+        drive_(hal_) {
     hal_.dac.max = (1 << (s.dac.bits - 1)) - 1;
     hal_.dac.scale = static_cast<float>(s.dac.full_scale);
     (void)drive_.load_parameters(s.parameters);
@@ -51,14 +56,17 @@ class HybridRun {
     for (const auto& sp : s.setpoints) {
       (void)drive_.queue_setpoint(static_cast<float>(sp.t), static_cast<float>(sp.value));
     }
-    B_ = plant_models::StateVector::Zero(3);
-    B_(RigidMotorPlant::kI) = rigid_.current_input_gain();
-    law_.a = plant_models::StateRow::Zero(3);
-    law_.a(RigidMotorPlant::kI) = -static_cast<double>(s.parameters.k_i);  // s = w_1 - k_i i
-    rigid_.settle_friction(m_r_);
+    const auto states = plant_model_->state().size();
+    B_ = plant_models::StateVector::Zero(states);
+    B_(SwitchedPlant::kI) = plant_model_->current_input_gain();
+    law_.a = plant_models::StateRow::Zero(states);
+    law_.a(SwitchedPlant::kI) = -static_cast<double>(s.parameters.k_i);  // s = w_1 - k_i i
+    plant_model_->settle_friction(m_r_);
     result_.quantum = 1.0 / s.plant.N_cap;
+    result_.torque_step_time = first_torque_step(s.resistant_torque);
     result_.current_limit = static_cast<double>(s.parameters.k_i * s.parameters.i_max);
     result_.speed_control = firmware::is_speed_control(s.parameters.structure);
+    result_.two_mass = s.plant.kind == plant_models::PlantKind::TwoMass;
     // About one row per event: ~2 switchings per 0.3 ms plus the propagation intervals.
     result_.trace.reserve(static_cast<std::size_t>(s.duration * 12000.0) + 16);
     if (!s.setpoints.empty()) {
@@ -96,6 +104,7 @@ class HybridRun {
       }
     }
     result_.sim_seconds = t_;
+    result_.load_stick_slip_transitions = plant_model_->load_stick_slip_transitions();
     result_.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return std::move(result_);
@@ -103,9 +112,9 @@ class HybridRun {
 
  private:
   AffineDynamics plant_dynamics() const {
-    AffineDynamics d = rigid_.dynamics(0.0, m_r_);
+    AffineDynamics d = plant_model_->dynamics(0.0, m_r_);
     if (!hal_.power.on) {
-      d.A.row(RigidMotorPlant::kI).setZero();  // bridge inhibited: no current flows
+      d.A.row(SwitchedPlant::kI).setZero();  // bridge inhibited: no current flows
     }
     return d;
   }
@@ -118,7 +127,7 @@ class HybridRun {
     }
     // The matrix changes with the bridge, the friction structure and sliding; a switching
     // of the bridge only changes g.
-    const Structure now{hal_.power.on, rigid_.stuck(), loop_.sliding(), m_r_};
+    const Structure now{hal_.power.on, plant_model_->structure(), loop_.sliding(), m_r_};
     if (!(now == structure_) || rebuild_) {
       plant_ = plant_dynamics();
       powered_ = now.powered;
@@ -131,7 +140,7 @@ class HybridRun {
       structure_ = now;
       rebuild_ = false;
     } else if (powered_ && !now.sliding) {
-      closed_.g = plant_.g + B_ * loop_.u(plant_, B_, law_, rigid_.state(), t_);
+      closed_.g = plant_.g + B_ * loop_.u(plant_, B_, law_, plant_model_->state(), t_);
     } else if (powered_) {
       closed_ = loop_.dynamics(plant_, B_, law_, t_);
     }
@@ -139,57 +148,58 @@ class HybridRun {
     if (powered_) {
       loop_.events(plant_, B_, law_, kLoopEvents, events_);
     }
-    rigid_.friction_events(m_r_, kFrictionEvents, events_);
+    plant_model_->friction_events(m_r_, kFrictionEvents, events_);
     dirty_ = false;
   }
 
   void advance_to(double t_end) {
     while (t_ < t_end) {
       refresh();
-      propagator_.start(closed_.g, rigid_.state(), t_end - t_);
+      propagator_.start(closed_.g, plant_model_->state(), t_end - t_);
       const double h = std::min(t_end - t_, propagator_.horizon());
       const auto hit = propagator_.first_event(events_, h);
       if (!hit) {
-        propagator_.state_at(h, rigid_.state());
+        propagator_.state_at(h, plant_model_->state());
         t_ = h == t_end - t_ ? t_end : t_ + h;
         record();
         continue;
       }
-      propagator_.state_at(hit->t, rigid_.state());
+      propagator_.state_at(hit->t, plant_model_->state());
       t_ += hit->t;
       if (hit->id >= kFrictionEvents) {
-        rigid_.on_friction_event(hit->id - kFrictionEvents, m_r_);
+        plant_model_->on_friction_event(hit->id - kFrictionEvents, m_r_);
         dirty_ = rebuild_ = true;
         refresh();
-        loop_.on_law_change(plant_, B_, law_, rigid_.state());
+        loop_.on_law_change(plant_, B_, law_, plant_model_->state());
       } else {
-        loop_.on_event(hit->id - kLoopEvents, plant_, B_, law_, rigid_.state());
+        loop_.on_event(hit->id - kLoopEvents, plant_, B_, law_, plant_model_->state());
       }
       dirty_ = true;
       record();
     }
     if (!hal_.power.on) {
-      rigid_.state()(RigidMotorPlant::kI) = 0.0;
+      plant_model_->state()(SwitchedPlant::kI) = 0.0;
     }
   }
 
   double current_u() const {
     if (!loop_.sliding()) {
-      return loop_.u(plant_, B_, law_, rigid_.state(), t_);
+      return loop_.u(plant_, B_, law_, plant_model_->state(), t_);
     }
     return u_eq_now();
   }
 
   // u_eq = -a (A x + g0) / (a B) (1.15), from terms kept by refresh().
-  double u_eq_now() const { return -(ueq_row_.dot(rigid_.state()) + ueq_constant_) / ueq_gain_; }
+  double u_eq_now() const {
+    return -(ueq_row_.dot(plant_model_->state()) + ueq_constant_) / ueq_gain_;
+  }
 
   void sense_and_step() {
-    const plant_models::StateVector& x = rigid_.state();
-    const double counts = std::floor(x(RigidMotorPlant::kTheta) * s_.plant.N_cap);
-    hal_.motor.counts = static_cast<std::uint32_t>(static_cast<std::int64_t>(counts));
-    hal_.load.counts = hal_.motor.counts;
-    hal_.motor_speed.speed = static_cast<float>(x(RigidMotorPlant::kN));
-    hal_.load_speed.speed = hal_.motor_speed.speed;
+    const plant_models::SensedMotion m = plant_model_->motion();
+    hal_.motor.counts = encoder_counts(m.theta_M);
+    hal_.load.counts = encoder_counts(m.theta_L);
+    hal_.motor_speed.speed = static_cast<float>(m.n_M);
+    hal_.load_speed.speed = static_cast<float>(m.n_L);
     drive_.step();
     pending_w1_ = static_cast<double>(hal_.dac.value());
     dac_time_ = t_ + s_.delay;
@@ -198,13 +208,19 @@ class HybridRun {
     }
   }
 
+  // A wrapping 32-bit counter of N_cap counts per nominal displacement (5.16).
+  std::uint32_t encoder_counts(double theta) const {
+    const double counts = std::floor(theta * s_.plant.N_cap);
+    return static_cast<std::uint32_t>(static_cast<std::int64_t>(counts));
+  }
+
   void apply_dac() {
     dac_time_ = std::numeric_limits<double>::infinity();
     law_.b = pending_w1_;
     dirty_ = true;
     refresh();
     if (hal_.power.on) {
-      loop_.on_law_change(plant_, B_, law_, rigid_.state());
+      loop_.on_law_change(plant_, B_, law_, plant_model_->state());
     }
     dirty_ = true;
     record();
@@ -214,10 +230,10 @@ class HybridRun {
     const double m_r = value_at(s_.resistant_torque, t_, 0.0);
     if (m_r != m_r_) {
       m_r_ = m_r;
-      rigid_.settle_friction(m_r_);
+      plant_model_->settle_friction(m_r_);
       dirty_ = rebuild_ = true;
       refresh();
-      loop_.on_law_change(plant_, B_, law_, rigid_.state());
+      loop_.on_law_change(plant_, B_, law_, plant_model_->state());
     }
     dirty_ = true;  // a PWM edge, a new w_1 or bridge state after the firmware step
     if (loop_.settings().kind == CurrentLoopKind::Pwm) {
@@ -227,13 +243,18 @@ class HybridRun {
 
   void record() {
     refresh();
-    const plant_models::StateVector& x = rigid_.state();
+    const plant_models::StateVector& x = plant_model_->state();
+    const plant_models::SensedMotion m = plant_model_->motion();
     const auto& tel = drive_.telemetry();
     TraceRow r;
     r.t = t_;
-    r.i = x(RigidMotorPlant::kI);
-    r.n = x(RigidMotorPlant::kN);
-    r.theta = x(RigidMotorPlant::kTheta);
+    r.i = x(SwitchedPlant::kI);
+    r.n = m.n_L;
+    r.theta = m.theta_L;
+    r.m_t = plant_model_->transmitted_torque();
+    r.n_M = m.n_M;
+    r.theta_M = m.theta_M;
+    r.load_stuck = plant_model_->load_stuck();
     r.s = law_.at(x);
     r.u_eq = u_eq_now();
     r.u = !powered_ ? 0.0 : loop_.sliding() ? r.u_eq : loop_.u(plant_, B_, law_, x, t_);
@@ -264,14 +285,16 @@ class HybridRun {
   }
 
   const HybridSetup& s_;
-  RigidMotorPlant rigid_;
+  std::unique_ptr<SwitchedPlant> plant_model_;
   HysteresisCurrentLoop loop_;
   hal::host::HostHal hal_;
   firmware::DriveController<hal::host::HostHal> drive_;
   plant_models::ExactPropagator propagator_;
   std::vector<LinearEvent> events_;
   struct Structure {
-    bool powered = false, stuck = false, sliding = false;
+    bool powered = false;
+    int stuck = 0;  // bodies held by stiction
+    bool sliding = false;
     double m_r = 0.0;
     bool operator==(const Structure&) const = default;
   };

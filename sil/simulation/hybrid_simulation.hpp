@@ -10,8 +10,9 @@ namespace slimo::sil {
 
 struct HybridSetup {
   plant_models::PlantParameters plant;
-  plant_models::Friction friction;
-  std::vector<TimedValue> resistant_torque;  // m_r steps (t, value); m_r = 0 before the first
+  plant_models::Friction friction;           // on the load (rigid: on the motor)
+  plant_models::Friction motor_friction;     // two-mass: on the motor side
+  std::vector<TimedValue> resistant_torque;  // m_r steps (t, value) on the load; 0 before
   std::vector<TimedValue> setpoints;         // theta_c (or n_c) steps
   firmware::ParameterSet parameters;
   CurrentLoopSettings loop;

@@ -21,6 +21,24 @@ double crossing(const TraceRow& a, double ya, const TraceRow& b, double yb, doub
   return a.t + (level - ya) / (yb - ya) * (b.t - a.t);
 }
 
+// RMS of reference - output over the last 20 % of the run, time-weighted: the trace is held
+// piecewise between rows, so a limit cycle around the set point shows as a non-zero value.
+double final_error_rms(const SimulationResult& r) {
+  const auto& tr = r.trace;
+  const double from = 0.8 * tr.back().t;
+  double sum = 0.0, span = 0.0;
+  for (std::size_t k = 1; k < tr.size(); ++k) {
+    const double t0 = std::max(tr[k - 1].t, from);
+    if (tr[k].t <= t0) {
+      continue;
+    }
+    const double e = tr[k - 1].reference - output(r, tr[k - 1]);
+    sum += e * e * (tr[k].t - t0);
+    span += tr[k].t - t0;
+  }
+  return span > 0.0 ? std::sqrt(sum / span) : 0.0;
+}
+
 }  // namespace
 
 Metrics compute_metrics(const SimulationResult& r) {
@@ -75,6 +93,16 @@ Metrics compute_metrics(const SimulationResult& r) {
   m.settling_time_s = last_out - r.step_time;
   m.in_position_time_s = last_far - r.step_time;
   m.final_error = tr.back().reference - output(r, tr.back());
+  m.final_error_rms = final_error_rms(r);
+  m.load_stick_slip_transitions = r.load_stick_slip_transitions;
+  if (r.torque_step_time >= 0.0) {  // the disturbance response (figs 6.9b, 6.19b, 6.28b)
+    for (const auto& row : tr) {
+      if (row.t >= r.torque_step_time) {
+        m.torque_step_peak_deviation =
+            std::max(m.torque_step_peak_deviation, std::abs(row.reference - output(r, row)));
+      }
+    }
+  }
   // t_hg: from the step until s first changes sign (reaches the switching surface).
   for (std::size_t k = 1; k < tr.size(); ++k) {
     if (tr[k].t > r.step_time && tr[k - 1].t >= r.step_time &&
@@ -119,6 +147,9 @@ nlohmann::json metrics_json(const Metrics& m) {
           {"peak_current", m.peak_current},
           {"peak_speed", m.peak_speed},
           {"final_error", m.final_error},
+          {"final_error_rms", m.final_error_rms},
+          {"load_stick_slip_transitions", m.load_stick_slip_transitions},
+          {"torque_step_peak_deviation", m.torque_step_peak_deviation},
           {"sim_seconds", m.sim_seconds},
           {"wall_seconds", m.wall_seconds}};
 }

@@ -18,6 +18,9 @@ struct Metrics {
   double peak_current = 0.0;
   double peak_speed = 0.0;
   double final_error = 0.0;
+  double final_error_rms = 0.0;         // RMS of the reference minus the output over the last 20 %
+  int load_stick_slip_transitions = 0;  // the load (rigid: the motor) sticking or slipping
+  double torque_step_peak_deviation = 0.0;  // largest |reference - output| after a torque step
   double sim_seconds = 0.0;
   double wall_seconds = 0.0;
 };

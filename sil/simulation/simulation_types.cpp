@@ -37,4 +37,13 @@ CurrentLoopKind loop_kind(SimulationMode m) {
   return CurrentLoopKind::Real;
 }
 
+double first_torque_step(const std::vector<TimedValue>& resistant_torque) {
+  for (const auto& step : resistant_torque) {
+    if (step.t > 0.0) {
+      return step.t;
+    }
+  }
+  return -1.0;
+}
+
 }  // namespace slimo::sil

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "firmware/parameter_set.hpp"
+#include "plant_models/dry_friction.hpp"
 #include "plant_models/plant_parameters.hpp"
-#include "plant_models/rigid_motor_plant.hpp"
 #include "sil/simulation/hysteresis_current_loop.hpp"
 
 namespace slimo::sil {
@@ -30,7 +30,11 @@ struct DacSettings {
 // One recorded instant.
 struct TraceRow {
   double t = 0.0;
-  double i = 0.0, n = 0.0, theta = 0.0;
+  double i = 0.0;
+  double n = 0.0, theta = 0.0;      // the controlled side: the motor (rigid) or the load (two-mass)
+  double m_t = 0.0;                 // two-mass: transmitted torque (6.48f)
+  double n_M = 0.0, theta_M = 0.0;  // motor side (rigid: n, theta)
+  bool load_stuck = false;          // the load (rigid: the motor) held by stiction
   double s = 0.0, u = 0.0, u_eq = 0.0;
   double w1 = 0.0;  // the current reference the analog loop receives
   double reference = 0.0;
@@ -48,6 +52,12 @@ struct SimulationResult {
   double quantum = 0.0;        // one encoder count (per-unit position)
   double current_limit = 0.0;  // k_i i_max
   bool speed_control = false;
+  bool two_mass = false;
+  int load_stick_slip_transitions = 0;  // changes of the load between stuck and moving
+  double torque_step_time = -1.0;       // first load-torque step after t = 0; < 0: none
 };
+
+// The first change of the resistant torque after t = 0 (a disturbance), or -1.
+[[nodiscard]] double first_torque_step(const std::vector<TimedValue>& resistant_torque);
 
 }  // namespace slimo::sil

@@ -104,7 +104,33 @@ TEST(SilCli, BadScenariosNameFileLineAndKey) {
   expect_error("sil --gains K_x=1", "K_x is not a gain of this structure");
   expect_error("sil --duration -1", "--duration must be > 0");
   expect_error("sil --delay 0.01", "--delay 0.01 must be in [0, T_E)");
-  expect_error("sil --plant two-mass", "the SIL simulates the rigid drive only");
+  expect_error("sil --plant two-mass --mode continuous-real",
+               "simulate the two-mass plant with --mode hybrid-real");
+  expect_error("sil --friction 0.1,0.2", "--friction 0.1,0.2: needs STATIC >= COULOMB >= 0");
+  expect_error("sil --torque-step 0.3", "--torque-step '0.3': write T0:M_R");
+  expect_error("sil --torque-step -1:0.2", "T0 must be >= 0");
+  const auto motor =
+      write("bad_motor_friction.toml",
+            "[motor_friction]\ncoulomb = 0.2\nstiction = 0.1\n[[setpoint]]\nt = 0\nvalue = 1\n");
+  expect_error("sil --scenario " + motor.string(),
+               "bad_motor_friction.toml:1: [motor_friction] stiction must be >= coulomb");
+}
+
+TEST(SilCli, TwoMassTraceHasTheMotorSideAndTheScrew) {
+  const auto trace = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "two_mass_trace.csv";
+  const auto r = run_slimo(
+      "sil --plant two-mass --structure two-mass-partial --step 0.05 --duration 0.3 "
+      "--friction 0.1,0.08 --torque-step 0.2:0.05 --json --trace " +
+      trace.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_GT(j["load_stick_slip_transitions"].get<int>(), 0);  // starts stuck, breaks loose
+  EXPECT_GT(j["torque_step_peak_deviation"].get<double>(), 0.0);
+  EXPECT_GE(j["final_error_rms"].get<double>(), 0.0);
+  std::ifstream in(trace);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_NE(header.find(",m_t,n_M,theta_M,load_stuck"), std::string::npos) << header;
 }
 
 }  // namespace
