@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace slimo::sil {
 
@@ -52,10 +53,14 @@ Metrics compute_metrics(const SimulationResult& r) {
   const double step = r.target;
   const double sign = step >= 0.0 ? 1.0 : -1.0;
   const double magnitude = std::abs(step);
-  // Overshoot and rise time (5.4.8, 5.5.7).
+  // Overshoot and rise time (5.4.8, 5.5.7) of the step's own response: up to a later
+  // load-torque step, whose deviation is torque_step_peak_deviation.
+  const double response_end = r.torque_step_time > r.step_time
+                                  ? r.torque_step_time
+                                  : std::numeric_limits<double>::infinity();
   double peak = -INFINITY;
   for (const auto& row : tr) {
-    if (row.t >= r.step_time) {
+    if (row.t >= r.step_time && row.t < response_end) {
       peak = std::max(peak, sign * output(r, row));
     }
     m.peak_current = std::max(m.peak_current, std::abs(row.i));

@@ -9,7 +9,7 @@ namespace slimo::sil {
 
 struct Metrics {
   double rise_time_s = 0.0;         // 0 -> 90 % without overshoot, 0 -> first crossing with
-  double overshoot_pct = 0.0;       // relative to the step
+  double overshoot_pct = 0.0;       // relative to the step, before any load-torque step
   double settling_time_s = 0.0;     // last exit from the +-2 % band
   double in_position_time_s = 0.0;  // until |theta_c - theta| <= 1 count for good
   double t_hg_s = 0.0;              // first interval out of sliding mode after the step

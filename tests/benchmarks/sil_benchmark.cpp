@@ -1,12 +1,15 @@
 // The SIL's speed (Google Benchmark): simulated seconds per wall-clock second for the bench
 // move of fig. 5.34 (theta_c = 25, six segments, T_E = 2.5 ms, Delta_sh = 0.1: about 3 kHz
-// switching) in hybrid-real, hybrid-ideal and hybrid-pwm, trace recording included.
+// switching) in hybrid-real, hybrid-ideal and hybrid-pwm, and the two-mass axis with friction
+// in hybrid-real; trace recording included.
 #include <benchmark/benchmark.h>
 
 #include "sil/simulation/hybrid_simulation.hpp"
 #include "tests/support/firmware_sets.hpp"
 
 namespace {
+
+void measure(benchmark::State& state, const slimo::sil::HybridSetup& setup);
 
 void run(benchmark::State& state, slimo::sil::CurrentLoopKind kind) {
   auto spec = slimo::testing::bench_spec();
@@ -17,6 +20,10 @@ void run(benchmark::State& state, slimo::sil::CurrentLoopKind kind) {
   setup.setpoints = {{0.0, 25.0}};
   setup.loop.kind = kind;
   setup.duration = 0.8;
+  measure(state, setup);
+}
+
+void measure(benchmark::State& state, const slimo::sil::HybridSetup& setup) {
   double simulated = 0.0;
   for (auto _ : state) {
     const auto r = slimo::sil::run_hybrid(setup);
@@ -36,7 +43,21 @@ void BM_Sil_HybridPwm(benchmark::State& s) {
   run(s, slimo::sil::CurrentLoopKind::Pwm);
 }
 
+// The two-mass axis of 6.6 under the partial structure (6.12.2), hybrid-real, with dry
+// friction on the load (stiction 0.1, Coulomb 0.08): a 0.05 step, then sticking and slipping.
+void BM_Sil_TwoMassHybridRealWithFriction(benchmark::State& state) {
+  slimo::sil::HybridSetup setup;
+  setup.plant = *slimo::plant_models::preset("two-mass");
+  setup.parameters = slimo::testing::firmware_set(slimo::testing::two_mass_partial_spec());
+  setup.friction = {0.0, 0.08, 0.1};
+  setup.setpoints = {{0.0, 0.05}};
+  setup.loop.kind = slimo::sil::CurrentLoopKind::Real;
+  setup.duration = 1.0;
+  measure(state, setup);
+}
+
 BENCHMARK(BM_Sil_HybridReal)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Sil_TwoMassHybridRealWithFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_HybridIdeal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_HybridPwm)->Unit(benchmark::kMillisecond);
 

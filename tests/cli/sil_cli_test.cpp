@@ -133,5 +133,20 @@ TEST(SilCli, TwoMassTraceHasTheMotorSideAndTheScrew) {
   EXPECT_NE(header.find(",m_t,n_M,theta_M,load_stuck"), std::string::npos) << header;
 }
 
+TEST(SilCli, EveryScenarioFileRuns) {
+  int count = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(SLIMO_SOURCE_DIR) / "scenarios")) {
+    if (entry.path().extension() != ".toml") {
+      continue;
+    }
+    const auto r = run_slimo("sil --scenario " + entry.path().string() + " --duration 0.05 --json");
+    ASSERT_EQ(r.status, 0) << entry.path() << "\n" << r.err;
+    EXPECT_DOUBLE_EQ(r.json()["sim_seconds"].get<double>(), 0.05) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 10);
+}
+
 }  // namespace
 }  // namespace slimo
