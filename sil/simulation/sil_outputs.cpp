@@ -1,11 +1,11 @@
 #include "sil/simulation/sil_outputs.hpp"
 
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "sil/plot/gnuplot.hpp"
 
 namespace slimo::sil {
 
@@ -26,15 +26,6 @@ void write_rows(std::ostream& out, const SimulationResult& r, bool header) {
   }
 }
 
-std::string quote(const std::filesystem::path& p) {
-  std::string s = p.string();
-  std::string out = "'";
-  for (const char c : s) {
-    out += c == '\'' ? std::string("''") : std::string(1, c);
-  }
-  return out + "'";
-}
-
 }  // namespace
 
 void write_trace_csv(const std::filesystem::path& path, const SimulationResult& r) {
@@ -50,21 +41,13 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
   std::filesystem::path data = path;
   data.replace_extension(".plot.csv");
   write_trace_csv(data, r);
-  const std::string ext = path.extension().string();
-  std::vector<std::pair<std::string, std::filesystem::path>> outputs;
-  if (ext == ".png" || ext == ".svg") {
-    outputs.emplace_back(ext.substr(1), path);
-  } else {
-    outputs.emplace_back("png", std::filesystem::path(path).concat(".png"));
-    outputs.emplace_back("svg", std::filesystem::path(path).concat(".svg"));
-  }
+  using plot::quote;
   const double zoom_end = r.step_time + 3e-3;
-  for (const auto& [format, file] : outputs) {
+  for (const auto& [format, file] : plot::outputs_for(path)) {
     std::filesystem::path script = file;
     script.replace_extension(".gp");
     std::ofstream gp(script);
-    gp << (format == "png" ? "set terminal pngcairo size 1000,1200 font ',9'\n"
-                           : "set terminal svg size 1000,1200 font 'sans,9'\n");
+    gp << plot::terminal(format, 1000, 1200);
     gp << "set output " << quote(file) << "\n"
        << "set datafile separator ','\nset key top right\nset grid\n"
        << "set multiplot layout 5,1 title " << quote(title) << "\n"
@@ -80,10 +63,7 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
           "steps title 'u'\n"
        << "unset multiplot\n";
     gp.close();
-    const std::string command = "gnuplot " + quote(script) + " 2>&1";
-    if (std::system(command.c_str()) != 0) {
-      throw std::runtime_error(fmt::format("gnuplot failed on {}", script.string()));
-    }
+    plot::run(script);
   }
 }
 
