@@ -9,7 +9,10 @@ add_library(slimo_design
   design/controller_design.cpp
   design/speed_limit_segments.cpp
   design/design_analysis.cpp
-  design/design_report.cpp)
+  design/design_report.cpp
+  design/sensitivity_sweep.cpp
+  design/sweep_table.cpp
+  design/root_locus_plot.cpp)
 target_include_directories(slimo_design PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_design PUBLIC slimo_plant_models Eigen3::Eigen fmt::fmt
                                           nlohmann_json::nlohmann_json
@@ -45,7 +48,9 @@ add_library(slimo_cli
   cli/design_options.cpp
   cli/design_command.cpp
   cli/sil_command.cpp
-  cli/params_command.cpp)
+  cli/params_command.cpp
+  cli/sweep_options.cpp
+  cli/sweep_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation CLI11::CLI11
                                 PRIVATE fmt::fmt slimo_warnings)

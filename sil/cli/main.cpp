@@ -6,6 +6,7 @@
 #include "sil/cli/design_command.hpp"
 #include "sil/cli/params_command.hpp"
 #include "sil/cli/sil_command.hpp"
+#include "sil/cli/sweep_command.hpp"
 
 int main(int argc, char** argv) try {
   CLI::App app{"slimo - hybrid sliding-mode motor-drive controller: design, SIL, CAN tools"};
@@ -14,6 +15,7 @@ int main(int argc, char** argv) try {
   slimo::cli::add_design_command(app, exit_code);
   slimo::cli::add_params_command(app, exit_code);
   slimo::cli::add_sil_command(app, exit_code);
+  slimo::cli::add_sweep_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
