@@ -144,9 +144,11 @@ plant_models::PlantParameters varied_plant(const plant_models::PlantParameters& 
   }
   if (const auto other = complement_of(p, name)) {
     const double sum = p.T_M + p.T_L;  // thesis 6.11.2: the sum stays constant
-    if (const auto problem = plant_models::set_parameter(out, *other, sum - value)) {
-      throw DesignError(
-          fmt::format("--vary {} = {} with T_M + T_L = {} held: {}", name, value, sum, *problem));
+    if (plant_models::set_parameter(out, *other, sum - value)) {
+      throw DesignError(fmt::format(
+          "--vary {} = {:.6g}: {} = (T_M + T_L) - {} = {:.6g} - {:.6g} = {:.6g} must be > 0 "
+          "(T_M + T_L is held, thesis 6.11.2)",
+          name, value, *other, name, sum, value, sum - value));
     }
   }
   return out;
