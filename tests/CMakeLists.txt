@@ -18,13 +18,15 @@ slimo_test(design_test
   design/pole_placement_test.cpp
   design/pole_list_test.cpp
   design/zero_order_hold_test.cpp
-  design/reference_gain_test.cpp)
+  design/reference_gain_test.cpp
+  design/sensitivity_sweep_test.cpp)
 slimo_test(thesis_chapter5_test thesis/chapter5_design_test.cpp)
 slimo_test(thesis_chapter6_test thesis/chapter6_design_test.cpp)
+slimo_test(thesis_chapter6_sweep_test thesis/chapter6_sweep_test.cpp)
 slimo_test(thesis_chapter5_sil_test thesis/chapter5_sil_test.cpp)
 add_dependencies(thesis_chapter5_sil_test slimo)
 slimo_test(parameters_test parameters/parameter_file_test.cpp)
-slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp)
+slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp)
 slimo_test(firmware_test
   firmware/limiter_test.cpp
   firmware/control_law_test.cpp
