@@ -68,7 +68,8 @@ unset(SLIMO_TEST_PROPERTIES)
 # Benchmarks (Google Benchmark): build/bin/slimo_benchmarks; the figures are in the README.
 # ctest runs them briefly so that they keep working.
 find_package(benchmark REQUIRED)
-add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp)
+add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp
+                                benchmarks/sweep_benchmark.cpp)
 target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_parameters
                                                slimo_simulation slimo_warnings)
