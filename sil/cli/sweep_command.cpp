@@ -104,13 +104,17 @@ nlohmann::json summary_json(const design::SweepTableInfo& info, const design::Sw
 
 std::string summary_text(const design::SweepTableInfo& info, const design::SweepSummary& s,
                          const std::string& out) {
+  const std::string points =
+      info.range.size() == 0
+          ? std::string("no points")
+          : fmt::format("points {} to {}", info.range.first, info.range.last - 1);
   std::string text = fmt::format(
-      "slimo sweep: {} on {}, T_E = {} ms: {} grid points, shard {}/{} (points {} to {}) -> {}\n"
+      "slimo sweep: {} on {}, T_E = {} ms: {} grid points, shard {}/{} ({}) -> {}\n"
       "  {} poles per point; {} stable and {} unstable points; largest real part {:.6g} rad/s\n",
       info.identity["structure"].get<std::string>(),
       info.identity["plant"]["preset"].get<std::string>(), info.identity["te"].get<double>() * 1e3,
-      info.grid.size(), info.shard.index, info.shard.count, info.range.first, info.range.last - 1,
-      out, info.poles_per_point, s.stable, s.points - s.stable, s.max_re);
+      info.grid.size(), info.shard.index, info.shard.count, points, out, info.poles_per_point,
+      s.stable, s.points - s.stable, s.max_re);
   for (const auto& r : s.unstable_runs) {
     text += fmt::format("  unstable from {} to {} (points {} to {})\n",
                         coordinates_text(info.grid, r.first), coordinates_text(info.grid, r.last),
