@@ -125,7 +125,7 @@ std::string first_difference(const nlohmann::json& a, const nlohmann::json& b) {
       return key;
     }
   }
-  return "a key";
+  return "poles_per_point";
 }
 
 void write_description(const std::filesystem::path& csv, const SweepTableInfo& info) {

@@ -48,7 +48,7 @@ class SweepTableWriter {
 
  private:
   std::filesystem::path path_;
-  const SweepGrid& grid_;
+  SweepGrid grid_;
   std::ofstream out_;
 };
 

@@ -1,4 +1,5 @@
 // The command-line contract of `slimo sweep`: the table, shards and merge, plots, errors.
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
