@@ -18,15 +18,17 @@ slimo_test(design_test
   design/pole_placement_test.cpp
   design/pole_list_test.cpp
   design/zero_order_hold_test.cpp
-  design/reference_gain_test.cpp)
+  design/reference_gain_test.cpp
+  design/sensitivity_sweep_test.cpp)
 slimo_test(thesis_chapter5_test thesis/chapter5_design_test.cpp)
 slimo_test(thesis_chapter6_test thesis/chapter6_design_test.cpp)
+slimo_test(thesis_chapter6_sweep_test thesis/chapter6_sweep_test.cpp)
 slimo_test(thesis_chapter5_sil_test thesis/chapter5_sil_test.cpp)
 add_dependencies(thesis_chapter5_sil_test slimo)
 slimo_test(thesis_chapter6_sil_test thesis/chapter6_sil_test.cpp)
 add_dependencies(thesis_chapter6_sil_test slimo)
 slimo_test(parameters_test parameters/parameter_file_test.cpp)
-slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp)
+slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp)
 slimo_test(firmware_test
   firmware/limiter_test.cpp
   firmware/control_law_test.cpp
@@ -68,7 +70,8 @@ unset(SLIMO_TEST_PROPERTIES)
 # Benchmarks (Google Benchmark): build/bin/slimo_benchmarks; the figures are in the README.
 # ctest runs them briefly so that they keep working.
 find_package(benchmark REQUIRED)
-add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp)
+add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp
+                                benchmarks/sweep_benchmark.cpp)
 target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_parameters
                                                slimo_simulation slimo_warnings)
