@@ -90,13 +90,13 @@ std::string metrics_text(const Metrics& m, const nlohmann::json& info) {
       "  max switching      {:.0f} Hz\n"
       "  current-limit reversals {}\n"
       "  peak current {:.4g}, peak speed {:.4g}, final error {:.3g} (RMS {:.3g})\n"
-      "  load stick-slip transitions {}\n"
+      "  load stick-slip transitions {}, largest deviation after a torque step {:.3g}\n"
       "  {:.3g} s simulated in {:.3g} s ({:.0f} x real time)\n",
       info["mode"].get<std::string>(), info["structure"].get<std::string>(),
       info["step"].get<double>(), info["te"].get<double>() * 1e3, m.rise_time_s * 1e3,
       m.overshoot_pct, m.settling_time_s * 1e3, m.in_position_time_s * 1e3, m.t_hg_s * 1e3,
       m.max_switching_hz, m.current_limit_reversals, m.peak_current, m.peak_speed, m.final_error,
-      m.final_error_rms, m.load_stick_slip_transitions, m.sim_seconds, m.wall_seconds,
+      m.final_error_rms, m.load_stick_slip_transitions, m.torque_step_peak_deviation, m.sim_seconds, m.wall_seconds,
       m.wall_seconds > 0 ? m.sim_seconds / m.wall_seconds : 0.0);
 }
 
