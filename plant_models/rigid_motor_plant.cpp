@@ -9,12 +9,7 @@ RigidMotorPlant::RigidMotorPlant(const PlantParameters& p, const Friction& frict
 }
 
 AffineDynamics RigidMotorPlant::dynamics(double u, double m_r) const {
-  AffineDynamics d;
-  d.A = StateMatrix::Zero(3, 3);
-  d.g = StateVector::Zero(3);
-  d.A(kI, kI) = -1.0 / p_.T_a;  // (5.47)
-  d.A(kI, kN) = -p_.phi / (p_.r_a * p_.T_a);
-  d.g(kI) = u * current_input_gain();
+  AffineDynamics d = armature_dynamics(u, kN);  // (5.47)
   const DryFriction& motor = body(0);
   if (motor.stuck()) {
     return d;  // n = 0 held by stiction: dn/dt = dtheta/dt = 0

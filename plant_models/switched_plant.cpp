@@ -14,6 +14,15 @@ void SwitchedPlant::add_body(const Friction& f, int speed_index) {
   bodies_.emplace_back(f, speed_index);
 }
 
+AffineDynamics SwitchedPlant::armature_dynamics(double u, int speed_M) const {
+  const auto n = x_.size();
+  AffineDynamics d{StateMatrix::Zero(n, n), StateVector::Zero(n)};
+  d.A(kI, kI) = -1.0 / p_.T_a;  // (5.47, 6.50)
+  d.A(kI, speed_M) = -p_.phi / (p_.r_a * p_.T_a);
+  d.g(kI) = u * current_input_gain();
+  return d;
+}
+
 void SwitchedPlant::friction_events(double m_r, int first_id, std::vector<LinearEvent>& out) const {
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     const int body = static_cast<int>(k);

@@ -55,6 +55,9 @@ class SwitchedPlant {
   // Adds a body with friction whose speed is state speed_index; the first is the load.
   void add_body(const Friction& f, int speed_index);
   [[nodiscard]] const DryFriction& body(int k) const { return bodies_[k]; }
+  // Zero dynamics but for the armature circuit, the same for every plant (5.47, 6.50):
+  //   di/dt = -i/T_a - phi n_M/(r_a T_a) + u/(r_a T_a), n_M the state speed_M.
+  [[nodiscard]] AffineDynamics armature_dynamics(double u, int speed_M) const;
   // The torque driving body k, its own friction excluded.
   [[nodiscard]] virtual DrivingTorque driving_torque(int k, double m_r) const = 0;
 

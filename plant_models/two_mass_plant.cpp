@@ -11,12 +11,7 @@ TwoMassPlant::TwoMassPlant(const PlantParameters& p, const Friction& load_fricti
 }
 
 AffineDynamics TwoMassPlant::dynamics(double u, double m_r) const {
-  AffineDynamics d;
-  d.A = StateMatrix::Zero(6, 6);
-  d.g = StateVector::Zero(6);
-  d.A(kI, kI) = -1.0 / p_.T_a;  // (6.50)
-  d.A(kI, kNM) = -p_.phi / (p_.r_a * p_.T_a);
-  d.g(kI) = u * current_input_gain();
+  AffineDynamics d = armature_dynamics(u, kNM);  // (6.50)
   const DryFriction& motor = body(kMotor);
   if (!motor.stuck()) {  // (6.48b) with m_e = phi i (6.49), (6.48d)
     d.A(kNM, kI) = p_.phi / p_.T_M;
