@@ -39,7 +39,7 @@ struct SilOptions {
   std::string gains;  // K=V,...
   std::string mode = "hybrid-real";
   std::optional<double> duration;
-  std::string speed = "ideal";
+  std::optional<std::string> speed;  // default: the speed the design models, or the file's
   double torque = 0.0;
   double delay = 0.0;
   std::string trace;
@@ -208,7 +208,9 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   if (!o.gains.empty()) {
     apply_gains(o.gains, set.gains);
   }
-  set.measurement.speed_source = parse_speed(o.speed);
+  if (o.speed) {
+    set.measurement.speed_source = parse_speed(*o.speed);
+  }
   sil::HybridSetup setup;
   setup.plant = set.plant;
   setup.parameters = parameters::to_valid_firmware(set, o.params.empty() ? "the design" : o.params);
@@ -305,7 +307,7 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   o.gains = gains_list(sc.gains);
   o.mode = sc.mode.value_or(o.mode);
   o.duration = sc.duration ? sc.duration : o.duration;
-  o.speed = sc.speed.value_or(o.speed);
+  o.speed = sc.speed ? sc.speed : o.speed;
   o.delay = sc.delay.value_or(o.delay);
   o.dac.bits = sc.dac_bits.value_or(o.dac.bits);
   o.dac.full_scale = sc.dac_full_scale.value_or(o.dac.full_scale);
@@ -383,8 +385,9 @@ void add_sil_command(CLI::App& app, int& exit_code) {
                   "hybrid-real, hybrid-ideal, hybrid-pwm, continuous-real, continuous-ideal")
       ->capture_default_str();
   cmd->add_option("--duration", options->duration, "simulated time [s] (default from the step)");
-  cmd->add_option("--speed", options->speed, "fed-back speed: difference, observer, ideal")
-      ->capture_default_str();
+  cmd->add_option("--speed", options->speed,
+                  "fed-back speed: difference, observer, ideal (default: the one the design "
+                  "models: ideal for the rigid drive, difference for the two-mass axis)");
   cmd->add_option("--torque", options->torque, "constant resistant torque m_r (per-unit)");
   cmd->add_option("--torque-step", options->torque_step_flags,
                   "T0:M_R: the load torque becomes M_R at t = T0 (repeatable)");

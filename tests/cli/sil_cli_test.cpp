@@ -133,6 +133,17 @@ TEST(SilCli, TwoMassTraceHasTheMotorSideAndTheScrew) {
   EXPECT_NE(header.find(",m_t,n_M,theta_M,load_stuck"), std::string::npos) << header;
 }
 
+TEST(SilCli, SpeedDefaultsToWhatTheDesignModels) {
+  const std::string run =
+      "sil --plant two-mass --structure two-mass-load --step 0.04 --duration 0.2 --json";
+  const auto by_default = run_slimo(run);
+  const auto difference = run_slimo(run + " --speed difference");
+  const auto ideal = run_slimo(run + " --speed ideal");
+  ASSERT_EQ(by_default.status, 0) << by_default.err;
+  EXPECT_EQ(by_default.json()["overshoot_pct"], difference.json()["overshoot_pct"]);
+  EXPECT_NE(by_default.json()["overshoot_pct"], ideal.json()["overshoot_pct"]);
+}
+
 TEST(SilCli, EveryScenarioFileRuns) {
   int count = 0;
   for (const auto& entry :
