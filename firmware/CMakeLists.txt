@@ -8,7 +8,8 @@ add_library(slimo_firmware STATIC
   control_law.cpp
   measurement.cpp
   speed_observer.cpp
-  supervisor.cpp)
+  supervisor.cpp
+  protocol/signal_codec.cpp)
 target_include_directories(slimo_firmware PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(slimo_firmware PRIVATE
   -fno-exceptions -fno-rtti -ffunction-sections -fdata-sections

@@ -42,6 +42,13 @@ target_link_libraries(slimo_simulation PUBLIC slimo_design slimo_plant_models sl
                                               nlohmann_json::nlohmann_json fmt::fmt
                                        PRIVATE slimo_warnings)
 
+# CAN: the protocol definition's reader and table generator, the DBC writer.
+add_library(slimo_can
+  can/protocol_source.cpp
+  can/dbc_writer.cpp)
+target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_can PUBLIC slimo_parameters slimo_firmware PRIVATE fmt::fmt slimo_warnings)
+
 # The command-line tool: build/bin/slimo.
 add_library(slimo_cli
   cli/plant_options.cpp
@@ -50,10 +57,24 @@ add_library(slimo_cli
   cli/sil_command.cpp
   cli/params_command.cpp
   cli/sweep_options.cpp
-  cli/sweep_command.cpp)
+  cli/sweep_command.cpp
+  cli/can_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation CLI11::CLI11
+target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation slimo_can CLI11::CLI11
                                 PRIVATE fmt::fmt slimo_warnings)
 
 add_executable(slimo cli/main.cpp)
 target_link_libraries(slimo PRIVATE slimo_cli slimo_warnings)
+
+# Regenerates the committed protocol files from firmware/protocol/protocol.toml: the tables,
+# then (after a rebuild with them) the DBC. A test fails when they are out of date.
+set(PROTOCOL_DIR ${PROJECT_SOURCE_DIR}/firmware/protocol)
+add_custom_target(protocol
+  COMMAND ${CMAKE_COMMAND} -DSLIMO=$<TARGET_FILE:slimo> -DARGS=can|tables|${PROTOCOL_DIR}/protocol.toml
+          -DOUT=${PROTOCOL_DIR}/protocol_tables.hpp -P ${CMAKE_CURRENT_SOURCE_DIR}/can/write_output.cmake
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target slimo
+  COMMAND ${CMAKE_COMMAND} -DSLIMO=$<TARGET_FILE:slimo> -DARGS=can|dbc
+          -DOUT=${PROTOCOL_DIR}/slimo.dbc -P ${CMAKE_CURRENT_SOURCE_DIR}/can/write_output.cmake
+  DEPENDS slimo
+  COMMENT "Regenerating firmware/protocol/protocol_tables.hpp and slimo.dbc"
+  VERBATIM)

@@ -28,6 +28,8 @@ add_dependencies(thesis_chapter5_sil_test slimo)
 slimo_test(thesis_chapter6_sil_test thesis/chapter6_sil_test.cpp)
 add_dependencies(thesis_chapter6_sil_test slimo)
 slimo_test(parameters_test parameters/parameter_file_test.cpp)
+slimo_test(can_test can/protocol_test.cpp)
+add_dependencies(can_test slimo)
 slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp)
 slimo_test(firmware_test
   firmware/limiter_test.cpp

@@ -1,0 +1,221 @@
+// Generated from firmware/protocol/protocol.toml by `slimo can tables`: do not edit.
+// A test regenerates this file and compares it with the committed one.
+// clang-format off
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/protocol/protocol_definition.hpp"
+
+namespace slimo::firmware::protocol {
+
+enum class Command : std::uint8_t {
+  DriveCommand = 0,
+  Heartbeat = 1,
+  PositionSetpoint = 2,
+  Telemetry = 3,
+  ControllerTelemetry = 4,
+  ParameterUnlock = 5,
+  ParameterWrite = 6,
+  ParameterCommit = 7,
+  ParameterRead = 8,
+  ParameterValue = 9,
+  ParameterStatus = 10,
+  TelemetryConfig = 11,
+  SilSample = 16,
+  SilDac = 17,
+};
+
+inline constexpr ValueName kDriveCommand_action_values[] = {
+    {1, "Enable"},
+    {2, "Disable"},
+    {3, "ClearFaults"},
+    {4, "ControlledStop"},
+};
+inline constexpr SignalDefinition kDriveCommandSignals[] = {
+    {"action", 0, 8, false, 1.0F, 0.0F, 1, 4, "1", "0", "1", "4", "", "Requested transition.", kDriveCommand_action_values, 4},
+};
+namespace signal::DriveCommand {
+inline constexpr std::uint8_t action = 0;
+}  // namespace signal::DriveCommand
+
+inline constexpr ValueName kHeartbeat_state_values[] = {
+    {0, "Disabled"},
+    {1, "Ready"},
+    {2, "Running"},
+    {3, "Stopping"},
+    {4, "Fault"},
+};
+inline constexpr ValueName kHeartbeat_fault_values[] = {
+    {0, "None"},
+    {1, "ControlStepOverrun"},
+    {2, "MotorEncoderJump"},
+    {3, "LoadEncoderJump"},
+    {4, "OverCurrentTrip"},
+    {5, "CommandTimeout"},
+    {6, "InvalidParameters"},
+    {7, "TravelLimit"},
+};
+inline constexpr SignalDefinition kHeartbeatSignals[] = {
+    {"state", 0, 8, false, 1.0F, 0.0F, 0, 4, "1", "0", "0", "4", "", "Supervisor state (firmware/supervisor.hpp).", kHeartbeat_state_values, 5},
+    {"fault", 8, 8, false, 1.0F, 0.0F, 0, 255, "1", "0", "0", "255", "", "Latched fault code (stable, append only).", kHeartbeat_fault_values, 8},
+    {"speed_limited", 16, 1, false, 1.0F, 0.0F, 0, 1, "1", "0", "0", "1", "", "Speed limiter L_n active at the last step.", nullptr, 0},
+    {"current_limited", 17, 1, false, 1.0F, 0.0F, 0, 1, "1", "0", "0", "1", "", "Current limiter L_1 active at the last step.", nullptr, 0},
+    {"bridge_enabled", 18, 1, false, 1.0F, 0.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0},
+    {"parameters_unlocked", 19, 1, false, 1.0F, 0.0F, 0, 1, "1", "0", "0", "1", "", "Parameter writes unlocked.", nullptr, 0},
+    {"rejected_frames", 24, 16, false, 1.0F, 0.0F, 0, 65535, "1", "0", "0", "65535", "", "Malformed or refused frames since start (wraps).", nullptr, 0},
+};
+namespace signal::Heartbeat {
+inline constexpr std::uint8_t state = 0;
+inline constexpr std::uint8_t fault = 1;
+inline constexpr std::uint8_t speed_limited = 2;
+inline constexpr std::uint8_t current_limited = 3;
+inline constexpr std::uint8_t bridge_enabled = 4;
+inline constexpr std::uint8_t parameters_unlocked = 5;
+inline constexpr std::uint8_t rejected_frames = 6;
+}  // namespace signal::Heartbeat
+
+inline constexpr SignalDefinition kPositionSetpointSignals[] = {
+    {"setpoint", 0, 32, true, 1e-06F, 0.0F, -2000000000, 2000000000, "1e-06", "0", "-2000", "2000", "p.u.", "theta_c in per-unit displacement (or n_c in per-unit speed).", nullptr, 0},
+};
+namespace signal::PositionSetpoint {
+inline constexpr std::uint8_t setpoint = 0;
+}  // namespace signal::PositionSetpoint
+
+inline constexpr SignalDefinition kTelemetrySignals[] = {
+    {"position", 0, 32, true, 1e-06F, 0.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "Controlled position theta_y.", nullptr, 0},
+    {"speed", 32, 16, true, 0.0001F, 0.0F, -32768, 32767, "0.0001", "0", "-3.2768", "3.2767", "p.u.", "Measured speed n (load speed for the two-mass axis).", nullptr, 0},
+    {"current_reference", 48, 16, true, 0.0001F, 0.0F, -32768, 32767, "0.0001", "0", "-3.2768", "3.2767", "p.u.", "w_1 sent to the analog current loop.", nullptr, 0},
+};
+namespace signal::Telemetry {
+inline constexpr std::uint8_t position = 0;
+inline constexpr std::uint8_t speed = 1;
+inline constexpr std::uint8_t current_reference = 2;
+}  // namespace signal::Telemetry
+
+inline constexpr ValueName kControllerTelemetry_active_limiter_values[] = {
+    {0, "None"},
+    {1, "Speed"},
+    {2, "Current"},
+    {3, "Both"},
+};
+inline constexpr SignalDefinition kControllerTelemetrySignals[] = {
+    {"error", 0, 32, true, 1e-06F, 0.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "e = theta_c - theta_y (2.29).", nullptr, 0},
+    {"integrator", 32, 16, true, 0.001F, 0.0F, -32768, 32767, "0.001", "0", "-32.768", "32.767", "p.u.", "x_R (2.22).", nullptr, 0},
+    {"active_limiter", 48, 2, false, 1.0F, 0.0F, 0, 3, "1", "0", "0", "3", "", "Limiters in limitation.", kControllerTelemetry_active_limiter_values, 4},
+    {"step_time", 50, 14, false, 1.0F, 0.0F, 0, 16383, "1", "0", "0", "16383", "us", "Duration of the last control step.", nullptr, 0},
+};
+namespace signal::ControllerTelemetry {
+inline constexpr std::uint8_t error = 0;
+inline constexpr std::uint8_t integrator = 1;
+inline constexpr std::uint8_t active_limiter = 2;
+inline constexpr std::uint8_t step_time = 3;
+}  // namespace signal::ControllerTelemetry
+
+inline constexpr SignalDefinition kParameterUnlockSignals[] = {
+    {"key", 0, 32, false, 1.0F, 0.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "Must be 0x4F4D4C53 ('SLMO').", nullptr, 0},
+};
+namespace signal::ParameterUnlock {
+inline constexpr std::uint8_t key = 0;
+}  // namespace signal::ParameterUnlock
+
+inline constexpr SignalDefinition kParameterWriteSignals[] = {
+    {"index", 0, 8, false, 1.0F, 0.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0},
+    {"word", 8, 32, false, 1.0F, 0.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "The word, little-endian as stored.", nullptr, 0},
+};
+namespace signal::ParameterWrite {
+inline constexpr std::uint8_t index = 0;
+inline constexpr std::uint8_t word = 1;
+}  // namespace signal::ParameterWrite
+
+inline constexpr SignalDefinition kParameterCommitSignals[] = {
+    {"crc", 0, 32, false, 1.0F, 0.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "CRC-32 of the staged set.", nullptr, 0},
+};
+namespace signal::ParameterCommit {
+inline constexpr std::uint8_t crc = 0;
+}  // namespace signal::ParameterCommit
+
+inline constexpr SignalDefinition kParameterReadSignals[] = {
+    {"index", 0, 8, false, 1.0F, 0.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0},
+};
+namespace signal::ParameterRead {
+inline constexpr std::uint8_t index = 0;
+}  // namespace signal::ParameterRead
+
+inline constexpr SignalDefinition kParameterValueSignals[] = {
+    {"index", 0, 8, false, 1.0F, 0.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0},
+    {"word", 8, 32, false, 1.0F, 0.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "The word, little-endian as stored.", nullptr, 0},
+};
+namespace signal::ParameterValue {
+inline constexpr std::uint8_t index = 0;
+inline constexpr std::uint8_t word = 1;
+}  // namespace signal::ParameterValue
+
+inline constexpr ValueName kParameterStatus_result_values[] = {
+    {0, "Accepted"},
+    {1, "Locked"},
+    {2, "Running"},
+    {3, "BadCrc"},
+    {4, "Invalid"},
+    {5, "BadIndex"},
+};
+inline constexpr SignalDefinition kParameterStatusSignals[] = {
+    {"result", 0, 8, false, 1.0F, 0.0F, 0, 5, "1", "0", "0", "5", "", "Outcome.", kParameterStatus_result_values, 6},
+    {"field", 8, 8, false, 1.0F, 0.0F, 0, 255, "1", "0", "0", "255", "", "Validation field code when Invalid (firmware/parameter_validation.hpp).", nullptr, 0},
+};
+namespace signal::ParameterStatus {
+inline constexpr std::uint8_t result = 0;
+inline constexpr std::uint8_t field = 1;
+}  // namespace signal::ParameterStatus
+
+inline constexpr SignalDefinition kTelemetryConfigSignals[] = {
+    {"period", 0, 16, false, 1.0F, 0.0F, 0, 60000, "1", "0", "0", "60000", "ms", "Telemetry period.", nullptr, 0},
+};
+namespace signal::TelemetryConfig {
+inline constexpr std::uint8_t period = 0;
+}  // namespace signal::TelemetryConfig
+
+inline constexpr SignalDefinition kSilSampleSignals[] = {
+    {"sequence", 0, 16, false, 1.0F, 0.0F, 0, 65535, "1", "0", "0", "65535", "", "Sample number (wraps); detects lost, repeated or reordered frames.", nullptr, 0},
+    {"motor_counts", 16, 24, false, 1.0F, 0.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Motor encoder counter, low 24 bits.", nullptr, 0},
+    {"load_counts", 40, 24, false, 1.0F, 0.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Load encoder counter, low 24 bits.", nullptr, 0},
+};
+namespace signal::SilSample {
+inline constexpr std::uint8_t sequence = 0;
+inline constexpr std::uint8_t motor_counts = 1;
+inline constexpr std::uint8_t load_counts = 2;
+}  // namespace signal::SilSample
+
+inline constexpr SignalDefinition kSilDacSignals[] = {
+    {"sequence", 0, 16, false, 1.0F, 0.0F, 0, 65535, "1", "0", "0", "65535", "", "Sequence number of the SilSample answered.", nullptr, 0},
+    {"dac_code", 16, 16, true, 1.0F, 0.0F, -32768, 32767, "1", "0", "-32768", "32767", "", "Signed DAC code of w_1.", nullptr, 0},
+    {"bridge_enable", 32, 1, false, 1.0F, 0.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0},
+};
+namespace signal::SilDac {
+inline constexpr std::uint8_t sequence = 0;
+inline constexpr std::uint8_t dac_code = 1;
+inline constexpr std::uint8_t bridge_enable = 2;
+}  // namespace signal::SilDac
+
+inline constexpr MessageDefinition kMessages[] = {
+    {"DriveCommand", 0, 1, "Host", "Drive", 0, "NMT-like state commands of the drive (supervisor).", kDriveCommandSignals, 1},
+    {"Heartbeat", 1, 5, "Drive", "Host", 100, "Drive state, latched fault and limiter flags; cyclic.", kHeartbeatSignals, 7},
+    {"PositionSetpoint", 2, 4, "Host", "Drive", 0, "Set point theta_c (or n_c for the speed structure); feeds the command watchdog.", kPositionSetpointSignals, 1},
+    {"Telemetry", 3, 8, "Drive", "Host", 0, "Measured state and current reference; rate set by TelemetryConfig (default off).", kTelemetrySignals, 3},
+    {"ControllerTelemetry", 4, 8, "Drive", "Host", 0, "Control error, integrator, active limiter and step time; same rate as Telemetry.", kControllerTelemetrySignals, 4},
+    {"ParameterUnlock", 5, 4, "Host", "Drive", 0, "Unlocks parameter writes while the drive is disabled.", kParameterUnlockSignals, 1},
+    {"ParameterWrite", 6, 5, "Host", "Drive", 0, "One 32-bit word of the binary parameter set into the staging copy.", kParameterWriteSignals, 2},
+    {"ParameterCommit", 7, 4, "Host", "Drive", 0, "Applies the staged parameter set atomically if its CRC-32 and validation pass.", kParameterCommitSignals, 1},
+    {"ParameterRead", 8, 1, "Host", "Drive", 0, "Asks for one word of the running parameter set.", kParameterReadSignals, 1},
+    {"ParameterValue", 9, 5, "Drive", "Host", 0, "One word of the running parameter set (answer to ParameterRead; also logged at start).", kParameterValueSignals, 2},
+    {"ParameterStatus", 10, 2, "Drive", "Host", 0, "Result of a parameter unlock, write or commit.", kParameterStatusSignals, 2},
+    {"TelemetryConfig", 11, 2, "Host", "Drive", 0, "Period of Telemetry and ControllerTelemetry; 0 turns them off (the default).", kTelemetryConfigSignals, 1},
+    {"SilSample", 16, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the encoder counters at a sampling instant.", kSilSampleSignals, 3},
+    {"SilDac", 17, 5, "Drive", "Plant", 0, "SIL bridge, controller to plant: the DAC code of w_1 and the bridge enable for a sample.", kSilDacSignals, 3},
+};
+
+inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, -1, -1, -1, -1, 12, 13, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+
+inline constexpr ProtocolDefinition kProtocol{"slimo", 1, 1000000, "Host Drive Plant", kMessages, 14, kMessageByCommand};
+
+}  // namespace slimo::firmware::protocol

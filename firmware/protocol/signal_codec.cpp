@@ -1,0 +1,107 @@
+#include "firmware/protocol/signal_codec.hpp"
+
+#include <cmath>
+
+namespace slimo::firmware::protocol {
+
+namespace {
+
+std::uint64_t little_endian(const std::array<std::uint8_t, kMaxDataLength>& data) {
+  std::uint64_t v = 0;
+  for (std::size_t k = 0; k < kMaxDataLength; ++k) {
+    v |= static_cast<std::uint64_t>(data[k]) << (8U * k);
+  }
+  return v;
+}
+
+std::uint64_t mask_of(std::uint8_t bits) {
+  return bits >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1U;
+}
+
+bool in_range(const SignalDefinition& s, std::int64_t raw) {
+  return raw >= s.raw_min && raw <= s.raw_max;
+}
+
+}  // namespace
+
+std::int64_t field(const std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t start,
+                   std::uint8_t bits, bool is_signed) {
+  const std::uint64_t v = (little_endian(data) >> start) & mask_of(bits);
+  if (is_signed && bits < 64 && ((v >> (bits - 1U)) & 1U) != 0) {
+    return static_cast<std::int64_t>(v | ~mask_of(bits));  // two's complement
+  }
+  return static_cast<std::int64_t>(v);
+}
+
+void set_field(std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t start,
+               std::uint8_t bits, std::int64_t raw) {
+  const std::uint64_t mask = mask_of(bits) << start;
+  const std::uint64_t v =
+      (little_endian(data) & ~mask) | ((static_cast<std::uint64_t>(raw) << start) & mask);
+  for (std::size_t k = 0; k < kMaxDataLength; ++k) {
+    data[k] = static_cast<std::uint8_t>(v >> (8U * k));
+  }
+}
+
+float DecodedFrame::value(std::uint8_t signal) const {
+  const SignalDefinition& s = message->signals[signal];
+  return static_cast<float>(raw[signal]) * s.scale + s.offset;
+}
+
+std::int64_t raw_of(const SignalDefinition& s, float physical) {
+  return static_cast<std::int64_t>(std::llround((physical - s.offset) / s.scale));
+}
+
+const MessageDefinition* message_of(Command c) {
+  const std::int8_t index = kProtocol.message_by_command[static_cast<std::uint8_t>(c)];
+  return index < 0 ? nullptr : &kProtocol.messages[index];
+}
+
+FrameStatus decode(const CanFrame& f, std::uint8_t node_id, DecodedFrame& out) {
+  if (f.extended || f.remote || f.error) {
+    return FrameStatus::NotProtocol;
+  }
+  if (node_of(f.id) != node_id) {
+    return FrameStatus::NotForThisNode;
+  }
+  const MessageDefinition* m = message_of(static_cast<Command>(command_of(f.id)));
+  if (m == nullptr) {
+    return FrameStatus::UnknownCommand;
+  }
+  if (f.length != m->length) {
+    return FrameStatus::WrongLength;
+  }
+  DecodedFrame d;
+  d.message = m;
+  for (std::uint8_t k = 0; k < m->signal_count; ++k) {
+    const SignalDefinition& s = m->signals[k];
+    d.raw[k] = field(f.data, s.start, s.bits, s.is_signed);
+    if (!in_range(s, d.raw[k])) {
+      return FrameStatus::OutOfRange;
+    }
+  }
+  out = d;
+  return FrameStatus::Accepted;
+}
+
+bool encode_raw(Command c, std::uint8_t node_id, const std::array<std::int64_t, kMaxSignals>& raw,
+                CanFrame& f) {
+  const MessageDefinition* m = message_of(c);
+  if (m == nullptr) {
+    return false;
+  }
+  CanFrame out;
+  out.id = frame_id(node_id, m->command);
+  out.length = m->length;
+  for (std::uint8_t k = 0; k < m->signal_count; ++k) {
+    const SignalDefinition& s = m->signals[k];
+    if (!in_range(s, raw[k])) {
+      return false;
+    }
+    set_field(out.data, s.start, s.bits, raw[k]);
+  }
+  f = out;
+  return true;
+}
+
+}  // namespace slimo::firmware::protocol

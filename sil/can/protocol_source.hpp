@@ -1,0 +1,50 @@
+// The CAN protocol's machine-readable definition (firmware/protocol/protocol.toml), read and
+// checked on the host, and the firmware tables generated from it (protocol_tables.hpp).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace slimo::can {
+
+struct SignalSource {
+  std::string name;
+  int start = 0;
+  int bits = 0;
+  bool is_signed = false;
+  double scale = 1.0, offset = 0.0, min = 0.0, max = 0.0;
+  std::string unit, comment;
+  std::vector<std::pair<std::int64_t, std::string>> values;  // value tables (DBC VAL_)
+  [[nodiscard]] std::int64_t raw_of(double physical) const;  // round((v - offset) / scale)
+};
+
+struct MessageSource {
+  std::string name;
+  int command = 0;
+  int length = 0;
+  std::string sender;
+  std::vector<std::string> receivers;
+  int cycle_ms = 0;
+  std::string comment;
+  std::vector<SignalSource> signals;
+};
+
+struct ProtocolSource {
+  std::string name;
+  int version = 1;
+  std::int64_t bitrate = 0;
+  std::vector<std::string> nodes;
+  std::vector<MessageSource> messages;
+};
+
+// Reads and checks the definition; throws parameters::ParameterFileError "file:line: reason"
+// for an unknown key, a duplicate name or command, overlapping signals, a field outside its
+// frame, a range its bits cannot hold, or an unknown node.
+[[nodiscard]] ProtocolSource read_protocol(const std::filesystem::path& path);
+
+// The C++ header of constexpr tables the firmware's codec runs on.
+[[nodiscard]] std::string generate_tables_header(const ProtocolSource& p);
+
+}  // namespace slimo::can

@@ -1,0 +1,218 @@
+// The CAN protocol: the committed tables and DBC are what the definition generates, the codec
+// round-trips every message and refuses every malformed frame with its reason, bad
+// definitions fail with file and line, and canmatrix decodes our frames through our DBC.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "firmware/protocol/signal_codec.hpp"
+#include "sil/can/dbc_writer.hpp"
+#include "sil/can/protocol_source.hpp"
+#include "sil/parameters/toml_reader.hpp"
+#include "tests/support/run_slimo.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fw = firmware::protocol;
+using fw::Command;
+using fw::FrameStatus;
+
+const std::filesystem::path kSource = SLIMO_SOURCE_DIR;
+const std::filesystem::path kOut = SLIMO_TEST_OUTPUT_DIR;
+
+TEST(Protocol, CommittedTablesAreGeneratedFromTheDefinition) {
+  const auto source = can::read_protocol(kSource / "firmware/protocol/protocol.toml");
+  EXPECT_EQ(can::generate_tables_header(source),
+            testing::slurp(kSource / "firmware/protocol/protocol_tables.hpp"))
+      << "regenerate with: cmake --build build --target protocol";
+}
+
+TEST(Protocol, CommittedDbcIsGeneratedFromTheTables) {
+  EXPECT_EQ(can::dbc_text(1), testing::slurp(kSource / "firmware/protocol/slimo.dbc"))
+      << "regenerate with: cmake --build build --target protocol";
+  const auto r = testing::run_slimo("can dbc --node 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("BO_ 66 PositionSetpoint: 4 Host"), std::string::npos);  // 2*32 + 2
+}
+
+std::array<std::int64_t, fw::kMaxSignals> raw_values(const fw::MessageDefinition& m,
+                                                     std::mt19937& rng, int pick) {
+  std::array<std::int64_t, fw::kMaxSignals> raw{};
+  for (std::uint8_t k = 0; k < m.signal_count; ++k) {
+    const auto& s = m.signals[k];
+    std::uniform_int_distribution<std::int64_t> any(s.raw_min, s.raw_max);
+    raw[k] = pick == 0 ? s.raw_min : pick == 1 ? s.raw_max : any(rng);
+  }
+  return raw;
+}
+
+TEST(Protocol, EveryMessageRoundTripsAtItsLimitsAndInBetween) {
+  std::mt19937 rng(7);
+  for (std::uint8_t k = 0; k < fw::kProtocol.message_count; ++k) {
+    const auto& m = fw::kProtocol.messages[k];
+    for (int pick = 0; pick < 50; ++pick) {
+      const auto raw = raw_values(m, rng, pick);
+      fw::CanFrame f;
+      ASSERT_TRUE(fw::encode_raw(static_cast<Command>(m.command), 5, raw, f)) << m.name;
+      EXPECT_EQ(f.id, 5U * 32U + m.command);
+      EXPECT_EQ(f.length, m.length);
+      fw::DecodedFrame d;
+      ASSERT_EQ(fw::decode(f, 5, d), FrameStatus::Accepted) << m.name;
+      EXPECT_EQ(d.message, &m);
+      for (std::uint8_t j = 0; j < m.signal_count; ++j) {
+        EXPECT_EQ(d.integer(j), raw[j]) << m.name << "." << m.signals[j].name;
+      }
+    }
+  }
+}
+
+TEST(Protocol, LittleEndianScaledIntegers) {
+  std::array<std::int64_t, fw::kMaxSignals> raw{};
+  const auto& telemetry = *fw::message_of(Command::Telemetry);
+  raw[fw::signal::Telemetry::position] = fw::raw_of(telemetry.signals[0], 25.0F);
+  raw[fw::signal::Telemetry::speed] = fw::raw_of(telemetry.signals[1], 1.0F);
+  raw[fw::signal::Telemetry::current_reference] = fw::raw_of(telemetry.signals[2], -1.0F);
+  fw::CanFrame f;
+  ASSERT_TRUE(fw::encode_raw(Command::Telemetry, 1, raw, f));
+  const std::array<std::uint8_t, 8> wire = {0x40, 0x78, 0x7D, 0x01, 0x10, 0x27, 0xF0, 0xD8};
+  EXPECT_EQ(f.data, wire);  // 25e6, 10000, -10000 little-endian
+  fw::DecodedFrame d;
+  ASSERT_EQ(fw::decode(f, 1, d), FrameStatus::Accepted);
+  EXPECT_FLOAT_EQ(d.value(fw::signal::Telemetry::position), 25.0F);
+  EXPECT_FLOAT_EQ(d.value(fw::signal::Telemetry::current_reference), -1.0F);
+}
+
+TEST(Protocol, MalformedFramesAreRefusedWithTheirReason) {
+  fw::CanFrame ok;
+  ASSERT_TRUE(fw::encode_raw(Command::DriveCommand, 1, {1}, ok));
+  fw::DecodedFrame d;
+  const auto with = [&](auto change) {
+    fw::CanFrame f = ok;
+    change(f);
+    return fw::decode(f, 1, d);
+  };
+  EXPECT_EQ(fw::decode(ok, 2, d), FrameStatus::NotForThisNode);
+  EXPECT_EQ(with([](auto& f) { f.length = 2; }), FrameStatus::WrongLength);
+  EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 12); }), FrameStatus::UnknownCommand);
+  EXPECT_EQ(with([](auto& f) { f.extended = true; }), FrameStatus::NotProtocol);
+  EXPECT_EQ(with([](auto& f) { f.remote = true; }), FrameStatus::NotProtocol);
+  EXPECT_EQ(with([](auto& f) { f.error = true; }), FrameStatus::NotProtocol);
+  EXPECT_EQ(with([](auto& f) { f.data[0] = 0; }), FrameStatus::OutOfRange);  // action 1..4
+  EXPECT_EQ(with([](auto& f) { f.data[0] = 5; }), FrameStatus::OutOfRange);
+  fw::CanFrame untouched = ok;
+  EXPECT_FALSE(fw::encode_raw(Command::DriveCommand, 1, {9}, untouched));
+  EXPECT_EQ(untouched, ok);
+}
+
+TEST(Protocol, RandomFramesNeverDecodeOutsideTheirDefinition) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> byte(0, 255);
+  int accepted = 0;
+  for (int n = 0; n < 100000; ++n) {
+    fw::CanFrame f;
+    f.id = static_cast<std::uint32_t>(byte(rng) % 64) << 5 |
+           static_cast<std::uint32_t>(byte(rng) % 32);
+    f.length = static_cast<std::uint8_t>(byte(rng) % 9);
+    for (auto& b : f.data) {
+      b = static_cast<std::uint8_t>(byte(rng));
+    }
+    fw::DecodedFrame d;
+    if (fw::decode(f, fw::node_of(f.id), d) != FrameStatus::Accepted) {
+      continue;
+    }
+    ++accepted;
+    ASSERT_EQ(d.message->length, f.length);
+    for (std::uint8_t k = 0; k < d.message->signal_count; ++k) {
+      ASSERT_GE(d.integer(k), d.message->signals[k].raw_min);
+      ASSERT_LE(d.integer(k), d.message->signals[k].raw_max);
+    }
+  }
+  EXPECT_GT(accepted, 0);
+}
+
+void expect_definition_error(const std::string& name, const std::string& text,
+                             const std::string& message) {
+  const auto path = kOut / name;
+  std::ofstream(path) << "[protocol]\nname = \"t\"\nversion = 1\nbitrate = 500000\nnodes = "
+                         "[\"Host\", \"Drive\"]\n"
+                      << text;
+  try {
+    (void)can::read_protocol(path);
+    ADD_FAILURE() << name << " was accepted";
+  } catch (const parameters::ParameterFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+  }
+}
+
+constexpr const char* kMessage =
+    "[[message]]\nname = \"A\"\ncommand = 1\nlength = 2\nsender = \"Host\"\nreceivers = "
+    "[\"Drive\"]\n";
+
+TEST(Protocol, BadDefinitionsNameTheFileAndLine) {
+  expect_definition_error("overlap.toml",
+                          std::string(kMessage) +
+                              "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1 "
+                              "}, { name = \"y\", start = 4, bits = 8, min = 0, max = 1 }]\n",
+                          "overlap.toml:6: message A: signal y overlaps another");
+  expect_definition_error(
+      "outside.toml",
+      std::string(kMessage) +
+          "signals = [{ name = \"x\", start = 12, bits = 8, min = 0, max = 1 }]\n",
+      "signal x (bits 12..19) lies outside its 2 bytes");
+  expect_definition_error(
+      "range.toml",
+      std::string(kMessage) +
+          "signals = [{ name = \"x\", start = 0, bits = 8, scale = 0.1, min = 0, max = 30 }]\n",
+      "does not fit unsigned 8 bits");
+  expect_definition_error("key.toml", std::string(kMessage) + "colour = 1\nsignals = []\n",
+                          "key.toml:12: unknown key 'colour' in [message]");
+  expect_definition_error(
+      "node.toml",
+      "[[message]]\nname = \"A\"\ncommand = 1\nlength = 1\nsender = \"Plc\"\nreceivers = "
+      "[\"Drive\"]\nsignals = []\n",
+      "unknown node 'Plc'");
+  expect_definition_error("twice.toml",
+                          std::string(kMessage) + "signals = []\n" + kMessage + "signals = []\n",
+                          "is used twice");
+}
+
+TEST(Protocol, CanmatrixDecodesOurFramesThroughOurDbc) {
+  std::mt19937 rng(3);
+  nlohmann::json cases = nlohmann::json::array();
+  for (std::uint8_t k = 0; k < fw::kProtocol.message_count; ++k) {
+    const auto& m = fw::kProtocol.messages[k];
+    for (int pick = 0; pick < 3; ++pick) {
+      fw::CanFrame f;
+      ASSERT_TRUE(fw::encode_raw(static_cast<Command>(m.command), 1, raw_values(m, rng, pick), f));
+      fw::DecodedFrame d;
+      ASSERT_EQ(fw::decode(f, 1, d), FrameStatus::Accepted);
+      nlohmann::json values;
+      for (std::uint8_t j = 0; j < m.signal_count; ++j) {  // exact, in double
+        values[m.signals[j].name] =
+            static_cast<double>(d.integer(j)) * std::stod(m.signals[j].scale_text) +
+            std::stod(m.signals[j].offset_text);
+      }
+      std::string hex;
+      for (std::uint8_t b = 0; b < f.length; ++b) {
+        hex += fmt::format("{:02X}", f.data[b]);
+      }
+      cases.push_back({{"id", f.id}, {"data", hex}, {"values", values}});
+    }
+  }
+  const auto file = kOut / "canmatrix_cases.json";
+  std::ofstream(file) << cases.dump();
+  const std::string command = "/usr/bin/python3 "  // Debian's, where python3-canmatrix is
+                              + (kSource / "tests/can/decode_with_canmatrix.py").string() + " " +
+                              (kSource / "firmware/protocol/slimo.dbc").string() + " " +
+                              file.string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+}  // namespace
+}  // namespace slimo
