@@ -172,6 +172,12 @@ class DriveController {
   [[nodiscard]] const Telemetry& telemetry() const { return telemetry_; }
   [[nodiscard]] DriveState state() const { return supervisor_.state(); }
   [[nodiscard]] FaultCode fault() const { return supervisor_.fault(); }
+  [[nodiscard]] bool bridge_enabled() const { return supervisor_.bridge_enabled(); }
+  // Duration of the last step in microseconds (the timer's ticks converted).
+  [[nodiscard]] std::uint32_t last_step_us() const {
+    const std::uint64_t ticks = telemetry_.timing.last_ticks;
+    return static_cast<std::uint32_t>(ticks * 1000000U / hal_.timer().ticks_per_second());
+  }
 
  private:
   void configure() {

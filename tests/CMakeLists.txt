@@ -39,7 +39,8 @@ slimo_test(firmware_test
   firmware/supervisor_test.cpp
   firmware/drive_controller_test.cpp
   firmware/parameter_validation_test.cpp
-  firmware/speed_observer_test.cpp)
+  firmware/speed_observer_test.cpp
+  firmware/drive_can_node_test.cpp)
 slimo_test(simulation_test simulation/exact_propagation_test.cpp)
 slimo_test(firmware_no_heap_test firmware/no_heap_test.cpp)
 target_compile_options(firmware_no_heap_test PRIVATE -fno-builtin)  # malloc stays a call
@@ -51,6 +52,7 @@ target_link_options(firmware_no_heap_test PRIVATE
 add_library(firmware_step_instance OBJECT firmware/instantiate_drive_controller.cpp)
 target_link_libraries(firmware_step_instance PRIVATE slimo_firmware)
 target_compile_options(firmware_step_instance PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra
+                                                      -Wconversion -Wshadow
                                                       -Wdouble-promotion -Werror)
 add_test(NAME firmware_link_check_no_heap
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}

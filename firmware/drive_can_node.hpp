@@ -1,0 +1,280 @@
+// The drive as a node of the CAN protocol (firmware/protocol/protocol.toml): it takes the
+// host's commands, set points, telemetry configuration and parameter transfers, and emits the
+// heartbeat, the telemetry and the parameter answers. A template over the drive (moteus-style)
+// so that the board and the host SIL run the same code. No heap: received frames are handled
+// at once, emitted frames wait in a fixed outbox.
+//
+// Parameters travel as the binary set's 32-bit words: writes go to a staging copy, accepted
+// only while the drive is DISABLED and after an unlock frame; a commit applies the staged set
+// atomically when its CRC-32 matches and the firmware's validation passes, else nothing
+// changes. Every refused frame is counted by reason and the total is in the heartbeat.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+
+#include "firmware/parameter_set.hpp"
+#include "firmware/protocol/signal_codec.hpp"
+#include "firmware/supervisor.hpp"
+
+namespace slimo::firmware {
+
+inline constexpr std::uint32_t kParameterUnlockKey = 0x4F4D4C53U;  // "SLMO"
+inline constexpr std::uint8_t kParameterWords = sizeof(ParameterSet) / 4;
+static_assert(sizeof(ParameterSet) % 4 == 0, "the parameter set travels as 32-bit words");
+
+// Outcome of a parameter frame (ParameterStatus.result).
+enum class ParameterResult : std::uint8_t {
+  Accepted = 0,
+  Locked = 1,
+  Running = 2,
+  BadCrc = 3,
+  Invalid = 4,
+  BadIndex = 5
+};
+
+// Frames refused, by reason (protocol::FrameStatus), plus commands the drive refused.
+struct RejectedFrames {
+  std::array<std::uint32_t, protocol::kFrameStatusCount> by_status{};
+  std::uint32_t refused_commands = 0;  // well formed, but not allowed now (state, value)
+  [[nodiscard]] std::uint32_t total() const {
+    std::uint32_t n = refused_commands;
+    for (std::size_t k = 0; k < by_status.size(); ++k) {
+      n += k == static_cast<std::size_t>(protocol::FrameStatus::NotForThisNode) ? 0 : by_status[k];
+    }
+    return n;
+  }
+};
+
+template <typename Drive>
+class DriveCanNode {
+ public:
+  static constexpr std::size_t kOutboxSize = 16;
+  static constexpr float kHeartbeatPeriod = 0.1F;  // s (Heartbeat.cycle_ms)
+
+  DriveCanNode(Drive& drive, std::uint8_t node_id) : drive_(drive), node_(node_id) {}
+
+  [[nodiscard]] std::uint8_t node_id() const { return node_; }
+  [[nodiscard]] const RejectedFrames& rejected() const { return rejected_; }
+
+  // A frame from the bus, handled at once. Returns how it was taken.
+  protocol::FrameStatus receive(const protocol::CanFrame& f) {
+    protocol::DecodedFrame d;
+    const protocol::FrameStatus status = protocol::decode(f, node_, d);
+    if (status != protocol::FrameStatus::Accepted) {
+      ++rejected_.by_status[static_cast<std::size_t>(status)];
+      return status;
+    }
+    handle(static_cast<protocol::Command>(d.message->command), d);
+    return status;
+  }
+
+  // After each control step at controller time `time`: the cyclic frames that are due.
+  void after_step(float time) {
+    if (time >= next_heartbeat_) {
+      emit_heartbeat();
+      next_heartbeat_ = time + kHeartbeatPeriod;
+    }
+    if (telemetry_period_ > 0.0F && time >= next_telemetry_) {
+      emit_telemetry();
+      next_telemetry_ = time + telemetry_period_;
+    }
+  }
+
+  // The oldest frame waiting to be sent; false when none.
+  bool pop(protocol::CanFrame& out) {
+    if (count_ == 0) {
+      return false;
+    }
+    out = outbox_[head_];
+    head_ = (head_ + 1) % kOutboxSize;
+    --count_;
+    return true;
+  }
+
+  // Every word of the running parameter set as ParameterValue frames (a log's preamble).
+  void emit_parameter_set() {
+    for (std::uint8_t k = 0; k < kParameterWords; ++k) {
+      emit_parameter_value(k);
+    }
+  }
+
+ private:
+  using Raw = std::array<std::int64_t, protocol::kMaxSignals>;
+
+  void handle(protocol::Command c, const protocol::DecodedFrame& d) {
+    switch (c) {
+      case protocol::Command::DriveCommand:
+        count_refusal(command(static_cast<std::uint8_t>(d.integer(0))));
+        break;
+      case protocol::Command::PositionSetpoint:
+        count_refusal(drive_.set_setpoint(d.value(protocol::signal::PositionSetpoint::setpoint)));
+        break;
+      case protocol::Command::TelemetryConfig:
+        telemetry_period_ = static_cast<float>(d.integer(0)) * 1e-3F;
+        break;
+      case protocol::Command::ParameterUnlock:
+        answer(unlock(static_cast<std::uint32_t>(d.integer(0))), 0);
+        break;
+      case protocol::Command::ParameterWrite:
+        answer(write(static_cast<std::uint8_t>(d.integer(0)),
+                     static_cast<std::uint32_t>(d.integer(1))),
+               0);
+        break;
+      case protocol::Command::ParameterCommit:
+        commit(static_cast<std::uint32_t>(d.integer(0)));
+        break;
+      case protocol::Command::ParameterRead:
+        read(static_cast<std::uint8_t>(d.integer(0)));
+        break;
+      default:  // a frame this node sends, or the SIL bridge's (handled by its HAL)
+        ++rejected_.refused_commands;
+        break;
+    }
+  }
+
+  CommandStatus command(std::uint8_t action) {
+    switch (action) {
+      case 1:
+        return drive_.enable();
+      case 2:
+        return drive_.disable();
+      case 3:
+        return drive_.clear_faults();
+      default:
+        return drive_.controlled_stop();
+    }
+  }
+
+  void count_refusal(CommandStatus s) {
+    rejected_.refused_commands += s == CommandStatus::Accepted ? 0U : 1U;
+  }
+
+  [[nodiscard]] bool disabled() const { return drive_.state() == DriveState::Disabled; }
+
+  ParameterResult unlock(std::uint32_t key) {
+    if (!disabled()) {
+      return ParameterResult::Running;
+    }
+    if (key != kParameterUnlockKey) {
+      return ParameterResult::Locked;
+    }
+    unlocked_ = true;
+    std::memcpy(staging_.data(), &drive_.parameters(), sizeof(ParameterSet));
+    return ParameterResult::Accepted;
+  }
+
+  ParameterResult write(std::uint8_t index, std::uint32_t word) {
+    if (!disabled()) {
+      return ParameterResult::Running;
+    }
+    if (!unlocked_) {
+      return ParameterResult::Locked;
+    }
+    if (index >= kParameterWords) {
+      return ParameterResult::BadIndex;
+    }
+    staging_[index] = word;
+    return ParameterResult::Accepted;
+  }
+
+  void commit(std::uint32_t crc) {
+    ParameterResult result = ParameterResult::Accepted;
+    std::uint8_t field = 0;
+    ParameterSet staged{};
+    std::memcpy(&staged, staging_.data(), sizeof(ParameterSet));
+    if (!disabled()) {
+      result = ParameterResult::Running;
+    } else if (!unlocked_) {
+      result = ParameterResult::Locked;
+    } else if (staged.crc != crc || compute_crc(staged) != crc) {
+      result = ParameterResult::BadCrc;
+    } else {
+      const auto load = drive_.load_parameters(staged);  // all or nothing
+      result = load.status == CommandStatus::Accepted ? ParameterResult::Accepted
+                                                      : ParameterResult::Invalid;
+      field = static_cast<std::uint8_t>(load.validation.field);
+    }
+    unlocked_ = result == ParameterResult::Accepted ? false : unlocked_;
+    answer(result, field);
+  }
+
+  void read(std::uint8_t index) {
+    if (index >= kParameterWords) {
+      answer(ParameterResult::BadIndex, 0);
+      return;
+    }
+    emit_parameter_value(index);
+  }
+
+  void emit_parameter_value(std::uint8_t index) {
+    std::uint32_t word = 0;
+    std::memcpy(&word, reinterpret_cast<const std::uint8_t*>(&drive_.parameters()) + 4U * index,
+                sizeof(word));
+    emit(protocol::Command::ParameterValue, Raw{index, word});
+  }
+
+  void answer(ParameterResult r, std::uint8_t field) {
+    if (r != ParameterResult::Accepted) {
+      ++rejected_.refused_commands;
+    }
+    emit(protocol::Command::ParameterStatus, Raw{static_cast<std::int64_t>(r), field});
+  }
+
+  void emit_heartbeat() {
+    const auto& t = drive_.telemetry();
+    emit(protocol::Command::Heartbeat,
+         Raw{static_cast<std::int64_t>(t.state), static_cast<std::int64_t>(t.fault),
+             (t.limit_flags & kSpeedLimitActive) != 0 ? 1 : 0,
+             (t.limit_flags & kCurrentLimitActive) != 0 ? 1 : 0, drive_.bridge_enabled() ? 1 : 0,
+             unlocked_ ? 1 : 0, static_cast<std::int64_t>(rejected_.total() & 0xFFFFU)});
+  }
+
+  void emit_telemetry() {
+    const auto& t = drive_.telemetry();
+    const auto* tm = protocol::message_of(protocol::Command::Telemetry);
+    emit(protocol::Command::Telemetry,
+         Raw{clamped(tm->signals[0], t.measured.theta_y), clamped(tm->signals[1], t.measured.n_L),
+             clamped(tm->signals[2], t.control.w1)});
+    const auto* ct = protocol::message_of(protocol::Command::ControllerTelemetry);
+    const int limiter = (t.control.speed.active ? 1 : 0) | (t.control.current.active ? 2 : 0);
+    emit(protocol::Command::ControllerTelemetry,
+         Raw{clamped(ct->signals[0], t.control.error), clamped(ct->signals[1], t.x_R), limiter,
+             std::min<std::int64_t>(ct->signals[3].raw_max, drive_.last_step_us())});
+  }
+
+  // A measured value outside its signal's range is sent at the range's end, not refused.
+  static std::int64_t clamped(const protocol::SignalDefinition& s, float v) {
+    const std::int64_t raw = protocol::raw_of(s, v);
+    return raw < s.raw_min ? s.raw_min : raw > s.raw_max ? s.raw_max : raw;
+  }
+
+  void emit(protocol::Command c, const Raw& raw) {
+    protocol::CanFrame f;
+    if (!protocol::encode_raw(c, node_, raw, f)) {
+      return;  // cannot happen for in-range values; never a partial frame
+    }
+    if (count_ == kOutboxSize) {  // the oldest is dropped: the bus is not being served
+      head_ = (head_ + 1) % kOutboxSize;
+      --count_;
+    }
+    outbox_[(head_ + count_) % kOutboxSize] = f;
+    ++count_;
+  }
+
+  Drive& drive_;
+  std::uint8_t node_;
+  RejectedFrames rejected_;
+  bool unlocked_ = false;
+  std::array<std::uint32_t, kParameterWords> staging_{};
+  float telemetry_period_ = 0.0F;  // 0: off (TelemetryConfig)
+  float next_heartbeat_ = 0.0F;
+  float next_telemetry_ = 0.0F;
+  std::array<protocol::CanFrame, kOutboxSize> outbox_{};
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+};
+
+}  // namespace slimo::firmware

@@ -1,0 +1,209 @@
+// The drive as a CAN node: commands and set points by frame, the cyclic heartbeat and the
+// telemetry, the parameter transfer (unlock, staged writes, CRC-checked atomic commit), and
+// every refused frame counted by reason -- a flood of malformed frames changes nothing.
+#include "firmware/drive_can_node.hpp"
+
+#include <cstring>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "firmware/drive_controller.hpp"
+#include "hal/host/host_hal.hpp"
+#include "tests/support/firmware_sets.hpp"
+
+namespace slimo::firmware {
+namespace {
+
+using hal::host::HostHal;
+using protocol::CanFrame;
+using protocol::Command;
+using protocol::FrameStatus;
+using Raw = std::array<std::int64_t, protocol::kMaxSignals>;
+
+constexpr std::uint8_t kNode = 3;
+
+struct Node {
+  HostHal hal;
+  DriveController<HostHal> drive{hal};
+  DriveCanNode<DriveController<HostHal>> can{drive, kNode};
+  Node() {
+    EXPECT_EQ(drive.load_parameters(testing::firmware_set(testing::bench_spec())).status,
+              CommandStatus::Accepted);
+  }
+
+  FrameStatus send(Command c, const Raw& raw) {
+    CanFrame f;
+    EXPECT_TRUE(protocol::encode_raw(c, kNode, raw, f));
+    return can.receive(f);
+  }
+  // Steps as the board does: control step, cyclic frames, the outbox served to the bus.
+  void steps(int n) {
+    for (int k = 0; k < n; ++k) {
+      drive.step();
+      can.after_step(drive.telemetry().time);
+      serve();
+    }
+  }
+  void serve() {
+    CanFrame f;
+    while (can.pop(f)) {
+      protocol::DecodedFrame d;
+      EXPECT_EQ(protocol::decode(f, kNode, d), FrameStatus::Accepted);
+      sent.push_back(d);
+    }
+  }
+  std::vector<protocol::DecodedFrame> drain() {
+    serve();
+    return std::exchange(sent, {});
+  }
+  std::vector<protocol::DecodedFrame> sent;
+  static int count(const std::vector<protocol::DecodedFrame>& frames, Command c) {
+    int n = 0;
+    for (const auto& d : frames) {
+      n += d.message->command == static_cast<std::uint8_t>(c) ? 1 : 0;
+    }
+    return n;
+  }
+};
+
+TEST(DriveCanNode, CommandsAndSetpointsByFrame) {
+  Node n;
+  EXPECT_EQ(n.send(Command::PositionSetpoint, {1000000}), FrameStatus::Accepted);
+  EXPECT_EQ(n.can.rejected().refused_commands, 1U);  // disabled: the set point is refused
+  n.send(Command::DriveCommand, {1});
+  EXPECT_EQ(n.drive.state(), DriveState::Ready);
+  n.send(Command::PositionSetpoint, {2500000});
+  n.steps(1);
+  EXPECT_FLOAT_EQ(n.drive.telemetry().reference, 2.5F);
+  EXPECT_EQ(n.drive.state(), DriveState::Running);
+  n.send(Command::DriveCommand, {2});
+  EXPECT_EQ(n.drive.state(), DriveState::Disabled);
+  EXPECT_EQ(n.can.rejected().refused_commands, 1U);
+}
+
+TEST(DriveCanNode, HeartbeatEveryHundredMillisecondsTelemetryWhenAsked) {
+  Node n;
+  n.steps(400);  // 1 s at T_E = 2.5 ms
+  auto frames = n.drain();
+  EXPECT_EQ(Node::count(frames, Command::Heartbeat), 10);
+  EXPECT_EQ(Node::count(frames, Command::Telemetry), 0);  // off by default
+  EXPECT_EQ(frames.front().integer(protocol::signal::Heartbeat::state),
+            static_cast<int>(DriveState::Disabled));
+  n.send(Command::TelemetryConfig, {10});  // every 10 ms
+  n.steps(40);
+  frames = n.drain();
+  EXPECT_EQ(Node::count(frames, Command::Telemetry), 10);
+  EXPECT_EQ(Node::count(frames, Command::ControllerTelemetry), 10);
+}
+
+std::vector<std::uint32_t> words_of(const ParameterSet& p) {
+  std::vector<std::uint32_t> w(kParameterWords);
+  std::memcpy(w.data(), &p, sizeof(p));
+  return w;
+}
+
+std::int64_t last_result(Node& n) {
+  std::int64_t r = -1;
+  for (const auto& d : n.drain()) {
+    if (d.message->command == static_cast<std::uint8_t>(Command::ParameterStatus)) {
+      r = d.integer(protocol::signal::ParameterStatus::result);
+    }
+  }
+  return r;
+}
+
+void write_set(Node& n, const ParameterSet& p) {
+  const auto words = words_of(p);
+  for (std::uint8_t k = 0; k < kParameterWords; ++k) {
+    n.send(Command::ParameterWrite, {k, words[k]});
+  }
+}
+
+TEST(DriveCanNode, ParameterTransferIsUnlockedStagedAndCommittedAtomically) {
+  Node n;
+  ParameterSet changed = n.drive.parameters();
+  changed.K_w *= 1.5F;
+  changed.crc = compute_crc(changed);
+  n.send(Command::ParameterWrite, {0, 1});
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Locked));
+  n.send(Command::ParameterUnlock, {1234});
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Locked));
+  n.send(Command::ParameterUnlock, {kParameterUnlockKey});
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Accepted));
+  write_set(n, changed);
+  n.send(Command::ParameterWrite, {kParameterWords, 0});
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::BadIndex));
+  n.send(Command::ParameterCommit, {changed.crc ^ 1U});
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::BadCrc));
+  EXPECT_NE(n.drive.parameters().K_w, changed.K_w);  // nothing applied
+  n.send(Command::ParameterCommit, {changed.crc});
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Accepted));
+  EXPECT_EQ(std::memcmp(&n.drive.parameters(), &changed, sizeof(changed)), 0);
+  n.send(Command::ParameterCommit, {changed.crc});  // locked again after a commit
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Locked));
+  n.send(Command::ParameterRead, {3});
+  const auto frames = n.drain();
+  ASSERT_EQ(frames.size(), 1U);
+  EXPECT_EQ(frames[0].integer(protocol::signal::ParameterValue::word), words_of(changed)[3]);
+}
+
+TEST(DriveCanNode, InvalidSetIsRefusedWithItsFieldAndWritesWhileRunningAreRefused) {
+  Node n;
+  ParameterSet bad = n.drive.parameters();
+  bad.T_E = -1.0F;
+  bad.crc = compute_crc(bad);
+  n.send(Command::ParameterUnlock, {kParameterUnlockKey});
+  write_set(n, bad);
+  n.drain();
+  n.send(Command::ParameterCommit, {bad.crc});
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Invalid));
+  EXPECT_GT(n.drive.parameters().T_E, 0.0F);
+  n.send(Command::DriveCommand, {1});
+  n.send(Command::ParameterWrite, {0, 0});
+  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Running));
+}
+
+TEST(DriveCanNode, AFloodOfMalformedFramesChangesNothing) {
+  Node n;
+  n.send(Command::DriveCommand, {1});
+  n.steps(10);
+  const ParameterSet before = n.drive.parameters();
+  const DriveState state = n.drive.state();
+  std::mt19937 rng(1);
+  std::uniform_int_distribution<int> byte(0, 255);
+  int sent = 0;
+  while (sent < 100000) {
+    CanFrame f;
+    f.id = static_cast<std::uint32_t>(byte(rng) % 2 == 0 ? kNode : byte(rng) % 64) << 5U |
+           static_cast<std::uint32_t>(byte(rng) % 32);
+    f.length = static_cast<std::uint8_t>(byte(rng) % 9);
+    f.extended = byte(rng) < 8;
+    f.remote = byte(rng) < 8;
+    for (auto& b : f.data) {
+      b = static_cast<std::uint8_t>(byte(rng));
+    }
+    protocol::DecodedFrame d;
+    if (protocol::decode(f, kNode, d) == FrameStatus::Accepted) {
+      continue;  // a well-formed command is not part of the flood
+    }
+    (void)n.can.receive(f);
+    ++sent;
+  }
+  n.steps(1);
+  EXPECT_EQ(n.drive.state(), state);
+  EXPECT_EQ(std::memcmp(&n.drive.parameters(), &before, sizeof(before)), 0);
+  std::uint32_t counted = 0;
+  for (const auto c : n.can.rejected().by_status) {
+    counted += c;
+  }
+  EXPECT_EQ(counted, 100000U);
+  EXPECT_GT(n.can.rejected().by_status[static_cast<int>(FrameStatus::WrongLength)], 0U);
+  EXPECT_GT(n.can.rejected().by_status[static_cast<int>(FrameStatus::UnknownCommand)], 0U);
+  EXPECT_GT(n.can.rejected().by_status[static_cast<int>(FrameStatus::NotProtocol)], 0U);
+}
+
+}  // namespace
+}  // namespace slimo::firmware
