@@ -51,7 +51,7 @@ struct RejectedFrames {
 template <typename Drive>
 class DriveCanNode {
  public:
-  static constexpr std::size_t kOutboxSize = 16;
+  static constexpr std::size_t kOutboxSize = 24;
   static constexpr float kHeartbeatPeriod = 0.1F;  // s (Heartbeat.cycle_ms)
 
   DriveCanNode(Drive& drive, std::uint8_t node_id) : drive_(drive), node_(node_id) {}
@@ -243,6 +243,12 @@ class DriveCanNode {
     emit(protocol::Command::ControllerTelemetry,
          Raw{clamped(ct->signals[0], t.control.error), clamped(ct->signals[1], t.x_R), limiter,
              std::min<std::int64_t>(ct->signals[3].raw_max, drive_.last_step_us())});
+    const auto* lt = protocol::message_of(protocol::Command::LimiterTelemetry);
+    emit(protocol::Command::LimiterTelemetry, Raw{clamped(lt->signals[0], t.control.speed.e),
+                                                  clamped(lt->signals[1], t.control.speed.w)});
+    const auto* rt = protocol::message_of(protocol::Command::ReferenceTelemetry);
+    emit(protocol::Command::ReferenceTelemetry,
+         Raw{clamped(rt->signals[0], t.control.current.e), clamped(rt->signals[1], t.reference)});
   }
 
   // A measured value outside its signal's range is sent at the range's end, not refused.

@@ -22,8 +22,11 @@ enum class Command : std::uint8_t {
   ParameterValue = 9,
   ParameterStatus = 10,
   TelemetryConfig = 11,
+  LimiterTelemetry = 12,
+  ReferenceTelemetry = 13,
   SilSample = 16,
   SilDac = 17,
+  SilSpeed = 18,
 };
 
 inline constexpr ValueName kDriveCommand_action_values[] = {
@@ -175,6 +178,24 @@ namespace signal::TelemetryConfig {
 inline constexpr std::uint8_t period = 0;
 }  // namespace signal::TelemetryConfig
 
+inline constexpr SignalDefinition kLimiterTelemetrySignals[] = {
+    {"speed_limiter_input", 0, 32, true, 1e-05F, 0.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "e_n (2.3).", nullptr, 0},
+    {"speed_limiter_output", 32, 32, true, 1e-05F, 0.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "w_n.", nullptr, 0},
+};
+namespace signal::LimiterTelemetry {
+inline constexpr std::uint8_t speed_limiter_input = 0;
+inline constexpr std::uint8_t speed_limiter_output = 1;
+}  // namespace signal::LimiterTelemetry
+
+inline constexpr SignalDefinition kReferenceTelemetrySignals[] = {
+    {"current_limiter_input", 0, 32, true, 1e-05F, 0.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "e_1.", nullptr, 0},
+    {"reference", 32, 32, true, 1e-06F, 0.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "theta_c (or n_c) in force.", nullptr, 0},
+};
+namespace signal::ReferenceTelemetry {
+inline constexpr std::uint8_t current_limiter_input = 0;
+inline constexpr std::uint8_t reference = 1;
+}  // namespace signal::ReferenceTelemetry
+
 inline constexpr SignalDefinition kSilSampleSignals[] = {
     {"sequence", 0, 16, false, 1.0F, 0.0F, 0, 65535, "1", "0", "0", "65535", "", "Sample number (wraps); detects lost, repeated or reordered frames.", nullptr, 0},
     {"motor_counts", 16, 24, false, 1.0F, 0.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Motor encoder counter, low 24 bits.", nullptr, 0},
@@ -197,6 +218,15 @@ inline constexpr std::uint8_t dac_code = 1;
 inline constexpr std::uint8_t bridge_enable = 2;
 }  // namespace signal::SilDac
 
+inline constexpr SignalDefinition kSilSpeedSignals[] = {
+    {"motor_speed", 0, 32, true, 1e-07F, 0.0F, -2140000000, 2140000000, "1e-07", "0", "-214", "214", "p.u.", "n_M as a tachometer would read it.", nullptr, 0},
+    {"load_speed", 32, 32, true, 1e-07F, 0.0F, -2140000000, 2140000000, "1e-07", "0", "-214", "214", "p.u.", "n_L.", nullptr, 0},
+};
+namespace signal::SilSpeed {
+inline constexpr std::uint8_t motor_speed = 0;
+inline constexpr std::uint8_t load_speed = 1;
+}  // namespace signal::SilSpeed
+
 inline constexpr MessageDefinition kMessages[] = {
     {"DriveCommand", 0, 1, "Host", "Drive", 0, "NMT-like state commands of the drive (supervisor).", kDriveCommandSignals, 1},
     {"Heartbeat", 1, 5, "Drive", "Host", 100, "Drive state, latched fault and limiter flags; cyclic.", kHeartbeatSignals, 7},
@@ -210,12 +240,15 @@ inline constexpr MessageDefinition kMessages[] = {
     {"ParameterValue", 9, 5, "Drive", "Host", 0, "One word of the running parameter set (answer to ParameterRead; also logged at start).", kParameterValueSignals, 2},
     {"ParameterStatus", 10, 2, "Drive", "Host", 0, "Result of a parameter unlock, write or commit.", kParameterStatusSignals, 2},
     {"TelemetryConfig", 11, 2, "Host", "Drive", 0, "Period of Telemetry and ControllerTelemetry; 0 turns them off (the default).", kTelemetryConfigSignals, 1},
+    {"LimiterTelemetry", 12, 8, "Drive", "Host", 0, "The speed limiter's input and output; same rate as Telemetry.", kLimiterTelemetrySignals, 2},
+    {"ReferenceTelemetry", 13, 8, "Drive", "Host", 0, "The current limiter's input and the reference in force; same rate as Telemetry.", kReferenceTelemetrySignals, 2},
     {"SilSample", 16, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the encoder counters at a sampling instant.", kSilSampleSignals, 3},
     {"SilDac", 17, 5, "Drive", "Plant", 0, "SIL bridge, controller to plant: the DAC code of w_1 and the bridge enable for a sample.", kSilDacSignals, 3},
+    {"SilSpeed", 18, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the speed sensors' readings, sent before a SilSample.", kSilSpeedSignals, 2},
 };
 
-inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, -1, -1, -1, -1, 12, 13, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, -1, -1, 14, 15, 16, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
 
-inline constexpr ProtocolDefinition kProtocol{"slimo", 1, 1000000, "Host Drive Plant", kMessages, 14, kMessageByCommand};
+inline constexpr ProtocolDefinition kProtocol{"slimo", 1, 1000000, "Host Drive Plant", kMessages, 17, kMessageByCommand};
 
 }  // namespace slimo::firmware::protocol

@@ -97,6 +97,8 @@ TEST(DriveCanNode, HeartbeatEveryHundredMillisecondsTelemetryWhenAsked) {
   frames = n.drain();
   EXPECT_EQ(Node::count(frames, Command::Telemetry), 10);
   EXPECT_EQ(Node::count(frames, Command::ControllerTelemetry), 10);
+  EXPECT_EQ(Node::count(frames, Command::LimiterTelemetry), 10);
+  EXPECT_EQ(Node::count(frames, Command::ReferenceTelemetry), 10);
 }
 
 std::vector<std::uint32_t> words_of(const ParameterSet& p) {
