@@ -33,6 +33,7 @@ target_link_libraries(slimo_parameters PUBLIC slimo_design slimo_firmware tomlpl
 add_library(slimo_simulation
   simulation/simulation_types.cpp
   simulation/hysteresis_current_loop.cpp
+  simulation/controller_link.cpp
   simulation/hybrid_simulation.cpp
   simulation/continuous_simulation.cpp
   simulation/metrics.cpp

@@ -7,7 +7,6 @@
 #include <limits>
 #include <memory>
 
-#include "firmware/drive_controller.hpp"
 #include "hal/host/host_hal.hpp"
 #include "plant_models/switched_plant.hpp"
 
@@ -48,14 +47,9 @@ class HybridRun {
       : s_(s),
         plant_model_(plant_models::make_switched_plant(s.plant, s.friction, s.motor_friction)),
         loop_(s.loop),
-        drive_(hal_) {
-    hal_.dac.max = (1 << (s.dac.bits - 1)) - 1;
-    hal_.dac.scale = static_cast<float>(s.dac.full_scale);
-    (void)drive_.load_parameters(s.parameters);
-    (void)drive_.enable();
-    for (const auto& sp : s.setpoints) {
-      (void)drive_.queue_setpoint(static_cast<float>(sp.t), static_cast<float>(sp.value));
-    }
+        link_(s.link ? s.link(s) : direct_link(s)) {
+    dac_.max = (1 << (s.dac.bits - 1)) - 1;  // the analog board's converter (5.7.14.2)
+    dac_.scale = static_cast<float>(s.dac.full_scale);
     const auto states = plant_model_->state().size();
     B_ = plant_models::StateVector::Zero(states);
     B_(SwitchedPlant::kI) = plant_model_->current_input_gain();
@@ -113,7 +107,7 @@ class HybridRun {
  private:
   AffineDynamics plant_dynamics() const {
     AffineDynamics d = plant_model_->dynamics(0.0, m_r_);
-    if (!hal_.power.on) {
+    if (!bridge_on_) {
       d.A.row(SwitchedPlant::kI).setZero();  // bridge inhibited: no current flows
     }
     return d;
@@ -127,7 +121,7 @@ class HybridRun {
     }
     // The matrix changes with the bridge, the friction structure and sliding; a switching
     // of the bridge only changes g.
-    const Structure now{hal_.power.on, plant_model_->structure(), loop_.sliding(), m_r_};
+    const Structure now{bridge_on_, plant_model_->structure(), loop_.sliding(), m_r_};
     if (!(now == structure_) || rebuild_) {
       plant_ = plant_dynamics();
       powered_ = now.powered;
@@ -177,7 +171,7 @@ class HybridRun {
       dirty_ = true;
       record();
     }
-    if (!hal_.power.on) {
+    if (!bridge_on_) {
       plant_model_->state()(SwitchedPlant::kI) = 0.0;
     }
   }
@@ -196,12 +190,15 @@ class HybridRun {
 
   void sense_and_step() {
     const plant_models::SensedMotion m = plant_model_->motion();
-    hal_.motor.counts = encoder_counts(m.theta_M);
-    hal_.load.counts = encoder_counts(m.theta_L);
-    hal_.motor_speed.speed = static_cast<float>(m.n_M);
-    hal_.load_speed.speed = static_cast<float>(m.n_L);
-    drive_.step();
-    pending_w1_ = static_cast<double>(hal_.dac.value());
+    SensorReadings in;
+    in.motor_counts = encoder_counts(m.theta_M);
+    in.load_counts = encoder_counts(m.theta_L);
+    in.n_M = static_cast<float>(m.n_M);
+    in.n_L = static_cast<float>(m.n_L);
+    controller_ = link_->step(t_, in);
+    bridge_on_ = controller_.bridge_enabled;
+    dac_.write_code(controller_.dac_code);
+    pending_w1_ = static_cast<double>(dac_.value());
     dac_time_ = t_ + s_.delay;
     if (s_.delay == 0.0) {
       apply_dac();
@@ -219,7 +216,7 @@ class HybridRun {
     law_.b = pending_w1_;
     dirty_ = true;
     refresh();
-    if (hal_.power.on) {
+    if (bridge_on_) {
       loop_.on_law_change(plant_, B_, law_, plant_model_->state());
     }
     dirty_ = true;
@@ -245,7 +242,6 @@ class HybridRun {
     refresh();
     const plant_models::StateVector& x = plant_model_->state();
     const plant_models::SensedMotion m = plant_model_->motion();
-    const auto& tel = drive_.telemetry();
     TraceRow r;
     r.t = t_;
     r.i = x(SwitchedPlant::kI);
@@ -259,13 +255,13 @@ class HybridRun {
     r.u_eq = u_eq_now();
     r.u = !powered_ ? 0.0 : loop_.sliding() ? r.u_eq : loop_.u(plant_, B_, law_, x, t_);
     r.w1 = law_.b;
-    r.reference = static_cast<double>(tel.reference);
-    r.e_n = static_cast<double>(tel.control.speed.e);
-    r.w_n = static_cast<double>(tel.control.speed.w);
-    r.e_1 = static_cast<double>(tel.control.current.e);
-    r.x_R = static_cast<double>(tel.x_R);
-    r.speed_limited = tel.control.speed.active;
-    r.current_limited = tel.control.current.active;
+    r.reference = controller_.reference;
+    r.e_n = controller_.e_n;
+    r.w_n = controller_.w_n;
+    r.e_1 = controller_.e_1;
+    r.x_R = controller_.x_R;
+    r.speed_limited = controller_.speed_limited;
+    r.current_limited = controller_.current_limited;
     r.sliding = loop_.sliding();
     if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
       result_.switching_times.push_back(t_);  // a bridge transition
@@ -287,8 +283,10 @@ class HybridRun {
   const HybridSetup& s_;
   std::unique_ptr<SwitchedPlant> plant_model_;
   HysteresisCurrentLoop loop_;
-  hal::host::HostHal hal_;
-  firmware::DriveController<hal::host::HostHal> drive_;
+  std::unique_ptr<ControllerLink> link_;
+  hal::host::CurrentReference dac_;  // the plant side of the DAC: code -> w_1
+  ControllerOutputs controller_;      // of the last step
+  bool bridge_on_ = false;
   plant_models::ExactPropagator propagator_;
   std::vector<LinearEvent> events_;
   struct Structure {

@@ -4,6 +4,10 @@
 // code becomes the analog loop's w_1 after the computation delay (5.7.14.2).
 #pragma once
 
+#include <functional>
+#include <memory>
+
+#include "sil/simulation/controller_link.hpp"
 #include "sil/simulation/simulation_types.hpp"
 
 namespace slimo::sil {
@@ -20,6 +24,8 @@ struct HybridSetup {
   double delay = 0.0;  // sampling to DAC update [s]
   double duration = 1.0;
   bool progress = false;  // report progress on stderr for long runs
+  // How the plant reaches the controller; empty: the firmware called directly.
+  std::function<std::unique_ptr<ControllerLink>(const HybridSetup&)> link;
 };
 
 [[nodiscard]] SimulationResult run_hybrid(const HybridSetup& setup);
