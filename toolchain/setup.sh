@@ -12,6 +12,7 @@ packages=(
   libcli11-dev libfmt-dev  # command line, formatting
   python3 python3-numpy python3-scipy  # the independent peer of the design tests
   gnuplot-nox              # plots
+  can-utils python3-can    # the real tools the candump log compatibility tests run
 )
 
 missing=()
