@@ -57,3 +57,8 @@ target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation CLI11::
 
 add_executable(slimo cli/main.cpp)
 target_link_libraries(slimo PRIVATE slimo_cli slimo_warnings)
+
+# CAN tools on the host: the candump log format.
+add_library(slimo_can can/candump_log.cpp)
+target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_can PRIVATE fmt::fmt slimo_warnings)
