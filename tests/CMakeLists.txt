@@ -39,6 +39,8 @@ slimo_test(firmware_test
   firmware/parameter_validation_test.cpp
   firmware/speed_observer_test.cpp)
 slimo_test(simulation_test simulation/exact_propagation_test.cpp)
+slimo_test(can_test can/candump_log_test.cpp can/candump_tools_test.cpp)
+target_link_libraries(can_test PRIVATE slimo_can)
 slimo_test(firmware_no_heap_test firmware/no_heap_test.cpp)
 target_compile_options(firmware_no_heap_test PRIVATE -fno-builtin)  # malloc stays a call
 target_link_options(firmware_no_heap_test PRIVATE
