@@ -24,9 +24,10 @@ constexpr std::size_t kExtendedIdDigits = 8;  // 8 digits mean extended (or erro
 constexpr std::size_t kMicroDigits = 6;       // log2asc reads the fraction as an integer of µs
 constexpr std::size_t kQuotedChars = 40;      // garbage lines can be long; errors stay readable
 
-constexpr std::array<std::string_view, kRejectionKinds> kDescriptions{
-    "bad timestamp",     "missing field",        "bad id",          "id out of range", "bad data",
-    "more than 8 bytes", "CAN FD not supported", "trailing garbage"};
+constexpr auto kDescriptions = std::to_array<std::string_view>(
+    {"bad timestamp", "missing field", "bad id", "id out of range", "bad data", "more than 8 bytes",
+     "CAN FD not supported", "trailing garbage"});
+static_assert(kDescriptions.size() == kRejectionKinds, "one description per Rejection");
 
 bool is_blank(char c) {
   return std::isspace(static_cast<unsigned char>(c)) != 0;

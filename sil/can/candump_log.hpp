@@ -68,7 +68,8 @@ enum class Rejection : std::uint8_t {
   fd_unsupported,    // a CAN FD frame ("##"): slimo logs classic CAN only
   trailing_garbage,  // anything after the frame but one R/T direction token
 };
-inline constexpr std::size_t kRejectionKinds = 8;
+inline constexpr std::size_t kRejectionKinds =
+    static_cast<std::size_t>(Rejection::trailing_garbage) + 1;
 
 [[nodiscard]] std::string_view describe(Rejection r);
 
