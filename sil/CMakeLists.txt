@@ -43,10 +43,13 @@ target_link_libraries(slimo_simulation PUBLIC slimo_design slimo_plant_models sl
                                               nlohmann_json::nlohmann_json fmt::fmt
                                        PRIVATE slimo_warnings)
 
-# CAN: the protocol definition's reader and table generator, the DBC writer.
+# CAN on the host: the protocol definition's reader and table generator, the DBC writer,
+# the buses and the candump log format.
 add_library(slimo_can
   can/protocol_source.cpp
-  can/dbc_writer.cpp)
+  can/dbc_writer.cpp
+  can/candump_log.cpp
+  can/can_bus.cpp)
 target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_can PUBLIC slimo_parameters slimo_firmware PRIVATE fmt::fmt slimo_warnings)
 

@@ -28,8 +28,6 @@ add_dependencies(thesis_chapter5_sil_test slimo)
 slimo_test(thesis_chapter6_sil_test thesis/chapter6_sil_test.cpp)
 add_dependencies(thesis_chapter6_sil_test slimo)
 slimo_test(parameters_test parameters/parameter_file_test.cpp)
-slimo_test(can_test can/protocol_test.cpp)
-add_dependencies(can_test slimo)
 slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp)
 slimo_test(firmware_test
   firmware/limiter_test.cpp
@@ -42,6 +40,9 @@ slimo_test(firmware_test
   firmware/speed_observer_test.cpp
   firmware/drive_can_node_test.cpp)
 slimo_test(simulation_test simulation/exact_propagation_test.cpp)
+slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp)
+add_dependencies(can_test slimo)
+target_link_libraries(can_test PRIVATE slimo_can)
 slimo_test(firmware_no_heap_test firmware/no_heap_test.cpp)
 target_compile_options(firmware_no_heap_test PRIVATE -fno-builtin)  # malloc stays a call
 target_link_options(firmware_no_heap_test PRIVATE
