@@ -52,6 +52,7 @@ template <typename Drive>
 class DriveCanNode {
  public:
   static constexpr std::size_t kOutboxSize = 24;
+  using Raw = std::array<std::int64_t, protocol::kMaxSignals>;
   static constexpr float kHeartbeatPeriod = 0.1F;  // s (Heartbeat.cycle_ms)
 
   DriveCanNode(Drive& drive, std::uint8_t node_id) : drive_(drive), node_(node_id) {}
@@ -94,16 +95,16 @@ class DriveCanNode {
     return true;
   }
 
-  // Every word of the running parameter set as ParameterValue frames (a log's preamble).
-  void emit_parameter_set() {
-    for (std::uint8_t k = 0; k < kParameterWords; ++k) {
-      emit_parameter_value(k);
-    }
+  // Word `index` of the running parameter set as a ParameterValue frame (a log's preamble
+  // sends them all, serving the outbox between them).
+  void emit_parameter_value(std::uint8_t index) {
+    std::uint32_t word = 0;
+    std::memcpy(&word, reinterpret_cast<const std::uint8_t*>(&drive_.parameters()) + 4U * index,
+                sizeof(word));
+    emit(protocol::Command::ParameterValue, Raw{index, word});
   }
 
  private:
-  using Raw = std::array<std::int64_t, protocol::kMaxSignals>;
-
   void handle(protocol::Command c, const protocol::DecodedFrame& d) {
     switch (c) {
       case protocol::Command::DriveCommand:
@@ -207,13 +208,6 @@ class DriveCanNode {
       return;
     }
     emit_parameter_value(index);
-  }
-
-  void emit_parameter_value(std::uint8_t index) {
-    std::uint32_t word = 0;
-    std::memcpy(&word, reinterpret_cast<const std::uint8_t*>(&drive_.parameters()) + 4U * index,
-                sizeof(word));
-    emit(protocol::Command::ParameterValue, Raw{index, word});
   }
 
   void answer(ParameterResult r, std::uint8_t field) {

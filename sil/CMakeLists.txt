@@ -49,9 +49,13 @@ add_library(slimo_can
   can/protocol_source.cpp
   can/dbc_writer.cpp
   can/candump_log.cpp
-  can/can_bus.cpp)
+  can/can_bus.cpp
+  can/controller_node.cpp
+  can/bus_link.cpp
+  can/can_sil.cpp)
 target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_can PUBLIC slimo_parameters slimo_firmware PRIVATE fmt::fmt slimo_warnings)
+target_link_libraries(slimo_can PUBLIC slimo_parameters slimo_simulation slimo_firmware
+                                PRIVATE fmt::fmt slimo_warnings)
 
 # The command-line tool: build/bin/slimo.
 add_library(slimo_cli

@@ -40,7 +40,8 @@ slimo_test(firmware_test
   firmware/speed_observer_test.cpp
   firmware/drive_can_node_test.cpp)
 slimo_test(simulation_test simulation/exact_propagation_test.cpp)
-slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp)
+slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
+  can/can_sil_test.cpp)
 add_dependencies(can_test slimo)
 target_link_libraries(can_test PRIVATE slimo_can)
 slimo_test(firmware_no_heap_test firmware/no_heap_test.cpp)
@@ -79,5 +80,5 @@ add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks
                                 benchmarks/sweep_benchmark.cpp)
 target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_parameters
-                                               slimo_simulation slimo_warnings)
+                                               slimo_simulation slimo_can slimo_warnings)
 add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)

@@ -36,6 +36,9 @@ struct SignalDefinition {
   bool is_signed;
   float scale;
   float offset;
+  // 1/scale when it is a whole number (10^k for decimal scales), else 0: raw / inverse is
+  // the float nearest the decimal value, as the host's float(value) is.
+  float inverse_scale;
   std::int64_t raw_min;
   std::int64_t raw_max;
   // The definition's exact text, for the DBC and the documentation.

@@ -45,11 +45,14 @@ void set_field(std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t star
 
 float DecodedFrame::value(std::uint8_t signal) const {
   const SignalDefinition& s = message->signals[signal];
-  return static_cast<float>(raw[signal]) * s.scale + s.offset;
+  const auto r = static_cast<float>(raw[signal]);
+  return (s.inverse_scale != 0.0F ? r / s.inverse_scale : r * s.scale) + s.offset;
 }
 
 std::int64_t raw_of(const SignalDefinition& s, float physical) {
-  return static_cast<std::int64_t>(std::llround((physical - s.offset) / s.scale));
+  const float v = physical - s.offset;
+  return static_cast<std::int64_t>(
+      std::llround(s.inverse_scale != 0.0F ? v * s.inverse_scale : v / s.scale));
 }
 
 const MessageDefinition* message_of(Command c) {

@@ -229,13 +229,13 @@ void write_signal_tables(std::string& out, const MessageSource& m) {
   }
   out += fmt::format("inline constexpr SignalDefinition k{}Signals[] = {{\n", m.name);
   for (const auto& s : m.signals) {
-    out += fmt::format("    {{{}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}}},\n",
-                       quoted(s.name), s.start, s.bits, s.is_signed ? "true" : "false",
-                       float_literal(s.scale), float_literal(s.offset), s.raw_of(s.min),
-                       s.raw_of(s.max), quoted(number_text(s.scale)), quoted(number_text(s.offset)),
-                       quoted(number_text(s.min)), quoted(number_text(s.max)), quoted(s.unit),
-                       quoted(s.comment), s.values.empty() ? "nullptr" : values_name(m, s),
-                       s.values.size());
+    out += fmt::format(
+        "    {{{}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}}},\n",
+        quoted(s.name), s.start, s.bits, s.is_signed ? "true" : "false", float_literal(s.scale),
+        float_literal(s.offset), float_literal(s.inverse_scale()), s.raw_of(s.min), s.raw_of(s.max),
+        quoted(number_text(s.scale)), quoted(number_text(s.offset)), quoted(number_text(s.min)),
+        quoted(number_text(s.max)), quoted(s.unit), quoted(s.comment),
+        s.values.empty() ? "nullptr" : values_name(m, s), s.values.size());
   }
   out += "};\n";
   out += fmt::format("namespace signal::{} {{\n", m.name);
@@ -246,6 +246,11 @@ void write_signal_tables(std::string& out, const MessageSource& m) {
 }
 
 }  // namespace
+
+double SignalSource::inverse_scale() const {
+  const double inverse = std::round(1.0 / scale);
+  return std::abs(inverse * scale - 1.0) < 1e-12 && inverse < 16777216.0 ? inverse : 0.0;
+}
 
 std::int64_t SignalSource::raw_of(double physical) const {
   return std::llround((physical - offset) / scale);

@@ -18,6 +18,8 @@ struct SignalSource {
   std::string unit, comment;
   std::vector<std::pair<std::int64_t, std::string>> values;  // value tables (DBC VAL_)
   [[nodiscard]] std::int64_t raw_of(double physical) const;  // round((v - offset) / scale)
+  // 1/scale when it is a whole number a float holds exactly, else 0.
+  [[nodiscard]] double inverse_scale() const;
 };
 
 struct MessageSource {

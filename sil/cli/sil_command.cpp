@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "sil/can/can_sil.hpp"
 #include "sil/cli/design_options.hpp"
 #include "sil/design/design_error.hpp"
 #include "sil/parameters/firmware_parameters.hpp"
@@ -45,6 +46,8 @@ struct SilOptions {
   std::string trace;
   std::string plot;
   bool json = false;
+  std::string bus = "inproc";  // the CAN transport between the plant and the controller
+  std::string candump;         // record the bus traffic (candump log)
 };
 
 sil::SimulationMode parse_mode(const std::string& m) {
@@ -229,7 +232,7 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   if (!(o.delay >= 0.0) || o.delay >= set.T_E) {
     throw std::runtime_error(fmt::format("--delay {} must be in [0, T_E)", o.delay));
   }
-  return sil::run_hybrid(setup);
+  return can::run_hybrid_on_bus(setup, {o.bus, o.candump});
 }
 
 int run(const SilOptions& o) {
@@ -364,6 +367,8 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   take("--trace", o.trace, cli.trace);
   take("--plot", o.plot, cli.plot);
   take("--json", o.json, true);
+  take("--bus", o.bus, cli.bus);
+  take("--candump", o.candump, cli.candump);
   return o;
 }
 
@@ -398,6 +403,12 @@ void add_sil_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--trace", options->trace, "write the trace (CSV)");
   cmd->add_option("--plot", options->plot, "render the plot with gnuplot (FILE.png, FILE.svg)");
   cmd->add_flag("--json", options->json, "print the metrics as one JSON object");
+  cmd->add_option("--bus", options->bus,
+                  "the CAN bus between the plant and the controller: inproc (in-process, "
+                  "deterministic)")
+      ->capture_default_str();
+  cmd->add_option("--candump", options->candump,
+                  "record the bus traffic as a candump log, stamped with the SIL's time");
   cmd->callback([options, cmd, &exit_code] {
     if (options->scenario.empty()) {
       exit_code = run(*options);

@@ -4,6 +4,7 @@
 // in hybrid-real; trace recording included.
 #include <benchmark/benchmark.h>
 
+#include "sil/can/can_sil.hpp"
 #include "sil/simulation/hybrid_simulation.hpp"
 #include "tests/support/firmware_sets.hpp"
 
@@ -56,7 +57,27 @@ void BM_Sil_TwoMassHybridRealWithFriction(benchmark::State& state) {
   measure(state, setup);
 }
 
+// The bench move with the plant and the controller exchanging the SIL bridge frames on the
+// in-process CAN bus (what `slimo sil` runs by default).
+void BM_Sil_HybridRealOverInprocBus(benchmark::State& state) {
+  auto spec = slimo::testing::bench_spec();
+  spec.speed_limit = slimo::design::SpeedLimitMode::Segments;
+  slimo::sil::HybridSetup setup;
+  setup.plant = *slimo::plant_models::preset("rigid");
+  setup.parameters = slimo::testing::firmware_set(spec);
+  setup.setpoints = {{0.0, 25.0}};
+  setup.duration = 0.8;
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const auto r = slimo::can::run_hybrid_on_bus(setup, {});
+    simulated += r.sim_seconds;
+    benchmark::DoNotOptimize(r.trace.size());
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_Sil_HybridReal)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Sil_HybridRealOverInprocBus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_TwoMassHybridRealWithFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_HybridIdeal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_HybridPwm)->Unit(benchmark::kMillisecond);

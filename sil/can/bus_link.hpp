@@ -1,0 +1,51 @@
+// The plant's side of the SIL bridge over a CAN bus (the plant is the time master): at each
+// sampling instant it sends the host's due frames (enable and telemetry at the start, the set
+// points when due), then SilSpeed and SilSample, and waits for the controller's SilDac of the
+// same sequence number, reading the telemetry that comes before it for the trace. A SilDac
+// that does not come within the timeout makes it send the sample again.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+
+#include "firmware/protocol/signal_codec.hpp"
+#include "sil/can/can_bus.hpp"
+#include "sil/simulation/controller_link.hpp"
+#include "sil/simulation/hybrid_simulation.hpp"
+
+namespace slimo::can {
+
+struct BusLinkSettings {
+  std::uint8_t node_id = 1;
+  std::chrono::milliseconds timeout{200};  // per attempt
+  int attempts = 10;                       // then the run fails: the controller is gone
+};
+
+class BusLink final : public sil::ControllerLink {
+ public:
+  // pump lets an in-process controller run (its poll); empty for one in another process.
+  BusLink(CanBus& bus, const sil::HybridSetup& setup, const BusLinkSettings& settings,
+          std::function<void()> pump);
+  sil::ControllerOutputs step(double t, const sil::SensorReadings& in) override;
+
+ private:
+  void start(std::int64_t time_us);
+  void send_due_setpoints(double t, std::int64_t time_us);
+  void send(firmware::protocol::Command c, const std::array<std::int64_t, firmware::protocol::kMaxSignals>& raw,
+            std::int64_t time_us);
+  // Reads frames until the SilDac of `sequence_`; false on timeout.
+  bool await_dac();
+  void take_telemetry(const firmware::protocol::DecodedFrame& d);
+
+  CanBus& bus_;
+  const sil::HybridSetup& setup_;
+  BusLinkSettings settings_;
+  std::function<void()> pump_;
+  bool started_ = false;
+  std::uint16_t sequence_ = 0;
+  std::size_t next_setpoint_ = 0;
+  sil::ControllerOutputs outputs_;
+};
+
+}  // namespace slimo::can

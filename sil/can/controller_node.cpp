@@ -1,0 +1,100 @@
+#include "sil/can/controller_node.hpp"
+
+namespace slimo::can {
+
+namespace {
+namespace fw = firmware::protocol;
+using Raw = std::array<std::int64_t, fw::kMaxSignals>;
+}  // namespace
+
+ControllerNode::ControllerNode(CanBus& bus, const firmware::ParameterSet& parameters,
+                               const ControllerNodeSettings& settings)
+    : bus_(bus), can_(drive_, settings.node_id) {
+  hal_.dac.max = (1 << (settings.dac_bits - 1)) - 1;
+  hal_.dac.scale = static_cast<float>(settings.dac_full_scale);
+  (void)drive_.load_parameters(parameters);  // as the board loads its NVM at power-up
+}
+
+int ControllerNode::poll(std::chrono::milliseconds timeout) {
+  int handled = 0;
+  BusFrame f;
+  while (bus_.receive(f, handled == 0 ? timeout : std::chrono::milliseconds(0))) {
+    on_frame(f);
+    ++handled;
+  }
+  return handled;
+}
+
+void ControllerNode::announce_parameters(std::int64_t time_us) {
+  for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {
+    can_.emit_parameter_value(k);
+    flush(time_us);
+  }
+}
+
+void ControllerNode::on_frame(const BusFrame& f) {
+  fw::DecodedFrame d;
+  if (fw::decode(f.frame, can_.node_id(), d) == fw::FrameStatus::Accepted) {
+    switch (static_cast<fw::Command>(d.message->command)) {
+      case fw::Command::SilSpeed:  // the HAL's speed sensors (SpeedSource::Sensor)
+        hal_.motor_speed.speed = d.value(fw::signal::SilSpeed::motor_speed);
+        hal_.load_speed.speed = d.value(fw::signal::SilSpeed::load_speed);
+        return;
+      case fw::Command::SilSample:
+        on_sample(d, f.time_us);
+        return;
+      default:
+        break;
+    }
+  }
+  (void)can_.receive(f.frame);  // the host's frames, or a refused one (counted)
+  flush(f.time_us);
+}
+
+std::uint32_t ControllerNode::unwrap(std::uint32_t previous, std::int64_t low24) {
+  // The frame carries the counter's low 24 bits: the step since the last sample is their
+  // difference modulo 2^24, far larger than any step max_speed allows.
+  constexpr std::uint32_t kMask = 0xFFFFFFU;
+  std::uint32_t step = (static_cast<std::uint32_t>(low24) - previous) & kMask;
+  if ((step & 0x800000U) != 0) {
+    step |= ~kMask;  // negative
+  }
+  return previous + step;  // the first sample counts from the power-up reading, 0
+}
+
+void ControllerNode::on_sample(const fw::DecodedFrame& d, std::int64_t time_us) {
+  const auto sequence = static_cast<std::uint16_t>(d.integer(fw::signal::SilSample::sequence));
+  if (!first_sample_ && sequence == sequence_) {
+    ++bridge_.repeated;  // our answer was lost: answer again, do not step twice
+    send_dac(time_us);
+    return;
+  }
+  if (!first_sample_) {
+    bridge_.lost += static_cast<std::uint16_t>(sequence - sequence_ - 1U);
+  }
+  hal_.motor.counts = unwrap(hal_.motor.counts, d.integer(fw::signal::SilSample::motor_counts));
+  hal_.load.counts = unwrap(hal_.load.counts, d.integer(fw::signal::SilSample::load_counts));
+  first_sample_ = false;
+  sequence_ = sequence;
+  drive_.step();
+  can_.after_step(drive_.telemetry().time);
+  ++bridge_.samples;
+  flush(time_us);
+  send_dac(time_us);
+}
+
+void ControllerNode::send_dac(std::int64_t time_us) {
+  BusFrame out{time_us, {}};
+  (void)fw::encode_raw(fw::Command::SilDac, can_.node_id(),
+                       Raw{sequence_, hal_.dac.code, hal_.power.on ? 1 : 0}, out.frame);
+  bus_.send(out);
+}
+
+void ControllerNode::flush(std::int64_t time_us) {
+  BusFrame out{time_us, {}};
+  while (can_.pop(out.frame)) {
+    bus_.send(out);
+  }
+}
+
+}  // namespace slimo::can
