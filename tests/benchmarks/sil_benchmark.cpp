@@ -10,9 +10,28 @@
 
 namespace {
 
-void measure(benchmark::State& state, const slimo::sil::HybridSetup& setup);
+using Runner = slimo::sil::SimulationResult (*)(const slimo::sil::HybridSetup&);
 
-void run(benchmark::State& state, slimo::sil::CurrentLoopKind kind) {
+slimo::sil::SimulationResult direct(const slimo::sil::HybridSetup& s) {
+  return slimo::sil::run_hybrid(s);
+}
+slimo::sil::SimulationResult over_inproc_bus(const slimo::sil::HybridSetup& s) {
+  return slimo::can::run_hybrid_on_bus(s, {});
+}
+
+void measure(benchmark::State& state, const slimo::sil::HybridSetup& setup,
+             Runner runner = direct) {
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const auto r = runner(setup);
+    simulated += r.sim_seconds;
+    benchmark::DoNotOptimize(r.trace.size());
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+
+// The bench move of fig. 5.34 with the given analog loop.
+slimo::sil::HybridSetup bench_move(slimo::sil::CurrentLoopKind kind) {
   auto spec = slimo::testing::bench_spec();
   spec.speed_limit = slimo::design::SpeedLimitMode::Segments;
   slimo::sil::HybridSetup setup;
@@ -21,17 +40,11 @@ void run(benchmark::State& state, slimo::sil::CurrentLoopKind kind) {
   setup.setpoints = {{0.0, 25.0}};
   setup.loop.kind = kind;
   setup.duration = 0.8;
-  measure(state, setup);
+  return setup;
 }
 
-void measure(benchmark::State& state, const slimo::sil::HybridSetup& setup) {
-  double simulated = 0.0;
-  for (auto _ : state) {
-    const auto r = slimo::sil::run_hybrid(setup);
-    simulated += r.sim_seconds;
-    benchmark::DoNotOptimize(r.trace.size());
-  }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+void run(benchmark::State& state, slimo::sil::CurrentLoopKind kind) {
+  measure(state, bench_move(kind));
 }
 
 void BM_Sil_HybridReal(benchmark::State& s) {
@@ -60,20 +73,7 @@ void BM_Sil_TwoMassHybridRealWithFriction(benchmark::State& state) {
 // The bench move with the plant and the controller exchanging the SIL bridge frames on the
 // in-process CAN bus (what `slimo sil` runs by default).
 void BM_Sil_HybridRealOverInprocBus(benchmark::State& state) {
-  auto spec = slimo::testing::bench_spec();
-  spec.speed_limit = slimo::design::SpeedLimitMode::Segments;
-  slimo::sil::HybridSetup setup;
-  setup.plant = *slimo::plant_models::preset("rigid");
-  setup.parameters = slimo::testing::firmware_set(spec);
-  setup.setpoints = {{0.0, 25.0}};
-  setup.duration = 0.8;
-  double simulated = 0.0;
-  for (auto _ : state) {
-    const auto r = slimo::can::run_hybrid_on_bus(setup, {});
-    simulated += r.sim_seconds;
-    benchmark::DoNotOptimize(r.trace.size());
-  }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  measure(state, bench_move(slimo::sil::CurrentLoopKind::Real), over_inproc_bus);
 }
 
 BENCHMARK(BM_Sil_HybridReal)->Unit(benchmark::kMillisecond);
