@@ -52,7 +52,9 @@ add_library(slimo_can
   can/can_bus.cpp
   can/controller_node.cpp
   can/bus_link.cpp
-  can/can_sil.cpp)
+  can/can_sil.cpp
+  can/replay.cpp
+  can/bus_factory.cpp)
 target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_can PUBLIC slimo_parameters slimo_simulation slimo_firmware
                                 PRIVATE fmt::fmt slimo_warnings)
@@ -66,7 +68,8 @@ add_library(slimo_cli
   cli/params_command.cpp
   cli/sweep_options.cpp
   cli/sweep_command.cpp
-  cli/can_command.cpp)
+  cli/can_command.cpp
+  cli/replay_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation slimo_can CLI11::CLI11
                                 PRIVATE fmt::fmt slimo_warnings)

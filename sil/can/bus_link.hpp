@@ -32,7 +32,8 @@ class BusLink final : public sil::ControllerLink {
  private:
   void start(std::int64_t time_us);
   void send_due_setpoints(double t, std::int64_t time_us);
-  void send(firmware::protocol::Command c, const std::array<std::int64_t, firmware::protocol::kMaxSignals>& raw,
+  void send(firmware::protocol::Command c,
+            const std::array<std::int64_t, firmware::protocol::kMaxSignals>& raw,
             std::int64_t time_us);
   // Reads frames until the SilDac of `sequence_`; false on timeout.
   bool await_dac();

@@ -6,6 +6,7 @@
 #include "sil/cli/can_command.hpp"
 #include "sil/cli/design_command.hpp"
 #include "sil/cli/params_command.hpp"
+#include "sil/cli/replay_command.hpp"
 #include "sil/cli/sil_command.hpp"
 #include "sil/cli/sweep_command.hpp"
 
@@ -18,6 +19,7 @@ int main(int argc, char** argv) try {
   slimo::cli::add_sil_command(app, exit_code);
   slimo::cli::add_sweep_command(app, exit_code);
   slimo::cli::add_can_command(app, exit_code);
+  slimo::cli::add_replay_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,16 @@
+// The transports behind --bus: inproc (an in-process bus no other process sees), and the
+// network and kernel transports as they are added.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "sil/can/can_bus.hpp"
+
+namespace slimo::can {
+
+// Opens one node's connection to the bus named by spec; throws std::invalid_argument with
+// the accepted forms when spec names no transport.
+[[nodiscard]] std::unique_ptr<CanBus> open_bus(const std::string& spec);
+
+}  // namespace slimo::can
