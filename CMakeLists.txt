@@ -25,6 +25,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(msgpack REQUIRED CONFIG)  # the python-can udp_multicast wire format (libmsgpack-cxx-dev)
 
 add_subdirectory(firmware)
 add_subdirectory(plant_models)

@@ -54,10 +54,12 @@ add_library(slimo_can
   can/bus_link.cpp
   can/can_sil.cpp
   can/replay.cpp
-  can/bus_factory.cpp)
+  can/bus_factory.cpp
+  can/udp_bus.cpp)
 target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_can PUBLIC slimo_parameters slimo_simulation slimo_firmware
-                                PRIVATE fmt::fmt slimo_warnings)
+                                PRIVATE fmt::fmt msgpackc-cxx slimo_warnings)
+target_compile_definitions(slimo_can PRIVATE MSGPACK_NO_BOOST)
 
 # The command-line tool: build/bin/slimo.
 add_library(slimo_cli

@@ -13,6 +13,7 @@ packages=(
   python3 python3-numpy python3-scipy  # the independent peer of the design tests
   gnuplot-nox              # plots
   python3-canmatrix        # an independent DBC decoder for the CAN protocol tests
+  libmsgpack-cxx-dev       # the python-can udp_multicast wire format
   can-utils python3-can    # the real tools the candump log compatibility tests run
 )
 

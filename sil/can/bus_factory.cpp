@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "sil/can/udp_bus.hpp"
+
 namespace slimo::can {
 
 namespace {
@@ -21,7 +23,12 @@ std::unique_ptr<CanBus> open_bus(const std::string& spec) {
   if (spec == "inproc") {
     return std::make_unique<LoneInprocNode>();
   }
-  throw std::invalid_argument(fmt::format("unknown --bus '{}' (inproc)", spec));
+  if (spec.rfind("udp:", 0) == 0 || spec == "udp") {
+    return std::make_unique<UdpMulticastBus>(
+        parse_udp_address(spec.size() > 4 ? spec.substr(4) : ""));
+  }
+  throw std::invalid_argument(
+      fmt::format("unknown --bus '{}' (inproc, udp:GROUP[:PORT], udp:[IPV6-GROUP]:PORT)", spec));
 }
 
 }  // namespace slimo::can
