@@ -71,7 +71,8 @@ add_library(slimo_cli
   cli/sweep_options.cpp
   cli/sweep_command.cpp
   cli/can_command.cpp
-  cli/replay_command.cpp)
+  cli/replay_command.cpp
+  cli/controller_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation slimo_can CLI11::CLI11
                                 PRIVATE fmt::fmt slimo_warnings)

@@ -1,9 +1,12 @@
 #include "sil/can/bus_link.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "firmware/drive_can_node.hpp"
 
 namespace slimo::can {
 
@@ -14,7 +17,37 @@ using Raw = std::array<std::int64_t, fw::kMaxSignals>;
 std::int64_t raw_of(fw::Command c, std::uint8_t signal, double value) {
   return fw::raw_of(fw::message_of(c)->signals[signal], static_cast<float>(value));
 }
+// Sends ParameterRead(index) until its ParameterValue comes; throws after `attempts`.
+std::uint32_t read_parameter_word(CanBus& bus, const BusLinkSettings& s, std::uint8_t index,
+                                  int attempts, std::int64_t time_us,
+                                  const std::function<void()>& pump) {
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    BusFrame request{time_us, {}};
+    (void)fw::encode_raw(fw::Command::ParameterRead, s.node_id, Raw{index}, request.frame);
+    bus.send(request);
+    if (pump) {
+      pump();
+    }
+    BusFrame f;
+    while (bus.receive(f, s.timeout)) {
+      fw::DecodedFrame d;
+      if (fw::decode(f.frame, s.node_id, d) == fw::FrameStatus::Accepted &&
+          d.message->command == static_cast<std::uint8_t>(fw::Command::ParameterValue) &&
+          d.integer(fw::signal::ParameterValue::index) == index) {
+        return static_cast<std::uint32_t>(d.integer(fw::signal::ParameterValue::word));
+      }
+    }
+  }
+  throw std::runtime_error(fmt::format(
+      "no answer from controller node {} on the bus (parameter word {}): is it running?", s.node_id,
+      index));
+}
+
 }  // namespace
+
+void await_controller(CanBus& bus, const BusLinkSettings& settings) {
+  (void)read_parameter_word(bus, settings, 0, settings.startup_attempts, 0, {});
+}
 
 BusLink::BusLink(CanBus& bus, const sil::HybridSetup& setup, const BusLinkSettings& settings,
                  std::function<void()> pump)
@@ -29,7 +62,22 @@ void BusLink::send(fw::Command c, const Raw& raw, std::int64_t time_us) {
   bus_.send(f);
 }
 
+void BusLink::read_parameters(std::int64_t time_us) {
+  std::array<std::uint32_t, firmware::kParameterWords> words{};
+  for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {
+    words[k] = read_parameter_word(bus_, settings_, k, settings_.attempts, time_us, pump_);
+  }
+  firmware::ParameterSet running{};
+  std::memcpy(&running, words.data(), sizeof(running));
+  if (running.crc != setup_.parameters.crc) {
+    throw std::runtime_error(fmt::format(
+        "controller node {} runs another parameter set (CRC 0x{:08X}, this run's 0x{:08X})",
+        settings_.node_id, running.crc, setup_.parameters.crc));
+  }
+}
+
 void BusLink::start(std::int64_t time_us) {
+  read_parameters(time_us);
   send(fw::Command::DriveCommand, Raw{1}, time_us);     // enable
   send(fw::Command::TelemetryConfig, Raw{1}, time_us);  // every step (period 1 ms)
   started_ = true;

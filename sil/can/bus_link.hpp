@@ -20,7 +20,11 @@ struct BusLinkSettings {
   std::uint8_t node_id = 1;
   std::chrono::milliseconds timeout{200};  // per attempt
   int attempts = 10;                       // then the run fails: the controller is gone
+  int startup_attempts = 50;               // await_controller: the controller starting
 };
+
+// Waits until the controller node answers on the bus (it may be starting), before a run.
+void await_controller(CanBus& bus, const BusLinkSettings& settings);
 
 class BusLink final : public sil::ControllerLink {
  public:
@@ -31,6 +35,10 @@ class BusLink final : public sil::ControllerLink {
 
  private:
   void start(std::int64_t time_us);
+  // Reads the controller's parameter set word by word (ParameterRead -> ParameterValue), as a
+  // host tool does; it is also the handshake that finds the controller on the bus, and it
+  // opens a recording with the set. Throws when the set is not the one this run designed.
+  void read_parameters(std::int64_t time_us);
   void send_due_setpoints(double t, std::int64_t time_us);
   void send(firmware::protocol::Command c,
             const std::array<std::int64_t, firmware::protocol::kMaxSignals>& raw,

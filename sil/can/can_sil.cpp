@@ -1,61 +1,140 @@
 #include "sil/can/can_sil.hpp"
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "sil/can/bus_factory.hpp"
 #include "sil/can/bus_link.hpp"
 #include "sil/can/can_bus.hpp"
 #include "sil/can/candump_log.hpp"
 #include "sil/can/controller_node.hpp"
+#include "sil/parameters/firmware_parameters.hpp"
 
 namespace slimo::can {
 
 namespace {
 
-// Records every frame of the bus into a candump log.
-class Recorder {
+// The plant's connection to the bus, recording what it sends and receives: on a bus of two
+// nodes that is all the traffic, in the order this node saw it.
+class RecordingBus final : public CanBus {
  public:
-  Recorder(const std::filesystem::path& path, std::string interface)
-      : file_(path), writer_(file_), interface_(std::move(interface)) {
+  RecordingBus(CanBus& inner, const std::filesystem::path& path, std::string interface)
+      : inner_(inner), file_(path), writer_(file_), interface_(std::move(interface)) {
     if (!file_) {
       throw std::runtime_error(fmt::format("{}: cannot write the candump log", path.string()));
     }
   }
-  void operator()(const BusFrame& f) { writer_.write({f.time_us, interface_, f.frame}); }
+  void send(const BusFrame& f) override {
+    writer_.write({f.time_us, interface_, f.frame});
+    inner_.send(f);
+  }
+  bool receive(BusFrame& out, std::chrono::milliseconds timeout) override {
+    if (!inner_.receive(out, timeout)) {
+      return false;
+    }
+    writer_.write({out.time_us, interface_, out.frame});
+    return true;
+  }
 
  private:
+  CanBus& inner_;
   std::ofstream file_;
   CandumpWriter writer_;
   std::string interface_;
 };
 
+// `slimo controller` as a child process for the run, stopped when the run ends.
+class ControllerProcess {
+ public:
+  ControllerProcess(const BusRun& run, const sil::HybridSetup& setup) {
+    parameters_ =
+        std::filesystem::temp_directory_path() / fmt::format("slimo-controller-{}.bin", ::getpid());
+    std::ofstream(parameters_, std::ios::binary)
+        .write(reinterpret_cast<const char*>(&setup.parameters), sizeof(setup.parameters));
+    const std::vector<std::string> args = {run.program.string(),
+                                           "controller",
+                                           "--bus",
+                                           run.bus,
+                                           "--params",
+                                           parameters_.string(),
+                                           "--node",
+                                           std::to_string(run.node_id),
+                                           "--dac-bits",
+                                           std::to_string(setup.dac.bits),
+                                           "--dac-full-scale",
+                                           fmt::format("{}", setup.dac.full_scale)};
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::vector<char*> argv;
+      for (const auto& a : args) {
+        argv.push_back(const_cast<char*>(a.c_str()));
+      }
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    if (pid_ < 0) {
+      throw std::runtime_error("cannot start the controller process");
+    }
+  }
+  ControllerProcess(const ControllerProcess&) = delete;
+  ControllerProcess& operator=(const ControllerProcess&) = delete;
+  ~ControllerProcess() {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    std::error_code ignored;
+    std::filesystem::remove(parameters_, ignored);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::filesystem::path parameters_;
+};
+
+sil::SimulationResult run_plant(sil::HybridSetup setup, CanBus& bus, const BusRun& run,
+                                std::function<void()> pump) {
+  std::optional<RecordingBus> recording;
+  CanBus* plant = &bus;
+  if (!run.candump.empty()) {
+    plant = &recording.emplace(bus, run.candump, run.interface);
+  }
+  BusLinkSettings settings;
+  settings.node_id = run.node_id;
+  setup.link = [plant, settings, pump](const sil::HybridSetup& s) {
+    return std::make_unique<BusLink>(*plant, s, settings, pump);
+  };
+  return sil::run_hybrid(setup);
+}
+
 }  // namespace
 
 sil::SimulationResult run_hybrid_on_bus(sil::HybridSetup setup, const BusRun& run) {
-  if (run.bus != "inproc") {
-    throw std::invalid_argument(fmt::format("unknown --bus '{}' (inproc)", run.bus));
+  if (run.bus == "inproc") {
+    InprocBus bus(2);  // 0: the plant and the host, 1: the controller
+    ControllerNode controller(bus.endpoint(1), setup.parameters,
+                              {run.node_id, setup.dac.bits, setup.dac.full_scale});
+    return run_plant(std::move(setup), bus.endpoint(0), run,
+                     [&controller] { controller.poll(std::chrono::milliseconds(0)); });
   }
-  InprocBus bus(2);  // 0: the plant and the host, 1: the controller
-  std::optional<Recorder> recorder;
-  if (!run.candump.empty()) {
-    recorder.emplace(run.candump, run.interface);
-    bus.set_tap([&recorder](const BusFrame& f) { (*recorder)(f); });
+  const std::unique_ptr<CanBus> bus = open_bus(run.bus);
+  std::optional<ControllerProcess> child;
+  if (run.start_controller) {
+    child.emplace(run, setup);
   }
-  ControllerNode controller(bus.endpoint(1), setup.parameters,
-                            {run.node_id, setup.dac.bits, setup.dac.full_scale});
-  controller.announce_parameters(0);
   BusLinkSettings settings;
   settings.node_id = run.node_id;
-  setup.link = [&bus, &controller, settings](const sil::HybridSetup& s) {
-    return std::make_unique<BusLink>(bus.endpoint(0), s, settings, [&controller] {
-      controller.poll(std::chrono::milliseconds(0));
-    });
-  };
-  return sil::run_hybrid(setup);
+  await_controller(*bus, settings);  // before the recording: it opens with a clean exchange
+  return run_plant(std::move(setup), *bus, run, {});
 }
 
 }  // namespace slimo::can

@@ -1,7 +1,12 @@
 // The SIL over CAN: the plant (time master) and the controller node exchange the SIL bridge
 // frames on a bus, the host's commands and set points go the same way, and a candump log
-// records the traffic stamped with the SIL's virtual time, preceded by the controller's
-// parameter set as ParameterValue frames (so a replay check needs no parameter file).
+// records the traffic stamped with the SIL's virtual time. A run begins by reading the
+// controller's parameter set over the bus (so a recording opens with it and a replay check
+// needs no parameter file).
+//
+// inproc: the controller node runs in this process on the in-process bus. udp:…: the
+// controller is another process on the network bus -- started here (`slimo sil`) or by the
+// user (`slimo controller`, with `slimo plant` for this side).
 #pragma once
 
 #include <cstdint>
@@ -13,10 +18,13 @@
 namespace slimo::can {
 
 struct BusRun {
-  std::string bus = "inproc";      // inproc (the only in-process transport)
+  std::string bus = "inproc";      // inproc, or udp:GROUP[:PORT]
   std::filesystem::path candump;   // empty: no recording
   std::string interface = "can0";  // the interface name written in the log
   std::uint8_t node_id = 1;
+  // udp: start `slimo controller` as a child process (slimo sil); false: one is running.
+  bool start_controller = true;
+  std::filesystem::path program = "/proc/self/exe";  // the slimo to start it with
 };
 
 [[nodiscard]] sil::SimulationResult run_hybrid_on_bus(sil::HybridSetup setup, const BusRun& run);

@@ -25,13 +25,6 @@ int ControllerNode::poll(std::chrono::milliseconds timeout) {
   return handled;
 }
 
-void ControllerNode::announce_parameters(std::int64_t time_us) {
-  for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {
-    can_.emit_parameter_value(k);
-    flush(time_us);
-  }
-}
-
 void ControllerNode::on_frame(const BusFrame& f) {
   fw::DecodedFrame d;
   if (fw::decode(f.frame, can_.node_id(), d) == fw::FrameStatus::Accepted) {

@@ -40,8 +40,6 @@ class ControllerNode {
   // Handles the frames that arrive within the timeout (for the in-process bus: those
   // waiting); returns how many.
   int poll(std::chrono::milliseconds timeout);
-  // Sends the running parameter set as ParameterValue frames (a recording's preamble).
-  void announce_parameters(std::int64_t time_us);
 
   [[nodiscard]] const Drive& drive() const { return drive_; }
   [[nodiscard]] const firmware::RejectedFrames& rejected() const { return can_.rejected(); }

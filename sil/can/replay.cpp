@@ -84,12 +84,6 @@ ReplayCheck check_replay(const CandumpLog& log, const firmware::ParameterSet& pa
     return true;
   };
   std::size_t next_expected = 0;
-  if (recorded_parameters(log, node_id)) {
-    node.announce_parameters(log.frames.empty() ? 0 : log.frames.front().time_us);
-    if (!compare_output(next_expected)) {
-      return check;
-    }
-  }
   for (const auto& logged : log.frames) {
     if (from_drive(logged.frame, node_id) || fw::node_of(logged.frame.id) != node_id) {
       continue;  // the controller's own frames are what is compared; other nodes' are not ours

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "sil/cli/can_command.hpp"
+#include "sil/cli/controller_command.hpp"
 #include "sil/cli/design_command.hpp"
 #include "sil/cli/params_command.hpp"
 #include "sil/cli/replay_command.hpp"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) try {
   slimo::cli::add_sweep_command(app, exit_code);
   slimo::cli::add_can_command(app, exit_code);
   slimo::cli::add_replay_command(app, exit_code);
+  slimo::cli::add_controller_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -46,8 +46,11 @@ struct SilOptions {
   std::string trace;
   std::string plot;
   bool json = false;
-  std::string bus = "inproc";  // the CAN transport between the plant and the controller
-  std::string candump;         // record the bus traffic (candump log)
+  std::string bus = "inproc";        // the CAN transport between the plant and the controller
+  std::string candump;               // record the bus traffic (candump log)
+  int node = 1;                      // the controller's node id
+  std::string command = "sil";       // sil, or plant: the controller is another process
+  bool external_controller = false;  // plant
 };
 
 sil::SimulationMode parse_mode(const std::string& m) {
@@ -232,7 +235,16 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   if (!(o.delay >= 0.0) || o.delay >= set.T_E) {
     throw std::runtime_error(fmt::format("--delay {} must be in [0, T_E)", o.delay));
   }
-  return can::run_hybrid_on_bus(setup, {o.bus, o.candump});
+  can::BusRun bus;
+  bus.bus = o.bus;
+  bus.candump = o.candump;
+  bus.node_id = static_cast<std::uint8_t>(o.node);
+  bus.start_controller = !o.external_controller;
+  if (o.external_controller && o.bus == "inproc") {
+    throw std::runtime_error(
+        "slimo plant talks to a controller in another process: give --bus udp:GROUP[:PORT]");
+  }
+  return can::run_hybrid_on_bus(setup, bus);
 }
 
 int run(const SilOptions& o) {
@@ -273,7 +285,7 @@ int run(const SilOptions& o) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "slimo sil: error: " << e.what() << "\n";
+    std::cerr << "slimo " << o.command << ": error: " << e.what() << "\n";
     return 2;
   }
 }
@@ -368,18 +380,23 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   take("--plot", o.plot, cli.plot);
   take("--json", o.json, true);
   take("--bus", o.bus, cli.bus);
+  take("--node", o.node, cli.node);
+  o.command = cli.command;
+  o.external_controller = cli.external_controller;
   take("--candump", o.candump, cli.candump);
   return o;
 }
 
 }  // namespace
 
-void add_sil_command(CLI::App& app, int& exit_code) {
+namespace {
+
+void add_simulation_command(CLI::App& app, int& exit_code, const char* name,
+                            const char* description, bool external_controller) {
   auto options = std::make_shared<SilOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "sil",
-      "run the firmware against the plant and the emulated analog current loop; with "
-      "no flags, the bench of thesis fig. 5.34");
+  options->command = name;
+  options->external_controller = external_controller;
+  CLI::App* cmd = app.add_subcommand(name, description);
   cmd->add_option("--scenario", options->scenario,
                   "a scenario TOML file (scenarios/); flags given here override it");
   options->design.add_to(*cmd, "set point of the step (theta_c, or n_c for speed); default 25");
@@ -405,10 +422,13 @@ void add_sil_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", options->json, "print the metrics as one JSON object");
   cmd->add_option("--bus", options->bus,
                   "the CAN bus between the plant and the controller: inproc (in-process, "
-                  "deterministic)")
+                  "deterministic; sil only) or udp:GROUP[:PORT] (python-can's udp_multicast)")
       ->capture_default_str();
   cmd->add_option("--candump", options->candump,
                   "record the bus traffic as a candump log, stamped with the SIL's time");
+  cmd->add_option("--node", options->node, "the controller's node id (1..63)")
+      ->check(CLI::Range(1, 63))
+      ->capture_default_str();
   cmd->callback([options, cmd, &exit_code] {
     if (options->scenario.empty()) {
       exit_code = run(*options);
@@ -417,10 +437,23 @@ void add_sil_command(CLI::App& app, int& exit_code) {
     try {
       exit_code = run(with_scenario(*options, *cmd));
     } catch (const std::exception& e) {
-      std::cerr << "slimo sil: error: " << e.what() << "\n";
+      std::cerr << "slimo " << options->command << ": error: " << e.what() << "\n";
       exit_code = 2;
     }
   });
+}
+
+}  // namespace
+
+void add_sil_command(CLI::App& app, int& exit_code) {
+  add_simulation_command(app, exit_code, "sil",
+                         "run the firmware against the plant and the emulated analog current "
+                         "loop; with no flags, the bench of thesis fig. 5.34",
+                         false);
+  add_simulation_command(app, exit_code, "plant",
+                         "run the plant and the analog current loop as a CAN node, in lockstep "
+                         "with a `slimo controller` on the same bus",
+                         true);
 }
 
 }  // namespace slimo::cli

@@ -11,6 +11,7 @@
 #include "sil/can/can_sil.hpp"
 #include "sil/can/candump_log.hpp"
 #include "sil/can/controller_node.hpp"
+#include "sil/can/replay.hpp"
 #include "tests/support/firmware_sets.hpp"
 #include "tests/support/run_slimo.hpp"
 
@@ -50,22 +51,25 @@ TEST(CanSil, InprocBusGivesTheDirectRunExactly) {
   EXPECT_EQ(direct.load_stick_slip_transitions, bus.load_stick_slip_transitions);
 }
 
-TEST(CanSil, CandumpLogHoldsThePreambleAndTheLockstepPairs) {
+TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {
   const sil::HybridSetup setup = two_mass_step();
   const auto path = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "can_sil.log";
   can::BusRun run;
   run.candump = path;
   (void)can::run_hybrid_on_bus(setup, run);
   const auto log = can::read_candump_file(path);
-  ASSERT_GT(log.frames.size(), firmware::kParameterWords);
-  std::array<std::uint32_t, firmware::kParameterWords> words{};
-  for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {
-    fw::DecodedFrame d;
-    ASSERT_EQ(fw::decode(log.frames[k].frame, 1, d), fw::FrameStatus::Accepted);
-    ASSERT_EQ(d.message->command, static_cast<int>(fw::Command::ParameterValue));
-    words[d.integer(0)] = static_cast<std::uint32_t>(d.integer(1));
+  ASSERT_GT(log.frames.size(), 2U * firmware::kParameterWords);
+  for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {  // read word by word
+    fw::DecodedFrame read, value;
+    ASSERT_EQ(fw::decode(log.frames[2U * k].frame, 1, read), fw::FrameStatus::Accepted);
+    ASSERT_EQ(fw::decode(log.frames[2U * k + 1].frame, 1, value), fw::FrameStatus::Accepted);
+    EXPECT_EQ(read.message->command, static_cast<int>(fw::Command::ParameterRead));
+    EXPECT_EQ(value.message->command, static_cast<int>(fw::Command::ParameterValue));
+    EXPECT_EQ(value.integer(fw::signal::ParameterValue::index), k);
   }
-  EXPECT_EQ(std::memcmp(words.data(), &setup.parameters, sizeof(setup.parameters)), 0);
+  const auto recorded = can::recorded_parameters(log, 1);
+  ASSERT_TRUE(recorded.has_value());
+  EXPECT_EQ(std::memcmp(&*recorded, &setup.parameters, sizeof(setup.parameters)), 0);
   std::int64_t samples = 0, answered = 0;
   for (const auto& f : log.frames) {
     fw::DecodedFrame d;
