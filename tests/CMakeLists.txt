@@ -83,3 +83,11 @@ target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_parameters
                                                slimo_simulation slimo_can slimo_warnings)
 add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)
+
+# libFuzzer targets (clang) for the drive's frame handling and the candump parser, run for a
+# bounded time (tests/fuzz/).
+add_test(NAME fuzz_frames_and_candump_lines
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DBUILD=${CMAKE_BINARY_DIR}/fuzz -DSECONDS=20 -DSLIMO=$<TARGET_FILE:slimo>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.cmake)
+set_tests_properties(fuzz_frames_and_candump_lines PROPERTIES TIMEOUT 600)

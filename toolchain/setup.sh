@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox              # plots
   python3-canmatrix        # an independent DBC decoder for the CAN protocol tests
   libmsgpack-cxx-dev       # the python-can udp_multicast wire format
+  clang libclang-rt-14-dev # libFuzzer targets of the frame handling and the log parser
   can-utils python3-can    # the real tools the candump log compatibility tests run
 )
 
