@@ -144,6 +144,15 @@ class DriveController {
     return queue_.push(time, value) ? CommandStatus::Accepted : CommandStatus::RejectedValue;
   }
 
+  // A fault the drive's communication detects (the SIL bridge's sequence check): latched with
+  // the configured action, like the step's own faults.
+  void report_fault(FaultCode code) {
+    if (valid_) {
+      supervisor_.on_fault(code, parameters_.fault_action);
+      apply_bridge();
+    }
+  }
+
   // --- the control step ----------------------------------------------------------------------
   void step() {
     auto& timer = hal_.timer();

@@ -131,6 +131,8 @@ const char* fault_name(FaultCode f) {
       return "invalid parameters";
     case FaultCode::TravelLimit:
       return "position outside the travel";
+    case FaultCode::BridgeFrameLoss:
+      return "bridge frames lost";
   }
   return "unknown";
 }

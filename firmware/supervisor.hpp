@@ -39,6 +39,7 @@ enum class FaultCode : std::uint8_t {
   CommandTimeout = 5,     // no valid set point for command_timeout while RUNNING
   InvalidParameters = 6,  // enable without a valid parameter set
   TravelLimit = 7,        // theta_y outside [travel_min, travel_max]
+  BridgeFrameLoss = 8,    // SIL bridge samples lost or repeated too many times in a row
 };
 
 // Limit-active conditions are flags, not faults.

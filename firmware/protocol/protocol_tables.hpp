@@ -58,10 +58,11 @@ inline constexpr ValueName kHeartbeat_fault_values[] = {
     {5, "CommandTimeout"},
     {6, "InvalidParameters"},
     {7, "TravelLimit"},
+    {8, "BridgeFrameLoss"},
 };
 inline constexpr SignalDefinition kHeartbeatSignals[] = {
     {"state", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 4, "1", "0", "0", "4", "", "Supervisor state (firmware/supervisor.hpp).", kHeartbeat_state_values, 5},
-    {"fault", 8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Latched fault code (stable, append only).", kHeartbeat_fault_values, 8},
+    {"fault", 8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Latched fault code (stable, append only).", kHeartbeat_fault_values, 9},
     {"speed_limited", 16, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Speed limiter L_n active at the last step.", nullptr, 0},
     {"current_limited", 17, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Current limiter L_1 active at the last step.", nullptr, 0},
     {"bridge_enabled", 18, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0},

@@ -9,7 +9,7 @@ using Raw = std::array<std::int64_t, fw::kMaxSignals>;
 
 ControllerNode::ControllerNode(CanBus& bus, const firmware::ParameterSet& parameters,
                                const ControllerNodeSettings& settings)
-    : bus_(bus), can_(drive_, settings.node_id) {
+    : bus_(bus), can_(drive_, settings.node_id), bridge_fault_after_(settings.bridge_fault_after) {
   hal_.dac.max = (1 << (settings.dac_bits - 1)) - 1;
   hal_.dac.scale = static_cast<float>(settings.dac_full_scale);
   (void)drive_.load_parameters(parameters);  // as the board loads its NVM at power-up
@@ -59,11 +59,14 @@ void ControllerNode::on_sample(const fw::DecodedFrame& d, std::int64_t time_us) 
   const auto sequence = static_cast<std::uint16_t>(d.integer(fw::signal::SilSample::sequence));
   if (!first_sample_ && sequence == sequence_) {
     ++bridge_.repeated;  // our answer was lost: answer again, do not step twice
+    count_anomalies(1);
     send_dac(time_us);
     return;
   }
   if (!first_sample_) {
-    bridge_.lost += static_cast<std::uint16_t>(sequence - sequence_ - 1U);
+    const auto skipped = static_cast<std::uint16_t>(sequence - sequence_ - 1U);
+    bridge_.lost += skipped;
+    count_anomalies(skipped);
   }
   hal_.motor.counts = unwrap(hal_.motor.counts, d.integer(fw::signal::SilSample::motor_counts));
   hal_.load.counts = unwrap(hal_.load.counts, d.integer(fw::signal::SilSample::load_counts));
@@ -74,6 +77,14 @@ void ControllerNode::on_sample(const fw::DecodedFrame& d, std::int64_t time_us) 
   ++bridge_.samples;
   flush(time_us);
   send_dac(time_us);
+}
+
+void ControllerNode::count_anomalies(std::uint64_t n) {
+  bridge_.in_a_row = n == 0 ? 0 : bridge_.in_a_row + n;
+  if (bridge_fault_after_ > 0 &&
+      bridge_.in_a_row > static_cast<std::uint64_t>(bridge_fault_after_)) {
+    drive_.report_fault(firmware::FaultCode::BridgeFrameLoss);
+  }
 }
 
 void ControllerNode::send_dac(std::int64_t time_us) {

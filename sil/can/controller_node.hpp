@@ -22,12 +22,16 @@ struct ControllerNodeSettings {
   std::uint8_t node_id = 1;
   int dac_bits = 12;             // signed codes -(2^(bits-1)-1) .. 2^(bits-1)-1
   double dac_full_scale = 1.25;  // w_1 at the largest code
+  // On a bench: fault (BridgeFrameLoss) after this many lost or repeated samples in a row;
+  // 0: never (the lockstep SIL, whose master retransmits).
+  int bridge_fault_after = 0;
 };
 
 struct BridgeCounters {
   std::uint64_t samples = 0;   // control steps run
   std::uint64_t repeated = 0;  // retransmitted samples answered again
   std::uint64_t lost = 0;      // sequence numbers skipped
+  std::uint64_t in_a_row = 0;  // anomalies (lost or repeated) since the last good sample
 };
 
 class ControllerNode {
@@ -49,6 +53,7 @@ class ControllerNode {
   void on_frame(const BusFrame& f);
   void on_sample(const firmware::protocol::DecodedFrame& d, std::int64_t time_us);
   void send_dac(std::int64_t time_us);
+  void count_anomalies(std::uint64_t n);
   void flush(std::int64_t time_us);
   [[nodiscard]] static std::uint32_t unwrap(std::uint32_t previous, std::int64_t low24);
 
@@ -59,6 +64,7 @@ class ControllerNode {
   BridgeCounters bridge_;
   bool first_sample_ = true;
   std::uint16_t sequence_ = 0;  // of the last sample stepped
+  int bridge_fault_after_ = 0;
 };
 
 }  // namespace slimo::can

@@ -29,6 +29,7 @@ struct ControllerOptions {
   int node = 1;
   int dac_bits = 12;
   double dac_full_scale = 1.25;
+  int bridge_fault_after = 0;
 };
 
 // The binary set (its magic first) as NVM holds it, or the TOML file.
@@ -59,8 +60,9 @@ int run(const ControllerOptions& o) {
   try {
     const firmware::ParameterSet p = read_parameters(o.params);
     const auto bus = can::open_bus(o.bus);
-    can::ControllerNode node(*bus, p,
-                             {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale});
+    can::ControllerNode node(
+        *bus, p,
+        {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale, o.bridge_fault_after});
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
     std::cerr << fmt::format("slimo controller: node {} on {}, parameter set CRC 0x{:08X}\n",
@@ -92,6 +94,10 @@ void add_controller_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--dac-bits", o->dac_bits, "the board's DAC bits")->capture_default_str();
   cmd->add_option("--dac-full-scale", o->dac_full_scale, "w_1 at the largest DAC code")
+      ->capture_default_str();
+  cmd->add_option("--bridge-fault-after", o->bridge_fault_after,
+                  "a bench: fault after this many lost or repeated SIL samples in a row (0: off)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->callback([o, &exit_code] { exit_code = run(*o); });
 }

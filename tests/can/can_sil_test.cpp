@@ -118,6 +118,32 @@ TEST(CanSil, ControllerAnswersARepeatedSampleWithoutSteppingAndCountsAGap) {
   EXPECT_EQ(dacs, 3);
 }
 
+TEST(CanSil, OnABenchTooManyLostSamplesInARowFault) {
+  can::InprocBus bus(2);
+  can::ControllerNodeSettings bench;
+  bench.bridge_fault_after = 2;
+  firmware::ParameterSet p = testing::firmware_set(testing::bench_spec());
+  p.fault_action = firmware::FaultAction::Coast;
+  p.crc = firmware::compute_crc(p);
+  can::ControllerNode node(bus.endpoint(1), p, bench);
+  const auto send = [&](fw::Command c, const Raw& raw) {
+    can::BusFrame f;
+    ASSERT_TRUE(fw::encode_raw(c, 1, raw, f.frame));
+    bus.endpoint(0).send(f);
+    node.poll(std::chrono::milliseconds(0));
+  };
+  send(fw::Command::DriveCommand, {1});
+  send(fw::Command::SilSample, {1, 0, 0});
+  send(fw::Command::SilSample, {3, 0, 0});  // one lost: tolerated
+  send(fw::Command::SilSample, {4, 0, 0});  // and the count starts again
+  EXPECT_EQ(node.drive().state(), firmware::DriveState::Ready);
+  send(fw::Command::SilSample, {4, 0, 0});
+  send(fw::Command::SilSample, {4, 0, 0});
+  EXPECT_NE(node.drive().state(), firmware::DriveState::Fault);
+  send(fw::Command::SilSample, {4, 0, 0});  // the third anomaly in a row
+  EXPECT_EQ(node.drive().fault(), firmware::FaultCode::BridgeFrameLoss);
+}
+
 TEST(CanSil, CommandLineBusAndCandump) {
   const auto log = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "cli_bench.log";
   const auto r =

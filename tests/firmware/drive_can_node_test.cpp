@@ -168,6 +168,40 @@ TEST(DriveCanNode, InvalidSetIsRefusedWithItsFieldAndWritesWhileRunningAreRefuse
   EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Running));
 }
 
+TEST(DriveCanNode, OnlyValidSetpointsFeedTheCommandWatchdog) {
+  HostHal hal;
+  DriveController<HostHal> drive{hal};
+  DriveCanNode<DriveController<HostHal>> can{drive, kNode};
+  ParameterSet p = testing::firmware_set(testing::bench_spec());
+  p.command_timeout = 0.05F;  // 20 steps
+  p.fault_action = FaultAction::Coast;
+  p.crc = compute_crc(p);
+  ASSERT_EQ(drive.load_parameters(p).status, CommandStatus::Accepted);
+  const auto send = [&](Command c, const Raw& raw) {
+    CanFrame f;
+    EXPECT_TRUE(protocol::encode_raw(c, kNode, raw, f));
+    return can.receive(f);
+  };
+  send(Command::DriveCommand, {1});
+  for (int k = 0; k < 40; ++k) {  // valid set points keep it running
+    send(Command::PositionSetpoint, {1000});
+    drive.step();
+  }
+  EXPECT_EQ(drive.state(), DriveState::Running);
+  for (int k = 0; k < 40; ++k) {  // out-of-travel and malformed set points do not
+    send(Command::PositionSetpoint, {static_cast<std::int64_t>(p.travel_max * 1e6F) + 1000000});
+    CanFrame wrong;
+    (void)protocol::encode_raw(Command::PositionSetpoint, kNode, {1000}, wrong);
+    wrong.length = 3;
+    (void)can.receive(wrong);
+    drive.step();
+  }
+  EXPECT_EQ(drive.state(), DriveState::Fault);
+  EXPECT_EQ(drive.fault(), FaultCode::CommandTimeout);
+  send(Command::DriveCommand, {3});  // clear faults: an explicit command
+  EXPECT_EQ(drive.state(), DriveState::Disabled);
+}
+
 TEST(DriveCanNode, AFloodOfMalformedFramesChangesNothing) {
   Node n;
   n.send(Command::DriveCommand, {1});
