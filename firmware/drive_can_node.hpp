@@ -235,8 +235,11 @@ class DriveCanNode {
     const auto* ct = protocol::message_of(protocol::Command::ControllerTelemetry);
     const int limiter = (t.control.speed.active ? 1 : 0) | (t.control.current.active ? 2 : 0);
     emit(protocol::Command::ControllerTelemetry,
-         Raw{clamped(ct->signals[0], t.control.error), clamped(ct->signals[1], t.x_R), limiter,
-             std::min<std::int64_t>(ct->signals[3].raw_max, drive_.last_step_us())});
+         Raw{clamped(ct->signals[0], t.control.error), limiter,
+             std::min<std::int64_t>(ct->signals[2].raw_max, drive_.last_step_us())});
+    const auto* it = protocol::message_of(protocol::Command::IntegratorTelemetry);
+    emit(protocol::Command::IntegratorTelemetry,
+         Raw{clamped(it->signals[0], t.x_R), clamped(it->signals[1], t.control.correction)});
     const auto* lt = protocol::message_of(protocol::Command::LimiterTelemetry);
     emit(protocol::Command::LimiterTelemetry, Raw{clamped(lt->signals[0], t.control.speed.e),
                                                   clamped(lt->signals[1], t.control.speed.w)});

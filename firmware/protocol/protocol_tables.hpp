@@ -24,6 +24,7 @@ enum class Command : std::uint8_t {
   TelemetryConfig = 11,
   LimiterTelemetry = 12,
   ReferenceTelemetry = 13,
+  IntegratorTelemetry = 14,
   SilSample = 16,
   SilDac = 17,
   SilSpeed = 18,
@@ -105,15 +106,13 @@ inline constexpr ValueName kControllerTelemetry_active_limiter_values[] = {
 };
 inline constexpr SignalDefinition kControllerTelemetrySignals[] = {
     {"error", 0, 32, true, 1e-06F, 0.0F, 1000000.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "e = theta_c - theta_y (2.29).", nullptr, 0},
-    {"integrator", 32, 16, true, 0.001F, 0.0F, 1000.0F, -32768, 32767, "0.001", "0", "-32.768", "32.767", "p.u.", "x_R (2.22).", nullptr, 0},
-    {"active_limiter", 48, 2, false, 1.0F, 0.0F, 1.0F, 0, 3, "1", "0", "0", "3", "", "Limiters in limitation.", kControllerTelemetry_active_limiter_values, 4},
-    {"step_time", 50, 14, false, 1.0F, 0.0F, 1.0F, 0, 16383, "1", "0", "0", "16383", "us", "Duration of the last control step.", nullptr, 0},
+    {"active_limiter", 32, 2, false, 1.0F, 0.0F, 1.0F, 0, 3, "1", "0", "0", "3", "", "Limiters in limitation.", kControllerTelemetry_active_limiter_values, 4},
+    {"step_time", 34, 14, false, 1.0F, 0.0F, 1.0F, 0, 16383, "1", "0", "0", "16383", "us", "Duration of the last control step.", nullptr, 0},
 };
 namespace signal::ControllerTelemetry {
 inline constexpr std::uint8_t error = 0;
-inline constexpr std::uint8_t integrator = 1;
-inline constexpr std::uint8_t active_limiter = 2;
-inline constexpr std::uint8_t step_time = 3;
+inline constexpr std::uint8_t active_limiter = 1;
+inline constexpr std::uint8_t step_time = 2;
 }  // namespace signal::ControllerTelemetry
 
 inline constexpr SignalDefinition kParameterUnlockSignals[] = {
@@ -197,6 +196,15 @@ inline constexpr std::uint8_t current_limiter_input = 0;
 inline constexpr std::uint8_t reference = 1;
 }  // namespace signal::ReferenceTelemetry
 
+inline constexpr SignalDefinition kIntegratorTelemetrySignals[] = {
+    {"integrator", 0, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "x_R (2.22).", nullptr, 0},
+    {"correction", 32, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "(1/K_R) sum (e_i - w_i) taken at k+1 (2.20-2.22).", nullptr, 0},
+};
+namespace signal::IntegratorTelemetry {
+inline constexpr std::uint8_t integrator = 0;
+inline constexpr std::uint8_t correction = 1;
+}  // namespace signal::IntegratorTelemetry
+
 inline constexpr SignalDefinition kSilSampleSignals[] = {
     {"sequence", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Sample number (wraps); detects lost, repeated or reordered frames.", nullptr, 0},
     {"motor_counts", 16, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Motor encoder counter, low 24 bits.", nullptr, 0},
@@ -233,7 +241,7 @@ inline constexpr MessageDefinition kMessages[] = {
     {"Heartbeat", 1, 5, "Drive", "Host", 100, "Drive state, latched fault and limiter flags; cyclic.", kHeartbeatSignals, 7},
     {"PositionSetpoint", 2, 4, "Host", "Drive", 0, "Set point theta_c (or n_c for the speed structure); feeds the command watchdog.", kPositionSetpointSignals, 1},
     {"Telemetry", 3, 8, "Drive", "Host", 0, "Measured state and current reference; rate set by TelemetryConfig (default off).", kTelemetrySignals, 3},
-    {"ControllerTelemetry", 4, 8, "Drive", "Host", 0, "Control error, integrator, active limiter and step time; same rate as Telemetry.", kControllerTelemetrySignals, 4},
+    {"ControllerTelemetry", 4, 6, "Drive", "Host", 0, "Control error, active limiter and step time; same rate as Telemetry.", kControllerTelemetrySignals, 3},
     {"ParameterUnlock", 5, 4, "Host", "Drive", 0, "Unlocks parameter writes while the drive is disabled.", kParameterUnlockSignals, 1},
     {"ParameterWrite", 6, 5, "Host", "Drive", 0, "One 32-bit word of the binary parameter set into the staging copy.", kParameterWriteSignals, 2},
     {"ParameterCommit", 7, 4, "Host", "Drive", 0, "Applies the staged parameter set atomically if its CRC-32 and validation pass.", kParameterCommitSignals, 1},
@@ -243,13 +251,14 @@ inline constexpr MessageDefinition kMessages[] = {
     {"TelemetryConfig", 11, 2, "Host", "Drive", 0, "Period of Telemetry and ControllerTelemetry; 0 turns them off (the default).", kTelemetryConfigSignals, 1},
     {"LimiterTelemetry", 12, 8, "Drive", "Host", 0, "The speed limiter's input and output; same rate as Telemetry.", kLimiterTelemetrySignals, 2},
     {"ReferenceTelemetry", 13, 8, "Drive", "Host", 0, "The current limiter's input and the reference in force; same rate as Telemetry.", kReferenceTelemetrySignals, 2},
+    {"IntegratorTelemetry", 14, 8, "Drive", "Host", 0, "The integrator and its correction in limitation; same rate as Telemetry.", kIntegratorTelemetrySignals, 2},
     {"SilSample", 16, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the encoder counters at a sampling instant.", kSilSampleSignals, 3},
     {"SilDac", 17, 5, "Drive", "Plant", 0, "SIL bridge, controller to plant: the DAC code of w_1 and the bridge enable for a sample.", kSilDacSignals, 3},
     {"SilSpeed", 18, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the speed sensors' readings, sent before a SilSample.", kSilSpeedSignals, 2},
 };
 
-inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, -1, -1, 14, 15, 16, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, -1, 15, 16, 17, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
 
-inline constexpr ProtocolDefinition kProtocol{"slimo", 1, 1000000, "Host Drive Plant", kMessages, 17, kMessageByCommand};
+inline constexpr ProtocolDefinition kProtocol{"slimo", 1, 1000000, "Host Drive Plant", kMessages, 18, kMessageByCommand};
 
 }  // namespace slimo::firmware::protocol

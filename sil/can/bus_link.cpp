@@ -146,11 +146,13 @@ void BusLink::take_telemetry(const fw::DecodedFrame& d) {
   switch (static_cast<fw::Command>(d.message->command)) {
     case fw::Command::ControllerTelemetry: {
       const auto limiter = d.integer(fw::signal::ControllerTelemetry::active_limiter);
-      outputs_.x_R = static_cast<double>(d.value(fw::signal::ControllerTelemetry::integrator));
       outputs_.speed_limited = (limiter & 1) != 0;
       outputs_.current_limited = (limiter & 2) != 0;
       break;
     }
+    case fw::Command::IntegratorTelemetry:
+      outputs_.x_R = static_cast<double>(d.value(fw::signal::IntegratorTelemetry::integrator));
+      break;
     case fw::Command::LimiterTelemetry:
       outputs_.e_n =
           static_cast<double>(d.value(fw::signal::LimiterTelemetry::speed_limiter_input));

@@ -144,6 +144,16 @@ TEST(CanSil, OnABenchTooManyLostSamplesInARowFault) {
   EXPECT_EQ(node.drive().fault(), firmware::FaultCode::BridgeFrameLoss);
 }
 
+TEST(CanSil, PythonCanAndCanmatrixDecodeARecordedLogThroughOurDbc) {
+  const auto log = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "dbc_decode.log";
+  const auto r = testing::run_slimo("sil --duration 0.1 --json --candump " + log.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string command = "/usr/bin/python3 " + std::string(SLIMO_SOURCE_DIR) +
+                              "/tests/can/decode_log_with_dbc.py " + SLIMO_SOURCE_DIR +
+                              "/firmware/protocol/slimo.dbc " + log.string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
 TEST(CanSil, CommandLineBusAndCandump) {
   const auto log = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "cli_bench.log";
   const auto r =

@@ -99,7 +99,7 @@ TEST(Protocol, MalformedFramesAreRefusedWithTheirReason) {
   };
   EXPECT_EQ(fw::decode(ok, 2, d), FrameStatus::NotForThisNode);
   EXPECT_EQ(with([](auto& f) { f.length = 2; }), FrameStatus::WrongLength);
-  EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 14); }), FrameStatus::UnknownCommand);
+  EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 15); }), FrameStatus::UnknownCommand);
   EXPECT_EQ(with([](auto& f) { f.extended = true; }), FrameStatus::NotProtocol);
   EXPECT_EQ(with([](auto& f) { f.remote = true; }), FrameStatus::NotProtocol);
   EXPECT_EQ(with([](auto& f) { f.error = true; }), FrameStatus::NotProtocol);

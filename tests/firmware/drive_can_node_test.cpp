@@ -99,6 +99,7 @@ TEST(DriveCanNode, HeartbeatEveryHundredMillisecondsTelemetryWhenAsked) {
   EXPECT_EQ(Node::count(frames, Command::ControllerTelemetry), 10);
   EXPECT_EQ(Node::count(frames, Command::LimiterTelemetry), 10);
   EXPECT_EQ(Node::count(frames, Command::ReferenceTelemetry), 10);
+  EXPECT_EQ(Node::count(frames, Command::IntegratorTelemetry), 10);
 }
 
 std::vector<std::uint32_t> words_of(const ParameterSet& p) {
