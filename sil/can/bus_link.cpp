@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -100,6 +101,12 @@ sil::ControllerOutputs BusLink::step(double t, const sil::SensorReadings& in) {
   const auto time_us = static_cast<std::int64_t>(std::llround(t * 1e6));
   if (!started_) {
     start(time_us);
+    wall_start_ = std::chrono::steady_clock::now();
+  }
+  if (settings_.pace > 0.0) {
+    std::this_thread::sleep_until(wall_start_ +
+                                  std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                      std::chrono::duration<double>(t / settings_.pace)));
   }
   send_due_setpoints(t, time_us);
   ++sequence_;

@@ -21,6 +21,9 @@ struct BusLinkSettings {
   std::chrono::milliseconds timeout{200};  // per attempt
   int attempts = 10;                       // then the run fails: the controller is gone
   int startup_attempts = 50;               // await_controller: the controller starting
+  // > 0: virtual time runs at most this many times faster than the wall clock, so that slow
+  // listeners (a python-can logger) keep up; 0: as fast as the controller answers.
+  double pace = 0.0;
 };
 
 // Waits until the controller node answers on the bus (it may be starting), before a run.
@@ -55,6 +58,7 @@ class BusLink final : public sil::ControllerLink {
   std::uint16_t sequence_ = 0;
   std::size_t next_setpoint_ = 0;
   sil::ControllerOutputs outputs_;
+  std::chrono::steady_clock::time_point wall_start_{};
 };
 
 }  // namespace slimo::can

@@ -110,6 +110,7 @@ sil::SimulationResult run_plant(sil::HybridSetup setup, CanBus& bus, const BusRu
   }
   BusLinkSettings settings;
   settings.node_id = run.node_id;
+  settings.pace = run.pace;
   setup.link = [plant, settings, pump](const sil::HybridSetup& s) {
     return std::make_unique<BusLink>(*plant, s, settings, pump);
   };

@@ -22,6 +22,7 @@ struct BusRun {
   std::filesystem::path candump;   // empty: no recording
   std::string interface = "can0";  // the interface name written in the log
   std::uint8_t node_id = 1;
+  double pace = 0.0;  // > 0: at most this many times real time (see BusLinkSettings)
   // udp: start `slimo controller` as a child process (slimo sil); false: one is running.
   bool start_controller = true;
   std::filesystem::path program = "/proc/self/exe";  // the slimo to start it with

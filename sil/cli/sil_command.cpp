@@ -49,6 +49,7 @@ struct SilOptions {
   std::string bus = "inproc";        // the CAN transport between the plant and the controller
   std::string candump;               // record the bus traffic (candump log)
   int node = 1;                      // the controller's node id
+  double pace = 0.0;                 // > 0: at most this many times real time
   std::string command = "sil";       // sil, or plant: the controller is another process
   bool external_controller = false;  // plant
 };
@@ -239,6 +240,7 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   bus.bus = o.bus;
   bus.candump = o.candump;
   bus.node_id = static_cast<std::uint8_t>(o.node);
+  bus.pace = o.pace;
   bus.start_controller = !o.external_controller;
   if (o.external_controller && o.bus == "inproc") {
     throw std::runtime_error(
@@ -381,6 +383,7 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   take("--json", o.json, true);
   take("--bus", o.bus, cli.bus);
   take("--node", o.node, cli.node);
+  take("--pace", o.pace, cli.pace);
   o.command = cli.command;
   o.external_controller = cli.external_controller;
   take("--candump", o.candump, cli.candump);
@@ -426,6 +429,10 @@ void add_simulation_command(CLI::App& app, int& exit_code, const char* name,
       ->capture_default_str();
   cmd->add_option("--candump", options->candump,
                   "record the bus traffic as a candump log, stamped with the SIL's time");
+  cmd->add_option("--pace", options->pace,
+                  "run at most this many times faster than real time, so that slow bus "
+                  "listeners keep up (0: as fast as possible)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--node", options->node, "the controller's node id (1..63)")
       ->check(CLI::Range(1, 63))
       ->capture_default_str();
