@@ -25,16 +25,6 @@ inline constexpr std::uint32_t kParameterUnlockKey = 0x4F4D4C53U;  // "SLMO"
 inline constexpr std::uint8_t kParameterWords = sizeof(ParameterSet) / 4;
 static_assert(sizeof(ParameterSet) % 4 == 0, "the parameter set travels as 32-bit words");
 
-// Outcome of a parameter frame (ParameterStatus.result).
-enum class ParameterResult : std::uint8_t {
-  Accepted = 0,
-  Locked = 1,
-  Running = 2,
-  BadCrc = 3,
-  Invalid = 4,
-  BadIndex = 5
-};
-
 // Frames refused, by reason (protocol::FrameStatus), plus commands the drive refused.
 struct RejectedFrames {
   std::array<std::uint32_t, protocol::kFrameStatusCount> by_status{};
@@ -108,7 +98,7 @@ class DriveCanNode {
   void handle(protocol::Command c, const protocol::DecodedFrame& d) {
     switch (c) {
       case protocol::Command::DriveCommand:
-        count_refusal(command(static_cast<std::uint8_t>(d.integer(0))));
+        count_refusal(command(static_cast<protocol::DriveCommandAction>(d.integer(0))));
         break;
       case protocol::Command::PositionSetpoint:
         count_refusal(drive_.set_setpoint(d.value(protocol::signal::PositionSetpoint::setpoint)));
@@ -136,17 +126,18 @@ class DriveCanNode {
     }
   }
 
-  CommandStatus command(std::uint8_t action) {
+  CommandStatus command(protocol::DriveCommandAction action) {
     switch (action) {
-      case 1:
+      case protocol::DriveCommandAction::Enable:
         return drive_.enable();
-      case 2:
+      case protocol::DriveCommandAction::Disable:
         return drive_.disable();
-      case 3:
+      case protocol::DriveCommandAction::ClearFaults:
         return drive_.clear_faults();
-      default:
-        return drive_.controlled_stop();
+      case protocol::DriveCommandAction::ControlledStop:
+        break;
     }
+    return drive_.controlled_stop();  // the decoder admits no other action
   }
 
   void count_refusal(CommandStatus s) {
@@ -155,63 +146,63 @@ class DriveCanNode {
 
   [[nodiscard]] bool disabled() const { return drive_.state() == DriveState::Disabled; }
 
-  ParameterResult unlock(std::uint32_t key) {
+  protocol::ParameterStatusResult unlock(std::uint32_t key) {
     if (!disabled()) {
-      return ParameterResult::Running;
+      return protocol::ParameterStatusResult::Running;
     }
     if (key != kParameterUnlockKey) {
-      return ParameterResult::Locked;
+      return protocol::ParameterStatusResult::Locked;
     }
     unlocked_ = true;
     std::memcpy(staging_.data(), &drive_.parameters(), sizeof(ParameterSet));
-    return ParameterResult::Accepted;
+    return protocol::ParameterStatusResult::Accepted;
   }
 
-  ParameterResult write(std::uint8_t index, std::uint32_t word) {
+  protocol::ParameterStatusResult write(std::uint8_t index, std::uint32_t word) {
     if (!disabled()) {
-      return ParameterResult::Running;
+      return protocol::ParameterStatusResult::Running;
     }
     if (!unlocked_) {
-      return ParameterResult::Locked;
+      return protocol::ParameterStatusResult::Locked;
     }
     if (index >= kParameterWords) {
-      return ParameterResult::BadIndex;
+      return protocol::ParameterStatusResult::BadIndex;
     }
     staging_[index] = word;
-    return ParameterResult::Accepted;
+    return protocol::ParameterStatusResult::Accepted;
   }
 
   void commit(std::uint32_t crc) {
-    ParameterResult result = ParameterResult::Accepted;
+    protocol::ParameterStatusResult result = protocol::ParameterStatusResult::Accepted;
     std::uint8_t field = 0;
     ParameterSet staged{};
     std::memcpy(&staged, staging_.data(), sizeof(ParameterSet));
     if (!disabled()) {
-      result = ParameterResult::Running;
+      result = protocol::ParameterStatusResult::Running;
     } else if (!unlocked_) {
-      result = ParameterResult::Locked;
+      result = protocol::ParameterStatusResult::Locked;
     } else if (staged.crc != crc || compute_crc(staged) != crc) {
-      result = ParameterResult::BadCrc;
+      result = protocol::ParameterStatusResult::BadCrc;
     } else {
       const auto load = drive_.load_parameters(staged);  // all or nothing
-      result = load.status == CommandStatus::Accepted ? ParameterResult::Accepted
-                                                      : ParameterResult::Invalid;
+      result = load.status == CommandStatus::Accepted ? protocol::ParameterStatusResult::Accepted
+                                                      : protocol::ParameterStatusResult::Invalid;
       field = static_cast<std::uint8_t>(load.validation.field);
     }
-    unlocked_ = result == ParameterResult::Accepted ? false : unlocked_;
+    unlocked_ = result == protocol::ParameterStatusResult::Accepted ? false : unlocked_;
     answer(result, field);
   }
 
   void read(std::uint8_t index) {
     if (index >= kParameterWords) {
-      answer(ParameterResult::BadIndex, 0);
+      answer(protocol::ParameterStatusResult::BadIndex, 0);
       return;
     }
     emit_parameter_value(index);
   }
 
-  void answer(ParameterResult r, std::uint8_t field) {
-    if (r != ParameterResult::Accepted) {
+  void answer(protocol::ParameterStatusResult r, std::uint8_t field) {
+    if (r != protocol::ParameterStatusResult::Accepted) {
       ++rejected_.refused_commands;
     }
     emit(protocol::Command::ParameterStatus, Raw{static_cast<std::int64_t>(r), field});

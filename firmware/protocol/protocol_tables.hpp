@@ -30,6 +30,12 @@ enum class Command : std::uint8_t {
   SilSpeed = 18,
 };
 
+enum class DriveCommandAction : std::int64_t {
+  Enable = 1,
+  Disable = 2,
+  ClearFaults = 3,
+  ControlledStop = 4,
+};
 inline constexpr ValueName kDriveCommand_action_values[] = {
     {1, "Enable"},
     {2, "Disable"},
@@ -43,12 +49,30 @@ namespace signal::DriveCommand {
 inline constexpr std::uint8_t action = 0;
 }  // namespace signal::DriveCommand
 
+enum class HeartbeatState : std::int64_t {
+  Disabled = 0,
+  Ready = 1,
+  Running = 2,
+  Stopping = 3,
+  Fault = 4,
+};
 inline constexpr ValueName kHeartbeat_state_values[] = {
     {0, "Disabled"},
     {1, "Ready"},
     {2, "Running"},
     {3, "Stopping"},
     {4, "Fault"},
+};
+enum class HeartbeatFault : std::int64_t {
+  None = 0,
+  ControlStepOverrun = 1,
+  MotorEncoderJump = 2,
+  LoadEncoderJump = 3,
+  OverCurrentTrip = 4,
+  CommandTimeout = 5,
+  InvalidParameters = 6,
+  TravelLimit = 7,
+  BridgeFrameLoss = 8,
 };
 inline constexpr ValueName kHeartbeat_fault_values[] = {
     {0, "None"},
@@ -98,6 +122,12 @@ inline constexpr std::uint8_t speed = 1;
 inline constexpr std::uint8_t current_reference = 2;
 }  // namespace signal::Telemetry
 
+enum class ControllerTelemetryActiveLimiter : std::int64_t {
+  None = 0,
+  Speed = 1,
+  Current = 2,
+  Both = 3,
+};
 inline constexpr ValueName kControllerTelemetry_active_limiter_values[] = {
     {0, "None"},
     {1, "Speed"},
@@ -154,6 +184,14 @@ inline constexpr std::uint8_t index = 0;
 inline constexpr std::uint8_t word = 1;
 }  // namespace signal::ParameterValue
 
+enum class ParameterStatusResult : std::int64_t {
+  Accepted = 0,
+  Locked = 1,
+  Running = 2,
+  BadCrc = 3,
+  Invalid = 4,
+  BadIndex = 5,
+};
 inline constexpr ValueName kParameterStatus_result_values[] = {
     {0, "Accepted"},
     {1, "Locked"},

@@ -82,8 +82,9 @@ void read_values(const TomlReader& r, const toml::table& t, const std::string& w
       r.fail(node, fmt::format("value names in {} must be keyed by integers, not '{}'", where,
                                key.str()));
     }
-    if (v < s.raw_of(s.min) || v > s.raw_of(s.max) || !node.is_string()) {
-      r.fail(node, fmt::format("value {} of {} must be a name within [min, max]", v, where));
+    if (v < s.raw_of(s.min) || v > s.raw_of(s.max) || !node.is_string() ||
+        !identifier(*node.value<std::string>())) {
+      r.fail(node, fmt::format("value {} of {} must be an identifier within [min, max]", v, where));
     }
     s.values.emplace_back(v, *node.value<std::string>());
   }
@@ -216,11 +217,35 @@ std::string values_name(const MessageSource& m, const SignalSource& s) {
   return fmt::format("k{}_{}_values", m.name, s.name);
 }
 
+std::string camel(const std::string& snake) {
+  std::string out;
+  bool upper = true;
+  for (const char c : snake) {
+    if (c == '_') {
+      upper = true;
+      continue;
+    }
+    out += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
+    upper = false;
+  }
+  return out;
+}
+
+// A value table as an enum for the code (HeartbeatState, ParameterStatusResult, ...).
+void write_value_enum(std::string& out, const MessageSource& m, const SignalSource& s) {
+  out += fmt::format("enum class {}{} : std::int64_t {{\n", m.name, camel(s.name));
+  for (const auto& [v, name] : s.values) {
+    out += fmt::format("  {} = {},\n", name, v);
+  }
+  out += "};\n";
+}
+
 void write_signal_tables(std::string& out, const MessageSource& m) {
   for (const auto& s : m.signals) {
     if (s.values.empty()) {
       continue;
     }
+    write_value_enum(out, m, s);
     out += fmt::format("inline constexpr ValueName {}[] = {{\n", values_name(m, s));
     for (const auto& [v, name] : s.values) {
       out += fmt::format("    {{{}, {}}},\n", v, quoted(name));

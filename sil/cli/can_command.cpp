@@ -7,24 +7,9 @@
 #include "firmware/protocol/protocol_definition.hpp"
 #include "sil/can/dbc_writer.hpp"
 #include "sil/can/protocol_source.hpp"
+#include "sil/cli/command_errors.hpp"
 
 namespace slimo::cli {
-
-namespace {
-
-// Runs one subcommand, turning an exception into its message and exit status 2.
-template <typename F>
-int guarded(const char* name, F&& body) {
-  try {
-    body();
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "slimo can " << name << ": error: " << e.what() << "\n";
-    return 2;
-  }
-}
-
-}  // namespace
 
 void add_can_command(CLI::App& app, int& exit_code) {
   CLI::App* can = app.add_subcommand("can", "CAN protocol tools: the DBC, the generated tables");
@@ -36,8 +21,10 @@ void add_can_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, static_cast<int>(firmware::protocol::kMaxNodeId)))
       ->capture_default_str();
   dbc->callback([node, &exit_code] {
-    exit_code =
-        guarded("dbc", [&] { std::cout << can::dbc_text(static_cast<std::uint8_t>(*node)); });
+    exit_code = report_errors("can dbc", [&] {
+      std::cout << can::dbc_text(static_cast<std::uint8_t>(*node));
+      return 0;
+    });
   });
 
   auto source = std::make_shared<std::string>();
@@ -46,8 +33,10 @@ void add_can_command(CLI::App& app, int& exit_code) {
   tables->add_option("file", *source, "the definition (firmware/protocol/protocol.toml)")
       ->required();
   tables->callback([source, &exit_code] {
-    exit_code = guarded(
-        "tables", [&] { std::cout << can::generate_tables_header(can::read_protocol(*source)); });
+    exit_code = report_errors("can tables", [&] {
+      std::cout << can::generate_tables_header(can::read_protocol(*source));
+      return 0;
+    });
   });
 }
 

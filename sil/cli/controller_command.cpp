@@ -1,4 +1,5 @@
 #include "sil/cli/controller_command.hpp"
+#include "sil/cli/command_errors.hpp"
 
 #include <csignal>
 #include <cstring>
@@ -57,7 +58,7 @@ firmware::ParameterSet read_parameters(const std::string& path) {
 }
 
 int run(const ControllerOptions& o) {
-  try {
+  return report_errors("controller", [&] {
     const firmware::ParameterSet p = read_parameters(o.params);
     const auto bus = can::open_bus(o.bus);
     can::ControllerNode node(
@@ -74,10 +75,7 @@ int run(const ControllerOptions& o) {
         "slimo controller: stopped after {} samples ({} repeated, {} lost), {} frames refused\n",
         node.bridge().samples, node.bridge().repeated, node.bridge().lost, node.rejected().total());
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "slimo controller: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace

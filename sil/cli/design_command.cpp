@@ -1,4 +1,5 @@
 #include "sil/cli/design_command.hpp"
+#include "sil/cli/command_errors.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -29,7 +30,7 @@ struct DesignCommandOptions {
 
 int run(const DesignCommandOptions& options) {
   const DesignOptions& o = options.design;
-  try {
+  return report_errors("design", [&] {
     const design::DesignRequest request = o.request();
     const design::Limits limits = o.limits(request);
     const design::DesignResult d = design::design_controller(request);
@@ -50,10 +51,7 @@ int run(const DesignCommandOptions& options) {
       std::cout << design::design_text(d, a, limits);
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "slimo design: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace

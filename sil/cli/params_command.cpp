@@ -1,4 +1,5 @@
 #include "sil/cli/params_command.hpp"
+#include "sil/cli/command_errors.hpp"
 
 #include <fstream>
 #include <iostream>
@@ -20,7 +21,7 @@ struct ParamsOptions {
 };
 
 int run(const ParamsOptions& o) {
-  try {
+  return report_errors("params", [&] {
     const parameters::ParameterSet set = parameters::read_parameter_file(o.file);
     const firmware::ParameterSet binary = parameters::to_valid_firmware(set, o.file);
     if (!o.out.empty()) {
@@ -43,10 +44,7 @@ int run(const ParamsOptions& o) {
                                o.file, sizeof(binary), binary.version, binary.crc);
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "slimo params: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "sil/cli/replay_command.hpp"
+#include "sil/cli/command_errors.hpp"
 
 #include <iostream>
 #include <memory>
@@ -93,7 +94,7 @@ can::ReplayTiming timing_of(const ReplayOptions& o) {
 }
 
 int run(const ReplayOptions& o) {
-  try {
+  return report_errors("replay", [&] {
     const can::CandumpLog log = can::read_candump_file(o.log);
     if (o.check) {
       return check(o, log);
@@ -102,10 +103,7 @@ int run(const ReplayOptions& o) {
     const std::size_t sent = can::play_replay(log, *bus, timing_of(o));
     std::cerr << fmt::format("slimo replay: {} frames sent to {}\n", sent, o.bus);
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "slimo replay: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "sil/cli/sil_command.hpp"
+#include "sil/cli/command_errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -250,7 +251,7 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
 }
 
 int run(const SilOptions& o) {
-  try {
+  return report_errors(o.command, [&] {
     const sil::SimulationMode mode = parse_mode(o.mode);
     if (o.duration && !(*o.duration > 0.0)) {
       throw std::runtime_error("--duration must be > 0");
@@ -286,10 +287,7 @@ int run(const SilOptions& o) {
       std::cout << sil::metrics_text(m, j);
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "slimo " << o.command << ": error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 std::string gains_list(const std::vector<std::pair<std::string, double>>& gains) {
@@ -441,12 +439,7 @@ void add_simulation_command(CLI::App& app, int& exit_code, const char* name,
       exit_code = run(*options);
       return;
     }
-    try {
-      exit_code = run(with_scenario(*options, *cmd));
-    } catch (const std::exception& e) {
-      std::cerr << "slimo " << options->command << ": error: " << e.what() << "\n";
-      exit_code = 2;
-    }
+    exit_code = report_errors(options->command, [&] { return run(with_scenario(*options, *cmd)); });
   });
 }
 

@@ -1,4 +1,5 @@
 #include "sil/cli/sweep_command.hpp"
+#include "sil/cli/command_errors.hpp"
 
 #include <chrono>
 #include <iostream>
@@ -190,7 +191,7 @@ void run_sweep(const SweepCommandOptions& o) {
 }
 
 int run(const SweepCommandOptions& o, const CLI::App& cmd) {
-  try {
+  return report_errors("sweep", [&] {
     if (o.out.empty()) {
       throw design::DesignError("--out FILE.csv is required");
     }
@@ -200,10 +201,7 @@ int run(const SweepCommandOptions& o, const CLI::App& cmd) {
       run_merge(o, cmd);
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "slimo sweep: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace

@@ -131,22 +131,22 @@ TEST(DriveCanNode, ParameterTransferIsUnlockedStagedAndCommittedAtomically) {
   changed.K_w *= 1.5F;
   changed.crc = compute_crc(changed);
   n.send(Command::ParameterWrite, {0, 1});
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Locked));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Locked));
   n.send(Command::ParameterUnlock, {1234});
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Locked));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Locked));
   n.send(Command::ParameterUnlock, {kParameterUnlockKey});
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Accepted));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Accepted));
   write_set(n, changed);
   n.send(Command::ParameterWrite, {kParameterWords, 0});
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::BadIndex));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::BadIndex));
   n.send(Command::ParameterCommit, {changed.crc ^ 1U});
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::BadCrc));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::BadCrc));
   EXPECT_NE(n.drive.parameters().K_w, changed.K_w);  // nothing applied
   n.send(Command::ParameterCommit, {changed.crc});
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Accepted));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Accepted));
   EXPECT_EQ(std::memcmp(&n.drive.parameters(), &changed, sizeof(changed)), 0);
   n.send(Command::ParameterCommit, {changed.crc});  // locked again after a commit
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Locked));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Locked));
   n.send(Command::ParameterRead, {3});
   const auto frames = n.drain();
   ASSERT_EQ(frames.size(), 1U);
@@ -162,11 +162,11 @@ TEST(DriveCanNode, InvalidSetIsRefusedWithItsFieldAndWritesWhileRunningAreRefuse
   write_set(n, bad);
   n.drain();
   n.send(Command::ParameterCommit, {bad.crc});
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Invalid));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Invalid));
   EXPECT_GT(n.drive.parameters().T_E, 0.0F);
   n.send(Command::DriveCommand, {1});
   n.send(Command::ParameterWrite, {0, 0});
-  EXPECT_EQ(last_result(n), static_cast<int>(ParameterResult::Running));
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Running));
 }
 
 TEST(DriveCanNode, OnlyValidSetpointsFeedTheCommandWatchdog) {
