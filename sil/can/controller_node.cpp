@@ -64,7 +64,13 @@ void ControllerNode::on_sample(const fw::DecodedFrame& d, std::int64_t time_us) 
     return;
   }
   if (!first_sample_) {
-    const auto skipped = static_cast<std::uint16_t>(sequence - sequence_ - 1U);
+    const auto ahead = static_cast<std::uint16_t>(sequence - sequence_);
+    if (ahead >= 0x8000U) {  // behind the last one (modulo 2^16): late, reordered
+      ++bridge_.reordered;
+      count_anomalies(1);
+      return;  // stale: stepping on it would go back in time
+    }
+    const auto skipped = static_cast<std::uint16_t>(ahead - 1U);
     bridge_.lost += skipped;
     count_anomalies(skipped);
   }

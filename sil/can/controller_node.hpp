@@ -5,7 +5,8 @@
 //
 // Lockstep: the plant is the time master; the controller steps once per new sample. A
 // repeated sample (the master retransmits when a SilDac was lost) is answered again without
-// stepping; a gap in the sequence is counted as lost samples.
+// stepping; a gap in the sequence is counted as lost samples, and a sample older than the
+// last one (reordered) is dropped.
 #pragma once
 
 #include <chrono>
@@ -28,10 +29,11 @@ struct ControllerNodeSettings {
 };
 
 struct BridgeCounters {
-  std::uint64_t samples = 0;   // control steps run
-  std::uint64_t repeated = 0;  // retransmitted samples answered again
-  std::uint64_t lost = 0;      // sequence numbers skipped
-  std::uint64_t in_a_row = 0;  // anomalies (lost or repeated) since the last good sample
+  std::uint64_t samples = 0;    // control steps run
+  std::uint64_t repeated = 0;   // retransmitted samples answered again
+  std::uint64_t lost = 0;       // sequence numbers skipped
+  std::uint64_t reordered = 0;  // samples older than the last one, dropped
+  std::uint64_t in_a_row = 0;   // anomalies (lost or repeated) since the last good sample
 };
 
 class ControllerNode {

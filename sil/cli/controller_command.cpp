@@ -72,8 +72,10 @@ int run(const ControllerOptions& o) {
       (void)node.poll(std::chrono::milliseconds(100));
     }
     std::cerr << fmt::format(
-        "slimo controller: stopped after {} samples ({} repeated, {} lost), {} frames refused\n",
-        node.bridge().samples, node.bridge().repeated, node.bridge().lost, node.rejected().total());
+        "slimo controller: stopped after {} samples ({} repeated, {} lost, {} late), {} frames "
+        "refused\n",
+        node.bridge().samples, node.bridge().repeated, node.bridge().lost, node.bridge().reordered,
+        node.rejected().total());
     return 0;
   });
 }

@@ -91,7 +91,7 @@ TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {
   EXPECT_EQ(answered, samples);
 }
 
-TEST(CanSil, ControllerAnswersARepeatedSampleWithoutSteppingAndCountsAGap) {
+TEST(CanSil, ControllerAnswersARepeatedSampleCountsAGapAndDropsALateOne) {
   can::InprocBus bus(2);
   can::ControllerNode node(bus.endpoint(1), testing::firmware_set(testing::bench_spec()), {});
   const auto sample = [&](std::int64_t sequence) {
@@ -103,9 +103,11 @@ TEST(CanSil, ControllerAnswersARepeatedSampleWithoutSteppingAndCountsAGap) {
   sample(1);
   sample(1);  // the master retransmits: its SilDac was lost
   sample(4);  // 2 and 3 never came
+  sample(3);  // 3 comes late: dropped, not stepped
   EXPECT_EQ(node.bridge().samples, 2U);
   EXPECT_EQ(node.bridge().repeated, 1U);
   EXPECT_EQ(node.bridge().lost, 2U);
+  EXPECT_EQ(node.bridge().reordered, 1U);
   int dacs = 0;
   can::BusFrame f;
   while (bus.endpoint(0).receive(f, std::chrono::milliseconds(0))) {
