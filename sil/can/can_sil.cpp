@@ -75,6 +75,7 @@ class ControllerProcess {
     pid_ = ::fork();
     if (pid_ == 0) {
       std::vector<char*> argv;
+      argv.reserve(args.size() + 1);
       for (const auto& a : args) {
         argv.push_back(const_cast<char*>(a.c_str()));
       }
@@ -102,7 +103,7 @@ class ControllerProcess {
 };
 
 sil::SimulationResult run_plant(sil::HybridSetup setup, CanBus& bus, const BusRun& run,
-                                std::function<void()> pump) {
+                                const std::function<void()>& pump) {
   std::optional<RecordingBus> recording;
   CanBus* plant = &bus;
   if (!run.candump.empty()) {
