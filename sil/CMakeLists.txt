@@ -55,10 +55,15 @@ add_library(slimo_can
   can/can_sil.cpp
   can/replay.cpp
   can/bus_factory.cpp
-  can/udp_bus.cpp)
+  can/udp_bus.cpp
+  can/socketcan_bus.cpp
+  can/can_interface.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
 target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_can PUBLIC slimo_parameters slimo_simulation slimo_firmware
-                                PRIVATE fmt::fmt msgpackc-cxx slimo_warnings)
+                                       nlohmann_json::nlohmann_json
+                                PRIVATE fmt::fmt msgpackc-cxx PkgConfig::LIBSOCKETCAN slimo_warnings)
 target_compile_definitions(slimo_can PRIVATE MSGPACK_NO_BOOST)
 
 # The command-line tool: build/bin/slimo.

@@ -15,6 +15,7 @@ packages=(
   python3-canmatrix        # an independent DBC decoder for the CAN protocol tests
   libmsgpack-cxx-dev       # the python-can udp_multicast wire format
   can-utils python3-can    # the real tools the candump log compatibility tests run
+  libsocketcan-dev         # SocketCAN interface management (slimo can up/down/state)
 )
 
 missing=()

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "sil/can/socketcan_bus.hpp"
 #include "sil/can/udp_bus.hpp"
 
 namespace slimo::can {
@@ -27,8 +28,12 @@ std::unique_ptr<CanBus> open_bus(const std::string& spec) {
     return std::make_unique<UdpMulticastBus>(
         parse_udp_address(spec.size() > 4 ? spec.substr(4) : ""));
   }
-  throw std::invalid_argument(
-      fmt::format("unknown --bus '{}' (inproc, udp:GROUP[:PORT], udp:[IPV6-GROUP]:PORT)", spec));
+  if (spec.rfind("socketcan:", 0) == 0 && spec.size() > 10) {
+    return std::make_unique<SocketCanBus>(spec.substr(10));
+  }
+  throw std::invalid_argument(fmt::format(
+      "unknown --bus '{}' (inproc, udp:GROUP[:PORT], udp:[IPV6-GROUP]:PORT, socketcan:IFACE)",
+      spec));
 }
 
 }  // namespace slimo::can

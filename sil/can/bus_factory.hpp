@@ -1,5 +1,5 @@
-// The transports behind --bus: inproc (an in-process bus no other process sees), and the
-// network and kernel transports as they are added.
+// The transports behind --bus: inproc (an in-process bus no other process sees),
+// udp:GROUP (python-can's udp_multicast) and socketcan:IFACE (the kernel's CAN).
 #pragma once
 
 #include <memory>

@@ -2,9 +2,11 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "firmware/protocol/protocol_definition.hpp"
+#include "sil/can/can_interface.hpp"
 #include "sil/can/dbc_writer.hpp"
 #include "sil/can/protocol_source.hpp"
 
@@ -24,10 +26,46 @@ int guarded(const char* name, F&& body) {
   }
 }
 
+// slimo can up|down|state IFACE: the SocketCAN interface through libsocketcan.
+void add_interface_commands(CLI::App& can, int& exit_code) {
+  struct Options {
+    std::string name;
+    std::optional<std::uint32_t> bitrate;
+    std::optional<std::uint32_t> restart_ms;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* up = can.add_subcommand("up", "configure and start a SocketCAN interface");
+  up->add_option("interface", o->name, "e.g. can0")->required();
+  up->add_option("--bitrate", o->bitrate,
+                 "bit/s (a controller only; the interface is stopped first)");
+  up->add_option("--restart-ms", o->restart_ms, "automatic restart after bus-off, 0 = off");
+  up->callback([o, &exit_code] {
+    exit_code = guarded("up", [&] { can::interface_up(o->name, {o->bitrate, o->restart_ms}); });
+  });
+
+  CLI::App* down = can.add_subcommand("down", "stop a SocketCAN interface");
+  down->add_option("interface", o->name, "e.g. can0")->required();
+  down->callback(
+      [o, &exit_code] { exit_code = guarded("down", [&] { can::interface_down(o->name); }); });
+
+  CLI::App* state = can.add_subcommand(
+      "state", "a SocketCAN interface's controller state, error counters and statistics");
+  state->add_option("interface", o->name, "e.g. can0")->required();
+  state->add_flag("--json", o->json, "as JSON");
+  state->callback([o, &exit_code] {
+    exit_code = guarded("state", [&] {
+      const can::InterfaceStatus s = can::interface_status(o->name);
+      std::cout << (o->json ? can::status_json(s).dump(2) + "\n" : can::status_text(s));
+    });
+  });
+}
+
 }  // namespace
 
 void add_can_command(CLI::App& app, int& exit_code) {
-  CLI::App* can = app.add_subcommand("can", "CAN protocol tools: the DBC, the generated tables");
+  CLI::App* can = app.add_subcommand(
+      "can", "CAN tools: the DBC, the generated tables, SocketCAN interfaces (up, down, state)");
   can->require_subcommand(1);
 
   auto node = std::make_shared<int>(1);
@@ -49,6 +87,7 @@ void add_can_command(CLI::App& app, int& exit_code) {
     exit_code = guarded(
         "tables", [&] { std::cout << can::generate_tables_header(can::read_protocol(*source)); });
   });
+  add_interface_commands(*can, exit_code);
 }
 
 }  // namespace slimo::cli
