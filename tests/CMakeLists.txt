@@ -45,6 +45,7 @@ slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_t
   can/two_process_test.cpp can/socketcan_test.cpp)
 add_dependencies(can_test slimo)
 target_link_libraries(can_test PRIVATE slimo_can)
+include(can/socketcan_vm.cmake)
 slimo_test(firmware_no_heap_test firmware/no_heap_test.cpp)
 target_compile_options(firmware_no_heap_test PRIVATE -fno-builtin)  # malloc stays a call
 target_link_options(firmware_no_heap_test PRIVATE
