@@ -87,6 +87,12 @@ std::string_view state_name(ControllerState s) {
 void interface_up(const std::string& name, const UpOptions& options) {
   const Link link = can_link(name);
   const char* n = name.c_str();
+  int state = 0;
+  if (link.up && !options.bitrate && !options.restart_ms && can_get_state(n, &state) == 0 &&
+      state == CAN_STATE_BUS_OFF) {
+    recover_from_bus_off(name);  // `up` on a running controller that went bus-off
+    return;
+  }
   // The bit timing and restart-ms can only change while the controller is stopped.
   if ((options.bitrate || options.restart_ms) && link.up) {
     checked(name, "can_do_stop", link.virtual_, [&] { return can_do_stop(n); });

@@ -51,6 +51,7 @@ struct UpOptions {
 
 // Each throws std::runtime_error naming the interface and the failed step: no such
 // interface, not a CAN interface, a virtual one without the setting, no permission.
+// interface_up on a running controller that is bus-off restarts it.
 void interface_up(const std::string& name, const UpOptions& options = {});
 void interface_down(const std::string& name);
 [[nodiscard]] InterfaceStatus interface_status(const std::string& name);

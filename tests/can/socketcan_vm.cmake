@@ -1,7 +1,7 @@
 # The SocketCAN backend against a real kernel. This machine's kernel may lack AF_CAN, so
 # socketcan_vm.sh boots Debian's own kernel (linux-image-amd64: can, can-raw, can-dev, vcan
-# modules) under qemu with an initramfs of busybox-static, the modules and the check program,
-# or runs the check natively where the host has AF_CAN and vcan. Not optional: a kernel that
+# modules) under qemu with an initramfs of busybox-static, the modules, the check program and
+# slimo (socketcan_vm_slimo.sh), or runs them natively where the host has AF_CAN and vcan. Not optional: a kernel that
 # cannot be fetched or a VM that does not boot fails the test with the reason.
 
 # The VM has no shared libraries: the check is linked statically. Debian ships no static
@@ -24,5 +24,5 @@ set(SOCKETCAN_VM_CACHE ${CMAKE_BINARY_DIR}/vm-cache)
 add_test(NAME socketcan_vm_kernel COMMAND bash ${SOCKETCAN_VM} fetch ${SOCKETCAN_VM_CACHE})
 set_tests_properties(socketcan_vm_kernel PROPERTIES FIXTURES_SETUP socketcan_kernel TIMEOUT 1200)
 add_test(NAME socketcan_vm COMMAND bash ${SOCKETCAN_VM} run ${SOCKETCAN_VM_CACHE}
-                                   $<TARGET_FILE:socketcan_vm_check>)
+                                   $<TARGET_FILE:socketcan_vm_check> $<TARGET_FILE:slimo>)
 set_tests_properties(socketcan_vm PROPERTIES FIXTURES_REQUIRED socketcan_kernel TIMEOUT 300)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The SocketCAN tests against a real kernel (tests/can/socketcan_vm_check.cpp).
 #   socketcan_vm.sh fetch CACHE        Debian's kernel (linux-image-amd64) into CACHE, once
-#   socketcan_vm.sh run CACHE CHECK    CHECK on vcan0: natively where this kernel has AF_CAN
-#                                      and vcan, otherwise in a QEMU VM booting that kernel
+#   socketcan_vm.sh run CACHE CHECK SLIMO
+#       CHECK, then slimo itself (socketcan_vm_slimo.sh) on a vcan: natively where this kernel
+#       has AF_CAN and vcan, otherwise in a QEMU VM booting that kernel
 # Any missing piece (download, module, qemu, boot) is a failure that says which.
 set -euo pipefail
 
@@ -11,6 +12,8 @@ cache=$(realpath -m "$2")
 kernel_dir=$cache/kernel
 modules=(net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko)
 boot_timeout=${SLIMO_VM_TIMEOUT:-240}
+slimo_checks=$(dirname "$(realpath "$0")")/socketcan_vm_slimo.sh
+pass_line='socketcan-vm: all checks passed'
 
 die() {
   echo "socketcan_vm: FAILED: $*" >&2
@@ -48,7 +51,10 @@ run_native() {
   echo "socketcan_vm: this kernel has AF_CAN and vcan: running natively on slimovcan0"
   trap 'ip link delete slimovcan0' EXIT
   ip link set up slimovcan0
-  "$1" slimovcan0
+  local status=0
+  "$1" slimovcan0 || status=1
+  sh "$slimo_checks" "$2" slimovcan0 || status=1
+  return $status
 }
 
 # /init of the VM: busybox, the CAN modules in dependency order, vcan0, the check, power off.
@@ -61,33 +67,46 @@ for m in can can-raw can-dev vcan; do
   insmod /modules/$m.ko || echo "socketcan-vm: insmod $m failed"
 done
 ip link add dev vcan0 type vcan && ip link set up vcan0 || echo "socketcan-vm: no vcan0"
-/socketcan_vm_check vcan0
-echo "socketcan-vm: exit status $?"
+status=0
+/socketcan_vm_check vcan0 || status=1
+sh /socketcan_vm_slimo.sh /bin/slimo vcan0 || status=1
+[ $status -eq 0 ] && echo "socketcan-vm: all checks passed" || echo "socketcan-vm: FAILED"
 poweroff -f
 INIT
   chmod +x "$1"
 }
 
-build_initramfs() {  # CHECK ROOT OUT
-  local root=$2 version
+# SLIMO is linked dynamically: it goes in with the libraries and the loader ldd names.
+copy_with_libraries() {  # BINARY ROOT
+  cp "$1" "$2/bin/slimo"
+  local lib
+  for lib in $(ldd "$1" | grep -o '/[^ ]*'); do
+    mkdir -p "$2$(dirname "$lib")" && cp -L "$lib" "$2$lib"
+  done
+}
+
+build_initramfs() {  # CHECK SLIMO ROOT OUT
+  local root=$3 version
   [ -f "$kernel_dir/.complete" ] || die "no kernel in $kernel_dir (the socketcan_vm_kernel test fetches it)"
   version=$(basename "$(ls -d "$kernel_dir"/lib/modules/*)")
   [ -x /bin/busybox ] && ! ldd /bin/busybox >/dev/null 2>&1 ||
     die "/bin/busybox is not busybox-static (toolchain/setup.sh installs it)"
-  rm -rf "$root" && mkdir -p "$root"/{bin,proc,sys,dev,modules}
+  rm -rf "$root" && mkdir -p "$root"/{bin,proc,sys,dev,tmp,modules}
   cp /bin/busybox "$root/bin/busybox"
   for m in "${modules[@]}"; do
     cp "$kernel_dir/lib/modules/$version/kernel/$m" "$root/modules/" || die "module $m missing in $version"
   done
   cp "$1" "$root/socketcan_vm_check"
+  copy_with_libraries "$2" "$root"
+  cp "$slimo_checks" "$root/socketcan_vm_slimo.sh"
   write_init "$root/init"
-  (cd "$root" && find . | cpio -o -H newc --quiet | gzip -1) >"$3" || die "cpio/gzip of the initramfs"
+  (cd "$root" && find . | cpio -o -H newc --quiet | gzip -1) >"$4" || die "cpio/gzip of the initramfs"
 }
 
 run_vm() {
   local work=$cache/run console
   mkdir -p "$work"
-  build_initramfs "$1" "$work/root" "$work/initrd.gz"
+  build_initramfs "$1" "$2" "$work/root" "$work/initrd.gz"
   command -v qemu-system-x86_64 >/dev/null || die "no qemu-system-x86_64 (toolchain/setup.sh installs qemu-system-x86)"
   console=$work/console.log
   echo "socketcan_vm: booting $(cat "$kernel_dir/.complete") under qemu (TCG), console in $console"
@@ -98,18 +117,18 @@ run_vm() {
     -append "console=ttyS0 panic=-1 quiet" </dev/null >"$console" 2>&1 || status=$?
   grep -ao 'socketcan-vm:.*' "$console" || true
   echo "socketcan_vm: VM boot and test took $((SECONDS - start)) s"
-  grep -q '^socketcan-vm: PASS' "$console" && return
+  grep -q "^$pass_line" "$console" && return
   tail -n 30 "$console" >&2
   if [ "$status" -eq 124 ]; then
     die "the VM did not finish within ${boot_timeout} s (see $console)"
   fi
-  die "no 'socketcan-vm: PASS' on the VM console, qemu exit status $status (see $console)"
+  die "no '$pass_line' on the VM console, qemu exit status $status (see $console)"
 }
 
 case $mode in
   fetch) fetch ;;
   run)
-    if native_possible; then run_native "$3"; else run_vm "$3"; fi
+    if native_possible; then run_native "$3" "$4"; else run_vm "$3" "$4"; fi
     ;;
-  *) die "usage: $0 fetch|run CACHE [CHECK]" ;;
+  *) die "usage: $0 fetch CACHE | run CACHE CHECK SLIMO" ;;
 esac
