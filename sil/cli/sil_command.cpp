@@ -423,7 +423,8 @@ void add_simulation_command(CLI::App& app, int& exit_code, const char* name,
   cmd->add_flag("--json", options->json, "print the metrics as one JSON object");
   cmd->add_option("--bus", options->bus,
                   "the CAN bus between the plant and the controller: inproc (in-process, "
-                  "deterministic; sil only) or udp:GROUP[:PORT] (python-can's udp_multicast)")
+                  "deterministic; sil only), udp:GROUP[:PORT] (python-can's udp_multicast) or "
+                  "socketcan:IFACE")
       ->capture_default_str();
   cmd->add_option("--candump", options->candump,
                   "record the bus traffic as a candump log, stamped with the SIL's time");
