@@ -214,7 +214,22 @@ class DriveCanNode {
          Raw{static_cast<std::int64_t>(t.state), static_cast<std::int64_t>(t.fault),
              (t.limit_flags & kSpeedLimitActive) != 0 ? 1 : 0,
              (t.limit_flags & kCurrentLimitActive) != 0 ? 1 : 0, drive_.bridge_enabled() ? 1 : 0,
-             unlocked_ ? 1 : 0, static_cast<std::int64_t>(rejected_.total() & 0xFFFFU)});
+             unlocked_ ? 1 : 0, static_cast<std::int64_t>(rejected_.total() & 0xFFFFU),
+             reasons_since(reported_)});
+    reported_ = rejected_;
+  }
+
+  // Heartbeat.rejected_reasons: a bit for each reason that refused a frame since `before`.
+  [[nodiscard]] std::int64_t reasons_since(const RejectedFrames& before) const {
+    const auto seen = [&](protocol::FrameStatus s, std::int64_t bit) -> std::int64_t {
+      const auto k = static_cast<std::size_t>(s);
+      return rejected_.by_status[k] != before.by_status[k] ? bit : 0;
+    };
+    return seen(protocol::FrameStatus::WrongLength, 1) |
+           seen(protocol::FrameStatus::UnknownCommand, 2) |
+           seen(protocol::FrameStatus::OutOfRange, 4) |
+           seen(protocol::FrameStatus::NotProtocol, 8) |
+           (rejected_.refused_commands != before.refused_commands ? 16 : 0);
   }
 
   void emit_telemetry() {
@@ -261,6 +276,7 @@ class DriveCanNode {
   Drive& drive_;
   std::uint8_t node_;
   RejectedFrames rejected_;
+  RejectedFrames reported_;  // as the last heartbeat reported them
   bool unlocked_ = false;
   std::array<std::uint32_t, kParameterWords> staging_{};
   float telemetry_period_ = 0.0F;  // 0: off (TelemetryConfig)

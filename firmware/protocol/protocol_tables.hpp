@@ -93,6 +93,7 @@ inline constexpr SignalDefinition kHeartbeatSignals[] = {
     {"bridge_enabled", 18, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0},
     {"parameters_unlocked", 19, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Parameter writes unlocked.", nullptr, 0},
     {"rejected_frames", 24, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Malformed or refused frames since start (wraps).", nullptr, 0},
+    {"rejected_reasons", 40, 5, false, 1.0F, 0.0F, 1.0F, 0, 31, "1", "0", "0", "31", "", "Why frames were refused since the last heartbeat, one bit each: 1 wrong length, 2 unknown command, 4 value out of range, 8 extended, remote or error frame, 16 command not allowed now.", nullptr, 0},
 };
 namespace signal::Heartbeat {
 inline constexpr std::uint8_t state = 0;
@@ -102,6 +103,7 @@ inline constexpr std::uint8_t current_limited = 3;
 inline constexpr std::uint8_t bridge_enabled = 4;
 inline constexpr std::uint8_t parameters_unlocked = 5;
 inline constexpr std::uint8_t rejected_frames = 6;
+inline constexpr std::uint8_t rejected_reasons = 7;
 }  // namespace signal::Heartbeat
 
 inline constexpr SignalDefinition kPositionSetpointSignals[] = {
@@ -276,7 +278,7 @@ inline constexpr std::uint8_t load_speed = 1;
 
 inline constexpr MessageDefinition kMessages[] = {
     {"DriveCommand", 0, 1, "Host", "Drive", 0, "NMT-like state commands of the drive (supervisor).", kDriveCommandSignals, 1},
-    {"Heartbeat", 1, 5, "Drive", "Host", 100, "Drive state, latched fault and limiter flags; cyclic.", kHeartbeatSignals, 7},
+    {"Heartbeat", 1, 6, "Drive", "Host", 100, "Drive state, latched fault and limiter flags; cyclic.", kHeartbeatSignals, 8},
     {"PositionSetpoint", 2, 4, "Host", "Drive", 0, "Set point theta_c (or n_c for the speed structure); feeds the command watchdog.", kPositionSetpointSignals, 1},
     {"Telemetry", 3, 8, "Drive", "Host", 0, "Measured state and current reference; rate set by TelemetryConfig (default off).", kTelemetrySignals, 3},
     {"ControllerTelemetry", 4, 6, "Drive", "Host", 0, "Control error, active limiter and step time; same rate as Telemetry.", kControllerTelemetrySignals, 3},

@@ -203,6 +203,25 @@ TEST(DriveCanNode, OnlyValidSetpointsFeedTheCommandWatchdog) {
   EXPECT_EQ(drive.state(), DriveState::Disabled);
 }
 
+TEST(DriveCanNode, HeartbeatFlagsTheReasonsOfRefusalsSinceTheLastOne) {
+  Node n;
+  CanFrame wrong;
+  ASSERT_TRUE(protocol::encode_raw(Command::DriveCommand, kNode, {1}, wrong));
+  wrong.length = 2;
+  (void)n.can.receive(wrong);                 // wrong length
+  n.send(Command::PositionSetpoint, {1000});  // refused: disabled
+  n.steps(1);
+  auto frames = n.drain();
+  ASSERT_EQ(Node::count(frames, Command::Heartbeat), 1);
+  EXPECT_EQ(frames[0].integer(protocol::signal::Heartbeat::rejected_reasons), 1 | 16);
+  EXPECT_EQ(frames[0].integer(protocol::signal::Heartbeat::rejected_frames), 2);
+  n.steps(40);  // the next heartbeat: nothing new refused
+  frames = n.drain();
+  ASSERT_EQ(Node::count(frames, Command::Heartbeat), 1);
+  EXPECT_EQ(frames[0].integer(protocol::signal::Heartbeat::rejected_reasons), 0);
+  EXPECT_EQ(frames[0].integer(protocol::signal::Heartbeat::rejected_frames), 2);
+}
+
 TEST(DriveCanNode, AFloodOfMalformedFramesChangesNothing) {
   Node n;
   n.send(Command::DriveCommand, {1});
