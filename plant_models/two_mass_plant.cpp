@@ -28,8 +28,8 @@ AffineDynamics TwoMassPlant::dynamics(double u, double m_r) const {
     d.A(kThetaL, kNL) = 1.0 / p_.T_theta;
   }
   // dm_t/dt from (6.48f): equal to (6.48a) in free motion, to (6.83a) with the load blocked.
-  d.A.row(kMt) = alpha_t_ * (d.A.row(kNM) - d.A.row(kNL)) +
-                 p_.k_t * (d.A.row(kThetaM) - d.A.row(kThetaL));
+  d.A.row(kMt) =
+      alpha_t_ * (d.A.row(kNM) - d.A.row(kNL)) + p_.k_t * (d.A.row(kThetaM) - d.A.row(kThetaL));
   d.g(kMt) = alpha_t_ * (d.g(kNM) - d.g(kNL));
   return d;
 }

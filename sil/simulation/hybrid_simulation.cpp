@@ -285,7 +285,7 @@ class HybridRun {
   HysteresisCurrentLoop loop_;
   std::unique_ptr<ControllerLink> link_;
   hal::host::CurrentReference dac_;  // the plant side of the DAC: code -> w_1
-  ControllerOutputs controller_;      // of the last step
+  ControllerOutputs controller_;     // of the last step
   bool bridge_on_ = false;
   plant_models::ExactPropagator propagator_;
   std::vector<LinearEvent> events_;

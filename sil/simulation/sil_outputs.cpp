@@ -96,8 +96,8 @@ std::string metrics_text(const Metrics& m, const nlohmann::json& info) {
       info["step"].get<double>(), info["te"].get<double>() * 1e3, m.rise_time_s * 1e3,
       m.overshoot_pct, m.settling_time_s * 1e3, m.in_position_time_s * 1e3, m.t_hg_s * 1e3,
       m.max_switching_hz, m.current_limit_reversals, m.peak_current, m.peak_speed, m.final_error,
-      m.final_error_rms, m.load_stick_slip_transitions, m.torque_step_peak_deviation, m.sim_seconds, m.wall_seconds,
-      m.wall_seconds > 0 ? m.sim_seconds / m.wall_seconds : 0.0);
+      m.final_error_rms, m.load_stick_slip_transitions, m.torque_step_peak_deviation, m.sim_seconds,
+      m.wall_seconds, m.wall_seconds > 0 ? m.sim_seconds / m.wall_seconds : 0.0);
 }
 
 }  // namespace slimo::sil
