@@ -40,16 +40,23 @@ std::uint16_t port_of(const std::string& text, const std::string& whole) {
   throw std::invalid_argument(fmt::format("udp:{}: '{}' is not a port (1..65535)", whole, text));
 }
 
-template <typename T>
-const msgpack::object* field(const msgpack::object_map& map, const char* key) {
+// The value of key in the map, of any type; null when absent.
+const msgpack::object* value_of(const msgpack::object_map& map, std::string_view key) {
   for (std::uint32_t k = 0; k < map.size; ++k) {
     const msgpack::object& name = map.ptr[k].key;
-    if (name.type == msgpack::type::STR && name.via.str.size == std::strlen(key) &&
-        std::memcmp(name.via.str.ptr, key, name.via.str.size) == 0) {
-      return map.ptr[k].val.type == T::type ? &map.ptr[k].val : nullptr;
+    if (name.type == msgpack::type::STR &&
+        std::string_view(name.via.str.ptr, name.via.str.size) == key) {
+      return &map.ptr[k].val;
     }
   }
   return nullptr;
+}
+
+// The value of key when it has T's msgpack type; null otherwise.
+template <typename T>
+const msgpack::object* field(const msgpack::object_map& map, std::string_view key) {
+  const msgpack::object* v = value_of(map, key);
+  return v != nullptr && v->type == T::type ? v : nullptr;
 }
 
 struct Bool {
@@ -64,29 +71,24 @@ struct Bin {
 // The sender's time, a float in python-can (a compact encoder may write a whole one as an
 // integer); 0 when absent.
 std::int64_t timestamp_us(const msgpack::object_map& map) {
-  for (std::uint32_t k = 0; k < map.size; ++k) {
-    const msgpack::object& name = map.ptr[k].key;
-    if (name.type != msgpack::type::STR ||
-        std::string_view(name.via.str.ptr, name.via.str.size) != "timestamp") {
-      continue;
-    }
-    const msgpack::object& v = map.ptr[k].val;
-    switch (v.type) {
-      case msgpack::type::FLOAT32:
-      case msgpack::type::FLOAT64:
-        return std::isfinite(v.via.f64) && std::abs(v.via.f64) < 1e12
-                   ? static_cast<std::int64_t>(std::llround(v.via.f64 * 1e6))
-                   : 0;
-      case msgpack::type::POSITIVE_INTEGER:
-        return v.via.u64 < 1000000000000ULL ? static_cast<std::int64_t>(v.via.u64) * 1000000 : 0;
-      default:
-        return 0;
-    }
+  const msgpack::object* v = value_of(map, "timestamp");
+  if (v == nullptr) {
+    return 0;
   }
-  return 0;
+  switch (v->type) {
+    case msgpack::type::FLOAT32:
+    case msgpack::type::FLOAT64:
+      return std::isfinite(v->via.f64) && std::abs(v->via.f64) < 1e12
+                 ? static_cast<std::int64_t>(std::llround(v->via.f64 * 1e6))
+                 : 0;
+    case msgpack::type::POSITIVE_INTEGER:
+      return v->via.u64 < 1000000000000ULL ? static_cast<std::int64_t>(v->via.u64) * 1000000 : 0;
+    default:
+      return 0;
+  }
 }
 
-bool flag(const msgpack::object_map& map, const char* key, bool& out) {
+bool flag(const msgpack::object_map& map, std::string_view key, bool& out) {
   const msgpack::object* o = field<Bool>(map, key);
   out = o != nullptr && o->via.boolean;
   return o != nullptr;
