@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include "plant_models/rigid_motor_plant.hpp"
@@ -69,7 +68,7 @@ class ContinuousRun {
 
   SimulationResult run() {
     const auto wall_start = std::chrono::steady_clock::now();
-    double next_report = 2.0;
+    ProgressReport progress;
     record();
     while (t_ < s_.duration) {
       const double t_end = std::min({s_.duration, next_time(s_.resistant_torque),
@@ -91,13 +90,7 @@ class ContinuousRun {
         loop_.on_law_change(plant_, B_, law_, x_);
       }
       if (s_.progress) {
-        const double wall =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-        if (wall >= next_report) {
-          std::fprintf(stderr, "slimo sil: %.0f %% (%.3g of %.3g s simulated)\n",
-                       100.0 * t_ / s_.duration, t_, s_.duration);
-          next_report = wall + 2.0;
-        }
+        progress.update(t_, s_.duration);
       }
     }
     result_.sim_seconds = t_;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 
@@ -74,7 +73,7 @@ class HybridRun {
     const double T_E = static_cast<double>(s_.parameters.T_E);
     long sample = 0;
     double next_sample = 0.0;
-    double next_report = 2.0;  // s of wall time
+    ProgressReport progress;
     record();
     while (t_ < s_.duration) {
       const double t_next = std::min({next_sample, dac_time_, loop_.next_edge(t_),
@@ -94,7 +93,7 @@ class HybridRun {
       }
       on_time_event();
       if (s_.progress) {
-        report_progress(wall_start, next_report);
+        progress.update(t_, s_.duration);
       }
     }
     result_.sim_seconds = t_;
@@ -268,16 +267,6 @@ class HybridRun {
     }
     last_u_ = r.u;
     result_.trace.push_back(r);
-  }
-
-  void report_progress(std::chrono::steady_clock::time_point start, double& next_report) const {
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (wall >= next_report) {
-      std::fprintf(stderr, "slimo sil: %.0f %% (%.3g of %.3g s simulated)\n",
-                   100.0 * t_ / s_.duration, t_, s_.duration);
-      next_report = wall + 2.0;
-    }
   }
 
   const HybridSetup& s_;

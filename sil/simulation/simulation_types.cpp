@@ -1,5 +1,7 @@
 #include "sil/simulation/simulation_types.hpp"
 
+#include <cstdio>
+
 namespace slimo::sil {
 
 const char* mode_name(SimulationMode m) {
@@ -44,6 +46,16 @@ double first_torque_step(const std::vector<TimedValue>& resistant_torque) {
     }
   }
   return -1.0;
+}
+
+void ProgressReport::update(double t, double duration) {
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (wall >= next_) {
+    std::fprintf(stderr, "slimo sil: %.0f %% (%.3g of %.3g s simulated)\n", 100.0 * t / duration, t,
+                 duration);
+    next_ = wall + 2.0;
+  }
 }
 
 }  // namespace slimo::sil

@@ -1,6 +1,7 @@
 // What a SIL run takes and gives: the setup, the recorded trace and the metrics.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,16 @@ struct SimulationResult {
   bool two_mass = false;
   int load_stick_slip_transitions = 0;  // changes of the load between stuck and moving
   double torque_step_time = -1.0;       // first load-torque step after t = 0; < 0: none
+};
+
+// Progress of a long run on stderr, every two seconds of wall time.
+class ProgressReport {
+ public:
+  void update(double t, double duration);
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double next_ = 2.0;  // s of wall time
 };
 
 // The first change of the resistant torque after t = 0 (a disturbance), or -1.
