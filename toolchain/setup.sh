@@ -16,6 +16,7 @@ packages=(
   libmsgpack-cxx-dev       # the python-can udp_multicast wire format
   clang libclang-rt-14-dev # libFuzzer targets of the frame handling and the log parser
   can-utils python3-can    # the real tools the candump log compatibility tests run
+  python3-serial           # pyserial, for python-can's slcan interface (the SLCAN bus tests)
   libsocketcan-dev         # SocketCAN interface management (slimo can up/down/state)
   qemu-system-x86 busybox-static cpio  # the SocketCAN test VM (tests/can/socketcan_vm.sh)
 )
