@@ -9,7 +9,8 @@ add_library(slimo_firmware STATIC
   measurement.cpp
   speed_observer.cpp
   supervisor.cpp
-  protocol/signal_codec.cpp)
+  protocol/signal_codec.cpp
+  protocol/slcan.cpp)
 target_include_directories(slimo_firmware PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(slimo_firmware PRIVATE
   -fno-exceptions -fno-rtti -ffunction-sections -fdata-sections

@@ -38,7 +38,8 @@ slimo_test(firmware_test
   firmware/drive_controller_test.cpp
   firmware/parameter_validation_test.cpp
   firmware/speed_observer_test.cpp
-  firmware/drive_can_node_test.cpp)
+  firmware/drive_can_node_test.cpp
+  firmware/slcan_test.cpp)
 slimo_test(simulation_test simulation/exact_propagation_test.cpp)
 slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
   can/can_sil_test.cpp can/replay_test.cpp can/udp_bus_test.cpp
@@ -85,8 +86,8 @@ target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_parame
                                                slimo_simulation slimo_can slimo_warnings)
 add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)
 
-# libFuzzer targets (clang) for the drive's frame handling and the candump parser, run for a
-# bounded time (tests/fuzz/).
+# libFuzzer targets (clang) for the drive's frame handling, the candump parser and the SLCAN
+# decoder, run for a bounded time (tests/fuzz/).
 add_test(NAME fuzz_frames_and_candump_lines
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DBUILD=${CMAKE_BINARY_DIR}/fuzz -DSECONDS=20 -DSLIMO=$<TARGET_FILE:slimo>

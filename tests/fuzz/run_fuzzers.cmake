@@ -23,7 +23,7 @@ if(NOT status EQUAL 0)
   message(FATAL_ERROR "cannot make the fuzzers' starting parameter set")
 endif()
 set(ENV{SLIMO_FUZZ_PARAMS} ${BUILD}/start.bin)
-foreach(target fuzz_drive_frames fuzz_candump_line)
+foreach(target fuzz_drive_frames fuzz_candump_line fuzz_slcan_decoder)
   file(MAKE_DIRECTORY ${BUILD}/corpus_${target})
   execute_process(COMMAND ${BUILD}/${target} -max_total_time=${SECONDS} -seed=1
                           -print_final_stats=1 ${BUILD}/corpus_${target}
