@@ -57,6 +57,7 @@ add_library(slimo_can
   can/bus_factory.cpp
   can/udp_bus.cpp
   can/socketcan_bus.cpp
+  can/slcan_bus.cpp
   can/can_interface.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)

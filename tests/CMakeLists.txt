@@ -43,7 +43,7 @@ slimo_test(firmware_test
 slimo_test(simulation_test simulation/exact_propagation_test.cpp)
 slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
   can/can_sil_test.cpp can/replay_test.cpp can/udp_bus_test.cpp
-  can/two_process_test.cpp can/socketcan_test.cpp)
+  can/two_process_test.cpp can/socketcan_test.cpp can/slcan_bus_test.cpp)
 add_dependencies(can_test slimo)
 target_link_libraries(can_test PRIVATE slimo_can)
 include(can/socketcan_vm.cmake)

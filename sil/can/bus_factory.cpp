@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "sil/can/slcan_bus.hpp"
 #include "sil/can/socketcan_bus.hpp"
 #include "sil/can/udp_bus.hpp"
 
@@ -31,8 +32,12 @@ std::unique_ptr<CanBus> open_bus(const std::string& spec) {
   if (spec.rfind("socketcan:", 0) == 0 && spec.size() > 10) {
     return std::make_unique<SocketCanBus>(spec.substr(10));
   }
+  if (spec.rfind("slcan:", 0) == 0 && spec.size() > 6) {
+    return std::make_unique<SlcanBus>(parse_slcan_endpoint(spec.substr(6)));
+  }
   throw std::invalid_argument(fmt::format(
-      "unknown --bus '{}' (inproc, udp:GROUP[:PORT], udp:[IPV6-GROUP]:PORT, socketcan:IFACE)",
+      "unknown --bus '{}' (inproc, udp:GROUP[:PORT], udp:[IPV6-GROUP]:PORT, socketcan:IFACE, "
+      "slcan:tcp:HOST:PORT, slcan:tcp:[IPV6]:PORT, slcan:PATH[@BAUD])",
       spec));
 }
 

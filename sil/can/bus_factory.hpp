@@ -1,5 +1,6 @@
 // The transports behind --bus: inproc (an in-process bus no other process sees),
-// udp:GROUP (python-can's udp_multicast) and socketcan:IFACE (the kernel's CAN).
+// udp:GROUP (python-can's udp_multicast), socketcan:IFACE (the kernel's CAN), and
+// slcan:tcp:HOST:PORT / slcan:PATH (SLCAN over a TCP serial port or a serial device).
 #pragma once
 
 #include <memory>

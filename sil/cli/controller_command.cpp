@@ -86,7 +86,10 @@ void add_controller_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ControllerOptions>();
   CLI::App* cmd = app.add_subcommand(
       "controller", "run the firmware as a CAN node (with `slimo plant` on the same bus)");
-  cmd->add_option("--bus", o->bus, "udp:GROUP[:PORT] (python-can's udp_multicast)")->required();
+  cmd->add_option("--bus", o->bus,
+                  "udp:GROUP[:PORT] (python-can's udp_multicast), socketcan:IFACE, "
+                  "slcan:tcp:HOST:PORT or slcan:PATH[@BAUD] (SLCAN over a serial stream)")
+      ->required();
   cmd->add_option("--params", o->params, "the parameter set: TOML, or binary (slimo params)")
       ->required();
   cmd->add_option("--node", o->node, "node id (1..63)")

@@ -11,7 +11,9 @@ add_executable(socketcan_vm_check
   ${PROJECT_SOURCE_DIR}/sil/can/socketcan_bus.cpp
   ${PROJECT_SOURCE_DIR}/sil/can/can_interface.cpp
   ${PROJECT_SOURCE_DIR}/sil/can/bus_factory.cpp
-  ${PROJECT_SOURCE_DIR}/sil/can/udp_bus.cpp)
+  ${PROJECT_SOURCE_DIR}/sil/can/udp_bus.cpp
+  ${PROJECT_SOURCE_DIR}/sil/can/slcan_bus.cpp
+  ${PROJECT_SOURCE_DIR}/firmware/protocol/slcan.cpp)
 target_include_directories(socketcan_vm_check PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(socketcan_vm_check PRIVATE fmt::fmt-header-only nlohmann_json::nlohmann_json
                                                  msgpackc-cxx socketcan slimo_warnings)
