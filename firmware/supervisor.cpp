@@ -133,6 +133,8 @@ const char* fault_name(FaultCode f) {
       return "position outside the travel";
     case FaultCode::BridgeFrameLoss:
       return "bridge frames lost";
+    case FaultCode::ProcessorFault:
+      return "processor fault exception";
   }
   return "unknown";
 }

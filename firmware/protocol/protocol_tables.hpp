@@ -28,6 +28,9 @@ enum class Command : std::uint8_t {
   SilSample = 16,
   SilDac = 17,
   SilSpeed = 18,
+  BoardStatusRequest = 19,
+  BoardStatus = 20,
+  BoardClock = 21,
 };
 
 enum class DriveCommandAction : std::int64_t {
@@ -73,6 +76,7 @@ enum class HeartbeatFault : std::int64_t {
   InvalidParameters = 6,
   TravelLimit = 7,
   BridgeFrameLoss = 8,
+  ProcessorFault = 9,
 };
 inline constexpr ValueName kHeartbeat_fault_values[] = {
     {0, "None"},
@@ -84,10 +88,11 @@ inline constexpr ValueName kHeartbeat_fault_values[] = {
     {6, "InvalidParameters"},
     {7, "TravelLimit"},
     {8, "BridgeFrameLoss"},
+    {9, "ProcessorFault"},
 };
 inline constexpr SignalDefinition kHeartbeatSignals[] = {
     {"state", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 4, "1", "0", "0", "4", "", "Supervisor state (firmware/supervisor.hpp).", kHeartbeat_state_values, 5},
-    {"fault", 8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Latched fault code (stable, append only).", kHeartbeat_fault_values, 9},
+    {"fault", 8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Latched fault code (stable, append only).", kHeartbeat_fault_values, 10},
     {"speed_limited", 16, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Speed limiter L_n active at the last step.", nullptr, 0},
     {"current_limited", 17, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Current limiter L_1 active at the last step.", nullptr, 0},
     {"bridge_enabled", 18, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0},
@@ -260,11 +265,13 @@ inline constexpr SignalDefinition kSilDacSignals[] = {
     {"sequence", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Sequence number of the SilSample answered.", nullptr, 0},
     {"dac_code", 16, 16, true, 1.0F, 0.0F, 1.0F, -32768, 32767, "1", "0", "-32768", "32767", "", "Signed DAC code of w_1.", nullptr, 0},
     {"bridge_enable", 32, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0},
+    {"step_ticks", 40, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Duration of the control step in the board timer's ticks (saturates; 0 on the host SIL's virtual timer).", nullptr, 0},
 };
 namespace signal::SilDac {
 inline constexpr std::uint8_t sequence = 0;
 inline constexpr std::uint8_t dac_code = 1;
 inline constexpr std::uint8_t bridge_enable = 2;
+inline constexpr std::uint8_t step_ticks = 3;
 }  // namespace signal::SilDac
 
 inline constexpr SignalDefinition kSilSpeedSignals[] = {
@@ -275,6 +282,48 @@ namespace signal::SilSpeed {
 inline constexpr std::uint8_t motor_speed = 0;
 inline constexpr std::uint8_t load_speed = 1;
 }  // namespace signal::SilSpeed
+
+enum class BoardStatusProcessorFault : std::int64_t {
+  None = 0,
+  HardFault = 1,
+  MemManage = 2,
+  BusFault = 3,
+  UsageFault = 4,
+};
+inline constexpr ValueName kBoardStatus_processor_fault_values[] = {
+    {0, "None"},
+    {1, "HardFault"},
+    {2, "MemManage"},
+    {3, "BusFault"},
+    {4, "UsageFault"},
+};
+inline constexpr SignalDefinition kBoardStatusSignals[] = {
+    {"stack_used", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "B", "Deepest stack use since reset, measured on the painted stack.", nullptr, 0},
+    {"stack_size", 16, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "B", "Size of the stack region.", nullptr, 0},
+    {"processor_fault", 32, 8, false, 1.0F, 0.0F, 1.0F, 0, 4, "1", "0", "0", "4", "", "The CPU fault exception that last reset the board (latched as fault 9).", kBoardStatus_processor_fault_values, 5},
+    {"timer_khz", 40, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "kHz", "Rate of the timer that times the control step (SilDac.step_ticks).", nullptr, 0},
+};
+namespace signal::BoardStatus {
+inline constexpr std::uint8_t stack_used = 0;
+inline constexpr std::uint8_t stack_size = 1;
+inline constexpr std::uint8_t processor_fault = 2;
+inline constexpr std::uint8_t timer_khz = 3;
+}  // namespace signal::BoardStatus
+
+enum class BoardClockSource : std::int64_t {
+  SilSamples = 0,
+  Timer = 1,
+};
+inline constexpr ValueName kBoardClock_source_values[] = {
+    {0, "SilSamples"},
+    {1, "Timer"},
+};
+inline constexpr SignalDefinition kBoardClockSignals[] = {
+    {"source", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "SilSamples: one step per SilSample (lockstep with the plant); Timer: one step per T_E tick of the board's timer.", kBoardClock_source_values, 2},
+};
+namespace signal::BoardClock {
+inline constexpr std::uint8_t source = 0;
+}  // namespace signal::BoardClock
 
 inline constexpr MessageDefinition kMessages[] = {
     {"DriveCommand", 0, 1, "Host", "Drive", 0, "NMT-like state commands of the drive (supervisor).", kDriveCommandSignals, 1},
@@ -293,12 +342,15 @@ inline constexpr MessageDefinition kMessages[] = {
     {"ReferenceTelemetry", 13, 8, "Drive", "Host", 0, "The current limiter's input and the reference in force; same rate as Telemetry.", kReferenceTelemetrySignals, 2},
     {"IntegratorTelemetry", 14, 8, "Drive", "Host", 0, "The integrator and its correction in limitation; same rate as Telemetry.", kIntegratorTelemetrySignals, 2},
     {"SilSample", 16, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the encoder counters at a sampling instant.", kSilSampleSignals, 3},
-    {"SilDac", 17, 5, "Drive", "Plant", 0, "SIL bridge, controller to plant: the DAC code of w_1 and the bridge enable for a sample.", kSilDacSignals, 3},
+    {"SilDac", 17, 8, "Drive", "Plant", 0, "SIL bridge, controller to plant: the DAC code of w_1, the bridge enable and the cost of the step for a sample.", kSilDacSignals, 4},
     {"SilSpeed", 18, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the speed sensors' readings, sent before a SilSample.", kSilSpeedSignals, 2},
+    {"BoardStatusRequest", 19, 0, "Host", "Drive", 0, "Asks a board for its BoardStatus.", nullptr, 0},
+    {"BoardStatus", 20, 7, "Drive", "Host", 0, "The board's health, answering BoardStatusRequest: stack high-water mark (stack painting), the processor fault that last reset it, and its timer's rate.", kBoardStatusSignals, 4},
+    {"BoardClock", 21, 1, "Host", "Drive", 0, "What paces a board's control step, accepted while the drive is disabled. A board powers up paced by SIL samples (a PIL run) when it has no encoder hardware.", kBoardClockSignals, 1},
 };
 
-inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, -1, 15, 16, 17, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, -1, 15, 16, 17, 18, 19, 20, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
 
-inline constexpr ProtocolDefinition kProtocol{"slimo", 1, 1000000, "Host Drive Plant", kMessages, 18, kMessageByCommand};
+inline constexpr ProtocolDefinition kProtocol{"slimo", 1, 1000000, "Host Drive Plant", kMessages, 21, kMessageByCommand};
 
 }  // namespace slimo::firmware::protocol

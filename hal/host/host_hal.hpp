@@ -15,32 +15,14 @@
 #include <span>
 
 #include "hal/drive_hal.hpp"
+#include "hal/sil_bridge_io.hpp"
 
 namespace slimo::hal::host {
 
-struct Encoder {
-  std::uint32_t counts = 0;  // wraps like a hardware counter
-  [[nodiscard]] std::uint32_t read_counts() const { return counts; }
-};
-
-// A signed DAC: codes -max_code..+max_code map linearly to -full_scale..+full_scale.
-struct CurrentReference {
-  std::int32_t code = 0;
-  std::int32_t max = 2047;  // 12-bit signed
-  float scale = 1.25F;      // w_1 at +max (per-unit)
-  void write_code(std::int32_t c) { code = std::clamp(c, -max, max); }
-  [[nodiscard]] std::int32_t max_code() const { return max; }
-  [[nodiscard]] float full_scale() const { return scale; }
-  [[nodiscard]] float value() const {  // the w_1 the analog loop receives
-    return static_cast<float>(code) * scale / static_cast<float>(max);
-  }
-};
-
-struct Bridge {
-  bool on = false;
-  void set_enabled(bool enabled) { on = enabled; }
-  [[nodiscard]] bool enabled() const { return on; }
-};
+using sil_bridge::Bridge;
+using sil_bridge::CurrentReference;
+using sil_bridge::Encoder;
+using sil_bridge::SpeedInput;
 
 struct Faults {
   bool over_current = false;
@@ -84,11 +66,6 @@ struct Storage {
   }
 };
 
-struct SpeedInput {
-  float speed = 0.0F;
-  [[nodiscard]] float read_speed() const { return speed; }
-};
-
 class HostHal {
  public:
   Encoder& motor_encoder() { return motor; }
@@ -110,6 +87,6 @@ class HostHal {
   SpeedInput motor_speed, load_speed;
 };
 
-static_assert(DriveHal<HostHal>);
+static_assert(sil_bridge::BridgedHal<HostHal>);
 
 }  // namespace slimo::hal::host

@@ -1,19 +1,14 @@
 // The controller as a node on a CAN bus: the unmodified firmware (DriveController<HostHal>)
-// with its CAN interface (DriveCanNode), and the SIL bridge in its HAL: a SilSample frame sets
-// the encoder counters (SilSpeed the speed sensors), runs one control step and answers with
-// the DAC code and the bridge enable in a SilDac frame of the same sequence number.
-//
-// Lockstep: the plant is the time master; the controller steps once per new sample. A
-// repeated sample (the master retransmits when a SilDac was lost) is answered again without
-// stepping; a gap in the sequence is counted as lost samples, and a sample older than the
-// last one (reordered) is dropped.
+// with its CAN interface and the SIL bridge (firmware/sil_bridge_node.hpp), served from a
+// CanBus: the frames that arrive are handed to the node and its answers sent with the time
+// stamp of the frame that caused them.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 
-#include "firmware/drive_can_node.hpp"
 #include "firmware/drive_controller.hpp"
+#include "firmware/sil_bridge_node.hpp"
 #include "hal/host/host_hal.hpp"
 #include "sil/can/can_bus.hpp"
 
@@ -28,13 +23,7 @@ struct ControllerNodeSettings {
   int bridge_fault_after = 0;
 };
 
-struct BridgeCounters {
-  std::uint64_t samples = 0;    // control steps run
-  std::uint64_t repeated = 0;   // retransmitted samples answered again
-  std::uint64_t lost = 0;       // sequence numbers skipped
-  std::uint64_t reordered = 0;  // samples older than the last one, dropped
-  std::uint64_t in_a_row = 0;   // anomalies (lost or repeated) since the last good sample
-};
+using firmware::BridgeCounters;
 
 class ControllerNode {
  public:
@@ -48,25 +37,14 @@ class ControllerNode {
   int poll(std::chrono::milliseconds timeout);
 
   [[nodiscard]] const Drive& drive() const { return drive_; }
-  [[nodiscard]] const firmware::RejectedFrames& rejected() const { return can_.rejected(); }
-  [[nodiscard]] const BridgeCounters& bridge() const { return bridge_; }
+  [[nodiscard]] const firmware::RejectedFrames& rejected() const { return node_.can().rejected(); }
+  [[nodiscard]] const BridgeCounters& bridge() const { return node_.bridge(); }
 
  private:
-  void on_frame(const BusFrame& f);
-  void on_sample(const firmware::protocol::DecodedFrame& d, std::int64_t time_us);
-  void send_dac(std::int64_t time_us);
-  void count_anomalies(std::uint64_t n);
-  void flush(std::int64_t time_us);
-  [[nodiscard]] static std::uint32_t unwrap(std::uint32_t previous, std::int64_t low24);
-
   CanBus& bus_;
   hal::host::HostHal hal_;
   Drive drive_{hal_};
-  firmware::DriveCanNode<Drive> can_;
-  BridgeCounters bridge_;
-  bool first_sample_ = true;
-  std::uint16_t sequence_ = 0;  // of the last sample stepped
-  int bridge_fault_after_ = 0;
+  firmware::SilBridgeNode<hal::host::HostHal> node_;
 };
 
 }  // namespace slimo::can

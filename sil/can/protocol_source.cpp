@@ -252,6 +252,9 @@ void write_signal_tables(std::string& out, const MessageSource& m) {
     }
     out += "};\n";
   }
+  if (m.signals.empty()) {
+    return;  // a request without data: its message points at no table
+  }
   out += fmt::format("inline constexpr SignalDefinition k{}Signals[] = {{\n", m.name);
   for (const auto& s : m.signals) {
     out += fmt::format(
@@ -325,9 +328,10 @@ std::string generate_tables_header(const ProtocolSource& p) {
   }
   out += "inline constexpr MessageDefinition kMessages[] = {\n";
   for (const auto& m : p.messages) {
-    out += fmt::format("    {{{}, {}, {}, {}, {}, {}, {}, k{}Signals, {}}},\n", quoted(m.name),
-                       m.command, m.length, quoted(m.sender), quoted(joined(m.receivers)),
-                       m.cycle_ms, quoted(m.comment), m.name, m.signals.size());
+    const std::string table = m.signals.empty() ? "nullptr" : fmt::format("k{}Signals", m.name);
+    out += fmt::format("    {{{}, {}, {}, {}, {}, {}, {}, {}, {}}},\n", quoted(m.name), m.command,
+                       m.length, quoted(m.sender), quoted(joined(m.receivers)), m.cycle_ms,
+                       quoted(m.comment), table, m.signals.size());
   }
   out += "};\n\ninline constexpr std::int8_t kMessageByCommand[kCommandCount] = {";
   for (int c = 0; c < static_cast<int>(fw::kCommandCount); ++c) {

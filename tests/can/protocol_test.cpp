@@ -192,7 +192,7 @@ TEST(Protocol, CanmatrixDecodesOurFramesThroughOurDbc) {
       ASSERT_TRUE(fw::encode_raw(static_cast<Command>(m.command), 1, raw_values(m, rng, pick), f));
       fw::DecodedFrame d;
       ASSERT_EQ(fw::decode(f, 1, d), FrameStatus::Accepted);
-      nlohmann::json values;
+      nlohmann::json values = nlohmann::json::object();    // a request may carry none
       for (std::uint8_t j = 0; j < m.signal_count; ++j) {  // exact, in double
         values[m.signals[j].name] =
             static_cast<double>(d.integer(j)) * std::stod(m.signals[j].scale_text) +
