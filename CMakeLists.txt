@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(slimo VERSION 0.1.0 LANGUAGES CXX)
 
 # slimo: hybrid sliding-mode position control (U. Benz, EPFL thesis 862, 1990).
-# The host build is the default; the Cortex-M4F image uses toolchain/ (see README).
+# The host build is the default; the Cortex-M4F image uses toolchain/ (see README):
+# `cmake --preset cortex-m4f` builds only the firmware and the board (hal/mps2_an386).
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -12,6 +13,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(firmware)
+  add_subdirectory(hal/mps2_an386)
+  return()
+endif()
 
 option(SLIMO_BUILD_TESTS "Build the GoogleTest suite" ON)
 

@@ -1,0 +1,154 @@
+// Reset, vector table and fault handlers of the mps2-an386 (Cortex-M4F) image. No vendor
+// startup code: the Armv7-M exception model (DDI 0403, B1.5) is all this needs.
+//
+// Reset: enable the FPU (CPACR) before any float instruction, copy .data from its load
+// address, clear .bss, paint the unused stack (for the high-water mark), run the static
+// constructors, enter the firmware (main.cpp). A fault exception records itself in .noinit
+// and resets the board.
+#include <cstdint>
+
+#include "hal/mps2_an386/board_registers.hpp"
+#include "hal/mps2_an386/fault_record.hpp"
+#include "hal/mps2_an386/stack_usage.hpp"
+
+extern "C" {
+extern std::uint32_t __data_start, __data_end, __data_load, __bss_start, __bss_end;
+extern std::uint32_t __stack_top;
+extern void (*__init_array_start[])();
+extern void (*__init_array_end[])();
+[[noreturn]] void firmware_main();  // main.cpp
+void reset_handler();
+void timer0_handler();  // control_tick.cpp: the T_E tick
+void uart0_handler();   // control_tick.cpp: wakes the main loop
+void hard_fault_handler();
+void mem_manage_handler();
+void bus_fault_handler();
+void usage_fault_handler();
+void unexpected_interrupt();
+}
+
+namespace slimo::hal::mps2_an386 {
+
+FaultRecord fault_record __attribute__((section(".noinit")));
+
+ProcessorFault take_fault_record() {
+  const bool valid = fault_record.magic == FaultRecord::kValid && fault_record.kind <= 4U;
+  const auto kind = valid ? static_cast<ProcessorFault>(fault_record.kind) : ProcessorFault::None;
+  fault_record.magic = 0;
+  return kind;
+}
+
+namespace {
+
+[[noreturn]] void record_and_reset(ProcessorFault kind, const std::uint32_t* frame) {
+  fault_record.kind = static_cast<std::uint32_t>(kind);
+  fault_record.cfsr = reg(scb::kCfsr);
+  fault_record.hfsr = reg(scb::kHfsr);
+  fault_record.pc = frame[6];  // stacked r0-r3, r12, lr, pc, xpsr
+  fault_record.magic = FaultRecord::kValid;
+  asm volatile("dsb" ::: "memory");
+  reg(scb::kAircr) = scb::kAircrResetRequest;
+  for (;;) {
+    asm volatile("wfi");  // until the reset takes effect
+  }
+}
+
+}  // namespace
+
+}  // namespace slimo::hal::mps2_an386
+
+namespace board = slimo::hal::mps2_an386;
+
+// The exception frame is on the stack the faulting code used (MSP here: no RTOS threads).
+#define SLIMO_FAULT_HANDLER(name, kind)                                          \
+  extern "C" __attribute__((naked)) void name() {                                \
+    asm volatile("mrs r0, msp\n mov r1, %0\n b fault_entry" ::"i"(kind) : "r0"); \
+  }
+
+extern "C" [[noreturn]] __attribute__((used)) void fault_entry(const std::uint32_t* frame,
+                                                               std::uint32_t kind) {
+  board::record_and_reset(static_cast<board::ProcessorFault>(kind), frame);
+}
+
+SLIMO_FAULT_HANDLER(hard_fault_handler, 1)
+SLIMO_FAULT_HANDLER(mem_manage_handler, 2)
+SLIMO_FAULT_HANDLER(bus_fault_handler, 3)
+SLIMO_FAULT_HANDLER(usage_fault_handler, 4)
+
+SLIMO_FAULT_HANDLER(unexpected_interrupt, 1)  // an interrupt nobody enabled: a fault
+
+extern "C" void reset_handler() {
+  board::reg(board::scb::kCpacr) |= board::scb::kCpacrFpuFull;  // before any float code
+  asm volatile("dsb\n isb" ::: "memory");
+  const std::uint32_t* load = &__data_load;
+  for (std::uint32_t* p = &__data_start; p < &__data_end;) {
+    *p++ = *load++;
+  }
+  for (std::uint32_t* p = &__bss_start; p < &__bss_end;) {
+    *p++ = 0;
+  }
+  board::paint_stack();
+  // MemManage, BusFault and UsageFault get their own handlers; a division by zero traps.
+  board::reg(board::scb::kShcsr) |= board::scb::kShcsrFaultEnables;
+  board::reg(board::scb::kCcr) |= board::scb::kCcrDivideByZeroTrap;
+  for (auto* ctor = __init_array_start; ctor < __init_array_end; ++ctor) {
+    (*ctor)();
+  }
+  firmware_main();
+}
+
+using Handler = void (*)();
+
+// Armv7-M vector table: the initial stack pointer, 15 system exceptions, then the AN386's
+// 32 interrupts (UART0 and the T_E timer are used; the others are unexpected).
+extern "C" __attribute__((section(".vectors"), used)) const Handler vector_table[16 + 32] = {
+    reinterpret_cast<Handler>(&__stack_top),
+    reset_handler,
+    unexpected_interrupt,  // NMI
+    hard_fault_handler,
+    mem_manage_handler,
+    bus_fault_handler,
+    usage_fault_handler,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    unexpected_interrupt,  // SVCall
+    unexpected_interrupt,  // debug monitor
+    nullptr,
+    unexpected_interrupt,  // PendSV
+    unexpected_interrupt,  // SysTick
+    // IRQ 0..31
+    uart0_handler,
+    uart0_handler,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    timer0_handler,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+    unexpected_interrupt,
+};
