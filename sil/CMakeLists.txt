@@ -67,6 +67,13 @@ target_link_libraries(slimo_can PUBLIC slimo_parameters slimo_simulation slimo_f
                                 PRIVATE fmt::fmt msgpackc-cxx PkgConfig::LIBSOCKETCAN slimo_warnings)
 target_compile_definitions(slimo_can PRIVATE MSGPACK_NO_BOOST)
 
+# Processor in the loop: the firmware image in QEMU against the host plant, over SLCAN.
+add_library(slimo_pil
+  pil/qemu_target.cpp
+  pil/pil_run.cpp)
+target_include_directories(slimo_pil PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_pil PUBLIC slimo_can slimo_simulation PRIVATE fmt::fmt slimo_warnings)
+
 # The command-line tool: build/bin/slimo.
 add_library(slimo_cli
   cli/plant_options.cpp
@@ -80,7 +87,7 @@ add_library(slimo_cli
   cli/replay_command.cpp
   cli/controller_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation slimo_can CLI11::CLI11
+target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_simulation slimo_can slimo_pil CLI11::CLI11
                                 PRIVATE fmt::fmt slimo_warnings)
 
 add_executable(slimo cli/main.cpp)

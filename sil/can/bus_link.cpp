@@ -46,13 +46,61 @@ std::uint32_t read_parameter_word(CanBus& bus, const BusLinkSettings& s, std::ui
 
 }  // namespace
 
+namespace {
+
+// Sends c and waits for the ParameterStatus it causes; throws unless it is Accepted.
+void expect_accepted(CanBus& bus, const BusLinkSettings& settings, fw::Command c, const Raw& raw,
+                     const std::function<void()>& pump) {
+  BusFrame out{0, {}};
+  (void)fw::encode_raw(c, settings.node_id, raw, out.frame);
+  bus.send(out);
+  if (pump) {
+    pump();
+  }
+  BusFrame f;
+  while (bus.receive(f, settings.timeout)) {
+    fw::DecodedFrame d;
+    if (fw::decode(f.frame, settings.node_id, d) != fw::FrameStatus::Accepted ||
+        d.message->command != static_cast<std::uint8_t>(fw::Command::ParameterStatus)) {
+      continue;
+    }
+    const auto result = d.integer(fw::signal::ParameterStatus::result);
+    if (result == static_cast<std::int64_t>(fw::ParameterStatusResult::Accepted)) {
+      return;
+    }
+    std::string reason = std::to_string(result);
+    for (const auto& v : fw::kParameterStatus_result_values) {
+      reason = v.value == result ? v.name : reason;
+    }
+    throw std::runtime_error(fmt::format("controller node {} refused {}: {} (field {})",
+                                         settings.node_id, fw::message_of(c)->name, reason,
+                                         d.integer(fw::signal::ParameterStatus::field)));
+  }
+  throw std::runtime_error(fmt::format("controller node {} did not answer {}", settings.node_id,
+                                       fw::message_of(c)->name));
+}
+
+}  // namespace
+
+void download_parameters(CanBus& bus, const BusLinkSettings& settings,
+                         const firmware::ParameterSet& set, const std::function<void()>& pump) {
+  std::array<std::uint32_t, firmware::kParameterWords> words{};
+  std::memcpy(words.data(), &set, sizeof(set));
+  expect_accepted(bus, settings, fw::Command::ParameterUnlock, Raw{firmware::kParameterUnlockKey},
+                  pump);
+  for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {
+    expect_accepted(bus, settings, fw::Command::ParameterWrite, Raw{k, words[k]}, pump);
+  }
+  expect_accepted(bus, settings, fw::Command::ParameterCommit, Raw{set.crc}, pump);
+}
+
 void await_controller(CanBus& bus, const BusLinkSettings& settings) {
   (void)read_parameter_word(bus, settings, 0, settings.startup_attempts, 0, {});
 }
 
 BusLink::BusLink(CanBus& bus, const sil::HybridSetup& setup, const BusLinkSettings& settings,
-                 std::function<void()> pump)
-    : bus_(bus), setup_(setup), settings_(settings), pump_(std::move(pump)) {}
+                 std::function<void()> pump, StepCost* cost)
+    : bus_(bus), setup_(setup), settings_(settings), pump_(std::move(pump)), cost_(cost) {}
 
 void BusLink::send(fw::Command c, const Raw& raw, std::int64_t time_us) {
   BusFrame f{time_us, {}};
@@ -78,6 +126,9 @@ void BusLink::read_parameters(std::int64_t time_us) {
 }
 
 void BusLink::start(std::int64_t time_us) {
+  if (settings_.download_parameters) {
+    download_parameters(bus_, settings_, setup_.parameters, pump_);
+  }
   read_parameters(time_us);
   send(fw::Command::DriveCommand, Raw{1}, time_us);     // enable
   send(fw::Command::TelemetryConfig, Raw{1}, time_us);  // every step (period 1 ms)
@@ -142,6 +193,9 @@ bool BusLink::await_dac() {
       }
       outputs_.dac_code = static_cast<std::int32_t>(d.integer(fw::signal::SilDac::dac_code));
       outputs_.bridge_enabled = d.integer(fw::signal::SilDac::bridge_enable) != 0;
+      if (cost_ != nullptr) {
+        cost_->record(static_cast<std::uint32_t>(d.integer(fw::signal::SilDac::step_ticks)));
+      }
       return true;
     }
     take_telemetry(d);

@@ -5,6 +5,7 @@
 // that does not come within the timeout makes it send the sample again.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -24,16 +25,41 @@ struct BusLinkSettings {
   // > 0: virtual time runs at most this many times faster than the wall clock, so that slow
   // listeners (a python-can logger) keep up; 0: as fast as the controller answers.
   double pace = 0.0;
+  // Download this run's parameter set to the controller (unlock, words, CRC commit) before
+  // reading it back: a board that boots without one (the PIL image).
+  bool download_parameters = false;
+};
+
+// The cost of the controller's steps, from the SilDac answers' step_ticks (the board's timer).
+struct StepCost {
+  std::uint64_t steps = 0;
+  std::uint64_t total_ticks = 0;
+  std::uint32_t max_ticks = 0;
+  void record(std::uint32_t ticks) {
+    ++steps;
+    total_ticks += ticks;
+    max_ticks = std::max(max_ticks, ticks);
+  }
+  [[nodiscard]] double mean_ticks() const {
+    return steps == 0 ? 0.0 : static_cast<double>(total_ticks) / static_cast<double>(steps);
+  }
 };
 
 // Waits until the controller node answers on the bus (it may be starting), before a run.
 void await_controller(CanBus& bus, const BusLinkSettings& settings);
 
+// Downloads a parameter set to the controller (unlock, every word, CRC commit), each frame
+// answered by a ParameterStatus; throws with the controller's reason when one is refused.
+// pump lets an in-process controller run; empty for one in another process or on a board.
+void download_parameters(CanBus& bus, const BusLinkSettings& settings,
+                         const firmware::ParameterSet& set, const std::function<void()>& pump);
+
 class BusLink final : public sil::ControllerLink {
  public:
   // pump lets an in-process controller run (its poll); empty for one in another process.
+  // cost, if given, accumulates the steps' cost as the answers report it.
   BusLink(CanBus& bus, const sil::HybridSetup& setup, const BusLinkSettings& settings,
-          std::function<void()> pump);
+          std::function<void()> pump, StepCost* cost = nullptr);
   sil::ControllerOutputs step(double t, const sil::SensorReadings& in) override;
 
  private:
@@ -54,6 +80,7 @@ class BusLink final : public sil::ControllerLink {
   const sil::HybridSetup& setup_;
   BusLinkSettings settings_;
   std::function<void()> pump_;
+  StepCost* cost_ = nullptr;
   bool started_ = false;
   std::uint16_t sequence_ = 0;
   std::size_t next_setpoint_ = 0;

@@ -104,16 +104,18 @@ class ControllerProcess {
 
 sil::SimulationResult run_plant(sil::HybridSetup setup, CanBus& bus, const BusRun& run,
                                 const std::function<void()>& pump) {
+  BusLinkSettings settings;
+  settings.node_id = run.node_id;
+  settings.pace = run.pace;
+  settings.download_parameters = run.download_parameters;
   std::optional<RecordingBus> recording;
   CanBus* plant = &bus;
   if (!run.candump.empty()) {
     plant = &recording.emplace(bus, run.candump, run.interface);
   }
-  BusLinkSettings settings;
-  settings.node_id = run.node_id;
-  settings.pace = run.pace;
-  setup.link = [plant, settings, pump](const sil::HybridSetup& s) {
-    return std::make_unique<BusLink>(*plant, s, settings, pump);
+  StepCost* cost = run.cost;
+  setup.link = [plant, settings, pump, cost](const sil::HybridSetup& s) {
+    return std::make_unique<BusLink>(*plant, s, settings, pump, cost);
   };
   return sil::run_hybrid(setup);
 }
@@ -133,10 +135,14 @@ sil::SimulationResult run_hybrid_on_bus(sil::HybridSetup setup, const BusRun& ru
   if (run.start_controller) {
     child.emplace(run, setup);
   }
+  return run_plant_on(*bus, std::move(setup), run);
+}
+
+sil::SimulationResult run_plant_on(CanBus& bus, sil::HybridSetup setup, const BusRun& run) {
   BusLinkSettings settings;
   settings.node_id = run.node_id;
-  await_controller(*bus, settings);  // before the recording: it opens with a clean exchange
-  return run_plant(std::move(setup), *bus, run, {});
+  await_controller(bus, settings);  // before the recording: it opens with a clean exchange
+  return run_plant(std::move(setup), bus, run, {});
 }
 
 }  // namespace slimo::can

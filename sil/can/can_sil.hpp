@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <string>
 
+#include "sil/can/bus_link.hpp"
 #include "sil/simulation/hybrid_simulation.hpp"
 
 namespace slimo::can {
@@ -26,8 +27,15 @@ struct BusRun {
   // udp: start `slimo controller` as a child process (slimo sil); false: one is running.
   bool start_controller = true;
   std::filesystem::path program = "/proc/self/exe";  // the slimo to start it with
+  bool download_parameters = false;  // the controller boots without this run's set (PIL)
+  StepCost* cost = nullptr;          // if given: the steps' cost the controller reports
 };
 
 [[nodiscard]] sil::SimulationResult run_hybrid_on_bus(sil::HybridSetup setup, const BusRun& run);
+
+// The plant's side of a run on a bus already open, with the controller found on it (a board
+// in QEMU: the caller keeps the connection to ask the board more after the run).
+[[nodiscard]] sil::SimulationResult run_plant_on(CanBus& bus, sil::HybridSetup setup,
+                                                 const BusRun& run);
 
 }  // namespace slimo::can

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include "sil/parameters/firmware_parameters.hpp"
 #include "sil/parameters/parameter_file.hpp"
 #include "sil/parameters/scenario_file.hpp"
+#include "sil/pil/pil_run.hpp"
 #include "sil/simulation/continuous_simulation.hpp"
 #include "sil/simulation/hybrid_simulation.hpp"
 #include "sil/simulation/metrics.hpp"
@@ -51,8 +53,11 @@ struct SilOptions {
   std::string candump;               // record the bus traffic (candump log)
   int node = 1;                      // the controller's node id
   double pace = 0.0;                 // > 0: at most this many times real time
-  std::string command = "sil";       // sil, or plant: the controller is another process
+  std::string command = "sil";       // sil; plant: the controller is another process; pil
   bool external_controller = false;  // plant
+  std::string image;                 // pil: the firmware image (default: next to slimo)
+  std::string qemu = "qemu-system-arm";
+  int icount_shift = 6;  // pil: QEMU -icount shift: 64 ns per instruction, 0.625 per 40 ns tick
 };
 
 sil::SimulationMode parse_mode(const std::string& m) {
@@ -210,8 +215,35 @@ sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMo
   return sil::run_continuous(setup);
 }
 
+// slimo pil: the run on the image in QEMU; `extra` gets the target's figures.
+sil::SimulationResult run_on_target(const sil::HybridSetup& setup, const SilOptions& o,
+                                    nlohmann::json& extra) {
+  pil::PilRun run;
+  run.qemu.image = o.image.empty()
+                       ? pil::default_image(std::filesystem::canonical("/proc/self/exe"))
+                       : std::filesystem::path(o.image);
+  run.qemu.qemu = o.qemu;
+  run.qemu.icount_shift = o.icount_shift;
+  run.candump = o.candump;
+  run.node_id = static_cast<std::uint8_t>(o.node);
+  pil::PilResult r = pil::run_hybrid_on_target(setup, run);
+  extra["image"] = run.qemu.image.string();
+  extra["icount_shift"] = o.icount_shift;
+  extra["steps"] = r.cost.steps;
+  extra["step_ticks_mean"] = r.cost.mean_ticks();
+  extra["step_ticks_max"] = r.cost.max_ticks;
+  extra["timer_hz"] = r.board.timer_hz;
+  extra["step_instructions_mean"] = r.instructions(r.cost.mean_ticks());
+  extra["step_instructions_max"] = r.instructions(r.cost.max_ticks);
+  // One timer tick is this many instructions: the counts' resolution.
+  extra["step_instructions_resolution"] = r.instructions(1.0);
+  extra["stack_used_bytes"] = r.board.stack_used_bytes;
+  extra["stack_size_bytes"] = r.board.stack_size_bytes;
+  return std::move(r.simulation);
+}
+
 sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode mode, double step,
-                                      parameters::ParameterSet& set) {
+                                      parameters::ParameterSet& set, nlohmann::json& extra) {
   set = parameter_set(o);
   if (!o.gains.empty()) {
     apply_gains(o.gains, set.gains);
@@ -236,6 +268,9 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   setup.progress = true;
   if (!(o.delay >= 0.0) || o.delay >= set.T_E) {
     throw std::runtime_error(fmt::format("--delay {} must be in [0, T_E)", o.delay));
+  }
+  if (o.command == "pil") {
+    return run_on_target(setup, o, extra);
   }
   can::BusRun bus;
   bus.bus = o.bus;
@@ -264,23 +299,30 @@ int run(const SilOptions& o) {
     if (!std::isfinite(step)) {
       throw std::runtime_error("--step must be a finite number");
     }
+    if (o.command == "pil" && !sil::is_hybrid(mode)) {
+      throw std::runtime_error(fmt::format(
+          "--mode {}: a PIL run steps the firmware on the target, so it is a hybrid mode", o.mode));
+    }
+    nlohmann::json extra = nlohmann::json::object();
     const sil::SimulationResult result = sil::is_hybrid(mode)
-                                             ? run_hybrid_mode(o, mode, step, set)
+                                             ? run_hybrid_mode(o, mode, step, set, extra)
                                              : run_continuous_mode(o, mode, step, duration, set);
     const sil::Metrics m = sil::compute_metrics(result);
     if (!o.trace.empty()) {
       sil::write_trace_csv(o.trace, result);
     }
     if (!o.plot.empty()) {
-      sil::write_plot(o.plot, result,
-                      fmt::format("slimo sil: {} {}, step {}, {}", kind_name(set.plant.kind),
-                                  design::info(set.structure).name, step, o.mode));
+      sil::write_plot(
+          o.plot, result,
+          fmt::format("slimo {}: {} {}, step {}, {}", o.command, kind_name(set.plant.kind),
+                      design::info(set.structure).name, step, o.mode));
     }
     nlohmann::json j = sil::metrics_json(m);
     j["mode"] = o.mode;
     j["structure"] = design::info(set.structure).name;
     j["step"] = step;
     j["te"] = set.T_E;
+    j.update(extra);
     if (o.json) {
       std::cout << j.dump(2) << "\n";
     } else {
@@ -337,7 +379,9 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   o.trace = sc.trace.value_or("");
   o.plot = sc.plot.value_or("");
   o.json = sc.json;
-  const auto given = [&cmd](const char* flag) { return cmd.count(flag) > 0; };
+  const auto given = [&cmd](const char* flag) {
+    return cmd.get_option_no_throw(flag) != nullptr && cmd.count(flag) > 0;  // pil has no --bus
+  };
   const auto take = [&given](const char* flag, auto& target, const auto& value) {
     if (given(flag)) {
       target = value;
@@ -385,6 +429,9 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   o.command = cli.command;
   o.external_controller = cli.external_controller;
   take("--candump", o.candump, cli.candump);
+  o.image = cli.image;
+  o.qemu = cli.qemu;
+  o.icount_shift = cli.icount_shift;
   return o;
 }
 
@@ -392,11 +439,38 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
 
 namespace {
 
+enum class Controller { InProcessOrChild, External, Target };
+
+void add_pil_options(CLI::App& cmd, SilOptions& o) {
+  cmd.add_option("--image", o.image,
+                 "the firmware image (default: build/cortex-m4f/bin/slimo-mps2-an386.elf "
+                 "beside this slimo's build)");
+  cmd.add_option("--qemu", o.qemu, "the QEMU system emulator to run it in")->capture_default_str();
+  cmd.add_option("--icount-shift", o.icount_shift,
+                 "QEMU -icount shift: each instruction takes 2^N ns of virtual time, so the "
+                 "board timer's ticks count instructions")
+      ->check(CLI::Range(0, 10))
+      ->capture_default_str();
+}
+
+void add_bus_options(CLI::App& cmd, SilOptions& o) {
+  cmd.add_option("--bus", o.bus,
+                 "the CAN bus between the plant and the controller: inproc (in-process, "
+                 "deterministic; sil only), udp:GROUP[:PORT] (python-can's udp_multicast), "
+                 "socketcan:IFACE, or SLCAN over a serial stream: slcan:tcp:HOST:PORT (e.g. "
+                 "QEMU's -serial tcp:..,server=on) or slcan:PATH[@BAUD] (a pty or adapter)")
+      ->capture_default_str();
+  cmd.add_option("--pace", o.pace,
+                 "run at most this many times faster than real time, so that slow bus "
+                 "listeners keep up (0: as fast as possible)")
+      ->check(CLI::NonNegativeNumber);
+}
+
 void add_simulation_command(CLI::App& app, int& exit_code, const char* name,
-                            const char* description, bool external_controller) {
+                            const char* description, Controller controller) {
   auto options = std::make_shared<SilOptions>();
   options->command = name;
-  options->external_controller = external_controller;
+  options->external_controller = controller == Controller::External;
   CLI::App* cmd = app.add_subcommand(name, description);
   cmd->add_option("--scenario", options->scenario,
                   "a scenario TOML file (scenarios/); flags given here override it");
@@ -421,17 +495,13 @@ void add_simulation_command(CLI::App& app, int& exit_code, const char* name,
   cmd->add_option("--trace", options->trace, "write the trace (CSV)");
   cmd->add_option("--plot", options->plot, "render the plot with gnuplot (FILE.png, FILE.svg)");
   cmd->add_flag("--json", options->json, "print the metrics as one JSON object");
-  cmd->add_option("--bus", options->bus,
-                  "the CAN bus between the plant and the controller: inproc (in-process, "
-                  "deterministic; sil only), udp:GROUP[:PORT] (python-can's udp_multicast) or "
-                  "socketcan:IFACE")
-      ->capture_default_str();
+  if (controller == Controller::Target) {
+    add_pil_options(*cmd, *options);
+  } else {
+    add_bus_options(*cmd, *options);
+  }
   cmd->add_option("--candump", options->candump,
                   "record the bus traffic as a candump log, stamped with the SIL's time");
-  cmd->add_option("--pace", options->pace,
-                  "run at most this many times faster than real time, so that slow bus "
-                  "listeners keep up (0: as fast as possible)")
-      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--node", options->node, "the controller's node id (1..63)")
       ->check(CLI::Range(1, 63))
       ->capture_default_str();
@@ -450,11 +520,16 @@ void add_sil_command(CLI::App& app, int& exit_code) {
   add_simulation_command(app, exit_code, "sil",
                          "run the firmware against the plant and the emulated analog current "
                          "loop; with no flags, the bench of thesis fig. 5.34",
-                         false);
+                         Controller::InProcessOrChild);
   add_simulation_command(app, exit_code, "plant",
                          "run the plant and the analog current loop as a CAN node, in lockstep "
                          "with a `slimo controller` on the same bus",
-                         true);
+                         Controller::External);
+  add_simulation_command(app, exit_code, "pil",
+                         "processor in the loop: the same run as `slimo sil` with the firmware "
+                         "image on an emulated Cortex-M4F (QEMU mps2-an386) over SLCAN; --json "
+                         "adds the instructions per control step",
+                         Controller::Target);
 }
 
 }  // namespace slimo::cli

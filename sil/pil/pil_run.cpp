@@ -1,0 +1,82 @@
+#include "sil/pil/pil_run.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "hal/sil_bridge_io.hpp"
+#include "sil/can/bus_factory.hpp"
+#include "sil/can/can_sil.hpp"
+
+namespace slimo::pil {
+
+namespace {
+
+namespace fw = firmware::protocol;
+
+BoardReport read_board_status(can::CanBus& bus, std::uint8_t node_id) {
+  constexpr int kAttempts = 10;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    can::BusFrame request;
+    (void)fw::encode_raw(fw::Command::BoardStatusRequest, node_id, {}, request.frame);
+    bus.send(request);
+    can::BusFrame f;
+    while (bus.receive(f, std::chrono::milliseconds(200))) {
+      fw::DecodedFrame d;
+      if (fw::decode(f.frame, node_id, d) == fw::FrameStatus::Accepted &&
+          d.message->command == static_cast<std::uint8_t>(fw::Command::BoardStatus)) {
+        BoardReport r;
+        r.stack_used_bytes =
+            static_cast<std::uint32_t>(d.integer(fw::signal::BoardStatus::stack_used));
+        r.stack_size_bytes =
+            static_cast<std::uint32_t>(d.integer(fw::signal::BoardStatus::stack_size));
+        r.processor_fault = static_cast<int>(d.integer(fw::signal::BoardStatus::processor_fault));
+        r.timer_hz = 1e3 * static_cast<double>(d.integer(fw::signal::BoardStatus::timer_khz));
+        return r;
+      }
+    }
+  }
+  throw std::runtime_error(fmt::format("the board (node {}) sent no BoardStatus", node_id));
+}
+
+}  // namespace
+
+PilResult run_hybrid_on_target(sil::HybridSetup setup, const PilRun& run) {
+  const hal::sil_bridge::CurrentReference board_dac;  // the image's (hal/mps2_an386)
+  if ((1 << (setup.dac.bits - 1)) - 1 != board_dac.max ||
+      static_cast<float>(setup.dac.full_scale) != board_dac.scale) {
+    throw std::invalid_argument(fmt::format(
+        "the board's DAC has codes up to {} for w_1 = {} (12 bits): this run's DAC ({} bits, "
+        "full scale {}) cannot be run on it",
+        board_dac.max, board_dac.scale, setup.dac.bits, setup.dac.full_scale));
+  }
+  QemuTarget target(run.qemu);
+  PilResult result;
+  result.ns_per_instruction = target.ns_per_instruction();
+  try {
+    const std::unique_ptr<can::CanBus> bus = can::open_bus(target.bus());
+    can::BusRun plant;
+    plant.bus = target.bus();
+    plant.candump = run.candump;
+    plant.node_id = run.node_id;
+    plant.start_controller = false;
+    plant.download_parameters = true;
+    plant.cost = &result.cost;
+    result.simulation = can::run_plant_on(*bus, std::move(setup), plant);
+    result.board = read_board_status(*bus, run.node_id);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{} (QEMU: {})", e.what(), target.log()));
+  }
+  if (result.board.processor_fault != 0) {
+    throw std::runtime_error(
+        fmt::format("the board reset on a processor fault (BoardStatus.processor_fault {})",
+                    result.board.processor_fault));
+  }
+  return result;
+}
+
+std::filesystem::path default_image(const std::filesystem::path& slimo) {
+  return slimo.parent_path().parent_path() / "cortex-m4f" / "bin" / "slimo-mps2-an386.elf";
+}
+
+}  // namespace slimo::pil

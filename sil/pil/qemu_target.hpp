@@ -1,0 +1,43 @@
+// The firmware image running in QEMU (mps2-an386), its UART0 a TCP server on the loopback
+// that the host's SLCAN transport connects to (`--bus slcan:tcp:127.0.0.1:PORT`). QEMU runs
+// with -icount, so that the guest's timer counts executed instructions (2^shift ns each) and
+// the step timing it reports is an instruction count, not the host's speed.
+#pragma once
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <string>
+
+namespace slimo::pil {
+
+struct QemuSettings {
+  std::filesystem::path image;           // the .elf
+  std::string qemu = "qemu-system-arm";  // found on PATH
+  std::string machine = "mps2-an386";
+  int icount_shift = 6;  // each guest instruction advances time 2^shift ns (see README)
+};
+
+class QemuTarget {
+ public:
+  // Starts QEMU on a free loopback port; throws when the image or QEMU cannot be found.
+  explicit QemuTarget(const QemuSettings& settings);
+  QemuTarget(const QemuTarget&) = delete;
+  QemuTarget& operator=(const QemuTarget&) = delete;
+  ~QemuTarget();  // stops QEMU
+
+  // The --bus spec that reaches the firmware's UART.
+  [[nodiscard]] std::string bus() const;
+  // Virtual nanoseconds per guest instruction.
+  [[nodiscard]] double ns_per_instruction() const;
+  // QEMU's own messages so far (for an error report).
+  [[nodiscard]] std::string log() const;
+
+ private:
+  QemuSettings settings_;
+  int port_ = 0;
+  pid_t pid_ = -1;
+  std::filesystem::path log_;
+};
+
+}  // namespace slimo::pil
