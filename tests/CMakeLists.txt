@@ -93,3 +93,22 @@ add_test(NAME fuzz_frames_and_candump_lines
                  -DBUILD=${CMAKE_BINARY_DIR}/fuzz -DSECONDS=20 -DSLIMO=$<TARGET_FILE:slimo>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.cmake)
 set_tests_properties(fuzz_frames_and_candump_lines PROPERTIES TIMEOUT 600)
+
+# The Cortex-M4F image (issue 7): built with the cross toolchain into build/cortex-m4f (the
+# `cortex-m4f` preset's directory), its image checks proven to refuse the heap and printf,
+# and the processor-in-the-loop runs in QEMU compared with the host SIL.
+set(TARGET_BUILD ${CMAKE_BINARY_DIR}/cortex-m4f)
+add_test(NAME target_image_build
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${TARGET_BUILD}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/target/build_image.cmake)
+set_tests_properties(target_image_build PROPERTIES FIXTURES_SETUP target_image TIMEOUT 600)
+add_test(NAME target_image_check_refuses_heap_and_printf
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_probe -DCXX=arm-none-eabi-g++
+                 -DNM=arm-none-eabi-nm -DSIZE=arm-none-eabi-size
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_rejects_forbidden.cmake)
+set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED target_image TIMEOUT 300 RUN_SERIAL TRUE)
+slimo_test(target_test target/pil_test.cpp)
+target_compile_definitions(target_test PRIVATE SLIMO_TARGET_IMAGE_DIR="${TARGET_BUILD}/bin")
+add_dependencies(target_test slimo)
+unset(SLIMO_TEST_PROPERTIES)

@@ -19,6 +19,8 @@ packages=(
   python3-serial           # pyserial, for python-can's slcan interface (the SLCAN bus tests)
   libsocketcan-dev         # SocketCAN interface management (slimo can up/down/state)
   qemu-system-x86 busybox-static cpio  # the SocketCAN test VM (tests/can/socketcan_vm.sh)
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M4F image
+  qemu-system-arm          # the image on an emulated mps2-an386 (slimo pil)
 )
 
 missing=()

@@ -1,0 +1,243 @@
+// Processor in the loop (issue 7): the Cortex-M4F image in QEMU (mps2-an386) against the host
+// plant over SLCAN. The PIL trace must match the host SIL's within float32 rounding (1e-5 of
+// each column's full scale), the metrics must agree, and the target reports its cost.
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "firmware/protocol/signal_codec.hpp"
+#include "sil/can/bus_factory.hpp"
+#include "sil/can/bus_link.hpp"
+#include "sil/pil/pil_run.hpp"
+#include "sil/pil/qemu_target.hpp"
+#include "tests/support/firmware_sets.hpp"
+#include "tests/support/run_slimo.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fw = firmware::protocol;
+using testing::run_slimo;
+using Raw = std::array<std::int64_t, fw::kMaxSignals>;
+
+const std::filesystem::path kImageDir = SLIMO_TARGET_IMAGE_DIR;
+const std::filesystem::path kImage = kImageDir / "slimo-mps2-an386.elf";
+const std::filesystem::path kOut = SLIMO_TEST_OUTPUT_DIR;
+const std::string kSource = SLIMO_SOURCE_DIR;
+
+using Columns = std::map<std::string, std::vector<double>>;
+
+Columns read_trace(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) {
+    names.push_back(name);
+  }
+  Columns c;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (std::size_t k = 0; k < names.size() && std::getline(row, cell, ','); ++k) {
+      c[names[k]].push_back(std::stod(cell));
+    }
+  }
+  return c;
+}
+
+// The largest difference of each column, relative to the column's full scale in the SIL run.
+std::map<std::string, double> relative_differences(const Columns& sil, const Columns& pil) {
+  std::map<std::string, double> worst;
+  for (const auto& [name, a] : sil) {
+    const auto& b = pil.at(name);
+    EXPECT_EQ(a.size(), b.size()) << name;
+    double scale = 0.0;
+    for (const double v : a) {
+      scale = std::max(scale, std::abs(v));
+    }
+    double d = 0.0;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+      d = std::max(d, std::abs(a[k] - b[k]));
+    }
+    worst[name] = scale > 0.0 ? d / scale : d;
+  }
+  return worst;
+}
+
+struct Runs {
+  nlohmann::json sil, pil;
+};
+
+// The same flags to `slimo sil` and `slimo pil`; compares the traces and the metrics.
+Runs compare_sil_and_pil(const std::string& name, const std::string& flags) {
+  const auto sil_csv = kOut / ("pil_test_" + name + "_sil.csv");
+  const auto pil_csv = kOut / ("pil_test_" + name + "_pil.csv");
+  const auto sil = run_slimo("sil --json " + flags + " --trace " + sil_csv.string());
+  const auto pil = run_slimo("pil --json --image " + kImage.string() + " " + flags + " --trace " +
+                             pil_csv.string());
+  EXPECT_EQ(sil.status, 0) << sil.err;
+  EXPECT_EQ(pil.status, 0) << pil.err;
+  Runs r;
+  if (sil.status != 0 || pil.status != 0) {
+    return r;
+  }
+  r.sil = sil.json();
+  r.pil = pil.json();
+  for (const auto& [column, d] : relative_differences(read_trace(sil_csv), read_trace(pil_csv))) {
+    EXPECT_LT(d, 1e-5) << name << ": column " << column << " differs by " << d
+                       << " of its full scale";
+  }
+  EXPECT_EQ(r.pil["current_limit_reversals"], r.sil["current_limit_reversals"]);
+  for (const char* m : {"rise_time_s", "overshoot_pct", "settling_time_s", "peak_current",
+                        "peak_speed", "final_error", "max_switching_hz"}) {
+    const double a = r.sil[m].get<double>(), b = r.pil[m].get<double>();
+    EXPECT_NEAR(b, a, 1e-6 * std::max(1.0, std::abs(a))) << name << ": " << m;
+  }
+  // The target's figures: the step's cost in instructions, and the stack it used.
+  EXPECT_GT(r.pil["steps"].get<double>(), 0.0);
+  EXPECT_GT(r.pil["step_instructions_mean"].get<double>(), 50.0);
+  EXPECT_LE(r.pil["step_instructions_mean"].get<double>(),
+            r.pil["step_instructions_max"].get<double>());
+  EXPECT_LE(r.pil["step_instructions_max"].get<double>(), 1500.0) << "the goal of issue 7";
+  EXPECT_GT(r.pil["stack_used_bytes"].get<double>(), 0.0);
+  EXPECT_LT(r.pil["stack_used_bytes"].get<double>(), r.pil["stack_size_bytes"].get<double>());
+  return r;
+}
+
+TEST(Pil, BenchOfFig534MatchesTheSil) {
+  const Runs r = compare_sil_and_pil("bench", "");  // no flags: the bench case, as slimo sil
+  EXPECT_EQ(r.pil["structure"], "position-integrator");
+}
+
+TEST(Pil, TwoMassPartialStepMatchesTheSil) {
+  const Runs r = compare_sil_and_pil(
+      "two_mass",
+      "--scenario " + kSource + "/scenarios/fig-6-19-partial-structure.toml " + "--duration 0.35");
+  EXPECT_EQ(r.pil["structure"], "two-mass-partial");
+}
+
+TEST(Pil, RunsAtTe250usWithADesignForThatPeriod) {
+  const Runs r = compare_sil_and_pil("te250us", "--te 0.00025 --step 0.04 --duration 0.12");
+  EXPECT_DOUBLE_EQ(r.pil["te"].get<double>(), 0.00025);
+  EXPECT_NEAR(r.pil["steps"].get<double>(), r.sil["sim_seconds"].get<double>() / 0.00025, 1.0);
+}
+
+TEST(Pil, RefusesWhatItCannotRun) {
+  const auto no_image = run_slimo("pil --image /nonexistent/slimo.elf");
+  EXPECT_NE(no_image.status, 0);
+  EXPECT_NE(no_image.err.find("/nonexistent/slimo.elf"), std::string::npos) << no_image.err;
+  const auto no_qemu = run_slimo("pil --image " + kImage.string() + " --qemu /nonexistent/qemu");
+  EXPECT_NE(no_qemu.status, 0);
+  EXPECT_NE(no_qemu.err.find("/nonexistent/qemu"), std::string::npos) << no_qemu.err;
+  const auto continuous = run_slimo("pil --image " + kImage.string() + " --mode continuous-ideal");
+  EXPECT_NE(continuous.status, 0);
+  EXPECT_NE(continuous.err.find("hybrid"), std::string::npos) << continuous.err;
+  // The board's DAC is the bench's 12 bits: a run modelling another one cannot be run on it.
+  const auto scenario = kOut / "pil_test_dac10.toml";
+  std::ofstream(scenario) << "[run]\ndac_bits = 10\n\n[[setpoint]]\nt = 0.0\nvalue = 0.04\n";
+  const auto dac = run_slimo("pil --image " + kImage.string() + " --scenario " + scenario.string());
+  EXPECT_NE(dac.status, 0);
+  EXPECT_NE(dac.err.find("10 bits"), std::string::npos) << dac.err;
+}
+
+TEST(TargetImage, HasEveryFormatAndASizeReport) {
+  for (const char* ext : {".elf", ".bin", ".hex", ".map", ".size.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(kImageDir / (std::string("slimo-mps2-an386") + ext)))
+        << ext;
+  }
+  const auto report =
+      nlohmann::json::parse(testing::slurp(kImageDir / "slimo-mps2-an386.size.json"));
+  const auto flash = report["flash_bytes"].get<std::uint64_t>();
+  const auto ram = report["ram_bytes"].get<std::uint64_t>();
+  EXPECT_GT(flash, 10'000U);
+  EXPECT_LE(flash, 256U * 1024U);
+  EXPECT_GT(ram, 4096U);
+  EXPECT_LE(ram, 64U * 1024U);
+  // The .bin is what a programmer writes: the flash image, vectors first.
+  EXPECT_EQ(std::filesystem::file_size(kImageDir / "slimo-mps2-an386.bin"), flash);
+  EXPECT_EQ(report["sections"][".stack"].get<std::uint64_t>() / 1024U, 4U);
+}
+
+// The board's serial line as a plain TCP client (the fault probe speaks no SLCAN).
+std::string read_serial_line(const std::string& bus) {
+  const auto port = std::stoi(bus.substr(bus.rfind(':') + 1));
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) {
+    ::close(fd);
+    return "";
+  }
+  timeval timeout{10, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
+  std::string line;
+  char c = 0;
+  while (::read(fd, &c, 1) == 1 && c != '\r') {
+    line += c;
+  }
+  ::close(fd);
+  return line;
+}
+
+TEST(TargetImage, AFaultExceptionIsRecordedAndResetsTheBoard) {
+  pil::QemuSettings q;
+  q.image = kImageDir / "slimo-mps2-an386-fault-probe.elf";
+  pil::QemuTarget target(q);
+  // The probe faults on an undefined instruction, the handler records it and resets; after
+  // the reset the probe reports the record: a UsageFault (4) with CFSR.UNDEFINSTR.
+  EXPECT_EQ(read_serial_line(target.bus()), "FAULT 4 CFSR 00010000");
+}
+
+// The board on its own clock: after BoardClock Timer, the T_E tick of TIMER0 steps the
+// drive with no sample from the host, so telemetry keeps coming while the host only listens.
+TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
+  pil::QemuSettings q;
+  q.image = kImage;
+  pil::QemuTarget target(q);
+  const auto bus = can::open_bus(target.bus());
+  can::BusLinkSettings s;
+  can::await_controller(*bus, s);
+  const auto set = testing::firmware_set(testing::bench_spec());
+  can::download_parameters(*bus, s, set, {});
+  const auto send = [&](fw::Command c, const Raw& raw) {
+    can::BusFrame f;
+    ASSERT_TRUE(fw::encode_raw(c, s.node_id, raw, f.frame));
+    bus->send(f);
+  };
+  send(fw::Command::BoardClock, Raw{static_cast<std::int64_t>(fw::BoardClockSource::Timer)});
+  send(fw::Command::TelemetryConfig, Raw{10});  // every 10 ms of controller time
+  int telemetry = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  can::BusFrame f;
+  while (telemetry < 20 && std::chrono::steady_clock::now() < until &&
+         bus->receive(f, std::chrono::milliseconds(500))) {
+    fw::DecodedFrame d;
+    if (fw::decode(f.frame, s.node_id, d) == fw::FrameStatus::Accepted &&
+        d.message->command == static_cast<std::uint8_t>(fw::Command::Heartbeat)) {
+      EXPECT_EQ(d.integer(fw::signal::Heartbeat::fault), 0);
+    }
+    if (fw::decode(f.frame, s.node_id, d) == fw::FrameStatus::Accepted &&
+        d.message->command == static_cast<std::uint8_t>(fw::Command::ControllerTelemetry)) {
+      ++telemetry;
+    }
+  }
+  EXPECT_GE(telemetry, 20) << "the tick did not step the drive";
+}
+
+}  // namespace
+}  // namespace slimo
