@@ -203,6 +203,27 @@ TEST(TargetImage, AFaultExceptionIsRecordedAndResetsTheBoard) {
   EXPECT_EQ(read_serial_line(target.bus()), "FAULT 4 CFSR 00010000");
 }
 
+// The board speaks the SLCAN of python-can: its slcan interface opens the link (C, S8, O:
+// acknowledged), asks for a parameter word and the board's status, and decodes the answers.
+TEST(TargetImage, PythonCanSlcanTalksToTheBoard) {
+  pil::QemuSettings q;
+  q.image = kImage;
+  pil::QemuTarget target(q);
+  const std::string bus = target.bus();  // slcan:tcp:127.0.0.1:PORT
+  const auto r = testing::run_command("/usr/bin/python3 " + kSource +
+                                      "/tests/target/python_can_board.py socket://" +
+                                      bus.substr(std::string("slcan:tcp:").size()) + " 1");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["parameter_value"].size(), 5U);  // index 0, the word: no set on a fresh board
+  EXPECT_EQ(j["parameter_value"][0], 0);
+  ASSERT_EQ(j["board_status"].size(), 7U);
+  const int stack_size = j["board_status"][2].get<int>() | j["board_status"][3].get<int>() << 8;
+  const int timer_khz = j["board_status"][5].get<int>() | j["board_status"][6].get<int>() << 8;
+  EXPECT_EQ(stack_size, 4096);
+  EXPECT_EQ(timer_khz, 25000);  // the AN386's 25 MHz
+}
+
 // The board on its own clock: after BoardClock Timer, the T_E tick of TIMER0 steps the
 // drive with no sample from the host, so telemetry keeps coming while the host only listens.
 TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
