@@ -53,6 +53,7 @@ struct SilOptions {
   std::string candump;               // record the bus traffic (candump log)
   int node = 1;                      // the controller's node id
   double pace = 0.0;                 // > 0: at most this many times real time
+  bool download_parameters = false;  // write the set to the controller first (a bare board)
   std::string command = "sil";       // sil; plant: the controller is another process; pil
   bool external_controller = false;  // plant
   std::string image;                 // pil: the firmware image (default: next to slimo)
@@ -277,6 +278,7 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   bus.candump = o.candump;
   bus.node_id = static_cast<std::uint8_t>(o.node);
   bus.pace = o.pace;
+  bus.download_parameters = o.download_parameters;
   bus.start_controller = !o.external_controller;
   if (o.external_controller && o.bus == "inproc") {
     throw std::runtime_error(
@@ -426,6 +428,7 @@ SilOptions with_scenario(const SilOptions& cli, const CLI::App& cmd) {
   take("--bus", o.bus, cli.bus);
   take("--node", o.node, cli.node);
   take("--pace", o.pace, cli.pace);
+  take("--download-parameters", o.download_parameters, true);
   o.command = cli.command;
   o.external_controller = cli.external_controller;
   take("--candump", o.candump, cli.candump);
@@ -464,6 +467,9 @@ void add_bus_options(CLI::App& cmd, SilOptions& o) {
                  "run at most this many times faster than real time, so that slow bus "
                  "listeners keep up (0: as fast as possible)")
       ->check(CLI::NonNegativeNumber);
+  cmd.add_flag("--download-parameters", o.download_parameters,
+               "write this run's parameter set to the controller before the run (unlock, "
+               "words, CRC commit): a board that boots without one, such as the image in QEMU");
 }
 
 void add_simulation_command(CLI::App& app, int& exit_code, const char* name,

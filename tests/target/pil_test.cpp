@@ -203,6 +203,26 @@ TEST(TargetImage, AFaultExceptionIsRecordedAndResetsTheBoard) {
   EXPECT_EQ(read_serial_line(target.bus()), "FAULT 4 CFSR 00010000");
 }
 
+// The board in a QEMU the user started, with `slimo plant` as the other node: the same run.
+TEST(TargetImage, SlimoPlantRunsInLockstepWithTheBoard) {
+  pil::QemuSettings q;
+  q.image = kImage;
+  pil::QemuTarget target(q);
+  const std::string flags = " --json --duration 0.3";
+  const auto plant = run_slimo("plant --bus " + target.bus() + " --download-parameters" + flags);
+  const auto sil = run_slimo("sil" + flags);
+  ASSERT_EQ(plant.status, 0) << plant.err;
+  ASSERT_EQ(sil.status, 0) << sil.err;
+  for (const char* m : {"rise_time_s", "peak_current", "peak_speed", "final_error"}) {
+    EXPECT_DOUBLE_EQ(plant.json()[m].get<double>(), sil.json()[m].get<double>()) << m;
+  }
+  // Without the download the board has no set: the handshake says so instead of running.
+  pil::QemuTarget fresh(q);
+  const auto refused = run_slimo("plant --bus " + fresh.bus() + flags);
+  EXPECT_NE(refused.status, 0);
+  EXPECT_NE(refused.err.find("another parameter set"), std::string::npos) << refused.err;
+}
+
 // The board speaks the SLCAN of python-can: its slcan interface opens the link (C, S8, O:
 // acknowledged), asks for a parameter word and the board's status, and decodes the answers.
 TEST(TargetImage, PythonCanSlcanTalksToTheBoard) {
