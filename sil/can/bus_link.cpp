@@ -23,20 +23,11 @@ std::uint32_t read_parameter_word(CanBus& bus, const BusLinkSettings& s, std::ui
                                   int attempts, std::int64_t time_us,
                                   const std::function<void()>& pump) {
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    BusFrame request{time_us, {}};
-    (void)fw::encode_raw(fw::Command::ParameterRead, s.node_id, Raw{index}, request.frame);
-    bus.send(request);
-    if (pump) {
-      pump();
-    }
-    BusFrame f;
-    while (bus.receive(f, s.timeout)) {
-      fw::DecodedFrame d;
-      if (fw::decode(f.frame, s.node_id, d) == fw::FrameStatus::Accepted &&
-          d.message->command == static_cast<std::uint8_t>(fw::Command::ParameterValue) &&
-          d.integer(fw::signal::ParameterValue::index) == index) {
-        return static_cast<std::uint32_t>(d.integer(fw::signal::ParameterValue::word));
-      }
+    const auto value = ask(
+        bus, s, fw::Command::ParameterRead, Raw{index}, fw::Command::ParameterValue, time_us, pump,
+        [index](const auto& d) { return d.integer(fw::signal::ParameterValue::index) == index; });
+    if (value) {
+      return static_cast<std::uint32_t>(value->integer(fw::signal::ParameterValue::word));
     }
   }
   throw std::runtime_error(fmt::format(
@@ -51,33 +42,22 @@ namespace {
 // Sends c and waits for the ParameterStatus it causes; throws unless it is Accepted.
 void expect_accepted(CanBus& bus, const BusLinkSettings& settings, fw::Command c, const Raw& raw,
                      const std::function<void()>& pump) {
-  BusFrame out{0, {}};
-  (void)fw::encode_raw(c, settings.node_id, raw, out.frame);
-  bus.send(out);
-  if (pump) {
-    pump();
+  const auto status = ask(bus, settings, c, raw, fw::Command::ParameterStatus, 0, pump);
+  if (!status) {
+    throw std::runtime_error(fmt::format("controller node {} did not answer {}", settings.node_id,
+                                         fw::message_of(c)->name));
   }
-  BusFrame f;
-  while (bus.receive(f, settings.timeout)) {
-    fw::DecodedFrame d;
-    if (fw::decode(f.frame, settings.node_id, d) != fw::FrameStatus::Accepted ||
-        d.message->command != static_cast<std::uint8_t>(fw::Command::ParameterStatus)) {
-      continue;
-    }
-    const auto result = d.integer(fw::signal::ParameterStatus::result);
-    if (result == static_cast<std::int64_t>(fw::ParameterStatusResult::Accepted)) {
-      return;
-    }
-    std::string reason = std::to_string(result);
-    for (const auto& v : fw::kParameterStatus_result_values) {
-      reason = v.value == result ? v.name : reason;
-    }
-    throw std::runtime_error(fmt::format("controller node {} refused {}: {} (field {})",
-                                         settings.node_id, fw::message_of(c)->name, reason,
-                                         d.integer(fw::signal::ParameterStatus::field)));
+  const auto result = status->integer(fw::signal::ParameterStatus::result);
+  if (result == static_cast<std::int64_t>(fw::ParameterStatusResult::Accepted)) {
+    return;
   }
-  throw std::runtime_error(fmt::format("controller node {} did not answer {}", settings.node_id,
-                                       fw::message_of(c)->name));
+  std::string reason = std::to_string(result);
+  for (const auto& v : fw::kParameterStatus_result_values) {
+    reason = v.value == result ? v.name : reason;
+  }
+  throw std::runtime_error(fmt::format("controller node {} refused {}: {} (field {})",
+                                       settings.node_id, fw::message_of(c)->name, reason,
+                                       status->integer(fw::signal::ParameterStatus::field)));
 }
 
 }  // namespace
@@ -92,6 +72,30 @@ void download_parameters(CanBus& bus, const BusLinkSettings& settings,
     expect_accepted(bus, settings, fw::Command::ParameterWrite, Raw{k, words[k]}, pump);
   }
   expect_accepted(bus, settings, fw::Command::ParameterCommit, Raw{set.crc}, pump);
+}
+
+std::optional<fw::DecodedFrame> ask(CanBus& bus, const BusLinkSettings& settings, fw::Command c,
+                                    const Raw& raw, fw::Command answer, std::int64_t time_us,
+                                    const std::function<void()>& pump,
+                                    const std::function<bool(const fw::DecodedFrame&)>& wanted) {
+  BusFrame request{time_us, {}};
+  if (!fw::encode_raw(c, settings.node_id, raw, request.frame)) {
+    throw std::runtime_error(
+        fmt::format("a value of {} is outside its range on the bus", fw::message_of(c)->name));
+  }
+  bus.send(request);
+  if (pump) {
+    pump();
+  }
+  BusFrame f;
+  while (bus.receive(f, settings.timeout)) {
+    fw::DecodedFrame d;
+    if (fw::decode(f.frame, settings.node_id, d) == fw::FrameStatus::Accepted &&
+        d.message->command == static_cast<std::uint8_t>(answer) && (!wanted || wanted(d))) {
+      return d;
+    }
+  }
+  return std::nullopt;
 }
 
 void await_controller(CanBus& bus, const BusLinkSettings& settings) {

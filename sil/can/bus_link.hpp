@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 
 #include "firmware/protocol/signal_codec.hpp"
 #include "sil/can/can_bus.hpp"
@@ -44,6 +45,15 @@ struct StepCost {
     return steps == 0 ? 0.0 : static_cast<double>(total_ticks) / static_cast<double>(steps);
   }
 };
+
+// A request and its answer: sends c (raw signals) to the node, then reads frames until the
+// node's `answer` for which `wanted` holds (any, when empty); nothing within the timeout.
+// pump lets an in-process controller run.
+[[nodiscard]] std::optional<firmware::protocol::DecodedFrame> ask(
+    CanBus& bus, const BusLinkSettings& settings, firmware::protocol::Command c,
+    const std::array<std::int64_t, firmware::protocol::kMaxSignals>& raw,
+    firmware::protocol::Command answer, std::int64_t time_us, const std::function<void()>& pump,
+    const std::function<bool(const firmware::protocol::DecodedFrame&)>& wanted = {});
 
 // Waits until the controller node answers on the bus (it may be starting), before a run.
 void await_controller(CanBus& bus, const BusLinkSettings& settings);

@@ -15,25 +15,20 @@ namespace {
 namespace fw = firmware::protocol;
 
 BoardReport read_board_status(can::CanBus& bus, std::uint8_t node_id) {
-  constexpr int kAttempts = 10;
-  for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    can::BusFrame request;
-    (void)fw::encode_raw(fw::Command::BoardStatusRequest, node_id, {}, request.frame);
-    bus.send(request);
-    can::BusFrame f;
-    while (bus.receive(f, std::chrono::milliseconds(200))) {
-      fw::DecodedFrame d;
-      if (fw::decode(f.frame, node_id, d) == fw::FrameStatus::Accepted &&
-          d.message->command == static_cast<std::uint8_t>(fw::Command::BoardStatus)) {
-        BoardReport r;
-        r.stack_used_bytes =
-            static_cast<std::uint32_t>(d.integer(fw::signal::BoardStatus::stack_used));
-        r.stack_size_bytes =
-            static_cast<std::uint32_t>(d.integer(fw::signal::BoardStatus::stack_size));
-        r.processor_fault = static_cast<int>(d.integer(fw::signal::BoardStatus::processor_fault));
-        r.timer_hz = 1e3 * static_cast<double>(d.integer(fw::signal::BoardStatus::timer_khz));
-        return r;
-      }
+  can::BusLinkSettings settings;
+  settings.node_id = node_id;
+  for (int attempt = 0; attempt < settings.attempts; ++attempt) {
+    const auto d = can::ask(bus, settings, fw::Command::BoardStatusRequest, {},
+                            fw::Command::BoardStatus, 0, {});
+    if (d) {
+      BoardReport r;
+      r.stack_used_bytes =
+          static_cast<std::uint32_t>(d->integer(fw::signal::BoardStatus::stack_used));
+      r.stack_size_bytes =
+          static_cast<std::uint32_t>(d->integer(fw::signal::BoardStatus::stack_size));
+      r.processor_fault = static_cast<int>(d->integer(fw::signal::BoardStatus::processor_fault));
+      r.timer_hz = 1e3 * static_cast<double>(d->integer(fw::signal::BoardStatus::timer_khz));
+      return r;
     }
   }
   throw std::runtime_error(fmt::format("the board (node {}) sent no BoardStatus", node_id));
