@@ -280,6 +280,11 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   bus.pace = o.pace;
   bus.download_parameters = o.download_parameters;
   bus.start_controller = !o.external_controller;
+  if (!o.external_controller && o.bus.rfind("slcan:", 0) == 0) {
+    throw std::runtime_error(
+        "--bus slcan:… reaches a controller on a serial line (a board): run the plant side with "
+        "slimo plant, or slimo pil for the image in QEMU");
+  }
   if (o.external_controller && o.bus == "inproc") {
     throw std::runtime_error(
         "slimo plant talks to a controller in another process: give --bus udp:GROUP[:PORT]");

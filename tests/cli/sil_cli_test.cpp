@@ -159,5 +159,12 @@ TEST(SilCli, EveryScenarioFileRuns) {
   EXPECT_GE(count, 10);
 }
 
+// A controller on an SLCAN line is a board: slimo sil cannot start it as a second process.
+TEST(SilCli, SilRefusesAnSlcanBusItCannotStartAControllerOn) {
+  const auto r = run_slimo("sil --bus slcan:tcp:127.0.0.1:9 --duration 0.01");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("slimo plant"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace slimo
