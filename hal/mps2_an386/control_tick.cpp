@@ -1,5 +1,7 @@
 #include "hal/mps2_an386/board_timers.hpp"
 
+#include <cmath>
+
 namespace {
 volatile std::uint32_t pending_ticks = 0;  // written by the interrupt, taken by the loop
 }
@@ -12,7 +14,7 @@ void ControlTick::start(float period_s) {
   if (ticks < 1.0F) {
     return;
   }
-  const auto reload = static_cast<std::uint32_t>(ticks + 0.5F) - 1U;  // counts reload..0
+  const auto reload = static_cast<std::uint32_t>(std::lround(ticks)) - 1U;  // counts reload..0
   reg(timer::kTimer0 + timer::kReload) = reload;
   reg(timer::kTimer0 + timer::kValue) = reload;
   reg(timer::kTimer0 + timer::kIntClear) = 1;

@@ -25,28 +25,28 @@ SECTIONS
 
   /* Static constructors of the C++ objects (run by the startup code before main). */
   .init_array : {
-    __init_array_start = .;
+    linker_init_array_start = .;
     KEEP(*(SORT(.init_array.*)))
     KEEP(*(.init_array))
-    __init_array_end = .;
+    linker_init_array_end = .;
   } > FLASH
 
   /* Exception-unwinding tables: the build checks that this stays empty (-fno-exceptions). */
-  .ARM.exidx : { __exidx_start = .; *(.ARM.exidx*) __exidx_end = .; } > FLASH
+  .ARM.exidx : { linker_exidx_start = .; *(.ARM.exidx*) linker_exidx_end = .; } > FLASH
 
   .data : {
-    __data_start = .;
+    linker_data_start = .;
     *(.data .data.*)
     . = ALIGN(4);
-    __data_end = .;
+    linker_data_end = .;
   } > RAM AT > FLASH
-  __data_load = LOADADDR(.data);
+  linker_data_load = LOADADDR(.data);
 
   .bss (NOLOAD) : {
-    __bss_start = .;
+    linker_bss_start = .;
     *(.bss .bss.* COMMON)
     . = ALIGN(4);
-    __bss_end = .;
+    linker_bss_end = .;
   } > RAM
 
   /* Kept across a reset: the fault record the fault handlers leave for the next boot. */
@@ -54,9 +54,9 @@ SECTIONS
 
   .stack (NOLOAD) : {
     . = ALIGN(8);
-    __stack_bottom = .;
+    linker_stack_bottom = .;
     . += STACK_SIZE;
-    __stack_top = .;
+    linker_stack_top = .;
   } > RAM
 
 }

@@ -5,6 +5,7 @@
 // address, clear .bss, paint the unused stack (for the high-water mark), run the static
 // constructors, enter the firmware (main.cpp). A fault exception records itself in .noinit
 // and resets the board.
+#include <cstddef>
 #include <cstdint>
 
 #include "hal/mps2_an386/board_registers.hpp"
@@ -12,10 +13,11 @@
 #include "hal/mps2_an386/stack_usage.hpp"
 
 extern "C" {
-extern std::uint32_t __data_start, __data_end, __data_load, __bss_start, __bss_end;
-extern std::uint32_t __stack_top;
-extern void (*__init_array_start[])();
-extern void (*__init_array_end[])();
+// Addresses the linker script defines (arrays: they mark memory, they are not objects).
+extern std::uint32_t linker_data_start[], linker_data_end[], linker_data_load[];
+extern std::uint32_t linker_bss_start[], linker_bss_end[];
+extern void (*linker_init_array_start[])();
+extern void (*linker_init_array_end[])();
 [[noreturn]] void firmware_main();  // main.cpp
 void reset_handler();
 void timer0_handler();  // control_tick.cpp: the T_E tick
@@ -80,19 +82,24 @@ SLIMO_FAULT_HANDLER(unexpected_interrupt, 1)  // an interrupt nobody enabled: a 
 extern "C" void reset_handler() {
   board::reg(board::scb::kCpacr) |= board::scb::kCpacrFpuFull;  // before any float code
   asm volatile("dsb\n isb" ::: "memory");
-  const std::uint32_t* load = &__data_load;
-  for (std::uint32_t* p = &__data_start; p < &__data_end;) {
-    *p++ = *load++;
+  const std::size_t data_words = board::words_between(linker_data_start, linker_data_end);
+  for (std::size_t k = 0; k < data_words; ++k) {
+    linker_data_start[k] = linker_data_load[k];
   }
-  for (std::uint32_t* p = &__bss_start; p < &__bss_end;) {
-    *p++ = 0;
+  const std::size_t bss_words = board::words_between(linker_bss_start, linker_bss_end);
+  for (std::size_t k = 0; k < bss_words; ++k) {
+    linker_bss_start[k] = 0;
   }
   board::paint_stack();
   // MemManage, BusFault and UsageFault get their own handlers; a division by zero traps.
   board::reg(board::scb::kShcsr) |= board::scb::kShcsrFaultEnables;
   board::reg(board::scb::kCcr) |= board::scb::kCcrDivideByZeroTrap;
-  for (auto* ctor = __init_array_start; ctor < __init_array_end; ++ctor) {
-    (*ctor)();
+  const auto constructors =
+      static_cast<std::size_t>((reinterpret_cast<std::uintptr_t>(linker_init_array_end) -
+                                reinterpret_cast<std::uintptr_t>(linker_init_array_start)) /
+                               sizeof(linker_init_array_start[0]));
+  for (std::size_t k = 0; k < constructors; ++k) {
+    linker_init_array_start[k]();
   }
   firmware_main();
 }
@@ -102,7 +109,7 @@ using Handler = void (*)();
 // Armv7-M vector table: the initial stack pointer, 15 system exceptions, then the AN386's
 // 32 interrupts (UART0 and the T_E timer are used; the others are unexpected).
 extern "C" __attribute__((section(".vectors"), used)) const Handler vector_table[16 + 32] = {
-    reinterpret_cast<Handler>(&__stack_top),
+    reinterpret_cast<Handler>(linker_stack_top),
     reset_handler,
     unexpected_interrupt,  // NMI
     hard_fault_handler,

@@ -66,6 +66,7 @@ QemuTarget::QemuTarget(const QemuSettings& settings) : settings_(settings) {
       ::dup2(in, STDIN_FILENO);
     }
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (const auto& a : args) {
       argv.push_back(const_cast<char*>(a.c_str()));
     }
