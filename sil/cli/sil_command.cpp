@@ -211,7 +211,7 @@ sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMo
   setup.loop.u_max = request.plant.u_max;
   setup.loop.u_min = request.plant.u_min();
   setup.duration = duration_out.value_or(default_duration(set_out, step));
-  setup.progress = true;
+  setup.progress = o.command;
   duration_out = setup.duration;
   return sil::run_continuous(setup);
 }
@@ -266,7 +266,7 @@ sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode m
   setup.loop.u_min = set.plant.u_min();
   setup.delay = o.delay;
   setup.duration = o.duration.value_or(default_duration(set, step));
-  setup.progress = true;
+  setup.progress = o.command;
   if (!(o.delay >= 0.0) || o.delay >= set.T_E) {
     throw std::runtime_error(fmt::format("--delay {} must be in [0, T_E)", o.delay));
   }
@@ -333,7 +333,7 @@ int run(const SilOptions& o) {
     if (o.json) {
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << sil::metrics_text(m, j);
+      std::cout << sil::metrics_text(m, j, o.command);
     }
     return 0;
   });

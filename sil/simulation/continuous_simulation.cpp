@@ -68,7 +68,7 @@ class ContinuousRun {
 
   SimulationResult run() {
     const auto wall_start = std::chrono::steady_clock::now();
-    ProgressReport progress;
+    ProgressReport progress(s_.progress);
     record();
     while (t_ < s_.duration) {
       const double t_end = std::min({s_.duration, next_time(s_.resistant_torque),
@@ -89,7 +89,7 @@ class ContinuousRun {
         rebuild();
         loop_.on_law_change(plant_, B_, law_, x_);
       }
-      if (s_.progress) {
+      if (!s_.progress.empty()) {
         progress.update(t_, s_.duration);
       }
     }

@@ -33,7 +33,7 @@ struct ContinuousSetup {
   std::vector<design::SpeedLimitSegment> segments;  // fixed limit: one flat segment
   CurrentLoopSettings loop;
   double duration = 1.0;
-  bool progress = false;
+  std::string progress;  // as HybridSetup::progress
 };
 
 // The setup from a design of the continuous method (its continuous coefficients).

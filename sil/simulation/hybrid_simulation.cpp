@@ -73,7 +73,7 @@ class HybridRun {
     const double T_E = static_cast<double>(s_.parameters.T_E);
     long sample = 0;
     double next_sample = 0.0;
-    ProgressReport progress;
+    ProgressReport progress(s_.progress);
     record();
     while (t_ < s_.duration) {
       const double t_next = std::min({next_sample, dac_time_, loop_.next_edge(t_),
@@ -92,7 +92,7 @@ class HybridRun {
         apply_dac();
       }
       on_time_event();
-      if (s_.progress) {
+      if (!s_.progress.empty()) {
         progress.update(t_, s_.duration);
       }
     }

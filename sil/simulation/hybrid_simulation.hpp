@@ -23,7 +23,7 @@ struct HybridSetup {
   DacSettings dac;
   double delay = 0.0;  // sampling to DAC update [s]
   double duration = 1.0;
-  bool progress = false;  // report progress on stderr for long runs
+  std::string progress;  // the command reporting progress on stderr for long runs; empty: none
   // How the plant reaches the controller; empty: the firmware called directly.
   std::function<std::unique_ptr<ControllerLink>(const HybridSetup&)> link;
 };

@@ -79,9 +79,9 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
   }
 }
 
-std::string metrics_text(const Metrics& m, const nlohmann::json& info) {
+std::string metrics_text(const Metrics& m, const nlohmann::json& info, const std::string& command) {
   return fmt::format(
-      "slimo sil: {} {}, step {}, T_E = {} ms\n"
+      "slimo {}: {} {}, step {}, T_E = {} ms\n"
       "  rise time          {:.4g} ms\n"
       "  overshoot          {:.4g} %\n"
       "  settling (2 %)     {:.4g} ms\n"
@@ -92,7 +92,7 @@ std::string metrics_text(const Metrics& m, const nlohmann::json& info) {
       "  peak current {:.4g}, peak speed {:.4g}, final error {:.3g} (RMS {:.3g})\n"
       "  load stick-slip transitions {}, largest deviation after a torque step {:.3g}\n"
       "  {:.3g} s simulated in {:.3g} s ({:.0f} x real time)\n",
-      info["mode"].get<std::string>(), info["structure"].get<std::string>(),
+      command, info["mode"].get<std::string>(), info["structure"].get<std::string>(),
       info["step"].get<double>(), info["te"].get<double>() * 1e3, m.rise_time_s * 1e3,
       m.overshoot_pct, m.settling_time_s * 1e3, m.in_position_time_s * 1e3, m.t_hg_s * 1e3,
       m.max_switching_hz, m.current_limit_reversals, m.peak_current, m.peak_speed, m.final_error,

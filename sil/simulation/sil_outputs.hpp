@@ -31,6 +31,7 @@ void write_trace_csv(const std::filesystem::path& path, const SimulationResult& 
 void write_plot(const std::filesystem::path& path, const SimulationResult& r,
                 const std::string& title);
 
-[[nodiscard]] std::string metrics_text(const Metrics& m, const nlohmann::json& info);
+[[nodiscard]] std::string metrics_text(const Metrics& m, const nlohmann::json& info,
+                                       const std::string& command);
 
 }  // namespace slimo::sil

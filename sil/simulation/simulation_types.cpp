@@ -52,8 +52,8 @@ void ProgressReport::update(double t, double duration) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (wall >= next_) {
-    std::fprintf(stderr, "slimo sil: %.0f %% (%.3g of %.3g s simulated)\n", 100.0 * t / duration, t,
-                 duration);
+    std::fprintf(stderr, "slimo %s: %.0f %% (%.3g of %.3g s simulated)\n", command_.c_str(),
+                 100.0 * t / duration, t, duration);
     next_ = wall + 2.0;
   }
 }

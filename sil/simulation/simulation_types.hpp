@@ -61,9 +61,11 @@ struct SimulationResult {
 // Progress of a long run on stderr, every two seconds of wall time.
 class ProgressReport {
  public:
+  explicit ProgressReport(std::string command) : command_(std::move(command)) {}
   void update(double t, double duration);
 
  private:
+  std::string command_;  // names the lines: "slimo sil: 40 % ..."
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double next_ = 2.0;  // s of wall time
 };
