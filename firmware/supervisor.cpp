@@ -63,8 +63,11 @@ void Supervisor::on_fault(FaultCode code, FaultAction action) {
   if (state_ == DriveState::Disabled || code == FaultCode::None) {
     return;  // nothing runs: nothing to protect
   }
+  // Hardware faults, and a board that reset on a processor fault: the drive cannot be
+  // trusted to hold a position.
   const bool must_coast = code == FaultCode::OverCurrentTrip ||
-                          code == FaultCode::MotorEncoderJump || code == FaultCode::LoadEncoderJump;
+                          code == FaultCode::MotorEncoderJump ||
+                          code == FaultCode::LoadEncoderJump || code == FaultCode::ProcessorFault;
   if (state_ == DriveState::Fault) {
     if (must_coast) {
       bridge_ = false;  // a holding drive still coasts on a hardware fault

@@ -40,7 +40,7 @@ enum class FaultCode : std::uint8_t {
   InvalidParameters = 6,  // enable without a valid parameter set
   TravelLimit = 7,        // theta_y outside [travel_min, travel_max]
   BridgeFrameLoss = 8,    // SIL bridge samples lost or repeated too many times in a row
-  ProcessorFault = 9,     // a CPU fault exception reset the board (hal/<board>/ latches it)
+  ProcessorFault = 9,     // a CPU fault exception reset the board: latched at the next enable
 };
 
 // Limit-active conditions are flags, not faults.

@@ -124,8 +124,12 @@ class Board {
     return true;
   }
 
+  // A board that reset on a processor fault does not run on as if nothing happened: the
+  // first enable after it latches fault 9 (faults are not latched while DISABLED); a host
+  // that has seen it clears it.
   void latch_boot_fault() {
-    if (boot_fault_ != ProcessorFault::None && !fault_latched_ && drive_.parameters_valid()) {
+    if (boot_fault_ != ProcessorFault::None && !fault_latched_ &&
+        drive_.state() != firmware::DriveState::Disabled) {
       drive_.report_fault(firmware::FaultCode::ProcessorFault);
       fault_latched_ = true;
     }

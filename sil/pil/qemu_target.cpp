@@ -47,13 +47,14 @@ QemuTarget::QemuTarget(const QemuSettings& settings) : settings_(settings) {
   }
   port_ = free_loopback_port();
   log_ = std::filesystem::temp_directory_path() / fmt::format("slimo-qemu-{}.log", ::getpid());
-  const std::vector<std::string> args = {
+  std::vector<std::string> args = {
       settings_.qemu,    "-machine",
       settings_.machine, "-nographic",
       "-monitor",        "none",
       "-icount",         fmt::format("shift={},align=off,sleep=off", settings_.icount_shift),
       "-serial",         fmt::format("tcp:127.0.0.1:{},server=on,wait=on,nodelay=on", port_),
       "-kernel",         settings_.image.string()};
+  args.insert(args.end(), settings_.extra_args.begin(), settings_.extra_args.end());
   pid_ = ::fork();
   if (pid_ == 0) {
     const int out = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

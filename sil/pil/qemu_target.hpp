@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace slimo::pil {
 
@@ -16,6 +17,7 @@ struct QemuSettings {
   std::string qemu = "qemu-system-arm";  // found on PATH
   std::string machine = "mps2-an386";
   int icount_shift = 6;  // each guest instruction advances time 2^shift ns (see README)
+  std::vector<std::string> extra_args;  // more QEMU options (a test's -device loader)
 };
 
 class QemuTarget {

@@ -97,8 +97,8 @@ TEST(Supervisor, ControlledStopFaultStopsThenHoldsAndLatches) {
 }
 
 TEST(Supervisor, HardwareAndMeasurementFaultsAlwaysCoast) {
-  for (const FaultCode code :
-       {FaultCode::OverCurrentTrip, FaultCode::MotorEncoderJump, FaultCode::LoadEncoderJump}) {
+  for (const FaultCode code : {FaultCode::OverCurrentTrip, FaultCode::MotorEncoderJump,
+                               FaultCode::LoadEncoderJump, FaultCode::ProcessorFault}) {
     Supervisor s = running();
     s.on_fault(code, FaultAction::ControlledStop);
     EXPECT_EQ(s.state(), S::Fault);

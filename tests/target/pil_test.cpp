@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "firmware/protocol/signal_codec.hpp"
+#include "firmware/supervisor.hpp"
 #include "sil/can/bus_factory.hpp"
 #include "sil/can/bus_link.hpp"
 #include "sil/pil/pil_run.hpp"
@@ -242,6 +243,58 @@ TEST(TargetImage, PythonCanSlcanTalksToTheBoard) {
   const int timer_khz = j["board_status"][5].get<int>() | j["board_status"][6].get<int>() << 8;
   EXPECT_EQ(stack_size, 4096);
   EXPECT_EQ(timer_khz, 25000);  // the AN386's 25 MHz
+}
+
+// The address of a symbol of the image, from the toolchain's nm.
+std::string symbol_address(const std::filesystem::path& elf, const std::string& name) {
+  const auto r = testing::run_command("arm-none-eabi-nm -C " + elf.string());
+  std::stringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.size() > name.size() &&
+        line.compare(line.size() - name.size(), name.size(), name) == 0) {
+      return "0x" + line.substr(0, line.find(' '));
+    }
+  }
+  return "";
+}
+
+// A fault record left by a processor fault (written into .noinit by QEMU's loader, as the
+// handler would have left it before the reset): the board reports the exception in
+// BoardStatus and latches fault 9 (ProcessorFault, coasting) when the drive is enabled.
+TEST(TargetImage, AFaultRecordAtBootIsReportedAndLatched) {
+  const std::string record = symbol_address(kImage, "slimo::hal::mps2_an386::fault_record");
+  ASSERT_FALSE(record.empty());
+  const auto word = [](const std::string& address, std::uint32_t offset, std::uint32_t value) {
+    return "loader,addr=" + std::to_string(std::stoul(address, nullptr, 16) + offset) +
+           ",data=" + std::to_string(value) + ",data-len=4";
+  };
+  pil::QemuSettings q;
+  q.image = kImage;
+  q.extra_args = {"-device", word(record, 0, 0x464C5453U),  // FaultRecord::kValid
+                  "-device", word(record, 4, 2)};           // MemManage
+  pil::QemuTarget target(q);
+  const auto bus = can::open_bus(target.bus());
+  can::BusLinkSettings s;
+  can::await_controller(*bus, s);
+  const auto status =
+      can::ask(*bus, s, fw::Command::BoardStatusRequest, {}, fw::Command::BoardStatus, 0, {});
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->integer(fw::signal::BoardStatus::processor_fault), 2);
+  can::download_parameters(*bus, s, testing::firmware_set(testing::bench_spec()), {});
+  // A step emits the heartbeat: let the timer pace the drive, enable it, read the heartbeat.
+  can::BusFrame f;
+  ASSERT_TRUE(fw::encode_raw(fw::Command::BoardClock, s.node_id,
+                             Raw{static_cast<std::int64_t>(fw::BoardClockSource::Timer)}, f.frame));
+  bus->send(f);
+  const auto heartbeat = can::ask(
+      *bus, s, fw::Command::DriveCommand,
+      Raw{static_cast<std::int64_t>(fw::DriveCommandAction::Enable)}, fw::Command::Heartbeat, 0, {},
+      [](const fw::DecodedFrame& d) { return d.integer(fw::signal::Heartbeat::state) != 0; });
+  ASSERT_TRUE(heartbeat);
+  EXPECT_EQ(heartbeat->integer(fw::signal::Heartbeat::fault),
+            static_cast<std::int64_t>(firmware::FaultCode::ProcessorFault));
+  EXPECT_EQ(heartbeat->integer(fw::signal::Heartbeat::state),
+            static_cast<std::int64_t>(firmware::DriveState::Fault));
 }
 
 // The board on its own clock: after BoardClock Timer, the T_E tick of TIMER0 steps the
