@@ -17,6 +17,7 @@
 #include "sil/can/can_bus.hpp"
 #include "sil/can/candump_log.hpp"
 #include "sil/can/controller_node.hpp"
+#include "sil/can/exec_program.hpp"
 #include "sil/parameters/firmware_parameters.hpp"
 
 namespace slimo::can {
@@ -74,14 +75,7 @@ class ControllerProcess {
                                            fmt::format("{}", setup.dac.full_scale)};
     pid_ = ::fork();
     if (pid_ == 0) {
-      std::vector<char*> argv;
-      argv.reserve(args.size() + 1);
-      for (const auto& a : args) {
-        argv.push_back(const_cast<char*>(a.c_str()));
-      }
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
+      exec_program(args);
     }
     if (pid_ < 0) {
       throw std::runtime_error("cannot start the controller process");

@@ -14,6 +14,8 @@
 
 #include <fmt/format.h>
 
+#include "sil/can/exec_program.hpp"
+
 namespace slimo::pil {
 
 namespace {
@@ -66,14 +68,7 @@ QemuTarget::QemuTarget(const QemuSettings& settings) : settings_(settings) {
     if (in >= 0) {
       ::dup2(in, STDIN_FILENO);
     }
-    std::vector<char*> argv;
-    argv.reserve(args.size() + 1);
-    for (const auto& a : args) {
-      argv.push_back(const_cast<char*>(a.c_str()));
-    }
-    argv.push_back(nullptr);
-    ::execvp(argv[0], argv.data());
-    ::_exit(127);
+    can::exec_program(args);
   }
   if (pid_ < 0) {
     throw std::runtime_error("cannot start QEMU");

@@ -8,28 +8,12 @@
 #include <vector>
 
 #include "sil/can/candump_log.hpp"
+#include "tests/support/can_frames.hpp"
 
 namespace slimo::can::testing {
 
-inline CanFrame frame(std::uint32_t id, std::initializer_list<std::uint8_t> bytes,
-                      bool extended = false) {
-  CanFrame f;
-  f.id = id;
-  f.extended = extended;
-  for (const std::uint8_t b : bytes) {
-    f.data[f.length++] = b;
-  }
-  return f;
-}
-
-inline CanFrame remote(std::uint32_t id, std::uint8_t length, bool extended = false) {
-  CanFrame f;
-  f.id = id;
-  f.length = length;
-  f.extended = extended;
-  f.remote = true;
-  return f;
-}
+using slimo::testing::frame;
+using slimo::testing::remote;
 
 // An error frame of SocketCAN: the CAN_ERR_* class in the id, 8 data bytes. The classes here
 // include CAN_ERR_BUSERROR (0x80), the only ones python-can reads as error frames.

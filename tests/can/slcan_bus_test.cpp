@@ -29,6 +29,7 @@
 #include "firmware/protocol/slcan.hpp"
 #include "sil/can/bus_factory.hpp"
 #include "sil/can/slcan_bus.hpp"
+#include "tests/support/can_frames.hpp"
 
 namespace slimo {
 namespace {
@@ -43,21 +44,8 @@ std::int64_t realtime_us() {
       .count();
 }
 
-fw::CanFrame frame(std::uint32_t id, std::vector<std::uint8_t> data, bool extended = false) {
-  fw::CanFrame f;
-  f.id = id;
-  f.extended = extended;
-  f.length = static_cast<std::uint8_t>(data.size());
-  std::copy(data.begin(), data.end(), f.data.begin());
-  return f;
-}
-
-fw::CanFrame remote(std::uint32_t id, std::uint8_t length, bool extended = false) {
-  fw::CanFrame f = frame(id, {}, extended);
-  f.remote = true;
-  f.length = length;
-  return f;
-}
+using testing::frame;  // tests/support/can_frames.hpp
+using testing::remote;
 
 std::vector<fw::CanFrame> sample_frames() {
   return {frame(0x123, {0x11, 0x22}),

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "firmware/protocol/slcan.hpp"
+#include "tests/support/can_frames.hpp"
 
 namespace slimo {
 namespace {
@@ -70,23 +71,8 @@ bool same(const fw::SlcanLine& a, const fw::SlcanLine& b) {
          a.command == b.command && a.argument == b.argument && a.letter == b.letter;
 }
 
-fw::CanFrame frame(std::uint32_t id, std::vector<std::uint8_t> data, bool extended = false) {
-  fw::CanFrame f;
-  f.id = id;
-  f.extended = extended;
-  f.length = static_cast<std::uint8_t>(data.size());
-  std::copy(data.begin(), data.end(), f.data.begin());
-  return f;
-}
-
-fw::CanFrame remote(std::uint32_t id, std::uint8_t length, bool extended = false) {
-  fw::CanFrame f;
-  f.id = id;
-  f.extended = extended;
-  f.remote = true;
-  f.length = length;
-  return f;
-}
+using testing::frame;  // tests/support/can_frames.hpp
+using testing::remote;
 
 TEST(Slcan, ExactLines) {
   EXPECT_EQ(encode(frame(0x123, {0x11, 0x22})), "t12321122\r");
