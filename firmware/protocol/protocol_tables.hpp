@@ -343,7 +343,7 @@ inline constexpr MessageDefinition kMessages[] = {
     {"IntegratorTelemetry", 14, 8, "Drive", "Host", 0, "The integrator and its correction in limitation; same rate as Telemetry.", kIntegratorTelemetrySignals, 2},
     {"SilSample", 16, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the encoder counters at a sampling instant.", kSilSampleSignals, 3},
     {"SilDac", 17, 8, "Drive", "Plant", 0, "SIL bridge, controller to plant: the DAC code of w_1, the bridge enable and the cost of the step for a sample.", kSilDacSignals, 4},
-    {"SilSpeed", 18, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the speed sensors' readings, sent before a SilSample.", kSilSpeedSignals, 2},
+    {"SilSpeed", 18, 8, "Plant", "Drive", 0, "SIL bridge, plant to controller: the speed sensors' readings, sent before a SilSample when the controller feeds them back (speed source: sensor).", kSilSpeedSignals, 2},
     {"BoardStatusRequest", 19, 0, "Host", "Drive", 0, "Asks a board for its BoardStatus.", nullptr, 0},
     {"BoardStatus", 20, 7, "Drive", "Host", 0, "The board's health, answering BoardStatusRequest: stack high-water mark (stack painting), the processor fault that last reset it, and its timer's rate.", kBoardStatusSignals, 4},
     {"BoardClock", 21, 1, "Host", "Drive", 0, "What paces a board's control step, accepted while the drive is disabled. A board powers up paced by SIL samples (a PIL run) when it has no encoder hardware.", kBoardClockSignals, 1},

@@ -165,11 +165,16 @@ sil::ControllerOutputs BusLink::step(double t, const sil::SensorReadings& in) {
   }
   send_due_setpoints(t, time_us);
   ++sequence_;
+  // The speed sensors' frame only when the controller reads them: on a serial link (a board
+  // in QEMU) every frame costs its bytes.
+  const bool sensors = setup_.parameters.speed_source == firmware::SpeedSource::Sensor;
   for (int attempt = 0; attempt < settings_.attempts; ++attempt) {
-    send(fw::Command::SilSpeed,
-         Raw{raw_of(fw::Command::SilSpeed, fw::signal::SilSpeed::motor_speed, in.n_M),
-             raw_of(fw::Command::SilSpeed, fw::signal::SilSpeed::load_speed, in.n_L)},
-         time_us);
+    if (sensors) {
+      send(fw::Command::SilSpeed,
+           Raw{raw_of(fw::Command::SilSpeed, fw::signal::SilSpeed::motor_speed, in.n_M),
+               raw_of(fw::Command::SilSpeed, fw::signal::SilSpeed::load_speed, in.n_L)},
+           time_us);
+    }
     send(fw::Command::SilSample,
          Raw{sequence_, in.motor_counts & 0xFFFFFFU, in.load_counts & 0xFFFFFFU}, time_us);
     if (pump_) {
