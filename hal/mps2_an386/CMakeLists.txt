@@ -14,7 +14,7 @@ target_include_directories(${IMAGE} PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(${IMAGE} PRIVATE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion -Wfloat-conversion -Werror)
 set(LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
-# nosys: the few system calls newlib-nano could want resolve to stubs, and the check below
+# nosys: the system calls newlib-nano could want link to libnosys's empty versions; the check below
 # proves none of them (nor malloc) is linked in.
 target_link_options(${IMAGE} PRIVATE
   -T${LINKER_SCRIPT} -nostartfiles --specs=nosys.specs

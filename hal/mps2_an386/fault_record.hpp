@@ -1,7 +1,8 @@
 // What a processor fault exception leaves for the next boot. The fault handlers
 // (startup.cpp) write it in RAM that the startup code does not clear (.noinit) and reset the
 // board; at boot the firmware finds it, reports the exception in BoardStatus and latches
-// FaultCode::ProcessorFault when the drive is next enabled. A magic word tells a record from power-up garbage.
+// FaultCode::ProcessorFault when the drive is next enabled. A magic word tells a record from
+// power-up garbage.
 #pragma once
 
 #include <cstdint>
