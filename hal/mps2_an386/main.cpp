@@ -108,8 +108,8 @@ class Board {
     }
   }
 
-  // Timer-paced: one step per tick; ticks that piled up while the loop was busy are overruns
-  // the drive's own timing does not see, so they are counted here.
+  // Timer-paced: one step per tick. A tick that came while the last one was still waiting
+  // means the loop missed a T_E: an overrun the step's own timing cannot see.
   bool tick() {
     if (!timer_paced_) {
       return false;
@@ -118,7 +118,9 @@ class Board {
     if (ticks == 0) {
       return false;
     }
-    missed_ticks_ += ticks - 1U;
+    if (ticks > 1U) {
+      drive_.report_fault(firmware::FaultCode::ControlStepOverrun);
+    }
     drive_.step();
     node_.can().after_step(drive_.telemetry().time);
     return true;
@@ -178,7 +180,6 @@ class Board {
   ProcessorFault boot_fault_ = ProcessorFault::None;
   bool fault_latched_ = false;
   bool timer_paced_ = false;
-  std::uint32_t missed_ticks_ = 0;
 };
 
 }  // namespace
