@@ -25,7 +25,10 @@ namespace slimo::can {
 namespace {
 
 // The plant's connection to the bus, recording what it sends and receives: on a bus of two
-// nodes that is all the traffic, in the order this node saw it.
+// nodes that is all the traffic, in the order this node saw it. The plant is the time master,
+// so a frame it receives is stamped with the virtual time of the last one it sent (the
+// controller answers within that step); a transport's own receive clock (a serial link's
+// wall clock) never enters the log.
 class RecordingBus final : public CanBus {
  public:
   RecordingBus(CanBus& inner, const std::filesystem::path& path, std::string interface)
@@ -36,13 +39,14 @@ class RecordingBus final : public CanBus {
   }
   void send(const BusFrame& f) override {
     writer_.write({f.time_us, interface_, f.frame});
+    now_us_ = f.time_us;
     inner_.send(f);
   }
   bool receive(BusFrame& out, std::chrono::milliseconds timeout) override {
     if (!inner_.receive(out, timeout)) {
       return false;
     }
-    writer_.write({out.time_us, interface_, out.frame});
+    writer_.write({now_us_, interface_, out.frame});
     return true;
   }
 
@@ -51,6 +55,7 @@ class RecordingBus final : public CanBus {
   std::ofstream file_;
   CandumpWriter writer_;
   std::string interface_;
+  std::int64_t now_us_ = 0;  // virtual time of the last frame sent
 };
 
 // `slimo controller` as a child process for the run, stopped when the run ends.
