@@ -50,6 +50,9 @@ struct SignalDefinition {
   const char* comment;
   const ValueName* values;
   std::uint8_t value_count;
+  // A duration the executing processor measures, not a result of the control law: a replay
+  // on another processor does not compare it.
+  bool processor_timing;
 };
 
 struct MessageDefinition {

@@ -46,7 +46,7 @@ inline constexpr ValueName kDriveCommand_action_values[] = {
     {4, "ControlledStop"},
 };
 inline constexpr SignalDefinition kDriveCommandSignals[] = {
-    {"action", 0, 8, false, 1.0F, 0.0F, 1.0F, 1, 4, "1", "0", "1", "4", "", "Requested transition.", kDriveCommand_action_values, 4},
+    {"action", 0, 8, false, 1.0F, 0.0F, 1.0F, 1, 4, "1", "0", "1", "4", "", "Requested transition.", kDriveCommand_action_values, 4, false},
 };
 namespace signal::DriveCommand {
 inline constexpr std::uint8_t action = 0;
@@ -91,14 +91,14 @@ inline constexpr ValueName kHeartbeat_fault_values[] = {
     {9, "ProcessorFault"},
 };
 inline constexpr SignalDefinition kHeartbeatSignals[] = {
-    {"state", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 4, "1", "0", "0", "4", "", "Supervisor state (firmware/supervisor.hpp).", kHeartbeat_state_values, 5},
-    {"fault", 8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Latched fault code (stable, append only).", kHeartbeat_fault_values, 10},
-    {"speed_limited", 16, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Speed limiter L_n active at the last step.", nullptr, 0},
-    {"current_limited", 17, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Current limiter L_1 active at the last step.", nullptr, 0},
-    {"bridge_enabled", 18, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0},
-    {"parameters_unlocked", 19, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Parameter writes unlocked.", nullptr, 0},
-    {"rejected_frames", 24, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Malformed or refused frames since start (wraps).", nullptr, 0},
-    {"rejected_reasons", 40, 5, false, 1.0F, 0.0F, 1.0F, 0, 31, "1", "0", "0", "31", "", "Why frames were refused since the last heartbeat, one bit each: 1 wrong length, 2 unknown command, 4 value out of range, 8 extended, remote or error frame, 16 command not allowed now.", nullptr, 0},
+    {"state", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 4, "1", "0", "0", "4", "", "Supervisor state (firmware/supervisor.hpp).", kHeartbeat_state_values, 5, false},
+    {"fault", 8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Latched fault code (stable, append only).", kHeartbeat_fault_values, 10, false},
+    {"speed_limited", 16, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Speed limiter L_n active at the last step.", nullptr, 0, false},
+    {"current_limited", 17, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Current limiter L_1 active at the last step.", nullptr, 0, false},
+    {"bridge_enabled", 18, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0, false},
+    {"parameters_unlocked", 19, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Parameter writes unlocked.", nullptr, 0, false},
+    {"rejected_frames", 24, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Malformed or refused frames since start (wraps).", nullptr, 0, false},
+    {"rejected_reasons", 40, 5, false, 1.0F, 0.0F, 1.0F, 0, 31, "1", "0", "0", "31", "", "Why frames were refused since the last heartbeat, one bit each: 1 wrong length, 2 unknown command, 4 value out of range, 8 extended, remote or error frame, 16 command not allowed now.", nullptr, 0, false},
 };
 namespace signal::Heartbeat {
 inline constexpr std::uint8_t state = 0;
@@ -112,16 +112,16 @@ inline constexpr std::uint8_t rejected_reasons = 7;
 }  // namespace signal::Heartbeat
 
 inline constexpr SignalDefinition kPositionSetpointSignals[] = {
-    {"setpoint", 0, 32, true, 1e-06F, 0.0F, 1000000.0F, -2000000000, 2000000000, "1e-06", "0", "-2000", "2000", "p.u.", "theta_c in per-unit displacement (or n_c in per-unit speed).", nullptr, 0},
+    {"setpoint", 0, 32, true, 1e-06F, 0.0F, 1000000.0F, -2000000000, 2000000000, "1e-06", "0", "-2000", "2000", "p.u.", "theta_c in per-unit displacement (or n_c in per-unit speed).", nullptr, 0, false},
 };
 namespace signal::PositionSetpoint {
 inline constexpr std::uint8_t setpoint = 0;
 }  // namespace signal::PositionSetpoint
 
 inline constexpr SignalDefinition kTelemetrySignals[] = {
-    {"position", 0, 32, true, 1e-06F, 0.0F, 1000000.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "Controlled position theta_y.", nullptr, 0},
-    {"speed", 32, 16, true, 0.0001F, 0.0F, 10000.0F, -32768, 32767, "0.0001", "0", "-3.2768", "3.2767", "p.u.", "Measured speed n (load speed for the two-mass axis).", nullptr, 0},
-    {"current_reference", 48, 16, true, 0.0001F, 0.0F, 10000.0F, -32768, 32767, "0.0001", "0", "-3.2768", "3.2767", "p.u.", "w_1 sent to the analog current loop.", nullptr, 0},
+    {"position", 0, 32, true, 1e-06F, 0.0F, 1000000.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "Controlled position theta_y.", nullptr, 0, false},
+    {"speed", 32, 16, true, 0.0001F, 0.0F, 10000.0F, -32768, 32767, "0.0001", "0", "-3.2768", "3.2767", "p.u.", "Measured speed n (load speed for the two-mass axis).", nullptr, 0, false},
+    {"current_reference", 48, 16, true, 0.0001F, 0.0F, 10000.0F, -32768, 32767, "0.0001", "0", "-3.2768", "3.2767", "p.u.", "w_1 sent to the analog current loop.", nullptr, 0, false},
 };
 namespace signal::Telemetry {
 inline constexpr std::uint8_t position = 0;
@@ -142,9 +142,9 @@ inline constexpr ValueName kControllerTelemetry_active_limiter_values[] = {
     {3, "Both"},
 };
 inline constexpr SignalDefinition kControllerTelemetrySignals[] = {
-    {"error", 0, 32, true, 1e-06F, 0.0F, 1000000.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "e = theta_c - theta_y (2.29).", nullptr, 0},
-    {"active_limiter", 32, 2, false, 1.0F, 0.0F, 1.0F, 0, 3, "1", "0", "0", "3", "", "Limiters in limitation.", kControllerTelemetry_active_limiter_values, 4},
-    {"step_time", 34, 14, false, 1.0F, 0.0F, 1.0F, 0, 16383, "1", "0", "0", "16383", "us", "Duration of the last control step.", nullptr, 0},
+    {"error", 0, 32, true, 1e-06F, 0.0F, 1000000.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "e = theta_c - theta_y (2.29).", nullptr, 0, false},
+    {"active_limiter", 32, 2, false, 1.0F, 0.0F, 1.0F, 0, 3, "1", "0", "0", "3", "", "Limiters in limitation.", kControllerTelemetry_active_limiter_values, 4, false},
+    {"step_time", 34, 14, false, 1.0F, 0.0F, 1.0F, 0, 16383, "1", "0", "0", "16383", "us", "Duration of the last control step.", nullptr, 0, true},
 };
 namespace signal::ControllerTelemetry {
 inline constexpr std::uint8_t error = 0;
@@ -153,15 +153,15 @@ inline constexpr std::uint8_t step_time = 2;
 }  // namespace signal::ControllerTelemetry
 
 inline constexpr SignalDefinition kParameterUnlockSignals[] = {
-    {"key", 0, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "Must be 0x4F4D4C53 ('SLMO').", nullptr, 0},
+    {"key", 0, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "Must be 0x4F4D4C53 ('SLMO').", nullptr, 0, false},
 };
 namespace signal::ParameterUnlock {
 inline constexpr std::uint8_t key = 0;
 }  // namespace signal::ParameterUnlock
 
 inline constexpr SignalDefinition kParameterWriteSignals[] = {
-    {"index", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0},
-    {"word", 8, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "The word, little-endian as stored.", nullptr, 0},
+    {"index", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0, false},
+    {"word", 8, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "The word, little-endian as stored.", nullptr, 0, false},
 };
 namespace signal::ParameterWrite {
 inline constexpr std::uint8_t index = 0;
@@ -169,22 +169,22 @@ inline constexpr std::uint8_t word = 1;
 }  // namespace signal::ParameterWrite
 
 inline constexpr SignalDefinition kParameterCommitSignals[] = {
-    {"crc", 0, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "CRC-32 of the staged set.", nullptr, 0},
+    {"crc", 0, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "CRC-32 of the staged set.", nullptr, 0, false},
 };
 namespace signal::ParameterCommit {
 inline constexpr std::uint8_t crc = 0;
 }  // namespace signal::ParameterCommit
 
 inline constexpr SignalDefinition kParameterReadSignals[] = {
-    {"index", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0},
+    {"index", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0, false},
 };
 namespace signal::ParameterRead {
 inline constexpr std::uint8_t index = 0;
 }  // namespace signal::ParameterRead
 
 inline constexpr SignalDefinition kParameterValueSignals[] = {
-    {"index", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0},
-    {"word", 8, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "The word, little-endian as stored.", nullptr, 0},
+    {"index", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Word index in the parameter set.", nullptr, 0, false},
+    {"word", 8, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295, "1", "0", "0", "4294967295", "", "The word, little-endian as stored.", nullptr, 0, false},
 };
 namespace signal::ParameterValue {
 inline constexpr std::uint8_t index = 0;
@@ -208,8 +208,8 @@ inline constexpr ValueName kParameterStatus_result_values[] = {
     {5, "BadIndex"},
 };
 inline constexpr SignalDefinition kParameterStatusSignals[] = {
-    {"result", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 5, "1", "0", "0", "5", "", "Outcome.", kParameterStatus_result_values, 6},
-    {"field", 8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Validation field code when Invalid (firmware/parameter_validation.hpp).", nullptr, 0},
+    {"result", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 5, "1", "0", "0", "5", "", "Outcome.", kParameterStatus_result_values, 6, false},
+    {"field", 8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255, "1", "0", "0", "255", "", "Validation field code when Invalid (firmware/parameter_validation.hpp).", nullptr, 0, false},
 };
 namespace signal::ParameterStatus {
 inline constexpr std::uint8_t result = 0;
@@ -217,15 +217,15 @@ inline constexpr std::uint8_t field = 1;
 }  // namespace signal::ParameterStatus
 
 inline constexpr SignalDefinition kTelemetryConfigSignals[] = {
-    {"period", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 60000, "1", "0", "0", "60000", "ms", "Telemetry period.", nullptr, 0},
+    {"period", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 60000, "1", "0", "0", "60000", "ms", "Telemetry period.", nullptr, 0, false},
 };
 namespace signal::TelemetryConfig {
 inline constexpr std::uint8_t period = 0;
 }  // namespace signal::TelemetryConfig
 
 inline constexpr SignalDefinition kLimiterTelemetrySignals[] = {
-    {"speed_limiter_input", 0, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "e_n (2.3).", nullptr, 0},
-    {"speed_limiter_output", 32, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "w_n.", nullptr, 0},
+    {"speed_limiter_input", 0, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "e_n (2.3).", nullptr, 0, false},
+    {"speed_limiter_output", 32, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "w_n.", nullptr, 0, false},
 };
 namespace signal::LimiterTelemetry {
 inline constexpr std::uint8_t speed_limiter_input = 0;
@@ -233,8 +233,8 @@ inline constexpr std::uint8_t speed_limiter_output = 1;
 }  // namespace signal::LimiterTelemetry
 
 inline constexpr SignalDefinition kReferenceTelemetrySignals[] = {
-    {"current_limiter_input", 0, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "e_1.", nullptr, 0},
-    {"reference", 32, 32, true, 1e-06F, 0.0F, 1000000.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "theta_c (or n_c) in force.", nullptr, 0},
+    {"current_limiter_input", 0, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "e_1.", nullptr, 0, false},
+    {"reference", 32, 32, true, 1e-06F, 0.0F, 1000000.0F, -2147000000, 2147000000, "1e-06", "0", "-2147", "2147", "p.u.", "theta_c (or n_c) in force.", nullptr, 0, false},
 };
 namespace signal::ReferenceTelemetry {
 inline constexpr std::uint8_t current_limiter_input = 0;
@@ -242,8 +242,8 @@ inline constexpr std::uint8_t reference = 1;
 }  // namespace signal::ReferenceTelemetry
 
 inline constexpr SignalDefinition kIntegratorTelemetrySignals[] = {
-    {"integrator", 0, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "x_R (2.22).", nullptr, 0},
-    {"correction", 32, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "(1/K_R) sum (e_i - w_i) taken at k+1 (2.20-2.22).", nullptr, 0},
+    {"integrator", 0, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "x_R (2.22).", nullptr, 0, false},
+    {"correction", 32, 32, true, 1e-05F, 0.0F, 100000.0F, -2147400000, 2147400000, "1e-05", "0", "-21474", "21474", "p.u.", "(1/K_R) sum (e_i - w_i) taken at k+1 (2.20-2.22).", nullptr, 0, false},
 };
 namespace signal::IntegratorTelemetry {
 inline constexpr std::uint8_t integrator = 0;
@@ -251,9 +251,9 @@ inline constexpr std::uint8_t correction = 1;
 }  // namespace signal::IntegratorTelemetry
 
 inline constexpr SignalDefinition kSilSampleSignals[] = {
-    {"sequence", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Sample number (wraps); detects lost, repeated or reordered frames.", nullptr, 0},
-    {"motor_counts", 16, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Motor encoder counter, low 24 bits.", nullptr, 0},
-    {"load_counts", 40, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Load encoder counter, low 24 bits.", nullptr, 0},
+    {"sequence", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Sample number (wraps); detects lost, repeated or reordered frames.", nullptr, 0, false},
+    {"motor_counts", 16, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Motor encoder counter, low 24 bits.", nullptr, 0, false},
+    {"load_counts", 40, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Load encoder counter, low 24 bits.", nullptr, 0, false},
 };
 namespace signal::SilSample {
 inline constexpr std::uint8_t sequence = 0;
@@ -262,10 +262,10 @@ inline constexpr std::uint8_t load_counts = 2;
 }  // namespace signal::SilSample
 
 inline constexpr SignalDefinition kSilDacSignals[] = {
-    {"sequence", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Sequence number of the SilSample answered.", nullptr, 0},
-    {"dac_code", 16, 16, true, 1.0F, 0.0F, 1.0F, -32768, 32767, "1", "0", "-32768", "32767", "", "Signed DAC code of w_1.", nullptr, 0},
-    {"bridge_enable", 32, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0},
-    {"step_ticks", 40, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Duration of the control step in the board timer's ticks (saturates; 0 on the host SIL's virtual timer).", nullptr, 0},
+    {"sequence", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "", "Sequence number of the SilSample answered.", nullptr, 0, false},
+    {"dac_code", 16, 16, true, 1.0F, 0.0F, 1.0F, -32768, 32767, "1", "0", "-32768", "32767", "", "Signed DAC code of w_1.", nullptr, 0, false},
+    {"bridge_enable", 32, 1, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "Power bridge enabled.", nullptr, 0, false},
+    {"step_ticks", 40, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215, "1", "0", "0", "16777215", "", "Duration of the control step in the board timer's ticks (saturates; 0 on the host SIL's virtual timer).", nullptr, 0, true},
 };
 namespace signal::SilDac {
 inline constexpr std::uint8_t sequence = 0;
@@ -275,8 +275,8 @@ inline constexpr std::uint8_t step_ticks = 3;
 }  // namespace signal::SilDac
 
 inline constexpr SignalDefinition kSilSpeedSignals[] = {
-    {"motor_speed", 0, 32, true, 1e-07F, 0.0F, 10000000.0F, -2140000000, 2140000000, "1e-07", "0", "-214", "214", "p.u.", "n_M as a tachometer would read it.", nullptr, 0},
-    {"load_speed", 32, 32, true, 1e-07F, 0.0F, 10000000.0F, -2140000000, 2140000000, "1e-07", "0", "-214", "214", "p.u.", "n_L.", nullptr, 0},
+    {"motor_speed", 0, 32, true, 1e-07F, 0.0F, 10000000.0F, -2140000000, 2140000000, "1e-07", "0", "-214", "214", "p.u.", "n_M as a tachometer would read it.", nullptr, 0, false},
+    {"load_speed", 32, 32, true, 1e-07F, 0.0F, 10000000.0F, -2140000000, 2140000000, "1e-07", "0", "-214", "214", "p.u.", "n_L.", nullptr, 0, false},
 };
 namespace signal::SilSpeed {
 inline constexpr std::uint8_t motor_speed = 0;
@@ -298,10 +298,10 @@ inline constexpr ValueName kBoardStatus_processor_fault_values[] = {
     {4, "UsageFault"},
 };
 inline constexpr SignalDefinition kBoardStatusSignals[] = {
-    {"stack_used", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "B", "Deepest stack use since reset, measured on the painted stack.", nullptr, 0},
-    {"stack_size", 16, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "B", "Size of the stack region.", nullptr, 0},
-    {"processor_fault", 32, 8, false, 1.0F, 0.0F, 1.0F, 0, 4, "1", "0", "0", "4", "", "The CPU fault exception that last reset the board (latched as fault 9).", kBoardStatus_processor_fault_values, 5},
-    {"timer_khz", 40, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "kHz", "Rate of the timer that times the control step (SilDac.step_ticks).", nullptr, 0},
+    {"stack_used", 0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "B", "Deepest stack use since reset, measured on the painted stack.", nullptr, 0, false},
+    {"stack_size", 16, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "B", "Size of the stack region.", nullptr, 0, false},
+    {"processor_fault", 32, 8, false, 1.0F, 0.0F, 1.0F, 0, 4, "1", "0", "0", "4", "", "The CPU fault exception that last reset the board (latched as fault 9).", kBoardStatus_processor_fault_values, 5, false},
+    {"timer_khz", 40, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535, "1", "0", "0", "65535", "kHz", "Rate of the timer that times the control step (SilDac.step_ticks).", nullptr, 0, false},
 };
 namespace signal::BoardStatus {
 inline constexpr std::uint8_t stack_used = 0;
@@ -319,7 +319,7 @@ inline constexpr ValueName kBoardClock_source_values[] = {
     {1, "Timer"},
 };
 inline constexpr SignalDefinition kBoardClockSignals[] = {
-    {"source", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "SilSamples: one step per SilSample (lockstep with the plant); Timer: one step per T_E tick of the board's timer.", kBoardClock_source_values, 2},
+    {"source", 0, 8, false, 1.0F, 0.0F, 1.0F, 0, 1, "1", "0", "0", "1", "", "SilSamples: one step per SilSample (lockstep with the plant); Timer: one step per T_E tick of the board's timer.", kBoardClock_source_values, 2, false},
 };
 namespace signal::BoardClock {
 inline constexpr std::uint8_t source = 0;

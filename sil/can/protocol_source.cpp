@@ -91,10 +91,23 @@ void read_values(const TomlReader& r, const toml::table& t, const std::string& w
   std::sort(s.values.begin(), s.values.end());
 }
 
+// A true/false key, false when absent.
+bool optional_flag(const TomlReader& r, const toml::table& t, const char* key,
+                   const std::string& where) {
+  if (!t.contains(key)) {
+    return false;
+  }
+  const toml::node& n = *t.get(key);
+  if (!n.is_boolean()) {
+    r.fail(n, fmt::format("'{}' in {} must be true or false", key, where));
+  }
+  return *n.value<bool>();
+}
+
 SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::string& where) {
   r.only(t, where,
          {"name", "start", "bits", "signed", "scale", "offset", "min", "max", "unit", "comment",
-          "values"});
+          "values", "timing"});
   SignalSource s;
   s.name = r.text(t, "name", where);
   if (!identifier(s.name)) {
@@ -102,13 +115,8 @@ SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::s
   }
   s.start = static_cast<int>(bounded(r, t, "start", where, 0, 63));
   s.bits = static_cast<int>(bounded(r, t, "bits", where, 1, 32));
-  if (t.contains("signed")) {
-    const toml::node& n = *t.get("signed");
-    if (!n.is_boolean()) {
-      r.fail(n, fmt::format("'signed' in {} must be true or false", where));
-    }
-    s.is_signed = *n.value<bool>();
-  }
+  s.is_signed = optional_flag(r, t, "signed", where);
+  s.processor_timing = optional_flag(r, t, "timing", where);
   s.scale = t.contains("scale") ? r.real(t, "scale", where) : 1.0;
   s.offset = t.contains("offset") ? r.real(t, "offset", where) : 0.0;
   if (!(s.scale > 0.0)) {
@@ -258,12 +266,13 @@ void write_signal_tables(std::string& out, const MessageSource& m) {
   out += fmt::format("inline constexpr SignalDefinition k{}Signals[] = {{\n", m.name);
   for (const auto& s : m.signals) {
     out += fmt::format(
-        "    {{{}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}}},\n",
+        "    {{{}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}}},\n",
         quoted(s.name), s.start, s.bits, s.is_signed ? "true" : "false", float_literal(s.scale),
         float_literal(s.offset), float_literal(s.inverse_scale()), s.raw_of(s.min), s.raw_of(s.max),
         quoted(number_text(s.scale)), quoted(number_text(s.offset)), quoted(number_text(s.min)),
         quoted(number_text(s.max)), quoted(s.unit), quoted(s.comment),
-        s.values.empty() ? "nullptr" : values_name(m, s), s.values.size());
+        s.values.empty() ? "nullptr" : values_name(m, s), s.values.size(),
+        s.processor_timing ? "true" : "false");
   }
   out += "};\n";
   out += fmt::format("namespace signal::{} {{\n", m.name);

@@ -17,6 +17,7 @@ struct SignalSource {
   double scale = 1.0, offset = 0.0, min = 0.0, max = 0.0;
   std::string unit, comment;
   std::vector<std::pair<std::int64_t, std::string>> values;  // value tables (DBC VAL_)
+  bool processor_timing = false;  // `timing = true`: measured by the processor (replays skip it)
   [[nodiscard]] std::int64_t raw_of(double physical) const;  // round((v - offset) / scale)
   // 1/scale when it is a whole number a float holds exactly, else 0.
   [[nodiscard]] double inverse_scale() const;

@@ -21,6 +21,27 @@ bool from_drive(const fw::CanFrame& f, std::uint8_t node_id) {
   return status == fw::FrameStatus::Accepted && std::strcmp(d.message->sender, "Drive") == 0;
 }
 
+// The same frame, or the same message with the same values but for the signals that time the
+// processor (protocol.toml `timing = true`): a recording from the board in QEMU replays on the
+// host, whose clock is another.
+bool same_but_processor_timing(const fw::CanFrame& recorded, const fw::CanFrame& produced,
+                               std::uint8_t node_id) {
+  if (recorded == produced) {
+    return true;
+  }
+  fw::DecodedFrame a, b;
+  if (recorded.id != produced.id || fw::decode(recorded, node_id, a) != fw::FrameStatus::Accepted ||
+      fw::decode(produced, node_id, b) != fw::FrameStatus::Accepted) {
+    return false;
+  }
+  for (std::uint8_t k = 0; k < a.message->signal_count; ++k) {
+    if (!a.message->signals[k].processor_timing && a.raw[k] != b.raw[k]) {
+      return false;
+    }
+  }
+  return true;
+}
+
 std::string notation(const std::optional<BusFrame>& f) {
   return f ? format_candump_line({f->time_us, "-", f->frame}) : "(none)";
 }
@@ -69,7 +90,8 @@ ReplayCheck check_replay(const CandumpLog& log, const firmware::ParameterSet& pa
       while (next < log.frames.size() && !from_drive(log.frames[next].frame, node_id)) {
         ++next;
       }
-      if (next == log.frames.size() || log.frames[next].frame != produced.frame) {
+      if (next == log.frames.size() ||
+          !same_but_processor_timing(log.frames[next].frame, produced.frame, node_id)) {
         const std::optional<BusFrame> expected =
             next < log.frames.size() ? std::optional<BusFrame>(BusFrame{log.frames[next].time_us,
                                                                         log.frames[next].frame})

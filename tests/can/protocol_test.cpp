@@ -180,6 +180,27 @@ TEST(Protocol, BadDefinitionsNameTheFileAndLine) {
   expect_definition_error("twice.toml",
                           std::string(kMessage) + "signals = []\n" + kMessage + "signals = []\n",
                           "is used twice");
+  expect_definition_error(
+      "timing.toml",
+      std::string(kMessage) +
+          "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1, timing = 1 }]\n",
+      "timing.toml:12: 'timing' in message A signal must be true or false");
+}
+
+// The step's duration is the processor's, not the control law's: the protocol says so, and
+// those are the only such signals.
+TEST(Protocol, OnlyTheStepDurationsAreProcessorTiming) {
+  std::vector<std::string> timing;
+  for (std::uint8_t k = 0; k < fw::kProtocol.message_count; ++k) {
+    const auto& m = fw::kProtocol.messages[k];
+    for (std::uint8_t j = 0; j < m.signal_count; ++j) {
+      if (m.signals[j].processor_timing) {
+        timing.push_back(std::string(m.name) + "." + m.signals[j].name);
+      }
+    }
+  }
+  EXPECT_EQ(timing,
+            (std::vector<std::string>{"ControllerTelemetry.step_time", "SilDac.step_ticks"}));
 }
 
 TEST(Protocol, CanmatrixDecodesOurFramesThroughOurDbc) {

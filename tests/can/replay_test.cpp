@@ -40,6 +40,26 @@ TEST(Replay, ARecordingChecksCleanAgainstTheSameFirmware) {
   EXPECT_GT(r.compared_frames, 200U);
 }
 
+// A recording from another processor (the board in QEMU) differs in the step's durations: the
+// check compares everything else, and a changed control value still diverges.
+TEST(Replay, TheProcessorsOwnTimingIsNotCompared) {
+  auto log = recording("replay_timing.log");
+  std::size_t retimed = 0;
+  for (auto& logged : log.frames) {
+    fw::DecodedFrame d;
+    if (fw::decode(logged.frame, 1, d) == fw::FrameStatus::Accepted &&
+        d.message->command == static_cast<int>(fw::Command::ControllerTelemetry)) {
+      auto raw = d.raw;
+      raw[fw::signal::ControllerTelemetry::step_time] = 3 + static_cast<std::int64_t>(retimed % 7);
+      ASSERT_TRUE(fw::encode_raw(fw::Command::ControllerTelemetry, 1, raw, logged.frame));
+      ++retimed;
+    }
+  }
+  ASSERT_GT(retimed, 10U);
+  const auto r = can::check_replay(log, *can::recorded_parameters(log, 1), {});
+  EXPECT_TRUE(r.ok()) << r.divergence->expected << " vs " << r.divergence->actual;
+}
+
 TEST(Replay, TheFirstDivergentControllerFrameIsReportedWithItsLine) {
   auto log = recording("replay_changed.log");
   std::size_t changed = 0;

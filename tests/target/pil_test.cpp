@@ -123,6 +123,19 @@ TEST(Pil, BenchOfFig534MatchesTheSil) {
   EXPECT_EQ(r.pil["structure"], "position-integrator");
 }
 
+// The board's CAN traffic, recorded in virtual time, is what the host's firmware produces from
+// the same inputs, frame for frame (but for the step durations, which are the processor's).
+TEST(Pil, TheBoardsRecordingReplaysOnTheHost) {
+  const auto log = kOut / "pil_test_bench.log";
+  const auto pil =
+      run_slimo("pil --image " + kImage.string() + " --duration 0.2 --candump " + log.string());
+  ASSERT_EQ(pil.status, 0) << pil.err;
+  const auto check = run_slimo("replay " + log.string() + " --check --json");
+  EXPECT_EQ(check.status, 0) << check.out << check.err;
+  const std::string first = testing::slurp(log).substr(0, 20);
+  EXPECT_EQ(first, "(0000000000.000000) ") << "virtual time, not the host's clock";
+}
+
 TEST(Pil, TwoMassPartialStepMatchesTheSil) {
   const Runs r = compare_sil_and_pil(
       "two_mass",
