@@ -49,6 +49,9 @@ class DriveCanNode {
 
   [[nodiscard]] std::uint8_t node_id() const { return node_; }
   [[nodiscard]] const RejectedFrames& rejected() const { return rejected_; }
+  // A command of the board's own (handled outside this node) that it refused: counted and
+  // reported in the heartbeat like the node's own refusals.
+  void count_refused_command() { ++rejected_.refused_commands; }
 
   // A frame from the bus, handled at once. Returns how it was taken.
   protocol::FrameStatus receive(const protocol::CanFrame& f) {

@@ -97,8 +97,11 @@ class Board {
   }
 
   void set_clock(fw::BoardClockSource source) {
+    // The tick's period is T_E: only with a set, and never under way; a refusal is counted
+    // in the heartbeat like the node's own.
     if (drive_.state() != firmware::DriveState::Disabled || !drive_.parameters_valid()) {
-      return;  // the tick's period is T_E: only with a set, and never under way
+      node_.can().count_refused_command();
+      return;
     }
     timer_paced_ = source == fw::BoardClockSource::Timer;
     if (timer_paced_) {

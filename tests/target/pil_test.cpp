@@ -319,13 +319,15 @@ TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
   const auto bus = can::open_bus(target.bus());
   can::BusLinkSettings s;
   can::await_controller(*bus, s);
-  const auto set = testing::firmware_set(testing::bench_spec());
-  can::download_parameters(*bus, s, set, {});
   const auto send = [&](fw::Command c, const Raw& raw) {
     can::BusFrame f;
     ASSERT_TRUE(fw::encode_raw(c, s.node_id, raw, f.frame));
     bus->send(f);
   };
+  // Without a parameter set there is no T_E: refused, and counted in the heartbeat.
+  send(fw::Command::BoardClock, Raw{static_cast<std::int64_t>(fw::BoardClockSource::Timer)});
+  const auto set = testing::firmware_set(testing::bench_spec());
+  can::download_parameters(*bus, s, set, {});
   send(fw::Command::BoardClock, Raw{static_cast<std::int64_t>(fw::BoardClockSource::Timer)});
   send(fw::Command::TelemetryConfig, Raw{10});  // every 10 ms of controller time
   int telemetry = 0;
@@ -337,6 +339,7 @@ TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
     if (fw::decode(f.frame, s.node_id, d) == fw::FrameStatus::Accepted &&
         d.message->command == static_cast<std::uint8_t>(fw::Command::Heartbeat)) {
       EXPECT_EQ(d.integer(fw::signal::Heartbeat::fault), 0);
+      EXPECT_EQ(d.integer(fw::signal::Heartbeat::rejected_frames), 1);  // the first BoardClock
     }
     if (fw::decode(f.frame, s.node_id, d) == fw::FrameStatus::Accepted &&
         d.message->command == static_cast<std::uint8_t>(fw::Command::ControllerTelemetry)) {
