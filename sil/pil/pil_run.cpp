@@ -51,10 +51,8 @@ PilResult run_hybrid_on_target(sil::HybridSetup setup, const PilRun& run) {
   try {
     const std::unique_ptr<can::CanBus> bus = can::open_bus(target.bus());
     can::BusRun plant;
-    plant.bus = target.bus();
     plant.candump = run.candump;
     plant.node_id = run.node_id;
-    plant.start_controller = false;
     plant.download_parameters = true;
     plant.cost = &result.cost;
     result.simulation = can::run_plant_on(*bus, std::move(setup), plant);
