@@ -8,16 +8,35 @@ namespace slimo::plant_models {
 
 namespace {
 
-// c_1 = A x0 + g, c_k = A c_{k-1} / k; N is the state dimension (a compile-time constant for
-// the common sizes, so the inner loops unroll). Stops once the terms are negligible at h.
+// Below this fraction of the state the last term summed, the neglected ones (each at most
+// ||A|| h / (k + 1) <= 1/12 of the one before) add less than a rounding of the largest state.
+constexpr double kSeriesTolerance = 0x1p-53;
+
+// c_0 = x0, c_1 = A x0 + g, c_k = A c_{k-1} / k; N is the state dimension (a compile-time
+// constant for the common sizes, so the loops unroll). Stops once the terms are negligible
+// at h and returns the number of terms.
 template <int N>
 int series(const double (&A)[ExactPropagator::kMaxStates][ExactPropagator::kMaxStates], int n,
-           double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates], double h) {
+           const double* g, const double* x0,
+           double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates],
+           double (&magnitude)[ExactPropagator::kTerms + 2], double h) {
   const int size = N > 0 ? N : n;
-  double scale = 1e-300;
   for (int i = 0; i < size; ++i) {
-    scale = std::max(scale, std::abs(c[0][i]) + std::abs(c[1][i]) * h);
+    c[0][i] = x0[i];
   }
+  double scale = 1e-300;
+  double first = 0.0;
+  for (int i = 0; i < size; ++i) {
+    double v = g[i];
+    for (int j = 0; j < size; ++j) {
+      v += A[i][j] * x0[j];
+    }
+    c[1][i] = v;
+    first = std::max(first, std::abs(v));
+    scale = std::max(scale, std::abs(x0[i]) + std::abs(v) * h);
+  }
+  magnitude[1] = first;
+  const double threshold = kSeriesTolerance * scale;
   double power = h;  // h^k
   for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
     const double inv = 1.0 / k;
@@ -30,11 +49,14 @@ int series(const double (&A)[ExactPropagator::kMaxStates][ExactPropagator::kMaxS
       c[k][i] = v * inv;
       largest = std::max(largest, std::abs(c[k][i]));
     }
+    magnitude[k] = largest;
     power *= h;
-    if (largest * power < 1e-18 * scale) {
+    if (largest * power < threshold) {
+      magnitude[k + 1] = 0.0;
       return k;  // the remaining terms are below double rounding
     }
   }
+  magnitude[ExactPropagator::kTerms + 1] = 0.0;
   return ExactPropagator::kTerms;
 }
 
@@ -60,29 +82,19 @@ void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, doub
 }
 
 void ExactPropagator::start(const StateVector& g, const StateVector& x0, double h) {
-  for (int i = 0; i < n_; ++i) {
-    c_[0][i] = x0(i);
-  }
-  for (int i = 0; i < n_; ++i) {  // c_1 = A x0 + g
-    double v = g(i);
-    for (int j = 0; j < n_; ++j) {
-      v += A_[i][j] * c_[0][j];
-    }
-    c_[1][i] = v;
-  }
   const double span = std::min(h, horizon_);
   switch (n_) {
     case 3:
-      terms_ = series<3>(A_, n_, c_, span);
+      terms_ = series<3>(A_, n_, g.data(), x0.data(), c_, magnitude_, span);
       break;
     case 4:
-      terms_ = series<4>(A_, n_, c_, span);
+      terms_ = series<4>(A_, n_, g.data(), x0.data(), c_, magnitude_, span);
       break;
     case 6:
-      terms_ = series<6>(A_, n_, c_, span);
+      terms_ = series<6>(A_, n_, g.data(), x0.data(), c_, magnitude_, span);
       break;
     default:
-      terms_ = series<0>(A_, n_, c_, span);
+      terms_ = series<0>(A_, n_, g.data(), x0.data(), c_, magnitude_, span);
       break;
   }
 }
@@ -94,6 +106,30 @@ StateVector ExactPropagator::state_at(double t) const {
 }
 
 namespace {
+
+// p_0 + p_1 t + ... + p_degree t^degree by Horner's rule.
+double polynomial(const std::array<double, ExactPropagator::kTerms + 1>& p, int degree, double t) {
+  double v = p[static_cast<std::size_t>(degree)];
+  for (int k = degree - 1; k >= 0; --k) {
+    v = v * t + p[static_cast<std::size_t>(k)];
+  }
+  return v;
+}
+
+// p_k = a c_k for k in [from, to]: the event function a x(t) as a polynomial in t.
+template <int N>
+void project(const double* a,
+             const double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates], int n,
+             int from, int to, std::array<double, ExactPropagator::kTerms + 1>& p) {
+  const int size = N > 0 ? N : n;
+  for (int k = from; k <= to; ++k) {
+    double v = 0.0;
+    for (int i = 0; i < size; ++i) {
+      v += a[i] * c[k][i];
+    }
+    p[static_cast<std::size_t>(k)] = v;
+  }
+}
 
 template <int N>
 void horner(const double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates], int n,
@@ -134,24 +170,29 @@ void ExactPropagator::state_at(double t, StateVector& out) const {
 }
 
 double ExactPropagator::event_value(const std::array<double, kTerms + 1>& p, double t) const {
-  double v = p[static_cast<std::size_t>(terms_)];
-  for (int k = terms_ - 1; k >= 0; --k) {
-    v = v * t + p[k];
-  }
-  return v;
+  return polynomial(p, terms_, t);
 }
 
-double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, double lo, double vlo,
-                               double hi, double vhi, double tolerance) const {
+double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, int degree,
+                               const Bracket& b, const MonotonicBounds& bounds,
+                               double tolerance) const {
   // Newton from the secant point, kept inside the bracket [lo, hi] that holds the crossing;
   // the returned time is on the far side of the crossing (the event has happened there).
-  const bool before_negative = vlo < 0.0;
+  double lo = b.lo, hi = b.hi;
+  const bool before_negative = b.vlo < 0.0;
   const auto on_before_side = [&](double v) { return before_negative ? v < 0.0 : v > 0.0; };
-  double t = lo - vlo * (hi - lo) / (vhi - vlo);
+  // On a monotonic bracket (|p'| >= slope_min, |p''| <= curvature_max) the Newton step from t
+  // lands within curvature_max / (2 slope_min) (|p(t)| / slope_min)^2 of the root, and the
+  // truncated degree moves the root by at most truncation / slope_min: once both fit in a
+  // quarter of the tolerance, the next iterate is the answer without another evaluation.
+  const bool bounded = bounds.slope_min > 0.0;
+  const double quadratic = bounded ? bounds.curvature_max / (2.0 * bounds.slope_min) : 0.0;
+  const double budget = 0.25 * tolerance - (bounded ? bounds.truncation / bounds.slope_min : 0.0);
+  double t = lo - b.vlo * (hi - lo) / (b.vhi - b.vlo);
   for (int it = 0; it < 60 && hi - lo > tolerance; ++it) {
-    double v = p[static_cast<std::size_t>(terms_)];  // value and slope in one Horner pass
+    double v = p[static_cast<std::size_t>(degree)];  // value and slope in one Horner pass
     double slope = 0.0;
-    for (int k = terms_ - 1; k >= 0; --k) {
+    for (int k = degree - 1; k >= 0; --k) {
       slope = slope * t + v;
       v = v * t + p[static_cast<std::size_t>(k)];
     }
@@ -163,16 +204,39 @@ double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, double l
     double next = slope != 0.0 ? t - v / slope : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) {
       next = 0.5 * (lo + hi);
+    } else if (bounded) {
+      const double error = v / bounds.slope_min;
+      if (quadratic * error * error <= budget) {
+        return std::min(next + 0.5 * tolerance, hi);
+      }
     }
     if (std::abs(next - t) < 0.25 * tolerance) {  // converged: close the bracket around it
       const double after = next + 0.5 * tolerance;
-      if (after <= hi && !on_before_side(event_value(p, after))) {
+      if (after <= hi && !on_before_side(polynomial(p, degree, after))) {
         return after;
       }
     }
     t = next;
   }
   return hi;
+}
+
+void ExactPropagator::project(const double* a, int from, int to,
+                              std::array<double, kTerms + 1>& p) const {
+  switch (n_) {
+    case 3:
+      slimo::plant_models::project<3>(a, c_, n_, from, to, p);
+      break;
+    case 4:
+      slimo::plant_models::project<4>(a, c_, n_, from, to, p);
+      break;
+    case 6:
+      slimo::plant_models::project<6>(a, c_, n_, from, to, p);
+      break;
+    default:
+      slimo::plant_models::project<0>(a, c_, n_, from, to, p);
+      break;
+  }
 }
 
 std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEvent>& events,
@@ -182,23 +246,39 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
   std::optional<EventHit> best;
   double best_t = h;
   for (const auto& e : events) {
-    std::array<double, kTerms + 1> p{};  // the event function as a polynomial in t
-    for (int k = 0; k <= terms_; ++k) {
-      double v = 0.0;
-      for (int i = 0; i < n_; ++i) {
-        v += e.a(i) * c_[k][i];
-      }
-      p[static_cast<std::size_t>(k)] = v;
+    double a_norm = 0.0;  // ||a||_1
+    for (int i = 0; i < n_; ++i) {
+      a_norm += std::abs(e.a(i));
     }
+    std::array<double, kTerms + 1> p{};  // the event function as a polynomial in t
+    project(e.a.data(), 0, 1, p);
     p[0] += e.b;
-    // One pass for two bounds on [0, best_t]: of the terms after p_0 (no root when |p(0)|
-    // exceeds it) and of p' after p_1 (monotonic when |p'(0)| exceeds it).
-    double bound = 0.0, rest = 0.0, power = 1.0;
-    for (int k = 1; k <= terms_; ++k) {
-      const double term = std::abs(p[static_cast<std::size_t>(k)]) * power;  // |p_k| h^(k-1)
+    // The polynomial is searched to the lowest degree whose remaining terms move a root by
+    // under 0.1 % of the tolerance. On [0, best_t] <= horizon each ||c_k|| t^k is at most
+    // 1/12 of the one before, so ||a||_1 ||c_(d+1)|| t^(d+1) bounds those terms within 1.5
+    // (their first and second derivatives within 1.5 (d+1) / t and 1.5 (d+1) d / t^2).
+    double power = best_t;  // best_t^(degree+1)
+    int degree = 1;
+    while (degree < terms_ && 1.5 * a_norm * magnitude_[degree + 1] * power * best_t >
+                                  1e-3 * kTolerance * std::abs(p[1])) {
+      ++degree;
       power *= best_t;
-      bound += term * best_t;
-      rest += k > 1 ? k * term : 0.0;
+    }
+    const double truncation = 1.5 * a_norm * magnitude_[degree + 1] * power * best_t;
+    project(e.a.data(), 2, degree, p);
+    // Bounds on [0, best_t]: of the terms after p_0 (no root when |p(0)| exceeds it), of p'
+    // after p_1 (monotonic when |p'(0)| exceeds it) and of |p''|.
+    double bound = truncation, rest = truncation * (degree + 1) / best_t;
+    double curvature = rest * degree / best_t;
+    power = 1.0;         // best_t^(k-1)
+    double lower = 0.0;  // best_t^(k-2), nothing for k = 1
+    for (int k = 1; k <= degree; ++k) {
+      const double magnitude = std::abs(p[static_cast<std::size_t>(k)]);
+      bound += magnitude * power * best_t;
+      rest += k > 1 ? k * magnitude * power : 0.0;
+      curvature += k * (k - 1) * magnitude * lower;
+      lower = power;
+      power *= best_t;
     }
     if (std::abs(p[0]) > bound) {
       continue;
@@ -213,22 +293,30 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
       return (before < 0.0 && after >= 0.0) || (before > 0.0 && after <= 0.0);
     };
     const double v_start = p[0];
-    const double v_end = event_value(p, best_t);
+    const double slope_min = std::abs(p[1]) - rest;
     // Monotonic: the end points decide, with a single crossing to locate.
-    if (std::abs(p[1]) > rest) {
+    if (slope_min > 0.0) {
+      double v_end = polynomial(p, degree, best_t);
+      if (std::abs(v_end) <= truncation) {  // too close to zero to decide on the truncation
+        project(e.a.data(), degree + 1, terms_, p);
+        v_end = event_value(p, best_t);
+      }
       if (crosses(v_start, v_end)) {
-        best_t = locate(p, 0.0, v_start, best_t, v_end, kTolerance);
+        best_t = locate(p, degree, {0.0, v_start, best_t, v_end},
+                        {slope_min, curvature, truncation}, kTolerance);
         best = EventHit{best_t, e.id};
       }
       continue;
     }
+    project(e.a.data(), degree + 1, terms_, p);
+    const double v_end = event_value(p, best_t);
     double t0 = 0.0;
     double v0 = v_start;
     for (int s = 1; s <= kSamples; ++s) {
       const double t1 = best_t * s / kSamples;
       const double v1 = s == kSamples ? v_end : event_value(p, t1);
       if (crosses(v0, v1)) {
-        best_t = locate(p, t0, v0, t1, v1, kTolerance);
+        best_t = locate(p, terms_, {t0, v0, t1, v1}, {}, kTolerance);
         best = EventHit{best_t, e.id};
         break;
       }

@@ -4,10 +4,12 @@
 // Between events the closed loop is dx/dt = A x + g with A, g constant, so
 //   x(t) = Phi(t) x0 + Psi(t) g = sum_k c_k t^k,  c_0 = x0, c_1 = A x0 + g, c_k = A c_{k-1} / k,
 // the state-transition matrix and its integral (7.7, 7.8) applied to x0 and g. On an interval
-// with ||A|| t <= 1/4 the series is summed until its terms fall below 1e-18 of the state (at
+// with ||A|| t <= 1/4 the series is summed until its terms fall below 2^-53 of the state (at
 // most 16 terms): the result is exact to double rounding, with no step-size error. Longer
 // spans are split into such intervals. Events are zero crossings of affine functions of the
-// state, a x(t) + b, located by safeguarded Newton iterations on the same series to 1e-12 s.
+// state, a x(t) + b, located to 1e-12 s by safeguarded Newton iterations on the same series,
+// truncated to the degree that this tolerance needs; on a monotonic stretch bounds on the
+// slope and curvature stop the iteration as soon as the quadratic convergence guarantees it.
 #pragma once
 
 #include <array>
@@ -66,10 +68,21 @@ class ExactPropagator {
 
  private:
   [[nodiscard]] double event_value(const std::array<double, kTerms + 1>& p, double t) const;
-  [[nodiscard]] double locate(const std::array<double, kTerms + 1>& p, double lo, double vlo,
-                              double hi, double vhi, double tolerance) const;
+  struct Bracket {  // a crossing lies in [lo, hi], where the event function is vlo and vhi
+    double lo, vlo, hi, vhi;
+  };
+  struct MonotonicBounds {       // on the bracket; slope_min = 0 when p is not known monotonic
+    double slope_min = 0.0;      // |p'| >= slope_min
+    double curvature_max = 0.0;  // |p''| <= curvature_max
+    double truncation = 0.0;     // |p - p truncated to the degree searched| <= truncation
+  };
+  [[nodiscard]] double locate(const std::array<double, kTerms + 1>& p, int degree, const Bracket& b,
+                              const MonotonicBounds& bounds, double tolerance) const;
+  // p_k = a c_k for k in [from, to]: the event function as a polynomial in t.
+  void project(const double* a, int from, int to, std::array<double, kTerms + 1>& p) const;
   // Series coefficients in plain arrays: small systems, no allocation, no BLAS overhead.
   double c_[kTerms + 1][kMaxStates] = {};
+  double magnitude_[kTerms + 2] = {};  // ||c_k||_inf; 0 after the last term
   double A_[kMaxStates][kMaxStates] = {};
   double norm_ = 0.0;  // ||A||_inf
   int n_ = 0;

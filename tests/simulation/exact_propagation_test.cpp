@@ -70,6 +70,39 @@ TEST(ExactPropagation, LocatesACrossingToBetterThanANanosecond) {
   EXPECT_GE(prop.state_at(hit->t)(0), 0.1);  // the event has happened at the returned time
 }
 
+TEST(ExactPropagation, LocatesClosedFormCrossingsToAPicosecond) {
+  // dx/dt = (x_inf - x) / tau on each of three states: x_1 reaches a threshold at
+  // t* = tau ln((x_inf - x0) / (x_inf - threshold)). Thresholds from barely past the start
+  // to near the end of the horizon, slow and strongly curved trajectories (||A|| t up to
+  // 1/4): the located time is within the 1e-12 s tolerance and past the crossing.
+  for (const double tau : {1e-4, 1e-3, 0.1}) {
+    AffineDynamics d{plant_models::StateMatrix::Zero(3, 3), StateVector::Zero(3)};
+    const double x_inf = 2.0;
+    d.A(0, 0) = -1.0 / tau;
+    d.A(1, 1) = -0.5 / tau;
+    d.A(2, 2) = -0.25 / tau;
+    d.g << x_inf / tau, 0.3 / tau, -0.1 / tau;
+    StateVector x0(3);
+    x0 << 0.5, 1.0, -1.0;
+    plant_models::ExactPropagator prop;
+    prop.start(d, x0, 1.0);
+    const double h = prop.horizon();
+    for (const double fraction : {1e-6, 0.01, 0.3, 0.7, 0.99}) {
+      const double t_star = fraction * h;
+      const double threshold = x_inf - (x_inf - x0(0)) * std::exp(-t_star / tau);
+      plant_models::LinearEvent e;
+      e.a = plant_models::StateRow::Zero(3);
+      e.a(0) = 1.0;
+      e.b = -threshold;
+      e.direction = +1;
+      const auto hit = prop.first_event({e}, h);
+      ASSERT_TRUE(hit) << tau << " " << fraction;
+      EXPECT_NEAR(hit->t, t_star, 1e-12) << tau << " " << fraction;
+      EXPECT_GE(prop.state_at(hit->t)(0), threshold) << tau << " " << fraction;
+    }
+  }
+}
+
 // Speed control of the rigid bench (5.4.6) in continuous-real.
 sil::ContinuousSetup speed_control(double n_c, double duration) {
   sil::ContinuousSetup s;
