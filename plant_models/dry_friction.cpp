@@ -6,9 +6,6 @@ namespace slimo::plant_models {
 
 void DryFriction::events(const DrivingTorque& net, int first_id,
                          std::vector<LinearEvent>& out) const {
-  if (!f_.dry()) {
-    return;
-  }
   if (!stuck_) {
     LinearEvent e;
     e.a = StateRow::Zero(net.a.size());

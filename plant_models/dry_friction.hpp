@@ -31,12 +31,13 @@ class DryFriction {
 
   DryFriction(const Friction& f, int speed_index) : f_(f), speed_(speed_index) {}
 
+  [[nodiscard]] bool dry() const { return f_.dry(); }  // without, there are no events
   [[nodiscard]] bool stuck() const { return stuck_; }
   // The friction torque while moving, k_v n excluded: m_c sign(n) (0 at rest or without).
   [[nodiscard]] double coulomb_torque() const { return f_.coulomb * sign_; }
   [[nodiscard]] double viscous() const { return f_.viscous; }
 
-  // The events of the present structure, ids first_id .. first_id + 2.
+  // The events of the present structure, ids first_id .. first_id + 2 (dry friction only).
   void events(const DrivingTorque& net, int first_id, std::vector<LinearEvent>& out) const;
   // Applies event `which` (0: the speed reached zero; 1, 2: breakaway forwards, backwards).
   void on_event(int which, StateVector& x, double net);

@@ -25,6 +25,9 @@ AffineDynamics SwitchedPlant::armature_dynamics(double u, int speed_M) const {
 
 void SwitchedPlant::friction_events(double m_r, int first_id, std::vector<LinearEvent>& out) const {
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    if (!bodies_[k].dry()) {
+      continue;  // no events, and no need for the driving torque
+    }
     const int body = static_cast<int>(k);
     bodies_[k].events(driving_torque(body, m_r), first_id + body * DryFriction::kEventsPerBody,
                       out);
