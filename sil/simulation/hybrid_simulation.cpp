@@ -1,6 +1,7 @@
 #include "sil/simulation/hybrid_simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -132,16 +133,22 @@ class HybridRun {
       ueq_gain_ = law_.a.dot(B_);
       structure_ = now;
       rebuild_ = false;
+      ++generation_;
     } else if (powered_ && !now.sliding) {
       closed_.g = plant_.g + B_ * loop_.u(plant_, B_, law_, plant_model_->state(), t_);
     } else if (powered_) {
       closed_ = loop_.dynamics(plant_, B_, law_, t_);
     }
-    events_.clear();
-    if (powered_) {
-      loop_.events(plant_, B_, law_, kLoopEvents, events_);
+    EventList& list = event_lists_[loop_.comparator() > 0 ? 1 : 0];
+    if (list.generation != generation_) {
+      list.events.clear();
+      if (powered_) {
+        loop_.events(plant_, B_, law_, kLoopEvents, list.events);
+      }
+      plant_model_->friction_events(m_r_, kFrictionEvents, list.events);
+      list.generation = generation_;
     }
-    plant_model_->friction_events(m_r_, kFrictionEvents, events_);
+    events_ = &list.events;
     dirty_ = false;
   }
 
@@ -150,7 +157,7 @@ class HybridRun {
       refresh();
       propagator_.start(closed_.g, plant_model_->state(), t_end - t_);
       const double h = std::min(t_end - t_, propagator_.horizon());
-      const auto hit = propagator_.first_event(events_, h);
+      const auto hit = propagator_.first_event(*events_, h);
       if (!hit) {
         propagator_.state_at(h, plant_model_->state());
         t_ = h == t_end - t_ ? t_end : t_ + h;
@@ -213,6 +220,7 @@ class HybridRun {
   void apply_dac() {
     dac_time_ = std::numeric_limits<double>::infinity();
     law_.b = pending_w1_;
+    ++generation_;  // the loop's thresholds moved with w_1
     dirty_ = true;
     refresh();
     if (bridge_on_) {
@@ -277,7 +285,15 @@ class HybridRun {
   ControllerOutputs controller_;     // of the last step
   bool bridge_on_ = false;
   plant_models::ExactPropagator propagator_;
-  std::vector<LinearEvent> events_;
+  // The events of each comparator side, kept while the law, the structure (sliding
+  // included) and the load torque stay: a switching of the bridge picks the other list.
+  struct EventList {
+    long generation = -1;
+    std::vector<LinearEvent> events;
+  };
+  std::array<EventList, 2> event_lists_;
+  long generation_ = 0;
+  const std::vector<LinearEvent>* events_ = nullptr;  // of the present loop state
   struct Structure {
     bool powered = false;
     int stuck = 0;  // bodies held by stiction

@@ -70,6 +70,7 @@ class HysteresisCurrentLoop {
                             const plant_models::StateVector& B, const SwitchingLaw& law,
                             const plant_models::StateVector& x) const;
   [[nodiscard]] bool sliding() const { return sliding_; }
+  [[nodiscard]] int comparator() const { return comparator_; }  // +1 or -1
   [[nodiscard]] const CurrentLoopSettings& settings() const { return s_; }
 
  private:
