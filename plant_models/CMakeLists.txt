@@ -3,6 +3,7 @@ add_library(slimo_plant_models
   datasheet_motor.cpp
   linear_models.cpp
   exact_propagation.cpp
+  transition_cache.cpp
   dry_friction.cpp
   switched_plant.cpp
   rigid_motor_plant.cpp

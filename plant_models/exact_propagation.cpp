@@ -12,30 +12,37 @@ namespace {
 // ||A|| h / (k + 1) <= 1/12 of the one before) add less than a rounding of the largest state.
 constexpr double kSeriesTolerance = 0x1p-53;
 
-// c_0 = x0, c_1 = A x0 + g, c_k = A c_{k-1} / k; N is the state dimension (a compile-time
-// constant for the common sizes, so the loops unroll). Stops once the terms are negligible
-// at h and returns the number of terms.
+using Coefficients = double[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates];
+using Magnitudes = double[ExactPropagator::kTerms + 2];
+
+// c_0 = x0 and c_1 = A x0 + g, the rate, with ||c_1||_inf.
 template <int N>
-int series(const double (&A)[ExactPropagator::kMaxStates][ExactPropagator::kMaxStates], int n,
-           const double* g, const double* x0,
-           double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates],
-           double (&magnitude)[ExactPropagator::kTerms + 2], double h) {
+void first_terms(const TransitionCache::Matrix& A, int n, const double* g, const double* x0,
+                 Coefficients& c, Magnitudes& magnitude) {
   const int size = N > 0 ? N : n;
-  for (int i = 0; i < size; ++i) {
-    c[0][i] = x0[i];
-  }
-  double scale = 1e-300;
-  double first = 0.0;
+  double largest = 0.0;
   for (int i = 0; i < size; ++i) {
     double v = g[i];
     for (int j = 0; j < size; ++j) {
       v += A[i][j] * x0[j];
     }
+    c[0][i] = x0[i];
     c[1][i] = v;
-    first = std::max(first, std::abs(v));
-    scale = std::max(scale, std::abs(x0[i]) + std::abs(v) * h);
+    largest = std::max(largest, std::abs(v));
   }
-  magnitude[1] = first;
+  magnitude[1] = largest;
+}
+
+// c_k = A c_(k-1) / k from k = 2 on, until the terms are negligible at h; returns the number
+// of terms.
+template <int N>
+int series(const TransitionCache::Matrix& A, int n, Coefficients& c, Magnitudes& magnitude,
+           double h) {
+  const int size = N > 0 ? N : n;
+  double scale = 1e-300;
+  for (int i = 0; i < size; ++i) {
+    scale = std::max(scale, std::abs(c[0][i]) + std::abs(c[1][i]) * h);
+  }
   const double threshold = kSeriesTolerance * scale;
   double power = h;  // h^k
   for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
@@ -74,6 +81,7 @@ void ExactPropagator::set_matrix(const StateMatrix& A) {
     norm_ = std::max(norm_, row);
   }
   horizon_ = norm_ > 0.0 ? 0.25 / norm_ : std::numeric_limits<double>::infinity();
+  transition_ = -1;
 }
 
 void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, double h) {
@@ -82,21 +90,96 @@ void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, doub
 }
 
 void ExactPropagator::start(const StateVector& g, const StateVector& x0, double h) {
+  begin_series(g, x0);
+  finish_series(h);
+}
+
+void ExactPropagator::begin_series(const StateVector& g, const StateVector& x0) {
+  switch (n_) {
+    case 3:
+      first_terms<3>(A_, n_, g.data(), x0.data(), c_, magnitude_);
+      break;
+    case 4:
+      first_terms<4>(A_, n_, g.data(), x0.data(), c_, magnitude_);
+      break;
+    case 6:
+      first_terms<6>(A_, n_, g.data(), x0.data(), c_, magnitude_);
+      break;
+    default:
+      first_terms<0>(A_, n_, g.data(), x0.data(), c_, magnitude_);
+      break;
+  }
+}
+
+void ExactPropagator::finish_series(double h) {
   const double span = std::min(h, horizon_);
   switch (n_) {
     case 3:
-      terms_ = series<3>(A_, n_, g.data(), x0.data(), c_, magnitude_, span);
+      terms_ = series<3>(A_, n_, c_, magnitude_, span);
       break;
     case 4:
-      terms_ = series<4>(A_, n_, g.data(), x0.data(), c_, magnitude_, span);
+      terms_ = series<4>(A_, n_, c_, magnitude_, span);
       break;
     case 6:
-      terms_ = series<6>(A_, n_, g.data(), x0.data(), c_, magnitude_, span);
+      terms_ = series<6>(A_, n_, c_, magnitude_, span);
       break;
     default:
-      terms_ = series<0>(A_, n_, g.data(), x0.data(), c_, magnitude_, span);
+      terms_ = series<0>(A_, n_, c_, magnitude_, span);
       break;
   }
+}
+
+namespace {
+
+// With c_1 = A x + g and z = ||A|| t <= 1/4 on [0, h]: ||x(t) - x - c_1 t|| <= ||c_1|| t
+// (e^z - 1 - z) / z <= 0.137 ||c_1|| t, so an event function moves by at most
+// h (|a c_1| + 0.14 ||a||_1 ||c_1||) and cannot reach zero from further away.
+template <int N>
+bool no_event_within(const Coefficients& c, int n, double rate_norm,
+                     const std::vector<LinearEvent>& events, double h) {
+  const int size = N > 0 ? N : n;
+  for (const auto& e : events) {
+    const double* a = e.a.data();
+    double value = e.b, slope = 0.0, a_norm = 0.0;
+    for (int i = 0; i < size; ++i) {
+      value += a[i] * c[0][i];
+      slope += a[i] * c[1][i];
+      a_norm += std::abs(a[i]);
+    }
+    if (std::abs(value) <= h * (std::abs(slope) + 0.14 * a_norm * rate_norm)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ExactPropagator::no_event_within_horizon(const std::vector<LinearEvent>& events) const {
+  switch (n_) {
+    case 3:
+      return no_event_within<3>(c_, n_, magnitude_[1], events, horizon_);
+    case 4:
+      return no_event_within<4>(c_, n_, magnitude_[1], events, horizon_);
+    case 6:
+      return no_event_within<6>(c_, n_, magnitude_[1], events, horizon_);
+    default:
+      return no_event_within<0>(c_, n_, magnitude_[1], events, horizon_);
+  }
+}
+
+bool ExactPropagator::start_or_step(const StateVector& g, StateVector& x, double h,
+                                    const std::vector<LinearEvent>& events) {
+  begin_series(g, x);
+  if (h > horizon_ && std::isfinite(horizon_) && no_event_within_horizon(events)) {
+    if (transition_ < 0) {  // the matrix is new since the last cached step
+      transition_ = cache_.find(A_, n_, horizon_);
+    }
+    cache_.step(transition_, g.data(), x.data());
+    return true;
+  }
+  finish_series(h);
+  return false;
 }
 
 StateVector ExactPropagator::state_at(double t) const {

@@ -18,6 +18,8 @@
 
 #include <Eigen/Dense>
 
+#include "plant_models/transition_cache.hpp"
+
 namespace slimo::plant_models {
 
 // Small state spaces without heap allocation: up to kMaxSimulationStates states.
@@ -50,6 +52,7 @@ class ExactPropagator {
  public:
   static constexpr int kTerms = 16;
   static constexpr int kMaxStates = kMaxSimulationStates;
+  static_assert(kMaxStates == TransitionCache::kMaxStates);
 
   // Prepares the series of x(t) from x0 under the dynamics, for use on [0, min(h, horizon)].
   void start(const AffineDynamics& d, const StateVector& x0, double h);
@@ -62,6 +65,13 @@ class ExactPropagator {
   [[nodiscard]] int terms() const { return terms_; }  // series terms in use
   [[nodiscard]] StateVector state_at(double t) const;
   void state_at(double t, StateVector& out) const;  // without allocating
+  // As start(g, x, h), but when h > horizon() and no event can occur within the horizon
+  // (proved from the rate A x + g by a bound on every event function), x is advanced by
+  // the whole horizon with Phi and Psi g from the cache (per matrix, step and input level)
+  // and true is returned; the series is then not prepared.
+  bool start_or_step(const StateVector& g, StateVector& x, double h,
+                     const std::vector<LinearEvent>& events);
+  [[nodiscard]] const TransitionCache& cache() const { return cache_; }
   // The earliest event in (0, h], h <= horizon().
   [[nodiscard]] std::optional<EventHit> first_event(const std::vector<LinearEvent>& events,
                                                     double h) const;
@@ -78,13 +88,18 @@ class ExactPropagator {
   };
   [[nodiscard]] double locate(const std::array<double, kTerms + 1>& p, int degree, const Bracket& b,
                               const MonotonicBounds& bounds, double tolerance) const;
+  void begin_series(const StateVector& g, const StateVector& x0);  // c_0, c_1
+  void finish_series(double h);  // c_2 ... for use on [0, min(h, horizon)]
+  [[nodiscard]] bool no_event_within_horizon(const std::vector<LinearEvent>& events) const;
   // p_k = a c_k for k in [from, to]: the event function as a polynomial in t.
   void project(const double* a, int from, int to, std::array<double, kTerms + 1>& p) const;
   // Series coefficients in plain arrays: small systems, no allocation, no BLAS overhead.
   double c_[kTerms + 1][kMaxStates] = {};
   double magnitude_[kTerms + 2] = {};  // ||c_k||_inf; 0 after the last term
-  double A_[kMaxStates][kMaxStates] = {};
-  double norm_ = 0.0;  // ||A||_inf
+  TransitionCache::Matrix A_ = {};
+  TransitionCache cache_;
+  int transition_ = -1;  // of A_ over the horizon in the cache; -1: not looked up yet
+  double norm_ = 0.0;    // ||A||_inf
   int n_ = 0;
   int terms_ = kTerms;
   double horizon_ = 0.0;

@@ -13,7 +13,8 @@ function(slimo_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${SLIMO_TEST_PROPERTIES})
 endfunction()
 
-slimo_test(plant_models_test plant_models/plant_parameters_test.cpp plant_models/two_mass_plant_test.cpp)
+slimo_test(plant_models_test plant_models/plant_parameters_test.cpp plant_models/two_mass_plant_test.cpp
+           plant_models/transition_cache_test.cpp)
 slimo_test(design_test
   design/pole_placement_test.cpp
   design/pole_list_test.cpp

@@ -252,7 +252,12 @@ class ContinuousRun {
         events_.push_back(f);
       }
       events_.insert(events_.end(), chain_events_.begin(), chain_events_.end());
-      propagator_.start(closed, x_, t_end - t_);
+      propagator_.set_matrix(closed.A);
+      if (propagator_.start_or_step(closed.g, x_, t_end - t_, events_)) {
+        t_ += propagator_.horizon();  // a cached step: no event can occur in it
+        record();
+        continue;
+      }
       const double h = std::min(t_end - t_, propagator_.horizon());
       const auto hit = propagator_.first_event(events_, h);
       if (!hit) {

@@ -155,7 +155,11 @@ class HybridRun {
   void advance_to(double t_end) {
     while (t_ < t_end) {
       refresh();
-      propagator_.start(closed_.g, plant_model_->state(), t_end - t_);
+      if (propagator_.start_or_step(closed_.g, plant_model_->state(), t_end - t_, *events_)) {
+        t_ += propagator_.horizon();  // a cached step: no event can occur in it
+        record();
+        continue;
+      }
       const double h = std::min(t_end - t_, propagator_.horizon());
       const auto hit = propagator_.first_event(*events_, h);
       if (!hit) {
