@@ -158,26 +158,36 @@ double worst_difference(const std::vector<std::pair<double, double>>& a,
 
 TEST(Thesis_Fig_5_29, HybridAgreesWithTheContinuousRegulator) {
   // The continuous regulator (curve a) against the hybrid one at T_E = 2.5 ms with the
-  // continuous coefficients uncorrected (b) and corrected by (3.21) (c). The hybrid responses
-  // lag by about T_E / 2 during the rise (3 % of the step at 21 ms here); their figures agree,
-  // and, as the thesis observes (5.7.11.4), b stays closer to a than c does.
-  const std::string common =
-      "--step 0.04 --duration 0.3 --speed-limit none --kw pi --set N_cap=1e7 ";
-  const auto a = sil(common + "--mode continuous-ideal");
-  const auto b = sil(common + "--mode hybrid-ideal --method continuous");
+  // continuous coefficients uncorrected (b) and corrected by (3.21) (c). Their figures agree,
+  // and, as the thesis observes (5.7.11.4), b stays closer to a than c does. b runs ahead of
+  // a by about 3 % of the step during the rise: sampled with these coefficients, the real
+  // pole is faster than -rho (fig. 5.30 a, 5.7.12.2: "pour les petites valeurs de la période
+  // d'échantillonnage (1..3 ms), le pôle réel est plus rapide"). That this is the sampling
+  // and not the simulation shows against the linear sampled loop of the reduced plant with
+  // the same coefficients (the comparison of fig. 5.31): b is within 2 % of the step of it.
+  const std::string common = "--step 0.04 --duration 0.3 --speed-limit none --set N_cap=1e7 ";
+  const std::string design = common + "--kw pi ";
+  const auto a = sil(design + "--mode continuous-ideal");
+  const auto b = sil(design + "--mode hybrid-ideal --method continuous");
   EXPECT_NEAR(get(b, "overshoot_pct"), get(a, "overshoot_pct"), 1.0);
   EXPECT_TRUE(near_relative(get(b, "rise_time_s"), get(a, "rise_time_s"), kTime));
-  const auto continuous = theta_trace(common + "--mode continuous-ideal", "fig529a.csv");
+  const auto continuous = theta_trace(design + "--mode continuous-ideal", "fig529a.csv");
   const auto uncorrected =
-      theta_trace(common + "--mode hybrid-ideal --method continuous", "fig529b.csv");
+      theta_trace(design + "--mode hybrid-ideal --method continuous", "fig529b.csv");
   const auto corrected =
-      theta_trace(common + "--mode hybrid-ideal --method pseudo-continuous", "fig529c.csv");
+      theta_trace(design + "--mode hybrid-ideal --method pseudo-continuous", "fig529c.csv");
   const double db = worst_difference(continuous, uncorrected, 0.3);
   EXPECT_LT(db, 0.05 * 0.04);
   EXPECT_LT(db, worst_difference(continuous, corrected, 0.3));
-  // The gap is the sampling: at T_E = 0.5 ms the hybrid regulator is within 2 % of the step.
+  // The uncorrected coefficients of curve b (5.7.10.2) in the linear sampled loop: the
+  // hybrid loop with an instantaneous current (T_a -> 0), as in fig. 5.31.
+  const std::string gains = common + "--gains K_n=44.48,K_theta=19.98,K_R=1.332,K_w=9.99 ";
+  const auto linear = theta_trace(gains + "--mode hybrid-ideal --set T_a=1e-7", "fig529l.csv");
+  EXPECT_LT(worst_difference(uncorrected, linear, 0.3), 0.02 * 0.04);
+  EXPECT_GT(worst_difference(continuous, linear, 0.3), 0.02 * 0.04);  // the sampling's share
+  // With a shorter sampling period the hybrid regulator comes within 2 % of the continuous one.
   const auto fast =
-      theta_trace(common + "--mode hybrid-ideal --method continuous --te 0.0005", "fig529d.csv");
+      theta_trace(design + "--mode hybrid-ideal --method continuous --te 0.0005", "fig529d.csv");
   EXPECT_LT(worst_difference(continuous, fast, 0.3), 0.02 * 0.04);
 }
 
