@@ -336,14 +336,15 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
     std::array<double, kTerms + 1> p{};  // the event function as a polynomial in t
     project(e.a.data(), 0, 1, p);
     p[0] += e.b;
-    // The polynomial is searched to the lowest degree whose remaining terms move a root by
-    // under 0.1 % of the tolerance. On [0, best_t] <= horizon each ||c_k|| t^k is at most
-    // 1/12 of the one before, so ||a||_1 ||c_(d+1)|| t^(d+1) bounds those terms within 1.5
-    // (their first and second derivatives within 1.5 (d+1) / t and 1.5 (d+1) d / t^2).
+    // The polynomial is searched to the lowest degree whose remaining terms stay under 2 % of
+    // the tolerance times |p'(0)| (locate() counts what they may move the root). On [0, best_t] <=
+    // horizon each ||c_k|| t^k is at most 1/12 of the one before, so ||a||_1 ||c_(d+1)|| t^(d+1)
+    // bounds those terms within 1.5 (their first and second derivatives within 1.5 (d+1) / t
+    // and 1.5 (d+1) d / t^2).
     double power = best_t;  // best_t^(degree+1)
     int degree = 1;
     while (degree < terms_ && 1.5 * a_norm * magnitude_[degree + 1] * power * best_t >
-                                  1e-3 * kTolerance * std::abs(p[1])) {
+                                  0.02 * kTolerance * std::abs(p[1])) {
       ++degree;
       power *= best_t;
     }

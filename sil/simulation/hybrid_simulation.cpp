@@ -253,7 +253,7 @@ class HybridRun {
     refresh();
     const plant_models::StateVector& x = plant_model_->state();
     const plant_models::SensedMotion m = plant_model_->motion();
-    TraceRow r;
+    TraceRow& r = result_.trace.emplace_back();  // filled in place: no copy of the row
     r.t = t_;
     r.i = x(SwitchedPlant::kI);
     r.n = m.n_L;
@@ -278,7 +278,6 @@ class HybridRun {
       result_.switching_times.push_back(t_);  // a bridge transition
     }
     last_u_ = r.u;
-    result_.trace.push_back(r);
   }
 
   const HybridSetup& s_;
