@@ -268,9 +268,12 @@ double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, int degr
   // lands within curvature_max / (2 slope_min) (|p(t)| / slope_min)^2 of the root, and the
   // truncated degree moves the root by at most truncation / slope_min: once both fit in a
   // quarter of the tolerance, the next iterate is the answer without another evaluation.
+  // The bracket follows the truncated polynomial; its root is at most `shift` from the
+  // trajectory's, so a returned time is moved on by it (and kept within the interval).
   const bool bounded = bounds.slope_min > 0.0;
   const double quadratic = bounded ? bounds.curvature_max / (2.0 * bounds.slope_min) : 0.0;
-  const double budget = 0.25 * tolerance - (bounded ? bounds.truncation / bounds.slope_min : 0.0);
+  const double shift = bounded ? bounds.truncation / bounds.slope_min : 0.0;
+  const double budget = 0.25 * tolerance - shift;
   double t = lo - b.vlo * (hi - lo) / (b.vhi - b.vlo);
   for (int it = 0; it < 60 && hi - lo > tolerance; ++it) {
     double v = p[static_cast<std::size_t>(degree)];  // value and slope in one Horner pass
@@ -290,18 +293,18 @@ double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, int degr
     } else if (bounded) {
       const double error = v / bounds.slope_min;
       if (quadratic * error * error <= budget) {
-        return std::min(next + 0.5 * tolerance, hi);
+        return std::min(next + 0.5 * tolerance, b.hi);
       }
     }
     if (std::abs(next - t) < 0.25 * tolerance) {  // converged: close the bracket around it
       const double after = next + 0.5 * tolerance;
       if (after <= hi && !on_before_side(polynomial(p, degree, after))) {
-        return after;
+        return std::min(after + shift, b.hi);
       }
     }
     t = next;
   }
-  return hi;
+  return std::min(hi + shift, b.hi);
 }
 
 void ExactPropagator::project(const double* a, int from, int to,
