@@ -201,9 +201,8 @@ double polynomial(const std::array<double, ExactPropagator::kTerms + 1>& p, int 
 
 // p_k = a c_k for k in [from, to]: the event function a x(t) as a polynomial in t.
 template <int N>
-void project(const double* a,
-             const double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates], int n,
-             int from, int to, std::array<double, ExactPropagator::kTerms + 1>& p) {
+void project(const double* a, const Coefficients& c, int n, int from, int to,
+             std::array<double, ExactPropagator::kTerms + 1>& p) {
   const int size = N > 0 ? N : n;
   for (int k = from; k <= to; ++k) {
     double v = 0.0;
@@ -215,8 +214,7 @@ void project(const double* a,
 }
 
 template <int N>
-void horner(const double (&c)[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates], int n,
-            int terms, double t, double* out) {
+void horner(const Coefficients& c, int n, int terms, double t, double* out) {
   const int size = N > 0 ? N : n;
   double v[ExactPropagator::kMaxStates];
   for (int i = 0; i < size; ++i) {
