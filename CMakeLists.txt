@@ -36,7 +36,12 @@ find_package(msgpack REQUIRED CONFIG)  # the python-can udp_multicast wire forma
 
 add_subdirectory(firmware)
 add_subdirectory(plant_models)
+add_subdirectory(plot)
+add_subdirectory(design)
+add_subdirectory(parameters)
+add_subdirectory(can)
 add_subdirectory(sil)
+add_subdirectory(cli)
 
 if(SLIMO_BUILD_TESTS)
   enable_testing()

@@ -1,7 +1,7 @@
 // The binary parameter set: what NVM stores, what the CAN layer writes, what the firmware
 // runs. One versioned, fixed-size, trivially copyable record with a CRC-32 over every byte
 // before the crc field. The host tools produce it from the TOML parameter file
-// (sil/parameters/firmware_parameters); the firmware never parses text.
+// (parameters/firmware_parameters); the firmware never parses text.
 //
 // The control law it parameterizes is one generic form for every structure (control_law.hpp):
 //   w_top = K_w theta_c + K_R x_R

@@ -2,7 +2,7 @@
 // bridge that stands in for its encoders, speed sensors and DAC (hal/sil_bridge_io.hpp).
 // A SilSample frame sets the encoder counters (SilSpeed the speed sensors), runs one control
 // step and is answered by a SilDac of the same sequence number with the DAC code, the bridge
-// enable and the step's duration in timer ticks. The host (sil/can/controller_node) and the
+// enable and the step's duration in timer ticks. The host (can/controller_node) and the
 // QEMU board (hal/mps2_an386) run this same code. No heap: answers wait in the outboxes.
 //
 // Lockstep: the plant is the time master; the controller steps once per new sample. A

@@ -41,7 +41,7 @@ slimo_test(firmware_test
   firmware/speed_observer_test.cpp
   firmware/drive_can_node_test.cpp
   firmware/slcan_test.cpp)
-slimo_test(simulation_test simulation/exact_propagation_test.cpp)
+slimo_test(sil_test sil/exact_propagation_test.cpp)
 slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
   can/can_sil_test.cpp can/replay_test.cpp can/udp_bus_test.cpp
   can/two_process_test.cpp can/socketcan_test.cpp can/slcan_bus_test.cpp)
@@ -84,7 +84,7 @@ add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks
                                 benchmarks/sweep_benchmark.cpp)
 target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_parameters
-                                               slimo_simulation slimo_can slimo_warnings)
+                                               slimo_sil slimo_can slimo_warnings)
 add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)
 
 # libFuzzer targets (clang) for the drive's frame handling, the candump parser and the SLCAN

@@ -18,7 +18,7 @@
 // with the \r (27 without a time stamp). CAN FD lines (d, D, b, B) are refused as unknown.
 //
 // Firmware code: no heap, no exceptions, bounded loops, the same on host and target. The host's
-// SLCAN transport (sil/can/slcan_bus.hpp) uses this codec too.
+// SLCAN transport (can/slcan_bus.hpp) uses this codec too.
 #pragma once
 
 #include <array>

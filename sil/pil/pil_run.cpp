@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 
 #include "hal/sil_bridge_io.hpp"
-#include "sil/can/bus_factory.hpp"
-#include "sil/can/can_sil.hpp"
+#include "can/bus_factory.hpp"
+#include "sil/can_sil.hpp"
 
 namespace slimo::pil {
 
@@ -15,7 +15,7 @@ namespace {
 namespace fw = firmware::protocol;
 
 BoardReport read_board_status(can::CanBus& bus, std::uint8_t node_id) {
-  can::BusLinkSettings settings;
+  sil::BusLinkSettings settings;
   settings.node_id = node_id;
   for (int attempt = 0; attempt < settings.attempts; ++attempt) {
     const auto d = can::ask(bus, settings, fw::Command::BoardStatusRequest, {},
@@ -50,12 +50,12 @@ PilResult run_hybrid_on_target(sil::HybridSetup setup, const PilRun& run) {
   result.ns_per_instruction = target.ns_per_instruction();
   try {
     const std::unique_ptr<can::CanBus> bus = can::open_bus(target.bus());
-    can::BusRun plant;
+    sil::BusRun plant;
     plant.candump = run.candump;
     plant.node_id = run.node_id;
     plant.download_parameters = true;
     plant.cost = &result.cost;
-    result.simulation = can::run_plant_on(*bus, std::move(setup), plant);
+    result.simulation = sil::run_plant_on(*bus, std::move(setup), plant);
     result.board = read_board_status(*bus, run.node_id);
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("{} (QEMU: {})", e.what(), target.log()));

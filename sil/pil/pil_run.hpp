@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "sil/can/bus_link.hpp"
+#include "sil/bus_link.hpp"
 #include "sil/pil/qemu_target.hpp"
-#include "sil/simulation/hybrid_simulation.hpp"
+#include "sil/hybrid_simulation.hpp"
 
 namespace slimo::pil {
 
@@ -30,7 +30,7 @@ struct BoardReport {
 
 struct PilResult {
   sil::SimulationResult simulation;
-  can::StepCost cost;
+  sil::StepCost cost;
   BoardReport board;
   double ns_per_instruction = 1.0;
   // Instructions in `ticks` of the board's timer: with -icount each instruction advances

@@ -14,7 +14,7 @@
 
 #include <fmt/format.h>
 
-#include "sil/can/exec_program.hpp"
+#include "sil/exec_program.hpp"
 
 namespace slimo::pil {
 
@@ -68,7 +68,7 @@ QemuTarget::QemuTarget(const QemuSettings& settings) : settings_(settings) {
     if (in >= 0) {
       ::dup2(in, STDIN_FILENO);
     }
-    can::exec_program(args);
+    sil::exec_program(args);
   }
   if (pid_ < 0) {
     throw std::runtime_error("cannot start QEMU");

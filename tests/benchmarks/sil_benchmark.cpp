@@ -4,8 +4,8 @@
 // in hybrid-real; trace recording included.
 #include <benchmark/benchmark.h>
 
-#include "sil/can/can_sil.hpp"
-#include "sil/simulation/hybrid_simulation.hpp"
+#include "sil/can_sil.hpp"
+#include "sil/hybrid_simulation.hpp"
 #include "tests/support/firmware_sets.hpp"
 
 namespace {
@@ -16,7 +16,7 @@ slimo::sil::SimulationResult direct(const slimo::sil::HybridSetup& s) {
   return slimo::sil::run_hybrid(s);
 }
 slimo::sil::SimulationResult over_inproc_bus(const slimo::sil::HybridSetup& s) {
-  return slimo::can::run_hybrid_on_bus(s, {});
+  return slimo::sil::run_hybrid_on_bus(s, {});
 }
 
 void measure(benchmark::State& state, const slimo::sil::HybridSetup& setup,

@@ -5,7 +5,7 @@
 // figure per core; the second benchmark uses every core.
 #include <benchmark/benchmark.h>
 
-#include "sil/design/sensitivity_sweep.hpp"
+#include "design/sensitivity_sweep.hpp"
 #include "tests/support/designs.hpp"
 
 namespace {

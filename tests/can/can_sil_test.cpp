@@ -8,10 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "firmware/drive_can_node.hpp"
-#include "sil/can/can_sil.hpp"
-#include "sil/can/candump_log.hpp"
-#include "sil/can/controller_node.hpp"
-#include "sil/can/replay.hpp"
+#include "sil/can_sil.hpp"
+#include "can/candump_log.hpp"
+#include "can/controller_node.hpp"
+#include "can/replay.hpp"
 #include "tests/support/firmware_sets.hpp"
 #include "tests/support/run_slimo.hpp"
 
@@ -35,7 +35,7 @@ sil::HybridSetup two_mass_step() {
 TEST(CanSil, InprocBusGivesTheDirectRunExactly) {
   const sil::HybridSetup setup = two_mass_step();
   const auto direct = sil::run_hybrid(setup);
-  const auto bus = can::run_hybrid_on_bus(setup, {});
+  const auto bus = sil::run_hybrid_on_bus(setup, {});
   ASSERT_EQ(direct.trace.size(), bus.trace.size());
   for (std::size_t k = 0; k < direct.trace.size(); ++k) {
     const auto& a = direct.trace[k];
@@ -54,9 +54,9 @@ TEST(CanSil, InprocBusGivesTheDirectRunExactly) {
 TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {
   const sil::HybridSetup setup = two_mass_step();
   const auto path = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "can_sil.log";
-  can::BusRun run;
+  sil::BusRun run;
   run.candump = path;
-  (void)can::run_hybrid_on_bus(setup, run);
+  (void)sil::run_hybrid_on_bus(setup, run);
   const auto log = can::read_candump_file(path);
   ASSERT_GT(log.frames.size(), 2U * firmware::kParameterWords);
   for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {  // read word by word

@@ -1,6 +1,6 @@
 // The candump log writer and reader: round trips, the exact lines of candump and python-can,
 // every rejection with its reason and line, and garbled input.
-#include "sil/can/candump_log.hpp"
+#include "can/candump_log.hpp"
 
 #include <algorithm>
 #include <limits>

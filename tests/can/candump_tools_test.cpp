@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "sil/can/candump_log.hpp"
+#include "can/candump_log.hpp"
 #include "tests/can/sample_frames.hpp"
 #include "tests/support/run_slimo.hpp"
 

@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "firmware/protocol/signal_codec.hpp"
-#include "sil/can/dbc_writer.hpp"
-#include "sil/can/protocol_source.hpp"
-#include "sil/parameters/toml_reader.hpp"
+#include "can/dbc_writer.hpp"
+#include "can/protocol_source.hpp"
+#include "parameters/toml_reader.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "sil/can/bus_factory.hpp"
-#include "sil/can/can_sil.hpp"
-#include "sil/can/replay.hpp"
+#include "can/bus_factory.hpp"
+#include "sil/can_sil.hpp"
+#include "can/replay.hpp"
 #include "tests/support/firmware_sets.hpp"
 #include "tests/support/run_slimo.hpp"
 
@@ -24,9 +24,9 @@ can::CandumpLog recording(const std::string& name) {
   s.parameters = testing::firmware_set(testing::two_mass_partial_spec());
   s.setpoints = {{0.0, 0.05}};
   s.duration = 0.1;
-  can::BusRun run;
+  sil::BusRun run;
   run.candump = kOut / name;
-  (void)can::run_hybrid_on_bus(s, run);
+  (void)sil::run_hybrid_on_bus(s, run);
   return can::read_candump_file(run.candump);
 }
 

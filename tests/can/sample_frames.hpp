@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sil/can/candump_log.hpp"
+#include "can/candump_log.hpp"
 #include "tests/support/can_frames.hpp"
 
 namespace slimo::can::testing {

@@ -1,4 +1,4 @@
-// The SLCAN transport (sil/can/slcan_bus.hpp) over a pty and over TCP: a peer on the other
+// The SLCAN transport (can/slcan_bus.hpp) over a pty and over TCP: a peer on the other
 // side that uses the firmware's codec (as the drive in QEMU will), the real python-can 4.x
 // `slcan` interface from Debian's python3-can (frames both ways, ids and data exactly), a TCP
 // client that waits for a late serial server as QEMU's -serial tcp:..,server=on is, and the
@@ -27,8 +27,8 @@
 #include <nlohmann/json.hpp>
 
 #include "firmware/protocol/slcan.hpp"
-#include "sil/can/bus_factory.hpp"
-#include "sil/can/slcan_bus.hpp"
+#include "can/bus_factory.hpp"
+#include "can/slcan_bus.hpp"
 #include "tests/support/can_frames.hpp"
 
 namespace slimo {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sil/can/bus_factory.hpp"
+#include "can/bus_factory.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {

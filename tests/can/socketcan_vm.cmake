@@ -8,11 +8,11 @@
 # libfmt, so fmt is used header-only; libsocketcan.a comes with libsocketcan-dev.
 add_executable(socketcan_vm_check
   can/socketcan_vm_check.cpp
-  ${PROJECT_SOURCE_DIR}/sil/can/socketcan_bus.cpp
-  ${PROJECT_SOURCE_DIR}/sil/can/can_interface.cpp
-  ${PROJECT_SOURCE_DIR}/sil/can/bus_factory.cpp
-  ${PROJECT_SOURCE_DIR}/sil/can/udp_bus.cpp
-  ${PROJECT_SOURCE_DIR}/sil/can/slcan_bus.cpp
+  ${PROJECT_SOURCE_DIR}/can/socketcan_bus.cpp
+  ${PROJECT_SOURCE_DIR}/can/socketcan_netlink.cpp
+  ${PROJECT_SOURCE_DIR}/can/bus_factory.cpp
+  ${PROJECT_SOURCE_DIR}/can/udp_bus.cpp
+  ${PROJECT_SOURCE_DIR}/can/slcan_bus.cpp
   ${PROJECT_SOURCE_DIR}/firmware/protocol/slcan.cpp)
 target_include_directories(socketcan_vm_check PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(socketcan_vm_check PRIVATE fmt::fmt-header-only nlohmann_json::nlohmann_json

@@ -10,9 +10,9 @@
 #include <functional>
 #include <string>
 
-#include "sil/can/bus_factory.hpp"
-#include "sil/can/can_interface.hpp"
-#include "sil/can/socketcan_bus.hpp"
+#include "can/bus_factory.hpp"
+#include "can/socketcan_netlink.hpp"
+#include "can/socketcan_bus.hpp"
 
 namespace {
 

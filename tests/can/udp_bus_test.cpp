@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "sil/can/udp_bus.hpp"
+#include "can/udp_bus.hpp"
 
 namespace slimo {
 namespace {

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "sil/parameters/parameter_file.hpp"
+#include "parameters/parameter_file.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {

@@ -1,8 +1,8 @@
-#include "sil/design/pole_list.hpp"
+#include "design/pole_list.hpp"
 
 #include <gtest/gtest.h>
 
-#include "sil/design/design_error.hpp"
+#include "design/design_error.hpp"
 
 namespace slimo::design {
 namespace {

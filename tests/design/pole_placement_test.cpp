@@ -1,10 +1,10 @@
-#include "sil/design/pole_placement.hpp"
+#include "design/pole_placement.hpp"
 
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "sil/design/design_error.hpp"
+#include "design/design_error.hpp"
 #include "tests/support/tolerance.hpp"
 
 namespace slimo::design {

@@ -1,5 +1,5 @@
 // The sweep library: grid, shards, point evaluation, threads, summary, tables and merge.
-#include "sil/design/sensitivity_sweep.hpp"
+#include "design/sensitivity_sweep.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
-#include "sil/cli/sweep_options.hpp"
-#include "sil/design/design_error.hpp"
-#include "sil/design/sweep_table.hpp"
+#include "cli/sweep_options.hpp"
+#include "design/design_error.hpp"
+#include "design/sweep_table.hpp"
 #include "tests/support/designs.hpp"
 #include "tests/support/run_slimo.hpp"
 

@@ -1,8 +1,8 @@
-#include "sil/design/zero_order_hold.hpp"
+#include "design/zero_order_hold.hpp"
 
 #include <gtest/gtest.h>
 
-#include "sil/design/design_error.hpp"
+#include "design/design_error.hpp"
 
 namespace slimo::design {
 namespace {

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "hal/host/host_hal.hpp"
-#include "sil/design/zero_order_hold.hpp"
+#include "design/zero_order_hold.hpp"
 #include "tests/support/firmware_sets.hpp"
 
 namespace slimo::firmware {

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sil/parameters/firmware_parameters.hpp"
+#include "parameters/firmware_parameters.hpp"
 #include "tests/support/firmware_sets.hpp"
 
 namespace slimo::firmware {

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <variant>
 
-#include "sil/can/candump_log.hpp"
+#include "can/candump_log.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
   const std::string_view line(reinterpret_cast<const char*>(bytes), size);

@@ -1,4 +1,4 @@
-#include "sil/parameters/parameter_file.hpp"
+#include "parameters/parameter_file.hpp"
 
 #include <filesystem>
 #include <fstream>

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "sil/design/pole_placement.hpp"
-#include "sil/design/zero_order_hold.hpp"
+#include "design/pole_placement.hpp"
+#include "design/zero_order_hold.hpp"
 
 namespace slimo::design {
 namespace {

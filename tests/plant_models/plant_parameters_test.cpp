@@ -7,7 +7,7 @@
 
 #include "plant_models/datasheet_motor.hpp"
 #include "plant_models/linear_models.hpp"
-#include "sil/parameters/plant_file.hpp"
+#include "parameters/plant_file.hpp"
 
 namespace slimo::plant_models {
 namespace {

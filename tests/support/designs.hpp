@@ -4,9 +4,9 @@
 #include <string>
 
 #include "plant_models/plant_parameters.hpp"
-#include "sil/design/controller_design.hpp"
-#include "sil/design/design_analysis.hpp"
-#include "sil/design/pole_list.hpp"
+#include "design/controller_design.hpp"
+#include "design/design_analysis.hpp"
+#include "design/pole_list.hpp"
 
 namespace slimo::testing {
 

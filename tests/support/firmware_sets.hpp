@@ -1,9 +1,9 @@
 // Binary parameter sets built the way a user builds them: design -> TOML set -> firmware set.
 #pragma once
 
-#include "sil/design/design_analysis.hpp"
-#include "sil/parameters/firmware_parameters.hpp"
-#include "sil/parameters/parameter_file.hpp"
+#include "design/design_analysis.hpp"
+#include "parameters/firmware_parameters.hpp"
+#include "parameters/parameter_file.hpp"
 #include "tests/support/designs.hpp"
 
 namespace slimo::testing {

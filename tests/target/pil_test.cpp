@@ -18,8 +18,8 @@
 
 #include "firmware/protocol/signal_codec.hpp"
 #include "firmware/supervisor.hpp"
-#include "sil/can/bus_factory.hpp"
-#include "sil/can/bus_link.hpp"
+#include "can/bus_factory.hpp"
+#include "sil/bus_link.hpp"
 #include "sil/pil/pil_run.hpp"
 #include "sil/pil/qemu_target.hpp"
 #include "tests/support/firmware_sets.hpp"
@@ -287,7 +287,7 @@ TEST(TargetImage, AFaultRecordAtBootIsReportedAndLatched) {
                   "-device", word(record, 4, 2)};           // MemManage
   pil::QemuTarget target(q);
   const auto bus = can::open_bus(target.bus());
-  can::BusLinkSettings s;
+  sil::BusLinkSettings s;
   can::await_controller(*bus, s);
   const auto status =
       can::ask(*bus, s, fw::Command::BoardStatusRequest, {}, fw::Command::BoardStatus, 0, {});
@@ -317,7 +317,7 @@ TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
   q.image = kImage;
   pil::QemuTarget target(q);
   const auto bus = can::open_bus(target.bus());
-  can::BusLinkSettings s;
+  sil::BusLinkSettings s;
   can::await_controller(*bus, s);
   const auto send = [&](fw::Command c, const Raw& raw) {
     can::BusFrame f;

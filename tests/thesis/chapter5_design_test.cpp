@@ -2,8 +2,8 @@
 // Relative tolerance 0.5 % unless noted (the thesis prints four significant digits).
 #include <gtest/gtest.h>
 
-#include "sil/design/design_analysis.hpp"
-#include "sil/design/speed_limit_segments.hpp"
+#include "design/design_analysis.hpp"
+#include "design/speed_limit_segments.hpp"
 #include "tests/support/designs.hpp"
 #include "tests/support/tolerance.hpp"
 

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "plant_models/plant_parameters.hpp"
-#include "sil/design/design_analysis.hpp"
-#include "sil/design/design_error.hpp"
+#include "design/design_analysis.hpp"
+#include "design/design_error.hpp"
 #include "tests/support/designs.hpp"
 #include "tests/support/tolerance.hpp"
 

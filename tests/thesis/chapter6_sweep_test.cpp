@@ -5,7 +5,7 @@
 // thesis' rounded readings ("nearly 30 %", "by half") within the band stated at each test.
 #include <gtest/gtest.h>
 
-#include "sil/design/sensitivity_sweep.hpp"
+#include "design/sensitivity_sweep.hpp"
 #include "tests/support/designs.hpp"
 #include "tests/support/tolerance.hpp"
 

@@ -1,0 +1,113 @@
+#include "can/drive_requests.hpp"
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "firmware/drive_can_node.hpp"
+
+namespace slimo::can {
+
+namespace {
+namespace fw = firmware::protocol;
+
+// Sends ParameterRead(index) until its ParameterValue comes; throws after `attempts`.
+std::uint32_t read_parameter_word(CanBus& bus, const RequestSettings& s, std::uint8_t index,
+                                  int attempts, std::int64_t time_us,
+                                  const std::function<void()>& pump) {
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    const auto value = ask(bus, s, fw::Command::ParameterRead, RawSignals{index},
+                           fw::Command::ParameterValue, time_us, pump, [index](const auto& d) {
+                             return d.integer(fw::signal::ParameterValue::index) == index;
+                           });
+    if (value) {
+      return static_cast<std::uint32_t>(value->integer(fw::signal::ParameterValue::word));
+    }
+  }
+  throw std::runtime_error(fmt::format(
+      "no answer from controller node {} on the bus (parameter word {}): is it running?", s.node_id,
+      index));
+}
+
+// Sends c and waits for the ParameterStatus it causes; throws unless it is Accepted.
+void expect_accepted(CanBus& bus, const RequestSettings& settings, fw::Command c,
+                     const RawSignals& raw, const std::function<void()>& pump) {
+  const auto status = ask(bus, settings, c, raw, fw::Command::ParameterStatus, 0, pump);
+  if (!status) {
+    throw std::runtime_error(fmt::format("controller node {} did not answer {}", settings.node_id,
+                                         fw::message_of(c)->name));
+  }
+  const auto result = status->integer(fw::signal::ParameterStatus::result);
+  if (result == static_cast<std::int64_t>(fw::ParameterStatusResult::Accepted)) {
+    return;
+  }
+  std::string reason = std::to_string(result);
+  for (const auto& v : fw::kParameterStatus_result_values) {
+    reason = v.value == result ? v.name : reason;
+  }
+  throw std::runtime_error(fmt::format("controller node {} refused {}: {} (field {})",
+                                       settings.node_id, fw::message_of(c)->name, reason,
+                                       status->integer(fw::signal::ParameterStatus::field)));
+}
+
+}  // namespace
+
+void send_request(CanBus& bus, std::uint8_t node_id, fw::Command c, const RawSignals& raw,
+                  std::int64_t time_us) {
+  BusFrame f{time_us, {}};
+  if (!fw::encode_raw(c, node_id, raw, f.frame)) {
+    throw std::runtime_error(
+        fmt::format("a value of {} is outside its range on the bus", fw::message_of(c)->name));
+  }
+  bus.send(f);
+}
+
+std::optional<fw::DecodedFrame> ask(CanBus& bus, const RequestSettings& settings, fw::Command c,
+                                    const RawSignals& raw, fw::Command answer,
+                                    std::int64_t time_us, const std::function<void()>& pump,
+                                    const std::function<bool(const fw::DecodedFrame&)>& wanted) {
+  send_request(bus, settings.node_id, c, raw, time_us);
+  if (pump) {
+    pump();
+  }
+  BusFrame f;
+  while (bus.receive(f, settings.timeout)) {
+    fw::DecodedFrame d;
+    if (fw::decode(f.frame, settings.node_id, d) == fw::FrameStatus::Accepted &&
+        d.message->command == static_cast<std::uint8_t>(answer) && (!wanted || wanted(d))) {
+      return d;
+    }
+  }
+  return std::nullopt;
+}
+
+void await_controller(CanBus& bus, const RequestSettings& settings) {
+  (void)read_parameter_word(bus, settings, 0, settings.startup_attempts, 0, {});
+}
+
+firmware::ParameterSet read_parameters(CanBus& bus, const RequestSettings& settings,
+                                       std::int64_t time_us, const std::function<void()>& pump) {
+  std::array<std::uint32_t, firmware::kParameterWords> words{};
+  for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {
+    words[k] = read_parameter_word(bus, settings, k, settings.attempts, time_us, pump);
+  }
+  firmware::ParameterSet running{};
+  std::memcpy(&running, words.data(), sizeof(running));
+  return running;
+}
+
+void download_parameters(CanBus& bus, const RequestSettings& settings,
+                         const firmware::ParameterSet& set, const std::function<void()>& pump) {
+  std::array<std::uint32_t, firmware::kParameterWords> words{};
+  std::memcpy(words.data(), &set, sizeof(set));
+  expect_accepted(bus, settings, fw::Command::ParameterUnlock,
+                  RawSignals{firmware::kParameterUnlockKey}, pump);
+  for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {
+    expect_accepted(bus, settings, fw::Command::ParameterWrite, RawSignals{k, words[k]}, pump);
+  }
+  expect_accepted(bus, settings, fw::Command::ParameterCommit, RawSignals{set.crc}, pump);
+}
+
+}  // namespace slimo::can

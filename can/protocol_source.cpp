@@ -1,0 +1,359 @@
+#include "can/protocol_source.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "firmware/protocol/protocol_definition.hpp"
+#include "parameters/toml_reader.hpp"
+
+namespace slimo::can {
+
+namespace {
+
+using parameters::TomlReader;
+namespace fw = firmware::protocol;
+
+bool identifier(const std::string& s) {
+  return !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) != 0 || s[0] == '_') &&
+         std::all_of(s.begin(), s.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+         });
+}
+
+std::string optional_text(const TomlReader& r, const toml::table& t, std::string_view key,
+                          std::string_view section) {
+  return t.contains(key) ? r.text(t, key, section) : std::string();
+}
+
+std::int64_t bounded(const TomlReader& r, const toml::table& t, std::string_view key,
+                     std::string_view section, std::int64_t lo, std::int64_t hi) {
+  const std::int64_t v = r.integer(t, key, section);
+  if (v < lo || v > hi) {
+    r.fail(*t.get(key), fmt::format("'{}' in {} must be {} to {}", key, section, lo, hi));
+  }
+  return v;
+}
+
+const toml::array& array_of(const TomlReader& r, const toml::table& t, std::string_view key,
+                            std::string_view section) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr || !n->is_array()) {
+    if (n == nullptr) {
+      r.missing(t, section, key);
+    }
+    r.fail(*n, fmt::format("'{}' in {} must be an array", key, section));
+  }
+  return *n->as_array();
+}
+
+std::vector<std::string> names(const TomlReader& r, const toml::table& t, std::string_view key,
+                               std::string_view section) {
+  std::vector<std::string> out;
+  for (const auto& item : array_of(r, t, key, section)) {
+    if (!item.is_string()) {
+      r.fail(item, fmt::format("'{}' in {} must hold strings", key, section));
+    }
+    out.push_back(*item.value<std::string>());
+  }
+  return out;
+}
+
+// The raw range a field of `bits` bits can hold.
+std::pair<std::int64_t, std::int64_t> field_range(int bits, bool is_signed) {
+  const std::int64_t span = std::int64_t{1} << bits;
+  return is_signed ? std::pair{-span / 2, span / 2 - 1} : std::pair{std::int64_t{0}, span - 1};
+}
+
+void read_values(const TomlReader& r, const toml::table& t, const std::string& where,
+                 SignalSource& s) {
+  if (!t.contains("values")) {
+    return;
+  }
+  const toml::table& values = r.table(t, "values", where);
+  for (const auto& [key, node] : values) {
+    std::int64_t v = 0;
+    try {
+      v = std::stoll(std::string(key.str()));
+    } catch (const std::exception&) {
+      r.fail(node, fmt::format("value names in {} must be keyed by integers, not '{}'", where,
+                               key.str()));
+    }
+    if (v < s.raw_of(s.min) || v > s.raw_of(s.max) || !node.is_string() ||
+        !identifier(*node.value<std::string>())) {
+      r.fail(node, fmt::format("value {} of {} must be an identifier within [min, max]", v, where));
+    }
+    s.values.emplace_back(v, *node.value<std::string>());
+  }
+  std::sort(s.values.begin(), s.values.end());
+}
+
+// A true/false key, false when absent.
+bool optional_flag(const TomlReader& r, const toml::table& t, const char* key,
+                   const std::string& where) {
+  if (!t.contains(key)) {
+    return false;
+  }
+  const toml::node& n = *t.get(key);
+  if (!n.is_boolean()) {
+    r.fail(n, fmt::format("'{}' in {} must be true or false", key, where));
+  }
+  return *n.value<bool>();
+}
+
+SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::string& where) {
+  r.only(t, where,
+         {"name", "start", "bits", "signed", "scale", "offset", "min", "max", "unit", "comment",
+          "values", "timing"});
+  SignalSource s;
+  s.name = r.text(t, "name", where);
+  if (!identifier(s.name)) {
+    r.fail(*t.get("name"), fmt::format("signal name '{}' must be an identifier", s.name));
+  }
+  s.start = static_cast<int>(bounded(r, t, "start", where, 0, 63));
+  s.bits = static_cast<int>(bounded(r, t, "bits", where, 1, 32));
+  s.is_signed = optional_flag(r, t, "signed", where);
+  s.processor_timing = optional_flag(r, t, "timing", where);
+  s.scale = t.contains("scale") ? r.real(t, "scale", where) : 1.0;
+  s.offset = t.contains("offset") ? r.real(t, "offset", where) : 0.0;
+  if (!(s.scale > 0.0)) {
+    r.fail(*t.get("scale"), fmt::format("'scale' in {} must be > 0", where));
+  }
+  s.min = r.real(t, "min", where);
+  s.max = r.real(t, "max", where);
+  const auto [lo, hi] = field_range(s.bits, s.is_signed);
+  if (s.min > s.max || s.raw_of(s.min) < lo || s.raw_of(s.max) > hi) {
+    r.fail(t, fmt::format("{}: [min, max] = [{}, {}] does not fit {} {} bits at scale {}", where,
+                          s.min, s.max, s.is_signed ? "signed" : "unsigned", s.bits, s.scale));
+  }
+  s.unit = optional_text(r, t, "unit", where);
+  s.comment = optional_text(r, t, "comment", where);
+  read_values(r, t, where, s);
+  return s;
+}
+
+void check_layout(const TomlReader& r, const toml::table& t, const MessageSource& m) {
+  std::uint64_t used = 0;
+  std::set<std::string> seen;
+  for (const auto& s : m.signals) {
+    if (s.start + s.bits > m.length * 8) {
+      r.fail(t, fmt::format("message {}: signal {} (bits {}..{}) lies outside its {} bytes", m.name,
+                            s.name, s.start, s.start + s.bits - 1, m.length));
+    }
+    const std::uint64_t mask = ((s.bits == 64 ? 0 : (std::uint64_t{1} << s.bits)) - 1U) << s.start;
+    if ((used & mask) != 0 || !seen.insert(s.name).second) {
+      r.fail(t, fmt::format("message {}: signal {} overlaps another or repeats its name", m.name,
+                            s.name));
+    }
+    used |= mask;
+  }
+}
+
+MessageSource read_message(const TomlReader& r, const toml::table& t,
+                           const std::vector<std::string>& nodes) {
+  r.only(t, "message",
+         {"name", "command", "length", "sender", "receivers", "cycle_ms", "comment", "signals"});
+  MessageSource m;
+  m.name = r.text(t, "name", "message");
+  if (!identifier(m.name)) {
+    r.fail(*t.get("name"), fmt::format("message name '{}' must be an identifier", m.name));
+  }
+  const std::string where = "message " + m.name;
+  m.command = static_cast<int>(bounded(r, t, "command", where, 0, fw::kCommandCount - 1));
+  m.length = static_cast<int>(bounded(r, t, "length", where, 0, 8));
+  m.sender = r.text(t, "sender", where);
+  m.receivers = names(r, t, "receivers", where);
+  for (const auto& node : m.receivers) {
+    if (std::find(nodes.begin(), nodes.end(), node) == nodes.end()) {
+      r.fail(*t.get("receivers"), fmt::format("{}: unknown node '{}'", where, node));
+    }
+  }
+  if (std::find(nodes.begin(), nodes.end(), m.sender) == nodes.end()) {
+    r.fail(*t.get("sender"), fmt::format("{}: unknown node '{}'", where, m.sender));
+  }
+  m.cycle_ms =
+      t.contains("cycle_ms") ? static_cast<int>(bounded(r, t, "cycle_ms", where, 0, 65535)) : 0;
+  m.comment = optional_text(r, t, "comment", where);
+  const toml::array& signals = array_of(r, t, "signals", where);
+  if (signals.size() > static_cast<std::size_t>(fw::kMaxSignals)) {
+    r.fail(*t.get("signals"), fmt::format("{}: at most {} signals", where, fw::kMaxSignals));
+  }
+  for (const auto& item : signals) {
+    if (!item.is_table()) {
+      r.fail(item, fmt::format("the signals of {} must be tables", where));
+    }
+    m.signals.push_back(read_signal(r, *item.as_table(), where + " signal"));
+  }
+  check_layout(r, t, m);
+  return m;
+}
+
+// ---- generation -------------------------------------------------------------------------
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    out += c == '"' || c == '\\' ? std::string{'\\', c} : std::string(1, c);
+  }
+  return out + "\"";
+}
+
+std::string number_text(double v) {
+  return fmt::format("{}", v);
+}
+
+std::string float_literal(double v) {
+  std::string s = number_text(v);
+  if (s.find_first_of(".e") == std::string::npos) {
+    s += ".0";
+  }
+  return s + "F";
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) {
+    out += (out.empty() ? "" : " ") + s;
+  }
+  return out;
+}
+
+std::string values_name(const MessageSource& m, const SignalSource& s) {
+  return fmt::format("k{}_{}_values", m.name, s.name);
+}
+
+std::string camel(const std::string& snake) {
+  std::string out;
+  bool upper = true;
+  for (const char c : snake) {
+    if (c == '_') {
+      upper = true;
+      continue;
+    }
+    out += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
+    upper = false;
+  }
+  return out;
+}
+
+// A value table as an enum for the code (HeartbeatState, ParameterStatusResult, ...).
+void write_value_enum(std::string& out, const MessageSource& m, const SignalSource& s) {
+  out += fmt::format("enum class {}{} : std::int64_t {{\n", m.name, camel(s.name));
+  for (const auto& [v, name] : s.values) {
+    out += fmt::format("  {} = {},\n", name, v);
+  }
+  out += "};\n";
+}
+
+void write_signal_tables(std::string& out, const MessageSource& m) {
+  for (const auto& s : m.signals) {
+    if (s.values.empty()) {
+      continue;
+    }
+    write_value_enum(out, m, s);
+    out += fmt::format("inline constexpr ValueName {}[] = {{\n", values_name(m, s));
+    for (const auto& [v, name] : s.values) {
+      out += fmt::format("    {{{}, {}}},\n", v, quoted(name));
+    }
+    out += "};\n";
+  }
+  if (m.signals.empty()) {
+    return;  // a request without data: its message points at no table
+  }
+  out += fmt::format("inline constexpr SignalDefinition k{}Signals[] = {{\n", m.name);
+  for (const auto& s : m.signals) {
+    out += fmt::format(
+        "    {{{}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}}},\n",
+        quoted(s.name), s.start, s.bits, s.is_signed ? "true" : "false", float_literal(s.scale),
+        float_literal(s.offset), float_literal(s.inverse_scale()), s.raw_of(s.min), s.raw_of(s.max),
+        quoted(number_text(s.scale)), quoted(number_text(s.offset)), quoted(number_text(s.min)),
+        quoted(number_text(s.max)), quoted(s.unit), quoted(s.comment),
+        s.values.empty() ? "nullptr" : values_name(m, s), s.values.size(),
+        s.processor_timing ? "true" : "false");
+  }
+  out += "};\n";
+  out += fmt::format("namespace signal::{} {{\n", m.name);
+  for (std::size_t k = 0; k < m.signals.size(); ++k) {
+    out += fmt::format("inline constexpr std::uint8_t {} = {};\n", m.signals[k].name, k);
+  }
+  out += fmt::format("}}  // namespace signal::{}\n\n", m.name);
+}
+
+}  // namespace
+
+double SignalSource::inverse_scale() const {
+  const double inverse = std::round(1.0 / scale);
+  return std::abs(inverse * scale - 1.0) < 1e-12 && inverse < 16777216.0 ? inverse : 0.0;
+}
+
+std::int64_t SignalSource::raw_of(double physical) const {
+  return std::llround((physical - offset) / scale);
+}
+
+ProtocolSource read_protocol(const std::filesystem::path& path) {
+  const TomlReader r(path.string());
+  const toml::table root = r.parse();
+  r.only(root, "top level", {"protocol", "message"});
+  const toml::table& head = r.table(root, "protocol", "top level");
+  r.only(head, "protocol", {"name", "version", "bitrate", "nodes"});
+  ProtocolSource p;
+  p.name = r.text(head, "name", "protocol");
+  p.version = static_cast<int>(bounded(r, head, "version", "protocol", 1, 65535));
+  p.bitrate = bounded(r, head, "bitrate", "protocol", 10000, 1000000);
+  p.nodes = names(r, head, "nodes", "protocol");
+  std::set<int> commands;
+  std::set<std::string> message_names;
+  for (const auto& item : array_of(r, root, "message", "top level")) {
+    const toml::table& t = *item.as_table();
+    MessageSource m = read_message(r, t, p.nodes);
+    if (!commands.insert(m.command).second || !message_names.insert(m.name).second) {
+      r.fail(t, fmt::format("message {}: its name or command {} is used twice", m.name, m.command));
+    }
+    p.messages.push_back(std::move(m));
+  }
+  std::sort(p.messages.begin(), p.messages.end(),
+            [](const auto& a, const auto& b) { return a.command < b.command; });
+  return p;
+}
+
+std::string generate_tables_header(const ProtocolSource& p) {
+  std::string out = fmt::format(
+      "// Generated from firmware/protocol/protocol.toml by `slimo can tables`: do not edit.\n"
+      "// A test regenerates this file and compares it with the committed one.\n"
+      "// clang-format off\n"
+      "#pragma once\n\n#include <cstdint>\n\n"
+      "#include \"firmware/protocol/protocol_definition.hpp\"\n\n"
+      "namespace slimo::firmware::protocol {{\n\n"
+      "enum class Command : std::uint8_t {{\n");
+  for (const auto& m : p.messages) {
+    out += fmt::format("  {} = {},\n", m.name, m.command);
+  }
+  out += "};\n\n";
+  for (const auto& m : p.messages) {
+    write_signal_tables(out, m);
+  }
+  out += "inline constexpr MessageDefinition kMessages[] = {\n";
+  for (const auto& m : p.messages) {
+    const std::string table = m.signals.empty() ? "nullptr" : fmt::format("k{}Signals", m.name);
+    out += fmt::format("    {{{}, {}, {}, {}, {}, {}, {}, {}, {}}},\n", quoted(m.name), m.command,
+                       m.length, quoted(m.sender), quoted(joined(m.receivers)), m.cycle_ms,
+                       quoted(m.comment), table, m.signals.size());
+  }
+  out += "};\n\ninline constexpr std::int8_t kMessageByCommand[kCommandCount] = {";
+  for (int c = 0; c < static_cast<int>(fw::kCommandCount); ++c) {
+    const auto it = std::find_if(p.messages.begin(), p.messages.end(),
+                                 [c](const auto& m) { return m.command == c; });
+    out += fmt::format("{}{}", c == 0 ? "" : ", ",
+                       it == p.messages.end() ? -1 : it - p.messages.begin());
+  }
+  out += fmt::format(
+      "}};\n\ninline constexpr ProtocolDefinition kProtocol{{{}, {}, {}, {}, kMessages, {}, "
+      "kMessageByCommand}};\n\n}}  // namespace slimo::firmware::protocol\n",
+      quoted(p.name), p.version, p.bitrate, quoted(joined(p.nodes)), p.messages.size());
+  return out;
+}
+
+}  // namespace slimo::can

@@ -1,0 +1,71 @@
+#include "cli/design_command.hpp"
+#include "cli/command_errors.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "cli/design_options.hpp"
+#include "design/controller_design.hpp"
+#include "design/design_analysis.hpp"
+#include "design/design_error.hpp"
+#include "design/design_report.hpp"
+#include "design/pole_list.hpp"
+#include "parameters/parameter_file.hpp"
+
+namespace slimo::cli {
+
+namespace {
+
+struct DesignCommandOptions {
+  DesignOptions design;
+  bool json = false;
+  std::string params_out;
+};
+
+int run(const DesignCommandOptions& options) {
+  const DesignOptions& o = options.design;
+  return report_errors("design", [&] {
+    const design::DesignRequest request = o.request();
+    const design::Limits limits = o.limits(request);
+    const design::DesignResult d = design::design_controller(request);
+    const design::DesignAnalysis a = design::analyse(d, limits, o.step);
+    for (const auto& w : a.warnings) {
+      std::cerr << "slimo design: warning: " << w << "\n";
+    }
+    if (!options.params_out.empty() && request.plant.kind == plant_models::PlantKind::StateSpace) {
+      throw design::DesignError(
+          "--params-out needs a motor plant (rigid or two-mass): the firmware runs those");
+    }
+    if (!options.params_out.empty()) {
+      parameters::write_parameter_file(options.params_out, parameters::from_design(d, a, limits));
+    }
+    if (options.json) {
+      std::cout << design::design_json(d, a, limits).dump(2) << "\n";
+    } else {
+      std::cout << design::design_text(d, a, limits);
+    }
+    return 0;
+  });
+}
+
+}  // namespace
+
+void add_design_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<DesignCommandOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("design",
+                         "dimension the hybrid sliding-mode controller (thesis ch. 1-6); with no "
+                         "flags, the thesis bench (fig. 5.34)");
+  options->design.add_to(*cmd, "set-point step for the t_hg estimate (5.63)");
+  cmd->add_flag("--json", options->json, "print one JSON object");
+  cmd->add_option("--params-out", options->params_out, "write the parameter set (TOML)");
+  cmd->callback([options, &exit_code] { exit_code = run(*options); });
+}
+
+}  // namespace slimo::cli

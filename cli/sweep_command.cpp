@@ -1,0 +1,235 @@
+#include "cli/sweep_command.hpp"
+#include "cli/command_errors.hpp"
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/design_options.hpp"
+#include "cli/sweep_options.hpp"
+#include "design/design_error.hpp"
+#include "design/root_locus_plot.hpp"
+#include "design/sensitivity_sweep.hpp"
+#include "design/sweep_table.hpp"
+
+namespace slimo::cli {
+
+namespace {
+
+struct SweepCommandOptions {
+  DesignOptions design;
+  std::string vary, scale_gain, shard, out, plot;
+  std::vector<std::string> merge;
+  unsigned jobs = 0;
+  bool json = false;
+};
+
+// The flags that define a sweep; the shards of a merge carry them already.
+constexpr const char* kSweepFlags[] = {"--plant",        "--set",  "--structure",  "--te",
+                                       "--poles",        "--kw",   "--method",     "--speed-model",
+                                       "--design-model", "--vary", "--scale-gain", "--shard",
+                                       "--jobs"};
+
+// Progress on stderr every two seconds, for sweeps that last longer than that.
+class ProgressReport {
+ public:
+  void operator()(std::size_t done, std::size_t total) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (elapsed >= next_ && done < total) {
+      std::cerr << fmt::format("slimo sweep: {} of {} points ({:.0f} %), {:.0f} s\n", done, total,
+                               100.0 * static_cast<double>(done) / static_cast<double>(total),
+                               elapsed);
+      next_ = elapsed + 2.0;
+    }
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point start_ = Clock::now();
+  double next_ = 2.0;
+};
+
+nlohmann::json coordinates_json(const design::SweepGrid& grid, std::size_t point) {
+  const design::GridCoordinates c = grid.at(point);
+  nlohmann::json j = {{"point", point}};
+  if (c.parameter) {
+    j[grid.parameter->name] = *c.parameter;
+  }
+  if (c.scale) {
+    j["scale"] = *c.scale;
+  }
+  return j;
+}
+
+std::string coordinates_text(const design::SweepGrid& grid, std::size_t point) {
+  const design::GridCoordinates c = grid.at(point);
+  std::string s;
+  if (c.parameter) {
+    s = fmt::format("{} = {:.6g}", grid.parameter->name, *c.parameter);
+  }
+  if (c.scale) {
+    s += fmt::format("{}{} x {:.6g}", s.empty() ? "" : ", ", grid.gain->name, *c.scale);
+  }
+  return s;
+}
+
+nlohmann::json summary_json(const design::SweepTableInfo& info, const design::SweepSummary& s,
+                            const std::string& out) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& r : s.unstable_runs) {
+    runs.push_back({{"first", coordinates_json(info.grid, r.first)},
+                    {"last", coordinates_json(info.grid, r.last)}});
+  }
+  return {{"out", out},
+          {"points", info.grid.size()},
+          {"shard", {{"index", info.shard.index}, {"count", info.shard.count}}},
+          {"first_point", info.range.first},
+          {"end_point", info.range.last},
+          {"evaluated_points", s.points},
+          {"poles_per_point", info.poles_per_point},
+          {"stable_points", s.stable},
+          {"unstable_points", s.points - s.stable},
+          {"stable", s.stable == s.points},
+          {"max_re", s.points > 0 ? nlohmann::json(s.max_re) : nlohmann::json(nullptr)},
+          {"first_unstable", s.unstable_runs.empty()
+                                 ? nlohmann::json(nullptr)
+                                 : coordinates_json(info.grid, s.unstable_runs.front().first)},
+          {"unstable_runs", runs},
+          {"gains", info.gains}};
+}
+
+std::string summary_text(const design::SweepTableInfo& info, const design::SweepSummary& s,
+                         const std::string& out) {
+  const std::string points =
+      info.range.size() == 0
+          ? std::string("no points")
+          : fmt::format("points {} to {}", info.range.first, info.range.last - 1);
+  std::string text = fmt::format(
+      "slimo sweep: {} on {}, T_E = {} ms: {} grid points, shard {}/{} ({}) -> {}\n"
+      "  {} poles per point; {} stable and {} unstable points; largest real part {:.6g} rad/s\n",
+      info.identity["structure"].get<std::string>(),
+      info.identity["plant"]["preset"].get<std::string>(), info.identity["te"].get<double>() * 1e3,
+      info.grid.size(), info.shard.index, info.shard.count, points, out, info.poles_per_point,
+      s.stable, s.points - s.stable, s.max_re);
+  for (const auto& r : s.unstable_runs) {
+    text += fmt::format("  unstable from {} to {} (points {} to {})\n",
+                        coordinates_text(info.grid, r.first), coordinates_text(info.grid, r.last),
+                        r.first, r.last);
+  }
+  return text;
+}
+
+std::string plot_title(const design::SweepTableInfo& info) {
+  const design::SweepGrid& g = info.grid;
+  std::string what;
+  if (g.parameter) {
+    what = fmt::format("{} = {:g} ... {:g}", g.parameter->name, g.parameter->lo, g.parameter->hi);
+  }
+  if (g.gain) {
+    what += fmt::format("{}{} x ({:g} ... {:g})", what.empty() ? "" : ", ", g.gain->name,
+                        g.gain->lo, g.gain->hi);
+  }
+  return fmt::format("Root locus, {} on {}, T_E = {} ms: {}",
+                     info.identity["structure"].get<std::string>(),
+                     info.identity["plant"]["preset"].get<std::string>(),
+                     info.identity["te"].get<double>() * 1e3, what);
+}
+
+void report(const SweepCommandOptions& o, const design::SweepTableInfo& info,
+            const design::SweepSummary& summary) {
+  if (!o.plot.empty()) {
+    design::write_root_locus_plot(o.plot, o.out, info.grid, plot_title(info));
+  }
+  std::cout << (o.json ? summary_json(info, summary, o.out).dump(2) + "\n"
+                       : summary_text(info, summary, o.out));
+}
+
+void run_merge(const SweepCommandOptions& o, const CLI::App& cmd) {
+  for (const char* flag : kSweepFlags) {
+    if (cmd.count(flag) > 0) {
+      throw design::DesignError(fmt::format(
+          "--merge joins shard tables, which carry their sweep: {} does not apply", flag));
+    }
+  }
+  std::vector<std::filesystem::path> shards(o.merge.begin(), o.merge.end());
+  const design::SweepSummary summary = design::merge_sweep_tables(shards, o.out);
+  report(o, design::read_description(o.out), summary);
+}
+
+void run_sweep(const SweepCommandOptions& o) {
+  const design::DesignRequest request = o.design.request();
+  const design::DesignResult d = design::design_controller(request);
+  design::SweepGrid grid{parse_grid_axis(o.vary, "--vary"),
+                         parse_grid_axis(o.scale_gain, "--scale-gain")};
+  const design::SensitivitySweep sweep = design::make_sensitivity_sweep(d, grid);
+  design::SweepTableInfo info;
+  info.identity = design::sweep_identity(d, sweep.grid);
+  for (const auto& [name, value] : d.gains.values) {
+    info.gains[name] = value;
+  }
+  info.grid = sweep.grid;
+  info.poles_per_point = design::sweep_poles(sweep, 0).size();
+  info.shard = parse_shard(o.shard);
+  info.range = design::shard_range(sweep.grid.size(), info.shard);
+  design::SweepTableWriter writer(o.out, info.grid);
+  design::SweepSummary summary;
+  ProgressReport progress;
+  design::run_sweep(
+      sweep, info.range, o.jobs,
+      [&](std::size_t point, const design::Roots& poles) {
+        writer.add(point, poles);
+        summary.add(point, poles);
+      },
+      std::ref(progress));
+  writer.finish(info);
+  report(o, info, summary);
+}
+
+int run(const SweepCommandOptions& o, const CLI::App& cmd) {
+  return report_errors("sweep", [&] {
+    if (o.out.empty()) {
+      throw design::DesignError("--out FILE.csv is required");
+    }
+    if (o.merge.empty()) {
+      run_sweep(o);
+    } else {
+      run_merge(o, cmd);
+    }
+    return 0;
+  });
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<SweepCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "closed-loop pole loci while one plant parameter or one gain's scale runs over a grid, the "
+      "design held fixed (thesis 6.11, 6.13)");
+  options->design.add_to(*cmd, "set-point step (not used by the sweep)");
+  cmd->add_option("--vary", options->vary,
+                  "NAME=LO:HI:STEP: a plant parameter (as for --set); T_M or T_L of the two-mass "
+                  "plant moves with T_M + T_L held (6.11)");
+  cmd->add_option("--scale-gain", options->scale_gain,
+                  "K_NAME=LO:HI:STEP: a factor on one gain of the design (k_i scales the others "
+                  "by its inverse, fig. 6.18); with --vary the grid is the product");
+  cmd->add_option("--shard", options->shard,
+                  "I/N: evaluate only shard I of N (contiguous blocks of points)");
+  cmd->add_option("--jobs", options->jobs, "threads (default 0: every core)");
+  cmd->add_option("--out", options->out,
+                  "the table FILE.csv (point,value[,scale],re,im) and FILE.csv.sweep.json");
+  cmd->add_option("--plot", options->plot,
+                  "root locus with gnuplot: FILE.png / FILE.svg, or both for another name");
+  cmd->add_option("--merge", options->merge,
+                  "join these shard tables into --out (no sweep flags: the shards carry them)");
+  cmd->add_flag("--json", options->json, "print the summary as one JSON object");
+  cmd->callback([options, cmd, &exit_code] { exit_code = run(*options, *cmd); });
+}
+
+}  // namespace slimo::cli

@@ -1,0 +1,294 @@
+#include "design/design_analysis.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "design/design_error.hpp"
+#include "design/pole_list.hpp"
+#include "design/pole_placement.hpp"
+
+namespace slimo::design {
+
+using plant_models::BlockedDamping;
+using plant_models::Load;
+using plant_models::LoadCondition;
+using plant_models::PlantKind;
+
+namespace {
+
+// Share of the current-limiter input one quantum may move (5.4.6: "de l'ordre de 10 %").
+constexpr double kQuantizationShare = 0.1;
+
+bool has_integrator(const SampledLoop& loop) {
+  return !loop.states.empty() && loop.states.back() == "x_R";
+}
+
+Eigen::Index plant_order(const SampledLoop& loop) {
+  return loop.F.rows() - (has_integrator(loop) ? 1 : 0);
+}
+
+// Poles of the sampled loop with a limiter active (4.53a): only the stages below the limiter
+// still feed back, and the active segment adds k_mi p_i c_s.
+Roots sampled_limitation(const SampledLoop& loop, bool keep_speed_stage, double k_m_p) {
+  const Eigen::Index ns = plant_order(loop);
+  Eigen::RowVectorXd k = Eigen::RowVectorXd::Zero(ns);
+  for (const auto& f : loop.feedback) {
+    const Stage stage = stage_of(f.gain);
+    if (keep_speed_stage && (stage == Stage::Speed || stage == Stage::Torque)) {
+      for (Eigen::Index i = 0; i < ns; ++i) {
+        if (loop.states[static_cast<std::size_t>(i)] == f.state) {
+          k(i) = loop.k(i);
+        }
+      }
+    }
+  }
+  k += k_m_p * loop.c.head(ns);
+  const Eigen::MatrixXd F = loop.F.topLeftCorner(ns, ns) - loop.h.head(ns) * k;
+  return eigenvalues(F);
+}
+
+double speed_limiter_coefficient(const Gains& g, bool two_mass) {
+  if (two_mass) {
+    return g.find("K_nM").value_or(0.0) + g.find("K_nL").value_or(0.0);  // (6.81)
+  }
+  return g.find("K_n").value_or(0.0);  // (5.73b)
+}
+
+std::vector<LimitationPoles> sampled_limit_poles(const DesignResult& d, const DesignAnalysis& a,
+                                                 bool position_structure) {
+  std::vector<LimitationPoles> out;
+  const auto z_current = sampled_limitation(d.loop, false, 0.0);
+  out.push_back({"current", 0.0, 0.0, z_current, to_continuous(z_current, d.request.T_E)});
+  if (!position_structure) {
+    return out;
+  }
+  std::vector<SpeedLimitSegment> segments = a.segments;
+  if (segments.empty()) {
+    segments.push_back({0.0, 0.0, 0.0});  // a fixed limit
+  }
+  for (const auto& s : segments) {
+    const auto z = sampled_limitation(d.loop, true, a.k_mn * s.p);
+    out.push_back({"speed", s.p, s.e_start, z, to_continuous(z, d.request.T_E)});
+  }
+  return out;
+}
+
+// Continuous sliding mode in limitation (2.43a, 2.44): A*_silim = M_silim A_s with
+// k_silim = [k_i, coefficients below the limiter] + k_mi p_i c_s.
+std::vector<LimitationPoles> continuous_limit_poles(const DesignResult& d, const DesignAnalysis& a,
+                                                    bool position_structure) {
+  std::vector<LimitationPoles> out;
+  if (!d.continuous_gains) {
+    return out;
+  }
+  const auto& r = d.request;
+  const DesignModel dm = continuous_design_model(r.structure, r.plant, d.speed_model, r.T_E);
+  const Eigen::Index ns = dm.model.order() - (dm.integrator ? 1 : 0);
+  const Eigen::MatrixXd A = dm.model.A.topLeftCorner(ns, ns);
+  const Eigen::VectorXd b = dm.model.b.head(ns);
+  const Eigen::RowVectorXd c = dm.model.c.head(ns);
+  const auto limited = [&](bool keep_speed_stage, double k_m_p) {
+    Eigen::RowVectorXd k = Eigen::RowVectorXd::Zero(ns);
+    k(0) = d.continuous_gains->get("k_i");
+    for (const auto& f : dm.feedback) {
+      const Stage stage = stage_of(f.gain);
+      if (keep_speed_stage && (stage == Stage::Speed || stage == Stage::Torque)) {
+        k(dm.model.index_of(f.state)) = d.continuous_gains->get(continuous_gain_name(f.gain));
+      }
+    }
+    k += k_m_p * c;
+    return eigenvalues(sliding_mode_matrix(A, b, k));
+  };
+  const auto& cg = *d.continuous_gains;
+  const double k_mn = r.plant.kind == PlantKind::TwoMass
+                          ? cg.find("k_nM").value_or(0.0) + cg.find("k_nL").value_or(0.0)  // (6.81)
+                          : cg.find("k_n").value_or(0.0);  // (5.73b)
+  out.push_back({"current", 0.0, 0.0, {}, limited(false, 0.0)});
+  if (position_structure) {
+    std::vector<SpeedLimitSegment> segments = a.segments;
+    if (segments.empty()) {
+      segments.push_back({0.0, 0.0, 0.0});
+    }
+    for (const auto& s : segments) {
+      out.push_back({"speed", s.p, s.e_start, {}, limited(true, k_mn * s.p)});
+    }
+  }
+  return out;
+}
+
+void quantization(const DesignResult& d, DesignAnalysis& a) {
+  const auto& p = d.request.plant;
+  const double theta_quantum = 1.0 / p.N_cap;                          // (5.16)
+  const double speed_quantum = p.T_theta / (p.N_cap * d.request.T_E);  // (3.9), m = 1
+  for (const auto& [name, value] : d.gains.values) {
+    double maximum = 0.0;
+    const char* why = "";
+    if (name == "K_n" || name == "K_nM" || name == "K_nL") {
+      maximum = kQuantizationShare / speed_quantum;
+      why = "speed by difference, (3.9)";
+    } else if (name == "K_theta" || name == "K_thetaL") {
+      maximum = kQuantizationShare / theta_quantum;
+      why = "position, (5.16)";
+    } else if (name == "K_mt") {
+      maximum = kQuantizationShare / (2.0 * p.k_t * theta_quantum);
+      why = "m_t = k_t (theta_M - theta_L), (6.96)";
+    } else {
+      continue;
+    }
+    a.quantization_maxima.emplace_back(name, maximum);
+    if (std::abs(value) > maximum) {
+      a.warnings.push_back(fmt::format(
+          "gain {} = {:.4g} exceeds its quantization maximum {:.4g} ({}: one count moves the "
+          "current reference by more than {:.0f} %, 5.4.6)",
+          name, value, maximum, why, kQuantizationShare * 100));
+    }
+  }
+  // (6.102): motor- and load-side quantization errors are independent; x_R sees theta[k-1].
+  const auto g = [&](const char* n) { return d.gains.find(n).value_or(0.0); };
+  const double ratio = p.T_theta / d.request.T_E;
+  double sum = std::abs(g("K_R"));
+  if (p.kind == PlantKind::TwoMass) {
+    sum += std::abs(-g("K_mt") * p.k_t - g("K_nM") * ratio);
+    sum += std::abs(g("K_mt") * p.k_t - g("K_nL") * ratio - g("K_thetaL"));
+  } else {
+    sum += std::abs(-g("K_n") * ratio - g("K_theta"));
+  }
+  a.command_noise_bound = sum * theta_quantum;
+}
+
+void sampling_conditions(const DesignResult& d, DesignAnalysis& a) {
+  const double T_E = d.request.T_E;
+  for (const auto& pole : d.request.poles) {
+    if (pole.imag() == 0.0) {
+      const double T = 1.0 / std::abs(pole.real());
+      if (T_E > T / 4.0) {
+        a.warnings.push_back(
+            fmt::format("T_E = {:.4g} s is beyond T_ns/4 = {:.4g} s (3.22) for the pole {}: the "
+                        "pseudo-continuous approximations (speed lag, 3.21) lose accuracy",
+                        T_E, T / 4.0, format_pole(pole)));
+      }
+    } else if (pole.imag() > 0.0) {
+      const double limit = std::numbers::pi / (4.0 * std::abs(pole));
+      if (T_E > limit) {
+        a.warnings.push_back(fmt::format(
+            "T_E = {:.4g} s is beyond pi/(4 omega_0) = {:.4g} s (3.23) for the poles {}", T_E,
+            limit, format_pole(pole)));
+      }
+    }
+  }
+  if (a.eigenfrequencies) {
+    const double limit = std::numbers::pi / (4.0 * a.eigenfrequencies->omega_0);
+    if (T_E > limit) {
+      a.warnings.push_back(fmt::format(
+          "T_E = {:.4g} s is beyond pi/(4 omega_0) = {:.4g} s (3.23) for the free oscillation "
+          "of the axis (omega_0 = {:.4g} rad/s, 6.6)",
+          T_E, limit, a.eigenfrequencies->omega_0));
+    }
+  }
+}
+
+void blocked_load(const DesignResult& d, DesignAnalysis& a) {
+  const auto& r = d.request;
+  const auto blocked = [&](BlockedDamping damping) {
+    const Load load{LoadCondition::Blocked, damping};
+    SampledLoop loop = sampled_loop(r.structure, r.plant, d.speed_model, r.T_E, d.gains, load);
+    return to_continuous(eigenvalues(loop.closed_loop()), r.T_E);
+  };
+  a.blocked_load_poles = blocked(BlockedDamping::HoldRelativeDamping);
+  a.blocked_load_poles_physical = blocked(BlockedDamping::HoldPhysicalDamping);
+  if (!d.continuous_gains) {
+    return;
+  }
+  const Load load{LoadCondition::Blocked, BlockedDamping::HoldRelativeDamping};
+  const DesignModel dm = continuous_design_model(r.structure, r.plant, d.speed_model, r.T_E, load);
+  Eigen::RowVectorXd k = Eigen::RowVectorXd::Zero(dm.model.order());
+  k(0) = d.continuous_gains->get("k_i");
+  for (const auto& f : dm.feedback) {
+    const double sign = f.gain == "K_R" ? -1.0 : 1.0;  // k^T = [k_s^T, -k_R] (1.7)
+    k(dm.model.index_of(f.state)) = sign * d.continuous_gains->get(continuous_gain_name(f.gain));
+  }
+  a.blocked_load_poles_continuous =
+      eigenvalues(sliding_mode_matrix(dm.model.A, dm.model.b, k));  // (6.84)
+}
+
+}  // namespace
+
+std::string_view speed_limit_mode_name(SpeedLimitMode m) {
+  switch (m) {
+    case SpeedLimitMode::None:
+      return "none";
+    case SpeedLimitMode::Fixed:
+      return "fixed";
+    case SpeedLimitMode::Segments:
+      return "segments";
+  }
+  return {};
+}
+
+std::optional<SpeedLimitMode> parse_speed_limit_mode(std::string_view name) {
+  for (const auto m : {SpeedLimitMode::None, SpeedLimitMode::Fixed, SpeedLimitMode::Segments}) {
+    if (speed_limit_mode_name(m) == name) {
+      return m;
+    }
+  }
+  return std::nullopt;
+}
+
+DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optional<double> step) {
+  const auto& r = d.request;
+  const auto& p = r.plant;
+  DesignAnalysis a;
+  const bool two_mass = p.kind == PlantKind::TwoMass;
+  const bool position_structure = !info(r.structure).speed_control;
+  if (!(limits.i_max > 0.0) || !std::isfinite(limits.i_max)) {
+    throw DesignError(fmt::format("i_max = {} must be finite and > 0", limits.i_max));
+  }
+  if (p.kind == PlantKind::StateSpace) {  // no current loop, limiters or encoders to analyse
+    sampling_conditions(d, a);
+    return a;
+  }
+  if (two_mass) {
+    a.eigenfrequencies = plant_models::two_mass_eigenfrequencies(p);
+  }
+  a.k_mn = speed_limiter_coefficient(d.gains, two_mass);
+  if (position_structure && !limits.segments.empty()) {
+    a.segments = limits.segments;
+  } else if (position_structure && limits.speed_limit != SpeedLimitMode::None) {
+    SegmentRequest s;
+    s.i_lim = limits.i_max;
+    s.m_r_max = limits.m_r_max;
+    s.k_mn = a.k_mn;
+    s.n_max = limits.n_max;
+    s.count = limits.speed_limit == SpeedLimitMode::Fixed ? 1 : limits.segment_count;
+    s.T_m = p.total_mechanical_time_constant();
+    s.T_theta = p.T_theta;
+    s.phi = p.phi;
+    a.segments = speed_limit_segments(s);
+  }
+  a.limit_poles = sampled_limit_poles(d, a, position_structure);
+  a.limit_poles_continuous = continuous_limit_poles(d, a, position_structure);
+  a.integrator_correction_z = 0.0;  // 1 - k_ci K_R with k_ci = 1/K_R (2.20, 4.55)
+
+  const double kb = 1.0 / (p.r_a * p.T_a);  // k^T b = k_i b_1 with k_i = 1
+  const double u_span = p.u_max - p.u_min();
+  a.f_c_max_hz = kb * u_span / (8.0 * p.delta_sh);  // (1.77)
+  const double u_eq = p.phi * limits.n_max;
+  a.f_c_at_n_max_hz = u_eq < p.u_max ? kb / (2.0 * p.delta_sh) * (p.u_max - u_eq) *
+                                           (u_eq - p.u_min()) / u_span  // (1.76)
+                                     : 0.0;
+  a.t_hg_max_s = limits.i_max * p.r_a * p.T_a / p.u_max;  // (5.46), k_i = 1
+  if (step) {
+    const double w1 = std::min(std::abs(d.gains.get("K_w") * *step), limits.i_max);
+    a.t_hg_step_s = w1 * p.r_a * p.T_a / p.u_max;  // (5.37, 5.63), bounded by (5.46)
+  }
+  quantization(d, a);
+  sampling_conditions(d, a);
+  if (two_mass) {
+    blocked_load(d, a);
+  }
+  return a;
+}
+
+}  // namespace slimo::design

@@ -1,0 +1,66 @@
+// What a design implies, checked analytically (thesis 1.6.2, 2.4, 3.2.5, 4.6.6-4.6.7, 5.4.6,
+// 5.4.8-5.4.10, 5.6.10, 6.9, 6.10.3-6.10.4).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "plant_models/plant_parameters.hpp"
+#include "design/controller_design.hpp"
+#include "design/speed_limit_segments.hpp"
+
+namespace slimo::design {
+
+enum class SpeedLimitMode { None, Fixed, Segments };
+[[nodiscard]] std::string_view speed_limit_mode_name(SpeedLimitMode m);
+[[nodiscard]] std::optional<SpeedLimitMode> parse_speed_limit_mode(std::string_view name);
+
+// The limits the controller will run with (part of the parameter set).
+struct Limits {
+  double i_max = 1.0;  // current limit |w_1| <= k_i i_max
+  SpeedLimitMode speed_limit = SpeedLimitMode::None;
+  double n_max = 0.6;
+  int segment_count = 6;
+  double m_r_max = 1.0;                     // resistant torque the segments must hold (5.6.8)
+  std::vector<SpeedLimitSegment> segments;  // an explicit table; empty: generated (5.6.8)
+};
+
+// The limiters of the chain in limitation: the poles of the loop with that limiter active.
+struct LimitationPoles {
+  std::string limiter;  // "current" or "speed"
+  double slope = 0.0;   // p_j of the active segment (0: fixed limit)
+  double e_start = 0.0;
+  Roots z;  // sampled (4.53a), without the corrected integrator (z_0, 4.55)
+  Roots s;  // ln z / T_E, or A*_ilim for the continuous analysis (2.44)
+};
+
+struct DesignAnalysis {
+  std::vector<LimitationPoles> limit_poles;             // sampled loop (4.54)
+  std::vector<LimitationPoles> limit_poles_continuous;  // continuous design only (2.44)
+  double integrator_correction_z = 0.0;  // z_0 = 1 - k_ci K_R with k_ci = 1/K_R (4.55)
+  double k_mn = 0.0;                     // speed-limiter coefficient (2.24, 5.73b, 6.81)
+  std::vector<SpeedLimitSegment> segments;
+
+  double f_c_max_hz = 0.0;            // (1.77)
+  double f_c_at_n_max_hz = 0.0;       // (1.76) at u_eq = phi n_max
+  double t_hg_max_s = 0.0;            // out of sliding mode when entering current limitation (5.46)
+  std::optional<double> t_hg_step_s;  // for the given step (5.37, 5.63)
+
+  std::vector<std::pair<std::string, double>> quantization_maxima;  // (5.4.6, 6.96)
+  double command_noise_bound = 0.0;                                 // (6.102), per-unit
+
+  std::optional<plant_models::TwoMassEigenfrequencies> eigenfrequencies;
+  Roots blocked_load_poles;             // sampled, thesis damping convention (6.10.6)
+  Roots blocked_load_poles_physical;    // sampled, physical alpha_t held
+  Roots blocked_load_poles_continuous;  // (6.84) for chapter-1 designs
+
+  std::vector<std::string> warnings;
+};
+
+// step: the set-point step for t_hg (optional).
+[[nodiscard]] DesignAnalysis analyse(const DesignResult& design, const Limits& limits,
+                                     std::optional<double> step);
+
+}  // namespace slimo::design

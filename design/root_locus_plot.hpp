@@ -1,0 +1,17 @@
+// The root locus of a sensitivity sweep (thesis figs 6.10-6.27): the poles in the s plane,
+// coloured by the grid value, the imaginary axis (the stability limit) marked.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "design/sensitivity_sweep.hpp"
+
+namespace slimo::design {
+
+// Renders the table `csv` (sweep_table.hpp) with gnuplot to FILE.png / FILE.svg, or both for
+// another name. Throws std::runtime_error when gnuplot fails.
+void write_root_locus_plot(const std::filesystem::path& plot, const std::filesystem::path& csv,
+                           const SweepGrid& grid, const std::string& title);
+
+}  // namespace slimo::design

@@ -1,0 +1,16 @@
+# The strict TOML reader (file, line and key in every error), alone: the protocol
+# generator in can/ reads its definition with it.
+add_library(slimo_toml_reader toml_reader.cpp)
+target_include_directories(slimo_toml_reader PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_toml_reader PUBLIC tomlplusplus::tomlplusplus
+                                        PRIVATE fmt::fmt slimo_warnings)
+
+# Host parameter, plant and scenario files (TOML) and the firmware parameter set they make.
+add_library(slimo_parameters
+  parameter_file.cpp
+  plant_file.cpp
+  firmware_parameters.cpp
+  scenario_file.cpp)
+target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_parameters PUBLIC slimo_toml_reader slimo_design slimo_firmware
+                                       PRIVATE fmt::fmt slimo_warnings)

@@ -1,0 +1,142 @@
+#include "parameters/plant_file.hpp"
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "plant_models/linear_models.hpp"
+
+#include "parameters/toml_reader.hpp"
+
+namespace slimo::parameters {
+
+namespace {
+
+plant_models::DatasheetMotor read_datasheet(const TomlReader& r, const toml::table& t,
+                                            const std::filesystem::path& path) {
+  r.only(t, "datasheet",
+         {"name", "R", "L", "J", "torque_constant", "U_n", "I_n", "Omega_n", "Theta_n",
+          "counts_per_turn", "bridge_voltage", "delta_sh"});
+  plant_models::DatasheetMotor m;
+  m.name = t.contains("name") ? r.text(t, "name", "datasheet") : path.stem().string();
+  m.R = r.real(t, "R", "datasheet");
+  m.L = r.real(t, "L", "datasheet");
+  m.J = r.real(t, "J", "datasheet");
+  m.torque_constant = r.real(t, "torque_constant", "datasheet");
+  m.U_n = r.real(t, "U_n", "datasheet");
+  m.I_n = r.real(t, "I_n", "datasheet");
+  m.Omega_n_rpm = r.real(t, "Omega_n", "datasheet");
+  m.Theta_n_turn = r.real(t, "Theta_n", "datasheet");
+  m.counts_per_turn = r.real(t, "counts_per_turn", "datasheet");
+  if (t.contains("bridge_voltage")) {
+    m.bridge_voltage = r.real(t, "bridge_voltage", "datasheet");
+  }
+  if (t.contains("delta_sh")) {
+    m.delta_sh = r.real(t, "delta_sh", "datasheet");
+  }
+  return m;
+}
+
+std::vector<double> numbers(const TomlReader& r, const toml::node& n, std::string_view key) {
+  const toml::array* a = n.as_array();
+  if (a == nullptr) {
+    r.fail(n, fmt::format("'{}' in [state_space] must be an array of numbers", key));
+  }
+  std::vector<double> out;
+  for (const auto& e : *a) {
+    const auto v = e.value<double>();
+    if (!v || !(e.is_floating_point() || e.is_integer()) || !std::isfinite(*v)) {
+      r.fail(e, fmt::format("'{}' in [state_space] must hold finite numbers", key));
+    }
+    out.push_back(*v);
+  }
+  return out;
+}
+
+const toml::node& node(const TomlReader& r, const toml::table& t, std::string_view key) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) {
+    r.missing(t, "state_space", key);
+  }
+  return *n;
+}
+
+plant_models::LinearModel read_state_space(const TomlReader& r, const toml::table& t) {
+  r.only(t, "state_space", {"states", "A", "b", "c"});
+  const toml::node& states = node(r, t, "states");
+  plant_models::LinearModel m;
+  if (!states.is_array() || states.as_array()->empty()) {
+    r.fail(states, "'states' in [state_space] must be a non-empty array of names");
+  }
+  for (const auto& s : *states.as_array()) {
+    const auto name = s.value<std::string>();
+    const bool identifier = name && !name->empty() &&
+                            name->find_first_not_of(
+                                "abcdefghijklmnopqrstuvwxyzABCDEFGHIJ"
+                                "KLMNOPQRSTUVWXYZ0123456789_") == std::string::npos;
+    if (!identifier || *name == "x_R") {
+      r.fail(s, "state names must be identifiers (letters, digits, _), not x_R");
+    }
+    m.states.push_back(*name);
+  }
+  const auto n = static_cast<Eigen::Index>(m.states.size());
+  const toml::node& A = node(r, t, "A");
+  if (!A.is_array() || static_cast<Eigen::Index>(A.as_array()->size()) != n) {
+    r.fail(A, fmt::format("'A' in [state_space] must have {} rows", n));
+  }
+  m.A.resize(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const toml::node& row = *A.as_array()->get(static_cast<std::size_t>(i));
+    const auto values = numbers(r, row, "A");
+    if (static_cast<Eigen::Index>(values.size()) != n) {
+      r.fail(row, fmt::format("row {} of 'A' must have {} numbers", i + 1, n));
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      m.A(i, j) = values[static_cast<std::size_t>(j)];
+    }
+  }
+  const auto vector_of = [&](std::string_view key) {
+    const toml::node& v = node(r, t, key);
+    const auto values = numbers(r, v, key);
+    if (static_cast<Eigen::Index>(values.size()) != n) {
+      r.fail(v, fmt::format("'{}' in [state_space] must have {} numbers", key, n));
+    }
+    return Eigen::Map<const Eigen::VectorXd>(values.data(), n).eval();
+  };
+  m.b = vector_of("b");
+  m.c = vector_of("c").transpose();
+  m.b_v = Eigen::VectorXd::Zero(n);
+  return m;
+}
+
+}  // namespace
+
+plant_models::DatasheetMotor read_datasheet_file(const std::filesystem::path& path) {
+  const TomlReader r(path.string());
+  const toml::table root = r.parse();
+  r.only(root, "top level", {"datasheet"});
+  return read_datasheet(r, r.table(root, "datasheet", "top level"), path);
+}
+
+plant_models::PlantParameters read_plant_file(const std::filesystem::path& path) {
+  const TomlReader r(path.string());
+  const toml::table root = r.parse();
+  r.only(root, "top level", {"datasheet", "state_space"});
+  plant_models::PlantParameters p;
+  if (root.contains("state_space")) {
+    p.kind = plant_models::PlantKind::StateSpace;
+    p.preset = path.stem().string();
+    p.state_space = std::make_shared<const plant_models::LinearModel>(
+        read_state_space(r, r.table(root, "state_space", "top level")));
+    return p;
+  }
+  const auto sheet = read_datasheet(r, r.table(root, "datasheet", "top level"), path);
+  if (const auto problem = plant_models::to_per_unit(sheet, p)) {
+    throw ParameterFileError(fmt::format("{}: {}", path.string(), *problem));
+  }
+  return p;
+}
+
+}  // namespace slimo::parameters

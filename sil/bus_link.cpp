@@ -1,0 +1,150 @@
+#include "sil/bus_link.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "firmware/drive_can_node.hpp"
+
+namespace slimo::sil {
+
+namespace {
+namespace fw = firmware::protocol;
+using Raw = can::RawSignals;
+
+std::int64_t raw_of(fw::Command c, std::uint8_t signal, double value) {
+  return fw::raw_of(fw::message_of(c)->signals[signal], static_cast<float>(value));
+}
+}  // namespace
+
+BusLink::BusLink(can::CanBus& bus, const HybridSetup& setup, const BusLinkSettings& settings,
+                 std::function<void()> pump, StepCost* cost)
+    : bus_(bus), setup_(setup), settings_(settings), pump_(std::move(pump)), cost_(cost) {}
+
+void BusLink::send(fw::Command c, const Raw& raw, std::int64_t time_us) {
+  can::send_request(bus_, settings_.node_id, c, raw, time_us);
+}
+
+void BusLink::check_parameters(std::int64_t time_us) {
+  const firmware::ParameterSet running = can::read_parameters(bus_, settings_, time_us, pump_);
+  if (running.crc != setup_.parameters.crc) {
+    throw std::runtime_error(fmt::format(
+        "controller node {} runs another parameter set (CRC 0x{:08X}, this run's 0x{:08X})",
+        settings_.node_id, running.crc, setup_.parameters.crc));
+  }
+}
+
+void BusLink::start(std::int64_t time_us) {
+  if (settings_.download_parameters) {
+    can::download_parameters(bus_, settings_, setup_.parameters, pump_);
+  }
+  check_parameters(time_us);
+  send(fw::Command::DriveCommand, Raw{1}, time_us);     // enable
+  send(fw::Command::TelemetryConfig, Raw{1}, time_us);  // every step (period 1 ms)
+  started_ = true;
+}
+
+// A set point is sent before the step that applies it: the one nearest its time, as the
+// firmware's own queue does (t_k + T_E/2 >= t).
+void BusLink::send_due_setpoints(double t, std::int64_t time_us) {
+  const double half = 0.5 * static_cast<double>(setup_.parameters.T_E);
+  while (next_setpoint_ < setup_.setpoints.size() &&
+         setup_.setpoints[next_setpoint_].t <= t + half) {
+    const double v = setup_.setpoints[next_setpoint_++].value;
+    send(fw::Command::PositionSetpoint,
+         Raw{raw_of(fw::Command::PositionSetpoint, fw::signal::PositionSetpoint::setpoint, v)},
+         time_us);
+  }
+}
+
+ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
+  const auto time_us = static_cast<std::int64_t>(std::llround(t * 1e6));
+  if (!started_) {
+    start(time_us);
+    wall_start_ = std::chrono::steady_clock::now();
+  }
+  if (settings_.pace > 0.0) {
+    std::this_thread::sleep_until(wall_start_ +
+                                  std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                      std::chrono::duration<double>(t / settings_.pace)));
+  }
+  send_due_setpoints(t, time_us);
+  ++sequence_;
+  // The speed sensors' frame only when the controller reads them: on a serial link (a board
+  // in QEMU) every frame costs its bytes.
+  const bool sensors = setup_.parameters.speed_source == firmware::SpeedSource::Sensor;
+  for (int attempt = 0; attempt < settings_.attempts; ++attempt) {
+    if (sensors) {
+      send(fw::Command::SilSpeed,
+           Raw{raw_of(fw::Command::SilSpeed, fw::signal::SilSpeed::motor_speed, in.n_M),
+               raw_of(fw::Command::SilSpeed, fw::signal::SilSpeed::load_speed, in.n_L)},
+           time_us);
+    }
+    send(fw::Command::SilSample,
+         Raw{sequence_, in.motor_counts & 0xFFFFFFU, in.load_counts & 0xFFFFFFU}, time_us);
+    if (pump_) {
+      pump_();
+    }
+    if (await_dac()) {
+      return outputs_;
+    }
+  }
+  throw std::runtime_error(fmt::format(
+      "no SilDac for sample {} from node {} after {} attempts: is the controller running?",
+      sequence_, settings_.node_id, settings_.attempts));
+}
+
+bool BusLink::await_dac() {
+  can::BusFrame f;
+  while (bus_.receive(f, settings_.timeout)) {
+    fw::DecodedFrame d;
+    if (fw::decode(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted) {
+      continue;  // another node's traffic
+    }
+    if (d.message->command == static_cast<std::uint8_t>(fw::Command::SilDac)) {
+      if (d.integer(fw::signal::SilDac::sequence) != sequence_) {
+        continue;  // the answer to an earlier attempt
+      }
+      outputs_.dac_code = static_cast<std::int32_t>(d.integer(fw::signal::SilDac::dac_code));
+      outputs_.bridge_enabled = d.integer(fw::signal::SilDac::bridge_enable) != 0;
+      if (cost_ != nullptr) {
+        cost_->record(static_cast<std::uint32_t>(d.integer(fw::signal::SilDac::step_ticks)));
+      }
+      return true;
+    }
+    take_telemetry(d);
+  }
+  return false;
+}
+
+void BusLink::take_telemetry(const fw::DecodedFrame& d) {
+  switch (static_cast<fw::Command>(d.message->command)) {
+    case fw::Command::ControllerTelemetry: {
+      const auto limiter = d.integer(fw::signal::ControllerTelemetry::active_limiter);
+      outputs_.speed_limited = (limiter & 1) != 0;
+      outputs_.current_limited = (limiter & 2) != 0;
+      break;
+    }
+    case fw::Command::IntegratorTelemetry:
+      outputs_.x_R = static_cast<double>(d.value(fw::signal::IntegratorTelemetry::integrator));
+      break;
+    case fw::Command::LimiterTelemetry:
+      outputs_.e_n =
+          static_cast<double>(d.value(fw::signal::LimiterTelemetry::speed_limiter_input));
+      outputs_.w_n =
+          static_cast<double>(d.value(fw::signal::LimiterTelemetry::speed_limiter_output));
+      break;
+    case fw::Command::ReferenceTelemetry:
+      outputs_.e_1 =
+          static_cast<double>(d.value(fw::signal::ReferenceTelemetry::current_limiter_input));
+      outputs_.reference = static_cast<double>(d.value(fw::signal::ReferenceTelemetry::reference));
+      break;
+    default:
+      break;  // heartbeat, parameters: not part of the trace
+  }
+}
+
+}  // namespace slimo::sil

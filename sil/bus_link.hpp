@@ -1,0 +1,79 @@
+// The plant's side of the SIL bridge over a CAN bus (the plant is the time master): at each
+// sampling instant it sends the host's due frames (enable and telemetry at the start, the set
+// points when due), then SilSpeed and SilSample, and waits for the controller's SilDac of the
+// same sequence number, reading the telemetry that comes before it for the trace. A SilDac
+// that does not come within the timeout makes it send the sample again.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <optional>
+
+#include "firmware/protocol/signal_codec.hpp"
+#include "can/can_bus.hpp"
+#include "can/drive_requests.hpp"
+#include "sil/controller_link.hpp"
+#include "sil/hybrid_simulation.hpp"
+
+namespace slimo::sil {
+
+// The requests' settings (node, timeout, attempts) and the run's own.
+struct BusLinkSettings : can::RequestSettings {
+  // > 0: virtual time runs at most this many times faster than the wall clock, so that slow
+  // listeners (a python-can logger) keep up; 0: as fast as the controller answers.
+  double pace = 0.0;
+  // Download this run's parameter set to the controller (unlock, words, CRC commit) before
+  // reading it back: a board that boots without one (the PIL image).
+  bool download_parameters = false;
+};
+
+// The cost of the controller's steps, from the SilDac answers' step_ticks (the board's timer).
+struct StepCost {
+  std::uint64_t steps = 0;
+  std::uint64_t total_ticks = 0;
+  std::uint32_t max_ticks = 0;
+  void record(std::uint32_t ticks) {
+    ++steps;
+    total_ticks += ticks;
+    max_ticks = std::max(max_ticks, ticks);
+  }
+  [[nodiscard]] double mean_ticks() const {
+    return steps == 0 ? 0.0 : static_cast<double>(total_ticks) / static_cast<double>(steps);
+  }
+};
+
+class BusLink final : public ControllerLink {
+ public:
+  // pump lets an in-process controller run (its poll); empty for one in another process.
+  // cost, if given, accumulates the steps' cost as the answers report it.
+  BusLink(can::CanBus& bus, const HybridSetup& setup, const BusLinkSettings& settings,
+          std::function<void()> pump, StepCost* cost = nullptr);
+  ControllerOutputs step(double t, const SensorReadings& in) override;
+
+ private:
+  void start(std::int64_t time_us);
+  // Reads the controller's parameter set, as a host tool does; it is also the handshake that
+  // finds the controller on the bus, and it opens a recording with the set. Throws when the
+  // set is not the one this run designed.
+  void check_parameters(std::int64_t time_us);
+  void send_due_setpoints(double t, std::int64_t time_us);
+  void send(firmware::protocol::Command c, const can::RawSignals& raw, std::int64_t time_us);
+  // Reads frames until the SilDac of `sequence_`; false on timeout.
+  bool await_dac();
+  void take_telemetry(const firmware::protocol::DecodedFrame& d);
+
+  can::CanBus& bus_;
+  const HybridSetup& setup_;
+  BusLinkSettings settings_;
+  std::function<void()> pump_;
+  StepCost* cost_ = nullptr;
+  bool started_ = false;
+  std::uint16_t sequence_ = 0;
+  std::size_t next_setpoint_ = 0;
+  ControllerOutputs outputs_;
+  std::chrono::steady_clock::time_point wall_start_{};
+};
+
+}  // namespace slimo::sil

@@ -1,0 +1,147 @@
+#include "sil/can_sil.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "can/bus_factory.hpp"
+#include "sil/bus_link.hpp"
+#include "can/can_bus.hpp"
+#include "can/candump_log.hpp"
+#include "can/controller_node.hpp"
+#include "sil/exec_program.hpp"
+#include "parameters/firmware_parameters.hpp"
+
+namespace slimo::sil {
+
+namespace {
+
+// The plant's connection to the bus, recording what it sends and receives: on a bus of two
+// nodes that is all the traffic, in the order this node saw it. The plant is the time master,
+// so a frame it receives is stamped with the virtual time of the last one it sent (the
+// controller answers within that step); a transport's own receive clock (a serial link's
+// wall clock) never enters the log.
+class RecordingBus final : public can::CanBus {
+ public:
+  RecordingBus(can::CanBus& inner, const std::filesystem::path& path, std::string interface)
+      : inner_(inner), file_(path), writer_(file_), interface_(std::move(interface)) {
+    if (!file_) {
+      throw std::runtime_error(fmt::format("{}: cannot write the candump log", path.string()));
+    }
+  }
+  void send(const can::BusFrame& f) override {
+    writer_.write({f.time_us, interface_, f.frame});
+    now_us_ = f.time_us;
+    inner_.send(f);
+  }
+  bool receive(can::BusFrame& out, std::chrono::milliseconds timeout) override {
+    if (!inner_.receive(out, timeout)) {
+      return false;
+    }
+    writer_.write({now_us_, interface_, out.frame});
+    return true;
+  }
+
+ private:
+  can::CanBus& inner_;
+  std::ofstream file_;
+  can::CandumpWriter writer_;
+  std::string interface_;
+  std::int64_t now_us_ = 0;  // virtual time of the last frame sent
+};
+
+// `slimo controller` as a child process for the run, stopped when the run ends.
+class ControllerProcess {
+ public:
+  ControllerProcess(const BusRun& run, const HybridSetup& setup) {
+    parameters_ =
+        std::filesystem::temp_directory_path() / fmt::format("slimo-controller-{}.bin", ::getpid());
+    std::ofstream(parameters_, std::ios::binary)
+        .write(reinterpret_cast<const char*>(&setup.parameters), sizeof(setup.parameters));
+    const std::vector<std::string> args = {run.program.string(),
+                                           "controller",
+                                           "--bus",
+                                           run.bus,
+                                           "--params",
+                                           parameters_.string(),
+                                           "--node",
+                                           std::to_string(run.node_id),
+                                           "--dac-bits",
+                                           std::to_string(setup.dac.bits),
+                                           "--dac-full-scale",
+                                           fmt::format("{}", setup.dac.full_scale)};
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      exec_program(args);
+    }
+    if (pid_ < 0) {
+      throw std::runtime_error("cannot start the controller process");
+    }
+  }
+  ControllerProcess(const ControllerProcess&) = delete;
+  ControllerProcess& operator=(const ControllerProcess&) = delete;
+  ~ControllerProcess() {
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    std::error_code ignored;
+    std::filesystem::remove(parameters_, ignored);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::filesystem::path parameters_;
+};
+
+SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& run,
+                                const std::function<void()>& pump) {
+  BusLinkSettings settings;
+  settings.node_id = run.node_id;
+  settings.pace = run.pace;
+  settings.download_parameters = run.download_parameters;
+  std::optional<RecordingBus> recording;
+  can::CanBus* plant = &bus;
+  if (!run.candump.empty()) {
+    plant = &recording.emplace(bus, run.candump, run.interface);
+  }
+  StepCost* cost = run.cost;
+  setup.link = [plant, settings, pump, cost](const HybridSetup& s) {
+    return std::make_unique<BusLink>(*plant, s, settings, pump, cost);
+  };
+  return run_hybrid(setup);
+}
+
+}  // namespace
+
+SimulationResult run_hybrid_on_bus(HybridSetup setup, const BusRun& run) {
+  if (run.bus == "inproc") {
+    can::InprocBus bus(2);  // 0: the plant and the host, 1: the controller
+    can::ControllerNode controller(bus.endpoint(1), setup.parameters,
+                              {run.node_id, setup.dac.bits, setup.dac.full_scale});
+    return run_plant(std::move(setup), bus.endpoint(0), run,
+                     [&controller] { controller.poll(std::chrono::milliseconds(0)); });
+  }
+  const std::unique_ptr<can::CanBus> bus = can::open_bus(run.bus);
+  std::optional<ControllerProcess> child;
+  if (run.start_controller) {
+    child.emplace(run, setup);
+  }
+  return run_plant_on(*bus, std::move(setup), run);
+}
+
+SimulationResult run_plant_on(can::CanBus& bus, HybridSetup setup, const BusRun& run) {
+  BusLinkSettings settings;
+  settings.node_id = run.node_id;
+  can::await_controller(bus, settings);  // before the recording: it opens with a clean exchange
+  return run_plant(std::move(setup), bus, run, {});
+}
+
+}  // namespace slimo::sil

@@ -1,0 +1,54 @@
+#include "sil/controller_link.hpp"
+
+#include "firmware/drive_controller.hpp"
+#include "hal/host/host_hal.hpp"
+#include "sil/hybrid_simulation.hpp"
+
+namespace slimo::sil {
+
+namespace {
+
+class DirectLink final : public ControllerLink {
+ public:
+  explicit DirectLink(const HybridSetup& s) : drive_(hal_) {
+    hal_.dac.max = (1 << (s.dac.bits - 1)) - 1;
+    hal_.dac.scale = static_cast<float>(s.dac.full_scale);
+    (void)drive_.load_parameters(s.parameters);
+    (void)drive_.enable();
+    for (const auto& sp : s.setpoints) {
+      (void)drive_.queue_setpoint(static_cast<float>(sp.t), static_cast<float>(sp.value));
+    }
+  }
+
+  ControllerOutputs step(double /*t*/, const SensorReadings& in) override {
+    hal_.motor.counts = in.motor_counts;
+    hal_.load.counts = in.load_counts;
+    hal_.motor_speed.speed = in.n_M;
+    hal_.load_speed.speed = in.n_L;
+    drive_.step();
+    const auto& tel = drive_.telemetry();
+    ControllerOutputs out;
+    out.dac_code = hal_.dac.code;
+    out.bridge_enabled = hal_.power.on;
+    out.reference = static_cast<double>(tel.reference);
+    out.e_n = static_cast<double>(tel.control.speed.e);
+    out.w_n = static_cast<double>(tel.control.speed.w);
+    out.e_1 = static_cast<double>(tel.control.current.e);
+    out.x_R = static_cast<double>(tel.x_R);
+    out.speed_limited = tel.control.speed.active;
+    out.current_limited = tel.control.current.active;
+    return out;
+  }
+
+ private:
+  hal::host::HostHal hal_;
+  firmware::DriveController<hal::host::HostHal> drive_;
+};
+
+}  // namespace
+
+std::unique_ptr<ControllerLink> direct_link(const HybridSetup& setup) {
+  return std::make_unique<DirectLink>(setup);
+}
+
+}  // namespace slimo::sil

@@ -1,0 +1,41 @@
+// How the SIL's plant reaches the controller at each sampling instant: the sensors' readings
+// go in, the DAC code, the bridge enable and the controller's signals for the trace come
+// out. The direct link calls the firmware in-process; the CAN link (sil/bus_link.hpp)
+// sends the SIL bridge frames over a bus to a controller node.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+namespace slimo::sil {
+
+struct HybridSetup;
+
+struct SensorReadings {
+  std::uint32_t motor_counts = 0, load_counts = 0;  // wrapping encoder counters
+  float n_M = 0.0F, n_L = 0.0F;                     // speed sensors (the sampled true speeds)
+};
+
+struct ControllerOutputs {
+  std::int32_t dac_code = 0;
+  bool bridge_enabled = false;
+  // For the trace: the reference in force, the limiters' inputs and outputs, the integrator.
+  double reference = 0.0, e_n = 0.0, w_n = 0.0, e_1 = 0.0, x_R = 0.0;
+  bool speed_limited = false, current_limited = false;
+};
+
+class ControllerLink {
+ public:
+  ControllerLink() = default;
+  ControllerLink(const ControllerLink&) = delete;
+  ControllerLink& operator=(const ControllerLink&) = delete;
+  virtual ~ControllerLink() = default;
+  // The controller's step at the sampling instant t [s].
+  virtual ControllerOutputs step(double t, const SensorReadings& in) = 0;
+};
+
+// The firmware (DriveController<HostHal>) called directly: parameters loaded, enabled, the
+// set points queued with their times.
+[[nodiscard]] std::unique_ptr<ControllerLink> direct_link(const HybridSetup& setup);
+
+}  // namespace slimo::sil

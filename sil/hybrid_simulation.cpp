@@ -1,0 +1,332 @@
+#include "sil/hybrid_simulation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "hal/host/host_hal.hpp"
+#include "plant_models/switched_plant.hpp"
+
+namespace slimo::sil {
+
+namespace {
+
+using plant_models::AffineDynamics;
+using plant_models::LinearEvent;
+using plant_models::SwitchedPlant;
+
+constexpr int kLoopEvents = 0;       // ids 0..2: current loop
+constexpr int kFrictionEvents = 10;  // ids 10..12: stick and slip
+
+double value_at(const std::vector<TimedValue>& steps, double t, double before) {
+  double v = before;
+  for (const auto& s : steps) {
+    if (s.t <= t) {
+      v = s.value;
+    }
+  }
+  return v;
+}
+
+double next_change(const std::vector<TimedValue>& steps, double t) {
+  double next = std::numeric_limits<double>::infinity();
+  for (const auto& s : steps) {
+    if (s.t > t) {
+      next = std::min(next, s.t);
+    }
+  }
+  return next;
+}
+
+class HybridRun {
+ public:
+  explicit HybridRun(const HybridSetup& s)
+      : s_(s),
+        plant_model_(plant_models::make_switched_plant(s.plant, s.friction, s.motor_friction)),
+        loop_(s.loop),
+        link_(s.link ? s.link(s) : direct_link(s)) {
+    dac_.max = (1 << (s.dac.bits - 1)) - 1;  // the analog board's converter (5.7.14.2)
+    dac_.scale = static_cast<float>(s.dac.full_scale);
+    const auto states = plant_model_->state().size();
+    B_ = plant_models::StateVector::Zero(states);
+    B_(SwitchedPlant::kI) = plant_model_->current_input_gain();
+    law_.a = plant_models::StateRow::Zero(states);
+    law_.a(SwitchedPlant::kI) = -static_cast<double>(s.parameters.k_i);  // s = w_1 - k_i i
+    plant_model_->settle_friction(m_r_);
+    result_.quantum = 1.0 / s.plant.N_cap;
+    result_.torque_step_time = first_torque_step(s.resistant_torque);
+    result_.current_limit = static_cast<double>(s.parameters.k_i * s.parameters.i_max);
+    result_.speed_control = firmware::is_speed_control(s.parameters.structure);
+    result_.two_mass = s.plant.kind == plant_models::PlantKind::TwoMass;
+    // About one row per event: ~2 switchings per 0.3 ms plus the propagation intervals.
+    result_.trace.reserve(static_cast<std::size_t>(s.duration * 12000.0) + 16);
+    if (!s.setpoints.empty()) {
+      result_.step_time = s.setpoints.front().t;
+      result_.target = s.setpoints.front().value;
+    }
+  }
+
+  SimulationResult run() {
+    const auto wall_start = std::chrono::steady_clock::now();
+    const double T_E = static_cast<double>(s_.parameters.T_E);
+    long sample = 0;
+    double next_sample = 0.0;
+    ProgressReport progress(s_.progress);
+    record();
+    while (t_ < s_.duration) {
+      const double t_next = std::min({next_sample, dac_time_, loop_.next_edge(t_),
+                                      next_change(s_.resistant_torque, t_), s_.duration});
+      advance_to(t_next);
+      t_ = t_next;
+      if (t_ >= s_.duration) {
+        break;
+      }
+      if (t_ == next_sample) {
+        sense_and_step();
+        ++sample;
+        next_sample = static_cast<double>(sample) * T_E;
+      }
+      if (t_ >= dac_time_) {
+        apply_dac();
+      }
+      on_time_event();
+      if (!s_.progress.empty()) {
+        progress.update(t_, s_.duration);
+      }
+    }
+    result_.sim_seconds = t_;
+    result_.load_stick_slip_transitions = plant_model_->load_stick_slip_transitions();
+    result_.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return std::move(result_);
+  }
+
+ private:
+  AffineDynamics plant_dynamics() const {
+    AffineDynamics d = plant_model_->dynamics(0.0, m_r_);
+    if (!bridge_on_) {
+      d.A.row(SwitchedPlant::kI).setZero();  // bridge inhibited: no current flows
+    }
+    return d;
+  }
+
+  // The dynamics and events of the present configuration (bridge, friction structure,
+  // comparator or sliding state, w_1, PWM level); rebuilt only when one of them changes.
+  void refresh() {
+    if (!dirty_) {
+      return;
+    }
+    // The matrix changes with the bridge, the friction structure and sliding; a switching
+    // of the bridge only changes g.
+    const Structure now{bridge_on_, plant_model_->structure(), loop_.sliding(), m_r_};
+    if (!(now == structure_) || rebuild_) {
+      plant_ = plant_dynamics();
+      powered_ = now.powered;
+      closed_ = powered_ ? loop_.dynamics(plant_, B_, law_, t_) : plant_;
+      propagator_.set_matrix(closed_.A);
+      // u_eq's terms depend on the u = 0 dynamics only, not on w_1 or the bridge (1.15).
+      ueq_row_.noalias() = law_.a * plant_.A;
+      ueq_constant_ = law_.a.dot(plant_.g);
+      ueq_gain_ = law_.a.dot(B_);
+      structure_ = now;
+      rebuild_ = false;
+      ++generation_;
+    } else if (powered_ && !now.sliding) {
+      closed_.g = plant_.g + B_ * loop_.u(plant_, B_, law_, plant_model_->state(), t_);
+    } else if (powered_) {
+      closed_ = loop_.dynamics(plant_, B_, law_, t_);
+    }
+    EventList& list = event_lists_[loop_.comparator() > 0 ? 1 : 0];
+    if (list.generation != generation_) {
+      list.events.clear();
+      if (powered_) {
+        loop_.events(plant_, B_, law_, kLoopEvents, list.events);
+      }
+      plant_model_->friction_events(m_r_, kFrictionEvents, list.events);
+      list.generation = generation_;
+    }
+    events_ = &list.events;
+    dirty_ = false;
+  }
+
+  void advance_to(double t_end) {
+    while (t_ < t_end) {
+      refresh();
+      if (propagator_.start_or_step(closed_.g, plant_model_->state(), t_end - t_, *events_)) {
+        t_ += propagator_.horizon();  // a cached step: no event can occur in it
+        record();
+        continue;
+      }
+      const double h = std::min(t_end - t_, propagator_.horizon());
+      const auto hit = propagator_.first_event(*events_, h);
+      if (!hit) {
+        propagator_.state_at(h, plant_model_->state());
+        t_ = h == t_end - t_ ? t_end : t_ + h;
+        record();
+        continue;
+      }
+      propagator_.state_at(hit->t, plant_model_->state());
+      t_ += hit->t;
+      if (hit->id >= kFrictionEvents) {
+        plant_model_->on_friction_event(hit->id - kFrictionEvents, m_r_);
+        dirty_ = rebuild_ = true;
+        refresh();
+        loop_.on_law_change(plant_, B_, law_, plant_model_->state());
+      } else {
+        loop_.on_event(hit->id - kLoopEvents, plant_, B_, law_, plant_model_->state());
+      }
+      dirty_ = true;
+      record();
+    }
+    if (!bridge_on_) {
+      plant_model_->state()(SwitchedPlant::kI) = 0.0;
+    }
+  }
+
+  double current_u() const {
+    if (!loop_.sliding()) {
+      return loop_.u(plant_, B_, law_, plant_model_->state(), t_);
+    }
+    return u_eq_now();
+  }
+
+  // u_eq = -a (A x + g0) / (a B) (1.15), from terms kept by refresh().
+  double u_eq_now() const {
+    return -(ueq_row_.dot(plant_model_->state()) + ueq_constant_) / ueq_gain_;
+  }
+
+  void sense_and_step() {
+    const plant_models::SensedMotion m = plant_model_->motion();
+    SensorReadings in;
+    in.motor_counts = encoder_counts(m.theta_M);
+    in.load_counts = encoder_counts(m.theta_L);
+    in.n_M = static_cast<float>(m.n_M);
+    in.n_L = static_cast<float>(m.n_L);
+    controller_ = link_->step(t_, in);
+    bridge_on_ = controller_.bridge_enabled;
+    dac_.write_code(controller_.dac_code);
+    pending_w1_ = static_cast<double>(dac_.value());
+    dac_time_ = t_ + s_.delay;
+    if (s_.delay == 0.0) {
+      apply_dac();
+    }
+  }
+
+  // A wrapping 32-bit counter of N_cap counts per nominal displacement (5.16).
+  std::uint32_t encoder_counts(double theta) const {
+    const double counts = std::floor(theta * s_.plant.N_cap);
+    return static_cast<std::uint32_t>(static_cast<std::int64_t>(counts));
+  }
+
+  void apply_dac() {
+    dac_time_ = std::numeric_limits<double>::infinity();
+    law_.b = pending_w1_;
+    ++generation_;  // the loop's thresholds moved with w_1
+    dirty_ = true;
+    refresh();
+    if (bridge_on_) {
+      loop_.on_law_change(plant_, B_, law_, plant_model_->state());
+    }
+    dirty_ = true;
+    record();
+  }
+
+  void on_time_event() {
+    const double m_r = value_at(s_.resistant_torque, t_, 0.0);
+    if (m_r != m_r_) {
+      m_r_ = m_r;
+      plant_model_->settle_friction(m_r_);
+      dirty_ = rebuild_ = true;
+      refresh();
+      loop_.on_law_change(plant_, B_, law_, plant_model_->state());
+    }
+    dirty_ = true;  // a PWM edge, a new w_1 or bridge state after the firmware step
+    if (loop_.settings().kind == CurrentLoopKind::Pwm) {
+      record();
+    }
+  }
+
+  void record() {
+    refresh();
+    const plant_models::StateVector& x = plant_model_->state();
+    const plant_models::SensedMotion m = plant_model_->motion();
+    TraceRow& r = result_.trace.emplace_back();  // filled in place: no copy of the row
+    r.t = t_;
+    r.i = x(SwitchedPlant::kI);
+    r.n = m.n_L;
+    r.theta = m.theta_L;
+    r.m_t = plant_model_->transmitted_torque();
+    r.n_M = m.n_M;
+    r.theta_M = m.theta_M;
+    r.load_stuck = plant_model_->load_stuck();
+    r.s = law_.at(x);
+    r.u_eq = u_eq_now();
+    r.u = !powered_ ? 0.0 : loop_.sliding() ? r.u_eq : loop_.u(plant_, B_, law_, x, t_);
+    r.w1 = law_.b;
+    r.reference = controller_.reference;
+    r.e_n = controller_.e_n;
+    r.w_n = controller_.w_n;
+    r.e_1 = controller_.e_1;
+    r.x_R = controller_.x_R;
+    r.speed_limited = controller_.speed_limited;
+    r.current_limited = controller_.current_limited;
+    r.sliding = loop_.sliding();
+    if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
+      result_.switching_times.push_back(t_);  // a bridge transition
+    }
+    last_u_ = r.u;
+  }
+
+  const HybridSetup& s_;
+  std::unique_ptr<SwitchedPlant> plant_model_;
+  HysteresisCurrentLoop loop_;
+  std::unique_ptr<ControllerLink> link_;
+  hal::host::CurrentReference dac_;  // the plant side of the DAC: code -> w_1
+  ControllerOutputs controller_;     // of the last step
+  bool bridge_on_ = false;
+  plant_models::ExactPropagator propagator_;
+  // The events of each comparator side, kept while the law, the structure (sliding
+  // included) and the load torque stay: a switching of the bridge picks the other list.
+  struct EventList {
+    long generation = -1;
+    std::vector<LinearEvent> events;
+  };
+  std::array<EventList, 2> event_lists_;
+  long generation_ = 0;
+  const std::vector<LinearEvent>* events_ = nullptr;  // of the present loop state
+  struct Structure {
+    bool powered = false;
+    int stuck = 0;  // bodies held by stiction
+    bool sliding = false;
+    double m_r = 0.0;
+    bool operator==(const Structure&) const = default;
+  };
+  Structure structure_;
+  bool rebuild_ = true;
+  AffineDynamics plant_;   // u = 0 dynamics of the present configuration
+  AffineDynamics closed_;  // with the bridge and the current loop
+  bool powered_ = false;
+  bool dirty_ = true;
+  plant_models::StateRow ueq_row_;
+  double ueq_constant_ = 0.0;
+  double ueq_gain_ = 1.0;
+  plant_models::StateVector B_;
+  SwitchingLaw law_;
+  double t_ = 0.0;
+  double m_r_ = 0.0;
+  double pending_w1_ = 0.0;
+  double last_u_ = 0.0;
+  double dac_time_ = std::numeric_limits<double>::infinity();
+  SimulationResult result_;
+};
+
+}  // namespace
+
+SimulationResult run_hybrid(const HybridSetup& setup) {
+  return HybridRun(setup).run();
+}
+
+}  // namespace slimo::sil

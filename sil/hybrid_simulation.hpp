@@ -1,0 +1,33 @@
+// The SIL in lockstep virtual time: the plant and the emulated analog current loop run on
+// the exact piecewise-affine trajectory; at every sampling instant k T_E the unmodified
+// firmware step (DriveController<HostHal>) reads the quantized encoder counts, and its DAC
+// code becomes the analog loop's w_1 after the computation delay (5.7.14.2).
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "sil/controller_link.hpp"
+#include "sil/simulation_types.hpp"
+
+namespace slimo::sil {
+
+struct HybridSetup {
+  plant_models::PlantParameters plant;
+  plant_models::Friction friction;           // on the load (rigid: on the motor)
+  plant_models::Friction motor_friction;     // two-mass: on the motor side
+  std::vector<TimedValue> resistant_torque;  // m_r steps (t, value) on the load; 0 before
+  std::vector<TimedValue> setpoints;         // theta_c (or n_c) steps
+  firmware::ParameterSet parameters;
+  CurrentLoopSettings loop;
+  DacSettings dac;
+  double delay = 0.0;  // sampling to DAC update [s]
+  double duration = 1.0;
+  std::string progress;  // the command reporting progress on stderr for long runs; empty: none
+  // How the plant reaches the controller; empty: the firmware called directly.
+  std::function<std::unique_ptr<ControllerLink>(const HybridSetup&)> link;
+};
+
+[[nodiscard]] SimulationResult run_hybrid(const HybridSetup& setup);
+
+}  // namespace slimo::sil

@@ -1,0 +1,170 @@
+#include "sil/hysteresis_current_loop.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace slimo::sil {
+
+using plant_models::AffineDynamics;
+using plant_models::LinearEvent;
+
+namespace {
+
+// ds/dt = a (A x + g0 + B u) = a A x + a g0 + (a B) u.
+struct SlidingTerms {
+  plant_models::StateRow aA;
+  double ag0 = 0.0;
+  double aB = 0.0;
+};
+
+SlidingTerms terms(const AffineDynamics& plant, const plant_models::StateVector& B,
+                   const SwitchingLaw& law) {
+  return {law.a * plant.A, law.a.dot(plant.g), law.a.dot(B)};
+}
+
+}  // namespace
+
+double HysteresisCurrentLoop::level(double t) const {
+  if (s_.kind != CurrentLoopKind::Pwm) {
+    return comparator_ > 0 ? s_.u_max : s_.u_min;
+  }
+  const double duty_high = 0.5 * (1.0 + comparator_ * s_.pwm_duty);  // fraction at u_max
+  const double phase = std::fmod(t * s_.pwm_frequency + s_.pwm_phase, 1.0);
+  return phase < duty_high ? s_.u_max : s_.u_min;
+}
+
+double HysteresisCurrentLoop::next_edge(double t) const {
+  if (s_.kind != CurrentLoopKind::Pwm) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const double duty_high = 0.5 * (1.0 + comparator_ * s_.pwm_duty);
+  const double cycles = t * s_.pwm_frequency + s_.pwm_phase;
+  const double start = std::floor(cycles);
+  const double phase = cycles - start;
+  const double next = phase < duty_high ? start + duty_high : start + 1.0;
+  // Guard against rounding at an edge: always strictly later.
+  const double edge = (next - s_.pwm_phase) / s_.pwm_frequency;
+  return edge > t ? edge : t + 1e-12;
+}
+
+double HysteresisCurrentLoop::u_eq(const AffineDynamics& plant, const plant_models::StateVector& B,
+                                   const SwitchingLaw& law,
+                                   const plant_models::StateVector& x) const {
+  const SlidingTerms k = terms(plant, B, law);
+  return -(k.aA.dot(x) + k.ag0) / k.aB;  // ds/dt = 0 (1.15)
+}
+
+double HysteresisCurrentLoop::u(const AffineDynamics& plant, const plant_models::StateVector& B,
+                                const SwitchingLaw& law, const plant_models::StateVector& x,
+                                double t) const {
+  return sliding_ ? u_eq(plant, B, law, x) : level(t);
+}
+
+AffineDynamics HysteresisCurrentLoop::dynamics(const AffineDynamics& plant,
+                                               const plant_models::StateVector& B,
+                                               const SwitchingLaw& law, double t) const {
+  AffineDynamics d = plant;
+  if (sliding_) {
+    // dx/dt = M (A x + g0), M = 1 - B a / (a B): the sliding-mode dynamics (1.17-1.19).
+    const plant_models::StateMatrix M =
+        plant_models::StateMatrix::Identity(plant.A.rows(), plant.A.cols()) -
+        B * law.a / law.a.dot(B);
+    d.A = M * plant.A;
+    d.g = M * plant.g;
+    return d;
+  }
+  d.g += B * level(t);
+  return d;
+}
+
+void HysteresisCurrentLoop::events(const AffineDynamics& plant, const plant_models::StateVector& B,
+                                   const SwitchingLaw& law, int first_id,
+                                   std::vector<LinearEvent>& out) const {
+  if (s_.kind != CurrentLoopKind::Ideal) {
+    // The comparator flips when s leaves the hysteresis band on the other side (5.6).
+    LinearEvent e;
+    e.a = law.a;
+    e.b = comparator_ > 0 ? law.b + s_.delta_sh : law.b - s_.delta_sh;
+    e.direction = comparator_ > 0 ? -1 : +1;
+    e.id = first_id;
+    out.push_back(e);
+    return;
+  }
+  if (!sliding_) {
+    LinearEvent e;  // reaching the switching surface s = 0 (1.12)
+    e.a = law.a;
+    e.b = law.b;
+    e.direction = comparator_ > 0 ? -1 : +1;
+    e.id = first_id;
+    out.push_back(e);
+    return;
+  }
+  // Sliding: leave when u_eq reaches u_max or u_min (1.16).
+  const SlidingTerms k = terms(plant, B, law);
+  for (const int bound : {+1, -1}) {
+    LinearEvent e;
+    e.a = -k.aA / k.aB;
+    e.b = -k.ag0 / k.aB - (bound > 0 ? s_.u_max : s_.u_min);
+    e.direction = bound;
+    e.id = first_id + (bound > 0 ? 1 : 2);
+    out.push_back(e);
+  }
+}
+
+void HysteresisCurrentLoop::decide_ideal(const AffineDynamics& plant,
+                                         const plant_models::StateVector& B,
+                                         const SwitchingLaw& law,
+                                         const plant_models::StateVector& x) {
+  const double s = law.at(x);
+  const double ueq = u_eq(plant, B, law, x);
+  const double tolerance = 1e-9 * std::max(1.0, std::abs(law.b));
+  if (std::abs(s) <= tolerance && ueq <= s_.u_max && ueq >= s_.u_min) {
+    sliding_ = true;
+    return;
+  }
+  sliding_ = false;
+  if (std::abs(s) <= tolerance) {
+    comparator_ = ueq > s_.u_max ? +1 : -1;  // the surface cannot hold: saturate
+  } else {
+    comparator_ = s > 0.0 ? +1 : -1;
+  }
+}
+
+void HysteresisCurrentLoop::on_event(int which, const AffineDynamics& plant,
+                                     const plant_models::StateVector& B, const SwitchingLaw& law,
+                                     const plant_models::StateVector& x) {
+  if (s_.kind != CurrentLoopKind::Ideal) {
+    comparator_ = -comparator_;
+    return;
+  }
+  if (!sliding_) {
+    // On the surface: slide if u_eq is admissible (1.16).
+    const double ueq = u_eq(plant, B, law, x);
+    if (ueq <= s_.u_max && ueq >= s_.u_min) {
+      sliding_ = true;
+    } else {
+      comparator_ = ueq > s_.u_max ? +1 : -1;
+    }
+    return;
+  }
+  sliding_ = false;
+  comparator_ = which == 1 ? +1 : -1;  // u_eq left at u_max (1) or u_min (2)
+}
+
+void HysteresisCurrentLoop::on_law_change(const AffineDynamics& plant,
+                                          const plant_models::StateVector& B,
+                                          const SwitchingLaw& law,
+                                          const plant_models::StateVector& x) {
+  if (s_.kind == CurrentLoopKind::Ideal) {
+    decide_ideal(plant, B, law, x);
+    return;
+  }
+  const double s = law.at(x);
+  if (s >= s_.delta_sh) {
+    comparator_ = +1;
+  } else if (s <= -s_.delta_sh) {
+    comparator_ = -1;
+  }
+}
+
+}  // namespace slimo::sil

@@ -1,0 +1,61 @@
+#include "sil/simulation_types.hpp"
+
+#include <cstdio>
+
+namespace slimo::sil {
+
+const char* mode_name(SimulationMode m) {
+  switch (m) {
+    case SimulationMode::HybridReal:
+      return "hybrid-real";
+    case SimulationMode::HybridIdeal:
+      return "hybrid-ideal";
+    case SimulationMode::HybridPwm:
+      return "hybrid-pwm";
+    case SimulationMode::ContinuousReal:
+      return "continuous-real";
+    case SimulationMode::ContinuousIdeal:
+      return "continuous-ideal";
+  }
+  return "";
+}
+
+bool is_hybrid(SimulationMode m) {
+  return m == SimulationMode::HybridReal || m == SimulationMode::HybridIdeal ||
+         m == SimulationMode::HybridPwm;
+}
+
+CurrentLoopKind loop_kind(SimulationMode m) {
+  switch (m) {
+    case SimulationMode::HybridIdeal:
+    case SimulationMode::ContinuousIdeal:
+      return CurrentLoopKind::Ideal;
+    case SimulationMode::HybridPwm:
+      return CurrentLoopKind::Pwm;
+    case SimulationMode::HybridReal:
+    case SimulationMode::ContinuousReal:
+      return CurrentLoopKind::Real;
+  }
+  return CurrentLoopKind::Real;
+}
+
+double first_torque_step(const std::vector<TimedValue>& resistant_torque) {
+  for (const auto& step : resistant_torque) {
+    if (step.t > 0.0) {
+      return step.t;
+    }
+  }
+  return -1.0;
+}
+
+void ProgressReport::update(double t, double duration) {
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (wall >= next_) {
+    std::fprintf(stderr, "slimo %s: %.0f %% (%.3g of %.3g s simulated)\n", command_.c_str(),
+                 100.0 * t / duration, t, duration);
+    next_ = wall + 2.0;
+  }
+}
+
+}  // namespace slimo::sil
