@@ -65,8 +65,8 @@ void send_request(CanBus& bus, std::uint8_t node_id, fw::Command c, const RawSig
 }
 
 std::optional<fw::DecodedFrame> ask(CanBus& bus, const RequestSettings& settings, fw::Command c,
-                                    const RawSignals& raw, fw::Command answer,
-                                    std::int64_t time_us, const std::function<void()>& pump,
+                                    const RawSignals& raw, fw::Command answer, std::int64_t time_us,
+                                    const std::function<void()>& pump,
                                     const std::function<bool(const fw::DecodedFrame&)>& wanted) {
   send_request(bus, settings.node_id, c, raw, time_us);
   if (pump) {

@@ -11,9 +11,9 @@
 #include <functional>
 #include <optional>
 
-#include "firmware/protocol/signal_codec.hpp"
 #include "can/can_bus.hpp"
 #include "can/drive_requests.hpp"
+#include "firmware/protocol/signal_codec.hpp"
 #include "sil/controller_link.hpp"
 #include "sil/hybrid_simulation.hpp"
 

@@ -13,12 +13,12 @@
 #include <fmt/format.h>
 
 #include "can/bus_factory.hpp"
-#include "sil/bus_link.hpp"
 #include "can/can_bus.hpp"
 #include "can/candump_log.hpp"
 #include "can/controller_node.hpp"
-#include "sil/exec_program.hpp"
 #include "parameters/firmware_parameters.hpp"
+#include "sil/bus_link.hpp"
+#include "sil/exec_program.hpp"
 
 namespace slimo::sil {
 
@@ -102,7 +102,7 @@ class ControllerProcess {
 };
 
 SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& run,
-                                const std::function<void()>& pump) {
+                           const std::function<void()>& pump) {
   BusLinkSettings settings;
   settings.node_id = run.node_id;
   settings.pace = run.pace;
@@ -125,7 +125,7 @@ SimulationResult run_hybrid_on_bus(HybridSetup setup, const BusRun& run) {
   if (run.bus == "inproc") {
     can::InprocBus bus(2);  // 0: the plant and the host, 1: the controller
     can::ControllerNode controller(bus.endpoint(1), setup.parameters,
-                              {run.node_id, setup.dac.bits, setup.dac.full_scale});
+                                   {run.node_id, setup.dac.bits, setup.dac.full_scale});
     return run_plant(std::move(setup), bus.endpoint(0), run,
                      [&controller] { controller.poll(std::chrono::milliseconds(0)); });
   }

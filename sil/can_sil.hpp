@@ -35,7 +35,6 @@ struct BusRun {
 
 // The plant's side of a run on a bus already open, with the controller found on it (a board
 // in QEMU: the caller keeps the connection to ask the board more after the run).
-[[nodiscard]] SimulationResult run_plant_on(can::CanBus& bus, HybridSetup setup,
-                                                 const BusRun& run);
+[[nodiscard]] SimulationResult run_plant_on(can::CanBus& bus, HybridSetup setup, const BusRun& run);
 
 }  // namespace slimo::sil

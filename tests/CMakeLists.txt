@@ -113,3 +113,13 @@ slimo_test(target_test target/pil_test.cpp)
 target_compile_definitions(target_test PRIVATE SLIMO_TARGET_IMAGE_DIR="${TARGET_BUILD}/bin")
 add_dependencies(target_test slimo)
 unset(SLIMO_TEST_PROPERTIES)
+
+# docs/architecture.md against the code: every part a folder, every arrow an include, no
+# include across parts along an arrow it does not draw (tests/architecture/); and the
+# check's own refusals on small trees.
+add_test(NAME architecture_matches_docs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_architecture.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME architecture_check_refuses_drift
+         COMMAND /usr/bin/python3
+                 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_architecture_test.py)
