@@ -3,7 +3,7 @@ project(slimo VERSION 0.1.0 LANGUAGES CXX)
 
 # slimo: hybrid sliding-mode position control (U. Benz, EPFL thesis 862, 1990).
 # The host build is the default; the Cortex-M4F image uses toolchain/ (see README):
-# `cmake --preset cortex-m4f` builds only the firmware and the board (hal/mps2_an386).
+# `cmake --preset cortex-m4f` builds only the firmware and the board, hal/${SLIMO_BOARD}.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -15,8 +15,17 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 if(CMAKE_CROSSCOMPILING)
+  # A board is a folder under hal/ with its own CMakeLists.txt (hal/README.md).
+  set(SLIMO_BOARD mps2_an386 CACHE STRING "The board of the cross build: a folder under hal/")
+  file(GLOB board_lists RELATIVE ${PROJECT_SOURCE_DIR}/hal ${PROJECT_SOURCE_DIR}/hal/*/CMakeLists.txt)
+  list(TRANSFORM board_lists REPLACE "/CMakeLists.txt$" "" OUTPUT_VARIABLE boards)
+  if(NOT SLIMO_BOARD IN_LIST boards)
+    list(JOIN boards ", " board_names)
+    message(FATAL_ERROR "SLIMO_BOARD=${SLIMO_BOARD} is not a board: the boards are the folders "
+                        "under hal/ with a CMakeLists.txt: ${board_names}")
+  endif()
   add_subdirectory(firmware)
-  add_subdirectory(hal/mps2_an386)
+  add_subdirectory(hal/${SLIMO_BOARD})
   return()
 endif()
 
