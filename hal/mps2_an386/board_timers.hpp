@@ -20,7 +20,7 @@ class StepTimer {
   [[nodiscard]] std::uint32_t ticks_per_second() const { return kSystemClockHz; }
 };
 
-// TIMER0's interrupt every period: counts ticks for the main loop (tick.cpp).
+// TIMER0's interrupt every period: counts ticks for the main loop (control_tick.cpp).
 class ControlTick {
  public:
   // Starts the tick at the period nearest T_E [s]; 0 stops it.
@@ -29,6 +29,9 @@ class ControlTick {
   // Ticks since the last call (more than one: the loop fell behind).
   static std::uint32_t take();
   [[nodiscard]] static bool pending();
+  [[nodiscard]] static bool running() {
+    return (reg(timer::kTimer0 + timer::kCtrl) & timer::kCtrlEnable) != 0U;
+  }
 };
 
 }  // namespace slimo::hal::mps2_an386

@@ -1,10 +1,16 @@
-// hal::DriveHal for the mps2-an386 in a processor-in-the-loop run. The FPGA board has no
-// encoder interface, current DAC or power bridge, so the SIL bridge's parts stand in for
-// them (hal/sil_bridge_io.hpp): the plant's SilSample frames set the counters and its SilDac
-// answers carry the DAC code and bridge enable back. The DAC is the bench's: 12 bits signed,
-// full scale 1.25 (the SIL's default; `slimo pil` refuses a scenario with another). The step is
-// timed by TIMER1 and the parameter "NVM" is RAM that survives a reset (.noinit), as the board has
-// no flash to write.
+// The hal::DriveHal types of the mps2-an386, one per main loop. The FPGA board has no encoder
+// interface, current DAC, power bridge or power-stage fault input; what it does have (TIMER1,
+// RAM that survives a reset) both types share:
+//  - Mps2SilBridgeHal (sil_bridge_main.cpp, the PIL image): the SIL bridge's parts stand in
+//    for the missing hardware (hal/sil_bridge_io.hpp): the plant's SilSample frames set the
+//    counters and its SilDac answers carry the DAC code and bridge enable back. The DAC is the
+//    bench's: 12 bits signed, full scale 1.25 (the SIL's default; `slimo pil` refuses a
+//    scenario with another).
+//  - Mps2DriveHal (drive_main.cpp, the plain drive image): the board's own inputs, which on
+//    this board read what a motor at rest would give, and its DAC and enable, held in memory
+//    where a real board writes a DAC register and a gate-driver pin.
+// The step is timed by TIMER1 and the parameter "NVM" is RAM that survives a reset (.noinit),
+// as the board has no flash to write.
 #pragma once
 
 #include <array>
@@ -30,27 +36,62 @@ class RetainedStorage {
   std::size_t read(std::span<std::byte> out) const;
 };
 
-class Mps2Hal {
+// The parts both HALs have: the fault input, the step timer, the parameter storage.
+struct Mps2BoardParts {
+  NoFaultInputs& fault_inputs() { return faults; }
+  StepTimer& timer() { return clock; }
+  RetainedStorage& parameter_storage() { return nvm; }
+
+  NoFaultInputs faults;
+  StepTimer clock;
+  RetainedStorage nvm;
+};
+
+class Mps2SilBridgeHal : public Mps2BoardParts {
  public:
   sil_bridge::Encoder& motor_encoder() { return motor; }
   sil_bridge::Encoder& load_encoder() { return load; }
   sil_bridge::CurrentReference& current_reference() { return dac; }
   sil_bridge::Bridge& bridge() { return power; }
-  NoFaultInputs& fault_inputs() { return faults; }
-  StepTimer& timer() { return clock; }
-  RetainedStorage& parameter_storage() { return nvm; }
   sil_bridge::SpeedInput& motor_speed_sensor() { return motor_speed; }
   sil_bridge::SpeedInput& load_speed_sensor() { return load_speed; }
 
   sil_bridge::Encoder motor, load;
   sil_bridge::CurrentReference dac;
   sil_bridge::Bridge power;
-  NoFaultInputs faults;
-  StepTimer clock;
-  RetainedStorage nvm;
   sil_bridge::SpeedInput motor_speed, load_speed;
 };
 
-static_assert(sil_bridge::BridgedHal<Mps2Hal>);
+static_assert(sil_bridge::BridgedHal<Mps2SilBridgeHal>);
+
+// An encoder input of this board, which has none: what a quadrature counter reads while its
+// shaft is at rest, the same count at every step (a real board reads its encoder timer here).
+struct EncoderAtRest {
+  [[nodiscard]] std::uint32_t read_counts() const { return 0; }
+};
+
+// A speed input of this board, which has no tachometer: at rest it reads zero.
+struct SpeedSensorAtRest {
+  [[nodiscard]] float read_speed() const { return 0.0F; }
+};
+
+class Mps2DriveHal : public Mps2BoardParts {
+ public:
+  EncoderAtRest& motor_encoder() { return motor; }
+  EncoderAtRest& load_encoder() { return load; }
+  // The 12-bit signed code and the enable are held as the bridge's parts hold them: the
+  // drive writes them each step as it would write a DAC and a gate-driver enable.
+  sil_bridge::CurrentReference& current_reference() { return dac; }
+  sil_bridge::Bridge& bridge() { return power; }
+  SpeedSensorAtRest& motor_speed_sensor() { return motor_speed; }
+  SpeedSensorAtRest& load_speed_sensor() { return load_speed; }
+
+  EncoderAtRest motor, load;
+  sil_bridge::CurrentReference dac;
+  sil_bridge::Bridge power;
+  SpeedSensorAtRest motor_speed, load_speed;
+};
+
+static_assert(DriveHal<Mps2DriveHal>);
 
 }  // namespace slimo::hal::mps2_an386

@@ -3,7 +3,7 @@
 //
 // Reset: enable the FPU (CPACR) before any float instruction, copy .data from its load
 // address, clear .bss, paint the unused stack (for the high-water mark), run the static
-// constructors, enter the firmware (main.cpp). A fault exception records itself in .noinit
+// constructors, enter the image's main loop. A fault exception records itself in .noinit
 // and resets the board.
 #include <cstddef>
 #include <cstdint>
@@ -18,7 +18,7 @@ extern std::uint32_t linker_data_start[], linker_data_end[], linker_data_load[];
 extern std::uint32_t linker_bss_start[], linker_bss_end[];
 extern void (*linker_init_array_start[])();
 extern void (*linker_init_array_end[])();
-[[noreturn]] void firmware_main();  // main.cpp
+[[noreturn]] void firmware_main();  // the image's main loop (*_main.cpp, fault_probe.cpp)
 void reset_handler();
 void timer0_handler();  // control_tick.cpp: the T_E tick
 void uart0_handler();   // control_tick.cpp: wakes the main loop

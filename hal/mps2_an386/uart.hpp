@@ -1,6 +1,6 @@
 // The CMSDK APB UART0 of the mps2-an386, polled and never blocking: the main loop moves the
-// bytes, so the control step never waits on the link; its interrupts only end a WFI. Under QEMU the
-// serial backend holds further input until the receive buffer is read (no overrun).
+// bytes, so the control step never waits on the link; its interrupts only end a sleep. Under QEMU
+// the serial backend holds further input until the receive buffer is read (no overrun).
 #pragma once
 
 #include <cstdint>
@@ -16,7 +16,7 @@ class Uart0 {
 
   void start() {
     reg(uart::kUart0 + uart::kBaudDiv) = kBaudDivisor;
-    // The interrupts only wake the main loop from WFI (uart0_handler clears them).
+    // The interrupts only wake the main loop from its sleep (uart0_handler clears them).
     reg(uart::kUart0 + uart::kCtrl) =
         uart::kCtrlTxEnable | uart::kCtrlRxEnable | uart::kCtrlTxInterrupt | uart::kCtrlRxInterrupt;
     reg(scb::kNvicIser0) = (1U << uart::kRxIrq) | (1U << uart::kTxIrq);

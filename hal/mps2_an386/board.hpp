@@ -1,0 +1,161 @@
+// What the main loops of the mps2-an386 share (sil_bridge_main.cpp, drive_main.cpp): the
+// board's start (step timer, link, the fault record the last reset left, the stored parameter
+// set), the super-loop, the board's own request (BoardStatus), the step on the T_E tick, the
+// processor fault latched at the first enable, and the sleep between interrupts.
+//
+// The super-loop never blocks: it moves the link's bytes, hands the host's frames to the main
+// loop's CAN node, lets the loop step when it is due, queues the node's answers, and sleeps
+// until the next interrupt when there is nothing to do. A main loop is a MainLoop: it owns
+// the drive's CAN node and decides what a frame and a tick do.
+#pragma once
+
+#include <array>
+#include <concepts>
+#include <cstdint>
+
+#include "firmware/drive_controller.hpp"
+#include "firmware/protocol/signal_codec.hpp"
+#include "hal/drive_hal.hpp"
+#include "hal/mps2_an386/board_registers.hpp"
+#include "hal/mps2_an386/board_timers.hpp"
+#include "hal/mps2_an386/fault_record.hpp"
+#include "hal/mps2_an386/slcan_link.hpp"
+#include "hal/mps2_an386/stack_usage.hpp"
+
+namespace slimo::hal::mps2_an386 {
+
+template <class L>
+concept MainLoop = requires(L& l, const firmware::protocol::CanFrame& in,
+                            firmware::protocol::CanFrame& out) {
+  { l.on_frame(in) } -> std::same_as<void>;  // a host frame that is not the board's own
+  { l.tick() } -> std::same_as<bool>;        // steps the drive when due; true when it did
+  { l.pop(out) } -> std::same_as<bool>;      // the next frame to send, false when none
+};
+
+// Interrupts masked, as code at the top interrupt priority runs: the step's cost is its own.
+template <class F>
+void masked(F&& f) {
+  asm volatile("cpsid i" ::: "memory");
+  f();
+  asm volatile("cpsie i" ::: "memory");
+}
+
+template <class H>
+concept Mps2Hal = DriveHal<H> && requires(H& h) {
+  { h.clock } -> std::same_as<StepTimer&>;
+};
+
+template <Mps2Hal Hal>
+class Board {
+ public:
+  using Drive = firmware::DriveController<Hal>;
+  static constexpr std::uint8_t kNodeId = 1;
+
+  Board() {
+    reg(scb::kScr) |= scb::kScrSevOnPend;  // sleep(): a masked interrupt ends a WFE
+    hal_.clock.start();
+    link_.start();
+    boot_fault_ = take_fault_record();
+    (void)drive_.load_from_storage();  // the set a host stored before a reset, if any
+  }
+  Board(const Board&) = delete;
+  Board& operator=(const Board&) = delete;
+
+  [[nodiscard]] Hal& hal() { return hal_; }
+  [[nodiscard]] Drive& drive() { return drive_; }
+
+  template <MainLoop Loop>
+  [[noreturn]] void run(Loop& loop) {
+    for (;;) {
+      const bool received = link_.receive([&](const firmware::protocol::CanFrame& f) {
+        if (!board_request(f)) {
+          loop.on_frame(f);
+        }
+      });
+      const bool stepped = loop.tick();
+      latch_boot_fault();
+      firmware::protocol::CanFrame f;
+      while (link_.has_room_for_frame() && loop.pop(f)) {
+        link_.send(f);
+      }
+      const bool sent = link_.drain();
+      if (!received && !stepped && !sent) {
+        sleep();
+      }
+    }
+  }
+
+  // One step per T_E tick of TIMER0, after_step on the drive's CAN node `can`; true when it
+  // stepped. A tick that came while the last one was still waiting means the loop missed a
+  // T_E: an overrun the step's own timing cannot see.
+  template <class CanNode>
+  bool step_on_tick(CanNode& can) {
+    const std::uint32_t ticks = ControlTick::take();
+    if (ticks == 0) {
+      return false;
+    }
+    if (ticks > 1U) {
+      drive_.report_fault(firmware::FaultCode::ControlStepOverrun);
+    }
+    masked([&] { drive_.step(); });
+    can.after_step(drive_.telemetry().time);
+    return true;
+  }
+
+ private:
+  // The board's own request, answered here for every main loop.
+  bool board_request(const firmware::protocol::CanFrame& f) {
+    firmware::protocol::DecodedFrame d;
+    if (firmware::protocol::decode(f, kNodeId, d) != firmware::protocol::FrameStatus::Accepted ||
+        d.message->command !=
+            static_cast<std::uint8_t>(firmware::protocol::Command::BoardStatusRequest)) {
+      return false;
+    }
+    firmware::protocol::CanFrame status;
+    (void)firmware::protocol::encode_raw(
+        firmware::protocol::Command::BoardStatus, kNodeId,
+        std::array<std::int64_t, firmware::protocol::kMaxSignals>{
+            stack_used_bytes(), stack_size_bytes(), static_cast<std::int64_t>(boot_fault_),
+            hal_.clock.ticks_per_second() / 1000U},
+        status);
+    link_.send(status);
+    return true;
+  }
+
+  // A board that reset on a processor fault does not run on as if nothing happened: the
+  // first enable after it latches fault 9 (faults are not latched while DISABLED); a host
+  // that has seen it clears it.
+  void latch_boot_fault() {
+    if (boot_fault_ != ProcessorFault::None && !fault_latched_ &&
+        drive_.state() != firmware::DriveState::Disabled) {
+      drive_.report_fault(firmware::FaultCode::ProcessorFault);
+      fault_latched_ = true;
+    }
+  }
+
+  // Sleeps until an interrupt (a UART byte in or out, the tick) unless work is waiting;
+  // interrupts are masked while deciding, so one arriving then still ends the sleep. While
+  // the T_E tick runs the sleep is a WFE, which a pending interrupt ends as a WFI does
+  // (SEVONPEND): under QEMU's -icount a WFI misses every other TIMER0 interrupt (the drive
+  // image's tests saw half the steps per virtual second), while QEMU runs a WFE as a yield.
+  void sleep() {
+    masked([&] {
+      if (!link_.idle() || ControlTick::pending()) {
+        return;
+      }
+      if (ControlTick::running()) {
+        asm volatile("wfe" ::: "memory");
+      } else {
+        asm volatile("wfi" ::: "memory");
+      }
+    });
+  }
+
+  Hal hal_;
+  Drive drive_{hal_};
+  SlcanLink link_;
+  ProcessorFault boot_fault_ = ProcessorFault::None;
+  bool fault_latched_ = false;
+};
+
+}  // namespace slimo::hal::mps2_an386

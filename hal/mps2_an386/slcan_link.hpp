@@ -1,0 +1,73 @@
+// The board's CAN link to the host: CAN frames tunnelled over UART0 in the SLCAN framing
+// (firmware/protocol/slcan.hpp), where a real board has a CAN controller. Polled and never
+// blocking: received bytes are decoded a line at a time, the SLCAN commands (open, close, bit
+// rate, version) answered here and the frames handed to the main loop; frames to send wait
+// as SLCAN lines in the transmit queue until the UART takes them.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+
+#include "firmware/protocol/slcan.hpp"
+#include "hal/mps2_an386/transmit_queue.hpp"
+#include "hal/mps2_an386/uart.hpp"
+
+namespace slimo::hal::mps2_an386 {
+
+class SlcanLink {
+ public:
+  void start() { uart_.start(); }
+
+  // Takes one received byte, if one is waiting; a frame it completes goes to on_frame. True
+  // when a byte was taken.
+  template <class OnFrame>
+  bool receive(OnFrame&& on_frame) {
+    std::uint8_t byte = 0;
+    if (!uart_.read(byte)) {
+      return false;
+    }
+    const std::optional<firmware::protocol::SlcanLine> line =
+        decoder_.feed(static_cast<char>(byte));
+    if (line && line->kind == firmware::protocol::SlcanKind::Frame) {
+      on_frame(line->frame);  // not acknowledged (z\r): the answers are the acknowledgement
+    } else if (line) {
+      reply(*line);
+    }
+    return true;
+  }
+
+  [[nodiscard]] bool has_room_for_frame() const {
+    return tx_.room() >= firmware::protocol::kSlcanMaxFrameLine;
+  }
+
+  void send(const firmware::protocol::CanFrame& f) {
+    std::array<char, firmware::protocol::kSlcanMaxFrameLine> line{};
+    const std::size_t n = firmware::protocol::encode_slcan(f, line);
+    tx_.push(std::span<const char>(line.data(), n));
+  }
+
+  // Moves waiting bytes to the UART; true when any moved.
+  bool drain() { return tx_.drain(uart_); }
+
+  // Nothing to move in either direction: the main loop may sleep.
+  [[nodiscard]] bool idle() const {
+    return !Uart0::readable() && !(tx_.pending() && Uart0::writable());
+  }
+
+ private:
+  void reply(const firmware::protocol::SlcanLine& line) {
+    std::array<char, firmware::protocol::kSlcanMaxLine> reply{};
+    const std::size_t n = firmware::protocol::encode_slcan_reply(line, true, identity_, reply);
+    tx_.push(std::span<const char>(reply.data(), n));
+  }
+
+  Uart0 uart_;
+  firmware::protocol::SlcanDecoder decoder_;
+  firmware::protocol::SlcanIdentity identity_{};
+  TransmitQueue tx_;
+};
+
+}  // namespace slimo::hal::mps2_an386
