@@ -95,8 +95,8 @@ add_test(NAME fuzz_frames_and_candump_lines
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.cmake)
 set_tests_properties(fuzz_frames_and_candump_lines PROPERTIES TIMEOUT 600)
 
-# The Cortex-M4F image (issue 7): built with the cross toolchain into build/cortex-m4f (the
-# `cortex-m4f` preset's directory), its image checks proven to refuse the heap and printf,
+# The Cortex-M4F images (issue 7): built with the cross toolchain into build/cortex-m4f (the
+# `cortex-m4f` preset's directory), their image checks proven to refuse the heap and printf,
 # and the processor-in-the-loop runs in QEMU compared with the host SIL.
 set(TARGET_BUILD ${CMAKE_BINARY_DIR}/cortex-m4f)
 add_test(NAME target_image_build
@@ -108,8 +108,15 @@ add_test(NAME target_image_check_refuses_heap_and_printf
                  -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_probe -DCXX=arm-none-eabi-g++
                  -DNM=arm-none-eabi-nm -DSIZE=arm-none-eabi-size
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_rejects_forbidden.cmake)
+# SLIMO_BOARD chooses the board of the cross build: one without a folder under hal/ is refused.
+add_test(NAME target_unknown_board_is_refused
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_unknown_board
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_unknown_board.cmake)
+# Both images of the mps2-an386 boot in QEMU: the SIL-bridge image in the PIL runs
+# (pil_test.cpp), the plain drive image on its own tick (drive_image_test.cpp).
 set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED target_image TIMEOUT 300 RUN_SERIAL TRUE)
-slimo_test(target_test target/pil_test.cpp)
+slimo_test(target_test target/pil_test.cpp target/drive_image_test.cpp)
 target_compile_definitions(target_test PRIVATE SLIMO_TARGET_IMAGE_DIR="${TARGET_BUILD}/bin")
 add_dependencies(target_test slimo)
 unset(SLIMO_TEST_PROPERTIES)

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "can/bus_factory.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "firmware/supervisor.hpp"
-#include "can/bus_factory.hpp"
 #include "sil/bus_link.hpp"
 #include "sil/pil/pil_run.hpp"
 #include "sil/pil/qemu_target.hpp"
@@ -167,22 +167,23 @@ TEST(Pil, RefusesWhatItCannotRun) {
   EXPECT_NE(dac.err.find("10 bits"), std::string::npos) << dac.err;
 }
 
+// Both images of the board: the SIL bridge's (slimo pil) and the plain drive's.
 TEST(TargetImage, HasEveryFormatAndASizeReport) {
-  for (const char* ext : {".elf", ".bin", ".hex", ".map", ".size.json"}) {
-    EXPECT_TRUE(std::filesystem::exists(kImageDir / (std::string("slimo-mps2-an386") + ext)))
-        << ext;
+  for (const std::string image : {"slimo-mps2-an386", "slimo-mps2-an386-drive"}) {
+    for (const char* ext : {".elf", ".bin", ".hex", ".map", ".size.json"}) {
+      EXPECT_TRUE(std::filesystem::exists(kImageDir / (image + ext))) << image << ext;
+    }
+    const auto report = nlohmann::json::parse(testing::slurp(kImageDir / (image + ".size.json")));
+    const auto flash = report["flash_bytes"].get<std::uint64_t>();
+    const auto ram = report["ram_bytes"].get<std::uint64_t>();
+    EXPECT_GT(flash, 10'000U) << image;
+    EXPECT_LE(flash, 256U * 1024U) << image;
+    EXPECT_GT(ram, 4096U) << image;
+    EXPECT_LE(ram, 64U * 1024U) << image;
+    // The .bin is what a programmer writes: the flash image, vectors first.
+    EXPECT_EQ(std::filesystem::file_size(kImageDir / (image + ".bin")), flash) << image;
+    EXPECT_EQ(report["sections"][".stack"].get<std::uint64_t>() / 1024U, 4U) << image;
   }
-  const auto report =
-      nlohmann::json::parse(testing::slurp(kImageDir / "slimo-mps2-an386.size.json"));
-  const auto flash = report["flash_bytes"].get<std::uint64_t>();
-  const auto ram = report["ram_bytes"].get<std::uint64_t>();
-  EXPECT_GT(flash, 10'000U);
-  EXPECT_LE(flash, 256U * 1024U);
-  EXPECT_GT(ram, 4096U);
-  EXPECT_LE(ram, 64U * 1024U);
-  // The .bin is what a programmer writes: the flash image, vectors first.
-  EXPECT_EQ(std::filesystem::file_size(kImageDir / "slimo-mps2-an386.bin"), flash);
-  EXPECT_EQ(report["sections"][".stack"].get<std::uint64_t>() / 1024U, 4U);
 }
 
 // The board's serial line as a plain TCP client (the fault probe speaks no SLCAN).
