@@ -158,4 +158,13 @@ class Board {
   bool fault_latched_ = false;
 };
 
+// An image's firmware_main (entered from reset_handler once RAM is set up): the board and its
+// main loop, built on first use, and the super-loop.
+template <Mps2Hal Hal, MainLoop Loop>
+[[noreturn]] void run_board() {
+  static Board<Hal> board;
+  static Loop loop(board);
+  board.run(loop);
+}
+
 }  // namespace slimo::hal::mps2_an386

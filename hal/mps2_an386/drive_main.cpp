@@ -15,21 +15,21 @@
 namespace slimo::hal::mps2_an386 {
 namespace {
 
-namespace fw = firmware::protocol;
+using firmware::protocol::CanFrame;
 using DriveBoard = Board<Mps2DriveHal>;
 
 class DriveLoop {
  public:
   explicit DriveLoop(DriveBoard& board) : board_(board) { follow_parameters(); }
 
-  void on_frame(const fw::CanFrame& f) {
+  void on_frame(const CanFrame& f) {
     (void)node_.receive(f);  // a refusal is counted in the heartbeat
     follow_parameters();
   }
 
   bool tick() { return board_.step_on_tick(node_); }
 
-  bool pop(fw::CanFrame& f) { return node_.pop(f); }
+  bool pop(CanFrame& f) { return node_.pop(f); }
 
  private:
   // The tick runs at the T_E of the drive's parameter set, from when a valid one is there (the
@@ -53,7 +53,6 @@ class DriveLoop {
 
 // Entered from reset_handler once RAM is set up (C++ does not let a program call main).
 extern "C" [[noreturn]] void firmware_main() {
-  static slimo::hal::mps2_an386::DriveBoard board;
-  static slimo::hal::mps2_an386::DriveLoop loop(board);
-  board.run(loop);
+  slimo::hal::mps2_an386::run_board<slimo::hal::mps2_an386::Mps2DriveHal,
+                                    slimo::hal::mps2_an386::DriveLoop>();
 }

@@ -67,7 +67,6 @@ class SilBridgeLoop {
 
 // Entered from reset_handler once RAM is set up (C++ does not let a program call main).
 extern "C" [[noreturn]] void firmware_main() {
-  static slimo::hal::mps2_an386::SilBridgeBoard board;
-  static slimo::hal::mps2_an386::SilBridgeLoop loop(board);
-  board.run(loop);
+  slimo::hal::mps2_an386::run_board<slimo::hal::mps2_an386::Mps2SilBridgeHal,
+                                    slimo::hal::mps2_an386::SilBridgeLoop>();
 }
