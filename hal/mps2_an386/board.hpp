@@ -32,7 +32,9 @@ concept MainLoop = requires(L& l, const firmware::protocol::CanFrame& in,
   { l.pop(out) } -> std::same_as<bool>;      // the next frame to send, false when none
 };
 
-// Interrupts masked, as code at the top interrupt priority runs: the step's cost is its own.
+// Runs f with interrupts masked (PRIMASK): as code at the top interrupt priority runs, so that
+// a step's cost is its own, and so that no interrupt slips in between a check and the sleep
+// that depends on it.
 template <class F>
 void masked(F&& f) {
   asm volatile("cpsid i" ::: "memory");
@@ -40,6 +42,7 @@ void masked(F&& f) {
   asm volatile("cpsie i" ::: "memory");
 }
 
+// A DriveHal of this board: its step timer is TIMER1, which the board starts.
 template <class H>
 concept Mps2Hal = DriveHal<H> && requires(H& h) {
   { h.clock } -> std::same_as<StepTimer&>;
