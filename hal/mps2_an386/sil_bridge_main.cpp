@@ -1,0 +1,72 @@
+// The SIL-bridge image of the mps2-an386 (slimo-mps2-an386.elf, the one `slimo pil` runs):
+// the unmodified control step and CAN node (firmware/) with the SIL bridge standing in for
+// the missing power hardware (firmware/sil_bridge_node.hpp): the host plant's SilSample frames
+// pace the step and carry the encoder counts, the SilDac answers carry the DAC code back.
+// A BoardClock frame selects the T_E tick of TIMER0 instead (a run on the board's own clock).
+// The board's start, link and super-loop are board.hpp's.
+#include <cstdint>
+
+#include "firmware/protocol/signal_codec.hpp"
+#include "firmware/sil_bridge_node.hpp"
+#include "hal/mps2_an386/board.hpp"
+#include "hal/mps2_an386/board_timers.hpp"
+#include "hal/mps2_an386/mps2_hal.hpp"
+
+namespace slimo::hal::mps2_an386 {
+namespace {
+
+namespace fw = firmware::protocol;
+using SilBridgeBoard = Board<Mps2SilBridgeHal>;
+
+class SilBridgeLoop {
+ public:
+  explicit SilBridgeLoop(SilBridgeBoard& board) : board_(board) {}
+
+  // BoardClock is this loop's; everything else goes to the bridge node, masked as the step
+  // would run at the top priority of a timer interrupt: the cost a SilDac reports is the
+  // step's alone.
+  void on_frame(const fw::CanFrame& f) {
+    fw::DecodedFrame d;
+    if (fw::decode(f, SilBridgeBoard::kNodeId, d) == fw::FrameStatus::Accepted &&
+        d.message->command == static_cast<std::uint8_t>(fw::Command::BoardClock)) {
+      set_clock(static_cast<fw::BoardClockSource>(d.integer(fw::signal::BoardClock::source)));
+      return;
+    }
+    masked([&] { node_.receive(f); });
+  }
+
+  bool tick() { return timer_paced_ && board_.step_on_tick(node_.can()); }
+
+  bool pop(fw::CanFrame& f) { return node_.pop(f); }
+
+ private:
+  void set_clock(fw::BoardClockSource source) {
+    // The tick's period is T_E: only with a set, and never under way; a refusal is counted
+    // in the heartbeat like the node's own.
+    const auto& drive = board_.drive();
+    if (drive.state() != firmware::DriveState::Disabled || !drive.parameters_valid()) {
+      node_.can().count_refused_command();
+      return;
+    }
+    timer_paced_ = source == fw::BoardClockSource::Timer;
+    if (timer_paced_) {
+      ControlTick::start(drive.parameters().T_E);
+    } else {
+      ControlTick::stop();
+    }
+  }
+
+  SilBridgeBoard& board_;
+  firmware::SilBridgeNode<Mps2SilBridgeHal> node_{board_.hal(), board_.drive(),
+                                                  SilBridgeBoard::kNodeId, 0};
+  bool timer_paced_ = false;
+};
+
+}  // namespace
+}  // namespace slimo::hal::mps2_an386
+
+// Entered from reset_handler once RAM is set up (C++ does not let a program call main).
+extern "C" [[noreturn]] void firmware_main() {
+  slimo::hal::mps2_an386::run_board<slimo::hal::mps2_an386::Mps2SilBridgeHal,
+                                    slimo::hal::mps2_an386::SilBridgeLoop>();
+}
