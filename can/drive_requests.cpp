@@ -6,12 +6,29 @@
 
 #include <fmt/format.h>
 
+#include "can/protocol_catalog.hpp"
 #include "firmware/drive_can_node.hpp"
 
 namespace slimo::can {
 
 namespace {
 namespace fw = firmware::protocol;
+
+const std::string& name_of(fw::Command c) {
+  return source_of(*fw::message_of(c)).name;
+}
+
+// The name the definition gives ParameterStatus.result's value, or the number.
+std::string result_name(std::int64_t result) {
+  const SignalSource* s =
+      drive_protocol().message(static_cast<int>(fw::Command::ParameterStatus))->signal("result");
+  for (const auto& [value, name] : s->values) {
+    if (value == result) {
+      return name;
+    }
+  }
+  return std::to_string(result);
+}
 
 // Sends ParameterRead(index) until its ParameterValue comes; throws after `attempts`.
 std::uint32_t read_parameter_word(CanBus& bus, const RequestSettings& s, std::uint8_t index,
@@ -36,37 +53,33 @@ void expect_accepted(CanBus& bus, const RequestSettings& settings, fw::Command c
                      const RawSignals& raw, const std::function<void()>& pump) {
   const auto status = ask(bus, settings, c, raw, fw::Command::ParameterStatus, 0, pump);
   if (!status) {
-    throw std::runtime_error(fmt::format("controller node {} did not answer {}", settings.node_id,
-                                         fw::message_of(c)->name));
+    throw std::runtime_error(
+        fmt::format("controller node {} did not answer {}", settings.node_id, name_of(c)));
   }
   const auto result = status->integer(fw::signal::ParameterStatus::result);
   if (result == static_cast<std::int64_t>(fw::ParameterStatusResult::Accepted)) {
     return;
   }
-  std::string reason = std::to_string(result);
-  for (const auto& v : fw::kParameterStatus_result_values) {
-    reason = v.value == result ? v.name : reason;
-  }
   throw std::runtime_error(fmt::format("controller node {} refused {}: {} (field {})",
-                                       settings.node_id, fw::message_of(c)->name, reason,
+                                       settings.node_id, name_of(c), result_name(result),
                                        status->integer(fw::signal::ParameterStatus::field)));
 }
 
 }  // namespace
 
-void send_request(CanBus& bus, std::uint8_t node_id, fw::Command c, const RawSignals& raw,
-                  std::int64_t time_us) {
+void send_message(CanBus& bus, std::uint8_t node_id, const fw::MessageDefinition& m,
+                  const RawSignals& raw, std::int64_t time_us) {
   BusFrame f{time_us, {}};
-  if (!fw::encode_raw(c, node_id, raw, f.frame)) {
+  if (!fw::encode_raw(&m, node_id, raw, f.frame)) {
     throw std::runtime_error(
-        fmt::format("a value of {} is outside its range on the bus", fw::message_of(c)->name));
+        fmt::format("a value of {} is outside its range on the bus", source_of(m).name));
   }
   bus.send(f);
 }
 
 std::optional<fw::DecodedFrame> ask(CanBus& bus, const RequestSettings& settings, fw::Command c,
-                                    const RawSignals& raw, fw::Command answer,
-                                    std::int64_t time_us, const std::function<void()>& pump,
+                                    const RawSignals& raw, fw::Command answer, std::int64_t time_us,
+                                    const std::function<void()>& pump,
                                     const std::function<bool(const fw::DecodedFrame&)>& wanted) {
   send_request(bus, settings.node_id, c, raw, time_us);
   if (pump) {

@@ -24,10 +24,16 @@ struct RequestSettings {
 
 using RawSignals = std::array<std::int64_t, firmware::protocol::kMaxSignals>;
 
-// Encodes c (raw signals) for the node and sends it stamped time_us; throws when a value is
-// outside its signal's range.
-void send_request(CanBus& bus, std::uint8_t node_id, firmware::protocol::Command c,
+// Encodes message m (raw signals) for the node and sends it stamped time_us; throws when a
+// value is outside its signal's range.
+void send_message(CanBus& bus, std::uint8_t node_id, const firmware::protocol::MessageDefinition& m,
                   const RawSignals& raw, std::int64_t time_us);
+// The same by command, of either definition (protocol::Command, sil_bridge::Command).
+template <typename C>
+void send_request(CanBus& bus, std::uint8_t node_id, C c, const RawSignals& raw,
+                  std::int64_t time_us) {
+  send_message(bus, node_id, *firmware::protocol::message_of(c), raw, time_us);
+}
 
 // A request and its answer: sends c (raw signals) to the node, then reads frames until the
 // node's `answer` for which `wanted` holds (any, when empty); nothing within the timeout.

@@ -107,7 +107,7 @@ bool optional_flag(const TomlReader& r, const toml::table& t, const char* key,
 SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::string& where) {
   r.only(t, where,
          {"name", "start", "bits", "signed", "scale", "offset", "min", "max", "unit", "comment",
-          "values", "timing"});
+          "values", "timing", "enum", "enum_header"});
   SignalSource s;
   s.name = r.text(t, "name", where);
   if (!identifier(s.name)) {
@@ -132,6 +132,12 @@ SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::s
   s.unit = optional_text(r, t, "unit", where);
   s.comment = optional_text(r, t, "comment", where);
   read_values(r, t, where, s);
+  s.firmware_enum = optional_text(r, t, "enum", where);
+  s.enum_header = optional_text(r, t, "enum_header", where);
+  if (s.firmware_enum.empty() != s.enum_header.empty() ||
+      (!s.firmware_enum.empty() && s.values.empty())) {
+    r.fail(t, fmt::format("{} {}: 'enum' needs 'enum_header' and 'values'", where, s.name));
+  }
   return s;
 }
 
@@ -193,14 +199,6 @@ MessageSource read_message(const TomlReader& r, const toml::table& t,
 
 // ---- generation -------------------------------------------------------------------------
 
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    out += c == '"' || c == '\\' ? std::string{'\\', c} : std::string(1, c);
-  }
-  return out + "\"";
-}
-
 std::string number_text(double v) {
   return fmt::format("{}", v);
 }
@@ -211,18 +209,6 @@ std::string float_literal(double v) {
     s += ".0";
   }
   return s + "F";
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string out;
-  for (const auto& s : v) {
-    out += (out.empty() ? "" : " ") + s;
-  }
-  return out;
-}
-
-std::string values_name(const MessageSource& m, const SignalSource& s) {
-  return fmt::format("k{}_{}_values", m.name, s.name);
 }
 
 std::string camel(const std::string& snake) {
@@ -239,8 +225,19 @@ std::string camel(const std::string& snake) {
   return out;
 }
 
-// A value table as an enum for the code (HeartbeatState, ParameterStatusResult, ...).
-void write_value_enum(std::string& out, const MessageSource& m, const SignalSource& s) {
+// A value table as an enum for the code (ParameterStatusResult, BoardClockSource, ...), or,
+// for a signal that carries a firmware enum, the compiler's proof that the enum has these
+// names and values.
+void write_values(std::string& out, const MessageSource& m, const SignalSource& s) {
+  if (!s.firmware_enum.empty()) {
+    out += fmt::format("// {}.{} carries {} ({}): the same names and values.\n", m.name, s.name,
+                       s.firmware_enum, s.enum_header);
+    for (const auto& [v, name] : s.values) {
+      out += fmt::format("static_assert(static_cast<std::int64_t>({}::{}) == {});\n",
+                         s.firmware_enum, name, v);
+    }
+    return;
+  }
   out += fmt::format("enum class {}{} : std::int64_t {{\n", m.name, camel(s.name));
   for (const auto& [v, name] : s.values) {
     out += fmt::format("  {} = {},\n", name, v);
@@ -250,29 +247,19 @@ void write_value_enum(std::string& out, const MessageSource& m, const SignalSour
 
 void write_signal_tables(std::string& out, const MessageSource& m) {
   for (const auto& s : m.signals) {
-    if (s.values.empty()) {
-      continue;
+    if (!s.values.empty()) {
+      write_values(out, m, s);
     }
-    write_value_enum(out, m, s);
-    out += fmt::format("inline constexpr ValueName {}[] = {{\n", values_name(m, s));
-    for (const auto& [v, name] : s.values) {
-      out += fmt::format("    {{{}, {}}},\n", v, quoted(name));
-    }
-    out += "};\n";
   }
   if (m.signals.empty()) {
     return;  // a request without data: its message points at no table
   }
   out += fmt::format("inline constexpr SignalDefinition k{}Signals[] = {{\n", m.name);
   for (const auto& s : m.signals) {
-    out += fmt::format(
-        "    {{{}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}}},\n",
-        quoted(s.name), s.start, s.bits, s.is_signed ? "true" : "false", float_literal(s.scale),
-        float_literal(s.offset), float_literal(s.inverse_scale()), s.raw_of(s.min), s.raw_of(s.max),
-        quoted(number_text(s.scale)), quoted(number_text(s.offset)), quoted(number_text(s.min)),
-        quoted(number_text(s.max)), quoted(s.unit), quoted(s.comment),
-        s.values.empty() ? "nullptr" : values_name(m, s), s.values.size(),
-        s.processor_timing ? "true" : "false");
+    out +=
+        fmt::format("    {{{}, {}, {}, {}, {}, {}, {}, {}}},\n", s.start, s.bits,
+                    s.is_signed ? "true" : "false", float_literal(s.scale), float_literal(s.offset),
+                    float_literal(s.inverse_scale()), s.raw_of(s.min), s.raw_of(s.max));
   }
   out += "};\n";
   out += fmt::format("namespace signal::{} {{\n", m.name);
@@ -282,28 +269,40 @@ void write_signal_tables(std::string& out, const MessageSource& m) {
   out += fmt::format("}}  // namespace signal::{}\n\n", m.name);
 }
 
-}  // namespace
-
-double SignalSource::inverse_scale() const {
-  const double inverse = std::round(1.0 / scale);
-  return std::abs(inverse * scale - 1.0) < 1e-12 && inverse < 16777216.0 ? inverse : 0.0;
+std::string includes(const ProtocolSource& p) {
+  std::set<std::string> headers{"firmware/protocol/protocol_definition.hpp"};
+  for (const auto& m : p.messages) {
+    for (const auto& s : m.signals) {
+      if (!s.enum_header.empty()) {
+        headers.insert(s.enum_header);
+      }
+    }
+  }
+  std::string out;
+  for (const auto& h : headers) {
+    out += fmt::format("#include \"{}\"\n", h);
+  }
+  return out;
 }
 
-std::int64_t SignalSource::raw_of(double physical) const {
-  return std::llround((physical - offset) / scale);
+std::string namespace_of(const ProtocolSource& p) {
+  return "slimo::firmware::protocol" + (p.cpp_namespace.empty() ? "" : "::" + p.cpp_namespace);
 }
 
-ProtocolSource read_protocol(const std::filesystem::path& path) {
-  const TomlReader r(path.string());
-  const toml::table root = r.parse();
+ProtocolSource read_root(const TomlReader& r, const toml::table& root) {
   r.only(root, "top level", {"protocol", "message"});
   const toml::table& head = r.table(root, "protocol", "top level");
-  r.only(head, "protocol", {"name", "version", "bitrate", "nodes"});
+  r.only(head, "protocol", {"name", "version", "bitrate", "nodes", "namespace"});
   ProtocolSource p;
+  p.file = std::filesystem::path(r.file()).filename().string();
   p.name = r.text(head, "name", "protocol");
   p.version = static_cast<int>(bounded(r, head, "version", "protocol", 1, 65535));
   p.bitrate = bounded(r, head, "bitrate", "protocol", 10000, 1000000);
   p.nodes = names(r, head, "nodes", "protocol");
+  p.cpp_namespace = optional_text(r, head, "namespace", "protocol");
+  if (!p.cpp_namespace.empty() && !identifier(p.cpp_namespace)) {
+    r.fail(*head.get("namespace"), "'namespace' in protocol must be an identifier");
+  }
   std::set<int> commands;
   std::set<std::string> message_names;
   for (const auto& item : array_of(r, root, "message", "top level")) {
@@ -319,15 +318,53 @@ ProtocolSource read_protocol(const std::filesystem::path& path) {
   return p;
 }
 
+}  // namespace
+
+double SignalSource::inverse_scale() const {
+  const double inverse = std::round(1.0 / scale);
+  return std::abs(inverse * scale - 1.0) < 1e-12 && inverse < 16777216.0 ? inverse : 0.0;
+}
+
+std::int64_t SignalSource::raw_of(double physical) const {
+  return std::llround((physical - offset) / scale);
+}
+
+const SignalSource* MessageSource::signal(std::string_view wanted) const {
+  const auto it = std::find_if(signals.begin(), signals.end(),
+                               [wanted](const auto& s) { return s.name == wanted; });
+  return it == signals.end() ? nullptr : &*it;
+}
+
+const MessageSource* ProtocolSource::message(int command) const {
+  const auto it = std::find_if(messages.begin(), messages.end(),
+                               [command](const auto& m) { return m.command == command; });
+  return it == messages.end() ? nullptr : &*it;
+}
+
+ProtocolSource read_protocol(const std::filesystem::path& path) {
+  const TomlReader r(path.string());
+  return read_root(r, r.parse());
+}
+
+ProtocolSource read_protocol_text(std::string_view text, const std::string& file) {
+  const TomlReader r(file);
+  try {
+    return read_root(r, toml::parse(text, file));
+  } catch (const toml::parse_error& e) {
+    throw parameters::ParameterFileError(
+        fmt::format("{}:{}: {}", file, e.source().begin.line, e.description()));
+  }
+}
+
 std::string generate_tables_header(const ProtocolSource& p) {
   std::string out = fmt::format(
-      "// Generated from firmware/protocol/protocol.toml by `slimo can tables`: do not edit.\n"
+      "// Generated from firmware/protocol/{} by slimo-protocol-gen: do not edit.\n"
       "// A test regenerates this file and compares it with the committed one.\n"
       "// clang-format off\n"
-      "#pragma once\n\n#include <cstdint>\n\n"
-      "#include \"firmware/protocol/protocol_definition.hpp\"\n\n"
-      "namespace slimo::firmware::protocol {{\n\n"
-      "enum class Command : std::uint8_t {{\n");
+      "#pragma once\n\n#include <cstdint>\n\n{}\n"
+      "namespace {} {{\n\n"
+      "enum class Command : std::uint8_t {{\n",
+      p.file, includes(p), namespace_of(p));
   for (const auto& m : p.messages) {
     out += fmt::format("  {} = {},\n", m.name, m.command);
   }
@@ -338,9 +375,8 @@ std::string generate_tables_header(const ProtocolSource& p) {
   out += "inline constexpr MessageDefinition kMessages[] = {\n";
   for (const auto& m : p.messages) {
     const std::string table = m.signals.empty() ? "nullptr" : fmt::format("k{}Signals", m.name);
-    out += fmt::format("    {{{}, {}, {}, {}, {}, {}, {}, {}, {}}},\n", quoted(m.name), m.command,
-                       m.length, quoted(m.sender), quoted(joined(m.receivers)), m.cycle_ms,
-                       quoted(m.comment), table, m.signals.size());
+    out += fmt::format("    {{{}, {}, {}, {}}},  // {}\n", m.command, m.length, table,
+                       m.signals.size(), m.name);
   }
   out += "};\n\ninline constexpr std::int8_t kMessageByCommand[kCommandCount] = {";
   for (int c = 0; c < static_cast<int>(fw::kCommandCount); ++c) {
@@ -350,9 +386,11 @@ std::string generate_tables_header(const ProtocolSource& p) {
                        it == p.messages.end() ? -1 : it - p.messages.begin());
   }
   out += fmt::format(
-      "}};\n\ninline constexpr ProtocolDefinition kProtocol{{{}, {}, {}, {}, kMessages, {}, "
-      "kMessageByCommand}};\n\n}}  // namespace slimo::firmware::protocol\n",
-      quoted(p.name), p.version, p.bitrate, quoted(joined(p.nodes)), p.messages.size());
+      "}};\n\ninline constexpr ProtocolDefinition kProtocol{{kMessages, {}, kMessageByCommand}};\n"
+      "// The definition a command belongs to (message_of and encode_raw find it by the type).\n"
+      "[[nodiscard]] constexpr const ProtocolDefinition& definition_of(Command) {{\n"
+      "  return kProtocol;\n}}\n\n}}  // namespace {}\n",
+      p.messages.size(), namespace_of(p));
   return out;
 }
 

@@ -1,10 +1,12 @@
-// The CAN protocol's machine-readable definition (firmware/protocol/protocol.toml), read and
-// checked on the host, and the firmware tables generated from it (protocol_tables.hpp).
+// A CAN protocol definition (firmware/protocol/protocol.toml, the host <-> drive protocol, or
+// sil_bridge.toml, the SIL bridge's), read and checked on the host, and the firmware tables
+// generated from it (protocol_tables.hpp, sil_bridge_tables.hpp).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace slimo::can {
@@ -18,6 +20,9 @@ struct SignalSource {
   std::string unit, comment;
   std::vector<std::pair<std::int64_t, std::string>> values;  // value tables (DBC VAL_)
   bool processor_timing = false;  // `timing = true`: measured by the processor (replays skip it)
+  // `enum = "firmware::FaultCode"`: the values are that firmware enum's (names and numbers),
+  // declared in `enum_header`; the tables check it at compile time.
+  std::string firmware_enum, enum_header;
   [[nodiscard]] std::int64_t raw_of(double physical) const;  // round((v - offset) / scale)
   // 1/scale when it is a whole number a float holds exactly, else 0.
   [[nodiscard]] double inverse_scale() const;
@@ -32,20 +37,26 @@ struct MessageSource {
   int cycle_ms = 0;
   std::string comment;
   std::vector<SignalSource> signals;
+  [[nodiscard]] const SignalSource* signal(std::string_view name) const;  // null if none
 };
 
 struct ProtocolSource {
+  std::string file;           // the definition's file name, for the generated files' heads
+  std::string cpp_namespace;  // the tables' namespace inside slimo::firmware::protocol, or ""
   std::string name;
   int version = 1;
   std::int64_t bitrate = 0;
   std::vector<std::string> nodes;
-  std::vector<MessageSource> messages;
+  std::vector<MessageSource> messages;                            // in command order
+  [[nodiscard]] const MessageSource* message(int command) const;  // null if none
 };
 
 // Reads and checks the definition; throws parameters::ParameterFileError "file:line: reason"
 // for an unknown key, a duplicate name or command, overlapping signals, a field outside its
 // frame, a range its bits cannot hold, or an unknown node.
 [[nodiscard]] ProtocolSource read_protocol(const std::filesystem::path& path);
+// The same from the definition's text (one built into slimo); `file` names it in errors.
+[[nodiscard]] ProtocolSource read_protocol_text(std::string_view text, const std::string& file);
 
 // The C++ header of constexpr tables the firmware's codec runs on.
 [[nodiscard]] std::string generate_tables_header(const ProtocolSource& p);

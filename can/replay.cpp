@@ -5,8 +5,10 @@
 #include <cstring>
 #include <thread>
 
-#include "firmware/drive_can_node.hpp"
 #include "can/controller_node.hpp"
+#include "can/protocol_catalog.hpp"
+#include "firmware/drive_can_node.hpp"
+#include "firmware/protocol/sil_bridge_tables.hpp"
 
 namespace slimo::can {
 
@@ -17,12 +19,12 @@ namespace fw = firmware::protocol;
 // A frame the drive at node_id sends (its message's sender is the Drive).
 bool from_drive(const fw::CanFrame& f, std::uint8_t node_id) {
   fw::DecodedFrame d;
-  const auto status = fw::decode(f, node_id, d);
-  return status == fw::FrameStatus::Accepted && std::strcmp(d.message->sender, "Drive") == 0;
+  return decode_bus(f, node_id, d) == fw::FrameStatus::Accepted &&
+         source_of(*d.message).sender == "Drive";
 }
 
 // The same frame, or the same message with the same values but for the signals that time the
-// processor (protocol.toml `timing = true`): a recording from the board in QEMU replays on the
+// processor (the definitions' `timing = true`): a recording from the board in QEMU replays on the
 // host, whose clock is another.
 bool same_but_processor_timing(const fw::CanFrame& recorded, const fw::CanFrame& produced,
                                std::uint8_t node_id) {
@@ -30,12 +32,13 @@ bool same_but_processor_timing(const fw::CanFrame& recorded, const fw::CanFrame&
     return true;
   }
   fw::DecodedFrame a, b;
-  if (recorded.id != produced.id || fw::decode(recorded, node_id, a) != fw::FrameStatus::Accepted ||
-      fw::decode(produced, node_id, b) != fw::FrameStatus::Accepted) {
+  if (recorded.id != produced.id || decode_bus(recorded, node_id, a) != fw::FrameStatus::Accepted ||
+      decode_bus(produced, node_id, b) != fw::FrameStatus::Accepted) {
     return false;
   }
+  const MessageSource& m = source_of(*a.message);
   for (std::uint8_t k = 0; k < a.message->signal_count; ++k) {
-    if (!a.message->signals[k].processor_timing && a.raw[k] != b.raw[k]) {
+    if (!m.signals[k].processor_timing && a.raw[k] != b.raw[k]) {
       return false;
     }
   }
@@ -54,13 +57,13 @@ std::optional<firmware::ParameterSet> recorded_parameters(const CandumpLog& log,
   std::array<bool, firmware::kParameterWords> seen{};
   for (const auto& logged : log.frames) {
     fw::DecodedFrame d;
-    if (fw::decode(logged.frame, node_id, d) != fw::FrameStatus::Accepted) {
+    if (decode_bus(logged.frame, node_id, d) != fw::FrameStatus::Accepted) {
       continue;
     }
-    const auto command = static_cast<fw::Command>(d.message->command);
-    if (command == fw::Command::SilSample) {
+    if (d.message == fw::message_of(fw::sil_bridge::Command::SilSample)) {
       break;  // the preamble is over
     }
+    const auto command = static_cast<fw::Command>(d.message->command);
     const auto index = static_cast<std::size_t>(d.integer(0));
     if (command == fw::Command::ParameterValue && index < words.size()) {
       words[index] = static_cast<std::uint32_t>(d.integer(1));

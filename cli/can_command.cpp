@@ -5,11 +5,12 @@
 #include <optional>
 #include <string>
 
-#include "firmware/protocol/protocol_definition.hpp"
-#include "can/socketcan_netlink.hpp"
 #include "can/dbc_writer.hpp"
+#include "can/protocol_catalog.hpp"
 #include "can/protocol_source.hpp"
+#include "can/socketcan_netlink.hpp"
 #include "cli/command_errors.hpp"
+#include "firmware/protocol/protocol_definition.hpp"
 
 namespace slimo::cli {
 
@@ -65,14 +66,23 @@ void add_can_command(CLI::App& app, int& exit_code) {
       "can", "CAN tools: the DBC, the generated tables, SocketCAN interfaces (up, down, state)");
   can->require_subcommand(1);
 
-  auto node = std::make_shared<int>(1);
+  struct DbcOptions {
+    int node = 1;
+    bool sil_bridge = false;
+  };
+  auto d = std::make_shared<DbcOptions>();
   CLI::App* dbc = can->add_subcommand("dbc", "print the protocol as a DBC file");
-  dbc->add_option("--node", *node, "the drive's node id (1..63)")
+  dbc->add_option("--node", d->node, "the drive's node id (1..63)")
       ->check(CLI::Range(1, static_cast<int>(firmware::protocol::kMaxNodeId)))
       ->capture_default_str();
-  dbc->callback([node, &exit_code] {
+  dbc->add_flag(
+      "--sil-bridge", d->sil_bridge,
+      "the SIL bridge's messages (sil_bridge.dbc) instead of the host <-> drive protocol");
+  dbc->callback([d, &exit_code] {
     exit_code = report_errors("can dbc", [&] {
-      std::cout << can::dbc_text(static_cast<std::uint8_t>(*node));
+      const can::ProtocolSource& p =
+          d->sil_bridge ? can::sil_bridge_protocol() : can::drive_protocol();
+      std::cout << can::dbc_text(p, static_cast<std::uint8_t>(d->node));
       return 0;
     });
   });
@@ -80,7 +90,9 @@ void add_can_command(CLI::App& app, int& exit_code) {
   auto source = std::make_shared<std::string>();
   CLI::App* tables = can->add_subcommand(
       "tables", "print the firmware tables generated from the protocol definition");
-  tables->add_option("file", *source, "the definition (firmware/protocol/protocol.toml)")
+  tables
+      ->add_option("file", *source,
+                   "the definition (firmware/protocol/protocol.toml or sil_bridge.toml)")
       ->required();
   tables->callback([source, &exit_code] {
     exit_code = report_errors("can tables", [&] {

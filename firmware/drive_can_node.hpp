@@ -52,13 +52,17 @@ class DriveCanNode {
   // A command of the board's own (handled outside this node) that it refused: counted and
   // reported in the heartbeat like the node's own refusals.
   void count_refused_command() { ++rejected_.refused_commands; }
+  // A frame of another definition on the bus (the SIL bridge's) that its handler refused.
+  void count_rejected(protocol::FrameStatus status) {
+    ++rejected_.by_status[static_cast<std::size_t>(status)];
+  }
 
   // A frame from the bus, handled at once. Returns how it was taken.
   protocol::FrameStatus receive(const protocol::CanFrame& f) {
     protocol::DecodedFrame d;
     const protocol::FrameStatus status = protocol::decode(f, node_, d);
     if (status != protocol::FrameStatus::Accepted) {
-      ++rejected_.by_status[static_cast<std::size_t>(status)];
+      count_rejected(status);
       return status;
     }
     handle(static_cast<protocol::Command>(d.message->command), d);
@@ -123,7 +127,7 @@ class DriveCanNode {
       case protocol::Command::ParameterRead:
         read(static_cast<std::uint8_t>(d.integer(0)));
         break;
-      default:  // a frame this node sends, or the SIL bridge's (handled by its HAL)
+      default:  // a frame this node sends
         ++rejected_.refused_commands;
         break;
     }

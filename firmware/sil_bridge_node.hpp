@@ -16,6 +16,7 @@
 
 #include "firmware/drive_can_node.hpp"
 #include "firmware/drive_controller.hpp"
+#include "firmware/protocol/sil_bridge_tables.hpp"
 #include "hal/sil_bridge_io.hpp"
 
 namespace slimo::firmware {
@@ -28,6 +29,8 @@ struct BridgeCounters {
   std::uint64_t in_a_row = 0;   // anomalies (lost or repeated) since the last good sample
 };
 
+namespace bridge = protocol::sil_bridge;
+
 template <hal::sil_bridge::BridgedHal Hal>
 class SilBridgeNode {
  public:
@@ -39,23 +42,20 @@ class SilBridgeNode {
   SilBridgeNode(Hal& hal, Drive& drive, std::uint8_t node_id, int bridge_fault_after)
       : hal_(hal), drive_(drive), can_(drive, node_id), bridge_fault_after_(bridge_fault_after) {}
 
-  // A frame from the bus, handled at once; the answers wait for pop().
+  // A frame from the bus, handled at once; the answers wait for pop(). The bridge's own
+  // frames (sil_bridge.toml) are taken here, the host's by the drive's node; a bridge frame
+  // the bridge does not take is counted by the node like its own refusals.
   void receive(const protocol::CanFrame& f) {
     protocol::DecodedFrame d;
-    if (protocol::decode(f, can_.node_id(), d) == protocol::FrameStatus::Accepted) {
-      switch (static_cast<protocol::Command>(d.message->command)) {
-        case protocol::Command::SilSpeed:  // the HAL's speed sensors (SpeedSource::Sensor)
-          hal_.motor_speed.speed = d.value(protocol::signal::SilSpeed::motor_speed);
-          hal_.load_speed.speed = d.value(protocol::signal::SilSpeed::load_speed);
-          return;
-        case protocol::Command::SilSample:
-          on_sample(d);
-          return;
-        default:
-          break;
-      }
+    const protocol::FrameStatus status = protocol::decode(bridge::kProtocol, f, can_.node_id(), d);
+    if (status == protocol::FrameStatus::Accepted) {
+      take(static_cast<bridge::Command>(d.message->command), d);
+    } else if (status == protocol::FrameStatus::WrongLength ||
+               status == protocol::FrameStatus::OutOfRange) {
+      can_.count_rejected(status);
+    } else {
+      (void)can_.receive(f);  // the host's frames, or a refused one (counted)
     }
-    (void)can_.receive(f);  // the host's frames, or a refused one (counted)
   }
 
   // The next frame to send: the drive's frames first, then the SilDac that closes a step.
@@ -87,9 +87,24 @@ class SilBridgeNode {
     return previous + step;  // the first sample counts from the power-up reading, 0
   }
 
+  void take(bridge::Command c, const protocol::DecodedFrame& d) {
+    switch (c) {
+      case bridge::Command::SilSpeed:  // the HAL's speed sensors (SpeedSource::Sensor)
+        hal_.motor_speed.speed = d.value(bridge::signal::SilSpeed::motor_speed);
+        hal_.load_speed.speed = d.value(bridge::signal::SilSpeed::load_speed);
+        return;
+      case bridge::Command::SilSample:
+        on_sample(d);
+        return;
+      default:  // a frame the bridge sends, or the board's (hal/): not this node's to take
+        can_.count_refused_command();
+        return;
+    }
+  }
+
   void on_sample(const protocol::DecodedFrame& d) {
     const auto sequence =
-        static_cast<std::uint16_t>(d.integer(protocol::signal::SilSample::sequence));
+        static_cast<std::uint16_t>(d.integer(bridge::signal::SilSample::sequence));
     if (!first_sample_ && sequence == sequence_) {
       ++bridge_.repeated;  // our answer was lost: answer again, do not step twice
       count_anomalies(1);
@@ -108,9 +123,8 @@ class SilBridgeNode {
       count_anomalies(skipped);
     }
     hal_.motor.counts =
-        unwrap(hal_.motor.counts, d.integer(protocol::signal::SilSample::motor_counts));
-    hal_.load.counts =
-        unwrap(hal_.load.counts, d.integer(protocol::signal::SilSample::load_counts));
+        unwrap(hal_.motor.counts, d.integer(bridge::signal::SilSample::motor_counts));
+    hal_.load.counts = unwrap(hal_.load.counts, d.integer(bridge::signal::SilSample::load_counts));
     first_sample_ = false;
     sequence_ = sequence;
     drive_.step();
@@ -128,11 +142,11 @@ class SilBridgeNode {
   }
 
   void prepare_dac() {
-    const auto* m = protocol::message_of(protocol::Command::SilDac);
+    const auto* m = protocol::message_of(bridge::Command::SilDac);
     const std::int64_t ticks = drive_.telemetry().timing.last_ticks;
-    const std::int64_t ticks_max = m->signals[protocol::signal::SilDac::step_ticks].raw_max;
+    const std::int64_t ticks_max = m->signals[bridge::signal::SilDac::step_ticks].raw_max;
     (void)protocol::encode_raw(
-        protocol::Command::SilDac, can_.node_id(),
+        m, can_.node_id(),
         Raw{sequence_, hal_.dac.code, hal_.power.on ? 1 : 0, ticks < ticks_max ? ticks : ticks_max},
         dac_frame_);
     dac_due_ = true;

@@ -7,15 +7,19 @@
 
 #include <fmt/format.h>
 
+#include "can/protocol_catalog.hpp"
 #include "firmware/drive_can_node.hpp"
+#include "firmware/protocol/sil_bridge_tables.hpp"
 
 namespace slimo::sil {
 
 namespace {
 namespace fw = firmware::protocol;
+namespace bridge = firmware::protocol::sil_bridge;
 using Raw = can::RawSignals;
 
-std::int64_t raw_of(fw::Command c, std::uint8_t signal, double value) {
+template <typename C>
+std::int64_t raw_of(C c, std::uint8_t signal, double value) {
   return fw::raw_of(fw::message_of(c)->signals[signal], static_cast<float>(value));
 }
 }  // namespace
@@ -23,10 +27,6 @@ std::int64_t raw_of(fw::Command c, std::uint8_t signal, double value) {
 BusLink::BusLink(can::CanBus& bus, const HybridSetup& setup, const BusLinkSettings& settings,
                  std::function<void()> pump, StepCost* cost)
     : bus_(bus), setup_(setup), settings_(settings), pump_(std::move(pump)), cost_(cost) {}
-
-void BusLink::send(fw::Command c, const Raw& raw, std::int64_t time_us) {
-  can::send_request(bus_, settings_.node_id, c, raw, time_us);
-}
 
 void BusLink::check_parameters(std::int64_t time_us) {
   const firmware::ParameterSet running = can::read_parameters(bus_, settings_, time_us, pump_);
@@ -78,12 +78,12 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
   const bool sensors = setup_.parameters.speed_source == firmware::SpeedSource::Sensor;
   for (int attempt = 0; attempt < settings_.attempts; ++attempt) {
     if (sensors) {
-      send(fw::Command::SilSpeed,
-           Raw{raw_of(fw::Command::SilSpeed, fw::signal::SilSpeed::motor_speed, in.n_M),
-               raw_of(fw::Command::SilSpeed, fw::signal::SilSpeed::load_speed, in.n_L)},
+      send(bridge::Command::SilSpeed,
+           Raw{raw_of(bridge::Command::SilSpeed, bridge::signal::SilSpeed::motor_speed, in.n_M),
+               raw_of(bridge::Command::SilSpeed, bridge::signal::SilSpeed::load_speed, in.n_L)},
            time_us);
     }
-    send(fw::Command::SilSample,
+    send(bridge::Command::SilSample,
          Raw{sequence_, in.motor_counts & 0xFFFFFFU, in.load_counts & 0xFFFFFFU}, time_us);
     if (pump_) {
       pump_();
@@ -101,17 +101,17 @@ bool BusLink::await_dac() {
   can::BusFrame f;
   while (bus_.receive(f, settings_.timeout)) {
     fw::DecodedFrame d;
-    if (fw::decode(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted) {
+    if (can::decode_bus(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted) {
       continue;  // another node's traffic
     }
-    if (d.message->command == static_cast<std::uint8_t>(fw::Command::SilDac)) {
-      if (d.integer(fw::signal::SilDac::sequence) != sequence_) {
+    if (d.message == fw::message_of(bridge::Command::SilDac)) {
+      if (d.integer(bridge::signal::SilDac::sequence) != sequence_) {
         continue;  // the answer to an earlier attempt
       }
-      outputs_.dac_code = static_cast<std::int32_t>(d.integer(fw::signal::SilDac::dac_code));
-      outputs_.bridge_enabled = d.integer(fw::signal::SilDac::bridge_enable) != 0;
+      outputs_.dac_code = static_cast<std::int32_t>(d.integer(bridge::signal::SilDac::dac_code));
+      outputs_.bridge_enabled = d.integer(bridge::signal::SilDac::bridge_enable) != 0;
       if (cost_ != nullptr) {
-        cost_->record(static_cast<std::uint32_t>(d.integer(fw::signal::SilDac::step_ticks)));
+        cost_->record(static_cast<std::uint32_t>(d.integer(bridge::signal::SilDac::step_ticks)));
       }
       return true;
     }

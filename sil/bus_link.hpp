@@ -11,9 +11,9 @@
 #include <functional>
 #include <optional>
 
-#include "firmware/protocol/signal_codec.hpp"
 #include "can/can_bus.hpp"
 #include "can/drive_requests.hpp"
+#include "firmware/protocol/signal_codec.hpp"
 #include "sil/controller_link.hpp"
 #include "sil/hybrid_simulation.hpp"
 
@@ -59,7 +59,11 @@ class BusLink final : public ControllerLink {
   // set is not the one this run designed.
   void check_parameters(std::int64_t time_us);
   void send_due_setpoints(double t, std::int64_t time_us);
-  void send(firmware::protocol::Command c, const can::RawSignals& raw, std::int64_t time_us);
+  // c: a command of either definition (protocol::Command, sil_bridge::Command).
+  template <typename C>
+  void send(C c, const can::RawSignals& raw, std::int64_t time_us) {
+    can::send_request(bus_, settings_.node_id, c, raw, time_us);
+  }
   // Reads frames until the SilDac of `sequence_`; false on timeout.
   bool await_dac();
   void take_telemetry(const firmware::protocol::DecodedFrame& d);

@@ -55,19 +55,20 @@ std::int64_t raw_of(const SignalDefinition& s, float physical) {
       std::llround(s.inverse_scale != 0.0F ? v * s.inverse_scale : v / s.scale));
 }
 
-const MessageDefinition* message_of(Command c) {
-  const std::int8_t index = kProtocol.message_by_command[static_cast<std::uint8_t>(c)];
-  return index < 0 ? nullptr : &kProtocol.messages[index];
+const MessageDefinition* message_in(const ProtocolDefinition& p, std::uint8_t command) {
+  const std::int8_t index = command < kCommandCount ? p.message_by_command[command] : -1;
+  return index < 0 ? nullptr : &p.messages[index];
 }
 
-FrameStatus decode(const CanFrame& f, std::uint8_t node_id, DecodedFrame& out) {
+FrameStatus decode(const ProtocolDefinition& p, const CanFrame& f, std::uint8_t node_id,
+                   DecodedFrame& out) {
   if (f.extended || f.remote || f.error) {
     return FrameStatus::NotProtocol;
   }
   if (node_of(f.id) != node_id) {
     return FrameStatus::NotForThisNode;
   }
-  const MessageDefinition* m = message_of(static_cast<Command>(command_of(f.id)));
+  const MessageDefinition* m = message_in(p, command_of(f.id));
   if (m == nullptr) {
     return FrameStatus::UnknownCommand;
   }
@@ -87,9 +88,8 @@ FrameStatus decode(const CanFrame& f, std::uint8_t node_id, DecodedFrame& out) {
   return FrameStatus::Accepted;
 }
 
-bool encode_raw(Command c, std::uint8_t node_id, const std::array<std::int64_t, kMaxSignals>& raw,
-                CanFrame& f) {
-  const MessageDefinition* m = message_of(c);
+bool encode_raw(const MessageDefinition* m, std::uint8_t node_id,
+                const std::array<std::int64_t, kMaxSignals>& raw, CanFrame& f) {
   if (m == nullptr) {
     return false;
   }

@@ -1,4 +1,5 @@
-// Encoding and decoding of the protocol's frames by its tables (protocol_tables.hpp): every
+// Encoding and decoding of the protocol's frames by its tables (protocol_tables.hpp, and
+// sil_bridge_tables.hpp for the SIL bridge's): every
 // signal a little-endian bit field of a scaled integer (DBC @1). No heap; bounded loops; a
 // frame that does not match its definition is refused with the reason, never half-decoded.
 #pragma once
@@ -30,15 +31,42 @@ struct DecodedFrame {
   [[nodiscard]] std::int64_t integer(std::uint8_t signal) const { return raw[signal]; }
 };
 
-[[nodiscard]] const MessageDefinition* message_of(Command c);
+// The message with this command in definition p; null when p has none.
+[[nodiscard]] const MessageDefinition* message_in(const ProtocolDefinition& p,
+                                                  std::uint8_t command);
 
-// Reads frame f addressed to node_id (1..63) into out; out is only written when Accepted.
-[[nodiscard]] FrameStatus decode(const CanFrame& f, std::uint8_t node_id, DecodedFrame& out);
+// The message of command c, in the definition c belongs to (protocol::Command or
+// sil_bridge::Command: the generated definition_of names it).
+template <typename C>
+requires requires(C c) {
+  definition_of(c);
+}
+[[nodiscard]] const MessageDefinition* message_of(C c) {
+  return message_in(definition_of(c), static_cast<std::uint8_t>(c));
+}
 
-// Builds message c from raw integers (one per signal, in definition order); false when one
-// is outside its range, and then f is left as it was.
-[[nodiscard]] bool encode_raw(Command c, std::uint8_t node_id,
+// Reads frame f addressed to node_id (1..63) by definition p into out; out is only written
+// when Accepted. A command p does not have is UnknownCommand.
+[[nodiscard]] FrameStatus decode(const ProtocolDefinition& p, const CanFrame& f,
+                                 std::uint8_t node_id, DecodedFrame& out);
+// The same by the host <-> drive protocol (protocol.toml).
+[[nodiscard]] inline FrameStatus decode(const CanFrame& f, std::uint8_t node_id,
+                                        DecodedFrame& out) {
+  return decode(kProtocol, f, node_id, out);
+}
+
+// Builds message m from raw integers (one per signal, in definition order); false when m is
+// null or a value is outside its range, and then f is left as it was.
+[[nodiscard]] bool encode_raw(const MessageDefinition* m, std::uint8_t node_id,
                               const std::array<std::int64_t, kMaxSignals>& raw, CanFrame& f);
+template <typename C>
+requires requires(C c) {
+  definition_of(c);
+}
+[[nodiscard]] bool encode_raw(C c, std::uint8_t node_id,
+                              const std::array<std::int64_t, kMaxSignals>& raw, CanFrame& f) {
+  return encode_raw(message_of(c), node_id, raw, f);
+}
 
 // The raw integer nearest to a physical value: round((v - offset) / scale).
 [[nodiscard]] std::int64_t raw_of(const SignalDefinition& s, float physical);

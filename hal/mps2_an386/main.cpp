@@ -24,6 +24,7 @@ namespace slimo::hal::mps2_an386 {
 namespace {
 
 namespace fw = firmware::protocol;
+namespace bridge = firmware::protocol::sil_bridge;
 using Drive = firmware::DriveController<Mps2Hal>;
 using Raw = std::array<std::int64_t, fw::kMaxSignals>;
 
@@ -77,17 +78,16 @@ class Board {
   // The board's own requests; everything else goes to the drive node.
   void on_frame(const fw::CanFrame& f) {
     fw::DecodedFrame d;
-    if (fw::decode(f, kNodeId, d) == fw::FrameStatus::Accepted) {
-      switch (static_cast<fw::Command>(d.message->command)) {
-        case fw::Command::BoardStatusRequest:
-          send_status();
-          return;
-        case fw::Command::BoardClock:
-          set_clock(static_cast<fw::BoardClockSource>(d.integer(fw::signal::BoardClock::source)));
-          return;
-        default:
-          break;
-      }
+    if (fw::decode(f, kNodeId, d) == fw::FrameStatus::Accepted &&
+        d.message == fw::message_of(fw::Command::BoardStatusRequest)) {
+      send_status();
+      return;
+    }
+    if (fw::decode(bridge::kProtocol, f, kNodeId, d) == fw::FrameStatus::Accepted &&
+        d.message == fw::message_of(bridge::Command::BoardClock)) {
+      set_clock(
+          static_cast<bridge::BoardClockSource>(d.integer(bridge::signal::BoardClock::source)));
+      return;
     }
     // Masked, as the step would run at the highest priority of a timer interrupt: the cost
     // the SilDac reports is the step's alone.
@@ -96,14 +96,14 @@ class Board {
     asm volatile("cpsie i" ::: "memory");
   }
 
-  void set_clock(fw::BoardClockSource source) {
+  void set_clock(bridge::BoardClockSource source) {
     // The tick's period is T_E: only with a set, and never under way; a refusal is counted
     // in the heartbeat like the node's own.
     if (drive_.state() != firmware::DriveState::Disabled || !drive_.parameters_valid()) {
       node_.can().count_refused_command();
       return;
     }
-    timer_paced_ = source == fw::BoardClockSource::Timer;
+    timer_paced_ = source == bridge::BoardClockSource::Timer;
     if (timer_paced_) {
       ControlTick::start(drive_.parameters().T_E);
     } else {

@@ -7,11 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include "firmware/drive_can_node.hpp"
-#include "sil/can_sil.hpp"
 #include "can/candump_log.hpp"
 #include "can/controller_node.hpp"
+#include "can/protocol_catalog.hpp"
 #include "can/replay.hpp"
+#include "firmware/drive_can_node.hpp"
+#include "firmware/protocol/sil_bridge_tables.hpp"
+#include "sil/can_sil.hpp"
 #include "tests/support/firmware_sets.hpp"
 #include "tests/support/run_slimo.hpp"
 
@@ -19,6 +21,7 @@ namespace slimo {
 namespace {
 
 namespace fw = firmware::protocol;
+namespace bridge = firmware::protocol::sil_bridge;
 using Raw = std::array<std::int64_t, fw::kMaxSignals>;
 
 sil::HybridSetup two_mass_step() {
@@ -73,16 +76,16 @@ TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {
   std::int64_t samples = 0, answered = 0;
   for (const auto& f : log.frames) {
     fw::DecodedFrame d;
-    if (fw::decode(f.frame, 1, d) != fw::FrameStatus::Accepted) {
+    if (can::decode_bus(f.frame, 1, d) != fw::FrameStatus::Accepted) {
       continue;
     }
-    if (d.message->command == static_cast<int>(fw::Command::SilSample)) {
+    if (d.message == fw::message_of(bridge::Command::SilSample)) {
       ++samples;
-      EXPECT_EQ(d.integer(fw::signal::SilSample::sequence), samples);
+      EXPECT_EQ(d.integer(bridge::signal::SilSample::sequence), samples);
       EXPECT_EQ(f.time_us, (samples - 1) * 2500);  // T_E = 2.5 ms of virtual time
     }
-    if (d.message->command == static_cast<int>(fw::Command::SilDac)) {
-      EXPECT_EQ(d.integer(fw::signal::SilDac::sequence), samples);  // the answer follows
+    if (d.message == fw::message_of(bridge::Command::SilDac)) {
+      EXPECT_EQ(d.integer(bridge::signal::SilDac::sequence), samples);  // the answer follows
       ++answered;
     }
   }
@@ -96,7 +99,7 @@ TEST(CanSil, ControllerAnswersARepeatedSampleCountsAGapAndDropsALateOne) {
   can::ControllerNode node(bus.endpoint(1), testing::firmware_set(testing::bench_spec()), {});
   const auto sample = [&](std::int64_t sequence) {
     can::BusFrame f;
-    ASSERT_TRUE(fw::encode_raw(fw::Command::SilSample, 1, Raw{sequence, 0, 0}, f.frame));
+    ASSERT_TRUE(fw::encode_raw(bridge::Command::SilSample, 1, Raw{sequence, 0, 0}, f.frame));
     bus.endpoint(0).send(f);
     node.poll(std::chrono::milliseconds(0));
   };
@@ -112,8 +115,8 @@ TEST(CanSil, ControllerAnswersARepeatedSampleCountsAGapAndDropsALateOne) {
   can::BusFrame f;
   while (bus.endpoint(0).receive(f, std::chrono::milliseconds(0))) {
     fw::DecodedFrame d;
-    dacs += fw::decode(f.frame, 1, d) == fw::FrameStatus::Accepted &&
-                    d.message->command == static_cast<int>(fw::Command::SilDac)
+    dacs += fw::decode(bridge::kProtocol, f.frame, 1, d) == fw::FrameStatus::Accepted &&
+                    d.message == fw::message_of(bridge::Command::SilDac)
                 ? 1
                 : 0;
   }
@@ -128,21 +131,21 @@ TEST(CanSil, OnABenchTooManyLostSamplesInARowFault) {
   p.fault_action = firmware::FaultAction::Coast;
   p.crc = firmware::compute_crc(p);
   can::ControllerNode node(bus.endpoint(1), p, bench);
-  const auto send = [&](fw::Command c, const Raw& raw) {
+  const auto send = [&](auto c, const Raw& raw) {  // a command of either definition
     can::BusFrame f;
     ASSERT_TRUE(fw::encode_raw(c, 1, raw, f.frame));
     bus.endpoint(0).send(f);
     node.poll(std::chrono::milliseconds(0));
   };
   send(fw::Command::DriveCommand, {1});
-  send(fw::Command::SilSample, {1, 0, 0});
-  send(fw::Command::SilSample, {3, 0, 0});  // one lost: tolerated
-  send(fw::Command::SilSample, {4, 0, 0});  // and the count starts again
+  send(bridge::Command::SilSample, {1, 0, 0});
+  send(bridge::Command::SilSample, {3, 0, 0});  // one lost: tolerated
+  send(bridge::Command::SilSample, {4, 0, 0});  // and the count starts again
   EXPECT_EQ(node.drive().state(), firmware::DriveState::Ready);
-  send(fw::Command::SilSample, {4, 0, 0});
-  send(fw::Command::SilSample, {4, 0, 0});
+  send(bridge::Command::SilSample, {4, 0, 0});
+  send(bridge::Command::SilSample, {4, 0, 0});
   EXPECT_NE(node.drive().state(), firmware::DriveState::Fault);
-  send(fw::Command::SilSample, {4, 0, 0});  // the third anomaly in a row
+  send(bridge::Command::SilSample, {4, 0, 0});  // the third anomaly in a row
   EXPECT_EQ(node.drive().fault(), firmware::FaultCode::BridgeFrameLoss);
 }
 

@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""Decodes a candump log recorded by slimo with slimo's DBC, using only other people's tools:
-python-can's CanutilsLogReader reads the log, canmatrix decodes each frame through the DBC.
+"""Decodes a candump log recorded by slimo with slimo's DBCs, using only other people's tools:
+python-can's CanutilsLogReader reads the log, canmatrix decodes each frame through the DBCs.
 
-  decode_log_with_dbc.py slimo.dbc bench.log [--print N]
+  decode_log_with_dbc.py slimo.dbc [sil_bridge.dbc ...] bench.log [--print N]
 
-Exits 1 when a frame is not in the DBC or the SIL samples' sequence does not count up."""
+A SIL or PIL bus carries the host <-> drive protocol and the SIL bridge's: given slimo.dbc
+alone, the sil_bridge.dbc beside it is read too. Exits 1 when a frame is in no DBC or the SIL
+samples' sequence does not count up."""
+import os
 import sys
 
 try:
@@ -15,12 +18,34 @@ except ImportError as e:
     sys.exit(f"python-can or canmatrix is missing ({e}); run toolchain/setup.sh")
 
 
+def arguments(argv):
+    """The DBC files, the log and the number of frames to print."""
+    show = 0
+    if len(argv) > 2 and argv[-2] == "--print":
+        show, argv = int(argv[-1]), argv[:-2]
+    if len(argv) < 2:
+        sys.exit(__doc__)
+    dbcs, log = argv[:-1], argv[-1]
+    bridge = os.path.join(os.path.dirname(dbcs[0]), "sil_bridge.dbc")
+    if len(dbcs) == 1 and os.path.basename(dbcs[0]) == "slimo.dbc" and os.path.exists(bridge):
+        dbcs.append(bridge)
+    return dbcs, log, show
+
+
+def frame_of(dbs, arbitration_id):
+    for db in dbs:
+        frame = db.frame_by_id(ArbitrationId(arbitration_id))
+        if frame is not None:
+            return frame
+    return None
+
+
 def main():
-    db = canmatrix.formats.loadp_flat(sys.argv[1])
-    show = int(sys.argv[4]) if len(sys.argv) > 4 and sys.argv[3] == "--print" else 0
+    dbc_files, log, show = arguments(sys.argv[1:])
+    dbs = [canmatrix.formats.loadp_flat(f) for f in dbc_files]
     frames, unknown, last_sequence, bad_sequence = 0, 0, 0, 0
-    for message in can.CanutilsLogReader(sys.argv[2]):
-        frame = db.frame_by_id(ArbitrationId(message.arbitration_id))
+    for message in can.CanutilsLogReader(log):
+        frame = frame_of(dbs, message.arbitration_id)
         if frame is None:
             unknown += 1
             continue

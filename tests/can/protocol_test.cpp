@@ -1,18 +1,25 @@
-// The CAN protocol: the committed tables and DBC are what the definition generates, the codec
-// round-trips every message and refuses every malformed frame with its reason, bad
-// definitions fail with file and line, and canmatrix decodes our frames through our DBC.
+// The CAN protocol: the committed tables, DBCs and references are what the generator writes
+// from the two definitions (host <-> drive, SIL bridge), whose commands are disjoint; the
+// fault codes and drive states are the firmware's; the codec round-trips every message and
+// refuses every malformed frame with its reason, bad definitions fail with file and line,
+// and canmatrix decodes our frames through our DBCs.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
+#include <set>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "firmware/protocol/signal_codec.hpp"
-#include "can/dbc_writer.hpp"
+#include "can/protocol_catalog.hpp"
 #include "can/protocol_source.hpp"
+#include "firmware/protocol/signal_codec.hpp"
+#include "firmware/protocol/sil_bridge_tables.hpp"
+#include "firmware/supervisor.hpp"
 #include "parameters/toml_reader.hpp"
 #include "tests/support/run_slimo.hpp"
 
@@ -25,20 +32,94 @@ using fw::FrameStatus;
 
 const std::filesystem::path kSource = SLIMO_SOURCE_DIR;
 const std::filesystem::path kOut = SLIMO_TEST_OUTPUT_DIR;
+const std::filesystem::path kProtocolDir = kSource / "firmware/protocol";
 
-TEST(Protocol, CommittedTablesAreGeneratedFromTheDefinition) {
-  const auto source = can::read_protocol(kSource / "firmware/protocol/protocol.toml");
-  EXPECT_EQ(can::generate_tables_header(source),
-            testing::slurp(kSource / "firmware/protocol/protocol_tables.hpp"))
-      << "regenerate with: cmake --build build --target protocol";
+// A definition, its committed outputs and the firmware tables compiled from them.
+struct Definition {
+  std::string toml, tables, dbc, markdown;
+  const fw::ProtocolDefinition& compiled;
+};
+const std::array<Definition, 2> kDefinitions{
+    Definition{"protocol.toml", "protocol_tables.hpp", "slimo.dbc", "protocol.md", fw::kProtocol},
+    Definition{"sil_bridge.toml", "sil_bridge_tables.hpp", "sil_bridge.dbc", "sil_bridge.md",
+               fw::sil_bridge::kProtocol}};
+
+TEST(Protocol, CommittedFilesAreWhatTheGeneratorWritesInOneRun) {
+  for (const auto& d : kDefinitions) {
+    const auto out = kOut / ("generated_" + d.toml);
+    std::filesystem::create_directories(out);
+    const auto run = testing::run_command(fmt::format(
+        "{} {} {} {} {}", SLIMO_PROTOCOL_GEN, (kProtocolDir / d.toml).string(),
+        (out / d.tables).string(), (out / d.dbc).string(), (out / d.markdown).string()));
+    ASSERT_EQ(run.status, 0) << run.err;
+    for (const auto& file : {d.tables, d.dbc, d.markdown}) {
+      EXPECT_EQ(testing::slurp(out / file), testing::slurp(kProtocolDir / file))
+          << file << " is out of date: regenerate with cmake --build build --target protocol";
+    }
+  }
 }
 
-TEST(Protocol, CommittedDbcIsGeneratedFromTheTables) {
-  EXPECT_EQ(can::dbc_text(1), testing::slurp(kSource / "firmware/protocol/slimo.dbc"))
-      << "regenerate with: cmake --build build --target protocol";
+TEST(Protocol, SlimoPrintsTheSameTablesAndDbcs) {
+  for (const auto& d : kDefinitions) {
+    const auto tables = testing::run_slimo("can tables " + (kProtocolDir / d.toml).string());
+    ASSERT_EQ(tables.status, 0) << tables.err;
+    EXPECT_EQ(tables.out, testing::slurp(kProtocolDir / d.tables));
+  }
+  const auto dbc = testing::run_slimo("can dbc");
+  EXPECT_EQ(dbc.out, testing::slurp(kProtocolDir / "slimo.dbc"));
+  const auto bridge = testing::run_slimo("can dbc --sil-bridge");
+  EXPECT_EQ(bridge.out, testing::slurp(kProtocolDir / "sil_bridge.dbc"));
   const auto r = testing::run_slimo("can dbc --node 2");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("BO_ 66 PositionSetpoint: 4 Host"), std::string::npos);  // 2*32 + 2
+}
+
+// The bus carries both definitions: a command of one must not be the other's.
+TEST(Protocol, TheTwoDefinitionsCommandsAreDisjoint) {
+  std::set<int> commands;
+  std::size_t messages = 0;
+  for (const auto& d : kDefinitions) {
+    for (const auto& m : can::read_protocol(kProtocolDir / d.toml).messages) {
+      EXPECT_TRUE(commands.insert(m.command).second) << d.toml << ": " << m.name;
+      ++messages;
+    }
+  }
+  EXPECT_EQ(messages, 21U);
+  for (std::uint8_t c = 0; c < fw::kCommandCount; ++c) {  // and so the compiled tables
+    EXPECT_FALSE(fw::message_in(fw::kProtocol, c) != nullptr &&
+                 fw::message_in(fw::sil_bridge::kProtocol, c) != nullptr)
+        << "command " << int{c};
+  }
+}
+
+// The heartbeat's value tables are firmware::FaultCode and firmware::DriveState: the
+// generated tables make the compiler check each name's value (static_assert), and here the
+// firmware names no value the definition lacks.
+void expect_values_are_the_firmwares(const std::string& signal, const std::string& firmware_enum,
+                                     const std::function<bool(std::uint8_t)>& firmware_names) {
+  const can::ProtocolSource p = can::read_protocol(kProtocolDir / "protocol.toml");
+  const can::SignalSource* s = p.message(static_cast<int>(Command::Heartbeat))->signal(signal);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->firmware_enum, firmware_enum);
+  std::set<std::int64_t> defined, named;
+  for (const auto& [v, name] : s->values) {
+    defined.insert(v);
+  }
+  for (int v = 0; v <= 255; ++v) {
+    if (firmware_names(static_cast<std::uint8_t>(v))) {
+      named.insert(v);
+    }
+  }
+  EXPECT_EQ(defined, named) << signal;
+}
+
+TEST(Protocol, FaultCodesAndDriveStatesAreTheFirmwares) {
+  expect_values_are_the_firmwares("fault", "firmware::FaultCode", [](std::uint8_t v) {
+    return std::string(firmware::fault_name(static_cast<firmware::FaultCode>(v))) != "unknown";
+  });
+  expect_values_are_the_firmwares("state", "firmware::DriveState", [](std::uint8_t v) {
+    return std::string(firmware::state_name(static_cast<firmware::DriveState>(v))) != "UNKNOWN";
+  });
 }
 
 std::array<std::int64_t, fw::kMaxSignals> raw_values(const fw::MessageDefinition& m,
@@ -52,21 +133,25 @@ std::array<std::int64_t, fw::kMaxSignals> raw_values(const fw::MessageDefinition
   return raw;
 }
 
-TEST(Protocol, EveryMessageRoundTripsAtItsLimitsAndInBetween) {
+TEST(Protocol, EveryMessageOfBothDefinitionsRoundTripsAtItsLimitsAndInBetween) {
   std::mt19937 rng(7);
-  for (std::uint8_t k = 0; k < fw::kProtocol.message_count; ++k) {
-    const auto& m = fw::kProtocol.messages[k];
-    for (int pick = 0; pick < 50; ++pick) {
-      const auto raw = raw_values(m, rng, pick);
-      fw::CanFrame f;
-      ASSERT_TRUE(fw::encode_raw(static_cast<Command>(m.command), 5, raw, f)) << m.name;
-      EXPECT_EQ(f.id, 5U * 32U + m.command);
-      EXPECT_EQ(f.length, m.length);
-      fw::DecodedFrame d;
-      ASSERT_EQ(fw::decode(f, 5, d), FrameStatus::Accepted) << m.name;
-      EXPECT_EQ(d.message, &m);
-      for (std::uint8_t j = 0; j < m.signal_count; ++j) {
-        EXPECT_EQ(d.integer(j), raw[j]) << m.name << "." << m.signals[j].name;
+  for (const auto& def : kDefinitions) {
+    for (std::uint8_t k = 0; k < def.compiled.message_count; ++k) {
+      const auto& m = def.compiled.messages[k];
+      const can::MessageSource& source = can::source_of(m);
+      ASSERT_EQ(source.signals.size(), m.signal_count) << source.name;
+      for (int pick = 0; pick < 50; ++pick) {
+        const auto raw = raw_values(m, rng, pick);
+        fw::CanFrame f;
+        ASSERT_TRUE(fw::encode_raw(&m, 5, raw, f)) << source.name;
+        EXPECT_EQ(f.id, 5U * 32U + m.command);
+        EXPECT_EQ(f.length, m.length);
+        fw::DecodedFrame d;
+        ASSERT_EQ(can::decode_bus(f, 5, d), FrameStatus::Accepted) << source.name;
+        EXPECT_EQ(d.message, &m);
+        for (std::uint8_t j = 0; j < m.signal_count; ++j) {
+          EXPECT_EQ(d.integer(j), raw[j]) << source.name << "." << source.signals[j].name;
+        }
       }
     }
   }
@@ -100,6 +185,12 @@ TEST(Protocol, MalformedFramesAreRefusedWithTheirReason) {
   EXPECT_EQ(fw::decode(ok, 2, d), FrameStatus::NotForThisNode);
   EXPECT_EQ(with([](auto& f) { f.length = 2; }), FrameStatus::WrongLength);
   EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 15); }), FrameStatus::UnknownCommand);
+  // A SIL bridge frame is not the drive protocol's, but the bus decodes it.
+  fw::CanFrame sample;
+  ASSERT_TRUE(fw::encode_raw(fw::sil_bridge::Command::SilSample, 1, {1, 2, 3}, sample));
+  EXPECT_EQ(fw::decode(sample, 1, d), FrameStatus::UnknownCommand);
+  EXPECT_EQ(can::decode_bus(sample, 1, d), FrameStatus::Accepted);
+  EXPECT_EQ(d.message, fw::message_of(fw::sil_bridge::Command::SilSample));
   EXPECT_EQ(with([](auto& f) { f.extended = true; }), FrameStatus::NotProtocol);
   EXPECT_EQ(with([](auto& f) { f.remote = true; }), FrameStatus::NotProtocol);
   EXPECT_EQ(with([](auto& f) { f.error = true; }), FrameStatus::NotProtocol);
@@ -123,7 +214,7 @@ TEST(Protocol, RandomFramesNeverDecodeOutsideTheirDefinition) {
       b = static_cast<std::uint8_t>(byte(rng));
     }
     fw::DecodedFrame d;
-    if (fw::decode(f, fw::node_of(f.id), d) != FrameStatus::Accepted) {
+    if (can::decode_bus(f, fw::node_of(f.id), d) != FrameStatus::Accepted) {
       continue;
     }
     ++accepted;
@@ -185,17 +276,24 @@ TEST(Protocol, BadDefinitionsNameTheFileAndLine) {
       std::string(kMessage) +
           "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1, timing = 1 }]\n",
       "timing.toml:12: 'timing' in message A signal must be true or false");
+  expect_definition_error(
+      "enum.toml",
+      std::string(kMessage) +
+          "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1, "
+          "values = { 0 = \"Off\" }, enum = \"firmware::X\" }]\n",
+      "enum.toml:12: message A signal x: 'enum' needs 'enum_header' and 'values'");
 }
 
-// The step's duration is the processor's, not the control law's: the protocol says so, and
+// The step's duration is the processor's, not the control law's: the definitions say so, and
 // those are the only such signals.
 TEST(Protocol, OnlyTheStepDurationsAreProcessorTiming) {
   std::vector<std::string> timing;
-  for (std::uint8_t k = 0; k < fw::kProtocol.message_count; ++k) {
-    const auto& m = fw::kProtocol.messages[k];
-    for (std::uint8_t j = 0; j < m.signal_count; ++j) {
-      if (m.signals[j].processor_timing) {
-        timing.push_back(std::string(m.name) + "." + m.signals[j].name);
+  for (const auto& d : kDefinitions) {
+    for (const auto& m : can::read_protocol(kProtocolDir / d.toml).messages) {
+      for (const auto& s : m.signals) {
+        if (s.processor_timing) {
+          timing.push_back(m.name + "." + s.name);
+        }
       }
     }
   }
@@ -203,36 +301,37 @@ TEST(Protocol, OnlyTheStepDurationsAreProcessorTiming) {
             (std::vector<std::string>{"ControllerTelemetry.step_time", "SilDac.step_ticks"}));
 }
 
-TEST(Protocol, CanmatrixDecodesOurFramesThroughOurDbc) {
+TEST(Protocol, CanmatrixDecodesOurFramesThroughOurDbcs) {
   std::mt19937 rng(3);
-  nlohmann::json cases = nlohmann::json::array();
-  for (std::uint8_t k = 0; k < fw::kProtocol.message_count; ++k) {
-    const auto& m = fw::kProtocol.messages[k];
-    for (int pick = 0; pick < 3; ++pick) {
-      fw::CanFrame f;
-      ASSERT_TRUE(fw::encode_raw(static_cast<Command>(m.command), 1, raw_values(m, rng, pick), f));
-      fw::DecodedFrame d;
-      ASSERT_EQ(fw::decode(f, 1, d), FrameStatus::Accepted);
-      nlohmann::json values = nlohmann::json::object();    // a request may carry none
-      for (std::uint8_t j = 0; j < m.signal_count; ++j) {  // exact, in double
-        values[m.signals[j].name] =
-            static_cast<double>(d.integer(j)) * std::stod(m.signals[j].scale_text) +
-            std::stod(m.signals[j].offset_text);
+  for (const auto& def : kDefinitions) {
+    nlohmann::json cases = nlohmann::json::array();
+    for (std::uint8_t k = 0; k < def.compiled.message_count; ++k) {
+      const auto& m = def.compiled.messages[k];
+      const can::MessageSource& source = can::source_of(m);
+      for (int pick = 0; pick < 3; ++pick) {
+        fw::CanFrame f;
+        ASSERT_TRUE(fw::encode_raw(&m, 1, raw_values(m, rng, pick), f));
+        fw::DecodedFrame d;
+        ASSERT_EQ(can::decode_bus(f, 1, d), FrameStatus::Accepted);
+        nlohmann::json values = nlohmann::json::object();    // a request may carry none
+        for (std::uint8_t j = 0; j < m.signal_count; ++j) {  // exact, in double
+          const can::SignalSource& s = source.signals[j];
+          values[s.name] = static_cast<double>(d.integer(j)) * s.scale + s.offset;
+        }
+        std::string hex;
+        for (std::uint8_t b = 0; b < f.length; ++b) {
+          hex += fmt::format("{:02X}", f.data[b]);
+        }
+        cases.push_back({{"id", f.id}, {"data", hex}, {"values", values}});
       }
-      std::string hex;
-      for (std::uint8_t b = 0; b < f.length; ++b) {
-        hex += fmt::format("{:02X}", f.data[b]);
-      }
-      cases.push_back({{"id", f.id}, {"data", hex}, {"values", values}});
     }
+    const auto file = kOut / ("canmatrix_cases_" + def.dbc + ".json");
+    std::ofstream(file) << cases.dump();
+    const std::string command = "/usr/bin/python3 "  // Debian's, where python3-canmatrix is
+                                + (kSource / "tests/can/decode_with_canmatrix.py").string() + " " +
+                                (kProtocolDir / def.dbc).string() + " " + file.string();
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
   }
-  const auto file = kOut / "canmatrix_cases.json";
-  std::ofstream(file) << cases.dump();
-  const std::string command = "/usr/bin/python3 "  // Debian's, where python3-canmatrix is
-                              + (kSource / "tests/can/decode_with_canmatrix.py").string() + " " +
-                              (kSource / "firmware/protocol/slimo.dbc").string() + " " +
-                              file.string();
-  EXPECT_EQ(std::system(command.c_str()), 0) << command;
 }
 
 }  // namespace

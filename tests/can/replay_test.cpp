@@ -7,8 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "can/bus_factory.hpp"
-#include "sil/can_sil.hpp"
 #include "can/replay.hpp"
+#include "firmware/protocol/sil_bridge_tables.hpp"
+#include "sil/can_sil.hpp"
 #include "tests/support/firmware_sets.hpp"
 #include "tests/support/run_slimo.hpp"
 
@@ -65,8 +66,9 @@ TEST(Replay, TheFirstDivergentControllerFrameIsReportedWithItsLine) {
   std::size_t changed = 0;
   for (std::size_t k = 0, dacs = 0; k < log.frames.size(); ++k) {
     fw::DecodedFrame d;
-    if (fw::decode(log.frames[k].frame, 1, d) == fw::FrameStatus::Accepted &&
-        d.message->command == static_cast<int>(fw::Command::SilDac) && ++dacs == 20) {
+    if (fw::decode(fw::sil_bridge::kProtocol, log.frames[k].frame, 1, d) ==
+            fw::FrameStatus::Accepted &&
+        d.message == fw::message_of(fw::sil_bridge::Command::SilDac) && ++dacs == 20) {
       log.frames[k].frame.data[2] ^= 0x01;  // the bench's firmware answered another DAC code
       changed = k;
       break;

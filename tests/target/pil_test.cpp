@@ -16,9 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "firmware/protocol/signal_codec.hpp"
-#include "firmware/supervisor.hpp"
 #include "can/bus_factory.hpp"
+#include "firmware/protocol/signal_codec.hpp"
+#include "firmware/protocol/sil_bridge_tables.hpp"
+#include "firmware/supervisor.hpp"
 #include "sil/bus_link.hpp"
 #include "sil/pil/pil_run.hpp"
 #include "sil/pil/qemu_target.hpp"
@@ -29,6 +30,7 @@ namespace slimo {
 namespace {
 
 namespace fw = firmware::protocol;
+namespace bridge = firmware::protocol::sil_bridge;
 using testing::run_slimo;
 using Raw = std::array<std::int64_t, fw::kMaxSignals>;
 
@@ -296,8 +298,9 @@ TEST(TargetImage, AFaultRecordAtBootIsReportedAndLatched) {
   can::download_parameters(*bus, s, testing::firmware_set(testing::bench_spec()), {});
   // A step emits the heartbeat: let the timer pace the drive, enable it, read the heartbeat.
   can::BusFrame f;
-  ASSERT_TRUE(fw::encode_raw(fw::Command::BoardClock, s.node_id,
-                             Raw{static_cast<std::int64_t>(fw::BoardClockSource::Timer)}, f.frame));
+  ASSERT_TRUE(fw::encode_raw(bridge::Command::BoardClock, s.node_id,
+                             Raw{static_cast<std::int64_t>(bridge::BoardClockSource::Timer)},
+                             f.frame));
   bus->send(f);
   const auto heartbeat = can::ask(
       *bus, s, fw::Command::DriveCommand,
@@ -319,16 +322,18 @@ TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
   const auto bus = can::open_bus(target.bus());
   sil::BusLinkSettings s;
   can::await_controller(*bus, s);
-  const auto send = [&](fw::Command c, const Raw& raw) {
+  const auto send = [&](auto c, const Raw& raw) {  // a command of either definition
     can::BusFrame f;
     ASSERT_TRUE(fw::encode_raw(c, s.node_id, raw, f.frame));
     bus->send(f);
   };
   // Without a parameter set there is no T_E: refused, and counted in the heartbeat.
-  send(fw::Command::BoardClock, Raw{static_cast<std::int64_t>(fw::BoardClockSource::Timer)});
+  send(bridge::Command::BoardClock,
+       Raw{static_cast<std::int64_t>(bridge::BoardClockSource::Timer)});
   const auto set = testing::firmware_set(testing::bench_spec());
   can::download_parameters(*bus, s, set, {});
-  send(fw::Command::BoardClock, Raw{static_cast<std::int64_t>(fw::BoardClockSource::Timer)});
+  send(bridge::Command::BoardClock,
+       Raw{static_cast<std::int64_t>(bridge::BoardClockSource::Timer)});
   send(fw::Command::TelemetryConfig, Raw{10});  // every 10 ms of controller time
   int telemetry = 0;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
