@@ -127,7 +127,7 @@ class DriveCanNode {
       case protocol::Command::ParameterRead:
         read(static_cast<std::uint8_t>(d.integer(0)));
         break;
-      default:  // a frame this node sends
+      default:  // a frame this node sends, or a board's request (hal/) on the host
         ++rejected_.refused_commands;
         break;
     }

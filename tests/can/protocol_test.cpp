@@ -74,6 +74,25 @@ TEST(Protocol, SlimoPrintsTheSameTablesAndDbcs) {
   EXPECT_NE(r.out.find("BO_ 66 PositionSetpoint: 4 Host"), std::string::npos);  // 2*32 + 2
 }
 
+// The image carries the codec's data only: no description, unit or name string of the
+// definitions is in the tables the firmware compiles (the names are C++ identifiers).
+TEST(Protocol, TheFirmwareTablesHoldNoDescriptionsUnitsOrNames) {
+  EXPECT_EQ(testing::slurp(kProtocolDir / "protocol_definition.hpp").find("const char*"),
+            std::string::npos);  // the tables' types have no room for text
+  for (const auto& d : kDefinitions) {
+    const std::string tables = testing::slurp(kProtocolDir / d.tables);
+    for (const auto& m : can::read_protocol(kProtocolDir / d.toml).messages) {
+      EXPECT_EQ(tables.find('"' + m.name + '"'), std::string::npos) << m.name;
+      EXPECT_TRUE(m.comment.empty() || tables.find(m.comment) == std::string::npos) << m.name;
+      for (const auto& s : m.signals) {
+        EXPECT_TRUE(s.comment.empty() || tables.find(s.comment) == std::string::npos) << s.name;
+        EXPECT_TRUE(s.unit.empty() || tables.find('"' + s.unit + '"') == std::string::npos)
+            << s.name;
+      }
+    }
+  }
+}
+
 // The bus carries both definitions: a command of one must not be the other's.
 TEST(Protocol, TheTwoDefinitionsCommandsAreDisjoint) {
   std::set<int> commands;
