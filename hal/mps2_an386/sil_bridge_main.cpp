@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "firmware/protocol/signal_codec.hpp"
+#include "firmware/protocol/sil_bridge_tables.hpp"
 #include "firmware/sil_bridge_node.hpp"
 #include "hal/mps2_an386/board.hpp"
 #include "hal/mps2_an386/board_timers.hpp"
@@ -16,6 +17,7 @@ namespace slimo::hal::mps2_an386 {
 namespace {
 
 namespace fw = firmware::protocol;
+namespace bridge = firmware::protocol::sil_bridge;
 using SilBridgeBoard = Board<Mps2SilBridgeHal>;
 
 class SilBridgeLoop {
@@ -27,9 +29,10 @@ class SilBridgeLoop {
   // step's alone.
   void on_frame(const fw::CanFrame& f) {
     fw::DecodedFrame d;
-    if (fw::decode(f, SilBridgeBoard::kNodeId, d) == fw::FrameStatus::Accepted &&
-        d.message->command == static_cast<std::uint8_t>(fw::Command::BoardClock)) {
-      set_clock(static_cast<fw::BoardClockSource>(d.integer(fw::signal::BoardClock::source)));
+    if (fw::decode(bridge::kProtocol, f, SilBridgeBoard::kNodeId, d) == fw::FrameStatus::Accepted &&
+        d.message == fw::message_of(bridge::Command::BoardClock)) {
+      set_clock(
+          static_cast<bridge::BoardClockSource>(d.integer(bridge::signal::BoardClock::source)));
       return;
     }
     masked([&] { node_.receive(f); });
@@ -40,7 +43,7 @@ class SilBridgeLoop {
   bool pop(fw::CanFrame& f) { return node_.pop(f); }
 
  private:
-  void set_clock(fw::BoardClockSource source) {
+  void set_clock(bridge::BoardClockSource source) {
     // The tick's period is T_E: only with a set, and never under way; a refusal is counted
     // in the heartbeat like the node's own.
     const auto& drive = board_.drive();
@@ -48,7 +51,7 @@ class SilBridgeLoop {
       node_.can().count_refused_command();
       return;
     }
-    timer_paced_ = source == fw::BoardClockSource::Timer;
+    timer_paced_ = source == bridge::BoardClockSource::Timer;
     if (timer_paced_) {
       ControlTick::start(drive.parameters().T_E);
     } else {
