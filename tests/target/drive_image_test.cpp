@@ -19,6 +19,7 @@
 
 #include "can/bus_factory.hpp"
 #include "can/drive_requests.hpp"
+#include "can/protocol_catalog.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "firmware/supervisor.hpp"
 #include "sil/pil/qemu_target.hpp"
@@ -211,7 +212,7 @@ TEST(DriveImage, TakesASetAndAnEnableAndHeartbeatsAtTheProtocolsPeriod) {
     EXPECT_EQ(d.integer(fw::signal::Heartbeat::fault), 0);
     EXPECT_EQ(d.integer(fw::signal::Heartbeat::bridge_enabled), 1);
   }
-  const double period = 1e-3 * fw::message_of(fw::Command::Heartbeat)->cycle_ms;
+  const double period = 1e-3 * can::source_of(*fw::message_of(fw::Command::Heartbeat)).cycle_ms;
   EXPECT_NEAR(static_cast<double>(beats.frames.size()), beats.seconds / period, 1.5)
       << beats.seconds << " s of virtual time";
 }
