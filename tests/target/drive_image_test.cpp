@@ -241,7 +241,10 @@ TEST(DriveImage, RunsToASetPointOnItsTick) {
     EXPECT_EQ(d.value(fw::signal::Telemetry::position), 0.0F) << "the encoders at rest";
     EXPECT_GT(d.value(fw::signal::Telemetry::current_reference), 0.0F) << "toward the set point";
   }
-  EXPECT_NEAR(static_cast<double>(t.frames.size()), t.seconds / 0.010, 1.5)
+  // The 100 Hz counter reads each end of the stretch to within one 10 ms telemetry period,
+  // and a frame may be in flight on the UART when the machine stops: within 3 frames of 64
+  // (a tick at half speed would be 32 off).
+  EXPECT_NEAR(static_cast<double>(t.frames.size()), t.seconds / 0.010, 3.0)
       << t.seconds << " s of virtual time";
 }
 
