@@ -1,8 +1,11 @@
 # The command-line tool, build/bin/slimo: text becomes typed requests here, and only here.
 add_library(slimo_cli
+  numbers.cpp
+  design_text.cpp
   plant_options.cpp
   design_options.cpp
   design_command.cpp
+  simulation_options.cpp
   sil_command.cpp
   params_command.cpp
   sweep_options.cpp

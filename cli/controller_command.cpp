@@ -1,5 +1,6 @@
 #include "cli/controller_command.hpp"
 #include "cli/command_errors.hpp"
+#include "cli/numbers.hpp"
 
 #include <csignal>
 #include <cstring>
@@ -10,9 +11,9 @@
 
 #include <fmt/format.h>
 
-#include "firmware/parameter_validation.hpp"
 #include "can/bus_factory.hpp"
 #include "can/controller_node.hpp"
+#include "firmware/parameter_validation.hpp"
 #include "parameters/firmware_parameters.hpp"
 
 namespace slimo::cli {
@@ -97,6 +98,7 @@ void add_controller_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--dac-bits", o->dac_bits, "the board's DAC bits")->capture_default_str();
   cmd->add_option("--dac-full-scale", o->dac_full_scale, "w_1 at the largest DAC code")
+      ->check(finite_number_check())
       ->capture_default_str();
   cmd->add_option("--bridge-fault-after", o->bridge_fault_after,
                   "a bench: fault after this many lost or repeated SIL samples in a row (0: off)")

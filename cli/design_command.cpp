@@ -15,7 +15,6 @@
 #include "design/design_analysis.hpp"
 #include "design/design_error.hpp"
 #include "design/design_report.hpp"
-#include "design/pole_list.hpp"
 #include "parameters/parameter_file.hpp"
 
 namespace slimo::cli {
@@ -31,8 +30,9 @@ struct DesignCommandOptions {
 int run(const DesignCommandOptions& options) {
   const DesignOptions& o = options.design;
   return report_errors("design", [&] {
-    const design::DesignRequest request = o.request();
-    const design::Limits limits = o.limits(request);
+    const parameters::DesignFields fields = o.with_defaults();
+    const design::DesignRequest request = design_request(fields);
+    const design::Limits limits = design_limits(fields, request);
     const design::DesignResult d = design::design_controller(request);
     const design::DesignAnalysis a = design::analyse(d, limits, o.step);
     for (const auto& w : a.warnings) {

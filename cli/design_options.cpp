@@ -1,9 +1,12 @@
 #include "cli/design_options.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include "cli/design_text.hpp"
+#include "cli/numbers.hpp"
+#include "cli/plant_options.hpp"
 #include "design/design_error.hpp"
-#include "design/pole_list.hpp"
 
 namespace slimo::cli {
 
@@ -31,25 +34,47 @@ std::string thesis_poles(design::Structure s) {
   return {};
 }
 
+// The enum value `text` names, or DesignError "unknown WHAT 'TEXT' (the valid names)".
+template <typename E>
+E parse_flag(const std::string& text, std::string_view what) {
+  if (const auto v = parse_name<E>(text)) {
+    return *v;
+  }
+  throw design::DesignError(
+      fmt::format("unknown {} '{}' ({})", what, text, fmt::join(names_of<E>(), ", ")));
+}
+
 }  // namespace
 
-design::Limits DesignOptions::limits(const design::DesignRequest& r) const {
-  const DesignOptions& o = *this;
+parameters::DesignFields design_defaults() {
+  parameters::DesignFields d;
+  d.plant = "rigid";
+  d.te = 2.5e-3;
+  d.kw = "zi";
+  d.method = "sampled";
+  d.design_model = "elastic";
+  d.i_max = 1.0;
+  d.n_max = 0.6;
+  d.m_r_max = 1.0;
+  return d;  // structure, poles, speed model and speed limit: chosen by the plant or structure
+}
+
+design::Limits design_limits(const parameters::DesignFields& f, const design::DesignRequest& r) {
   design::Limits l;
-  l.i_max = o.i_max;
-  l.n_max = o.n_max;
-  l.m_r_max = o.m_r_max;
-  if (!(o.i_max > 0.0)) {
-    throw design::DesignError(fmt::format("--i-max {} must be > 0", o.i_max));
+  l.i_max = f.i_max.value();
+  l.n_max = f.n_max.value();
+  l.m_r_max = f.m_r_max.value();
+  if (!(l.i_max > 0.0)) {
+    throw design::DesignError(fmt::format("--i-max {} must be > 0", l.i_max));
   }
-  if (!(o.n_max > 0.0)) {
-    throw design::DesignError(fmt::format("--n-max {} must be > 0", o.n_max));
+  if (!(l.n_max > 0.0)) {
+    throw design::DesignError(fmt::format("--n-max {} must be > 0", l.n_max));
   }
   // The bench of fig. 5.34 runs six segments (5.7.15); elsewhere a fixed limit is the
   // neutral default (the segments depend on m_r,max and n_max, which the user must choose).
   const bool bench =
       r.plant.preset == "rigid" && r.structure == design::Structure::PositionIntegrator;
-  const std::string mode = !o.speed_limit.empty() ? o.speed_limit : bench ? "segments:6" : "fixed";
+  const std::string mode = f.speed_limit.value_or(bench ? "segments:6" : "fixed");
   if (mode == "none") {
     l.speed_limit = design::SpeedLimitMode::None;
   } else if (mode == "fixed") {
@@ -68,10 +93,9 @@ design::Limits DesignOptions::limits(const design::DesignRequest& r) const {
   return l;
 }
 
-design::DesignRequest DesignOptions::request() const {
-  const DesignOptions& o = *this;
+design::DesignRequest design_request(const parameters::DesignFields& f) {
   design::DesignRequest r;
-  r.plant = o.plant.build();
+  r.plant = build_plant(f.plant.value(), f.plant_set);
   const auto default_structure = [&] {
     switch (r.plant.kind) {
       case plant_models::PlantKind::Rigid:
@@ -83,7 +107,7 @@ design::DesignRequest DesignOptions::request() const {
     }
     return "";
   };
-  const std::string structure_name = !o.structure.empty() ? o.structure : default_structure();
+  const std::string structure_name = f.structure.value_or(default_structure());
   const auto s = design::parse_structure(structure_name);
   if (!s) {
     throw design::DesignError(fmt::format(
@@ -97,63 +121,75 @@ design::DesignRequest DesignOptions::request() const {
                                           kind_name(design::info(r.structure).plant),
                                           kind_name(r.plant.kind)));
   }
-  const auto m = design::parse_method(o.method);
-  if (!m) {
-    throw design::DesignError(
-        fmt::format("unknown method '{}' (sampled, continuous, pseudo-continuous)", o.method));
-  }
-  r.method = *m;
-  r.T_E = o.te;
-  const std::string pole_list = o.poles.empty() ? thesis_poles(r.structure) : o.poles;
+  r.method = parse_flag<design::Method>(*f.method, "method");
+  r.T_E = f.te.value();
+  const std::string pole_list = f.poles.value_or(thesis_poles(r.structure));
   if (pole_list.empty()) {
     throw design::DesignError(
         fmt::format("--poles is required for the {} structure", structure_name));
   }
-  r.poles = design::parse_pole_list(pole_list);
-  r.kw = design::parse_reference_gain(o.kw);
-  if (!o.speed_model.empty()) {
-    r.speed_model = design::parse_speed_model(o.speed_model);
-    if (!r.speed_model) {
-      throw design::DesignError(
-          fmt::format("unknown speed model '{}' (ideal, difference)", o.speed_model));
-    }
+  r.poles = parse_pole_list(pole_list);
+  r.kw = parse_reference_gain(f.kw.value());
+  if (f.speed_model) {
+    r.speed_model = parse_flag<design::SpeedModel>(*f.speed_model, "speed model");
   }
-  if (o.design_model != "elastic" && o.design_model != "rigid") {
+  const std::string& design_model = f.design_model.value();
+  if (design_model != "elastic" && design_model != "rigid") {
     throw design::DesignError(
-        fmt::format("unknown design model '{}' (elastic, rigid)", o.design_model));
+        fmt::format("unknown design model '{}' (elastic, rigid)", design_model));
   }
-  r.rigid_design_model = o.design_model == "rigid";
+  r.rigid_design_model = design_model == "rigid";
   return r;
 }
 
+parameters::DesignFields DesignOptions::flags() const {
+  parameters::DesignFields f = given;
+  f.plant_set = parse_plant_set(set);
+  return f;
+}
+
+parameters::DesignFields DesignOptions::with_defaults() const {
+  return parameters::overlay(design_defaults(), flags());
+}
+
 void DesignOptions::add_to(CLI::App& cmd, const char* step_help) {
-  plant.add_to(cmd);
-  cmd.add_option("--structure", structure,
+  const parameters::DesignFields d = design_defaults();
+  parameters::DesignFields& g = given;
+  add_plant_flags(cmd, g.plant, *d.plant, set);
+  cmd.add_option("--structure", g.structure,
                  "speed, position, position-integrator, two-mass-complete, two-mass-partial, "
                  "two-mass-load, state-feedback, state-feedback-integrator (default: "
                  "position-integrator, two-mass-partial or state-feedback by plant)");
-  cmd.add_option("--te", te, "sampling period T_E [s]")->capture_default_str();
-  cmd.add_option("--poles", poles,
+  cmd.add_option("--te", g.te, "sampling period T_E [s]")
+      ->check(finite_number_check())
+      ->default_str(fmt::format("{}", *d.te));
+  cmd.add_option("--poles", g.poles,
                  "continuous-time poles [rad/s], comma-separated, a+bj implies a-bj "
                  "(default: the thesis' choice for the structure)");
-  cmd.add_option("--kw", kw, "K_w: xR, zi, zi:P, pi, pi:P or a number")->capture_default_str();
-  cmd.add_option("--method", method, "sampled, continuous, pseudo-continuous")
-      ->capture_default_str();
-  cmd.add_option("--speed-model", speed_model,
+  cmd.add_option("--kw", g.kw, "K_w: xR, zi, zi:P, pi, pi:P or a number")->default_str(*d.kw);
+  cmd.add_option("--method", g.method,
+                 fmt::format("{}", fmt::join(names_of<design::Method>(), ", ")))
+      ->default_str(*d.method);
+  cmd.add_option("--speed-model", g.speed_model,
                  "speed the design models: ideal or difference (default: difference for "
                  "sampled two-mass designs, else ideal)");
-  cmd.add_option("--design-model", design_model,
+  cmd.add_option("--design-model", g.design_model,
                  "two-mass-load only: elastic, or rigid (design on T_m = T_M + T_L, 6.14.2)")
-      ->capture_default_str();
-  cmd.add_option("--i-max", i_max, "current limit (per-unit)")->capture_default_str();
-  cmd.add_option("--n-max", n_max, "speed limit (per-unit)")->capture_default_str();
-  cmd.add_option("--speed-limit", speed_limit,
+      ->default_str(*d.design_model);
+  cmd.add_option("--i-max", g.i_max, "current limit (per-unit)")
+      ->check(finite_number_check())
+      ->default_str(fmt::format("{}", *d.i_max));
+  cmd.add_option("--n-max", g.n_max, "speed limit (per-unit)")
+      ->check(finite_number_check())
+      ->default_str(fmt::format("{}", *d.n_max));
+  cmd.add_option("--speed-limit", g.speed_limit,
                  "none, fixed or segments:N (default: segments:6 for the thesis bench, else "
                  "fixed)");
-  cmd.add_option("--mr-max", m_r_max,
+  cmd.add_option("--mr-max", g.m_r_max,
                  "largest resistant torque the speed segments must hold (5.6.8)")
-      ->capture_default_str();
-  cmd.add_option("--step", step, step_help);
+      ->check(finite_number_check())
+      ->default_str(fmt::format("{}", *d.m_r_max));
+  cmd.add_option("--step", step, step_help)->check(finite_number_check());
 }
 
 }  // namespace slimo::cli

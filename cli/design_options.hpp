@@ -1,38 +1,41 @@
-// The design flags shared by `slimo design` and `slimo sil` (the SIL designs the controller
-// itself with the same meaning of every flag).
+// The plant and design flags shared by `slimo design`, `sweep`, `sil`, `plant` and `pil` (the
+// SIL designs the controller itself with the same meaning of every flag). They fill the design
+// fields of the scenario record (parameters/scenario_file.hpp): a flag not given stays empty,
+// so that a scenario's value shows through; design_defaults() lies under both.
 #pragma once
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "cli/plant_options.hpp"
 #include "design/controller_design.hpp"
 #include "design/design_analysis.hpp"
+#include "parameters/scenario_file.hpp"
 
 namespace slimo::cli {
 
 struct DesignOptions {
-  PlantOptions plant;
-  std::string structure;
-  double te = 2.5e-3;
-  std::string poles;
-  std::string kw = "zi";
-  std::string method = "sampled";
-  std::string speed_model;
-  std::string design_model = "elastic";
-  double i_max = 1.0;
-  double n_max = 0.6;
-  std::string speed_limit;  // default: segments:6 for the thesis bench, else fixed
-  double m_r_max = 1.0;
+  parameters::DesignFields given;
+  std::vector<std::string> set;  // --set NAME=VALUE, read by fields()
   std::optional<double> step;
 
   // Registers the flags; `step_help` says what --step means for the command.
   void add_to(CLI::App& command, const char* step_help);
-  // Throw DesignError or std::runtime_error with a sentence naming the problem.
-  [[nodiscard]] design::DesignRequest request() const;
-  [[nodiscard]] design::Limits limits(const design::DesignRequest& r) const;
+  // The flags as the record; throws std::runtime_error on a malformed --set.
+  [[nodiscard]] parameters::DesignFields flags() const;
+  // flags() over design_defaults(): what `slimo design` and `slimo sweep` design.
+  [[nodiscard]] parameters::DesignFields with_defaults() const;
 };
+
+// What a design flag means when neither it nor a scenario says.
+[[nodiscard]] parameters::DesignFields design_defaults();
+
+// From fields over design_defaults(). Throw DesignError or std::runtime_error with a sentence
+// naming the problem.
+[[nodiscard]] design::DesignRequest design_request(const parameters::DesignFields& f);
+[[nodiscard]] design::Limits design_limits(const parameters::DesignFields& f,
+                                           const design::DesignRequest& r);
 
 }  // namespace slimo::cli

@@ -1,36 +1,35 @@
 #include "cli/plant_options.hpp"
 
-#include <charconv>
-#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "plant_models/datasheet_motor.hpp"
+#include "cli/numbers.hpp"
 #include "parameters/plant_file.hpp"
+#include "plant_models/datasheet_motor.hpp"
 
 namespace slimo::cli {
 
-double parse_number(const std::string& text, const std::string& what) {
-  double v = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
-    throw std::runtime_error(fmt::format("{}: '{}' is not a finite number", what, text));
-  }
-  return v;
-}
-
-void PlantOptions::add_to(CLI::App& command) {
+void add_plant_flags(CLI::App& command, std::optional<std::string>& plant,
+                     const std::string& default_plant, std::vector<std::string>& set) {
   command
       .add_option("--plant", plant,
                   "plant preset (rigid, two-mass, maxon-f2260-881), or a datasheet or state-space "
                   "TOML file")
-      ->capture_default_str();
-  command.add_option("--set", overrides, "override a plant parameter, NAME=VALUE (repeatable)");
+      ->default_str(default_plant);
+  command.add_option("--set", set, "override a plant parameter, NAME=VALUE (repeatable)");
 }
 
-plant_models::PlantParameters PlantOptions::build() const {
+std::vector<std::pair<std::string, double>> parse_plant_set(const std::vector<std::string>& set) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& text : set) {
+    out.push_back(parse_assignment(text, "--set", "NAME=VALUE"));
+  }
+  return out;
+}
+
+plant_models::PlantParameters build_plant(const std::string& plant,
+                                          const std::vector<std::pair<std::string, double>>& set) {
   std::optional<plant_models::PlantParameters> p = plant_models::preset(plant);
   if (!p && plant.ends_with(".toml")) {
     p = parameters::read_plant_file(plant);
@@ -45,13 +44,7 @@ plant_models::PlantParameters PlantOptions::build() const {
         fmt::format("unknown plant '{}' (presets: {}; or a datasheet or state-space .toml file)",
                     plant, names));
   }
-  for (const auto& o : overrides) {
-    const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw std::runtime_error(fmt::format("--set '{}': write NAME=VALUE", o));
-    }
-    const std::string name = o.substr(0, eq);
-    const double value = parse_number(o.substr(eq + 1), "--set " + name);
+  for (const auto& [name, value] : set) {
     if (const auto problem = plant_models::set_parameter(*p, name, value)) {
       throw std::runtime_error(*problem);
     }

@@ -1,7 +1,9 @@
 // The plant flags shared by the commands: --plant NAME|FILE.toml and --set NAME=VALUE.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -10,16 +12,18 @@
 
 namespace slimo::cli {
 
-struct PlantOptions {
-  std::string plant = "rigid";
-  std::vector<std::string> overrides;  // NAME=VALUE
+// Registers --plant (into `plant`, shown with its default) and --set (as text, for
+// parse_plant_set).
+void add_plant_flags(CLI::App& command, std::optional<std::string>& plant,
+                     const std::string& default_plant, std::vector<std::string>& set);
 
-  void add_to(CLI::App& command);
-  // Throws std::runtime_error with a clear sentence (unknown preset, bad NAME=VALUE ...).
-  [[nodiscard]] plant_models::PlantParameters build() const;
-};
+// --set NAME=VALUE flags as pairs; throws std::runtime_error naming the bad one.
+[[nodiscard]] std::vector<std::pair<std::string, double>> parse_plant_set(
+    const std::vector<std::string>& set);
 
-// Parses a finite number or throws std::runtime_error naming `what`.
-[[nodiscard]] double parse_number(const std::string& text, const std::string& what);
+// The preset or plant file `plant` with the `set` values over it. Throws std::runtime_error
+// with a clear sentence (unknown preset, unknown parameter, value out of range ...).
+[[nodiscard]] plant_models::PlantParameters build_plant(
+    const std::string& plant, const std::vector<std::pair<std::string, double>>& set);
 
 }  // namespace slimo::cli

@@ -1,5 +1,6 @@
 #include "cli/replay_command.hpp"
 #include "cli/command_errors.hpp"
+#include "cli/numbers.hpp"
 
 #include <iostream>
 #include <memory>
@@ -7,9 +8,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "firmware/protocol/protocol_definition.hpp"
 #include "can/bus_factory.hpp"
 #include "can/replay.hpp"
+#include "firmware/protocol/protocol_definition.hpp"
 #include "parameters/firmware_parameters.hpp"
 
 namespace slimo::cli {
@@ -125,11 +126,15 @@ void add_replay_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--dac-bits", o->dac_bits, "--check: the board's DAC bits")
       ->capture_default_str();
   cmd->add_option("--dac-full-scale", o->dac_full_scale, "--check: w_1 at the largest DAC code")
+      ->check(finite_number_check())
       ->capture_default_str();
-  cmd->add_option("--speed", o->speed, "play faster (> 1) or slower")->capture_default_str();
+  cmd->add_option("--speed", o->speed, "play faster (> 1) or slower")
+      ->check(finite_number_check())
+      ->capture_default_str();
   cmd->add_option("--loop", o->loops, "play the log this many times")->capture_default_str();
   cmd->add_option("--map", o->map, "TO=FROM: play FROM's frames as TO (canplayer's assignment)");
-  cmd->add_option("--skip-gaps", o->skip_gaps, "skip gaps longer than this many seconds");
+  cmd->add_option("--skip-gaps", o->skip_gaps, "skip gaps longer than this many seconds")
+      ->check(finite_number_check());
   cmd->add_flag("--json", o->json, "--check: print the result as one JSON object");
   cmd->callback([o, &exit_code] { exit_code = run(*o); });
 }

@@ -162,7 +162,7 @@ void run_merge(const SweepCommandOptions& o, const CLI::App& cmd) {
 }
 
 void run_sweep(const SweepCommandOptions& o) {
-  const design::DesignRequest request = o.design.request();
+  const design::DesignRequest request = design_request(o.design.with_defaults());
   const design::DesignResult d = design::design_controller(request);
   design::SweepGrid grid{parse_grid_axis(o.vary, "--vary"),
                          parse_grid_axis(o.scale_gain, "--scale-gain")};

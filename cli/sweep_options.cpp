@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/plant_options.hpp"
+#include "cli/numbers.hpp"
 #include "design/design_error.hpp"
 
 namespace slimo::cli {

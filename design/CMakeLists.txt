@@ -1,7 +1,6 @@
 # Design library: host-only numerics that dimension the controller (thesis ch. 1-6).
 add_library(slimo_design
   polynomial.cpp
-  pole_list.cpp
   pole_placement.cpp
   zero_order_hold.cpp
   controller_structure.cpp

@@ -6,53 +6,14 @@
 #include <fmt/format.h>
 
 #include "design/design_error.hpp"
-#include "design/pole_list.hpp"
 #include "design/pole_placement.hpp"
+#include "design/polynomial.hpp"
 #include "design/zero_order_hold.hpp"
 
 namespace slimo::design {
 
 using plant_models::PlantKind;
 using plant_models::PlantParameters;
-
-std::optional<Method> parse_method(std::string_view name) {
-  if (name == "sampled") {
-    return Method::Sampled;
-  }
-  if (name == "continuous") {
-    return Method::Continuous;
-  }
-  if (name == "pseudo-continuous") {
-    return Method::PseudoContinuous;
-  }
-  return std::nullopt;
-}
-
-std::string_view method_name(Method m) {
-  switch (m) {
-    case Method::Sampled:
-      return "sampled";
-    case Method::Continuous:
-      return "continuous";
-    case Method::PseudoContinuous:
-      return "pseudo-continuous";
-  }
-  return {};
-}
-
-std::optional<SpeedModel> parse_speed_model(std::string_view name) {
-  if (name == "ideal") {
-    return SpeedModel::Ideal;
-  }
-  if (name == "difference") {
-    return SpeedModel::Difference;
-  }
-  return std::nullopt;
-}
-
-std::string_view speed_model_name(SpeedModel m) {
-  return m == SpeedModel::Ideal ? "ideal" : "difference";
-}
 
 double Gains::get(const std::string& name) const {
   if (const auto v = find(name)) {

@@ -9,10 +9,10 @@
 
 #include <Eigen/Dense>
 
-#include "plant_models/plant_parameters.hpp"
 #include "design/controller_structure.hpp"
 #include "design/polynomial.hpp"
 #include "design/reference_gain.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::design {
 
@@ -21,10 +21,18 @@ enum class Method {
   Continuous,        // chapter-1 sliding-mode design, gains used uncorrected (5.7.11.4 b, d)
   PseudoContinuous,  // chapter-1 design corrected by (3.21) (5.7.11.2)
 };
-[[nodiscard]] std::optional<Method> parse_method(std::string_view name);
-[[nodiscard]] std::string_view method_name(Method m);
-[[nodiscard]] std::optional<SpeedModel> parse_speed_model(std::string_view name);
-[[nodiscard]] std::string_view speed_model_name(SpeedModel m);
+
+}  // namespace slimo::design
+
+template <>
+struct slimo::EnumNames<slimo::design::Method> {
+  static constexpr std::array entries{
+      EnumName{design::Method::Sampled, "sampled"},
+      EnumName{design::Method::Continuous, "continuous"},
+      EnumName{design::Method::PseudoContinuous, "pseudo-continuous"}};
+};
+
+namespace slimo::design {
 
 struct DesignRequest {
   plant_models::PlantParameters plant;

@@ -17,6 +17,8 @@
 
 #include <Eigen/Dense>
 
+#include "firmware/enum_names.hpp"
+
 #include "plant_models/linear_models.hpp"
 #include "plant_models/plant_parameters.hpp"
 
@@ -37,6 +39,16 @@ enum class SpeedModel {
   Ideal,       // instantaneous speed (observer, chapter 5 designs)
   Difference,  // speed by difference over one period, pseudo-continuous lag (3.8)
 };
+
+}  // namespace slimo::design
+
+template <>
+struct slimo::EnumNames<slimo::design::SpeedModel> {
+  static constexpr std::array entries{EnumName{design::SpeedModel::Ideal, "ideal"},
+                                      EnumName{design::SpeedModel::Difference, "difference"}};
+};
+
+namespace slimo::design {
 
 // One fed-back quantity: the gain's name and the state it multiplies in the design model.
 struct Feedback {

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "design/pole_list.hpp"
+#include "design/polynomial.hpp"
 
 namespace slimo::design {
 
@@ -67,8 +67,8 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
       {"plant",
        {{"preset", r.plant.preset}, {"kind", kind_name(r.plant.kind)}, {"parameters", plant}}},
       {"structure", info(r.structure).name},
-      {"method", method_name(r.method)},
-      {"speed_model", speed_model_name(d.speed_model)},
+      {"method", name_of(r.method)},
+      {"speed_model", name_of(d.speed_model)},
       {"design_model", r.rigid_design_model ? "rigid" : "elastic"},
       {"te", r.T_E},
       {"kw_mode", describe(r.kw)},
@@ -148,8 +148,8 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
   const auto add = [&out](const std::string& s) { out += s + "\n"; };
   add(fmt::format("slimo design: {} plant ({}), structure {}, {} design, T_E = {:.6g} ms",
                   kind_name(r.plant.kind), r.plant.preset, info(r.structure).name,
-                  method_name(r.method), r.T_E * 1e3));
-  add(fmt::format("  speed model: {}{}", speed_model_name(d.speed_model),
+                  name_of(r.method), r.T_E * 1e3));
+  add(fmt::format("  speed model: {}{}", name_of(d.speed_model),
                   d.speed_model == SpeedModel::Difference
                       ? " (measured by difference, pseudo-continuous lag 2/T_E, 3.8)"
                       : " (instantaneous)"));

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "design/design_error.hpp"
-#include "design/pole_list.hpp"
+#include "design/polynomial.hpp"
 
 namespace slimo::design {
 

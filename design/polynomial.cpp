@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "design/design_error.hpp"
 
 namespace slimo::design {
@@ -76,6 +78,13 @@ Roots polynomial_roots(const Eigen::VectorXd& p) {
     companion(i, i - 1) = 1.0;
   }
   return eigenvalues(companion);
+}
+
+std::string format_pole(const Complex& p) {
+  if (p.imag() == 0.0) {
+    return fmt::format("{:.6g}", p.real());
+  }
+  return fmt::format("{:.6g} {} j{:.6g}", p.real(), p.imag() < 0 ? '-' : '+', std::abs(p.imag()));
 }
 
 }  // namespace slimo::design

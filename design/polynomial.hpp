@@ -2,6 +2,7 @@
 #pragma once
 
 #include <complex>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -24,5 +25,8 @@ void sort_roots(Roots& roots);
 
 // Eigenvalues of a real square matrix, sorted.
 [[nodiscard]] Roots eigenvalues(const Eigen::MatrixXd& m);
+
+// "-53.33", "-80 + 80j" style text of one pole.
+[[nodiscard]] std::string format_pole(const Complex& p);
 
 }  // namespace slimo::design

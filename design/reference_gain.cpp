@@ -1,6 +1,5 @@
 #include "design/reference_gain.hpp"
 
-#include <charconv>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -8,51 +7,6 @@
 #include "design/design_error.hpp"
 
 namespace slimo::design {
-
-namespace {
-
-double parse_number(std::string_view s, std::string_view whole) {
-  double v = 0.0;
-  const auto* end = s.data() + s.size();
-  const auto [ptr, ec] = std::from_chars(s.data(), end, v);
-  if (s.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
-    throw DesignError(
-        fmt::format("malformed --kw '{}': use xR, zi, zi:P, pi, pi:P or a number", whole));
-  }
-  return v;
-}
-
-}  // namespace
-
-ReferenceGainChoice parse_reference_gain(std::string_view text) {
-  ReferenceGainChoice c;
-  const auto with_pole = [&](ReferenceGainChoice::Kind kind, std::string_view rest) {
-    c.kind = kind;
-    if (text.find(':') != std::string_view::npos) {
-      c.pole_given = true;
-      c.value = parse_number(rest, text);
-      if (c.value >= 0.0) {
-        throw DesignError(fmt::format("--kw {}: the pole to cancel must be real and < 0", text));
-      }
-    }
-    return c;
-  };
-  if (text == "xR") {
-    c.kind = ReferenceGainChoice::Kind::IntegratorAtRest;
-    return c;
-  }
-  if (text == "zi" || text.starts_with("zi:")) {
-    return with_pole(ReferenceGainChoice::Kind::CancelSampled,
-                     text.substr(text.size() > 2 ? 3 : 2));
-  }
-  if (text == "pi" || text.starts_with("pi:")) {
-    return with_pole(ReferenceGainChoice::Kind::CancelContinuous,
-                     text.substr(text.size() > 2 ? 3 : 2));
-  }
-  c.kind = ReferenceGainChoice::Kind::Value;
-  c.value = parse_number(text, text);
-  return c;
-}
 
 std::string describe(const ReferenceGainChoice& c) {
   switch (c.kind) {

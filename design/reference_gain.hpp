@@ -2,13 +2,12 @@
 #pragma once
 
 #include <string>
-#include <string_view>
 
 #include <Eigen/Dense>
 
 namespace slimo::design {
 
-// What --kw asks for.
+// What --kw asks for (cli/design_text.hpp reads the text).
 struct ReferenceGainChoice {
   enum class Kind {
     IntegratorAtRest,  // "xR": x_R = 0 at rest (1.57, 5.134)
@@ -21,8 +20,6 @@ struct ReferenceGainChoice {
   double value = 0.0;       // P [rad/s] or the explicit K_w
 };
 
-// Throws DesignError on a malformed MODE.
-[[nodiscard]] ReferenceGainChoice parse_reference_gain(std::string_view text);
 [[nodiscard]] std::string describe(const ReferenceGainChoice& c);
 
 // Continuous sliding-mode controller, no integrator: k_w for zero static error (1.47-1.52).

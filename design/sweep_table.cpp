@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "plant_models/plant_parameters.hpp"
 #include "design/design_error.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::design {
 
@@ -246,11 +246,11 @@ nlohmann::json sweep_identity(const DesignResult& d, const SweepGrid& grid) {
   }
   return {{"plant", plant_json(d.request.plant)},
           {"structure", info(d.request.structure).name},
-          {"method", method_name(d.request.method)},
+          {"method", name_of(d.request.method)},
           {"te", d.request.T_E},
           {"poles", poles},
           {"kw", describe(d.request.kw)},
-          {"speed_model", speed_model_name(d.speed_model)},
+          {"speed_model", name_of(d.speed_model)},
           {"design_model", d.request.rigid_design_model ? "rigid" : "elastic"},
           {"vary", axis_json(grid.parameter)},
           {"scale_gain", axis_json(grid.gain)}};

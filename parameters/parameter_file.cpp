@@ -76,8 +76,8 @@ std::string to_toml(const ParameterSet& p) {
   }
   out += "\n[controller]\n";
   line("structure", quoted(design::info(p.structure).name));
-  line("method", quoted(design::method_name(p.method)));
-  line("speed_model", quoted(design::speed_model_name(p.speed_model)));
+  line("method", quoted(name_of(p.method)));
+  line("speed_model", quoted(name_of(p.speed_model)));
   line("te", number(p.T_E));
   line("kw", quoted(p.kw));
   out += "\n[controller.gains]\n";
@@ -158,13 +158,13 @@ void read_controller(const TomlReader& r, const toml::table& t, ParameterSet& p)
   }
   p.structure = *s;
   const std::string method = r.text(t, "method", "controller");
-  const auto m = design::parse_method(method);
+  const auto m = parse_name<design::Method>(method);
   if (!m) {
     r.fail(*t.get("method"), fmt::format("unknown method '{}'", method));
   }
   p.method = *m;
   const std::string speed = r.text(t, "speed_model", "controller");
-  const auto sm = design::parse_speed_model(speed);
+  const auto sm = parse_name<design::SpeedModel>(speed);
   if (!sm) {
     r.fail(*t.get("speed_model"), fmt::format("unknown speed model '{}'", speed));
   }

@@ -70,9 +70,8 @@ const toml::table* section(const TomlReader& r, const toml::table& root, std::st
 }
 
 // [friction] (the load; rigid: the motor) or [motor_friction] (two-mass motor side).
-plant_models::Friction friction(const TomlReader& r, const toml::table& root,
-                                std::string_view key) {
-  plant_models::Friction f;
+FrictionFields friction(const TomlReader& r, const toml::table& root, std::string_view key) {
+  FrictionFields f;
   const auto* t = section(r, root, key, {"viscous", "coulomb", "stiction"});
   if (t == nullptr) {
     return f;
@@ -82,13 +81,38 @@ plant_models::Friction friction(const TomlReader& r, const toml::table& root,
       r.fail(*t->get(name), fmt::format("'{}' in [{}] must be >= 0", name, key));
     }
   }
-  f.viscous = real(r, *t, "viscous", key).value_or(0.0);
-  f.coulomb = real(r, *t, "coulomb", key).value_or(0.0);
-  f.stiction = real(r, *t, "stiction", key).value_or(f.coulomb);
-  if (f.stiction < f.coulomb) {
+  f.viscous = real(r, *t, "viscous", key);
+  f.coulomb = real(r, *t, "coulomb", key);
+  f.stiction = t->contains("stiction") ? real(r, *t, "stiction", key) : f.coulomb;
+  if (f.stiction.value_or(0.0) < f.coulomb.value_or(0.0)) {
     r.fail(*t, fmt::format("[{}] stiction must be >= coulomb", key));
   }
   return f;
+}
+
+template <typename T>
+void take(std::optional<T>& under, const std::optional<T>& over) {
+  if (over) {
+    under = over;
+  }
+}
+
+template <typename T>
+void append(std::vector<T>& under, const std::vector<T>& over) {
+  under.insert(under.end(), over.begin(), over.end());
+}
+
+void replace(std::vector<ScenarioStep>& under, const std::vector<ScenarioStep>& over) {
+  if (!over.empty()) {
+    under = over;
+  }
+}
+
+FrictionFields overlay(FrictionFields under, const FrictionFields& over) {
+  take(under.viscous, over.viscous);
+  take(under.coulomb, over.coulomb);
+  take(under.stiction, over.stiction);
+  return under;
 }
 
 }  // namespace
@@ -100,71 +124,111 @@ Scenario read_scenario(const std::filesystem::path& path) {
          {"plant", "friction", "motor_friction", "design", "limits", "run", "setpoint", "torque",
           "output"});
   Scenario s;
+  DesignFields& d = s.design;
+  RunFields& run = s.run;
   if (const auto* t = section(r, root, "plant", {"preset", "set"})) {
-    s.plant = text(r, *t, "preset", "plant");
-    s.plant_set = numbers(r, *t, "set", "plant");
+    d.plant = text(r, *t, "preset", "plant");
+    d.plant_set = numbers(r, *t, "set", "plant");
   }
-  s.friction = friction(r, root, "friction");
-  s.motor_friction = friction(r, root, "motor_friction");
+  run.friction = friction(r, root, "friction");
+  run.motor_friction = friction(r, root, "motor_friction");
   if (const auto* t = section(
           r, root, "design",
           {"structure", "te", "poles", "kw", "method", "speed_model", "design_model", "gains"})) {
-    s.structure = text(r, *t, "structure", "design");
-    s.te = real(r, *t, "te", "design");
-    s.poles = text(r, *t, "poles", "design");
-    if (!s.poles && t->contains("poles")) {
+    d.structure = text(r, *t, "structure", "design");
+    d.te = real(r, *t, "te", "design");
+    d.poles = text(r, *t, "poles", "design");
+    if (!d.poles && t->contains("poles")) {
       r.fail(*t->get("poles"), "'poles' in [design] must be a string like \"-80,-80+80j\"");
     }
-    s.kw = t->contains("kw") && t->get("kw")->is_number()
+    d.kw = t->contains("kw") && t->get("kw")->is_number()
                ? std::optional(fmt::format("{}", r.real(*t, "kw", "design")))
                : text(r, *t, "kw", "design");
-    s.method = text(r, *t, "method", "design");
-    s.speed_model = text(r, *t, "speed_model", "design");
-    s.design_model = text(r, *t, "design_model", "design");
-    s.gains = numbers(r, *t, "gains", "design");
+    d.method = text(r, *t, "method", "design");
+    d.speed_model = text(r, *t, "speed_model", "design");
+    d.design_model = text(r, *t, "design_model", "design");
+    run.gains = numbers(r, *t, "gains", "design");
   }
   if (const auto* t = section(r, root, "limits", {"i_max", "n_max", "speed_limit", "m_r_max"})) {
-    s.i_max = real(r, *t, "i_max", "limits");
-    s.n_max = real(r, *t, "n_max", "limits");
-    s.m_r_max = real(r, *t, "m_r_max", "limits");
-    s.speed_limit = text(r, *t, "speed_limit", "limits");
+    d.i_max = real(r, *t, "i_max", "limits");
+    d.n_max = real(r, *t, "n_max", "limits");
+    d.m_r_max = real(r, *t, "m_r_max", "limits");
+    d.speed_limit = text(r, *t, "speed_limit", "limits");
   }
   if (const auto* t = section(
           r, root, "run", {"mode", "duration", "speed", "delay", "dac_bits", "dac_full_scale"})) {
-    s.mode = text(r, *t, "mode", "run");
-    s.duration = real(r, *t, "duration", "run");
-    s.speed = text(r, *t, "speed", "run");
-    s.delay = real(r, *t, "delay", "run");
+    run.mode = text(r, *t, "mode", "run");
+    run.duration = real(r, *t, "duration", "run");
+    run.speed = text(r, *t, "speed", "run");
+    run.delay = real(r, *t, "delay", "run");
     if (t->contains("dac_bits")) {
       const auto bits = r.integer(*t, "dac_bits", "run");
       if (bits < 2 || bits > 24) {
         r.fail(*t->get("dac_bits"), "'dac_bits' in [run] must be 2 to 24");
       }
-      s.dac_bits = static_cast<int>(bits);
+      run.dac_bits = static_cast<int>(bits);
     }
-    s.dac_full_scale = real(r, *t, "dac_full_scale", "run");
-    if (s.duration && !(*s.duration > 0.0)) {
+    run.dac_full_scale = real(r, *t, "dac_full_scale", "run");
+    if (run.duration && !(*run.duration > 0.0)) {
       r.fail(*t->get("duration"), "'duration' in [run] must be > 0");
     }
   }
-  s.setpoints = steps(r, root, "setpoint");
-  s.torque = steps(r, root, "torque");
-  if (s.setpoints.empty()) {
+  run.setpoints = steps(r, root, "setpoint");
+  run.torque = steps(r, root, "torque");
+  if (run.setpoints.empty()) {
     throw ParameterFileError(
         fmt::format("{}: a scenario needs at least one [[setpoint]]", r.file()));
   }
   if (const auto* t = section(r, root, "output", {"trace", "plot", "json"})) {
-    s.trace = text(r, *t, "trace", "output");
-    s.plot = text(r, *t, "plot", "output");
+    run.trace = text(r, *t, "trace", "output");
+    run.plot = text(r, *t, "plot", "output");
     if (t->contains("json")) {
       const toml::node& j = *t->get("json");
       if (!j.is_boolean()) {
         r.fail(j, "'json' in [output] must be true or false");
       }
-      s.json = *j.value<bool>();
+      run.json = j.value<bool>();
     }
   }
   return s;
+}
+
+DesignFields overlay(DesignFields under, const DesignFields& over) {
+  take(under.plant, over.plant);
+  append(under.plant_set, over.plant_set);
+  take(under.structure, over.structure);
+  take(under.poles, over.poles);
+  take(under.kw, over.kw);
+  take(under.method, over.method);
+  take(under.speed_model, over.speed_model);
+  take(under.design_model, over.design_model);
+  take(under.te, over.te);
+  take(under.i_max, over.i_max);
+  take(under.n_max, over.n_max);
+  take(under.m_r_max, over.m_r_max);
+  take(under.speed_limit, over.speed_limit);
+  return under;
+}
+
+Scenario overlay(Scenario under, const Scenario& over) {
+  under.design = overlay(under.design, over.design);
+  RunFields& u = under.run;
+  const RunFields& o = over.run;
+  u.friction = overlay(u.friction, o.friction);
+  u.motor_friction = overlay(u.motor_friction, o.motor_friction);
+  append(u.gains, o.gains);
+  take(u.mode, o.mode);
+  take(u.speed, o.speed);
+  take(u.duration, o.duration);
+  take(u.delay, o.delay);
+  take(u.dac_full_scale, o.dac_full_scale);
+  take(u.dac_bits, o.dac_bits);
+  replace(u.setpoints, o.setpoints);
+  replace(u.torque, o.torque);
+  take(u.trace, o.trace);
+  take(u.plot, o.plot);
+  take(u.json, o.json);
+  return under;
 }
 
 }  // namespace slimo::parameters

@@ -12,7 +12,7 @@
 //   [[torque]]   t, value        (resistant torque steps)
 //   [output]     trace, plot, json
 // Every key is optional except at least one [[setpoint]]; unknown keys and bad values are
-// errors naming the file, the line and the key.
+// errors naming the file, the line and the key. `slimo sil --scenario` overlays its flags.
 #pragma once
 
 #include <filesystem>
@@ -30,23 +30,48 @@ struct ScenarioStep {
   double value = 0.0;
 };
 
-struct Scenario {
+// Dry friction, each value optional (a scenario's stiction defaults to its coulomb, a flag's
+// coulomb to its stiction: each source resolves its own default).
+struct FrictionFields {
+  std::optional<double> viscous, coulomb, stiction;
+};
+
+// A record of optional fields: what a scenario file says, what the command line's flags say
+// (the same record), and the commands' defaults; overlay() stacks them. Text fields stay text
+// (structure, method, poles, ...): the command line turns them into typed requests.
+//
+// What designs the controller: [plant], [design] but its gains, [limits].
+struct DesignFields {
   std::optional<std::string> plant;
-  std::vector<std::pair<std::string, double>> plant_set;
-  plant_models::Friction friction;        // the load (rigid: the motor)
-  plant_models::Friction motor_friction;  // two-mass: the motor side
+  std::vector<std::pair<std::string, double>> plant_set;  // in order: a later value wins
   std::optional<std::string> structure, poles, kw, method, speed_model, design_model;
   std::optional<double> te;
-  std::vector<std::pair<std::string, double>> gains;
   std::optional<double> i_max, n_max, m_r_max;
   std::optional<std::string> speed_limit;
+};
+
+// What the SIL runs with it: [friction], [motor_friction], the gains, [run], the steps, [output].
+struct RunFields {
+  FrictionFields friction;                            // the load (rigid: the motor)
+  FrictionFields motor_friction;                      // two-mass: the motor side
+  std::vector<std::pair<std::string, double>> gains;  // in order: a later value wins
   std::optional<std::string> mode, speed;
   std::optional<double> duration, delay, dac_full_scale;
   std::optional<int> dac_bits;
-  std::vector<ScenarioStep> setpoints, torque;
+  std::vector<ScenarioStep> setpoints, torque;  // a list given replaces the one below
   std::optional<std::string> trace, plot;
-  bool json = false;
+  std::optional<bool> json;
 };
+
+struct Scenario {
+  DesignFields design;
+  RunFields run;
+};
+
+// `over` over `under`, field by field: a value given wins, a list of steps given replaces,
+// the NAME = VALUE lists (plant_set, gains) append.
+[[nodiscard]] DesignFields overlay(DesignFields under, const DesignFields& over);
+[[nodiscard]] Scenario overlay(Scenario under, const Scenario& over);
 
 // Throws ParameterFileError ("file:line: ...").
 [[nodiscard]] Scenario read_scenario(const std::filesystem::path& path);

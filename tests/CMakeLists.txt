@@ -17,7 +17,6 @@ slimo_test(plant_models_test plant_models/plant_parameters_test.cpp plant_models
            plant_models/transition_cache_test.cpp)
 slimo_test(design_test
   design/pole_placement_test.cpp
-  design/pole_list_test.cpp
   design/zero_order_hold_test.cpp
   design/reference_gain_test.cpp
   design/sensitivity_sweep_test.cpp)
@@ -29,7 +28,8 @@ add_dependencies(thesis_chapter5_sil_test slimo)
 slimo_test(thesis_chapter6_sil_test thesis/chapter6_sil_test.cpp)
 add_dependencies(thesis_chapter6_sil_test slimo)
 slimo_test(parameters_test parameters/parameter_file_test.cpp)
-slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp)
+slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp
+           cli/design_text_test.cpp cli/numbers_test.cpp cli/scenario_overlay_test.cpp)
 slimo_test(firmware_test
   firmware/limiter_test.cpp
   firmware/control_law_test.cpp
@@ -83,8 +83,7 @@ find_package(benchmark REQUIRED)
 add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp
                                 benchmarks/sweep_benchmark.cpp)
 target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_parameters
-                                               slimo_sil slimo_can slimo_warnings)
+target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_cli slimo_warnings)
 add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)
 
 # libFuzzer targets (clang) for the drive's frame handling, the candump parser and the SLCAN

@@ -3,10 +3,10 @@
 
 #include <string>
 
-#include "plant_models/plant_parameters.hpp"
+#include "cli/design_text.hpp"
 #include "design/controller_design.hpp"
 #include "design/design_analysis.hpp"
-#include "design/pole_list.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::testing {
 
@@ -30,8 +30,8 @@ inline design::DesignResult make_design(const DesignSpec& s) {
   r.structure = s.structure;
   r.method = s.method;
   r.T_E = s.te;
-  r.poles = design::parse_pole_list(s.poles);
-  r.kw = design::parse_reference_gain(s.kw);
+  r.poles = cli::parse_pole_list(s.poles);
+  r.kw = cli::parse_reference_gain(s.kw);
   r.rigid_design_model = s.rigid_design_model;
   return design::design_controller(r);
 }

@@ -1,11 +1,17 @@
-#include "design/pole_list.hpp"
+// --poles and --kw as text (cli/design_text.hpp).
+#include "cli/design_text.hpp"
 
 #include <gtest/gtest.h>
 
 #include "design/design_error.hpp"
 
-namespace slimo::design {
+namespace slimo::cli {
 namespace {
+
+using design::Complex;
+using design::DesignError;
+using design::ReferenceGainChoice;
+using design::Roots;
 
 TEST(PoleList, RealAndComplexPolesWithImpliedConjugates) {
   const Roots r = parse_pole_list("-53.333,-53.333+53.333j");
@@ -41,5 +47,22 @@ TEST(PoleList, MalformedPolesAreNamed) {
   }
 }
 
+TEST(ReferenceGainChoice, Modes) {
+  EXPECT_EQ(parse_reference_gain("xR").kind, ReferenceGainChoice::Kind::IntegratorAtRest);
+  const auto zi = parse_reference_gain("zi");
+  EXPECT_EQ(zi.kind, ReferenceGainChoice::Kind::CancelSampled);
+  EXPECT_FALSE(zi.pole_given);
+  const auto zip = parse_reference_gain("zi:-148");
+  EXPECT_TRUE(zip.pole_given);
+  EXPECT_EQ(zip.value, -148.0);
+  EXPECT_EQ(parse_reference_gain("pi:-53.3").kind, ReferenceGainChoice::Kind::CancelContinuous);
+  const auto v = parse_reference_gain("8.7");
+  EXPECT_EQ(v.kind, ReferenceGainChoice::Kind::Value);
+  EXPECT_EQ(v.value, 8.7);
+  EXPECT_THROW((void)parse_reference_gain("zi:148"), DesignError);  // not a stable pole
+  EXPECT_THROW((void)parse_reference_gain("zz"), DesignError);
+  EXPECT_THROW((void)parse_reference_gain("pi:"), DesignError);
+}
+
 }  // namespace
-}  // namespace slimo::design
+}  // namespace slimo::cli

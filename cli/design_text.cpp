@@ -1,17 +1,28 @@
-#include "design/pole_list.hpp"
+#include "cli/design_text.hpp"
 
-#include <charconv>
-#include <cmath>
 #include <optional>
 #include <string>
 
 #include <fmt/format.h>
 
+#include "cli/numbers.hpp"
 #include "design/design_error.hpp"
 
-namespace slimo::design {
+namespace slimo::cli {
+
+using design::Complex;
+using design::Roots;
+using ReferenceGainChoice = design::ReferenceGainChoice;
 
 namespace {
+
+double kw_number(std::string_view s, std::string_view whole) {
+  if (const auto v = finite_number(s)) {
+    return *v;
+  }
+  throw design::DesignError(
+      fmt::format("malformed --kw '{}': use xR, zi, zi:P, pi, pi:P or a number", whole));
+}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) {
@@ -28,13 +39,7 @@ std::optional<double> number(std::string_view s) {
   if (!s.empty() && s.front() == '+') {
     s.remove_prefix(1);
   }
-  double v = 0.0;
-  const auto* end = s.data() + s.size();
-  const auto [ptr, ec] = std::from_chars(s.data(), end, v);
-  if (s.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
-    return std::nullopt;
-  }
-  return v;
+  return finite_number(s);
 }
 
 // Imaginary part written "80j", "j80", "80i", "i80", "j" (= 1).
@@ -108,7 +113,7 @@ Roots parse_pole_list(std::string_view text) {
         start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     const auto pole = parse_one(item);
     if (!pole) {
-      throw DesignError(
+      throw design::DesignError(
           fmt::format("malformed pole '{}' in --poles: write a real number or a+bj (e.g. -80+80j)",
                       trim(item)));
     }
@@ -125,15 +130,39 @@ Roots parse_pole_list(std::string_view text) {
       poles.push_back(std::conj(p));
     }
   }
-  sort_roots(poles);
+  design::sort_roots(poles);
   return poles;
 }
 
-std::string format_pole(const Complex& p) {
-  if (p.imag() == 0.0) {
-    return fmt::format("{:.6g}", p.real());
+ReferenceGainChoice parse_reference_gain(std::string_view text) {
+  ReferenceGainChoice c;
+  const auto with_pole = [&](ReferenceGainChoice::Kind kind, std::string_view rest) {
+    c.kind = kind;
+    if (text.find(':') != std::string_view::npos) {
+      c.pole_given = true;
+      c.value = kw_number(rest, text);
+      if (c.value >= 0.0) {
+        throw design::DesignError(
+            fmt::format("--kw {}: the pole to cancel must be real and < 0", text));
+      }
+    }
+    return c;
+  };
+  if (text == "xR") {
+    c.kind = ReferenceGainChoice::Kind::IntegratorAtRest;
+    return c;
   }
-  return fmt::format("{:.6g} {} j{:.6g}", p.real(), p.imag() < 0 ? '-' : '+', std::abs(p.imag()));
+  if (text == "zi" || text.starts_with("zi:")) {
+    return with_pole(ReferenceGainChoice::Kind::CancelSampled,
+                     text.substr(text.size() > 2 ? 3 : 2));
+  }
+  if (text == "pi" || text.starts_with("pi:")) {
+    return with_pole(ReferenceGainChoice::Kind::CancelContinuous,
+                     text.substr(text.size() > 2 ? 3 : 2));
+  }
+  c.kind = ReferenceGainChoice::Kind::Value;
+  c.value = kw_number(text, text);
+  return c;
 }
 
-}  // namespace slimo::design
+}  // namespace slimo::cli

@@ -1,0 +1,52 @@
+#include "cli/numbers.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace slimo::cli {
+
+namespace {
+
+std::string refusal(std::string_view text) {
+  return fmt::format("'{}' is not a finite number", text);
+}
+
+}  // namespace
+
+std::optional<double> finite_number(std::string_view text) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
+    return std::nullopt;
+  }
+  return v;
+}
+
+double parse_number(std::string_view text, std::string_view what) {
+  if (const auto v = finite_number(text)) {
+    return *v;
+  }
+  throw std::runtime_error(fmt::format("{}: {}", what, refusal(text)));
+}
+
+std::pair<std::string, double> parse_assignment(std::string_view text, std::string_view flag,
+                                                std::string_view form) {
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw std::runtime_error(fmt::format("{} '{}': write {}", flag, text, form));
+  }
+  const std::string name(text.substr(0, eq));
+  return {name, parse_number(text.substr(eq + 1), fmt::format("{} {}", flag, name))};
+}
+
+CLI::Validator finite_number_check() {
+  return {
+      [](const std::string& text) { return finite_number(text) ? std::string() : refusal(text); },
+      ""};  // no description: the help keeps CLI11's FLOAT
+}
+
+}  // namespace slimo::cli

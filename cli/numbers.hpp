@@ -1,0 +1,34 @@
+// Numbers on the command line: one conversion and one refusal for every flag, whether CLI11
+// converts the flag (--te, --duration, ...) or a flag's own syntax holds numbers (--set
+// NAME=VALUE, --vary NAME=LO:HI:STEP, --kw zi:P, --poles a+bj, ...).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include <CLI/CLI.hpp>
+
+namespace slimo::cli {
+
+// The whole text as a finite number, as std::from_chars reads it: no sign '+', no blanks, no
+// trailing characters, no nan or inf; nothing otherwise.
+[[nodiscard]] std::optional<double> finite_number(std::string_view text);
+
+// The number, or std::runtime_error "WHAT: 'TEXT' is not a finite number" (what: the flag and
+// the part of its value, "--set T_m", "--vary T_L HI").
+[[nodiscard]] double parse_number(std::string_view text, std::string_view what);
+
+// NAME=VALUE (one --set, one item of --gains) as the pair; throws std::runtime_error
+// "FLAG 'TEXT': write FORM" for a missing name or '=', and parse_number's refusal naming
+// "FLAG NAME" for the value.
+[[nodiscard]] std::pair<std::string, double> parse_assignment(std::string_view text,
+                                                              std::string_view flag,
+                                                              std::string_view form);
+
+// For the flags CLI11 converts to double: refuses what parse_number refuses, with the same
+// text after the flag's name (CLI11 writes "--te: 'nan' is not a finite number").
+[[nodiscard]] CLI::Validator finite_number_check();
+
+}  // namespace slimo::cli

@@ -1,0 +1,42 @@
+// The flags of a SIL run, shared by `slimo sil`, `plant` and `pil` (each adds how it reaches
+// the controller): the scenario file, the design flags and the run flags. The flags fill the
+// same record as the scenario file (parameters/scenario_file.hpp); scenario() stacks the
+// defaults, the file and the flags.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/design_options.hpp"
+#include "parameters/scenario_file.hpp"
+
+namespace slimo::cli {
+
+struct SimulationOptions {
+  std::string scenario;  // a scenario file; empty: none
+  DesignOptions design;
+  parameters::RunFields given;            // the run flags CLI11 fills as they are
+  std::string gains;                      // --gains K=V,...
+  std::vector<std::string> torque_steps;  // --torque-step T0:M_R
+  std::string friction;                   // --friction STATIC[,COULOMB]
+  bool json = false;
+  std::string params;  // run this parameter set instead of designing
+  double torque = 0.0;
+  std::string candump;  // record the bus traffic (candump log)
+  int node = 1;         // the controller's node id
+
+  void add_to(CLI::App& command);
+  // --candump and --node, after the command's own way to the controller in the help.
+  void add_link_to(CLI::App& command);
+  // The flags as the record; throws std::runtime_error naming a malformed flag.
+  [[nodiscard]] parameters::Scenario flags() const;
+  // flags() over the scenario file over run_defaults(); throws as read_scenario does.
+  [[nodiscard]] parameters::Scenario fields() const;
+};
+
+// What a run flag means when neither it nor a scenario says (design_defaults() included).
+[[nodiscard]] parameters::Scenario run_defaults();
+
+}  // namespace slimo::cli
