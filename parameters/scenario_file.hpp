@@ -16,12 +16,10 @@
 #pragma once
 
 #include <filesystem>
-#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
-
-#include "plant_models/dry_friction.hpp"
 
 namespace slimo::parameters {
 
