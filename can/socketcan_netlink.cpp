@@ -78,12 +78,6 @@ void checked(const std::string& name, const char* what, bool virtual_, Call&& ca
 
 }  // namespace
 
-std::string_view state_name(ControllerState s) {
-  static constexpr std::array<std::string_view, 6> kNames = {
-      "ERROR-ACTIVE", "ERROR-WARNING", "ERROR-PASSIVE", "BUS-OFF", "STOPPED", "SLEEPING"};
-  return kNames.at(static_cast<std::size_t>(s));
-}
-
 void interface_up(const std::string& name, const UpOptions& options) {
   const Link link = can_link(name);
   const char* n = name.c_str();
@@ -131,7 +125,7 @@ InterfaceStatus interface_status(const std::string& name) {
     s.unavailable = failure(name, "can_get_state", errno, link.virtual_);
     return s;  // no controller netlink data: the counters are not there either
   }
-  s.state = static_cast<ControllerState>(state);
+  s.state = static_cast<CanControllerState>(state);
   can_berr_counter berr{};
   if (can_get_berr_counter(n, &berr) == 0) {  // not every driver counts
     s.counters = ErrorCounters{berr.txerr, berr.rxerr};
@@ -145,7 +139,7 @@ InterfaceStatus interface_status(const std::string& name) {
 }
 
 bool is_bus_off(const InterfaceStatus& s) {
-  return s.state == ControllerState::BusOff;
+  return s.state == CanControllerState::BusOff;
 }
 
 void recover_from_bus_off(const std::string& name) {
@@ -160,7 +154,7 @@ std::string status_text(const InterfaceStatus& s) {
     return text + fmt::format("  state: unavailable: {}\n", s.unavailable);
   }
   text +=
-      fmt::format("  state: {}{}\n", state_name(*s.state),
+      fmt::format("  state: {}{}\n", name_of(*s.state),
                   is_bus_off(s) ? " (bus-off: slimo can up restarts it, or set --restart-ms)" : "");
   if (s.counters) {
     text += fmt::format("  error counters: tx {} rx {}\n", s.counters->tx, s.counters->rx);
@@ -182,7 +176,7 @@ nlohmann::json status_json(const InterfaceStatus& s) {
                    {"state", nullptr},         {"berr_counter", nullptr},
                    {"device_stats", nullptr}};
   if (s.state) {
-    j["state"] = state_name(*s.state);
+    j["state"] = name_of(*s.state);
   } else {
     j["unavailable"] = s.unavailable;
   }

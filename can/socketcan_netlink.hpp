@@ -11,11 +11,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/enum_names.hpp"
+
 namespace slimo::can {
 
 // linux/can/netlink.h enum can_state, in its order.
-enum class ControllerState { ErrorActive, ErrorWarning, ErrorPassive, BusOff, Stopped, Sleeping };
-[[nodiscard]] std::string_view state_name(ControllerState s);
+enum class CanControllerState {
+  ErrorActive,
+  ErrorWarning,
+  ErrorPassive,
+  BusOff,
+  Stopped,
+  Sleeping
+};
 
 struct ErrorCounters {
   std::uint16_t tx = 0;
@@ -36,7 +44,7 @@ struct InterfaceStatus {
   bool up = false;        // IFF_UP
   bool virtual_ = false;  // no controller (vcan, vxcan)
   // Empty where the interface cannot tell (a virtual one); `unavailable` says why.
-  std::optional<ControllerState> state;
+  std::optional<CanControllerState> state;
   std::optional<ErrorCounters> counters;
   std::optional<DeviceStats> stats;
   std::string unavailable;
@@ -65,3 +73,20 @@ void recover_from_bus_off(const std::string& name);
 [[nodiscard]] nlohmann::json status_json(const InterfaceStatus& s);
 
 }  // namespace slimo::can
+
+namespace slimo {
+
+// The names `ip -details link show` prints.
+template <>
+struct EnumNames<can::CanControllerState> {
+  static constexpr std::array entries{
+      EnumName{can::CanControllerState::ErrorActive, "ERROR-ACTIVE"},
+      EnumName{can::CanControllerState::ErrorWarning, "ERROR-WARNING"},
+      EnumName{can::CanControllerState::ErrorPassive, "ERROR-PASSIVE"},
+      EnumName{can::CanControllerState::BusOff, "BUS-OFF"},
+      EnumName{can::CanControllerState::Stopped, "STOPPED"},
+      EnumName{can::CanControllerState::Sleeping, "SLEEPING"},
+  };
+};
+
+}  // namespace slimo

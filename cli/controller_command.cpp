@@ -10,9 +10,9 @@
 
 #include <fmt/format.h>
 
-#include "firmware/parameter_validation.hpp"
 #include "can/bus_factory.hpp"
 #include "can/controller_node.hpp"
+#include "firmware/parameter_validation.hpp"
 #include "parameters/firmware_parameters.hpp"
 
 namespace slimo::cli {
@@ -51,8 +51,8 @@ firmware::ParameterSet read_parameters(const std::string& path) {
   }
   std::memcpy(&p, bytes.data(), sizeof(p));
   if (const auto v = firmware::validate(p); !v.ok()) {
-    throw std::runtime_error(fmt::format("{}: the firmware rejects the set: field {}", path,
-                                         firmware::field_name(v.field)));
+    throw std::runtime_error(
+        fmt::format("{}: the firmware rejects the set: field {}", path, name_of(v.field)));
   }
   return p;
 }

@@ -1,6 +1,7 @@
 #include "cli/design_options.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "design/design_error.hpp"
 #include "design/pole_list.hpp"
@@ -84,18 +85,16 @@ design::DesignRequest DesignOptions::request() const {
     return "";
   };
   const std::string structure_name = !o.structure.empty() ? o.structure : default_structure();
-  const auto s = design::parse_structure(structure_name);
+  const auto s = parse_name<design::Structure>(structure_name);
   if (!s) {
-    throw design::DesignError(fmt::format(
-        "unknown structure '{}' (speed, position, position-integrator, two-mass-complete, "
-        "two-mass-partial, two-mass-load, state-feedback, state-feedback-integrator)",
-        structure_name));
+    throw design::DesignError(fmt::format("unknown structure '{}' ({})", structure_name,
+                                          fmt::join(names_of<design::Structure>(), ", ")));
   }
   r.structure = *s;
   if (design::info(r.structure).plant != r.plant.kind) {
     throw design::DesignError(fmt::format("structure {} needs the {} plant, not {}", structure_name,
-                                          kind_name(design::info(r.structure).plant),
-                                          kind_name(r.plant.kind)));
+                                          name_of(design::info(r.structure).plant),
+                                          name_of(r.plant.kind)));
   }
   const auto m = design::parse_method(o.method);
   if (!m) {

@@ -22,7 +22,7 @@ struct ParamsOptions {
 
 int run(const ParamsOptions& o) {
   return report_errors("params", [&] {
-    const parameters::ParameterSet set = parameters::read_parameter_file(o.file);
+    const parameters::ParameterFile set = parameters::read_parameter_file(o.file);
     const firmware::ParameterSet binary = parameters::to_valid_firmware(set, o.file);
     if (!o.out.empty()) {
       std::ofstream f(o.out, std::ios::binary);

@@ -11,18 +11,19 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "sil/can_sil.hpp"
 #include "cli/design_options.hpp"
 #include "design/design_error.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "parameters/parameter_file.hpp"
 #include "parameters/scenario_file.hpp"
-#include "sil/pil/pil_run.hpp"
+#include "sil/can_sil.hpp"
 #include "sil/continuous_simulation.hpp"
 #include "sil/hybrid_simulation.hpp"
 #include "sil/metrics.hpp"
+#include "sil/pil/pil_run.hpp"
 #include "sil/sil_outputs.hpp"
 
 namespace slimo::cli {
@@ -62,17 +63,11 @@ struct SilOptions {
 };
 
 sil::SimulationMode parse_mode(const std::string& m) {
-  for (const auto mode : {sil::SimulationMode::HybridReal, sil::SimulationMode::HybridIdeal,
-                          sil::SimulationMode::HybridPwm, sil::SimulationMode::ContinuousReal,
-                          sil::SimulationMode::ContinuousIdeal}) {
-    if (m == sil::mode_name(mode)) {
-      return mode;
-    }
+  if (const auto mode = parse_name<sil::SimulationMode>(m)) {
+    return *mode;
   }
   throw std::runtime_error(
-      fmt::format("unknown --mode '{}' (hybrid-real, hybrid-ideal, hybrid-pwm, continuous-real, "
-                  "continuous-ideal)",
-                  m));
+      fmt::format("unknown --mode '{}' ({})", m, fmt::join(names_of<sil::SimulationMode>(), ", ")));
 }
 
 firmware::SpeedSource parse_speed(const std::string& s) {
@@ -98,19 +93,16 @@ void apply_gains(const std::string& list, design::Gains& gains) {
       throw std::runtime_error(fmt::format("--gains '{}': write NAME=VALUE,...", item));
     }
     const std::string name = item.substr(0, eq);
-    if (!gains.find(name)) {
-      std::string known;
-      for (const auto& [n, v] : gains.values) {
-        known += (known.empty() ? "" : ", ") + n;
-      }
-      throw std::runtime_error(
-          fmt::format("--gains: {} is not a gain of this structure (gains: {})", name, known));
+    double* gain = gains.find(name);
+    if (gain == nullptr) {
+      throw std::runtime_error(fmt::format(
+          "--gains: {} is not a gain of this structure (gains: {})", name, gains.names()));
     }
-    gains.set(name, parse_number(item.substr(eq + 1), "--gains " + name));
+    *gain = parse_number(item.substr(eq + 1), "--gains " + name);
   }
 }
 
-parameters::ParameterSet parameter_set(const SilOptions& o) {
+parameters::ParameterFile parameter_set(const SilOptions& o) {
   if (!o.params.empty()) {
     return parameters::read_parameter_file(o.params);
   }
@@ -121,7 +113,7 @@ parameters::ParameterSet parameter_set(const SilOptions& o) {
   return parameters::from_design(d, a, limits);
 }
 
-double default_duration(const parameters::ParameterSet& p, double step) {
+double default_duration(const parameters::ParameterFile& p, double step) {
   if (design::info(p.structure).speed_control) {
     return 0.2;
   }
@@ -183,7 +175,7 @@ std::vector<sil::TimedValue> torque_of(const SilOptions& o) {
 // run_continuous with its continuous coefficients.
 sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMode mode,
                                           double step, std::optional<double>& duration_out,
-                                          parameters::ParameterSet& set_out) {
+                                          parameters::ParameterFile& set_out) {
   DesignOptions d = o.design;
   if (d.method == "sampled") {
     d.method = "continuous";  // the continuous modes run the chapter-1 coefficients
@@ -193,7 +185,7 @@ sil::SimulationResult run_continuous_mode(const SilOptions& o, sil::SimulationMo
     throw std::runtime_error(fmt::format(
         "the continuous modes run the rigid drive's continuous regulator (5.4-5.5, 5.7.10); "
         "simulate the {} plant with --mode hybrid-real, hybrid-ideal or hybrid-pwm",
-        kind_name(request.plant.kind)));
+        name_of(request.plant.kind)));
   }
   const design::Limits limits = d.limits(request);
   design::DesignResult result = design::design_controller(request);
@@ -244,7 +236,7 @@ sil::SimulationResult run_on_target(const sil::HybridSetup& setup, const SilOpti
 }
 
 sil::SimulationResult run_hybrid_mode(const SilOptions& o, sil::SimulationMode mode, double step,
-                                      parameters::ParameterSet& set, nlohmann::json& extra) {
+                                      parameters::ParameterFile& set, nlohmann::json& extra) {
   set = parameter_set(o);
   if (!o.gains.empty()) {
     apply_gains(o.gains, set.gains);
@@ -299,7 +291,7 @@ int run(const SilOptions& o) {
       throw std::runtime_error("--duration must be > 0");
     }
     std::optional<double> duration = o.duration;
-    parameters::ParameterSet set;
+    parameters::ParameterFile set;
     const bool speed = o.design.structure == "speed";
     const double step = !o.setpoints.empty() ? o.setpoints.front().value
                                              : o.design.step.value_or(speed ? 0.02 : 25.0);
@@ -321,7 +313,7 @@ int run(const SilOptions& o) {
     if (!o.plot.empty()) {
       sil::write_plot(
           o.plot, result,
-          fmt::format("slimo {}: {} {}, step {}, {}", o.command, kind_name(set.plant.kind),
+          fmt::format("slimo {}: {} {}, step {}, {}", o.command, name_of(set.plant.kind),
                       design::info(set.structure).name, step, o.mode));
     }
     nlohmann::json j = sil::metrics_json(m);

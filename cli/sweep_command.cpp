@@ -36,7 +36,7 @@ constexpr const char* kSweepFlags[] = {"--plant",        "--set",  "--structure"
                                        "--jobs"};
 
 // Progress on stderr every two seconds, for sweeps that last longer than that.
-class ProgressReport {
+class SweepProgress {
  public:
   void operator()(std::size_t done, std::size_t total) {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
@@ -169,7 +169,7 @@ void run_sweep(const SweepCommandOptions& o) {
   const design::SensitivitySweep sweep = design::make_sensitivity_sweep(d, grid);
   design::SweepTableInfo info;
   info.identity = design::sweep_identity(d, sweep.grid);
-  for (const auto& [name, value] : d.gains.values) {
+  for (const auto& [name, value] : d.gains.named()) {
     info.gains[name] = value;
   }
   info.grid = sweep.grid;
@@ -178,7 +178,7 @@ void run_sweep(const SweepCommandOptions& o) {
   info.range = design::shard_range(sweep.grid.size(), info.shard);
   design::SweepTableWriter writer(o.out, info.grid);
   design::SweepSummary summary;
-  ProgressReport progress;
+  SweepProgress progress;
   design::run_sweep(
       sweep, info.range, o.jobs,
       [&](std::size_t point, const design::Roots& poles) {

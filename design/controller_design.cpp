@@ -54,30 +54,77 @@ std::string_view speed_model_name(SpeedModel m) {
   return m == SpeedModel::Ideal ? "ideal" : "difference";
 }
 
-double Gains::get(const std::string& name) const {
-  if (const auto v = find(name)) {
-    return *v;
-  }
-  throw DesignError(fmt::format("gain {} is not part of this structure", name));
-}
-
-std::optional<double> Gains::find(const std::string& name) const {
-  for (const auto& [n, v] : values) {
-    if (n == name) {
-      return v;
+template <typename Self, typename Visit>
+void Gains::each(Self& self, Visit&& visit) {
+  const auto shown = [&self](std::string_view name) {
+    return self.continuous ? continuous_gain_name(name) : std::string(name);
+  };
+  for (auto& [state, value] : self.states) {
+    if (visit(shown("K_" + state), value)) {
+      return;
     }
   }
-  return std::nullopt;
+  for (const auto& label : firmware::find_structure(self.structure)->gains) {
+    if (visit(shown(label.name), self.record[label.gain])) {
+      return;
+    }
+  }
 }
 
-void Gains::set(const std::string& name, double value) {
-  for (auto& [n, v] : values) {
-    if (n == name) {
+double Gains::of(const Feedback& f) const {
+  if (f.gain) {
+    return record[*f.gain];
+  }
+  for (const auto& [state, value] : states) {
+    if (state == f.state) {
+      return value;
+    }
+  }
+  throw DesignError(fmt::format("internal: no gain for the state {}", f.state));
+}
+
+void Gains::set(const Feedback& f, double value) {
+  if (f.gain) {
+    record[*f.gain] = value;
+    return;
+  }
+  for (auto& [state, v] : states) {
+    if (state == f.state) {
       v = value;
       return;
     }
   }
-  values.emplace_back(name, value);
+  states.emplace_back(f.state, value);
+}
+
+std::vector<NamedGain> Gains::named() const {
+  std::vector<NamedGain> out;
+  each(*this, [&out](std::string name, double value) {
+    out.emplace_back(std::move(name), value);
+    return false;
+  });
+  return out;
+}
+
+double* Gains::find(std::string_view name) {
+  double* found = nullptr;
+  each(*this, [&](const std::string& shown, double& value) {
+    found = shown == name ? &value : nullptr;
+    return found != nullptr;
+  });
+  return found;
+}
+
+const double* Gains::find(std::string_view name) const {
+  return const_cast<Gains&>(*this).find(name);
+}
+
+std::string Gains::names() const {
+  std::string out;
+  for (const auto& [name, value] : named()) {
+    out += (out.empty() ? "" : ", ") + name;
+  }
+  return out;
 }
 
 Complex to_continuous(const Complex& z, double T_E) {
@@ -139,14 +186,14 @@ Eigen::Index index_in(const std::vector<std::string>& states, const std::string&
 }
 
 // Gain vector entry of a fed-back quantity: K_R multiplies -x_R in k^T = [k_s^T, -K_R] (1.7).
-double sign_of(const std::string& gain) {
-  return gain == "K_R" ? -1.0 : 1.0;
+double sign_of(const Feedback& f) {
+  return f.gain == firmware::Gain::K_R ? -1.0 : 1.0;
 }
 
 void fill_feedback_row(SampledLoop& loop, const Gains& gains) {
   loop.k.setZero();
   for (const auto& f : loop.feedback) {
-    loop.k(index_in(loop.states, f.state)) = sign_of(f.gain) * gains.get(f.gain);
+    loop.k(index_in(loop.states, f.state)) = sign_of(f) * gains.of(f);
   }
 }
 
@@ -219,8 +266,8 @@ bool has_current_loop(const PlantParameters& p) {
   return p.kind != PlantKind::StateSpace;
 }
 
-Placed place_sampled(const DesignModel& dm, SampledLoop& loop, const Roots& poles, double T_E,
-                     bool current_loop) {
+Placed place_sampled(Structure structure, const DesignModel& dm, SampledLoop& loop,
+                     const Roots& poles, double T_E, bool current_loop) {
   // Placement in the delta-operator form (F - 1)/T_E, h/T_E with poles (z - 1)/T_E: the same
   // gains as in z, far better conditioned when T_E is small against the dynamics.
   const Eigen::Index n = loop.F.rows();
@@ -252,11 +299,10 @@ Placed place_sampled(const DesignModel& dm, SampledLoop& loop, const Roots& pole
         modes));
   }
   Placed out;
-  if (current_loop) {
-    out.gains.values.emplace_back("k_i", 1.0);
-  }
+  out.gains.structure = structure;
+  out.gains.record.k_i = current_loop ? 1.0 : 0.0;
   for (const auto& f : dm.feedback) {
-    out.gains.values.emplace_back(f.gain, sign_of(f.gain) * r.k(index_in(loop.states, f.state)));
+    out.gains.set(f, sign_of(f) * r.k(index_in(loop.states, f.state)));
   }
   loop.k = r.k;
   out.closed_loop_poles = to_continuous(eigenvalues(loop.closed_loop()), T_E);
@@ -287,7 +333,7 @@ double sampled_reference_gain(DesignResult& result, const DesignModel& dm) {
   if (!dm.integrator) {
     return sampled_static_reference_gain(loop.closed_loop(), loop.h, loop.c);
   }
-  const double K_R = result.gains.get("K_R");
+  const double K_R = result.gains.record.K_R;
   const double T_E = loop.T_E;
   switch (kw.kind) {
     case ReferenceGainChoice::Kind::IntegratorAtRest: {
@@ -321,15 +367,17 @@ DesignResult design_sampled(const DesignRequest& r, SpeedModel speed) {
   const PlantParameters plant = r.rigid_design_model ? rigid_equivalent(r.plant) : r.plant;
   const DesignModel dm = sampled_design_model(s, plant, speed, r.T_E);
   SampledLoop loop = discretize(dm, r.T_E);
-  Placed placed = place_sampled(dm, loop, r.poles, r.T_E, has_current_loop(r.plant));
+  Placed placed = place_sampled(s, dm, loop, r.poles, r.T_E, has_current_loop(r.plant));
   result.resulting_poles = placed.resulting_poles;
   if (r.rigid_design_model) {
     // Gains of the rigid equivalent run on the elastic axis (6.14.2, columns a', b', c').
+    const firmware::GainRecord<double>& rigid = placed.gains.record;
     Gains elastic;
-    elastic.values = {{"k_i", 1.0},
-                      {"K_nL", placed.gains.get("K_n")},
-                      {"K_thetaL", placed.gains.get("K_theta")},
-                      {"K_R", placed.gains.get("K_R")}};
+    elastic.structure = r.structure;
+    elastic.record.k_i = 1.0;
+    elastic.record.K_nL = rigid.K_nM;
+    elastic.record.K_theta = rigid.K_theta;
+    elastic.record.K_R = rigid.K_R;
     placed.gains = elastic;
     loop = sampled_loop(r.structure, r.plant, speed, r.T_E, elastic);
     placed.closed_loop_poles = to_continuous(eigenvalues(loop.closed_loop()), r.T_E);
@@ -341,7 +389,7 @@ DesignResult design_sampled(const DesignRequest& r, SpeedModel speed) {
   result.sampled_closed_loop_poles = placed.closed_loop_poles;
   result.loop = loop;
   const DesignModel evaluated = sampled_design_model(r.structure, r.plant, speed, r.T_E);
-  result.gains.set("K_w", sampled_reference_gain(result, evaluated));
+  result.gains.record.K_w = sampled_reference_gain(result, evaluated);
   return result;
 }
 
@@ -396,26 +444,25 @@ DesignResult design_continuous(const DesignRequest& r, SpeedModel speed) {
   result.resulting_poles = placed.resulting_poles;
   result.closed_loop_poles = without_origin(placed.closed_loop_poles);
   Gains continuous;
-  if (has_current_loop(r.plant)) {
-    continuous.values.emplace_back("k_i", placed.k(0));
-  }
+  continuous.structure = r.structure;
+  continuous.continuous = true;
+  continuous.record.k_i = has_current_loop(r.plant) ? placed.k(0) : 0.0;
   for (const auto& f : dm.feedback) {
-    continuous.values.emplace_back(continuous_gain_name(f.gain),
-                                   sign_of(f.gain) * placed.k(m.index_of(f.state)));
+    continuous.set(f, sign_of(f) * placed.k(m.index_of(f.state)));
   }
   // Digital gains: used as they are, or corrected by (3.21).
   const bool pseudo = r.method == Method::PseudoContinuous;
-  const double K_R = dm.integrator ? continuous.get("kR_over_Ti") * r.T_E : 0.0;  // (3.21c)
+  const double K_R = dm.integrator ? continuous.record.K_R * r.T_E : 0.0;  // (3.21c)
   Gains digital;
-  if (has_current_loop(r.plant)) {
-    digital.values.emplace_back("k_i", 1.0);
-  }
+  digital.structure = r.structure;
+  digital.record.k_i = has_current_loop(r.plant) ? 1.0 : 0.0;
   for (const auto& f : dm.feedback) {
-    double value = f.gain == "K_R" ? K_R : continuous.get(continuous_gain_name(f.gain));
-    if (pseudo && f.gain != "K_R") {
+    const bool integrator = f.gain == firmware::Gain::K_R;
+    double value = integrator ? K_R : continuous.of(f);
+    if (pseudo && !integrator) {
       value += K_R / 2.0 * m.c(m.index_of(f.state));  // K_s = k_s + K_R/2 c_s (3.21a)
     }
-    digital.values.emplace_back(f.gain, value);
+    digital.set(f, value);
   }
   result.gains = digital;
   result.loop = sampled_loop(r.structure, r.plant, speed, r.T_E, digital);
@@ -424,11 +471,11 @@ DesignResult design_continuous(const DesignRequest& r, SpeedModel speed) {
   const double correction = pseudo && dm.integrator ? K_R / 2.0 : 0.0;  // (3.21b)
   if (std::isnan(k_w)) {
     const DesignModel evaluated = sampled_design_model(r.structure, r.plant, speed, r.T_E);
-    result.gains.set("K_w", sampled_reference_gain(result, evaluated));
-    continuous.set("k_w", result.gains.get("K_w") - correction);
+    result.gains.record.K_w = sampled_reference_gain(result, evaluated);
+    continuous.record.K_w = result.gains.record.K_w - correction;
   } else {
-    continuous.set("k_w", k_w);
-    result.gains.set("K_w", k_w + correction);
+    continuous.record.K_w = k_w;
+    result.gains.record.K_w = k_w + correction;
   }
   result.continuous_gains = continuous;
   return result;
@@ -436,11 +483,11 @@ DesignResult design_continuous(const DesignRequest& r, SpeedModel speed) {
 
 }  // namespace
 
-std::string continuous_gain_name(const std::string& gain) {
-  if (gain == "K_R") {
+std::string continuous_gain_name(std::string_view gain) {
+  if (gain == name_of(firmware::Gain::K_R)) {
     return "kR_over_Ti";
   }
-  std::string out = gain;
+  std::string out(gain);
   out[0] = 'k';
   return out;
 }

@@ -4,15 +4,16 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
 
-#include "plant_models/plant_parameters.hpp"
 #include "design/controller_structure.hpp"
 #include "design/polynomial.hpp"
 #include "design/reference_gain.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::design {
 
@@ -37,12 +38,32 @@ struct DesignRequest {
   bool rigid_design_model = false;        // two-mass-load: design on the rigid equivalent
 };
 
-// Named gains in chain order; k_i first, K_w last.
+// A gain as shown: its name in the structure (K_n, K_thetaL, k_theta, K_x1) and its value.
+using NamedGain = std::pair<std::string, double>;
+
+// The gains of a design: the firmware's record (firmware/gains.hpp) over double, the gains
+// outside the structure's row of the structure table at 0. A state-feedback structure adds
+// one gain per plant state (chapter 1). The continuous coefficients of the chapter-1 methods
+// are the same record, shown as k_n, k_theta, kR_over_Ti, k_w (continuous_gain_name).
 struct Gains {
-  std::vector<std::pair<std::string, double>> values;
-  [[nodiscard]] double get(const std::string& name) const;  // throws when absent
-  [[nodiscard]] std::optional<double> find(const std::string& name) const;
-  void set(const std::string& name, double value);
+  Structure structure = Structure::PositionIntegrator;
+  bool continuous = false;
+  firmware::GainRecord<double> record{};
+  std::vector<std::pair<std::string, double>> states;  // state-feedback: K_<state>, plant order
+
+  [[nodiscard]] double of(const Feedback& f) const;  // the gain that multiplies f.state
+  void set(const Feedback& f, double value);
+  // Every gain under its shown name, in chain order (k_i first, K_w last).
+  [[nodiscard]] std::vector<NamedGain> named() const;
+  // The gain a user names ("K_n"); null when the structure shows none by that name.
+  [[nodiscard]] double* find(std::string_view name);
+  [[nodiscard]] const double* find(std::string_view name) const;
+  [[nodiscard]] std::string names() const;  // "k_i, K_n, K_theta, K_R, K_w", for errors
+
+ private:
+  // Calls visit(shown name, value) for each gain in chain order; stops when it returns true.
+  template <typename Self, typename Visit>
+  static void each(Self& self, Visit&& visit);
 };
 
 // The sampled loop the firmware runs, in the reduced model (4.40-4.45):
@@ -80,7 +101,7 @@ struct DesignResult {
                                        plant_models::Load load = {});
 
 // Name of a digital gain's continuous counterpart: K_n -> k_n, K_R -> kR_over_Ti.
-[[nodiscard]] std::string continuous_gain_name(const std::string& gain);
+[[nodiscard]] std::string continuous_gain_name(std::string_view gain);
 
 // s = ln(z)/T_E; z = 0 maps to -infinity.
 [[nodiscard]] Complex to_continuous(const Complex& z, double T_E);

@@ -10,28 +10,31 @@ using plant_models::LinearModel;
 using plant_models::PlantKind;
 using plant_models::PlantParameters;
 
-const std::vector<StructureInfo>& structures() {
-  static const std::vector<StructureInfo> table = {
-      {Structure::Speed, "speed", PlantKind::Rigid, false, true},
-      {Structure::Position, "position", PlantKind::Rigid, false, false},
-      {Structure::PositionIntegrator, "position-integrator", PlantKind::Rigid, true, false},
-      {Structure::TwoMassComplete, "two-mass-complete", PlantKind::TwoMass, true, false},
-      {Structure::TwoMassPartial, "two-mass-partial", PlantKind::TwoMass, true, false},
-      {Structure::TwoMassLoad, "two-mass-load", PlantKind::TwoMass, true, false},
-      {Structure::StateFeedback, "state-feedback", PlantKind::StateSpace, false, false},
-      {Structure::StateFeedbackIntegrator, "state-feedback-integrator", PlantKind::StateSpace, true,
-       false},
-  };
-  return table;
+namespace {
+
+PlantKind plant_of(firmware::StructurePlant p) {
+  switch (p) {
+    case firmware::StructurePlant::Rigid:
+      return PlantKind::Rigid;
+    case firmware::StructurePlant::TwoMass:
+      return PlantKind::TwoMass;
+    case firmware::StructurePlant::StateSpace:
+      break;
+  }
+  return PlantKind::StateSpace;
 }
 
-std::optional<Structure> parse_structure(std::string_view name) {
-  for (const auto& s : structures()) {
-    if (s.name == name) {
-      return s.structure;
+}  // namespace
+
+const std::vector<StructureInfo>& structures() {
+  static const std::vector<StructureInfo> table = [] {
+    std::vector<StructureInfo> out;
+    for (const auto& e : firmware::kStructures) {
+      out.push_back({e.id, e.name, plant_of(e.plant), e.integrator, e.speed_control});
     }
-  }
-  return std::nullopt;
+    return out;
+  }();
+  return table;
 }
 
 const StructureInfo& info(Structure s) {
@@ -43,15 +46,27 @@ const StructureInfo& info(Structure s) {
   throw DesignError("unknown structure");
 }
 
-Stage stage_of(const std::string& gain) {
-  if (gain == "K_R") {
-    return Stage::Integrator;
+std::vector<std::string_view> gain_names(Structure s) {
+  std::vector<std::string_view> names;
+  for (const auto& label : firmware::find_structure(s)->gains) {
+    names.push_back(label.name);
   }
-  if (gain == "K_theta" || gain == "K_thetaL") {
-    return Stage::Position;
-  }
-  if (gain == "K_mt") {
-    return Stage::Torque;
+  return names;
+}
+
+Stage stage_of(const Feedback& f) {
+  switch (f.gain.value_or(firmware::Gain::K_nM)) {  // a state's own gain: the speed stage
+    case firmware::Gain::K_R:
+      return Stage::Integrator;
+    case firmware::Gain::K_theta:
+      return Stage::Position;
+    case firmware::Gain::K_mt:
+      return Stage::Torque;
+    case firmware::Gain::k_i:
+    case firmware::Gain::K_nM:
+    case firmware::Gain::K_nL:
+    case firmware::Gain::K_w:
+      break;
   }
   return Stage::Speed;
 }
@@ -108,7 +123,7 @@ void add_continuous_integrator(LinearModel& m) {
 // The speed states each structure feeds back, and their gain names.
 struct SpeedFeedback {
   std::string state;
-  std::string gain;
+  firmware::Gain gain;
 };
 
 std::vector<SpeedFeedback> speeds_of(Structure s) {
@@ -116,12 +131,12 @@ std::vector<SpeedFeedback> speeds_of(Structure s) {
     case Structure::Speed:
     case Structure::Position:
     case Structure::PositionIntegrator:
-      return {{"n", "K_n"}};
+      return {{"n", firmware::Gain::K_nM}};
     case Structure::TwoMassComplete:
     case Structure::TwoMassPartial:
-      return {{"n_M", "K_nM"}, {"n_L", "K_nL"}};
+      return {{"n_M", firmware::Gain::K_nM}, {"n_L", firmware::Gain::K_nL}};
     case Structure::TwoMassLoad:
-      return {{"n_L", "K_nL"}};
+      return {{"n_L", firmware::Gain::K_nL}};
     case Structure::StateFeedback:
     case Structure::StateFeedbackIntegrator:
       break;
@@ -138,13 +153,13 @@ DesignModel state_feedback_model(Structure s, const PlantParameters& p, bool con
   d.integrator = info(s).integrator;
   d.model = *p.state_space;
   for (const auto& state : d.model.states) {
-    d.feedback.push_back({"K_" + state, state});
+    d.feedback.push_back({std::nullopt, state});
   }
   if (d.integrator && continuous) {
     add_continuous_integrator(d.model);
   }
   if (d.integrator) {
-    d.feedback.push_back({"K_R", "x_R"});
+    d.feedback.push_back({firmware::Gain::K_R, "x_R"});
   }
   return d;
 }
@@ -152,7 +167,7 @@ DesignModel state_feedback_model(Structure s, const PlantParameters& p, bool con
 void check_plant(Structure s, const PlantParameters& p) {
   if (info(s).plant != p.kind) {
     throw DesignError(fmt::format("structure {} needs the {} plant, not {}", info(s).name,
-                                  kind_name(info(s).plant), kind_name(p.kind)));
+                                  name_of(info(s).plant), name_of(p.kind)));
   }
 }
 
@@ -184,7 +199,7 @@ DesignModel finish(Structure s, LinearModel m, SpeedModel speed, double T_E, boo
   DesignModel d;
   d.integrator = info(s).integrator;
   if (s == Structure::TwoMassComplete) {
-    d.feedback.push_back({"K_mt", "m_t"});
+    d.feedback.push_back({firmware::Gain::K_mt, "m_t"});
   }
   for (const auto& f : speeds_of(s)) {
     const std::string state =
@@ -193,11 +208,11 @@ DesignModel finish(Structure s, LinearModel m, SpeedModel speed, double T_E, boo
   }
   if (!info(s).speed_control) {
     const bool two_mass = info(s).plant == PlantKind::TwoMass;
-    d.feedback.push_back({two_mass ? "K_thetaL" : "K_theta", two_mass ? "theta_L" : "theta"});
+    d.feedback.push_back({firmware::Gain::K_theta, two_mass ? "theta_L" : "theta"});
   }
   if (d.integrator && continuous) {
     add_continuous_integrator(m);
-    d.feedback.push_back({"K_R", "x_R"});
+    d.feedback.push_back({firmware::Gain::K_R, "x_R"});
   }
   d.model = m;
   return d;
@@ -223,7 +238,7 @@ DesignModel sampled_design_model(Structure s, const PlantParameters& p, SpeedMod
       s == Structure::Speed ? speed_subsystem(p) : plant_models::mechanical_subsystem(p, load);
   DesignModel d = finish(s, m, speed, T_E, false);
   if (d.integrator) {
-    d.feedback.push_back({"K_R", "x_R"});  // appended after discretization (4.39)
+    d.feedback.push_back({firmware::Gain::K_R, "x_R"});  // appended after discretization (4.39)
   }
   return d;
 }

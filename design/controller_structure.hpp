@@ -17,30 +17,24 @@
 
 #include <Eigen/Dense>
 
+#include "firmware/structures.hpp"
 #include "plant_models/linear_models.hpp"
 #include "plant_models/plant_parameters.hpp"
 
 namespace slimo::design {
 
-enum class Structure {
-  Speed,
-  Position,
-  PositionIntegrator,
-  TwoMassComplete,
-  TwoMassPartial,
-  TwoMassLoad,
-  StateFeedback,            // a general state-space plant, every state fed back (chapter 1)
-  StateFeedbackIntegrator,  // the same with an integrator on the output (1.6, 4.39)
-};
+// The structures and their gains are the firmware's table (firmware/structures.hpp).
+using Structure = firmware::StructureId;
 
 enum class SpeedModel {
   Ideal,       // instantaneous speed (observer, chapter 5 designs)
   Difference,  // speed by difference over one period, pseudo-continuous lag (3.8)
 };
 
-// One fed-back quantity: the gain's name and the state it multiplies in the design model.
+// One fed-back quantity: the gain of the record and the state it multiplies in the design
+// model; a state-feedback structure feeds each plant state back with a gain of its own.
 struct Feedback {
-  std::string gain;   // "K_n", "K_theta", "K_mt", "K_nM", "K_nL", "K_thetaL", "K_R"
+  std::optional<firmware::Gain> gain;  // nothing: the state's own gain K_<state> (chapter 1)
   std::string state;  // state name in the design model ("n", "n_Mm", "theta_L", "x_R", ...)
 };
 
@@ -56,9 +50,11 @@ struct StructureInfo {
 };
 
 [[nodiscard]] const std::vector<StructureInfo>& structures();
-[[nodiscard]] std::optional<Structure> parse_structure(std::string_view name);
 [[nodiscard]] const StructureInfo& info(Structure s);
-[[nodiscard]] Stage stage_of(const std::string& gain);
+// The names of the structure's gains in chain order (its row of the table; empty for the
+// state-feedback structures, whose gains the plant's states name).
+[[nodiscard]] std::vector<std::string_view> gain_names(Structure s);
+[[nodiscard]] Stage stage_of(const Feedback& f);
 
 // A model on which gains are placed, with the fed-back quantities in chain order
 // (bottom of the chain first: torque, speeds, position, integrator).

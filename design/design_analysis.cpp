@@ -35,7 +35,7 @@ Roots sampled_limitation(const SampledLoop& loop, bool keep_speed_stage, double 
   const Eigen::Index ns = plant_order(loop);
   Eigen::RowVectorXd k = Eigen::RowVectorXd::Zero(ns);
   for (const auto& f : loop.feedback) {
-    const Stage stage = stage_of(f.gain);
+    const Stage stage = stage_of(f);
     if (keep_speed_stage && (stage == Stage::Speed || stage == Stage::Torque)) {
       for (Eigen::Index i = 0; i < ns; ++i) {
         if (loop.states[static_cast<std::size_t>(i)] == f.state) {
@@ -49,11 +49,10 @@ Roots sampled_limitation(const SampledLoop& loop, bool keep_speed_stage, double 
   return eigenvalues(F);
 }
 
-double speed_limiter_coefficient(const Gains& g, bool two_mass) {
-  if (two_mass) {
-    return g.find("K_nM").value_or(0.0) + g.find("K_nL").value_or(0.0);  // (6.81)
-  }
-  return g.find("K_n").value_or(0.0);  // (5.73b)
+// K_n on a rigid plant (5.73b), K_nM + K_nL on a two-mass plant (6.81): the record holds 0
+// for the speed a structure does not feed back.
+double speed_limiter_coefficient(const Gains& g) {
+  return g.record.K_nM + g.record.K_nL;
 }
 
 std::vector<LimitationPoles> sampled_limit_poles(const DesignResult& d, const DesignAnalysis& a,
@@ -91,20 +90,17 @@ std::vector<LimitationPoles> continuous_limit_poles(const DesignResult& d, const
   const Eigen::RowVectorXd c = dm.model.c.head(ns);
   const auto limited = [&](bool keep_speed_stage, double k_m_p) {
     Eigen::RowVectorXd k = Eigen::RowVectorXd::Zero(ns);
-    k(0) = d.continuous_gains->get("k_i");
+    k(0) = d.continuous_gains->record.k_i;
     for (const auto& f : dm.feedback) {
-      const Stage stage = stage_of(f.gain);
+      const Stage stage = stage_of(f);
       if (keep_speed_stage && (stage == Stage::Speed || stage == Stage::Torque)) {
-        k(dm.model.index_of(f.state)) = d.continuous_gains->get(continuous_gain_name(f.gain));
+        k(dm.model.index_of(f.state)) = d.continuous_gains->of(f);
       }
     }
     k += k_m_p * c;
     return eigenvalues(sliding_mode_matrix(A, b, k));
   };
-  const auto& cg = *d.continuous_gains;
-  const double k_mn = r.plant.kind == PlantKind::TwoMass
-                          ? cg.find("k_nM").value_or(0.0) + cg.find("k_nL").value_or(0.0)  // (6.81)
-                          : cg.find("k_n").value_or(0.0);  // (5.73b)
+  const double k_mn = speed_limiter_coefficient(*d.continuous_gains);
   out.push_back({"current", 0.0, 0.0, {}, limited(false, 0.0)});
   if (position_structure) {
     std::vector<SpeedLimitSegment> segments = a.segments;
@@ -122,20 +118,29 @@ void quantization(const DesignResult& d, DesignAnalysis& a) {
   const auto& p = d.request.plant;
   const double theta_quantum = 1.0 / p.N_cap;                          // (5.16)
   const double speed_quantum = p.T_theta / (p.N_cap * d.request.T_E);  // (3.9), m = 1
-  for (const auto& [name, value] : d.gains.values) {
+  for (const auto& label : firmware::find_structure(d.gains.structure)->gains) {
+    const std::string name(label.name);
+    const double value = d.gains.record[label.gain];
     double maximum = 0.0;
     const char* why = "";
-    if (name == "K_n" || name == "K_nM" || name == "K_nL") {
-      maximum = kQuantizationShare / speed_quantum;
-      why = "speed by difference, (3.9)";
-    } else if (name == "K_theta" || name == "K_thetaL") {
-      maximum = kQuantizationShare / theta_quantum;
-      why = "position, (5.16)";
-    } else if (name == "K_mt") {
-      maximum = kQuantizationShare / (2.0 * p.k_t * theta_quantum);
-      why = "m_t = k_t (theta_M - theta_L), (6.96)";
-    } else {
-      continue;
+    switch (label.gain) {
+      case firmware::Gain::K_nM:
+      case firmware::Gain::K_nL:
+        maximum = kQuantizationShare / speed_quantum;
+        why = "speed by difference, (3.9)";
+        break;
+      case firmware::Gain::K_theta:
+        maximum = kQuantizationShare / theta_quantum;
+        why = "position, (5.16)";
+        break;
+      case firmware::Gain::K_mt:
+        maximum = kQuantizationShare / (2.0 * p.k_t * theta_quantum);
+        why = "m_t = k_t (theta_M - theta_L), (6.96)";
+        break;
+      case firmware::Gain::k_i:
+      case firmware::Gain::K_R:
+      case firmware::Gain::K_w:
+        continue;
     }
     a.quantization_maxima.emplace_back(name, maximum);
     if (std::abs(value) > maximum) {
@@ -146,14 +151,14 @@ void quantization(const DesignResult& d, DesignAnalysis& a) {
     }
   }
   // (6.102): motor- and load-side quantization errors are independent; x_R sees theta[k-1].
-  const auto g = [&](const char* n) { return d.gains.find(n).value_or(0.0); };
+  const firmware::GainRecord<double>& g = d.gains.record;
   const double ratio = p.T_theta / d.request.T_E;
-  double sum = std::abs(g("K_R"));
+  double sum = std::abs(g.K_R);
   if (p.kind == PlantKind::TwoMass) {
-    sum += std::abs(-g("K_mt") * p.k_t - g("K_nM") * ratio);
-    sum += std::abs(g("K_mt") * p.k_t - g("K_nL") * ratio - g("K_thetaL"));
+    sum += std::abs(-g.K_mt * p.k_t - g.K_nM * ratio);
+    sum += std::abs(g.K_mt * p.k_t - g.K_nL * ratio - g.K_theta);
   } else {
-    sum += std::abs(-g("K_n") * ratio - g("K_theta"));
+    sum += std::abs(-g.K_nM * ratio - g.K_theta);
   }
   a.command_noise_bound = sum * theta_quantum;
 }
@@ -204,37 +209,16 @@ void blocked_load(const DesignResult& d, DesignAnalysis& a) {
   const Load load{LoadCondition::Blocked, BlockedDamping::HoldRelativeDamping};
   const DesignModel dm = continuous_design_model(r.structure, r.plant, d.speed_model, r.T_E, load);
   Eigen::RowVectorXd k = Eigen::RowVectorXd::Zero(dm.model.order());
-  k(0) = d.continuous_gains->get("k_i");
+  k(0) = d.continuous_gains->record.k_i;
   for (const auto& f : dm.feedback) {
-    const double sign = f.gain == "K_R" ? -1.0 : 1.0;  // k^T = [k_s^T, -k_R] (1.7)
-    k(dm.model.index_of(f.state)) = sign * d.continuous_gains->get(continuous_gain_name(f.gain));
+    const double sign = f.gain == firmware::Gain::K_R ? -1.0 : 1.0;  // k^T = [k_s^T, -k_R] (1.7)
+    k(dm.model.index_of(f.state)) = sign * d.continuous_gains->of(f);
   }
   a.blocked_load_poles_continuous =
       eigenvalues(sliding_mode_matrix(dm.model.A, dm.model.b, k));  // (6.84)
 }
 
 }  // namespace
-
-std::string_view speed_limit_mode_name(SpeedLimitMode m) {
-  switch (m) {
-    case SpeedLimitMode::None:
-      return "none";
-    case SpeedLimitMode::Fixed:
-      return "fixed";
-    case SpeedLimitMode::Segments:
-      return "segments";
-  }
-  return {};
-}
-
-std::optional<SpeedLimitMode> parse_speed_limit_mode(std::string_view name) {
-  for (const auto m : {SpeedLimitMode::None, SpeedLimitMode::Fixed, SpeedLimitMode::Segments}) {
-    if (speed_limit_mode_name(m) == name) {
-      return m;
-    }
-  }
-  return std::nullopt;
-}
 
 DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optional<double> step) {
   const auto& r = d.request;
@@ -252,7 +236,7 @@ DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optiona
   if (two_mass) {
     a.eigenfrequencies = plant_models::two_mass_eigenfrequencies(p);
   }
-  a.k_mn = speed_limiter_coefficient(d.gains, two_mass);
+  a.k_mn = speed_limiter_coefficient(d.gains);
   if (position_structure && !limits.segments.empty()) {
     a.segments = limits.segments;
   } else if (position_structure && limits.speed_limit != SpeedLimitMode::None) {
@@ -280,7 +264,7 @@ DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optiona
                                      : 0.0;
   a.t_hg_max_s = limits.i_max * p.r_a * p.T_a / p.u_max;  // (5.46), k_i = 1
   if (step) {
-    const double w1 = std::min(std::abs(d.gains.get("K_w") * *step), limits.i_max);
+    const double w1 = std::min(std::abs(d.gains.record.K_w * *step), limits.i_max);
     a.t_hg_step_s = w1 * p.r_a * p.T_a / p.u_max;  // (5.37, 5.63), bounded by (5.46)
   }
   quantization(d, a);

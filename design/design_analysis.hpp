@@ -7,15 +7,15 @@
 #include <string_view>
 #include <vector>
 
-#include "plant_models/plant_parameters.hpp"
 #include "design/controller_design.hpp"
 #include "design/speed_limit_segments.hpp"
+#include "firmware/parameter_set.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::design {
 
-enum class SpeedLimitMode { None, Fixed, Segments };
-[[nodiscard]] std::string_view speed_limit_mode_name(SpeedLimitMode m);
-[[nodiscard]] std::optional<SpeedLimitMode> parse_speed_limit_mode(std::string_view name);
+// The firmware's speed limiter modes (firmware/parameter_set.hpp), named there.
+using SpeedLimitMode = firmware::SpeedLimitMode;
 
 // The limits the controller will run with (part of the parameter set).
 struct Limits {

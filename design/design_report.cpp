@@ -23,7 +23,7 @@ namespace {
 
 json gains_json(const Gains& g) {
   json out = json::object();
-  for (const auto& [name, value] : g.values) {
+  for (const auto& [name, value] : g.named()) {
     out[name] = value;
   }
   return out;
@@ -65,7 +65,7 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
   }
   json out = {
       {"plant",
-       {{"preset", r.plant.preset}, {"kind", kind_name(r.plant.kind)}, {"parameters", plant}}},
+       {{"preset", r.plant.preset}, {"kind", name_of(r.plant.kind)}, {"parameters", plant}}},
       {"structure", info(r.structure).name},
       {"method", method_name(r.method)},
       {"speed_model", speed_model_name(d.speed_model)},
@@ -80,7 +80,7 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
       {"kw_cancelled_pole", d.K_w_pole != 0.0 ? json(d.K_w_pole) : json(nullptr)},
       {"limits",
        {{"i_max", limits.i_max},
-        {"speed_limit", speed_limit_mode_name(limits.speed_limit)},
+        {"speed_limit", name_of(limits.speed_limit)},
         {"n_max", limits.n_max},
         {"m_r_max", limits.m_r_max},
         {"k_mn", a.k_mn}}},
@@ -147,7 +147,7 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
   std::string out;
   const auto add = [&out](const std::string& s) { out += s + "\n"; };
   add(fmt::format("slimo design: {} plant ({}), structure {}, {} design, T_E = {:.6g} ms",
-                  kind_name(r.plant.kind), r.plant.preset, info(r.structure).name,
+                  name_of(r.plant.kind), r.plant.preset, info(r.structure).name,
                   method_name(r.method), r.T_E * 1e3));
   add(fmt::format("  speed model: {}{}", speed_model_name(d.speed_model),
                   d.speed_model == SpeedModel::Difference
@@ -161,13 +161,13 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
   add(r.plant.kind == plant_models::PlantKind::StateSpace
           ? "Gains of the digital state feedback u = -K x + K_w w:"
           : "Gains of the digital controller (current loop analog, k_i = 1):");
-  for (const auto& [name, value] : d.gains.values) {
+  for (const auto& [name, value] : d.gains.named()) {
     add(fmt::format("  {:<9} = {:.6g}", name, value));
   }
   add(fmt::format("  K_w from: {}", describe(r.kw)));
   if (d.continuous_gains) {
     add("Continuous coefficients (chapter 1):");
-    for (const auto& [name, value] : d.continuous_gains->values) {
+    for (const auto& [name, value] : d.continuous_gains->named()) {
       add(fmt::format("  {:<10} = {:.6g}", name, value));
     }
   }

@@ -37,14 +37,6 @@ std::optional<std::string> complement_of(const plant_models::PlantParameters& p,
   return std::nullopt;
 }
 
-std::string gain_names(const Gains& gains) {
-  std::string names;
-  for (const auto& [name, value] : gains.values) {
-    names += names.empty() ? name : ", " + name;
-  }
-  return names;
-}
-
 void evaluate_block(const SensitivitySweep& sweep, PointRange block, unsigned threads,
                     std::vector<Roots>& results) {
   results.assign(block.size(), {});
@@ -156,13 +148,22 @@ plant_models::PlantParameters varied_plant(const plant_models::PlantParameters& 
 
 Gains scaled_gains(const Gains& gains, const std::string& name, double factor) {
   Gains out = gains;
-  if (name != "k_i") {
-    out.set(name, factor * gains.get(name));
+  double* scaled = out.find(name);
+  if (scaled == nullptr) {
+    throw DesignError(fmt::format("the {} design has no gain '{}' (gains: {})",
+                                  info(gains.structure).name, name, gains.names()));
+  }
+  if (scaled != &out.record.k_i) {
+    *scaled *= factor;
     return out;
   }
-  for (auto& [gain, value] : out.values) {
-    value = gain == "k_i" ? factor * value : value / factor;  // thesis 6.11.3, fig. 6.18
+  for (std::size_t i = 0; i < firmware::kGainCount; ++i) {  // thesis 6.11.3, fig. 6.18
+    out.record[static_cast<firmware::Gain>(i)] /= factor;
   }
+  for (auto& [state, value] : out.states) {
+    value /= factor;
+  }
+  out.record.k_i = factor * gains.record.k_i;
   return out;
 }
 
@@ -174,9 +175,9 @@ SensitivitySweep make_sensitivity_sweep(const DesignResult& design, SweepGrid gr
   s.speed = design.speed_model;
   s.T_E = design.request.T_E;
   s.gains = design.gains;
-  if (grid.gain && !s.gains.find(grid.gain->name)) {
+  if (grid.gain && s.gains.find(grid.gain->name) == nullptr) {
     throw DesignError(fmt::format("--scale-gain: the {} design has no gain '{}' (gains: {})",
-                                  info(s.structure).name, grid.gain->name, gain_names(s.gains)));
+                                  info(s.structure).name, grid.gain->name, s.gains.names()));
   }
   if (grid.parameter) {
     // Every parameter's range is an interval and T_M = sum - T_L is monotone: both ends in

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "plant_models/plant_parameters.hpp"
 #include "design/design_error.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::design {
 
@@ -39,7 +39,7 @@ nlohmann::json plant_json(const plant_models::PlantParameters& p) {
   for (const auto* d : plant_models::parameters_of(p.kind)) {
     values[std::string(d->name)] = plant_models::get_parameter(p, *d);
   }
-  return {{"kind", plant_models::kind_name(p.kind)}, {"preset", p.preset}, {"parameters", values}};
+  return {{"kind", name_of(p.kind)}, {"preset", p.preset}, {"parameters", values}};
 }
 
 std::string join(const std::vector<std::string>& fields) {

@@ -379,7 +379,7 @@ class DriveController {
       // In sliding mode the current equals its reference (4.11): i = w_1 / k_i.
       const float dac_w1 =
           static_cast<float>(code) * dac.full_scale() / static_cast<float>(dac.max_code());
-      const float current = supervisor_.controlling() ? dac_w1 / parameters_.k_i : 0.0F;
+      const float current = supervisor_.controlling() ? dac_w1 / parameters_.gains.k_i : 0.0F;
       observer_M_.predict(current);
       observer_L_.predict(current);
     }

@@ -21,17 +21,4 @@ void seal(ParameterSet& p) {
   p.crc = compute_crc(p);
 }
 
-bool has_integrator(StructureId s) {
-  return s != StructureId::Speed && s != StructureId::Position;
-}
-
-bool is_two_mass(StructureId s) {
-  return s == StructureId::TwoMassComplete || s == StructureId::TwoMassPartial ||
-         s == StructureId::TwoMassLoad;
-}
-
-bool is_speed_control(StructureId s) {
-  return s == StructureId::Speed;
-}
-
 }  // namespace slimo::firmware

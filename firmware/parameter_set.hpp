@@ -14,22 +14,16 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "firmware/enum_names.hpp"
+#include "firmware/gains.hpp"
+#include "firmware/structures.hpp"
+
 namespace slimo::firmware {
 
 inline constexpr std::uint32_t kParameterMagic = 0x4F4D4C53U;  // "SLMO"
 inline constexpr std::uint16_t kParameterVersion = 1;
 inline constexpr int kMaxSegments = 8;
 inline constexpr int kMaxDifferenceSamples = 8;
-
-// The control structures of the thesis (5.4, 5.5, 5.7, 6.10, 6.12, 6.14).
-enum class StructureId : std::uint8_t {
-  Speed = 0,               // speed control, no integrator (5.4)
-  Position = 1,            // position, no integrator (5.5)
-  PositionIntegrator = 2,  // position with integrator (5.7)
-  TwoMassComplete = 3,     // m_t, n_Mm, n_Lm, theta_L, x_R (6.10)
-  TwoMassPartial = 4,      // n_Mm, n_Lm, theta_L, x_R (6.12)
-  TwoMassLoad = 5,         // n_Lm, theta_L, x_R (6.14)
-};
 
 enum class SpeedSource : std::uint8_t {
   Difference = 0,  // (theta[k] - theta[k-m]) T_theta / (m T_E) (3.7)
@@ -73,14 +67,7 @@ struct ParameterSet {
   float phi;                // per-unit flux (m_e = phi i, 5.11)
   float observer_poles[3];  // s-plane, rad/s
 
-  // Gains of the digital controller (upper case, thesis convention).
-  float k_i;  // analog current feedback coefficient (1.38)
-  float K_theta;
-  float K_nM;
-  float K_nL;
-  float K_mt;
-  float K_R;
-  float K_w;
+  GainRecord<float> gains;  // the digital controller's (upper case, thesis convention)
 
   // Limits.
   float i_max;  // |w_1| <= k_i i_max
@@ -100,15 +87,42 @@ struct ParameterSet {
 
 static_assert(std::is_trivially_copyable_v<ParameterSet>);
 static_assert(sizeof(ParameterSet) % 4 == 0);
+static_assert(sizeof(GainRecord<float>) == kGainCount * sizeof(float), "the layout of version 1");
 static_assert(offsetof(ParameterSet, crc) == sizeof(ParameterSet) - 4, "no padding");
 
 // Computes and stores the CRC (and magic, version, size).
 void seal(ParameterSet& p);
 [[nodiscard]] std::uint32_t compute_crc(const ParameterSet& p);
 
-// Structure properties used by validation and the control law.
-[[nodiscard]] bool has_integrator(StructureId s);
-[[nodiscard]] bool is_two_mass(StructureId s);
-[[nodiscard]] bool is_speed_control(StructureId s);
-
 }  // namespace slimo::firmware
+
+namespace slimo {
+
+// The names the parameter files and the CLI write and read.
+template <>
+struct EnumNames<firmware::SpeedSource> {
+  static constexpr std::array entries{
+      EnumName{firmware::SpeedSource::Difference, "difference"},
+      EnumName{firmware::SpeedSource::Observer, "observer"},
+      EnumName{firmware::SpeedSource::Sensor, "sensor"},
+  };
+};
+
+template <>
+struct EnumNames<firmware::FaultAction> {
+  static constexpr std::array entries{
+      EnumName{firmware::FaultAction::Coast, "coast"},
+      EnumName{firmware::FaultAction::ControlledStop, "controlled-stop"},
+  };
+};
+
+template <>
+struct EnumNames<firmware::SpeedLimitMode> {
+  static constexpr std::array entries{
+      EnumName{firmware::SpeedLimitMode::None, "none"},
+      EnumName{firmware::SpeedLimitMode::Fixed, "fixed"},
+      EnumName{firmware::SpeedLimitMode::Segments, "segments"},
+  };
+};
+
+}  // namespace slimo

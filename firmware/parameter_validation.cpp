@@ -1,6 +1,8 @@
 #include "firmware/parameter_validation.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 namespace slimo::firmware {
 
@@ -54,8 +56,7 @@ void check_header(const ParameterSet& p, Check& c) {
 }
 
 void check_enumerations(const ParameterSet& p, Check& c) {
-  if (static_cast<std::uint8_t>(p.structure) >
-      static_cast<std::uint8_t>(StructureId::TwoMassLoad)) {
+  if (!runs_on_firmware(p.structure)) {  // the structure table says which the law runs
     c.fail(ParameterError::OutOfRange, ParameterField::Structure);
   }
   if (static_cast<std::uint8_t>(p.speed_source) > static_cast<std::uint8_t>(SpeedSource::Sensor)) {
@@ -101,38 +102,26 @@ void check_plant(const ParameterSet& p, Check& c) {
   }
 }
 
-// Which gains a structure may feed back (6.95, 6.103, 6.104; 5.53, 5.106).
+// The field code of each gain of the record, in Gain order.
+constexpr std::array<ParameterField, kGainCount> kGainFields{
+    ParameterField::k_i,  ParameterField::K_theta, ParameterField::K_nM, ParameterField::K_nL,
+    ParameterField::K_mt, ParameterField::K_R,     ParameterField::K_w};
+
+// A structure feeds back the gains of its row in the structure table and no other
+// (6.95, 6.103, 6.104; 5.53, 5.106).
 void check_gains(const ParameterSet& p, Check& c) {
-  const StructureId s = p.structure;
-  c.positive(p.k_i, ParameterField::k_i);
-  c.finite(p.K_w, ParameterField::K_w);
-  c.finite(p.K_nM, ParameterField::K_nM);
-  if (is_speed_control(s)) {
-    c.zero_for_structure(p.K_theta, ParameterField::K_theta);
-  } else {
-    c.finite(p.K_theta, ParameterField::K_theta);
-  }
-  if (s == StructureId::TwoMassComplete || s == StructureId::TwoMassPartial ||
-      s == StructureId::TwoMassLoad) {
-    c.finite(p.K_nL, ParameterField::K_nL);
-  } else {
-    c.zero_for_structure(p.K_nL, ParameterField::K_nL);
-  }
-  if (s == StructureId::TwoMassLoad) {
-    c.zero_for_structure(p.K_nM, ParameterField::K_nM);
-  }
-  if (s == StructureId::TwoMassComplete) {
-    c.finite(p.K_mt, ParameterField::K_mt);
-  } else {
-    c.zero_for_structure(p.K_mt, ParameterField::K_mt);
-  }
-  if (has_integrator(s)) {
-    // The correction divides by K_R (2.20): an integrator structure needs K_R > 0.
-    if (c.finite(p.K_R, ParameterField::K_R) && !(p.K_R > 0.0F)) {
-      c.fail(ParameterError::InconsistentWithStructure, ParameterField::K_R);
+  for (std::size_t i = 0; i < kGainCount; ++i) {
+    const auto g = static_cast<Gain>(i);
+    const float v = p.gains[g];
+    const ParameterField f = kGainFields[i];
+    if (find_gain(p.structure, g) == nullptr) {
+      c.zero_for_structure(v, f);
+    } else if (g == Gain::k_i) {
+      c.positive(v, f);
+    } else if (c.finite(v, f) && g == Gain::K_R && !(v > 0.0F)) {
+      // The correction divides by K_R (2.20): an integrator structure needs K_R > 0.
+      c.fail(ParameterError::InconsistentWithStructure, f);
     }
-  } else {
-    c.zero_for_structure(p.K_R, ParameterField::K_R);
   }
 }
 
@@ -212,106 +201,6 @@ ValidationResult validate(const ParameterSet& p) {
   check_limits(p, c);
   check_supervisor(p, c);
   return c.result;
-}
-
-const char* field_name(ParameterField f) {
-  switch (f) {
-    case ParameterField::None:
-      return "none";
-    case ParameterField::Magic:
-      return "magic";
-    case ParameterField::Version:
-      return "version";
-    case ParameterField::Size:
-      return "size";
-    case ParameterField::Crc:
-      return "crc";
-    case ParameterField::Structure:
-      return "structure";
-    case ParameterField::SpeedSource:
-      return "speed_source";
-    case ParameterField::DifferenceSamples:
-      return "speed_difference_samples";
-    case ParameterField::FaultAction:
-      return "fault_action";
-    case ParameterField::SpeedLimitMode:
-      return "speed_limit";
-    case ParameterField::SegmentCount:
-      return "segment_count";
-    case ParameterField::T_E:
-      return "te";
-    case ParameterField::T_theta:
-      return "T_theta";
-    case ParameterField::N_cap:
-      return "N_cap";
-    case ParameterField::k_t:
-      return "k_t";
-    case ParameterField::T_m:
-      return "T_m";
-    case ParameterField::phi:
-      return "phi";
-    case ParameterField::ObserverPoles:
-      return "observer_poles";
-    case ParameterField::k_i:
-      return "k_i";
-    case ParameterField::K_theta:
-      return "K_theta";
-    case ParameterField::K_nM:
-      return "K_nM";
-    case ParameterField::K_nL:
-      return "K_nL";
-    case ParameterField::K_mt:
-      return "K_mt";
-    case ParameterField::K_R:
-      return "K_R";
-    case ParameterField::K_w:
-      return "K_w";
-    case ParameterField::i_max:
-      return "i_max";
-    case ParameterField::n_max:
-      return "n_max";
-    case ParameterField::k_mn:
-      return "k_mn";
-    case ParameterField::Segments:
-      return "speed_segments";
-    case ParameterField::Travel:
-      return "travel";
-    case ParameterField::MaxSpeed:
-      return "max_speed";
-    case ParameterField::CommandTimeout:
-      return "command_timeout";
-    case ParameterField::StopRampTime:
-      return "stop_ramp_time";
-    case ParameterField::Reserved:
-      return "reserved";
-  }
-  return "unknown";
-}
-
-const char* error_name(ParameterError e) {
-  switch (e) {
-    case ParameterError::None:
-      return "ok";
-    case ParameterError::BadMagic:
-      return "not a slimo parameter set";
-    case ParameterError::UnsupportedVersion:
-      return "unsupported version";
-    case ParameterError::WrongSize:
-      return "wrong size";
-    case ParameterError::BadCrc:
-      return "CRC mismatch";
-    case ParameterError::NotFinite:
-      return "not a finite number";
-    case ParameterError::OutOfRange:
-      return "out of range";
-    case ParameterError::InconsistentWithStructure:
-      return "inconsistent with the structure";
-    case ParameterError::NotOrdered:
-      return "segments not ordered from |e| = 0";
-    case ParameterError::Discontinuous:
-      return "segments do not join (discontinuous limit)";
-  }
-  return "unknown";
 }
 
 }  // namespace slimo::firmware

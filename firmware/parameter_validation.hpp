@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "firmware/enum_names.hpp"
 #include "firmware/parameter_set.hpp"
 
 namespace slimo::firmware {
@@ -68,8 +69,67 @@ struct ValidationResult {
 
 [[nodiscard]] ValidationResult validate(const ParameterSet& p);
 
-// Names for the host tools and the docs (static strings, no allocation).
-[[nodiscard]] const char* field_name(ParameterField f);
-[[nodiscard]] const char* error_name(ParameterError e);
-
 }  // namespace slimo::firmware
+
+// Names for the host tools and the docs (name_of, static strings, no allocation).
+namespace slimo {
+
+template <>
+struct EnumNames<firmware::ParameterField> {
+  static constexpr std::array entries{
+      EnumName{firmware::ParameterField::None, "none"},
+      EnumName{firmware::ParameterField::Magic, "magic"},
+      EnumName{firmware::ParameterField::Version, "version"},
+      EnumName{firmware::ParameterField::Size, "size"},
+      EnumName{firmware::ParameterField::Crc, "crc"},
+      EnumName{firmware::ParameterField::Structure, "structure"},
+      EnumName{firmware::ParameterField::SpeedSource, "speed_source"},
+      EnumName{firmware::ParameterField::DifferenceSamples, "speed_difference_samples"},
+      EnumName{firmware::ParameterField::FaultAction, "fault_action"},
+      EnumName{firmware::ParameterField::SpeedLimitMode, "speed_limit"},
+      EnumName{firmware::ParameterField::SegmentCount, "segment_count"},
+      EnumName{firmware::ParameterField::T_E, "te"},
+      EnumName{firmware::ParameterField::T_theta, "T_theta"},
+      EnumName{firmware::ParameterField::N_cap, "N_cap"},
+      EnumName{firmware::ParameterField::k_t, "k_t"},
+      EnumName{firmware::ParameterField::T_m, "T_m"},
+      EnumName{firmware::ParameterField::phi, "phi"},
+      EnumName{firmware::ParameterField::ObserverPoles, "observer_poles"},
+      EnumName{firmware::ParameterField::k_i, "k_i"},
+      EnumName{firmware::ParameterField::K_theta, "K_theta"},
+      EnumName{firmware::ParameterField::K_nM, "K_nM"},
+      EnumName{firmware::ParameterField::K_nL, "K_nL"},
+      EnumName{firmware::ParameterField::K_mt, "K_mt"},
+      EnumName{firmware::ParameterField::K_R, "K_R"},
+      EnumName{firmware::ParameterField::K_w, "K_w"},
+      EnumName{firmware::ParameterField::i_max, "i_max"},
+      EnumName{firmware::ParameterField::n_max, "n_max"},
+      EnumName{firmware::ParameterField::k_mn, "k_mn"},
+      EnumName{firmware::ParameterField::Segments, "speed_segments"},
+      EnumName{firmware::ParameterField::Travel, "travel"},
+      EnumName{firmware::ParameterField::MaxSpeed, "max_speed"},
+      EnumName{firmware::ParameterField::CommandTimeout, "command_timeout"},
+      EnumName{firmware::ParameterField::StopRampTime, "stop_ramp_time"},
+      EnumName{firmware::ParameterField::Reserved, "reserved"},
+  };
+};
+
+template <>
+struct EnumNames<firmware::ParameterError> {
+  static constexpr std::array entries{
+      EnumName{firmware::ParameterError::None, "ok"},
+      EnumName{firmware::ParameterError::BadMagic, "not a slimo parameter set"},
+      EnumName{firmware::ParameterError::UnsupportedVersion, "unsupported version"},
+      EnumName{firmware::ParameterError::WrongSize, "wrong size"},
+      EnumName{firmware::ParameterError::BadCrc, "CRC mismatch"},
+      EnumName{firmware::ParameterError::NotFinite, "not a finite number"},
+      EnumName{firmware::ParameterError::OutOfRange, "out of range"},
+      EnumName{firmware::ParameterError::InconsistentWithStructure,
+               "inconsistent with the structure"},
+      EnumName{firmware::ParameterError::NotOrdered, "segments not ordered from |e| = 0"},
+      EnumName{firmware::ParameterError::Discontinuous,
+               "segments do not join (discontinuous limit)"},
+  };
+};
+
+}  // namespace slimo

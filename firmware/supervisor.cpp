@@ -100,46 +100,4 @@ void Supervisor::on_stop_complete() {
   state_ = DriveState::Ready;
 }
 
-const char* state_name(DriveState s) {
-  switch (s) {
-    case DriveState::Disabled:
-      return "DISABLED";
-    case DriveState::Ready:
-      return "READY";
-    case DriveState::Running:
-      return "RUNNING";
-    case DriveState::Stopping:
-      return "STOPPING";
-    case DriveState::Fault:
-      return "FAULT";
-  }
-  return "UNKNOWN";
-}
-
-const char* fault_name(FaultCode f) {
-  switch (f) {
-    case FaultCode::None:
-      return "none";
-    case FaultCode::ControlStepOverrun:
-      return "control-step overrun";
-    case FaultCode::MotorEncoderJump:
-      return "motor encoder jump";
-    case FaultCode::LoadEncoderJump:
-      return "load encoder jump";
-    case FaultCode::OverCurrentTrip:
-      return "over-current trip";
-    case FaultCode::CommandTimeout:
-      return "command timeout";
-    case FaultCode::InvalidParameters:
-      return "invalid parameters";
-    case FaultCode::TravelLimit:
-      return "position outside the travel";
-    case FaultCode::BridgeFrameLoss:
-      return "bridge frames lost";
-    case FaultCode::ProcessorFault:
-      return "processor fault exception";
-  }
-  return "unknown";
-}
-
 }  // namespace slimo::firmware

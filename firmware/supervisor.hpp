@@ -17,6 +17,7 @@
 
 #include <cstdint>
 
+#include "firmware/enum_names.hpp"
 #include "firmware/parameter_set.hpp"
 
 namespace slimo::firmware {
@@ -85,7 +86,36 @@ class Supervisor {
   bool bridge_ = false;
 };
 
-[[nodiscard]] const char* state_name(DriveState s);
-[[nodiscard]] const char* fault_name(FaultCode f);
-
 }  // namespace slimo::firmware
+
+// The printed names of the states and faults (name_of).
+namespace slimo {
+
+template <>
+struct EnumNames<firmware::DriveState> {
+  static constexpr std::array entries{
+      EnumName{firmware::DriveState::Disabled, "DISABLED"},
+      EnumName{firmware::DriveState::Ready, "READY"},
+      EnumName{firmware::DriveState::Running, "RUNNING"},
+      EnumName{firmware::DriveState::Stopping, "STOPPING"},
+      EnumName{firmware::DriveState::Fault, "FAULT"},
+  };
+};
+
+template <>
+struct EnumNames<firmware::FaultCode> {
+  static constexpr std::array entries{
+      EnumName{firmware::FaultCode::None, "none"},
+      EnumName{firmware::FaultCode::ControlStepOverrun, "control-step overrun"},
+      EnumName{firmware::FaultCode::MotorEncoderJump, "motor encoder jump"},
+      EnumName{firmware::FaultCode::LoadEncoderJump, "load encoder jump"},
+      EnumName{firmware::FaultCode::OverCurrentTrip, "over-current trip"},
+      EnumName{firmware::FaultCode::CommandTimeout, "command timeout"},
+      EnumName{firmware::FaultCode::InvalidParameters, "invalid parameters"},
+      EnumName{firmware::FaultCode::TravelLimit, "position outside the travel"},
+      EnumName{firmware::FaultCode::BridgeFrameLoss, "bridge frames lost"},
+      EnumName{firmware::FaultCode::ProcessorFault, "processor fault exception"},
+  };
+};
+
+}  // namespace slimo

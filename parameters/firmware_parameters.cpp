@@ -1,59 +1,48 @@
 #include "parameters/firmware_parameters.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace slimo::parameters {
 
 namespace {
 
-using firmware::StructureId;
-
-StructureId structure_id(design::Structure s) {
-  switch (s) {
-    case design::Structure::Speed:
-      return StructureId::Speed;
-    case design::Structure::Position:
-      return StructureId::Position;
-    case design::Structure::PositionIntegrator:
-      return StructureId::PositionIntegrator;
-    case design::Structure::TwoMassComplete:
-      return StructureId::TwoMassComplete;
-    case design::Structure::TwoMassPartial:
-      return StructureId::TwoMassPartial;
-    case design::Structure::TwoMassLoad:
-      return StructureId::TwoMassLoad;
-    case design::Structure::StateFeedback:
-    case design::Structure::StateFeedbackIntegrator:
-      break;
-  }
-  throw ParameterFileError("the firmware runs motor structures only, not a state-space design");
-}
-
 float f(double v) {
   return static_cast<float>(v);
 }
 
-firmware::SpeedLimitMode limit_mode(design::SpeedLimitMode m) {
-  switch (m) {
-    case design::SpeedLimitMode::None:
-      return firmware::SpeedLimitMode::None;
-    case design::SpeedLimitMode::Fixed:
-      return firmware::SpeedLimitMode::Fixed;
-    case design::SpeedLimitMode::Segments:
-      return firmware::SpeedLimitMode::Segments;
+firmware::StructureId structure_id(design::Structure s) {
+  if (!firmware::runs_on_firmware(s)) {
+    throw ParameterFileError("the firmware runs motor structures only, not a state-space design");
   }
-  return firmware::SpeedLimitMode::None;
+  return s;
+}
+
+// The design's record in float. A gain the structure does not feed back must be 0 there
+// (6.95, 6.103): a value in it is an error naming the structure's gains, never dropped.
+firmware::GainRecord<float> gain_record(design::Structure s, const design::Gains& g) {
+  firmware::GainRecord<float> out{};
+  for (std::size_t i = 0; i < firmware::kGainCount; ++i) {
+    const auto gain = static_cast<firmware::Gain>(i);
+    if (firmware::find_gain(s, gain) == nullptr && g.record[gain] != 0.0) {
+      throw ParameterFileError(fmt::format("{} = {} is not a gain of the {} structure (gains: {})",
+                                           name_of(gain), g.record[gain], name_of(s),
+                                           fmt::join(design::gain_names(s), ", ")));
+    }
+    out[gain] = f(g.record[gain]);
+  }
+  return out;
 }
 
 }  // namespace
 
-firmware::ParameterSet to_firmware(const ParameterSet& p) {
+firmware::ParameterSet to_firmware(const ParameterFile& p) {
   firmware::ParameterSet b{};  // zero: reserved bytes and unused segments
   b.structure = structure_id(p.structure);
   b.speed_source = p.measurement.speed_source;
   b.difference_samples = static_cast<std::uint8_t>(p.measurement.difference_samples);
   b.fault_action = p.supervisor.fault_action;
-  b.speed_limit_mode = limit_mode(p.limits.speed_limit);
+  b.speed_limit_mode = p.limits.speed_limit;
   const auto& plant = p.plant;
   b.T_E = f(p.T_E);
   b.T_theta = f(plant.T_theta);
@@ -64,16 +53,7 @@ firmware::ParameterSet to_firmware(const ParameterSet& p) {
   for (std::size_t i = 0; i < 3; ++i) {
     b.observer_poles[i] = f(p.measurement.observer_poles[i]);
   }
-  const auto& g = p.gains;
-  b.k_i = f(g.get("k_i"));
-  // The generic law feeds back the controlled position with K_theta and the motor speed with
-  // K_nM: the rigid structures' K_theta, K_n and the two-mass K_thetaL, K_nM map onto them.
-  b.K_theta = f(g.find("K_theta").value_or(g.find("K_thetaL").value_or(0.0)));
-  b.K_nM = f(g.find("K_n").value_or(g.find("K_nM").value_or(0.0)));
-  b.K_nL = f(g.find("K_nL").value_or(0.0));
-  b.K_mt = f(g.find("K_mt").value_or(0.0));
-  b.K_R = f(g.find("K_R").value_or(0.0));
-  b.K_w = f(g.get("K_w"));
+  b.gains = gain_record(p.structure, p.gains);
   b.i_max = f(p.limits.i_max);
   b.n_max = f(p.limits.n_max);
   b.k_mn = f(p.k_mn);
@@ -97,13 +77,12 @@ firmware::ParameterSet to_firmware(const ParameterSet& p) {
 
 std::string describe(const firmware::ValidationResult& r) {
   if (r.field == firmware::ParameterField::Segments) {
-    return fmt::format("field {}[{}]: {}", firmware::field_name(r.field), r.index,
-                       firmware::error_name(r.error));
+    return fmt::format("field {}[{}]: {}", name_of(r.field), r.index, name_of(r.error));
   }
-  return fmt::format("field {}: {}", firmware::field_name(r.field), firmware::error_name(r.error));
+  return fmt::format("field {}: {}", name_of(r.field), name_of(r.error));
 }
 
-firmware::ParameterSet to_valid_firmware(const ParameterSet& p, const std::string& origin) {
+firmware::ParameterSet to_valid_firmware(const ParameterFile& p, const std::string& origin) {
   const firmware::ParameterSet b = to_firmware(p);
   const auto result = firmware::validate(b);
   if (!result.ok()) {

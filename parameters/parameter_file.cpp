@@ -1,9 +1,11 @@
 #include "parameters/parameter_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include "parameters/toml_reader.hpp"
@@ -21,27 +23,24 @@ std::string number(double v) {
   return s;
 }
 
-std::string_view speed_source_name(firmware::SpeedSource s) {
-  switch (s) {
-    case firmware::SpeedSource::Difference:
-      return "difference";
-    case firmware::SpeedSource::Observer:
-      return "observer";
-    case firmware::SpeedSource::Sensor:
-      return "sensor";
+// The value of an enumerated key; an unknown name is an error listing the valid ones.
+template <typename E>
+E enumerated(const TomlReader& r, const toml::table& t, std::string_view key,
+             std::string_view section) {
+  const std::string text = r.text(t, key, section);
+  const auto value = parse_name<E>(text);
+  if (!value) {
+    r.fail(*t.get(key),
+           fmt::format("unknown {} '{}' ({})", key, text, fmt::join(names_of<E>(), ", ")));
   }
-  return {};
-}
-
-std::string_view fault_action_name(firmware::FaultAction a) {
-  return a == firmware::FaultAction::Coast ? "coast" : "controlled-stop";
+  return *value;
 }
 
 }  // namespace
 
-ParameterSet from_design(const design::DesignResult& d, const design::DesignAnalysis& a,
-                         const design::Limits& limits) {
-  ParameterSet p;
+ParameterFile from_design(const design::DesignResult& d, const design::DesignAnalysis& a,
+                          const design::Limits& limits) {
+  ParameterFile p;
   p.plant = d.request.plant;
   p.structure = d.request.structure;
   p.method = d.request.method;
@@ -60,7 +59,7 @@ ParameterSet from_design(const design::DesignResult& d, const design::DesignAnal
   return p;
 }
 
-std::string to_toml(const ParameterSet& p) {
+std::string to_toml(const ParameterFile& p) {
   std::string out;
   const auto line = [&out](std::string_view key, const std::string& value) {
     out += fmt::format("{} = {}\n", key, value);
@@ -69,7 +68,7 @@ std::string to_toml(const ParameterSet& p) {
   out += "# slimo parameter set (thesis U. Benz, EPFL 862): per-unit values, times in seconds.\n";
   line("format_version", std::to_string(kFormatVersion));
   out += "\n[plant]\n";
-  line("kind", quoted(kind_name(p.plant.kind)));
+  line("kind", quoted(name_of(p.plant.kind)));
   line("preset", quoted(p.plant.preset));
   for (const auto* d : plant_models::parameters_of(p.plant.kind)) {
     line(d->name, number(plant_models::get_parameter(p.plant, *d)));
@@ -81,12 +80,12 @@ std::string to_toml(const ParameterSet& p) {
   line("te", number(p.T_E));
   line("kw", quoted(p.kw));
   out += "\n[controller.gains]\n";
-  for (const auto& [name, value] : p.gains.values) {
+  for (const auto& [name, value] : p.gains.named()) {
     line(name, number(value));
   }
   out += "\n[limits]\n";
   line("i_max", number(p.limits.i_max));
-  line("speed_limit", quoted(design::speed_limit_mode_name(p.limits.speed_limit)));
+  line("speed_limit", quoted(name_of(p.limits.speed_limit)));
   line("n_max", number(p.limits.n_max));
   line("segment_count", std::to_string(p.limits.segment_count));
   line("m_r_max", number(p.limits.m_r_max));
@@ -98,13 +97,13 @@ std::string to_toml(const ParameterSet& p) {
     line("p", number(s.p));
   }
   out += "\n[measurement]\n";
-  line("speed_source", quoted(speed_source_name(p.measurement.speed_source)));
+  line("speed_source", quoted(name_of(p.measurement.speed_source)));
   line("speed_difference_samples", std::to_string(p.measurement.difference_samples));
   const auto& poles = p.measurement.observer_poles;
   line("observer_poles",
        fmt::format("[{}, {}, {}]", number(poles[0]), number(poles[1]), number(poles[2])));
   out += "\n[supervisor]\n";
-  line("fault_action", quoted(fault_action_name(p.supervisor.fault_action)));
+  line("fault_action", quoted(name_of(p.supervisor.fault_action)));
   line("travel_min", number(p.supervisor.travel_min));
   line("travel_max", number(p.supervisor.travel_max));
   line("max_speed", number(p.supervisor.max_speed));
@@ -113,7 +112,7 @@ std::string to_toml(const ParameterSet& p) {
   return out;
 }
 
-void write_parameter_file(const std::filesystem::path& path, const ParameterSet& p) {
+void write_parameter_file(const std::filesystem::path& path, const ParameterFile& p) {
   std::ofstream f(path);
   f << to_toml(p);
   f.close();
@@ -145,18 +144,13 @@ plant_models::PlantParameters read_plant(const TomlReader& r, const toml::table&
   return *plant;
 }
 
-void read_controller(const TomlReader& r, const toml::table& t, ParameterSet& p) {
+void read_controller(const TomlReader& r, const toml::table& t, ParameterFile& p) {
   r.only(t, "controller", {"structure", "method", "speed_model", "te", "kw", "gains"});
-  const std::string structure = r.text(t, "structure", "controller");
-  const auto s = design::parse_structure(structure);
-  if (!s) {
-    r.fail(*t.get("structure"), fmt::format("unknown structure '{}'", structure));
+  p.structure = enumerated<design::Structure>(r, t, "structure", "controller");
+  if (design::info(p.structure).plant != p.plant.kind) {
+    r.fail(*t.get("structure"), fmt::format("structure {} does not fit the {} plant",
+                                            name_of(p.structure), name_of(p.plant.kind)));
   }
-  if (design::info(*s).plant != p.plant.kind) {
-    r.fail(*t.get("structure"), fmt::format("structure {} does not fit the {} plant", structure,
-                                            kind_name(p.plant.kind)));
-  }
-  p.structure = *s;
   const std::string method = r.text(t, "method", "controller");
   const auto m = design::parse_method(method);
   if (!m) {
@@ -175,32 +169,30 @@ void read_controller(const TomlReader& r, const toml::table& t, ParameterSet& p)
   }
   p.kw = r.text(t, "kw", "controller");
   const toml::table& gains = r.table(t, "gains", "controller");
-  const auto dm = design::sampled_design_model(p.structure, p.plant, p.speed_model, p.T_E);
-  std::vector<std::string> names{"k_i"};
-  for (const auto& f : dm.feedback) {
-    names.push_back(f.gain);
+  // The keys are the names the structure's row of the table shows its gains under.
+  const auto names = design::gain_names(p.structure);
+  for (const auto& [key, node] : gains) {
+    if (std::find(names.begin(), names.end(), key.str()) == names.end()) {
+      r.fail(node, fmt::format("unknown key '{}' in [controller.gains]: the {} structure's gains "
+                               "are {}",
+                               key.str(), name_of(p.structure), fmt::join(names, ", ")));
+    }
   }
-  names.emplace_back("K_w");
-  r.only(gains, "controller.gains", {names.begin(), names.end()});
-  for (const auto& name : names) {
-    p.gains.values.emplace_back(name, r.real(gains, name, "controller.gains"));
+  p.gains = {};
+  p.gains.structure = p.structure;
+  for (const auto name : names) {
+    *p.gains.find(name) = r.real(gains, name, "controller.gains");
   }
 }
 
-void read_limits(const TomlReader& r, const toml::table& t, ParameterSet& p) {
+void read_limits(const TomlReader& r, const toml::table& t, ParameterFile& p) {
   r.only(t, "limits",
          {"i_max", "speed_limit", "n_max", "segment_count", "m_r_max", "k_mn", "speed_segments"});
   p.limits.i_max = r.real(t, "i_max", "limits");
   if (!(p.limits.i_max > 0.0)) {
     r.fail(*t.get("i_max"), "i_max must be > 0");
   }
-  const std::string mode = r.text(t, "speed_limit", "limits");
-  const auto parsed = design::parse_speed_limit_mode(mode);
-  if (!parsed) {
-    r.fail(*t.get("speed_limit"),
-           fmt::format("unknown speed_limit '{}' (none, fixed or segments)", mode));
-  }
-  p.limits.speed_limit = *parsed;
+  p.limits.speed_limit = enumerated<firmware::SpeedLimitMode>(r, t, "speed_limit", "limits");
   p.limits.n_max = r.real(t, "n_max", "limits");
   p.limits.segment_count = static_cast<int>(r.integer(t, "segment_count", "limits"));
   p.limits.m_r_max = r.real(t, "m_r_max", "limits");
@@ -227,21 +219,10 @@ void read_limits(const TomlReader& r, const toml::table& t, ParameterSet& p) {
   }
 }
 
-void read_measurement(const TomlReader& r, const toml::table& t, ParameterSet& p) {
+void read_measurement(const TomlReader& r, const toml::table& t, ParameterFile& p) {
   r.only(t, "measurement", {"speed_source", "speed_difference_samples", "observer_poles"});
-  const std::string source = r.text(t, "speed_source", "measurement");
-  bool known = false;
-  for (const auto s : {firmware::SpeedSource::Difference, firmware::SpeedSource::Observer,
-                       firmware::SpeedSource::Sensor}) {
-    if (speed_source_name(s) == source) {
-      p.measurement.speed_source = s;
-      known = true;
-    }
-  }
-  if (!known) {
-    r.fail(*t.get("speed_source"),
-           fmt::format("unknown speed_source '{}' (difference, observer or sensor)", source));
-  }
+  p.measurement.speed_source =
+      enumerated<firmware::SpeedSource>(r, t, "speed_source", "measurement");
   const auto m = r.integer(t, "speed_difference_samples", "measurement");
   if (m < 1 || m > firmware::kMaxDifferenceSamples) {
     r.fail(
@@ -266,19 +247,11 @@ void read_measurement(const TomlReader& r, const toml::table& t, ParameterSet& p
   }
 }
 
-void read_supervisor(const TomlReader& r, const toml::table& t, ParameterSet& p) {
+void read_supervisor(const TomlReader& r, const toml::table& t, ParameterFile& p) {
   r.only(t, "supervisor",
          {"fault_action", "travel_min", "travel_max", "max_speed", "command_timeout",
           "stop_ramp_time"});
-  const std::string action = r.text(t, "fault_action", "supervisor");
-  if (action == "coast") {
-    p.supervisor.fault_action = firmware::FaultAction::Coast;
-  } else if (action == "controlled-stop") {
-    p.supervisor.fault_action = firmware::FaultAction::ControlledStop;
-  } else {
-    r.fail(*t.get("fault_action"),
-           fmt::format("unknown fault_action '{}' (coast or controlled-stop)", action));
-  }
+  p.supervisor.fault_action = enumerated<firmware::FaultAction>(r, t, "fault_action", "supervisor");
   p.supervisor.travel_min = r.real(t, "travel_min", "supervisor");
   p.supervisor.travel_max = r.real(t, "travel_max", "supervisor");
   p.supervisor.max_speed = r.real(t, "max_speed", "supervisor");
@@ -288,7 +261,7 @@ void read_supervisor(const TomlReader& r, const toml::table& t, ParameterSet& p)
 
 }  // namespace
 
-ParameterSet read_parameter_file(const std::filesystem::path& path) {
+ParameterFile read_parameter_file(const std::filesystem::path& path) {
   const TomlReader r(path.string());
   const toml::table root = r.parse();
   r.only(root, "top level",
@@ -299,7 +272,7 @@ ParameterSet read_parameter_file(const std::filesystem::path& path) {
            fmt::format("format_version {} is not supported (this build reads {})", version,
                        kFormatVersion));
   }
-  ParameterSet p;
+  ParameterFile p;
   p.plant = read_plant(r, r.table(root, "plant", "top level"));
   read_controller(r, r.table(root, "controller", "top level"), p);
   read_limits(r, r.table(root, "limits", "top level"), p);

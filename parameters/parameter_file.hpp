@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "firmware/parameter_set.hpp"
-#include "plant_models/plant_parameters.hpp"
 #include "design/controller_design.hpp"
 #include "design/design_analysis.hpp"
+#include "firmware/parameter_set.hpp"
 #include "parameters/toml_reader.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::parameters {
 
@@ -35,7 +35,7 @@ struct SupervisorSettings {
   double stop_ramp_time = 0.2;   // s
 };
 
-struct ParameterSet {
+struct ParameterFile {
   plant_models::PlantParameters plant;
   design::Structure structure = design::Structure::PositionIntegrator;
   design::Method method = design::Method::Sampled;
@@ -51,17 +51,17 @@ struct ParameterSet {
 };
 
 // Builds the set from a design and its analysis (segments, k_mn).
-[[nodiscard]] ParameterSet from_design(const design::DesignResult& d,
-                                       const design::DesignAnalysis& a,
-                                       const design::Limits& limits);
+[[nodiscard]] ParameterFile from_design(const design::DesignResult& d,
+                                        const design::DesignAnalysis& a,
+                                        const design::Limits& limits);
 
-[[nodiscard]] std::string to_toml(const ParameterSet& p);
+[[nodiscard]] std::string to_toml(const ParameterFile& p);
 
 // Writes the file; throws std::runtime_error naming the file on failure.
-void write_parameter_file(const std::filesystem::path& path, const ParameterSet& p);
+void write_parameter_file(const std::filesystem::path& path, const ParameterFile& p);
 
 // Reads and checks a file. Errors name the file, the line and the key:
 // "params.toml:12: unknown key 'K_x' in [controller.gains]".
-[[nodiscard]] ParameterSet read_parameter_file(const std::filesystem::path& path);
+[[nodiscard]] ParameterFile read_parameter_file(const std::filesystem::path& path);
 
 }  // namespace slimo::parameters

@@ -71,18 +71,6 @@ double get_parameter(const PlantParameters& p, const ParameterDescriptor& d) {
   return d.member != nullptr ? p.*d.member : p.nominal.*d.nominal_member;
 }
 
-std::string_view kind_name(PlantKind kind) {
-  switch (kind) {
-    case PlantKind::Rigid:
-      return "rigid";
-    case PlantKind::TwoMass:
-      return "two-mass";
-    case PlantKind::StateSpace:
-      return "state-space";
-  }
-  return {};
-}
-
 namespace {
 
 std::optional<std::string> range_error(const ParameterDescriptor& d, double value) {
@@ -115,7 +103,7 @@ std::optional<std::string> set_parameter(PlantParameters& p, std::string_view na
     known += known.empty() ? "" : ", ";
     known += d->name;
   }
-  return fmt::format("unknown parameter '{}' for the {} plant (known: {})", name, kind_name(p.kind),
+  return fmt::format("unknown parameter '{}' for the {} plant (known: {})", name, name_of(p.kind),
                      known);
 }
 

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "firmware/enum_names.hpp"
+
 namespace slimo::plant_models {
 
 // Rigid DC-motor drive (5.2), two-mass elastic axis (6.3), or a general single-input linear
@@ -95,6 +97,17 @@ struct ParameterDescriptor {
 [[nodiscard]] std::optional<PlantParameters> preset(std::string_view name);
 [[nodiscard]] std::vector<std::string_view> preset_names();
 
-[[nodiscard]] std::string_view kind_name(PlantKind kind);
-
 }  // namespace slimo::plant_models
+
+namespace slimo {
+
+template <>
+struct EnumNames<plant_models::PlantKind> {
+  static constexpr std::array entries{
+      EnumName{plant_models::PlantKind::Rigid, "rigid"},
+      EnumName{plant_models::PlantKind::TwoMass, "two-mass"},
+      EnumName{plant_models::PlantKind::StateSpace, "state-space"},
+  };
+};
+
+}  // namespace slimo

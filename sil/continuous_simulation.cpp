@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "plant_models/rigid_motor_plant.hpp"
 #include "design/design_error.hpp"
+#include "plant_models/rigid_motor_plant.hpp"
 
 namespace slimo::sil {
 
@@ -396,11 +396,11 @@ ContinuousSetup continuous_setup(const design::DesignResult& d,
   const auto& info = design::info(d.request.structure);
   s.speed_control = info.speed_control;
   s.integrator = info.integrator;
-  s.k_i = g.get("k_i");
-  s.k_n = g.get("k_n");
-  s.k_theta = g.find("k_theta").value_or(0.0);
-  s.kR_over_Ti = g.find("kR_over_Ti").value_or(0.0);
-  s.k_w = g.get("k_w");
+  s.k_i = g.record.k_i;
+  s.k_n = g.record.K_nM;
+  s.k_theta = g.record.K_theta;  // 0 for the speed structure
+  s.kR_over_Ti = g.record.K_R;   // 0 without integrator
+  s.k_w = g.record.K_w;
   double fastest = 0.0;
   for (const auto& p : d.closed_loop_poles) {
     fastest = std::max(fastest, std::abs(p));

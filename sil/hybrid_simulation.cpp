@@ -54,11 +54,11 @@ class HybridRun {
     B_ = plant_models::StateVector::Zero(states);
     B_(SwitchedPlant::kI) = plant_model_->current_input_gain();
     law_.a = plant_models::StateRow::Zero(states);
-    law_.a(SwitchedPlant::kI) = -static_cast<double>(s.parameters.k_i);  // s = w_1 - k_i i
+    law_.a(SwitchedPlant::kI) = -static_cast<double>(s.parameters.gains.k_i);  // s = w_1 - k_i i
     plant_model_->settle_friction(m_r_);
     result_.quantum = 1.0 / s.plant.N_cap;
     result_.torque_step_time = first_torque_step(s.resistant_torque);
-    result_.current_limit = static_cast<double>(s.parameters.k_i * s.parameters.i_max);
+    result_.current_limit = static_cast<double>(s.parameters.gains.k_i * s.parameters.i_max);
     result_.speed_control = firmware::is_speed_control(s.parameters.structure);
     result_.two_mass = s.plant.kind == plant_models::PlantKind::TwoMass;
     // About one row per event: ~2 switchings per 0.3 ms plus the propagation intervals.
@@ -121,8 +121,8 @@ class HybridRun {
     }
     // The matrix changes with the bridge, the friction structure and sliding; a switching
     // of the bridge only changes g.
-    const Structure now{bridge_on_, plant_model_->structure(), loop_.sliding(), m_r_};
-    if (!(now == structure_) || rebuild_) {
+    const Configuration now{bridge_on_, plant_model_->structure(), loop_.sliding(), m_r_};
+    if (!(now == configuration_) || rebuild_) {
       plant_ = plant_dynamics();
       powered_ = now.powered;
       closed_ = powered_ ? loop_.dynamics(plant_, B_, law_, t_) : plant_;
@@ -131,7 +131,7 @@ class HybridRun {
       ueq_row_.noalias() = law_.a * plant_.A;
       ueq_constant_ = law_.a.dot(plant_.g);
       ueq_gain_ = law_.a.dot(B_);
-      structure_ = now;
+      configuration_ = now;
       rebuild_ = false;
       ++generation_;
     } else if (powered_ && !now.sliding) {
@@ -297,14 +297,14 @@ class HybridRun {
   std::array<EventList, 2> event_lists_;
   long generation_ = 0;
   const std::vector<LinearEvent>* events_ = nullptr;  // of the present loop state
-  struct Structure {
+  struct Configuration {                              // what the matrix of the loop depends on
     bool powered = false;
     int stuck = 0;  // bodies held by stiction
     bool sliding = false;
     double m_r = 0.0;
-    bool operator==(const Structure&) const = default;
+    bool operator==(const Configuration&) const = default;
   };
-  Structure structure_;
+  Configuration configuration_;
   bool rebuild_ = true;
   AffineDynamics plant_;   // u = 0 dynamics of the present configuration
   AffineDynamics closed_;  // with the bridge and the current loop

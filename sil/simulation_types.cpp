@@ -4,22 +4,6 @@
 
 namespace slimo::sil {
 
-const char* mode_name(SimulationMode m) {
-  switch (m) {
-    case SimulationMode::HybridReal:
-      return "hybrid-real";
-    case SimulationMode::HybridIdeal:
-      return "hybrid-ideal";
-    case SimulationMode::HybridPwm:
-      return "hybrid-pwm";
-    case SimulationMode::ContinuousReal:
-      return "continuous-real";
-    case SimulationMode::ContinuousIdeal:
-      return "continuous-ideal";
-  }
-  return "";
-}
-
 bool is_hybrid(SimulationMode m) {
   return m == SimulationMode::HybridReal || m == SimulationMode::HybridIdeal ||
          m == SimulationMode::HybridPwm;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/enum_names.hpp"
 #include "firmware/parameter_set.hpp"
 #include "plant_models/dry_friction.hpp"
 #include "plant_models/plant_parameters.hpp"
@@ -14,7 +15,6 @@ namespace slimo::sil {
 
 // The simulation modes of SliMoDeSi (7.2.8).
 enum class SimulationMode { HybridReal, HybridIdeal, HybridPwm, ContinuousReal, ContinuousIdeal };
-[[nodiscard]] const char* mode_name(SimulationMode m);
 [[nodiscard]] bool is_hybrid(SimulationMode m);
 [[nodiscard]] CurrentLoopKind loop_kind(SimulationMode m);
 
@@ -74,3 +74,18 @@ class ProgressReport {
 [[nodiscard]] double first_torque_step(const std::vector<TimedValue>& resistant_torque);
 
 }  // namespace slimo::sil
+
+namespace slimo {
+
+template <>
+struct EnumNames<sil::SimulationMode> {
+  static constexpr std::array entries{
+      EnumName{sil::SimulationMode::HybridReal, "hybrid-real"},
+      EnumName{sil::SimulationMode::HybridIdeal, "hybrid-ideal"},
+      EnumName{sil::SimulationMode::HybridPwm, "hybrid-pwm"},
+      EnumName{sil::SimulationMode::ContinuousReal, "continuous-real"},
+      EnumName{sil::SimulationMode::ContinuousIdeal, "continuous-ideal"},
+  };
+};
+
+}  // namespace slimo

@@ -40,7 +40,8 @@ slimo_test(firmware_test
   firmware/parameter_validation_test.cpp
   firmware/speed_observer_test.cpp
   firmware/drive_can_node_test.cpp
-  firmware/slcan_test.cpp)
+  firmware/slcan_test.cpp
+  firmware/structures_test.cpp)
 slimo_test(sil_test sil/exact_propagation_test.cpp)
 slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
   can/can_sil_test.cpp can/replay_test.cpp can/udp_bus_test.cpp

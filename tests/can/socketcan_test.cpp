@@ -6,6 +6,8 @@
 #include <string>
 
 #include "can/bus_factory.hpp"
+#include "can/socketcan_netlink.hpp"
+#include "tests/support/enum_names_check.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
@@ -38,6 +40,11 @@ TEST(SocketCan, InterfaceCommandsFailClearly) {
   EXPECT_NE(up.err.find("lo: not a CAN interface"), std::string::npos) << up.err;
   EXPECT_EQ(testing::run_slimo("can down nosuchcan7").status, 2);
   EXPECT_NE(testing::run_slimo("can up").status, 0);  // the interface is required
+}
+
+TEST(CanControllerState, NamesRoundTrip) {
+  testing::expect_round_trip<can::CanControllerState>();
+  EXPECT_EQ(name_of(can::CanControllerState::BusOff), "BUS-OFF");  // as `ip -details` prints it
 }
 
 }  // namespace

@@ -177,7 +177,7 @@ TEST(DesignCli, ParamsOutReadsBack) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto set = parameters::read_parameter_file(file);
   const auto j = json_of(r);
-  for (const auto& [name, value] : set.gains.values) {
+  for (const auto& [name, value] : set.gains.named()) {
     EXPECT_EQ(value, j["gains"][name].get<double>()) << name;
   }
   EXPECT_EQ(set.speed_segments.size(), 6u);

@@ -102,6 +102,8 @@ TEST(SilCli, BadScenariosNameFileLineAndKey) {
   expect_error("sil --mode turbo", "unknown --mode 'turbo'");
   expect_error("sil --speed tacho", "unknown --speed 'tacho'");
   expect_error("sil --gains K_x=1", "K_x is not a gain of this structure");
+  expect_error("sil --gains K_thetaL=1",  // the two-mass name of K_theta
+               "K_thetaL is not a gain of this structure (gains: k_i, K_n, K_theta, K_R, K_w)");
   expect_error("sil --duration -1", "--duration must be > 0");
   expect_error("sil --delay 0.01", "--delay 0.01 must be in [0, T_E)");
   expect_error("sil --plant two-mass --mode continuous-real",

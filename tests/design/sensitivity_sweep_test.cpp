@@ -138,14 +138,18 @@ TEST(SensitivitySweep, TwoMassTimeConstantsKeepTheirSum) {
 
 TEST(SensitivitySweep, ScalingKiScalesTheOtherGainsByItsInverse) {
   design::Gains g;
-  g.values = {{"k_i", 1.0}, {"K_nM", 30.0}, {"K_R", 2.0}};
+  g.structure = design::Structure::TwoMassPartial;
+  g.record.k_i = 1.0;
+  g.record.K_nM = 30.0;
+  g.record.K_R = 2.0;
   const auto k = design::scaled_gains(g, "k_i", 2.0);  // fig. 6.18
-  EXPECT_EQ(k.get("k_i"), 2.0);
-  EXPECT_EQ(k.get("K_nM"), 15.0);
-  EXPECT_EQ(k.get("K_R"), 1.0);
+  EXPECT_EQ(k.record.k_i, 2.0);
+  EXPECT_EQ(k.record.K_nM, 15.0);
+  EXPECT_EQ(k.record.K_R, 1.0);
   const auto r = design::scaled_gains(g, "K_R", 0.5);
-  EXPECT_EQ(r.get("K_R"), 1.0);
-  EXPECT_EQ(r.get("K_nM"), 30.0);
+  EXPECT_EQ(r.record.K_R, 1.0);
+  EXPECT_EQ(r.record.K_nM, 30.0);
+  EXPECT_THROW((void)design::scaled_gains(g, "K_n", 2.0), DesignError);  // the rigid name
 }
 
 TEST(SensitivitySweep, UnknownNamesListTheKnownOnes) {

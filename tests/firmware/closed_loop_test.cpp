@@ -16,7 +16,7 @@ TEST(Thesis_5_131, FirmwareLawReproducesTheLinearDiscreteClosedLoop) {
   const ParameterSet p = testing::firmware_set(spec);
   const auto& loop = d.loop;  // x = [n, theta, x_R], F, h, h_w of (4.40)-(4.42)
   const Eigen::MatrixXd F_G = loop.closed_loop();                 // (5.132a)
-  Eigen::VectorXd h_Gw = loop.h_w + loop.h * d.gains.get("K_w");  // (5.132b)
+  Eigen::VectorXd h_Gw = loop.h_w + loop.h * d.gains.record.K_w;  // (5.132b)
   const double theta_c = 0.04;
   Eigen::VectorXd linear = Eigen::VectorXd::Zero(3);
   Eigen::VectorXd plant = Eigen::VectorXd::Zero(2);  // n, theta driven by the firmware's w_1

@@ -19,7 +19,8 @@ TEST(ControlLaw, ChainOutOfLimitationIsTheStateFeedback) {
   const ControllerState s{0.3F};
   const ControlOutput out = control_step(p, s, m, {0.04F});
   // w_1 = K_w theta_c + K_R x_R - K_theta theta - K_n n (5.130)
-  const float expected = p.K_w * 0.04F + p.K_R * 0.3F - p.K_theta * 0.01F - p.K_nM * 0.002F;
+  const float expected =
+      p.gains.K_w * 0.04F + p.gains.K_R * 0.3F - p.gains.K_theta * 0.01F - p.gains.K_nM * 0.002F;
   EXPECT_NEAR(out.w1, expected, 1e-6F);
   EXPECT_FALSE(out.speed.active);
   EXPECT_FALSE(out.current.active);
@@ -62,7 +63,7 @@ TEST(ControlLaw, CurrentReferenceNeverExceedsTheLimit) {
   const ParameterSet p = bench();
   for (const float theta_c : {-100.0F, -1.0F, 0.0F, 1.0F, 100.0F}) {
     const ControlOutput out = control_step(p, {0.0F}, {}, {theta_c});
-    EXPECT_LE(std::fabs(out.w1), p.k_i * p.i_max);
+    EXPECT_LE(std::fabs(out.w1), p.gains.k_i * p.i_max);
   }
 }
 
@@ -84,7 +85,7 @@ TEST(ControlLaw, TwoMassCompleteFeedsBackTheTransmittedTorque) {
   const ParameterSet p = testing::firmware_set(spec);
   const Measurements m{0.0F, 0.0F, 0.0F, 0.01F};
   const ControlOutput out = control_step(p, {integrator_at_rest(p, 0.0F)}, m, {0.0F});
-  EXPECT_NEAR(out.current.e, -p.K_mt * 0.01F, 1e-6F);  // (6.97)
+  EXPECT_NEAR(out.current.e, -p.gains.K_mt * 0.01F, 1e-6F);  // (6.97)
 }
 
 TEST(ControlLaw, EnablingAtRestIsBumpless) {

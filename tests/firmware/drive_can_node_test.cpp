@@ -128,7 +128,7 @@ void write_set(Node& n, const ParameterSet& p) {
 TEST(DriveCanNode, ParameterTransferIsUnlockedStagedAndCommittedAtomically) {
   Node n;
   ParameterSet changed = n.drive.parameters();
-  changed.K_w *= 1.5F;
+  changed.gains.K_w *= 1.5F;
   changed.crc = compute_crc(changed);
   n.send(Command::ParameterWrite, {0, 1});
   EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Locked));
@@ -141,7 +141,7 @@ TEST(DriveCanNode, ParameterTransferIsUnlockedStagedAndCommittedAtomically) {
   EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::BadIndex));
   n.send(Command::ParameterCommit, {changed.crc ^ 1U});
   EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::BadCrc));
-  EXPECT_NE(n.drive.parameters().K_w, changed.K_w);  // nothing applied
+  EXPECT_NE(n.drive.parameters().gains.K_w, changed.gains.K_w);  // nothing applied
   n.send(Command::ParameterCommit, {changed.crc});
   EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Accepted));
   EXPECT_EQ(std::memcmp(&n.drive.parameters(), &changed, sizeof(changed)), 0);

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hal/host/host_hal.hpp"
 #include "design/zero_order_hold.hpp"
+#include "hal/host/host_hal.hpp"
 #include "tests/support/firmware_sets.hpp"
 
 namespace slimo::firmware {
@@ -76,12 +76,12 @@ TEST(DriveController, StepResponseOfTheBench) {
 TEST(DriveController, ParametersOnlyWhenDisabledAndOnlyValid) {
   Rig rig(bench());
   ParameterSet bad = bench();
-  bad.K_R = -1.0F;
+  bad.gains.K_R = -1.0F;
   seal(bad);
   const auto rejected = rig.drive.load_parameters(bad);
   EXPECT_EQ(rejected.status, CommandStatus::RejectedParameters);
   EXPECT_EQ(rejected.validation.field, ParameterField::K_R);
-  EXPECT_EQ(rig.drive.parameters().K_R, bench().K_R);  // the previous set stays
+  EXPECT_EQ(rig.drive.parameters().gains.K_R, bench().gains.K_R);  // the previous set stays
   (void)rig.drive.enable();
   EXPECT_EQ(rig.drive.load_parameters(bench()).status, CommandStatus::RejectedState);
   (void)rig.drive.disable();

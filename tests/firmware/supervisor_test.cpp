@@ -147,8 +147,8 @@ TEST(Supervisor, StableNamesAndCodes) {
   EXPECT_EQ(static_cast<int>(FaultCode::CommandTimeout), 5);
   EXPECT_EQ(static_cast<int>(FaultCode::InvalidParameters), 6);
   EXPECT_EQ(static_cast<int>(FaultCode::TravelLimit), 7);
-  EXPECT_STREQ(state_name(S::Stopping), "STOPPING");
-  EXPECT_STREQ(fault_name(FaultCode::OverCurrentTrip), "over-current trip");
+  EXPECT_EQ(name_of(S::Stopping), "STOPPING");
+  EXPECT_EQ(name_of(FaultCode::OverCurrentTrip), "over-current trip");
 }
 
 }  // namespace

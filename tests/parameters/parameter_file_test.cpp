@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "parameters/firmware_parameters.hpp"
 #include "tests/support/designs.hpp"
 
 namespace slimo::parameters {
@@ -21,7 +22,7 @@ fs::path temp_file(const std::string& name, const std::string& content) {
   return path;
 }
 
-ParameterSet bench_set() {
+ParameterFile bench_set() {
   const auto d = testing::make_design({.poles = testing::aligned3(160.0 / 3.0)});
   design::Limits limits;
   limits.speed_limit = design::SpeedLimitMode::Segments;
@@ -29,29 +30,32 @@ ParameterSet bench_set() {
   return from_design(d, a, limits);
 }
 
-std::string error_of(const fs::path& path) {
+// The ParameterFileError message of `call`, or "no error".
+template <typename Call>
+std::string error_of_call(Call&& call) {
   try {
-    (void)read_parameter_file(path);
+    call();
   } catch (const ParameterFileError& e) {
     return e.what();
   }
   return "no error";
 }
 
+std::string error_of(const fs::path& path) {
+  return error_of_call([&] { (void)read_parameter_file(path); });
+}
+
 TEST(ParameterFile, ReadsBackToTheSameValues) {
-  const ParameterSet written = bench_set();
+  const ParameterFile written = bench_set();
   const fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / "bench.toml";
   write_parameter_file(path, written);
-  const ParameterSet read = read_parameter_file(path);
+  const ParameterFile read = read_parameter_file(path);
   EXPECT_EQ(read.structure, written.structure);
   EXPECT_EQ(read.method, written.method);
   EXPECT_EQ(read.speed_model, written.speed_model);
   EXPECT_EQ(read.T_E, written.T_E);
   EXPECT_EQ(read.kw, written.kw);
-  ASSERT_EQ(read.gains.values.size(), written.gains.values.size());
-  for (std::size_t i = 0; i < read.gains.values.size(); ++i) {
-    EXPECT_EQ(read.gains.values[i], written.gains.values[i]);  // bit for bit
-  }
+  EXPECT_EQ(read.gains.named(), written.gains.named());  // bit for bit
   for (const auto* d : plant_models::parameters_of(written.plant.kind)) {
     EXPECT_EQ(get_parameter(read.plant, *d), get_parameter(written.plant, *d)) << d->name;
   }
@@ -128,6 +132,30 @@ TEST(ParameterFile, SegmentsMustBeOrdered) {
   s.replace(first, 13, "e_start = 0.5");
   const auto e = error_of(temp_file("segments.toml", s));
   EXPECT_NE(e.find("speed_segments must start at e_start = 0"), std::string::npos) << e;
+}
+
+// The firmware record takes the structure's own gains: the rigid K_n runs as K_nM, and a
+// gain the structure does not feed back is refused, not dropped.
+TEST(FirmwareParameters, AGainTheStructureLacksIsRefusedWithItsGains) {
+  const ParameterFile bench = bench_set();
+  const firmware::ParameterSet b = to_firmware(bench);
+  EXPECT_EQ(b.gains.K_nM, static_cast<float>(*bench.gains.find("K_n")));
+  EXPECT_EQ(b.gains.K_nL, 0.0F);
+  ParameterFile extra = bench_set();
+  extra.gains.record.K_mt = 1.5;
+  EXPECT_EQ(error_of_call([&] { (void)to_firmware(extra); }),
+            "K_mt = 1.5 is not a gain of the position-integrator structure (gains: k_i, K_n, "
+            "K_theta, K_R, K_w)");
+}
+
+TEST(ParameterFile, AGainKeyTheStructureLacksNamesItsGains) {
+  std::string text = to_toml(bench_set());
+  text.replace(text.find("K_theta = "), 0, "K_thetaL = 1.0\n");
+  const auto e = error_of(temp_file("foreign_gain.toml", text));
+  EXPECT_NE(e.find("unknown key 'K_thetaL' in [controller.gains]: the position-integrator "
+                   "structure's gains are k_i, K_n, K_theta, K_R, K_w"),
+            std::string::npos)
+      << e;
 }
 
 }  // namespace

@@ -5,9 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "parameters/plant_file.hpp"
 #include "plant_models/datasheet_motor.hpp"
 #include "plant_models/linear_models.hpp"
-#include "parameters/plant_file.hpp"
+#include "tests/support/enum_names_check.hpp"
 
 namespace slimo::plant_models {
 namespace {
@@ -128,6 +129,11 @@ TEST(LinearModels, BlockedLoadFollowsTheThesisLimit) {
   const auto physical =
       mechanical_subsystem(p, {LoadCondition::Blocked, BlockedDamping::HoldPhysicalDamping});
   EXPECT_DOUBLE_EQ(physical.A(0, 0), -p.alpha_t() / p.T_M);  // (6.83a)
+}
+
+TEST(PlantKind, NamesRoundTrip) {
+  testing::expect_round_trip<PlantKind>();
+  EXPECT_EQ(name_of(PlantKind::TwoMass), "two-mass");
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include "plant_models/rigid_motor_plant.hpp"
 #include "sil/continuous_simulation.hpp"
 #include "sil/hysteresis_current_loop.hpp"
+#include "sil/simulation_types.hpp"
+#include "tests/support/enum_names_check.hpp"
 
 namespace slimo {
 namespace {
@@ -170,6 +172,11 @@ TEST(RigidMotorPlant, StictionHoldsThenBreaksLoose) {
   plant.state()(0) = 0.11;
   plant.on_friction_event(1, 0.0);
   EXPECT_FALSE(plant.stuck());
+}
+
+TEST(SimulationMode, NamesRoundTrip) {
+  testing::expect_round_trip<sil::SimulationMode>();
+  EXPECT_EQ(name_of(sil::SimulationMode::HybridPwm), "hybrid-pwm");
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ struct FirmwareSetSpec {
   firmware::SpeedSource speed_source = firmware::SpeedSource::Sensor;
 };
 
-inline parameters::ParameterSet host_set(const FirmwareSetSpec& s) {
+inline parameters::ParameterFile host_set(const FirmwareSetSpec& s) {
   const auto d = make_design(s.design);
   design::Limits limits;
   limits.speed_limit = s.speed_limit;

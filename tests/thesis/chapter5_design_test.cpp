@@ -29,62 +29,62 @@ design::DesignResult continuous(Structure s, const std::string& poles,
 
 TEST(Thesis_5_4_6, SpeedControlPoleAtMinus160) {
   const auto d = continuous(Structure::Speed, "-160");
-  EXPECT_TRUE(near_relative(d.continuous_gains->get("k_n"), 44.48, kTol));
-  EXPECT_TRUE(near_relative(d.continuous_gains->get("k_w"), 44.48, kTol));  // k_wn = k_n (5.32)
-  EXPECT_DOUBLE_EQ(d.continuous_gains->get("k_i"), 1.0);
+  EXPECT_TRUE(near_relative(d.continuous_gains->record.K_nM, 44.48, kTol));
+  EXPECT_TRUE(near_relative(d.continuous_gains->record.K_w, 44.48, kTol));  // k_wn = k_n (5.32)
+  EXPECT_DOUBLE_EQ(d.continuous_gains->record.k_i, 1.0);
 }
 
 TEST(Thesis_Fig_5_8, SpeedControlGainsScaleWithThePole) {
-  EXPECT_TRUE(
-      near_relative(continuous(Structure::Speed, "-80").continuous_gains->get("k_n"), 22.24, kTol));
-  EXPECT_TRUE(
-      near_relative(continuous(Structure::Speed, "-40").continuous_gains->get("k_n"), 11.12, kTol));
+  EXPECT_TRUE(near_relative(continuous(Structure::Speed, "-80").continuous_gains->record.K_nM,
+                            22.24, kTol));
+  EXPECT_TRUE(near_relative(continuous(Structure::Speed, "-40").continuous_gains->record.K_nM,
+                            11.12, kTol));
 }
 
 TEST(Thesis_5_5_6, PositionWithoutIntegrator) {
   const auto d = continuous(Structure::Position, "-80+80j");
-  EXPECT_TRUE(near_relative(d.continuous_gains->get("k_n"), 44.48, kTol));
-  EXPECT_TRUE(near_relative(d.continuous_gains->get("k_theta"), 22.48, kTol));
-  EXPECT_TRUE(near_relative(d.continuous_gains->get("k_w"), 22.48, kTol));  // (5.62)
+  EXPECT_TRUE(near_relative(d.continuous_gains->record.K_nM, 44.48, kTol));
+  EXPECT_TRUE(near_relative(d.continuous_gains->record.K_theta, 22.48, kTol));
+  EXPECT_TRUE(near_relative(d.continuous_gains->record.K_w, 22.48, kTol));  // (5.62)
 }
 
 TEST(Thesis_Fig_5_13, PositionGainsForSlowerPoles) {
   const auto b = continuous(Structure::Position, "-40+40j");
-  EXPECT_TRUE(near_relative(b.continuous_gains->get("k_n"), 22.24, kTol));
-  EXPECT_TRUE(near_relative(b.continuous_gains->get("k_theta"), 5.618, kTol));
+  EXPECT_TRUE(near_relative(b.continuous_gains->record.K_nM, 22.24, kTol));
+  EXPECT_TRUE(near_relative(b.continuous_gains->record.K_theta, 5.618, kTol));
   const auto c = continuous(Structure::Position, "-20+20j");
-  EXPECT_TRUE(near_relative(c.continuous_gains->get("k_n"), 11.12, kTol));
-  EXPECT_TRUE(near_relative(c.continuous_gains->get("k_theta"), 1.405, kTol));
+  EXPECT_TRUE(near_relative(c.continuous_gains->record.K_nM, 11.12, kTol));
+  EXPECT_TRUE(near_relative(c.continuous_gains->record.K_theta, 1.405, kTol));
 }
 
 TEST(Thesis_5_7_10_2, PositionWithIntegratorContinuous) {
   const auto xr = continuous(Structure::PositionIntegrator, aligned3(kRho), "xR");
   const auto& g = *xr.continuous_gains;
-  EXPECT_TRUE(near_relative(g.get("k_n"), 44.48, kTol));
-  EXPECT_TRUE(near_relative(g.get("k_theta"), 19.98, kTol));
-  EXPECT_TRUE(near_relative(g.get("kR_over_Ti"), 532.74, kTol));
-  EXPECT_TRUE(near_relative(g.get("k_w"), 19.98, kTol));  // x_R = 0 at rest (5.134)
+  EXPECT_TRUE(near_relative(g.record.K_nM, 44.48, kTol));
+  EXPECT_TRUE(near_relative(g.record.K_theta, 19.98, kTol));
+  EXPECT_TRUE(near_relative(g.record.K_R, 532.74, kTol));
+  EXPECT_TRUE(near_relative(g.record.K_w, 19.98, kTol));  // x_R = 0 at rest (5.134)
   const auto pi = continuous(Structure::PositionIntegrator, aligned3(kRho), "pi");
-  EXPECT_TRUE(near_relative(pi.continuous_gains->get("k_w"), 9.99, kTol));  // (5.135)
+  EXPECT_TRUE(near_relative(pi.continuous_gains->record.K_w, 9.99, kTol));  // (5.135)
   EXPECT_TRUE(
       contains_poles(pi.closed_loop_poles, {C(-kRho, 0), C(-kRho, kRho), C(-kRho, -kRho)}, 1e-6));
 }
 
 TEST(Thesis_Fig_5_29, HybridCoefficientsUncorrectedAndPseudoContinuous) {
   const auto uncorrected = continuous(Structure::PositionIntegrator, aligned3(kRho), "pi");
-  EXPECT_TRUE(near_relative(uncorrected.gains.get("K_R"), 1.332, kTol));  // curve b
-  EXPECT_TRUE(near_relative(uncorrected.gains.get("K_theta"), 19.98, kTol));
-  EXPECT_TRUE(near_relative(uncorrected.gains.get("K_w"), 9.99, kTol));
+  EXPECT_TRUE(near_relative(uncorrected.gains.record.K_R, 1.332, kTol));  // curve b
+  EXPECT_TRUE(near_relative(uncorrected.gains.record.K_theta, 19.98, kTol));
+  EXPECT_TRUE(near_relative(uncorrected.gains.record.K_w, 9.99, kTol));
   for (const auto& [te, K_R, K_theta, K_w] :
        {std::tuple{2.5e-3, 1.332, 20.65, 10.66}, std::tuple{7.5e-3, 3.996, 21.98, 11.99}}) {
     const auto d = make_design({.method = Method::PseudoContinuous,
                                 .te = te,
                                 .poles = aligned3(kRho),
                                 .kw = "pi"});  // curves c, e (3.21)
-    EXPECT_TRUE(near_relative(d.gains.get("K_R"), K_R, kTol)) << te;
-    EXPECT_TRUE(near_relative(d.gains.get("K_n"), 44.48, kTol)) << te;
-    EXPECT_TRUE(near_relative(d.gains.get("K_theta"), K_theta, kTol)) << te;
-    EXPECT_TRUE(near_relative(d.gains.get("K_w"), K_w, kTol)) << te;
+    EXPECT_TRUE(near_relative(d.gains.record.K_R, K_R, kTol)) << te;
+    EXPECT_TRUE(near_relative(d.gains.record.K_nM, 44.48, kTol)) << te;
+    EXPECT_TRUE(near_relative(d.gains.record.K_theta, K_theta, kTol)) << te;
+    EXPECT_TRUE(near_relative(d.gains.record.K_w, K_w, kTol)) << te;
   }
 }
 
@@ -93,14 +93,14 @@ TEST(Thesis_5_7_12_3, SampledDesign) {
        {std::tuple{2.5e-3, 1.091, 39.91, 17.50, 8.774},
         std::tuple{7.5e-3, 2.208, 32.59, 13.47, 6.698}}) {
     const auto d = make_design({.te = te, .poles = aligned3(kRho), .kw = "zi"});
-    EXPECT_TRUE(near_relative(d.gains.get("K_R"), K_R, kTol)) << te;
-    EXPECT_TRUE(near_relative(d.gains.get("K_n"), K_n, kTol)) << te;
-    EXPECT_TRUE(near_relative(d.gains.get("K_theta"), K_theta, kTol)) << te;
-    EXPECT_TRUE(near_relative(d.gains.get("K_w"), K_w, 0.01)) << te;  // 1 %
+    EXPECT_TRUE(near_relative(d.gains.record.K_R, K_R, kTol)) << te;
+    EXPECT_TRUE(near_relative(d.gains.record.K_nM, K_n, kTol)) << te;
+    EXPECT_TRUE(near_relative(d.gains.record.K_theta, K_theta, kTol)) << te;
+    EXPECT_TRUE(near_relative(d.gains.record.K_w, K_w, 0.01)) << te;  // 1 %
     EXPECT_TRUE(contains_poles(d.closed_loop_poles,  // imposed as -53.333333 (6 digits)
                                {C(-kRho, 0), C(-kRho, kRho), C(-kRho, -kRho)}, 1e-7));
     const auto xr = make_design({.te = te, .poles = aligned3(kRho), .kw = "xR"});
-    EXPECT_TRUE(near_relative(xr.gains.get("K_w"), d.gains.get("K_theta"), 1e-9));  // (5.134)
+    EXPECT_TRUE(near_relative(xr.gains.record.K_w, d.gains.record.K_theta, 1e-9));  // (5.134)
   }
 }
 

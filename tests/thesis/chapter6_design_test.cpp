@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "plant_models/plant_parameters.hpp"
 #include "design/design_analysis.hpp"
 #include "design/design_error.hpp"
+#include "plant_models/plant_parameters.hpp"
 #include "tests/support/designs.hpp"
 #include "tests/support/tolerance.hpp"
 
@@ -61,17 +61,17 @@ TEST(Thesis_6_6, EigenfrequenciesAndDamping) {
 
 TEST(Thesis_6_10_5, CompleteStructureRho148) {
   const auto d = two_mass(Structure::TwoMassComplete, aligned5(148));
-  EXPECT_TRUE(near_relative(d.gains.get("K_mt"), -6.634, kTol));
-  EXPECT_TRUE(near_relative(d.gains.get("K_nM"), 33.17, kTol));
-  EXPECT_TRUE(near_relative(d.gains.get("K_nL"), -8.590, kTol));
-  EXPECT_TRUE(near_relative(d.gains.get("K_thetaL"), 12.74, kTol));
-  EXPECT_TRUE(near_relative(d.gains.get("K_R"), 1.004, kTol));
+  EXPECT_TRUE(near_relative(d.gains.record.K_mt, -6.634, kTol));
+  EXPECT_TRUE(near_relative(d.gains.record.K_nM, 33.17, kTol));
+  EXPECT_TRUE(near_relative(d.gains.record.K_nL, -8.590, kTol));
+  EXPECT_TRUE(near_relative(d.gains.record.K_theta, 12.74, kTol));
+  EXPECT_TRUE(near_relative(d.gains.record.K_R, 1.004, kTol));
   // The two poles that cannot be imposed: -120 and the speed lag -2/T_E (uncontrollable).
   ASSERT_EQ(d.resulting_poles.size(), 2u);
   EXPECT_TRUE(contains_poles(d.resulting_poles, {C(-120, 0), C(-800, 0)}, kTol));
-  EXPECT_TRUE(near_relative(d.gains.get("K_w"), 3.885, kTol));  // cancels the -120 pole
+  EXPECT_TRUE(near_relative(d.gains.record.K_w, 3.885, kTol));  // cancels the -120 pole
   EXPECT_TRUE(
-      near_relative(two_mass(Structure::TwoMassComplete, aligned5(148), "zi:-148").gains.get("K_w"),
+      near_relative(two_mass(Structure::TwoMassComplete, aligned5(148), "zi:-148").gains.record.K_w,
                     3.246, kTol));
   const auto a = analyse_fixed_limit(d);
   EXPECT_TRUE(contains_poles(speed_limit_poles(a),
@@ -87,12 +87,12 @@ TEST(Thesis_6_10_5, CompleteStructureIsStableUpToRhoAbout170) {
 
 TEST(Thesis_6_12_2, PartialStructureRho148) {
   const auto d = two_mass(Structure::TwoMassPartial, aligned4(148), "zi:-148");
-  EXPECT_TRUE(near_relative(d.gains.get("K_nM"), 36.36, kTol));  // computed 36.459 (note 8.1)
-  EXPECT_TRUE(near_relative(d.gains.get("K_nL"), 7.569, kTol));
-  EXPECT_TRUE(near_relative(d.gains.get("K_thetaL"), 33.33, kTol));
-  EXPECT_TRUE(near_relative(d.gains.get("K_R"), 4.070, kTol));
-  EXPECT_TRUE(near_relative(d.gains.get("K_w"), 13.16, kTol));
-  EXPECT_FALSE(d.gains.find("K_mt"));
+  EXPECT_TRUE(near_relative(d.gains.record.K_nM, 36.36, kTol));  // computed 36.459 (note 8.1)
+  EXPECT_TRUE(near_relative(d.gains.record.K_nL, 7.569, kTol));
+  EXPECT_TRUE(near_relative(d.gains.record.K_theta, 33.33, kTol));
+  EXPECT_TRUE(near_relative(d.gains.record.K_R, 4.070, kTol));
+  EXPECT_TRUE(near_relative(d.gains.record.K_w, 13.16, kTol));
+  EXPECT_EQ(d.gains.find("K_mt"), nullptr);  // not a gain of the partial structure
   ASSERT_EQ(d.resulting_poles.size(), 3u);
   EXPECT_TRUE(contains_poles(d.resulting_poles, {C(-147, 233), C(-147, -233), C(-800, 0)}, kTol));
   const auto a = analyse_fixed_limit(d);
@@ -126,10 +126,10 @@ TEST(Thesis_6_14_2, LoadSideTable) {
                                 .poles = aligned3(col.rho),
                                 .kw = "zi:" + std::to_string(-col.rho),
                                 .rigid_design_model = col.rigid});
-    EXPECT_TRUE(near_relative(d.gains.get("K_nL"), col.K_nL, kTol));
-    EXPECT_TRUE(near_relative(d.gains.get("K_thetaL"), col.K_thetaL, kTol));
-    EXPECT_TRUE(near_relative(d.gains.get("K_R"), col.K_R, kTol));
-    EXPECT_TRUE(near_relative(d.gains.get("K_w"), col.K_w, kTol));
+    EXPECT_TRUE(near_relative(d.gains.record.K_nL, col.K_nL, kTol));
+    EXPECT_TRUE(near_relative(d.gains.record.K_theta, col.K_thetaL, kTol));
+    EXPECT_TRUE(near_relative(d.gains.record.K_R, col.K_R, kTol));
+    EXPECT_TRUE(near_relative(d.gains.record.K_w, col.K_w, kTol));
     EXPECT_TRUE(contains_poles(
         d.closed_loop_poles,
         {col.p1, col.p23, std::conj(col.p23), col.p45, std::conj(col.p45), C(col.p6, 0)}, kTol));
@@ -189,15 +189,16 @@ design::DesignResult undamped_continuous(double rho) {
 TEST(Thesis_6_8_4, UndampedContinuousCoefficients) {
   const auto p = *plant_models::preset("two-mass");
   const double rho = 148, T_M = p.T_M, T_L = p.T_L, T_th = p.T_theta, k_t = p.k_t;
-  const auto& g = *undamped_continuous(rho).continuous_gains;
-  EXPECT_TRUE(near_relative(g.get("k_mt"),
+  const auto result = undamped_continuous(rho);  // held: g refers into it
+  const auto& g = *result.continuous_gains;
+  EXPECT_TRUE(near_relative(g.record.K_mt,
                             45 * T_M * T_th / (4 * k_t) * rho * rho - (1 + T_M / T_L), 1e-9));
-  EXPECT_TRUE(near_relative(g.get("k_nM"), 5 * rho * T_M, 1e-9));  // (6.76c)
+  EXPECT_TRUE(near_relative(g.record.K_nM, 5 * rho * T_M, 1e-9));  // (6.76c)
   EXPECT_TRUE(near_relative(
-      g.get("k_nL"), 55 * std::pow(rho, 3) * T_M * T_L * T_th / (4 * k_t) - 5 * rho * T_M, 1e-9));
+      g.record.K_nL, 55 * std::pow(rho, 3) * T_M * T_L * T_th / (4 * k_t) - 5 * rho * T_M, 1e-9));
   EXPECT_TRUE(
-      near_relative(g.get("k_thetaL"), 9 * std::pow(rho, 4) * T_M * T_L * T_th * T_th / k_t, 1e-9));
-  EXPECT_TRUE(near_relative(g.get("kR_over_Ti"),
+      near_relative(g.record.K_theta, 9 * std::pow(rho, 4) * T_M * T_L * T_th * T_th / k_t, 1e-9));
+  EXPECT_TRUE(near_relative(g.record.K_R,
                             5 * std::pow(rho, 5) * T_M * T_L * T_th * T_th / (2 * k_t), 1e-9));
 }
 
