@@ -22,6 +22,10 @@ struct EnumName {
   E value;
   std::string_view name;
 };
+// For compilers without class template argument deduction for aggregates (the fuzzers'
+// clang): EnumName{DriveState::Ready, "READY"} is an EnumName<DriveState>.
+template <typename E>
+EnumName(E, std::string_view) -> EnumName<E>;
 
 // Specialise with `static constexpr std::array entries` of EnumName<E>, in value order.
 template <typename E>
