@@ -52,8 +52,8 @@ firmware::ParameterSet read_parameters(const std::string& path) {
   }
   std::memcpy(&p, bytes.data(), sizeof(p));
   if (const auto v = firmware::validate(p); !v.ok()) {
-    throw std::runtime_error(fmt::format("{}: the firmware rejects the set: field {}", path,
-                                         firmware::field_name(v.field)));
+    throw std::runtime_error(
+        fmt::format("{}: the firmware rejects the set: field {}", path, name_of(v.field)));
   }
   return p;
 }

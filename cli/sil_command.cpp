@@ -10,6 +10,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/numbers.hpp"
@@ -30,17 +31,11 @@ namespace slimo::cli {
 namespace {
 
 sil::SimulationMode parse_mode(const std::string& m) {
-  for (const auto mode : {sil::SimulationMode::HybridReal, sil::SimulationMode::HybridIdeal,
-                          sil::SimulationMode::HybridPwm, sil::SimulationMode::ContinuousReal,
-                          sil::SimulationMode::ContinuousIdeal}) {
-    if (m == sil::mode_name(mode)) {
-      return mode;
-    }
+  if (const auto mode = parse_name<sil::SimulationMode>(m)) {
+    return *mode;
   }
   throw std::runtime_error(
-      fmt::format("unknown --mode '{}' (hybrid-real, hybrid-ideal, hybrid-pwm, continuous-real, "
-                  "continuous-ideal)",
-                  m));
+      fmt::format("unknown --mode '{}' ({})", m, fmt::join(names_of<sil::SimulationMode>(), ", ")));
 }
 
 firmware::SpeedSource parse_speed(const std::string& s) {
@@ -59,15 +54,12 @@ firmware::SpeedSource parse_speed(const std::string& s) {
 // Explicit values for gains of the structure (--gains, the scenario's [design] gains).
 void apply_gains(const std::vector<std::pair<std::string, double>>& list, design::Gains& gains) {
   for (const auto& [name, value] : list) {
-    if (!gains.find(name)) {
-      std::string known;
-      for (const auto& [n, v] : gains.values) {
-        known += (known.empty() ? "" : ", ") + n;
-      }
-      throw std::runtime_error(
-          fmt::format("--gains: {} is not a gain of this structure (gains: {})", name, known));
+    double* gain = gains.find(name);
+    if (gain == nullptr) {
+      throw std::runtime_error(fmt::format(
+          "--gains: {} is not a gain of this structure (gains: {})", name, gains.names()));
     }
-    gains.set(name, value);
+    *gain = value;
   }
 }
 
@@ -84,7 +76,7 @@ struct Run {
 using Controller =
     std::function<sil::SimulationResult(const sil::HybridSetup&, nlohmann::json& extra)>;
 
-parameters::ParameterSet parameter_set(const Run& run) {
+parameters::ParameterFile parameter_set(const Run& run) {
   if (!run.options.params.empty()) {
     return parameters::read_parameter_file(run.options.params);
   }
@@ -95,7 +87,7 @@ parameters::ParameterSet parameter_set(const Run& run) {
   return parameters::from_design(d, a, limits);
 }
 
-double default_duration(const parameters::ParameterSet& p, double step) {
+double default_duration(const parameters::ParameterFile& p, double step) {
   if (design::info(p.structure).speed_control) {
     return 0.2;
   }
@@ -133,7 +125,7 @@ std::vector<sil::TimedValue> torque_of(const Run& run) {
 // The continuous regulator (chapter 1): designed with the continuous method, run by
 // run_continuous with its continuous coefficients.
 sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mode,
-                                          parameters::ParameterSet& set_out) {
+                                          parameters::ParameterFile& set_out) {
   parameters::DesignFields d = run.fields.design;
   if (d.method == "sampled") {
     d.method = "continuous";  // the continuous modes run the chapter-1 coefficients
@@ -143,7 +135,7 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
     throw std::runtime_error(fmt::format(
         "the continuous modes run the rigid drive's continuous regulator (5.4-5.5, 5.7.10); "
         "simulate the {} plant with --mode hybrid-real, hybrid-ideal or hybrid-pwm",
-        kind_name(request.plant.kind)));
+        name_of(request.plant.kind)));
   }
   const design::Limits limits = design_limits(d, request);
   design::DesignResult result = design::design_controller(request);
@@ -166,7 +158,7 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
 }
 
 sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
-                                      const Controller& controller, parameters::ParameterSet& set,
+                                      const Controller& controller, parameters::ParameterFile& set,
                                       nlohmann::json& extra) {
   const parameters::RunFields& f = run.fields.run;
   const std::string& params = run.options.params;
@@ -214,7 +206,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
           "--mode {}: a PIL run steps the firmware on the target, so it is a hybrid mode",
           mode_text));
     }
-    parameters::ParameterSet set;
+    parameters::ParameterFile set;
     nlohmann::json extra = nlohmann::json::object();
     const sil::SimulationResult result = sil::is_hybrid(mode)
                                              ? run_hybrid_mode(run, mode, controller, set, extra)
@@ -226,7 +218,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     if (!f.plot.value_or("").empty()) {
       sil::write_plot(
           *f.plot, result,
-          fmt::format("slimo {}: {} {}, step {}, {}", command, kind_name(set.plant.kind),
+          fmt::format("slimo {}: {} {}, step {}, {}", command, name_of(set.plant.kind),
                       design::info(set.structure).name, run.step, mode_text));
     }
     nlohmann::json j = sil::metrics_json(m);

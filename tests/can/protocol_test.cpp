@@ -134,10 +134,10 @@ void expect_values_are_the_firmwares(const std::string& signal, const std::strin
 
 TEST(Protocol, FaultCodesAndDriveStatesAreTheFirmwares) {
   expect_values_are_the_firmwares("fault", "firmware::FaultCode", [](std::uint8_t v) {
-    return std::string(firmware::fault_name(static_cast<firmware::FaultCode>(v))) != "unknown";
+    return !name_of(static_cast<firmware::FaultCode>(v)).empty();
   });
   expect_values_are_the_firmwares("state", "firmware::DriveState", [](std::uint8_t v) {
-    return std::string(firmware::state_name(static_cast<firmware::DriveState>(v))) != "UNKNOWN";
+    return !name_of(static_cast<firmware::DriveState>(v)).empty();
   });
 }
 
