@@ -7,10 +7,10 @@
 #include <chrono>
 #include <cstdint>
 
+#include "can/can_bus.hpp"
 #include "firmware/drive_controller.hpp"
 #include "firmware/sil_bridge_node.hpp"
 #include "hal/host/host_hal.hpp"
-#include "can/can_bus.hpp"
 
 namespace slimo::can {
 

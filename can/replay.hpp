@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "firmware/parameter_set.hpp"
 #include "can/can_bus.hpp"
 #include "can/candump_log.hpp"
 #include "can/controller_node.hpp"
+#include "firmware/parameter_set.hpp"
 
 namespace slimo::can {
 

@@ -25,8 +25,8 @@
 #include <span>
 #include <string>
 
-#include "firmware/protocol/slcan.hpp"
 #include "can/can_bus.hpp"
+#include "firmware/protocol/slcan.hpp"
 
 namespace slimo::can {
 

@@ -216,10 +216,9 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
       sil::write_trace_csv(*f.trace, result);
     }
     if (!f.plot.value_or("").empty()) {
-      sil::write_plot(
-          *f.plot, result,
-          fmt::format("slimo {}: {} {}, step {}, {}", command, name_of(set.plant.kind),
-                      design::info(set.structure).name, run.step, mode_text));
+      sil::write_plot(*f.plot, result,
+                      fmt::format("slimo {}: {} {}, step {}, {}", command, name_of(set.plant.kind),
+                                  design::info(set.structure).name, run.step, mode_text));
     }
     nlohmann::json j = sil::metrics_json(m);
     j["mode"] = mode_text;

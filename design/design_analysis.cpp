@@ -6,8 +6,8 @@
 #include <fmt/format.h>
 
 #include "design/design_error.hpp"
-#include "design/polynomial.hpp"
 #include "design/pole_placement.hpp"
+#include "design/polynomial.hpp"
 
 namespace slimo::design {
 

@@ -147,8 +147,8 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
   std::string out;
   const auto add = [&out](const std::string& s) { out += s + "\n"; };
   add(fmt::format("slimo design: {} plant ({}), structure {}, {} design, T_E = {:.6g} ms",
-                  name_of(r.plant.kind), r.plant.preset, info(r.structure).name,
-                  name_of(r.method), r.T_E * 1e3));
+                  name_of(r.plant.kind), r.plant.preset, info(r.structure).name, name_of(r.method),
+                  r.T_E * 1e3));
   add(fmt::format("  speed model: {}{}", name_of(d.speed_model),
                   d.speed_model == SpeedModel::Difference
                       ? " (measured by difference, pseudo-continuous lag 2/T_E, 3.8)"

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "plant_models/plant_parameters.hpp"
 #include "design/controller_design.hpp"
+#include "plant_models/plant_parameters.hpp"
 
 namespace slimo::design {
 

@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include "hal/sil_bridge_io.hpp"
 #include "can/bus_factory.hpp"
+#include "hal/sil_bridge_io.hpp"
 #include "sil/can_sil.hpp"
 
 namespace slimo::pil {

@@ -10,8 +10,8 @@
 #include <filesystem>
 
 #include "sil/bus_link.hpp"
-#include "sil/pil/qemu_target.hpp"
 #include "sil/hybrid_simulation.hpp"
+#include "sil/pil/qemu_target.hpp"
 
 namespace slimo::pil {
 

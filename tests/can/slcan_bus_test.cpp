@@ -26,9 +26,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "firmware/protocol/slcan.hpp"
 #include "can/bus_factory.hpp"
 #include "can/slcan_bus.hpp"
+#include "firmware/protocol/slcan.hpp"
 #include "tests/support/can_frames.hpp"
 
 namespace slimo {

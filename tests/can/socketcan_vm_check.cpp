@@ -11,8 +11,8 @@
 #include <string>
 
 #include "can/bus_factory.hpp"
-#include "can/socketcan_netlink.hpp"
 #include "can/socketcan_bus.hpp"
+#include "can/socketcan_netlink.hpp"
 
 namespace {
 
