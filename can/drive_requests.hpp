@@ -28,7 +28,7 @@ using RawSignals = std::array<std::int64_t, firmware::protocol::kMaxSignals>;
 // value is outside its signal's range.
 void send_message(CanBus& bus, std::uint8_t node_id, const firmware::protocol::MessageDefinition& m,
                   const RawSignals& raw, std::int64_t time_us);
-// The same by command, of either definition (protocol::Command, sil_bridge::Command).
+// The same by command, of either definition (protocol::Command, sil_bridge::SilBridgeCommand).
 template <typename C>
 void send_request(CanBus& bus, std::uint8_t node_id, C c, const RawSignals& raw,
                   std::int64_t time_us) {

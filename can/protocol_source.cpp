@@ -289,6 +289,12 @@ std::string namespace_of(const ProtocolSource& p) {
   return "slimo::firmware::protocol" + (p.cpp_namespace.empty() ? "" : "::" + p.cpp_namespace);
 }
 
+// The commands' enum: Command for the definition without a namespace, SilBridgeCommand for
+// `sil_bridge`, so that no two types share a name.
+std::string command_enum(const ProtocolSource& p) {
+  return camel(p.cpp_namespace) + "Command";
+}
+
 ProtocolSource read_root(const TomlReader& r, const toml::table& root) {
   r.only(root, "top level", {"protocol", "message"});
   const toml::table& head = r.table(root, "protocol", "top level");
@@ -363,8 +369,8 @@ std::string generate_tables_header(const ProtocolSource& p) {
       "// clang-format off\n"
       "#pragma once\n\n#include <cstdint>\n\n{}\n"
       "namespace {} {{\n\n"
-      "enum class Command : std::uint8_t {{\n",
-      p.file, includes(p), namespace_of(p));
+      "enum class {} : std::uint8_t {{\n",
+      p.file, includes(p), namespace_of(p), command_enum(p));
   for (const auto& m : p.messages) {
     out += fmt::format("  {} = {},\n", m.name, m.command);
   }
@@ -388,9 +394,9 @@ std::string generate_tables_header(const ProtocolSource& p) {
   out += fmt::format(
       "}};\n\ninline constexpr ProtocolDefinition kProtocol{{kMessages, {}, kMessageByCommand}};\n"
       "// The definition a command belongs to (message_of and encode_raw find it by the type).\n"
-      "[[nodiscard]] constexpr const ProtocolDefinition& definition_of(Command) {{\n"
+      "[[nodiscard]] constexpr const ProtocolDefinition& definition_of({}) {{\n"
       "  return kProtocol;\n}}\n\n}}  // namespace {}\n",
-      p.messages.size(), namespace_of(p));
+      p.messages.size(), command_enum(p), namespace_of(p));
   return out;
 }
 

@@ -60,7 +60,7 @@ std::optional<firmware::ParameterSet> recorded_parameters(const CandumpLog& log,
     if (decode_bus(logged.frame, node_id, d) != fw::FrameStatus::Accepted) {
       continue;
     }
-    if (d.message == fw::message_of(fw::sil_bridge::Command::SilSample)) {
+    if (d.message == fw::message_of(fw::sil_bridge::SilBridgeCommand::SilSample)) {
       break;  // the preamble is over
     }
     const auto command = static_cast<fw::Command>(d.message->command);

@@ -49,7 +49,7 @@ class SilBridgeNode {
     protocol::DecodedFrame d;
     const protocol::FrameStatus status = protocol::decode(bridge::kProtocol, f, can_.node_id(), d);
     if (status == protocol::FrameStatus::Accepted) {
-      take(static_cast<bridge::Command>(d.message->command), d);
+      take(static_cast<bridge::SilBridgeCommand>(d.message->command), d);
     } else if (status == protocol::FrameStatus::WrongLength ||
                status == protocol::FrameStatus::OutOfRange) {
       can_.count_rejected(status);
@@ -87,13 +87,13 @@ class SilBridgeNode {
     return previous + step;  // the first sample counts from the power-up reading, 0
   }
 
-  void take(bridge::Command c, const protocol::DecodedFrame& d) {
+  void take(bridge::SilBridgeCommand c, const protocol::DecodedFrame& d) {
     switch (c) {
-      case bridge::Command::SilSpeed:  // the HAL's speed sensors (SpeedSource::Sensor)
+      case bridge::SilBridgeCommand::SilSpeed:  // the HAL's speed sensors (SpeedSource::Sensor)
         hal_.motor_speed.speed = d.value(bridge::signal::SilSpeed::motor_speed);
         hal_.load_speed.speed = d.value(bridge::signal::SilSpeed::load_speed);
         return;
-      case bridge::Command::SilSample:
+      case bridge::SilBridgeCommand::SilSample:
         on_sample(d);
         return;
       default:  // a frame the bridge sends, or the board's (hal/): not this node's to take
@@ -142,7 +142,7 @@ class SilBridgeNode {
   }
 
   void prepare_dac() {
-    const auto* m = protocol::message_of(bridge::Command::SilDac);
+    const auto* m = protocol::message_of(bridge::SilBridgeCommand::SilDac);
     const std::int64_t ticks = drive_.telemetry().timing.last_ticks;
     const std::int64_t ticks_max = m->signals[bridge::signal::SilDac::step_ticks].raw_max;
     (void)protocol::encode_raw(

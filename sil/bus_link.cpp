@@ -78,12 +78,14 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
   const bool sensors = setup_.parameters.speed_source == firmware::SpeedSource::Sensor;
   for (int attempt = 0; attempt < settings_.attempts; ++attempt) {
     if (sensors) {
-      send(bridge::Command::SilSpeed,
-           Raw{raw_of(bridge::Command::SilSpeed, bridge::signal::SilSpeed::motor_speed, in.n_M),
-               raw_of(bridge::Command::SilSpeed, bridge::signal::SilSpeed::load_speed, in.n_L)},
+      send(bridge::SilBridgeCommand::SilSpeed,
+           Raw{raw_of(bridge::SilBridgeCommand::SilSpeed, bridge::signal::SilSpeed::motor_speed,
+                      in.n_M),
+               raw_of(bridge::SilBridgeCommand::SilSpeed, bridge::signal::SilSpeed::load_speed,
+                      in.n_L)},
            time_us);
     }
-    send(bridge::Command::SilSample,
+    send(bridge::SilBridgeCommand::SilSample,
          Raw{sequence_, in.motor_counts & 0xFFFFFFU, in.load_counts & 0xFFFFFFU}, time_us);
     if (pump_) {
       pump_();
@@ -104,7 +106,7 @@ bool BusLink::await_dac() {
     if (can::decode_bus(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted) {
       continue;  // another node's traffic
     }
-    if (d.message == fw::message_of(bridge::Command::SilDac)) {
+    if (d.message == fw::message_of(bridge::SilBridgeCommand::SilDac)) {
       if (d.integer(bridge::signal::SilDac::sequence) != sequence_) {
         continue;  // the answer to an earlier attempt
       }

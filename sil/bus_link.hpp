@@ -59,7 +59,7 @@ class BusLink final : public ControllerLink {
   // set is not the one this run designed.
   void check_parameters(std::int64_t time_us);
   void send_due_setpoints(double t, std::int64_t time_us);
-  // c: a command of either definition (protocol::Command, sil_bridge::Command).
+  // c: a command of either definition (protocol::Command, sil_bridge::SilBridgeCommand).
   template <typename C>
   void send(C c, const can::RawSignals& raw, std::int64_t time_us) {
     can::send_request(bus_, settings_.node_id, c, raw, time_us);

@@ -23,12 +23,12 @@ constexpr int kLoopEvents = 0, kFrictionEvents = 10, kChainEvents = 20;
 
 // Decisions of the limiter chain: which limiters saturate (+1/-1/0), the active segment and
 // the sign of e (the variable limit depends on |e|).
-struct Configuration {
+struct ChainDecisions {
   int speed = 0;
   int current = 0;
   int segment = 0;
   int e_sign = 1;
-  bool operator==(const Configuration&) const = default;
+  bool operator==(const ChainDecisions&) const = default;
 };
 
 struct Chain {
@@ -102,7 +102,7 @@ class ContinuousRun {
 
  private:
   // The limiter chain at x, with the decisions taken from x or frozen to `fixed`.
-  Chain chain(const StateVector& x, const Configuration* fixed, Configuration& decided) const {
+  Chain chain(const StateVector& x, const ChainDecisions* fixed, ChainDecisions& decided) const {
     Chain c;
     const double w = reference_;
     if (s_.speed_control) {
@@ -149,8 +149,8 @@ class ContinuousRun {
     return next;
   }
 
-  Configuration decide(const StateVector& x) const {
-    Configuration d;
+  ChainDecisions decide(const StateVector& x) const {
+    ChainDecisions d;
     (void)chain(x, nullptr, d);
     return d;
   }
@@ -160,7 +160,7 @@ class ContinuousRun {
   template <class F>
   std::pair<StateRow, double> affine(F value) const {
     StateVector x = StateVector::Zero(n_);
-    Configuration unused;
+    ChainDecisions unused;
     const double f0 = value(chain(x, &config_, unused));
     StateRow a(n_);
     for (int j = 0; j < n_; ++j) {
@@ -286,8 +286,8 @@ class ContinuousRun {
   }
 
   // The configuration after a chain event: the event's own change, the rest re-decided.
-  Configuration next_configuration(int which) const {
-    Configuration c = config_;
+  ChainDecisions next_configuration(int which) const {
+    ChainDecisions c = config_;
     switch (which) {
       case 0:
         c.current = 1;
@@ -323,7 +323,7 @@ class ContinuousRun {
     if (which >= 3) {
       // The speed stage or the segment changed e_1 continuously: the current limiter keeps
       // its state unless e_1 is beyond its limit.
-      Configuration unused;
+      ChainDecisions unused;
       const Chain values = chain(x_, &c, unused);
       const double lim_1 = s_.k_i * s_.i_max;
       if (values.e_1 > lim_1) {
@@ -336,7 +336,7 @@ class ContinuousRun {
   }
 
   void record() {
-    Configuration unused;
+    ChainDecisions unused;
     const Chain c = chain(x_, &config_, unused);
     TraceRow r;
     r.t = t_;
@@ -371,7 +371,7 @@ class ContinuousRun {
   StateVector B_;
   AffineDynamics plant_;
   SwitchingLaw law_;
-  Configuration config_;
+  ChainDecisions config_;
   std::vector<LinearEvent> chain_events_, events_;
   double t_ = 0.0;
   double m_r_ = 0.0;

@@ -121,7 +121,7 @@ class HybridRun {
     }
     // The matrix changes with the bridge, the friction structure and sliding; a switching
     // of the bridge only changes g.
-    const Configuration now{bridge_on_, plant_model_->structure(), loop_.sliding(), m_r_};
+    const LoopConfiguration now{bridge_on_, plant_model_->structure(), loop_.sliding(), m_r_};
     if (!(now == configuration_) || rebuild_) {
       plant_ = plant_dynamics();
       powered_ = now.powered;
@@ -297,14 +297,14 @@ class HybridRun {
   std::array<EventList, 2> event_lists_;
   long generation_ = 0;
   const std::vector<LinearEvent>* events_ = nullptr;  // of the present loop state
-  struct Configuration {                              // what the matrix of the loop depends on
+  struct LoopConfiguration {                          // what the matrix of the loop depends on
     bool powered = false;
     int stuck = 0;  // bodies held by stiction
     bool sliding = false;
     double m_r = 0.0;
-    bool operator==(const Configuration&) const = default;
+    bool operator==(const LoopConfiguration&) const = default;
   };
-  Configuration configuration_;
+  LoopConfiguration configuration_;
   bool rebuild_ = true;
   AffineDynamics plant_;   // u = 0 dynamics of the present configuration
   AffineDynamics closed_;  // with the bridge and the current loop

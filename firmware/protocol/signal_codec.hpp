@@ -36,7 +36,7 @@ struct DecodedFrame {
                                                   std::uint8_t command);
 
 // The message of command c, in the definition c belongs to (protocol::Command or
-// sil_bridge::Command: the generated definition_of names it).
+// sil_bridge::SilBridgeCommand: the generated definition_of names it).
 template <typename C>
 requires requires(C c) {
   definition_of(c);

@@ -9,7 +9,7 @@
 
 namespace slimo::firmware::protocol::sil_bridge {
 
-enum class Command : std::uint8_t {
+enum class SilBridgeCommand : std::uint8_t {
   SilSample = 16,
   SilDac = 17,
   SilSpeed = 18,
@@ -71,7 +71,7 @@ inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {-1, -1, -1, -1,
 
 inline constexpr ProtocolDefinition kProtocol{kMessages, 4, kMessageByCommand};
 // The definition a command belongs to (message_of and encode_raw find it by the type).
-[[nodiscard]] constexpr const ProtocolDefinition& definition_of(Command) {
+[[nodiscard]] constexpr const ProtocolDefinition& definition_of(SilBridgeCommand) {
   return kProtocol;
 }
 

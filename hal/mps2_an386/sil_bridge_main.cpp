@@ -30,7 +30,7 @@ class SilBridgeLoop {
   void on_frame(const fw::CanFrame& f) {
     fw::DecodedFrame d;
     if (fw::decode(bridge::kProtocol, f, SilBridgeBoard::kNodeId, d) == fw::FrameStatus::Accepted &&
-        d.message == fw::message_of(bridge::Command::BoardClock)) {
+        d.message == fw::message_of(bridge::SilBridgeCommand::BoardClock)) {
       set_clock(
           static_cast<bridge::BoardClockSource>(d.integer(bridge::signal::BoardClock::source)));
       return;

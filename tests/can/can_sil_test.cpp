@@ -79,12 +79,12 @@ TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {
     if (can::decode_bus(f.frame, 1, d) != fw::FrameStatus::Accepted) {
       continue;
     }
-    if (d.message == fw::message_of(bridge::Command::SilSample)) {
+    if (d.message == fw::message_of(bridge::SilBridgeCommand::SilSample)) {
       ++samples;
       EXPECT_EQ(d.integer(bridge::signal::SilSample::sequence), samples);
       EXPECT_EQ(f.time_us, (samples - 1) * 2500);  // T_E = 2.5 ms of virtual time
     }
-    if (d.message == fw::message_of(bridge::Command::SilDac)) {
+    if (d.message == fw::message_of(bridge::SilBridgeCommand::SilDac)) {
       EXPECT_EQ(d.integer(bridge::signal::SilDac::sequence), samples);  // the answer follows
       ++answered;
     }
@@ -99,7 +99,8 @@ TEST(CanSil, ControllerAnswersARepeatedSampleCountsAGapAndDropsALateOne) {
   can::ControllerNode node(bus.endpoint(1), testing::firmware_set(testing::bench_spec()), {});
   const auto sample = [&](std::int64_t sequence) {
     can::BusFrame f;
-    ASSERT_TRUE(fw::encode_raw(bridge::Command::SilSample, 1, Raw{sequence, 0, 0}, f.frame));
+    ASSERT_TRUE(
+        fw::encode_raw(bridge::SilBridgeCommand::SilSample, 1, Raw{sequence, 0, 0}, f.frame));
     bus.endpoint(0).send(f);
     node.poll(std::chrono::milliseconds(0));
   };
@@ -116,7 +117,7 @@ TEST(CanSil, ControllerAnswersARepeatedSampleCountsAGapAndDropsALateOne) {
   while (bus.endpoint(0).receive(f, std::chrono::milliseconds(0))) {
     fw::DecodedFrame d;
     dacs += fw::decode(bridge::kProtocol, f.frame, 1, d) == fw::FrameStatus::Accepted &&
-                    d.message == fw::message_of(bridge::Command::SilDac)
+                    d.message == fw::message_of(bridge::SilBridgeCommand::SilDac)
                 ? 1
                 : 0;
   }
@@ -138,14 +139,14 @@ TEST(CanSil, OnABenchTooManyLostSamplesInARowFault) {
     node.poll(std::chrono::milliseconds(0));
   };
   send(fw::Command::DriveCommand, {1});
-  send(bridge::Command::SilSample, {1, 0, 0});
-  send(bridge::Command::SilSample, {3, 0, 0});  // one lost: tolerated
-  send(bridge::Command::SilSample, {4, 0, 0});  // and the count starts again
+  send(bridge::SilBridgeCommand::SilSample, {1, 0, 0});
+  send(bridge::SilBridgeCommand::SilSample, {3, 0, 0});  // one lost: tolerated
+  send(bridge::SilBridgeCommand::SilSample, {4, 0, 0});  // and the count starts again
   EXPECT_EQ(node.drive().state(), firmware::DriveState::Ready);
-  send(bridge::Command::SilSample, {4, 0, 0});
-  send(bridge::Command::SilSample, {4, 0, 0});
+  send(bridge::SilBridgeCommand::SilSample, {4, 0, 0});
+  send(bridge::SilBridgeCommand::SilSample, {4, 0, 0});
   EXPECT_NE(node.drive().state(), firmware::DriveState::Fault);
-  send(bridge::Command::SilSample, {4, 0, 0});  // the third anomaly in a row
+  send(bridge::SilBridgeCommand::SilSample, {4, 0, 0});  // the third anomaly in a row
   EXPECT_EQ(node.drive().fault(), firmware::FaultCode::BridgeFrameLoss);
 }
 

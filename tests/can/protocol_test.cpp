@@ -206,10 +206,10 @@ TEST(Protocol, MalformedFramesAreRefusedWithTheirReason) {
   EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 15); }), FrameStatus::UnknownCommand);
   // A SIL bridge frame is not the drive protocol's, but the bus decodes it.
   fw::CanFrame sample;
-  ASSERT_TRUE(fw::encode_raw(fw::sil_bridge::Command::SilSample, 1, {1, 2, 3}, sample));
+  ASSERT_TRUE(fw::encode_raw(fw::sil_bridge::SilBridgeCommand::SilSample, 1, {1, 2, 3}, sample));
   EXPECT_EQ(fw::decode(sample, 1, d), FrameStatus::UnknownCommand);
   EXPECT_EQ(can::decode_bus(sample, 1, d), FrameStatus::Accepted);
-  EXPECT_EQ(d.message, fw::message_of(fw::sil_bridge::Command::SilSample));
+  EXPECT_EQ(d.message, fw::message_of(fw::sil_bridge::SilBridgeCommand::SilSample));
   EXPECT_EQ(with([](auto& f) { f.extended = true; }), FrameStatus::NotProtocol);
   EXPECT_EQ(with([](auto& f) { f.remote = true; }), FrameStatus::NotProtocol);
   EXPECT_EQ(with([](auto& f) { f.error = true; }), FrameStatus::NotProtocol);

@@ -68,7 +68,7 @@ TEST(Replay, TheFirstDivergentControllerFrameIsReportedWithItsLine) {
     fw::DecodedFrame d;
     if (fw::decode(fw::sil_bridge::kProtocol, log.frames[k].frame, 1, d) ==
             fw::FrameStatus::Accepted &&
-        d.message == fw::message_of(fw::sil_bridge::Command::SilDac) && ++dacs == 20) {
+        d.message == fw::message_of(fw::sil_bridge::SilBridgeCommand::SilDac) && ++dacs == 20) {
       log.frames[k].frame.data[2] ^= 0x01;  // the bench's firmware answered another DAC code
       changed = k;
       break;

@@ -299,7 +299,7 @@ TEST(TargetImage, AFaultRecordAtBootIsReportedAndLatched) {
   can::download_parameters(*bus, s, testing::firmware_set(testing::bench_spec()), {});
   // A step emits the heartbeat: let the timer pace the drive, enable it, read the heartbeat.
   can::BusFrame f;
-  ASSERT_TRUE(fw::encode_raw(bridge::Command::BoardClock, s.node_id,
+  ASSERT_TRUE(fw::encode_raw(bridge::SilBridgeCommand::BoardClock, s.node_id,
                              Raw{static_cast<std::int64_t>(bridge::BoardClockSource::Timer)},
                              f.frame));
   bus->send(f);
@@ -329,11 +329,11 @@ TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
     bus->send(f);
   };
   // Without a parameter set there is no T_E: refused, and counted in the heartbeat.
-  send(bridge::Command::BoardClock,
+  send(bridge::SilBridgeCommand::BoardClock,
        Raw{static_cast<std::int64_t>(bridge::BoardClockSource::Timer)});
   const auto set = testing::firmware_set(testing::bench_spec());
   can::download_parameters(*bus, s, set, {});
-  send(bridge::Command::BoardClock,
+  send(bridge::SilBridgeCommand::BoardClock,
        Raw{static_cast<std::int64_t>(bridge::BoardClockSource::Timer)});
   send(fw::Command::TelemetryConfig, Raw{10});  // every 10 ms of controller time
   int telemetry = 0;
