@@ -96,8 +96,9 @@ class DriveCanNode {
   // sends them all, serving the outbox between them).
   void emit_parameter_value(std::uint8_t index) {
     std::uint32_t word = 0;
-    std::memcpy(&word, reinterpret_cast<const std::uint8_t*>(&drive_.parameters()) + 4U * index,
-                sizeof(word));
+    std::memcpy(
+        &word, reinterpret_cast<const std::uint8_t*>(&drive_.parameters()) + std::size_t{4} * index,
+        sizeof(word));
     emit(protocol::Command::ParameterValue, Raw{index, word});
   }
 
