@@ -45,6 +45,7 @@ find_package(msgpack REQUIRED CONFIG)  # the python-can udp_multicast wire forma
 
 add_subdirectory(firmware)
 add_subdirectory(plant_models)
+add_subdirectory(io)
 add_subdirectory(plot)
 add_subdirectory(design)
 add_subdirectory(parameters)

@@ -8,6 +8,14 @@
 
 namespace slimo::cli {
 
+// The exit statuses of every command (README "Exit status").
+enum ExitStatus : int {
+  kExitOk = 0,          // done; a run settled or was short on purpose (not_settled)
+  kExitDivergence = 1,  // replay --check: the firmware's answers differ from the log
+  kExitBadInput = 2,    // a bad flag, file, design or bus; a failed write
+  kExitRunFailed = 3,   // a run that faulted or was aborted
+};
+
 // Runs body (returning the exit status) and turns an exception into that line and 2.
 template <typename Body>
 int report_errors(std::string_view command, Body&& body) {
@@ -15,7 +23,7 @@ int report_errors(std::string_view command, Body&& body) {
     return body();
   } catch (const std::exception& e) {
     std::cerr << "slimo " << command << ": error: " << e.what() << "\n";
-    return 2;
+    return kExitBadInput;
   }
 }
 

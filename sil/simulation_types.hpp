@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,18 @@ struct SimulationResult {
   bool two_mass = false;
   int load_stick_slip_transitions = 0;  // changes of the load between stuck and moving
   double torque_step_time = -1.0;       // first load-torque step after t = 0; < 0: none
+};
+
+// A run that must stop before its end (another node on the bus, an exploding event rate, a
+// lost peer, a signal): thrown from inside a run, which then ends as outcome "aborted" at
+// virtual time t with this reason (what()), its metrics those of the part that ran.
+class RunAborted : public std::runtime_error {
+ public:
+  RunAborted(double t, const std::string& reason) : std::runtime_error(reason), t_(t) {}
+  [[nodiscard]] double t() const { return t_; }
+
+ private:
+  double t_ = 0.0;
 };
 
 // Progress of a long run on stderr, every two seconds of wall time.

@@ -43,6 +43,8 @@ slimo_test(firmware_test
   firmware/slcan_test.cpp
   firmware/structures_test.cpp)
 slimo_test(sil_test sil/exact_propagation_test.cpp)
+slimo_test(io_test io/output_file_test.cpp)
+target_link_libraries(io_test PRIVATE slimo_io)
 slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
   can/can_sil_test.cpp can/replay_test.cpp can/udp_bus_test.cpp
   can/two_process_test.cpp can/socketcan_test.cpp can/slcan_bus_test.cpp)
