@@ -30,6 +30,19 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 option(SLIMO_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The `sanitize` preset: the whole host build (slimo itself, which the CLI tests run, and every
+# test) under ASan and UBSan, any report fatal; and gcov line coverage for the firmware figure.
+option(SLIMO_SANITIZE "Build the host code with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SLIMO_COVERAGE "Instrument the host build for gcov line coverage" OFF)
+if(SLIMO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -O1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SLIMO_COVERAGE)
+  add_compile_options(--coverage)
+  add_link_options(--coverage)
+endif()
 
 # Warnings are errors for project code only (third-party headers are SYSTEM includes).
 add_library(slimo_warnings INTERFACE)

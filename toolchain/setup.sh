@@ -12,6 +12,7 @@ packages=(
   libcli11-dev libfmt-dev  # command line, formatting
   python3 python3-numpy python3-scipy  # the independent peer of the design tests
   gnuplot-nox              # plots
+  gcovr                    # line coverage of firmware/ (the sanitize preset)
   python3-canmatrix        # an independent DBC decoder for the CAN protocol tests
   libmsgpack-cxx-dev       # the python-can udp_multicast wire format
   clang libclang-rt-14-dev # libFuzzer targets of the frame handling and the log parser
