@@ -17,6 +17,7 @@
 
 #include "firmware/parameter_set.hpp"
 #include "firmware/protocol/signal_codec.hpp"
+#include "firmware/step_clock.hpp"
 #include "firmware/supervisor.hpp"
 
 namespace slimo::firmware {
@@ -69,15 +70,18 @@ class DriveCanNode {
     return status;
   }
 
-  // After each control step at controller time `time`: the cyclic frames that are due.
-  void after_step(float time) {
-    if (time >= next_heartbeat_) {
+  // After each control step, the controller's clock reading `now` (its steps): the cyclic
+  // frames that are due. The periods become steps of the running set's T_E here, so that a
+  // new set's T_E takes effect at the next frame.
+  void after_step(StepCount now) {
+    const float T_E = drive_.parameters().T_E;
+    if (now >= next_heartbeat_) {
       emit_heartbeat();
-      next_heartbeat_ = time + kHeartbeatPeriod;
+      next_heartbeat_ = now + steps_in(kHeartbeatPeriod, T_E);
     }
-    if (telemetry_period_ > 0.0F && time >= next_telemetry_) {
+    if (telemetry_period_ > 0.0F && now >= next_telemetry_) {
       emit_telemetry();
-      next_telemetry_ = time + telemetry_period_;
+      next_telemetry_ = now + steps_in(telemetry_period_, T_E);
     }
   }
 
@@ -288,8 +292,8 @@ class DriveCanNode {
   bool unlocked_ = false;
   std::array<std::uint32_t, kParameterWords> staging_{};
   float telemetry_period_ = 0.0F;  // 0: off (TelemetryConfig)
-  float next_heartbeat_ = 0.0F;
-  float next_telemetry_ = 0.0F;
+  StepCount next_heartbeat_ = 0;   // controller steps
+  StepCount next_telemetry_ = 0;
   std::array<protocol::CanFrame, kOutboxSize> outbox_{};
   std::size_t head_ = 0;
   std::size_t count_ = 0;

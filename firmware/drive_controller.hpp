@@ -19,6 +19,7 @@
 #include "firmware/parameter_validation.hpp"
 #include "firmware/setpoint_queue.hpp"
 #include "firmware/speed_observer.hpp"
+#include "firmware/step_clock.hpp"
 #include "firmware/step_timing.hpp"
 #include "firmware/supervisor.hpp"
 #include "hal/drive_hal.hpp"
@@ -27,7 +28,7 @@ namespace slimo::firmware {
 
 // What the drive reports (heartbeat and telemetry).
 struct Telemetry {
-  float time = 0.0F;  // controller clock: steps x T_E [s]
+  StepCount step = 0;  // controller clock: steps since boot; 0 while no set is valid
   DriveState state = DriveState::Disabled;
   FaultCode fault = FaultCode::None;
   std::uint8_t limit_flags = 0;  // LimitFlag bits
@@ -128,20 +129,28 @@ class DriveController {
       return CommandStatus::RejectedValue;
     }
     reference_ = value;
-    last_setpoint_time_ = time_;
+    last_setpoint_step_ = clock_;
     supervisor_.on_setpoint();
     return CommandStatus::Accepted;
   }
-  // A set point due at controller time `time` (a sequence of them makes a profile); times
-  // must not decrease.
-  CommandStatus queue_setpoint(float time, float value) {
-    if (!valid_ || !setpoint_valid(value) || !std::isfinite(time)) {
+  // A set point applied at the step whose clock reads `due` (a sequence of them makes a
+  // profile); steps must not decrease.
+  CommandStatus queue_setpoint(StepCount due, float value) {
+    if (!valid_ || !setpoint_valid(value)) {
       return CommandStatus::RejectedValue;
     }
     if (queue_.full()) {
       return CommandStatus::RejectedQueueFull;
     }
-    return queue_.push(time, value) ? CommandStatus::Accepted : CommandStatus::RejectedValue;
+    return queue_.push(due, value) ? CommandStatus::Accepted : CommandStatus::RejectedValue;
+  }
+
+  // The clock stands at `step` steps since boot: a board that keeps its count across a warm
+  // start, and the tests that run a drive as after weeks of service.
+  void set_clock(StepCount step) {
+    steps_ = step;
+    clock_ = valid_ ? steps_ : 0;
+    last_setpoint_step_ = clock_;
   }
 
   // A fault the drive's communication detects (the SIL bridge's sequence check): latched with
@@ -174,7 +183,7 @@ class DriveController {
       apply_bridge();
     }
     ++steps_;
-    time_ = valid_ ? static_cast<float>(steps_) * parameters_.T_E : 0.0F;  // no drift
+    clock_ = valid_ ? steps_ : 0;
     report(out);
   }
 
@@ -201,6 +210,7 @@ class DriveController {
       observer_L_.reset(position_of(load_.counts(), parameters_.N_cap));
     }
     queue_.clear();
+    timeout_steps_ = steps_in(parameters_.command_timeout, parameters_.T_E);
   }
 
   [[nodiscard]] bool two_mass() const { return is_two_mass(parameters_.structure); }
@@ -260,7 +270,7 @@ class DriveController {
 
   void apply_due_setpoints() {
     float value = 0.0F;
-    if (queue_.pop_due(time_ + 0.5F * parameters_.T_E, value)) {  // the nearest sample
+    if (queue_.pop_due(clock_, value)) {
       (void)set_setpoint(value);
     }
   }
@@ -308,7 +318,7 @@ class DriveController {
       supervisor_.on_fault(FaultCode::TravelLimit, action);
     }
     if (supervisor_.state() == DriveState::Running && parameters_.command_timeout > 0.0F &&
-        time_ - last_setpoint_time_ > parameters_.command_timeout) {
+        clock_ - last_setpoint_step_ > timeout_steps_) {
       supervisor_.on_fault(FaultCode::CommandTimeout, action);
     }
     apply_bridge();
@@ -388,7 +398,7 @@ class DriveController {
   void apply_bridge() { hal_.bridge().set_enabled(supervisor_.bridge_enabled()); }
 
   void report(const ControlOutput& out) {
-    telemetry_.time = time_;
+    telemetry_.step = clock_;
     telemetry_.state = supervisor_.state();
     telemetry_.fault = supervisor_.fault();
     const unsigned current = out.current.active ? unsigned{kCurrentLimitActive} : 0U;
@@ -416,9 +426,10 @@ class DriveController {
   FaultCode encoder_jump_ = FaultCode::None;
   float theta_M_ = 0.0F, theta_L_ = 0.0F;
   float reference_ = 0.0F;
-  std::uint32_t steps_ = 0;
-  float time_ = 0.0F;
-  float last_setpoint_time_ = 0.0F;
+  StepCount steps_ = 0;               // steps since boot
+  StepCount clock_ = 0;               // steps_ once a set is valid (T_E known), else 0
+  StepCount last_setpoint_step_ = 0;  // the command watchdog's last feed
+  StepCount timeout_steps_ = 1;       // command_timeout in steps
   float stop_time_ = 0.0F;
   std::int32_t dac_code_ = 0;
   Telemetry telemetry_;

@@ -1,8 +1,10 @@
 // A bounded sequence of set points, each applied when the controller's clock reaches its
-// time (a step is a sequence of one). Times must not decrease.
+// step (a step of the set point is a sequence of one). Steps must not decrease.
 #pragma once
 
 #include <cstdint>
+
+#include "firmware/step_clock.hpp"
 
 namespace slimo::firmware {
 
@@ -10,19 +12,19 @@ class SetpointQueue {
  public:
   static constexpr std::uint8_t kCapacity = 16;
 
-  // False when full or when `time` is earlier than the last queued one.
-  bool push(float time, float value) {
-    if (count_ == kCapacity || (count_ > 0 && time < entries_[last()].time)) {
+  // False when full or when `due` is earlier than the last queued one.
+  bool push(StepCount due, float value) {
+    if (count_ == kCapacity || (count_ > 0 && due < entries_[last()].due)) {
       return false;
     }
-    entries_[(head_ + count_) % kCapacity] = {time, value};
+    entries_[(head_ + count_) % kCapacity] = {due, value};
     ++count_;
     return true;
   }
-  // Pops the newest entry due at `now`; returns false when none is due.
-  bool pop_due(float now, float& value) {
+  // Pops the newest entry due at step `now`; returns false when none is due.
+  bool pop_due(StepCount now, float& value) {
     bool any = false;
-    while (count_ > 0 && entries_[head_].time <= now) {
+    while (count_ > 0 && entries_[head_].due <= now) {
       value = entries_[head_].value;
       head_ = static_cast<std::uint8_t>((head_ + 1U) % kCapacity);
       --count_;
@@ -36,7 +38,7 @@ class SetpointQueue {
 
  private:
   struct Entry {
-    float time = 0.0F;
+    StepCount due = 0;
     float value = 0.0F;
   };
   [[nodiscard]] std::uint8_t last() const {

@@ -128,7 +128,7 @@ class SilBridgeNode {
     first_sample_ = false;
     sequence_ = sequence;
     drive_.step();
-    can_.after_step(drive_.telemetry().time);
+    can_.after_step(drive_.telemetry().step);
     ++bridge_.samples;
     prepare_dac();
   }

@@ -1,5 +1,8 @@
 #include "sil/controller_link.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "firmware/drive_controller.hpp"
 #include "hal/host/host_hal.hpp"
 #include "sil/hybrid_simulation.hpp"
@@ -8,6 +11,15 @@ namespace slimo::sil {
 
 namespace {
 
+// The step whose sample is nearest time t (a tie goes to the earlier step), once per set point:
+// the drive's clock counts steps. A time past 2^62 steps is never reached.
+firmware::StepCount nearest_step(double t, double T_E) {
+  constexpr double kNever = 4.6e18;  // about 2^62, inside StepCount's range
+  return t > 0.5 * T_E
+             ? static_cast<firmware::StepCount>(std::min(std::ceil(t / T_E - 0.5), kNever))
+             : 0;
+}
+
 class DirectLink final : public ControllerLink {
  public:
   explicit DirectLink(const HybridSetup& s) : drive_(hal_) {
@@ -15,8 +27,9 @@ class DirectLink final : public ControllerLink {
     hal_.dac.scale = static_cast<float>(s.dac.full_scale);
     (void)drive_.load_parameters(s.parameters);
     (void)drive_.enable();
+    const double T_E = drive_.parameters().T_E;
     for (const auto& sp : s.setpoints) {
-      (void)drive_.queue_setpoint(static_cast<float>(sp.t), static_cast<float>(sp.value));
+      (void)drive_.queue_setpoint(nearest_step(sp.t, T_E), static_cast<float>(sp.value));
     }
   }
 

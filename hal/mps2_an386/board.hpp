@@ -101,7 +101,7 @@ class Board {
       drive_.report_fault(firmware::FaultCode::ControlStepOverrun);
     }
     masked([&] { drive_.step(); });
-    can.after_step(drive_.telemetry().time);
+    can.after_step(drive_.telemetry().step);
     return true;
   }
 

@@ -43,7 +43,7 @@ struct Node {
   void steps(int n) {
     for (int k = 0; k < n; ++k) {
       drive.step();
-      can.after_step(drive.telemetry().time);
+      can.after_step(drive.telemetry().step);
       serve();
     }
   }
@@ -100,6 +100,24 @@ TEST(DriveCanNode, HeartbeatEveryHundredMillisecondsTelemetryWhenAsked) {
   EXPECT_EQ(Node::count(frames, Command::LimiterTelemetry), 10);
   EXPECT_EQ(Node::count(frames, Command::ReferenceTelemetry), 10);
   EXPECT_EQ(Node::count(frames, Command::IntegratorTelemetry), 10);
+}
+
+// After 10^9 steps (29 days at 2.5 ms) the periods are still whole steps: a heartbeat every
+// 40 steps, telemetry every 4, exactly (a float clock there advances by 0.25 s at a time).
+TEST(DriveCanNode, PeriodsStayExactAfterWeeksOfService) {
+  Node n;
+  n.drive.set_clock(1000000000);
+  n.send(Command::TelemetryConfig, {10});
+  n.steps(1);
+  (void)n.drain();
+  for (int period = 0; period < 5; ++period) {
+    n.steps(39);
+    EXPECT_EQ(Node::count(n.drain(), Command::Heartbeat), 0);
+    n.steps(1);
+    EXPECT_EQ(Node::count(n.drain(), Command::Heartbeat), 1);
+  }
+  n.steps(400);
+  EXPECT_EQ(Node::count(n.drain(), Command::Telemetry), 100);
 }
 
 std::vector<std::uint32_t> words_of(const ParameterSet& p) {

@@ -242,9 +242,9 @@ TEST(DriveController, ControlledStopCommandEndsReadyAndHolding) {
 TEST(DriveController, SetpointSequence) {
   Rig rig(bench());
   (void)rig.drive.enable();
-  EXPECT_EQ(rig.drive.queue_setpoint(0.1F, 0.02F), CommandStatus::Accepted);
-  EXPECT_EQ(rig.drive.queue_setpoint(0.5F, -0.02F), CommandStatus::Accepted);
-  EXPECT_EQ(rig.drive.queue_setpoint(0.4F, 0.0F), CommandStatus::RejectedValue);  // order
+  EXPECT_EQ(rig.drive.queue_setpoint(40, 0.02F), CommandStatus::Accepted);  // 0.1 s
+  EXPECT_EQ(rig.drive.queue_setpoint(200, -0.02F), CommandStatus::Accepted);
+  EXPECT_EQ(rig.drive.queue_setpoint(160, 0.0F), CommandStatus::RejectedValue);  // order
   rig.run(39);
   EXPECT_EQ(rig.drive.state(), DriveState::Ready);
   rig.run(2);
@@ -254,6 +254,38 @@ TEST(DriveController, SetpointSequence) {
   EXPECT_FLOAT_EQ(rig.drive.telemetry().reference, -0.02F);
   EXPECT_NEAR(rig.plant.x(1), -0.02, 2.0 / 1440.0);
 }
+
+// The clock is a step count: after weeks of service (10^9 steps of 2.5 ms are 29 days) the
+// command watchdog and the set-point queue act at exactly the step they act at after boot;
+// with a float time in seconds they drifted by whole steps after hours.
+class DriveClock : public ::testing::TestWithParam<StepCount> {};
+
+TEST_P(DriveClock, WatchdogAndQueueActAtTheirExactStepHoweverLongTheDriveRan) {
+  ParameterSet p = bench();
+  p.command_timeout = 0.05F;  // 20 steps of 2.5 ms
+  p.fault_action = FaultAction::Coast;
+  seal(p);
+  Rig rig(p);
+  const StepCount start = GetParam();
+  rig.drive.set_clock(start);
+  (void)rig.drive.enable();
+  EXPECT_EQ(rig.drive.queue_setpoint(start + 40, 0.02F), CommandStatus::Accepted);
+  rig.run(40);
+  EXPECT_EQ(rig.drive.state(), DriveState::Ready);
+  EXPECT_EQ(rig.drive.telemetry().step, start + 40);
+  rig.run(1);  // the clock reads start + 40 in this step: the set point applies now
+  EXPECT_EQ(rig.drive.state(), DriveState::Running);
+  EXPECT_FLOAT_EQ(rig.drive.telemetry().reference, 0.02F);
+  rig.run(20);  // 20 steps since the last feed: not yet more than the timeout
+  EXPECT_EQ(rig.drive.state(), DriveState::Running);
+  rig.run(1);
+  EXPECT_EQ(rig.drive.state(), DriveState::Fault);
+  EXPECT_EQ(rig.drive.fault(), FaultCode::CommandTimeout);
+}
+
+INSTANTIATE_TEST_SUITE_P(AfterBootAndAfterWeeks, DriveClock,
+                         ::testing::Values(StepCount{0}, StepCount{1000000000},
+                                           StepCount{4294967296U - 30U}, StepCount{1} << 52U));
 
 TEST(DriveController, DacCodeQuantizesAndSaturates) {
   Rig rig(bench());

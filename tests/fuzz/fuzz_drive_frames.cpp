@@ -56,7 +56,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
     std::memcpy(f.data.data(), bytes + at + 5, 8);
     (void)node.receive(f);
     drive.step();
-    node.after_step(drive.telemetry().time);
+    node.after_step(drive.telemetry().step);
     slimo::firmware::protocol::CanFrame out;
     while (node.pop(out)) {
     }
