@@ -1,6 +1,21 @@
 #include "can/can_bus.hpp"
 
+#include <fmt/format.h>
+
 namespace slimo::can {
+
+std::string refusals_text(const std::vector<TransportRefusal>& refusals) {
+  std::uint64_t total = 0;
+  std::string reasons;
+  for (const auto& r : refusals) {
+    total += r.count;
+    if (r.count > 0) {
+      reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", r.count, r.reason);
+    }
+  }
+  return reasons.empty() ? fmt::format("{} datagrams refused", total)
+                         : fmt::format("{} datagrams refused ({})", total, reasons);
+}
 
 class InprocBus::Endpoint final : public CanBus {
  public:

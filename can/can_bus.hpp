@@ -8,6 +8,8 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "firmware/protocol/can_frame.hpp"
@@ -20,6 +22,17 @@ struct BusFrame {
   bool operator==(const BusFrame&) const = default;
 };
 
+// What a transport dropped before it was a frame (a UDP datagram that is no python-can
+// frame), for one reason: the statistics show every reason a transport has.
+struct TransportRefusal {
+  std::string_view reason;
+  std::uint64_t count = 0;
+};
+
+// "N datagrams refused" and, when N > 0, the reasons that refused some: "(2 is_fd, 1
+// dlc_above_8)".
+[[nodiscard]] std::string refusals_text(const std::vector<TransportRefusal>& refusals);
+
 class CanBus {
  public:
   CanBus() = default;
@@ -30,6 +43,9 @@ class CanBus {
   virtual void send(const BusFrame& f) = 0;
   // The next frame from another node; false when none came within the timeout.
   virtual bool receive(BusFrame& out, std::chrono::milliseconds timeout) = 0;
+  // What it refused below the frames, by reason; empty for a transport that refuses nothing
+  // there (inproc, SocketCAN: the kernel hands over frames only).
+  [[nodiscard]] virtual std::vector<TransportRefusal> refusals() const { return {}; }
 };
 
 // The deterministic in-process bus: every endpoint receives, in order, what the others

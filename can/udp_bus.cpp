@@ -23,6 +23,9 @@ namespace {
 
 namespace fw = firmware::protocol;
 constexpr std::size_t kOwnMemory = 256;  // datagrams remembered to recognise our own echo
+// python-can's frame is about 200 bytes; a datagram longer than this is no frame of its. The
+// receive buffer is larger, so that such a datagram is seen whole and counted as too long.
+constexpr std::size_t kLargestDatagram = 512;
 
 [[noreturn]] void fail(const std::string& what) {
   throw std::system_error(errno, std::generic_category(), what);
@@ -52,13 +55,6 @@ const msgpack::object* value_of(const msgpack::object_map& map, std::string_view
   return nullptr;
 }
 
-// The value of key when it has T's msgpack type; null otherwise.
-template <typename T>
-const msgpack::object* field(const msgpack::object_map& map, std::string_view key) {
-  const msgpack::object* v = value_of(map, key);
-  return v != nullptr && v->type == T::type ? v : nullptr;
-}
-
 struct Bool {
   static constexpr auto type = msgpack::type::BOOLEAN;
 };
@@ -68,6 +64,22 @@ struct Unsigned {
 struct Bin {
   static constexpr auto type = msgpack::type::BIN;
 };
+
+// The value of key, which must be there with T's msgpack type; `status` says what was wrong
+// when not (the first problem stays).
+template <typename T>
+const msgpack::object* field(const msgpack::object_map& map, std::string_view key,
+                             DatagramStatus& status) {
+  const msgpack::object* v = value_of(map, key);
+  if (v != nullptr && v->type == T::type) {
+    return v;
+  }
+  if (status == DatagramStatus::Accepted) {
+    status = v == nullptr ? DatagramStatus::MissingKey : DatagramStatus::WrongType;
+  }
+  return nullptr;
+}
+
 // The sender's time, a float in python-can (a compact encoder may write a whole one as an
 // integer); 0 when absent.
 std::int64_t timestamp_us(const msgpack::object_map& map) {
@@ -88,10 +100,49 @@ std::int64_t timestamp_us(const msgpack::object_map& map) {
   }
 }
 
-bool flag(const msgpack::object_map& map, std::string_view key, bool& out) {
-  const msgpack::object* o = field<Bool>(map, key);
-  out = o != nullptr && o->via.boolean;
-  return o != nullptr;
+bool flag(const msgpack::object_map& map, std::string_view key, DatagramStatus& status) {
+  const msgpack::object* o = field<Bool>(map, key, status);
+  return o != nullptr && o->via.boolean;
+}
+
+// The frame a python-can map holds, or why it holds none.
+DatagramStatus frame_of(const msgpack::object_map& map, BusFrame& f) {
+  auto status = DatagramStatus::Accepted;
+  const msgpack::object* id = field<Unsigned>(map, "arbitration_id", status);
+  const msgpack::object* dlc = field<Unsigned>(map, "dlc", status);
+  const msgpack::object* data = field<Bin>(map, "data", status);
+  f.frame.extended = flag(map, "is_extended_id", status);
+  f.frame.remote = flag(map, "is_remote_frame", status);
+  f.frame.error = flag(map, "is_error_frame", status);
+  // is_fd is optional (older python-can writes none); when present it must be false.
+  const msgpack::object* fd = value_of(map, "is_fd");
+  if (status != DatagramStatus::Accepted) {
+    return status;
+  }
+  if (fd != nullptr && fd->type != msgpack::type::BOOLEAN) {
+    return DatagramStatus::WrongType;
+  }
+  if (fd != nullptr && fd->via.boolean) {
+    return DatagramStatus::FdFrame;
+  }
+  if (dlc->via.u64 > fw::kMaxDataLength) {
+    return DatagramStatus::DlcTooLarge;
+  }
+  if (data->via.bin.size > fw::kMaxDataLength) {
+    return DatagramStatus::DataTooLong;
+  }
+  if (!f.frame.remote && data->via.bin.size != dlc->via.u64) {
+    return DatagramStatus::DlcDataMismatch;
+  }
+  if (id->via.u64 > fw::kExtendedIdMask) {
+    return DatagramStatus::IdOutOfRange;
+  }
+  f.frame.id = static_cast<std::uint32_t>(id->via.u64);
+  f.frame.length = static_cast<std::uint8_t>(dlc->via.u64);
+  std::memcpy(f.frame.data.data(), data->via.bin.ptr, data->via.bin.size);
+  f.time_us = timestamp_us(map);
+  // What is left for a frame to be ill-formed: a standard identifier above 11 bits.
+  return fw::well_formed(f.frame) ? DatagramStatus::Accepted : DatagramStatus::IdOutOfRange;
 }
 
 }  // namespace
@@ -163,41 +214,44 @@ std::vector<std::uint8_t> encode_datagram(const BusFrame& f) {
   return {buffer.data(), buffer.data() + buffer.size()};
 }
 
-bool decode_datagram(const std::uint8_t* bytes, std::size_t size, BusFrame& out) {
-  try {
-    const msgpack::object_handle handle =
-        msgpack::unpack(reinterpret_cast<const char*>(bytes), size);
-    const msgpack::object& root = handle.get();
-    if (root.type != msgpack::type::MAP) {
-      return false;
-    }
-    const msgpack::object_map& map = root.via.map;
-    const msgpack::object* id = field<Unsigned>(map, "arbitration_id");
-    const msgpack::object* dlc = field<Unsigned>(map, "dlc");
-    const msgpack::object* data = field<Bin>(map, "data");
-    BusFrame f;
-    bool fd = false;
-    if (id == nullptr || dlc == nullptr || data == nullptr ||
-        !flag(map, "is_extended_id", f.frame.extended) ||
-        !flag(map, "is_remote_frame", f.frame.remote) ||
-        !flag(map, "is_error_frame", f.frame.error) || (flag(map, "is_fd", fd) && fd) ||
-        dlc->via.u64 > fw::kMaxDataLength || id->via.u64 > fw::kExtendedIdMask ||
-        data->via.bin.size > fw::kMaxDataLength ||
-        (!f.frame.remote && data->via.bin.size != dlc->via.u64)) {
-      return false;
-    }
-    f.frame.id = static_cast<std::uint32_t>(id->via.u64);
-    f.frame.length = static_cast<std::uint8_t>(dlc->via.u64);
-    std::memcpy(f.frame.data.data(), data->via.bin.ptr, data->via.bin.size);
-    f.time_us = timestamp_us(map);
-    if (!fw::well_formed(f.frame)) {
-      return false;
-    }
-    out = f;
-    return true;
-  } catch (const std::exception&) {
-    return false;  // not msgpack
+std::uint64_t RefusedDatagrams::total() const {
+  std::uint64_t n = 0;
+  for (const std::uint64_t c : by_status) {
+    n += c;
   }
+  return n;
+}
+
+std::vector<TransportRefusal> RefusedDatagrams::by_reason() const {
+  std::vector<TransportRefusal> v;
+  for (const auto& e : EnumNames<DatagramStatus>::entries) {
+    if (e.value != DatagramStatus::Accepted) {
+      v.push_back({e.name, by_status[static_cast<std::size_t>(e.value)]});
+    }
+  }
+  return v;
+}
+
+DatagramStatus decode_datagram(const std::uint8_t* bytes, std::size_t size, BusFrame& out) {
+  if (size > kLargestDatagram) {
+    return DatagramStatus::TooLong;
+  }
+  msgpack::object_handle handle;
+  try {
+    handle = msgpack::unpack(reinterpret_cast<const char*>(bytes), size);
+  } catch (const std::exception&) {
+    return DatagramStatus::NotMsgpack;  // msgpack-c throws on bytes that are no object
+  }
+  const msgpack::object& root = handle.get();
+  if (root.type != msgpack::type::MAP) {
+    return DatagramStatus::NotMap;
+  }
+  BusFrame f;
+  const DatagramStatus status = frame_of(root.via.map, f);
+  if (status == DatagramStatus::Accepted) {
+    out = f;
+  }
+  return status;
 }
 
 UdpMulticastBus::UdpMulticastBus(const UdpAddress& a) {
@@ -278,7 +332,7 @@ bool UdpMulticastBus::own(const std::uint8_t* bytes, std::size_t size) {
 
 bool UdpMulticastBus::receive(BusFrame& out, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::uint8_t buffer[512];
+  std::uint8_t buffer[kLargestDatagram + 1];
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
         deadline - std::chrono::steady_clock::now());
@@ -290,17 +344,19 @@ bool UdpMulticastBus::receive(BusFrame& out, std::chrono::milliseconds timeout) 
     if (ready <= 0) {
       return false;
     }
-    const ssize_t n = ::recv(socket_, buffer, sizeof(buffer), 0);
+    // MSG_TRUNC: the datagram's real length, however much of it the buffer holds.
+    const ssize_t n = ::recv(socket_, buffer, sizeof(buffer), MSG_TRUNC);
     if (n < 0) {
       continue;
     }
     const auto size = static_cast<std::size_t>(n);
-    if (own(buffer, size)) {
+    if (size <= kLargestDatagram && own(buffer, size)) {
       continue;  // our own datagram, looped back
     }
     BusFrame f;
-    if (!decode_datagram(buffer, size, f)) {
-      ++malformed_;
+    const DatagramStatus status = decode_datagram(buffer, size, f);
+    if (status != DatagramStatus::Accepted) {
+      ++refused_.by_status[static_cast<std::size_t>(status)];
       continue;
     }
     out = f;

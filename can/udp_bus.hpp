@@ -8,15 +8,18 @@
 // Multicast loops back to the sender: a node drops the datagrams it sent itself (matched by
 // content against what it recently sent), as a CAN controller does not receive its own
 // frames. A datagram that is not such a map, or holds a frame CAN cannot carry, is counted
-// and dropped.
+// by reason (DatagramStatus) and dropped: datagram-level refusals, before any frame exists
+// (the firmware node counts the frames it refuses on its own).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <string>
 #include <vector>
 
 #include "can/can_bus.hpp"
+#include "firmware/enum_names.hpp"
 
 namespace slimo::can {
 
@@ -34,9 +37,33 @@ struct UdpAddress {
 // std::invalid_argument naming the problem.
 [[nodiscard]] UdpAddress parse_udp_address(const std::string& text);
 
-// The python-can datagram of a frame, and back (false for anything else).
+// How a received datagram was taken: a frame, or why not.
+enum class DatagramStatus : std::uint8_t {
+  Accepted = 0,
+  TooLong,          // longer than any python-can frame's datagram
+  NotMsgpack,       // not one msgpack object
+  NotMap,           // msgpack, but not a map
+  MissingKey,       // arbitration_id, dlc, data or a flag absent
+  WrongType,        // a key holding a value of another type (a negative or text id, say)
+  FdFrame,          // is_fd: a CAN FD frame, which a classic CAN bus cannot carry
+  DlcTooLarge,      // dlc above 8 (dlc = 255)
+  DataTooLong,      // more than 8 data bytes
+  DlcDataMismatch,  // a data frame whose dlc differs from its data's length
+  IdOutOfRange,     // an identifier wider than 29 bits, or than 11 for a standard frame
+};
+inline constexpr std::size_t kDatagramStatusCount = 11;
+
+// The datagrams a node refused, by reason (index: DatagramStatus; Accepted stays 0).
+struct RefusedDatagrams {
+  std::array<std::uint64_t, kDatagramStatusCount> by_status{};
+  [[nodiscard]] std::uint64_t total() const;
+  [[nodiscard]] std::vector<TransportRefusal> by_reason() const;  // every reason, in order
+};
+
+// The python-can datagram of a frame, and back (out untouched unless Accepted).
 [[nodiscard]] std::vector<std::uint8_t> encode_datagram(const BusFrame& f);
-[[nodiscard]] bool decode_datagram(const std::uint8_t* bytes, std::size_t size, BusFrame& out);
+[[nodiscard]] DatagramStatus decode_datagram(const std::uint8_t* bytes, std::size_t size,
+                                             BusFrame& out);
 
 class UdpMulticastBus final : public CanBus {
  public:
@@ -45,14 +72,40 @@ class UdpMulticastBus final : public CanBus {
 
   void send(const BusFrame& f) override;
   bool receive(BusFrame& out, std::chrono::milliseconds timeout) override;
-  [[nodiscard]] std::uint64_t malformed() const { return malformed_; }
+  [[nodiscard]] std::vector<TransportRefusal> refusals() const override {
+    return refused_.by_reason();
+  }
+  [[nodiscard]] const RefusedDatagrams& refused() const { return refused_; }
 
  private:
   [[nodiscard]] bool own(const std::uint8_t* bytes, std::size_t size);
   int socket_ = -1;
   std::vector<std::uint8_t> destination_;       // sockaddr_in or sockaddr_in6
   std::deque<std::vector<std::uint8_t>> sent_;  // recent datagrams, to recognise our own
-  std::uint64_t malformed_ = 0;
+  RefusedDatagrams refused_;
 };
 
 }  // namespace slimo::can
+
+// The reasons' names, as the statistics and the result JSON print them.
+namespace slimo {
+
+template <>
+struct EnumNames<can::DatagramStatus> {
+  static constexpr std::array entries{
+      EnumName{can::DatagramStatus::Accepted, "accepted"},
+      EnumName{can::DatagramStatus::TooLong, "too_long"},
+      EnumName{can::DatagramStatus::NotMsgpack, "not_msgpack"},
+      EnumName{can::DatagramStatus::NotMap, "not_a_map"},
+      EnumName{can::DatagramStatus::MissingKey, "missing_key"},
+      EnumName{can::DatagramStatus::WrongType, "wrong_type"},
+      EnumName{can::DatagramStatus::FdFrame, "is_fd"},
+      EnumName{can::DatagramStatus::DlcTooLarge, "dlc_above_8"},
+      EnumName{can::DatagramStatus::DataTooLong, "data_above_8_bytes"},
+      EnumName{can::DatagramStatus::DlcDataMismatch, "dlc_not_data_length"},
+      EnumName{can::DatagramStatus::IdOutOfRange, "id_out_of_range"},
+  };
+};
+static_assert(EnumNames<can::DatagramStatus>::entries.size() == can::kDatagramStatusCount);
+
+}  // namespace slimo

@@ -72,11 +72,12 @@ int run(const ControllerOptions& o) {
     while (stop_requested == 0) {
       (void)node.poll(std::chrono::milliseconds(100));
     }
+    const auto refusals = bus->refusals();  // below the frames: the transport's own count
     std::cerr << fmt::format(
         "slimo controller: stopped after {} samples ({} repeated, {} lost, {} late), {} frames "
-        "refused\n",
+        "refused{}\n",
         node.bridge().samples, node.bridge().repeated, node.bridge().lost, node.bridge().reordered,
-        node.rejected().total());
+        node.rejected().total(), refusals.empty() ? "" : ", " + can::refusals_text(refusals));
     return 0;
   });
 }

@@ -8,11 +8,13 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "can/can_bus.hpp"
 #include "cli/numbers.hpp"
 #include "cli/simulation_options.hpp"
 #include "design/design_error.hpp"
@@ -188,6 +190,18 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   return controller(setup, extra);
 }
 
+// The text report's line for the datagrams the bus refused (`refused_datagrams`), if any.
+std::string refusals_line(const nlohmann::json& j) {
+  if (!j.contains("refused_datagrams")) {
+    return "";
+  }
+  std::vector<can::TransportRefusal> refusals;
+  for (const auto& [reason, count] : j["refused_datagrams"].items()) {
+    refusals.push_back({reason, count.get<std::uint64_t>()});
+  }
+  return "  " + can::refusals_text(refusals) + "\n";
+}
+
 // A run of `command`; `hybrid_only`: the controller steps the firmware, so no continuous mode.
 int run_simulation(std::string_view command, const SimulationOptions& o, bool hybrid_only,
                    const Controller& controller) {
@@ -229,7 +243,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     if (f.json.value()) {
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << sil::metrics_text(m, j, std::string(command));
+      std::cout << sil::metrics_text(m, j, std::string(command)) << refusals_line(j);
     }
     return 0;
   });
@@ -260,8 +274,9 @@ struct BusOptions {
 
   // The run over the bus; `start_controller`: this process starts the controller (sil), or
   // one already runs elsewhere (plant).
+  // `extra` gets what the plant's transport refused (`refused_datagrams`: reason -> count).
   [[nodiscard]] sil::SimulationResult run(const sil::HybridSetup& setup, const SimulationOptions& o,
-                                          bool start_controller) const {
+                                          bool start_controller, nlohmann::json& extra) const {
     if (start_controller && bus.starts_with("slcan:")) {
       throw std::runtime_error(
           "--bus slcan:… reaches a controller on a serial line (a board): run the plant side "
@@ -278,7 +293,16 @@ struct BusOptions {
     r.pace = pace;
     r.download_parameters = download_parameters;
     r.start_controller = start_controller;
-    return sil::run_hybrid_on_bus(setup, r);
+    std::vector<can::TransportRefusal> refusals;
+    r.refusals = &refusals;
+    sil::SimulationResult result = sil::run_hybrid_on_bus(setup, r);
+    if (!refusals.empty()) {
+      nlohmann::json& counts = extra["refused_datagrams"] = nlohmann::json::object();
+      for (const auto& [reason, count] : refusals) {
+        counts[std::string(reason)] = count;
+      }
+    }
+    return result;
   }
 };
 
@@ -356,8 +380,8 @@ void add_bus_command(CLI::App& app, int& exit_code, const char* name, const char
   auto o = std::make_shared<BusCommandOptions>();
   CLI::App* cmd = add_run_command(app, name, description, o->run, o->bus);
   cmd->callback([o, name, start_controller, &exit_code] {
-    exit_code = run_simulation(name, o->run, false, [&](const auto& setup, auto& /*extra*/) {
-      return o->bus.run(setup, o->run, start_controller);
+    exit_code = run_simulation(name, o->run, false, [&](const auto& setup, auto& extra) {
+      return o->bus.run(setup, o->run, start_controller, extra);
     });
   });
 }

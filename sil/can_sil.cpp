@@ -134,7 +134,11 @@ SimulationResult run_hybrid_on_bus(HybridSetup setup, const BusRun& run) {
   if (run.start_controller) {
     child.emplace(run, setup);
   }
-  return run_plant_on(*bus, std::move(setup), run);
+  SimulationResult result = run_plant_on(*bus, std::move(setup), run);
+  if (run.refusals != nullptr) {
+    *run.refusals = bus->refusals();
+  }
+  return result;
 }
 
 SimulationResult run_plant_on(can::CanBus& bus, HybridSetup setup, const BusRun& run) {

@@ -12,7 +12,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "can/can_bus.hpp"
 #include "sil/bus_link.hpp"
 #include "sil/hybrid_simulation.hpp"
 
@@ -29,6 +31,8 @@ struct BusRun {
   std::filesystem::path program = "/proc/self/exe";  // the slimo to start it with
   bool download_parameters = false;  // the controller boots without this run's set (PIL)
   StepCost* cost = nullptr;          // if given: the steps' cost the controller reports
+  // If given: what the plant's transport refused below the frames (UDP datagrams), by reason.
+  std::vector<can::TransportRefusal>* refusals = nullptr;
 };
 
 [[nodiscard]] SimulationResult run_hybrid_on_bus(HybridSetup setup, const BusRun& run);

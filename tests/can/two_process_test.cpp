@@ -41,9 +41,14 @@ TEST(TwoProcesses, SilOverUdpGivesTheInprocTraceAndLogBitForBit) {
   EXPECT_EQ(udp.json()["overshoot_pct"], inproc.json()["overshoot_pct"]);
 }
 
-pid_t start_controller(const std::string& bus, const std::string& params) {
+// `log`: where its stderr (the statistics) goes; empty: inherited.
+pid_t start_controller(const std::string& bus, const std::string& params,
+                       const std::filesystem::path& log = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
+    if (!log.empty() && freopen(log.c_str(), "w", stderr) == nullptr) {
+      _exit(126);
+    }
     execl(SLIMO_BINARY, SLIMO_BINARY, "controller", "--bus", bus.c_str(), "--params",
           params.c_str(), static_cast<char*>(nullptr));
     _exit(127);
@@ -90,6 +95,47 @@ TEST(TwoProcesses, ControllerAndPlantStartedByHandWatchedByPythonCan) {
     samples += f["id"].get<int>() == 32 + 16 ? 1 : 0;  // SilSample of node 1
   }
   EXPECT_GT(samples, 0);
+}
+
+// Another sender's junk on the group (python-can datagrams with dlc = 255, a dlc that is not
+// the data's length, is_fd; bytes that are no msgpack): the run goes on, and both sides count
+// every such datagram by reason -- the plant in its result, the controller in its statistics.
+TEST(TwoProcesses, JunkDatagramsAreCountedByReasonOnBothSides) {
+  const auto params = kOut / "junk.toml";
+  ASSERT_EQ(testing::run_slimo("design --params-out " + params.string()).status, 0);
+  const std::string bus = udp_bus(3);
+  const std::string group_port = bus.substr(4);
+  const auto colon = group_port.find(':');
+  FILE* junk =
+      popen(fmt::format("/usr/bin/python3 {}/tests/can/udp_peer.py junk {} {} 2 "
+                        "'{{\"dlc\": 255}}' '{{\"dlc\": 3}}' '{{\"is_fd\": true}}' hex:c1",
+                        SLIMO_SOURCE_DIR, group_port.substr(0, colon), group_port.substr(colon + 1))
+                .c_str(),
+            "r");
+  ASSERT_NE(junk, nullptr);
+  char line[256] = {};
+  ASSERT_NE(fgets(line, sizeof(line), junk), nullptr);  // "ready": the junk is on the bus
+  const auto statistics = kOut / "junk_controller.txt";
+  const pid_t controller = start_controller(bus, params.string(), statistics);
+  const auto plant = testing::run_slimo("plant --bus " + bus + " --params " + params.string() +
+                                        " --duration 0.3 --json");
+  EXPECT_EQ(stop(controller), 0);
+  ASSERT_NE(fgets(line, sizeof(line), junk), nullptr);  // how many it sent
+  pclose(junk);
+  ASSERT_EQ(plant.status, 0) << plant.err;
+  const auto refused = plant.json()["refused_datagrams"];
+  for (const char* reason : {"dlc_above_8", "dlc_not_data_length", "is_fd", "not_msgpack"}) {
+    EXPECT_GT(refused[reason].get<int>(), 0) << reason << " in " << refused;
+  }
+  EXPECT_EQ(refused["wrong_type"], 0);
+  const std::string stats = testing::slurp(statistics);
+  EXPECT_NE(stats.find(" dlc_above_8"), std::string::npos) << stats;
+  EXPECT_NE(stats.find(" is_fd"), std::string::npos) << stats;
+  EXPECT_NE(stats.find("datagrams refused ("), std::string::npos) << stats;
+  // Without junk the text report says so too.
+  const auto clean = testing::run_slimo("sil --bus " + udp_bus(4) + " --duration 0.05");
+  ASSERT_EQ(clean.status, 0) << clean.err;
+  EXPECT_NE(clean.out.find("  0 datagrams refused\n"), std::string::npos) << clean.out;
 }
 
 TEST(TwoProcesses, APlantWithAnotherParameterSetIsRefused) {

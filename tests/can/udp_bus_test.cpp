@@ -1,15 +1,21 @@
 // The UDP multicast bus in python-can's wire format: our datagrams decode back exactly, a
-// node does not hear itself, two nodes hear each other, malformed datagrams are counted, and
+// node does not hear itself, two nodes hear each other, refused datagrams are counted by
+// reason (dlc = 255, dlc not the data's length, is_fd, not msgpack, wrong types, too long), and
 // python-can's udp_multicast interface (the real one, from Debian's python3-can) receives
 // what we send and sends what we receive.
 #include <unistd.h>
 
 #include <cstdio>
+#include <functional>
 #include <future>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <msgpack.hpp>
 #include <nlohmann/json.hpp>
 
 #include "can/udp_bus.hpp"
@@ -48,13 +54,144 @@ TEST(UdpBus, DatagramsRoundTrip) {
   for (const auto& f : sample_frames()) {
     const auto d = can::encode_datagram(f);
     BusFrame back;
-    ASSERT_TRUE(can::decode_datagram(d.data(), d.size(), back));
+    ASSERT_EQ(can::decode_datagram(d.data(), d.size(), back), can::DatagramStatus::Accepted);
     EXPECT_EQ(back, f);
   }
-  const std::uint8_t junk[] = {0x93, 1, 2, 3};  // a msgpack array, not a map
-  BusFrame out;
-  EXPECT_FALSE(can::decode_datagram(junk, sizeof(junk), out));
-  EXPECT_FALSE(can::decode_datagram(junk, 1, out));
+}
+
+using Packer = msgpack::packer<msgpack::sbuffer>;
+
+// python-can's datagram of the data frame 0x123#0102, with `key`'s value packed by `value`
+// instead, or the key left out when `value` is empty.
+std::vector<std::uint8_t> datagram_with(const std::string& key,
+                                        const std::function<void(Packer&)>& value) {
+  const std::vector<std::pair<std::string, std::function<void(Packer&)>>> fields = {
+      {"timestamp", [](Packer& p) { p.pack_double(1.5); }},
+      {"arbitration_id", [](Packer& p) { p.pack(0x123U); }},
+      {"is_extended_id", [](Packer& p) { p.pack(false); }},
+      {"is_remote_frame", [](Packer& p) { p.pack(false); }},
+      {"is_error_frame", [](Packer& p) { p.pack(false); }},
+      {"channel", [](Packer& p) { p.pack_nil(); }},
+      {"dlc", [](Packer& p) { p.pack(2U); }},
+      {"data", [](Packer& p) { p.pack_bin(2), p.pack_bin_body("\x01\x02", 2); }},
+      {"is_fd", [](Packer& p) { p.pack(false); }},
+      {"bitrate_switch", [](Packer& p) { p.pack(false); }},
+      {"error_state_indicator", [](Packer& p) { p.pack(false); }}};
+  msgpack::sbuffer buffer;
+  Packer p(buffer);
+  p.pack_map(static_cast<std::uint32_t>(fields.size() - (value ? 0 : 1)));
+  for (const auto& [name, pack] : fields) {
+    if (name == key && !value) {
+      continue;
+    }
+    p.pack(name);
+    (name == key ? value : pack)(p);
+  }
+  return {buffer.data(), buffer.data() + buffer.size()};
+}
+
+struct Junk {
+  std::string what;
+  std::vector<std::uint8_t> datagram;
+  can::DatagramStatus status;
+};
+
+std::vector<Junk> junk() {
+  using S = can::DatagramStatus;
+  const auto bytes = [](std::size_t n) {
+    return [n](Packer& p) {
+      const std::string b(n, '\x07');
+      p.pack_bin(static_cast<std::uint32_t>(n)),
+          p.pack_bin_body(b.data(), static_cast<std::uint32_t>(n));
+    };
+  };
+  return {
+      {"a valid frame", datagram_with("", {}), S::Accepted},
+      {"dlc = 255", datagram_with("dlc", [](Packer& p) { p.pack(255U); }), S::DlcTooLarge},
+      {"dlc 3, 2 bytes", datagram_with("dlc", [](Packer& p) { p.pack(3U); }), S::DlcDataMismatch},
+      {"9 data bytes", datagram_with("data", bytes(9)), S::DataTooLong},
+      {"is_fd", datagram_with("is_fd", [](Packer& p) { p.pack(true); }), S::FdFrame},
+      {"is_fd a number", datagram_with("is_fd", [](Packer& p) { p.pack(1); }), S::WrongType},
+      {"no dlc", datagram_with("dlc", {}), S::MissingKey},
+      {"no is_remote_frame", datagram_with("is_remote_frame", {}), S::MissingKey},
+      {"negative id", datagram_with("arbitration_id", [](Packer& p) { p.pack(-5); }), S::WrongType},
+      {"id as text", datagram_with("arbitration_id", [](Packer& p) { p.pack("0x123"); }),
+       S::WrongType},
+      {"data as text", datagram_with("data", [](Packer& p) { p.pack("\x01\x02"); }), S::WrongType},
+      {"standard id 0x800", datagram_with("arbitration_id", [](Packer& p) { p.pack(0x800U); }),
+       S::IdOutOfRange},
+      {"id of 30 bits", datagram_with("arbitration_id", [](Packer& p) { p.pack(0x20000000U); }),
+       S::IdOutOfRange},
+      {"a msgpack array", {0x93, 1, 2, 3}, S::NotMap},
+      {"a cut array", {0x93}, S::NotMsgpack},
+      {"a reserved byte", {0xC1}, S::NotMsgpack},
+      {"600 bytes", std::vector<std::uint8_t>(600, 0x80), S::TooLong},
+  };
+}
+
+TEST(UdpBus, EveryRefusedDatagramHasItsReason) {
+  for (const auto& j : junk()) {
+    BusFrame out;
+    out.time_us = -1;
+    EXPECT_EQ(can::decode_datagram(j.datagram.data(), j.datagram.size(), out), j.status) << j.what;
+    EXPECT_EQ(out.time_us, j.status == can::DatagramStatus::Accepted ? 1500000 : -1) << j.what;
+  }
+  // Every reason has its name, and the statistics' line shows the reasons that refused some.
+  can::RefusedDatagrams r;
+  r.by_status[static_cast<std::size_t>(can::DatagramStatus::FdFrame)] = 2;
+  r.by_status[static_cast<std::size_t>(can::DatagramStatus::DlcTooLarge)] = 1;
+  EXPECT_EQ(r.by_reason().size(), can::kDatagramStatusCount - 1);
+  EXPECT_EQ(can::refusals_text(r.by_reason()), "3 datagrams refused (2 is_fd, 1 dlc_above_8)");
+  EXPECT_EQ(can::refusals_text(can::RefusedDatagrams{}.by_reason()), "0 datagrams refused");
+}
+
+std::string python(const std::string& args) {
+  return "/usr/bin/python3 " + std::string(SLIMO_SOURCE_DIR) + "/tests/can/udp_peer.py " + args;
+}
+
+std::string hex(const std::vector<std::uint8_t>& bytes) {
+  std::string h;
+  for (const auto b : bytes) {
+    h += fmt::format("{:02x}", b);
+  }
+  return h;
+}
+
+// Junk from another sender on the group: each datagram counted under its reason, every one
+// counted, and the valid frames among them still received.
+TEST(UdpBus, ABusCountsWhatItRefusesByReason) {
+  can::UdpAddress a = can::parse_udp_address("239.74.163.2");
+  a.port = static_cast<std::uint16_t>(35000 + getpid() % 5000);  // no other test's range: junk
+  can::UdpMulticastBus bus(a);
+  std::string datagrams;
+  for (const auto& j : junk()) {
+    datagrams.append(" hex:");
+    datagrams.append(hex(j.datagram));
+  }
+  FILE* sender =
+      popen(python(fmt::format("junk 239.74.163.2 {} 0.4{}", a.port, datagrams)).c_str(), "r");
+  ASSERT_NE(sender, nullptr);
+  char line[64] = {};
+  ASSERT_NE(fgets(line, sizeof(line), sender), nullptr);  // "ready"
+  std::uint64_t frames = 0;
+  BusFrame got;
+  while (bus.receive(got, 1000ms)) {
+    ++frames;
+    EXPECT_EQ(got.frame.id, 0x123U);
+  }
+  ASSERT_NE(fgets(line, sizeof(line), sender), nullptr);
+  EXPECT_EQ(pclose(sender), 0);
+  const std::uint64_t sent = std::stoull(line);
+  const std::uint64_t kinds = junk().size();
+  ASSERT_GE(sent, 2 * kinds) << "the sender sent too few for every reason twice";
+  EXPECT_EQ(frames + bus.refused().total(), sent);
+  for (const auto& j : junk()) {
+    if (j.status != can::DatagramStatus::Accepted) {
+      EXPECT_GE(bus.refused().by_status[static_cast<std::size_t>(j.status)], 1U) << j.what;
+    }
+  }
+  EXPECT_EQ(bus.refused().by_status[0], 0U);
+  EXPECT_GE(frames, 1U);
 }
 
 TEST(UdpBus, AddressForms) {
@@ -83,10 +220,6 @@ TEST(UdpBus, TwoNodesHearEachOtherNotThemselves) {
     }
     EXPECT_FALSE(one.receive(got, 100ms)) << "a node heard itself on " << group;
   }
-}
-
-std::string python(const std::string& args) {
-  return "/usr/bin/python3 " + std::string(SLIMO_SOURCE_DIR) + "/tests/can/udp_peer.py " + args;
 }
 
 TEST(UdpBus, PythonCanReceivesWhatWeSend) {

@@ -3,8 +3,14 @@
 
   udp_peer.py listen GROUP PORT COUNT TIMEOUT   prints the frames received, one JSON list
   udp_peer.py send GROUP PORT FRAMES_JSON       sends [{"id":..,"data":"hex","ext":b,"rtr":b}]
+  udp_peer.py junk GROUP PORT SECONDS ITEM...   prints "ready", then sends the items' datagrams
+                                                in turn, one every 2 ms, for SECONDS, and prints
+                                                how many it sent; an ITEM is hex:BYTES (raw) or
+                                                a JSON object of keys changed in python-can's
+                                                own datagram of 0x123#0102 ({"dlc": 255})
 A missing python-can is a failure, not a skip."""
 import json
+import socket
 import sys
 import time
 
@@ -42,5 +48,28 @@ def send(group, port, frames):
     b.shutdown()
 
 
+def datagram(item):
+    if item.startswith("hex:"):
+        return bytes.fromhex(item[4:])
+    from can.interfaces.udp_multicast.utils import msgpack, pack_message
+    fields = msgpack.unpackb(pack_message(can.Message(arbitration_id=0x123, data=b"\x01\x02",
+                                                      is_extended_id=False)))
+    fields.update(json.loads(item))
+    return msgpack.packb(fields, use_bin_type=True)
+
+
+def junk(group, port, seconds, *items):
+    datagrams = [datagram(item) for item in items]
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 1)
+    print("ready", flush=True)
+    end, k = time.time() + float(seconds), 0
+    while time.time() < end:
+        s.sendto(datagrams[k % len(datagrams)], (group, int(port)))
+        k += 1
+        time.sleep(0.002)
+    print(k, flush=True)
+
+
 if __name__ == "__main__":
-    {"listen": listen, "send": send}[sys.argv[1]](*sys.argv[2:])
+    {"listen": listen, "send": send, "junk": junk}[sys.argv[1]](*sys.argv[2:])
