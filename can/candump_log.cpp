@@ -294,7 +294,11 @@ std::optional<LoggedFrame> CandumpReader::next() {
       return std::move(*frame);
     }
     if (const auto* error = std::get_if<LineError>(&parsed)) {
-      if (mode_ == Strictness::strict) {
+      if (mode_ == Strictness::strict_cut_end && in_.eof()) {  // no newline: the end was cut
+        cut_line_ = line_;
+        return std::nullopt;
+      }
+      if (mode_ != Strictness::lenient) {
         throw CandumpError(source_, line_, *error);
       }
       rejections_.add(error->reason);
@@ -307,6 +311,10 @@ std::optional<LoggedFrame> CandumpReader::next() {
 }
 
 CandumpLog read_candump_file(const std::filesystem::path& path, Strictness mode) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) {
+    throw CandumpError(path.string(), "is a directory: give a candump log file");
+  }
   std::ifstream in(path);
   if (!in) {
     throw CandumpError(path.string(), "cannot read");
@@ -315,8 +323,10 @@ CandumpLog read_candump_file(const std::filesystem::path& path, Strictness mode)
   CandumpLog log;
   while (auto f = reader.next()) {
     log.frames.push_back(std::move(*f));
+    log.lines.push_back(reader.line());
   }
   log.rejections = reader.rejections();
+  log.cut_line = reader.cut_line();
   return log;
 }
 

@@ -111,6 +111,9 @@ class CandumpError : public std::runtime_error {
 enum class Strictness : std::uint8_t {
   strict,   // the first bad line throws CandumpError
   lenient,  // bad lines are counted by reason and skipped
+  // strict, but a last line without its newline that cannot be read is a log cut while it was
+  // written (its recorder killed): it is dropped and the log says where (cut_line)
+  strict_cut_end,
 };
 
 // Reads a log line by line; `source` names the stream in errors.
@@ -124,18 +127,30 @@ class CandumpReader {
 
   [[nodiscard]] const Rejections& rejections() const { return rejections_; }
   [[nodiscard]] std::size_t lines_read() const { return line_; }
+  // The line of the last frame next() returned (1-based).
+  [[nodiscard]] std::size_t line() const { return line_; }
+  // strict_cut_end: the cut last line that was dropped; 0 when the log ends whole.
+  [[nodiscard]] std::size_t cut_line() const { return cut_line_; }
 
  private:
   std::istream& in_;
   std::string source_;
   Strictness mode_;
   std::size_t line_ = 0;
+  std::size_t cut_line_ = 0;
   Rejections rejections_;
 };
 
 struct CandumpLog {
   std::vector<LoggedFrame> frames;
-  Rejections rejections;  // all zero in strict mode
+  Rejections rejections;           // all zero in strict mode
+  std::vector<std::size_t> lines;  // each frame's line in the file (1-based), when read from one
+  std::size_t cut_line = 0;        // strict_cut_end: the cut last line dropped; 0: none
+
+  // The file line of frames[k] (k + 1 for a log not read from a file).
+  [[nodiscard]] std::size_t line_of(std::size_t k) const {
+    return k < lines.size() ? lines[k] : k + 1;
+  }
 };
 
 // Reads a whole file; throws CandumpError if it cannot be opened (and, in strict mode, on the

@@ -49,7 +49,9 @@ std::string value_names(const SignalSource& s) {
 
 std::string signal_row(const SignalSource& s) {
   const std::string comment =
-      s.comment + (s.processor_timing ? " (processor timing: a replay does not compare it)" : "");
+      s.comment + (s.processor_timing ? " (processor timing: a replay does not compare it)" : "") +
+      (s.counts_other_senders ? " (counts other senders' frames: a replay does not compare it)"
+                              : "");
   return fmt::format("| {} | {} | {} | {} | {} | {} | {} … {} | {} | {} | {} |\n", s.name, s.start,
                      s.bits, s.is_signed ? "signed" : "unsigned", s.scale, s.offset, s.min, s.max,
                      cell(s.unit), value_names(s), cell(comment));

@@ -107,7 +107,7 @@ bool optional_flag(const TomlReader& r, const toml::table& t, const char* key,
 SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::string& where) {
   r.only(t, where,
          {"name", "start", "bits", "signed", "scale", "offset", "min", "max", "unit", "comment",
-          "values", "timing", "enum", "enum_header"});
+          "values", "timing", "other_senders", "enum", "enum_header"});
   SignalSource s;
   s.name = r.text(t, "name", where);
   if (!identifier(s.name)) {
@@ -117,6 +117,7 @@ SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::s
   s.bits = static_cast<int>(bounded(r, t, "bits", where, 1, 32));
   s.is_signed = optional_flag(r, t, "signed", where);
   s.processor_timing = optional_flag(r, t, "timing", where);
+  s.counts_other_senders = optional_flag(r, t, "other_senders", where);
   s.scale = t.contains("scale") ? r.real(t, "scale", where) : 1.0;
   s.offset = t.contains("offset") ? r.real(t, "offset", where) : 0.0;
   if (!(s.scale > 0.0)) {

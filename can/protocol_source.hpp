@@ -20,6 +20,8 @@ struct SignalSource {
   std::string unit, comment;
   std::vector<std::pair<std::int64_t, std::string>> values;  // value tables (DBC VAL_)
   bool processor_timing = false;  // `timing = true`: measured by the processor (replays skip it)
+  // `other_senders = true`: counts what every sender put on the bus (replays skip it too).
+  bool counts_other_senders = false;
   // `enum = "firmware::FaultCode"`: the values are that firmware enum's (names and numbers),
   // declared in `enum_header`; the tables check it at compile time.
   std::string firmware_enum, enum_header;

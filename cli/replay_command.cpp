@@ -45,35 +45,69 @@ firmware::ParameterSet parameters_for(const ReplayOptions& o, const can::Candump
   return *recorded;
 }
 
-int check(const ReplayOptions& o, const can::CandumpLog& log) {
-  const auto r =
-      can::check_replay(log, parameters_for(o, log),
-                        {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale});
-  if (o.json) {
-    nlohmann::json j{
-        {"ok", r.ok()}, {"input_frames", r.input_frames}, {"compared_frames", r.compared_frames}};
-    if (r.divergence) {
-      j["divergence"] = {{"frame", r.divergence->frame},
-                         {"line", r.divergence->frame + 1},
-                         {"time_s", static_cast<double>(r.divergence->time_us) * 1e-6},
-                         {"expected", r.divergence->expected},
-                         {"actual", r.divergence->actual}};
-    }
-    std::cout << j.dump(2) << "\n";
-  } else if (r.ok()) {
-    std::cout << fmt::format(
-        "slimo replay: {}: the firmware reproduces the log: {} controller "
-        "frames match ({} frames fed)\n",
-        o.log, r.compared_frames, r.input_frames);
-  } else {
-    const auto& d = *r.divergence;
-    std::cout << fmt::format(
-        "slimo replay: {}: first divergence at t = {:.6f} s, log line {}:\n  expected {}\n  "
-        "actual   {}\n  ({} controller frames matched before)\n",
-        o.log, static_cast<double>(d.time_us) * 1e-6, d.frame + 1, d.expected, d.actual,
-        r.compared_frames);
+// The check, a bad log refused as "LOG:LINE: why" (exit 2).
+can::ReplayCheck checked(const ReplayOptions& o, const can::CandumpLog& log) {
+  try {
+    return can::check_replay(log, parameters_for(o, log),
+                             {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale});
+  } catch (const can::BadReplayLog& e) {
+    throw std::runtime_error(e.line() > 0 ? fmt::format("{}:{}: {}", o.log, e.line(), e.what())
+                                          : fmt::format("{}: {}", o.log, e.what()));
   }
-  return r.ok() ? 0 : 1;
+}
+
+nlohmann::json check_json(const can::ReplayCheck& r) {
+  nlohmann::json j{
+      {"ok", r.ok()}, {"input_frames", r.input_frames}, {"compared_frames", r.compared_frames}};
+  if (r.divergence) {
+    j["divergence"] = {{"frame", r.divergence->frame},
+                       {"line", r.divergence->line},
+                       {"time_s", static_cast<double>(r.divergence->time_us) * 1e-6},
+                       {"expected", r.divergence->expected},
+                       {"actual", r.divergence->actual}};
+  }
+  if (r.ended_early) {
+    j["ended_early"] = {
+        {"line", r.ended_early->line},
+        {"time_s", static_cast<double>(r.ended_early->time_us) * 1e-6},
+        {"actual", r.ended_early->actual.empty() ? nlohmann::json(nullptr)
+                                                 : nlohmann::json(r.ended_early->actual)}};
+  }
+  return j;
+}
+
+std::string check_text(const ReplayOptions& o, const can::ReplayCheck& r) {
+  if (r.ok()) {
+    return fmt::format(
+        "slimo replay: {}: the firmware reproduces the log: {} controller frames match ({} "
+        "frames fed)\n",
+        o.log, r.compared_frames, r.input_frames);
+  }
+  if (const auto& e = r.ended_early) {
+    const std::string what =
+        e->actual.empty()
+            ? "its last line is cut (the recorder was stopped while it wrote)"
+            : fmt::format(
+                  "the firmware answers its last frames with\n  {}\n  which the log does "
+                  "not hold (the recording was cut short, by SIGINT say)",
+                  e->actual);
+    return fmt::format(
+        "slimo replay: {}: the log ends early at t = {:.6f} s, line {}: {}; the {} controller "
+        "frames it holds match: record the run again to check all of it\n",
+        o.log, static_cast<double>(e->time_us) * 1e-6, e->line, what, r.compared_frames);
+  }
+  const auto& d = *r.divergence;
+  return fmt::format(
+      "slimo replay: {}: first divergence at t = {:.6f} s, log line {}:\n  expected {}\n  "
+      "actual   {}\n  ({} controller frames matched before)\n",
+      o.log, static_cast<double>(d.time_us) * 1e-6, d.line, d.expected, d.actual,
+      r.compared_frames);
+}
+
+int check(const ReplayOptions& o, const can::CandumpLog& log) {
+  const can::ReplayCheck r = checked(o, log);
+  std::cout << (o.json ? check_json(r).dump(2) + "\n" : check_text(o, r));
+  return r.ok() ? kExitOk : kExitDivergence;
 }
 
 can::ReplayTiming timing_of(const ReplayOptions& o) {
@@ -96,10 +130,10 @@ can::ReplayTiming timing_of(const ReplayOptions& o) {
 
 int run(const ReplayOptions& o) {
   return report_errors("replay", [&] {
-    const can::CandumpLog log = can::read_candump_file(o.log);
-    if (o.check) {
-      return check(o, log);
+    if (o.check) {  // a log cut while it was written is checked up to its cut
+      return check(o, can::read_candump_file(o.log, can::Strictness::strict_cut_end));
     }
+    const can::CandumpLog log = can::read_candump_file(o.log);
     const auto bus = can::open_bus(o.bus);
     const std::size_t sent = can::play_replay(log, *bus, timing_of(o));
     std::cerr << fmt::format("slimo replay: {} frames sent to {}\n", sent, o.bus);
@@ -117,7 +151,9 @@ void add_replay_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--bus", o->bus, "where to play it: inproc")->capture_default_str();
   cmd->add_flag("--check", o->check,
                 "feed the recorded plant and host frames to the firmware in lockstep and compare "
-                "its frames with the recorded ones (exit 1 at the first divergence)");
+                "its frames with the recorded ones: exit 0 when they match, 1 at the first "
+                "divergence or when the log ends early (a recording cut short), 2 for a log "
+                "that cannot be checked (unreadable, times going back, no run in it)");
   cmd->add_option("--params", o->params,
                   "the parameter set (TOML) for --check; default: the log's preamble");
   cmd->add_option("--node", o->node, "the controller's node id")
