@@ -289,15 +289,15 @@ std::optional<LoggedFrame> CandumpReader::next() {
   std::string text;
   while (std::getline(in_, text)) {
     ++line_;
+    if (mode_ == Strictness::strict_cut_end && in_.eof()) {
+      cut_line_ = line_;  // no newline: the writer was stopped in this line (even if it parses)
+      return std::nullopt;
+    }
     auto parsed = parse_candump_line(text);
     if (auto* frame = std::get_if<LoggedFrame>(&parsed)) {
       return std::move(*frame);
     }
     if (const auto* error = std::get_if<LineError>(&parsed)) {
-      if (mode_ == Strictness::strict_cut_end && in_.eof()) {  // no newline: the end was cut
-        cut_line_ = line_;
-        return std::nullopt;
-      }
       if (mode_ != Strictness::lenient) {
         throw CandumpError(source_, line_, *error);
       }

@@ -111,8 +111,9 @@ class CandumpError : public std::runtime_error {
 enum class Strictness : std::uint8_t {
   strict,   // the first bad line throws CandumpError
   lenient,  // bad lines are counted by reason and skipped
-  // strict, but a last line without its newline that cannot be read is a log cut while it was
-  // written (its recorder killed): it is dropped and the log says where (cut_line)
+  // strict, but a last line without its newline is a log cut while it was written (its
+  // recorder killed; what is left of the line may even parse as a shorter frame): it is
+  // dropped and the log says where (cut_line)
   strict_cut_end,
 };
 

@@ -320,6 +320,23 @@ TEST(Protocol, OnlyTheStepDurationsAreProcessorTiming) {
             (std::vector<std::string>{"ControllerTelemetry.step_time", "SilDac.step_ticks"}));
 }
 
+// The counts of every sender's refused frames are the only signals a replay cannot reproduce
+// from the run's own frames: the definitions mark them, and nothing else.
+TEST(Protocol, OnlyTheRefusedFrameCountsCountOtherSenders) {
+  std::vector<std::string> marked;
+  for (const auto& d : kDefinitions) {
+    for (const auto& m : can::read_protocol(kProtocolDir / d.toml).messages) {
+      for (const auto& s : m.signals) {
+        if (s.counts_other_senders) {
+          marked.push_back(m.name + "." + s.name);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(marked,
+            (std::vector<std::string>{"Heartbeat.rejected_frames", "Heartbeat.rejected_reasons"}));
+}
+
 TEST(Protocol, CanmatrixDecodesOurFramesThroughOurDbcs) {
   std::mt19937 rng(3);
   for (const auto& def : kDefinitions) {

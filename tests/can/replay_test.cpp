@@ -208,17 +208,25 @@ TEST(Replay, ALogCutShortEndsEarlyItDoesNotDiverge) {
   const std::size_t next_line = text.find('\n', at) + 1;
   const auto lines_before = static_cast<std::size_t>(
       std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(next_line), '\n'));
-  for (const std::size_t keep : {next_line, next_line + 12}) {  // at a line's end, in a line
+  struct Cut {
+    std::size_t keep;      // bytes of the log kept
+    std::size_t cut_line;  // the half-written line dropped, 0: none
+    bool answer_missing;   // the sample's answer is not in what is kept
+  };
+  const std::size_t sample_line = lines_before;
+  for (const Cut& c : {Cut{next_line, 0, true},                     // at the line's end
+                       Cut{next_line + 12, sample_line + 1, true},  // in the answer's line
+                       Cut{at + 9, sample_line, false}}) {          // "030#2800": parses
     const auto path = kOut / "replay_cut.log";
-    std::ofstream(path) << text.substr(0, keep);
+    std::ofstream(path) << text.substr(0, c.keep);
     auto log = can::read_candump_file(path, can::Strictness::strict_cut_end);
-    EXPECT_EQ(log.cut_line, keep == next_line ? 0U : lines_before + 1);
+    EXPECT_EQ(log.cut_line, c.cut_line);
     const auto r = can::check_replay(log, *can::recorded_parameters(log, 1), {});
     EXPECT_FALSE(r.divergence.has_value())
         << r.divergence->expected << " vs " << r.divergence->actual;
     ASSERT_TRUE(r.ended_early.has_value());
-    EXPECT_EQ(r.ended_early->line, lines_before);
-    EXPECT_FALSE(r.ended_early->actual.empty());  // the sample's answer, which the log lacks
+    EXPECT_EQ(r.ended_early->line, sample_line);
+    EXPECT_EQ(r.ended_early->actual.empty(), !c.answer_missing);
     testing::CommandRun run;
     const std::string said = replay_check(path, run);
     EXPECT_EQ(run.status, 1) << said;
@@ -227,7 +235,7 @@ TEST(Replay, ALogCutShortEndsEarlyItDoesNotDiverge) {
     const auto json = testing::run_slimo("replay " + path.string() + " --check --json");
     EXPECT_EQ(json.status, 1);
     EXPECT_FALSE(json.json()["ok"].get<bool>());
-    EXPECT_EQ(json.json()["ended_early"]["line"], lines_before);
+    EXPECT_EQ(json.json()["ended_early"]["line"], sample_line);
   }
   std::filesystem::create_directories(kOut / "replay_a_directory");
   const auto dir =
