@@ -63,6 +63,9 @@ class DriveController {
       return r;
     }
     r.validation = validate(p);
+    if (r.validation.ok()) {  // a current limit the DAC cannot output is refused, not clipped
+      r.validation = validate_for_dac(p, hal_.current_reference().full_scale());
+    }
     if (!r.validation.ok()) {
       r.status = CommandStatus::RejectedParameters;
       return r;  // the previous set stays

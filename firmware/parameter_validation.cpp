@@ -78,14 +78,25 @@ void check_enumerations(const ParameterSet& p, Check& c) {
   }
 }
 
+// N_cap counts the encoder's lines: a whole number in [1, 2^24] (5.16). A fraction or a huge
+// value would make the position quantum a value no encoder gives.
+void check_encoder_counts(float n, Check& c) {
+  if (!c.positive(n, ParameterField::N_cap)) {
+    return;
+  }
+  if (n < 1.0F || n > kMaxEncoderCounts) {
+    c.fail(ParameterError::OutOfRange, ParameterField::N_cap);
+  } else if (std::floor(n) != n) {
+    c.fail(ParameterError::NotInteger, ParameterField::N_cap);
+  }
+}
+
 void check_plant(const ParameterSet& p, Check& c) {
   if (c.positive(p.T_E, ParameterField::T_E) && p.T_E > kMaxSamplingPeriod) {
     c.fail(ParameterError::OutOfRange, ParameterField::T_E);
   }
   c.positive(p.T_theta, ParameterField::T_theta);
-  if (c.positive(p.N_cap, ParameterField::N_cap) && p.N_cap < 1.0F) {
-    c.fail(ParameterError::OutOfRange, ParameterField::N_cap);
-  }
+  check_encoder_counts(p.N_cap, c);
   if (is_two_mass(p.structure)) {
     c.positive(p.k_t, ParameterField::k_t);
   } else {
@@ -158,20 +169,60 @@ void check_segments(const ParameterSet& p, Check& c) {
   }
 }
 
-void check_limits(const ParameterSet& p, Check& c) {
-  c.positive(p.i_max, ParameterField::i_max);
-  if (is_speed_control(p.structure)) {
-    c.non_negative(p.k_mn, ParameterField::k_mn);
-    c.non_negative(p.n_max, ParameterField::n_max);
+// The speed limiter's output w_lim = k_mn x_lim bounds e_n, the input of the speed
+// feedback: k_mn is the sum of the speed gains, K_n (2.24) or K_nM + K_nL (6.81), so that x_lim
+// is the speed it allows. Any other value limits a different speed than the one designed.
+void check_speed_limiter_coefficient(const ParameterSet& p, Check& c) {
+  const float sum = p.gains.K_nM + p.gains.K_nL;
+  if (std::fabs(p.k_mn - sum) > kGainSumTolerance * std::fabs(sum)) {
+    c.fail(ParameterError::InconsistentWithGains, ParameterField::k_mn);
+  }
+}
+
+// The firmware reads segment_count segments; one written after them would be a segment the
+// file gives and the drive ignores (a truncated list), so they must be zero.
+void check_unused_segments(const ParameterSet& p, Check& c) {
+  if (p.segment_count > kMaxSegments) {
+    c.fail(ParameterError::OutOfRange, ParameterField::SegmentCount);
     return;
   }
+  for (std::uint8_t j = p.segment_count; j < kMaxSegments; ++j) {
+    const LimitSegment& s = p.segments[j];
+    if (s.e_start != 0.0F || s.c != 0.0F || s.p != 0.0F) {
+      c.fail(ParameterError::SegmentsBeyondCount, ParameterField::SegmentCount, j);
+      return;
+    }
+  }
+}
+
+void check_speed_structure_limits(const ParameterSet& p, Check& c) {
+  // No speed limiter runs: k_mn is either unused (0) or the designed sum.
+  if (c.non_negative(p.k_mn, ParameterField::k_mn) && p.k_mn != 0.0F) {
+    check_speed_limiter_coefficient(p, c);
+  }
+  c.non_negative(p.n_max, ParameterField::n_max);
+}
+
+void check_position_structure_limits(const ParameterSet& p, Check& c) {
   // Position structures need k_mn and n_max even without speed limiting: the controlled
   // stop ramps this limit to zero.
-  c.positive(p.k_mn, ParameterField::k_mn);
+  if (c.positive(p.k_mn, ParameterField::k_mn)) {
+    check_speed_limiter_coefficient(p, c);
+  }
   c.positive(p.n_max, ParameterField::n_max);
   if (p.speed_limit_mode == SpeedLimitMode::Segments) {
     check_segments(p, c);
   }
+}
+
+void check_limits(const ParameterSet& p, Check& c) {
+  c.positive(p.i_max, ParameterField::i_max);
+  if (is_speed_control(p.structure)) {
+    check_speed_structure_limits(p, c);
+  } else {
+    check_position_structure_limits(p, c);
+  }
+  check_unused_segments(p, c);
 }
 
 void check_supervisor(const ParameterSet& p, Check& c) {
@@ -200,6 +251,27 @@ ValidationResult validate(const ParameterSet& p) {
   check_gains(p, c);
   check_limits(p, c);
   check_supervisor(p, c);
+  return c.result;
+}
+
+ValidationResult validate_dac(int bits, float full_scale) {
+  Check c;
+  if (!dac_bits_valid(bits)) {
+    c.fail(ParameterError::OutOfRange, ParameterField::DacBits);
+  } else if (c.finite(full_scale, ParameterField::DacFullScale) &&
+             !dac_full_scale_valid(full_scale)) {
+    c.fail(ParameterError::OutOfRange, ParameterField::DacFullScale);
+  }
+  return c.result;
+}
+
+ValidationResult validate_for_dac(const ParameterSet& p, float full_scale) {
+  Check c;
+  // The DAC outputs w_1 up to its full scale; the current limiter bounds w_1 at k_i i_max
+  // (2.2): beyond the full scale the converter, not the limiter, would cut the current.
+  if (!(p.gains.k_i * p.i_max <= full_scale)) {
+    c.fail(ParameterError::BeyondDac, ParameterField::i_max);
+  }
   return c.result;
 }
 

@@ -45,6 +45,8 @@ enum class ParameterField : std::uint8_t {
   CommandTimeout,
   StopRampTime,
   Reserved,
+  DacBits,  // the board's converter, checked against the set at load (validate_for_dac)
+  DacFullScale,
 };
 
 enum class ParameterError : std::uint8_t {
@@ -58,6 +60,10 @@ enum class ParameterError : std::uint8_t {
   InconsistentWithStructure,  // a gain the structure cannot feed back is non-zero, or missing
   NotOrdered,                 // segments not starting at 0 and increasing
   Discontinuous,              // adjacent segments do not meet
+  NotInteger,                 // a count stored as a float (N_cap) has a fraction
+  InconsistentWithGains,      // k_mn differs from K_nM + K_nL (2.24, 6.81)
+  SegmentsBeyondCount,        // a segment after segment_count is not all zero
+  BeyondDac,                  // k_i i_max exceeds the DAC's full scale: w_1 would clip
 };
 
 struct ValidationResult {
@@ -67,7 +73,35 @@ struct ValidationResult {
   [[nodiscard]] bool ok() const { return error == ParameterError::None; }
 };
 
+// The encoder's counts per nominal displacement: a whole number a float32 holds exactly.
+inline constexpr float kMaxEncoderCounts = 16777216.0F;  // 2^24
+// |k_mn - (K_nM + K_nL)| <= this times |K_nM + K_nL|: float32 rounding of the gains and of a
+// file's decimal text, far below any deliberate change of the limiter.
+inline constexpr float kGainSumTolerance = 1e-4F;
+
+// The one range of the drive's current-reference DAC (the board, the SIL, the scenario files
+// and every CLI flag): signed codes of kDacBitsMin..kDacBitsMax bits, full scale (w_1 at the
+// largest code, per-unit) in (0, kMaxDacFullScale].
+inline constexpr int kDacBitsMin = 2;
+inline constexpr int kDacBitsMax = 24;
+inline constexpr float kMaxDacFullScale = 1000.0F;
+
+[[nodiscard]] constexpr bool dac_bits_valid(int bits) {
+  return bits >= kDacBitsMin && bits <= kDacBitsMax;
+}
+[[nodiscard]] constexpr bool dac_full_scale_valid(float full_scale) {
+  return full_scale > 0.0F && full_scale <= kMaxDacFullScale;  // false for NaN
+}
+
 [[nodiscard]] ValidationResult validate(const ParameterSet& p);
+
+// The DAC settings alone (fields dac_bits, dac_full_scale).
+[[nodiscard]] ValidationResult validate_dac(int bits, float full_scale);
+
+// A valid set against the DAC that outputs its w_1: the current limit k_i i_max must be
+// expressible, or the limiter's bound would be clipped by the converter unnoticed (field
+// i_max, BeyondDac). The drive checks it at every load.
+[[nodiscard]] ValidationResult validate_for_dac(const ParameterSet& p, float full_scale);
 
 }  // namespace slimo::firmware
 
@@ -111,6 +145,8 @@ struct EnumNames<firmware::ParameterField> {
       EnumName{firmware::ParameterField::CommandTimeout, "command_timeout"},
       EnumName{firmware::ParameterField::StopRampTime, "stop_ramp_time"},
       EnumName{firmware::ParameterField::Reserved, "reserved"},
+      EnumName{firmware::ParameterField::DacBits, "dac_bits"},
+      EnumName{firmware::ParameterField::DacFullScale, "dac_full_scale"},
   };
 };
 
@@ -129,6 +165,13 @@ struct EnumNames<firmware::ParameterError> {
       EnumName{firmware::ParameterError::NotOrdered, "segments not ordered from |e| = 0"},
       EnumName{firmware::ParameterError::Discontinuous,
                "segments do not join (discontinuous limit)"},
+      EnumName{firmware::ParameterError::NotInteger, "not a whole number"},
+      EnumName{firmware::ParameterError::InconsistentWithGains,
+               "inconsistent with the gains (k_mn = K_nM + K_nL, 2.24, 6.81)"},
+      EnumName{firmware::ParameterError::SegmentsBeyondCount,
+               "segments given beyond segment_count"},
+      EnumName{firmware::ParameterError::BeyondDac,
+               "k_i i_max beyond the DAC's full scale (w_1 would clip)"},
   };
 };
 

@@ -88,6 +88,22 @@ TEST(DriveController, ParametersOnlyWhenDisabledAndOnlyValid) {
   EXPECT_EQ(rig.drive.load_parameters(bench()).status, CommandStatus::Accepted);
 }
 
+// The drive refuses a set whose current limit its DAC cannot output (the host refuses it
+// with the same rule), rather than clipping w_1 at the converter.
+TEST(DriveController, RefusesACurrentLimitBeyondItsDac) {
+  HostHal hal;
+  DriveController<HostHal> drive(hal);
+  const ParameterSet p = bench();
+  hal.dac.scale = 0.9F * p.gains.k_i * p.i_max;
+  const auto r = drive.load_parameters(p);
+  EXPECT_EQ(r.status, CommandStatus::RejectedParameters);
+  EXPECT_EQ(r.validation.error, ParameterError::BeyondDac);
+  EXPECT_EQ(r.validation.field, ParameterField::i_max);
+  EXPECT_FALSE(drive.parameters_valid());
+  hal.dac.scale = p.gains.k_i * p.i_max;
+  EXPECT_EQ(drive.load_parameters(p).status, CommandStatus::Accepted);
+}
+
 TEST(DriveController, StorageRoundTripAndEmptyStorage) {
   Rig rig(bench());
   ASSERT_TRUE(rig.drive.store_parameters());

@@ -31,6 +31,16 @@ ParameterSet observer() {
   return testing::firmware_set(s);
 }
 
+ParameterSet speed() {
+  testing::FirmwareSetSpec s;
+  s.design.structure = design::Structure::Speed;
+  s.design.poles = "-160";
+  return testing::firmware_set(s);
+}
+
+constexpr const char* kKmnMessage =
+    "field k_mn: inconsistent with the gains (k_mn = K_nM + K_nL, 2.24, 6.81)";
+
 struct Rule {
   const char* name;
   ParameterSet (*base)();
@@ -40,7 +50,7 @@ struct Rule {
 };
 
 TEST(ParameterValidation, ValidSetsPass) {
-  for (const auto& p : {bench(), two_mass(), segmented(), observer()}) {
+  for (const auto& p : {bench(), two_mass(), segmented(), observer(), speed()}) {
     EXPECT_TRUE(validate(p).ok()) << parameters::describe(validate(p));
   }
 }
@@ -74,6 +84,11 @@ TEST(ParameterValidation, EveryRuleRejectsNamingItsField) {
       {"T_E 1 s", bench, [](ParameterSet& p) { p.T_E = 1.0F; }, "field te: out of range"},
       {"T_theta", bench, [](ParameterSet& p) { p.T_theta = -1.0F; }, "field T_theta: out of range"},
       {"N_cap", bench, [](ParameterSet& p) { p.N_cap = 0.5F; }, "field N_cap: out of range"},
+      {"N_cap fraction", bench, [](ParameterSet& p) { p.N_cap = 1440.5F; },
+       "field N_cap: not a whole number"},
+      {"N_cap 1e30", bench, [](ParameterSet& p) { p.N_cap = 1e30F; }, "field N_cap: out of range"},
+      {"N_cap above 2^24", bench, [](ParameterSet& p) { p.N_cap = kMaxEncoderCounts * 2.0F; },
+       "field N_cap: out of range"},
       {"k_t two-mass", two_mass, [](ParameterSet& p) { p.k_t = 0.0F; }, "field k_t: out of range"},
       {"T_m observer", observer, [](ParameterSet& p) { p.T_m = 0.0F; }, "field T_m: out of range"},
       {"phi observer", observer, [](ParameterSet& p) { p.phi = -1.0F; }, "field phi: out of range"},
@@ -101,6 +116,16 @@ TEST(ParameterValidation, EveryRuleRejectsNamingItsField) {
        "field K_R: inconsistent with the structure"},
       {"i_max", bench, [](ParameterSet& p) { p.i_max = -1.0F; }, "field i_max: out of range"},
       {"k_mn", bench, [](ParameterSet& p) { p.k_mn = 0.0F; }, "field k_mn: out of range"},
+      {"k_mn 1 with K_n 39.9", bench, [](ParameterSet& p) { p.k_mn = 1.0F; }, kKmnMessage},
+      {"k_mn off by 1e-3", bench, [](ParameterSet& p) { p.k_mn *= 1.001F; }, kKmnMessage},
+      {"k_mn two-mass K_nM only", two_mass, [](ParameterSet& p) { p.k_mn = p.gains.K_nM; },
+       kKmnMessage},
+      {"k_mn speed structure", speed, [](ParameterSet& p) { p.k_mn = 2.0F * p.gains.K_nM; },
+       kKmnMessage},
+      {"segment beyond count", segmented, [](ParameterSet& p) { p.segment_count = 3; },
+       "field segment_count: segments given beyond segment_count"},
+      {"segment count 9", bench, [](ParameterSet& p) { p.segment_count = 9; },
+       "field segment_count: out of range"},
       {"n_max", bench, [](ParameterSet& p) { p.n_max = 0.0F; }, "field n_max: out of range"},
       {"segment count", segmented, [](ParameterSet& p) { p.segment_count = 0; },
        "field segment_count: out of range"},
@@ -136,6 +161,63 @@ TEST(ParameterValidation, EveryRuleRejectsNamingItsField) {
     EXPECT_FALSE(r.ok()) << rule.name;
     EXPECT_EQ(parameters::describe(r), rule.message) << rule.name;
   }
+}
+
+// k_mn is the sum of the speed gains (2.24, 6.81) up to float32 rounding of a file's text.
+TEST(ParameterValidation, SpeedLimiterCoefficientWithinItsTolerance) {
+  for (ParameterSet p : {bench(), two_mass(), segmented()}) {
+    const float sum = p.gains.K_nM + p.gains.K_nL;
+    EXPECT_FLOAT_EQ(p.k_mn, sum);
+    p.k_mn = sum * (1.0F + 0.5F * kGainSumTolerance);
+    seal(p);
+    EXPECT_TRUE(validate(p).ok()) << parameters::describe(validate(p));
+    p.k_mn = sum * (1.0F + 2.0F * kGainSumTolerance);
+    seal(p);
+    EXPECT_EQ(validate(p).error, ParameterError::InconsistentWithGains);
+  }
+  ParameterSet unused = speed();  // no speed limiter runs: k_mn = 0 is allowed
+  unused.k_mn = 0.0F;
+  seal(unused);
+  EXPECT_TRUE(validate(unused).ok());
+}
+
+TEST(ParameterValidation, EncoderCountsAreWholeNumbersUpTo2To24) {
+  ParameterSet p = bench();
+  for (const float n : {1.0F, 1440.0F, 1e6F, kMaxEncoderCounts}) {
+    p.N_cap = n;
+    seal(p);
+    EXPECT_TRUE(validate(p).ok()) << n;
+  }
+}
+
+TEST(ParameterValidation, DacSettingsHaveOneRange) {
+  EXPECT_TRUE(validate_dac(12, 1.25F).ok());
+  EXPECT_TRUE(validate_dac(kDacBitsMin, 1.25F).ok());
+  EXPECT_TRUE(validate_dac(kDacBitsMax, kMaxDacFullScale).ok());
+  for (const int bits : {-1, 0, 1, kDacBitsMax + 1, 32, 99}) {
+    const ValidationResult r = validate_dac(bits, 1.25F);
+    EXPECT_EQ(parameters::describe(r), "field dac_bits: out of range") << bits;
+  }
+  for (const float fs : {0.0F, -1.25F, kMaxDacFullScale * 2.0F}) {
+    EXPECT_EQ(parameters::describe(validate_dac(12, fs)), "field dac_full_scale: out of range")
+        << fs;
+  }
+  EXPECT_EQ(parameters::describe(validate_dac(12, std::nanf(""))),
+            "field dac_full_scale: not a finite number");
+  EXPECT_FALSE(dac_full_scale_valid(std::nanf("")));
+}
+
+// The current limiter bounds w_1 at k_i i_max (2.2): the DAC must be able to output it.
+TEST(ParameterValidation, CurrentLimitMustFitTheDac) {
+  ParameterSet p = bench();
+  const float limit = p.gains.k_i * p.i_max;
+  EXPECT_TRUE(validate_for_dac(p, limit).ok());
+  EXPECT_TRUE(validate_for_dac(p, 1.25F).ok());
+  const ValidationResult r = validate_for_dac(p, limit * 0.99F);
+  EXPECT_EQ(parameters::describe(r),
+            "field i_max: k_i i_max beyond the DAC's full scale (w_1 would clip)");
+  p.i_max = 2.0F;
+  EXPECT_EQ(validate_for_dac(p, 1.25F).error, ParameterError::BeyondDac);
 }
 
 }  // namespace
