@@ -82,14 +82,57 @@ std::string describe(const firmware::ValidationResult& r) {
   return fmt::format("field {}: {}", name_of(r.field), name_of(r.error));
 }
 
+namespace {
+
+// What to change, for the rules whose fix the set itself says.
+std::string remedy(const firmware::ValidationResult& r, const ParameterFile& p) {
+  if (r.error == firmware::ParameterError::InconsistentWithGains) {
+    return fmt::format(": set k_mn = {} (the speed gains' sum), or design anew",
+                       p.gains.record.K_nM + p.gains.record.K_nL);
+  }
+  return {};
+}
+
+}  // namespace
+
 firmware::ParameterSet to_valid_firmware(const ParameterFile& p, const std::string& origin) {
   const firmware::ParameterSet b = to_firmware(p);
   const auto result = firmware::validate(b);
   if (!result.ok()) {
-    throw ParameterFileError(
-        fmt::format("{}: the firmware rejects the parameter set: {}", origin, describe(result)));
+    throw ParameterFileError(fmt::format("{}: the firmware rejects the parameter set: {}{}", origin,
+                                         describe(result), remedy(result, p)));
   }
   return b;
+}
+
+std::optional<std::string> dac_settings_error(int bits, double full_scale,
+                                              std::string_view bits_name,
+                                              std::string_view full_scale_name) {
+  if (!firmware::dac_bits_valid(bits)) {
+    return fmt::format("{} {} is out of range: the DAC has {} to {} bits", bits_name, bits,
+                       firmware::kDacBitsMin, firmware::kDacBitsMax);
+  }
+  if (!firmware::dac_full_scale_valid(static_cast<float>(full_scale))) {
+    return fmt::format(
+        "{} {} is out of range: the DAC's full scale (w_1 at the largest code, "
+        "per-unit) must be > 0 and at most {}",
+        full_scale_name, full_scale, firmware::kMaxDacFullScale);
+  }
+  return std::nullopt;
+}
+
+void check_current_limit_fits_dac(const firmware::ParameterSet& p, double full_scale,
+                                  const std::string& origin) {
+  if (firmware::validate_for_dac(p, static_cast<float>(full_scale)).ok()) {
+    return;
+  }
+  const float limit = p.gains.k_i * p.i_max;
+  throw ParameterFileError(fmt::format(
+      "{}: the current limit k_i i_max = {} exceeds the DAC's full scale {}, so the DAC would "
+      "clip w_1 below the limit the design asked for: lower i_max to at most {} (slimo design "
+      "--i-max) or raise the DAC full scale to at least {} ([run] dac_full_scale, "
+      "--dac-full-scale)",
+      origin, limit, full_scale, static_cast<float>(full_scale) / p.gains.k_i, limit));
 }
 
 }  // namespace slimo::parameters

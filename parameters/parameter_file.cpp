@@ -51,6 +51,9 @@ ParameterFile from_design(const design::DesignResult& d, const design::DesignAna
   p.limits = limits;
   p.k_mn = a.k_mn;
   p.speed_segments = a.segments;
+  // The file's segment_count is the number of segments it lists (what the drive runs), not
+  // the count requested of a fixed limit.
+  p.limits.segment_count = static_cast<int>(a.segments.size());
   // A design on the instantaneous speed (chapter 5) runs with the digital observer, which
   // gives it quasi-instantaneously (3.10); a design that modelled the difference runs with it.
   p.measurement.speed_source = d.speed_model == design::SpeedModel::Difference
@@ -185,18 +188,7 @@ void read_controller(const TomlReader& r, const toml::table& t, ParameterFile& p
   }
 }
 
-void read_limits(const TomlReader& r, const toml::table& t, ParameterFile& p) {
-  r.only(t, "limits",
-         {"i_max", "speed_limit", "n_max", "segment_count", "m_r_max", "k_mn", "speed_segments"});
-  p.limits.i_max = r.real(t, "i_max", "limits");
-  if (!(p.limits.i_max > 0.0)) {
-    r.fail(*t.get("i_max"), "i_max must be > 0");
-  }
-  p.limits.speed_limit = enumerated<firmware::SpeedLimitMode>(r, t, "speed_limit", "limits");
-  p.limits.n_max = r.real(t, "n_max", "limits");
-  p.limits.segment_count = static_cast<int>(r.integer(t, "segment_count", "limits"));
-  p.limits.m_r_max = r.real(t, "m_r_max", "limits");
-  p.k_mn = r.real(t, "k_mn", "limits");
+void read_segments(const TomlReader& r, const toml::table& t, ParameterFile& p) {
   const toml::node* segments = t.get("speed_segments");
   if (segments == nullptr) {
     return;
@@ -216,6 +208,34 @@ void read_limits(const TomlReader& r, const toml::table& t, ParameterFile& p) {
     }
     previous_e = seg.e_start;
     p.speed_segments.push_back(seg);
+  }
+}
+
+void read_limits(const TomlReader& r, const toml::table& t, ParameterFile& p) {
+  r.only(t, "limits",
+         {"i_max", "speed_limit", "n_max", "segment_count", "m_r_max", "k_mn", "speed_segments"});
+  p.limits.i_max = r.real(t, "i_max", "limits");
+  if (!(p.limits.i_max > 0.0)) {
+    r.fail(*t.get("i_max"), "i_max must be > 0");
+  }
+  p.limits.speed_limit = enumerated<firmware::SpeedLimitMode>(r, t, "speed_limit", "limits");
+  p.limits.n_max = r.real(t, "n_max", "limits");
+  const auto count = r.integer(t, "segment_count", "limits");
+  if (count < 0 || count > firmware::kMaxSegments) {
+    r.fail(*t.get("segment_count"),
+           fmt::format("segment_count must be 0 to {} (the segments the firmware holds)",
+                       firmware::kMaxSegments));
+  }
+  p.limits.segment_count = static_cast<int>(count);
+  p.limits.m_r_max = r.real(t, "m_r_max", "limits");
+  p.k_mn = r.real(t, "k_mn", "limits");
+  read_segments(r, t, p);
+  const auto listed = static_cast<std::int64_t>(p.speed_segments.size());
+  if (p.limits.segment_count != listed) {
+    r.fail(*t.get("segment_count"),
+           fmt::format("segment_count = {} but {} [[limits.speed_segments]] are listed: make them "
+                       "agree (the drive runs exactly the segments listed)",
+                       p.limits.segment_count, listed));
   }
 }
 

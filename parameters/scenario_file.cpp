@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "firmware/parameter_validation.hpp"
 #include "parameters/toml_reader.hpp"
 
 namespace slimo::parameters {
@@ -163,12 +164,20 @@ Scenario read_scenario(const std::filesystem::path& path) {
     run.delay = real(r, *t, "delay", "run");
     if (t->contains("dac_bits")) {
       const auto bits = r.integer(*t, "dac_bits", "run");
-      if (bits < 2 || bits > 24) {
-        r.fail(*t->get("dac_bits"), "'dac_bits' in [run] must be 2 to 24");
+      if (bits < firmware::kDacBitsMin || bits > firmware::kDacBitsMax) {
+        r.fail(*t->get("dac_bits"), fmt::format("'dac_bits' in [run] must be {} to {}",
+                                                firmware::kDacBitsMin, firmware::kDacBitsMax));
       }
       run.dac_bits = static_cast<int>(bits);
     }
     run.dac_full_scale = real(r, *t, "dac_full_scale", "run");
+    if (run.dac_full_scale &&
+        !firmware::dac_full_scale_valid(static_cast<float>(*run.dac_full_scale))) {
+      r.fail(*t->get("dac_full_scale"),
+             fmt::format("'dac_full_scale' in [run] must be > 0 and at most {} (w_1 at the DAC's "
+                         "largest code, per-unit)",
+                         firmware::kMaxDacFullScale));
+    }
     if (run.duration && !(*run.duration > 0.0)) {
       r.fail(*t->get("duration"), "'duration' in [run] must be > 0");
     }

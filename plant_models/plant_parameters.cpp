@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "firmware/parameter_validation.hpp"
 #include "plant_models/datasheet_motor.hpp"
 
 namespace slimo::plant_models {
@@ -73,12 +74,27 @@ double get_parameter(const PlantParameters& p, const ParameterDescriptor& d) {
 
 namespace {
 
-std::optional<std::string> range_error(const ParameterDescriptor& d, double value) {
-  if (std::isfinite(value) && (value > 0.0 || (d.zero_allowed && value == 0.0))) {
+// N_cap counts encoder lines: the firmware's range (a whole number a float32 holds exactly).
+std::optional<std::string> encoder_counts_error(double value) {
+  const double max = firmware::kMaxEncoderCounts;
+  if (value >= 1.0 && value <= max && std::floor(value) == value) {
     return std::nullopt;
   }
-  return fmt::format("parameter {} = {} is out of range: it must be finite and {} 0", d.name, value,
-                     d.zero_allowed ? ">=" : ">");
+  return fmt::format(
+      "parameter N_cap = {} is out of range: the encoder's counts per nominal "
+      "displacement must be a whole number from 1 to {}",
+      value, max);
+}
+
+std::optional<std::string> range_error(const ParameterDescriptor& d, double value) {
+  if (!(std::isfinite(value) && (value > 0.0 || (d.zero_allowed && value == 0.0)))) {
+    return fmt::format("parameter {} = {} is out of range: it must be finite and {} 0", d.name,
+                       value, d.zero_allowed ? ">=" : ">");
+  }
+  if (d.member == &PlantParameters::N_cap) {
+    return encoder_counts_error(value);
+  }
+  return std::nullopt;
 }
 
 }  // namespace

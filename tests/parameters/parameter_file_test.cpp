@@ -4,6 +4,8 @@
 #include <fstream>
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -156,6 +158,97 @@ TEST(ParameterFile, AGainKeyTheStructureLacksNamesItsGains) {
                    "structure's gains are k_i, K_n, K_theta, K_R, K_w"),
             std::string::npos)
       << e;
+}
+
+// A file whose segment_count differs from the segments it lists is refused at the key: the
+// drive would otherwise run a list other than the one the file shows (same CRC, silently).
+TEST(ParameterFile, SegmentCountMustEqualTheSegmentsListed) {
+  const ParameterFile bench = bench_set();
+  ASSERT_EQ(bench.speed_segments.size(), 6U);
+  EXPECT_EQ(bench.limits.segment_count, 6);
+  const std::string good = to_toml(bench);
+  for (const int count : {3, 0, 7}) {
+    std::string s = good;
+    const std::string key = "segment_count = 6";
+    const auto at = s.find(key);
+    ASSERT_NE(at, std::string::npos);
+    s.replace(at, key.size(), fmt::format("segment_count = {}", count));
+    const auto line = std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(at), '\n') + 1;
+    const auto e = error_of(temp_file("segment_count.toml", s));
+    EXPECT_NE(e.find(fmt::format("segment_count.toml:{}: segment_count = {} but 6 "
+                                 "[[limits.speed_segments]] are listed",
+                                 line, count)),
+              std::string::npos)
+        << e;
+  }
+  std::string s = good;
+  s.replace(s.find("segment_count = 6"), 17, "segment_count = 9");
+  EXPECT_NE(error_of(temp_file("segment_count9.toml", s)).find("segment_count must be 0 to 8"),
+            std::string::npos);
+}
+
+TEST(ParameterFile, AFixedLimitCountsItsOneSegment) {
+  const auto d = testing::make_design({.poles = testing::aligned3(160.0 / 3.0)});
+  design::Limits limits;
+  limits.speed_limit = design::SpeedLimitMode::Fixed;
+  limits.segment_count = 6;  // the request's count does not apply to a fixed limit
+  const ParameterFile p = from_design(d, design::analyse(d, limits, std::nullopt), limits);
+  EXPECT_EQ(p.limits.segment_count, static_cast<int>(p.speed_segments.size()));
+  const fs::path path = temp_file("fixed.toml", to_toml(p));
+  EXPECT_EQ(read_parameter_file(path).limits.segment_count, p.limits.segment_count);
+}
+
+TEST(ParameterFile, EncoderCountsMustBeAWholeNumberInRange) {
+  const std::string good = to_toml(bench_set());
+  for (const std::string value : {"1440.5", "1e30", "0.5"}) {
+    std::string s = good;
+    s.replace(s.find("N_cap = 1440.0"), 14, "N_cap = " + value);
+    const auto e = error_of(temp_file("n_cap.toml", s));
+    EXPECT_NE(e.find("n_cap.toml:"), std::string::npos) << e;
+    EXPECT_NE(e.find("must be a whole number from 1 to 16777216"), std::string::npos) << e;
+  }
+}
+
+// k_mn is computed from the gains (2.24, 6.81): a file that changes one without the other is
+// refused by the firmware's own rule, naming the field.
+TEST(FirmwareParameters, SpeedLimiterCoefficientMustMatchTheGains) {
+  ParameterFile p = bench_set();
+  EXPECT_EQ(p.k_mn, *p.gains.find("K_n"));
+  p.k_mn = 1.0;
+  EXPECT_EQ(error_of_call([&] { (void)to_valid_firmware(p, "wd.toml"); }),
+            fmt::format("wd.toml: the firmware rejects the parameter set: field k_mn: "
+                        "inconsistent with the gains (k_mn = K_nM + K_nL, 2.24, 6.81): set k_mn = "
+                        "{} (the speed gains' sum), or design anew",
+                        *p.gains.find("K_n")));
+}
+
+TEST(FirmwareParameters, DacSettingsAndTheCurrentLimit) {
+  EXPECT_EQ(dac_settings_error(12, 1.25, "--dac-bits", "--dac-full-scale"), std::nullopt);
+  EXPECT_EQ(dac_settings_error(1, 1.25, "--dac-bits", "--dac-full-scale"),
+            "--dac-bits 1 is out of range: the DAC has 2 to 24 bits");
+  EXPECT_EQ(dac_settings_error(99, 1.25, "--dac-bits", "--dac-full-scale"),
+            "--dac-bits 99 is out of range: the DAC has 2 to 24 bits");
+  for (const double fs : {0.0, -1.25, std::nan(""), 1e300}) {
+    const auto e = dac_settings_error(12, fs, "--dac-bits", "--dac-full-scale");
+    ASSERT_TRUE(e.has_value()) << fs;
+    EXPECT_NE(e->find("--dac-full-scale"), std::string::npos) << *e;
+    EXPECT_NE(e->find("must be > 0 and at most 1000"), std::string::npos) << *e;
+  }
+  ParameterFile p = bench_set();
+  p.limits.i_max = 2.0;
+  const firmware::ParameterSet b = to_valid_firmware(p, "big.toml");
+  const double limit = static_cast<double>(b.gains.k_i * b.i_max);
+  EXPECT_NO_THROW(check_current_limit_fits_dac(b, limit, "big.toml"));
+  const std::string e = error_of_call([&] { check_current_limit_fits_dac(b, 1.25, "big.toml"); });
+  EXPECT_NE(e.find(fmt::format("big.toml: the current limit k_i i_max = {} exceeds the DAC's full "
+                               "scale 1.25",
+                               b.gains.k_i * b.i_max)),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find(fmt::format("lower i_max to at most {}", 1.25F / b.gains.k_i)),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("raise the DAC full scale"), std::string::npos) << e;
 }
 
 }  // namespace
