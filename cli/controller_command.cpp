@@ -53,14 +53,19 @@ firmware::ParameterSet read_parameters(const std::string& path) {
   std::memcpy(&p, bytes.data(), sizeof(p));
   if (const auto v = firmware::validate(p); !v.ok()) {
     throw std::runtime_error(
-        fmt::format("{}: the firmware rejects the set: field {}", path, name_of(v.field)));
+        fmt::format("{}: the firmware rejects the set: {}", path, parameters::describe(v)));
   }
   return p;
 }
 
 int run(const ControllerOptions& o) {
   return report_errors("controller", [&] {
+    if (const auto e = parameters::dac_settings_error(o.dac_bits, o.dac_full_scale, "--dac-bits",
+                                                      "--dac-full-scale")) {
+      throw std::runtime_error(*e);
+    }
     const firmware::ParameterSet p = read_parameters(o.params);
+    parameters::check_current_limit_fits_dac(p, o.dac_full_scale, o.params);
     const auto bus = can::open_bus(o.bus);
     can::ControllerNode node(
         *bus, p,

@@ -16,6 +16,7 @@
 #include "design/design_error.hpp"
 #include "design/design_report.hpp"
 #include "parameters/parameter_file.hpp"
+#include "sil/simulation_types.hpp"
 
 namespace slimo::cli {
 
@@ -26,6 +27,21 @@ struct DesignCommandOptions {
   bool json = false;
   std::string params_out;
 };
+
+// The DAC is the board's, not the design's: a set whose current limit k_i i_max exceeds the
+// default DAC (sil::DacSettings) is written, but `slimo sil --params` refuses it unless the
+// run's DAC can output that limit. Say so now rather than at the first run.
+void warn_if_beyond_default_dac(const parameters::ParameterFile& set) {
+  const double limit = set.gains.record.k_i * set.limits.i_max;
+  const double full_scale = sil::DacSettings{}.full_scale;
+  if (limit > full_scale) {
+    std::cerr << fmt::format(
+        "slimo design: warning: the current limit k_i i_max = {} exceeds the default DAC full "
+        "scale {}: a run of this set needs a DAC that outputs it ([run] dac_full_scale >= {}, "
+        "slimo controller --dac-full-scale), or lower --i-max to at most {}\n",
+        limit, full_scale, limit, full_scale / set.gains.record.k_i);
+  }
+}
 
 int run(const DesignCommandOptions& options) {
   const DesignOptions& o = options.design;
@@ -43,7 +59,9 @@ int run(const DesignCommandOptions& options) {
           "--params-out needs a motor plant (rigid or two-mass): the firmware runs those");
     }
     if (!options.params_out.empty()) {
-      parameters::write_parameter_file(options.params_out, parameters::from_design(d, a, limits));
+      const parameters::ParameterFile set = parameters::from_design(d, a, limits);
+      parameters::write_parameter_file(options.params_out, set);
+      warn_if_beyond_default_dac(set);
     }
     if (options.json) {
       std::cout << design::design_json(d, a, limits).dump(2) << "\n";

@@ -44,12 +44,17 @@ plant_models::PlantParameters build_plant(const std::string& plant,
         fmt::format("unknown plant '{}' (presets: {}; or a datasheet or state-space .toml file)",
                     plant, names));
   }
+  apply_plant_set(*p, set);
+  return *p;
+}
+
+void apply_plant_set(plant_models::PlantParameters& p,
+                     const std::vector<std::pair<std::string, double>>& set) {
   for (const auto& [name, value] : set) {
-    if (const auto problem = plant_models::set_parameter(*p, name, value)) {
+    if (const auto problem = plant_models::set_parameter(p, name, value)) {
       throw std::runtime_error(*problem);
     }
   }
-  return *p;
 }
 
 }  // namespace slimo::cli

@@ -26,4 +26,8 @@ void add_plant_flags(CLI::App& command, std::optional<std::string>& plant,
 [[nodiscard]] plant_models::PlantParameters build_plant(
     const std::string& plant, const std::vector<std::pair<std::string, double>>& set);
 
+// The `set` values over p, in order; throws std::runtime_error as build_plant does.
+void apply_plant_set(plant_models::PlantParameters& p,
+                     const std::vector<std::pair<std::string, double>>& set);
+
 }  // namespace slimo::cli

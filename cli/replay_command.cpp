@@ -46,6 +46,10 @@ firmware::ParameterSet parameters_for(const ReplayOptions& o, const can::Candump
 }
 
 int check(const ReplayOptions& o, const can::CandumpLog& log) {
+  if (const auto e = parameters::dac_settings_error(o.dac_bits, o.dac_full_scale, "--dac-bits",
+                                                    "--dac-full-scale")) {
+    throw std::runtime_error(*e);
+  }
   const auto r =
       can::check_replay(log, parameters_for(o, log),
                         {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale});

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/numbers.hpp"
+#include "cli/plant_options.hpp"
 #include "cli/simulation_options.hpp"
 #include "design/design_error.hpp"
 #include "parameters/firmware_parameters.hpp"
@@ -87,6 +88,18 @@ parameters::ParameterFile parameter_set(const Run& run) {
   return parameters::from_design(d, a, limits);
 }
 
+// The plant the run simulates: the set's own, or with --params FILE the file's with --set and
+// the scenario's [plant] set over it, a plant the controller was not designed for (a mismatch
+// study: the controller runs the file's set unchanged).
+plant_models::PlantParameters simulated_plant(const Run& run,
+                                              const parameters::ParameterFile& set) {
+  plant_models::PlantParameters plant = set.plant;
+  if (!run.options.params.empty()) {
+    apply_plant_set(plant, run.fields.design.plant_set);
+  }
+  return plant;
+}
+
 double default_duration(const parameters::ParameterFile& p, double step) {
   if (design::info(p.structure).speed_control) {
     return 0.2;
@@ -126,6 +139,12 @@ std::vector<sil::TimedValue> torque_of(const Run& run) {
 // run_continuous with its continuous coefficients.
 sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mode,
                                           parameters::ParameterFile& set_out) {
+  if (!run.options.params.empty()) {
+    throw std::runtime_error(
+        "--params runs the firmware's parameter set, but the continuous modes run the "
+        "chapter-1 regulator designed here: use --mode hybrid-real, hybrid-ideal or hybrid-pwm "
+        "with --params, or drop --params");
+  }
   parameters::DesignFields d = run.fields.design;
   if (d.method == "sampled") {
     d.method = "continuous";  // the continuous modes run the chapter-1 coefficients
@@ -168,17 +187,19 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
     set.measurement.speed_source = parse_speed(*f.speed);
   }
   sil::HybridSetup setup;
-  setup.plant = set.plant;
-  setup.parameters = parameters::to_valid_firmware(set, params.empty() ? "the design" : params);
+  setup.plant = simulated_plant(run, set);
+  const std::string origin = params.empty() ? "the design" : params;
+  setup.parameters = parameters::to_valid_firmware(set, origin);
+  parameters::check_current_limit_fits_dac(setup.parameters, f.dac_full_scale.value(), origin);
   setup.setpoints = setpoints_of(run);
   setup.resistant_torque = torque_of(run);
   setup.friction = friction_of(f.friction);
   setup.motor_friction = friction_of(f.motor_friction);
   setup.dac = {f.dac_bits.value(), f.dac_full_scale.value()};
   setup.loop.kind = sil::loop_kind(mode);
-  setup.loop.delta_sh = set.plant.delta_sh;
-  setup.loop.u_max = set.plant.u_max;
-  setup.loop.u_min = set.plant.u_min();
+  setup.loop.delta_sh = setup.plant.delta_sh;  // the analog loop is the simulated plant's
+  setup.loop.u_max = setup.plant.u_max;
+  setup.loop.u_min = setup.plant.u_min();
   setup.delay = f.delay.value();
   setup.duration = f.duration.value_or(default_duration(set, run.step));
   setup.progress = run.command;

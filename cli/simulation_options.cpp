@@ -1,6 +1,8 @@
 #include "cli/simulation_options.hpp"
 
 #include <algorithm>
+#include <array>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -66,6 +68,51 @@ parameters::FrictionFields parse_friction(const std::string& flag) {
   return {std::nullopt, coulomb, stiction};
 }
 
+// A design field, the flag that sets it and the scenario key that sets it.
+struct DesignFieldName {
+  const char* flag;
+  const char* key;
+  bool (*given)(const parameters::DesignFields&);
+};
+
+using F = parameters::DesignFields;
+constexpr std::array kDesignFieldNames{
+    DesignFieldName{"--plant", "[plant] preset", [](const F& f) { return f.plant.has_value(); }},
+    DesignFieldName{"--structure", "[design] structure",
+                    [](const F& f) { return f.structure.has_value(); }},
+    DesignFieldName{"--te", "[design] te", [](const F& f) { return f.te.has_value(); }},
+    DesignFieldName{"--poles", "[design] poles", [](const F& f) { return f.poles.has_value(); }},
+    DesignFieldName{"--kw", "[design] kw", [](const F& f) { return f.kw.has_value(); }},
+    DesignFieldName{"--method", "[design] method", [](const F& f) { return f.method.has_value(); }},
+    DesignFieldName{"--speed-model", "[design] speed_model",
+                    [](const F& f) { return f.speed_model.has_value(); }},
+    DesignFieldName{"--design-model", "[design] design_model",
+                    [](const F& f) { return f.design_model.has_value(); }},
+    DesignFieldName{"--i-max", "[limits] i_max", [](const F& f) { return f.i_max.has_value(); }},
+    DesignFieldName{"--n-max", "[limits] n_max", [](const F& f) { return f.n_max.has_value(); }},
+    DesignFieldName{"--mr-max", "[limits] m_r_max",
+                    [](const F& f) { return f.m_r_max.has_value(); }},
+    DesignFieldName{"--speed-limit", "[limits] speed_limit",
+                    [](const F& f) { return f.speed_limit.has_value(); }},
+};
+
+// --params FILE runs that set as it is: a field that would change the plant it was designed
+// for or its design cannot apply, so it is refused by name rather than ignored. `where`
+// names the field as the user wrote it: the flag, or the scenario file and key.
+void refuse_design_fields(const parameters::DesignFields& given,
+                          const std::function<std::string(const DesignFieldName&)>& where) {
+  for (const auto& name : kDesignFieldNames) {
+    if (name.given(given)) {
+      throw std::runtime_error(fmt::format(
+          "{} would change the design, but --params runs its parameter set as it is: drop it, "
+          "or design anew (slimo design ... --params-out FILE) and run that file (--set "
+          "NAME=VALUE, [plant] set, --gains and --speed do apply: --set to the simulated plant "
+          "only)",
+          where(name)));
+    }
+  }
+}
+
 }  // namespace
 
 parameters::Scenario run_defaults() {
@@ -102,7 +149,13 @@ parameters::Scenario SimulationOptions::flags() const {
 parameters::Scenario SimulationOptions::fields() const {
   const parameters::Scenario file =
       scenario.empty() ? parameters::Scenario{} : parameters::read_scenario(scenario);
-  return parameters::overlay(parameters::overlay(run_defaults(), file), flags());
+  const parameters::Scenario given_flags = flags();
+  if (!params.empty()) {
+    refuse_design_fields(given_flags.design, [](const auto& n) { return std::string(n.flag); });
+    refuse_design_fields(file.design,
+                         [this](const auto& n) { return fmt::format("{}: {}", scenario, n.key); });
+  }
+  return parameters::overlay(parameters::overlay(run_defaults(), file), given_flags);
 }
 
 void SimulationOptions::add_to(CLI::App& cmd) {
@@ -110,7 +163,10 @@ void SimulationOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--scenario", scenario,
                  "a scenario TOML file (scenarios/); flags given here override it");
   design.add_to(cmd, "set point of the step (theta_c, or n_c for speed); default 25");
-  cmd.add_option("--params", params, "run this parameter set (TOML) instead of designing");
+  cmd.add_option("--params", params,
+                 "run this parameter set (TOML) instead of designing; --set and a scenario's "
+                 "[plant] set then change the simulated plant only (a mismatch study), and the "
+                 "flags and scenario keys that would change the design are refused");
   cmd.add_option("--gains", gains, "override gains: K_n=39.91,K_theta=17.5,...");
   cmd.add_option("--mode", given.mode,
                  "hybrid-real, hybrid-ideal, hybrid-pwm, continuous-real, continuous-ideal")
