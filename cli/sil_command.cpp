@@ -182,7 +182,12 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   const parameters::RunFields& f = run.fields.run;
   const std::string& params = run.options.params;
   set = parameter_set(run);
-  apply_gains(f.gains, set.gains);
+  if (!f.gains.empty()) {
+    apply_gains(f.gains, set.gains);
+    // The speed limiter's coefficient is the speed gains' sum (2.24, 6.81): it follows them,
+    // so that the limit stays the speed x_lim the set was designed with.
+    set.k_mn = set.gains.record.K_nM + set.gains.record.K_nL;
+  }
   if (f.speed) {
     set.measurement.speed_source = parse_speed(*f.speed);
   }

@@ -114,6 +114,18 @@ TEST(ParamsCli, SetWithParamsChangesTheSimulatedPlantOnly) {
                  "parameter T_m = -1 is out of range", "--set T_m=-1");
 }
 
+// k_mn is the speed gains' sum: a --gains override of K_n carries k_mn with it, with or
+// without --params, instead of failing the firmware's consistency rule.
+TEST(ParamsCli, GainsOverrideCarriesTheSpeedLimiterCoefficient) {
+  const fs::path set = designed("params_gains.toml");
+  for (const std::string& params : {std::string(), " --params " + set.string()}) {
+    const auto r = run_slimo("sil --json --step 5 --duration 0.1" + params +
+                             " --gains K_n=44.48,K_theta=19.98,K_R=1.332,K_w=9.99");
+    EXPECT_NE(r.status, 2) << params << r.err;
+    EXPECT_EQ(r.err.find("k_mn"), std::string::npos) << params << r.err;
+  }
+}
+
 TEST(ParamsCli, ParamsInAContinuousModeIsRefused) {
   const fs::path set = designed("params_continuous.toml");
   expect_refused(
