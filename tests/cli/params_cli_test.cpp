@@ -176,6 +176,12 @@ TEST(ParamsCli, DacSettingsHaveOneRangeEverywhere) {
                              " --dac-full-scale " + fs),
                    "", "--dac-full-scale " + fs);
   }
+  const fs::path log = output("params_dac.log");
+  ASSERT_EQ(run_slimo("sil --duration 0.05 --candump " + log.string()).status, 0);
+  expect_refused(run_slimo("replay " + log.string() + " --check --dac-bits 1"),
+                 "--dac-bits 1 is out of range: the DAC has 2 to 24 bits", "replay --dac-bits");
+  expect_refused(run_slimo("replay " + log.string() + " --check --dac-full-scale -1.25"),
+                 "--dac-full-scale -1.25 is out of range", "replay --dac-full-scale");
   const std::string steps = "[[setpoint]]\nt = 0.0\nvalue = 5.0\n";
   for (const std::string value : {"0.0", "-1.25", "nan", "1e9"}) {
     const fs::path scenario =

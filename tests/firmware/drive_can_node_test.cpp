@@ -169,6 +169,30 @@ TEST(DriveCanNode, InvalidSetIsRefusedWithItsFieldAndWritesWhileRunningAreRefuse
   EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::Running));
 }
 
+// The drive's own DAC bounds the current limit it accepts at commit: a set asking for more
+// than the DAC can output is Invalid with the field i_max, as the host tools refuse it.
+TEST(DriveCanNode, ACurrentLimitBeyondTheDacIsRefusedAtCommit) {
+  Node n;
+  ParameterSet big = n.drive.parameters();
+  big.i_max = 2.0F * n.hal.dac.full_scale() / big.gains.k_i;
+  big.crc = compute_crc(big);
+  n.send(Command::ParameterUnlock, {kParameterUnlockKey});
+  write_set(n, big);
+  n.drain();
+  n.send(Command::ParameterCommit, {big.crc});
+  std::int64_t result = -1;
+  std::int64_t field = -1;
+  for (const auto& d : n.drain()) {
+    if (d.message->command == static_cast<std::uint8_t>(Command::ParameterStatus)) {
+      result = d.integer(protocol::signal::ParameterStatus::result);
+      field = d.integer(protocol::signal::ParameterStatus::field);
+    }
+  }
+  EXPECT_EQ(result, static_cast<int>(protocol::ParameterStatusResult::Invalid));
+  EXPECT_EQ(field, static_cast<int>(ParameterField::i_max));
+  EXPECT_NE(n.drive.parameters().i_max, big.i_max);  // the previous set stays
+}
+
 TEST(DriveCanNode, OnlyValidSetpointsFeedTheCommandWatchdog) {
   HostHal hal;
   DriveController<HostHal> drive{hal};
