@@ -105,6 +105,10 @@ std::string check_text(const ReplayOptions& o, const can::ReplayCheck& r) {
 }
 
 int check(const ReplayOptions& o, const can::CandumpLog& log) {
+  if (const auto e = parameters::dac_settings_error(o.dac_bits, o.dac_full_scale, "--dac-bits",
+                                                    "--dac-full-scale")) {
+    throw std::runtime_error(*e);
+  }
   const can::ReplayCheck r = checked(o, log);
   std::cout << (o.json ? check_json(r).dump(2) + "\n" : check_text(o, r));
   return r.ok() ? kExitOk : kExitDivergence;
