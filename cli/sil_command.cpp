@@ -6,6 +6,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -71,6 +72,48 @@ struct Run {
   double step = 0.0;            // the first set point
 };
 
+// The files a run streams its rows to as it makes them (--trace, the plot's data), so that
+// no trace is kept in memory whatever the duration.
+class RunFiles {
+ public:
+  explicit RunFiles(const parameters::RunFields& f) : f_(f) {}
+
+  // Opens the files for a run of this plant; returns what the run does with its rows.
+  sil::TraceRecording open(bool two_mass) {
+    if (!f_.trace.value_or("").empty()) {
+      trace_.emplace(*f_.trace, two_mass);
+    }
+    if (!f_.plot.value_or("").empty()) {
+      plot_.emplace(sil::plot_data_path(*f_.plot), two_mass);
+    }
+    sil::TraceRecording recording;
+    recording.in_position_band = f_.in_position_band.value();
+    if (trace_ || plot_) {
+      recording.on_row = [this](const sil::TraceRow& row) {
+        for (auto* file : {&trace_, &plot_}) {
+          if (*file) {
+            (*file)->row(row);
+          }
+        }
+      };
+    }
+    return recording;
+  }
+
+  // Throws io::OutputError when the last bytes of a file cannot be written.
+  void close() {
+    for (auto* file : {&trace_, &plot_}) {
+      if (*file) {
+        (*file)->close();
+      }
+    }
+  }
+
+ private:
+  const parameters::RunFields& f_;
+  std::optional<sil::TraceWriter> trace_, plot_;
+};
+
 // How a hybrid run reaches its controller (a bus, the image in QEMU); `extra` gets the
 // command's own figures for the report.
 using Controller =
@@ -125,7 +168,7 @@ std::vector<sil::TimedValue> torque_of(const Run& run) {
 // The continuous regulator (chapter 1): designed with the continuous method, run by
 // run_continuous with its continuous coefficients.
 sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mode,
-                                          parameters::ParameterFile& set_out) {
+                                          parameters::ParameterFile& set_out, RunFiles& files) {
   parameters::DesignFields d = run.fields.design;
   if (d.method == "sampled") {
     d.method = "continuous";  // the continuous modes run the chapter-1 coefficients
@@ -154,12 +197,13 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
   setup.loop.u_min = request.plant.u_min();
   setup.duration = run.fields.run.duration.value_or(default_duration(set_out, run.step));
   setup.progress = run.command;
+  setup.recording = files.open(false);
   return sil::run_continuous(setup);
 }
 
 sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
                                       const Controller& controller, parameters::ParameterFile& set,
-                                      nlohmann::json& extra) {
+                                      RunFiles& files, nlohmann::json& extra) {
   const parameters::RunFields& f = run.fields.run;
   const std::string& params = run.options.params;
   set = parameter_set(run);
@@ -185,7 +229,14 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   if (!(setup.delay >= 0.0) || setup.delay >= set.T_E) {
     throw std::runtime_error(fmt::format("--delay {} must be in [0, T_E)", setup.delay));
   }
+  setup.recording = files.open(set.plant.kind == plant_models::PlantKind::TwoMass);
   return controller(setup, extra);
+}
+
+// 0 for a run that settled or was short (not_settled), 3 for one that faulted or was aborted.
+ExitStatus exit_status(sil::Outcome outcome) {
+  const bool failed = outcome == sil::Outcome::Faulted || outcome == sil::Outcome::Aborted;
+  return failed ? kExitRunFailed : kExitOk;
 }
 
 // A run of `command`; `hybrid_only`: the controller steps the firmware, so no continuous mode.
@@ -208,30 +259,29 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     }
     parameters::ParameterFile set;
     nlohmann::json extra = nlohmann::json::object();
-    const sil::SimulationResult result = sil::is_hybrid(mode)
-                                             ? run_hybrid_mode(run, mode, controller, set, extra)
-                                             : run_continuous_mode(run, mode, set);
-    const sil::Metrics m = sil::compute_metrics(result);
-    if (!f.trace.value_or("").empty()) {
-      sil::write_trace_csv(*f.trace, result);
-    }
+    RunFiles files(f);
+    const sil::SimulationResult result =
+        sil::is_hybrid(mode) ? run_hybrid_mode(run, mode, controller, set, files, extra)
+                             : run_continuous_mode(run, mode, set, files);
+    files.close();
     if (!f.plot.value_or("").empty()) {
       sil::write_plot(*f.plot, result,
                       fmt::format("slimo {}: {} {}, step {}, {}", command, name_of(set.plant.kind),
                                   design::info(set.structure).name, run.step, mode_text));
     }
-    nlohmann::json j = sil::metrics_json(m);
+    nlohmann::json j = sil::result_json(result);
     j["mode"] = mode_text;
     j["structure"] = design::info(set.structure).name;
     j["step"] = run.step;
     j["te"] = set.T_E;
+    j["in_position_band"] = f.in_position_band.value();
     j.update(extra);
     if (f.json.value()) {
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << sil::metrics_text(m, j, std::string(command));
+      std::cout << sil::metrics_text(result, j, std::string(command));
     }
-    return 0;
+    return exit_status(sil::outcome_of(result));
   });
 }
 
@@ -340,11 +390,22 @@ struct PilCommandOptions {
   TargetOptions target;
 };
 
+constexpr const char* kVerdictHelp =
+    "The result says how the run ended: outcome settled (the error to the commanded set point "
+    "stayed within 2 % of the step for the last 20 ms or more), not_settled (a run may be short "
+    "on purpose), faulted (the drive latched a fault: faults lists each with its time, code "
+    "and name) or aborted (abort_reason); final_state is the drive's state at the end. "
+    "Metrics refer to the commanded set points; one the run did not reach is null in JSON and "
+    "\"not reached\" in text.\n"
+    "Exit status: 0 settled or not_settled, 3 faulted or aborted, 2 bad input or a failed "
+    "write.";
+
 // A run command's flags: the run's, the command's own way to the controller, the link's.
 template <typename Options>
 CLI::App* add_run_command(CLI::App& app, const char* name, const char* description,
                           SimulationOptions& run, Options& own) {
   CLI::App* cmd = app.add_subcommand(name, description);
+  cmd->footer(kVerdictHelp);
   run.add_to(*cmd);
   own.add_to(*cmd);
   run.add_link_to(*cmd);

@@ -79,6 +79,7 @@ parameters::Scenario run_defaults() {
   const sil::DacSettings dac;
   r.dac_bits = dac.bits;
   r.dac_full_scale = dac.full_scale;
+  r.in_position_band = sil::TraceRecording{}.in_position_band;
   r.json = false;
   return s;  // speed, duration and set points: chosen by the design; no trace, no plot
 }
@@ -129,6 +130,12 @@ void SimulationOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--delay", given.delay, "computation delay sampling -> DAC [s]")
       ->check(finite_number_check())
       ->default_str(fmt::format("{}", *d.run.delay));
+  cmd.add_option("--in-position-band", given.in_position_band,
+                 "in position: the measured error |theta_c - theta_measured| (the encoder "
+                 "reading) within this many counts for 20 ms")
+      ->check(CLI::PositiveNumber)
+      ->check(finite_number_check())
+      ->default_str(fmt::format("{}", *d.run.in_position_band));
   cmd.add_option("--trace", given.trace, "write the trace (CSV)");
   cmd.add_option("--plot", given.plot, "render the plot with gnuplot (FILE.png, FILE.svg)");
   cmd.add_flag("--json", json, "print the metrics as one JSON object");

@@ -155,8 +155,9 @@ Scenario read_scenario(const std::filesystem::path& path) {
     d.m_r_max = real(r, *t, "m_r_max", "limits");
     d.speed_limit = text(r, *t, "speed_limit", "limits");
   }
-  if (const auto* t = section(
-          r, root, "run", {"mode", "duration", "speed", "delay", "dac_bits", "dac_full_scale"})) {
+  if (const auto* t = section(r, root, "run",
+                              {"mode", "duration", "speed", "delay", "dac_bits", "dac_full_scale",
+                               "in_position_band"})) {
     run.mode = text(r, *t, "mode", "run");
     run.duration = real(r, *t, "duration", "run");
     run.speed = text(r, *t, "speed", "run");
@@ -171,6 +172,12 @@ Scenario read_scenario(const std::filesystem::path& path) {
     run.dac_full_scale = real(r, *t, "dac_full_scale", "run");
     if (run.duration && !(*run.duration > 0.0)) {
       r.fail(*t->get("duration"), "'duration' in [run] must be > 0");
+    }
+    run.in_position_band = real(r, *t, "in_position_band", "run");
+    if (run.in_position_band &&
+        !(std::isfinite(*run.in_position_band) && *run.in_position_band > 0.0)) {
+      r.fail(*t->get("in_position_band"),
+             "'in_position_band' in [run] must be a finite number of counts > 0, such as 1");
     }
   }
   run.setpoints = steps(r, root, "setpoint");
@@ -223,6 +230,7 @@ Scenario overlay(Scenario under, const Scenario& over) {
   take(u.delay, o.delay);
   take(u.dac_full_scale, o.dac_full_scale);
   take(u.dac_bits, o.dac_bits);
+  take(u.in_position_band, o.in_position_band);
   replace(u.setpoints, o.setpoints);
   replace(u.torque, o.torque);
   take(u.trace, o.trace);

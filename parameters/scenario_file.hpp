@@ -7,7 +7,7 @@
 //                gains = { K_n = 39.91, ... } (explicit values override the design)
 //   [limits]     i_max, n_max, speed_limit ("none", "fixed", "segments:N"), m_r_max
 //   [run]        mode, duration, speed ("difference", "observer", "ideal"), delay,
-//                dac_bits, dac_full_scale
+//                dac_bits, dac_full_scale, in_position_band (counts)
 //   [[setpoint]] t, value        (theta_c, or n_c for the speed structure)
 //   [[torque]]   t, value        (resistant torque steps)
 //   [output]     trace, plot, json
@@ -56,6 +56,7 @@ struct RunFields {
   std::optional<std::string> mode, speed;
   std::optional<double> duration, delay, dac_full_scale;
   std::optional<int> dac_bits;
+  std::optional<double> in_position_band;       // counts of the encoder reading
   std::vector<ScenarioStep> setpoints, torque;  // a list given replaces the one below
   std::optional<std::string> trace, plot;
   std::optional<bool> json;

@@ -144,8 +144,12 @@ void BusLink::take_telemetry(const fw::DecodedFrame& d) {
           static_cast<double>(d.value(fw::signal::ReferenceTelemetry::current_limiter_input));
       outputs_.reference = static_cast<double>(d.value(fw::signal::ReferenceTelemetry::reference));
       break;
+    case fw::Command::Heartbeat:
+      outputs_.state = static_cast<firmware::DriveState>(d.integer(fw::signal::Heartbeat::state));
+      outputs_.fault = static_cast<firmware::FaultCode>(d.integer(fw::signal::Heartbeat::fault));
+      break;
     default:
-      break;  // heartbeat, parameters: not part of the trace
+      break;  // parameters: not part of the trace
   }
 }
 

@@ -43,23 +43,31 @@ double value_at(const std::vector<TimedValue>& steps, double t) {
   return v;
 }
 
+MetricsSetup metrics_setup(const ContinuousSetup& s) {
+  MetricsSetup m;
+  m.setpoints = s.setpoints;
+  m.torque_step_time = first_torque_step(s.resistant_torque);
+  m.counts_per_unit = s.plant.N_cap;
+  m.in_position_band = s.recording.in_position_band;
+  m.current_limit = s.k_i * s.i_max;
+  m.duration = s.duration;
+  m.speed_control = s.speed_control;
+  return m;
+}
+
 class ContinuousRun {
  public:
   explicit ContinuousRun(const ContinuousSetup& s)
-      : s_(s), rigid_(s.plant, s.friction), loop_(s.loop) {
+      : s_(s),
+        rigid_(s.plant, s.friction),
+        loop_(s.loop),
+        recorder_(s.recording, metrics_setup(s)) {
     n_ = s.integrator ? 4 : 3;
     x_ = StateVector::Zero(n_);
     B_ = StateVector::Zero(n_);
     B_(kI) = rigid_.current_input_gain();
     rigid_.settle_friction(0.0);
-    result_.quantum = 1.0 / s.plant.N_cap;
-    result_.torque_step_time = first_torque_step(s.resistant_torque);
-    result_.current_limit = s.k_i * s.i_max;
-    result_.speed_control = s.speed_control;
-    if (!s.setpoints.empty()) {
-      result_.step_time = s.setpoints.front().t;
-      result_.target = s.setpoints.front().value;
-    }
+    result_.step_time = s.setpoints.empty() ? 0.0 : s.setpoints.front().t;
     reference_ = value_at(s.setpoints, 0.0);
     config_ = decide(x_);
     rebuild();
@@ -69,33 +77,25 @@ class ContinuousRun {
   SimulationResult run() {
     const auto wall_start = std::chrono::steady_clock::now();
     ProgressReport progress(s_.progress);
-    record();
-    while (t_ < s_.duration) {
-      const double t_end = std::min({s_.duration, next_time(s_.resistant_torque),
-                                     next_time(s_.setpoints), loop_.next_edge(t_)});
-      advance_to(t_end);
-      t_ = t_end;
-      double m_r = 0.0;
-      for (const auto& m : s_.resistant_torque) {
-        m_r = m.t <= t_ ? m.value : m_r;
+    try {
+      record();
+      while (t_ < s_.duration) {
+        const double t_end = std::min({s_.duration, next_time(s_.resistant_torque),
+                                       next_time(s_.setpoints), loop_.next_edge(t_)});
+        advance_to(t_end);
+        t_ = t_end;
+        on_time_event();
+        if (!s_.progress.empty()) {
+          progress.update(t_, s_.duration);
+        }
       }
-      const double reference = value_at(s_.setpoints, t_);
-      if (m_r != m_r_ || reference != reference_) {
-        m_r_ = m_r;
-        reference_ = reference;
-        sync_plant();
-        rigid_.settle_friction(m_r_);
-        config_ = decide(x_);
-        rebuild();
-        loop_.on_law_change(plant_, B_, law_, x_);
-      }
-      if (!s_.progress.empty()) {
-        progress.update(t_, s_.duration);
-      }
+    } catch (const RunAborted& e) {
+      result_.abort_time = e.t();
+      result_.abort_reason = e.what();
     }
-    result_.sim_seconds = t_;
-    result_.load_stick_slip_transitions = rigid_.load_stick_slip_transitions();
-    result_.wall_seconds =
+    result_.metrics = recorder_.finish(t_);
+    result_.metrics.load_stick_slip_transitions = rigid_.load_stick_slip_transitions();
+    result_.metrics.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return std::move(result_);
   }
@@ -138,6 +138,21 @@ class ContinuousRun {
   }
 
   double k_ci() const { return s_.k_ci; }
+
+  // A load-torque or set-point step at t_: the configuration is decided anew.
+  void on_time_event() {
+    const double m_r = value_at(s_.resistant_torque, t_);
+    const double reference = value_at(s_.setpoints, t_);
+    if (m_r != m_r_ || reference != reference_) {
+      m_r_ = m_r;
+      reference_ = reference;
+      sync_plant();
+      rigid_.settle_friction(m_r_);
+      config_ = decide(x_);
+      rebuild();
+      loop_.on_law_change(plant_, B_, law_, x_);
+    }
+  }
 
   double next_time(const std::vector<TimedValue>& steps) const {
     double next = std::numeric_limits<double>::infinity();
@@ -356,10 +371,10 @@ class ContinuousRun {
     r.current_limited = config_.current != 0;
     r.sliding = loop_.sliding();
     if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
-      result_.switching_times.push_back(t_);
+      recorder_.switching(t_, result_);
     }
     last_u_ = r.u;
-    result_.trace.push_back(r);
+    recorder_.row(r, result_);
   }
 
   const ContinuousSetup& s_;
@@ -377,6 +392,7 @@ class ContinuousRun {
   double m_r_ = 0.0;
   double reference_ = 0.0;
   double last_u_ = 0.0;
+  RunRecorder recorder_;
   SimulationResult result_;
 };
 

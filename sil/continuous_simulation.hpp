@@ -13,6 +13,7 @@
 
 #include "design/controller_design.hpp"
 #include "design/speed_limit_segments.hpp"
+#include "sil/metrics.hpp"
 #include "sil/simulation_types.hpp"
 
 namespace slimo::sil {
@@ -34,6 +35,7 @@ struct ContinuousSetup {
   CurrentLoopSettings loop;
   double duration = 1.0;
   std::string progress;  // as HybridSetup::progress
+  TraceRecording recording;
 };
 
 // The setup from a design of the continuous method (its continuous coefficients).
@@ -41,6 +43,8 @@ struct ContinuousSetup {
     const design::DesignResult& d, const std::vector<design::SpeedLimitSegment>& segments,
     double k_mn, double i_max);
 
+// As run_hybrid: metrics as it goes, a RunAborted ends it with those of the part that ran. The
+// continuous regulator has no supervisor: no faults, no final state.
 [[nodiscard]] SimulationResult run_continuous(const ContinuousSetup& setup);
 
 }  // namespace slimo::sil

@@ -37,6 +37,8 @@ class DirectLink final : public ControllerLink {
     out.x_R = static_cast<double>(tel.x_R);
     out.speed_limited = tel.control.speed.active;
     out.current_limited = tel.control.current.active;
+    out.state = drive_.state();
+    out.fault = drive_.fault();
     return out;
   }
 

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <memory>
 
+#include "firmware/supervisor.hpp"
+
 namespace slimo::sil {
 
 struct HybridSetup;
@@ -22,6 +24,9 @@ struct ControllerOutputs {
   // For the trace: the reference in force, the limiters' inputs and outputs, the integrator.
   double reference = 0.0, e_n = 0.0, w_n = 0.0, e_1 = 0.0, x_R = 0.0;
   bool speed_limited = false, current_limited = false;
+  // The supervisor's state and latched fault (the verdict of the run).
+  firmware::DriveState state = firmware::DriveState::Disabled;
+  firmware::FaultCode fault = firmware::FaultCode::None;
 };
 
 class ControllerLink {

@@ -41,13 +41,26 @@ double next_change(const std::vector<TimedValue>& steps, double t) {
   return next;
 }
 
+MetricsSetup metrics_setup(const HybridSetup& s) {
+  MetricsSetup m;
+  m.setpoints = s.setpoints;
+  m.torque_step_time = first_torque_step(s.resistant_torque);
+  m.counts_per_unit = s.plant.N_cap;
+  m.in_position_band = s.recording.in_position_band;
+  m.current_limit = static_cast<double>(s.parameters.gains.k_i * s.parameters.i_max);
+  m.duration = s.duration;
+  m.speed_control = firmware::is_speed_control(s.parameters.structure);
+  return m;
+}
+
 class HybridRun {
  public:
   explicit HybridRun(const HybridSetup& s)
       : s_(s),
         plant_model_(plant_models::make_switched_plant(s.plant, s.friction, s.motor_friction)),
         loop_(s.loop),
-        link_(s.link ? s.link(s) : direct_link(s)) {
+        link_(s.link ? s.link(s) : direct_link(s)),
+        recorder_(s.recording, metrics_setup(s)) {
     dac_.max = (1 << (s.dac.bits - 1)) - 1;  // the analog board's converter (5.7.14.2)
     dac_.scale = static_cast<float>(s.dac.full_scale);
     const auto states = plant_model_->state().size();
@@ -56,17 +69,8 @@ class HybridRun {
     law_.a = plant_models::StateRow::Zero(states);
     law_.a(SwitchedPlant::kI) = -static_cast<double>(s.parameters.gains.k_i);  // s = w_1 - k_i i
     plant_model_->settle_friction(m_r_);
-    result_.quantum = 1.0 / s.plant.N_cap;
-    result_.torque_step_time = first_torque_step(s.resistant_torque);
-    result_.current_limit = static_cast<double>(s.parameters.gains.k_i * s.parameters.i_max);
-    result_.speed_control = firmware::is_speed_control(s.parameters.structure);
     result_.two_mass = s.plant.kind == plant_models::PlantKind::TwoMass;
-    // About one row per event: ~2 switchings per 0.3 ms plus the propagation intervals.
-    result_.trace.reserve(static_cast<std::size_t>(s.duration * 12000.0) + 16);
-    if (!s.setpoints.empty()) {
-      result_.step_time = s.setpoints.front().t;
-      result_.target = s.setpoints.front().value;
-    }
+    result_.step_time = s.setpoints.empty() ? 0.0 : s.setpoints.front().t;
   }
 
   SimulationResult run() {
@@ -75,31 +79,36 @@ class HybridRun {
     long sample = 0;
     double next_sample = 0.0;
     ProgressReport progress(s_.progress);
-    record();
-    while (t_ < s_.duration) {
-      const double t_next = std::min({next_sample, dac_time_, loop_.next_edge(t_),
-                                      next_change(s_.resistant_torque, t_), s_.duration});
-      advance_to(t_next);
-      t_ = t_next;
-      if (t_ >= s_.duration) {
-        break;
+    try {
+      record();
+      while (t_ < s_.duration) {
+        const double t_next = std::min({next_sample, dac_time_, loop_.next_edge(t_),
+                                        next_change(s_.resistant_torque, t_), s_.duration});
+        advance_to(t_next);
+        t_ = t_next;
+        if (t_ >= s_.duration) {
+          break;
+        }
+        if (t_ == next_sample) {
+          sense_and_step();
+          ++sample;
+          next_sample = static_cast<double>(sample) * T_E;
+        }
+        if (t_ >= dac_time_) {
+          apply_dac();
+        }
+        on_time_event();
+        if (!s_.progress.empty()) {
+          progress.update(t_, s_.duration);
+        }
       }
-      if (t_ == next_sample) {
-        sense_and_step();
-        ++sample;
-        next_sample = static_cast<double>(sample) * T_E;
-      }
-      if (t_ >= dac_time_) {
-        apply_dac();
-      }
-      on_time_event();
-      if (!s_.progress.empty()) {
-        progress.update(t_, s_.duration);
-      }
+    } catch (const RunAborted& e) {
+      result_.abort_time = e.t();
+      result_.abort_reason = e.what();
     }
-    result_.sim_seconds = t_;
-    result_.load_stick_slip_transitions = plant_model_->load_stick_slip_transitions();
-    result_.wall_seconds =
+    result_.metrics = recorder_.finish(t_);
+    result_.metrics.load_stick_slip_transitions = plant_model_->load_stick_slip_transitions();
+    result_.metrics.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return std::move(result_);
   }
@@ -206,12 +215,23 @@ class HybridRun {
     in.n_M = static_cast<float>(m.n_M);
     in.n_L = static_cast<float>(m.n_L);
     controller_ = link_->step(t_, in);
+    note_drive_state();
     bridge_on_ = controller_.bridge_enabled;
     dac_.write_code(controller_.dac_code);
     pending_w1_ = static_cast<double>(dac_.value());
     dac_time_ = t_ + s_.delay;
     if (s_.delay == 0.0) {
       apply_dac();
+    }
+  }
+
+  // The drive's state for the verdict: every newly latched fault with the time it was seen.
+  void note_drive_state() {
+    result_.final_state = controller_.state;
+    const firmware::FaultCode fault = controller_.fault;
+    if (fault != firmware::FaultCode::None &&
+        (result_.faults.empty() || result_.faults.back().code != fault)) {
+      result_.faults.push_back({t_, fault});
     }
   }
 
@@ -253,7 +273,7 @@ class HybridRun {
     refresh();
     const plant_models::StateVector& x = plant_model_->state();
     const plant_models::SensedMotion m = plant_model_->motion();
-    TraceRow& r = result_.trace.emplace_back();  // filled in place: no copy of the row
+    TraceRow r;
     r.t = t_;
     r.i = x(SwitchedPlant::kI);
     r.n = m.n_L;
@@ -275,9 +295,10 @@ class HybridRun {
     r.current_limited = controller_.current_limited;
     r.sliding = loop_.sliding();
     if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
-      result_.switching_times.push_back(t_);  // a bridge transition
+      recorder_.switching(t_, result_);  // a bridge transition
     }
     last_u_ = r.u;
+    recorder_.row(r, result_);
   }
 
   const HybridSetup& s_;
@@ -320,6 +341,7 @@ class HybridRun {
   double pending_w1_ = 0.0;
   double last_u_ = 0.0;
   double dac_time_ = std::numeric_limits<double>::infinity();
+  RunRecorder recorder_;
   SimulationResult result_;
 };
 

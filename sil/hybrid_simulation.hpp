@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "sil/controller_link.hpp"
+#include "sil/metrics.hpp"
 #include "sil/simulation_types.hpp"
 
 namespace slimo::sil {
@@ -24,10 +25,13 @@ struct HybridSetup {
   double delay = 0.0;  // sampling to DAC update [s]
   double duration = 1.0;
   std::string progress;  // the command reporting progress on stderr for long runs; empty: none
+  TraceRecording recording;
   // How the plant reaches the controller; empty: the firmware called directly.
   std::function<std::unique_ptr<ControllerLink>(const HybridSetup&)> link;
 };
 
+// The run, its metrics computed as it goes; a RunAborted thrown inside it (by the link or a
+// check) ends it early with the metrics of the part that ran.
 [[nodiscard]] SimulationResult run_hybrid(const HybridSetup& setup);
 
 }  // namespace slimo::sil

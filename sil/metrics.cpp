@@ -9,152 +9,213 @@ namespace slimo::sil {
 namespace {
 
 constexpr double kSignificantOvershootPct = 1.0;
+constexpr double kSwitchingWindow = 1e-3;  // s
 
-double output(const SimulationResult& r, const TraceRow& row) {
-  return r.speed_control ? row.n : row.theta;
+// Time at which y crosses `level` between (t0, y0) and (t1, y1) (linear interpolation).
+double crossing(double t0, double y0, double t1, double y1, double level) {
+  if (y1 == y0) {
+    return t1;
+  }
+  return t0 + (level - y0) / (y1 - y0) * (t1 - t0);
 }
 
-// Time at which y crosses `level` between rows a and b (linear interpolation).
-double crossing(const TraceRow& a, double ya, const TraceRow& b, double yb, double level) {
-  if (yb == ya) {
-    return b.t;
-  }
-  return a.t + (level - ya) / (yb - ya) * (b.t - a.t);
-}
-
-// RMS of reference - output over the last 20 % of the run, time-weighted: the trace is held
-// piecewise between rows, so a limit cycle around the set point shows as a non-zero value.
-double final_error_rms(const SimulationResult& r) {
-  const auto& tr = r.trace;
-  const double from = 0.8 * tr.back().t;
-  double sum = 0.0, span = 0.0;
-  for (std::size_t k = 1; k < tr.size(); ++k) {
-    const double t0 = std::max(tr[k - 1].t, from);
-    if (tr[k].t <= t0) {
-      continue;
-    }
-    const double e = tr[k - 1].reference - output(r, tr[k - 1]);
-    sum += e * e * (tr[k].t - t0);
-    span += tr[k].t - t0;
-  }
-  return span > 0.0 ? std::sqrt(sum / span) : 0.0;
+nlohmann::json or_null(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
 }  // namespace
 
-Metrics compute_metrics(const SimulationResult& r) {
-  Metrics m;
-  m.sim_seconds = r.sim_seconds;
-  m.wall_seconds = r.wall_seconds;
-  const auto& tr = r.trace;
-  if (tr.empty()) {
-    return m;
+MetricsAccumulator::MetricsAccumulator(MetricsSetup setup) : s_(std::move(setup)) {
+  if (!s_.setpoints.empty()) {
+    step_time_ = s_.setpoints.front().t;
+    const double step = s_.setpoints.front().value;  // from rest at 0
+    magnitude_ = std::abs(step);
+    sign_ = step >= 0.0 ? 1.0 : -1.0;
   }
-  const double step = r.target;
-  const double sign = step >= 0.0 ? 1.0 : -1.0;
-  const double magnitude = std::abs(step);
   // Overshoot and rise time (5.4.8, 5.5.7) of the step's own response: up to a later
   // load-torque step, whose deviation is torque_step_peak_deviation.
-  const double response_end = r.torque_step_time > r.step_time
-                                  ? r.torque_step_time
-                                  : std::numeric_limits<double>::infinity();
-  double peak = -INFINITY;
-  for (const auto& row : tr) {
-    if (row.t >= r.step_time && row.t < response_end) {
-      peak = std::max(peak, sign * output(r, row));
-    }
-    m.peak_current = std::max(m.peak_current, std::abs(row.i));
-    m.peak_speed = std::max(m.peak_speed, std::abs(row.n));
+  response_end_ = s_.torque_step_time > step_time_ ? s_.torque_step_time
+                                                   : std::numeric_limits<double>::infinity();
+  const double one_count = s_.speed_control ? 0.0 : 1.0 / s_.counts_per_unit;
+  settling_band_ = magnitude_ > 0.0 ? 0.02 * magnitude_ : one_count;
+}
+
+double MetricsAccumulator::output(const TraceRow& row) const {
+  return s_.speed_control ? row.n : row.theta;
+}
+
+double MetricsAccumulator::commanded(double t) const {
+  double v = 0.0;
+  for (const auto& sp : s_.setpoints) {
+    v = sp.t <= t ? sp.value : v;
   }
-  const bool overshoot = magnitude > 0.0 && peak > magnitude;
-  m.overshoot_pct = overshoot ? (peak - magnitude) / magnitude * 100.0 : 0.0;
+  return v;
+}
+
+void MetricsAccumulator::add(const TraceRow& row) {
+  const double y = output(row);
+  const double error = commanded(row.t) - y;
+  peak_current_ = std::max(peak_current_, std::abs(row.i));
+  peak_speed_ = std::max(peak_speed_, std::abs(row.n));
+  if (started_) {
+    track_response(row, y);
+    track_surface(row);
+    // The RMS is time-weighted: the trace is held piecewise between rows, so a limit cycle
+    // around the set point shows as a non-zero value.
+    const double from = std::max(previous_.t, 0.8 * s_.duration);
+    if (row.t > from) {
+      rms_sum_ += previous_error_ * previous_error_ * (row.t - from);
+      rms_span_ += row.t - from;
+    }
+  }
+  track_bands(row, std::abs(error));
+  if (s_.torque_step_time >= 0.0 && row.t >= s_.torque_step_time) {
+    torque_deviation_ = std::max(torque_deviation_.value_or(0.0), std::abs(error));
+  }
+  track_current_limit(row);
+  previous_ = row;
+  previous_error_ = error;
+  started_ = true;
+}
+
+void MetricsAccumulator::track_response(const TraceRow& row, double y) {
+  if (row.t < step_time_) {
+    return;
+  }
+  if (row.t < response_end_) {
+    peak_ = peak_seen_ ? std::max(peak_, sign_ * y) : sign_ * y;
+    peak_seen_ = true;
+  }
+  const double y0 = sign_ * output(previous_), y1 = sign_ * y;
+  for (auto [level, time] :
+       {std::pair{0.9 * magnitude_, &crossing_90_}, std::pair{magnitude_, &crossing_100_}}) {
+    if (!*time && magnitude_ > 0.0 && y0 < level && y1 >= level) {
+      *time = crossing(previous_.t, y0, row.t, y1, level);
+    }
+  }
+}
+
+// The 2 % band (settling, the last entry) and the in-position band (the first entry held).
+void MetricsAccumulator::track_bands(const TraceRow& row, double error) {
+  if (error > settling_band_) {
+    in_band_since_.reset();
+  } else if (!in_band_since_) {
+    in_band_since_ = row.t;
+  }
+  if (s_.speed_control || in_position_ || row.t < step_time_) {
+    return;
+  }
+  const double measured =
+      std::floor(output(row) * s_.counts_per_unit);  // the encoder reading, counts
+  const double measured_error = std::abs(commanded(row.t) * s_.counts_per_unit - measured);
+  if (measured_error > s_.in_position_band) {
+    in_position_candidate_.reset();
+  } else if (!in_position_candidate_) {
+    in_position_candidate_ = row.t;
+  } else if (row.t - *in_position_candidate_ >= kHoldTime) {
+    in_position_ = in_position_candidate_;
+  }
+}
+
+// t_hg: from the step until s first changes sign (reaches the switching surface).
+void MetricsAccumulator::track_surface(const TraceRow& row) {
+  if (t_hg_ || row.t <= step_time_ || previous_.t < step_time_) {
+    return;
+  }
+  if ((previous_.s > 0.0) != (row.s > 0.0) || row.sliding) {
+    const double s0 = previous_.s, s1 = row.s;
+    const double t = row.sliding && !previous_.sliding
+                         ? row.t
+                         : previous_.t + s0 / (s0 - s1) * (row.t - previous_.t);
+    t_hg_ = t - step_time_;
+  }
+}
+
+// Current-limit reversals: w_1 saturated at one limit, later at the opposite one.
+void MetricsAccumulator::track_current_limit(const TraceRow& row) {
+  const double limit = s_.current_limit * (1.0 - 1e-6);
+  const int at = row.w1 >= limit ? 1 : row.w1 <= -limit ? -1 : 0;
+  if (at != 0 && at != last_limit_) {
+    limit_reversals_ += last_limit_ != 0 ? 1 : 0;
+    last_limit_ = at;
+  }
+}
+
+// The largest switching frequency over 1 ms windows: a period has two transitions.
+void MetricsAccumulator::add_switching(double t) {
+  switching_window_.push_back(t);
+  while (t - switching_window_.front() > kSwitchingWindow) {
+    switching_window_.pop_front();
+  }
+  max_switching_in_window_ = std::max(max_switching_in_window_, switching_window_.size() - 1);
+}
+
+Metrics MetricsAccumulator::finish(double end_time) const {
+  Metrics m;
+  m.sim_seconds = end_time;
+  m.peak_current = peak_current_;
+  m.peak_speed = peak_speed_;
+  m.current_limit_reversals = limit_reversals_;
+  m.max_switching_hz = static_cast<double>(max_switching_in_window_) / 2.0 / kSwitchingWindow;
+  m.final_error = started_ ? previous_error_ : commanded(end_time);
+  if (crossing_100_ && peak_seen_) {
+    m.overshoot_pct = (peak_ - magnitude_) / magnitude_ * 100.0;
+  }
   // The rise time counts to the first crossing when the response overshoots (5.5.7), to
   // 90 % when it does not (5.4.8); a ripple-sized excess (< 1 % of the step, the switching
   // ripple of the real modes) is not an overshoot for this choice.
-  const bool overshoots = m.overshoot_pct > kSignificantOvershootPct;
-  const double rise_level = overshoots ? magnitude : 0.9 * magnitude;
-  for (std::size_t k = 1; k < tr.size(); ++k) {
-    const double y0 = sign * output(r, tr[k - 1]), y1 = sign * output(r, tr[k]);
-    if (tr[k].t >= r.step_time && y0 < rise_level && y1 >= rise_level) {
-      m.rise_time_s = crossing(tr[k - 1], y0, tr[k], y1, rise_level) - r.step_time;
-      break;
-    }
+  const bool overshoots = m.overshoot_pct.value_or(0.0) > kSignificantOvershootPct;
+  if (const auto& rise = overshoots ? crossing_100_ : crossing_90_) {
+    m.rise_time_s = *rise - step_time_;
   }
-  // Settling (+-2 % of the step) and in-position (one count, positions only) times: the
-  // last exits from the band around the reference in force, and the final error to it.
-  const double band = 0.02 * magnitude;
-  // cppcheck-suppress duplicateAssignExpression
-  double last_out = r.step_time;  // last time outside the 2 % band
-  double last_far = r.step_time;  // last time more than one count away
-  for (const auto& row : tr) {
-    const double error = std::abs(row.reference - output(r, row));
-    if (error > band) {
-      last_out = row.t;
-    }
-    if (!r.speed_control && std::abs(row.reference - row.theta) > r.quantum) {
-      last_far = row.t;
-    }
+  if (m.overshoot_pct) {
+    m.overshoot_pct = std::max(*m.overshoot_pct, 0.0);
   }
-  m.settling_time_s = last_out - r.step_time;
-  m.in_position_time_s = last_far - r.step_time;
-  m.final_error = tr.back().reference - output(r, tr.back());
-  m.final_error_rms = final_error_rms(r);
-  m.load_stick_slip_transitions = r.load_stick_slip_transitions;
-  if (r.torque_step_time >= 0.0) {  // the disturbance response (figs 6.9b, 6.19b, 6.28b)
-    for (const auto& row : tr) {
-      if (row.t >= r.torque_step_time) {
-        m.torque_step_peak_deviation =
-            std::max(m.torque_step_peak_deviation, std::abs(row.reference - output(r, row)));
-      }
-    }
+  if (in_band_since_ && end_time - *in_band_since_ >= kHoldTime) {
+    m.settling_time_s = std::max(*in_band_since_ - step_time_, 0.0);
   }
-  // t_hg: from the step until s first changes sign (reaches the switching surface).
-  for (std::size_t k = 1; k < tr.size(); ++k) {
-    if (tr[k].t > r.step_time && tr[k - 1].t >= r.step_time &&
-        ((tr[k - 1].s > 0.0) != (tr[k].s > 0.0) || tr[k].sliding)) {
-      const double t0 = tr[k - 1].t, t1 = tr[k].t;
-      const double s0 = tr[k - 1].s, s1 = tr[k].s;
-      m.t_hg_s = (tr[k].sliding && !tr[k - 1].sliding ? t1 : t0 + s0 / (s0 - s1) * (t1 - t0)) -
-                 r.step_time;
-      break;
-    }
+  if (in_position_) {
+    m.in_position_time_s = *in_position_ - step_time_;
   }
-  // Largest switching frequency over 1 ms windows: a period has two transitions.
-  const auto& sw = r.switching_times;
-  std::size_t first = 0;
-  for (std::size_t k = 0; k < sw.size(); ++k) {
-    while (sw[k] - sw[first] > 1e-3) {
-      ++first;
-    }
-    m.max_switching_hz = std::max(m.max_switching_hz, static_cast<double>(k - first) / 2.0 / 1e-3);
+  m.t_hg_s = t_hg_;
+  if (rms_span_ > 0.0 && end_time >= s_.duration) {
+    m.final_error_rms = std::sqrt(rms_sum_ / rms_span_);
   }
-  // Current-limit reversals: w_1 saturated at one limit, later at the opposite one.
-  int last = 0;
-  const double limit = r.current_limit * (1.0 - 1e-6);
-  for (const auto& row : tr) {
-    const int at = row.w1 >= limit ? 1 : row.w1 <= -limit ? -1 : 0;
-    if (at != 0 && at != last) {
-      m.current_limit_reversals += last != 0 ? 1 : 0;
-      last = at;
-    }
-  }
+  m.torque_step_peak_deviation = torque_deviation_;
   return m;
 }
 
+void RunRecorder::row(const TraceRow& r, SimulationResult& result) {
+  metrics_.add(r);
+  if (recording_.on_row) {
+    recording_.on_row(r);
+  }
+  if (recording_.keep_trace) {
+    result.trace.push_back(r);
+  }
+}
+
+void RunRecorder::switching(double t, SimulationResult& result) {
+  metrics_.add_switching(t);
+  if (recording_.keep_trace) {
+    result.switching_times.push_back(t);
+  }
+}
+
 nlohmann::json metrics_json(const Metrics& m) {
-  return {{"rise_time_s", m.rise_time_s},
-          {"overshoot_pct", m.overshoot_pct},
-          {"settling_time_s", m.settling_time_s},
-          {"in_position_time_s", m.in_position_time_s},
-          {"t_hg_s", m.t_hg_s},
+  return {{"rise_time_s", or_null(m.rise_time_s)},
+          {"overshoot_pct", or_null(m.overshoot_pct)},
+          {"settling_time_s", or_null(m.settling_time_s)},
+          {"in_position_time_s", or_null(m.in_position_time_s)},
+          {"t_hg_s", or_null(m.t_hg_s)},
           {"max_switching_hz", m.max_switching_hz},
           {"current_limit_reversals", m.current_limit_reversals},
           {"peak_current", m.peak_current},
           {"peak_speed", m.peak_speed},
           {"final_error", m.final_error},
-          {"final_error_rms", m.final_error_rms},
+          {"final_error_rms", or_null(m.final_error_rms)},
           {"load_stick_slip_transitions", m.load_stick_slip_transitions},
-          {"torque_step_peak_deviation", m.torque_step_peak_deviation},
+          {"torque_step_peak_deviation", or_null(m.torque_step_peak_deviation)},
           {"sim_seconds", m.sim_seconds},
           {"wall_seconds", m.wall_seconds}};
 }

@@ -1,5 +1,26 @@
-// The figures of a step response (thesis 5.4.8, 5.5.7) computed from a recorded trace.
+// The figures of a step response (thesis 5.4.8, 5.5.7), computed row by row as a run makes
+// its trace, so that no trace needs to be kept. Every figure refers to the commanded set
+// points (the scenario's theta_c or n_c steps), never to the controller's own reference,
+// which freezes when the drive faults.
+//
+// When a figure is reached (else it is empty: JSON null, "not reached" in text):
+//   rise time     the output crossed 90 % of the first step (the step itself when the
+//                 response overshoots by more than 1 %), measured from the step's time;
+//   overshoot     the output crossed the first set point; the peak before a later torque step;
+//   settling      at the end, the error to the set point in force has stayed within 2 % of
+//                 the step (one count for a zero position step) for at least kHoldTime; the
+//                 time is its last entry into that band;
+//   in position   positions only: the measured error |theta_c - theta_measured| (the encoder
+//                 reading, floored to counts as the drive reads it) stayed within the band
+//                 (TraceRecording::in_position_band counts) for kHoldTime; the time is the
+//                 first entry that held, so a longer run does not move it;
+//   t_hg          s changed sign (or sliding began) after the step;
+//   final_error_rms  the run reached the last 20 % of its planned duration;
+//   torque_step_peak_deviation  the run reached the first torque step after t = 0.
+// The final error, peaks, switching and reversals are always what happened.
 #pragma once
+
+#include <deque>
 
 #include <nlohmann/json.hpp>
 
@@ -7,25 +28,69 @@
 
 namespace slimo::sil {
 
-struct Metrics {
-  double rise_time_s = 0.0;         // 0 -> 90 % without overshoot, 0 -> first crossing with
-  double overshoot_pct = 0.0;       // relative to the step, before any load-torque step
-  double settling_time_s = 0.0;     // last exit from the +-2 % band
-  double in_position_time_s = 0.0;  // until |theta_c - theta| <= 1 count for good
-  double t_hg_s = 0.0;              // first interval out of sliding mode after the step
-  double max_switching_hz = 0.0;    // over 1 ms windows
-  int current_limit_reversals = 0;
-  double peak_current = 0.0;
-  double peak_speed = 0.0;
-  double final_error = 0.0;
-  double final_error_rms = 0.0;         // RMS of the reference minus the output over the last 20 %
-  int load_stick_slip_transitions = 0;  // the load (rigid: the motor) sticking or slipping
-  double torque_step_peak_deviation = 0.0;  // largest |reference - output| after a torque step
-  double sim_seconds = 0.0;
-  double wall_seconds = 0.0;
+// How long an error must stay inside its band to count as settled or in position.
+inline constexpr double kHoldTime = 0.02;  // s
+
+struct MetricsSetup {
+  std::vector<TimedValue> setpoints;  // the commanded steps; 0 before the first
+  double torque_step_time = -1.0;     // first load-torque step after t = 0; < 0: none
+  double counts_per_unit = 1.0;       // N_cap: the encoder's counts per unit of position
+  double in_position_band = 1.0;      // counts
+  double current_limit = 0.0;         // k_i i_max
+  double duration = 0.0;              // the planned duration (the RMS window)
+  bool speed_control = false;
 };
 
-[[nodiscard]] Metrics compute_metrics(const SimulationResult& r);
+class MetricsAccumulator {
+ public:
+  explicit MetricsAccumulator(MetricsSetup setup);
+  void add(const TraceRow& row);
+  void add_switching(double t);
+  // The figures of the rows so far, the run having ended at end_time.
+  [[nodiscard]] Metrics finish(double end_time) const;
+
+ private:
+  [[nodiscard]] double output(const TraceRow& row) const;
+  [[nodiscard]] double commanded(double t) const;
+  void track_response(const TraceRow& row, double y);
+  void track_bands(const TraceRow& row, double error);
+  void track_surface(const TraceRow& row);
+  void track_current_limit(const TraceRow& row);
+
+  MetricsSetup s_;
+  double step_time_ = 0.0, magnitude_ = 0.0, sign_ = 1.0, response_end_ = 0.0;
+  double settling_band_ = 0.0;
+  bool started_ = false;  // a first row was added
+  TraceRow previous_;
+  double previous_error_ = 0.0;
+  double peak_ = 0.0;  // sign * output, in the step's response window
+  bool peak_seen_ = false;
+  std::optional<double> crossing_90_, crossing_100_;  // absolute times
+  std::optional<double> in_band_since_;               // the 2 % band, since its last entry
+  std::optional<double> in_position_candidate_, in_position_;
+  std::optional<double> t_hg_;
+  double rms_sum_ = 0.0, rms_span_ = 0.0;
+  std::optional<double> torque_deviation_;
+  std::deque<double> switching_window_;  // the transitions of the last 1 ms
+  std::size_t max_switching_in_window_ = 0;
+  int last_limit_ = 0, limit_reversals_ = 0;
+  double peak_current_ = 0.0, peak_speed_ = 0.0;
+};
+
+// What a run does with each row it makes: the metrics, the streamed trace, the kept trace.
+class RunRecorder {
+ public:
+  RunRecorder(const TraceRecording& recording, MetricsSetup setup)
+      : recording_(recording), metrics_(std::move(setup)) {}
+  void row(const TraceRow& r, SimulationResult& result);
+  void switching(double t, SimulationResult& result);
+  [[nodiscard]] Metrics finish(double end_time) const { return metrics_.finish(end_time); }
+
+ private:
+  const TraceRecording& recording_;
+  MetricsAccumulator metrics_;
+};
+
 [[nodiscard]] nlohmann::json metrics_json(const Metrics& m);
 
 }  // namespace slimo::sil

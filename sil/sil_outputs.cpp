@@ -1,8 +1,5 @@
 #include "sil/sil_outputs.hpp"
 
-#include <fstream>
-#include <stdexcept>
-
 #include <fmt/format.h>
 
 #include "plot/gnuplot.hpp"
@@ -11,93 +8,142 @@ namespace slimo::sil {
 
 namespace {
 
-void write_rows(std::ostream& out, const SimulationResult& r, bool header) {
-  if (header) {
-    out << "t,i,n,theta,s,u,u_eq,w1,reference,e_n,w_n,e_1,x_R,speed_limited,current_limited,"
-           "sliding"
-        << (r.two_mass ? ",m_t,n_M,theta_M,load_stuck\n" : "\n");
+// A metric in ms, or "not reached".
+std::string milliseconds(const std::optional<double>& s) {
+  return s ? fmt::format("{:.4g} ms", *s * 1e3) : "not reached";
+}
+
+std::string figure(const std::optional<double>& v, const char* unit) {
+  return v ? fmt::format("{:.4g}{}", *v, unit) : "not reached";
+}
+
+// "faulted: command timeout (fault 5) at 0.3 s; drive in FAULT"
+std::string outcome_text(const SimulationResult& r) {
+  std::string text(name_of(outcome_of(r)));
+  if (r.abort_time) {
+    text += fmt::format(" at {:.6g} s: {}", *r.abort_time, r.abort_reason);
   }
-  for (const auto& row : r.trace) {
-    out << fmt::format(
-        "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-        "{:.9g},{:.9g},{:.9g},{:d},{:d},{:d}",
-        row.t, row.i, row.n, row.theta, row.s, row.u, row.u_eq, row.w1, row.reference, row.e_n,
-        row.w_n, row.e_1, row.x_R, static_cast<int>(row.speed_limited),
-        static_cast<int>(row.current_limited), static_cast<int>(row.sliding));
-    if (r.two_mass) {  // the motor side and the screw (6.48f)
-      out << fmt::format(",{:.9g},{:.9g},{:.9g},{:d}", row.m_t, row.n_M, row.theta_M,
-                         static_cast<int>(row.load_stuck));
-    }
-    out << "\n";
+  for (const auto& f : r.faults) {
+    text += fmt::format("{} {} (fault {}) at {:.6g} s", &f == r.faults.data() ? ":" : ",",
+                        name_of(f.code), static_cast<int>(f.code), f.t);
   }
+  if (r.final_state) {
+    text += fmt::format("; drive {} at the end", name_of(*r.final_state));
+  }
+  return text;
 }
 
 }  // namespace
 
-void write_trace_csv(const std::filesystem::path& path, const SimulationResult& r) {
-  std::ofstream out(path);
-  write_rows(out, r, true);
-  if (!out) {
-    throw std::runtime_error(fmt::format("{}: cannot write the trace", path.string()));
+TraceWriter::TraceWriter(const std::filesystem::path& path, bool two_mass)
+    : file_(path), two_mass_(two_mass) {
+  file_.write(
+      "t,i,n,theta,s,u,u_eq,w1,reference,e_n,w_n,e_1,x_R,speed_limited,current_limited,"
+      "sliding");
+  file_.write(two_mass ? ",m_t,n_M,theta_M,load_stuck\n" : "\n");
+}
+
+void TraceWriter::row(const TraceRow& row) {
+  std::string line = fmt::format(
+      "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+      "{:.9g},{:.9g},{:.9g},{:d},{:d},{:d}",
+      row.t, row.i, row.n, row.theta, row.s, row.u, row.u_eq, row.w1, row.reference, row.e_n,
+      row.w_n, row.e_1, row.x_R, static_cast<int>(row.speed_limited),
+      static_cast<int>(row.current_limited), static_cast<int>(row.sliding));
+  if (two_mass_) {  // the motor side and the screw (6.48f)
+    line += fmt::format(",{:.9g},{:.9g},{:.9g},{:d}", row.m_t, row.n_M, row.theta_M,
+                        static_cast<int>(row.load_stuck));
   }
+  line += "\n";
+  file_.write(line);
+}
+
+void TraceWriter::close() {
+  file_.close();
+}
+
+std::filesystem::path plot_data_path(const std::filesystem::path& plot) {
+  std::filesystem::path data = plot;
+  return data.replace_extension(".plot.csv");
 }
 
 void write_plot(const std::filesystem::path& path, const SimulationResult& r,
                 const std::string& title) {
-  std::filesystem::path data = path;
-  data.replace_extension(".plot.csv");
-  write_trace_csv(data, r);
+  const std::filesystem::path data = plot_data_path(path);
   using plot::quote;
   const double zoom_end = r.step_time + 3e-3;
   for (const auto& [format, file] : plot::outputs_for(path)) {
     std::filesystem::path script = file;
     script.replace_extension(".gp");
-    std::ofstream gp(script);
-    gp << plot::terminal(format, 1000, 1200);
-    gp << "set output " << quote(file) << "\n"
-       << "set datafile separator ','\nset key top right\nset grid\n"
-       << "set multiplot layout 5,1 title " << quote(title) << "\n"
-       << "set ylabel 'theta'\nplot " << quote(data)
-       << (r.two_mass ? " using 1:4 with lines title 'theta_L', '' using 1:19 with lines "
-                        "title 'theta_M', '' using 1:9 with lines dt 2 title 'theta_c'\n"
-                      : " using 1:4 with lines title 'theta', '' using 1:9 with lines dt 2 "
-                        "title 'theta_c'\n")
-       << "set ylabel 'n'\nplot " << quote(data)
-       << (r.two_mass ? " using 1:3 with lines title 'n_L', '' using 1:18 with lines title 'n_M'\n"
-                      : " using 1:3 with lines title 'n'\n")
-       << "set ylabel 'i, w_1'\nplot " << quote(data)
-       << " using 1:2 with lines title 'i', '' using 1:8 with steps title 'w_1'"
-       << (r.two_mass ? ", '' using 1:17 with lines title 'm_t'\n" : "\n")
-       << "set ylabel 's'\nplot " << quote(data) << " using 1:5 with lines title 's'\n"
-       << "set xlabel 't [s]'\nset ylabel 'zoom: i, s'\nset xrange [" << r.step_time << ":"
-       << zoom_end << "]\nplot " << quote(data)
-       << " using 1:2 with lines title 'i', '' using 1:5 with lines title 's', '' using 1:6 with "
-          "steps title 'u'\n"
-       << "unset multiplot\n";
-    gp.close();
+    const std::string gp = fmt::format(
+        "{}set output {}\nset datafile separator ','\nset key top right\nset grid\n"
+        "set multiplot layout 5,1 title {}\n"
+        "set ylabel 'theta'\nplot {}{}"
+        "set ylabel 'n'\nplot {}{}"
+        "set ylabel 'i, w_1'\nplot {} using 1:2 with lines title 'i', '' using 1:8 with steps "
+        "title 'w_1'{}"
+        "set ylabel 's'\nplot {} using 1:5 with lines title 's'\n"
+        "set xlabel 't [s]'\nset ylabel 'zoom: i, s'\nset xrange [{}:{}]\nplot {}"
+        " using 1:2 with lines title 'i', '' using 1:5 with lines title 's', '' using 1:6 with "
+        "steps title 'u'\n"
+        "unset multiplot\n",
+        plot::terminal(format, 1000, 1200), quote(file), quote(title), quote(data),
+        r.two_mass ? " using 1:4 with lines title 'theta_L', '' using 1:19 with lines "
+                     "title 'theta_M', '' using 1:9 with lines dt 2 title 'theta_c'\n"
+                   : " using 1:4 with lines title 'theta', '' using 1:9 with lines dt 2 "
+                     "title 'theta_c'\n",
+        quote(data),
+        r.two_mass ? " using 1:3 with lines title 'n_L', '' using 1:18 with lines title 'n_M'\n"
+                   : " using 1:3 with lines title 'n'\n",
+        quote(data), r.two_mass ? ", '' using 1:17 with lines title 'm_t'\n" : "\n", quote(data),
+        r.step_time, zoom_end, quote(data));
+    io::write_file(script, gp);
     plot::run(script);
   }
 }
 
-std::string metrics_text(const Metrics& m, const nlohmann::json& info, const std::string& command) {
+nlohmann::json result_json(const SimulationResult& r) {
+  nlohmann::json j = metrics_json(r.metrics);
+  j["outcome"] = name_of(outcome_of(r));
+  nlohmann::json faults = nlohmann::json::array();
+  for (const auto& f : r.faults) {
+    faults.push_back({{"t_s", f.t}, {"code", static_cast<int>(f.code)}, {"name", name_of(f.code)}});
+  }
+  j["faults"] = faults;
+  j["final_state"] =
+      r.final_state ? nlohmann::json(name_of(*r.final_state)) : nlohmann::json(nullptr);
+  if (r.abort_time) {
+    j["abort_reason"] = r.abort_reason;
+    j["abort_t_s"] = *r.abort_time;
+  }
+  return j;
+}
+
+std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
+                         const std::string& command) {
+  const Metrics& m = r.metrics;
   return fmt::format(
       "slimo {}: {} {}, step {}, T_E = {} ms\n"
-      "  rise time          {:.4g} ms\n"
-      "  overshoot          {:.4g} %\n"
-      "  settling (2 %)     {:.4g} ms\n"
-      "  in position        {:.4g} ms\n"
-      "  t_hg               {:.4g} ms\n"
+      "  outcome            {}\n"
+      "  rise time          {}\n"
+      "  overshoot          {}\n"
+      "  settling (2 %)     {}\n"
+      "  in position        {}\n"
+      "  t_hg               {}\n"
       "  max switching      {:.0f} Hz\n"
       "  current-limit reversals {}\n"
-      "  peak current {:.4g}, peak speed {:.4g}, final error {:.3g} (RMS {:.3g})\n"
-      "  load stick-slip transitions {}, largest deviation after a torque step {:.3g}\n"
+      "  peak current {:.4g}, peak speed {:.4g}, final error {:.3g} (RMS {})\n"
+      "  load stick-slip transitions {}, largest deviation after a torque step {}\n"
       "  {:.3g} s simulated in {:.3g} s ({:.0f} x real time)\n",
       command, info["mode"].get<std::string>(), info["structure"].get<std::string>(),
-      info["step"].get<double>(), info["te"].get<double>() * 1e3, m.rise_time_s * 1e3,
-      m.overshoot_pct, m.settling_time_s * 1e3, m.in_position_time_s * 1e3, m.t_hg_s * 1e3,
-      m.max_switching_hz, m.current_limit_reversals, m.peak_current, m.peak_speed, m.final_error,
-      m.final_error_rms, m.load_stick_slip_transitions, m.torque_step_peak_deviation, m.sim_seconds,
-      m.wall_seconds, m.wall_seconds > 0 ? m.sim_seconds / m.wall_seconds : 0.0);
+      info["step"].get<double>(), info["te"].get<double>() * 1e3, outcome_text(r),
+      milliseconds(m.rise_time_s), figure(m.overshoot_pct, " %"), milliseconds(m.settling_time_s),
+      milliseconds(m.in_position_time_s), milliseconds(m.t_hg_s), m.max_switching_hz,
+      m.current_limit_reversals, m.peak_current, m.peak_speed, m.final_error,
+      figure(m.final_error_rms, ""), m.load_stick_slip_transitions,
+      m.torque_step_peak_deviation ? fmt::format("{:.3g}", *m.torque_step_peak_deviation)
+                                   : std::string("not reached (no torque step in the run)"),
+      m.sim_seconds, m.wall_seconds, m.wall_seconds > 0 ? m.sim_seconds / m.wall_seconds : 0.0);
 }
 
 }  // namespace slimo::sil

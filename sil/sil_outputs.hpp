@@ -18,20 +18,39 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/output_file.hpp"
 #include "sil/metrics.hpp"
 #include "sil/simulation_types.hpp"
 
 namespace slimo::sil {
 
-// Throws std::runtime_error naming the file on failure.
-void write_trace_csv(const std::filesystem::path& path, const SimulationResult& r);
+// The CSV trace, written row by row as the run makes it, so that a long run keeps no trace
+// in memory; every write is checked (io::OutputError "cannot write PATH: REASON").
+class TraceWriter {
+ public:
+  TraceWriter(const std::filesystem::path& path, bool two_mass);  // writes the header
+  void row(const TraceRow& r);
+  void close();  // throws io::OutputError when the last bytes cannot be written
+
+ private:
+  io::OutputFile file_;
+  bool two_mass_ = false;
+};
+
+// The data file the plot of `plot` reads: its rows are streamed there during the run.
+[[nodiscard]] std::filesystem::path plot_data_path(const std::filesystem::path& plot);
 
 // Renders the figure like the thesis' (theta, n, i and w_1, s over time, and a zoom on the
-// switching after the step) with gnuplot: FILE.png / FILE.svg, or both for another name.
+// switching after the step) from plot_data_path(path) with gnuplot: FILE.png / FILE.svg, or
+// both for another name.
 void write_plot(const std::filesystem::path& path, const SimulationResult& r,
                 const std::string& title);
 
-[[nodiscard]] std::string metrics_text(const Metrics& m, const nlohmann::json& info,
+// The verdict and the metrics as JSON: outcome, faults, final_state (abort_reason and
+// abort_t_s when aborted), and every metric (null when not reached).
+[[nodiscard]] nlohmann::json result_json(const SimulationResult& r);
+
+[[nodiscard]] std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
                                        const std::string& command);
 
 }  // namespace slimo::sil

@@ -23,6 +23,16 @@ CurrentLoopKind loop_kind(SimulationMode m) {
   return CurrentLoopKind::Real;
 }
 
+Outcome outcome_of(const SimulationResult& r) {
+  if (r.abort_time) {
+    return Outcome::Aborted;
+  }
+  if (!r.faults.empty()) {
+    return Outcome::Faulted;
+  }
+  return r.metrics.settling_time_s ? Outcome::Settled : Outcome::NotSettled;
+}
+
 double first_torque_step(const std::vector<TimedValue>& resistant_torque) {
   for (const auto& step : resistant_torque) {
     if (step.t > 0.0) {

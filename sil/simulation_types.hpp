@@ -2,12 +2,15 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "firmware/enum_names.hpp"
 #include "firmware/parameter_set.hpp"
+#include "firmware/supervisor.hpp"
 #include "plant_models/dry_friction.hpp"
 #include "plant_models/plant_parameters.hpp"
 #include "sil/hysteresis_current_loop.hpp"
@@ -44,20 +47,57 @@ struct TraceRow {
   bool speed_limited = false, current_limited = false, sliding = false;
 };
 
-struct SimulationResult {
-  std::vector<TraceRow> trace;
-  std::vector<double> switching_times;  // bridge transitions
-  double step_time = 0.0;               // time of the set-point step
-  double target = 0.0;
+// What a run does with its rows besides the metrics, which it computes as it goes: memory
+// stays bounded whatever the duration unless keep_trace asks for the rows in memory.
+struct TraceRecording {
+  std::function<void(const TraceRow&)> on_row;  // each row as it is made (a CSV file); or none
+  bool keep_trace = false;  // also keep the rows and the switching times in the result (tests)
+  double in_position_band = 1.0;  // counts of the encoder reading (Metrics::in_position_time_s)
+};
+
+// A fault the drive latched, at the sampling instant the plant learnt of it.
+struct FaultEvent {
+  double t = 0.0;
+  firmware::FaultCode code = firmware::FaultCode::None;
+};
+
+// The figures of a step response, each empty when the run did not reach it (sil/metrics.hpp
+// says when each one is reached).
+struct Metrics {
+  std::optional<double> rise_time_s;         // 0 -> 90 % without overshoot, else to the crossing
+  std::optional<double> overshoot_pct;       // once the set point is crossed
+  std::optional<double> settling_time_s;     // entry into the 2 % band for good
+  std::optional<double> in_position_time_s;  // entry into the in-position band, held
+  std::optional<double> t_hg_s;              // first interval out of sliding mode after the step
+  double max_switching_hz = 0.0;             // over 1 ms windows
+  int current_limit_reversals = 0;
+  double peak_current = 0.0;
+  double peak_speed = 0.0;
+  double final_error = 0.0;               // the commanded set point minus the output at the end
+  std::optional<double> final_error_rms;  // over the last 20 % of the planned duration
+  int load_stick_slip_transitions = 0;    // the load (rigid: the motor) sticking or slipping
+  std::optional<double> torque_step_peak_deviation;  // largest error after a torque step
   double sim_seconds = 0.0;
   double wall_seconds = 0.0;
-  double quantum = 0.0;        // one encoder count (per-unit position)
-  double current_limit = 0.0;  // k_i i_max
-  bool speed_control = false;
-  bool two_mass = false;
-  int load_stick_slip_transitions = 0;  // changes of the load between stuck and moving
-  double torque_step_time = -1.0;       // first load-torque step after t = 0; < 0: none
 };
+
+// How a run ended (README "The verdict of a run").
+enum class Outcome { Settled, NotSettled, Faulted, Aborted };
+
+struct SimulationResult {
+  Metrics metrics;
+  std::vector<FaultEvent> faults;                   // every fault latched, in order
+  std::optional<firmware::DriveState> final_state;  // none: the continuous regulator
+  std::optional<double> abort_time;                 // set when a RunAborted stopped the run
+  std::string abort_reason;
+  std::vector<TraceRow> trace;          // only with TraceRecording::keep_trace
+  std::vector<double> switching_times;  // bridge transitions, likewise
+  double step_time = 0.0;               // of the first set point (the plot's zoom)
+  bool two_mass = false;
+};
+
+// aborted, else faulted, else settled when the settling time was reached, else not_settled.
+[[nodiscard]] Outcome outcome_of(const SimulationResult& r);
 
 // A run that must stop before its end (another node on the bus, an exploding event rate, a
 // lost peer, a signal): thrown from inside a run, which then ends as outcome "aborted" at
@@ -98,6 +138,16 @@ struct EnumNames<sil::SimulationMode> {
       EnumName{sil::SimulationMode::HybridPwm, "hybrid-pwm"},
       EnumName{sil::SimulationMode::ContinuousReal, "continuous-real"},
       EnumName{sil::SimulationMode::ContinuousIdeal, "continuous-ideal"},
+  };
+};
+
+template <>
+struct EnumNames<sil::Outcome> {
+  static constexpr std::array entries{
+      EnumName{sil::Outcome::Settled, "settled"},
+      EnumName{sil::Outcome::NotSettled, "not_settled"},
+      EnumName{sil::Outcome::Faulted, "faulted"},
+      EnumName{sil::Outcome::Aborted, "aborted"},
   };
 };
 

@@ -25,7 +25,7 @@ void measure(benchmark::State& state, const slimo::sil::HybridSetup& setup,
   for (auto _ : state) {
     const auto r = runner(setup);
     simulated += r.sim_seconds;
-    benchmark::DoNotOptimize(r.trace.size());
+    benchmark::DoNotOptimize(r.metrics.final_error);
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }

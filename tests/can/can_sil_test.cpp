@@ -32,6 +32,7 @@ sil::HybridSetup two_mass_step() {
   s.setpoints = {{0.0, 0.05}, {0.1, 0.02}};
   s.resistant_torque = {{0.15, 0.02}};
   s.duration = 0.2;
+  s.recording.keep_trace = true;  // the rows are compared
   return s;
 }
 
@@ -51,7 +52,7 @@ TEST(CanSil, InprocBusGivesTheDirectRunExactly) {
     ASSERT_NEAR(a.x_R, b.x_R, 1e-3) << k;  // the trace's controller signals come as telemetry
     ASSERT_NEAR(a.reference, b.reference, 1e-6) << k;
   }
-  EXPECT_EQ(direct.load_stick_slip_transitions, bus.load_stick_slip_transitions);
+  EXPECT_EQ(direct.metrics.load_stick_slip_transitions, bus.metrics.load_stick_slip_transitions);
 }
 
 TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {

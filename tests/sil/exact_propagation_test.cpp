@@ -116,6 +116,7 @@ sil::ContinuousSetup speed_control(double n_c, double duration) {
   s.setpoints = {{0.0, n_c}};
   s.duration = duration;
   s.loop.kind = sil::CurrentLoopKind::Real;
+  s.recording.keep_trace = true;  // the rows and the switching times are compared
   return s;
 }
 
