@@ -69,9 +69,12 @@ class DriveCanNode {
     return status;
   }
 
-  // After each control step at controller time `time`: the cyclic frames that are due.
+  // After each control step at controller time `time`: the cyclic frames that are due, and a
+  // heartbeat at once when the state or the latched fault changed, so that a host learns of a
+  // fault at the step that latched it, not up to a period later.
   void after_step(float time) {
-    if (time >= next_heartbeat_) {
+    const auto& t = drive_.telemetry();
+    if (time >= next_heartbeat_ || t.state != reported_state_ || t.fault != reported_fault_) {
       emit_heartbeat();
       next_heartbeat_ = time + kHeartbeatPeriod;
     }
@@ -225,6 +228,8 @@ class DriveCanNode {
              unlocked_ ? 1 : 0, static_cast<std::int64_t>(rejected_.total() & 0xFFFFU),
              reasons_since(reported_)});
     reported_ = rejected_;
+    reported_state_ = t.state;
+    reported_fault_ = t.fault;
   }
 
   // Heartbeat.rejected_reasons: a bit for each reason that refused a frame since `before`.
@@ -284,7 +289,9 @@ class DriveCanNode {
   Drive& drive_;
   std::uint8_t node_;
   RejectedFrames rejected_;
-  RejectedFrames reported_;  // as the last heartbeat reported them
+  RejectedFrames reported_;                           // as the last heartbeat reported them
+  DriveState reported_state_ = DriveState::Disabled;  // as the last heartbeat reported them
+  FaultCode reported_fault_ = FaultCode::None;
   bool unlocked_ = false;
   std::array<std::uint32_t, kParameterWords> staging_{};
   float telemetry_period_ = 0.0F;  // 0: off (TelemetryConfig)
