@@ -104,10 +104,16 @@ Runs compare_sil_and_pil(const std::string& name, const std::string& flags) {
                        << " of its full scale";
   }
   EXPECT_EQ(r.pil["current_limit_reversals"], r.sil["current_limit_reversals"]);
+  EXPECT_EQ(r.pil["outcome"], r.sil["outcome"]) << name;
+  EXPECT_EQ(r.pil["final_state"], r.sil["final_state"]) << name;
+  EXPECT_EQ(r.pil["faults"], r.sil["faults"]) << name;
   for (const char* m : {"rise_time_s", "overshoot_pct", "settling_time_s", "peak_current",
                         "peak_speed", "final_error", "max_switching_hz"}) {
-    const double a = r.sil[m].get<double>(), b = r.pil[m].get<double>();
-    EXPECT_NEAR(b, a, 1e-6 * std::max(1.0, std::abs(a))) << name << ": " << m;
+    EXPECT_EQ(r.pil[m].is_null(), r.sil[m].is_null()) << name << ": " << m;  // not reached
+    if (!r.sil[m].is_null() && !r.pil[m].is_null()) {
+      const double a = r.sil[m].get<double>(), b = r.pil[m].get<double>();
+      EXPECT_NEAR(b, a, 1e-6 * std::max(1.0, std::abs(a))) << name << ": " << m;
+    }
   }
   // The target's figures: the step's cost in instructions, and the stack it used.
   EXPECT_GT(r.pil["steps"].get<double>(), 0.0);
@@ -230,8 +236,12 @@ TEST(TargetImage, SlimoPlantRunsInLockstepWithTheBoard) {
   const auto sil = run_slimo("sil" + flags);
   ASSERT_EQ(plant.status, 0) << plant.err;
   ASSERT_EQ(sil.status, 0) << sil.err;
+  EXPECT_EQ(plant.json()["outcome"], sil.json()["outcome"]);
   for (const char* m : {"rise_time_s", "peak_current", "peak_speed", "final_error"}) {
-    EXPECT_DOUBLE_EQ(plant.json()[m].get<double>(), sil.json()[m].get<double>()) << m;
+    ASSERT_EQ(plant.json()[m].is_null(), sil.json()[m].is_null()) << m;  // not reached
+    if (!sil.json()[m].is_null()) {
+      EXPECT_DOUBLE_EQ(plant.json()[m].get<double>(), sil.json()[m].get<double>()) << m;
+    }
   }
   // Without the download the board has no set: the handshake says so instead of running.
   pil::QemuTarget fresh(q);
