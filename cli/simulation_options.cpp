@@ -132,7 +132,7 @@ void SimulationOptions::add_to(CLI::App& cmd) {
       ->default_str(fmt::format("{}", *d.run.delay));
   cmd.add_option("--in-position-band", given.in_position_band,
                  "in position: the measured error |theta_c - theta_measured| (the encoder "
-                 "reading) within this many counts for 20 ms")
+                 "reading) within this many counts from then to the end, 20 ms at least")
       ->check(CLI::PositiveNumber)
       ->check(finite_number_check())
       ->default_str(fmt::format("{}", *d.run.in_position_band));

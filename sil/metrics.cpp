@@ -95,25 +95,23 @@ void MetricsAccumulator::track_response(const TraceRow& row, double y) {
   }
 }
 
-// The 2 % band (settling, the last entry) and the in-position band (the first entry held).
+// The 2 % band (settling) and the in-position band on the measured error: their last entries.
 void MetricsAccumulator::track_bands(const TraceRow& row, double error) {
   if (error > settling_band_) {
     in_band_since_.reset();
   } else if (!in_band_since_) {
     in_band_since_ = row.t;
   }
-  if (s_.speed_control || in_position_ || row.t < step_time_) {
+  if (s_.speed_control || row.t < step_time_) {
     return;
   }
   const double measured =
       std::floor(output(row) * s_.counts_per_unit);  // the encoder reading, counts
   const double measured_error = std::abs(commanded(row.t) * s_.counts_per_unit - measured);
   if (measured_error > s_.in_position_band) {
-    in_position_candidate_.reset();
-  } else if (!in_position_candidate_) {
-    in_position_candidate_ = row.t;
-  } else if (row.t - *in_position_candidate_ >= kHoldTime) {
-    in_position_ = in_position_candidate_;
+    in_position_since_.reset();
+  } else if (!in_position_since_) {
+    in_position_since_ = row.t;
   }
 }
 
@@ -174,8 +172,8 @@ Metrics MetricsAccumulator::finish(double end_time) const {
   if (in_band_since_ && end_time - *in_band_since_ >= kHoldTime) {
     m.settling_time_s = std::max(*in_band_since_ - step_time_, 0.0);
   }
-  if (in_position_) {
-    m.in_position_time_s = *in_position_ - step_time_;
+  if (in_position_since_ && end_time - *in_position_since_ >= kHoldTime) {
+    m.in_position_time_s = *in_position_since_ - step_time_;
   }
   m.t_hg_s = t_hg_;
   if (rms_span_ > 0.0 && end_time >= s_.duration) {

@@ -10,10 +10,13 @@
 //   settling      at the end, the error to the set point in force has stayed within 2 % of
 //                 the step (one count for a zero position step) for at least kHoldTime; the
 //                 time is its last entry into that band;
-//   in position   positions only: the measured error |theta_c - theta_measured| (the encoder
-//                 reading, floored to counts as the drive reads it) stayed within the band
-//                 (TraceRecording::in_position_band counts) for kHoldTime; the time is the
-//                 first entry that held, so a longer run does not move it;
+//   in position   positions only: at the end, the measured error |theta_c - theta_measured|
+//                 (the encoder reading, floored to counts as the drive reads it) has stayed
+//                 within the band (TraceRecording::in_position_band counts) for kHoldTime or
+//                 more; the time is its last entry. On the measured error, which at rest
+//                 stays on whole counts, a longer run does not move it (the true error
+//                 wanders around one count and made "one count for good" a matter of the
+//                 last tiny excursion);
 //   t_hg          s changed sign (or sliding began) after the step;
 //   final_error_rms  the run reached the last 20 % of its planned duration;
 //   torque_step_peak_deviation  the run reached the first torque step after t = 0.
@@ -67,7 +70,7 @@ class MetricsAccumulator {
   bool peak_seen_ = false;
   std::optional<double> crossing_90_, crossing_100_;  // absolute times
   std::optional<double> in_band_since_;               // the 2 % band, since its last entry
-  std::optional<double> in_position_candidate_, in_position_;
+  std::optional<double> in_position_since_;           // the in-position band, likewise
   std::optional<double> t_hg_;
   double rms_sum_ = 0.0, rms_span_ = 0.0;
   std::optional<double> torque_deviation_;

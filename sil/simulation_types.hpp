@@ -67,7 +67,7 @@ struct Metrics {
   std::optional<double> rise_time_s;         // 0 -> 90 % without overshoot, else to the crossing
   std::optional<double> overshoot_pct;       // once the set point is crossed
   std::optional<double> settling_time_s;     // entry into the 2 % band for good
-  std::optional<double> in_position_time_s;  // entry into the in-position band, held
+  std::optional<double> in_position_time_s;  // last entry into the in-position band
   std::optional<double> t_hg_s;              // first interval out of sliding mode after the step
   double max_switching_hz = 0.0;             // over 1 ms windows
   int current_limit_reversals = 0;

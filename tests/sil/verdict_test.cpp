@@ -93,6 +93,18 @@ TEST(VerdictMetrics, InPositionIsOnTheEncoderReadingAndDoesNotMoveWithTheRunsLen
   }
 }
 
+TEST(VerdictMetrics, InPositionIsForGoodAnExcursionAfterTheFirstEntryCounts) {
+  // In position from 0.25 s, out by three counts from 0.5 to 0.6 s, back after.
+  auto with_excursion = [](double t) {
+    return std::min(1.0, 4.0 * t) - (t >= 0.5 && t < 0.6 ? 3.0 / kCounts : 0.0);
+  };
+  const auto m = run_rows(position_step(1.0, 1.0), 1.0, 1e-4, with_excursion);
+  ASSERT_TRUE(m.in_position_time_s);
+  EXPECT_NEAR(*m.in_position_time_s, 0.6, 2e-4);
+  // A run that ends in the excursion is not in position.
+  EXPECT_FALSE(run_rows(position_step(1.0, 0.55), 0.55, 1e-4, with_excursion).in_position_time_s);
+}
+
 TEST(VerdictMetrics, SwitchingFrequencyOverOneMillisecondWindows) {
   MetricsAccumulator m(position_step(1.0, 0.01));
   for (int k = 0; k < 100; ++k) {
