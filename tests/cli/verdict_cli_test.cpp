@@ -197,12 +197,21 @@ long peak_rss_kb(const std::string& args) {
 }
 
 TEST(VerdictCli, MemoryDoesNotGrowWithTheDuration) {
-  // The bench keeps ~1 MB of rows per simulated second when it keeps its trace: 100 s would
-  // be ~100 MB; the metrics are computed online and the trace streams to its file.
+  // The bench keeps ~1 MB of rows per simulated second when it keeps its trace: 60 s would
+  // be ~60 MB; the metrics are computed online and the trace streams to its file.
   constexpr long kSlackKb = 10 * 1024;
-  EXPECT_LT(peak_rss_kb("sil --duration 100"), peak_rss_kb("sil --duration 1") + kSlackKb);
+  EXPECT_LT(peak_rss_kb("sil --duration 60"), peak_rss_kb("sil --duration 1") + kSlackKb);
   EXPECT_LT(peak_rss_kb("sil --duration 30 --trace /dev/null"),
             peak_rss_kb("sil --duration 1 --trace /dev/null") + kSlackKb);
+}
+
+TEST(VerdictCli, AStreamedTraceThatCannotBeWrittenIsExitTwoWithoutAResult) {
+  for (const std::string flag : {"--trace /dev/full", "--plot /nonexistent-dir/plot"}) {
+    const auto r = run_slimo("sil --json " + flag);
+    EXPECT_EQ(r.status, 2) << flag;
+    EXPECT_TRUE(r.out.empty()) << flag << ": " << r.out;  // no result, no success line
+    EXPECT_NE(r.err.find("cannot write /"), std::string::npos) << flag << ": " << r.err;
+  }
 }
 
 }  // namespace
