@@ -71,11 +71,14 @@ class DriveCanNode {
   }
 
   // After each control step, the controller's clock reading `now` (its steps): the cyclic
-  // frames that are due. The periods become steps of the running set's T_E here, so that a
-  // new set's T_E takes effect at the next frame.
+  // frames that are due, and a heartbeat at once when the state or the latched fault changed,
+  // so that a host learns of a fault at the step that latched it, not up to a period later.
+  // The periods become steps of the running set's T_E here, so that a new set's T_E takes
+  // effect at the next frame.
   void after_step(StepCount now) {
     const float T_E = drive_.parameters().T_E;
-    if (now >= next_heartbeat_) {
+    const auto& t = drive_.telemetry();
+    if (now >= next_heartbeat_ || t.state != reported_state_ || t.fault != reported_fault_) {
       emit_heartbeat();
       next_heartbeat_ = now + steps_in(kHeartbeatPeriod, T_E);
     }
@@ -229,6 +232,8 @@ class DriveCanNode {
              unlocked_ ? 1 : 0, static_cast<std::int64_t>(rejected_.total() & 0xFFFFU),
              reasons_since(reported_)});
     reported_ = rejected_;
+    reported_state_ = t.state;
+    reported_fault_ = t.fault;
   }
 
   // Heartbeat.rejected_reasons: a bit for each reason that refused a frame since `before`.
@@ -288,7 +293,9 @@ class DriveCanNode {
   Drive& drive_;
   std::uint8_t node_;
   RejectedFrames rejected_;
-  RejectedFrames reported_;  // as the last heartbeat reported them
+  RejectedFrames reported_;                           // as the last heartbeat reported them
+  DriveState reported_state_ = DriveState::Disabled;  // as the last heartbeat reported them
+  FaultCode reported_fault_ = FaultCode::None;
   bool unlocked_ = false;
   std::array<std::uint32_t, kParameterWords> staging_{};
   float telemetry_period_ = 0.0F;  // 0: off (TelemetryConfig)
