@@ -1,11 +1,13 @@
 // The controller as a node on a CAN bus: the unmodified firmware (DriveController<HostHal>)
 // with its CAN interface and the SIL bridge (firmware/sil_bridge_node.hpp), served from a
 // CanBus: the frames that arrive are handed to the node and its answers sent with the time
-// stamp of the frame that caused them.
+// stamp of the frame that caused them. A node serves one run (the bridge's SilOpen ..
+// SilClose); told to serve more, it starts afresh after each, as a board powered up again.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 
 #include "can/can_bus.hpp"
 #include "firmware/drive_controller.hpp"
@@ -21,6 +23,9 @@ struct ControllerNodeSettings {
   // On a bench: fault (BridgeFrameLoss) after this many lost or repeated samples in a row;
   // 0: never (the lockstep SIL, whose master retransmits).
   int bridge_fault_after = 0;
+  // After a run: start afresh for the next one (true), or serve no more (its SilOpen is
+  // answered "Ended").
+  bool serve = false;
 };
 
 using firmware::BridgeCounters;
@@ -36,15 +41,33 @@ class ControllerNode {
   // waiting); returns how many.
   int poll(std::chrono::milliseconds timeout);
 
-  [[nodiscard]] const Drive& drive() const { return drive_; }
-  [[nodiscard]] const firmware::RejectedFrames& rejected() const { return node_.can().rejected(); }
-  [[nodiscard]] const BridgeCounters& bridge() const { return node_.bridge(); }
+  // The run served is over and the node serves no more.
+  [[nodiscard]] bool done() const {
+    return !settings_.serve && firmware_->node.run_phase() == firmware::RunPhase::Ended;
+  }
+
+  [[nodiscard]] const Drive& drive() const { return firmware_->drive; }
+  // Since the node started, over every run served.
+  [[nodiscard]] firmware::RejectedFrames rejected() const;
+  [[nodiscard]] BridgeCounters bridge() const;
 
  private:
+  // The firmware of one run: what a board's power-up initialises.
+  struct Firmware {
+    Firmware(const firmware::ParameterSet& parameters, const ControllerNodeSettings& settings);
+    hal::host::HostHal hal;
+    Drive drive{hal};
+    firmware::SilBridgeNode<hal::host::HostHal> node;
+  };
+  void start_afresh();
+
   CanBus& bus_;
-  hal::host::HostHal hal_;
-  Drive drive_{hal_};
-  firmware::SilBridgeNode<hal::host::HostHal> node_;
+  firmware::ParameterSet parameters_;
+  ControllerNodeSettings settings_;
+  std::optional<Firmware> firmware_;
+  // The runs served before the current firmware's.
+  firmware::RejectedFrames past_rejected_{};
+  BridgeCounters past_bridge_{};
 };
 
 }  // namespace slimo::can

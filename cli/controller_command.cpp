@@ -8,6 +8,7 @@
 #include <iostream>
 #include <iterator>
 #include <memory>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -32,7 +33,16 @@ struct ControllerOptions {
   int dac_bits = 12;
   double dac_full_scale = 1.25;
   int bridge_fault_after = 0;
+  bool serve = false;  // run after run; else it exits when its run ends
 };
+
+void print_statistics(const can::ControllerNode& node, std::string_view why) {
+  const can::BridgeCounters b = node.bridge();
+  std::cerr << fmt::format(
+      "slimo controller: stopped ({}) after {} run(s), {} samples ({} repeated, {} lost, {} "
+      "late), {} foreign frames (of another run or of none), {} frames refused\n",
+      why, b.runs, b.samples, b.repeated, b.lost, b.reordered, b.foreign, node.rejected().total());
+}
 
 // The binary set (its magic first) as NVM holds it, or the TOML file.
 firmware::ParameterSet read_parameters(const std::string& path) {
@@ -62,21 +72,19 @@ int run(const ControllerOptions& o) {
   return report_errors("controller", [&] {
     const firmware::ParameterSet p = read_parameters(o.params);
     const auto bus = can::open_bus(o.bus);
-    can::ControllerNode node(
-        *bus, p,
-        {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale, o.bridge_fault_after});
+    can::ControllerNode node(*bus, p,
+                             {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale,
+                              o.bridge_fault_after, o.serve});
+    // A signal only asks the loop to stop: the statistics are printed outside the handler.
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
-    std::cerr << fmt::format("slimo controller: node {} on {}, parameter set CRC 0x{:08X}\n",
-                             o.node, o.bus, p.crc);
-    while (stop_requested == 0) {
+    std::cerr << fmt::format(
+        "slimo controller: node {} on {}, parameter set CRC 0x{:08X}, serving {}\n", o.node, o.bus,
+        p.crc, o.serve ? "run after run (--serve)" : "one run");
+    while (stop_requested == 0 && !node.done()) {
       (void)node.poll(std::chrono::milliseconds(100));
     }
-    std::cerr << fmt::format(
-        "slimo controller: stopped after {} samples ({} repeated, {} lost, {} late), {} frames "
-        "refused\n",
-        node.bridge().samples, node.bridge().repeated, node.bridge().lost, node.bridge().reordered,
-        node.rejected().total());
+    print_statistics(node, node.done() ? "its run is over" : "signal");
     return 0;
   });
 }
@@ -104,6 +112,9 @@ void add_controller_command(CLI::App& app, int& exit_code) {
                   "a bench: fault after this many lost or repeated SIL samples in a row (0: off)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_flag("--serve", o->serve,
+                "serve run after run, starting afresh for each (default: exit when the run "
+                "served ends)");
   cmd->callback([o, &exit_code] { exit_code = run(*o); });
 }
 

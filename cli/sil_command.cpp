@@ -2,6 +2,7 @@
 #include "cli/command_errors.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -240,8 +241,20 @@ struct BusOptions {
   std::string bus = "inproc";
   double pace = 0.0;                 // > 0: at most this many times real time
   bool download_parameters = false;  // write the set to the controller first (a bare board)
+  std::uint32_t run_id = 0;          // 0: chosen at random
 
   void add_to(CLI::App& cmd) {
+    cmd.add_option("--run-id", run_id,
+                   "the run's identifier on the bus (default: random), for recordings that "
+                   "compare byte for byte; its low byte must not be 0")
+        ->check(CLI::Validator(
+            [](const std::string& text) {
+              const unsigned long long id = std::strtoull(text.c_str(), nullptr, 0);
+              return id > 0xFFFFFFFFULL || (id & 0xFFU) == 0
+                         ? std::string("a run id is 1..4294967295 with a non-zero low byte")
+                         : std::string();
+            },
+            "RUN_ID"));
     cmd.add_option("--bus", bus,
                    "the CAN bus between the plant and the controller: inproc (in-process, "
                    "deterministic; sil only), udp:GROUP[:PORT] (python-can's udp_multicast), "
@@ -278,6 +291,7 @@ struct BusOptions {
     r.pace = pace;
     r.download_parameters = download_parameters;
     r.start_controller = start_controller;
+    r.run_id = run_id;
     return sil::run_hybrid_on_bus(setup, r);
   }
 };

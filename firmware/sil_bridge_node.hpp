@@ -9,6 +9,13 @@
 // repeated sample (the master retransmits when a SilDac was lost) is answered again without
 // stepping; a gap in the sequence is counted as lost samples, and a sample older than the
 // last one (reordered) is dropped.
+//
+// One run, one plant: a run opens with SilOpen (the plant's run identifier) before anything
+// else of the bridge; the node serves that run alone, until SilClose ends it. It steps only
+// on the samples tagged with the run's low byte: the frames of another run, or of none (a
+// stale plant, a second plant on the bus), are refused and counted as foreign. A node that
+// served its run answers every later SilOpen "Ended": the host's node starts afresh for the
+// next run (`slimo controller --serve`), a board is restarted.
 #pragma once
 
 #include <array>
@@ -27,7 +34,12 @@ struct BridgeCounters {
   std::uint64_t lost = 0;       // sequence numbers skipped
   std::uint64_t reordered = 0;  // samples older than the last one, dropped
   std::uint64_t in_a_row = 0;   // anomalies (lost or repeated) since the last good sample
+  std::uint64_t foreign = 0;    // bridge frames of another run, or of none: refused
+  std::uint64_t runs = 0;       // runs opened
 };
+
+// The node's run: none at power-up, one opened (SilOpen), then over (SilClose).
+enum class RunPhase : std::uint8_t { Idle, Open, Ended };
 
 namespace bridge = protocol::sil_bridge;
 
@@ -58,9 +70,15 @@ class SilBridgeNode {
     }
   }
 
-  // The next frame to send: the drive's frames first, then the SilDac that closes a step.
+  // The next frame to send: the drive's frames first, then the answer to SilOpen or SilClose,
+  // then the SilDac that closes a step.
   bool pop(protocol::CanFrame& out) {
     if (can_.pop(out)) {
+      return true;
+    }
+    if (run_due_) {
+      run_due_ = false;
+      out = run_frame_;
       return true;
     }
     if (!dac_due_) {
@@ -74,14 +92,17 @@ class SilBridgeNode {
   [[nodiscard]] const DriveCanNode<Drive>& can() const { return can_; }
   [[nodiscard]] DriveCanNode<Drive>& can() { return can_; }
   [[nodiscard]] const BridgeCounters& bridge() const { return bridge_; }
+  [[nodiscard]] RunPhase run_phase() const { return phase_; }
+  [[nodiscard]] std::uint32_t run_id() const { return run_id_; }  // 0 before the first run
 
  private:
-  // The frame carries the counter's low 24 bits: the step since the last sample is their
-  // difference modulo 2^24, far larger than any step max_speed allows.
-  [[nodiscard]] static std::uint32_t unwrap(std::uint32_t previous, std::int64_t low24) {
-    constexpr std::uint32_t kMask = 0xFFFFFFU;
-    std::uint32_t step = (static_cast<std::uint32_t>(low24) - previous) & kMask;
-    if ((step & 0x800000U) != 0) {
+  // The frame carries the counter's low bits (20): the step since the last sample is their
+  // difference modulo 2^20, far larger than any step max_speed allows.
+  [[nodiscard]] static std::uint32_t unwrap(std::uint32_t previous, std::int64_t low) {
+    constexpr auto kMask = static_cast<std::uint32_t>(
+        bridge::kSilSampleSignals[bridge::signal::SilSample::motor_counts].raw_max);
+    std::uint32_t step = (static_cast<std::uint32_t>(low) - previous) & kMask;
+    if ((step & ((kMask >> 1U) + 1U)) != 0) {
       step |= ~kMask;  // negative
     }
     return previous + step;  // the first sample counts from the power-up reading, 0
@@ -89,17 +110,69 @@ class SilBridgeNode {
 
   void take(bridge::SilBridgeCommand c, const protocol::DecodedFrame& d) {
     switch (c) {
+      case bridge::SilBridgeCommand::SilOpen:
+        on_open(d);
+        return;
+      case bridge::SilBridgeCommand::SilClose:
+        on_close(static_cast<std::uint32_t>(d.integer(bridge::signal::SilClose::run_id)));
+        return;
       case bridge::SilBridgeCommand::SilSpeed:  // the HAL's speed sensors (SpeedSource::Sensor)
+        if (phase_ != RunPhase::Open) {
+          ++bridge_.foreign;  // no run to take them for (the tag is in the sample)
+          return;
+        }
         hal_.motor_speed.speed = d.value(bridge::signal::SilSpeed::motor_speed);
         hal_.load_speed.speed = d.value(bridge::signal::SilSpeed::load_speed);
         return;
       case bridge::SilBridgeCommand::SilSample:
+        if (phase_ != RunPhase::Open ||
+            d.integer(bridge::signal::SilSample::run_tag) != (run_id_ & 0xFFU)) {
+          ++bridge_.foreign;  // another run's sample: stepping on it would mix two plants
+          return;
+        }
         on_sample(d);
         return;
       default:  // a frame the bridge sends, or the board's (hal/): not this node's to take
         can_.count_refused_command();
         return;
     }
+  }
+
+  // The first SilOpen opens the run; the same run's again (its answer was lost) is answered
+  // again; another run's is refused with the run this node serves or served.
+  void on_open(const protocol::DecodedFrame& d) {
+    const auto id = static_cast<std::uint32_t>(d.integer(bridge::signal::SilOpen::run_id));
+    if (phase_ == RunPhase::Idle) {
+      phase_ = RunPhase::Open;
+      run_id_ = id;
+      ++bridge_.runs;
+    }
+    bridge::SilRunState state = bridge::SilRunState::Opened;
+    if (phase_ == RunPhase::Ended) {
+      state = bridge::SilRunState::Ended;
+    } else if (id != run_id_) {
+      state = bridge::SilRunState::Busy;
+    }
+    if (state != bridge::SilRunState::Opened) {
+      ++bridge_.foreign;
+    }
+    answer_run(state, d.integer(bridge::signal::SilOpen::attempt));
+  }
+
+  void on_close(std::uint32_t id) {
+    if (phase_ == RunPhase::Idle || id != run_id_) {
+      ++bridge_.foreign;  // not the run served: it is not its plant's to close
+      return;
+    }
+    phase_ = RunPhase::Ended;
+    answer_run(bridge::SilRunState::Closed, 0);
+  }
+
+  void answer_run(bridge::SilRunState state, std::int64_t attempt) {
+    (void)protocol::encode_raw(protocol::message_of(bridge::SilBridgeCommand::SilRun),
+                               can_.node_id(),
+                               Raw{run_id_, attempt, static_cast<std::int64_t>(state)}, run_frame_);
+    run_due_ = true;
   }
 
   void on_sample(const protocol::DecodedFrame& d) {
@@ -161,6 +234,10 @@ class SilBridgeNode {
   int bridge_fault_after_ = 0;
   protocol::CanFrame dac_frame_{};
   bool dac_due_ = false;
+  RunPhase phase_ = RunPhase::Idle;
+  std::uint32_t run_id_ = 0;  // the run served (0: none yet)
+  protocol::CanFrame run_frame_{};
+  bool run_due_ = false;
 };
 
 }  // namespace slimo::firmware

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <stdexcept>
 #include <thread>
 
@@ -10,6 +11,7 @@
 #include "can/protocol_catalog.hpp"
 #include "firmware/drive_can_node.hpp"
 #include "firmware/protocol/sil_bridge_tables.hpp"
+#include "sil/simulation_types.hpp"
 
 namespace slimo::sil {
 
@@ -22,11 +24,144 @@ template <typename C>
 std::int64_t raw_of(C c, std::uint8_t signal, double value) {
   return fw::raw_of(fw::message_of(c)->signals[signal], static_cast<float>(value));
 }
+
+// The low bits of an encoder counter a SilSample carries.
+constexpr auto kCountsMask = static_cast<std::uint32_t>(
+    bridge::kSilSampleSignals[bridge::signal::SilSample::motor_counts].raw_max);
+
+// The frames only a plant (the time master) sends: seen on the bus, they are another's.
+bool sent_by_plant(const fw::DecodedFrame& d) {
+  for (const auto c : {bridge::SilBridgeCommand::SilSample, bridge::SilBridgeCommand::SilSpeed,
+                       bridge::SilBridgeCommand::SilOpen, bridge::SilBridgeCommand::SilClose}) {
+    if (d.message == fw::message_of(c)) {
+      return true;
+    }
+  }
+  return false;
+}
 }  // namespace
+
+std::uint32_t random_run_id() {
+  std::random_device entropy;
+  std::uniform_int_distribution<std::uint32_t> id(1);
+  std::uint32_t run = 0;
+  while ((run & 0xFFU) == 0) {  // the tag of the samples is never 0
+    run = id(entropy);
+  }
+  return run;
+}
 
 BusLink::BusLink(can::CanBus& bus, const HybridSetup& setup, const BusLinkSettings& settings,
                  std::function<void()> pump, StepCost* cost)
     : bus_(bus), setup_(setup), settings_(settings), pump_(std::move(pump)), cost_(cost) {}
+
+// The run ends with its link, normally or not: the controller then serves no more, or starts
+// afresh. A destructor cannot report a failure; a controller that missed the close refuses
+// the next run and says so.
+BusLink::~BusLink() {
+  if (opened_ && !closed_) {
+    try {
+      close_run();
+    } catch (const std::exception&) {  // NOLINT(bugprone-empty-catch): see above
+    }
+  }
+}
+
+void BusLink::open_run(double t, std::int64_t time_us) {
+  for (int attempt = 0; attempt < settings_.attempts && !opened_; ++attempt) {
+    send(bridge::SilBridgeCommand::SilOpen, Raw{settings_.run_id, attempt}, time_us);
+    if (pump_) {
+      pump_();
+    }
+    can::BusFrame f;
+    while (!opened_ && bus_.receive(f, settings_.timeout)) {
+      fw::DecodedFrame d;
+      if (can::decode_bus(f.frame, settings_.node_id, d) == fw::FrameStatus::Accepted) {
+        (void)take_bridge_frame(d, t);
+      }
+    }
+  }
+  if (!opened_) {
+    throw std::runtime_error(fmt::format(
+        "controller node {} does not answer SilOpen after {} attempts: it answers the host's "
+        "requests but not the SIL bridge's (another program on the node id?)",
+        settings_.node_id, settings_.attempts));
+  }
+}
+
+void BusLink::close_run() {
+  send(bridge::SilBridgeCommand::SilClose, Raw{settings_.run_id},
+       static_cast<std::int64_t>(std::llround(now_ * 1e6)));
+  if (pump_) {
+    pump_();
+  }
+  can::BusFrame f;
+  while (!closed_ && bus_.receive(f, settings_.timeout)) {
+    fw::DecodedFrame d;
+    if (can::decode_bus(f.frame, settings_.node_id, d) == fw::FrameStatus::Accepted &&
+        d.message == fw::message_of(bridge::SilBridgeCommand::SilRun) &&
+        static_cast<std::uint32_t>(d.integer(bridge::signal::SilRun::run_id)) == settings_.run_id) {
+      closed_ = d.integer(bridge::signal::SilRun::state) ==
+                static_cast<std::int64_t>(bridge::SilRunState::Closed);
+    }
+  }
+}
+
+bool BusLink::take_bridge_frame(const fw::DecodedFrame& d, double t) {
+  if (sent_by_plant(d)) {
+    throw RunAborted(
+        t, fmt::format("another plant (a second time master) sends {} to controller node {} on "
+                       "the bus: stop it, or give each run its own bus (--bus udp:GROUP:PORT)",
+                       can::source_of(*d.message).name, settings_.node_id));
+  }
+  if (d.message != fw::message_of(bridge::SilBridgeCommand::SilRun)) {
+    return false;
+  }
+  take_run_answer(d, t);
+  return true;
+}
+
+void BusLink::take_run_answer(const fw::DecodedFrame& d, double t) {
+  const auto run = static_cast<std::uint32_t>(d.integer(bridge::signal::SilRun::run_id));
+  const auto state = static_cast<bridge::SilRunState>(d.integer(bridge::signal::SilRun::state));
+  const auto attempt = static_cast<std::size_t>(d.integer(bridge::signal::SilRun::attempt));
+  const std::uint8_t node = settings_.node_id;
+  switch (state) {
+    case bridge::SilRunState::Opened:
+      if (run != settings_.run_id) {
+        throw RunAborted(t, fmt::format("controller node {} opened run 0x{:08X} of another plant "
+                                        "on the bus: give each run its own bus "
+                                        "(--bus udp:GROUP:PORT)",
+                                        node, run));
+      }
+      if (answered_.at(attempt)) {
+        throw RunAborted(t, fmt::format("two controllers answer as node {} on the bus (both "
+                                        "opened this run): stop the one not meant for it",
+                                        node));
+      }
+      answered_.at(attempt) = true;
+      opened_ = true;
+      return;
+    case bridge::SilRunState::Busy:
+      throw RunAborted(
+          t, run == settings_.run_id
+                 ? fmt::format("another plant tries to open a run on controller node {}: stop "
+                               "it, or give each run its own bus (--bus udp:GROUP:PORT)",
+                               node)
+                 : fmt::format("controller node {} serves run 0x{:08X} of another plant (a "
+                               "stale controller from an earlier run, or a second plant): "
+                               "stop it, or give this run its own bus (--bus udp:GROUP:PORT)",
+                               node, run));
+    case bridge::SilRunState::Ended:
+      throw RunAborted(t, fmt::format("controller node {} served run 0x{:08X} and serves no "
+                                      "more: restart it, or run `slimo controller --serve` to "
+                                      "serve run after run",
+                                      node, run));
+    case bridge::SilRunState::Closed:
+      closed_ = closed_ || run == settings_.run_id;
+      return;
+  }
+}
 
 void BusLink::check_parameters(std::int64_t time_us) {
   const firmware::ParameterSet running = can::read_parameters(bus_, settings_, time_us, pump_);
@@ -37,7 +172,8 @@ void BusLink::check_parameters(std::int64_t time_us) {
   }
 }
 
-void BusLink::start(std::int64_t time_us) {
+void BusLink::start(double t, std::int64_t time_us) {
+  open_run(t, time_us);
   if (settings_.download_parameters) {
     can::download_parameters(bus_, settings_, setup_.parameters, pump_);
   }
@@ -62,8 +198,9 @@ void BusLink::send_due_setpoints(double t, std::int64_t time_us) {
 
 ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
   const auto time_us = static_cast<std::int64_t>(std::llround(t * 1e6));
+  now_ = t;
   if (!started_) {
-    start(time_us);
+    start(t, time_us);
     wall_start_ = std::chrono::steady_clock::now();
   }
   if (settings_.pace > 0.0) {
@@ -86,11 +223,13 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
            time_us);
     }
     send(bridge::SilBridgeCommand::SilSample,
-         Raw{sequence_, in.motor_counts & 0xFFFFFFU, in.load_counts & 0xFFFFFFU}, time_us);
+         Raw{sequence_, in.motor_counts & kCountsMask, in.load_counts & kCountsMask,
+             settings_.run_id & 0xFFU},
+         time_us);
     if (pump_) {
       pump_();
     }
-    if (await_dac()) {
+    if (await_dac(t)) {
       return outputs_;
     }
   }
@@ -99,12 +238,13 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
       sequence_, settings_.node_id, settings_.attempts));
 }
 
-bool BusLink::await_dac() {
+bool BusLink::await_dac(double t) {
   can::BusFrame f;
   while (bus_.receive(f, settings_.timeout)) {
     fw::DecodedFrame d;
-    if (can::decode_bus(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted) {
-      continue;  // another node's traffic
+    if (can::decode_bus(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted ||
+        take_bridge_frame(d, t)) {
+      continue;  // another node's traffic, or the bridge's about runs
     }
     if (d.message == fw::message_of(bridge::SilBridgeCommand::SilDac)) {
       if (d.integer(bridge::signal::SilDac::sequence) != sequence_) {

@@ -3,9 +3,15 @@
 // points when due), then SilSpeed and SilSample, and waits for the controller's SilDac of the
 // same sequence number, reading the telemetry that comes before it for the trace. A SilDac
 // that does not come within the timeout makes it send the sample again.
+//
+// A run is one plant's with one controller: it opens with SilOpen (this run's identifier) and
+// ends with SilClose when the link goes; a controller that serves another run, or served one
+// and serves no more, a second controller answering as the node, or another plant (a second
+// time master) on the bus stop the run (RunAborted) with what to do.
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -27,7 +33,13 @@ struct BusLinkSettings : can::RequestSettings {
   // Download this run's parameter set to the controller (unlock, words, CRC commit) before
   // reading it back: a board that boots without one (the PIL image).
   bool download_parameters = false;
+  // This run's identifier (non-zero, its low byte too: it tags the samples); see
+  // random_run_id().
+  std::uint32_t run_id = 1;
 };
+
+// A run identifier chosen at random, valid for BusLinkSettings::run_id.
+[[nodiscard]] std::uint32_t random_run_id();
 
 // The cost of the controller's steps, from the SilDac answers' step_ticks (the board's timer).
 struct StepCost {
@@ -50,10 +62,22 @@ class BusLink final : public ControllerLink {
   // cost, if given, accumulates the steps' cost as the answers report it.
   BusLink(can::CanBus& bus, const HybridSetup& setup, const BusLinkSettings& settings,
           std::function<void()> pump, StepCost* cost = nullptr);
+  BusLink(const BusLink&) = delete;
+  BusLink& operator=(const BusLink&) = delete;
+  ~BusLink() override;
   ControllerOutputs step(double t, const SensorReadings& in) override;
 
  private:
-  void start(std::int64_t time_us);
+  void start(double t, std::int64_t time_us);
+  // The handshake: SilOpen until the controller answers that it serves this run.
+  void open_run(double t, std::int64_t time_us);
+  // Ends the run at the controller (SilClose), waiting one timeout for its answer.
+  void close_run();
+  // The bridge's frames other than SilDac: the controller's answers about runs, and the
+  // frames only a plant sends (another time master). Throws RunAborted when the run cannot
+  // go on; false for a frame that is not one of them.
+  bool take_bridge_frame(const firmware::protocol::DecodedFrame& d, double t);
+  void take_run_answer(const firmware::protocol::DecodedFrame& d, double t);
   // Reads the controller's parameter set, as a host tool does; it is also the handshake that
   // finds the controller on the bus, and it opens a recording with the set. Throws when the
   // set is not the one this run designed.
@@ -65,7 +89,7 @@ class BusLink final : public ControllerLink {
     can::send_request(bus_, settings_.node_id, c, raw, time_us);
   }
   // Reads frames until the SilDac of `sequence_`; false on timeout.
-  bool await_dac();
+  bool await_dac(double t);
   void take_telemetry(const firmware::protocol::DecodedFrame& d);
 
   can::CanBus& bus_;
@@ -74,6 +98,10 @@ class BusLink final : public ControllerLink {
   std::function<void()> pump_;
   StepCost* cost_ = nullptr;
   bool started_ = false;
+  bool opened_ = false;  // the controller serves this run
+  bool closed_ = false;
+  std::array<bool, 256> answered_{};  // the SilOpen attempts answered "Opened"
+  double now_ = 0.0;                  // the virtual time of the last step
   std::uint16_t sequence_ = 0;
   std::size_t next_setpoint_ = 0;
   ControllerOutputs outputs_;

@@ -1,9 +1,13 @@
 #include "sil/can_sil.hpp"
 
 #include <signal.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -58,47 +62,64 @@ class RecordingBus final : public can::CanBus {
   std::int64_t now_us_ = 0;  // virtual time of the last frame sent
 };
 
-// `slimo controller` as a child process for the run, stopped when the run ends.
+// `slimo controller` as a child process for the run, stopped when the run ends. It never
+// outlives this process, however that ends (SIGKILL too): the kernel sends it SIGTERM when
+// this process dies, and a death before the child asked is seen on its parent's pid. The
+// parameter set goes over a memory file the child inherits, so nothing is left on disk.
 class ControllerProcess {
  public:
   ControllerProcess(const BusRun& run, const HybridSetup& setup) {
-    parameters_ =
-        std::filesystem::temp_directory_path() / fmt::format("slimo-controller-{}.bin", ::getpid());
-    std::ofstream(parameters_, std::ios::binary)
-        .write(reinterpret_cast<const char*>(&setup.parameters), sizeof(setup.parameters));
+    const int set = parameter_file(setup.parameters);
     const std::vector<std::string> args = {run.program.string(),
                                            "controller",
                                            "--bus",
                                            run.bus,
                                            "--params",
-                                           parameters_.string(),
+                                           fmt::format("/proc/self/fd/{}", set),
                                            "--node",
                                            std::to_string(run.node_id),
                                            "--dac-bits",
                                            std::to_string(setup.dac.bits),
                                            "--dac-full-scale",
                                            fmt::format("{}", setup.dac.full_scale)};
+    const pid_t parent = ::getpid();
     pid_ = ::fork();
     if (pid_ == 0) {
+      if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent) {
+        ::_exit(127);
+      }
       exec_program(args);
     }
+    ::close(set);  // the child has its own
     if (pid_ < 0) {
-      throw std::runtime_error("cannot start the controller process");
+      throw std::runtime_error(
+          fmt::format("cannot start the controller process: {}", std::strerror(errno)));
     }
   }
   ControllerProcess(const ControllerProcess&) = delete;
   ControllerProcess& operator=(const ControllerProcess&) = delete;
   ~ControllerProcess() {
-    ::kill(pid_, SIGTERM);
+    ::kill(pid_, SIGTERM);  // it exits by itself once the run is closed; this if it missed it
     int status = 0;
     ::waitpid(pid_, &status, 0);
-    std::error_code ignored;
-    std::filesystem::remove(parameters_, ignored);
   }
 
  private:
+  // The set in an anonymous memory file left open across exec (no MFD_CLOEXEC).
+  static int parameter_file(const firmware::ParameterSet& p) {
+    const int fd = ::memfd_create("slimo-parameters", 0);
+    if (fd < 0 || ::write(fd, &p, sizeof(p)) != static_cast<ssize_t>(sizeof(p))) {
+      const std::string reason = std::strerror(errno);
+      if (fd >= 0) {
+        ::close(fd);
+      }
+      throw std::runtime_error(
+          fmt::format("cannot pass the parameter set to the controller process: {}", reason));
+    }
+    return fd;
+  }
+
   pid_t pid_ = -1;
-  std::filesystem::path parameters_;
 };
 
 SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& run,
@@ -107,6 +128,7 @@ SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& ru
   settings.node_id = run.node_id;
   settings.pace = run.pace;
   settings.download_parameters = run.download_parameters;
+  settings.run_id = run.run_id != 0 ? run.run_id : random_run_id();
   std::optional<RecordingBus> recording;
   can::CanBus* plant = &bus;
   if (!run.candump.empty()) {

@@ -29,6 +29,8 @@ struct BusRun {
   std::filesystem::path program = "/proc/self/exe";  // the slimo to start it with
   bool download_parameters = false;  // the controller boots without this run's set (PIL)
   StepCost* cost = nullptr;          // if given: the steps' cost the controller reports
+  // The run's identifier (BusLinkSettings::run_id); 0: chosen at random.
+  std::uint32_t run_id = 0;
 };
 
 [[nodiscard]] SimulationResult run_hybrid_on_bus(HybridSetup setup, const BusRun& run);

@@ -14,17 +14,22 @@ enum class SilBridgeCommand : std::uint8_t {
   SilDac = 17,
   SilSpeed = 18,
   BoardClock = 21,
+  SilOpen = 22,
+  SilRun = 23,
+  SilClose = 24,
 };
 
 inline constexpr SignalDefinition kSilSampleSignals[] = {
     {0, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535},
-    {16, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215},
-    {40, 24, false, 1.0F, 0.0F, 1.0F, 0, 16777215},
+    {16, 20, false, 1.0F, 0.0F, 1.0F, 0, 1048575},
+    {36, 20, false, 1.0F, 0.0F, 1.0F, 0, 1048575},
+    {56, 8, false, 1.0F, 0.0F, 1.0F, 1, 255},
 };
 namespace signal::SilSample {
 inline constexpr std::uint8_t sequence = 0;
 inline constexpr std::uint8_t motor_counts = 1;
 inline constexpr std::uint8_t load_counts = 2;
+inline constexpr std::uint8_t run_tag = 3;
 }  // namespace signal::SilSample
 
 inline constexpr SignalDefinition kSilDacSignals[] = {
@@ -60,16 +65,52 @@ namespace signal::BoardClock {
 inline constexpr std::uint8_t source = 0;
 }  // namespace signal::BoardClock
 
+inline constexpr SignalDefinition kSilOpenSignals[] = {
+    {0, 32, false, 1.0F, 0.0F, 1.0F, 1, 4294967295},
+    {32, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},
+};
+namespace signal::SilOpen {
+inline constexpr std::uint8_t run_id = 0;
+inline constexpr std::uint8_t attempt = 1;
+}  // namespace signal::SilOpen
+
+enum class SilRunState : std::int64_t {
+  Opened = 0,
+  Busy = 1,
+  Ended = 2,
+  Closed = 3,
+};
+inline constexpr SignalDefinition kSilRunSignals[] = {
+    {0, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295},
+    {32, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},
+    {40, 8, false, 1.0F, 0.0F, 1.0F, 0, 3},
+};
+namespace signal::SilRun {
+inline constexpr std::uint8_t run_id = 0;
+inline constexpr std::uint8_t attempt = 1;
+inline constexpr std::uint8_t state = 2;
+}  // namespace signal::SilRun
+
+inline constexpr SignalDefinition kSilCloseSignals[] = {
+    {0, 32, false, 1.0F, 0.0F, 1.0F, 1, 4294967295},
+};
+namespace signal::SilClose {
+inline constexpr std::uint8_t run_id = 0;
+}  // namespace signal::SilClose
+
 inline constexpr MessageDefinition kMessages[] = {
-    {16, 8, kSilSampleSignals, 3},  // SilSample
+    {16, 8, kSilSampleSignals, 4},  // SilSample
     {17, 8, kSilDacSignals, 4},  // SilDac
     {18, 8, kSilSpeedSignals, 2},  // SilSpeed
     {21, 1, kBoardClockSignals, 1},  // BoardClock
+    {22, 5, kSilOpenSignals, 2},  // SilOpen
+    {23, 6, kSilRunSignals, 3},  // SilRun
+    {24, 4, kSilCloseSignals, 1},  // SilClose
 };
 
-inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 1, 2, -1, -1, 3, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 1, 2, -1, -1, 3, 4, 5, 6, -1, -1, -1, -1, -1, -1, -1};
 
-inline constexpr ProtocolDefinition kProtocol{kMessages, 4, kMessageByCommand};
+inline constexpr ProtocolDefinition kProtocol{kMessages, 7, kMessageByCommand};
 // The definition a command belongs to (message_of and encode_raw find it by the type).
 [[nodiscard]] constexpr const ProtocolDefinition& definition_of(SilBridgeCommand) {
   return kProtocol;

@@ -1,7 +1,8 @@
 // The SIL over CAN: the plant and the controller node on the in-process bus give the same
 // run as the direct call, the candump log holds the parameter preamble and the lockstep
 // sample/DAC pairs at their virtual times, and the controller node answers a repeated sample
-// without stepping twice and counts a gap.
+// without stepping twice and counts a gap; a node serves one run (SilOpen .. SilClose),
+// refuses and counts the frames of another, and told to serve more starts afresh.
 #include <cstring>
 #include <filesystem>
 
@@ -61,11 +62,20 @@ TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {
   run.candump = path;
   (void)sil::run_hybrid_on_bus(setup, run);
   const auto log = can::read_candump_file(path);
-  ASSERT_GT(log.frames.size(), 2U * firmware::kParameterWords);
+  ASSERT_GT(log.frames.size(), 2U * firmware::kParameterWords + 2U);
+  fw::DecodedFrame open, opened;  // the handshake opens the log
+  ASSERT_EQ(can::decode_bus(log.frames[0].frame, 1, open), fw::FrameStatus::Accepted);
+  ASSERT_EQ(can::decode_bus(log.frames[1].frame, 1, opened), fw::FrameStatus::Accepted);
+  EXPECT_EQ(open.message, fw::message_of(bridge::SilBridgeCommand::SilOpen));
+  EXPECT_EQ(opened.message, fw::message_of(bridge::SilBridgeCommand::SilRun));
+  EXPECT_EQ(opened.integer(bridge::signal::SilRun::state),
+            static_cast<std::int64_t>(bridge::SilRunState::Opened));
+  EXPECT_EQ(opened.integer(bridge::signal::SilRun::run_id),
+            open.integer(bridge::signal::SilOpen::run_id));
   for (std::uint8_t k = 0; k < firmware::kParameterWords; ++k) {  // read word by word
     fw::DecodedFrame read, value;
-    ASSERT_EQ(fw::decode(log.frames[2U * k].frame, 1, read), fw::FrameStatus::Accepted);
-    ASSERT_EQ(fw::decode(log.frames[2U * k + 1].frame, 1, value), fw::FrameStatus::Accepted);
+    ASSERT_EQ(fw::decode(log.frames[2U * k + 2].frame, 1, read), fw::FrameStatus::Accepted);
+    ASSERT_EQ(fw::decode(log.frames[2U * k + 3].frame, 1, value), fw::FrameStatus::Accepted);
     EXPECT_EQ(read.message->command, static_cast<int>(fw::Command::ParameterRead));
     EXPECT_EQ(value.message->command, static_cast<int>(fw::Command::ParameterValue));
     EXPECT_EQ(value.integer(fw::signal::ParameterValue::index), k);
@@ -94,16 +104,49 @@ TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {
   EXPECT_EQ(answered, samples);
 }
 
-TEST(CanSil, ControllerAnswersARepeatedSampleCountsAGapAndDropsALateOne) {
-  can::InprocBus bus(2);
-  can::ControllerNode node(bus.endpoint(1), testing::firmware_set(testing::bench_spec()), {});
-  const auto sample = [&](std::int64_t sequence) {
+// A plant on the in-process bus, frame by frame: sends one frame (either definition) to
+// node 1, lets the node answer, and keeps the bridge's answers about runs.
+struct PlantByHand {
+  explicit PlantByHand(
+      const can::ControllerNodeSettings& settings = {},
+      const firmware::ParameterSet& p = testing::firmware_set(testing::bench_spec()))
+      : node(bus.endpoint(1), p, settings) {}
+  template <typename C>
+  void send(C c, const Raw& raw) {
     can::BusFrame f;
-    ASSERT_TRUE(
-        fw::encode_raw(bridge::SilBridgeCommand::SilSample, 1, Raw{sequence, 0, 0}, f.frame));
+    ASSERT_TRUE(fw::encode_raw(c, 1, raw, f.frame));
     bus.endpoint(0).send(f);
     node.poll(std::chrono::milliseconds(0));
-  };
+    while (bus.endpoint(0).receive(f, std::chrono::milliseconds(0))) {
+      fw::DecodedFrame d;
+      if (can::decode_bus(f.frame, 1, d) != fw::FrameStatus::Accepted) {
+        continue;
+      }
+      if (d.message == fw::message_of(bridge::SilBridgeCommand::SilRun)) {
+        answers.emplace_back(
+            static_cast<bridge::SilRunState>(d.integer(bridge::signal::SilRun::state)),
+            d.integer(bridge::signal::SilRun::run_id));
+      }
+      dacs += d.message == fw::message_of(bridge::SilBridgeCommand::SilDac) ? 1 : 0;
+    }
+  }
+  void open(std::int64_t run) { send(bridge::SilBridgeCommand::SilOpen, {run, 0}); }
+  void sample(std::int64_t sequence, std::int64_t tag) {
+    send(bridge::SilBridgeCommand::SilSample, {sequence, 0, 0, tag});
+  }
+  can::InprocBus bus{2};
+  can::ControllerNode node;
+  std::vector<std::pair<bridge::SilRunState, std::int64_t>> answers;  // state, run id
+  int dacs = 0;
+};
+
+using RunAnswer = std::pair<bridge::SilRunState, std::int64_t>;
+
+TEST(CanSil, ControllerAnswersARepeatedSampleCountsAGapAndDropsALateOne) {
+  PlantByHand plant;
+  plant.open(0x1201);
+  const auto sample = [&](std::int64_t sequence) { plant.sample(sequence, 0x01); };
+  auto& node = plant.node;
   sample(1);
   sample(1);  // the master retransmits: its SilDac was lost
   sample(4);  // 2 and 3 never came
@@ -112,41 +155,74 @@ TEST(CanSil, ControllerAnswersARepeatedSampleCountsAGapAndDropsALateOne) {
   EXPECT_EQ(node.bridge().repeated, 1U);
   EXPECT_EQ(node.bridge().lost, 2U);
   EXPECT_EQ(node.bridge().reordered, 1U);
-  int dacs = 0;
-  can::BusFrame f;
-  while (bus.endpoint(0).receive(f, std::chrono::milliseconds(0))) {
-    fw::DecodedFrame d;
-    dacs += fw::decode(bridge::kProtocol, f.frame, 1, d) == fw::FrameStatus::Accepted &&
-                    d.message == fw::message_of(bridge::SilBridgeCommand::SilDac)
-                ? 1
-                : 0;
-  }
-  EXPECT_EQ(dacs, 3);
+  EXPECT_EQ(node.bridge().foreign, 0U);
+  EXPECT_EQ(plant.dacs, 3);
+}
+
+TEST(CanSil, AControllerServesOneRunAndRefusesAndCountsTheFramesOfAnother) {
+  PlantByHand plant;
+  plant.sample(1, 0x07);  // before any run: a stale plant's sample is not stepped on
+  plant.open(0xA507);
+  plant.open(0xA507);  // its answer was lost: the same run is answered again
+  plant.open(0xB608);  // a second plant
+  plant.sample(1, 0x08);
+  plant.send(bridge::SilBridgeCommand::SilClose, {0xB608});
+  plant.sample(1, 0x07);
+  EXPECT_EQ(plant.node.bridge().samples, 1U);
+  EXPECT_EQ(plant.node.bridge().foreign, 4U);
+  EXPECT_EQ(plant.dacs, 1);
+  plant.send(bridge::SilBridgeCommand::SilClose, {0xA507});
+  EXPECT_TRUE(plant.node.done());
+  plant.open(0xB608);  // the node served its run and serves no more
+  plant.sample(2, 0x07);
+  EXPECT_EQ(plant.node.bridge().samples, 1U);
+  EXPECT_EQ(plant.node.bridge().foreign, 6U);
+  EXPECT_EQ(plant.answers, (std::vector<RunAnswer>{{bridge::SilRunState::Opened, 0xA507},
+                                                   {bridge::SilRunState::Opened, 0xA507},
+                                                   {bridge::SilRunState::Busy, 0xA507},
+                                                   {bridge::SilRunState::Closed, 0xA507},
+                                                   {bridge::SilRunState::Ended, 0xA507}}));
+  EXPECT_EQ(plant.node.bridge().runs, 1U);
+}
+
+TEST(CanSil, AControllerThatServesMoreStartsEachRunAfresh) {
+  can::ControllerNodeSettings serve;
+  serve.serve = true;
+  PlantByHand plant(serve);
+  plant.open(0x0101);
+  plant.send(fw::Command::DriveCommand, {1});  // enable
+  plant.sample(1, 0x01);
+  plant.sample(2, 0x01);
+  EXPECT_NE(plant.node.drive().state(), firmware::DriveState::Disabled);
+  plant.send(bridge::SilBridgeCommand::SilClose, {0x0101});
+  EXPECT_FALSE(plant.node.done());
+  EXPECT_EQ(plant.node.drive().state(), firmware::DriveState::Disabled);  // as powered up
+  plant.open(0x0202);
+  plant.sample(1, 0x02);  // the new run's first sample, not a repetition of the last run's
+  EXPECT_EQ(plant.node.bridge().samples, 3U);
+  EXPECT_EQ(plant.node.bridge().repeated, 0U);
+  EXPECT_EQ(plant.node.bridge().runs, 2U);
+  EXPECT_EQ(plant.answers.back(), RunAnswer(bridge::SilRunState::Opened, 0x0202));
 }
 
 TEST(CanSil, OnABenchTooManyLostSamplesInARowFault) {
-  can::InprocBus bus(2);
   can::ControllerNodeSettings bench;
   bench.bridge_fault_after = 2;
   firmware::ParameterSet p = testing::firmware_set(testing::bench_spec());
   p.fault_action = firmware::FaultAction::Coast;
   p.crc = firmware::compute_crc(p);
-  can::ControllerNode node(bus.endpoint(1), p, bench);
-  const auto send = [&](auto c, const Raw& raw) {  // a command of either definition
-    can::BusFrame f;
-    ASSERT_TRUE(fw::encode_raw(c, 1, raw, f.frame));
-    bus.endpoint(0).send(f);
-    node.poll(std::chrono::milliseconds(0));
-  };
-  send(fw::Command::DriveCommand, {1});
-  send(bridge::SilBridgeCommand::SilSample, {1, 0, 0});
-  send(bridge::SilBridgeCommand::SilSample, {3, 0, 0});  // one lost: tolerated
-  send(bridge::SilBridgeCommand::SilSample, {4, 0, 0});  // and the count starts again
+  PlantByHand plant(bench, p);
+  const auto& node = plant.node;
+  plant.open(0x3303);
+  plant.send(fw::Command::DriveCommand, {1});
+  plant.sample(1, 0x03);
+  plant.sample(3, 0x03);  // one lost: tolerated
+  plant.sample(4, 0x03);  // and the count starts again
   EXPECT_EQ(node.drive().state(), firmware::DriveState::Ready);
-  send(bridge::SilBridgeCommand::SilSample, {4, 0, 0});
-  send(bridge::SilBridgeCommand::SilSample, {4, 0, 0});
+  plant.sample(4, 0x03);
+  plant.sample(4, 0x03);
   EXPECT_NE(node.drive().state(), firmware::DriveState::Fault);
-  send(bridge::SilBridgeCommand::SilSample, {4, 0, 0});  // the third anomaly in a row
+  plant.sample(4, 0x03);  // the third anomaly in a row
   EXPECT_EQ(node.drive().fault(), firmware::FaultCode::BridgeFrameLoss);
 }
 

@@ -103,7 +103,7 @@ TEST(Protocol, TheTwoDefinitionsCommandsAreDisjoint) {
       ++messages;
     }
   }
-  EXPECT_EQ(messages, 21U);
+  EXPECT_EQ(messages, 24U);
   for (std::uint8_t c = 0; c < fw::kCommandCount; ++c) {  // and so the compiled tables
     EXPECT_FALSE(fw::message_in(fw::kProtocol, c) != nullptr &&
                  fw::message_in(fw::sil_bridge::kProtocol, c) != nullptr)
@@ -206,7 +206,7 @@ TEST(Protocol, MalformedFramesAreRefusedWithTheirReason) {
   EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 15); }), FrameStatus::UnknownCommand);
   // A SIL bridge frame is not the drive protocol's, but the bus decodes it.
   fw::CanFrame sample;
-  ASSERT_TRUE(fw::encode_raw(fw::sil_bridge::SilBridgeCommand::SilSample, 1, {1, 2, 3}, sample));
+  ASSERT_TRUE(fw::encode_raw(fw::sil_bridge::SilBridgeCommand::SilSample, 1, {1, 2, 3, 4}, sample));
   EXPECT_EQ(fw::decode(sample, 1, d), FrameStatus::UnknownCommand);
   EXPECT_EQ(can::decode_bus(sample, 1, d), FrameStatus::Accepted);
   EXPECT_EQ(d.message, fw::message_of(fw::sil_bridge::SilBridgeCommand::SilSample));

@@ -1,13 +1,22 @@
 // Controller and plant as separate processes on the UDP multicast bus: the same trace and log
 // as in-process, bit for bit; `slimo controller` + `slimo plant` started by hand; python-can
 // (the real udp_multicast interface) watching the SIL's bus; a plant whose parameter set is
-// not the controller's is refused.
+// not the controller's is refused. One run, one plant, one controller: a stale controller of
+// an earlier run and a second plant on the group stop the run with what to do; a child
+// controller never outlives `slimo sil`, and no temporary file is left; `slimo controller`
+// exits when its run ends unless it serves more, and prints its statistics on a signal.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -27,7 +36,7 @@ std::string udp_bus(int offset) {
 TEST(TwoProcesses, SilOverUdpGivesTheInprocTraceAndLogBitForBit) {
   const std::string run =
       "sil --plant two-mass --structure two-mass-partial --step 0.05 "
-      "--duration 0.2 --friction 0.1 --json";
+      "--duration 0.2 --friction 0.1 --json --run-id 0x5EED01";  // one id: the logs compare
   const auto udp =
       testing::run_slimo(run + " --bus " + udp_bus(0) + " --trace " + (kOut / "udp.csv").string() +
                          " --candump " + (kOut / "udp.log").string());
@@ -41,14 +50,99 @@ TEST(TwoProcesses, SilOverUdpGivesTheInprocTraceAndLogBitForBit) {
   EXPECT_EQ(udp.json()["overshoot_pct"], inproc.json()["overshoot_pct"]);
 }
 
-pid_t start_controller(const std::string& bus, const std::string& params) {
+// Starts slimo with these arguments, its stderr to err_file (if given), its stdout discarded.
+pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& err_file = {}) {
+  std::vector<char*> argv{const_cast<char*>(SLIMO_BINARY)};
+  for (const auto& a : args) {
+    argv.push_back(const_cast<char*>(a.c_str()));
+  }
+  argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(SLIMO_BINARY, SLIMO_BINARY, "controller", "--bus", bus.c_str(), "--params",
-          params.c_str(), static_cast<char*>(nullptr));
+    if (!err_file.empty()) {
+      (void)freopen(err_file.c_str(), "w", stderr);
+    }
+    (void)freopen("/dev/null", "w", stdout);
+    execv(SLIMO_BINARY, argv.data());
     _exit(127);
   }
   return pid;
+}
+
+pid_t start_controller(const std::string& bus, const std::string& params,
+                       const std::filesystem::path& err_file = {},
+                       const std::vector<std::string>& more = {}) {
+  std::vector<std::string> args = {"controller", "--bus", bus, "--params", params};
+  args.insert(args.end(), more.begin(), more.end());
+  return spawn(args, err_file);
+}
+
+// Waits up to `seconds` for the process (our child) to exit: its status, -1 if it did not
+// exit normally, -2 if it still runs.
+int wait_exit(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > end) {
+      return -2;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A process that runs (a zombie, its parent gone, runs no more).
+bool running(pid_t pid) {
+  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
+  std::string line;
+  if (!std::getline(stat, line)) {
+    return false;
+  }
+  const auto state = line.find(") ");
+  return state != std::string::npos && line[state + 2] != 'Z';
+}
+
+// Waits up to `seconds` for `text` in the file (a process's stderr).
+bool await_text(const std::filesystem::path& file, const std::string& text, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (testing::slurp(file).find(text) == std::string::npos) {
+    if (std::chrono::steady_clock::now() > end) {
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+// The children of a process (/proc/PID/task/PID/children), once it has one.
+pid_t await_child(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    std::ifstream children(fmt::format("/proc/{}/task/{}/children", pid, pid));
+    pid_t child = 0;
+    if (children >> child) {
+      return child;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return -1;
+}
+
+// The number a controller's statistics give before `what` (e.g. "foreign frames").
+long statistic(const std::string& err, const std::string& what) {
+  std::smatch m;
+  if (!std::regex_search(err, m, std::regex("([0-9]+) " + what))) {
+    return -1;
+  }
+  return std::stol(m[1]);
+}
+
+std::filesystem::path params_file() {
+  const auto params = kOut / "two_process_runs.toml";
+  if (!std::filesystem::exists(params)) {
+    EXPECT_EQ(testing::run_slimo("design --params-out " + params.string()).status, 0);
+  }
+  return params;
 }
 
 int stop(pid_t pid) {
@@ -107,6 +201,116 @@ TEST(TwoProcesses, APlantWithAnotherParameterSetIsRefused) {
   const auto alone = testing::run_slimo("plant --bus inproc --duration 0.1");
   EXPECT_EQ(alone.status, 2);
   EXPECT_NE(alone.err.find("give --bus udp:"), std::string::npos) << alone.err;
+}
+
+TEST(TwoProcesses, AStaleControllerOfAnEarlierRunRefusesTheNextAndSaysSo) {
+  const std::string bus = udp_bus(3);
+  const auto params = params_file().string();
+  const auto err = kOut / "stale_controller.err";
+  const pid_t controller = start_controller(bus, params, err);
+  // A long run, killed while it runs: the controller still serves it.
+  const pid_t earlier =
+      spawn({"plant", "--bus", bus, "--params", params, "--duration", "20", "--pace", "1"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(earlier, SIGKILL);
+  waitpid(earlier, nullptr, 0);
+  const auto plant =
+      testing::run_slimo("plant --bus " + bus + " --params " + params + " --duration 0.2");
+  EXPECT_NE(plant.status, 0);
+  EXPECT_NE(plant.err.find("serves run 0x"), std::string::npos) << plant.err;
+  EXPECT_NE(plant.err.find("stale controller"), std::string::npos) << plant.err;
+  // slimo sil starts its own controller: the stale one on the group is still seen.
+  const auto sil = testing::run_slimo("sil --bus " + bus + " --duration 0.2");
+  EXPECT_NE(sil.status, 0);
+  EXPECT_NE(sil.err.find("of another plant"), std::string::npos) << sil.err;
+  EXPECT_EQ(stop(controller), 0);
+  const std::string stats = testing::slurp(err);
+  EXPECT_GT(statistic(stats, "samples"), 0) << stats;
+  EXPECT_GE(statistic(stats, "foreign frames"), 2) << stats;  // the two refused SilOpen
+}
+
+TEST(TwoProcesses, TwoPlantsOnOneGroupBothStopAndSaySo) {
+  const std::string bus = udp_bus(4);
+  const auto params = params_file().string();
+  const pid_t controller = start_controller(bus, params);
+  const auto first_err = kOut / "first_plant.err";
+  const pid_t first = spawn(
+      {"plant", "--bus", bus, "--params", params, "--duration", "20", "--pace", "1"}, first_err);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto second =
+      testing::run_slimo("plant --bus " + bus + " --params " + params + " --duration 0.2");
+  const int first_status = wait_exit(first, 10);
+  stop(controller);
+  EXPECT_NE(second.status, 0);
+  EXPECT_NE(second.err.find("another plant"), std::string::npos) << second.err;
+  EXPECT_NE(first_status, 0);
+  EXPECT_NE(first_status, -2) << "the first plant runs on";
+  const std::string first_message = testing::slurp(first_err);
+  EXPECT_NE(first_message.find("another plant (a second time master)"), std::string::npos)
+      << first_message;
+}
+
+// The controller child of `slimo sil --bus udp:` dies with it, whatever the signal.
+void expect_no_orphan(int signal, int offset) {
+  const pid_t sil = spawn({"sil", "--bus", udp_bus(offset), "--duration", "20", "--pace", "1"});
+  const pid_t controller = await_child(sil, 10);
+  ASSERT_GT(controller, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the run under way
+  const auto old_temp_file =
+      std::filesystem::temp_directory_path() / fmt::format("slimo-controller-{}.bin", sil);
+  kill(sil, signal);
+  waitpid(sil, nullptr, 0);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (running(controller) && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_FALSE(running(controller)) << "signal " << signal << ": the controller outlives slimo sil";
+  EXPECT_FALSE(std::filesystem::exists(old_temp_file)) << old_temp_file;
+}
+
+TEST(TwoProcesses, KillingSilLeavesNoControllerAndNoTemporaryFile) {
+  expect_no_orphan(SIGKILL, 5);
+  expect_no_orphan(SIGTERM, 6);
+  expect_no_orphan(SIGINT, 7);
+}
+
+TEST(TwoProcesses, AControllerExitsWhenItsRunEndsAndServesMoreWhenTold) {
+  const std::string bus = udp_bus(8);
+  const auto params = params_file().string();
+  const std::string plant = "plant --bus " + bus + " --params " + params + " --duration 0.1";
+  const auto once_err = kOut / "controller_once.err";
+  const pid_t once = start_controller(bus, params, once_err);
+  ASSERT_EQ(testing::run_slimo(plant).status, 0);
+  EXPECT_EQ(wait_exit(once, 5), 0) << "the controller does not exit after its run";
+  const std::string once_stats = testing::slurp(once_err);
+  EXPECT_NE(once_stats.find("stopped (its run is over) after 1 run(s)"), std::string::npos)
+      << once_stats;
+
+  const auto serve_err = kOut / "controller_serve.err";
+  const pid_t serve = start_controller(bus, params, serve_err, {"--serve"});
+  const auto first = testing::run_slimo(plant + " --json");
+  const auto second = testing::run_slimo(plant + " --json");
+  ASSERT_EQ(first.status, 0) << first.err;
+  ASSERT_EQ(second.status, 0) << second.err;
+  EXPECT_EQ(first.json()["overshoot_pct"], second.json()["overshoot_pct"]);  // afresh: the same run
+  EXPECT_EQ(first.json()["peak_current"], second.json()["peak_current"]);
+  EXPECT_TRUE(running(serve));
+  EXPECT_EQ(stop(serve), 0);
+  const std::string serve_stats = testing::slurp(serve_err);
+  EXPECT_NE(serve_stats.find("stopped (signal) after 2 run(s)"), std::string::npos) << serve_stats;
+}
+
+TEST(TwoProcesses, AControllerPrintsItsStatisticsOnSigtermAndSigint) {
+  const auto params = params_file().string();
+  for (const int signal : {SIGTERM, SIGINT}) {
+    const auto err = kOut / fmt::format("controller_signal_{}.err", signal);
+    const pid_t controller = start_controller(udp_bus(9), params, err);
+    ASSERT_TRUE(await_text(err, "serving one run", 10)) << testing::slurp(err);
+    kill(controller, signal);
+    EXPECT_EQ(wait_exit(controller, 5), 0);
+    const std::string stats = testing::slurp(err);
+    EXPECT_NE(stats.find("stopped (signal) after 0 run(s), 0 samples"), std::string::npos) << stats;
+  }
 }
 
 }  // namespace
