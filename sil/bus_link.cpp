@@ -53,7 +53,15 @@ std::uint32_t random_run_id() {
 
 BusLink::BusLink(can::CanBus& bus, const HybridSetup& setup, const BusLinkSettings& settings,
                  std::function<void()> pump, StepCost* cost)
-    : bus_(bus), setup_(setup), settings_(settings), pump_(std::move(pump)), cost_(cost) {}
+    : bus_(bus, *this), setup_(setup), settings_(settings), pump_(std::move(pump)), cost_(cost) {}
+
+bool BusLink::WatchedBus::receive(can::BusFrame& out, std::chrono::milliseconds timeout) {
+  if (!inner_.receive(out, timeout)) {
+    return false;
+  }
+  link_.watch(out.frame);
+  return true;
+}
 
 // The run ends with its link, normally or not: the controller then serves no more, or starts
 // afresh. A destructor cannot report a failure; a controller that missed the close refuses
@@ -67,7 +75,7 @@ BusLink::~BusLink() {
   }
 }
 
-void BusLink::open_run(double t, std::int64_t time_us) {
+void BusLink::open_run(std::int64_t time_us) {
   for (int attempt = 0; attempt < settings_.attempts && !opened_; ++attempt) {
     send(bridge::SilBridgeCommand::SilOpen, Raw{settings_.run_id, attempt}, time_us);
     if (pump_) {
@@ -75,10 +83,6 @@ void BusLink::open_run(double t, std::int64_t time_us) {
     }
     can::BusFrame f;
     while (!opened_ && bus_.receive(f, settings_.timeout)) {
-      fw::DecodedFrame d;
-      if (can::decode_bus(f.frame, settings_.node_id, d) == fw::FrameStatus::Accepted) {
-        (void)take_bridge_frame(d, t);
-      }
     }
   }
   if (!opened_) {
@@ -97,31 +101,27 @@ void BusLink::close_run() {
   }
   can::BusFrame f;
   while (!closed_ && bus_.receive(f, settings_.timeout)) {
-    fw::DecodedFrame d;
-    if (can::decode_bus(f.frame, settings_.node_id, d) == fw::FrameStatus::Accepted &&
-        d.message == fw::message_of(bridge::SilBridgeCommand::SilRun) &&
-        static_cast<std::uint32_t>(d.integer(bridge::signal::SilRun::run_id)) == settings_.run_id) {
-      closed_ = d.integer(bridge::signal::SilRun::state) ==
-                static_cast<std::int64_t>(bridge::SilRunState::Closed);
-    }
   }
 }
 
-bool BusLink::take_bridge_frame(const fw::DecodedFrame& d, double t) {
+void BusLink::watch(const fw::CanFrame& f) {
+  fw::DecodedFrame d;
+  if (can::decode_bus(f, settings_.node_id, d) != fw::FrameStatus::Accepted) {
+    return;  // another node's traffic
+  }
   if (sent_by_plant(d)) {
     throw RunAborted(
-        t, fmt::format("another plant (a second time master) sends {} to controller node {} on "
-                       "the bus: stop it, or give each run its own bus (--bus udp:GROUP:PORT)",
-                       can::source_of(*d.message).name, settings_.node_id));
+        now_, fmt::format("another plant (a second time master) sends {} to controller node {} on "
+                          "the bus: stop it, or give each run its own bus (--bus udp:GROUP:PORT)",
+                          can::source_of(*d.message).name, settings_.node_id));
   }
-  if (d.message != fw::message_of(bridge::SilBridgeCommand::SilRun)) {
-    return false;
+  if (d.message == fw::message_of(bridge::SilBridgeCommand::SilRun)) {
+    take_run_answer(d);
   }
-  take_run_answer(d, t);
-  return true;
 }
 
-void BusLink::take_run_answer(const fw::DecodedFrame& d, double t) {
+void BusLink::take_run_answer(const fw::DecodedFrame& d) {
+  const double t = now_;
   const auto run = static_cast<std::uint32_t>(d.integer(bridge::signal::SilRun::run_id));
   const auto state = static_cast<bridge::SilRunState>(d.integer(bridge::signal::SilRun::state));
   const auto attempt = static_cast<std::size_t>(d.integer(bridge::signal::SilRun::attempt));
@@ -172,8 +172,8 @@ void BusLink::check_parameters(std::int64_t time_us) {
   }
 }
 
-void BusLink::start(double t, std::int64_t time_us) {
-  open_run(t, time_us);
+void BusLink::start(std::int64_t time_us) {
+  open_run(time_us);
   if (settings_.download_parameters) {
     can::download_parameters(bus_, settings_, setup_.parameters, pump_);
   }
@@ -200,7 +200,7 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
   const auto time_us = static_cast<std::int64_t>(std::llround(t * 1e6));
   now_ = t;
   if (!started_) {
-    start(t, time_us);
+    start(time_us);
     wall_start_ = std::chrono::steady_clock::now();
   }
   if (settings_.pace > 0.0) {
@@ -229,7 +229,7 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
     if (pump_) {
       pump_();
     }
-    if (await_dac(t)) {
+    if (await_dac()) {
       return outputs_;
     }
   }
@@ -238,13 +238,12 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
       sequence_, settings_.node_id, settings_.attempts));
 }
 
-bool BusLink::await_dac(double t) {
+bool BusLink::await_dac() {
   can::BusFrame f;
-  while (bus_.receive(f, settings_.timeout)) {
+  while (bus_.receive(f, settings_.timeout)) {  // watched: the bridge's frames about runs
     fw::DecodedFrame d;
-    if (can::decode_bus(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted ||
-        take_bridge_frame(d, t)) {
-      continue;  // another node's traffic, or the bridge's about runs
+    if (can::decode_bus(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted) {
+      continue;  // another node's traffic
     }
     if (d.message == fw::message_of(bridge::SilBridgeCommand::SilDac)) {
       if (d.integer(bridge::signal::SilDac::sequence) != sequence_) {

@@ -68,16 +68,26 @@ class BusLink final : public ControllerLink {
   ControllerOutputs step(double t, const SensorReadings& in) override;
 
  private:
-  void start(double t, std::int64_t time_us);
+  void start(std::int64_t time_us);
   // The handshake: SilOpen until the controller answers that it serves this run.
-  void open_run(double t, std::int64_t time_us);
+  void open_run(std::int64_t time_us);
   // Ends the run at the controller (SilClose), waiting one timeout for its answer.
   void close_run();
-  // The bridge's frames other than SilDac: the controller's answers about runs, and the
-  // frames only a plant sends (another time master). Throws RunAborted when the run cannot
-  // go on; false for a frame that is not one of them.
-  bool take_bridge_frame(const firmware::protocol::DecodedFrame& d, double t);
-  void take_run_answer(const firmware::protocol::DecodedFrame& d, double t);
+  // Every frame the link receives, whoever reads it (the parameter read too), is seen first
+  // by watch(): the controller's answers about runs, and the frames only a plant sends
+  // (another time master). Throws RunAborted when the run cannot go on.
+  class WatchedBus final : public can::CanBus {
+   public:
+    WatchedBus(can::CanBus& inner, BusLink& link) : inner_(inner), link_(link) {}
+    void send(const can::BusFrame& f) override { inner_.send(f); }
+    bool receive(can::BusFrame& out, std::chrono::milliseconds timeout) override;
+
+   private:
+    can::CanBus& inner_;
+    BusLink& link_;
+  };
+  void watch(const firmware::protocol::CanFrame& f);
+  void take_run_answer(const firmware::protocol::DecodedFrame& d);
   // Reads the controller's parameter set, as a host tool does; it is also the handshake that
   // finds the controller on the bus, and it opens a recording with the set. Throws when the
   // set is not the one this run designed.
@@ -89,10 +99,10 @@ class BusLink final : public ControllerLink {
     can::send_request(bus_, settings_.node_id, c, raw, time_us);
   }
   // Reads frames until the SilDac of `sequence_`; false on timeout.
-  bool await_dac(double t);
+  bool await_dac();
   void take_telemetry(const firmware::protocol::DecodedFrame& d);
 
-  can::CanBus& bus_;
+  WatchedBus bus_;
   const HybridSetup& setup_;
   BusLinkSettings settings_;
   std::function<void()> pump_;

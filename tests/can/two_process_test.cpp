@@ -29,8 +29,11 @@ namespace {
 
 const std::filesystem::path kOut = SLIMO_TEST_OUTPUT_DIR;
 
+// Each test (a process of its own under ctest -j) its own ports: one run must not meet
+// another test's controller or plant on its group.
 std::string udp_bus(int offset) {
-  return fmt::format("udp:239.74.163.2:{}", 40000 + getpid() % 5000 + offset);
+  constexpr int kPortsPerTest = 12;  // offsets 0..11
+  return fmt::format("udp:239.74.163.2:{}", 40000 + getpid() % 2000 * kPortsPerTest + offset);
 }
 
 TEST(TwoProcesses, SilOverUdpGivesTheInprocTraceAndLogBitForBit) {
@@ -57,6 +60,8 @@ pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& e
     argv.push_back(const_cast<char*>(a.c_str()));
   }
   argv.push_back(nullptr);
+  std::error_code ignored;
+  std::filesystem::remove(err_file, ignored);  // an earlier run's text would be read as this one's
   const pid_t pid = fork();
   if (pid == 0) {
     if (!err_file.empty()) {
@@ -248,6 +253,23 @@ TEST(TwoProcesses, TwoPlantsOnOneGroupBothStopAndSaySo) {
   const std::string first_message = testing::slurp(first_err);
   EXPECT_NE(first_message.find("another plant (a second time master)"), std::string::npos)
       << first_message;
+}
+
+TEST(TwoProcesses, TwoControllersAnsweringAsOneNodeStopTheRun) {
+  const std::string bus = udp_bus(10);
+  const auto params = params_file().string();
+  const auto a_err = kOut / "controller_a.err";
+  const auto b_err = kOut / "controller_b.err";
+  const pid_t a = start_controller(bus, params, a_err);
+  const pid_t b = start_controller(bus, params, b_err);
+  ASSERT_TRUE(await_text(a_err, "serving one run", 10));  // both on the group
+  ASSERT_TRUE(await_text(b_err, "serving one run", 10));
+  const auto plant =
+      testing::run_slimo("plant --bus " + bus + " --params " + params + " --duration 0.5");
+  stop(a);
+  stop(b);
+  EXPECT_NE(plant.status, 0);
+  EXPECT_NE(plant.err.find("two controllers answer as node 1"), std::string::npos) << plant.err;
 }
 
 // The controller child of `slimo sil --bus udp:` dies with it, whatever the signal.
