@@ -273,8 +273,9 @@ struct BusOptions {
 
   // The run over the bus; `start_controller`: this process starts the controller (sil), or
   // one already runs elsewhere (plant).
+  // `extra` gets the run's id and the frames of other runs the controller refused.
   [[nodiscard]] sil::SimulationResult run(const sil::HybridSetup& setup, const SimulationOptions& o,
-                                          bool start_controller) const {
+                                          bool start_controller, nlohmann::json& extra) const {
     if (start_controller && bus.starts_with("slcan:")) {
       throw std::runtime_error(
           "--bus slcan:… reaches a controller on a serial line (a board): run the plant side "
@@ -292,7 +293,13 @@ struct BusOptions {
     r.download_parameters = download_parameters;
     r.start_controller = start_controller;
     r.run_id = run_id;
-    return sil::run_hybrid_on_bus(setup, r);
+    sil::BridgeReport report;
+    r.report = &report;
+    sil::SimulationResult result = sil::run_hybrid_on_bus(setup, r);
+    extra["run_id"] = fmt::format("0x{:08X}", report.run_id);
+    extra["foreign_frames"] =
+        report.closed ? nlohmann::json(report.foreign_frames) : nlohmann::json();
+    return result;
   }
 };
 
@@ -370,8 +377,8 @@ void add_bus_command(CLI::App& app, int& exit_code, const char* name, const char
   auto o = std::make_shared<BusCommandOptions>();
   CLI::App* cmd = add_run_command(app, name, description, o->run, o->bus);
   cmd->callback([o, name, start_controller, &exit_code] {
-    exit_code = run_simulation(name, o->run, false, [&](const auto& setup, auto& /*extra*/) {
-      return o->bus.run(setup, o->run, start_controller);
+    exit_code = run_simulation(name, o->run, false, [&](const auto& setup, auto& extra) {
+      return o->bus.run(setup, o->run, start_controller, extra);
     });
   });
 }

@@ -169,9 +169,13 @@ class SilBridgeNode {
   }
 
   void answer_run(bridge::SilRunState state, std::int64_t attempt) {
-    (void)protocol::encode_raw(protocol::message_of(bridge::SilBridgeCommand::SilRun),
-                               can_.node_id(),
-                               Raw{run_id_, attempt, static_cast<std::int64_t>(state)}, run_frame_);
+    const auto* m = protocol::message_of(bridge::SilBridgeCommand::SilRun);
+    const auto most =
+        static_cast<std::uint64_t>(m->signals[bridge::signal::SilRun::foreign].raw_max);
+    const auto foreign = static_cast<std::int64_t>(bridge_.foreign < most ? bridge_.foreign : most);
+    (void)protocol::encode_raw(m, can_.node_id(),
+                               Raw{run_id_, attempt, static_cast<std::int64_t>(state), foreign},
+                               run_frame_);
     run_due_ = true;
   }
 

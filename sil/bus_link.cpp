@@ -158,7 +158,13 @@ void BusLink::take_run_answer(const fw::DecodedFrame& d) {
                                       "serve run after run",
                                       node, run));
     case bridge::SilRunState::Closed:
-      closed_ = closed_ || run == settings_.run_id;
+      if (run == settings_.run_id && !closed_) {
+        closed_ = true;
+        if (settings_.report != nullptr) {
+          *settings_.report = {
+              run, true, static_cast<std::uint64_t>(d.integer(bridge::signal::SilRun::foreign))};
+        }
+      }
       return;
   }
 }

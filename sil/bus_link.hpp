@@ -25,6 +25,14 @@
 
 namespace slimo::sil {
 
+// What the controller reported of the run when it closed it.
+struct BridgeReport {
+  std::uint32_t run_id = 0;
+  bool closed = false;  // the controller answered SilClose
+  // Bridge frames of another run, or of none, the controller refused (saturates at 65535).
+  std::uint64_t foreign_frames = 0;
+};
+
 // The requests' settings (node, timeout, attempts) and the run's own.
 struct BusLinkSettings : can::RequestSettings {
   // > 0: virtual time runs at most this many times faster than the wall clock, so that slow
@@ -36,6 +44,7 @@ struct BusLinkSettings : can::RequestSettings {
   // This run's identifier (non-zero, its low byte too: it tags the samples); see
   // random_run_id().
   std::uint32_t run_id = 1;
+  BridgeReport* report = nullptr;  // if given: filled when the run closes
 };
 
 // A run identifier chosen at random, valid for BusLinkSettings::run_id.

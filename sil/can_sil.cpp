@@ -129,6 +129,10 @@ SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& ru
   settings.pace = run.pace;
   settings.download_parameters = run.download_parameters;
   settings.run_id = run.run_id != 0 ? run.run_id : random_run_id();
+  settings.report = run.report;
+  if (run.report != nullptr) {
+    run.report->run_id = settings.run_id;
+  }
   std::optional<RecordingBus> recording;
   can::CanBus* plant = &bus;
   if (!run.candump.empty()) {

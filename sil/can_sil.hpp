@@ -31,6 +31,7 @@ struct BusRun {
   StepCost* cost = nullptr;          // if given: the steps' cost the controller reports
   // The run's identifier (BusLinkSettings::run_id); 0: chosen at random.
   std::uint32_t run_id = 0;
+  BridgeReport* report = nullptr;  // if given: the run's id and what the controller reported
 };
 
 [[nodiscard]] SimulationResult run_hybrid_on_bus(HybridSetup setup, const BusRun& run);

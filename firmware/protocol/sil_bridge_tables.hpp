@@ -84,11 +84,13 @@ inline constexpr SignalDefinition kSilRunSignals[] = {
     {0, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295},
     {32, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},
     {40, 8, false, 1.0F, 0.0F, 1.0F, 0, 3},
+    {48, 16, false, 1.0F, 0.0F, 1.0F, 0, 65535},
 };
 namespace signal::SilRun {
 inline constexpr std::uint8_t run_id = 0;
 inline constexpr std::uint8_t attempt = 1;
 inline constexpr std::uint8_t state = 2;
+inline constexpr std::uint8_t foreign = 3;
 }  // namespace signal::SilRun
 
 inline constexpr SignalDefinition kSilCloseSignals[] = {
@@ -104,7 +106,7 @@ inline constexpr MessageDefinition kMessages[] = {
     {18, 8, kSilSpeedSignals, 2},  // SilSpeed
     {21, 1, kBoardClockSignals, 1},  // BoardClock
     {22, 5, kSilOpenSignals, 2},  // SilOpen
-    {23, 6, kSilRunSignals, 3},  // SilRun
+    {23, 8, kSilRunSignals, 4},  // SilRun
     {24, 4, kSilCloseSignals, 1},  // SilClose
 };
 

@@ -126,6 +126,7 @@ struct PlantByHand {
         answers.emplace_back(
             static_cast<bridge::SilRunState>(d.integer(bridge::signal::SilRun::state)),
             d.integer(bridge::signal::SilRun::run_id));
+        foreign = d.integer(bridge::signal::SilRun::foreign);
       }
       dacs += d.message == fw::message_of(bridge::SilBridgeCommand::SilDac) ? 1 : 0;
     }
@@ -138,6 +139,7 @@ struct PlantByHand {
   can::ControllerNode node;
   std::vector<std::pair<bridge::SilRunState, std::int64_t>> answers;  // state, run id
   int dacs = 0;
+  std::int64_t foreign = -1;  // as the last SilRun reports it
 };
 
 using RunAnswer = std::pair<bridge::SilRunState, std::int64_t>;
@@ -183,6 +185,20 @@ TEST(CanSil, AControllerServesOneRunAndRefusesAndCountsTheFramesOfAnother) {
                                                    {bridge::SilRunState::Closed, 0xA507},
                                                    {bridge::SilRunState::Ended, 0xA507}}));
   EXPECT_EQ(plant.node.bridge().runs, 1U);
+}
+
+TEST(CanSil, TheCloseReportsTheForeignFramesTheControllerRefused) {
+  PlantByHand plant;
+  plant.sample(1, 0x07);  // a stale plant's, before the run
+  plant.open(0x0107);
+  EXPECT_EQ(plant.foreign, 1);
+  plant.sample(1, 0x09);  // another run's
+  plant.send(bridge::SilBridgeCommand::SilSpeed, {0, 0});
+  plant.sample(1, 0x07);
+  plant.send(bridge::SilBridgeCommand::SilClose, {0x0107});
+  EXPECT_EQ(plant.answers.back(), RunAnswer(bridge::SilRunState::Closed, 0x0107));
+  EXPECT_EQ(plant.foreign, 2);
+  EXPECT_EQ(static_cast<std::int64_t>(plant.node.bridge().foreign), plant.foreign);
 }
 
 TEST(CanSil, AControllerThatServesMoreStartsEachRunAfresh) {

@@ -51,6 +51,8 @@ TEST(TwoProcesses, SilOverUdpGivesTheInprocTraceAndLogBitForBit) {
   EXPECT_EQ(testing::slurp(kOut / "udp.csv"), testing::slurp(kOut / "inproc.csv"));
   EXPECT_EQ(testing::slurp(kOut / "udp.log"), testing::slurp(kOut / "inproc.log"));
   EXPECT_EQ(udp.json()["overshoot_pct"], inproc.json()["overshoot_pct"]);
+  EXPECT_EQ(udp.json()["run_id"], "0x005EED01");
+  EXPECT_EQ(udp.json()["foreign_frames"], 0);
 }
 
 // Starts slimo with these arguments, its stderr to err_file (if given), its stdout discarded.
