@@ -47,6 +47,8 @@ class ControllerNode {
   }
 
   [[nodiscard]] const Drive& drive() const { return firmware_->drive; }
+  // The run served (0: none since the firmware started).
+  [[nodiscard]] std::uint32_t run_id() const { return firmware_->node.run_id(); }
   // Since the node started, over every run served.
   [[nodiscard]] firmware::RejectedFrames rejected() const;
   [[nodiscard]] BridgeCounters bridge() const;

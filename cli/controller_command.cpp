@@ -81,8 +81,13 @@ int run(const ControllerOptions& o) {
     std::cerr << fmt::format(
         "slimo controller: node {} on {}, parameter set CRC 0x{:08X}, serving {}\n", o.node, o.bus,
         p.crc, o.serve ? "run after run (--serve)" : "one run");
+    std::uint64_t announced = 0;  // runs opened so far
     while (stop_requested == 0 && !node.done()) {
       (void)node.poll(std::chrono::milliseconds(100));
+      if (node.bridge().runs > announced && node.run_id() != 0) {
+        announced = node.bridge().runs;
+        std::cerr << fmt::format("slimo controller: serving run 0x{:08X}\n", node.run_id());
+      }
     }
     print_statistics(node, node.done() ? "its run is over" : "signal");
     return 0;

@@ -218,7 +218,7 @@ TEST(TwoProcesses, AStaleControllerOfAnEarlierRunRefusesTheNextAndSaysSo) {
   // A long run, killed while it runs: the controller still serves it.
   const pid_t earlier =
       spawn({"plant", "--bus", bus, "--params", params, "--duration", "20", "--pace", "1"});
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(await_text(err, "serving run 0x", 20)) << testing::slurp(err);
   kill(earlier, SIGKILL);
   waitpid(earlier, nullptr, 0);
   const auto plant =
@@ -239,11 +239,12 @@ TEST(TwoProcesses, AStaleControllerOfAnEarlierRunRefusesTheNextAndSaysSo) {
 TEST(TwoProcesses, TwoPlantsOnOneGroupBothStopAndSaySo) {
   const std::string bus = udp_bus(4);
   const auto params = params_file().string();
-  const pid_t controller = start_controller(bus, params);
+  const auto err = kOut / "two_plants_controller.err";
+  const pid_t controller = start_controller(bus, params, err);
   const auto first_err = kOut / "first_plant.err";
   const pid_t first = spawn(
       {"plant", "--bus", bus, "--params", params, "--duration", "20", "--pace", "1"}, first_err);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(await_text(err, "serving run 0x", 20)) << testing::slurp(err);
   const auto second =
       testing::run_slimo("plant --bus " + bus + " --params " + params + " --duration 0.2");
   const int first_status = wait_exit(first, 10);
