@@ -2,7 +2,6 @@
 
 #include <signal.h>
 #include <sys/mman.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -62,10 +61,9 @@ class RecordingBus final : public can::CanBus {
   std::int64_t now_us_ = 0;  // virtual time of the last frame sent
 };
 
-// `slimo controller` as a child process for the run, stopped when the run ends. It never
-// outlives this process, however that ends (SIGKILL too): the kernel sends it SIGTERM when
-// this process dies, and a death before the child asked is seen on its parent's pid. The
-// parameter set goes over a memory file the child inherits, so nothing is left on disk.
+// `slimo controller` as a child process for the run, stopped when the run ends; it never
+// outlives this process (exec_program). The parameter set goes over a memory file the child
+// inherits, so nothing is left on disk.
 class ControllerProcess {
  public:
   ControllerProcess(const BusRun& run, const HybridSetup& setup) {
@@ -85,10 +83,7 @@ class ControllerProcess {
     const pid_t parent = ::getpid();
     pid_ = ::fork();
     if (pid_ == 0) {
-      if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent) {
-        ::_exit(127);
-      }
-      exec_program(args);
+      exec_program(args, parent);
     }
     ::close(set);  // the child has its own
     if (pid_ < 0) {

@@ -3,12 +3,11 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -48,7 +47,10 @@ QemuTarget::QemuTarget(const QemuSettings& settings) : settings_(settings) {
         settings_.image.string()));
   }
   port_ = free_loopback_port();
-  log_ = std::filesystem::temp_directory_path() / fmt::format("slimo-qemu-{}.log", ::getpid());
+  log_ = ::memfd_create("slimo-qemu-log", MFD_CLOEXEC);  // dup2 makes QEMU's copies
+  if (log_ < 0) {
+    throw std::runtime_error("cannot make a memory file for QEMU's messages");
+  }
   std::vector<std::string> args = {
       settings_.qemu,    "-machine",
       settings_.machine, "-nographic",
@@ -57,18 +59,16 @@ QemuTarget::QemuTarget(const QemuSettings& settings) : settings_(settings) {
       "-serial",         fmt::format("tcp:127.0.0.1:{},server=on,wait=on,nodelay=on", port_),
       "-kernel",         settings_.image.string()};
   args.insert(args.end(), settings_.extra_args.begin(), settings_.extra_args.end());
+  const pid_t parent = ::getpid();
   pid_ = ::fork();
   if (pid_ == 0) {
-    const int out = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (out >= 0) {
-      ::dup2(out, STDOUT_FILENO);
-      ::dup2(out, STDERR_FILENO);
-    }
+    ::dup2(log_, STDOUT_FILENO);
+    ::dup2(log_, STDERR_FILENO);
     const int in = ::open("/dev/null", O_RDONLY);
     if (in >= 0) {
       ::dup2(in, STDIN_FILENO);
     }
-    sil::exec_program(args);
+    sil::exec_program(args, parent);
   }
   if (pid_ < 0) {
     throw std::runtime_error("cannot start QEMU");
@@ -95,8 +95,7 @@ QemuTarget::~QemuTarget() {
     int status = 0;
     ::waitpid(pid_, &status, 0);
   }
-  std::error_code ignored;
-  std::filesystem::remove(log_, ignored);
+  ::close(log_);
 }
 
 std::string QemuTarget::bus() const {
@@ -108,10 +107,14 @@ double QemuTarget::ns_per_instruction() const {
 }
 
 std::string QemuTarget::log() const {
-  std::ifstream in(log_);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string text;
+  char chunk[4096];
+  ssize_t n = 0;
+  // pread: QEMU's writes move the shared offset, our reads must not.
+  while ((n = ::pread(log_, chunk, sizeof(chunk), static_cast<off_t>(text.size()))) > 0) {
+    text.append(chunk, static_cast<std::size_t>(n));
+  }
+  return text;
 }
 
 }  // namespace slimo::pil

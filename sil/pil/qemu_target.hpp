@@ -39,7 +39,7 @@ class QemuTarget {
   QemuSettings settings_;
   int port_ = 0;
   pid_t pid_ = -1;
-  std::filesystem::path log_;
+  int log_ = -1;  // QEMU's stdout and stderr: an anonymous memory file, nothing left on disk
 };
 
 }  // namespace slimo::pil
