@@ -8,6 +8,7 @@
 #include <iostream>
 #include <iterator>
 #include <memory>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -32,7 +33,19 @@ struct ControllerOptions {
   int dac_bits = 12;
   double dac_full_scale = 1.25;
   int bridge_fault_after = 0;
+  bool serve = false;  // run after run; else it exits when its run ends
 };
+
+void print_statistics(const can::ControllerNode& node, const can::CanBus& bus,
+                      std::string_view why) {
+  const can::BridgeCounters b = node.bridge();
+  const auto refusals = bus.refusals();  // below the frames: the transport's own count
+  std::cerr << fmt::format(
+      "slimo controller: stopped ({}) after {} run(s), {} samples ({} repeated, {} lost, {} "
+      "late), {} foreign frames (of another run or of none), {} frames refused{}\n",
+      why, b.runs, b.samples, b.repeated, b.lost, b.reordered, b.foreign, node.rejected().total(),
+      refusals.empty() ? "" : ", " + can::refusals_text(refusals));
+}
 
 // The binary set (its magic first) as NVM holds it, or the TOML file.
 firmware::ParameterSet read_parameters(const std::string& path) {
@@ -67,22 +80,24 @@ int run(const ControllerOptions& o) {
     const firmware::ParameterSet p = read_parameters(o.params);
     parameters::check_current_limit_fits_dac(p, o.dac_full_scale, o.params);
     const auto bus = can::open_bus(o.bus);
-    can::ControllerNode node(
-        *bus, p,
-        {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale, o.bridge_fault_after});
+    can::ControllerNode node(*bus, p,
+                             {static_cast<std::uint8_t>(o.node), o.dac_bits, o.dac_full_scale,
+                              o.bridge_fault_after, o.serve});
+    // A signal only asks the loop to stop: the statistics are printed outside the handler.
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
-    std::cerr << fmt::format("slimo controller: node {} on {}, parameter set CRC 0x{:08X}\n",
-                             o.node, o.bus, p.crc);
-    while (stop_requested == 0) {
-      (void)node.poll(std::chrono::milliseconds(100));
-    }
-    const auto refusals = bus->refusals();  // below the frames: the transport's own count
     std::cerr << fmt::format(
-        "slimo controller: stopped after {} samples ({} repeated, {} lost, {} late), {} frames "
-        "refused{}\n",
-        node.bridge().samples, node.bridge().repeated, node.bridge().lost, node.bridge().reordered,
-        node.rejected().total(), refusals.empty() ? "" : ", " + can::refusals_text(refusals));
+        "slimo controller: node {} on {}, parameter set CRC 0x{:08X}, serving {}\n", o.node, o.bus,
+        p.crc, o.serve ? "run after run (--serve)" : "one run");
+    std::uint64_t announced = 0;  // runs opened so far
+    while (stop_requested == 0 && !node.done()) {
+      (void)node.poll(std::chrono::milliseconds(100));
+      if (node.bridge().runs > announced && node.run_id() != 0) {
+        announced = node.bridge().runs;
+        std::cerr << fmt::format("slimo controller: serving run 0x{:08X}\n", node.run_id());
+      }
+    }
+    print_statistics(node, *bus, node.done() ? "its run is over" : "signal");
     return 0;
   });
 }
@@ -110,6 +125,9 @@ void add_controller_command(CLI::App& app, int& exit_code) {
                   "a bench: fault after this many lost or repeated SIL samples in a row (0: off)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_flag("--serve", o->serve,
+                "serve run after run, starting afresh for each (default: exit when the run "
+                "served ends)");
   cmd->callback([o, &exit_code] { exit_code = run(*o); });
 }
 

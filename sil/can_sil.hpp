@@ -33,6 +33,9 @@ struct BusRun {
   StepCost* cost = nullptr;          // if given: the steps' cost the controller reports
   // If given: what the plant's transport refused below the frames (UDP datagrams), by reason.
   std::vector<can::TransportRefusal>* refusals = nullptr;
+  // The run's identifier (BusLinkSettings::run_id); 0: chosen at random.
+  std::uint32_t run_id = 0;
+  BridgeReport* report = nullptr;  // if given: the run's id and what the controller reported
 };
 
 [[nodiscard]] SimulationResult run_hybrid_on_bus(HybridSetup setup, const BusRun& run);
