@@ -11,7 +11,7 @@ target_include_directories(slimo_protocol_source PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_protocol_source PUBLIC slimo_toml_reader PRIVATE fmt::fmt
                                             slimo_warnings)
 add_executable(slimo-protocol-gen protocol_gen.cpp)
-target_link_libraries(slimo-protocol-gen PRIVATE slimo_protocol_source slimo_warnings)
+target_link_libraries(slimo-protocol-gen PRIVATE slimo_protocol_source slimo_io slimo_warnings)
 
 # The definitions built into slimo, for the host tools' names and the DBC (protocol_catalog).
 set(PROTOCOL_DIR ${PROJECT_SOURCE_DIR}/firmware/protocol)

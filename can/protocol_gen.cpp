@@ -12,6 +12,7 @@
 #include "can/dbc_writer.hpp"
 #include "can/protocol_reference.hpp"
 #include "can/protocol_source.hpp"
+#include "io/output_file.hpp"
 
 namespace {
 
@@ -21,11 +22,7 @@ void write_if_changed(const std::filesystem::path& path, const std::string& text
   if (old.str() == text) {
     return;
   }
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out.flush()) {
-    throw std::runtime_error("cannot write " + path.string());
-  }
+  slimo::io::write_file(path, text, slimo::io::OutputFile::Mode::Binary);
 }
 
 }  // namespace

@@ -1,13 +1,14 @@
 #include "cli/params_command.hpp"
 #include "cli/command_errors.hpp"
 
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/output_file.hpp"
+#include "io/output_paths.hpp"
 #include "parameters/firmware_parameters.hpp"
 
 namespace slimo::cli {
@@ -22,14 +23,13 @@ struct ParamsOptions {
 
 int run(const ParamsOptions& o) {
   return report_errors("params", [&] {
+    io::check_distinct({{"the parameter file", o.file}, {"--out", o.out}});
     const parameters::ParameterFile set = parameters::read_parameter_file(o.file);
     const firmware::ParameterSet binary = parameters::to_valid_firmware(set, o.file);
     if (!o.out.empty()) {
-      std::ofstream f(o.out, std::ios::binary);
-      f.write(reinterpret_cast<const char*>(&binary), sizeof(binary));
-      if (!f) {
-        throw parameters::ParameterFileError(fmt::format("{}: cannot write", o.out));
-      }
+      io::write_file(o.out,
+                     std::string_view(reinterpret_cast<const char*>(&binary), sizeof(binary)),
+                     io::OutputFile::Mode::Binary);
     }
     if (o.json) {
       std::cout << nlohmann::json{{"file", o.file},

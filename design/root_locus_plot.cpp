@@ -1,8 +1,10 @@
 #include "design/root_locus_plot.hpp"
 
-#include <fstream>
+#include <algorithm>
+#include <sstream>
 
 #include "design/sweep_table.hpp"
+#include "io/output_file.hpp"
 #include "plot/gnuplot.hpp"
 
 namespace slimo::design {
@@ -21,9 +23,8 @@ void write_root_locus_plot(const std::filesystem::path& plot, const std::filesys
   using plot::quote;
   const std::size_t re_column = sweep_columns(grid).size() - 1;  // 1-based: re, then im
   for (const auto& [format, file] : plot::outputs_for(plot)) {
-    std::filesystem::path script = file;
-    script.replace_extension(".gp");
-    std::ofstream gp(script);
+    const std::filesystem::path script = plot::script_for(file);
+    std::ostringstream gp;
     gp << plot::terminal(format, 1000, 800) << "set output " << quote(file) << "\n"
        << "set datafile separator ','\nset grid\nset key off\n"
        << "set title " << quote(title) << " noenhanced\n"
@@ -34,9 +35,21 @@ void write_root_locus_plot(const std::filesystem::path& plot, const std::filesys
        << "set arrow from 0, graph 0 to 0, graph 1 nohead lc rgb '#cc0000' lw 1.5 front\n"
        << "plot " << quote(csv) << " skip 1 using " << re_column << ":" << re_column + 1
        << ":2 with points pt 7 ps 0.5 lc palette\n";
-    gp.close();
+    io::write_file(script, gp.str());
     plot::run(script);
   }
+}
+
+std::vector<io::NamedPath> root_locus_files(const std::filesystem::path& plot) {
+  std::vector<io::NamedPath> files;
+  for (const auto& [format, file] : plot::outputs_for(plot)) {
+    files.push_back({"--plot", file});
+    const std::filesystem::path script = plot::script_for(file);
+    if (std::ranges::none_of(files, [&](const auto& f) { return f.path == script; })) {
+      files.push_back({"--plot's script", script});  // FILE.png and FILE.svg share FILE.gp
+    }
+  }
+  return files;
 }
 
 }  // namespace slimo::design

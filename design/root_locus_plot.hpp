@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "design/sensitivity_sweep.hpp"
+#include "io/output_paths.hpp"
 
 namespace slimo::design {
 
@@ -13,5 +15,8 @@ namespace slimo::design {
 // another name. Throws std::runtime_error when gnuplot fails.
 void write_root_locus_plot(const std::filesystem::path& plot, const std::filesystem::path& csv,
                            const SweepGrid& grid, const std::string& title);
+
+// The files write_root_locus_plot(plot) writes, for io::check_distinct.
+[[nodiscard]] std::vector<io::NamedPath> root_locus_files(const std::filesystem::path& plot);
 
 }  // namespace slimo::design

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstdint>
 #include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -140,12 +141,7 @@ void write_description(const std::filesystem::path& csv, const SweepTableInfo& i
                               {"first_point", info.range.first},
                               {"end_point", info.range.last}}},
                             {"gains", info.gains}};
-  std::ofstream out(description_path(csv));
-  out << j.dump(2) << "\n";
-  if (!out) {
-    throw std::runtime_error(
-        fmt::format("{}: cannot write the sweep description", description_path(csv).string()));
-  }
+  io::write_file(description_path(csv), j.dump(2) + "\n");
 }
 
 // Pass 1 of the merge: which shard holds each point; checks headers, order and row counts.
@@ -267,32 +263,26 @@ std::vector<std::string> sweep_columns(const SweepGrid& grid) {
 }
 
 SweepTableWriter::SweepTableWriter(const std::filesystem::path& csv, const SweepGrid& grid)
-    : path_(csv), grid_(grid), out_(csv) {
-  out_ << join(sweep_columns(grid)) << "\n";
-  if (!out_) {
-    throw std::runtime_error(fmt::format("{}: cannot write the sweep table", csv.string()));
-  }
+    : grid_(grid), out_(csv) {
+  out_.write(join(sweep_columns(grid)) + "\n");
 }
 
 void SweepTableWriter::add(std::size_t point, const Roots& poles) {
   const std::string prefix = row_prefix(grid_, point);
   for (const auto& p : poles) {
-    out_ << prefix << fmt::format(",{:.9g},{:.9g}\n", p.real(), p.imag());
+    out_.write(prefix + fmt::format(",{:.9g},{:.9g}\n", p.real(), p.imag()));
   }
 }
 
 void SweepTableWriter::finish(const SweepTableInfo& info) {
   out_.close();
-  if (!out_) {
-    throw std::runtime_error(fmt::format("{}: cannot write the sweep table", path_.string()));
-  }
-  write_description(path_, info);
+  write_description(out_.path(), info);
 }
 
 SweepTableInfo read_description(const std::filesystem::path& csv) {
   const auto path = description_path(csv);
   std::ifstream in(path);
-  if (!in) {
+  if (!in || std::filesystem::is_directory(path)) {
     throw DesignError(
         fmt::format("{}: no sweep description {} beside it (slimo sweep --out writes "
                     "both)",

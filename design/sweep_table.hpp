@@ -10,13 +10,13 @@
 #pragma once
 
 #include <filesystem>
-#include <fstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "design/controller_design.hpp"
 #include "design/sensitivity_sweep.hpp"
+#include "io/output_file.hpp"
 
 namespace slimo::design {
 
@@ -41,15 +41,14 @@ struct SweepTableInfo {
 // Writes FILE.csv as the points arrive (in point order), then its description.
 class SweepTableWriter {
  public:
-  // Throws std::runtime_error naming the file when it cannot be written.
+  // Every write checked: throws io::OutputError naming the file and the reason.
   SweepTableWriter(const std::filesystem::path& csv, const SweepGrid& grid);
   void add(std::size_t point, const Roots& poles);
   void finish(const SweepTableInfo& info);
 
  private:
-  std::filesystem::path path_;
   SweepGrid grid_;
-  std::ofstream out_;
+  io::OutputFile out_;
 };
 
 // Joins shard tables into `out` (and its description), in point order. Throws DesignError

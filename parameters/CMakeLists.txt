@@ -3,7 +3,7 @@
 add_library(slimo_toml_reader toml_reader.cpp)
 target_include_directories(slimo_toml_reader PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_toml_reader PUBLIC tomlplusplus::tomlplusplus
-                                        PRIVATE fmt::fmt slimo_warnings)
+                                        PRIVATE slimo_io fmt::fmt slimo_warnings)
 
 # Host parameter, plant and scenario files (TOML) and the firmware parameter set they make.
 add_library(slimo_parameters
@@ -12,5 +12,5 @@ add_library(slimo_parameters
   firmware_parameters.cpp
   scenario_file.cpp)
 target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_parameters PUBLIC slimo_toml_reader slimo_design slimo_firmware
+target_link_libraries(slimo_parameters PUBLIC slimo_toml_reader slimo_design slimo_firmware slimo_io
                                        PRIVATE fmt::fmt slimo_warnings)

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include "io/output_file.hpp"
 #include "parameters/toml_reader.hpp"
 
 namespace slimo::parameters {
@@ -113,12 +113,7 @@ std::string to_toml(const ParameterFile& p) {
 }
 
 void write_parameter_file(const std::filesystem::path& path, const ParameterFile& p) {
-  std::ofstream f(path);
-  f << to_toml(p);
-  f.close();
-  if (!f) {
-    throw ParameterFileError(fmt::format("{}: cannot write the parameter file", path.string()));
-  }
+  io::write_file(path, to_toml(p));
 }
 
 namespace {

@@ -34,6 +34,12 @@ inline std::vector<std::pair<std::string, std::filesystem::path>> outputs_for(
           {"svg", std::filesystem::path(path).concat(".svg")}};
 }
 
+// The gnuplot script that renders `file` (one of outputs_for): beside it, FILE.gp.
+inline std::filesystem::path script_for(const std::filesystem::path& file) {
+  std::filesystem::path script = file;
+  return script.replace_extension(".gp");
+}
+
 // The terminal line for a format, size in pixels.
 inline std::string terminal(const std::string& format, int width, int height) {
   return format == "png"

@@ -16,6 +16,7 @@
 #include "can/can_bus.hpp"
 #include "can/candump_log.hpp"
 #include "can/controller_node.hpp"
+#include "io/output_file.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "sil/bus_link.hpp"
 #include "sil/exec_program.hpp"
@@ -32,13 +33,9 @@ namespace {
 class RecordingBus final : public can::CanBus {
  public:
   RecordingBus(can::CanBus& inner, const std::filesystem::path& path, std::string interface)
-      : inner_(inner), file_(path), writer_(file_), interface_(std::move(interface)) {
-    if (!file_) {
-      throw std::runtime_error(fmt::format("{}: cannot write the candump log", path.string()));
-    }
-  }
+      : inner_(inner), file_(path), interface_(std::move(interface)) {}
   void send(const can::BusFrame& f) override {
-    writer_.write({f.time_us, interface_, f.frame});
+    log({f.time_us, interface_, f.frame});
     now_us_ = f.time_us;
     inner_.send(f);
   }
@@ -46,14 +43,17 @@ class RecordingBus final : public can::CanBus {
     if (!inner_.receive(out, timeout)) {
       return false;
     }
-    writer_.write({now_us_, interface_, out.frame});
+    log({now_us_, interface_, out.frame});
     return true;
   }
+  // The end of the log: a failed flush or close (a full disk) is an io::OutputError.
+  void close() { file_.close(); }
 
  private:
+  void log(const can::LoggedFrame& f) { file_.write(can::format_candump_line(f) + '\n'); }
+
   can::CanBus& inner_;
-  std::ofstream file_;
-  can::CandumpWriter writer_;
+  io::OutputFile file_;
   std::string interface_;
   std::int64_t now_us_ = 0;  // virtual time of the last frame sent
 };
@@ -116,7 +116,11 @@ SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& ru
   setup.link = [plant, settings, pump, cost](const HybridSetup& s) {
     return std::make_unique<BusLink>(*plant, s, settings, pump, cost);
   };
-  return run_hybrid(setup);
+  SimulationResult result = run_hybrid(setup);
+  if (recording) {
+    recording->close();
+  }
+  return result;
 }
 
 }  // namespace

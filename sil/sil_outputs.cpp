@@ -1,10 +1,13 @@
 #include "sil/sil_outputs.hpp"
 
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "io/output_file.hpp"
 #include "plot/gnuplot.hpp"
 
 namespace slimo::sil {
@@ -50,9 +53,8 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
   using plot::quote;
   const double zoom_end = r.step_time + 3e-3;
   for (const auto& [format, file] : plot::outputs_for(path)) {
-    std::filesystem::path script = file;
-    script.replace_extension(".gp");
-    std::ofstream gp(script);
+    const std::filesystem::path script = plot::script_for(file);
+    std::ostringstream gp;
     gp << plot::terminal(format, 1000, 1200);
     gp << "set output " << quote(file) << "\n"
        << "set datafile separator ','\nset key top right\nset grid\n"
@@ -74,9 +76,23 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
        << " using 1:2 with lines title 'i', '' using 1:5 with lines title 's', '' using 1:6 with "
           "steps title 'u'\n"
        << "unset multiplot\n";
-    gp.close();
+    io::write_file(script, gp.str());
     plot::run(script);
   }
+}
+
+std::vector<io::NamedPath> plot_files(const std::filesystem::path& path) {
+  std::filesystem::path data = path;
+  data.replace_extension(".plot.csv");
+  std::vector<io::NamedPath> files = {{"--plot's data", data}};
+  for (const auto& [format, file] : plot::outputs_for(path)) {
+    files.push_back({"--plot", file});
+    const std::filesystem::path script = plot::script_for(file);
+    if (std::ranges::none_of(files, [&](const auto& f) { return f.path == script; })) {
+      files.push_back({"--plot's script", script});  // FILE.png and FILE.svg share FILE.gp
+    }
+  }
+  return files;
 }
 
 std::string metrics_text(const Metrics& m, const nlohmann::json& info, const std::string& command) {

@@ -15,9 +15,11 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "io/output_paths.hpp"
 #include "sil/metrics.hpp"
 #include "sil/simulation_types.hpp"
 
@@ -30,6 +32,10 @@ void write_trace_csv(const std::filesystem::path& path, const SimulationResult& 
 // switching after the step) with gnuplot: FILE.png / FILE.svg, or both for another name.
 void write_plot(const std::filesystem::path& path, const SimulationResult& r,
                 const std::string& title);
+
+// The files write_plot(path) writes, named for a message ("--plot's data"), so that a command
+// refuses another output on one of them (io::check_distinct).
+[[nodiscard]] std::vector<io::NamedPath> plot_files(const std::filesystem::path& path);
 
 [[nodiscard]] std::string metrics_text(const Metrics& m, const nlohmann::json& info,
                                        const std::string& command);

@@ -171,7 +171,9 @@ TEST(CanSil, CommandLineBusAndCandump) {
   EXPECT_NE(bad.err.find("unknown --bus 'tcp:1'"), std::string::npos) << bad.err;
   const auto unwritable = testing::run_slimo("sil --duration 0.01 --candump /nonexistent/x.log");
   EXPECT_EQ(unwritable.status, 2);
-  EXPECT_NE(unwritable.err.find("cannot write the candump log"), std::string::npos);
+  EXPECT_NE(unwritable.err.find("cannot write /nonexistent/x.log: No such file or directory"),
+            std::string::npos)
+      << unwritable.err;
 }
 
 }  // namespace
