@@ -4,6 +4,7 @@
 
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string_view>
 
 namespace slimo::cli {
@@ -21,6 +22,11 @@ template <typename Body>
 int report_errors(std::string_view command, Body&& body) {
   try {
     return body();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "slimo " << command
+              << ": error: out of memory: the run or the file is larger than this machine "
+                 "holds; shorten it (--duration, the grid, the file)\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "slimo " << command << ": error: " << e.what() << "\n";
     return kExitBadInput;

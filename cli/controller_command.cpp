@@ -14,6 +14,7 @@
 #include "can/bus_factory.hpp"
 #include "can/controller_node.hpp"
 #include "firmware/parameter_validation.hpp"
+#include "io/output_paths.hpp"
 #include "parameters/firmware_parameters.hpp"
 
 namespace slimo::cli {
@@ -36,6 +37,7 @@ struct ControllerOptions {
 
 // The binary set (its magic first) as NVM holds it, or the TOML file.
 firmware::ParameterSet read_parameters(const std::string& path) {
+  io::check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::uint32_t magic = 0;

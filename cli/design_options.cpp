@@ -1,5 +1,7 @@
 #include "cli/design_options.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -34,14 +36,43 @@ std::string thesis_poles(design::Structure s) {
   return {};
 }
 
-// The enum value `text` names, or DesignError "unknown WHAT 'TEXT' (the valid names)".
+// The enum value `text` names, or DesignError "WHERE: unknown WHAT (the valid names)", WHERE
+// the flag or the file's line and key (parameters::source_of).
 template <typename E>
-E parse_flag(const std::string& text, std::string_view what) {
+E parse_flag(const parameters::DesignFields& f, std::string_view key, std::string_view flag,
+             const std::string& text, std::string_view what) {
   if (const auto v = parse_name<E>(text)) {
     return *v;
   }
-  throw design::DesignError(
-      fmt::format("unknown {} '{}' ({})", what, text, fmt::join(names_of<E>(), ", ")));
+  throw design::DesignError(fmt::format("{}: unknown {}; use one of {}",
+                                        parameters::source_of(f.origins, key, flag, text), what,
+                                        fmt::join(names_of<E>(), ", ")));
+}
+
+// A value that must be > 0 (a limit, the sampling period).
+double positive(const parameters::DesignFields& f, std::string_view key, std::string_view flag,
+                double value, std::string_view what) {
+  if (!(value > 0.0 && std::isfinite(value))) {
+    throw design::DesignError(
+        fmt::format("{}: {} must be > 0; give a positive value",
+                    parameters::source_of(f.origins, key, flag, fmt::format("{}", value)), what));
+  }
+  return value;
+}
+
+// Runs parse on a value a file gave, prefixing its refusal with the file's line and key (a
+// flag's refusal names the flag already).
+template <typename Parse>
+auto located(const parameters::DesignFields& f, std::string_view key, const Parse& parse) {
+  const auto origin = f.origins.find(key);
+  if (origin == f.origins.end()) {
+    return parse();
+  }
+  try {
+    return parse();
+  } catch (const std::exception& e) {
+    throw design::DesignError(fmt::format("{}: {}", origin->second, e.what()));
+  }
 }
 
 }  // namespace
@@ -61,41 +92,35 @@ parameters::DesignFields design_defaults() {
 
 design::Limits design_limits(const parameters::DesignFields& f, const design::DesignRequest& r) {
   design::Limits l;
-  l.i_max = f.i_max.value();
-  l.n_max = f.n_max.value();
+  l.i_max = positive(f, "i_max", "--i-max", f.i_max.value(), "the current limit");
+  l.n_max = positive(f, "n_max", "--n-max", f.n_max.value(), "the speed limit");
   l.m_r_max = f.m_r_max.value();
-  if (!(l.i_max > 0.0)) {
-    throw design::DesignError(fmt::format("--i-max {} must be > 0", l.i_max));
-  }
-  if (!(l.n_max > 0.0)) {
-    throw design::DesignError(fmt::format("--n-max {} must be > 0", l.n_max));
-  }
   // The bench of fig. 5.34 runs six segments (5.7.15); elsewhere a fixed limit is the
   // neutral default (the segments depend on m_r,max and n_max, which the user must choose).
   const bool bench =
       r.plant.preset == "rigid" && r.structure == design::Structure::PositionIntegrator;
   const std::string mode = f.speed_limit.value_or(bench ? "segments:6" : "fixed");
+  const std::string where = parameters::source_of(f.origins, "speed_limit", "--speed-limit", mode);
   if (mode == "none") {
     l.speed_limit = design::SpeedLimitMode::None;
   } else if (mode == "fixed") {
     l.speed_limit = design::SpeedLimitMode::Fixed;
   } else if (mode.starts_with("segments:")) {
     l.speed_limit = design::SpeedLimitMode::Segments;
-    const double n = parse_number(mode.substr(9), "--speed-limit segments:N");
-    if (n != static_cast<int>(n) || n < 1) {
-      throw design::DesignError("--speed-limit segments:N needs a whole number N >= 1");
+    const auto n = finite_number(mode.substr(9));
+    if (!n || *n != std::floor(*n) || *n < 1 || *n > 1e6) {
+      throw design::DesignError(fmt::format("{}: segments:N needs a whole number N >= 1", where));
     }
-    l.segment_count = static_cast<int>(n);
+    l.segment_count = static_cast<int>(*n);
   } else {
-    throw design::DesignError(
-        fmt::format("--speed-limit '{}': use none, fixed or segments:N", mode));
+    throw design::DesignError(fmt::format("{}: use none, fixed or segments:N", where));
   }
   return l;
 }
 
 design::DesignRequest design_request(const parameters::DesignFields& f) {
   design::DesignRequest r;
-  r.plant = build_plant(f.plant.value(), f.plant_set);
+  r.plant = located(f, "preset", [&] { return build_plant(f.plant.value(), f.plant_set); });
   const auto default_structure = [&] {
     switch (r.plant.kind) {
       case plant_models::PlantKind::Rigid:
@@ -108,33 +133,31 @@ design::DesignRequest design_request(const parameters::DesignFields& f) {
     return "";
   };
   const std::string structure_name = f.structure.value_or(default_structure());
-  const auto s = parse_name<design::Structure>(structure_name);
-  if (!s) {
-    throw design::DesignError(fmt::format("unknown structure '{}' ({})", structure_name,
-                                          fmt::join(names_of<design::Structure>(), ", ")));
-  }
-  r.structure = *s;
+  r.structure =
+      parse_flag<design::Structure>(f, "structure", "--structure", structure_name, "structure");
   if (design::info(r.structure).plant != r.plant.kind) {
     throw design::DesignError(fmt::format("structure {} needs the {} plant, not {}", structure_name,
                                           name_of(design::info(r.structure).plant),
                                           name_of(r.plant.kind)));
   }
-  r.method = parse_flag<design::Method>(*f.method, "method");
-  r.T_E = f.te.value();
+  r.method = parse_flag<design::Method>(f, "method", "--method", *f.method, "method");
+  r.T_E = positive(f, "te", "--te", f.te.value(), "the sampling period T_E");
   const std::string pole_list = f.poles.value_or(thesis_poles(r.structure));
   if (pole_list.empty()) {
     throw design::DesignError(
         fmt::format("--poles is required for the {} structure", structure_name));
   }
-  r.poles = parse_pole_list(pole_list);
-  r.kw = parse_reference_gain(f.kw.value());
+  r.poles = located(f, "poles", [&] { return parse_pole_list(pole_list); });
+  r.kw = located(f, "kw", [&] { return parse_reference_gain(f.kw.value()); });
   if (f.speed_model) {
-    r.speed_model = parse_flag<design::SpeedModel>(*f.speed_model, "speed model");
+    r.speed_model = parse_flag<design::SpeedModel>(f, "speed_model", "--speed-model",
+                                                   *f.speed_model, "speed model");
   }
   const std::string& design_model = f.design_model.value();
   if (design_model != "elastic" && design_model != "rigid") {
-    throw design::DesignError(
-        fmt::format("unknown design model '{}' (elastic, rigid)", design_model));
+    throw design::DesignError(fmt::format(
+        "{}: unknown design model; use elastic or rigid",
+        parameters::source_of(f.origins, "design_model", "--design-model", design_model)));
   }
   r.rigid_design_model = design_model == "rigid";
   return r;

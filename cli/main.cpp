@@ -33,6 +33,9 @@ int main(int argc, char** argv) try {
     return 2;
   }
   return exit_code;
+} catch (const std::bad_alloc&) {
+  std::cerr << "slimo: error: out of memory; shorten the run or the file\n";
+  return 2;
 } catch (const std::exception& e) {
   std::cerr << "slimo: error: " << e.what() << "\n";
   return 2;

@@ -49,4 +49,18 @@ CLI::Validator finite_number_check() {
       ""};  // no description: the help keeps CLI11's FLOAT
 }
 
+CLI::Validator bounded_number_check(double lo, double hi, std::string advice) {
+  return {[lo, hi, advice](const std::string& text) {
+            const auto v = finite_number(text);
+            if (!v) {
+              return refusal(text);
+            }
+            if (*v < lo || *v > hi) {
+              return fmt::format("'{}' is not from {:g} to {:g}; {}", text, lo, hi, advice);
+            }
+            return std::string();
+          },
+          ""};
+}
+
 }  // namespace slimo::cli

@@ -31,4 +31,8 @@ namespace slimo::cli {
 // text after the flag's name (CLI11 writes "--te: 'nan' is not a finite number").
 [[nodiscard]] CLI::Validator finite_number_check();
 
+// finite_number_check(), and lo <= value <= hi: "'TEXT' is not from LO to HI; ADVICE" (our
+// own words: CLI11's Range prints its bounds with every digit of a double).
+[[nodiscard]] CLI::Validator bounded_number_check(double lo, double hi, std::string advice);
+
 }  // namespace slimo::cli

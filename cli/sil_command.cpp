@@ -16,6 +16,7 @@
 #include "cli/numbers.hpp"
 #include "cli/simulation_options.hpp"
 #include "design/design_error.hpp"
+#include "io/output_paths.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "parameters/parameter_file.hpp"
 #include "parameters/scenario_file.hpp"
@@ -24,21 +25,25 @@
 #include "sil/hybrid_simulation.hpp"
 #include "sil/metrics.hpp"
 #include "sil/pil/pil_run.hpp"
+#include "sil/run_bounds.hpp"
 #include "sil/sil_outputs.hpp"
 
 namespace slimo::cli {
 
 namespace {
 
-sil::SimulationMode parse_mode(const std::string& m) {
+sil::SimulationMode parse_mode(const parameters::RunFields& f) {
+  const std::string& m = f.mode.value();
   if (const auto mode = parse_name<sil::SimulationMode>(m)) {
     return *mode;
   }
-  throw std::runtime_error(
-      fmt::format("unknown --mode '{}' ({})", m, fmt::join(names_of<sil::SimulationMode>(), ", ")));
+  throw std::runtime_error(fmt::format("{}: unknown mode; use one of {}",
+                                       parameters::source_of(f.origins, "mode", "--mode", m),
+                                       fmt::join(names_of<sil::SimulationMode>(), ", ")));
 }
 
-firmware::SpeedSource parse_speed(const std::string& s) {
+firmware::SpeedSource parse_speed(const parameters::RunFields& f) {
+  const std::string& s = *f.speed;
   if (s == "difference") {
     return firmware::SpeedSource::Difference;
   }
@@ -48,16 +53,20 @@ firmware::SpeedSource parse_speed(const std::string& s) {
   if (s == "ideal") {
     return firmware::SpeedSource::Sensor;  // the true speed, sampled
   }
-  throw std::runtime_error(fmt::format("unknown --speed '{}' (difference, observer, ideal)", s));
+  throw std::runtime_error(fmt::format("{}: unknown speed; use difference, observer or ideal",
+                                       parameters::source_of(f.origins, "speed", "--speed", s)));
 }
 
 // Explicit values for gains of the structure (--gains, the scenario's [design] gains).
-void apply_gains(const std::vector<std::pair<std::string, double>>& list, design::Gains& gains) {
-  for (const auto& [name, value] : list) {
+void apply_gains(const parameters::RunFields& f, design::Gains& gains) {
+  for (const auto& [name, value] : f.gains) {
     double* gain = gains.find(name);
     if (gain == nullptr) {
-      throw std::runtime_error(fmt::format(
-          "--gains: {} is not a gain of this structure (gains: {})", name, gains.names()));
+      const auto origin = parameters::origin_of(f.origins, fmt::format("gains.{}", name));
+      const std::string where = origin ? fmt::format("{} = {}", *origin, value)
+                                       : fmt::format("--gains {}={}", name, value);
+      throw std::runtime_error(fmt::format("{}: {} is not a gain of this structure; use one of {}",
+                                           where, name, gains.names()));
     }
     *gain = value;
   }
@@ -140,9 +149,7 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
   const design::Limits limits = design_limits(d, request);
   design::DesignResult result = design::design_controller(request);
   const design::DesignAnalysis a = design::analyse(result, limits, std::nullopt);
-  if (!run.fields.run.gains.empty()) {
-    apply_gains(run.fields.run.gains, *result.continuous_gains);
-  }
+  apply_gains(run.fields.run, *result.continuous_gains);
   set_out = parameters::from_design(result, a, limits);
   sil::ContinuousSetup setup = sil::continuous_setup(result, a.segments, a.k_mn, limits.i_max);
   setup.setpoints = setpoints_of(run);
@@ -152,7 +159,7 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
   setup.loop.delta_sh = request.plant.delta_sh;
   setup.loop.u_max = request.plant.u_max;
   setup.loop.u_min = request.plant.u_min();
-  setup.duration = run.fields.run.duration.value_or(default_duration(set_out, run.step));
+  setup.duration = run_duration(run.fields.run, default_duration(set_out, run.step), set_out.T_E);
   setup.progress = run.command;
   return sil::run_continuous(setup);
 }
@@ -163,9 +170,9 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   const parameters::RunFields& f = run.fields.run;
   const std::string& params = run.options.params;
   set = parameter_set(run);
-  apply_gains(f.gains, set.gains);
+  apply_gains(f, set.gains);
   if (f.speed) {
-    set.measurement.speed_source = parse_speed(*f.speed);
+    set.measurement.speed_source = parse_speed(f);
   }
   sil::HybridSetup setup;
   setup.plant = set.plant;
@@ -180,12 +187,28 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   setup.loop.u_max = set.plant.u_max;
   setup.loop.u_min = set.plant.u_min();
   setup.delay = f.delay.value();
-  setup.duration = f.duration.value_or(default_duration(set, run.step));
+  setup.duration = run_duration(f, default_duration(set, run.step), set.T_E);
   setup.progress = run.command;
   if (!(setup.delay >= 0.0) || setup.delay >= set.T_E) {
-    throw std::runtime_error(fmt::format("--delay {} must be in [0, T_E)", setup.delay));
+    throw std::runtime_error(fmt::format(
+        "{}: the delay must be in [0, T_E = {} s); give a shorter delay",
+        parameters::source_of(f.origins, "delay", "--delay", fmt::format("{}", setup.delay)),
+        set.T_E));
   }
   return controller(setup, extra);
+}
+
+// Refuses two files of the run on one path: the inputs and every output.
+void check_paths(const SimulationOptions& o, const parameters::RunFields& f) {
+  std::vector<io::NamedPath> paths = {{"--scenario", o.scenario},
+                                      {"--params", o.params},
+                                      {"--trace", f.trace.value_or("")},
+                                      {"--candump", o.candump}};
+  if (!f.plot.value_or("").empty()) {
+    const auto plot = sil::plot_files(*f.plot);
+    paths.insert(paths.end(), plot.begin(), plot.end());
+  }
+  io::check_distinct(paths);
 }
 
 // A run of `command`; `hybrid_only`: the controller steps the firmware, so no continuous mode.
@@ -195,10 +218,9 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     Run run{command, o, o.fields()};
     const parameters::RunFields& f = run.fields.run;
     const std::string& mode_text = f.mode.value();
-    const sil::SimulationMode mode = parse_mode(mode_text);
-    if (f.duration && !(*f.duration > 0.0)) {
-      throw std::runtime_error("--duration must be > 0");
-    }
+    const sil::SimulationMode mode = parse_mode(f);
+    check_run_bounds(f, o.torque);
+    check_paths(o, f);
     const bool speed = run.fields.design.structure == "speed";
     run.step = !f.setpoints.empty() ? f.setpoints.front().value : speed ? 0.02 : 25.0;
     if (hybrid_only && !sil::is_hybrid(mode)) {
@@ -249,10 +271,11 @@ struct BusOptions {
                    "QEMU's -serial tcp:..,server=on) or slcan:PATH[@BAUD] (a pty or adapter)")
         ->capture_default_str();
     cmd.add_option("--pace", pace,
-                   "run at most this many times faster than real time, so that slow bus "
-                   "listeners keep up (0: as fast as possible)")
-        ->check(CLI::NonNegativeNumber)
-        ->check(finite_number_check());
+                   fmt::format("run at most this many times faster than real time, so that slow "
+                               "bus listeners keep up (0: as fast as possible; at most {:g})",
+                               sil::kMaxPace))
+        ->check(
+            bounded_number_check(0.0, sil::kMaxPace, "0 runs as fast as possible, 1 in real time"));
     cmd.add_flag("--download-parameters", download_parameters,
                  "write this run's parameter set to the controller before the run (unlock, "
                  "words, CRC commit): a board that boots without one, such as the image in QEMU");

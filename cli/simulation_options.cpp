@@ -1,12 +1,14 @@
 #include "cli/simulation_options.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "cli/numbers.hpp"
+#include "sil/run_bounds.hpp"
 #include "sil/simulation_types.hpp"
 
 namespace slimo::cli {
@@ -66,7 +68,71 @@ parameters::FrictionFields parse_friction(const std::string& flag) {
   return {std::nullopt, coulomb, stiction};
 }
 
+// What to do about a value beyond a bound of the run.
+constexpr std::string_view kSplit = "split a longer study into several runs";
+
+void check_steps(const std::vector<parameters::ScenarioStep>& steps, const parameters::Origins& o,
+                 std::string_view key, std::string_view flag, double max_value) {
+  if (steps.size() > sil::kMaxScheduledSteps) {
+    throw std::runtime_error(fmt::format("{} {} steps: at most {} in one run; {}", flag,
+                                         steps.size(), sil::kMaxScheduledSteps, kSplit));
+  }
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const auto& s = steps[i];
+    // A file's [[setpoint]] t, value; --step gives one set point at t = 0; --torque-step T0:M_R.
+    const auto origin = parameters::origin_of(o, fmt::format("{}.{}", key, i));
+    const std::string where = origin ? fmt::format("{} t = {}, value = {}", *origin, s.t, s.value)
+                              : key == "setpoint" ? fmt::format("{} {}", flag, s.value)
+                                                  : fmt::format("{} {}:{}", flag, s.t, s.value);
+    if (s.t > sil::kMaxDurationS) {
+      throw std::runtime_error(fmt::format("{}: the time {} s is beyond the longest run ({} s); {}",
+                                           where, s.t, sil::kMaxDurationS, kSplit));
+    }
+    if (std::abs(s.value) > max_value) {
+      throw std::runtime_error(
+          fmt::format("{}: |value| must be <= {:g} (per-unit); give a value in the drive's range",
+                      where, max_value));
+    }
+  }
+}
+
 }  // namespace
+
+void check_run_bounds(const parameters::RunFields& f, double torque) {
+  if (f.duration && !(*f.duration > 0.0 && *f.duration <= sil::kMaxDurationS)) {
+    throw std::runtime_error(fmt::format(
+        "{}: the duration must be > 0 and <= {} s (the longest run); {}",
+        parameters::source_of(f.origins, "duration", "--duration", fmt::format("{}", *f.duration)),
+        sil::kMaxDurationS, kSplit));
+  }
+  check_steps(f.setpoints, f.origins, "setpoint", "--step", sil::kMaxSetpoint);
+  check_steps(f.torque, f.origins, "torque", "--torque-step", sil::kMaxTorque);
+  if (std::abs(torque) > sil::kMaxTorque) {
+    throw std::runtime_error(
+        fmt::format("--torque {}: |m_r| must be <= {:g} (per-unit); give a torque in the "
+                    "drive's range",
+                    torque, sil::kMaxTorque));
+  }
+}
+
+double run_duration(const parameters::RunFields& f, double fallback, double T_E) {
+  const double duration = f.duration.value_or(fallback);
+  const std::string where =
+      f.duration
+          ? parameters::source_of(f.origins, "duration", "--duration", fmt::format("{}", duration))
+          : fmt::format("the default duration for this step, {:.6g} s,", duration);
+  if (duration > sil::kMaxDurationS) {
+    throw std::runtime_error(fmt::format("{} is beyond the longest run ({} s); give --duration",
+                                         where, sil::kMaxDurationS));
+  }
+  if (duration / T_E > sil::kMaxControlSteps) {
+    throw std::runtime_error(fmt::format(
+        "{}: {:.3g} samplings of T_E = {} s, more than {} in one run; shorten the run or "
+        "lengthen --te",
+        where, duration / T_E, T_E, sil::kMaxControlSteps));
+  }
+  return duration;
+}
 
 parameters::Scenario run_defaults() {
   parameters::Scenario s;
@@ -115,7 +181,9 @@ void SimulationOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--mode", given.mode,
                  "hybrid-real, hybrid-ideal, hybrid-pwm, continuous-real, continuous-ideal")
       ->default_str(*d.run.mode);
-  cmd.add_option("--duration", given.duration, "simulated time [s] (default from the step)")
+  cmd.add_option(
+         "--duration", given.duration,
+         fmt::format("simulated time [s], at most {} (default from the step)", sil::kMaxDurationS))
       ->check(finite_number_check());
   cmd.add_option("--speed", given.speed,
                  "fed-back speed: difference, observer, ideal (default: the one the design "

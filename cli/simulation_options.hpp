@@ -39,4 +39,13 @@ struct SimulationOptions {
 // What a run flag means when neither it nor a scenario says (design_defaults() included).
 [[nodiscard]] parameters::Scenario run_defaults();
 
+// Refuses a run whose numbers exceed the bounds of sil/run_bounds.hpp (a duration, a set
+// point or a load step, their count, the constant --torque), naming the flag or the file's
+// line and key; throws std::runtime_error.
+void check_run_bounds(const parameters::RunFields& f, double torque);
+
+// The run's duration: the one given, or `fallback` (the default for its step); refuses one
+// above kMaxDurationS, or one of more than kMaxControlSteps samplings of T_E.
+[[nodiscard]] double run_duration(const parameters::RunFields& f, double fallback, double T_E);
+
 }  // namespace slimo::cli

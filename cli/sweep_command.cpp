@@ -16,6 +16,7 @@
 #include "design/root_locus_plot.hpp"
 #include "design/sensitivity_sweep.hpp"
 #include "design/sweep_table.hpp"
+#include "io/output_paths.hpp"
 
 namespace slimo::cli {
 
@@ -190,11 +191,39 @@ void run_sweep(const SweepCommandOptions& o) {
   report(o, info, summary);
 }
 
+// A shard of --merge: CLI11 gives a --merge without its tables the next flag as a value.
+CLI::Validator shard_table_check() {
+  return {[](const std::string& text) {
+            return text.starts_with("-")
+                       ? fmt::format(
+                             "'{}' is a flag, not a shard table: name the tables right "
+                             "after --merge (--merge A.csv B.csv --out M.csv)",
+                             text)
+                       : std::string();
+          },
+          ""};
+}
+
+// Refuses two files of the sweep on one path: the shards it merges and every output.
+void check_paths(const SweepCommandOptions& o) {
+  std::vector<io::NamedPath> paths = {{"--out", o.out},
+                                      {"--out's description", design::description_path(o.out)}};
+  for (const auto& shard : o.merge) {
+    paths.push_back({"--merge", shard});
+  }
+  if (!o.plot.empty()) {
+    const auto plot = design::root_locus_files(o.plot);
+    paths.insert(paths.end(), plot.begin(), plot.end());
+  }
+  io::check_distinct(paths);
+}
+
 int run(const SweepCommandOptions& o, const CLI::App& cmd) {
   return report_errors("sweep", [&] {
     if (o.out.empty()) {
       throw design::DesignError("--out FILE.csv is required");
     }
+    check_paths(o);
     if (o.merge.empty()) {
       run_sweep(o);
     } else {
@@ -227,7 +256,8 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--plot", options->plot,
                   "root locus with gnuplot: FILE.png / FILE.svg, or both for another name");
   cmd->add_option("--merge", options->merge,
-                  "join these shard tables into --out (no sweep flags: the shards carry them)");
+                  "join these shard tables into --out (no sweep flags: the shards carry them)")
+      ->check(shard_table_check());
   cmd->add_flag("--json", options->json, "print the summary as one JSON object");
   cmd->callback([options, cmd, &exit_code] { exit_code = run(*options, *cmd); });
 }

@@ -179,6 +179,13 @@ SensitivitySweep make_sensitivity_sweep(const DesignResult& design, SweepGrid gr
     throw DesignError(fmt::format("--scale-gain: the {} design has no gain '{}' (gains: {})",
                                   info(s.structure).name, grid.gain->name, s.gains.names()));
   }
+  if (grid.gain && s.gains.find(grid.gain->name) == &s.gains.record.k_i && !(grid.gain->lo > 0.0)) {
+    const GridAxis& g = *grid.gain;
+    throw DesignError(fmt::format(
+        "--scale-gain {}={}:{}:{}: the factor on k_i must be > 0 over the whole range (the "
+        "other gains are divided by it, fig. 6.18); start the range above 0",
+        g.name, g.lo, g.hi, g.step));
+  }
   if (grid.parameter) {
     // Every parameter's range is an interval and T_M = sum - T_L is monotone: both ends in
     // range put the whole axis in range.

@@ -90,30 +90,105 @@ FrictionFields friction(const TomlReader& r, const toml::table& root, std::strin
   return f;
 }
 
-template <typename T>
-void take(std::optional<T>& under, const std::optional<T>& over) {
-  if (over) {
-    under = over;
+// The origin of every value of `t`, under "PREFIX.KEY" (plain KEY without a prefix); a
+// value that is itself a table (set, gains) gives its keys as "KEY.NAME".
+void note_origins(const TomlReader& r, const toml::table& t, std::string_view prefix,
+                  Origins& out) {
+  for (const auto& [key, node] : t) {
+    const std::string name =
+        prefix.empty() ? std::string(key.str()) : fmt::format("{}.{}", prefix, key.str());
+    if (node.is_table()) {
+      note_origins(r, *node.as_table(), name, out);
+    } else {
+      out[name] = fmt::format("{}:{}: {}", r.file(), node.source().begin.line, name);
+    }
   }
 }
 
-template <typename T>
-void append(std::vector<T>& under, const std::vector<T>& over) {
-  under.insert(under.end(), over.begin(), over.end());
-}
-
-void replace(std::vector<ScenarioStep>& under, const std::vector<ScenarioStep>& over) {
-  if (!over.empty()) {
-    under = over;
+// The origins of a scenario's values: what designs the controller, and what the run takes.
+void note_origins(const TomlReader& r, const toml::table& root, Scenario& s) {
+  for (const auto& [key, node] : root) {
+    const std::string_view section = key.str();
+    const bool design = section == "plant" || section == "design" || section == "limits";
+    Origins& out = design ? s.design.origins : s.run.origins;
+    if (const toml::table* t = node.as_table()) {
+      const bool keyed = section == "friction" || section == "motor_friction";
+      note_origins(r, *t, keyed ? section : std::string_view(), out);
+    } else if (const toml::array* steps = node.as_array()) {
+      for (std::size_t i = 0; i < steps->size(); ++i) {
+        out[fmt::format("{}.{}", section, i)] =
+            fmt::format("{}:{}: [[{}]]", r.file(), (*steps)[i].source().begin.line, section);
+      }
+    }
+  }
+  // The explicit gains are the run's (the design is made without them).
+  for (auto it = s.design.origins.begin(); it != s.design.origins.end();) {
+    if (it->first.starts_with("gains.")) {
+      s.run.origins.insert(*it);
+      it = s.design.origins.erase(it);
+    } else {
+      ++it;
+    }
   }
 }
 
-FrictionFields overlay(FrictionFields under, const FrictionFields& over) {
-  take(under.viscous, over.viscous);
-  take(under.coulomb, over.coulomb);
-  take(under.stiction, over.stiction);
-  return under;
-}
+// One layer over another: a value `over` gives replaces `under`'s, and with it the origin.
+class Stack {
+ public:
+  Stack(Origins& under, const Origins& over) : under_(under), over_(over) {}
+
+  template <typename T>
+  void take(std::optional<T>& under, const std::optional<T>& over, std::string_view key) {
+    if (over) {
+      under = over;
+      replace_origins(key, false);
+    }
+  }
+
+  void replace(std::vector<ScenarioStep>& under, const std::vector<ScenarioStep>& over,
+               std::string_view key) {
+    if (!over.empty()) {
+      under = over;
+      replace_origins(key, true);
+    }
+  }
+
+  // A NAME = VALUE list appends: under's entries keep their origins beside over's.
+  void append(std::vector<std::pair<std::string, double>>& under,
+              const std::vector<std::pair<std::string, double>>& over, std::string_view key) {
+    under.insert(under.end(), over.begin(), over.end());
+    for (const auto& [name, value] : over) {
+      const std::string item = fmt::format("{}.{}", key, name);
+      under_.erase(item);
+      if (const auto it = over_.find(item); it != over_.end()) {
+        under_.insert(*it);
+      }
+    }
+  }
+
+  void friction(FrictionFields& under, const FrictionFields& over, std::string_view key) {
+    take(under.viscous, over.viscous, fmt::format("{}.viscous", key));
+    take(under.coulomb, over.coulomb, fmt::format("{}.coulomb", key));
+    take(under.stiction, over.stiction, fmt::format("{}.stiction", key));
+  }
+
+ private:
+  // Drops under's origin of `key` (a list: of its items, "KEY.*") and takes over's.
+  void replace_origins(std::string_view key, bool list) {
+    const auto matches = [&](const std::string& name) {
+      return list ? name.starts_with(fmt::format("{}.", key)) : name == key;
+    };
+    std::erase_if(under_, [&](const auto& entry) { return matches(entry.first); });
+    for (const auto& entry : over_) {
+      if (matches(entry.first)) {
+        under_.insert(entry);
+      }
+    }
+  }
+
+  Origins& under_;
+  const Origins& over_;
+};
 
 }  // namespace
 
@@ -169,9 +244,6 @@ Scenario read_scenario(const std::filesystem::path& path) {
       run.dac_bits = static_cast<int>(bits);
     }
     run.dac_full_scale = real(r, *t, "dac_full_scale", "run");
-    if (run.duration && !(*run.duration > 0.0)) {
-      r.fail(*t->get("duration"), "'duration' in [run] must be > 0");
-    }
   }
   run.setpoints = steps(r, root, "setpoint");
   run.torque = steps(r, root, "torque");
@@ -190,23 +262,37 @@ Scenario read_scenario(const std::filesystem::path& path) {
       run.json = j.value<bool>();
     }
   }
+  note_origins(r, root, s);
   return s;
 }
 
+std::optional<std::string> origin_of(const Origins& origins, std::string_view key) {
+  const auto it = origins.find(key);
+  return it == origins.end() ? std::nullopt : std::optional(it->second);
+}
+
+std::string source_of(const Origins& origins, std::string_view key, std::string_view flag,
+                      std::string_view value) {
+  const auto it = origins.find(key);
+  return it == origins.end() ? fmt::format("{} {}", flag, value)
+                             : fmt::format("{} = {}", it->second, value);
+}
+
 DesignFields overlay(DesignFields under, const DesignFields& over) {
-  take(under.plant, over.plant);
-  append(under.plant_set, over.plant_set);
-  take(under.structure, over.structure);
-  take(under.poles, over.poles);
-  take(under.kw, over.kw);
-  take(under.method, over.method);
-  take(under.speed_model, over.speed_model);
-  take(under.design_model, over.design_model);
-  take(under.te, over.te);
-  take(under.i_max, over.i_max);
-  take(under.n_max, over.n_max);
-  take(under.m_r_max, over.m_r_max);
-  take(under.speed_limit, over.speed_limit);
+  Stack stack(under.origins, over.origins);
+  stack.take(under.plant, over.plant, "preset");
+  stack.append(under.plant_set, over.plant_set, "set");
+  stack.take(under.structure, over.structure, "structure");
+  stack.take(under.poles, over.poles, "poles");
+  stack.take(under.kw, over.kw, "kw");
+  stack.take(under.method, over.method, "method");
+  stack.take(under.speed_model, over.speed_model, "speed_model");
+  stack.take(under.design_model, over.design_model, "design_model");
+  stack.take(under.te, over.te, "te");
+  stack.take(under.i_max, over.i_max, "i_max");
+  stack.take(under.n_max, over.n_max, "n_max");
+  stack.take(under.m_r_max, over.m_r_max, "m_r_max");
+  stack.take(under.speed_limit, over.speed_limit, "speed_limit");
   return under;
 }
 
@@ -214,20 +300,21 @@ Scenario overlay(Scenario under, const Scenario& over) {
   under.design = overlay(under.design, over.design);
   RunFields& u = under.run;
   const RunFields& o = over.run;
-  u.friction = overlay(u.friction, o.friction);
-  u.motor_friction = overlay(u.motor_friction, o.motor_friction);
-  append(u.gains, o.gains);
-  take(u.mode, o.mode);
-  take(u.speed, o.speed);
-  take(u.duration, o.duration);
-  take(u.delay, o.delay);
-  take(u.dac_full_scale, o.dac_full_scale);
-  take(u.dac_bits, o.dac_bits);
-  replace(u.setpoints, o.setpoints);
-  replace(u.torque, o.torque);
-  take(u.trace, o.trace);
-  take(u.plot, o.plot);
-  take(u.json, o.json);
+  Stack stack(u.origins, o.origins);
+  stack.friction(u.friction, o.friction, "friction");
+  stack.friction(u.motor_friction, o.motor_friction, "motor_friction");
+  stack.append(u.gains, o.gains, "gains");
+  stack.take(u.mode, o.mode, "mode");
+  stack.take(u.speed, o.speed, "speed");
+  stack.take(u.duration, o.duration, "duration");
+  stack.take(u.delay, o.delay, "delay");
+  stack.take(u.dac_full_scale, o.dac_full_scale, "dac_full_scale");
+  stack.take(u.dac_bits, o.dac_bits, "dac_bits");
+  stack.replace(u.setpoints, o.setpoints, "setpoint");
+  stack.replace(u.torque, o.torque, "torque");
+  stack.take(u.trace, o.trace, "trace");
+  stack.take(u.plot, o.plot, "plot");
+  stack.take(u.json, o.json, "json");
   return under;
 }
 

@@ -16,8 +16,11 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -34,6 +37,20 @@ struct FrictionFields {
   std::optional<double> viscous, coulomb, stiction;
 };
 
+// Where a value came from, for the message that refuses it: "FILE:LINE: KEY" for each value
+// a scenario file gave (KEY as the file spells it; a step is "setpoint.N" or "torque.N", N
+// from 0), no entry for a flag's or a default's value. overlay() drops the entry of a value
+// that the layer above replaces.
+using Origins = std::map<std::string, std::string, std::less<>>;
+
+// The origin of `key`, or nothing (a flag's or a default's value).
+[[nodiscard]] std::optional<std::string> origin_of(const Origins& origins, std::string_view key);
+
+// How a message names a value: "FILE:LINE: key = VALUE" when a file gave it, else
+// "FLAG VALUE" (FLAG as the command line spells it).
+[[nodiscard]] std::string source_of(const Origins& origins, std::string_view key,
+                                    std::string_view flag, std::string_view value);
+
 // A record of optional fields: what a scenario file says, what the command line's flags say
 // (the same record), and the commands' defaults; overlay() stacks them. Text fields stay text
 // (structure, method, poles, ...): the command line turns them into typed requests.
@@ -46,6 +63,7 @@ struct DesignFields {
   std::optional<double> te;
   std::optional<double> i_max, n_max, m_r_max;
   std::optional<std::string> speed_limit;
+  Origins origins;
 };
 
 // What the SIL runs with it: [friction], [motor_friction], the gains, [run], the steps, [output].
@@ -59,6 +77,7 @@ struct RunFields {
   std::vector<ScenarioStep> setpoints, torque;  // a list given replaces the one below
   std::optional<std::string> trace, plot;
   std::optional<bool> json;
+  Origins origins;
 };
 
 struct Scenario {

@@ -5,11 +5,15 @@
 
 #include <fmt/format.h>
 
+#include "io/output_paths.hpp"
+
 namespace slimo::parameters {
 
 toml::table TomlReader::parse() const {
-  if (!std::filesystem::is_regular_file(file_)) {
-    throw ParameterFileError(fmt::format("{}: cannot open the file", file_));
+  try {
+    io::check_input_file(file_);
+  } catch (const std::invalid_argument& e) {
+    throw ParameterFileError(e.what());
   }
   try {
     return toml::parse_file(file_);

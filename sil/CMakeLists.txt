@@ -7,12 +7,13 @@ add_library(slimo_sil
   hybrid_simulation.cpp
   continuous_simulation.cpp
   metrics.cpp
+  run_bounds.cpp
   sil_outputs.cpp
   bus_link.cpp
   can_sil.cpp)
 target_include_directories(slimo_sil PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_sil PUBLIC slimo_design slimo_plant_models slimo_firmware slimo_can
-                                       slimo_parameters Eigen3::Eigen
+                                       slimo_parameters slimo_io Eigen3::Eigen
                                        nlohmann_json::nlohmann_json fmt::fmt
                                 PRIVATE slimo_plot slimo_warnings)
 

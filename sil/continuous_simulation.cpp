@@ -7,6 +7,7 @@
 
 #include "design/design_error.hpp"
 #include "plant_models/rigid_motor_plant.hpp"
+#include "sil/run_bounds.hpp"
 
 namespace slimo::sil {
 
@@ -239,6 +240,7 @@ class ContinuousRun {
 
   void advance_to(double t_end) {
     while (t_ < t_end) {
+      rate_.count(t_);  // each pass is one event or one cached step
       const AffineDynamics closed = loop_.dynamics(plant_, B_, law_, t_);
       events_.clear();
       loop_.events(plant_, B_, law_, kLoopEvents, events_);
@@ -378,6 +380,7 @@ class ContinuousRun {
   double reference_ = 0.0;
   double last_u_ = 0.0;
   SimulationResult result_;
+  EventRateGuard rate_;
 };
 
 }  // namespace

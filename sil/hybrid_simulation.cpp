@@ -9,6 +9,7 @@
 
 #include "hal/host/host_hal.hpp"
 #include "plant_models/switched_plant.hpp"
+#include "sil/run_bounds.hpp"
 
 namespace slimo::sil {
 
@@ -154,6 +155,7 @@ class HybridRun {
 
   void advance_to(double t_end) {
     while (t_ < t_end) {
+      rate_.count(t_);  // each pass is one event or one cached step
       refresh();
       if (propagator_.start_or_step(closed_.g, plant_model_->state(), t_end - t_, *events_)) {
         t_ += propagator_.horizon();  // a cached step: no event can occur in it
@@ -321,6 +323,7 @@ class HybridRun {
   double last_u_ = 0.0;
   double dac_time_ = std::numeric_limits<double>::infinity();
   SimulationResult result_;
+  EventRateGuard rate_;
 };
 
 }  // namespace

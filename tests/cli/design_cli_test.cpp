@@ -94,15 +94,15 @@ TEST(DesignCli, ErrorsNameTheProblem) {
   expect_error("design --set T_x=1", "unknown parameter 'T_x' for the rigid plant");
   expect_error("design --set T_m=-1", "parameter T_m = -1 is out of range");
   expect_error("design --plant three-mass", "unknown plant 'three-mass'");
-  expect_error("design --structure helical", "unknown structure 'helical'");
+  expect_error("design --structure helical", "--structure helical: unknown structure; use one of");
   expect_error("design --plant rigid --structure two-mass-partial", "needs the two-mass plant");
   expect_error("design --poles=-53,-53+53j,-20", "exactly 3 poles");
   expect_error("design --poles=-53,-53+53", "malformed pole '-53+53'");
   expect_error("design --poles=-53,-53+53jj", "malformed pole");
-  expect_error("design --te 0", "T_E = 0 s is out of range");
-  expect_error("design --te -0.001", "T_E = -0.001 s is out of range");
+  expect_error("design --te 0", "--te 0: the sampling period T_E must be > 0");
+  expect_error("design --te -0.001", "--te -0.001: the sampling period T_E must be > 0");
   expect_error("design --poles=53,-53+53j", "is not stable");
-  expect_error("design --method fast", "unknown method 'fast'");
+  expect_error("design --method fast", "--method fast: unknown method; use one of");
   expect_error("design --kw zz", "malformed --kw 'zz'");
   expect_error(
       "design --plant two-mass --structure two-mass-complete "

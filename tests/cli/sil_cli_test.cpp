@@ -99,13 +99,14 @@ TEST(SilCli, BadScenariosNameFileLineAndKey) {
       write("bad_friction.toml", "[friction]\ncoulomb = -1\n[[setpoint]]\nt = 0\nvalue = 1\n");
   expect_error("sil --scenario " + friction.string(),
                "bad_friction.toml:2: 'coulomb' in [friction] must be >= 0");
-  expect_error("sil --mode turbo", "unknown --mode 'turbo'");
-  expect_error("sil --speed tacho", "unknown --speed 'tacho'");
+  expect_error("sil --mode turbo", "--mode turbo: unknown mode; use one of");
+  expect_error("sil --speed tacho", "--speed tacho: unknown speed; use difference");
   expect_error("sil --gains K_x=1", "K_x is not a gain of this structure");
   expect_error("sil --gains K_thetaL=1",  // the two-mass name of K_theta
-               "K_thetaL is not a gain of this structure (gains: k_i, K_n, K_theta, K_R, K_w)");
-  expect_error("sil --duration -1", "--duration must be > 0");
-  expect_error("sil --delay 0.01", "--delay 0.01 must be in [0, T_E)");
+               "--gains K_thetaL=1: K_thetaL is not a gain of this structure; use one of k_i, K_n, "
+               "K_theta, K_R, K_w");
+  expect_error("sil --duration -1", "--duration -1: the duration must be > 0");
+  expect_error("sil --delay 0.01", "--delay 0.01: the delay must be in [0, T_E");
   expect_error("sil --plant two-mass --mode continuous-real",
                "simulate the two-mass plant with --mode hybrid-real");
   expect_error("sil --friction 0.1,0.2", "--friction 0.1,0.2: needs STATIC >= COULOMB >= 0");
