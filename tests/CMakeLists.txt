@@ -29,7 +29,8 @@ slimo_test(thesis_chapter6_sil_test thesis/chapter6_sil_test.cpp)
 add_dependencies(thesis_chapter6_sil_test slimo)
 slimo_test(parameters_test parameters/parameter_file_test.cpp)
 slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp
-           cli/design_text_test.cpp cli/numbers_test.cpp cli/scenario_overlay_test.cpp)
+           cli/design_text_test.cpp cli/numbers_test.cpp cli/scenario_overlay_test.cpp
+           cli/bounds_cli_test.cpp)
 slimo_test(firmware_test
   firmware/limiter_test.cpp
   firmware/control_law_test.cpp
@@ -43,7 +44,7 @@ slimo_test(firmware_test
   firmware/slcan_test.cpp
   firmware/structures_test.cpp)
 slimo_test(sil_test sil/exact_propagation_test.cpp)
-slimo_test(io_test io/output_file_test.cpp)
+slimo_test(io_test io/output_file_test.cpp io/output_paths_test.cpp)
 target_link_libraries(io_test PRIVATE slimo_io)
 slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
   can/can_sil_test.cpp can/replay_test.cpp can/udp_bus_test.cpp
