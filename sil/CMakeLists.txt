@@ -7,6 +7,7 @@ add_library(slimo_sil
   hybrid_simulation.cpp
   continuous_simulation.cpp
   metrics.cpp
+  run_bounds.cpp
   sil_outputs.cpp
   bus_link.cpp
   can_sil.cpp)

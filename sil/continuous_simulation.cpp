@@ -7,6 +7,7 @@
 
 #include "design/design_error.hpp"
 #include "plant_models/rigid_motor_plant.hpp"
+#include "sil/run_bounds.hpp"
 
 namespace slimo::sil {
 
@@ -254,6 +255,7 @@ class ContinuousRun {
 
   void advance_to(double t_end) {
     while (t_ < t_end) {
+      rate_.count(t_);  // each pass is one event or one cached step
       const AffineDynamics closed = loop_.dynamics(plant_, B_, law_, t_);
       events_.clear();
       loop_.events(plant_, B_, law_, kLoopEvents, events_);
@@ -394,6 +396,7 @@ class ContinuousRun {
   double last_u_ = 0.0;
   RunRecorder recorder_;
   SimulationResult result_;
+  EventRateGuard rate_;
 };
 
 }  // namespace

@@ -1,7 +1,13 @@
 #include "sil/sil_outputs.hpp"
 
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
 #include <fmt/format.h>
 
+#include "io/output_file.hpp"
 #include "plot/gnuplot.hpp"
 
 namespace slimo::sil {
@@ -73,31 +79,30 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
   using plot::quote;
   const double zoom_end = r.step_time + 3e-3;
   for (const auto& [format, file] : plot::outputs_for(path)) {
-    std::filesystem::path script = file;
-    script.replace_extension(".gp");
-    const std::string gp = fmt::format(
-        "{}set output {}\nset datafile separator ','\nset key top right\nset grid\n"
-        "set multiplot layout 5,1 title {}\n"
-        "set ylabel 'theta'\nplot {}{}"
-        "set ylabel 'n'\nplot {}{}"
-        "set ylabel 'i, w_1'\nplot {} using 1:2 with lines title 'i', '' using 1:8 with steps "
-        "title 'w_1'{}"
-        "set ylabel 's'\nplot {} using 1:5 with lines title 's'\n"
-        "set xlabel 't [s]'\nset ylabel 'zoom: i, s'\nset xrange [{}:{}]\nplot {}"
-        " using 1:2 with lines title 'i', '' using 1:5 with lines title 's', '' using 1:6 with "
-        "steps title 'u'\n"
-        "unset multiplot\n",
-        plot::terminal(format, 1000, 1200), quote(file), quote(title), quote(data),
-        r.two_mass ? " using 1:4 with lines title 'theta_L', '' using 1:19 with lines "
-                     "title 'theta_M', '' using 1:9 with lines dt 2 title 'theta_c'\n"
-                   : " using 1:4 with lines title 'theta', '' using 1:9 with lines dt 2 "
-                     "title 'theta_c'\n",
-        quote(data),
-        r.two_mass ? " using 1:3 with lines title 'n_L', '' using 1:18 with lines title 'n_M'\n"
-                   : " using 1:3 with lines title 'n'\n",
-        quote(data), r.two_mass ? ", '' using 1:17 with lines title 'm_t'\n" : "\n", quote(data),
-        r.step_time, zoom_end, quote(data));
-    io::write_file(script, gp);
+    const std::filesystem::path script = plot::script_for(file);
+    std::ostringstream gp;
+    gp << plot::terminal(format, 1000, 1200);
+    gp << "set output " << quote(file) << "\n"
+       << "set datafile separator ','\nset key top right\nset grid\n"
+       << "set multiplot layout 5,1 title " << quote(title) << "\n"
+       << "set ylabel 'theta'\nplot " << quote(data)
+       << (r.two_mass ? " using 1:4 with lines title 'theta_L', '' using 1:19 with lines "
+                        "title 'theta_M', '' using 1:9 with lines dt 2 title 'theta_c'\n"
+                      : " using 1:4 with lines title 'theta', '' using 1:9 with lines dt 2 "
+                        "title 'theta_c'\n")
+       << "set ylabel 'n'\nplot " << quote(data)
+       << (r.two_mass ? " using 1:3 with lines title 'n_L', '' using 1:18 with lines title 'n_M'\n"
+                      : " using 1:3 with lines title 'n'\n")
+       << "set ylabel 'i, w_1'\nplot " << quote(data)
+       << " using 1:2 with lines title 'i', '' using 1:8 with steps title 'w_1'"
+       << (r.two_mass ? ", '' using 1:17 with lines title 'm_t'\n" : "\n")
+       << "set ylabel 's'\nplot " << quote(data) << " using 1:5 with lines title 's'\n"
+       << "set xlabel 't [s]'\nset ylabel 'zoom: i, s'\nset xrange [" << r.step_time << ":"
+       << zoom_end << "]\nplot " << quote(data)
+       << " using 1:2 with lines title 'i', '' using 1:5 with lines title 's', '' using 1:6 with "
+          "steps title 'u'\n"
+       << "unset multiplot\n";
+    io::write_file(script, gp.str());
     plot::run(script);
   }
 }
@@ -117,6 +122,20 @@ nlohmann::json result_json(const SimulationResult& r) {
     j["abort_t_s"] = *r.abort_time;
   }
   return j;
+}
+
+std::vector<io::NamedPath> plot_files(const std::filesystem::path& path) {
+  std::filesystem::path data = path;
+  data.replace_extension(".plot.csv");
+  std::vector<io::NamedPath> files = {{"--plot's data", data}};
+  for (const auto& [format, file] : plot::outputs_for(path)) {
+    files.push_back({"--plot", file});
+    const std::filesystem::path script = plot::script_for(file);
+    if (std::ranges::none_of(files, [&](const auto& f) { return f.path == script; })) {
+      files.push_back({"--plot's script", script});  // FILE.png and FILE.svg share FILE.gp
+    }
+  }
+  return files;
 }
 
 std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,

@@ -15,10 +15,12 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "io/output_file.hpp"
+#include "io/output_paths.hpp"
 #include "sil/metrics.hpp"
 #include "sil/simulation_types.hpp"
 
@@ -49,6 +51,10 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
 // The verdict and the metrics as JSON: outcome, faults, final_state (abort_reason and
 // abort_t_s when aborted), and every metric (null when not reached).
 [[nodiscard]] nlohmann::json result_json(const SimulationResult& r);
+
+// The files write_plot(path) writes, named for a message ("--plot's data"), so that a command
+// refuses another output on one of them (io::check_distinct).
+[[nodiscard]] std::vector<io::NamedPath> plot_files(const std::filesystem::path& path);
 
 [[nodiscard]] std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
                                        const std::string& command);
