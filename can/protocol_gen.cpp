@@ -16,10 +16,21 @@
 
 namespace {
 
-void write_if_changed(const std::filesystem::path& path, const std::string& text) {
+// Only a regular file of the text's size is read back: a device (/dev/full reads zeros
+// without end) or a file of another size is written at once.
+bool holds(const std::filesystem::path& path, const std::string& text) {
+  std::error_code ignored;
+  if (!std::filesystem::is_regular_file(path, ignored) ||
+      std::filesystem::file_size(path, ignored) != text.size()) {
+    return false;
+  }
   std::ostringstream old;
   old << std::ifstream(path, std::ios::binary).rdbuf();
-  if (old.str() == text) {
+  return old.str() == text;
+}
+
+void write_if_changed(const std::filesystem::path& path, const std::string& text) {
+  if (holds(path, text)) {
     return;
   }
   slimo::io::write_file(path, text, slimo::io::OutputFile::Mode::Binary);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -62,9 +63,15 @@ firmware::SpeedSource parse_speed(const parameters::RunFields& f) {
                                        parameters::source_of(f.origins, "speed", "--speed", s)));
 }
 
-// Explicit values for gains of the structure (--gains, the scenario's [design] gains).
+// Explicit values for gains of the structure (--gains, the scenario's [design] gains). The
+// list stacks the file's entries and the flags'; the last entry of a name is the one that
+// applies, so an earlier one is neither applied nor checked.
 void apply_gains(const parameters::RunFields& f, design::Gains& gains) {
-  for (const auto& [name, value] : f.gains) {
+  for (auto it = f.gains.begin(); it != f.gains.end(); ++it) {
+    const auto& [name, value] = *it;
+    if (std::any_of(std::next(it), f.gains.end(), [&](const auto& e) { return e.first == name; })) {
+      continue;
+    }
     double* gain = gains.find(name);
     if (gain == nullptr) {
       const auto origin = parameters::origin_of(f.origins, fmt::format("gains.{}", name));
@@ -344,7 +351,11 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     } else {
       std::cout << sil::metrics_text(result, j, std::string(command)) << refusals_line(j);
     }
-    return exit_status(sil::outcome_of(result));
+    const ExitStatus status = exit_status(sil::outcome_of(result));
+    if (status != kExitOk) {  // said on stderr too, for a user who reads only the JSON's exit
+      std::cerr << fmt::format("slimo {}: the run {}\n", command, sil::outcome_text(result));
+    }
+    return status;
   });
 }
 

@@ -23,6 +23,8 @@ std::string figure(const std::optional<double>& v, const char* unit) {
   return v ? fmt::format("{:.4g}{}", *v, unit) : "not reached";
 }
 
+}  // namespace
+
 // "faulted: command timeout (fault 5) at 0.3 s; drive in FAULT"
 std::string outcome_text(const SimulationResult& r) {
   std::string text(name_of(outcome_of(r)));
@@ -38,8 +40,6 @@ std::string outcome_text(const SimulationResult& r) {
   }
   return text;
 }
-
-}  // namespace
 
 TraceWriter::TraceWriter(const std::filesystem::path& path, bool two_mass)
     : file_(path), two_mass_(two_mass) {

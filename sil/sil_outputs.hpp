@@ -56,6 +56,10 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
 // refuses another output on one of them (io::check_distinct).
 [[nodiscard]] std::vector<io::NamedPath> plot_files(const std::filesystem::path& path);
 
+// The outcome in words: "faulted: command timeout (fault 5) at 0.3 s; drive in FAULT at the
+// end", "aborted at 0 s: REASON", "settled".
+[[nodiscard]] std::string outcome_text(const SimulationResult& r);
+
 [[nodiscard]] std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
                                        const std::string& command);
 

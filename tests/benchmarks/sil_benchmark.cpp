@@ -24,7 +24,7 @@ void measure(benchmark::State& state, const slimo::sil::HybridSetup& setup,
   double simulated = 0.0;
   for (auto _ : state) {
     const auto r = runner(setup);
-    simulated += r.sim_seconds;
+    simulated += r.metrics.sim_seconds;
     benchmark::DoNotOptimize(r.metrics.final_error);
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);

@@ -88,11 +88,17 @@ TEST(BoundsCli, AChatteringRunStopsWithinSecondsNamingTheCauseAndTheTime) {
   const auto r = run_slimo("sil --mode continuous-real --gains k_n=1e10 --duration 1 --json");
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.err.find("chattering at t = "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(fmt::format("more than {} events", sil::kMaxEventsPerWindow)),
+  // The run is the verdict "aborted" (exit 3), its reason and time in the result.
+  EXPECT_EQ(r.status, 3) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["outcome"], "aborted");
+  const std::string reason = j["abort_reason"].get<std::string>();
+  EXPECT_NE(reason.find("chattering at t = "), std::string::npos) << reason;
+  EXPECT_NE(reason.find(fmt::format("more than {} events", sil::kMaxEventsPerWindow)),
             std::string::npos)
-      << r.err;
+      << reason;
+  EXPECT_GT(j["abort_t_s"].get<double>(), 0.0);
+  EXPECT_LT(j["abort_t_s"].get<double>(), 1.0);
   EXPECT_LT(wall, 10.0);
 }
 
@@ -194,7 +200,12 @@ TEST(BoundsCli, ScenarioValuesAreReportedAtTheirFileLineAndKey) {
   // A flag replaces the file's value and its origin.
   expect_refused(good_steps + " --i-max 0", "--i-max 0: the current limit must be > 0");
   expect_refused(good_steps + " --i-max 1 --gains K_z=3", "--gains K_z=3: K_z is not a gain");
-  const auto ok = run_slimo(good_steps + " --i-max 1 --gains K_n=39.9 --json");
+  // The last entry of a gain applies: a flag's K_z is the one refused, and the file's
+  // overridden by a good flag value runs.
+  const auto good = write("good_gains.toml", "[limits]\ni_max = 0.0\n[design]\ngains = { K_n = 1e9 }\n"
+                                                  "[[setpoint]]\nt = 0\nvalue = 1\n");
+  const auto ok = run_slimo("sil --duration 0.05 --step 1 --scenario " + good.string() +
+                            " --i-max 1 --gains K_n=39.9 --json");
   EXPECT_EQ(ok.status, 0) << ok.err;
   // A file's duration, delay and plant value.
   const auto more = write("more.toml",

@@ -124,7 +124,8 @@ TEST(ParameterFile, ErrorsNameFileLineAndKey) {
         error_of(temp_file("version.toml", replaced("format_version = 1", "format_version = 7")));
     EXPECT_NE(e.find("format_version 7 is not supported"), std::string::npos) << e;
   }
-  EXPECT_NE(error_of("/nonexistent/params.toml").find("cannot open"), std::string::npos);
+  EXPECT_NE(error_of("/nonexistent/params.toml").find("/nonexistent/params.toml: no such file"),
+            std::string::npos);
 }
 
 TEST(ParameterFile, SegmentsMustBeOrdered) {
