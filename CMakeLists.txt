@@ -40,7 +40,9 @@ if(SLIMO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SLIMO_COVERAGE)
-  add_compile_options(--coverage)
+  # Absolute source paths in the notes files, so that gcovr finds every source however the
+  # compiler was called (ccache's base directory makes the paths relative).
+  add_compile_options(--coverage -fprofile-abs-path)
   add_link_options(--coverage)
 endif()
 

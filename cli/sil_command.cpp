@@ -1,10 +1,10 @@
 #include "cli/sil_command.hpp"
 #include "cli/command_errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <algorithm>
 #include <functional>
 #include <iostream>
 #include <memory>

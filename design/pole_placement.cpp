@@ -281,7 +281,8 @@ PlacementResult place_by_division(const Eigen::VectorXd& c0, const Eigen::Matrix
       free.push_back(j);
     }
   }
-  const Eigen::MatrixXd L = remainder_map(Q, n);
+  // P has C.rows() coefficients (degree C.rows() - 1), not one per gain.
+  const Eigen::MatrixXd L = remainder_map(Q, C.rows() - 1);
   Eigen::MatrixXd M(L.rows(), static_cast<Eigen::Index>(free.size()));
   for (std::size_t j = 0; j < free.size(); ++j) {
     M.col(static_cast<Eigen::Index>(j)) = L * C.col(free[j]);

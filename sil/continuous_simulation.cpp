@@ -78,7 +78,7 @@ class ContinuousRun {
   SimulationResult run() {
     const auto wall_start = std::chrono::steady_clock::now();
     ProgressReport progress(s_.progress);
-    try {
+    run_until_aborted(result_, [&] {
       record();
       while (t_ < s_.duration) {
         const double t_end = std::min({s_.duration, next_time(s_.resistant_torque),
@@ -90,14 +90,10 @@ class ContinuousRun {
           progress.update(t_, s_.duration);
         }
       }
-    } catch (const RunAborted& e) {
-      result_.abort_time = e.t();
-      result_.abort_reason = e.what();
-    }
+    });
     result_.metrics = recorder_.finish(t_);
     result_.metrics.load_stick_slip_transitions = rigid_.load_stick_slip_transitions();
-    result_.metrics.wall_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    result_.metrics.wall_seconds = seconds_since(wall_start);
     return std::move(result_);
   }
 

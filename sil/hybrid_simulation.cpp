@@ -80,7 +80,7 @@ class HybridRun {
     long sample = 0;
     double next_sample = 0.0;
     ProgressReport progress(s_.progress);
-    try {
+    run_until_aborted(result_, [&] {
       record();
       while (t_ < s_.duration) {
         const double t_next = std::min({next_sample, dac_time_, loop_.next_edge(t_),
@@ -103,14 +103,10 @@ class HybridRun {
           progress.update(t_, s_.duration);
         }
       }
-    } catch (const RunAborted& e) {
-      result_.abort_time = e.t();
-      result_.abort_reason = e.what();
-    }
+    });
     result_.metrics = recorder_.finish(t_);
     result_.metrics.load_stick_slip_transitions = plant_model_->load_stick_slip_transitions();
-    result_.metrics.wall_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    result_.metrics.wall_seconds = seconds_since(wall_start);
     return std::move(result_);
   }
 

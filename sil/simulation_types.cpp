@@ -43,8 +43,7 @@ double first_torque_step(const std::vector<TimedValue>& resistant_torque) {
 }
 
 void ProgressReport::update(double t, double duration) {
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double wall = seconds_since(start_);
   if (wall >= next_) {
     std::fprintf(stderr, "slimo %s: %.0f %% (%.3g of %.3g s simulated)\n", command_.c_str(),
                  100.0 * t / duration, t, duration);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "firmware/enum_names.hpp"
@@ -110,6 +111,23 @@ class RunAborted : public std::runtime_error {
  private:
   double t_ = 0.0;
 };
+
+// Runs `loop`, a run's propagation: a RunAborted thrown inside it ends the run with its time
+// and reason kept in `result`, so that the metrics of the part that ran still follow.
+template <typename Loop>
+void run_until_aborted(SimulationResult& result, Loop&& loop) {
+  try {
+    std::forward<Loop>(loop)();
+  } catch (const RunAborted& e) {
+    result.abort_time = e.t();
+    result.abort_reason = e.what();
+  }
+}
+
+// Wall time since `start`, in seconds (a run's wall_seconds).
+[[nodiscard]] inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 // Progress of a long run on stderr, every two seconds of wall time.
 class ProgressReport {

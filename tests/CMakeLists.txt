@@ -52,23 +52,30 @@ slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_t
 add_dependencies(can_test slimo slimo-protocol-gen)
 target_link_libraries(can_test PRIVATE slimo_can msgpackc-cxx)  # udp_bus_test packs junk
 target_compile_definitions(can_test PRIVATE SLIMO_PROTOCOL_GEN="$<TARGET_FILE:slimo-protocol-gen>")
-include(can/socketcan_vm.cmake)
+# The SocketCAN VM runs a static check program and slimo in a busybox initramfs: no sanitizer
+# runtime there (and -static excludes ASan), so the sanitize build leaves it to the host build.
+if(NOT SLIMO_SANITIZE)
+  include(can/socketcan_vm.cmake)
+endif()
 slimo_test(firmware_no_heap_test firmware/no_heap_test.cpp)
 target_compile_options(firmware_no_heap_test PRIVATE -fno-builtin)  # malloc stays a call
 target_link_options(firmware_no_heap_test PRIVATE
   -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 
-# Link check: the firmware library and the control step instantiated with the firmware's
-# flags reference no heap, exception, RTTI or stdio symbol.
-add_library(firmware_step_instance OBJECT firmware/instantiate_drive_controller.cpp)
-target_link_libraries(firmware_step_instance PRIVATE slimo_firmware)
-target_compile_options(firmware_step_instance PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra
-                                                      -Wconversion -Wshadow
-                                                      -Wdouble-promotion -Werror)
-add_test(NAME firmware_link_check_no_heap
-         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
-                 "-DOBJECTS=$<TARGET_FILE:slimo_firmware>;$<TARGET_OBJECTS:firmware_step_instance>"
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_no_heap_symbols.cmake)
+# The sanitize build's objects call the sanitizer runtime: the symbol check is the plain build's.
+if(NOT SLIMO_SANITIZE)
+  # Link check: the firmware library and the control step instantiated with the firmware's
+  # flags reference no heap, exception, RTTI or stdio symbol.
+  add_library(firmware_step_instance OBJECT firmware/instantiate_drive_controller.cpp)
+  target_link_libraries(firmware_step_instance PRIVATE slimo_firmware)
+  target_compile_options(firmware_step_instance PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra
+                                                        -Wconversion -Wshadow
+                                                        -Wdouble-promotion -Werror)
+  add_test(NAME firmware_link_check_no_heap
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM}
+                   "-DOBJECTS=$<TARGET_FILE:slimo_firmware>;$<TARGET_OBJECTS:firmware_step_instance>"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_no_heap_symbols.cmake)
+endif()
 add_dependencies(cli_test slimo)
 
 # Independent peer: scipy (Debian's python3-scipy) computes pole placements and ZOH
@@ -82,48 +89,54 @@ set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED scipy_peer ENVIRONMENT SLIMO_PEER_JS
 slimo_test(peer_test peer/peer_test.cpp)
 unset(SLIMO_TEST_PROPERTIES)
 
-# Benchmarks (Google Benchmark): build/bin/slimo_benchmarks; the figures are in the README.
-# ctest runs them briefly so that they keep working.
-find_package(benchmark REQUIRED)
-add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp
-                                benchmarks/sweep_benchmark.cpp)
-target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_cli slimo_warnings)
-add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)
+# Under the sanitizers (the `sanitize` preset) the suite is the host code's: the benchmarks
+# (timings, not checks), the clang libFuzzer targets (their own ASan build) and the cross-built
+# images with their QEMU runs (no host code instrumented that the host build does not run) are
+# the plain build's.
+if(NOT SLIMO_SANITIZE)
+  # Benchmarks (Google Benchmark): build/bin/slimo_benchmarks; the figures are in the README.
+  # ctest runs them briefly so that they keep working.
+  find_package(benchmark REQUIRED)
+  add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp
+                                  benchmarks/sweep_benchmark.cpp)
+  target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_cli slimo_warnings)
+  add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)
 
-# libFuzzer targets (clang) for the drive's frame handling, the candump parser and the SLCAN
-# decoder, run for a bounded time (tests/fuzz/).
-add_test(NAME fuzz_frames_and_candump_lines
-         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
-                 -DBUILD=${CMAKE_BINARY_DIR}/fuzz -DSECONDS=20 -DSLIMO=$<TARGET_FILE:slimo>
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.cmake)
-set_tests_properties(fuzz_frames_and_candump_lines PROPERTIES TIMEOUT 600)
+  # libFuzzer targets (clang) for the drive's frame handling, the candump parser and the SLCAN
+  # decoder, run for a bounded time (tests/fuzz/).
+  add_test(NAME fuzz_frames_and_candump_lines
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DBUILD=${CMAKE_BINARY_DIR}/fuzz -DSECONDS=20 -DSLIMO=$<TARGET_FILE:slimo>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers.cmake)
+  set_tests_properties(fuzz_frames_and_candump_lines PROPERTIES TIMEOUT 600)
 
-# The Cortex-M4F images (issue 7): built with the cross toolchain into build/cortex-m4f (the
-# `cortex-m4f` preset's directory), their image checks proven to refuse the heap and printf,
-# and the processor-in-the-loop runs in QEMU compared with the host SIL.
-set(TARGET_BUILD ${CMAKE_BINARY_DIR}/cortex-m4f)
-add_test(NAME target_image_build
-         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${TARGET_BUILD}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/target/build_image.cmake)
-set_tests_properties(target_image_build PROPERTIES FIXTURES_SETUP target_image TIMEOUT 600)
-add_test(NAME target_image_check_refuses_heap_and_printf
-         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
-                 -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_probe -DCXX=arm-none-eabi-g++
-                 -DNM=arm-none-eabi-nm -DSIZE=arm-none-eabi-size
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_rejects_forbidden.cmake)
-# SLIMO_BOARD chooses the board of the cross build: one without a folder under hal/ is refused.
-add_test(NAME target_unknown_board_is_refused
-         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
-                 -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_unknown_board
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_unknown_board.cmake)
-# Both images of the mps2-an386 boot in QEMU: the SIL-bridge image in the PIL runs
-# (pil_test.cpp), the plain drive image on its own tick (drive_image_test.cpp).
-set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED target_image TIMEOUT 300 RUN_SERIAL TRUE)
-slimo_test(target_test target/pil_test.cpp target/drive_image_test.cpp)
-target_compile_definitions(target_test PRIVATE SLIMO_TARGET_IMAGE_DIR="${TARGET_BUILD}/bin")
-add_dependencies(target_test slimo)
-unset(SLIMO_TEST_PROPERTIES)
+  # The Cortex-M4F images (issue 7): built with the cross toolchain into build/cortex-m4f (the
+  # `cortex-m4f` preset's directory), their image checks proven to refuse the heap and printf,
+  # and the processor-in-the-loop runs in QEMU compared with the host SIL.
+  set(TARGET_BUILD ${CMAKE_BINARY_DIR}/cortex-m4f)
+  add_test(NAME target_image_build
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${TARGET_BUILD}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/target/build_image.cmake)
+  set_tests_properties(target_image_build PROPERTIES FIXTURES_SETUP target_image TIMEOUT 600)
+  add_test(NAME target_image_check_refuses_heap_and_printf
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_probe -DCXX=arm-none-eabi-g++
+                   -DNM=arm-none-eabi-nm -DSIZE=arm-none-eabi-size
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_rejects_forbidden.cmake)
+  # SLIMO_BOARD chooses the board of the cross build: one without a folder under hal/ is refused.
+  add_test(NAME target_unknown_board_is_refused
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_unknown_board
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_unknown_board.cmake)
+  # Both images of the mps2-an386 boot in QEMU: the SIL-bridge image in the PIL runs
+  # (pil_test.cpp), the plain drive image on its own tick (drive_image_test.cpp).
+  set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED target_image TIMEOUT 300 RUN_SERIAL TRUE)
+  slimo_test(target_test target/pil_test.cpp target/drive_image_test.cpp)
+  target_compile_definitions(target_test PRIVATE SLIMO_TARGET_IMAGE_DIR="${TARGET_BUILD}/bin")
+  add_dependencies(target_test slimo)
+  unset(SLIMO_TEST_PROPERTIES)
+endif()
 
 # docs/architecture.md against the code: every part a folder, every arrow an include, no
 # include across parts along an arrow it does not draw (tests/architecture/); and the

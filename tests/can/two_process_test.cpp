@@ -257,9 +257,12 @@ TEST(TwoProcesses, AStaleControllerOfAnEarlierRunRefusesTheNextAndSaysSo) {
   const auto err = kOut / "stale_controller.err";
   const pid_t controller = start_controller(bus, params, err);
   // A long run, killed while it runs: the controller still serves it.
-  const pid_t earlier =
-      spawn({"plant", "--bus", bus, "--params", params, "--duration", "20", "--pace", "1"});
+  const auto earlier_err = kOut / "stale_earlier_plant.err";
+  const pid_t earlier = spawn(
+      {"plant", "--bus", bus, "--params", params, "--duration", "20", "--pace", "1"}, earlier_err);
   ASSERT_TRUE(await_text(err, "serving run 0x", 20)) << testing::slurp(err);
+  // Its first progress line (after 2 s of wall time): samples have crossed the bus.
+  ASSERT_TRUE(await_text(earlier_err, "% (", 20)) << testing::slurp(earlier_err);
   kill(earlier, SIGKILL);
   waitpid(earlier, nullptr, 0);
   const auto plant =

@@ -202,8 +202,9 @@ TEST(BoundsCli, ScenarioValuesAreReportedAtTheirFileLineAndKey) {
   expect_refused(good_steps + " --i-max 1 --gains K_z=3", "--gains K_z=3: K_z is not a gain");
   // The last entry of a gain applies: a flag's K_z is the one refused, and the file's
   // overridden by a good flag value runs.
-  const auto good = write("good_gains.toml", "[limits]\ni_max = 0.0\n[design]\ngains = { K_n = 1e9 }\n"
-                                                  "[[setpoint]]\nt = 0\nvalue = 1\n");
+  const auto good = write("good_gains.toml",
+                          "[limits]\ni_max = 0.0\n[design]\ngains = { K_n = 1e9 }\n"
+                          "[[setpoint]]\nt = 0\nvalue = 1\n");
   const auto ok = run_slimo("sil --duration 0.05 --step 1 --scenario " + good.string() +
                             " --i-max 1 --gains K_n=39.9 --json");
   EXPECT_EQ(ok.status, 0) << ok.err;

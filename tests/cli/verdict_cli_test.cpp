@@ -186,6 +186,11 @@ long peak_rss_kb(const std::string& args) {
     const int null = ::open("/dev/null", O_WRONLY);
     dup2(null, 1);
     dup2(null, 2);
+#if defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer keeps freed blocks in a quarantine (256 MB by default) that would count
+    // as the run's memory; without it the peak is the run's own and its shadow's.
+    setenv("ASAN_OPTIONS", "quarantine_size_mb=0:halt_on_error=1", 1);
+#endif
     execv(argv[0], argv.data());
     _exit(127);
   }
