@@ -257,8 +257,15 @@ void SimulationOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--in-position-band", given.in_position_band,
                  "in position: the measured error |theta_c - theta_measured| (the encoder "
                  "reading) within this many counts from then to the end, 20 ms at least")
-      ->check(CLI::PositiveNumber)
-      ->check(finite_number_check())
+      ->check(bounded_number_check(0.0, parameters::kMaxInPositionBand,
+                                   "the band is in encoder counts, such as 1"))
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            return finite_number(text) == 0.0
+                       ? fmt::format("'{}': the band must be > 0 counts, such as 1", text)
+                       : std::string();
+          },
+          ""))
       ->default_str(fmt::format("{}", *d.run.in_position_band));
   cmd.add_option("--trace", given.trace, "write the trace (CSV)");
   cmd.add_option("--plot", given.plot, "render the plot with gnuplot (FILE.png, FILE.svg)");

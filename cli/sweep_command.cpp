@@ -111,7 +111,7 @@ std::string summary_text(const design::SweepTableInfo& info, const design::Sweep
           ? std::string("no points")
           : fmt::format("points {} to {}", info.range.first, info.range.last - 1);
   std::string text = fmt::format(
-      "slimo sweep: {} on {}, T_E = {} ms: {} grid points, shard {}/{} ({}) -> {}\n"
+      "slimo sweep: {} on {}, T_E = {:.4g} ms: {} grid points, shard {}/{} ({}) -> {}\n"
       "  {} poles per point; {} stable and {} unstable points; largest real part {:.6g} rad/s\n",
       info.identity["structure"].get<std::string>(),
       info.identity["plant"]["preset"].get<std::string>(), info.identity["te"].get<double>() * 1e3,
@@ -135,7 +135,7 @@ std::string plot_title(const design::SweepTableInfo& info) {
     what += fmt::format("{}{} x ({:g} ... {:g})", what.empty() ? "" : ", ", g.gain->name,
                         g.gain->lo, g.gain->hi);
   }
-  return fmt::format("Root locus, {} on {}, T_E = {} ms: {}",
+  return fmt::format("Root locus, {} on {}, T_E = {:.4g} ms: {}",
                      info.identity["structure"].get<std::string>(),
                      info.identity["plant"]["preset"].get<std::string>(),
                      info.identity["te"].get<double>() * 1e3, what);

@@ -256,9 +256,11 @@ Scenario read_scenario(const std::filesystem::path& path) {
     }
     run.in_position_band = real(r, *t, "in_position_band", "run");
     if (run.in_position_band &&
-        !(std::isfinite(*run.in_position_band) && *run.in_position_band > 0.0)) {
+        !(*run.in_position_band > 0.0 && *run.in_position_band <= kMaxInPositionBand)) {
       r.fail(*t->get("in_position_band"),
-             "'in_position_band' in [run] must be a finite number of counts > 0, such as 1");
+             fmt::format("'in_position_band' in [run] must be a number of counts > 0 and at "
+                         "most {:g}, such as 1",
+                         kMaxInPositionBand));
     }
   }
   run.setpoints = steps(r, root, "setpoint");

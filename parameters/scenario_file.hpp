@@ -66,6 +66,10 @@ struct DesignFields {
   Origins origins;
 };
 
+// The widest in-position band, in counts of the encoder reading: a wider one says nothing of
+// the position.
+inline constexpr double kMaxInPositionBand = 1e6;
+
 // What the SIL runs with it: [friction], [motor_friction], the gains, [run], the steps, [output].
 struct RunFields {
   FrictionFields friction;                            // the load (rigid: the motor)

@@ -142,7 +142,7 @@ std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
                          const std::string& command) {
   const Metrics& m = r.metrics;
   return fmt::format(
-      "slimo {}: {} {}, step {}, T_E = {} ms\n"
+      "slimo {}: {} {}, step {}, T_E = {:.4g} ms\n"
       "  outcome            {}\n"
       "  rise time          {}\n"
       "  overshoot          {}\n"

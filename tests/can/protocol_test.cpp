@@ -303,37 +303,32 @@ TEST(Protocol, BadDefinitionsNameTheFileAndLine) {
       "enum.toml:12: message A signal x: 'enum' needs 'enum_header' and 'values'");
 }
 
-// The step's duration is the processor's, not the control law's: the definitions say so, and
-// those are the only such signals.
-TEST(Protocol, OnlyTheStepDurationsAreProcessorTiming) {
-  std::vector<std::string> timing;
+// "Message.signal" of every signal of every definition that `marked` says.
+std::vector<std::string> signals_marked(bool can::SignalSource::*marked) {
+  std::vector<std::string> names;
   for (const auto& d : kDefinitions) {
     for (const auto& m : can::read_protocol(kProtocolDir / d.toml).messages) {
       for (const auto& s : m.signals) {
-        if (s.processor_timing) {
-          timing.push_back(m.name + "." + s.name);
+        if (s.*marked) {
+          names.push_back(m.name + "." + s.name);
         }
       }
     }
   }
-  EXPECT_EQ(timing,
+  return names;
+}
+
+// The step's duration is the processor's, not the control law's: the definitions say so, and
+// those are the only such signals.
+TEST(Protocol, OnlyTheStepDurationsAreProcessorTiming) {
+  EXPECT_EQ(signals_marked(&can::SignalSource::processor_timing),
             (std::vector<std::string>{"ControllerTelemetry.step_time", "SilDac.step_ticks"}));
 }
 
 // The counts of every sender's refused frames are the only signals a replay cannot reproduce
 // from the run's own frames: the definitions mark them, and nothing else.
 TEST(Protocol, OnlyTheRefusedFrameCountsCountOtherSenders) {
-  std::vector<std::string> marked;
-  for (const auto& d : kDefinitions) {
-    for (const auto& m : can::read_protocol(kProtocolDir / d.toml).messages) {
-      for (const auto& s : m.signals) {
-        if (s.counts_other_senders) {
-          marked.push_back(m.name + "." + s.name);
-        }
-      }
-    }
-  }
-  EXPECT_EQ(marked,
+  EXPECT_EQ(signals_marked(&can::SignalSource::counts_other_senders),
             (std::vector<std::string>{"Heartbeat.rejected_frames", "Heartbeat.rejected_reasons"}));
 }
 

@@ -177,6 +177,9 @@ TEST(BoundsCli, InputErrorsSayWhatIsWrongAndWhatToDo) {
   expect_refused("sil --params " + folder, is_folder);
   expect_refused("params " + folder, is_folder);
   expect_refused("controller --bus udp:239.0.0.1 --params " + folder, is_folder);
+  // A band of 0 or beyond the widest: the bounds in words, never a number dump.
+  expect_refused("sil --in-position-band 0", "'0': the band must be > 0 counts, such as 1");
+  expect_refused("sil --in-position-band 1e7", "'1e7' is not from 0 to 1e+06");
   expect_refused("sweep --merge --out m.csv",
                  "'--out' is a flag, not a shard table: name the tables right after --merge");
   expect_refused(

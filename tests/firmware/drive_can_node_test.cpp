@@ -171,6 +171,21 @@ TEST(DriveCanNode, ParameterTransferIsUnlockedStagedAndCommittedAtomically) {
   EXPECT_EQ(frames[0].integer(protocol::signal::ParameterValue::word), words_of(changed)[3]);
 }
 
+// Lines the coverage run found unreached: a controlled stop by frame, a read past the set.
+TEST(DriveCanNode, AControlledStopByFrameAndAReadPastTheSet) {
+  Node n;
+  n.send(Command::DriveCommand, {static_cast<std::int64_t>(protocol::DriveCommandAction::Enable)});
+  n.send(Command::PositionSetpoint, {2500000});
+  n.steps(1);
+  ASSERT_EQ(n.drive.state(), DriveState::Running);
+  n.send(Command::DriveCommand,
+         {static_cast<std::int64_t>(protocol::DriveCommandAction::ControlledStop)});
+  EXPECT_EQ(n.drive.state(), DriveState::Stopping);
+  (void)n.drain();
+  n.send(Command::ParameterRead, {kParameterWords});
+  EXPECT_EQ(last_result(n), static_cast<int>(protocol::ParameterStatusResult::BadIndex));
+}
+
 TEST(DriveCanNode, InvalidSetIsRefusedWithItsFieldAndWritesWhileRunningAreRefused) {
   Node n;
   ParameterSet bad = n.drive.parameters();

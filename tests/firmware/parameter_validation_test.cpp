@@ -150,6 +150,34 @@ TEST(ParameterValidation, EveryRuleRejectsNamingItsField) {
        "field command_timeout: out of range"},
       {"stop ramp", bench, [](ParameterSet& p) { p.stop_ramp_time = 0.0F; },
        "field stop_ramp_time: out of range"},
+      // The decisions the coverage run found untaken (README, "Under the sanitizers"):
+      // NaN where a value may be zero, a NaN or a non-positive N_cap, a NaN observer pole,
+      // each segment field NaN or negative on its own, a non-zero slope after the count, a
+      // speed structure's bad k_mn, a NaN lower travel limit.
+      {"timeout nan", bench, [nan](ParameterSet& p) { p.command_timeout = nan; },
+       "field command_timeout: not a finite number"},
+      {"K_nL nan rigid", bench, [nan](ParameterSet& p) { p.gains.K_nL = nan; },
+       "field K_nL: not a finite number"},
+      {"N_cap nan", bench, [nan](ParameterSet& p) { p.N_cap = nan; },
+       "field N_cap: not a finite number"},
+      {"N_cap 0", bench, [](ParameterSet& p) { p.N_cap = 0.0F; }, "field N_cap: out of range"},
+      {"observer pole nan", observer, [nan](ParameterSet& p) { p.observer_poles[1] = nan; },
+       "field observer_poles: not a finite number"},
+      {"segment c nan", segmented, [nan](ParameterSet& p) { p.segments[1].c = nan; },
+       "field speed_segments[1]: not a finite number"},
+      {"segment e_start nan", segmented, [nan](ParameterSet& p) { p.segments[3].e_start = nan; },
+       "field speed_segments[3]: not a finite number"},
+      {"segment slope negative", segmented, [](ParameterSet& p) { p.segments[2].p = -0.5F; },
+       "field speed_segments[2]: out of range"},
+      {"slope beyond count", segmented,
+       [](ParameterSet& p) { p.segments[kMaxSegments - 1].p = 1.0F; },
+       "field segment_count: segments given beyond segment_count"},
+      {"k_mn speed structure negative", speed, [](ParameterSet& p) { p.k_mn = -1.0F; },
+       "field k_mn: out of range"},
+      {"n_max speed structure nan", speed, [nan](ParameterSet& p) { p.n_max = nan; },
+       "field n_max: not a finite number"},
+      {"travel_min nan", bench, [nan](ParameterSet& p) { p.travel_min = nan; },
+       "field travel: not a finite number"},
   };
   for (const auto& rule : rules) {
     ParameterSet p = rule.base();

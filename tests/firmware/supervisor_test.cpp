@@ -139,6 +139,37 @@ TEST(Supervisor, FaultsAreIgnoredWhileDisabled) {
   EXPECT_EQ(s.fault(), FaultCode::None);
 }
 
+// The decisions the coverage run found untaken (README, "Under the sanitizers").
+TEST(Supervisor, NoFaultIsNoEventWhileRunning) {
+  Supervisor s = running();
+  s.on_fault(FaultCode::None, FaultAction::Coast);
+  EXPECT_EQ(s.state(), S::Running);
+  EXPECT_EQ(s.fault(), FaultCode::None);
+  EXPECT_TRUE(s.bridge_enabled());
+}
+
+TEST(Supervisor, ASecondSoftFaultDuringAFaultStopKeepsTheFirst) {
+  Supervisor s = running();
+  s.on_fault(FaultCode::TravelLimit, FaultAction::ControlledStop);
+  s.on_fault(FaultCode::CommandTimeout, FaultAction::ControlledStop);
+  EXPECT_EQ(s.state(), S::Stopping);
+  s.on_stop_complete();
+  EXPECT_EQ(s.state(), S::Fault);
+  EXPECT_EQ(s.fault(), FaultCode::TravelLimit);
+  EXPECT_TRUE(s.holding_in_fault());
+}
+
+TEST(Supervisor, AStopCompleteOutsideAStopChangesNothing) {
+  Supervisor s = running();
+  s.on_stop_complete();
+  EXPECT_EQ(s.state(), S::Running);
+  Supervisor f = running();
+  f.on_fault(FaultCode::TravelLimit, FaultAction::Coast);
+  f.on_stop_complete();
+  EXPECT_EQ(f.state(), S::Fault);
+  EXPECT_FALSE(f.bridge_enabled());
+}
+
 TEST(Supervisor, StableNamesAndCodes) {
   EXPECT_EQ(static_cast<int>(FaultCode::ControlStepOverrun), 1);
   EXPECT_EQ(static_cast<int>(FaultCode::MotorEncoderJump), 2);
