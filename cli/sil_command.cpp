@@ -48,6 +48,11 @@ sil::SimulationMode parse_mode(const parameters::RunFields& f) {
                                        fmt::join(names_of<sil::SimulationMode>(), ", ")));
 }
 
+// The --speed name of a speed source (the parameter file's "sensor" is --speed ideal).
+std::string_view speed_name(firmware::SpeedSource s) {
+  return s == firmware::SpeedSource::Sensor ? "ideal" : name_of(s);
+}
+
 firmware::SpeedSource parse_speed(const parameters::RunFields& f) {
   const std::string& s = *f.speed;
   if (s == "difference") {
@@ -345,6 +350,9 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     j["step"] = run.step;
     j["te"] = set.T_E;
     j["in_position_band"] = f.in_position_band.value();
+    // The fed-back speed the firmware ran with (--speed's names); the continuous regulator
+    // feeds back the true speed.
+    j["speed"] = sil::is_hybrid(mode) ? speed_name(set.measurement.speed_source) : "ideal";
     j.update(extra);
     if (f.json.value()) {
       std::cout << j.dump(2) << "\n";

@@ -243,8 +243,10 @@ void SimulationOptions::add_to(CLI::App& cmd) {
          fmt::format("simulated time [s], at most {} (default from the step)", sil::kMaxDurationS))
       ->check(finite_number_check());
   cmd.add_option("--speed", given.speed,
-                 "fed-back speed: difference, observer, ideal (default: the one the design "
-                 "models: ideal for the rigid drive, difference for the two-mass axis)");
+                 "fed-back speed: difference, observer, ideal (the true speed, sampled); "
+                 "default: the parameter set's: observer for a design on the instantaneous "
+                 "speed (the rigid drive), difference for one that models it (the two-mass "
+                 "axis)");
   cmd.add_option("--torque", torque, "constant resistant torque m_r (per-unit)")
       ->check(finite_number_check());
   cmd.add_option("--torque-step", torque_steps,

@@ -145,6 +145,36 @@ TEST(SilCli, SpeedDefaultsToWhatTheDesignModels) {
   ASSERT_EQ(by_default.status, 0) << by_default.err;
   EXPECT_EQ(by_default.json()["overshoot_pct"], difference.json()["overshoot_pct"]);
   EXPECT_NE(by_default.json()["overshoot_pct"], ideal.json()["overshoot_pct"]);
+  EXPECT_EQ(by_default.json()["speed"], "difference");
+  EXPECT_EQ(ideal.json()["speed"], "ideal");
+}
+
+// The rigid drive's design assumes the instantaneous speed; the drive, which has an encoder
+// only, runs it with the digital observer (3.10): the parameter file, the run's "speed" and the
+// trace all say so -- the default trace is --speed observer's byte for byte, not --speed
+// ideal's.
+TEST(SilCli, TheRigidDrivesDefaultSpeedIsTheObserver) {
+  const fs::path dir = fs::path(SLIMO_TEST_OUTPUT_DIR) / "speed_default";
+  fs::create_directories(dir);
+  const auto set = dir / "bench.toml";
+  ASSERT_EQ(run_slimo("design --params-out " + set.string()).status, 0);
+  EXPECT_NE(testing::slurp(set).find("speed_source = \"observer\""), std::string::npos);
+  const auto trace = [&](const std::string& name, const std::string& flags) {
+    const auto path = dir / (name + ".csv");
+    const auto r = run_slimo("sil --duration 0.3 --json --trace " + path.string() + flags);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return std::pair{r.json()["speed"].get<std::string>(), testing::slurp(path)};
+  };
+  const auto [default_speed, default_trace] = trace("default", "");
+  const auto [observer_speed, observer_trace] = trace("observer", " --speed observer");
+  const auto [ideal_speed, ideal_trace] = trace("ideal", " --speed ideal");
+  EXPECT_EQ(default_speed, "observer");
+  EXPECT_EQ(default_trace, observer_trace);
+  EXPECT_NE(default_trace, ideal_trace);
+  EXPECT_EQ(ideal_speed, "ideal");
+  const auto help = run_slimo("sil --help");
+  EXPECT_NE(help.out.find("observer for a design on the instantaneous"), std::string::npos)
+      << help.out;
 }
 
 TEST(SilCli, EveryScenarioFileRuns) {
