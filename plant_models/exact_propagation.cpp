@@ -33,28 +33,53 @@ void first_terms(const TransitionCache::Matrix& A, int n, const double* g, const
   magnitude[1] = largest;
 }
 
+// 1/k for the series' terms: a multiplication instead of a division on every term.
+constexpr std::array<double, ExactPropagator::kTerms + 1> kInverse = [] {
+  std::array<double, ExactPropagator::kTerms + 1> inv{};
+  for (std::size_t k = 1; k < inv.size(); ++k) {
+    inv[k] = 1.0 / static_cast<double>(k);
+  }
+  return inv;
+}();
+
 // c_k = A c_(k-1) / k from k = 2 on, until the terms are negligible at h; returns the number
-// of terms.
+// of terms. For a known size the matrix is copied to locals first: the stores to c cannot
+// alias them, so it stays in registers for all the terms.
 template <int N>
-int series(const TransitionCache::Matrix& A, int n, Coefficients& c, Magnitudes& magnitude,
+int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnitudes& magnitude,
            double h) {
+  constexpr int kLocal = N > 0 ? N : ExactPropagator::kMaxStates;
   const int size = N > 0 ? N : n;
+  double A[kLocal][kLocal];
+  for (int i = 0; i < size; ++i) {
+    for (int j = 0; j < size; ++j) {
+      A[i][j] = matrix[i][j];
+    }
+  }
   double scale = 1e-300;
   for (int i = 0; i < size; ++i) {
     scale = std::max(scale, std::abs(c[0][i]) + std::abs(c[1][i]) * h);
   }
   const double threshold = kSeriesTolerance * scale;
   double power = h;  // h^k
+  double previous[kLocal];
+  for (int i = 0; i < size; ++i) {
+    previous[i] = c[1][i];
+  }
   for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
-    const double inv = 1.0 / k;
+    const double inv = kInverse[static_cast<std::size_t>(k)];
+    double next[kLocal];
     double largest = 0.0;
     for (int i = 0; i < size; ++i) {
-      double v = 0.0;
-      for (int j = 0; j < size; ++j) {
-        v += A[i][j] * c[k - 1][j];
+      double v = A[i][0] * previous[0];
+      for (int j = 1; j < size; ++j) {
+        v += A[i][j] * previous[j];
       }
-      c[k][i] = v * inv;
-      largest = std::max(largest, std::abs(c[k][i]));
+      next[i] = v * inv;
+      largest = std::max(largest, std::abs(next[i]));
+    }
+    for (int i = 0; i < size; ++i) {
+      c[k][i] = previous[i] = next[i];
     }
     magnitude[k] = largest;
     power *= h;
@@ -305,37 +330,40 @@ double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, int degr
   return std::min(hi + shift, b.hi);
 }
 
-void ExactPropagator::project(const double* a, int from, int to,
-                              std::array<double, kTerms + 1>& p) const {
+std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEvent>& events,
+                                                     double h) const {
   switch (n_) {
     case 3:
-      slimo::plant_models::project<3>(a, c_, n_, from, to, p);
-      break;
+      return first_event_sized<3>(events, h);
     case 4:
-      slimo::plant_models::project<4>(a, c_, n_, from, to, p);
-      break;
+      return first_event_sized<4>(events, h);
     case 6:
-      slimo::plant_models::project<6>(a, c_, n_, from, to, p);
-      break;
+      return first_event_sized<6>(events, h);
     default:
-      slimo::plant_models::project<0>(a, c_, n_, from, to, p);
-      break;
+      return first_event_sized<0>(events, h);
   }
 }
 
-std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEvent>& events,
-                                                     double h) const {
+template <int N>
+std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<LinearEvent>& events,
+                                                           double h) const {
+  const int size = N > 0 ? N : n_;
+  const auto project = [&](const LinearEvent& e, int from, int to,
+                           std::array<double, kTerms + 1>& p) {
+    slimo::plant_models::project<N>(e.a.data(), c_, n_, from, to, p);
+  };
   constexpr int kSamples = 8;           // sign changes searched on h / 8 sub-intervals
   constexpr double kTolerance = 1e-12;  // s
   std::optional<EventHit> best;
   double best_t = h;
   for (const auto& e : events) {
     double a_norm = 0.0;  // ||a||_1
-    for (int i = 0; i < n_; ++i) {
-      a_norm += std::abs(e.a(i));
+    for (int i = 0; i < size; ++i) {
+      a_norm += std::abs(e.a.data()[i]);
     }
-    std::array<double, kTerms + 1> p{};  // the event function as a polynomial in t
-    project(e.a.data(), 0, 1, p);
+    // The event function as a polynomial in t; each coefficient is set before it is read.
+    std::array<double, kTerms + 1> p;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+    project(e, 0, 1, p);
     p[0] += e.b;
     // The polynomial is searched to the lowest degree whose remaining terms stay under 2 % of
     // the tolerance times |p'(0)| (locate() counts what they may move the root). On [0, best_t] <=
@@ -350,7 +378,7 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
       power *= best_t;
     }
     const double truncation = 1.5 * a_norm * magnitude_[degree + 1] * power * best_t;
-    project(e.a.data(), 2, degree, p);
+    project(e, 2, degree, p);
     // Bounds on [0, best_t]: of the terms after p_0 (no root when |p(0)| exceeds it), of p'
     // after p_1 (monotonic when |p'(0)| exceeds it) and of |p''|.
     double bound = truncation, rest = truncation * (degree + 1) / best_t;
@@ -383,7 +411,7 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
     if (slope_min > 0.0) {
       double v_end = polynomial(p, degree, best_t);
       if (std::abs(v_end) <= truncation) {  // too close to zero to decide on the truncation
-        project(e.a.data(), degree + 1, terms_, p);
+        project(e, degree + 1, terms_, p);
         v_end = event_value(p, best_t);
       }
       if (crosses(v_start, v_end)) {
@@ -393,7 +421,7 @@ std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEve
       }
       continue;
     }
-    project(e.a.data(), degree + 1, terms_, p);
+    project(e, degree + 1, terms_, p);
     const double v_end = event_value(p, best_t);
     double t0 = 0.0;
     double v0 = v_start;

@@ -91,8 +91,10 @@ class ExactPropagator {
   void begin_series(const StateVector& g, const StateVector& x0);  // c_0, c_1
   void finish_series(double h);  // c_2 ... for use on [0, min(h, horizon)]
   [[nodiscard]] bool no_event_within_horizon(const std::vector<LinearEvent>& events) const;
-  // p_k = a c_k for k in [from, to]: the event function as a polynomial in t.
-  void project(const double* a, int from, int to, std::array<double, kTerms + 1>& p) const;
+  // first_event for N states (0: any): every loop over the state unrolled.
+  template <int N>
+  [[nodiscard]] std::optional<EventHit> first_event_sized(const std::vector<LinearEvent>& events,
+                                                          double h) const;
   // Series coefficients in plain arrays: small systems, no allocation, no BLAS overhead.
   double c_[kTerms + 1][kMaxStates] = {};
   double magnitude_[kTerms + 2] = {};  // ||c_k||_inf; 0 after the last term

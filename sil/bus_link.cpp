@@ -105,10 +105,11 @@ void BusLink::close_run() {
 }
 
 void BusLink::watch(const fw::CanFrame& f) {
-  fw::DecodedFrame d;
-  if (can::decode_bus(f, settings_.node_id, d) != fw::FrameStatus::Accepted) {
+  watched_status_ = can::decode_bus(f, settings_.node_id, watched_);
+  if (watched_status_ != fw::FrameStatus::Accepted) {
     return;  // another node's traffic
   }
+  const fw::DecodedFrame& d = watched_;
   if (sent_by_plant(d)) {
     throw RunAborted(
         now_, fmt::format("another plant (a second time master) sends {} to controller node {} on "
@@ -184,8 +185,10 @@ void BusLink::start(std::int64_t time_us) {
     can::download_parameters(bus_, settings_, setup_.parameters, pump_);
   }
   check_parameters(time_us);
-  send(fw::Command::DriveCommand, Raw{1}, time_us);     // enable
-  send(fw::Command::TelemetryConfig, Raw{1}, time_us);  // every step (period 1 ms)
+  send(fw::Command::DriveCommand, Raw{1}, time_us);  // enable
+  if (settings_.telemetry) {
+    send(fw::Command::TelemetryConfig, Raw{1}, time_us);  // every step (period 1 ms)
+  }
   started_ = true;
 }
 
@@ -247,10 +250,10 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
 bool BusLink::await_dac() {
   can::BusFrame f;
   while (bus_.receive(f, settings_.timeout)) {  // watched: the bridge's frames about runs
-    fw::DecodedFrame d;
-    if (can::decode_bus(f.frame, settings_.node_id, d) != fw::FrameStatus::Accepted) {
+    if (watched_status_ != fw::FrameStatus::Accepted) {
       continue;  // another node's traffic
     }
+    const fw::DecodedFrame& d = watched_;
     if (d.message == fw::message_of(bridge::SilBridgeCommand::SilDac)) {
       if (d.integer(bridge::signal::SilDac::sequence) != sequence_) {
         continue;  // the answer to an earlier attempt

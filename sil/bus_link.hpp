@@ -45,6 +45,9 @@ struct BusLinkSettings : can::RequestSettings {
   // random_run_id().
   std::uint32_t run_id = 1;
   BridgeReport* report = nullptr;  // if given: filled when the run closes
+  // Ask the controller for its telemetry at every step (the trace's controller signals);
+  // false: its heartbeats only, which carry the state and the faults (a run nobody watches).
+  bool telemetry = true;
 };
 
 // A run identifier chosen at random, valid for BusLinkSettings::run_id.
@@ -95,6 +98,7 @@ class BusLink final : public ControllerLink {
     can::CanBus& inner_;
     BusLink& link_;
   };
+  // Decodes f into watched_ (each frame once: await_dac reads the same) and acts on it.
   void watch(const firmware::protocol::CanFrame& f);
   void take_run_answer(const firmware::protocol::DecodedFrame& d);
   // Reads the controller's parameter set, as a host tool does; it is also the handshake that
@@ -124,6 +128,8 @@ class BusLink final : public ControllerLink {
   std::uint16_t sequence_ = 0;
   std::size_t next_setpoint_ = 0;
   ControllerOutputs outputs_;
+  firmware::protocol::FrameStatus watched_status_ = firmware::protocol::FrameStatus::NotProtocol;
+  firmware::protocol::DecodedFrame watched_;  // the last frame received, decoded by watch()
   std::chrono::steady_clock::time_point wall_start_{};
 };
 

@@ -125,6 +125,10 @@ SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& ru
   settings.download_parameters = run.download_parameters;
   settings.run_id = run.run_id != 0 ? run.run_id : random_run_id();
   settings.report = run.report;
+  // The controller's telemetry costs five frames a step: it is asked for when someone can
+  // see it (the trace, a recording, other listeners on a real bus).
+  settings.telemetry = run.bus != "inproc" || !run.candump.empty() ||
+                       setup.recording.on_row != nullptr || setup.recording.keep_trace;
   if (run.report != nullptr) {
     run.report->run_id = settings.run_id;
   }

@@ -22,25 +22,37 @@ bool in_range(const SignalDefinition& s, std::int64_t raw) {
   return raw >= s.raw_min && raw <= s.raw_max;
 }
 
-}  // namespace
-
-std::int64_t field(const std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t start,
-                   std::uint8_t bits, bool is_signed) {
-  const std::uint64_t v = (little_endian(data) >> start) & mask_of(bits);
+// The field of `bits` bits at `start` of a frame's data read as one little-endian word.
+std::int64_t field_of(std::uint64_t word, std::uint8_t start, std::uint8_t bits, bool is_signed) {
+  const std::uint64_t v = (word >> start) & mask_of(bits);
   if (is_signed && bits < 64 && ((v >> (bits - 1U)) & 1U) != 0) {
     return static_cast<std::int64_t>(v | ~mask_of(bits));  // two's complement
   }
   return static_cast<std::int64_t>(v);
 }
 
+std::uint64_t with_field(std::uint64_t word, std::uint8_t start, std::uint8_t bits,
+                         std::int64_t raw) {
+  const std::uint64_t mask = mask_of(bits) << start;
+  return (word & ~mask) | ((static_cast<std::uint64_t>(raw) << start) & mask);
+}
+
+void store_little_endian(std::uint64_t word, std::array<std::uint8_t, kMaxDataLength>& data) {
+  for (std::size_t k = 0; k < kMaxDataLength; ++k) {
+    data[k] = static_cast<std::uint8_t>(word >> (8U * k));
+  }
+}
+
+}  // namespace
+
+std::int64_t field(const std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t start,
+                   std::uint8_t bits, bool is_signed) {
+  return field_of(little_endian(data), start, bits, is_signed);
+}
+
 void set_field(std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t start,
                std::uint8_t bits, std::int64_t raw) {
-  const std::uint64_t mask = mask_of(bits) << start;
-  const std::uint64_t v =
-      (little_endian(data) & ~mask) | ((static_cast<std::uint64_t>(raw) << start) & mask);
-  for (std::size_t k = 0; k < kMaxDataLength; ++k) {
-    data[k] = static_cast<std::uint8_t>(v >> (8U * k));
-  }
+  store_little_endian(with_field(little_endian(data), start, bits, raw), data);
 }
 
 float DecodedFrame::value(std::uint8_t signal) const {
@@ -77,9 +89,10 @@ FrameStatus decode(const ProtocolDefinition& p, const CanFrame& f, std::uint8_t 
   }
   DecodedFrame d;
   d.message = m;
+  const std::uint64_t word = little_endian(f.data);  // read once: a frame per sample and node
   for (std::uint8_t k = 0; k < m->signal_count; ++k) {
     const SignalDefinition& s = m->signals[k];
-    d.raw[k] = field(f.data, s.start, s.bits, s.is_signed);
+    d.raw[k] = field_of(word, s.start, s.bits, s.is_signed);
     if (!in_range(s, d.raw[k])) {
       return FrameStatus::OutOfRange;
     }
@@ -96,13 +109,15 @@ bool encode_raw(const MessageDefinition* m, std::uint8_t node_id,
   CanFrame out;
   out.id = frame_id(node_id, m->command);
   out.length = m->length;
+  std::uint64_t word = 0;
   for (std::uint8_t k = 0; k < m->signal_count; ++k) {
     const SignalDefinition& s = m->signals[k];
     if (!in_range(s, raw[k])) {
       return false;
     }
-    set_field(out.data, s.start, s.bits, raw[k]);
+    word = with_field(word, s.start, s.bits, raw[k]);
   }
+  store_little_endian(word, out.data);
   f = out;
   return true;
 }
