@@ -63,4 +63,17 @@ CLI::Validator bounded_number_check(double lo, double hi, std::string advice) {
           ""};
 }
 
+CLI::Validator positive_number_check(double hi, std::string advice, std::string what,
+                                     std::string example) {
+  const CLI::Validator bounded = bounded_number_check(0.0, hi, std::move(advice));
+  return {[bounded, what, example](std::string& text) {
+            std::string refused = bounded(text);
+            if (refused.empty() && finite_number(text) == 0.0) {
+              refused = fmt::format("'{}': {} must be > 0 {}", text, what, example);
+            }
+            return refused;
+          },
+          ""};
+}
+
 }  // namespace slimo::cli

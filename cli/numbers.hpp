@@ -35,4 +35,8 @@ namespace slimo::cli {
 // own words: CLI11's Range prints its bounds with every digit of a double).
 [[nodiscard]] CLI::Validator bounded_number_check(double lo, double hi, std::string advice);
 
+// bounded_number_check(0, hi, advice) that also refuses 0: "'TEXT': WHAT must be > 0 EXAMPLE".
+[[nodiscard]] CLI::Validator positive_number_check(double hi, std::string advice, std::string what,
+                                                   std::string example);
+
 }  // namespace slimo::cli

@@ -113,6 +113,8 @@ class RunFiles {
     }
     sil::TraceRecording recording;
     recording.in_position_band = f_.in_position_band.value();
+    recording.rate = f_.trace_rate.value_or(0.0);
+    recording.events = f_.trace_events.value_or(false);
     if (trace_ || plot_) {
       recording.on_row = [this](const sil::TraceRow& row) {
         for (auto* file : {&trace_, &plot_}) {
@@ -315,6 +317,24 @@ void check_paths(const SimulationOptions& o, const parameters::RunFields& f) {
   io::check_distinct(paths);
 }
 
+// Refuses a trace rate with no trace to give it to, and event rows asked for without a rate
+// (without one every event is in the trace already).
+void check_trace_rate(const parameters::RunFields& f) {
+  const bool traced = !f.trace.value_or("").empty() || !f.plot.value_or("").empty();
+  if (f.trace_rate && !traced) {
+    throw std::runtime_error(fmt::format(
+        "{}: a rate for the trace's rows needs a trace (--trace FILE) or a plot (--plot FILE)",
+        parameters::source_of(f.origins, "trace_rate", "--trace-rate",
+                              fmt::format("{}", *f.trace_rate))));
+  }
+  if (f.trace_events.value_or(false) && !f.trace_rate) {
+    throw std::runtime_error(fmt::format(
+        "{}: event rows are added to a fixed-rate trace (--trace-rate HZ); without a rate "
+        "every event is in the trace already",
+        parameters::source_of(f.origins, "trace_events", "--trace-events", "true")));
+  }
+}
+
 // A run of `command`; `hybrid_only`: the controller steps the firmware, so no continuous mode.
 int run_simulation(std::string_view command, const SimulationOptions& o, bool hybrid_only,
                    const Controller& controller) {
@@ -325,6 +345,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     const sil::SimulationMode mode = parse_mode(f);
     check_run_bounds(f, o.torque);
     check_paths(o, f);
+    check_trace_rate(f);
     const bool speed = run.fields.design.structure == "speed";
     run.step = !f.setpoints.empty() ? f.setpoints.front().value : speed ? 0.02 : 25.0;
     if (hybrid_only && !sil::is_hybrid(mode)) {

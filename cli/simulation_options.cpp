@@ -259,18 +259,20 @@ void SimulationOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--in-position-band", given.in_position_band,
                  "in position: the measured error |theta_c - theta_measured| (the encoder "
                  "reading) within this many counts from then to the end, 20 ms at least")
-      ->check(bounded_number_check(0.0, parameters::kMaxInPositionBand,
-                                   "the band is in encoder counts, such as 1"))
-      ->check(CLI::Validator(
-          [](const std::string& text) {
-            return finite_number(text) == 0.0
-                       ? fmt::format("'{}': the band must be > 0 counts, such as 1", text)
-                       : std::string();
-          },
-          ""))
+      ->check(positive_number_check(parameters::kMaxInPositionBand,
+                                    "the band is in encoder counts, such as 1", "the band",
+                                    "counts, such as 1"))
       ->default_str(fmt::format("{}", *d.run.in_position_band));
-  cmd.add_option("--trace", given.trace, "write the trace (CSV)");
+  cmd.add_option("--trace", given.trace, "write the trace (CSV): a row at every event");
   cmd.add_option("--plot", given.plot, "render the plot with gnuplot (FILE.png, FILE.svg)");
+  cmd.add_option("--trace-rate", given.trace_rate,
+                 "the trace's and the plot's rows at this rate instead, HZ rows per simulated "
+                 "second (the exact state at t = k/HZ); a small file to plot")
+      ->check(positive_number_check(parameters::kMaxTraceRate,
+                                    "give rows per second of simulated time, such as 1000",
+                                    "the rate", "Hz, such as 1000"));
+  cmd.add_flag("--trace-events{true}", given.trace_events,
+               "with --trace-rate: every event's row too (each switching of the bridge)");
   cmd.add_flag("--json", json, "print the metrics as one JSON object");
 }
 

@@ -21,6 +21,18 @@ std::optional<double> real(const TomlReader& r, const toml::table& t, std::strin
   return t.contains(key) ? std::optional(r.real(t, key, section)) : std::nullopt;
 }
 
+std::optional<bool> boolean(const TomlReader& r, const toml::table& t, std::string_view key,
+                            std::string_view section) {
+  if (!t.contains(key)) {
+    return std::nullopt;
+  }
+  const toml::node& v = *t.get(key);
+  if (!v.is_boolean()) {
+    r.fail(v, fmt::format("'{}' in [{}] must be true or false", key, section));
+  }
+  return v.value<bool>();
+}
+
 std::vector<std::pair<std::string, double>> numbers(const TomlReader& r, const toml::table& t,
                                                     std::string_view key,
                                                     std::string_view section) {
@@ -269,16 +281,19 @@ Scenario read_scenario(const std::filesystem::path& path) {
     throw ParameterFileError(
         fmt::format("{}: a scenario needs at least one [[setpoint]]", r.file()));
   }
-  if (const auto* t = section(r, root, "output", {"trace", "plot", "json"})) {
+  if (const auto* t =
+          section(r, root, "output", {"trace", "plot", "trace_rate", "trace_events", "json"})) {
     run.trace = text(r, *t, "trace", "output");
     run.plot = text(r, *t, "plot", "output");
-    if (t->contains("json")) {
-      const toml::node& j = *t->get("json");
-      if (!j.is_boolean()) {
-        r.fail(j, "'json' in [output] must be true or false");
-      }
-      run.json = j.value<bool>();
+    run.trace_rate = real(r, *t, "trace_rate", "output");
+    if (run.trace_rate && !(*run.trace_rate > 0.0 && *run.trace_rate <= kMaxTraceRate)) {
+      r.fail(*t->get("trace_rate"),
+             fmt::format("'trace_rate' in [output] must be > 0 and at most {:g} (rows per "
+                         "second of simulated time), such as 1000",
+                         kMaxTraceRate));
     }
+    run.trace_events = boolean(r, *t, "trace_events", "output");
+    run.json = boolean(r, *t, "json", "output");
   }
   note_origins(r, root, s);
   return s;
@@ -333,6 +348,8 @@ Scenario overlay(Scenario under, const Scenario& over) {
   stack.replace(u.torque, o.torque, "torque");
   stack.take(u.trace, o.trace, "trace");
   stack.take(u.plot, o.plot, "plot");
+  stack.take(u.trace_rate, o.trace_rate, "trace_rate");
+  stack.take(u.trace_events, o.trace_events, "trace_events");
   stack.take(u.json, o.json, "json");
   return under;
 }

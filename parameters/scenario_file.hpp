@@ -69,6 +69,8 @@ struct DesignFields {
 // The widest in-position band, in counts of the encoder reading: a wider one says nothing of
 // the position.
 inline constexpr double kMaxInPositionBand = 1e6;
+// The highest fixed trace rate [Hz]: a row every microsecond.
+inline constexpr double kMaxTraceRate = 1e6;
 
 // What the SIL runs with it: [friction], [motor_friction], the gains, [run], the steps, [output].
 struct RunFields {
@@ -81,6 +83,8 @@ struct RunFields {
   std::optional<double> in_position_band;       // counts of the encoder reading
   std::vector<ScenarioStep> setpoints, torque;  // a list given replaces the one below
   std::optional<std::string> trace, plot;
+  std::optional<double> trace_rate;  // Hz: trace rows at this rate (the exact state there)
+  std::optional<bool> trace_events;  // with trace_rate: every event's row too
   std::optional<bool> json;
   Origins origins;
 };

@@ -80,12 +80,19 @@ class ContinuousRun {
     ProgressReport progress(s_.progress);
     run_until_aborted(result_, [&] {
       record();
+      if (trace_clock_.reached(t_)) {
+        record_instant();  // t = 0, as the first row
+      }
       while (t_ < s_.duration) {
-        const double t_end = std::min({s_.duration, next_time(s_.resistant_torque),
-                                       next_time(s_.setpoints), loop_.next_edge(t_)});
+        const double t_end =
+            std::min({s_.duration, next_time(s_.resistant_torque), next_time(s_.setpoints),
+                      loop_.next_edge(t_), trace_clock_.next()});
         advance_to(t_end);
         t_ = t_end;
         on_time_event();
+        if (trace_clock_.reached(t_)) {
+          record_instant();  // after the set point or load step of the same instant
+        }
         if (!s_.progress.empty()) {
           progress.update(t_, s_.duration);
         }
@@ -349,6 +356,18 @@ class ContinuousRun {
   }
 
   void record() {
+    const TraceRow r = make_row();
+    if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
+      recorder_.switching(t_, result_);
+    }
+    last_u_ = r.u;
+    recorder_.row(r, result_);
+  }
+
+  // The row of an instant of the trace's rate (TraceRecording::rate).
+  void record_instant() { recorder_.instant(make_row(), result_); }
+
+  TraceRow make_row() {
     ChainDecisions unused;
     const Chain c = chain(x_, &config_, unused);
     TraceRow r;
@@ -368,11 +387,7 @@ class ContinuousRun {
     r.speed_limited = config_.speed != 0;
     r.current_limited = config_.current != 0;
     r.sliding = loop_.sliding();
-    if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
-      recorder_.switching(t_, result_);
-    }
-    last_u_ = r.u;
-    recorder_.row(r, result_);
+    return r;
   }
 
   const ContinuousSetup& s_;
@@ -391,6 +406,7 @@ class ContinuousRun {
   double reference_ = 0.0;
   double last_u_ = 0.0;
   RunRecorder recorder_;
+  TraceClock trace_clock_{s_.recording.rate};
   SimulationResult result_;
   EventRateGuard rate_;
 };

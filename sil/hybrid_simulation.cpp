@@ -83,11 +83,15 @@ class HybridRun {
     run_until_aborted(result_, [&] {
       record();
       while (t_ < s_.duration) {
-        const double t_next = std::min({next_sample, dac_time_, loop_.next_edge(t_),
-                                        next_change(s_.resistant_torque, t_), s_.duration});
+        const double t_next =
+            std::min({next_sample, dac_time_, loop_.next_edge(t_),
+                      next_change(s_.resistant_torque, t_), trace_clock_.next(), s_.duration});
         advance_to(t_next);
         t_ = t_next;
         if (t_ >= s_.duration) {
+          if (trace_clock_.reached(t_)) {
+            record_instant();
+          }
           break;
         }
         if (t_ == next_sample) {
@@ -99,6 +103,9 @@ class HybridRun {
           apply_dac();
         }
         on_time_event();
+        if (trace_clock_.reached(t_)) {
+          record_instant();  // after the sample and the DAC of the same instant
+        }
         if (!s_.progress.empty()) {
           progress.update(t_, s_.duration);
         }
@@ -140,8 +147,9 @@ class HybridRun {
       configuration_ = now;
       rebuild_ = false;
       ++generation_;
-    } else if (powered_ && !now.sliding) {
-      closed_.g = plant_.g + B_ * loop_.u(plant_, B_, law_, plant_model_->state(), t_);
+    } else if (powered_ && !now.sliding) {  // B = e_i / (r_a T_a): only di/dt moves
+      const double u = loop_.u(plant_, B_, law_, plant_model_->state(), t_);
+      closed_.g(SwitchedPlant::kI) = plant_.g(SwitchedPlant::kI) + B_(SwitchedPlant::kI) * u;
     } else if (powered_) {
       closed_ = loop_.dynamics(plant_, B_, law_, t_);
     }
@@ -191,13 +199,6 @@ class HybridRun {
     if (!bridge_on_) {
       plant_model_->state()(SwitchedPlant::kI) = 0.0;
     }
-  }
-
-  double current_u() const {
-    if (!loop_.sliding()) {
-      return loop_.u(plant_, B_, law_, plant_model_->state(), t_);
-    }
-    return u_eq_now();
   }
 
   // u_eq = -a (A x + g0) / (a B) (1.15), from terms kept by refresh().
@@ -267,7 +268,22 @@ class HybridRun {
     }
   }
 
+  // Each event's row goes to the metrics; the signals nobody reads (no trace streamed or
+  // kept) are not computed: the metrics need the time, the current, the motion, s, sliding
+  // and w_1.
   void record() {
+    const TraceRow r = make_row();
+    if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
+      recorder_.switching(t_, result_);  // a bridge transition
+    }
+    last_u_ = r.u;
+    recorder_.row(r, result_);
+  }
+
+  // The row of an instant of the trace's rate (TraceRecording::rate).
+  void record_instant() { recorder_.instant(make_row(), result_); }
+
+  TraceRow make_row() {
     refresh();
     const plant_models::StateVector& x = plant_model_->state();
     const plant_models::SensedMotion m = plant_model_->motion();
@@ -276,14 +292,27 @@ class HybridRun {
     r.i = x(SwitchedPlant::kI);
     r.n = m.n_L;
     r.theta = m.theta_L;
+    r.s = law_.at(x);
+    r.w1 = law_.b;
+    r.sliding = loop_.sliding();
+    if (recorder_.wants_signals()) {
+      fill_signals(r, m);
+    } else if (loop_.settings().kind != CurrentLoopKind::Ideal) {
+      r.u = !powered_ ? 0.0 : loop_.u(plant_, B_, law_, x, t_);  // for the switching count
+    }
+    return r;
+  }
+
+  // The rest of a trace row: the bridge, the torque and the controller's signals.
+  void fill_signals(TraceRow& r, const plant_models::SensedMotion& m) const {
     r.m_t = plant_model_->transmitted_torque();
     r.n_M = m.n_M;
     r.theta_M = m.theta_M;
     r.load_stuck = plant_model_->load_stuck();
-    r.s = law_.at(x);
     r.u_eq = u_eq_now();
-    r.u = !powered_ ? 0.0 : loop_.sliding() ? r.u_eq : loop_.u(plant_, B_, law_, x, t_);
-    r.w1 = law_.b;
+    r.u = !powered_         ? 0.0
+          : loop_.sliding() ? r.u_eq
+                            : loop_.u(plant_, B_, law_, plant_model_->state(), t_);
     r.reference = controller_.reference;
     r.e_n = controller_.e_n;
     r.w_n = controller_.w_n;
@@ -291,12 +320,6 @@ class HybridRun {
     r.x_R = controller_.x_R;
     r.speed_limited = controller_.speed_limited;
     r.current_limited = controller_.current_limited;
-    r.sliding = loop_.sliding();
-    if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
-      recorder_.switching(t_, result_);  // a bridge transition
-    }
-    last_u_ = r.u;
-    recorder_.row(r, result_);
   }
 
   const HybridSetup& s_;
@@ -340,6 +363,7 @@ class HybridRun {
   double last_u_ = 0.0;
   double dac_time_ = std::numeric_limits<double>::infinity();
   RunRecorder recorder_;
+  TraceClock trace_clock_{s_.recording.rate};
   SimulationResult result_;
   EventRateGuard rate_;
 };

@@ -52,9 +52,17 @@ double MetricsAccumulator::commanded(double t) const {
   return v;
 }
 
+double MetricsAccumulator::commanded_at(double t) {
+  while (next_setpoint_ < s_.setpoints.size() && s_.setpoints[next_setpoint_].t <= t) {
+    setpoint_ = s_.setpoints[next_setpoint_++].value;
+  }
+  return setpoint_;
+}
+
 void MetricsAccumulator::add(const TraceRow& row) {
   const double y = output(row);
-  const double error = commanded(row.t) - y;
+  const double commanded = commanded_at(row.t);
+  const double error = commanded - y;
   peak_current_ = std::max(peak_current_, std::abs(row.i));
   peak_speed_ = std::max(peak_speed_, std::abs(row.n));
   if (started_) {
@@ -68,12 +76,12 @@ void MetricsAccumulator::add(const TraceRow& row) {
       rms_span_ += row.t - from;
     }
   }
-  track_bands(row, std::abs(error));
+  track_bands(row, y, commanded, std::abs(error));
   if (s_.torque_step_time >= 0.0 && row.t >= s_.torque_step_time) {
     torque_deviation_ = std::max(torque_deviation_.value_or(0.0), std::abs(error));
   }
   track_current_limit(row);
-  previous_ = row;
+  previous_ = {row.t, y, row.s, row.sliding};
   previous_error_ = error;
   started_ = true;
 }
@@ -86,7 +94,7 @@ void MetricsAccumulator::track_response(const TraceRow& row, double y) {
     peak_ = peak_seen_ ? std::max(peak_, sign_ * y) : sign_ * y;
     peak_seen_ = true;
   }
-  const double y0 = sign_ * output(previous_), y1 = sign_ * y;
+  const double y0 = sign_ * previous_.y, y1 = sign_ * y;
   for (auto [level, time] :
        {std::pair{0.9 * magnitude_, &crossing_90_}, std::pair{magnitude_, &crossing_100_}}) {
     if (!*time && magnitude_ > 0.0 && y0 < level && y1 >= level) {
@@ -96,7 +104,8 @@ void MetricsAccumulator::track_response(const TraceRow& row, double y) {
 }
 
 // The 2 % band (settling) and the in-position band on the measured error: their last entries.
-void MetricsAccumulator::track_bands(const TraceRow& row, double error) {
+void MetricsAccumulator::track_bands(const TraceRow& row, double y, double commanded,
+                                     double error) {
   if (error > settling_band_) {
     in_band_since_.reset();
   } else if (!in_band_since_) {
@@ -105,9 +114,8 @@ void MetricsAccumulator::track_bands(const TraceRow& row, double error) {
   if (s_.speed_control || row.t < step_time_) {
     return;
   }
-  const double measured =
-      std::floor(output(row) * s_.counts_per_unit);  // the encoder reading, counts
-  const double measured_error = std::abs(commanded(row.t) * s_.counts_per_unit - measured);
+  const double measured = std::floor(y * s_.counts_per_unit);  // the encoder reading, counts
+  const double measured_error = std::abs(commanded * s_.counts_per_unit - measured);
   if (measured_error > s_.in_position_band) {
     in_position_since_.reset();
   } else if (!in_position_since_) {
@@ -141,11 +149,18 @@ void MetricsAccumulator::track_current_limit(const TraceRow& row) {
 
 // The largest switching frequency over 1 ms windows: a period has two transitions.
 void MetricsAccumulator::add_switching(double t) {
-  switching_window_.push_back(t);
-  while (t - switching_window_.front() > kSwitchingWindow) {
-    switching_window_.pop_front();
+  if (switching_first_ > 0 && switching_first_ * 2 >= switching_window_.size()) {
+    switching_window_.erase(
+        switching_window_.begin(),
+        switching_window_.begin() + static_cast<std::ptrdiff_t>(switching_first_));
+    switching_first_ = 0;
   }
-  max_switching_in_window_ = std::max(max_switching_in_window_, switching_window_.size() - 1);
+  switching_window_.push_back(t);
+  while (t - switching_window_[switching_first_] > kSwitchingWindow) {
+    ++switching_first_;
+  }
+  max_switching_in_window_ =
+      std::max(max_switching_in_window_, switching_window_.size() - switching_first_ - 1);
 }
 
 Metrics MetricsAccumulator::finish(double end_time) const {
@@ -185,6 +200,16 @@ Metrics MetricsAccumulator::finish(double end_time) const {
 
 void RunRecorder::row(const TraceRow& r, SimulationResult& result) {
   metrics_.add(r);
+  if (recording_.rate == 0.0 || recording_.events) {
+    emit(r, result);
+  }
+}
+
+void RunRecorder::instant(const TraceRow& r, SimulationResult& result) {
+  emit(r, result);
+}
+
+void RunRecorder::emit(const TraceRow& r, SimulationResult& result) const {
   if (recording_.on_row) {
     recording_.on_row(r);
   }

@@ -23,8 +23,6 @@
 // The final error, peaks, switching and reversals are always what happened.
 #pragma once
 
-#include <deque>
-
 #include <nlohmann/json.hpp>
 
 #include "sil/simulation_types.hpp"
@@ -55,8 +53,10 @@ class MetricsAccumulator {
  private:
   [[nodiscard]] double output(const TraceRow& row) const;
   [[nodiscard]] double commanded(double t) const;
+  // The set point in force at t, for rows in time order: the schedule is walked once.
+  double commanded_at(double t);
   void track_response(const TraceRow& row, double y);
-  void track_bands(const TraceRow& row, double error);
+  void track_bands(const TraceRow& row, double y, double commanded, double error);
   void track_surface(const TraceRow& row);
   void track_current_limit(const TraceRow& row);
 
@@ -64,8 +64,13 @@ class MetricsAccumulator {
   double step_time_ = 0.0, magnitude_ = 0.0, sign_ = 1.0, response_end_ = 0.0;
   double settling_band_ = 0.0;
   bool started_ = false;  // a first row was added
-  TraceRow previous_;
+  struct Previous {       // what the next row is compared with
+    double t = 0.0, y = 0.0, s = 0.0;
+    bool sliding = false;
+  } previous_;
   double previous_error_ = 0.0;
+  std::size_t next_setpoint_ = 0;  // of s_.setpoints: the first not yet in force
+  double setpoint_ = 0.0;
   double peak_ = 0.0;  // sign * output, in the step's response window
   bool peak_seen_ = false;
   std::optional<double> crossing_90_, crossing_100_;  // absolute times
@@ -74,7 +79,10 @@ class MetricsAccumulator {
   std::optional<double> t_hg_;
   double rms_sum_ = 0.0, rms_span_ = 0.0;
   std::optional<double> torque_deviation_;
-  std::deque<double> switching_window_;  // the transitions of the last 1 ms
+  // The transitions of the last 1 ms: times from switching_first_ on (the older ones are
+  // dropped in bulk, so that a transition costs no allocation once the window has grown).
+  std::vector<double> switching_window_;
+  std::size_t switching_first_ = 0;
   std::size_t max_switching_in_window_ = 0;
   int last_limit_ = 0, limit_reversals_ = 0;
   double peak_current_ = 0.0, peak_speed_ = 0.0;
@@ -85,11 +93,19 @@ class RunRecorder {
  public:
   RunRecorder(const TraceRecording& recording, MetricsSetup setup)
       : recording_(recording), metrics_(std::move(setup)) {}
+  // An event's row: to the metrics, and out of the run unless a rate leaves events out.
   void row(const TraceRow& r, SimulationResult& result);
+  // A row at an instant of the trace's rate: out of the run only.
+  void instant(const TraceRow& r, SimulationResult& result);
   void switching(double t, SimulationResult& result);
+  // Whether rows leave the run (streamed or kept): else only the metrics read them.
+  [[nodiscard]] bool wants_signals() const {
+    return recording_.on_row != nullptr || recording_.keep_trace;
+  }
   [[nodiscard]] Metrics finish(double end_time) const { return metrics_.finish(end_time); }
 
  private:
+  void emit(const TraceRow& r, SimulationResult& result) const;
   const TraceRecording& recording_;
   MetricsAccumulator metrics_;
 };

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -50,10 +52,36 @@ struct TraceRow {
 
 // What a run does with its rows besides the metrics, which it computes as it goes: memory
 // stays bounded whatever the duration unless keep_trace asks for the rows in memory.
+// The rows that leave the run (on_row, keep_trace) are every event's, or with a rate the
+// instants k / rate (the exact state there), and the events' too if `events`. The metrics
+// always see every event and never the rate's instants: they do not depend on the trace.
 struct TraceRecording {
   std::function<void(const TraceRow&)> on_row;  // each row as it is made (a CSV file); or none
   bool keep_trace = false;  // also keep the rows and the switching times in the result (tests)
   double in_position_band = 1.0;  // counts of the encoder reading (Metrics::in_position_time_s)
+  double rate = 0.0;              // Hz; 0: a row at every event
+  bool events = false;            // with a rate: the event rows too
+};
+
+// The instants of a fixed-rate trace, k / rate for k = 0, 1, ...; none without a rate.
+class TraceClock {
+ public:
+  explicit TraceClock(double rate) : rate_(rate) {}
+  [[nodiscard]] double next() const {
+    return rate_ > 0.0 ? static_cast<double>(k_) / rate_ : std::numeric_limits<double>::infinity();
+  }
+  // Whether the run at t has reached the next instant; if so, the one after becomes next.
+  bool reached(double t) {
+    if (t < next()) {
+      return false;
+    }
+    ++k_;
+    return true;
+  }
+
+ private:
+  double rate_ = 0.0;
+  std::uint64_t k_ = 0;
 };
 
 // A fault the drive latched, at the sampling instant the plant learnt of it.

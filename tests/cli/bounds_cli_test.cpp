@@ -180,6 +180,14 @@ TEST(BoundsCli, InputErrorsSayWhatIsWrongAndWhatToDo) {
   // A band of 0 or beyond the widest: the bounds in words, never a number dump.
   expect_refused("sil --in-position-band 0", "'0': the band must be > 0 counts, such as 1");
   expect_refused("sil --in-position-band 1e7", "'1e7' is not from 0 to 1e+06");
+  // A trace rate needs a trace, is > 0 and at most a row a microsecond; event rows need a rate.
+  expect_refused("sil --trace-rate 1000",
+                 "--trace-rate 1000: a rate for the trace's rows needs a trace (--trace FILE)");
+  expect_refused("sil --trace t.csv --trace-events",
+                 "event rows are added to a fixed-rate trace (--trace-rate HZ)");
+  expect_refused("sil --trace t.csv --trace-rate 0", "'0': the rate must be > 0 Hz, such as 1000");
+  expect_refused("sil --trace t.csv --trace-rate 2e6", "'2e6' is not from 0 to 1e+06");
+  expect_refused("sil --trace t.csv --trace-rate inf", "'inf' is not a finite number");
   expect_refused("sweep --merge --out m.csv",
                  "'--out' is a flag, not a shard table: name the tables right after --merge");
   expect_refused(
@@ -219,6 +227,16 @@ TEST(BoundsCli, ScenarioValuesAreReportedAtTheirFileLineAndKey) {
                  more.string() + ":5: duration = 7200: the duration must be > 0 and");
   expect_refused("sil --duration 0.05 --scenario " + more.string(),
                  more.string() + ":4: delay = 1: the delay must be in [0, T_E");
+  const auto rate = write("rate.toml",
+                          "[output]\ntrace = \"r.csv\"\ntrace_rate = -5\n"
+                          "[[setpoint]]\nt = 0\nvalue = 1\n");
+  expect_refused("sil --scenario " + rate.string(),
+                 rate.string() + ":3: 'trace_rate' in [output] must be > 0 and at most 1e+06");
+  const auto events = write("events.toml",
+                            "[output]\ntrace = \"r.csv\"\ntrace_events = 1\n"
+                            "[[setpoint]]\nt = 0\nvalue = 1\n");
+  expect_refused("sil --scenario " + events.string(),
+                 events.string() + ":3: 'trace_events' in [output] must be true or false");
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The command-line contract of `slimo sil`: outputs, scenarios and their errors.
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -46,6 +48,37 @@ TEST(SilCli, TraceAndPlot) {
             "current_limited,sliding");
   EXPECT_GT(fs::file_size(fs::path(plot).concat(".png")), 1000u);
   EXPECT_GT(fs::file_size(fs::path(plot).concat(".svg")), 1000u);
+}
+
+// The data rows' times of a CSV trace.
+std::vector<double> trace_times(const fs::path& trace) {
+  std::ifstream f(trace);
+  std::string line;
+  std::getline(f, line);  // the header
+  std::vector<double> t;
+  while (std::getline(f, line)) {
+    t.push_back(std::stod(line.substr(0, line.find(','))));
+  }
+  return t;
+}
+
+TEST(SilCli, TraceRateGivesRowsAtThatRateInEveryMode) {
+  const fs::path trace = fs::path(SLIMO_TEST_OUTPUT_DIR) / "sil_rate.csv";
+  for (const std::string mode : {"hybrid-real", "hybrid-pwm", "continuous-ideal"}) {
+    const auto r = run_slimo("sil --mode " + mode + " --duration 0.2 --trace-rate 500 --trace " +
+                             trace.string());
+    ASSERT_EQ(r.status, 0) << mode << r.err;
+    const auto t = trace_times(trace);
+    ASSERT_EQ(t.size(), 101U) << mode;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      EXPECT_NEAR(t[k], static_cast<double>(k) / 500.0, 1e-9) << mode << " row " << k;
+    }
+  }
+  // With the events: the instants and every switching, far more rows.
+  const auto r =
+      run_slimo("sil --duration 0.2 --trace-rate 500 --trace-events --trace " + trace.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(trace_times(trace).size(), 1000U);
 }
 
 TEST(SilCli, ExplicitGainsAndAllModes) {
