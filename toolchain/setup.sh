@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev       # JSON results
   libcli11-dev libfmt-dev  # command line, formatting
   python3 python3-numpy python3-scipy  # the independent peer of the design tests
+  libsundials-dev          # CVODE: the independent peer of the SIL (tests/peer/cvode_peer*)
   gnuplot-nox              # plots
   gcovr                    # line coverage of firmware/ (the sanitize preset)
   python3-canmatrix        # an independent DBC decoder for the CAN protocol tests
