@@ -89,6 +89,17 @@ set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED scipy_peer ENVIRONMENT SLIMO_PEER_JS
 slimo_test(peer_test peer/peer_test.cpp)
 unset(SLIMO_TEST_PROPERTIES)
 
+# Independent peer of the SIL: SUNDIALS CVODE (Debian's libsundials-dev) integrates the bench
+# and the two-mass axis with a plant, current loop and friction of its own (tests/peer/);
+# the controller is the real firmware. The test compares; the benchmarks set the speeds side
+# by side.
+find_package(SUNDIALS REQUIRED COMPONENTS cvode)
+add_library(slimo_cvode_peer STATIC peer/cvode_peer.cpp)
+target_include_directories(slimo_cvode_peer PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_cvode_peer PUBLIC slimo_cli PRIVATE SUNDIALS::cvode slimo_warnings)
+slimo_test(cvode_peer_test peer/cvode_peer_test.cpp)
+target_link_libraries(cvode_peer_test PRIVATE slimo_cvode_peer)
+
 # Under the sanitizers (the `sanitize` preset) the suite is the host code's: the benchmarks
 # (timings, not checks), the clang libFuzzer targets (their own ASan build) and the cross-built
 # images with their QEMU runs (no host code instrumented that the host build does not run) are
