@@ -109,9 +109,10 @@ if(NOT SLIMO_SANITIZE)
   # ctest runs them briefly so that they keep working.
   find_package(benchmark REQUIRED)
   add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp
-                                  benchmarks/sweep_benchmark.cpp)
+                                  benchmarks/sweep_benchmark.cpp benchmarks/cvode_peer_benchmark.cpp)
   target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_cli slimo_warnings)
+  target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_cli slimo_cvode_peer
+                                                 slimo_warnings)
   add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)
 
   # libFuzzer targets (clang) for the drive's frame handling, the candump parser and the SLCAN
