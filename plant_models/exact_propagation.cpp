@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <utility>
 
 namespace slimo::plant_models {
 
@@ -15,22 +17,100 @@ constexpr double kSeriesTolerance = 0x1p-53;
 using Coefficients = double[ExactPropagator::kTerms + 1][ExactPropagator::kMaxStates];
 using Magnitudes = double[ExactPropagator::kTerms + 2];
 
-// c_0 = x0 and c_1 = A x0 + g, the rate, with ||c_1||_inf.
+// Sparsity patterns of the SIL's plants: bit j of row i is set where A(i, j) may be nonzero.
+// A matrix whose nonzeros all lie inside a pattern takes that pattern's kernels, which skip
+// the zeros at compile time (13 products of 36 for the two-mass axis); every structure of the
+// plant (a body stuck, the loop sliding) stays inside its pattern, and any other matrix takes
+// the dense loops.
+template <std::size_t N>
+using Pattern = std::array<std::uint16_t, N>;
+// The rigid drive (5.47-5.49; states i, n, theta).
+constexpr Pattern<3> kRigidPattern{0b011, 0b011, 0b010};
+// The two-mass axis (6.48-6.50; states i, m_t, n_M, n_L, theta_M, theta_L).
+constexpr Pattern<6> kTwoMassPattern{0b000101, 0b001111, 0b000111, 0b001010, 0b000100, 0b001000};
+
+template <std::size_t N>
+bool inside(const TransitionCache::Matrix& A, const Pattern<N>& P) {
+  for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t j = 0; j < N; ++j) {
+      if (A[i][j] != 0.0 && ((P[i] >> j) & 1U) == 0U) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// Row I of A times v over the pattern's entries only.
+template <std::size_t N, Pattern<N> P, std::size_t I, std::size_t... J>
+double pattern_row(const double (&A)[N][N], const double* v, std::index_sequence<J...> /*all*/) {
+  double sum = 0.0;
+  ((((P[I] >> J) & 1U) != 0U ? void(sum += A[I][J] * v[J]) : void()), ...);
+  return sum;
+}
+
+// out = scale A v over the pattern, or out = A v + g when g is given.
+template <std::size_t N, Pattern<N> P, std::size_t... I>
+void pattern_product(const double (&A)[N][N], const double* v, double scale, const double* g,
+                     double* out, std::index_sequence<I...> /*rows*/) {
+  constexpr auto columns = std::make_index_sequence<N>{};
+  if (g != nullptr) {
+    ((out[I] = g[I] + pattern_row<N, P, I>(A, v, columns)), ...);
+  } else {
+    ((out[I] = pattern_row<N, P, I>(A, v, columns) * scale), ...);
+  }
+}
+
+// The matrix in locals: the stores to the coefficients cannot alias it, so it stays in
+// registers for all the terms.
+template <std::size_t N>
+struct LocalMatrix {
+  explicit LocalMatrix(const TransitionCache::Matrix& matrix) {
+    for (std::size_t i = 0; i < N; ++i) {
+      for (std::size_t j = 0; j < N; ++j) {
+        A[i][j] = matrix[i][j];
+      }
+    }
+  }
+  double A[N][N];
+};
+
+// c_0 = x0 and c_1 = A x0 + g, the rate, with ||c_1||_inf; product(v, g, out): out = A v + g.
+template <typename Product>
+void first_terms(int size, const double* g, const double* x0, Coefficients& c,
+                 Magnitudes& magnitude, const Product& product) {
+  product(x0, g, c[1]);
+  double largest = 0.0;
+  for (int i = 0; i < size; ++i) {
+    c[0][i] = x0[i];
+    largest = std::max(largest, std::abs(c[1][i]));
+  }
+  magnitude[1] = largest;
+}
+
 template <int N>
 void first_terms(const TransitionCache::Matrix& A, int n, const double* g, const double* x0,
                  Coefficients& c, Magnitudes& magnitude) {
   const int size = N > 0 ? N : n;
-  double largest = 0.0;
-  for (int i = 0; i < size; ++i) {
-    double v = g[i];
-    for (int j = 0; j < size; ++j) {
-      v += A[i][j] * x0[j];
+  first_terms(size, g, x0, c, magnitude, [&](const double* v, const double* b, double* out) {
+    for (int i = 0; i < size; ++i) {
+      double sum = b[i];
+      for (int j = 0; j < size; ++j) {
+        sum += A[i][j] * v[j];
+      }
+      out[i] = sum;
     }
-    c[0][i] = x0[i];
-    c[1][i] = v;
-    largest = std::max(largest, std::abs(v));
-  }
-  magnitude[1] = largest;
+  });
+}
+
+template <std::size_t N, Pattern<N> P>
+void pattern_first_terms(const TransitionCache::Matrix& matrix, const double* g, const double* x0,
+                         Coefficients& c, Magnitudes& magnitude) {
+  const LocalMatrix<N> m(matrix);
+  first_terms(static_cast<int>(N), g, x0, c, magnitude,
+              [&](const double* v, const double* b, double* out) {
+                pattern_product<N, P>(m.A, v, 1.0, b, out, std::make_index_sequence<N>{});
+              });
 }
 
 // 1/k for the series' terms: a multiplication instead of a division on every term.
@@ -43,19 +123,11 @@ constexpr std::array<double, ExactPropagator::kTerms + 1> kInverse = [] {
 }();
 
 // c_k = A c_(k-1) / k from k = 2 on, until the terms are negligible at h; returns the number
-// of terms. For a known size the matrix is copied to locals first: the stores to c cannot
-// alias them, so it stays in registers for all the terms.
-template <int N>
-int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnitudes& magnitude,
-           double h) {
+// of terms. product(v, scale, out): out = scale A v.
+template <int N, typename Product>
+int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const Product& product) {
   constexpr int kLocal = N > 0 ? N : ExactPropagator::kMaxStates;
   const int size = N > 0 ? N : n;
-  double A[kLocal][kLocal];
-  for (int i = 0; i < size; ++i) {
-    for (int j = 0; j < size; ++j) {
-      A[i][j] = matrix[i][j];
-    }
-  }
   double scale = 1e-300;
   for (int i = 0; i < size; ++i) {
     scale = std::max(scale, std::abs(c[0][i]) + std::abs(c[1][i]) * h);
@@ -67,19 +139,12 @@ int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnit
     previous[i] = c[1][i];
   }
   for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
-    const double inv = kInverse[static_cast<std::size_t>(k)];
     double next[kLocal];
+    product(previous, kInverse[static_cast<std::size_t>(k)], next);
     double largest = 0.0;
     for (int i = 0; i < size; ++i) {
-      double v = A[i][0] * previous[0];
-      for (int j = 1; j < size; ++j) {
-        v += A[i][j] * previous[j];
-      }
-      next[i] = v * inv;
-      largest = std::max(largest, std::abs(next[i]));
-    }
-    for (int i = 0; i < size; ++i) {
       c[k][i] = previous[i] = next[i];
+      largest = std::max(largest, std::abs(next[i]));
     }
     magnitude[k] = largest;
     power *= h;
@@ -90,6 +155,35 @@ int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnit
   }
   magnitude[ExactPropagator::kTerms + 1] = 0.0;
   return ExactPropagator::kTerms;
+}
+
+// The series with the dense matrix, of N states (0: n).
+template <int N>
+int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnitudes& magnitude,
+           double h) {
+  constexpr int kLocal = N > 0 ? N : ExactPropagator::kMaxStates;
+  const int size = N > 0 ? N : n;
+  const LocalMatrix<kLocal> m(matrix);
+  return sum_series<N>(n, c, magnitude, h, [&](const double* v, double scale, double* out) {
+    for (int i = 0; i < size; ++i) {
+      double sum = m.A[i][0] * v[0];
+      for (int j = 1; j < size; ++j) {
+        sum += m.A[i][j] * v[j];
+      }
+      out[i] = sum * scale;
+    }
+  });
+}
+
+// The series over a sparsity pattern.
+template <std::size_t N, Pattern<N> P>
+int pattern_series(const TransitionCache::Matrix& matrix, Coefficients& c, Magnitudes& magnitude,
+                   double h) {
+  const LocalMatrix<N> m(matrix);
+  return sum_series<static_cast<int>(N)>(
+      static_cast<int>(N), c, magnitude, h, [&](const double* v, double scale, double* out) {
+        pattern_product<N, P>(m.A, v, scale, nullptr, out, std::make_index_sequence<N>{});
+      });
 }
 
 }  // namespace
@@ -107,6 +201,9 @@ void ExactPropagator::set_matrix(const StateMatrix& A) {
   }
   horizon_ = norm_ > 0.0 ? 0.25 / norm_ : std::numeric_limits<double>::infinity();
   transition_ = -1;
+  kernel_ = n_ == 3 && inside(A_, kRigidPattern)     ? Kernel::Rigid
+            : n_ == 6 && inside(A_, kTwoMassPattern) ? Kernel::TwoMass
+                                                     : Kernel::Dense;
 }
 
 void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, double h) {
@@ -120,6 +217,14 @@ void ExactPropagator::start(const StateVector& g, const StateVector& x0, double 
 }
 
 void ExactPropagator::begin_series(const StateVector& g, const StateVector& x0) {
+  if (kernel_ == Kernel::Rigid) {
+    pattern_first_terms<3, kRigidPattern>(A_, g.data(), x0.data(), c_, magnitude_);
+    return;
+  }
+  if (kernel_ == Kernel::TwoMass) {
+    pattern_first_terms<6, kTwoMassPattern>(A_, g.data(), x0.data(), c_, magnitude_);
+    return;
+  }
   switch (n_) {
     case 3:
       first_terms<3>(A_, n_, g.data(), x0.data(), c_, magnitude_);
@@ -138,6 +243,14 @@ void ExactPropagator::begin_series(const StateVector& g, const StateVector& x0) 
 
 void ExactPropagator::finish_series(double h) {
   const double span = std::min(h, horizon_);
+  if (kernel_ == Kernel::Rigid) {
+    terms_ = pattern_series<3, kRigidPattern>(A_, c_, magnitude_, span);
+    return;
+  }
+  if (kernel_ == Kernel::TwoMass) {
+    terms_ = pattern_series<6, kTwoMassPattern>(A_, c_, magnitude_, span);
+    return;
+  }
   switch (n_) {
     case 3:
       terms_ = series<3>(A_, n_, c_, magnitude_, span);
@@ -224,19 +337,34 @@ double polynomial(const std::array<double, ExactPropagator::kTerms + 1>& p, int 
   return v;
 }
 
-// p_k = a c_k for k in [from, to]: the event function a x(t) as a polynomial in t.
-template <int N>
-void project(const double* a, const Coefficients& c, int n, int from, int to,
-             std::array<double, ExactPropagator::kTerms + 1>& p) {
-  const int size = N > 0 ? N : n;
-  for (int k = from; k <= to; ++k) {
-    double v = 0.0;
+// An event's row a by its nonzero entries: most events depend on one state (s on the current,
+// a body's speed, the transmitted torque), so that projecting on them is one product a term.
+struct SparseRow {
+  SparseRow(const double* a, int size) {
     for (int i = 0; i < size; ++i) {
-      v += a[i] * c[k][i];
+      if (a[i] != 0.0) {
+        index[count] = i;
+        value[count++] = a[i];
+        norm += std::abs(a[i]);
+      }
     }
-    p[static_cast<std::size_t>(k)] = v;
   }
-}
+  // p_k = a c_k for k in [from, to]: the event function a x(t) as a polynomial in t.
+  void project(const Coefficients& c, int from, int to,
+               std::array<double, ExactPropagator::kTerms + 1>& p) const {
+    for (int k = from; k <= to; ++k) {
+      double v = 0.0;
+      for (int m = 0; m < count; ++m) {
+        v += value[m] * c[k][index[m]];
+      }
+      p[static_cast<std::size_t>(k)] = v;
+    }
+  }
+  int index[ExactPropagator::kMaxStates] = {};
+  double value[ExactPropagator::kMaxStates] = {};
+  int count = 0;
+  double norm = 0.0;  // ||a||_1
+};
 
 template <int N>
 void horner(const Coefficients& c, int n, int terms, double t, double* out) {
@@ -348,23 +476,25 @@ template <int N>
 std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<LinearEvent>& events,
                                                            double h) const {
   const int size = N > 0 ? N : n_;
-  const auto project = [&](const LinearEvent& e, int from, int to,
-                           std::array<double, kTerms + 1>& p) {
-    slimo::plant_models::project<N>(e.a.data(), c_, n_, from, to, p);
-  };
   constexpr int kSamples = 8;           // sign changes searched on h / 8 sub-intervals
   constexpr double kTolerance = 1e-12;  // s
   std::optional<EventHit> best;
   double best_t = h;
   for (const auto& e : events) {
-    double a_norm = 0.0;  // ||a||_1
-    for (int i = 0; i < size; ++i) {
-      a_norm += std::abs(e.a.data()[i]);
-    }
+    const SparseRow row(e.a.data(), size);
+    const auto project = [&](int from, int to, std::array<double, kTerms + 1>& p) {
+      row.project(c_, from, to, p);
+    };
+    const double a_norm = row.norm;
     // The event function as a polynomial in t; each coefficient is set before it is read.
     std::array<double, kTerms + 1> p;  // NOLINT(cppcoreguidelines-pro-type-member-init)
-    project(e, 0, 1, p);
+    project(0, 1, p);
     p[0] += e.b;
+    // Far from zero: the bound of no_event_within (the state moves from x + c_1 t by at most
+    // 0.137 ||c_1|| t on [0, best_t] <= horizon) rules the event out before any more terms.
+    if (std::abs(p[0]) > best_t * (std::abs(p[1]) + 0.14 * a_norm * magnitude_[1])) {
+      continue;
+    }
     // The polynomial is searched to the lowest degree whose remaining terms stay under 2 % of
     // the tolerance times |p'(0)| (locate() counts what they may move the root). On [0, best_t] <=
     // horizon each ||c_k|| t^k is at most 1/12 of the one before, so ||a||_1 ||c_(d+1)|| t^(d+1)
@@ -378,7 +508,7 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
       power *= best_t;
     }
     const double truncation = 1.5 * a_norm * magnitude_[degree + 1] * power * best_t;
-    project(e, 2, degree, p);
+    project(2, degree, p);
     // Bounds on [0, best_t]: of the terms after p_0 (no root when |p(0)| exceeds it), of p'
     // after p_1 (monotonic when |p'(0)| exceeds it) and of |p''|.
     double bound = truncation, rest = truncation * (degree + 1) / best_t;
@@ -411,7 +541,7 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
     if (slope_min > 0.0) {
       double v_end = polynomial(p, degree, best_t);
       if (std::abs(v_end) <= truncation) {  // too close to zero to decide on the truncation
-        project(e, degree + 1, terms_, p);
+        project(degree + 1, terms_, p);
         v_end = event_value(p, best_t);
       }
       if (crosses(v_start, v_end)) {
@@ -421,7 +551,7 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
       }
       continue;
     }
-    project(e, degree + 1, terms_, p);
+    project(degree + 1, terms_, p);
     const double v_end = event_value(p, best_t);
     double t0 = 0.0;
     double v0 = v_start;

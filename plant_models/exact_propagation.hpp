@@ -99,6 +99,9 @@ class ExactPropagator {
   double c_[kTerms + 1][kMaxStates] = {};
   double magnitude_[kTerms + 2] = {};  // ||c_k||_inf; 0 after the last term
   TransitionCache::Matrix A_ = {};
+  // The series' kernels: over the sparsity pattern of a plant of the SIL, or dense.
+  enum class Kernel { Rigid, TwoMass, Dense };
+  Kernel kernel_ = Kernel::Dense;
   TransitionCache cache_;
   int transition_ = -1;  // of A_ over the horizon in the cache; -1: not looked up yet
   double norm_ = 0.0;    // ||A||_inf
