@@ -29,7 +29,10 @@ double HysteresisCurrentLoop::level(double t) const {
     return comparator_ > 0 ? s_.u_max : s_.u_min;
   }
   const double duty_high = 0.5 * (1.0 + comparator_ * s_.pwm_duty);  // fraction at u_max
-  const double phase = std::fmod(t * s_.pwm_frequency + s_.pwm_phase, 1.0);
+  // The carrier's phase in [0, 1), exactly (the fraction of a double is one), as next_edge
+  // reads it: a tenth of fmod's cost, on every edge.
+  const double cycles = t * s_.pwm_frequency + s_.pwm_phase;
+  const double phase = cycles - std::floor(cycles);
   return phase < duty_high ? s_.u_max : s_.u_min;
 }
 
