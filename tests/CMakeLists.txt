@@ -109,8 +109,11 @@ if(NOT SLIMO_SANITIZE)
   # ctest runs them briefly so that they keep working.
   find_package(benchmark REQUIRED)
   add_executable(slimo_benchmarks benchmarks/control_step_benchmark.cpp benchmarks/sil_benchmark.cpp
-                                  benchmarks/sweep_benchmark.cpp benchmarks/cvode_peer_benchmark.cpp)
+                                  benchmarks/sweep_benchmark.cpp benchmarks/cvode_peer_benchmark.cpp
+                                  benchmarks/command_benchmark.cpp)
   target_include_directories(slimo_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(slimo_benchmarks PRIVATE SLIMO_BINARY="$<TARGET_FILE:slimo>")
+  add_dependencies(slimo_benchmarks slimo)
   target_link_libraries(slimo_benchmarks PRIVATE benchmark::benchmark slimo_cli slimo_cvode_peer
                                                  slimo_warnings)
   add_test(NAME benchmarks_run COMMAND slimo_benchmarks --benchmark_min_time=0.01)
