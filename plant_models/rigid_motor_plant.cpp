@@ -5,7 +5,7 @@ namespace slimo::plant_models {
 RigidMotorPlant::RigidMotorPlant(const PlantParameters& p, const Friction& friction)
     : SwitchedPlant(p, 3) {
   add_body(friction, kN);
-  settle_friction(0.0);
+  start_at_rest();
 }
 
 AffineDynamics RigidMotorPlant::dynamics(double u, double m_r) const {

@@ -48,9 +48,16 @@ void SwitchedPlant::on_friction_event(int which, double m_r) {
 }
 
 void SwitchedPlant::settle_friction(double m_r) {
+  const bool was_stuck = load_stuck();
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     bodies_[k].settle(x_, driving_torque(static_cast<int>(k), m_r).at(x_));
   }
+  count_load_change(was_stuck);  // a load torque step that breaks the load loose, or holds it
+}
+
+void SwitchedPlant::start_at_rest() {
+  settle_friction(0.0);
+  load_transitions_ = 0;  // the structure at rest is where the run starts, not a transition
 }
 
 void SwitchedPlant::count_load_change(bool was_stuck) {

@@ -52,6 +52,8 @@ class SwitchedPlant {
 
  protected:
   SwitchedPlant(const PlantParameters& p, int states);
+  // Decides every body's friction structure at rest (the constructors, after add_body).
+  void start_at_rest();
   // Adds a body with friction whose speed is state speed_index; the first is the load.
   void add_body(const Friction& f, int speed_index);
   [[nodiscard]] const DryFriction& body(int k) const { return bodies_[k]; }

@@ -7,7 +7,7 @@ TwoMassPlant::TwoMassPlant(const PlantParameters& p, const Friction& load_fricti
     : SwitchedPlant(p, 6), alpha_t_(p.alpha_t()) {
   add_body(load_friction, kNL);
   add_body(motor_friction, kNM);
-  settle_friction(0.0);
+  start_at_rest();
 }
 
 AffineDynamics TwoMassPlant::dynamics(double u, double m_r) const {

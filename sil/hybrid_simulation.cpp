@@ -196,9 +196,6 @@ class HybridRun {
       dirty_ = true;
       record();
     }
-    if (!bridge_on_) {
-      plant_model_->state()(SwitchedPlant::kI) = 0.0;
-    }
   }
 
   // u_eq = -a (A x + g0) / (a B) (1.15), from terms kept by refresh().
@@ -215,7 +212,17 @@ class HybridRun {
     in.n_L = static_cast<float>(m.n_L);
     controller_ = link_->step(t_, in);
     note_drive_state();
+    const bool was_on = bridge_on_;
     bridge_on_ = controller_.bridge_enabled;
+    if (was_on && !bridge_on_) {
+      plant_model_->state()(SwitchedPlant::kI) = 0.0;  // no current through an inhibited bridge
+    }
+    if (bridge_on_ != was_on && s_.delay > 0.0) {
+      // The bridge is enabled or inhibited now, the new w_1 comes after the delay: the row of
+      // this transition (without a delay the DAC's row, at once, is it).
+      dirty_ = true;
+      record();
+    }
     dac_.write_code(controller_.dac_code);
     pending_w1_ = static_cast<double>(dac_.value());
     dac_time_ = t_ + s_.delay;

@@ -86,6 +86,15 @@ TEST(CvodePeer, TwoMassWithDryFrictionAgreesAtEverySample) {
   EXPECT_EQ(r.slimo.metrics.load_stick_slip_transitions, r.peer.load_stick_slip_transitions);
 }
 
+// A computation delay of 0.3 ms between the sampling and the DAC (5.7.14.2): the bridge is
+// enabled at the first sample, w_1 follows after the delay.
+TEST(CvodePeer, BenchMoveWithAComputationDelayAgreesAtEverySample) {
+  auto setup = bench_move();
+  setup.delay = 0.3e-3;
+  const Runs r = run_both(setup, setup);
+  expect_agreement(r);
+}
+
 // The comparison can fail: the peer with a hysteresis 0.1 % wider is told apart.
 TEST(CvodePeer, ComparisonSeesAHysteresisOnePerMilleWider) {
   const auto setup = bench_move();

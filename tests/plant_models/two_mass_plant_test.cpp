@@ -87,6 +87,19 @@ TEST(TwoMassPlant, StictionHoldsUntilTheTransmittedTorqueReachesIt) {
   EXPECT_EQ(plant.load_stick_slip_transitions(), 1);
 }
 
+// A load torque step beyond the stiction breaks the stuck load loose at once: a transition
+// too, as one reached by an event; the structure at rest is none.
+TEST(TwoMassPlant, ALoadTorqueStepBreakingTheLoadLooseIsATransition) {
+  P plant(two_mass(), {0.0, 0.08, 0.1}, {});
+  ASSERT_TRUE(plant.load_stuck());
+  EXPECT_EQ(plant.load_stick_slip_transitions(), 0);
+  plant.settle_friction(0.05);  // within the stiction: held
+  EXPECT_TRUE(plant.load_stuck());
+  plant.settle_friction(0.5);
+  EXPECT_FALSE(plant.load_stuck());
+  EXPECT_EQ(plant.load_stick_slip_transitions(), 1);
+}
+
 TEST(TwoMassPlant, TransmittedTorqueKeeps_6_48f_ThroughStickAndSlip) {
   const PlantParameters p = two_mass();
   P plant(p, {0.01, 0.05, 0.08}, {0.0, 0.01, 0.01});
