@@ -556,6 +556,15 @@ void add_bus_command(CLI::App& app, int& exit_code, const char* name, const char
   });
 }
 
+}  // namespace
+
+void add_sil_command(CLI::App& app, int& exit_code) {
+  add_bus_command(app, exit_code, "sil",
+                  "run the firmware against the plant and the emulated analog current loop; with "
+                  "no flags, the bench of thesis fig. 5.34",
+                  true);
+}
+
 void add_pil_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<PilCommandOptions>();
   CLI::App* cmd = add_run_command(
@@ -571,18 +580,11 @@ void add_pil_command(CLI::App& app, int& exit_code) {
   });
 }
 
-}  // namespace
-
-void add_sil_command(CLI::App& app, int& exit_code) {
-  add_bus_command(app, exit_code, "sil",
-                  "run the firmware against the plant and the emulated analog current loop; with "
-                  "no flags, the bench of thesis fig. 5.34",
-                  true);
+void add_plant_command(CLI::App& app, int& exit_code) {
   add_bus_command(app, exit_code, "plant",
                   "run the plant and the analog current loop as a CAN node, in lockstep with a "
                   "`slimo controller` on the same bus",
                   false);
-  add_pil_command(app, exit_code);
 }
 
 }  // namespace slimo::cli
