@@ -135,6 +135,8 @@ class HybridRun {
     // The matrix changes with the bridge, the friction structure and sliding; a switching
     // of the bridge only changes g.
     const LoopConfiguration now{bridge_on_, plant_model_->structure(), loop_.sliding(), m_r_};
+    const bool switching = now.powered && !now.sliding;  // the bridge at one of its levels
+    bridge_u_ = switching ? loop_.u(plant_, B_, law_, plant_model_->state(), t_) : 0.0;
     if (!(now == configuration_) || rebuild_) {
       plant_ = plant_dynamics();
       powered_ = now.powered;
@@ -147,9 +149,9 @@ class HybridRun {
       configuration_ = now;
       rebuild_ = false;
       ++generation_;
-    } else if (powered_ && !now.sliding) {  // B = e_i / (r_a T_a): only di/dt moves
-      const double u = loop_.u(plant_, B_, law_, plant_model_->state(), t_);
-      closed_.g(SwitchedPlant::kI) = plant_.g(SwitchedPlant::kI) + B_(SwitchedPlant::kI) * u;
+    } else if (switching) {  // B = e_i / (r_a T_a): only di/dt moves
+      closed_.g(SwitchedPlant::kI) =
+          plant_.g(SwitchedPlant::kI) + B_(SwitchedPlant::kI) * bridge_u_;
     } else if (powered_) {
       closed_ = loop_.dynamics(plant_, B_, law_, t_);
     }
@@ -180,7 +182,9 @@ class HybridRun {
       if (!hit) {
         propagator_.state_at(h, plant_model_->state());
         t_ = h == t_end - t_ ? t_end : t_ + h;
-        record();
+        if (!followed_by_time_event_row(t_end)) {
+          record();
+        }
         continue;
       }
       propagator_.state_at(hit->t, plant_model_->state());
@@ -196,6 +200,15 @@ class HybridRun {
       dirty_ = true;
       record();
     }
+  }
+
+  // Whether the row at the end of an interval without event can be left to the time event's
+  // own row at the same instant: in hybrid-pwm every time event records one (the bridge
+  // changes at the edges), with the same state, so a run that keeps no trace needs one of
+  // the two for its metrics, not both (a third of a PWM run's rows). A trace keeps both.
+  [[nodiscard]] bool followed_by_time_event_row(double t_end) const {
+    return t_ == t_end && t_end < s_.duration && loop_.settings().kind == CurrentLoopKind::Pwm &&
+           !recorder_.wants_signals();
   }
 
   // u_eq = -a (A x + g0) / (a B) (1.15), from terms kept by refresh().
@@ -304,8 +317,8 @@ class HybridRun {
     r.sliding = loop_.sliding();
     if (recorder_.wants_signals()) {
       fill_signals(r, m);
-    } else if (loop_.settings().kind != CurrentLoopKind::Ideal) {
-      r.u = !powered_ ? 0.0 : loop_.u(plant_, B_, law_, x, t_);  // for the switching count
+    } else {
+      r.u = bridge_u_;  // for the switching count
     }
     return r;
   }
@@ -317,9 +330,7 @@ class HybridRun {
     r.theta_M = m.theta_M;
     r.load_stuck = plant_model_->load_stuck();
     r.u_eq = u_eq_now();
-    r.u = !powered_         ? 0.0
-          : loop_.sliding() ? r.u_eq
-                            : loop_.u(plant_, B_, law_, plant_model_->state(), t_);
+    r.u = powered_ && loop_.sliding() ? r.u_eq : bridge_u_;
     r.reference = controller_.reference;
     r.e_n = controller_.e_n;
     r.w_n = controller_.w_n;
@@ -358,6 +369,7 @@ class HybridRun {
   AffineDynamics plant_;   // u = 0 dynamics of the present configuration
   AffineDynamics closed_;  // with the bridge and the current loop
   bool powered_ = false;
+  double bridge_u_ = 0.0;  // the bridge's voltage at its level; 0 unpowered or sliding
   bool dirty_ = true;
   plant_models::StateRow ueq_row_;
   double ueq_constant_ = 0.0;
