@@ -51,8 +51,8 @@ double pattern_row(const double (&A)[N][N], const double* v, std::index_sequence
 
 // out = scale A v over the pattern, or out = A v + g when g is given.
 template <std::size_t N, Pattern<N> P, std::size_t... I>
-void pattern_product(const double (&A)[N][N], const double* v, double scale, const double* g,
-                     double* out, std::index_sequence<I...> /*rows*/) {
+void pattern_product(const double (&A)[N][N], const double* __restrict v, double scale,
+                     const double* g, double* __restrict out, std::index_sequence<I...> /*rows*/) {
   constexpr auto columns = std::make_index_sequence<N>{};
   if (g != nullptr) {
     ((out[I] = g[I] + pattern_row<N, P, I>(A, v, columns)), ...);
@@ -126,7 +126,6 @@ constexpr std::array<double, ExactPropagator::kTerms + 1> kInverse = [] {
 // of terms. product(v, scale, out): out = scale A v.
 template <int N, typename Product>
 int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const Product& product) {
-  constexpr int kLocal = N > 0 ? N : ExactPropagator::kMaxStates;
   const int size = N > 0 ? N : n;
   double scale = 1e-300;
   for (int i = 0; i < size; ++i) {
@@ -134,17 +133,11 @@ int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const Pr
   }
   const double threshold = kSeriesTolerance * scale;
   double power = h;  // h^k
-  double previous[kLocal];
-  for (int i = 0; i < size; ++i) {
-    previous[i] = c[1][i];
-  }
   for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
-    double next[kLocal];
-    product(previous, kInverse[static_cast<std::size_t>(k)], next);
+    product(c[k - 1], kInverse[static_cast<std::size_t>(k)], c[k]);
     double largest = 0.0;
     for (int i = 0; i < size; ++i) {
-      c[k][i] = previous[i] = next[i];
-      largest = std::max(largest, std::abs(next[i]));
+      largest = std::max(largest, std::abs(c[k][i]));
     }
     magnitude[k] = largest;
     power *= h;
