@@ -125,11 +125,15 @@ constexpr std::array<double, ExactPropagator::kTerms + 1> kInverse = [] {
 // c_k = A c_(k-1) / k from k = 2 on, until the terms are negligible at h; returns the number
 // of terms. product(v, scale, out): out = scale A v.
 template <int N, typename Product>
-int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const Product& product) {
+int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const double* weight,
+               const Product& product) {
   const int size = N > 0 ? N : n;
+  // The tolerance is relative to the largest state in the plant's own units (weight: the
+  // balancing D, x = D z), the terms' norms in the balanced ones, whose decay the horizon
+  // proves; D <= 1, so that no state's error exceeds it.
   double scale = 1e-300;
   for (int i = 0; i < size; ++i) {
-    scale = std::max(scale, std::abs(c[0][i]) + std::abs(c[1][i]) * h);
+    scale = std::max(scale, weight[i] * (std::abs(c[0][i]) + std::abs(c[1][i]) * h));
   }
   const double threshold = kSeriesTolerance * scale;
   double power = h;  // h^k
@@ -153,11 +157,11 @@ int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const Pr
 // The series with the dense matrix, of N states (0: n).
 template <int N>
 int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnitudes& magnitude,
-           double h) {
+           double h, const double* weight) {
   constexpr int kLocal = N > 0 ? N : ExactPropagator::kMaxStates;
   const int size = N > 0 ? N : n;
   const LocalMatrix<kLocal> m(matrix);
-  return sum_series<N>(n, c, magnitude, h, [&](const double* v, double scale, double* out) {
+  return sum_series<N>(n, c, magnitude, h, weight, [&](const double* v, double scale, double* out) {
     for (int i = 0; i < size; ++i) {
       double sum = m.A[i][0] * v[0];
       for (int j = 1; j < size; ++j) {
@@ -171,23 +175,102 @@ int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnit
 // The series over a sparsity pattern.
 template <std::size_t N, Pattern<N> P>
 int pattern_series(const TransitionCache::Matrix& matrix, Coefficients& c, Magnitudes& magnitude,
-                   double h) {
+                   double h, const double* weight) {
   const LocalMatrix<N> m(matrix);
-  return sum_series<static_cast<int>(N)>(
-      static_cast<int>(N), c, magnitude, h, [&](const double* v, double scale, double* out) {
-        pattern_product<N, P>(m.A, v, scale, nullptr, out, std::make_index_sequence<N>{});
-      });
+  return sum_series<static_cast<int>(N)>(static_cast<int>(N), c, magnitude, h, weight,
+                                         [&](const double* v, double scale, double* out) {
+                                           pattern_product<N, P>(m.A, v, scale, nullptr, out,
+                                                                 std::make_index_sequence<N>{});
+                                         });
+}
+
+// Off-diagonal 1-norms of row i and column i of D^-1 A D.
+std::pair<double, double> off_diagonal(const TransitionCache::Matrix& A, const double* d, int n,
+                                       int i) {
+  double row = 0.0, column = 0.0;
+  for (int j = 0; j < n; ++j) {
+    if (j != i) {
+      row += std::abs(A[i][j]) * d[j] / d[i];
+      column += std::abs(A[j][i]) * d[i] / d[j];
+    }
+  }
+  return {row, column};
+}
+
+// A diagonal similarity D^-1 A D of powers of two (Parlett and Reinsch's balancing, as
+// LAPACK's gebal), which changes no rounding of the series: the per-unit models mix rates of
+// very different size (di/dt from n is 1/(r_a T_a), dn/dt from i is 1/T_m), so that
+// ||A||_inf is far above the spectral radius and the horizon 1/(4 ||A||) far too short. A
+// state nothing depends on (theta) is scaled until its row is no longer the largest. D is
+// normalised to max d_i = 1.
+void balance(const TransitionCache::Matrix& A, int n, double* d) {
+  for (int i = 0; i < n; ++i) {
+    d[i] = 1.0;
+  }
+  for (int sweep = 0; sweep < 32; ++sweep) {  // converges in a few; bounded for safety
+    bool changed = false;
+    for (int i = 0; i < n; ++i) {
+      auto [row, column] = off_diagonal(A, d, n, i);
+      if (row == 0.0 || column == 0.0) {
+        continue;
+      }
+      const double sum = row + column;
+      double f = 1.0;
+      while (column < row / 2.0 && f < 0x1p30) {
+        f *= 2.0;
+        column *= 4.0;
+      }
+      while (column >= row * 2.0 && f > 0x1p-30) {
+        f /= 2.0;
+        column /= 4.0;
+      }
+      if ((column + row) / f < 0.95 * sum) {
+        d[i] *= f;
+        changed = true;
+      }
+    }
+    if (!changed) {
+      break;
+    }
+  }
+  double largest_row = 0.0;  // of the states something depends on
+  for (int i = 0; i < n; ++i) {
+    if (off_diagonal(A, d, n, i).second > 0.0) {
+      largest_row = std::max(largest_row, off_diagonal(A, d, n, i).first + std::abs(A[i][i]));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    auto [row, column] = off_diagonal(A, d, n, i);
+    while (column == 0.0 && row > largest_row && largest_row > 0.0 && d[i] < 0x1p30) {
+      d[i] *= 2.0;  // row i of D^-1 A D halves
+      row /= 2.0;
+    }
+  }
+  double top = 0.0;
+  for (int i = 0; i < n; ++i) {
+    top = std::max(top, d[i]);
+  }
+  for (int i = 0; i < n; ++i) {
+    d[i] /= top;  // a power of two: exact
+  }
 }
 
 }  // namespace
 
 void ExactPropagator::set_matrix(const StateMatrix& A) {
   n_ = static_cast<int>(A.rows());
-  norm_ = 0.0;
   for (int i = 0; i < n_; ++i) {
-    double row = 0.0;
     for (int j = 0; j < n_; ++j) {
       A_[i][j] = A(i, j);
+    }
+  }
+  balance(A_, n_, d_);
+  norm_ = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    inverse_d_[i] = 1.0 / d_[i];
+    double row = 0.0;
+    for (int j = 0; j < n_; ++j) {
+      A_[i][j] = A_[i][j] * d_[j] * inverse_d_[i];  // D^-1 A D, exactly
       row += std::abs(A_[i][j]);
     }
     norm_ = std::max(norm_, row);
@@ -210,26 +293,31 @@ void ExactPropagator::start(const StateVector& g, const StateVector& x0, double 
 }
 
 void ExactPropagator::begin_series(const StateVector& g, const StateVector& x0) {
+  double z0[kMaxStates], w[kMaxStates];  // in the balanced coordinates: z = D^-1 x
+  for (int i = 0; i < n_; ++i) {
+    z0[i] = x0(i) * inverse_d_[i];
+    w[i] = g(i) * inverse_d_[i];
+  }
   if (kernel_ == Kernel::Rigid) {
-    pattern_first_terms<3, kRigidPattern>(A_, g.data(), x0.data(), c_, magnitude_);
+    pattern_first_terms<3, kRigidPattern>(A_, w, z0, c_, magnitude_);
     return;
   }
   if (kernel_ == Kernel::TwoMass) {
-    pattern_first_terms<6, kTwoMassPattern>(A_, g.data(), x0.data(), c_, magnitude_);
+    pattern_first_terms<6, kTwoMassPattern>(A_, w, z0, c_, magnitude_);
     return;
   }
   switch (n_) {
     case 3:
-      first_terms<3>(A_, n_, g.data(), x0.data(), c_, magnitude_);
+      first_terms<3>(A_, n_, w, z0, c_, magnitude_);
       break;
     case 4:
-      first_terms<4>(A_, n_, g.data(), x0.data(), c_, magnitude_);
+      first_terms<4>(A_, n_, w, z0, c_, magnitude_);
       break;
     case 6:
-      first_terms<6>(A_, n_, g.data(), x0.data(), c_, magnitude_);
+      first_terms<6>(A_, n_, w, z0, c_, magnitude_);
       break;
     default:
-      first_terms<0>(A_, n_, g.data(), x0.data(), c_, magnitude_);
+      first_terms<0>(A_, n_, w, z0, c_, magnitude_);
       break;
   }
 }
@@ -237,25 +325,25 @@ void ExactPropagator::begin_series(const StateVector& g, const StateVector& x0) 
 void ExactPropagator::finish_series(double h) {
   const double span = std::min(h, horizon_);
   if (kernel_ == Kernel::Rigid) {
-    terms_ = pattern_series<3, kRigidPattern>(A_, c_, magnitude_, span);
+    terms_ = pattern_series<3, kRigidPattern>(A_, c_, magnitude_, span, d_);
     return;
   }
   if (kernel_ == Kernel::TwoMass) {
-    terms_ = pattern_series<6, kTwoMassPattern>(A_, c_, magnitude_, span);
+    terms_ = pattern_series<6, kTwoMassPattern>(A_, c_, magnitude_, span, d_);
     return;
   }
   switch (n_) {
     case 3:
-      terms_ = series<3>(A_, n_, c_, magnitude_, span);
+      terms_ = series<3>(A_, n_, c_, magnitude_, span, d_);
       break;
     case 4:
-      terms_ = series<4>(A_, n_, c_, magnitude_, span);
+      terms_ = series<4>(A_, n_, c_, magnitude_, span, d_);
       break;
     case 6:
-      terms_ = series<6>(A_, n_, c_, magnitude_, span);
+      terms_ = series<6>(A_, n_, c_, magnitude_, span, d_);
       break;
     default:
-      terms_ = series<0>(A_, n_, c_, magnitude_, span);
+      terms_ = series<0>(A_, n_, c_, magnitude_, span, d_);
       break;
   }
 }
@@ -267,15 +355,16 @@ namespace {
 // h (|a c_1| + 0.14 ||a||_1 ||c_1||) and cannot reach zero from further away.
 template <int N>
 bool no_event_within(const Coefficients& c, int n, double rate_norm,
-                     const std::vector<LinearEvent>& events, double h) {
+                     const std::vector<LinearEvent>& events, double h, const double* d) {
   const int size = N > 0 ? N : n;
   for (const auto& e : events) {
     const double* a = e.a.data();
     double value = e.b, slope = 0.0, a_norm = 0.0;
     for (int i = 0; i < size; ++i) {
-      value += a[i] * c[0][i];
-      slope += a[i] * c[1][i];
-      a_norm += std::abs(a[i]);
+      const double ad = a[i] * d[i];  // a D: the event's row in the balanced coordinates
+      value += ad * c[0][i];
+      slope += ad * c[1][i];
+      a_norm += std::abs(ad);
     }
     if (std::abs(value) <= h * (std::abs(slope) + 0.14 * a_norm * rate_norm)) {
       return false;
@@ -289,13 +378,13 @@ bool no_event_within(const Coefficients& c, int n, double rate_norm,
 bool ExactPropagator::no_event_within_horizon(const std::vector<LinearEvent>& events) const {
   switch (n_) {
     case 3:
-      return no_event_within<3>(c_, n_, magnitude_[1], events, horizon_);
+      return no_event_within<3>(c_, n_, magnitude_[1], events, horizon_, d_);
     case 4:
-      return no_event_within<4>(c_, n_, magnitude_[1], events, horizon_);
+      return no_event_within<4>(c_, n_, magnitude_[1], events, horizon_, d_);
     case 6:
-      return no_event_within<6>(c_, n_, magnitude_[1], events, horizon_);
+      return no_event_within<6>(c_, n_, magnitude_[1], events, horizon_, d_);
     default:
-      return no_event_within<0>(c_, n_, magnitude_[1], events, horizon_);
+      return no_event_within<0>(c_, n_, magnitude_[1], events, horizon_, d_);
   }
 }
 
@@ -306,7 +395,15 @@ bool ExactPropagator::start_or_step(const StateVector& g, StateVector& x, double
     if (transition_ < 0) {  // the matrix is new since the last cached step
       transition_ = cache_.find(A_, n_, horizon_);
     }
-    cache_.step(transition_, g.data(), x.data());
+    double z[kMaxStates], w[kMaxStates];
+    for (int i = 0; i < n_; ++i) {
+      z[i] = x(i) * inverse_d_[i];
+      w[i] = g(i) * inverse_d_[i];
+    }
+    cache_.step(transition_, w, z);
+    for (int i = 0; i < n_; ++i) {
+      x(i) = z[i] * d_[i];
+    }
     return true;
   }
   finish_series(h);
@@ -333,12 +430,13 @@ double polynomial(const std::array<double, ExactPropagator::kTerms + 1>& p, int 
 // An event's row a by its nonzero entries: most events depend on one state (s on the current,
 // a body's speed, the transmitted torque), so that projecting on them is one product a term.
 struct SparseRow {
-  SparseRow(const double* a, int size) {
+  // a D, the row in the balanced coordinates of the series (d: the balancing).
+  SparseRow(const double* a, const double* d, int size) {
     for (int i = 0; i < size; ++i) {
       if (a[i] != 0.0) {
         index[count] = i;
-        value[count++] = a[i];
-        norm += std::abs(a[i]);
+        value[count] = a[i] * d[i];
+        norm += std::abs(value[count++]);
       }
     }
   }
@@ -393,6 +491,9 @@ void ExactPropagator::state_at(double t, StateVector& out) const {
     default:
       horner<0>(c_, n_, terms_, t, out.data());
       break;
+  }
+  for (int i = 0; i < n_; ++i) {
+    out(i) *= d_[i];  // x = D z
   }
 }
 
@@ -474,7 +575,7 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
   std::optional<EventHit> best;
   double best_t = h;
   for (const auto& e : events) {
-    const SparseRow row(e.a.data(), size);
+    const SparseRow row(e.a.data(), d_, size);
     const auto project = [&](int from, int to, std::array<double, kTerms + 1>& p) {
       row.project(c_, from, to, p);
     };

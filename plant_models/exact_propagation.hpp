@@ -3,10 +3,12 @@
 //
 // Between events the closed loop is dx/dt = A x + g with A, g constant, so
 //   x(t) = Phi(t) x0 + Psi(t) g = sum_k c_k t^k,  c_0 = x0, c_1 = A x0 + g, c_k = A c_{k-1} / k,
-// the state-transition matrix and its integral (7.7, 7.8) applied to x0 and g. On an interval
-// with ||A|| t <= 1/4 the series is summed until its terms fall below 2^-53 of the state (at
-// most 16 terms): the result is exact to double rounding, with no step-size error. Longer
-// spans are split into such intervals. Events are zero crossings of affine functions of the
+// the state-transition matrix and its integral (7.7, 7.8) applied to x0 and g. The series is
+// summed in balanced coordinates z = D^-1 x (D diagonal, powers of two: no rounding changes),
+// where ||D^-1 A D|| is near the spectral radius: on an interval with ||D^-1 A D|| t <= 1/4
+// the series is summed until its terms fall below 2^-53 of the state (at most 16 terms): the
+// result is exact to double rounding, with no step-size error. Longer spans are split into
+// such intervals. Events are zero crossings of affine functions of the
 // state, a x(t) + b, located to 1e-12 s by safeguarded Newton iterations on the same series,
 // truncated to the degree that this tolerance needs; on a monotonic stretch bounds on the
 // slope and curvature stop the iteration as soon as the quadratic convergence guarantees it.
@@ -60,7 +62,7 @@ class ExactPropagator {
   // switches between two voltages): set_matrix once, then start(g, x0, h).
   void set_matrix(const StateMatrix& A);
   void start(const StateVector& g, const StateVector& x0, double h);
-  // The longest t for which the series is exact (||A||_inf t <= 1/4); infinite if A = 0.
+  // The longest t for which the series is exact (||D^-1 A D||_inf t <= 1/4); infinite if A = 0.
   [[nodiscard]] double horizon() const { return horizon_; }
   [[nodiscard]] int terms() const { return terms_; }  // series terms in use
   [[nodiscard]] StateVector state_at(double t) const;
@@ -98,7 +100,9 @@ class ExactPropagator {
   // Series coefficients in plain arrays: small systems, no allocation, no BLAS overhead.
   double c_[kTerms + 1][kMaxStates] = {};
   double magnitude_[kTerms + 2] = {};  // ||c_k||_inf; 0 after the last term
-  TransitionCache::Matrix A_ = {};
+  TransitionCache::Matrix A_ = {};     // D^-1 A D: the series, the horizon and the cache use it
+  double d_[kMaxStates] = {};          // the balancing D (powers of two, at most 1): x = D z
+  double inverse_d_[kMaxStates] = {};
   // The series' kernels: over the sparsity pattern of a plant of the SIL, or dense.
   enum class Kernel { Rigid, TwoMass, Dense };
   Kernel kernel_ = Kernel::Dense;

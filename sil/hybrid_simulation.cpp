@@ -172,14 +172,20 @@ class HybridRun {
     while (t_ < t_end) {
       rate_.count(t_);  // each pass is one event or one cached step
       refresh();
-      if (propagator_.start_or_step(closed_.g, plant_model_->state(), t_end - t_, *events_)) {
+      // The series is summed for the span searched: up to t_end, or a little beyond the last
+      // gap between events on this side (the next is likely there; if not, the next pass
+      // searches twice as far).
+      const int side = loop_.comparator() > 0 ? 1 : 0;
+      const double span = std::min(t_end - t_, 1.05 * event_gap_[side]);
+      if (propagator_.start_or_step(closed_.g, plant_model_->state(), span, *events_)) {
         t_ += propagator_.horizon();  // a cached step: no event can occur in it
         record();
         continue;
       }
-      const double h = std::min(t_end - t_, propagator_.horizon());
+      const double h = std::min(span, propagator_.horizon());
       const auto hit = propagator_.first_event(*events_, h);
       if (!hit) {
+        event_gap_[side] *= 2.0;  // a gap too short to predict the next event grows back
         propagator_.state_at(h, plant_model_->state());
         t_ = h == t_end - t_ ? t_end : t_ + h;
         if (!followed_by_time_event_row(t_end)) {
@@ -189,6 +195,8 @@ class HybridRun {
       }
       propagator_.state_at(hit->t, plant_model_->state());
       t_ += hit->t;
+      event_gap_[side] = t_ - last_event_;
+      last_event_ = t_;
       if (hit->id >= kFrictionEvents) {
         plant_model_->on_friction_event(hit->id - kFrictionEvents, m_r_);
         dirty_ = rebuild_ = true;
@@ -377,6 +385,11 @@ class HybridRun {
   plant_models::StateVector B_;
   SwitchingLaw law_;
   double t_ = 0.0;
+  double last_event_ = 0.0;  // the time of the last state event
+  // The last gap between two events, by the comparator's side during it (a rising current
+  // and a falling one take different times).
+  std::array<double, 2> event_gap_{std::numeric_limits<double>::infinity(),
+                                   std::numeric_limits<double>::infinity()};
   double m_r_ = 0.0;
   double pending_w1_ = 0.0;
   double last_u_ = 0.0;

@@ -85,7 +85,8 @@ TEST(BoundsCli, ARunWithinTheBoundsStillRuns) {
 
 TEST(BoundsCli, AChatteringRunStopsWithinSecondsNamingTheCauseAndTheTime) {
   const auto start = std::chrono::steady_clock::now();
-  const auto r = run_slimo("sil --mode continuous-real --gains k_n=1e10 --duration 1 --json");
+  // A hysteresis band a millionth of the bench's: the bridge would switch at gigahertz.
+  const auto r = run_slimo("sil --set delta_sh=1e-7 --duration 1 --json");
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // The run is the verdict "aborted" (exit 3), its reason and time in the result.

@@ -8,6 +8,7 @@
 
 #include "plant_models/plant_parameters.hpp"
 #include "plant_models/rigid_motor_plant.hpp"
+#include "plant_models/two_mass_plant.hpp"
 #include "sil/continuous_simulation.hpp"
 #include "sil/hysteresis_current_loop.hpp"
 #include "sil/simulation_types.hpp"
@@ -44,6 +45,24 @@ TEST(ExactPropagation, MatchesFineRk4OnTheRigidPlant) {
   const StateVector exact = prop.state_at(h);
   const StateVector reference = rk4(d, x0, h, 20000);
   EXPECT_LT((exact - reference).norm(), 1e-13);
+}
+
+// The per-unit two-mass axis mixes rates of very different size (k_t / T_theta, 1/(r_a T_a),
+// 1/T_M): balanced by powers of two, the horizon of one series is several times the
+// unbalanced 1 / (4 ||A||_inf), and the state over that longer span is still the exact one.
+TEST(ExactPropagation, BalancingLengthensTheHorizonAndKeepsTheTrajectory) {
+  const auto p = *plant_models::preset("two-mass");
+  plant_models::TwoMassPlant plant(p, {}, {});
+  const AffineDynamics d = plant.dynamics(1.0, 0.0);
+  const double unbalanced = 0.25 / d.A.cwiseAbs().rowwise().sum().maxCoeff();
+  StateVector x0(6);
+  x0 << 0.4, 0.1, 0.02, 0.01, 0.3, 0.29;
+  plant_models::ExactPropagator prop;
+  prop.start(d, x0, 1.0);
+  EXPECT_GT(prop.horizon(), 3.0 * unbalanced);
+  const StateVector exact = prop.state_at(prop.horizon());
+  const StateVector reference = rk4(d, x0, prop.horizon(), 20000);
+  EXPECT_LT((exact - reference).lpNorm<Eigen::Infinity>(), 1e-12);
 }
 
 TEST(ExactPropagation, LocatesACrossingToBetterThanANanosecond) {
