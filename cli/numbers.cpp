@@ -49,7 +49,7 @@ CLI::Validator finite_number_check() {
       ""};  // no description: the help keeps CLI11's FLOAT
 }
 
-CLI::Validator bounded_number_check(double lo, double hi, std::string advice) {
+CLI::Validator bounded_number_check(double lo, double hi, const std::string& advice) {
   return {[lo, hi, advice](const std::string& text) {
             const auto v = finite_number(text);
             if (!v) {
@@ -63,9 +63,9 @@ CLI::Validator bounded_number_check(double lo, double hi, std::string advice) {
           ""};
 }
 
-CLI::Validator positive_number_check(double hi, std::string advice, std::string what,
-                                     std::string example) {
-  const CLI::Validator bounded = bounded_number_check(0.0, hi, std::move(advice));
+CLI::Validator positive_number_check(double hi, const std::string& advice, const std::string& what,
+                                     const std::string& example) {
+  const CLI::Validator bounded = bounded_number_check(0.0, hi, advice);
   return {[bounded, what, example](std::string& text) {
             std::string refused = bounded(text);
             if (refused.empty() && finite_number(text) == 0.0) {

@@ -33,10 +33,11 @@ namespace slimo::cli {
 
 // finite_number_check(), and lo <= value <= hi: "'TEXT' is not from LO to HI; ADVICE" (our
 // own words: CLI11's Range prints its bounds with every digit of a double).
-[[nodiscard]] CLI::Validator bounded_number_check(double lo, double hi, std::string advice);
+[[nodiscard]] CLI::Validator bounded_number_check(double lo, double hi, const std::string& advice);
 
 // bounded_number_check(0, hi, advice) that also refuses 0: "'TEXT': WHAT must be > 0 EXAMPLE".
-[[nodiscard]] CLI::Validator positive_number_check(double hi, std::string advice, std::string what,
-                                                   std::string example);
+[[nodiscard]] CLI::Validator positive_number_check(double hi, const std::string& advice,
+                                                   const std::string& what,
+                                                   const std::string& example);
 
 }  // namespace slimo::cli

@@ -73,7 +73,8 @@ firmware::SpeedSource parse_speed(const parameters::RunFields& f) {
 // applies, so an earlier one is neither applied nor checked.
 void apply_gains(const parameters::RunFields& f, design::Gains& gains) {
   for (auto it = f.gains.begin(); it != f.gains.end(); ++it) {
-    const auto& [name, value] = *it;
+    const std::string& name = it->first;
+    const double value = it->second;
     if (std::any_of(std::next(it), f.gains.end(), [&](const auto& e) { return e.first == name; })) {
       continue;
     }
@@ -180,6 +181,7 @@ double default_duration(const parameters::ParameterFile& p, double step) {
 
 std::vector<sil::TimedValue> timed(const std::vector<parameters::ScenarioStep>& steps) {
   std::vector<sil::TimedValue> out;
+  out.reserve(steps.size());
   for (const auto& s : steps) {
     out.push_back({s.t, s.value});
   }

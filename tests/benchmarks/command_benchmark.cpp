@@ -28,6 +28,7 @@ std::string run_command(const std::vector<std::string>& args) {
   std::vector<std::string> words{SLIMO_BINARY};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(words.size() + 1);
   for (auto& w : words) {
     argv.push_back(w.data());
   }
