@@ -210,6 +210,9 @@ parameters::Scenario SimulationOptions::flags() const {
   if (json) {
     s.run.json = true;
   }
+  if (trace_events) {
+    s.run.trace_events = true;
+  }
   return s;
 }
 
@@ -271,7 +274,7 @@ void SimulationOptions::add_to(CLI::App& cmd) {
       ->check(positive_number_check(parameters::kMaxTraceRate,
                                     "give rows per second of simulated time, such as 1000",
                                     "the rate", "Hz, such as 1000"));
-  cmd.add_flag("--trace-events{true}", given.trace_events,
+  cmd.add_flag("--trace-events", trace_events,
                "with --trace-rate: every event's row too (each switching of the bridge)");
   cmd.add_flag("--json", json, "print the metrics as one JSON object");
 }

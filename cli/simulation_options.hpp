@@ -22,7 +22,8 @@ struct SimulationOptions {
   std::vector<std::string> torque_steps;  // --torque-step T0:M_R
   std::string friction;                   // --friction STATIC[,COULOMB]
   bool json = false;
-  std::string params;  // run this parameter set instead of designing
+  bool trace_events = false;  // --trace-events
+  std::string params;         // run this parameter set instead of designing
   double torque = 0.0;
   std::string candump;  // record the bus traffic (candump log)
   int node = 1;         // the controller's node id
