@@ -45,16 +45,6 @@ void store_little_endian(std::uint64_t word, std::array<std::uint8_t, kMaxDataLe
 
 }  // namespace
 
-std::int64_t field(const std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t start,
-                   std::uint8_t bits, bool is_signed) {
-  return field_of(little_endian(data), start, bits, is_signed);
-}
-
-void set_field(std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t start,
-               std::uint8_t bits, std::int64_t raw) {
-  store_little_endian(with_field(little_endian(data), start, bits, raw), data);
-}
-
 float DecodedFrame::value(std::uint8_t signal) const {
   const SignalDefinition& s = message->signals[signal];
   const auto r = static_cast<float>(raw[signal]);

@@ -71,10 +71,4 @@ requires requires(C c) {
 // The raw integer nearest to a physical value: round((v - offset) / scale).
 [[nodiscard]] std::int64_t raw_of(const SignalDefinition& s, float physical);
 
-// The bit field of `bits` bits at `start` of little-endian data, sign-extended if signed.
-[[nodiscard]] std::int64_t field(const std::array<std::uint8_t, kMaxDataLength>& data,
-                                 std::uint8_t start, std::uint8_t bits, bool is_signed);
-void set_field(std::array<std::uint8_t, kMaxDataLength>& data, std::uint8_t start,
-               std::uint8_t bits, std::int64_t raw);
-
 }  // namespace slimo::firmware::protocol
