@@ -356,12 +356,7 @@ class ContinuousRun {
   }
 
   void record() {
-    const TraceRow r = make_row();
-    if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
-      recorder_.switching(t_, result_);
-    }
-    last_u_ = r.u;
-    recorder_.row(r, result_);
+    recorder_.row(make_row(), loop_.settings().kind != CurrentLoopKind::Ideal, result_);
   }
 
   // The row of an instant of the trace's rate (TraceRecording::rate).
@@ -404,7 +399,6 @@ class ContinuousRun {
   double t_ = 0.0;
   double m_r_ = 0.0;
   double reference_ = 0.0;
-  double last_u_ = 0.0;
   RunRecorder recorder_;
   TraceClock trace_clock_{s_.recording.rate};
   SimulationResult result_;

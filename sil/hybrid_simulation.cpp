@@ -300,12 +300,7 @@ class HybridRun {
   // kept) are not computed: the metrics need the time, the current, the motion, s, sliding
   // and w_1.
   void record() {
-    const TraceRow r = make_row();
-    if (loop_.settings().kind != CurrentLoopKind::Ideal && r.u != last_u_) {
-      recorder_.switching(t_, result_);  // a bridge transition
-    }
-    last_u_ = r.u;
-    recorder_.row(r, result_);
+    recorder_.row(make_row(), loop_.settings().kind != CurrentLoopKind::Ideal, result_);
   }
 
   // The row of an instant of the trace's rate (TraceRecording::rate).
@@ -392,7 +387,6 @@ class HybridRun {
                                    std::numeric_limits<double>::infinity()};
   double m_r_ = 0.0;
   double pending_w1_ = 0.0;
-  double last_u_ = 0.0;
   double dac_time_ = std::numeric_limits<double>::infinity();
   RunRecorder recorder_;
   TraceClock trace_clock_{s_.recording.rate};

@@ -198,7 +198,11 @@ Metrics MetricsAccumulator::finish(double end_time) const {
   return m;
 }
 
-void RunRecorder::row(const TraceRow& r, SimulationResult& result) {
+void RunRecorder::row(const TraceRow& r, bool switching_bridge, SimulationResult& result) {
+  if (switching_bridge && r.u != last_u_) {
+    switching(r.t, result);
+  }
+  last_u_ = r.u;
   metrics_.add(r);
   if (recording_.rate == 0.0 || recording_.events) {
     emit(r, result);

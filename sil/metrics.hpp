@@ -93,11 +93,12 @@ class RunRecorder {
  public:
   RunRecorder(const TraceRecording& recording, MetricsSetup setup)
       : recording_(recording), metrics_(std::move(setup)) {}
-  // An event's row: to the metrics, and out of the run unless a rate leaves events out.
-  void row(const TraceRow& r, SimulationResult& result);
+  // An event's row: to the metrics, and out of the run unless a rate leaves events out. A
+  // change of the bridge voltage u from the last row is a transition (a switching) when the
+  // loop has a bridge that switches (not the ideal loop, whose u is continuous).
+  void row(const TraceRow& r, bool switching_bridge, SimulationResult& result);
   // A row at an instant of the trace's rate: out of the run only.
   void instant(const TraceRow& r, SimulationResult& result);
-  void switching(double t, SimulationResult& result);
   // Whether rows leave the run (streamed or kept): else only the metrics read them.
   [[nodiscard]] bool wants_signals() const {
     return recording_.on_row != nullptr || recording_.keep_trace;
@@ -106,8 +107,10 @@ class RunRecorder {
 
  private:
   void emit(const TraceRow& r, SimulationResult& result) const;
+  void switching(double t, SimulationResult& result);
   const TraceRecording& recording_;
   MetricsAccumulator metrics_;
+  double last_u_ = 0.0;  // the bridge voltage of the last event's row
 };
 
 [[nodiscard]] nlohmann::json metrics_json(const Metrics& m);
