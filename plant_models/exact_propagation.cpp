@@ -172,6 +172,58 @@ int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnit
   });
 }
 
+// The rigid drive's series from its Taylor matrices M_k = (D^-1 A D)^(k-1) / k!: c_k = M_k c_1.
+// The recursion c_k = A c_(k-1) / k is a chain of dependent products, whose latency is the
+// series' cost on so small a state; these terms are independent of each other, so that the
+// processor computes them side by side. Nothing depends on theta (column 2 of A is zero),
+// so that M_k has two nonzero columns: six products a term.
+int rigid_taylor_series(const RigidTaylor& M, Coefficients& c, Magnitudes& magnitude, double h,
+                        const double* weight) {
+  double scale = 1e-300;
+  for (int i = 0; i < 3; ++i) {
+    scale = std::max(scale, weight[i] * (std::abs(c[0][i]) + std::abs(c[1][i]) * h));
+  }
+  const double threshold = kSeriesTolerance * scale;
+  const double v0 = c[1][0], v1 = c[1][1];
+  double power = h;  // h^k
+  for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
+    const auto& m = M[static_cast<std::size_t>(k)];
+    double largest = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      c[k][i] = m[i][0] * v0 + m[i][1] * v1;
+      largest = std::max(largest, std::abs(c[k][i]));
+    }
+    magnitude[k] = largest;
+    power *= h;
+    if (largest * power < threshold) {
+      magnitude[k + 1] = 0.0;
+      return k;
+    }
+  }
+  magnitude[ExactPropagator::kTerms + 1] = 0.0;
+  return ExactPropagator::kTerms;
+}
+
+// M_k = A^(k-1) / k! for k >= 2 (M_0, M_1 unused).
+void rigid_taylor_matrices(const TransitionCache::Matrix& A, RigidTaylor& M) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      M[2][i][j] = A[i][j] * 0.5;
+    }
+  }
+  for (std::size_t k = 3; k < M.size(); ++k) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        double sum = 0.0;
+        for (int m = 0; m < 3; ++m) {
+          sum += A[i][m] * M[k - 1][m][j];
+        }
+        M[k][i][j] = sum * kInverse[k];
+      }
+    }
+  }
+}
+
 // The series over a sparsity pattern.
 template <std::size_t N, Pattern<N> P>
 int pattern_series(const TransitionCache::Matrix& matrix, Coefficients& c, Magnitudes& magnitude,
@@ -280,6 +332,9 @@ void ExactPropagator::set_matrix(const StateMatrix& A) {
   kernel_ = n_ == 3 && inside(A_, kRigidPattern)     ? Kernel::Rigid
             : n_ == 6 && inside(A_, kTwoMassPattern) ? Kernel::TwoMass
                                                      : Kernel::Dense;
+  if (kernel_ == Kernel::Rigid) {
+    rigid_taylor_matrices(A_, taylor_);
+  }
 }
 
 void ExactPropagator::start(const AffineDynamics& d, const StateVector& x0, double h) {
@@ -325,7 +380,7 @@ void ExactPropagator::begin_series(const StateVector& g, const StateVector& x0) 
 void ExactPropagator::finish_series(double h) {
   const double span = std::min(h, horizon_);
   if (kernel_ == Kernel::Rigid) {
-    terms_ = pattern_series<3, kRigidPattern>(A_, c_, magnitude_, span, d_);
+    terms_ = rigid_taylor_series(taylor_, c_, magnitude_, span, d_);
     return;
   }
   if (kernel_ == Kernel::TwoMass) {

@@ -50,9 +50,13 @@ struct EventHit {
   int id = 0;
 };
 
+// The Taylor matrices A^(k-1) / k! of a 3-state matrix, k = 0 ... 16 (0 and 1 unused).
+using RigidTaylor = std::array<std::array<std::array<double, 3>, 3>, 17>;
+
 class ExactPropagator {
  public:
   static constexpr int kTerms = 16;
+  static_assert(std::tuple_size_v<RigidTaylor> == kTerms + 1);
   static constexpr int kMaxStates = kMaxSimulationStates;
   static_assert(kMaxStates == TransitionCache::kMaxStates);
 
@@ -101,6 +105,7 @@ class ExactPropagator {
   double c_[kTerms + 1][kMaxStates] = {};
   double magnitude_[kTerms + 2] = {};  // ||c_k||_inf; 0 after the last term
   TransitionCache::Matrix A_ = {};     // D^-1 A D: the series, the horizon and the cache use it
+  RigidTaylor taylor_ = {};            // (D^-1 A D)^(k-1) / k! of the rigid drive's kernel
   double d_[kMaxStates] = {};          // the balancing D (powers of two, at most 1): x = D z
   double inverse_d_[kMaxStates] = {};
   // The series' kernels: over the sparsity pattern of a plant of the SIL, or dense.
