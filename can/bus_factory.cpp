@@ -22,7 +22,7 @@ class LoneInprocNode final : public CanBus {
 }  // namespace
 
 std::unique_ptr<CanBus> open_bus(const std::string& spec) {
-  if (spec == "inproc") {
+  if (spec == kInprocBus) {
     return std::make_unique<LoneInprocNode>();
   }
   if (spec.rfind("udp:", 0) == 0 || spec == "udp") {

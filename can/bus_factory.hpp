@@ -10,6 +10,9 @@
 
 namespace slimo::can {
 
+// The spec of the in-process bus: one process, no other listener.
+inline constexpr const char* kInprocBus = "inproc";
+
 // Opens one node's connection to the bus named by spec; throws std::invalid_argument with
 // the accepted forms when spec names no transport.
 [[nodiscard]] std::unique_ptr<CanBus> open_bus(const std::string& spec);

@@ -19,7 +19,7 @@ namespace {
 
 struct ReplayOptions {
   std::string log;
-  std::string bus = "inproc";
+  std::string bus = can::kInprocBus;
   bool check = false;
   std::string params;
   int node = 1;

@@ -392,7 +392,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
 
 // The bus between the plant and the controller: `slimo sil` and `slimo plant`.
 struct BusOptions {
-  std::string bus = "inproc";
+  std::string bus = can::kInprocBus;
   double pace = 0.0;                 // > 0: at most this many times real time
   bool download_parameters = false;  // write the set to the controller first (a bare board)
   std::uint32_t run_id = 0;          // 0: chosen at random
@@ -437,7 +437,7 @@ struct BusOptions {
           "--bus slcan:… reaches a controller on a serial line (a board): run the plant side "
           "with slimo plant, or slimo pil for the image in QEMU");
     }
-    if (!start_controller && bus == "inproc") {
+    if (!start_controller && bus == can::kInprocBus) {
       throw std::runtime_error(
           "slimo plant talks to a controller in another process: give --bus udp:GROUP[:PORT]");
     }

@@ -117,8 +117,9 @@ class ControllerProcess {
   pid_t pid_ = -1;
 };
 
+// others_listen: the bus is one other processes can see (not the in-process one).
 SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& run,
-                           const std::function<void()>& pump) {
+                           const std::function<void()>& pump, bool others_listen) {
   BusLinkSettings settings;
   settings.node_id = run.node_id;
   settings.pace = run.pace;
@@ -127,8 +128,8 @@ SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& ru
   settings.report = run.report;
   // The controller's telemetry costs five frames a step: it is asked for when someone can
   // see it (the trace, a recording, other listeners on a real bus).
-  settings.telemetry = run.bus != "inproc" || !run.candump.empty() ||
-                       setup.recording.on_row != nullptr || setup.recording.keep_trace;
+  settings.telemetry = others_listen || !run.candump.empty() || setup.recording.on_row != nullptr ||
+                       setup.recording.keep_trace;
   if (run.report != nullptr) {
     run.report->run_id = settings.run_id;
   }
@@ -151,12 +152,14 @@ SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& ru
 }  // namespace
 
 SimulationResult run_hybrid_on_bus(HybridSetup setup, const BusRun& run) {
-  if (run.bus == "inproc") {
+  if (run.bus == can::kInprocBus) {
     can::InprocBus bus(2);  // 0: the plant and the host, 1: the controller
     can::ControllerNode controller(bus.endpoint(1), setup.parameters,
                                    {run.node_id, setup.dac.bits, setup.dac.full_scale});
-    return run_plant(std::move(setup), bus.endpoint(0), run,
-                     [&controller] { controller.poll(std::chrono::milliseconds(0)); });
+    return run_plant(
+        std::move(setup), bus.endpoint(0), run,
+        [&controller] { controller.poll(std::chrono::milliseconds(0)); },
+        /*others_listen=*/false);
   }
   const std::unique_ptr<can::CanBus> bus = can::open_bus(run.bus);
   std::optional<ControllerProcess> child;
@@ -174,7 +177,7 @@ SimulationResult run_plant_on(can::CanBus& bus, HybridSetup setup, const BusRun&
   BusLinkSettings settings;
   settings.node_id = run.node_id;
   can::await_controller(bus, settings);  // before the recording: it opens with a clean exchange
-  return run_plant(std::move(setup), bus, run, {});
+  return run_plant(std::move(setup), bus, run, {}, /*others_listen=*/true);
 }
 
 }  // namespace slimo::sil

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "can/bus_factory.hpp"
 #include "can/can_bus.hpp"
 #include "sil/bus_link.hpp"
 #include "sil/hybrid_simulation.hpp"
@@ -21,9 +22,9 @@
 namespace slimo::sil {
 
 struct BusRun {
-  std::string bus = "inproc";      // inproc, or udp:GROUP[:PORT]
-  std::filesystem::path candump;   // empty: no recording
-  std::string interface = "can0";  // the interface name written in the log
+  std::string bus = can::kInprocBus;  // inproc, or udp:GROUP[:PORT]
+  std::filesystem::path candump;      // empty: no recording
+  std::string interface = "can0";     // the interface name written in the log
   std::uint8_t node_id = 1;
   double pace = 0.0;  // > 0: at most this many times real time (see BusLinkSettings)
   // udp: start `slimo controller` as a child process (slimo sil); false: one is running.
