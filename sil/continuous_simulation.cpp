@@ -80,9 +80,7 @@ class ContinuousRun {
     ProgressReport progress(s_.progress);
     run_until_aborted(result_, [&] {
       record();
-      if (trace_clock_.reached(t_)) {
-        record_instant();  // t = 0, as the first row
-      }
+      record_instant_if_due();  // t = 0, as the first row
       while (t_ < s_.duration) {
         const double t_end =
             std::min({s_.duration, next_time(s_.resistant_torque), next_time(s_.setpoints),
@@ -90,9 +88,7 @@ class ContinuousRun {
         advance_to(t_end);
         t_ = t_end;
         on_time_event();
-        if (trace_clock_.reached(t_)) {
-          record_instant();  // after the set point or load step of the same instant
-        }
+        record_instant_if_due();  // after the set point or load step of the same instant
         if (!s_.progress.empty()) {
           progress.update(t_, s_.duration);
         }
@@ -359,8 +355,12 @@ class ContinuousRun {
     recorder_.row(make_row(), loop_.settings().kind != CurrentLoopKind::Ideal, result_);
   }
 
-  // The row of an instant of the trace's rate (TraceRecording::rate).
-  void record_instant() { recorder_.instant(make_row(), result_); }
+  // The row of the trace's rate at t_, when t_ is one of its instants (TraceRecording::rate).
+  void record_instant_if_due() {
+    if (trace_clock_.reached(t_)) {
+      recorder_.instant(make_row(), result_);
+    }
+  }
 
   TraceRow make_row() {
     ChainDecisions unused;

@@ -89,9 +89,7 @@ class HybridRun {
         advance_to(t_next);
         t_ = t_next;
         if (t_ >= s_.duration) {
-          if (trace_clock_.reached(t_)) {
-            record_instant();
-          }
+          record_instant_if_due();
           break;
         }
         if (t_ == next_sample) {
@@ -103,9 +101,7 @@ class HybridRun {
           apply_dac();
         }
         on_time_event();
-        if (trace_clock_.reached(t_)) {
-          record_instant();  // after the sample and the DAC of the same instant
-        }
+        record_instant_if_due();  // after the sample and the DAC of the same instant
         if (!s_.progress.empty()) {
           progress.update(t_, s_.duration);
         }
@@ -303,8 +299,12 @@ class HybridRun {
     recorder_.row(make_row(), loop_.settings().kind != CurrentLoopKind::Ideal, result_);
   }
 
-  // The row of an instant of the trace's rate (TraceRecording::rate).
-  void record_instant() { recorder_.instant(make_row(), result_); }
+  // The row of the trace's rate at t_, when t_ is one of its instants (TraceRecording::rate).
+  void record_instant_if_due() {
+    if (trace_clock_.reached(t_)) {
+      recorder_.instant(make_row(), result_);
+    }
+  }
 
   TraceRow make_row() {
     refresh();
