@@ -17,5 +17,19 @@ target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_sil slimo_can slimo_pil CLI11::CLI11
                                 PRIVATE fmt::fmt slimo_warnings)
 
-add_executable(slimo main.cpp)
-target_link_libraries(slimo PRIVATE slimo_cli slimo_warnings)
+# The text of `slimo --version`, remade at every build with the sources' git revision; only
+# the executable holds it, so that a new commit relinks slimo and nothing else.
+set(version_info_cpp ${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp)
+add_custom_target(slimo_version_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${version_info_cpp}
+          -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/version_info.cmake
+  BYPRODUCTS ${version_info_cpp}
+  COMMENT "The version text of slimo --version"
+  VERBATIM)
+
+add_executable(slimo main.cpp version.cpp ${version_info_cpp})
+add_dependencies(slimo slimo_version_info)
+target_include_directories(slimo PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo PRIVATE slimo_cli fmt::fmt slimo_warnings)

@@ -12,6 +12,7 @@
 #include "cli/replay_command.hpp"
 #include "cli/sil_command.hpp"
 #include "cli/sweep_command.hpp"
+#include "cli/version.hpp"
 
 namespace {
 
@@ -57,6 +58,8 @@ void add_commands(CLI::App& app, int& exit_code, int argc, char** argv) {
 int main(int argc, char** argv) try {
   CLI::App app{"slimo - hybrid sliding-mode motor-drive controller: design, SIL, CAN tools"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", slimo::cli::version_text(),
+                       "print the version, the git revision and the build, and exit");
   int exit_code = 0;
   add_commands(app, exit_code, argc, argv);
   try {
@@ -64,6 +67,8 @@ int main(int argc, char** argv) try {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "slimo: error: " << e.what() << "\n";
