@@ -122,11 +122,11 @@ constexpr std::array<double, ExactPropagator::kTerms + 1> kInverse = [] {
   return inv;
 }();
 
-// c_k = A c_(k-1) / k from k = 2 on, until the terms are negligible at h; returns the number
-// of terms. product(v, scale, out): out = scale A v.
-template <int N, typename Product>
+// The terms c_k from k = 2 on, until they are negligible at h; returns the number of terms.
+// term(k) sets c[k] (c_k = A c_(k-1) / k, or the same from the Taylor matrices).
+template <int N, typename Term>
 int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const double* weight,
-               const Product& product) {
+               const Term& term) {
   const int size = N > 0 ? N : n;
   // The tolerance is relative to the largest state in the plant's own units (weight: the
   // balancing D, x = D z), the terms' norms in the balanced ones, whose decay the horizon
@@ -138,7 +138,7 @@ int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const do
   const double threshold = kSeriesTolerance * scale;
   double power = h;  // h^k
   for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
-    product(c[k - 1], kInverse[static_cast<std::size_t>(k)], c[k]);
+    term(k);
     double largest = 0.0;
     for (int i = 0; i < size; ++i) {
       largest = std::max(largest, std::abs(c[k][i]));
@@ -161,13 +161,14 @@ int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnit
   constexpr int kLocal = N > 0 ? N : ExactPropagator::kMaxStates;
   const int size = N > 0 ? N : n;
   const LocalMatrix<kLocal> m(matrix);
-  return sum_series<N>(n, c, magnitude, h, weight, [&](const double* v, double scale, double* out) {
+  return sum_series<N>(n, c, magnitude, h, weight, [&](int k) {
+    const double* v = c[k - 1];
     for (int i = 0; i < size; ++i) {
       double sum = m.A[i][0] * v[0];
       for (int j = 1; j < size; ++j) {
         sum += m.A[i][j] * v[j];
       }
-      out[i] = sum * scale;
+      c[k][i] = sum * kInverse[static_cast<std::size_t>(k)];
     }
   });
 }
@@ -179,29 +180,13 @@ int series(const TransitionCache::Matrix& matrix, int n, Coefficients& c, Magnit
 // so that M_k has two nonzero columns: six products a term.
 int rigid_taylor_series(const RigidTaylor& M, Coefficients& c, Magnitudes& magnitude, double h,
                         const double* weight) {
-  double scale = 1e-300;
-  for (int i = 0; i < 3; ++i) {
-    scale = std::max(scale, weight[i] * (std::abs(c[0][i]) + std::abs(c[1][i]) * h));
-  }
-  const double threshold = kSeriesTolerance * scale;
   const double v0 = c[1][0], v1 = c[1][1];
-  double power = h;  // h^k
-  for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
+  return sum_series<3>(3, c, magnitude, h, weight, [&](int k) {
     const auto& m = M[static_cast<std::size_t>(k)];
-    double largest = 0.0;
     for (int i = 0; i < 3; ++i) {
       c[k][i] = m[i][0] * v0 + m[i][1] * v1;
-      largest = std::max(largest, std::abs(c[k][i]));
     }
-    magnitude[k] = largest;
-    power *= h;
-    if (largest * power < threshold) {
-      magnitude[k + 1] = 0.0;
-      return k;
-    }
-  }
-  magnitude[ExactPropagator::kTerms + 1] = 0.0;
-  return ExactPropagator::kTerms;
+  });
 }
 
 // M_k = A^(k-1) / k! for k >= 2 (M_0, M_1 unused).
@@ -229,11 +214,10 @@ template <std::size_t N, Pattern<N> P>
 int pattern_series(const TransitionCache::Matrix& matrix, Coefficients& c, Magnitudes& magnitude,
                    double h, const double* weight) {
   const LocalMatrix<N> m(matrix);
-  return sum_series<static_cast<int>(N)>(static_cast<int>(N), c, magnitude, h, weight,
-                                         [&](const double* v, double scale, double* out) {
-                                           pattern_product<N, P>(m.A, v, scale, nullptr, out,
-                                                                 std::make_index_sequence<N>{});
-                                         });
+  return sum_series<static_cast<int>(N)>(static_cast<int>(N), c, magnitude, h, weight, [&](int k) {
+    pattern_product<N, P>(m.A, c[k - 1], kInverse[static_cast<std::size_t>(k)], nullptr, c[k],
+                          std::make_index_sequence<N>{});
+  });
 }
 
 // Off-diagonal 1-norms of row i and column i of D^-1 A D.

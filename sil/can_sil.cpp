@@ -128,8 +128,7 @@ SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& ru
   settings.report = run.report;
   // The controller's telemetry costs five frames a step: it is asked for when someone can
   // see it (the trace, a recording, other listeners on a real bus).
-  settings.telemetry = others_listen || !run.candump.empty() || setup.recording.on_row != nullptr ||
-                       setup.recording.keep_trace;
+  settings.telemetry = others_listen || !run.candump.empty() || setup.recording.rows_leave_run();
   if (run.report != nullptr) {
     run.report->run_id = settings.run_id;
   }

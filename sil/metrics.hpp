@@ -99,10 +99,8 @@ class RunRecorder {
   void row(const TraceRow& r, bool switching_bridge, SimulationResult& result);
   // A row at an instant of the trace's rate: out of the run only.
   void instant(const TraceRow& r, SimulationResult& result);
-  // Whether rows leave the run (streamed or kept): else only the metrics read them.
-  [[nodiscard]] bool wants_signals() const {
-    return recording_.on_row != nullptr || recording_.keep_trace;
-  }
+  // Whether rows leave the run: else only the metrics read them.
+  [[nodiscard]] bool wants_signals() const { return recording_.rows_leave_run(); }
   [[nodiscard]] Metrics finish(double end_time) const { return metrics_.finish(end_time); }
 
  private:

@@ -61,6 +61,8 @@ struct TraceRecording {
   double in_position_band = 1.0;  // counts of the encoder reading (Metrics::in_position_time_s)
   double rate = 0.0;              // Hz; 0: a row at every event
   bool events = false;            // with a rate: the event rows too
+  // Whether rows leave the run (streamed or kept): else only the metrics read them.
+  [[nodiscard]] bool rows_leave_run() const { return on_row != nullptr || keep_trace; }
 };
 
 // The instants of a fixed-rate trace, k / rate for k = 0, 1, ...; none without a rate.
