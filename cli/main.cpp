@@ -53,6 +53,17 @@ void add_commands(CLI::App& app, int& exit_code, int argc, char** argv) {
   }
 }
 
+// Every command's result goes to standard output: one that could not be written there (a
+// full disk) is a failure with its reason, never an exit status 0 with nothing written.
+int with_output_written(int exit_code) {
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "slimo: error: cannot write the output to standard output (a full disk?)\n";
+    return exit_code != 0 ? exit_code : 2;
+  }
+  return exit_code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -65,16 +76,16 @@ int main(int argc, char** argv) try {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return with_output_written(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return with_output_written(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return with_output_written(app.exit(e));
   } catch (const CLI::ParseError& e) {
     std::cerr << "slimo: error: " << e.what() << "\n";
     return 2;
   }
-  return exit_code;
+  return with_output_written(exit_code);
 } catch (const std::bad_alloc&) {
   std::cerr << "slimo: error: out of memory; shorten the run or the file\n";
   return 2;

@@ -1,5 +1,6 @@
 // `slimo --version` (issue 16, 6): the release, the git revision of the sources it was built
-// from and the build type, on stdout with exit status 0.
+// from and the build type, on stdout with exit status 0; and any command's result that
+// cannot be written to stdout fails it.
 #include <regex>
 #include <string>
 
@@ -38,6 +39,18 @@ TEST(VersionCli, IsInTheHelpAndNotASubcommandFlag) {
   const auto r = run_slimo("sil --version");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--version"), std::string::npos) << r.err;
+}
+
+// Standard output that cannot be written (a full disk) fails the command with its reason,
+// whatever the command: never exit 0 with the result lost.
+TEST(OutputCli, AResultThatCannotBeWrittenFailsTheCommand) {
+  for (const std::string args : {"--version", "--help", "sil --duration 0.05 --json",
+                                 "design --structure position --poles -53.3,-53.3"}) {
+    const auto r = run_command("sh -c '" + std::string(SLIMO_BINARY) + " " + args + " >/dev/full'");
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find("cannot write the output to standard output"), std::string::npos)
+        << args << ": " << r.err;
+  }
 }
 
 }  // namespace
