@@ -183,9 +183,12 @@ int rigid_taylor_series(const RigidTaylor& M, Coefficients& c, Magnitudes& magni
   const double v0 = c[1][0], v1 = c[1][1];
   return sum_series<3>(3, c, magnitude, h, weight, [&](int k) {
     const auto& m = M[static_cast<std::size_t>(k)];
-    for (int i = 0; i < 3; ++i) {
-      c[k][i] = m[i][0] * v0 + m[i][1] * v1;
-    }
+    // All of M_k is read before c_k is written: the stores cannot alias the loads.
+    const double i = m[0][0] * v0 + m[0][1] * v1, n = m[1][0] * v0 + m[1][1] * v1,
+                 theta = m[2][0] * v0 + m[2][1] * v1;
+    c[k][0] = i;
+    c[k][1] = n;
+    c[k][2] = theta;
   });
 }
 
