@@ -79,13 +79,29 @@ std::string coordinates_text(const design::SweepGrid& grid, std::size_t point) {
   return s;
 }
 
+// The runs a summary lists: the first and the last few, with `gap` called between them when
+// runs were left out (a 2-D sweep can have one per grid row, thousands of them).
+template <typename Run, typename Gap = void (*)()>
+void for_each_listed_run(
+    const design::UnstableRuns& runs, Run&& run, Gap&& gap = [] {}) {
+  for (const auto& r : runs.first()) {
+    run(r);
+  }
+  if (runs.omitted() > 0) {
+    gap();
+  }
+  for (const auto& r : runs.last()) {
+    run(r);
+  }
+}
+
 nlohmann::json summary_json(const design::SweepTableInfo& info, const design::SweepSummary& s,
                             const std::string& out) {
   nlohmann::json runs = nlohmann::json::array();
-  for (const auto& r : s.unstable_runs) {
+  for_each_listed_run(s.unstable_runs, [&](const design::UnstableRun& r) {
     runs.push_back({{"first", coordinates_json(info.grid, r.first)},
                     {"last", coordinates_json(info.grid, r.last)}});
-  }
+  });
   return {{"out", out},
           {"points", info.grid.size()},
           {"shard", {{"index", info.shard.index}, {"count", info.shard.count}}},
@@ -97,10 +113,12 @@ nlohmann::json summary_json(const design::SweepTableInfo& info, const design::Sw
           {"unstable_points", s.points - s.stable},
           {"stable", s.stable == s.points},
           {"max_re", s.points > 0 ? nlohmann::json(s.max_re) : nlohmann::json(nullptr)},
-          {"first_unstable", s.unstable_runs.empty()
+          {"first_unstable", s.unstable_runs.count() == 0
                                  ? nlohmann::json(nullptr)
-                                 : coordinates_json(info.grid, s.unstable_runs.front().first)},
+                                 : coordinates_json(info.grid, s.unstable_runs.first()[0].first)},
           {"unstable_runs", runs},
+          {"unstable_run_count", s.unstable_runs.count()},
+          {"unstable_runs_omitted", s.unstable_runs.omitted()},
           {"gains", info.gains}};
 }
 
@@ -117,11 +135,17 @@ std::string summary_text(const design::SweepTableInfo& info, const design::Sweep
       info.identity["plant"]["preset"].get<std::string>(), info.identity["te"].get<double>() * 1e3,
       info.grid.size(), info.shard.index, info.shard.count, points, out, info.poles_per_point,
       s.stable, s.points - s.stable, s.max_re);
-  for (const auto& r : s.unstable_runs) {
-    text += fmt::format("  unstable from {} to {} (points {} to {})\n",
-                        coordinates_text(info.grid, r.first), coordinates_text(info.grid, r.last),
-                        r.first, r.last);
-  }
+  for_each_listed_run(
+      s.unstable_runs,
+      [&](const design::UnstableRun& r) {
+        text += fmt::format("  unstable from {} to {} (points {} to {})\n",
+                            coordinates_text(info.grid, r.first),
+                            coordinates_text(info.grid, r.last), r.first, r.last);
+      },
+      [&] {
+        text += fmt::format("  ... {} more unstable runs (of {}; --json lists the same ones)\n",
+                            s.unstable_runs.omitted(), s.unstable_runs.count());
+      });
   return text;
 }
 

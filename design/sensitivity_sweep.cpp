@@ -238,10 +238,25 @@ void SweepSummary::add(std::size_t point, const Roots& poles) {
   max_re = std::max(max_re, m);
   if (m < 0.0) {
     ++stable;
-  } else if (!unstable_runs.empty() && unstable_runs.back().last + 1 == point) {
-    unstable_runs.back().last = point;
   } else {
-    unstable_runs.push_back({point, point});
+    unstable_runs.add(point);
+  }
+}
+
+void UnstableRuns::add(std::size_t point) {
+  UnstableRun* latest = !last_.empty() ? &last_.back() : first_.empty() ? nullptr : &first_.back();
+  if (latest != nullptr && latest->last + 1 == point) {
+    latest->last = point;
+    return;
+  }
+  ++count_;
+  if (first_.size() < kKeptAtEachEnd) {
+    first_.push_back({point, point});
+    return;
+  }
+  last_.push_back({point, point});
+  if (last_.size() > kKeptAtEachEnd) {
+    last_.pop_front();
   }
 }
 

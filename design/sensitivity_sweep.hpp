@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -100,10 +101,28 @@ void run_sweep(const SensitivitySweep& sweep, PointRange range, unsigned jobs,
 struct UnstableRun {
   std::size_t first = 0, last = 0;  // points, inclusive
 };
+// The runs of unstable points in point order, bounded: a 2-D grid of 10^7 points can hold
+// millions of runs, and a summary lists the first and the last few of them with their count.
+class UnstableRuns {
+ public:
+  static constexpr std::size_t kKeptAtEachEnd = 5;
+  void add(std::size_t point);  // points in increasing order
+  [[nodiscard]] std::size_t count() const { return count_; }
+  [[nodiscard]] const std::vector<UnstableRun>& first() const { return first_; }
+  // The last runs that are not among first(), in point order (empty until first() is full).
+  [[nodiscard]] const std::deque<UnstableRun>& last() const { return last_; }
+  [[nodiscard]] std::size_t omitted() const { return count_ - first_.size() - last_.size(); }
+
+ private:
+  std::size_t count_ = 0;
+  std::vector<UnstableRun> first_;
+  std::deque<UnstableRun> last_;
+};
+
 struct SweepSummary {
   std::size_t points = 0, stable = 0;
   double max_re = -std::numeric_limits<double>::infinity();  // over all points
-  std::vector<UnstableRun> unstable_runs;                    // in point order
+  UnstableRuns unstable_runs;
   void add(std::size_t point, const Roots& poles);
 };
 [[nodiscard]] double largest_real_part(const Roots& poles);

@@ -89,6 +89,31 @@ TEST(SweepCli, MergeFindsMissingShardsAndForeignFlags) {
             "not apply\n");
 }
 
+// A 2-D sweep has a run of unstable points per grid row: the summary lists the first and the
+// last five with the count of the runs between them, in text and in JSON.
+TEST(SweepCli, TwoDimensionalSummaryIsBounded) {
+  const std::string sweep = kComplete +
+                            "--vary T_L=0.006:0.024:0.001 --scale-gain K_mt=0.5:2:0.05 --out " +
+                            out("cli_2d.csv");
+  const auto text = run_slimo(sweep);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(std::count(text.out.begin(), text.out.end(), '\n'), 2 + 5 + 1 + 5) << text.out;
+  EXPECT_NE(text.out.find("  ... 3 more unstable runs (of 13; --json lists the same ones)\n"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("unstable from T_L = 0.024, K_mt x 0.8 to T_L = 0.024, K_mt x 2 "
+                          "(points 564 to 588)\n"),
+            std::string::npos)
+      << text.out;
+  const auto json = run_slimo(sweep + " --json");
+  ASSERT_EQ(json.status, 0) << json.err;
+  const auto j = json.json();
+  EXPECT_EQ(j["unstable_run_count"], 13);
+  EXPECT_EQ(j["unstable_runs_omitted"], 3);
+  ASSERT_EQ(j["unstable_runs"].size(), 10u);
+  EXPECT_EQ(j["unstable_runs"][5]["first"]["point"], 444);
+}
+
 TEST(SweepCli, RootLocusPlot) {
   const auto r = run_slimo(kComplete + "--scale-gain K_mt=0.5:2:0.05 --out " + out("cli_k.csv") +
                            " --plot " + out("cli_locus"));

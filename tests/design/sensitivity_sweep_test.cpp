@@ -205,11 +205,31 @@ TEST(SensitivitySweep, SummaryFindsTheUnstableRuns) {
   EXPECT_EQ(s.points, 10u);
   EXPECT_EQ(s.stable, 7u);
   EXPECT_EQ(s.max_re, 0.5);
-  ASSERT_EQ(s.unstable_runs.size(), 2u);
-  EXPECT_EQ(s.unstable_runs[0].first, 3u);
-  EXPECT_EQ(s.unstable_runs[0].last, 4u);
-  EXPECT_EQ(s.unstable_runs[1].first, 8u);
-  EXPECT_EQ(s.unstable_runs[1].last, 8u);
+  ASSERT_EQ(s.unstable_runs.count(), 2u);
+  ASSERT_EQ(s.unstable_runs.first().size(), 2u);
+  EXPECT_EQ(s.unstable_runs.first()[0].first, 3u);
+  EXPECT_EQ(s.unstable_runs.first()[0].last, 4u);
+  EXPECT_EQ(s.unstable_runs.first()[1].first, 8u);
+  EXPECT_EQ(s.unstable_runs.first()[1].last, 8u);
+  EXPECT_TRUE(s.unstable_runs.last().empty());
+  EXPECT_EQ(s.unstable_runs.omitted(), 0u);
+}
+
+// Every other point unstable: 500 runs, of which the first and the last five are kept.
+TEST(SensitivitySweep, SummaryKeepsTheFirstAndLastRunsAndTheirCount) {
+  design::SweepSummary s;
+  const design::Roots stable = {{-1.0, 0.0}}, unstable = {{0.5, 0.0}};
+  for (std::size_t p = 0; p < 1000; ++p) {
+    s.add(p, p % 2 == 1 ? unstable : stable);
+  }
+  const auto& runs = s.unstable_runs;
+  EXPECT_EQ(runs.count(), 500u);
+  EXPECT_EQ(runs.omitted(), 490u);
+  ASSERT_EQ(runs.first().size(), 5u);
+  ASSERT_EQ(runs.last().size(), 5u);
+  EXPECT_EQ(runs.first()[4].first, 9u);
+  EXPECT_EQ(runs.last()[0].first, 991u);
+  EXPECT_EQ(runs.last()[4].last, 999u);
 }
 
 // Writes the table of `shard` of a small T_L sweep; returns its path.
@@ -250,9 +270,9 @@ TEST(SweepTable, MergedShardsEqualTheWholeSweep) {
   const auto summary = design::merge_sweep_tables({c, a, b}, merged);
   EXPECT_EQ(testing::slurp(merged), testing::slurp(whole));
   EXPECT_EQ(summary.points, 19u);
-  ASSERT_EQ(summary.unstable_runs.size(), 1u);  // T_L = 20 ... 24 ms (fig. 6.12)
-  EXPECT_EQ(summary.unstable_runs[0].first, 14u);
-  EXPECT_EQ(summary.unstable_runs[0].last, 18u);
+  ASSERT_EQ(summary.unstable_runs.count(), 1u);  // T_L = 20 ... 24 ms (fig. 6.12)
+  EXPECT_EQ(summary.unstable_runs.first()[0].first, 14u);
+  EXPECT_EQ(summary.unstable_runs.first()[0].last, 18u);
   const auto info = design::read_description(merged);
   EXPECT_EQ(info.shard.count, 1u);
   EXPECT_EQ(info.range.last, 19u);
