@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -31,15 +32,16 @@ struct DesignCommandOptions {
 // The DAC is the board's, not the design's: a set whose current limit k_i i_max exceeds the
 // default DAC (sil::DacSettings) is written, but `slimo sil --params` refuses it unless the
 // run's DAC can output that limit. Say so now rather than at the first run.
-void warn_if_beyond_default_dac(const parameters::ParameterFile& set) {
+void warn_if_beyond_default_dac(const parameters::ParameterFile& set,
+                                std::vector<std::string>& warnings) {
   const double limit = set.gains.record.k_i * set.limits.i_max;
   const double full_scale = sil::DacSettings{}.full_scale;
   if (limit > full_scale) {
-    std::cerr << fmt::format(
-        "slimo design: warning: the current limit k_i i_max = {} exceeds the default DAC full "
-        "scale {}: a run of this set needs a DAC that outputs it ([run] dac_full_scale >= {}, "
-        "slimo controller --dac-full-scale), or lower --i-max to at most {}\n",
-        limit, full_scale, limit, full_scale / set.gains.record.k_i);
+    warnings.push_back(fmt::format(
+        "the current limit k_i i_max = {} exceeds the default DAC full scale {}: a run of this "
+        "set needs a DAC that outputs it ([run] dac_full_scale >= {}, slimo controller "
+        "--dac-full-scale), or lower --i-max to at most {}",
+        limit, full_scale, limit, full_scale / set.gains.record.k_i));
   }
 }
 
@@ -50,10 +52,8 @@ int run(const DesignCommandOptions& options) {
     const design::DesignRequest request = design_request(fields);
     const design::Limits limits = design_limits(fields, request);
     const design::DesignResult d = design::design_controller(request);
-    const design::DesignAnalysis a = design::analyse(d, limits, o.step);
-    for (const auto& w : a.warnings) {
-      std::cerr << "slimo design: warning: " << w << "\n";
-    }
+    // The warnings are the result's (its text or its JSON), said once: not on stderr as well.
+    design::DesignAnalysis a = design::analyse(d, limits, o.step);
     if (!options.params_out.empty() && request.plant.kind == plant_models::PlantKind::StateSpace) {
       throw design::DesignError(
           "--params-out needs a motor plant (rigid or two-mass): the firmware runs those");
@@ -61,7 +61,7 @@ int run(const DesignCommandOptions& options) {
     if (!options.params_out.empty()) {
       const parameters::ParameterFile set = parameters::from_design(d, a, limits);
       parameters::write_parameter_file(options.params_out, set);
-      warn_if_beyond_default_dac(set);
+      warn_if_beyond_default_dac(set, a.warnings);
     }
     if (options.json) {
       std::cout << design::design_json(d, a, limits).dump(2) << "\n";

@@ -384,7 +384,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     }
     const ExitStatus status = exit_status(sil::outcome_of(result));
     if (status != kExitOk) {  // said on stderr too, for a user who reads only the JSON's exit
-      std::cerr << fmt::format("slimo {}: the run {}\n", command, sil::outcome_text(result));
+      report_failure(command, status, "the run " + sil::outcome_text(result));
     }
     return status;
   });

@@ -97,7 +97,6 @@ struct DesignResult {
   Roots sampled_closed_loop_poles;  // of the loop that runs, s = ln z / T_E
   SampledLoop loop;
   double K_w_pole = 0.0;  // the pole cancelled by K_w (rad/s); 0 when K_w cancels none
-  std::vector<std::string> warnings;
 };
 
 // Throws DesignError with a sentence naming the problem.

@@ -131,14 +131,7 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
       out["blocked_load_poles_continuous"] = poles_json(a.blocked_load_poles_continuous);
     }
   }
-  json warnings = json::array();
-  for (const auto& w : d.warnings) {
-    warnings.push_back(w);
-  }
-  for (const auto& w : a.warnings) {
-    warnings.push_back(w);
-  }
-  out["warnings"] = warnings;
+  out["warnings"] = a.warnings;
   return out;
 }
 

@@ -160,15 +160,23 @@ TEST(DesignCli, BadPlantFileNamesTheLine) {
                "bad_key.toml:3: unknown key 'RR' in [datasheet]");
 }
 
-TEST(DesignCli, WarningsGoToStderrAndJson) {
+// A warning is the result's, said once: in its JSON or its text, not on stderr as well.
+TEST(DesignCli, WarningsAreInTheResultOnce) {
   const CommandRun r = slimo("design --te 0.0075 --json");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("warning: T_E = 0.0075 s is beyond T_ns/4"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err, "");
   const auto j = json_of(r);
   ASSERT_FALSE(j["warnings"].empty());
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("T_E = 0.0075 s is beyond T_ns/4 ="),
+            std::string::npos);
   EXPECT_NE(j["warnings"][0].get<std::string>().find("(3.22)"), std::string::npos);
-  const CommandRun q = slimo("design --poles=-200,-200+200j --json");  // K_n above 0.1/n_1q
-  EXPECT_NE(q.err.find("exceeds its quantization maximum"), std::string::npos) << q.err;
+  const CommandRun q = slimo("design --poles=-200,-200+200j");  // K_n above 0.1/n_1q
+  ASSERT_EQ(q.status, 0) << q.err;
+  EXPECT_EQ(q.err, "");
+  const std::string warning = "warning: gain K_n = 113.8 exceeds its quantization maximum";
+  const auto at = q.out.find(warning);
+  ASSERT_NE(at, std::string::npos) << q.out;
+  EXPECT_EQ(q.out.find(warning, at + 1), std::string::npos) << q.out;
 }
 
 TEST(DesignCli, ParamsOutReadsBack) {

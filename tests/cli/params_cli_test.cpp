@@ -202,10 +202,10 @@ TEST(ParamsCli, ACurrentLimitBeyondTheDacIsRefusedSayingWhatToChange) {
   const fs::path path = output("params_imax2.toml");
   const auto d = run_slimo("design --i-max 2 --params-out " + path.string());
   ASSERT_EQ(d.status, 0) << d.err;
-  EXPECT_NE(d.err.find("warning: the current limit k_i i_max = 2 exceeds the default DAC full "
+  EXPECT_NE(d.out.find("warning: the current limit k_i i_max = 2 exceeds the default DAC full "
                        "scale 1.25"),
             std::string::npos)
-      << d.err;
+      << d.out;
   const auto r = run_slimo("sil --params " + path.string() + " --duration 0.05");
   expect_refused(r,
                  path.string() +
@@ -225,7 +225,7 @@ TEST(ParamsCli, ACurrentLimitBeyondTheDacIsRefusedSayingWhatToChange) {
   EXPECT_NE(ok.status, 2) << ok.err;
   // The default design stays within the default DAC: no warning.
   const auto plain = run_slimo("design --params-out " + output("params_plain.toml").string());
-  EXPECT_EQ(plain.err.find("warning: the current limit"), std::string::npos) << plain.err;
+  EXPECT_EQ(plain.out.find("warning: the current limit"), std::string::npos) << plain.out;
 }
 
 }  // namespace
