@@ -1,6 +1,5 @@
 #include "design/root_locus_plot.hpp"
 
-#include <algorithm>
 #include <sstream>
 
 #include "design/sweep_table.hpp"
@@ -41,15 +40,7 @@ void write_root_locus_plot(const std::filesystem::path& plot, const std::filesys
 }
 
 std::vector<io::NamedPath> root_locus_files(const std::filesystem::path& plot) {
-  std::vector<io::NamedPath> files;
-  for (const auto& [format, file] : plot::outputs_for(plot)) {
-    files.push_back({"--plot", file});
-    const std::filesystem::path script = plot::script_for(file);
-    if (std::ranges::none_of(files, [&](const auto& f) { return f.path == script; })) {
-      files.push_back({"--plot's script", script});  // FILE.png and FILE.svg share FILE.gp
-    }
-  }
-  return files;
+  return plot::figure_files(plot);
 }
 
 }  // namespace slimo::design

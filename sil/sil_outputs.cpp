@@ -1,6 +1,5 @@
 #include "sil/sil_outputs.hpp"
 
-#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -127,14 +126,8 @@ nlohmann::json result_json(const SimulationResult& r) {
 std::vector<io::NamedPath> plot_files(const std::filesystem::path& path) {
   std::filesystem::path data = path;
   data.replace_extension(".plot.csv");
-  std::vector<io::NamedPath> files = {{"--plot's data", data}};
-  for (const auto& [format, file] : plot::outputs_for(path)) {
-    files.push_back({"--plot", file});
-    const std::filesystem::path script = plot::script_for(file);
-    if (std::ranges::none_of(files, [&](const auto& f) { return f.path == script; })) {
-      files.push_back({"--plot's script", script});  // FILE.png and FILE.svg share FILE.gp
-    }
-  }
+  std::vector<io::NamedPath> files = plot::figure_files(path);
+  files.insert(files.begin(), {"--plot's data", data});
   return files;
 }
 

@@ -50,6 +50,37 @@ TEST(SilCli, TraceAndPlot) {
   EXPECT_GT(fs::file_size(fs::path(plot).concat(".svg")), 1000u);
 }
 
+// --plot FILE.EXT writes exactly that format, for the SIL's figure and the sweep's root locus,
+// and refuses an extension gnuplot is not asked to write (issue 16, 5).
+TEST(SilCli, APlotIsWrittenInTheFormatItsNameSays) {
+  const fs::path dir = SLIMO_TEST_OUTPUT_DIR;
+  const auto magic = [](const fs::path& file, std::size_t n) {
+    return testing::slurp(file).substr(0, n);
+  };
+  for (const char* command : {"sil --duration 0.05 --plot ",
+                              "sweep --plant two-mass --structure two-mass-complete --vary "
+                              "T_L=0.01:0.02:0.005 --out "}) {
+    const std::string name = std::string(command).starts_with("sil") ? "fmt_sil" : "fmt_sweep";
+    const std::string args =
+        std::string(command).starts_with("sil")
+            ? command + (dir / name).string()
+            : command + (dir / (name + ".csv")).string() + " --plot " + (dir / name).string();
+    const auto pdf = run_slimo(args + ".pdf");
+    ASSERT_EQ(pdf.status, 0) << pdf.err;
+    EXPECT_EQ(magic(dir / (name + ".pdf"), 5), "%PDF-") << name;
+    EXPECT_FALSE(fs::exists(dir / (name + ".pdf.png"))) << name;
+    EXPECT_FALSE(fs::exists(dir / (name + ".pdf.svg"))) << name;
+    const auto png = run_slimo(args + ".png");
+    ASSERT_EQ(png.status, 0) << png.err;
+    EXPECT_EQ(magic(dir / (name + ".png"), 4), "\x89PNG") << name;
+    const auto jpg = run_slimo(args + ".jpg");
+    EXPECT_EQ(jpg.status, 2) << name;
+    EXPECT_NE(jpg.err.find("gnuplot figures are .png, .svg or .pdf, not .jpg"), std::string::npos)
+        << jpg.err;
+    EXPECT_FALSE(fs::exists(dir / (name + ".jpg"))) << name;
+  }
+}
+
 // The data rows' times of a CSV trace.
 std::vector<double> trace_times(const fs::path& trace) {
   std::ifstream f(trace);
