@@ -1,0 +1,79 @@
+// docs/units.md names every plant parameter, gain, limit, trace column and result key that
+// the code has (issue 16, 1): a name added to the code and not to the page fails here.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "plant_models/plant_parameters.hpp"
+#include "tests/support/run_slimo.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_slimo;
+
+const std::string& units_page() {
+  static const std::string text = testing::slurp(fs::path(SLIMO_SOURCE_DIR) / "docs" / "units.md");
+  return text;
+}
+
+void expect_named(const std::string& name, const std::string& where) {
+  EXPECT_NE(units_page().find("`" + name + "`"), std::string::npos)
+      << "docs/units.md does not name `" << name << "` (" << where << ")";
+}
+
+TEST(UnitsDoc, NamesEveryPlantParameter) {
+  ASSERT_FALSE(units_page().empty());
+  for (const auto& d : plant_models::parameter_descriptors()) {
+    expect_named(std::string(d.name), "a plant parameter");
+  }
+}
+
+TEST(UnitsDoc, NamesEveryGainAndLimitOfEveryMotorStructure) {
+  for (const char* design :
+       {"--structure speed", "--structure position", "--structure position-integrator",
+        "--plant two-mass --structure two-mass-complete",
+        "--plant two-mass --structure two-mass-partial",
+        "--plant two-mass --structure two-mass-load"}) {
+    const auto r = run_slimo(std::string("design --json ") + design);
+    ASSERT_EQ(r.status, 0) << design << ": " << r.err;
+    const auto j = r.json();
+    for (const auto& [name, value] : j["gains"].items()) {
+      expect_named(name, design);
+    }
+    for (const auto& [name, value] : j["limits"].items()) {
+      if (name != "speed_limit") {  // the limiter's kind, not a quantity
+        expect_named(name, design);
+      }
+    }
+  }
+}
+
+TEST(UnitsDoc, NamesEveryTraceColumnAndResultKey) {
+  for (const char* plant : {"rigid", "two-mass"}) {
+    const fs::path trace =
+        fs::path(SLIMO_TEST_OUTPUT_DIR) / (std::string("units_") + plant + ".csv");
+    const auto r = run_slimo(std::string("sil --duration 0.02 --json --plant ") + plant +
+                             " --trace " + trace.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream f(trace);
+    std::string header;
+    std::getline(f, header);
+    std::size_t start = 0;
+    while (start <= header.size()) {
+      const std::size_t end = std::min(header.find(',', start), header.size());
+      expect_named(header.substr(start, end - start), std::string("a trace column of ") + plant);
+      start = end + 1;
+    }
+    const auto result = r.json();
+    for (const auto& [key, value] : result.items()) {
+      expect_named(key, "a key of slimo sil --json");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace slimo
