@@ -30,11 +30,19 @@ TEST(SocketCan, MissingInterfaceIsNamedAndAfCanMentioned) {
 }
 
 TEST(SocketCan, InterfaceCommandsFailClearly) {
-  const auto state = testing::run_slimo("can state nosuchcan7 --json");
+  const auto state = testing::run_slimo("can state nosuchcan7");
   EXPECT_EQ(state.status, 2);
   EXPECT_NE(state.err.find("slimo can state: error: nosuchcan7: no such network interface"),
             std::string::npos)
       << state.err;
+  // With --json the failure is one JSON object (cli/command_errors).
+  const auto json = testing::run_slimo("can state nosuchcan7 --json");
+  EXPECT_EQ(json.status, 2);
+  EXPECT_EQ(json.err,
+            "{\"class\":\"bad_input\",\"command\":\"can state\",\"exit_status\":2,"
+            "\"message\":\"nosuchcan7: no such network interface (a virtual one: ip link add "
+            "dev nosuchcan7 type vcan; without it the kernel may lack CAN support, or /sys is not "
+            "mounted)\"}\n");
   const auto up = testing::run_slimo("can up lo --bitrate 500000 --restart-ms 100");
   EXPECT_EQ(up.status, 2);
   EXPECT_NE(up.err.find("lo: not a CAN interface"), std::string::npos) << up.err;
