@@ -30,6 +30,8 @@ add_library(slimo_can
   protocol_catalog.cpp
   ${EMBEDDED_DEFINITIONS}
   candump_log.cpp
+  dbc_reader.cpp
+  log_decoder.cpp
   can_bus.cpp
   controller_node.cpp
   drive_requests.cpp
@@ -44,7 +46,7 @@ pkg_check_modules(LIBSOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
 target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR}
                                      PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(slimo_can PUBLIC slimo_firmware slimo_protocol_source nlohmann_json::nlohmann_json
-                                PRIVATE slimo_toml_reader fmt::fmt msgpackc-cxx
+                                PRIVATE slimo_toml_reader slimo_io fmt::fmt msgpackc-cxx
                                         PkgConfig::LIBSOCKETCAN slimo_warnings)
 target_compile_definitions(slimo_can PRIVATE MSGPACK_NO_BOOST)
 

@@ -78,24 +78,6 @@ void check_writable(const LoggedFrame& f) {
           "direction must be 0, 'R' or 'T'");
 }
 
-std::string printed_id(const CanFrame& f) {
-  if (f.error) {
-    return fmt::format("{:08X}", f.id | kErrorFlag);
-  }
-  return f.extended ? fmt::format("{:08X}", f.id) : fmt::format("{:03X}", f.id);
-}
-
-std::string printed_payload(const CanFrame& f) {
-  if (f.remote) {
-    return f.length == 0 ? std::string("R") : fmt::format("R{}", f.length);
-  }
-  std::string hex;
-  for (std::size_t i = 0; i < f.length; ++i) {
-    fmt::format_to(std::back_inserter(hex), "{:02X}", f.data[i]);
-  }
-  return hex;
-}
-
 // ---- reading ----------------------------------------------------------------------------
 
 std::vector<std::string_view> split(std::string_view line) {
@@ -231,11 +213,29 @@ std::optional<LineError> parse_direction(std::span<const std::string_view> rest,
 
 }  // namespace
 
+std::string candump_id(const CanFrame& f) {
+  if (f.error) {
+    return fmt::format("{:08X}", f.id | kErrorFlag);
+  }
+  return f.extended ? fmt::format("{:08X}", f.id) : fmt::format("{:03X}", f.id);
+}
+
+std::string candump_data(const CanFrame& f) {
+  if (f.remote) {
+    return f.length == 0 ? std::string("R") : fmt::format("R{}", f.length);
+  }
+  std::string hex;
+  for (std::size_t i = 0; i < f.length; ++i) {
+    fmt::format_to(std::back_inserter(hex), "{:02X}", f.data[i]);
+  }
+  return hex;
+}
+
 std::string format_candump_line(const LoggedFrame& f) {
   check_writable(f);
   std::string line = fmt::format("({:010}.{:06}) {} {}#{}", f.time_us / kMicrosPerSecond,
-                                 f.time_us % kMicrosPerSecond, f.interface, printed_id(f.frame),
-                                 printed_payload(f.frame));
+                                 f.time_us % kMicrosPerSecond, f.interface, candump_id(f.frame),
+                                 candump_data(f.frame));
   if (f.direction != 0) {
     line += ' ';
     line += f.direction;
@@ -302,6 +302,9 @@ std::optional<LoggedFrame> CandumpReader::next() {
         throw CandumpError(source_, line_, *error);
       }
       rejections_.add(error->reason);
+      if (on_rejection_) {
+        on_rejection_(line_, *error);
+      }
     }
   }
   if (in_.bad()) {

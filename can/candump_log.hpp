@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <istream>
 #include <optional>
 #include <ostream>
@@ -46,6 +47,11 @@ struct LoggedFrame {
 // what the format cannot hold: a negative time, an empty interface or one with whitespace, a
 // frame that is not well formed, an extended or remote error frame, another direction.
 [[nodiscard]] std::string format_candump_line(const LoggedFrame& f);
+
+// The id and the data of f as the canonical line prints them: "123" or "12345678" (an error
+// frame's class with CAN_ERR_FLAG), and "DEADBEEF", "R" or "R8".
+[[nodiscard]] std::string candump_id(const CanFrame& f);
+[[nodiscard]] std::string candump_data(const CanFrame& f);
 
 // Writes one canonical line per frame.
 class CandumpWriter {
@@ -126,6 +132,11 @@ class CandumpReader {
   // The next frame, or nothing at the end of the stream.
   [[nodiscard]] std::optional<LoggedFrame> next();
 
+  // lenient: called with each rejected line's number and error as the line is skipped, for a
+  // tool that says which lines it skipped (rejections() counts them all the same).
+  using RejectionListener = std::function<void(std::size_t line, const LineError& error)>;
+  void on_rejection(RejectionListener listener) { on_rejection_ = std::move(listener); }
+
   [[nodiscard]] const Rejections& rejections() const { return rejections_; }
   [[nodiscard]] std::size_t lines_read() const { return line_; }
   // The line of the last frame next() returned (1-based).
@@ -140,6 +151,7 @@ class CandumpReader {
   std::size_t line_ = 0;
   std::size_t cut_line_ = 0;
   Rejections rejections_;
+  RejectionListener on_rejection_;
 };
 
 struct CandumpLog {

@@ -336,6 +336,18 @@ std::int64_t SignalSource::raw_of(double physical) const {
   return std::llround((physical - offset) / scale);
 }
 
+double SignalSource::value_of(std::int64_t raw) const {
+  const double inverse = inverse_scale();
+  const auto r = static_cast<double>(raw);
+  return (inverse != 0.0 ? r / inverse : r * scale) + offset;
+}
+
+const std::string* SignalSource::value_name(std::int64_t raw) const {
+  const auto it =
+      std::find_if(values.begin(), values.end(), [raw](const auto& v) { return v.first == raw; });
+  return it == values.end() ? nullptr : &it->second;
+}
+
 const SignalSource* MessageSource::signal(std::string_view wanted) const {
   const auto it = std::find_if(signals.begin(), signals.end(),
                                [wanted](const auto& s) { return s.name == wanted; });

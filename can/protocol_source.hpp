@@ -26,6 +26,11 @@ struct SignalSource {
   // declared in `enum_header`; the tables check it at compile time.
   std::string firmware_enum, enum_header;
   [[nodiscard]] std::int64_t raw_of(double physical) const;  // round((v - offset) / scale)
+  // raw * scale + offset, as raw / inverse_scale() when that is exact, so that a decimal scale
+  // gives the double nearest the decimal value (raw 1234 at 1e-4: 0.1234).
+  [[nodiscard]] double value_of(std::int64_t raw) const;
+  // The value table's name of raw (DBC VAL_), or null when it names none.
+  [[nodiscard]] const std::string* value_name(std::int64_t raw) const;
   // 1/scale when it is a whole number a float holds exactly, else 0.
   [[nodiscard]] double inverse_scale() const;
 };

@@ -13,6 +13,7 @@ add_library(slimo_cli
   sweep_command.cpp
   can_command.cpp
   replay_command.cpp
+  decode_command.cpp
   controller_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_sil slimo_can slimo_pil CLI11::CLI11

@@ -9,6 +9,7 @@
 #include "cli/can_command.hpp"
 #include "cli/command_errors.hpp"
 #include "cli/controller_command.hpp"
+#include "cli/decode_command.hpp"
 #include "cli/design_command.hpp"
 #include "cli/params_command.hpp"
 #include "cli/replay_command.hpp"
@@ -35,6 +36,7 @@ constexpr std::array kCommands{
     Command{"sweep", slimo::cli::add_sweep_command},
     Command{"can", slimo::cli::add_can_command},
     Command{"replay", slimo::cli::add_replay_command},
+    Command{"decode", slimo::cli::add_decode_command},
     Command{"controller", slimo::cli::add_controller_command},
 };
 

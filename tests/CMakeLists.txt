@@ -31,7 +31,8 @@ slimo_test(parameters_test parameters/parameter_file_test.cpp)
 slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp
            cli/design_text_test.cpp cli/numbers_test.cpp cli/scenario_overlay_test.cpp
            cli/params_cli_test.cpp cli/verdict_cli_test.cpp cli/bounds_cli_test.cpp
-           cli/version_cli_test.cpp cli/exit_status_cli_test.cpp cli/units_doc_test.cpp)
+           cli/version_cli_test.cpp cli/decode_cli_test.cpp cli/exit_status_cli_test.cpp
+           cli/units_doc_test.cpp)
 target_compile_definitions(cli_test PRIVATE SLIMO_PROJECT_VERSION="${PROJECT_VERSION}"
                                             SLIMO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 slimo_test(firmware_test
@@ -51,7 +52,8 @@ slimo_test(io_test io/output_file_test.cpp io/output_paths_test.cpp)
 target_link_libraries(io_test PRIVATE slimo_io)
 slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
   can/can_sil_test.cpp can/replay_test.cpp can/udp_bus_test.cpp
-  can/two_process_test.cpp can/socketcan_test.cpp can/slcan_bus_test.cpp)
+  can/two_process_test.cpp can/socketcan_test.cpp can/slcan_bus_test.cpp can/dbc_reader_test.cpp
+  can/log_decoder_test.cpp)
 add_dependencies(can_test slimo slimo-protocol-gen)
 target_link_libraries(can_test PRIVATE slimo_can msgpackc-cxx)  # udp_bus_test packs junk
 target_compile_definitions(can_test PRIVATE SLIMO_PROTOCOL_GEN="$<TARGET_FILE:slimo-protocol-gen>")

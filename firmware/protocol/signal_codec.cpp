@@ -6,29 +6,12 @@ namespace slimo::firmware::protocol {
 
 namespace {
 
-std::uint64_t little_endian(const std::array<std::uint8_t, kMaxDataLength>& data) {
-  std::uint64_t v = 0;
-  for (std::size_t k = 0; k < kMaxDataLength; ++k) {
-    v |= static_cast<std::uint64_t>(data[k]) << (8U * k);
-  }
-  return v;
-}
-
 std::uint64_t mask_of(std::uint8_t bits) {
   return bits >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1U;
 }
 
 bool in_range(const SignalDefinition& s, std::int64_t raw) {
   return raw >= s.raw_min && raw <= s.raw_max;
-}
-
-// The field of `bits` bits at `start` of a frame's data read as one little-endian word.
-std::int64_t field_of(std::uint64_t word, std::uint8_t start, std::uint8_t bits, bool is_signed) {
-  const std::uint64_t v = (word >> start) & mask_of(bits);
-  if (is_signed && bits < 64 && ((v >> (bits - 1U)) & 1U) != 0) {
-    return static_cast<std::int64_t>(v | ~mask_of(bits));  // two's complement
-  }
-  return static_cast<std::int64_t>(v);
 }
 
 std::uint64_t with_field(std::uint64_t word, std::uint8_t start, std::uint8_t bits,
@@ -44,6 +27,22 @@ void store_little_endian(std::uint64_t word, std::array<std::uint8_t, kMaxDataLe
 }
 
 }  // namespace
+
+std::uint64_t little_endian(const std::array<std::uint8_t, kMaxDataLength>& data) {
+  std::uint64_t v = 0;
+  for (std::size_t k = 0; k < kMaxDataLength; ++k) {
+    v |= static_cast<std::uint64_t>(data[k]) << (8U * k);
+  }
+  return v;
+}
+
+std::int64_t field_of(std::uint64_t word, std::uint8_t start, std::uint8_t bits, bool is_signed) {
+  const std::uint64_t v = (word >> start) & mask_of(bits);
+  if (is_signed && bits < 64 && ((v >> (bits - 1U)) & 1U) != 0) {
+    return static_cast<std::int64_t>(v | ~mask_of(bits));  // two's complement
+  }
+  return static_cast<std::int64_t>(v);
+}
 
 float DecodedFrame::value(std::uint8_t signal) const {
   const SignalDefinition& s = message->signals[signal];

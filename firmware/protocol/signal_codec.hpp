@@ -68,6 +68,13 @@ requires requires(C c) {
   return encode_raw(message_of(c), node_id, raw, f);
 }
 
+// A frame's data as one little-endian word (byte k in bits 8k..8k+7), and the field of `bits`
+// (1..64) bits at `start` of it, sign-extended when is_signed: the DBC @1 layout, public for
+// the host's decoding by a DBC file (can/log_decoder).
+[[nodiscard]] std::uint64_t little_endian(const std::array<std::uint8_t, kMaxDataLength>& data);
+[[nodiscard]] std::int64_t field_of(std::uint64_t word, std::uint8_t start, std::uint8_t bits,
+                                    bool is_signed);
+
 // The raw integer nearest to a physical value: round((v - offset) / scale).
 [[nodiscard]] std::int64_t raw_of(const SignalDefinition& s, float physical);
 

@@ -21,6 +21,7 @@
 #include "firmware/protocol/sil_bridge_tables.hpp"
 #include "firmware/supervisor.hpp"
 #include "parameters/toml_reader.hpp"
+#include "tests/support/protocol_values.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
@@ -29,6 +30,7 @@ namespace {
 namespace fw = firmware::protocol;
 using fw::Command;
 using fw::FrameStatus;
+using testing::raw_values;
 
 const std::filesystem::path kSource = SLIMO_SOURCE_DIR;
 const std::filesystem::path kOut = SLIMO_TEST_OUTPUT_DIR;
@@ -139,17 +141,6 @@ TEST(Protocol, FaultCodesAndDriveStatesAreTheFirmwares) {
   expect_values_are_the_firmwares("state", "firmware::DriveState", [](std::uint8_t v) {
     return !name_of(static_cast<firmware::DriveState>(v)).empty();
   });
-}
-
-std::array<std::int64_t, fw::kMaxSignals> raw_values(const fw::MessageDefinition& m,
-                                                     std::mt19937& rng, int pick) {
-  std::array<std::int64_t, fw::kMaxSignals> raw{};
-  for (std::uint8_t k = 0; k < m.signal_count; ++k) {
-    const auto& s = m.signals[k];
-    std::uniform_int_distribution<std::int64_t> any(s.raw_min, s.raw_max);
-    raw[k] = pick == 0 ? s.raw_min : pick == 1 ? s.raw_max : any(rng);
-  }
-  return raw;
 }
 
 TEST(Protocol, EveryMessageOfBothDefinitionsRoundTripsAtItsLimitsAndInBetween) {

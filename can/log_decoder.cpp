@@ -1,0 +1,141 @@
+#include "can/log_decoder.hpp"
+
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "can/protocol_catalog.hpp"
+#include "firmware/protocol/signal_codec.hpp"
+#include "io/output_paths.hpp"
+
+namespace slimo::can {
+
+namespace {
+
+namespace fw = firmware::protocol;
+
+FrameDecoding unknown(std::string why) {
+  FrameDecoding d;
+  d.unknown = std::move(why);
+  return d;
+}
+
+std::string_view kind_of(const CanFrame& f) {
+  return f.error ? "an error frame" : f.remote ? "a remote frame" : "an extended frame";
+}
+
+std::string wrong_length(const MessageSource& m, const CanFrame& f) {
+  return fmt::format("{} data bytes, {} has {}", f.length, m.name, m.length);
+}
+
+// The built-in message of a command: the two definitions' commands are disjoint (a test).
+const MessageSource& builtin_message(std::uint8_t command) {
+  const MessageSource* m = drive_protocol().message(command);
+  return m != nullptr ? *m : *sil_bridge_protocol().message(command);
+}
+
+std::string builtin_refusal(fw::FrameStatus status, const CanFrame& f, std::uint8_t node_id) {
+  switch (status) {
+    case fw::FrameStatus::NotForThisNode:
+      return fmt::format("the id of node {}, not of node {} (--node)", fw::node_of(f.id), node_id);
+    case fw::FrameStatus::NotProtocol:
+      return fmt::format("{}: the protocol has standard data frames only", kind_of(f));
+    case fw::FrameStatus::UnknownCommand:
+      return fmt::format("no message has command {}", fw::command_of(f.id));
+    case fw::FrameStatus::WrongLength:
+      return wrong_length(builtin_message(fw::command_of(f.id)), f);
+    case fw::FrameStatus::OutOfRange:
+      return fmt::format("{}: a value outside its range",
+                         builtin_message(fw::command_of(f.id)).name);
+    case fw::FrameStatus::Accepted:
+      break;
+  }
+  return "accepted";
+}
+
+FrameDecoding builtin(const CanFrame& f, std::uint8_t node_id) {
+  fw::DecodedFrame d;
+  const fw::FrameStatus status = decode_bus(f, node_id, d);
+  if (status != fw::FrameStatus::Accepted) {
+    return unknown(builtin_refusal(status, f, node_id));
+  }
+  FrameDecoding out;
+  out.message = &source_of(*d.message);
+  for (std::uint8_t k = 0; k < d.message->signal_count; ++k) {
+    const SignalSource& s = out.message->signals[k];  // in the tables' order (generated)
+    out.signals.push_back({&s, d.integer(k), s.value_of(d.integer(k))});
+  }
+  return out;
+}
+
+bool outside_range(const SignalSource& s, double value) {
+  const bool ranged = s.min != 0.0 || s.max != 0.0;
+  return ranged && (value < s.min || value > s.max);
+}
+
+FrameDecoding by_dbc(const DbcDatabase& db, const CanFrame& f) {
+  if (f.remote || f.error) {
+    return unknown(fmt::format("{}: a DBC describes data frames only", kind_of(f)));
+  }
+  const DbcMessage* m = db.find(f);
+  if (m == nullptr) {
+    return unknown("no message of the DBC files has this id");
+  }
+  const MessageSource& definition = m->definition;
+  if (f.length != definition.length) {
+    return unknown(wrong_length(definition, f));
+  }
+  FrameDecoding out;
+  out.message = &definition;
+  const std::uint64_t word = fw::little_endian(f.data);
+  for (const SignalSource& s : definition.signals) {
+    const std::int64_t raw = fw::field_of(word, static_cast<std::uint8_t>(s.start),
+                                          static_cast<std::uint8_t>(s.bits), s.is_signed);
+    const double value = s.value_of(raw);
+    if (outside_range(s, value)) {
+      return unknown(fmt::format("{}: {} = {} outside [{}, {}]", definition.name, s.name, value,
+                                 s.min, s.max));
+    }
+    out.signals.push_back({&s, raw, value});
+  }
+  return out;
+}
+
+}  // namespace
+
+FrameDecoder builtin_decoder(std::uint8_t node_id) {
+  return [node_id](const CanFrame& f) { return builtin(f, node_id); };
+}
+
+FrameDecoder dbc_decoder(const DbcDatabase& db) {
+  return [&db](const CanFrame& f) { return by_dbc(db, f); };
+}
+
+DecodedLog decode_log(std::istream& in, const std::string& source, const FrameDecoder& decode) {
+  CandumpReader reader(in, source, Strictness::lenient);
+  DecodedLog log;
+  reader.on_rejection([&log](std::size_t line, const LineError& e) {
+    if (log.first_rejected.size() < kListedRejections) {
+      log.first_rejected.push_back({line, e});
+    }
+  });
+  while (auto f = reader.next()) {
+    FrameDecoding d = decode(f->frame);
+    ++(d.message != nullptr ? log.decoded : log.unknown);
+    log.frames.push_back({std::move(*f), reader.line(), std::move(d)});
+  }
+  log.lines = reader.lines_read();
+  log.rejected = reader.rejections();
+  return log;
+}
+
+DecodedLog decode_log_file(const std::filesystem::path& path, const FrameDecoder& decode) {
+  io::check_input_file(path);
+  std::ifstream in(path);
+  if (!in) {
+    throw CandumpError(path.string(), "cannot read");
+  }
+  return decode_log(in, path.string(), decode);
+}
+
+}  // namespace slimo::can

@@ -1,0 +1,293 @@
+// `slimo decode` through the real binary: a log recorded by `slimo sil --candump` decoded as
+// text, CSV (checked against python-can and canmatrix) and JSON; the generated DBCs decoding
+// it as the built-in definitions do; unknown frames and rejected lines counted (exit 1);
+// bad input refused (exit 2).
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <gtest/gtest.h>
+
+#include "can/candump_log.hpp"
+#include "tests/support/run_slimo.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_slimo;
+using testing::slurp;
+
+const fs::path kProtocolDir = fs::path(SLIMO_SOURCE_DIR) / "firmware/protocol";
+const std::string kGeneratedDbcs =
+    fmt::format("--dbc {} --dbc {}", (kProtocolDir / "slimo.dbc").string(),
+                (kProtocolDir / "sil_bridge.dbc").string());
+
+fs::path output(const std::string& name) {
+  return fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
+}
+
+// A log of the bench's first 50 ms: the parameter preamble, the run, telemetry (ctest runs
+// the tests in parallel: each records its own).
+fs::path recorded(const std::string& name) {
+  const fs::path log = output(name);
+  const auto r =
+      run_slimo("sil --duration 0.05 --json --run-id 0x5A3C91E7 --candump " + log.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  return log;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+bool has_line(const std::vector<std::string>& lines, const std::string& line) {
+  return std::ranges::find(lines, line) != lines.end();
+}
+
+TEST(DecodeCli, TextIsOneLinePerFrameWithNamesSendersValuesAndUnits) {
+  const fs::path log = recorded("decode_text.log");
+  const auto r = run_slimo("decode " + log.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const auto lines = lines_of(r.out);
+  EXPECT_EQ(lines.size(), can::read_candump_file(log).frames.size());
+  EXPECT_EQ(lines.front(), "0.000000  can0  0x036  SilOpen  Plant  run_id=1513918951  attempt=0");
+  EXPECT_TRUE(has_line(lines, "0.000000  can0  0x020  DriveCommand  Host  action=1 (Enable)"));
+  EXPECT_TRUE(has_line(lines, "0.000000  can0  0x022  PositionSetpoint  Host  setpoint=25 p.u."));
+  EXPECT_TRUE(has_line(lines,
+                       "0.002500  can0  0x030  SilSample  Plant  sequence=2  motor_counts=1  "
+                       "load_counts=1  run_tag=231"));
+  EXPECT_TRUE(has_line(lines,
+                       "0.000000  can0  0x021  Heartbeat  Drive  state=2 (Running)  fault=0 "
+                       "(None)  speed_limited=1  current_limited=1  bridge_enabled=1  "
+                       "parameters_unlocked=0  rejected_frames=0  rejected_reasons=0"));
+  EXPECT_TRUE(has_line(lines,
+                       "0.002500  can0  0x023  Telemetry  Drive  position=0.000694 p.u.  "
+                       "speed=0 p.u.  current_reference=1 p.u."));
+}
+
+// The CSV's rows as their fields (no field of this log is quoted).
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& line : lines_of(text)) {
+    std::vector<std::string> fields(1);
+    for (const char c : line) {
+      if (c == ',') {
+        fields.emplace_back();
+      } else {
+        fields.back().push_back(c);
+      }
+    }
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+TEST(DecodeCli, CsvIsOneRowPerSignalAndHoldsWhatCanmatrixDecodes) {
+  const fs::path log = recorded("decode_csv.log");
+  const fs::path csv = output("decode_csv.csv");
+  const auto r = run_slimo("decode " + log.string() + " --csv --out " + csv.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "--out: nothing on stdout";
+  EXPECT_EQ(slurp(csv), run_slimo("decode --csv " + log.string()).out);
+  const auto rows = csv_rows(slurp(csv));
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front(), (std::vector<std::string>{"time_s", "interface", "id", "message",
+                                                    "sender", "signal", "value", "unit"}));
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 8U) << fmt::format("{}", fmt::join(row, ","));
+  }
+  EXPECT_TRUE(
+      has_line(lines_of(slurp(csv)), "0.002500,can0,0x023,Telemetry,Drive,position,0.000694,p.u."));
+  EXPECT_TRUE(has_line(lines_of(slurp(csv)), "0.000000,can0,0x020,DriveCommand,Host,action,1,"));
+  // Other people's tools: python-can reads the log, canmatrix decodes it through the DBCs, and
+  // every row must hold the frame, the names and the value they give.
+  const auto compared = [&](const fs::path& table) {
+    return testing::run_command(fmt::format(
+        "/usr/bin/python3 {}/tests/can/decode_log_with_dbc.py {} {} --compare-csv {}",
+        SLIMO_SOURCE_DIR, (kProtocolDir / "slimo.dbc").string(), log.string(), table.string()));
+  };
+  const auto agreed = compared(csv);
+  EXPECT_EQ(agreed.status, 0) << agreed.out << agreed.err;
+  EXPECT_NE(agreed.out.find("0 disagreements with canmatrix"), std::string::npos) << agreed.out;
+  // and the check can fail: one value changed
+  std::string changed = slurp(csv);
+  changed.replace(changed.find(",position,0.000694,"), 19, ",position,0.000695,");
+  std::ofstream(output("decode_csv_changed.csv")) << changed;
+  const auto differs = compared(output("decode_csv_changed.csv"));
+  EXPECT_EQ(differs.status, 1) << differs.out;
+}
+
+TEST(DecodeCli, TheDecodeScriptOfOtherPeoplesToolsHasAHelp) {
+  const auto r = testing::run_command(
+      fmt::format("/usr/bin/python3 {}/tests/can/decode_log_with_dbc.py --help", SLIMO_SOURCE_DIR));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("usage: decode_log_with_dbc.py DBC [DBC ...] LOG"), std::string::npos)
+      << r.out;
+}
+
+TEST(DecodeCli, JsonHoldsEveryFrameAndTheCounts) {
+  const fs::path log = recorded("decode_json.log");
+  const auto r = run_slimo("decode " + log.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  const std::size_t frames = can::read_candump_file(log).frames.size();
+  ASSERT_EQ(j.at("frames").size(), frames);
+  const auto& counts = j.at("counts");
+  EXPECT_EQ(counts.at("lines"), frames);
+  EXPECT_EQ(counts.at("frames"), frames);
+  EXPECT_EQ(counts.at("decoded"), frames);
+  EXPECT_EQ(counts.at("unknown"), 0);
+  EXPECT_EQ(counts.at("rejected").size(), can::kRejectionKinds);
+  EXPECT_EQ(counts.at("rejected").at("bad data"), 0);
+  EXPECT_TRUE(j.at("rejected_lines").empty());
+  const auto telemetry = std::ranges::find_if(j.at("frames"), [](const auto& f) {
+    return f.at("message") == "Telemetry" && f.at("time_s") == 0.0025;
+  });
+  ASSERT_NE(telemetry, j.at("frames").end());
+  EXPECT_EQ(telemetry->at("id"), "0x023");
+  EXPECT_EQ(telemetry->at("interface"), "can0");
+  EXPECT_EQ(telemetry->at("sender"), "Drive");
+  EXPECT_EQ(telemetry->at("signals").at("position").at("value"), 0.000694);
+  EXPECT_EQ(telemetry->at("signals").at("position").at("unit"), "p.u.");
+  const auto& heartbeat = *std::ranges::find_if(
+      j.at("frames"), [](const auto& f) { return f.at("message") == "Heartbeat"; });
+  EXPECT_EQ(heartbeat.at("signals").at("state").at("value"), 2);
+  EXPECT_EQ(heartbeat.at("signals").at("state").at("label"), "Running");
+  EXPECT_FALSE(heartbeat.at("signals").at("rejected_frames").contains("label"));
+}
+
+TEST(DecodeCli, TheGeneratedDbcsDecodeTheLogAsTheBuiltInDefinitions) {
+  const fs::path log = recorded("decode_dbc.log");
+  for (const std::string format : {"", "--csv", "--json"}) {
+    const auto builtin = run_slimo(fmt::format("decode {} {}", log.string(), format));
+    const auto dbc =
+        run_slimo(fmt::format("decode {} {} {}", log.string(), format, kGeneratedDbcs));
+    ASSERT_EQ(builtin.status, 0) << builtin.err;
+    ASSERT_EQ(dbc.status, 0) << dbc.err;
+    EXPECT_EQ(dbc.out, builtin.out) << format;
+  }
+  // slimo.dbc alone lacks the SIL bridge's frames: they are unknown, and said so
+  const auto drive_only = run_slimo(
+      fmt::format("decode {} --dbc {}", log.string(), (kProtocolDir / "slimo.dbc").string()));
+  EXPECT_EQ(drive_only.status, 1);
+  EXPECT_NE(drive_only.out.find("0x030  unknown: no message of the DBC files has this id  data="),
+            std::string::npos);
+}
+
+// A SIL log's first lines, then a frame of another node (node 5's heartbeat), a line the
+// reader rejects, a frame of the wrong length and one whose value is outside its range.
+fs::path flawed_log(const std::string& name) {
+  const fs::path log = output(name);
+  std::ifstream in(recorded(name + ".sil"));
+  std::ofstream out(log);
+  std::string line;
+  for (int k = 0; k < 3 && std::getline(in, line); ++k) {
+    out << line << "\n";
+  }
+  out << "(0000000000.001000) can0 0A1#020000000000\n"
+         "(0000000000.001000) can0 023#01020Z\n"
+         "(0000000000.002000) can0 023#010203\n"
+         "(0000000000.002000) can0 020#09\n";
+  return log;
+}
+
+TEST(DecodeCli, UnknownFramesAndRejectedLinesAreCountedAndExit1) {
+  const fs::path log = flawed_log("decode_flawed.log");
+  for (const std::string& definitions : {std::string(), kGeneratedDbcs}) {
+    const auto r = run_slimo(fmt::format("decode {} --json {}", log.string(), definitions));
+    EXPECT_EQ(r.status, 1) << r.err;
+    const auto j = r.json();
+    EXPECT_EQ(j.at("frames").size(), 6U) << "every frame, the unknown ones too";
+    EXPECT_EQ(j.at("counts").at("lines"), 7);
+    EXPECT_EQ(j.at("counts").at("decoded"), 3);
+    EXPECT_EQ(j.at("counts").at("unknown"), 3);
+    EXPECT_EQ(j.at("counts").at("rejected").at("bad data"), 1);
+    EXPECT_EQ(j.at("rejected_lines").at(0).at("line"), 5);
+    const auto& foreign = j.at("frames").at(3);
+    EXPECT_TRUE(foreign.at("message").is_null());
+    EXPECT_EQ(foreign.at("data"), "020000000000");
+    EXPECT_TRUE(foreign.at("signals").empty());
+  }
+  const auto text = run_slimo("decode " + log.string());
+  EXPECT_EQ(text.status, 1);
+  EXPECT_EQ(lines_of(text.out).size(), 6U);
+  EXPECT_TRUE(has_line(lines_of(text.out),
+                       "0.001000  can0  0x0A1  unknown: the id of node 5, not of node 1 (--node)  "
+                       "data=020000000000"));
+  EXPECT_TRUE(
+      has_line(lines_of(text.out),
+               "0.002000  can0  0x023  unknown: 3 data bytes, Telemetry has 8  data=010203"));
+  EXPECT_EQ(text.err, fmt::format("slimo decode: {0}:5: bad data: expected hex byte pairs, got "
+                                  "'01020Z'\nslimo decode: {0}: not every frame decoded: 3 of 6 "
+                                  "frames unknown, 1 of 7 lines rejected (1 bad data)\n",
+                                  log.string()));
+  // --node names the drive: node 5's frame decodes, node 1's are then another node's
+  const auto node5 = run_slimo("decode " + log.string() + " --node 5 --json");
+  EXPECT_EQ(node5.json().at("frames").at(3).at("message"), "Heartbeat") << node5.out;
+}
+
+TEST(DecodeCli, AFewRejectedLinesAreListedThenCounted) {
+  const fs::path log = output("decode_garbage.log");
+  std::ofstream out(log);
+  for (int k = 0; k < 25; ++k) {
+    out << "garbage " << k << "\n";
+  }
+  out.close();
+  const auto r = run_slimo("decode " + log.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(r.out.empty());
+  const auto err = lines_of(r.err);
+  ASSERT_EQ(err.size(), 12U) << r.err;
+  EXPECT_EQ(err[0].rfind("slimo decode: " + log.string() + ":1: bad timestamp", 0), 0U) << err[0];
+  EXPECT_EQ(err[10], "slimo decode: " + log.string() + ": 15 more rejected lines not listed");
+  EXPECT_NE(err[11].find("0 of 0 frames unknown, 25 of 25 lines rejected (25 bad timestamp)"),
+            std::string::npos)
+      << err[11];
+}
+
+void expect_refused(const testing::CommandRun& r, const std::string& says) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("slimo decode: error: ", 0), 0U) << r.err;
+  EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(DecodeCli, BadInputIsRefusedWithExit2) {
+  const fs::path log = recorded("decode_refusals.log");
+  const fs::path missing = output("decode_no_such.log");
+  expect_refused(run_slimo("decode " + missing.string()), missing.string() + ": no such file");
+  expect_refused(run_slimo("decode " + output("").string()), "is a folder, not a file");
+  const fs::path bad_dbc = output("decode_bad.dbc");
+  std::ofstream(bad_dbc) << "BO_ 32 M: 1 Host\n SG_ a : 0|8@0+ (1,0) [0|0] \"\" X\n";
+  expect_refused(run_slimo(fmt::format("decode {} --dbc {}", log.string(), bad_dbc.string())),
+                 bad_dbc.string() + ":2: a: big-endian (@0) signals are not supported");
+  expect_refused(run_slimo(fmt::format("decode {} --dbc {}", log.string(), log.string())),
+                 log.string() + ":1: unknown statement '(0000000000.000000)'");
+  expect_refused(run_slimo("decode " + log.string() + " --csv --node 1 --json-x"), "--json-x");
+  const auto both = run_slimo("decode " + log.string() + " --csv --json");
+  EXPECT_EQ(both.status, 2);  // --json on the line: the failure is reported as JSON
+  EXPECT_EQ(nlohmann::json::parse(both.err).at("message"), "--csv excludes --json") << both.err;
+  expect_refused(run_slimo("decode " + log.string() + " --node 2 " + kGeneratedDbcs),
+                 "--node excludes --dbc");
+  expect_refused(run_slimo("decode " + log.string() + " --node 64"), "--node");
+  expect_refused(run_slimo("decode " + log.string() + " --out " + log.string()),
+                 "the log and --out name one file");
+  expect_refused(run_slimo("decode " + log.string() + " --out /nonexistent/x.txt"),
+                 "cannot write /nonexistent/x.txt");
+  EXPECT_EQ(can::read_candump_file(log).rejections.total(), 0U) << "the log is left as it was";
+}
+
+}  // namespace
+}  // namespace slimo
