@@ -14,7 +14,9 @@ add_library(slimo_cli
   can_command.cpp
   replay_command.cpp
   decode_command.cpp
-  controller_command.cpp)
+  controller_command.cpp
+  commands.cpp
+  completion_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_sil slimo_can slimo_pil CLI11::CLI11
                                 PRIVATE fmt::fmt nlohmann_json::nlohmann_json slimo_warnings)

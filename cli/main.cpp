@@ -1,59 +1,22 @@
 // slimo: hybrid sliding-mode position control (U. Benz, EPFL thesis 862, 1990).
-#include <array>
 #include <iostream>
 #include <string>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
 
-#include "cli/can_command.hpp"
 #include "cli/command_errors.hpp"
-#include "cli/controller_command.hpp"
-#include "cli/decode_command.hpp"
-#include "cli/design_command.hpp"
-#include "cli/params_command.hpp"
-#include "cli/replay_command.hpp"
-#include "cli/sil_command.hpp"
-#include "cli/sweep_command.hpp"
+#include "cli/commands.hpp"
 #include "cli/version.hpp"
 
 namespace {
 
-using AddCommand = void (*)(CLI::App&, int&);
-
-struct Command {
-  std::string_view name;
-  AddCommand add;
-};
-
-// Every command, in the order of the help.
-constexpr std::array kCommands{
-    Command{"design", slimo::cli::add_design_command},
-    Command{"params", slimo::cli::add_params_command},
-    Command{"sil", slimo::cli::add_sil_command},
-    Command{"plant", slimo::cli::add_plant_command},
-    Command{"pil", slimo::cli::add_pil_command},
-    Command{"sweep", slimo::cli::add_sweep_command},
-    Command{"can", slimo::cli::add_can_command},
-    Command{"replay", slimo::cli::add_replay_command},
-    Command{"decode", slimo::cli::add_decode_command},
-    Command{"controller", slimo::cli::add_controller_command},
-};
-
-// The command named first on the line, or null (--help, --version, a typo).
-const Command* named_command(int argc, char** argv) {
-  const std::string_view first = argc > 1 ? argv[1] : "";
-  for (const Command& c : kCommands) {
-    if (c.name == first) {
-      return &c;
-    }
-  }
-  return nullptr;
-}
+using slimo::cli::Command;
+using slimo::cli::commands;
 
 std::string command_names() {
   std::string names;
-  for (const Command& c : kCommands) {
+  for (const Command& c : commands()) {
     names.append(names.empty() ? "" : ", ").append(c.name);
   }
   return names;
@@ -83,9 +46,7 @@ void add_commands(CLI::App& app, int& exit_code, const Command* named) {
     named->add(app, exit_code);
     return;
   }
-  for (const Command& c : kCommands) {
-    c.add(app, exit_code);
-  }
+  slimo::cli::add_all_commands(app, exit_code);
 }
 
 // A command asked for JSON reports its failures as JSON too, parse errors included: the flag
@@ -117,7 +78,7 @@ int main(int argc, char** argv) {
   using slimo::cli::kExitBadInput;
   using slimo::cli::report_failure;
   slimo::cli::report_failures_as_json(json_asked(argc, argv));
-  const Command* named = named_command(argc, argv);
+  const Command* named = slimo::cli::find_command(argc > 1 ? argv[1] : "");
   const std::string_view command = named != nullptr ? named->name : "";
   try {
     CLI::App app{"slimo - hybrid sliding-mode motor-drive controller: design, SIL, CAN tools"};
