@@ -1,5 +1,6 @@
 #include "design/design_analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -20,6 +21,10 @@ namespace {
 
 // Share of the current-limiter input one quantum may move (5.4.6: "de l'ordre de 10 %").
 constexpr double kQuantizationShare = 0.1;
+
+// A real part above this is an unstable pole; the blocked load's integrators sit at 0 within
+// rounding (1e-13).
+constexpr double kUnstableRealPart = 1e-6;  // rad/s
 
 bool has_integrator(const SampledLoop& loop) {
   return !loop.states.empty() && loop.states.back() == "x_R";
@@ -163,6 +168,21 @@ void quantization(const DesignResult& d, DesignAnalysis& a) {
   a.command_noise_bound = sum * theta_quantum;
 }
 
+// The bridge's largest switching frequency (1.77) beyond what a bridge switches: say so with
+// the threshold that would bring it within, f_c,max being inversely proportional to it.
+void switching_frequency_warning(const plant_models::PlantParameters& p, DesignAnalysis& a) {
+  if (a.f_c_max_hz > kBridgeSwitchingLimitHz) {
+    // Rounded up to three digits, so that the threshold it names does bring f_c,max within.
+    const double needed = p.delta_sh * a.f_c_max_hz / kBridgeSwitchingLimitHz;
+    const double digit = std::pow(10.0, std::floor(std::log10(needed)) - 2.0);
+    a.warnings.push_back(fmt::format(
+        "the bridge would switch at up to f_c,max = {:.4g} kHz (1.77), beyond {:.0f} kHz: raise "
+        "the hysteresis threshold to delta_sh >= {:.3g} (--set delta_sh=...) or the armature "
+        "time constant (a series inductor, 5.3)",
+        a.f_c_max_hz / 1e3, kBridgeSwitchingLimitHz / 1e3, std::ceil(needed / digit) * digit));
+  }
+}
+
 void sampling_conditions(const DesignResult& d, DesignAnalysis& a) {
   const double T_E = d.request.T_E;
   for (const auto& pole : d.request.poles) {
@@ -194,6 +214,21 @@ void sampling_conditions(const DesignResult& d, DesignAnalysis& a) {
   }
 }
 
+// A pole of the blocked-load loop in the right half-plane: while dry friction holds the load
+// (6.9), the drive's loop diverges until the load breaks loose (6.10.6, the complete
+// structure). Poles at the origin are the blocked position's integrators, not instabilities.
+void unstable_blocked_load_warning(DesignAnalysis& a) {
+  const auto worst = std::ranges::max_element(
+      a.blocked_load_poles, [](const auto& x, const auto& y) { return x.real() < y.real(); });
+  if (worst != a.blocked_load_poles.end() && worst->real() > kUnstableRealPart) {
+    a.warnings.push_back(fmt::format(
+        "with the load blocked by stiction the loop has the unstable pole {} rad/s (6.9, "
+        "6.10.6): while dry friction holds the load the drive diverges; a structure without "
+        "the transmission torque feedback (two-mass-partial, 6.12) stays stable there",
+        format_pole(*worst)));
+  }
+}
+
 void blocked_load(const DesignResult& d, DesignAnalysis& a) {
   const auto& r = d.request;
   const auto blocked = [&](BlockedDamping damping) {
@@ -203,6 +238,7 @@ void blocked_load(const DesignResult& d, DesignAnalysis& a) {
   };
   a.blocked_load_poles = blocked(BlockedDamping::HoldRelativeDamping);
   a.blocked_load_poles_physical = blocked(BlockedDamping::HoldPhysicalDamping);
+  unstable_blocked_load_warning(a);
   if (!d.continuous_gains) {
     return;
   }
@@ -258,6 +294,7 @@ DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optiona
   const double kb = 1.0 / (p.r_a * p.T_a);  // k^T b = k_i b_1 with k_i = 1
   const double u_span = p.u_max - p.u_min();
   a.f_c_max_hz = kb * u_span / (8.0 * p.delta_sh);  // (1.77)
+  switching_frequency_warning(p, a);
   const double u_eq = p.phi * limits.n_max;
   a.f_c_at_n_max_hz = u_eq < p.u_max ? kb / (2.0 * p.delta_sh) * (p.u_max - u_eq) *
                                            (u_eq - p.u_min()) / u_span  // (1.76)

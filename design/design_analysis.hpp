@@ -36,6 +36,11 @@ struct LimitationPoles {
   Roots s;  // ln z / T_E, or A*_ilim for the continuous analysis (2.44)
 };
 
+// Above this largest switching frequency (1.77) a design is flagged: what a drive's bridge
+// commonly switches (IGBT bridges, some 20 kHz). Not the thesis' figure: its bench switches
+// at about 3 kHz (5.3).
+inline constexpr double kBridgeSwitchingLimitHz = 20e3;
+
 struct DesignAnalysis {
   std::vector<LimitationPoles> limit_poles;             // sampled loop (4.54)
   std::vector<LimitationPoles> limit_poles_continuous;  // continuous design only (2.44)

@@ -179,6 +179,53 @@ TEST(DesignCli, WarningsAreInTheResultOnce) {
   EXPECT_EQ(q.out.find(warning, at + 1), std::string::npos) << q.out;
 }
 
+// A design's warnings (issue 16, 2), one a line.
+std::string warnings_of(const std::string& args) {
+  const CommandRun r = slimo("design --json " + args);
+  EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+  const auto j = json_of(r);
+  std::string all;
+  for (const auto& w : j["warnings"]) {
+    all += w.get<std::string>() + "\n";
+  }
+  return all;
+}
+
+// The complete two-mass structure is unstable with the load blocked by stiction (thesis
+// 6.10.6: p_6 = +256); the partial and load-side structures are not.
+TEST(DesignCli, AnUnstableBlockedLoadPoleIsAWarning) {
+  const std::string complete = warnings_of("--plant two-mass --structure two-mass-complete");
+  EXPECT_NE(complete.find("with the load blocked by stiction the loop has the unstable pole "
+                          "256.35"),
+            std::string::npos)
+      << complete;
+  for (const char* stable : {"two-mass-partial", "two-mass-load"}) {
+    const std::string w = warnings_of(std::string("--plant two-mass --structure ") + stable);
+    EXPECT_EQ(w.find("unstable pole"), std::string::npos) << stable << ": " << w;
+  }
+}
+
+// The Maxon motor's small armature time constant makes the bridge switch at 45.6 kHz (1.77):
+// a warning that names the hysteresis threshold that brings it within the bridge's 20 kHz,
+// and that threshold does.
+TEST(DesignCli, ASwitchingFrequencyBeyondTheBridgeIsAWarningWithItsRemedy) {
+  const std::string w = warnings_of("--plant maxon-f2260-881");
+  const std::string marker = "raise the hysteresis threshold to delta_sh >= ";
+  const auto at = w.find(marker);
+  ASSERT_NE(at, std::string::npos) << w;
+  EXPECT_NE(w.find("f_c,max = 45.63 kHz (1.77), beyond 20 kHz"), std::string::npos) << w;
+  const std::string threshold =
+      w.substr(at + marker.size(), w.find(' ', at + marker.size()) - at - marker.size());
+  EXPECT_EQ(threshold, "0.229");
+  const CommandRun fixed =
+      slimo("design --json --plant maxon-f2260-881 --set delta_sh=" + threshold);
+  ASSERT_EQ(fixed.status, 0) << fixed.err;
+  const auto j = json_of(fixed);
+  EXPECT_LE(j["switching"]["f_c_max_hz"].get<double>(), 20e3);
+  EXPECT_EQ(j["warnings"].dump().find("f_c,max"), std::string::npos) << j["warnings"];
+  EXPECT_EQ(warnings_of("").find("f_c,max"), std::string::npos);  // the bench: 3 kHz
+}
+
 TEST(DesignCli, ParamsOutReadsBack) {
   const fs::path file = fs::path(SLIMO_TEST_OUTPUT_DIR) / "cli_params.toml";
   const CommandRun r = slimo("design --json --params-out " + file.string());
