@@ -60,6 +60,31 @@ double positive(const parameters::DesignFields& f, std::string_view key, std::st
   return value;
 }
 
+// The limit `key` (i_max, n_max, m_r_max) per-unit: as given, or from its SI value on the
+// plant's bases (5.7), which a state-space plant does not have. With `what`, it must be > 0.
+double limit_per_unit(const parameters::DesignFields& f,
+                      const std::optional<plant_models::PhysicalValue>& given, std::string_view key,
+                      std::string_view flag, plant_models::Quantity q,
+                      const plant_models::PlantParameters& plant, const char* what = nullptr) {
+  const plant_models::PhysicalValue& v = given.value();
+  const auto source = [&] {
+    return parameters::source_of(
+        f.origins, key, flag,
+        fmt::format("{}{}", v.value, v.si ? plant_models::si_unit(q) : std::string_view()));
+  };
+  double per_unit = 0.0;
+  try {
+    per_unit = v.per_unit(q, plant);
+  } catch (const std::invalid_argument& e) {
+    throw design::DesignError(fmt::format("{}: {}", source(), e.what()));
+  }
+  if (what != nullptr && !(per_unit > 0.0 && std::isfinite(per_unit))) {
+    throw design::DesignError(
+        fmt::format("{}: {} must be > 0; give a positive value", source(), what));
+  }
+  return per_unit;
+}
+
 // Runs parse on a value a file gave, prefixing its refusal with the file's line and key (a
 // flag's refusal names the flag already).
 template <typename Parse>
@@ -84,17 +109,20 @@ parameters::DesignFields design_defaults() {
   d.kw = "zi";
   d.method = "sampled";
   d.design_model = "elastic";
-  d.i_max = 1.0;
-  d.n_max = 0.6;
-  d.m_r_max = 1.0;
+  d.i_max = plant_models::PhysicalValue{1.0, false};
+  d.n_max = plant_models::PhysicalValue{0.6, false};
+  d.m_r_max = plant_models::PhysicalValue{1.0, false};
   return d;  // structure, poles, speed model and speed limit: chosen by the plant or structure
 }
 
 design::Limits design_limits(const parameters::DesignFields& f, const design::DesignRequest& r) {
   design::Limits l;
-  l.i_max = positive(f, "i_max", "--i-max", f.i_max.value(), "the current limit");
-  l.n_max = positive(f, "n_max", "--n-max", f.n_max.value(), "the speed limit");
-  l.m_r_max = f.m_r_max.value();
+  using plant_models::Quantity;
+  l.i_max = limit_per_unit(f, f.i_max, "i_max", "--i-max", Quantity::Current, r.plant,
+                           "the current limit");
+  l.n_max =
+      limit_per_unit(f, f.n_max, "n_max", "--n-max", Quantity::Speed, r.plant, "the speed limit");
+  l.m_r_max = limit_per_unit(f, f.m_r_max, "m_r_max", "--mr-max", Quantity::Torque, r.plant);
   // The bench of fig. 5.34 runs six segments (5.7.15); elsewhere a fixed limit is the
   // neutral default (the segments depend on m_r,max and n_max, which the user must choose).
   const bool bench =
@@ -169,6 +197,26 @@ parameters::DesignFields DesignOptions::flags() const {
   return f;
 }
 
+namespace {
+
+// A limit flag: a bare number is per-unit, a unit suffix (of the flag's quantity) SI.
+void add_limit_option(CLI::App& cmd, const char* flag, const char* help, plant_models::Quantity q,
+                      std::optional<plant_models::PhysicalValue>& field, double default_value) {
+  cmd.add_option_function<std::string>(
+         flag,
+         [&field, q](const std::string& text) { field = plant_models::parse_physical(text, q); },
+         help)
+      ->check(CLI::Validator(
+          [q](const std::string& text) {
+            std::string why;
+            return plant_models::parse_physical(text, q, &why) ? std::string() : why;
+          },
+          "", ""))
+      ->default_str(fmt::format("{}", default_value));
+}
+
+}  // namespace
+
 parameters::DesignFields DesignOptions::with_defaults() const {
   return parameters::overlay(design_defaults(), flags());
 }
@@ -197,19 +245,18 @@ void DesignOptions::add_to(CLI::App& cmd, const char* step_help) {
   cmd.add_option("--design-model", g.design_model,
                  "two-mass-load only: elastic, or rigid (design on T_m = T_M + T_L, 6.14.2)")
       ->default_str(*d.design_model);
-  cmd.add_option("--i-max", g.i_max, "current limit (per-unit)")
-      ->check(finite_number_check())
-      ->default_str(fmt::format("{}", *d.i_max));
-  cmd.add_option("--n-max", g.n_max, "speed limit (per-unit)")
-      ->check(finite_number_check())
-      ->default_str(fmt::format("{}", *d.n_max));
+  using plant_models::Quantity;
+  add_limit_option(cmd, "--i-max", "current limit: per-unit, or 2.5A, 800mA", Quantity::Current,
+                   g.i_max, d.i_max->value);
+  add_limit_option(cmd, "--n-max", "speed limit: per-unit, or 3000rpm, 314rad/s", Quantity::Speed,
+                   g.n_max, d.n_max->value);
   cmd.add_option("--speed-limit", g.speed_limit,
                  "none, fixed or segments:N (default: segments:6 for the thesis bench, else "
                  "fixed)");
-  cmd.add_option("--mr-max", g.m_r_max,
-                 "largest resistant torque the speed segments must hold (5.6.8)")
-      ->check(finite_number_check())
-      ->default_str(fmt::format("{}", *d.m_r_max));
+  add_limit_option(cmd, "--mr-max",
+                   "largest resistant torque the speed segments must hold (5.6.8): per-unit, "
+                   "or 1.5Nm, 800mNm",
+                   Quantity::Torque, g.m_r_max, d.m_r_max->value);
   cmd.add_option("--step", step, step_help)->check(finite_number_check());
 }
 

@@ -21,6 +21,24 @@ std::optional<double> real(const TomlReader& r, const toml::table& t, std::strin
   return t.contains(key) ? std::optional(r.real(t, key, section)) : std::nullopt;
 }
 
+// A limit: a number (per-unit) or a string with a unit of quantity q ("2.5A").
+std::optional<plant_models::PhysicalValue> physical(const TomlReader& r, const toml::table& t,
+                                                    std::string_view key, std::string_view section,
+                                                    plant_models::Quantity q) {
+  if (!t.contains(key)) {
+    return std::nullopt;
+  }
+  const toml::node& v = *t.get(key);
+  if (!v.is_string()) {
+    return plant_models::PhysicalValue{r.real(t, key, section), false};
+  }
+  std::string why;
+  if (const auto value = plant_models::parse_physical(*v.value<std::string>(), q, &why)) {
+    return value;
+  }
+  r.fail(v, fmt::format("'{}' in [{}]: {}", key, section, why));
+}
+
 std::optional<bool> boolean(const TomlReader& r, const toml::table& t, std::string_view key,
                             std::string_view section) {
   if (!t.contains(key)) {
@@ -238,9 +256,10 @@ Scenario read_scenario(const std::filesystem::path& path) {
     run.gains = numbers(r, *t, "gains", "design");
   }
   if (const auto* t = section(r, root, "limits", {"i_max", "n_max", "speed_limit", "m_r_max"})) {
-    d.i_max = real(r, *t, "i_max", "limits");
-    d.n_max = real(r, *t, "n_max", "limits");
-    d.m_r_max = real(r, *t, "m_r_max", "limits");
+    using plant_models::Quantity;
+    d.i_max = physical(r, *t, "i_max", "limits", Quantity::Current);
+    d.n_max = physical(r, *t, "n_max", "limits", Quantity::Speed);
+    d.m_r_max = physical(r, *t, "m_r_max", "limits", Quantity::Torque);
     d.speed_limit = text(r, *t, "speed_limit", "limits");
   }
   if (const auto* t = section(r, root, "run",

@@ -6,6 +6,7 @@
 //   [design]     structure, te, poles, kw, method, speed_model, design_model,
 //                gains = { K_n = 39.91, ... } (explicit values override the design)
 //   [limits]     i_max, n_max, speed_limit ("none", "fixed", "segments:N"), m_r_max
+//                (a limit: a per-unit number, or a string with a unit, "2.5A", "3000rpm", "1.5Nm")
 //   [run]        mode, duration, speed ("difference", "observer", "ideal"), delay,
 //                dac_bits, dac_full_scale, in_position_band (counts)
 //   [[setpoint]] t, value        (theta_c, or n_c for the speed structure)
@@ -23,6 +24,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "plant_models/per_unit_bases.hpp"
 
 namespace slimo::parameters {
 
@@ -61,7 +64,8 @@ struct DesignFields {
   std::vector<std::pair<std::string, double>> plant_set;  // in order: a later value wins
   std::optional<std::string> structure, poles, kw, method, speed_model, design_model;
   std::optional<double> te;
-  std::optional<double> i_max, n_max, m_r_max;
+  // Per-unit, or with a unit (a current, a speed, a torque: "2.5A", "3000rpm", "1.5Nm").
+  std::optional<plant_models::PhysicalValue> i_max, n_max, m_r_max;
   std::optional<std::string> speed_limit;
   Origins origins;
 };
