@@ -104,10 +104,11 @@ class RunFiles {
  public:
   explicit RunFiles(const parameters::RunFields& f) : f_(f) {}
 
-  // Opens the files for a run of this plant; returns what the run does with its rows.
-  sil::TraceRecording open(bool two_mass) {
+  // Opens the files for a run of this plant; returns what the run does with its rows. The
+  // trace is in `units`; the plot's data stays per-unit, as the plot reads it.
+  sil::TraceRecording open(bool two_mass, const sil::OutputUnits& units) {
     if (!f_.trace.value_or("").empty()) {
-      trace_.emplace(*f_.trace, two_mass);
+      trace_.emplace(*f_.trace, two_mass, units);
     }
     if (!f_.plot.value_or("").empty()) {
       plot_.emplace(sil::plot_data_path(*f_.plot), two_mass);
@@ -168,6 +169,12 @@ plant_models::PlantParameters simulated_plant(const Run& run,
     apply_plant_set(plant, run.fields.design.plant_set);
   }
   return plant;
+}
+
+// The units of the run's result and trace (--units) on the simulated plant's bases.
+sil::OutputUnits output_units(const Run& run, const parameters::ParameterFile& set) {
+  return sil::output_units(run.fields.run.units.value(), simulated_plant(run, set),
+                           set.gains.record.k_i, design::info(set.structure).speed_control);
 }
 
 double default_duration(const parameters::ParameterFile& p, double step) {
@@ -242,7 +249,7 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
   setup.loop.u_min = request.plant.u_min();
   setup.duration = run_duration(run.fields.run, default_duration(set_out, run.step), set_out.T_E);
   setup.progress = run.command;
-  setup.recording = files.open(false);
+  setup.recording = files.open(false, output_units(run, set_out));
   return sil::run_continuous(setup);
 }
 
@@ -284,7 +291,8 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
         parameters::source_of(f.origins, "delay", "--delay", fmt::format("{}", setup.delay)),
         set.T_E));
   }
-  setup.recording = files.open(set.plant.kind == plant_models::PlantKind::TwoMass);
+  setup.recording =
+      files.open(set.plant.kind == plant_models::PlantKind::TwoMass, output_units(run, set));
   return controller(setup, extra);
 }
 
@@ -377,10 +385,12 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     // feeds back the true speed.
     j["speed"] = sil::is_hybrid(mode) ? speed_name(set.measurement.speed_source) : "ideal";
     j.update(extra);
+    const sil::OutputUnits units = output_units(run, set);
     if (f.json.value()) {
+      sil::convert_result(j, units);
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << sil::metrics_text(result, j, std::string(command)) << refusals_line(j);
+      std::cout << sil::metrics_text(result, j, std::string(command), units) << refusals_line(j);
     }
     const ExitStatus status = exit_status(sil::outcome_of(result));
     if (status != kExitOk) {  // said on stderr too, for a user who reads only the JSON's exit

@@ -194,6 +194,7 @@ parameters::Scenario run_defaults() {
   r.dac_full_scale = dac.full_scale;
   r.in_position_band = sil::TraceRecording{}.in_position_band;
   r.json = false;
+  r.units = "pu";
   return s;  // speed, duration and set points: chosen by the design; no trace, no plot
 }
 
@@ -277,6 +278,17 @@ void SimulationOptions::add_to(CLI::App& cmd) {
   cmd.add_flag("--trace-events", trace_events,
                "with --trace-rate: every event's row too (each switching of the bridge)");
   cmd.add_flag("--json", json, "print the metrics as one JSON object");
+  cmd.add_option("--units", given.units,
+                 "pu (per-unit, the thesis' and the default) or si: the result and the trace "
+                 "in SI on the plant's bases, each key and column named with its unit "
+                 "(theta_rad, i_A; docs/units.md)")
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            return text == "pu" || text == "si"
+                       ? std::string()
+                       : "'" + text + "': the units are pu (per-unit, the default) or si";
+          },
+          "", ""));
 }
 
 void SimulationOptions::add_link_to(CLI::App& cmd) {

@@ -300,8 +300,8 @@ Scenario read_scenario(const std::filesystem::path& path) {
     throw ParameterFileError(
         fmt::format("{}: a scenario needs at least one [[setpoint]]", r.file()));
   }
-  if (const auto* t =
-          section(r, root, "output", {"trace", "plot", "trace_rate", "trace_events", "json"})) {
+  if (const auto* t = section(r, root, "output",
+                              {"trace", "plot", "trace_rate", "trace_events", "json", "units"})) {
     run.trace = text(r, *t, "trace", "output");
     run.plot = text(r, *t, "plot", "output");
     run.trace_rate = real(r, *t, "trace_rate", "output");
@@ -313,6 +313,12 @@ Scenario read_scenario(const std::filesystem::path& path) {
     }
     run.trace_events = boolean(r, *t, "trace_events", "output");
     run.json = boolean(r, *t, "json", "output");
+    run.units = text(r, *t, "units", "output");
+    if (run.units && *run.units != "pu" && *run.units != "si") {
+      r.fail(*t->get("units"), fmt::format("'units' in [output] must be \"pu\" (per-unit) or "
+                                           "\"si\", not \"{}\"",
+                                           *run.units));
+    }
   }
   note_origins(r, root, s);
   return s;
@@ -370,6 +376,7 @@ Scenario overlay(Scenario under, const Scenario& over) {
   stack.take(u.trace_rate, o.trace_rate, "trace_rate");
   stack.take(u.trace_events, o.trace_events, "trace_events");
   stack.take(u.json, o.json, "json");
+  stack.take(u.units, o.units, "units");
   return under;
 }
 

@@ -11,7 +11,7 @@
 //                dac_bits, dac_full_scale, in_position_band (counts)
 //   [[setpoint]] t, value        (theta_c, or n_c for the speed structure)
 //   [[torque]]   t, value        (resistant torque steps)
-//   [output]     trace, plot, json
+//   [output]     trace, plot, trace_rate, trace_events, json, units ("pu" or "si")
 // Every key is optional except at least one [[setpoint]]; unknown keys and bad values are
 // errors naming the file, the line and the key. `slimo sil --scenario` overlays its flags.
 #pragma once
@@ -90,6 +90,7 @@ struct RunFields {
   std::optional<double> trace_rate;  // Hz: trace rows at this rate (the exact state there)
   std::optional<bool> trace_events;  // with trace_rate: every event's row too
   std::optional<bool> json;
+  std::optional<std::string> units;  // "pu" or "si": the result's and the trace's units
   Origins origins;
 };
 

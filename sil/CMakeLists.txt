@@ -9,6 +9,7 @@ add_library(slimo_sil
   metrics.cpp
   run_bounds.cpp
   sil_outputs.cpp
+  output_units.cpp
   bus_link.cpp
   can_sil.cpp)
 target_include_directories(slimo_sil PUBLIC ${PROJECT_SOURCE_DIR})

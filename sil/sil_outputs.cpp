@@ -40,24 +40,35 @@ std::string outcome_text(const SimulationResult& r) {
   return text;
 }
 
-TraceWriter::TraceWriter(const std::filesystem::path& path, bool two_mass)
-    : file_(path), two_mass_(two_mass) {
-  file_.write(
-      "t,i,n,theta,s,u,u_eq,w1,reference,e_n,w_n,e_1,x_R,speed_limited,current_limited,"
-      "sliding");
-  file_.write(two_mass ? ",m_t,n_M,theta_M,load_stuck\n" : "\n");
+TraceWriter::TraceWriter(const std::filesystem::path& path, bool two_mass, const OutputUnits& units)
+    : file_(path), two_mass_(two_mass), units_(units) {
+  const OutputUnits& u = units_;
+  std::string header = fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},speed_limited,current_limited,sliding",
+      u.named("t", "s"), u.named("i", "A"), u.named("n", "rad/s"), u.named("theta", "rad"),
+      u.named("s", "A"), u.named("u", "V"), u.named("u_eq", "V"), u.named("w1", "A"),
+      u.named("reference", u.controlled_unit), u.named("e_n", "A"), u.named("w_n", "A"),
+      u.named("e_1", "A"), u.named("x_R", u.controlled_unit));
+  if (two_mass) {
+    header += fmt::format(",{},{},{},load_stuck", u.named("m_t", "Nm"), u.named("n_M", "rad/s"),
+                          u.named("theta_M", "rad"));
+  }
+  file_.write(header + "\n");
 }
 
 void TraceWriter::row(const TraceRow& row) {
+  const OutputUnits& u = units_;
   std::string line = fmt::format(
       "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
       "{:.9g},{:.9g},{:.9g},{:d},{:d},{:d}",
-      row.t, row.i, row.n, row.theta, row.s, row.u, row.u_eq, row.w1, row.reference, row.e_n,
-      row.w_n, row.e_1, row.x_R, static_cast<int>(row.speed_limited),
-      static_cast<int>(row.current_limited), static_cast<int>(row.sliding));
+      row.t, row.i * u.current, row.n * u.speed, row.theta * u.position, row.s * u.command,
+      row.u * u.voltage, row.u_eq * u.voltage, row.w1 * u.command, row.reference * u.controlled,
+      row.e_n * u.command, row.w_n * u.command, row.e_1 * u.command, row.x_R * u.controlled,
+      static_cast<int>(row.speed_limited), static_cast<int>(row.current_limited),
+      static_cast<int>(row.sliding));
   if (two_mass_) {  // the motor side and the screw (6.48f)
-    line += fmt::format(",{:.9g},{:.9g},{:.9g},{:d}", row.m_t, row.n_M, row.theta_M,
-                        static_cast<int>(row.load_stuck));
+    line += fmt::format(",{:.9g},{:.9g},{:.9g},{:d}", row.m_t * u.torque, row.n_M * u.speed,
+                        row.theta_M * u.position, static_cast<int>(row.load_stuck));
   }
   line += "\n";
   file_.write(line);
@@ -132,8 +143,15 @@ std::vector<io::NamedPath> plot_files(const std::filesystem::path& path) {
 }
 
 std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
-                         const std::string& command) {
+                         const std::string& command, const OutputUnits& u) {
   const Metrics& m = r.metrics;
+  // In SI a value shows its unit; per-unit none.
+  const auto in = [&u](double value, double scale, std::string_view unit) {
+    return u.si ? fmt::format("{:.4g} {}", value * scale, unit) : fmt::format("{:.4g}", value);
+  };
+  const auto error = [&](std::optional<double> value) {
+    return value ? in(*value, u.controlled, u.controlled_unit) : std::string("not reached");
+  };
   return fmt::format(
       "slimo {}: {} {}, step {}, T_E = {:.4g} ms\n"
       "  outcome            {}\n"
@@ -144,16 +162,18 @@ std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
       "  t_hg               {}\n"
       "  max switching      {:.0f} Hz\n"
       "  current-limit reversals {}\n"
-      "  peak current {:.4g}, peak speed {:.4g}, final error {:.3g} (RMS {})\n"
+      "  peak current {}, peak speed {}, final error {} (RMS {})\n"
       "  load stick-slip transitions {}, largest deviation after a torque step {}\n"
       "  {:.3g} s simulated in {:.3g} s ({:.0f} x real time)\n",
       command, info["mode"].get<std::string>(), info["structure"].get<std::string>(),
-      info["step"].get<double>(), info["te"].get<double>() * 1e3, outcome_text(r),
-      milliseconds(m.rise_time_s), figure(m.overshoot_pct, " %"), milliseconds(m.settling_time_s),
+      in(info["step"].get<double>(), u.controlled, u.controlled_unit),
+      info["te"].get<double>() * 1e3, outcome_text(r), milliseconds(m.rise_time_s),
+      figure(m.overshoot_pct, " %"), milliseconds(m.settling_time_s),
       milliseconds(m.in_position_time_s), milliseconds(m.t_hg_s), m.max_switching_hz,
-      m.current_limit_reversals, m.peak_current, m.peak_speed, m.final_error,
-      figure(m.final_error_rms, ""), m.load_stick_slip_transitions,
-      m.torque_step_peak_deviation ? fmt::format("{:.3g}", *m.torque_step_peak_deviation)
+      m.current_limit_reversals, in(m.peak_current, u.current, "A"),
+      in(m.peak_speed, u.speed, "rad/s"), error(m.final_error), error(m.final_error_rms),
+      m.load_stick_slip_transitions,
+      m.torque_step_peak_deviation ? error(m.torque_step_peak_deviation)
                                    : std::string("not reached (no torque step in the run)"),
       m.sim_seconds, m.wall_seconds, m.wall_seconds > 0 ? m.sim_seconds / m.wall_seconds : 0.0);
 }

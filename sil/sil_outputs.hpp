@@ -22,6 +22,7 @@
 #include "io/output_file.hpp"
 #include "io/output_paths.hpp"
 #include "sil/metrics.hpp"
+#include "sil/output_units.hpp"
 #include "sil/simulation_types.hpp"
 
 namespace slimo::sil {
@@ -30,13 +31,15 @@ namespace slimo::sil {
 // in memory; every write is checked (io::OutputError "cannot write PATH: REASON").
 class TraceWriter {
  public:
-  TraceWriter(const std::filesystem::path& path, bool two_mass);  // writes the header
+  // Writes the header; the columns in `units` (per-unit: the names above).
+  TraceWriter(const std::filesystem::path& path, bool two_mass, const OutputUnits& units = {});
   void row(const TraceRow& r);
   void close();  // throws io::OutputError when the last bytes cannot be written
 
  private:
   io::OutputFile file_;
   bool two_mass_ = false;
+  OutputUnits units_;
 };
 
 // The data file the plot of `plot` reads: its rows are streamed there during the run.
@@ -60,7 +63,8 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
 // end", "aborted at 0 s: REASON", "settled".
 [[nodiscard]] std::string outcome_text(const SimulationResult& r);
 
+// The result as text, its values in `units` (SI: each with its unit).
 [[nodiscard]] std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
-                                       const std::string& command);
+                                       const std::string& command, const OutputUnits& units = {});
 
 }  // namespace slimo::sil

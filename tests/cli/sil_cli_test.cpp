@@ -152,7 +152,12 @@ TEST(SilCli, BadScenariosNameFileLineAndKey) {
   const auto type =
       write("bad_type.toml", "[limits]\nn_max = \"fast\"\n[[setpoint]]\nt = 0\nvalue = 1\n");
   expect_error("sil --scenario " + type.string(),
-               "bad_type.toml:2: 'n_max' in [limits] must be a number");
+               "bad_type.toml:2: 'n_max' in [limits]: 'fast' is not a finite number, per-unit, "
+               "or with a unit of a speed (rad/s, rpm)");
+  const auto boolean =
+      write("bad_type_bool.toml", "[limits]\nn_max = true\n[[setpoint]]\nt = 0\nvalue = 1\n");
+  expect_error("sil --scenario " + boolean.string(),
+               "bad_type_bool.toml:2: 'n_max' in [limits] must be a number");
   const auto order = write("bad_order.toml",
                            "[[setpoint]]\nt = 0.5\nvalue = 1\n[[setpoint]]\nt = 0.1\nvalue = 2\n");
   expect_error("sil --scenario " + order.string(),

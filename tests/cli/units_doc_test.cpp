@@ -53,24 +53,23 @@ TEST(UnitsDoc, NamesEveryGainAndLimitOfEveryMotorStructure) {
 }
 
 TEST(UnitsDoc, NamesEveryTraceColumnAndResultKey) {
-  for (const char* plant : {"rigid", "two-mass"}) {
-    const fs::path trace =
-        fs::path(SLIMO_TEST_OUTPUT_DIR) / (std::string("units_") + plant + ".csv");
-    const auto r = run_slimo(std::string("sil --duration 0.02 --json --plant ") + plant +
-                             " --trace " + trace.string());
-    ASSERT_EQ(r.status, 0) << r.err;
+  for (const std::string run : {"--plant rigid", "--plant two-mass", "--plant rigid --units si",
+                                "--plant two-mass --units si", "--structure speed --units si"}) {
+    const fs::path trace = fs::path(SLIMO_TEST_OUTPUT_DIR) / "units_doc_trace.csv";
+    const auto r = run_slimo("sil --duration 0.02 --json " + run + " --trace " + trace.string());
+    ASSERT_EQ(r.status, 0) << run << ": " << r.err;
     std::ifstream f(trace);
     std::string header;
     std::getline(f, header);
     std::size_t start = 0;
     while (start <= header.size()) {
       const std::size_t end = std::min(header.find(',', start), header.size());
-      expect_named(header.substr(start, end - start), std::string("a trace column of ") + plant);
+      expect_named(header.substr(start, end - start), "a trace column of sil " + run);
       start = end + 1;
     }
     const auto result = r.json();
     for (const auto& [key, value] : result.items()) {
-      expect_named(key, "a key of slimo sil --json");
+      expect_named(key, "a key of slimo sil --json " + run);
     }
   }
 }

@@ -1,0 +1,151 @@
+// --units si (issue 16, 1): a run's result and trace in SI on the plant's bases, every key and
+// column named with its unit, the values the per-unit run's times its bases.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/run_slimo.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_slimo;
+
+// The bench's bases (5.3, docs/units.md); k_i = 1.
+const double kCurrent = 20.0;
+const double kSpeed = 1900.0 * 2.0 * std::numbers::pi / 60.0;
+const double kPosition = 0.2 * 2.0 * std::numbers::pi;
+const double kTorque = 200.0 * 20.0 / kSpeed;
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+};
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string c; std::getline(in, c, ',');) {
+    out.push_back(c);
+  }
+  return out;
+}
+
+Csv read_csv(const fs::path& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  Csv csv{cells(line), {}};
+  while (std::getline(f, line)) {
+    std::vector<double> row;
+    for (const auto& c : cells(line)) {
+      row.push_back(std::stod(c));
+    }
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+// A per-unit and an SI trace of one run: same rows, each SI column its per-unit one times
+// its base (the trace's 9 digits).
+void expect_scaled(const Csv& pu, const Csv& si, const std::vector<double>& scale) {
+  ASSERT_EQ(pu.rows.size(), si.rows.size());
+  ASSERT_GT(pu.rows.size(), 10U);
+  for (std::size_t r = 0; r < pu.rows.size(); ++r) {
+    for (std::size_t c = 0; c < scale.size(); ++c) {
+      const double want = pu.rows[r][c] * scale[c];
+      EXPECT_NEAR(si.rows[r][c], want, 2e-8 * std::abs(want) + 1e-300)
+          << si.header[c] << " at row " << r;
+    }
+  }
+}
+
+TEST(SiUnitsCli, TheTraceIsInSiWithTheUnitInEveryColumn) {
+  const fs::path dir = SLIMO_TEST_OUTPUT_DIR;
+  for (const char* plant : {"rigid", "two-mass"}) {
+    const std::string name = std::string("si_trace_") + plant;
+    const std::string run = std::string("sil --duration 0.05 --plant ") + plant + " --trace ";
+    ASSERT_EQ(run_slimo(run + (dir / (name + "_pu.csv")).string()).status, 0);
+    ASSERT_EQ(run_slimo(run + (dir / (name + "_si.csv")).string() + " --units si").status, 0);
+    const Csv pu = read_csv(dir / (name + "_pu.csv"));
+    const Csv si = read_csv(dir / (name + "_si.csv"));
+    std::vector<std::string> names = {
+        "t_s",     "i_A",           "n_rad_s",         "theta_rad", "s_A",   "u_V",
+        "u_eq_V",  "w1_A",          "reference_rad",   "e_n_A",     "w_n_A", "e_1_A",
+        "x_R_rad", "speed_limited", "current_limited", "sliding"};
+    std::vector<double> scale = {1.0,       kCurrent, kSpeed,    kPosition, kCurrent, 200.0,
+                                 200.0,     kCurrent, kPosition, kCurrent,  kCurrent, kCurrent,
+                                 kPosition, 1.0,      1.0,       1.0};
+    if (std::string(plant) == "two-mass") {
+      names.insert(names.end(), {"m_t_Nm", "n_M_rad_s", "theta_M_rad", "load_stuck"});
+      scale.insert(scale.end(), {kTorque, kSpeed, kPosition, 1.0});
+    }
+    EXPECT_EQ(si.header, names) << plant;
+    expect_scaled(pu, si, scale);
+  }
+}
+
+TEST(SiUnitsCli, TheResultsKeysAreInSiWithTheirUnit) {
+  const auto pu = run_slimo("sil --duration 0.8 --json");
+  const auto si = run_slimo("sil --duration 0.8 --json --units si");
+  ASSERT_EQ(si.status, 0) << si.err;
+  const auto p = pu.json();
+  const auto s = si.json();
+  EXPECT_EQ(p["units"], "pu");
+  EXPECT_EQ(s["units"], "si");
+  EXPECT_DOUBLE_EQ(s["peak_current_A"].get<double>(), p["peak_current"].get<double>() * kCurrent);
+  EXPECT_DOUBLE_EQ(s["peak_speed_rad_s"].get<double>(), p["peak_speed"].get<double>() * kSpeed);
+  EXPECT_DOUBLE_EQ(s["final_error_rad"].get<double>(), p["final_error"].get<double>() * kPosition);
+  EXPECT_DOUBLE_EQ(s["step_rad"].get<double>(), 25.0 * kPosition);  // 5 turns
+  EXPECT_TRUE(s["torque_step_peak_deviation_rad"].is_null());       // not reached stays null
+  for (const char* per_unit : {"peak_current", "peak_speed", "final_error", "step"}) {
+    EXPECT_FALSE(s.contains(per_unit)) << per_unit;
+  }
+  // What has a unit already is unchanged.
+  for (const char* same : {"rise_time_s", "settling_time_s", "max_switching_hz", "outcome"}) {
+    EXPECT_EQ(s[same], p[same]) << same;
+  }
+  // A speed structure's errors and step are speeds.
+  const auto speed = run_slimo("sil --structure speed --duration 0.1 --json --units si");
+  ASSERT_EQ(speed.status, 0) << speed.err;
+  EXPECT_NEAR(speed.json()["step_rad_s"].get<double>(), 0.02 * kSpeed, 1e-12);
+}
+
+TEST(SiUnitsCli, TheTextShowsTheUnitsAndAScenarioMayAskForThem) {
+  const auto text = run_slimo("sil --duration 0.8 --units si");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("step 31.42 rad,"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("peak current 22 A, peak speed 119.4 rad/s, final error "),
+            std::string::npos)
+      << text.out;
+  const fs::path dir = SLIMO_TEST_OUTPUT_DIR;
+  const fs::path scenario = dir / "si_scenario.toml";
+  std::ofstream(scenario) << "[output]\nunits = \"si\"\njson = true\n[[setpoint]]\nt = 0\nvalue = "
+                             "5\n";
+  const auto r = run_slimo("sil --duration 0.05 --scenario " + scenario.string());
+  ASSERT_NE(r.status, 2) << r.err;
+  EXPECT_EQ(r.json()["units"], "si");
+  const fs::path bad = dir / "si_scenario_bad.toml";
+  std::ofstream(bad) << "[output]\nunits = \"imperial\"\n[[setpoint]]\nt = 0\nvalue = 5\n";
+  const auto refused = run_slimo("sil --duration 0.05 --scenario " + bad.string());
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("si_scenario_bad.toml:2: 'units' in [output] must be \"pu\" "
+                             "(per-unit) or \"si\", not \"imperial\""),
+            std::string::npos)
+      << refused.err;
+  const auto flag = run_slimo("sil --units kg");
+  EXPECT_EQ(flag.status, 2);
+  EXPECT_NE(flag.err.find("'kg': the units are pu (per-unit, the default) or si"),
+            std::string::npos)
+      << flag.err;
+}
+
+}  // namespace
+}  // namespace slimo
