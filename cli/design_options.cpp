@@ -217,6 +217,15 @@ void add_limit_option(CLI::App& cmd, const char* flag, const char* help, plant_m
 
 }  // namespace
 
+CLI::Validator units_check() {
+  return {[](const std::string& text) {
+            return text == "pu" || text == "si"
+                       ? std::string()
+                       : "'" + text + "': the units are pu (per-unit, the default) or si";
+          },
+          "", ""};
+}
+
 parameters::DesignFields DesignOptions::with_defaults() const {
   return parameters::overlay(design_defaults(), flags());
 }

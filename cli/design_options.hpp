@@ -29,6 +29,9 @@ struct DesignOptions {
   [[nodiscard]] parameters::DesignFields with_defaults() const;
 };
 
+// --units: "pu" or "si", refused otherwise with the two names.
+[[nodiscard]] CLI::Validator units_check();
+
 // What a design flag means when neither it nor a scenario says.
 [[nodiscard]] parameters::DesignFields design_defaults();
 

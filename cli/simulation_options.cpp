@@ -282,13 +282,7 @@ void SimulationOptions::add_to(CLI::App& cmd) {
                  "pu (per-unit, the thesis' and the default) or si: the result and the trace "
                  "in SI on the plant's bases, each key and column named with its unit "
                  "(theta_rad, i_A; docs/units.md)")
-      ->check(CLI::Validator(
-          [](const std::string& text) {
-            return text == "pu" || text == "si"
-                       ? std::string()
-                       : "'" + text + "': the units are pu (per-unit, the default) or si";
-          },
-          "", ""));
+      ->check(units_check());
 }
 
 void SimulationOptions::add_link_to(CLI::App& cmd) {

@@ -9,6 +9,7 @@ add_library(slimo_design
   speed_limit_segments.cpp
   design_analysis.cpp
   design_report.cpp
+  design_units.cpp
   sensitivity_sweep.cpp
   sweep_table.cpp
   root_locus_plot.cpp)

@@ -147,5 +147,51 @@ TEST(SiUnitsCli, TheTextShowsTheUnitsAndAScenarioMayAskForThem) {
       << flag.err;
 }
 
+// A gain in SI is the current it asks for per SI unit of its input: K I_n / (k_i X_n).
+TEST(SiUnitsCli, ADesignsGainsAndLimitsAreInSiWithTheirUnit) {
+  const auto pu = run_slimo("design --json");
+  const auto si = run_slimo("design --json --units si");
+  ASSERT_EQ(si.status, 0) << si.err;
+  const auto p = pu.json();
+  const auto s = si.json();
+  EXPECT_EQ(p["units"], "pu");
+  EXPECT_EQ(s["units"], "si");
+  const auto& g = p["gains"];
+  EXPECT_DOUBLE_EQ(s["gains"]["K_n_A_s_per_rad"].get<double>(),
+                   g["K_n"].get<double>() * kCurrent / kSpeed);
+  EXPECT_DOUBLE_EQ(s["gains"]["K_theta_A_per_rad"].get<double>(),
+                   g["K_theta"].get<double>() * kCurrent / kPosition);
+  EXPECT_DOUBLE_EQ(s["gains"]["K_R_A_per_rad"].get<double>(),
+                   g["K_R"].get<double>() * kCurrent / kPosition);
+  EXPECT_EQ(s["gains"]["k_i"], g["k_i"]);
+  EXPECT_DOUBLE_EQ(s["limits"]["i_max_A"].get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(s["limits"]["n_max_rad_s"].get<double>(), 0.6 * kSpeed);
+  EXPECT_DOUBLE_EQ(s["limits"]["m_r_max_Nm"].get<double>(), kTorque);
+  EXPECT_DOUBLE_EQ(s["quantization_maxima"]["K_n_A_s_per_rad"].get<double>(),
+                   p["quantization_maxima"]["K_n"].get<double>() * kCurrent / kSpeed);
+  EXPECT_DOUBLE_EQ(s["speed_segments"][0]["c_rad_s"].get<double>(),
+                   p["speed_segments"][0]["c"].get<double>() * kSpeed);
+  EXPECT_EQ(s["closed_loop_poles"], p["closed_loop_poles"]);  // rad/s already
+  // The two-mass axis' transmission torque gain, per newton metre.
+  const auto tm = run_slimo(
+      "design --json --units si --plant two-mass --structure "
+      "two-mass-complete");
+  const auto tp = run_slimo("design --json --plant two-mass --structure two-mass-complete");
+  EXPECT_DOUBLE_EQ(tm.json()["gains"]["K_mt_A_per_Nm"].get<double>(),
+                   tp.json()["gains"]["K_mt"].get<double>() * kCurrent / kTorque);
+  // The text adds the SI values; a state-space plant has no bases.
+  const auto text = run_slimo("design --units si");
+  EXPECT_NE(text.out.find("In SI, on the plant's bases"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("K_n_A_s_per_rad      = 4.01142"), std::string::npos) << text.out;
+  const fs::path plant = fs::path(SLIMO_TEST_OUTPUT_DIR) / "si_units_state_space.toml";
+  std::ofstream(plant) << "[state_space]\nstates = [\"x1\", \"x2\"]\nA = [[0, 1], [0, -1]]\n"
+                          "b = [0, 1]\nc = [1, 0]\n";
+  const auto refused = run_slimo("design --units si --poles=-2,-3 --plant " + plant.string());
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("--units si: a state-space plant has no nominal values"),
+            std::string::npos)
+      << refused.err;
+}
+
 }  // namespace
 }  // namespace slimo

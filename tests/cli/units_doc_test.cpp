@@ -38,15 +38,17 @@ TEST(UnitsDoc, NamesEveryGainAndLimitOfEveryMotorStructure) {
         "--plant two-mass --structure two-mass-complete",
         "--plant two-mass --structure two-mass-partial",
         "--plant two-mass --structure two-mass-load"}) {
-    const auto r = run_slimo(std::string("design --json ") + design);
-    ASSERT_EQ(r.status, 0) << design << ": " << r.err;
-    const auto j = r.json();
-    for (const auto& [name, value] : j["gains"].items()) {
-      expect_named(name, design);
-    }
-    for (const auto& [name, value] : j["limits"].items()) {
-      if (name != "speed_limit") {  // the limiter's kind, not a quantity
+    for (const char* units : {"pu", "si"}) {
+      const auto r = run_slimo(std::string("design --json --units ") + units + " " + design);
+      ASSERT_EQ(r.status, 0) << design << ": " << r.err;
+      const auto j = r.json();
+      for (const auto& [name, value] : j["gains"].items()) {
         expect_named(name, design);
+      }
+      for (const auto& [name, value] : j["limits"].items()) {
+        if (name != "speed_limit") {  // the limiter's kind, not a quantity
+          expect_named(name, design);
+        }
       }
     }
   }

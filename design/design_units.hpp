@@ -1,0 +1,18 @@
+// A design's result in SI (`slimo design --units si`, docs/units.md): the gains as the
+// current they ask for per SI unit of their input (K_n in A s/rad, K_theta in A/rad, K_mt in
+// A/Nm), the limits, the quantization maxima and the speed segments on the plant's bases, each
+// key named with its unit; the poles are in rad/s already.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "design/controller_design.hpp"
+
+namespace slimo::design {
+
+// The JSON of design_json() in SI, "units": "si" added. Throws std::invalid_argument for a
+// state-space plant, which has no nominal values.
+[[nodiscard]] nlohmann::json design_json_in_si(const nlohmann::json& per_unit,
+                                               const DesignResult& d);
+
+}  // namespace slimo::design
