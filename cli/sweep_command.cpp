@@ -13,6 +13,7 @@
 #include "cli/design_options.hpp"
 #include "cli/sweep_options.hpp"
 #include "design/design_error.hpp"
+#include "design/design_units.hpp"
 #include "design/root_locus_plot.hpp"
 #include "design/sensitivity_sweep.hpp"
 #include "design/sweep_table.hpp"
@@ -24,7 +25,7 @@ namespace {
 
 struct SweepCommandOptions {
   DesignOptions design;
-  std::string vary, scale_gain, shard, out, plot;
+  std::string vary, scale_gain, shard, out, plot, units = "pu";
   std::vector<std::string> merge;
   unsigned jobs = 0;
   bool json = false;
@@ -95,8 +96,30 @@ void for_each_listed_run(
   }
 }
 
+// The sweep's gains in `units`: in SI on the bases of the plant its description names (the
+// description carries the nominal values, so a merge converts as the sweep would).
+nlohmann::json gains_in(const design::SweepTableInfo& info, std::string_view units) {
+  if (units != "si") {
+    return info.gains;
+  }
+  const nlohmann::json& plant = info.identity["plant"];
+  plant_models::PlantParameters p;
+  p.kind = parse_name<plant_models::PlantKind>(plant["kind"].get<std::string>())
+               .value_or(plant_models::PlantKind::StateSpace);
+  if (p.kind != plant_models::PlantKind::StateSpace) {
+    const nlohmann::json& values = plant["parameters"];
+    p.nominal = {values["U_n"].get<double>(), values["I_n"].get<double>(),
+                 values["Omega_n"].get<double>(), values["Theta_n"].get<double>()};
+  }
+  try {
+    return design::gains_in_si(info.gains, p, info.identity["structure"] == "speed");
+  } catch (const std::invalid_argument& e) {
+    throw design::DesignError(fmt::format("--units si: {}", e.what()));
+  }
+}
+
 nlohmann::json summary_json(const design::SweepTableInfo& info, const design::SweepSummary& s,
-                            const std::string& out) {
+                            const std::string& out, std::string_view units) {
   nlohmann::json runs = nlohmann::json::array();
   for_each_listed_run(s.unstable_runs, [&](const design::UnstableRun& r) {
     runs.push_back({{"first", coordinates_json(info.grid, r.first)},
@@ -119,7 +142,8 @@ nlohmann::json summary_json(const design::SweepTableInfo& info, const design::Sw
           {"unstable_runs", runs},
           {"unstable_run_count", s.unstable_runs.count()},
           {"unstable_runs_omitted", s.unstable_runs.omitted()},
-          {"gains", info.gains}};
+          {"gains", gains_in(info, units)},
+          {"units", units}};
 }
 
 std::string summary_text(const design::SweepTableInfo& info, const design::SweepSummary& s,
@@ -170,7 +194,7 @@ void report(const SweepCommandOptions& o, const design::SweepTableInfo& info,
   if (!o.plot.empty()) {
     design::write_root_locus_plot(o.plot, o.out, info.grid, plot_title(info));
   }
-  std::cout << (o.json ? summary_json(info, summary, o.out).dump(2) + "\n"
+  std::cout << (o.json ? summary_json(info, summary, o.out, o.units).dump(2) + "\n"
                        : summary_text(info, summary, o.out));
 }
 
@@ -283,6 +307,10 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
                   "join these shard tables into --out (no sweep flags: the shards carry them)")
       ->check(shard_table_check());
   cmd->add_flag("--json", options->json, "print the summary as one JSON object");
+  cmd->add_option("--units", options->units,
+                  "pu (per-unit, the default) or si: the summary's gains in SI on the plant's "
+                  "bases (the poles are in rad/s either way)")
+      ->check(units_check());
   cmd->callback([options, cmd, &exit_code] { exit_code = run(*options, *cmd); });
 }
 

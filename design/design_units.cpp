@@ -41,6 +41,14 @@ SiScale gain_scale(const std::string& name, const Bases& x) {
                             : SiScale{w / x.b.position_rad, "_A_per_rad"};
 }
 
+Bases bases(const plant_models::PlantParameters& plant, double k_i, bool speed_controlled) {
+  Bases x;
+  x.b = plant_models::bases_of(plant);
+  x.command_A = x.b.current_A / k_i;
+  x.speed_controlled = speed_controlled;
+  return x;
+}
+
 nlohmann::json gains_in_si(const nlohmann::json& gains, const Bases& x) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& [name, value] : gains.items()) {
@@ -94,11 +102,15 @@ nlohmann::json limit_poles_in_si(nlohmann::json limit_poles, const Bases& x) {
 
 }  // namespace
 
+nlohmann::json gains_in_si(const nlohmann::json& gains, const plant_models::PlantParameters& plant,
+                           bool speed_controlled) {
+  const double k_i = gains.contains("k_i") ? gains["k_i"].get<double>() : 1.0;
+  return gains_in_si(gains, bases(plant, k_i, speed_controlled));
+}
+
 nlohmann::json design_json_in_si(const nlohmann::json& per_unit, const DesignResult& d) {
-  Bases x;
-  x.b = plant_models::bases_of(d.request.plant);
-  x.command_A = x.b.current_A / d.gains.record.k_i;
-  x.speed_controlled = info(d.request.structure).speed_control;
+  const Bases x =
+      bases(d.request.plant, d.gains.record.k_i, info(d.request.structure).speed_control);
   nlohmann::json out = per_unit;
   out["gains"] = gains_in_si(per_unit["gains"], x);
   if (per_unit.contains("quantization_maxima")) {

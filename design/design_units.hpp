@@ -10,6 +10,13 @@
 
 namespace slimo::design {
 
+// Gains (name: per-unit value, as design_json's "gains") in SI on the bases of `plant` (a
+// motor plant), each named with its unit; `speed_controlled`: the set point is a speed (K_R,
+// K_w then per rad/s). Throws std::invalid_argument for a state-space plant.
+[[nodiscard]] nlohmann::json gains_in_si(const nlohmann::json& gains,
+                                         const plant_models::PlantParameters& plant,
+                                         bool speed_controlled);
+
 // The JSON of design_json() in SI, "units": "si" added. Throws std::invalid_argument for a
 // state-space plant, which has no nominal values.
 [[nodiscard]] nlohmann::json design_json_in_si(const nlohmann::json& per_unit,

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -92,14 +93,21 @@ TEST(SiUnitsCli, TheTraceIsInSiWithTheUnitInEveryColumn) {
   }
 }
 
-TEST(SiUnitsCli, TheResultsKeysAreInSiWithTheirUnit) {
-  const auto pu = run_slimo("sil --duration 0.8 --json");
-  const auto si = run_slimo("sil --duration 0.8 --json --units si");
-  ASSERT_EQ(si.status, 0) << si.err;
+// The JSON results of `command --json`, per-unit and with --units si, each saying its units.
+std::pair<nlohmann::json, nlohmann::json> per_unit_and_si(const std::string& command) {
+  const auto pu = run_slimo(command + " --json");
+  const auto si = run_slimo(command + " --json --units si");
+  EXPECT_EQ(pu.status, 0) << pu.err;
+  EXPECT_EQ(si.status, 0) << si.err;
   const auto p = pu.json();
   const auto s = si.json();
   EXPECT_EQ(p["units"], "pu");
   EXPECT_EQ(s["units"], "si");
+  return {p, s};
+}
+
+TEST(SiUnitsCli, TheResultsKeysAreInSiWithTheirUnit) {
+  const auto [p, s] = per_unit_and_si("sil --duration 0.8");
   EXPECT_DOUBLE_EQ(s["peak_current_A"].get<double>(), p["peak_current"].get<double>() * kCurrent);
   EXPECT_DOUBLE_EQ(s["peak_speed_rad_s"].get<double>(), p["peak_speed"].get<double>() * kSpeed);
   EXPECT_DOUBLE_EQ(s["final_error_rad"].get<double>(), p["final_error"].get<double>() * kPosition);
@@ -149,13 +157,7 @@ TEST(SiUnitsCli, TheTextShowsTheUnitsAndAScenarioMayAskForThem) {
 
 // A gain in SI is the current it asks for per SI unit of its input: K I_n / (k_i X_n).
 TEST(SiUnitsCli, ADesignsGainsAndLimitsAreInSiWithTheirUnit) {
-  const auto pu = run_slimo("design --json");
-  const auto si = run_slimo("design --json --units si");
-  ASSERT_EQ(si.status, 0) << si.err;
-  const auto p = pu.json();
-  const auto s = si.json();
-  EXPECT_EQ(p["units"], "pu");
-  EXPECT_EQ(s["units"], "si");
+  const auto [p, s] = per_unit_and_si("design");
   const auto& g = p["gains"];
   EXPECT_DOUBLE_EQ(s["gains"]["K_n_A_s_per_rad"].get<double>(),
                    g["K_n"].get<double>() * kCurrent / kSpeed);
@@ -191,6 +193,27 @@ TEST(SiUnitsCli, ADesignsGainsAndLimitsAreInSiWithTheirUnit) {
   EXPECT_NE(refused.err.find("--units si: a state-space plant has no nominal values"),
             std::string::npos)
       << refused.err;
+}
+
+// A sweep's summary gives its design's gains in SI, as `design --units si` does, and so does a
+// merge of its shards (the tables' description carries the plant's nominal values).
+TEST(SiUnitsCli, ASweepsGainsAreTheDesignsInSi) {
+  const std::string design = "--plant two-mass --structure two-mass-complete ";
+  const auto d = run_slimo("design --json --units si " + design);
+  ASSERT_EQ(d.status, 0) << d.err;
+  const std::string table = (fs::path(SLIMO_TEST_OUTPUT_DIR) / "si_sweep.csv").string();
+  const auto sweep =
+      run_slimo("sweep --json --units si " + design + "--vary T_L=0.01:0.02:0.005 --out " + table);
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  EXPECT_EQ(sweep.json()["gains"], d.json()["gains"]);
+  EXPECT_EQ(sweep.json()["units"], "si");
+  const auto merged =
+      run_slimo("sweep --json --units si --merge " + table + " --out " + table + ".merged.csv");
+  ASSERT_EQ(merged.status, 0) << merged.err;
+  EXPECT_EQ(merged.json()["gains"], d.json()["gains"]);
+  const auto pu = run_slimo("sweep --json " + design + "--vary T_L=0.01:0.02:0.005 --out " + table);
+  EXPECT_EQ(pu.json()["units"], "pu");
+  EXPECT_TRUE(pu.json()["gains"].contains("K_mt"));
 }
 
 }  // namespace
