@@ -1,7 +1,5 @@
 #include "cli/numbers.hpp"
 
-#include <charconv>
-#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -15,16 +13,6 @@ std::string refusal(std::string_view text) {
 }
 
 }  // namespace
-
-std::optional<double> finite_number(std::string_view text) {
-  double v = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
-    return std::nullopt;
-  }
-  return v;
-}
 
 double parse_number(std::string_view text, std::string_view what) {
   if (const auto v = finite_number(text)) {

@@ -10,11 +10,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "plant_models/finite_number.hpp"
+
 namespace slimo::cli {
 
 // The whole text as a finite number, as std::from_chars reads it: no sign '+', no blanks, no
-// trailing characters, no nan or inf; nothing otherwise.
-[[nodiscard]] std::optional<double> finite_number(std::string_view text);
+// trailing characters, no nan or inf; nothing otherwise (the one reading, shared with the
+// values with units of plant_models/per_unit_bases).
+using plant_models::finite_number;
 
 // The number, or std::runtime_error "WHAT: 'TEXT' is not a finite number" (what: the flag and
 // the part of its value, "--set T_m", "--vary T_L HI").

@@ -1,12 +1,13 @@
 #include "plant_models/per_unit_bases.hpp"
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "plant_models/finite_number.hpp"
 
 namespace slimo::plant_models {
 
@@ -39,17 +40,12 @@ std::string units_of(Quantity q) {
   return list;
 }
 
-std::optional<double> whole_number(std::string_view text) {
+// The number before a unit, which may have blanks between them ("2.5 A").
+std::optional<double> number_before_unit(std::string_view text) {
   while (!text.empty() && text.back() == ' ') {
     text.remove_suffix(1);
   }
-  double v = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
-    return std::nullopt;
-  }
-  return v;
+  return finite_number(text);
 }
 
 }  // namespace
@@ -121,14 +117,14 @@ double PhysicalValue::per_unit(Quantity q, const PlantParameters& p) const {
 }
 
 std::optional<PhysicalValue> parse_physical(std::string_view text, Quantity q, std::string* why) {
-  if (const auto bare = whole_number(text)) {
+  if (const auto bare = finite_number(text)) {
     return PhysicalValue{*bare, false};
   }
   for (const Unit& u : kUnits) {
     if (!text.ends_with(u.symbol)) {
       continue;
     }
-    const auto number = whole_number(text.substr(0, text.size() - u.symbol.size()));
+    const auto number = number_before_unit(text.substr(0, text.size() - u.symbol.size()));
     if (number && u.quantity == q) {
       return PhysicalValue{*number * u.to_si, true};
     }
