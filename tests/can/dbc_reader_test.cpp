@@ -12,6 +12,7 @@
 #include "can/protocol_catalog.hpp"
 #include "firmware/protocol/protocol_definition.hpp"
 #include "tests/support/can_frames.hpp"
+#include "tests/support/source_paths.hpp"
 
 namespace slimo {
 namespace {
@@ -19,8 +20,7 @@ namespace {
 namespace fw = firmware::protocol;
 using testing::frame;
 
-const std::filesystem::path kProtocolDir =
-    std::filesystem::path(SLIMO_SOURCE_DIR) / "firmware/protocol";
+using testing::kProtocolDir;
 
 void expect_same_signal(const can::SignalSource& read, const can::SignalSource& written,
                         const std::string& where) {

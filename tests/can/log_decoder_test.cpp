@@ -14,6 +14,7 @@
 #include "firmware/protocol/sil_bridge_tables.hpp"
 #include "tests/support/can_frames.hpp"
 #include "tests/support/protocol_values.hpp"
+#include "tests/support/source_paths.hpp"
 
 namespace slimo {
 namespace {
@@ -21,8 +22,7 @@ namespace {
 namespace fw = firmware::protocol;
 using testing::frame;
 
-const std::filesystem::path kProtocolDir =
-    std::filesystem::path(SLIMO_SOURCE_DIR) / "firmware/protocol";
+using testing::kProtocolDir;
 
 const can::DbcDatabase& generated_dbcs() {
   static const can::DbcDatabase db =

@@ -23,6 +23,7 @@
 #include "parameters/toml_reader.hpp"
 #include "tests/support/protocol_values.hpp"
 #include "tests/support/run_slimo.hpp"
+#include "tests/support/source_paths.hpp"
 
 namespace slimo {
 namespace {
@@ -34,7 +35,7 @@ using testing::raw_values;
 
 const std::filesystem::path kSource = SLIMO_SOURCE_DIR;
 const std::filesystem::path kOut = SLIMO_TEST_OUTPUT_DIR;
-const std::filesystem::path kProtocolDir = kSource / "firmware/protocol";
+using testing::kProtocolDir;
 
 // A definition, its committed outputs and the firmware tables compiled from them.
 struct Definition {

@@ -15,6 +15,7 @@
 
 #include "can/candump_log.hpp"
 #include "tests/support/run_slimo.hpp"
+#include "tests/support/source_paths.hpp"
 
 namespace slimo {
 namespace {
@@ -23,7 +24,7 @@ namespace fs = std::filesystem;
 using testing::run_slimo;
 using testing::slurp;
 
-const fs::path kProtocolDir = fs::path(SLIMO_SOURCE_DIR) / "firmware/protocol";
+using testing::kProtocolDir;
 const std::string kGeneratedDbcs =
     fmt::format("--dbc {} --dbc {}", (kProtocolDir / "slimo.dbc").string(),
                 (kProtocolDir / "sil_bridge.dbc").string());
