@@ -45,6 +45,7 @@ parameters::ScenarioStep torque_step(const std::string& flag) {
 // The torque steps in time order (a stable sort: steps at one time keep the flags' order).
 std::vector<parameters::ScenarioStep> parse_torque_steps(const std::vector<std::string>& flags) {
   std::vector<parameters::ScenarioStep> steps;
+  steps.reserve(flags.size());
   for (const auto& flag : flags) {
     steps.push_back(torque_step(flag));
   }
