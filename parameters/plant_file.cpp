@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <memory>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -14,11 +16,22 @@ namespace slimo::parameters {
 
 namespace {
 
+// Which of two keys that say one thing the table gives (never both): the key, and whether
+// one was given at all (else `a`, for the error that it is missing).
+std::pair<std::string_view, bool> one_of(const TomlReader& r, const toml::table& t,
+                                         std::string_view a, std::string_view b) {
+  if (t.contains(a) && t.contains(b)) {
+    r.fail(*t.get(b),
+           fmt::format("[datasheet] gives '{}' and '{}': they say one thing, give one", a, b));
+  }
+  return {t.contains(b) ? b : a, t.contains(a) || t.contains(b)};
+}
+
 plant_models::DatasheetMotor read_datasheet(const TomlReader& r, const toml::table& t,
                                             const std::filesystem::path& path) {
   r.only(t, "datasheet",
          {"name", "R", "L", "J", "torque_constant", "U_n", "I_n", "Omega_n", "Theta_n",
-          "counts_per_turn", "bridge_voltage", "delta_sh"});
+          "counts_per_turn", "encoder_lines", "bridge_voltage", "delta_sh", "hysteresis_A"});
   plant_models::DatasheetMotor m;
   m.name = t.contains("name") ? r.text(t, "name", "datasheet") : path.stem().string();
   m.R = r.real(t, "R", "datasheet");
@@ -29,11 +42,19 @@ plant_models::DatasheetMotor read_datasheet(const TomlReader& r, const toml::tab
   m.I_n = r.real(t, "I_n", "datasheet");
   m.Omega_n_rpm = r.real(t, "Omega_n", "datasheet");
   m.Theta_n_turn = r.real(t, "Theta_n", "datasheet");
-  m.counts_per_turn = r.real(t, "counts_per_turn", "datasheet");
+  // An incremental encoder's lines give four counts each (quadrature).
+  m.counts_per_turn = one_of(r, t, "counts_per_turn", "encoder_lines").first == "encoder_lines"
+                          ? 4.0 * r.real(t, "encoder_lines", "datasheet")
+                          : r.real(t, "counts_per_turn", "datasheet");
   if (t.contains("bridge_voltage")) {
     m.bridge_voltage = r.real(t, "bridge_voltage", "datasheet");
   }
-  if (t.contains("delta_sh")) {
+  // The hysteresis of the switching law s = w_1 - k_i i in amperes of current (k_i = 1, the
+  // designs' current-loop gain): per-unit on I_n (1.76, 5.3).
+  const auto [hysteresis, given] = one_of(r, t, "delta_sh", "hysteresis_A");
+  if (given && hysteresis == "hysteresis_A") {
+    m.delta_sh = r.real(t, "hysteresis_A", "datasheet") / m.I_n;
+  } else if (given) {
     m.delta_sh = r.real(t, "delta_sh", "datasheet");
   }
   return m;

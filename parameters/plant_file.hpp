@@ -11,9 +11,9 @@
 //   I_n = 5.87       # [A]
 //   Omega_n = 2740.0 # [rpm]
 //   Theta_n = 1.0    # [turn]
-//   counts_per_turn = 2000.0
+//   counts_per_turn = 2000.0  # or encoder_lines = 500 (4 counts a line)
 //   bridge_voltage = 15.0  # optional, default U_n
-//   delta_sh = 0.1         # optional
+//   delta_sh = 0.1         # optional; or hysteresis_A = 0.587 (delta_sh I_n, k_i = 1)
 #pragma once
 
 #include <filesystem>

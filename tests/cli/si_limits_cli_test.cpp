@@ -102,5 +102,32 @@ TEST(SiLimitsCli, AScenarioGivesLimitsWithUnits) {
       << refused.err;
 }
 
+// A datasheet may give the encoder's lines (4 counts each) and the hysteresis in amperes
+// (delta_sh I_n with k_i = 1) instead of counts per turn and the per-unit threshold.
+TEST(SiLimitsCli, ADatasheetGivesEncoderLinesAndTheHysteresisInAmperes) {
+  const std::string motor =
+      "[datasheet]\nR = 0.381\nL = 0.14e-3\nJ = 1290e-7\ntorque_constant = 50.1e-3\n"
+      "U_n = 15.0\nI_n = 5.0\nOmega_n = 2740.0\nTheta_n = 1.0\n";
+  const fs::path si = write("si_motor.toml", motor + "encoder_lines = 500\nhysteresis_A = 0.75\n");
+  const fs::path pu = write("pu_motor.toml", motor + "counts_per_turn = 2000\ndelta_sh = 0.15\n");
+  const auto a = run_slimo("design --json --plant " + si.string());
+  const auto b = run_slimo("design --json --plant " + pu.string());
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto pa = a.json()["plant"]["parameters"];
+  const auto pb = b.json()["plant"]["parameters"];
+  EXPECT_EQ(pa["N_cap"], 2000.0);
+  EXPECT_EQ(pa["N_cap"], pb["N_cap"]);
+  EXPECT_DOUBLE_EQ(pa["delta_sh"].get<double>(), 0.15);
+  const fs::path both =
+      write("both_motor.toml", motor + "counts_per_turn = 2000\nencoder_lines = 500\n");
+  const auto r = run_slimo("design --plant " + both.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("both_motor.toml:11: [datasheet] gives 'counts_per_turn' and "
+                       "'encoder_lines': they say one thing, give one"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace slimo
