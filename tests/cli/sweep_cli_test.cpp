@@ -123,6 +123,29 @@ TEST(SweepCli, RootLocusPlot) {
   EXPECT_NE(r.out.find("unstable from K_mt x 1.9 to K_mt x 2"), std::string::npos) << r.out;
 }
 
+// The root locus is framed around every pole and the imaginary axis (issue 16, 5), its colour
+// bar says the parameter's unit, and a 2-D sweep has a panel per axis.
+TEST(SweepCli, TheRootLocusFramesEveryPoleAndShowsBothAxes) {
+  const auto r =
+      run_slimo(kComplete + "--vary T_L=0.006:0.024:0.002 --scale-gain K_mt=0.5:2:0.25 --out " +
+                out("cli_2d_locus.csv") + " --plot " + out("cli_2d_locus.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(fs::file_size(out("cli_2d_locus.png")), 1000u);
+  const std::string gp = slurp(out("cli_2d_locus.gp"));
+  for (const char* line :
+       {"x_lo = STATS_min_x < 0 ? STATS_min_x : 0; x_hi = STATS_max_x > 0 ? STATS_max_x : 0\n",
+        "set xrange [x_lo - dx : x_hi + dx]\n", "set multiplot layout 1,2", "set cblabel 'T_L [s]'",
+        "set cblabel 'K_mt factor (1 = the design)'"}) {
+    EXPECT_NE(gp.find(line), std::string::npos) << line << "\n" << gp;
+  }
+  std::size_t plots = 0;
+  for (std::size_t at = gp.find("\nplot "); at != std::string::npos;
+       at = gp.find("\nplot ", at + 1)) {
+    ++plots;
+  }
+  EXPECT_EQ(plots, 2U) << gp;
+}
+
 TEST(SweepCli, BadInputExitsWithStatusTwoAndOneLine) {
   const std::string csv = " --out " + out("cli_bad.csv");
   const std::pair<std::string, std::string> cases[] = {
