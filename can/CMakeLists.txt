@@ -32,6 +32,7 @@ add_library(slimo_can
   candump_log.cpp
   dbc_reader.cpp
   log_decoder.cpp
+  drive_monitor.cpp
   can_bus.cpp
   controller_node.cpp
   drive_requests.cpp

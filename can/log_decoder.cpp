@@ -103,6 +103,25 @@ FrameDecoding by_dbc(const DbcDatabase& db, const CanFrame& f) {
 
 }  // namespace
 
+bool whole_number(const DecodedSignal& s) {
+  return s.definition->scale == 1.0 && s.definition->offset == 0.0;
+}
+
+std::string number_text(const DecodedSignal& s) {
+  return whole_number(s) ? fmt::format("{}", s.raw) : fmt::format("{}", s.value);
+}
+
+std::string value_text(const DecodedSignal& s) {
+  std::string text = number_text(s);
+  if (!s.definition->unit.empty()) {
+    text += " " + s.definition->unit;
+  }
+  if (const std::string* name = s.definition->value_name(s.raw)) {
+    text += fmt::format(" ({})", *name);
+  }
+  return text;
+}
+
 FrameDecoder builtin_decoder(std::uint8_t node_id) {
   return [node_id](const CanFrame& f) { return builtin(f, node_id); };
 }

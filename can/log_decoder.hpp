@@ -33,6 +33,13 @@ struct FrameDecoding {
 
 using FrameDecoder = std::function<FrameDecoding(const CanFrame&)>;
 
+// A signal of scale 1 and offset 0 (a counter, a code, a parameter word) is its raw integer,
+// exact whatever its size; another its physical value.
+[[nodiscard]] bool whole_number(const DecodedSignal& s);
+[[nodiscard]] std::string number_text(const DecodedSignal& s);
+// The value, its unit and the name the value table gives it: "0.5 p.u.", "3 (LoadEncoderJump)".
+[[nodiscard]] std::string value_text(const DecodedSignal& s);
+
 // By the built-in definitions (host <-> drive and SIL bridge) for the drive at node_id: the
 // firmware's codec (decode_bus) accepts or refuses the frame, the definitions name it.
 [[nodiscard]] FrameDecoder builtin_decoder(std::uint8_t node_id);

@@ -14,6 +14,7 @@ add_library(slimo_cli
   can_command.cpp
   replay_command.cpp
   decode_command.cpp
+  monitor_command.cpp
   controller_command.cpp
   commands.cpp
   completion_command.cpp)

@@ -7,6 +7,7 @@
 #include "cli/controller_command.hpp"
 #include "cli/decode_command.hpp"
 #include "cli/design_command.hpp"
+#include "cli/monitor_command.hpp"
 #include "cli/params_command.hpp"
 #include "cli/replay_command.hpp"
 #include "cli/sil_command.hpp"
@@ -26,6 +27,7 @@ constexpr std::array kCommands{
     Command{"can", add_can_command},
     Command{"replay", add_replay_command},
     Command{"decode", add_decode_command},
+    Command{"monitor", add_monitor_command},
     Command{"controller", add_controller_command},
     Command{"completion", add_completion_command},
 };

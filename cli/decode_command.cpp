@@ -42,28 +42,6 @@ std::string id_text(const can::CanFrame& f) {
   return "0x" + can::candump_id(f);
 }
 
-// A signal of scale 1 and offset 0 (a counter, a code, a parameter word) is its raw integer,
-// exact whatever its size.
-bool whole_number(const can::DecodedSignal& s) {
-  return s.definition->scale == 1.0 && s.definition->offset == 0.0;
-}
-
-std::string number_text(const can::DecodedSignal& s) {
-  return whole_number(s) ? fmt::format("{}", s.raw) : fmt::format("{}", s.value);
-}
-
-// The value, its unit and the name the value table gives it: "0.5 p.u.", "3 (LoadEncoderJump)".
-std::string value_text(const can::DecodedSignal& s) {
-  std::string text = number_text(s);
-  if (!s.definition->unit.empty()) {
-    text += " " + s.definition->unit;
-  }
-  if (const std::string* name = s.definition->value_name(s.raw)) {
-    text += fmt::format(" ({})", *name);
-  }
-  return text;
-}
-
 std::string text_line(const can::DecodedLogFrame& f) {
   const can::FrameDecoding& d = f.decoding;
   std::string line = fmt::format("{}  {}  {}", time_text(f.logged.time_us), f.logged.interface,
@@ -74,7 +52,7 @@ std::string text_line(const can::DecodedLogFrame& f) {
   }
   line += fmt::format("  {}  {}", d.message->name, d.message->sender);
   for (const auto& s : d.signals) {
-    line += fmt::format("  {}={}", s.definition->name, value_text(s));
+    line += fmt::format("  {}={}", s.definition->name, can::value_text(s));
   }
   return line + "\n";
 }
@@ -108,8 +86,8 @@ std::string csv_rows(const can::DecodedLogFrame& f) {
   }
   std::string rows;
   for (const auto& s : d.signals) {
-    rows += fmt::format("{},{},{},{}\n", message, csv_field(s.definition->name), number_text(s),
-                        csv_field(s.definition->unit));
+    rows += fmt::format("{},{},{},{}\n", message, csv_field(s.definition->name),
+                        can::number_text(s), csv_field(s.definition->unit));
   }
   return rows;
 }
@@ -117,8 +95,9 @@ std::string csv_rows(const can::DecodedLogFrame& f) {
 nlohmann::json signals_json(const can::FrameDecoding& d) {
   nlohmann::json signals = nlohmann::json::object();
   for (const auto& s : d.signals) {
-    nlohmann::json v{{"value", whole_number(s) ? nlohmann::json(s.raw) : nlohmann::json(s.value)},
-                     {"unit", s.definition->unit}};
+    nlohmann::json v{
+        {"value", can::whole_number(s) ? nlohmann::json(s.raw) : nlohmann::json(s.value)},
+        {"unit", s.definition->unit}};
     if (const std::string* name = s.definition->value_name(s.raw)) {
       v["label"] = *name;
     }

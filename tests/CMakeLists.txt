@@ -54,7 +54,7 @@ target_link_libraries(io_test PRIVATE slimo_io)
 slimo_test(can_test can/protocol_test.cpp can/candump_log_test.cpp can/candump_tools_test.cpp
   can/can_sil_test.cpp can/replay_test.cpp can/udp_bus_test.cpp
   can/two_process_test.cpp can/socketcan_test.cpp can/slcan_bus_test.cpp can/dbc_reader_test.cpp
-  can/log_decoder_test.cpp)
+  can/log_decoder_test.cpp can/drive_monitor_test.cpp)
 add_dependencies(can_test slimo slimo-protocol-gen)
 target_link_libraries(can_test PRIVATE slimo_can msgpackc-cxx)  # udp_bus_test packs junk
 target_compile_definitions(can_test PRIVATE SLIMO_PROTOCOL_GEN="$<TARGET_FILE:slimo-protocol-gen>")

@@ -382,5 +382,37 @@ TEST(TwoProcesses, AControllerPrintsItsStatisticsOnSigtermAndSigint) {
   }
 }
 
+// `slimo monitor` on the group of a SIL run over UDP sees the drive's messages: its state,
+// the telemetry, the host's and the bridge's frames; with nothing on its group it exits 1.
+TEST(TwoProcesses, AMonitorOnTheGroupSeesTheDriveOfARun) {
+  const std::string bus = udp_bus(13);
+  FILE* monitor = popen(
+      fmt::format("{} monitor --bus {} --duration 3 --plain --refresh 5000", SLIMO_BINARY, bus)
+          .c_str(),
+      "r");
+  ASSERT_NE(monitor, nullptr);
+  char line[1 << 12] = {};
+  ASSERT_NE(fgets(line, sizeof(line), monitor), nullptr);  // the first view: listening
+  EXPECT_EQ(std::string(line).find("slimo monitor: node 1 on " + bus + ": 0 frames"), 0U) << line;
+  const auto run = testing::run_slimo("sil --bus " + bus + " --duration 0.2 --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  std::string views;
+  while (fgets(line, sizeof(line), monitor) != nullptr) {
+    views += line;
+  }
+  EXPECT_EQ(WEXITSTATUS(pclose(monitor)), 0);
+  const std::string last = views.substr(views.rfind("slimo monitor: node 1"));
+  for (const char* seen : {"Heartbeat", "state=2 (Running)", "Telemetry",
+                           "position=", "current_reference=", "DriveCommand", "action=1 (Enable)",
+                           "SilSample", "refused by the transport: 0 datagrams refused"}) {
+    EXPECT_NE(last.find(seen), std::string::npos) << seen << "\n" << last;
+  }
+  const auto nobody = testing::run_slimo("monitor --bus " + udp_bus(14) + " --duration 0.2");
+  EXPECT_EQ(nobody.status, 1);
+  EXPECT_NE(nobody.err.find("slimo monitor: no frame of node 1 on " + udp_bus(14)),
+            std::string::npos)
+      << nobody.err;
+}
+
 }  // namespace
 }  // namespace slimo

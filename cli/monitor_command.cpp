@@ -1,0 +1,107 @@
+#include "cli/monitor_command.hpp"
+#include "cli/command_errors.hpp"
+#include "cli/numbers.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "can/bus_factory.hpp"
+#include "can/drive_monitor.hpp"
+
+namespace slimo::cli {
+
+namespace {
+
+struct MonitorOptions {
+  std::string bus;
+  int node = 1;
+  double duration = 0.0;  // s; 0: until interrupted
+  int refresh_ms = 200;
+  bool plain = false;
+};
+
+volatile std::sig_atomic_t interrupted = 0;
+void interrupt(int /*signal*/) {
+  interrupted = 1;
+}
+
+using Clock = std::chrono::steady_clock;
+
+// On a terminal the view replaces the last one (cursor home, clear below); else each view is
+// written after the last, a blank line between, for a log or a test to read.
+void show(const std::string& view, bool in_place) {
+  std::cout << (in_place ? "\x1b[H\x1b[J" + view : view + "\n") << std::flush;
+}
+
+int run(const MonitorOptions& o) {
+  return report_errors("monitor", [&] {
+    const std::unique_ptr<can::CanBus> bus = can::open_bus(o.bus);
+    can::DriveMonitor monitor(static_cast<std::uint8_t>(o.node));
+    const bool in_place = !o.plain && isatty(STDOUT_FILENO) == 1;
+    const std::string title = fmt::format("slimo monitor: node {} on {}", o.node, o.bus);
+    std::signal(SIGINT, interrupt);
+    std::signal(SIGTERM, interrupt);
+    const Clock::time_point start = Clock::now();
+    const auto elapsed = [&] {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    std::int64_t now_us = 0;  // the bus's time: the latest frame's
+    show(monitor.render(title, now_us, bus->refusals()), in_place);  // listening from here on
+    Clock::time_point next = start + std::chrono::milliseconds(o.refresh_ms);
+    while (interrupted == 0 && (o.duration <= 0.0 || elapsed() < o.duration)) {
+      can::BusFrame f;
+      if (bus->receive(f, std::chrono::milliseconds(20))) {
+        monitor.take(f);
+        now_us = std::max(now_us, f.time_us);
+      }
+      if (Clock::now() >= next) {
+        show(monitor.render(title, now_us, bus->refusals()), in_place);
+        next += std::chrono::milliseconds(o.refresh_ms);
+      }
+    }
+    show(monitor.render(title, now_us, bus->refusals()), in_place);
+    if (monitor.frames() == monitor.unknown()) {
+      report_failure(
+          "monitor", kExitDivergence,
+          fmt::format("no frame of node {} on {} in {:.3g} s", o.node, o.bus, elapsed()));
+      return kExitDivergence;
+    }
+    return kExitOk;
+  });
+}
+
+}  // namespace
+
+void add_monitor_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<MonitorOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "monitor",
+      "a live view of a drive on a bus: state, fault, theta, n, w_1, the limiters, frame "
+      "counters and refusals; exit 1 when no frame of the drive came");
+  cmd->add_option("--bus", o->bus,
+                  "udp:GROUP[:PORT] (python-can's udp_multicast), socketcan:IFACE, "
+                  "slcan:tcp:HOST:PORT or slcan:PATH[@BAUD]")
+      ->required();
+  cmd->add_option("--node", o->node, "the drive's node id (1..63)")
+      ->check(CLI::Range(1, 63))
+      ->capture_default_str();
+  cmd->add_option("--duration", o->duration, "stop after this many seconds (0: at Ctrl-C)")
+      ->check(bounded_number_check(0.0, 86400.0 * 365, "give seconds, such as 10"))
+      ->capture_default_str();
+  cmd->add_option("--refresh", o->refresh_ms, "milliseconds between views")
+      ->check(CLI::Range(10, 60000))
+      ->capture_default_str();
+  cmd->add_flag("--plain", o->plain,
+                "write view after view instead of refreshing in place (the default off a "
+                "terminal)");
+  cmd->callback([o, &exit_code] { exit_code = run(*o); });
+}
+
+}  // namespace slimo::cli

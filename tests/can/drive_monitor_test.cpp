@@ -1,0 +1,54 @@
+// The live view of `slimo monitor` (can/drive_monitor), fed from an in-process bus: each
+// message's latest signals with their units and labels, its frame count and age on the bus's
+// clock, and the frames of no definition counted by reason.
+#include <chrono>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "can/can_bus.hpp"
+#include "can/drive_monitor.hpp"
+#include "firmware/protocol/protocol_definition.hpp"
+#include "tests/support/can_frames.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fw = firmware::protocol;
+using testing::frame;
+
+TEST(DriveMonitor, ShowsEachMessagesLatestSignalsAndCountsTheRest) {
+  can::InprocBus bus(2);
+  can::CanBus& drive = bus.endpoint(0);
+  can::CanBus& tool = bus.endpoint(1);
+  // Heartbeat: Running with both limiters active, then Fault (CommandTimeout); a Telemetry;
+  // a frame of node 5.
+  drive.send({1000, frame(fw::frame_id(1, 1), {2, 0, 0x03, 0, 0, 0})});
+  drive.send({2000, frame(fw::frame_id(1, 3), {0xB6, 0x02, 0, 0, 0xD2, 0x04, 0xF0, 0xD8})});
+  drive.send({2500, frame(fw::frame_id(1, 1), {4, 5, 0, 0, 0, 0})});
+  drive.send({2600, frame(fw::frame_id(5, 3), {0, 0, 0, 0, 0, 0, 0, 0})});
+  can::DriveMonitor monitor(1);
+  can::BusFrame f;
+  while (tool.receive(f, std::chrono::milliseconds(1))) {
+    monitor.take(f);
+  }
+  EXPECT_EQ(monitor.frames(), 4U);
+  EXPECT_EQ(monitor.unknown(), 1U);
+  const std::string view = monitor.render("slimo monitor: node 1 on inproc", 3000, {});
+  for (const char* line :
+       {"slimo monitor: node 1 on inproc: 4 frames, 1 unknown\n",
+        "  Heartbeat                  2 frames, 0.001 s ago:  state=4 (Fault)  fault=5 "
+        "(CommandTimeout)  speed_limited=0  current_limited=0",
+        "  Telemetry                  1 frames, 0.001 s ago:  position=0.000694 p.u.  "
+        "speed=0.1234 p.u.  current_reference=-1 p.u.\n",
+        "  unknown: the id of node 5, not of node 1 (--node) (1 frames)\n"}) {
+    EXPECT_NE(view.find(line), std::string::npos) << line << "\n" << view;
+  }
+  EXPECT_EQ(view.find("refused by the transport"), std::string::npos);  // inproc refuses none
+  const std::string empty = can::DriveMonitor(1).render("t", 0, {{"not msgpack", 2}});
+  EXPECT_NE(empty.find("  no frame of the drive yet\n"), std::string::npos) << empty;
+  EXPECT_NE(empty.find("refused by the transport: "), std::string::npos) << empty;
+}
+
+}  // namespace
+}  // namespace slimo
