@@ -12,7 +12,7 @@ namespace slimo::cli {
 // The exit statuses of every command, one per class of outcome (README "Exit status").
 enum ExitStatus : int {
   kExitOk = 0,          // done; a run settled or was short on purpose (not_settled)
-  kExitDivergence = 1,  // the input disagrees with its reference: replay --check, decode
+  kExitDivergence = 1,  // the input disagrees with its reference: replay --check, decode, monitor
   kExitBadInput = 2,    // a bad flag, file, design or bus; a failed write
   kExitRunFailed = 3,   // a run that faulted or was aborted
 };
@@ -24,7 +24,8 @@ enum ExitStatus : int {
 inline constexpr const char* kExitStatusHelp =
     "Exit status, by class, for every command: 0 done (a run that settled, or not_settled); 1 "
     "a mismatch (replay --check: the firmware's answers differ from the log; decode: frames no "
-    "definition has); 2 bad input (a flag, file, design or bus) or a failed write; 3 a run "
+    "definition has; monitor: no frame of the drive came); 2 bad input (a flag, file, design or "
+    "bus) or a failed write; 3 a run "
     "that faulted or was aborted. With --json a failure is one JSON object on stderr: "
     "{\"command\", \"exit_status\", \"class\", \"message\"}.";
 
