@@ -30,6 +30,9 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 option(SLIMO_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The host libraries are static and python/ links them into a shared module: position-
+# independent code for all of them (after the cross build's return(): the image is not).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # The `sanitize` preset: the whole host build (slimo itself, which the CLI tests run, and every
 # test) under ASan and UBSan, any report fatal; and gcov line coverage for the firmware figure.
 option(SLIMO_SANITIZE "Build the host code with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -67,6 +70,7 @@ add_subdirectory(parameters)
 add_subdirectory(can)
 add_subdirectory(sil)
 add_subdirectory(cli)
+add_subdirectory(python)
 
 if(SLIMO_BUILD_TESTS)
   enable_testing()

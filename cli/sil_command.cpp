@@ -102,7 +102,7 @@ struct Run {
 // no trace is kept in memory whatever the duration.
 class RunFiles {
  public:
-  explicit RunFiles(const parameters::RunFields& f) : f_(f) {}
+  RunFiles(const parameters::RunFields& f, const TraceSink& sink) : f_(f), sink_(sink) {}
 
   // Opens the files for a run of this plant; returns what the run does with its rows. The
   // trace is in `units`; the plot's data stays per-unit, as the plot reads it.
@@ -113,16 +113,22 @@ class RunFiles {
     if (!f_.plot.value_or("").empty()) {
       plot_.emplace(sil::plot_data_path(*f_.plot), two_mass);
     }
+    if (sink_) {
+      rows_ = sink_(two_mass, units);
+    }
     sil::TraceRecording recording;
     recording.in_position_band = f_.in_position_band.value();
     recording.rate = f_.trace_rate.value_or(0.0);
     recording.events = f_.trace_events.value_or(false);
-    if (trace_ || plot_) {
+    if (trace_ || plot_ || rows_) {
       recording.on_row = [this](const sil::TraceRow& row) {
         for (auto* file : {&trace_, &plot_}) {
           if (*file) {
             (*file)->row(row);
           }
+        }
+        if (rows_) {
+          rows_(row);
         }
       };
     }
@@ -140,7 +146,9 @@ class RunFiles {
 
  private:
   const parameters::RunFields& f_;
+  const TraceSink& sink_;
   std::optional<sil::TraceWriter> trace_, plot_;
+  std::function<void(const sil::TraceRow&)> rows_;
 };
 
 // How a hybrid run reaches its controller (a bus, the image in QEMU); `extra` gets the
@@ -327,10 +335,10 @@ void check_paths(const SimulationOptions& o, const parameters::RunFields& f) {
   io::check_distinct(paths);
 }
 
-// Refuses a trace rate with no trace to give it to, and event rows asked for without a rate
-// (without one every event is in the trace already).
-void check_trace_rate(const parameters::RunFields& f) {
-  const bool traced = !f.trace.value_or("").empty() || !f.plot.value_or("").empty();
+// Refuses a trace rate with no trace to give it to (a file, or `sink`: a caller's), and event
+// rows asked for without a rate (without one every event is in the trace already).
+void check_trace_rate(const parameters::RunFields& f, bool sink) {
+  const bool traced = sink || !f.trace.value_or("").empty() || !f.plot.value_or("").empty();
   if (f.trace_rate && !traced) {
     throw std::runtime_error(fmt::format(
         "{}: a rate for the trace's rows needs a trace (--trace FILE) or a plot (--plot FILE)",
@@ -355,7 +363,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     const sil::SimulationMode mode = parse_mode(f);
     check_run_bounds(f, o.torque);
     check_paths(o, f);
-    check_trace_rate(f);
+    check_trace_rate(f, o.trace_sink != nullptr);
     const bool speed = run.fields.design.structure == "speed";
     run.step = !f.setpoints.empty() ? f.setpoints.front().value : speed ? 0.02 : 25.0;
     if (hybrid_only && !sil::is_hybrid(mode)) {
@@ -365,7 +373,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     }
     parameters::ParameterFile set;
     nlohmann::json extra = nlohmann::json::object();
-    RunFiles files(f);
+    RunFiles files(f, o.trace_sink);
     const sil::SimulationResult result =
         sil::is_hybrid(mode) ? run_hybrid_mode(run, mode, controller, set, files, extra)
                              : run_continuous_mode(run, mode, set, files);
@@ -558,8 +566,9 @@ CLI::App* add_run_command(CLI::App& app, const char* name, const char* descripti
 }
 
 void add_bus_command(CLI::App& app, int& exit_code, const char* name, const char* description,
-                     bool start_controller) {
+                     bool start_controller, TraceSink sink = {}) {
   auto o = std::make_shared<BusCommandOptions>();
+  o->run.trace_sink = std::move(sink);
   CLI::App* cmd = add_run_command(app, name, description, o->run, o->bus);
   cmd->callback([o, name, start_controller, &exit_code] {
     exit_code = run_simulation(name, o->run, false, [&](const auto& setup, auto& extra) {
@@ -571,10 +580,14 @@ void add_bus_command(CLI::App& app, int& exit_code, const char* name, const char
 }  // namespace
 
 void add_sil_command(CLI::App& app, int& exit_code) {
+  add_sil_command(app, exit_code, {});
+}
+
+void add_sil_command(CLI::App& app, int& exit_code, TraceSink sink) {
   add_bus_command(app, exit_code, "sil",
                   "run the firmware against the plant and the emulated analog current loop; with "
                   "no flags, the bench of thesis fig. 5.34",
-                  true);
+                  true, std::move(sink));
 }
 
 void add_pil_command(CLI::App& app, int& exit_code) {

@@ -4,6 +4,7 @@
 // defaults, the file and the flags.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -11,8 +12,15 @@
 
 #include "cli/design_options.hpp"
 #include "parameters/scenario_file.hpp"
+#include "sil/output_units.hpp"
+#include "sil/simulation_types.hpp"
 
 namespace slimo::cli {
+
+// Where a caller in this process (the Python module) takes a run's trace rows, besides the
+// files: given whether the run is two-mass and its units, the function each row goes to.
+using TraceSink = std::function<std::function<void(const sil::TraceRow&)>(
+    bool two_mass, const sil::OutputUnits& units)>;
 
 struct SimulationOptions {
   std::string scenario;  // a scenario file; empty: none
@@ -25,8 +33,9 @@ struct SimulationOptions {
   bool trace_events = false;  // --trace-events
   std::string params;         // run this parameter set instead of designing
   double torque = 0.0;
-  std::string candump;  // record the bus traffic (candump log)
-  int node = 1;         // the controller's node id
+  std::string candump;   // record the bus traffic (candump log)
+  int node = 1;          // the controller's node id
+  TraceSink trace_sink;  // none from the command line
 
   void add_to(CLI::App& command);
   // --candump and --node, after the command's own way to the controller in the help.

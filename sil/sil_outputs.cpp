@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "io/output_file.hpp"
 #include "plot/gnuplot.hpp"
@@ -40,38 +41,52 @@ std::string outcome_text(const SimulationResult& r) {
   return text;
 }
 
-TraceWriter::TraceWriter(const std::filesystem::path& path, bool two_mass, const OutputUnits& units)
-    : file_(path), two_mass_(two_mass), units_(units) {
-  const OutputUnits& u = units_;
-  std::string header = fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},speed_limited,current_limited,sliding",
-      u.named("t", "s"), u.named("i", "A"), u.named("n", "rad/s"), u.named("theta", "rad"),
-      u.named("s", "A"), u.named("u", "V"), u.named("u_eq", "V"), u.named("w1", "A"),
-      u.named("reference", u.controlled_unit), u.named("e_n", "A"), u.named("w_n", "A"),
-      u.named("e_1", "A"), u.named("x_R", u.controlled_unit));
+std::vector<std::string> trace_columns(bool two_mass, const OutputUnits& u) {
+  std::vector<std::string> columns = {u.named("t", "s"),
+                                      u.named("i", "A"),
+                                      u.named("n", "rad/s"),
+                                      u.named("theta", "rad"),
+                                      u.named("s", "A"),
+                                      u.named("u", "V"),
+                                      u.named("u_eq", "V"),
+                                      u.named("w1", "A"),
+                                      u.named("reference", u.controlled_unit),
+                                      u.named("e_n", "A"),
+                                      u.named("w_n", "A"),
+                                      u.named("e_1", "A"),
+                                      u.named("x_R", u.controlled_unit),
+                                      "speed_limited",
+                                      "current_limited",
+                                      "sliding"};
   if (two_mass) {
-    header += fmt::format(",{},{},{},load_stuck", u.named("m_t", "Nm"), u.named("n_M", "rad/s"),
-                          u.named("theta_M", "rad"));
+    columns.insert(columns.end(), {u.named("m_t", "Nm"), u.named("n_M", "rad/s"),
+                                   u.named("theta_M", "rad"), "load_stuck"});
   }
-  file_.write(header + "\n");
+  return columns;
 }
 
-void TraceWriter::row(const TraceRow& row) {
-  const OutputUnits& u = units_;
-  std::string line = fmt::format(
-      "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-      "{:.9g},{:.9g},{:.9g},{:d},{:d},{:d}",
-      row.t, row.i * u.current, row.n * u.speed, row.theta * u.position, row.s * u.command,
-      row.u * u.voltage, row.u_eq * u.voltage, row.w1 * u.command, row.reference * u.controlled,
-      row.e_n * u.command, row.w_n * u.command, row.e_1 * u.command, row.x_R * u.controlled,
-      static_cast<int>(row.speed_limited), static_cast<int>(row.current_limited),
-      static_cast<int>(row.sliding));
-  if (two_mass_) {  // the motor side and the screw (6.48f)
-    line += fmt::format(",{:.9g},{:.9g},{:.9g},{:d}", row.m_t * u.torque, row.n_M * u.speed,
-                        row.theta_M * u.position, static_cast<int>(row.load_stuck));
+void trace_values(const TraceRow& r, bool two_mass, const OutputUnits& u,
+                  std::vector<double>& out) {
+  const auto flag = [](bool b) { return b ? 1.0 : 0.0; };
+  out.assign({r.t, r.i * u.current, r.n * u.speed, r.theta * u.position, r.s * u.command,
+              r.u * u.voltage, r.u_eq * u.voltage, r.w1 * u.command, r.reference * u.controlled,
+              r.e_n * u.command, r.w_n * u.command, r.e_1 * u.command, r.x_R * u.controlled,
+              flag(r.speed_limited), flag(r.current_limited), flag(r.sliding)});
+  if (two_mass) {  // the motor side and the screw (6.48f)
+    out.insert(out.end(),
+               {r.m_t * u.torque, r.n_M * u.speed, r.theta_M * u.position, flag(r.load_stuck)});
   }
-  line += "\n";
-  file_.write(line);
+}
+
+TraceWriter::TraceWriter(const std::filesystem::path& path, bool two_mass, const OutputUnits& units)
+    : file_(path), two_mass_(two_mass), units_(units) {
+  file_.write(fmt::format("{}\n", fmt::join(trace_columns(two_mass, units_), ",")));
+}
+
+// Nine significant digits; a flag's 0 or 1 prints as the integer it is.
+void TraceWriter::row(const TraceRow& row) {
+  trace_values(row, two_mass_, units_, values_);
+  file_.write(fmt::format("{:.9g}\n", fmt::join(values_, ",")));
 }
 
 void TraceWriter::close() {

@@ -27,6 +27,14 @@
 
 namespace slimo::sil {
 
+// The trace's columns in `units` (per-unit: the names above), the two-mass ones last.
+[[nodiscard]] std::vector<std::string> trace_columns(bool two_mass, const OutputUnits& units = {});
+
+// A row's values in the order of trace_columns, the flags as 0 or 1, into `out` (reused from
+// row to row, so that a long trace allocates once).
+void trace_values(const TraceRow& r, bool two_mass, const OutputUnits& units,
+                  std::vector<double>& out);
+
 // The CSV trace, written row by row as the run makes it, so that a long run keeps no trace
 // in memory; every write is checked (io::OutputError "cannot write PATH: REASON").
 class TraceWriter {
@@ -40,6 +48,7 @@ class TraceWriter {
   io::OutputFile file_;
   bool two_mass_ = false;
   OutputUnits units_;
+  std::vector<double> values_;
 };
 
 // The data file the plot of `plot` reads: its rows are streamed there during the run.

@@ -168,3 +168,15 @@ add_test(NAME architecture_matches_docs
 add_test(NAME architecture_check_refuses_drift
          COMMAND /usr/bin/python3
                  ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_architecture_test.py)
+
+# The Python package (python/, docs/python.md): pytest on the module in the build tree, each
+# answer compared with the slimo executable's; and the example of docs/python.md run as written.
+if(TARGET _slimo)
+  foreach(part design sil parameters candump doc_example)
+    add_test(NAME python_${part}
+             COMMAND ${SLIMO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
+    set_tests_properties(python_${part} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${SLIMO_PYTHON_DIR};SLIMO_BINARY=$<TARGET_FILE:slimo>;SLIMO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

@@ -18,6 +18,8 @@ packages=(
   libmsgpack-cxx-dev       # the python-can udp_multicast wire format
   clang libclang-rt-14-dev # libFuzzer targets of the frame handling and the log parser
   can-utils python3-can    # the real tools the candump log compatibility tests run
+  pybind11-dev python3-pybind11 python3-dev  # the Python module slimo (python/)
+  python3-pytest python3-matplotlib  # its tests and the plot of docs/python.md
   python3-serial           # pyserial, for python-can's slcan interface (the SLCAN bus tests)
   libsocketcan-dev         # SocketCAN interface management (slimo can up/down/state)
   qemu-system-x86 busybox-static cpio  # the SocketCAN test VM (tests/can/socketcan_vm.sh)
