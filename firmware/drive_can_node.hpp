@@ -252,8 +252,11 @@ class DriveCanNode {
   void emit_telemetry() {
     const auto& t = drive_.telemetry();
     const auto* tm = protocol::message_of(protocol::Command::Telemetry);
+    // The controlled side's speed, as theta_y is its position: the load's on the two-mass
+    // axis, the motor's on the rigid drive (whose n_L is 0).
+    const float n_y = is_two_mass(drive_.parameters().structure) ? t.measured.n_L : t.measured.n_M;
     emit(protocol::Command::Telemetry,
-         Raw{clamped(tm->signals[0], t.measured.theta_y), clamped(tm->signals[1], t.measured.n_L),
+         Raw{clamped(tm->signals[0], t.measured.theta_y), clamped(tm->signals[1], n_y),
              clamped(tm->signals[2], t.control.w1)});
     const auto* ct = protocol::message_of(protocol::Command::ControllerTelemetry);
     const int limiter = (t.control.speed.active ? 1 : 0) | (t.control.current.active ? 2 : 0);

@@ -73,9 +73,11 @@ TEST(DecodeCli, TextIsOneLinePerFrameWithNamesSendersValuesAndUnits) {
                        "0.000000  can0  0x021  Heartbeat  Drive  state=2 (Running)  fault=0 "
                        "(None)  speed_limited=1  current_limited=1  bridge_enabled=1  "
                        "parameters_unlocked=0  rejected_frames=0  rejected_reasons=0"));
+  // The rigid drive's Telemetry speed is the motor's, as measured (the observer's 0.006 after
+  // the first step; it was the unused n_L, always 0).
   EXPECT_TRUE(has_line(lines,
                        "0.002500  can0  0x023  Telemetry  Drive  position=0.000694 p.u.  "
-                       "speed=0 p.u.  current_reference=1 p.u."));
+                       "speed=0.006 p.u.  current_reference=1 p.u."));
 }
 
 // The CSV's rows as their fields (no field of this log is quoted).
