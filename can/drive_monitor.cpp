@@ -31,10 +31,31 @@ void DriveMonitor::take(const BusFrame& f) {
     ++unknown_by_reason_[d.unknown];
     return;
   }
+  if (d.message->name == "Telemetry") {
+    keep_telemetry(f.time_us, d);
+  }
   Latest& latest = messages_[d.message->name];
   latest.time_us = f.time_us;
   ++latest.count;
   latest.decoding = std::move(d);
+}
+
+void DriveMonitor::keep_telemetry(std::int64_t time_us, const FrameDecoding& d) {
+  TelemetrySample sample{time_us, 0.0, 0.0, 0.0};
+  for (const auto& s : d.signals) {
+    const std::string& name = s.definition->name;
+    double* field = name == "position"            ? &sample.theta
+                    : name == "speed"             ? &sample.n
+                    : name == "current_reference" ? &sample.w1
+                                                  : nullptr;
+    if (field != nullptr) {
+      *field = s.value;
+    }
+  }
+  telemetry_.push_back(sample);
+  while (telemetry_.front().time_us < time_us - kTelemetryWindowUs) {
+    telemetry_.pop_front();
+  }
 }
 
 std::string DriveMonitor::render(std::string_view title, std::int64_t now_us,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <string>
 #include <string_view>
@@ -14,6 +15,13 @@
 #include "can/log_decoder.hpp"
 
 namespace slimo::can {
+
+// The Telemetry of the last kTelemetryWindowUs of bus time, for a live plot.
+struct TelemetrySample {
+  std::int64_t time_us = 0;
+  double theta = 0.0, n = 0.0, w1 = 0.0;  // position, speed, current_reference (per-unit)
+};
+inline constexpr std::int64_t kTelemetryWindowUs = 10'000'000;
 
 class DriveMonitor {
  public:
@@ -27,6 +35,7 @@ class DriveMonitor {
   [[nodiscard]] std::string render(std::string_view title, std::int64_t now_us,
                                    const std::vector<TransportRefusal>& refusals) const;
 
+  [[nodiscard]] const std::deque<TelemetrySample>& telemetry() const { return telemetry_; }
   [[nodiscard]] std::uint64_t frames() const { return frames_; }
   [[nodiscard]] std::uint64_t unknown() const { return unknown_; }
 
@@ -40,6 +49,8 @@ class DriveMonitor {
   std::map<std::string, Latest, std::less<>> messages_;  // by message name
   std::map<std::string, std::uint64_t, std::less<>> unknown_by_reason_;
   std::uint64_t frames_ = 0, unknown_ = 0;
+  std::deque<TelemetrySample> telemetry_;
+  void keep_telemetry(std::int64_t time_us, const FrameDecoding& d);
 };
 
 }  // namespace slimo::can

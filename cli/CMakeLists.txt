@@ -20,7 +20,7 @@ add_library(slimo_cli
   completion_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_sil slimo_can slimo_pil CLI11::CLI11
-                                PRIVATE fmt::fmt nlohmann_json::nlohmann_json slimo_warnings)
+                                PRIVATE fmt::fmt nlohmann_json::nlohmann_json slimo_plot slimo_warnings)
 
 # The text of `slimo --version`, remade at every build with the sources' git revision; only
 # the executable holds it, so that a new commit relinks slimo and nothing else.

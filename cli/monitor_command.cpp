@@ -5,15 +5,19 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include "can/bus_factory.hpp"
 #include "can/drive_monitor.hpp"
+#include "io/output_file.hpp"
+#include "plot/gnuplot.hpp"
 
 namespace slimo::cli {
 
@@ -25,7 +29,47 @@ struct MonitorOptions {
   double duration = 0.0;  // s; 0: until interrupted
   int refresh_ms = 200;
   bool plain = false;
+  std::string plot_live;  // a figure of the last seconds' telemetry, redrawn as it comes
 };
+
+// How often the live figure is redrawn: gnuplot is a process; once a second is live enough.
+constexpr auto kPlotPeriod = std::chrono::seconds(1);
+
+// The telemetry of the last kTelemetryWindowUs as a figure (FILE.png, .svg or .pdf; its data
+// FILE.live.csv and script FILE.gp beside it): theta, n and w_1 against the bus's time, each
+// in its panel, per-unit.
+void draw_live(const std::filesystem::path& plot, const can::DriveMonitor& m,
+               const std::string& title) {
+  std::filesystem::path data = plot;
+  data.replace_extension(".live.csv");
+  std::string rows = "t_s,theta,n,w1\n";
+  for (const auto& s : m.telemetry()) {
+    rows += fmt::format("{:.6f},{:.9g},{:.9g},{:.9g}\n", static_cast<double>(s.time_us) * 1e-6,
+                        s.theta, s.n, s.w1);
+  }
+  io::write_file(data, rows);
+  if (m.telemetry().empty()) {
+    return;  // nothing to draw yet: gnuplot refuses an empty table
+  }
+  using plot::quote;
+  for (const auto& [format, file] : plot::outputs_for(plot, "--plot-live")) {
+    const std::filesystem::path script = plot::script_for(file);
+    std::string gp = plot::terminal(format, 1000, 900);
+    gp += fmt::format(
+        "set output {}\nset datafile separator ','\nset grid\nset key off\n"
+        "set multiplot layout 3,1 title {} noenhanced\n"
+        "set xlabel 't [s] (the bus time)'\n",
+        quote(file), quote(title));
+    for (const auto& [column, label] :
+         {std::pair{2, "theta (per-unit of Theta_n)"}, std::pair{3, "n (per-unit of Omega_n)"},
+          std::pair{4, "w_1 (per-unit: i = w_1 / k_i)"}}) {
+      gp += fmt::format("set ylabel '{}'\nplot {} skip 1 using 1:{} with lines lw 1.5\n", label,
+                        quote(data), column);
+    }
+    io::write_file(script, gp + "unset multiplot\n");
+    plot::run(script);
+  }
+}
 
 volatile std::sig_atomic_t interrupted = 0;
 void interrupt(int /*signal*/) {
@@ -42,6 +86,9 @@ void show(const std::string& view, bool in_place) {
 
 int run(const MonitorOptions& o) {
   return report_errors("monitor", [&] {
+    if (!o.plot_live.empty()) {
+      (void)plot::outputs_for(o.plot_live, "--plot-live");  // a format gnuplot writes, first
+    }
     const std::unique_ptr<can::CanBus> bus = can::open_bus(o.bus);
     can::DriveMonitor monitor(static_cast<std::uint8_t>(o.node));
     const bool in_place = !o.plain && isatty(STDOUT_FILENO) == 1;
@@ -55,6 +102,12 @@ int run(const MonitorOptions& o) {
     std::int64_t now_us = 0;  // the bus's time: the latest frame's
     show(monitor.render(title, now_us, bus->refusals()), in_place);  // listening from here on
     Clock::time_point next = start + std::chrono::milliseconds(o.refresh_ms);
+    Clock::time_point next_plot = start + kPlotPeriod;
+    const auto draw = [&] {
+      if (!o.plot_live.empty()) {
+        draw_live(o.plot_live, monitor, title);
+      }
+    };
     while (interrupted == 0 && (o.duration <= 0.0 || elapsed() < o.duration)) {
       can::BusFrame f;
       if (bus->receive(f, std::chrono::milliseconds(20))) {
@@ -65,8 +118,13 @@ int run(const MonitorOptions& o) {
         show(monitor.render(title, now_us, bus->refusals()), in_place);
         next += std::chrono::milliseconds(o.refresh_ms);
       }
+      if (Clock::now() >= next_plot) {
+        draw();
+        next_plot += kPlotPeriod;
+      }
     }
     show(monitor.render(title, now_us, bus->refusals()), in_place);
+    draw();
     if (monitor.frames() == monitor.unknown()) {
       report_failure(
           "monitor", kExitDivergence,
@@ -101,6 +159,9 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--plain", o->plain,
                 "write view after view instead of refreshing in place (the default off a "
                 "terminal)");
+  cmd->add_option("--plot-live", o->plot_live,
+                  "redraw the last 10 s of telemetry (theta, n, w_1) with gnuplot every second "
+                  "into FILE.png, .svg or .pdf (an image viewer that reloads shows it live)");
   cmd->callback([o, &exit_code] { exit_code = run(*o); });
 }
 

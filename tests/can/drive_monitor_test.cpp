@@ -45,6 +45,12 @@ TEST(DriveMonitor, ShowsEachMessagesLatestSignalsAndCountsTheRest) {
     EXPECT_NE(view.find(line), std::string::npos) << line << "\n" << view;
   }
   EXPECT_EQ(view.find("refused by the transport"), std::string::npos);  // inproc refuses none
+  // The Telemetry kept for the live plot: its time and theta, n, w_1.
+  ASSERT_EQ(monitor.telemetry().size(), 1U);
+  EXPECT_EQ(monitor.telemetry()[0].time_us, 2000);
+  EXPECT_EQ(monitor.telemetry()[0].theta, 0.000694);
+  EXPECT_EQ(monitor.telemetry()[0].n, 0.1234);
+  EXPECT_EQ(monitor.telemetry()[0].w1, -1.0);
   const std::string empty = can::DriveMonitor(1).render("t", 0, {{"not msgpack", 2}});
   EXPECT_NE(empty.find("  no frame of the drive yet\n"), std::string::npos) << empty;
   EXPECT_NE(empty.find("refused by the transport: "), std::string::npos) << empty;

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -386,10 +387,13 @@ TEST(TwoProcesses, AControllerPrintsItsStatisticsOnSigtermAndSigint) {
 // the telemetry, the host's and the bridge's frames; with nothing on its group it exits 1.
 TEST(TwoProcesses, AMonitorOnTheGroupSeesTheDriveOfARun) {
   const std::string bus = udp_bus(13);
-  FILE* monitor = popen(
-      fmt::format("{} monitor --bus {} --duration 3 --plain --refresh 5000", SLIMO_BINARY, bus)
-          .c_str(),
-      "r");
+  const std::filesystem::path live = kOut / "monitor_live.png";
+  std::filesystem::remove(live);
+  FILE* monitor =
+      popen(fmt::format("{} monitor --bus {} --duration 3 --plain --refresh 5000 --plot-live {}",
+                        SLIMO_BINARY, bus, live.string())
+                .c_str(),
+            "r");
   ASSERT_NE(monitor, nullptr);
   char line[1 << 12] = {};
   ASSERT_NE(fgets(line, sizeof(line), monitor), nullptr);  // the first view: listening
@@ -407,6 +411,11 @@ TEST(TwoProcesses, AMonitorOnTheGroupSeesTheDriveOfARun) {
                            "SilSample", "refused by the transport: 0 datagrams refused"}) {
     EXPECT_NE(last.find(seen), std::string::npos) << seen << "\n" << last;
   }
+  // The live figure of the telemetry: a PNG, its data the run's Telemetry rows.
+  EXPECT_EQ(testing::slurp(live).substr(0, 4), "\x89PNG");
+  const std::string rows = testing::slurp(kOut / "monitor_live.live.csv");
+  EXPECT_EQ(rows.rfind("t_s,theta,n,w1\n", 0), 0U) << rows.substr(0, 100);
+  EXPECT_GT(std::count(rows.begin(), rows.end(), '\n'), 50) << rows.substr(0, 200);
   const auto nobody = testing::run_slimo("monitor --bus " + udp_bus(14) + " --duration 0.2");
   EXPECT_EQ(nobody.status, 1);
   EXPECT_NE(nobody.err.find("slimo monitor: no frame of node 1 on " + udp_bus(14)),
