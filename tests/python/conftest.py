@@ -20,3 +20,13 @@ def cli_error(stderr):
     """The message of the CLI's text failure line "slimo COMMAND: error: MESSAGE"."""
     line = stderr.strip().splitlines()[-1]
     return line.split(": error: ", 1)[1]
+
+
+def expect_refused_as_cli(cli, call, command_line, **keywords):
+    """call(**keywords) raises ValueError with the message the CLI gives command_line (a list
+    of arguments it refuses with exit status 2)."""
+    status, _, err = cli(*command_line)
+    assert status == 2, err
+    with pytest.raises(ValueError) as refused:
+        call(**keywords)
+    assert str(refused.value) == cli_error(err)

@@ -5,7 +5,7 @@ import json
 import pytest
 
 import slimo
-from conftest import cli_error
+from conftest import expect_refused_as_cli
 
 
 def cli_json(cli, *args):
@@ -38,11 +38,7 @@ def test_keywords_are_the_flags(cli):
 
 
 def test_bad_pole_list_raises_the_cli_message(cli):
-    status, _, err = cli("design", "--poles", "-80,abc")
-    assert status == 2
-    with pytest.raises(ValueError) as refused:
-        slimo.design(poles="-80,abc")
-    assert str(refused.value) == cli_error(err)
+    expect_refused_as_cli(cli, slimo.design, ["design", "--poles", "-80,abc"], poles="-80,abc")
 
 
 def test_bad_flag_value_raises_value_error():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import slimo
-from conftest import cli_error
+from conftest import expect_refused_as_cli
 
 # The keys that measure the machine, not the run.
 TIMING_KEYS = {"wall_seconds", "real_time_factor", "run_id"}
@@ -54,8 +54,4 @@ def test_trace_rate_thins_the_trace():
 
 
 def test_bad_mode_raises_the_cli_message(cli):
-    status, _, err = cli("sil", "--mode", "warp")
-    assert status == 2
-    with pytest.raises(ValueError) as refused:
-        slimo.sil(mode="warp")
-    assert str(refused.value) == cli_error(err)
+    expect_refused_as_cli(cli, slimo.sil, ["sil", "--mode", "warp"], mode="warp")
