@@ -86,6 +86,7 @@ void run_command(const std::string& name, const std::vector<std::string>& args, 
   std::vector<std::string> line = {"slimo", name};
   line.insert(line.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(line.size());
   for (std::string& word : line) {
     argv.push_back(word.data());
   }
