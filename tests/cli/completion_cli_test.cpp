@@ -36,8 +36,9 @@ fs::path script(const std::string& tag) {
 std::set<std::string> offered(const std::string& line) {
   static int calls = 0;  // ctest runs the tests in parallel: every call has its own files
   const std::string tag = std::to_string(getpid()) + "_" + std::to_string(++calls);
+  const fs::path source = script(tag);  // makes kDir: the call is written into it next
   const fs::path call = kDir / ("call_" + tag + ".bash");
-  std::ofstream(call) << "source '" << script(tag).string() << "'\nCOMP_WORDS=(" << line
+  std::ofstream(call) << "source '" << source.string() << "'\nCOMP_WORDS=(" << line
                       << (line.ends_with(' ') ? "''" : "")
                       << ")\nCOMP_CWORD=$((${#COMP_WORDS[@]} - 1))\n_slimo\n"
                       << "printf '%s\\n' \"${COMPREPLY[@]}\"\n";
