@@ -8,33 +8,12 @@
 #include "cli/design_text.hpp"
 #include "cli/numbers.hpp"
 #include "cli/plant_options.hpp"
+#include "design/default_poles.hpp"
 #include "design/design_error.hpp"
 
 namespace slimo::cli {
 
 namespace {
-
-// The thesis' pole choice for each structure (5.4.6, 5.5.6, 5.7.10.2, 6.10.5, 6.12.2, 6.14.2 b).
-std::string thesis_poles(design::Structure s) {
-  switch (s) {
-    case design::Structure::Speed:
-      return "-160";
-    case design::Structure::Position:
-      return "-80+80j";
-    case design::Structure::PositionIntegrator:
-      return "-53.333333333333336,-53.333333333333336+53.333333333333336j";
-    case design::Structure::TwoMassComplete:
-      return "-148,-148+74j,-148+148j";
-    case design::Structure::TwoMassPartial:
-      return "-148+74j,-148+148j";
-    case design::Structure::TwoMassLoad:
-      return "-56,-56+56j";
-    case design::Structure::StateFeedback:
-    case design::Structure::StateFeedbackIntegrator:
-      break;
-  }
-  return {};
-}
 
 // The enum value `text` names, or DesignError "WHERE: unknown WHAT (the valid names)", WHERE
 // the flag or the file's line and key (parameters::source_of).
@@ -170,12 +149,6 @@ design::DesignRequest design_request(const parameters::DesignFields& f) {
   }
   r.method = parse_flag<design::Method>(f, "method", "--method", *f.method, "method");
   r.T_E = positive(f, "te", "--te", f.te.value(), "the sampling period T_E");
-  const std::string pole_list = f.poles.value_or(thesis_poles(r.structure));
-  if (pole_list.empty()) {
-    throw design::DesignError(
-        fmt::format("--poles is required for the {} structure", structure_name));
-  }
-  r.poles = located(f, "poles", [&] { return parse_pole_list(pole_list); });
   r.kw = located(f, "kw", [&] { return parse_reference_gain(f.kw.value()); });
   if (f.speed_model) {
     r.speed_model = parse_flag<design::SpeedModel>(f, "speed_model", "--speed-model",
@@ -188,6 +161,10 @@ design::DesignRequest design_request(const parameters::DesignFields& f) {
         parameters::source_of(f.origins, "design_model", "--design-model", design_model)));
   }
   r.rigid_design_model = design_model == "rigid";
+  if (!f.poles) {
+    return design::with_default_poles(r);  // every other field set: the rule designs with them
+  }
+  r.poles = located(f, "poles", [&] { return parse_pole_list(*f.poles); });
   return r;
 }
 
@@ -243,7 +220,8 @@ void DesignOptions::add_to(CLI::App& cmd, const char* step_help) {
       ->default_str(fmt::format("{}", *d.te));
   cmd.add_option("--poles", g.poles,
                  "continuous-time poles [rad/s], comma-separated, a+bj implies a-bj "
-                 "(default: the thesis' choice for the structure)");
+                 "(default: the thesis' choice for the structure, scaled to the plant by the "
+                 "quantization of its measurements; the result's pole_rule says how)");
   cmd.add_option("--kw", g.kw, "K_w: xR, zi, zi:P, pi, pi:P or a number")->default_str(*d.kw);
   cmd.add_option("--method", g.method,
                  fmt::format("{}", fmt::join(names_of<design::Method>(), ", ")))

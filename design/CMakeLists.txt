@@ -8,6 +8,7 @@ add_library(slimo_design
   controller_design.cpp
   speed_limit_segments.cpp
   design_analysis.cpp
+  default_poles.cpp
   design_report.cpp
   design_units.cpp
   sensitivity_sweep.cpp

@@ -35,6 +35,13 @@ struct slimo::EnumNames<slimo::design::Method> {
 
 namespace slimo::design {
 
+// How a design's poles were chosen: given, or by the default rule (design/default_poles.hpp).
+struct PoleChoice {
+  std::string rule = "given";  // given, thesis, ceiling, quantization, smallest-share
+  double scale = 1.0;          // the thesis' poles for the structure times this
+  std::string reason = "given (--poles, [design] poles)";  // one sentence for the report
+};
+
 struct DesignRequest {
   plant_models::PlantParameters plant;
   Structure structure = Structure::PositionIntegrator;
@@ -44,6 +51,7 @@ struct DesignRequest {
   ReferenceGainChoice kw;
   std::optional<SpeedModel> speed_model;  // default: difference for two-mass, ideal for rigid
   bool rigid_design_model = false;        // two-mass-load: design on the rigid equivalent
+  PoleChoice pole_choice;
 };
 
 // A gain as shown: its name in the structure (K_n, K_thetaL, k_theta, K_x1) and its value.

@@ -119,42 +119,64 @@ std::vector<LimitationPoles> continuous_limit_poles(const DesignResult& d, const
   return out;
 }
 
-void quantization(const DesignResult& d, DesignAnalysis& a) {
+}  // namespace
+
+std::vector<QuantizationMaximum> quantization_maxima(const DesignResult& d) {
   const auto& p = d.request.plant;
+  std::vector<QuantizationMaximum> out;
+  if (p.kind == PlantKind::StateSpace) {
+    return out;  // no encoder: its states are not measured in counts
+  }
   const double theta_quantum = 1.0 / p.N_cap;                          // (5.16)
   const double speed_quantum = p.T_theta / (p.N_cap * d.request.T_E);  // (3.9), m = 1
   for (const auto& label : firmware::find_structure(d.gains.structure)->gains) {
-    const std::string name(label.name);
-    const double value = d.gains.record[label.gain];
-    double maximum = 0.0;
-    const char* why = "";
+    QuantizationMaximum q{std::string(label.name), d.gains.record[label.gain], 0.0, ""};
     switch (label.gain) {
       case firmware::Gain::K_nM:
       case firmware::Gain::K_nL:
-        maximum = kQuantizationShare / speed_quantum;
-        why = "speed by difference, (3.9)";
+        q.maximum = kQuantizationShare / speed_quantum;
+        q.why = "speed by difference, (3.9)";
         break;
       case firmware::Gain::K_theta:
-        maximum = kQuantizationShare / theta_quantum;
-        why = "position, (5.16)";
+        q.maximum = kQuantizationShare / theta_quantum;
+        q.why = "position, (5.16)";
         break;
       case firmware::Gain::K_mt:
-        maximum = kQuantizationShare / (2.0 * p.k_t * theta_quantum);
-        why = "m_t = k_t (theta_M - theta_L), (6.96)";
+        q.maximum = kQuantizationShare / (2.0 * p.k_t * theta_quantum);
+        q.why = "m_t = k_t (theta_M - theta_L), (6.96)";
         break;
       case firmware::Gain::k_i:
       case firmware::Gain::K_R:
       case firmware::Gain::K_w:
         continue;
     }
-    a.quantization_maxima.emplace_back(name, maximum);
-    if (std::abs(value) > maximum) {
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+double quantization_share(const DesignResult& d) {
+  double share = 0.0;
+  for (const auto& q : quantization_maxima(d)) {
+    share = std::max(share, std::abs(q.value) / q.maximum);
+  }
+  return share;
+}
+
+namespace {
+
+void quantization(const DesignResult& d, DesignAnalysis& a) {
+  const auto& p = d.request.plant;
+  for (const auto& q : quantization_maxima(d)) {
+    a.quantization_maxima.emplace_back(q.gain, q.maximum);
+    if (std::abs(q.value) > q.maximum) {
       a.warnings.push_back(fmt::format(
           "gain {} = {:.4g} exceeds its quantization maximum {:.4g} ({}: one count moves the "
           "current reference by more than {:.0f} %, 5.4.6)",
-          name, value, maximum, why, kQuantizationShare * 100));
+          q.gain, q.value, q.maximum, q.why, kQuantizationShare * 100));
     }
   }
+  const double theta_quantum = 1.0 / p.N_cap;  // (5.16)
   // (6.102): motor- and load-side quantization errors are independent; x_R sees theta[k-1].
   const firmware::GainRecord<double>& g = d.gains.record;
   const double ratio = p.T_theta / d.request.T_E;

@@ -64,6 +64,19 @@ struct DesignAnalysis {
   std::vector<std::string> warnings;
 };
 
+// A fed-back gain against its quantization maximum (5.4.6, 6.96): the gain at which one count
+// of its measurement moves the current limiter's input by 10 % of a per-unit current.
+struct QuantizationMaximum {
+  std::string gain;  // its shown name (K_n, K_nL, K_mt ...)
+  double value = 0.0;
+  double maximum = 0.0;
+  const char* why = "";  // the measurement and its equation
+};
+// The quantization-limited gains of a motor design (none for a state-space plant).
+[[nodiscard]] std::vector<QuantizationMaximum> quantization_maxima(const DesignResult& d);
+// The largest |gain| / maximum over them: 1 when a gain reaches its maximum.
+[[nodiscard]] double quantization_share(const DesignResult& d);
+
 // step: the set-point step for t_hg (optional).
 [[nodiscard]] DesignAnalysis analyse(const DesignResult& design, const Limits& limits,
                                      std::optional<double> step);

@@ -73,6 +73,10 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
       {"te", r.T_E},
       {"kw_mode", describe(r.kw)},
       {"poles", poles_json(r.poles)},
+      {"pole_rule",
+       {{"rule", r.pole_choice.rule},
+        {"scale", r.pole_choice.scale},
+        {"reason", r.pole_choice.reason}}},
       {"gains", gains_json(d.gains)},
       {"closed_loop_poles", poles_json(d.closed_loop_poles)},
       {"resulting_poles", poles_json(d.resulting_poles)},
@@ -150,6 +154,7 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
     add("  gains designed on the rigid equivalent (T_m = T_M + T_L), run on the elastic axis");
   }
   add(fmt::format("  imposed poles [rad/s]: {}", list(r.poles)));
+  add(fmt::format("    chosen: {}", r.pole_choice.reason));
   add("");
   add(r.plant.kind == plant_models::PlantKind::StateSpace
           ? "Gains of the digital state feedback u = -K x + K_w w:"

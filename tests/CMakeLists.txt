@@ -19,6 +19,7 @@ slimo_test(design_test
   design/pole_placement_test.cpp
   design/zero_order_hold_test.cpp
   design/reference_gain_test.cpp
+  design/default_poles_test.cpp
   design/sensitivity_sweep_test.cpp)
 slimo_test(thesis_chapter5_test thesis/chapter5_design_test.cpp)
 slimo_test(thesis_chapter6_test thesis/chapter6_design_test.cpp)

@@ -77,9 +77,28 @@ TEST(DesignCli, JsonContractContinuousAndTwoMass) {
 }
 
 TEST(DesignCli, SetOverridesAParameter) {
-  const CommandRun r = slimo("design --set T_m=0.556 --json");
+  const std::string thesis_poles =
+      " --poles=-53.333333333333336,-53.333333333333336+53.333333333333336j";
+  const CommandRun r = slimo("design --set T_m=0.556 --speed-limit fixed --json" + thesis_poles);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NEAR(json_of(r)["gains"]["K_n"].get<double>(), 2 * 39.907, 0.05);
+  EXPECT_EQ(json_of(r)["pole_rule"]["rule"], "given");
+}
+
+// Without --poles, the thesis' poles scaled to the plant, and the result says by which rule.
+TEST(DesignCli, DefaultPolesSayWhichRuleChoseThem) {
+  const auto bench = json_of(slimo("design --json"));
+  EXPECT_EQ(bench["pole_rule"]["rule"], "thesis");
+  EXPECT_DOUBLE_EQ(bench["poles"][0][0].get<double>(), -160.0 / 3.0);
+  const CommandRun heavy = slimo("design --set T_m=0.556 --speed-limit fixed --json");
+  ASSERT_EQ(heavy.status, 0) << heavy.err;
+  const auto j = json_of(heavy);
+  EXPECT_EQ(j["pole_rule"]["rule"], "quantization");
+  EXPECT_LT(j["pole_rule"]["scale"].get<double>(), 0.75);
+  EXPECT_NEAR(j["poles"][0][0].get<double>(), -160.0 / 3.0 * j["pole_rule"]["scale"].get<double>(),
+              1e-9);
+  const CommandRun text = slimo("design --set T_m=0.556 --speed-limit fixed");
+  EXPECT_NE(text.out.find("chosen: the thesis' poles x "), std::string::npos) << text.out;
 }
 
 void expect_error(const std::string& args, const std::string& message) {
