@@ -1,10 +1,15 @@
 #include "can/log_decoder.hpp"
 
+#include <array>
+#include <bitset>
+#include <cstring>
 #include <fstream>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "can/protocol_catalog.hpp"
+#include "firmware/parameter_validation.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "io/output_paths.hpp"
 
@@ -101,6 +106,45 @@ FrameDecoding by_dbc(const DbcDatabase& db, const CanFrame& f) {
   return out;
 }
 
+// The words of a parameter set, as ParameterValue carries them.
+constexpr std::size_t kParameterWords = sizeof(firmware::ParameterSet) / 4;
+
+const DecodedSignal* signal_named(const FrameDecoding& d, std::string_view name) {
+  for (const auto& s : d.signals) {
+    if (s.definition->name == name) {
+      return &s;
+    }
+  }
+  return nullptr;
+}
+
+// The index and word of a ParameterValue frame; nothing for another frame or an index beyond
+// the set.
+std::optional<std::pair<std::size_t, std::uint32_t>> parameter_word(const FrameDecoding& d) {
+  if (d.message == nullptr || d.message->name != "ParameterValue") {
+    return std::nullopt;
+  }
+  const DecodedSignal* index = signal_named(d, "index");
+  const DecodedSignal* word = signal_named(d, "word");
+  if (index == nullptr || word == nullptr || index->raw < 0 ||
+      index->raw >= static_cast<std::int64_t>(kParameterWords)) {
+    return std::nullopt;
+  }
+  return std::pair{static_cast<std::size_t>(index->raw), static_cast<std::uint32_t>(word->raw)};
+}
+
+// The built-in signal `signal` of the message named `message` (of either definition), or null.
+const SignalSource* builtin_signal(std::string_view message, std::string_view signal) {
+  for (const ProtocolSource* p : {&drive_protocol(), &sil_bridge_protocol()}) {
+    for (const MessageSource& m : p->messages) {
+      if (m.name == message) {
+        return m.signal(signal);
+      }
+    }
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 bool whole_number(const DecodedSignal& s) {
@@ -155,6 +199,66 @@ DecodedLog decode_log_file(const std::filesystem::path& path, const FrameDecoder
     throw CandumpError(path.string(), "cannot read");
   }
   return decode_log(in, path.string(), decode);
+}
+
+std::optional<firmware::ParameterSet> logged_parameters(const DecodedLog& log) {
+  std::array<std::uint32_t, kParameterWords> words{};
+  std::bitset<kParameterWords> seen;
+  for (const auto& f : log.frames) {
+    const auto word = parameter_word(f.decoding);
+    if (!word) {
+      continue;
+    }
+    words[word->first] = word->second;
+    seen.set(word->first);
+    if (seen.all()) {
+      firmware::ParameterSet p{};
+      std::memcpy(&p, words.data(), sizeof(p));
+      if (firmware::validate(p).ok()) {
+        return p;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+SignalQuantity quantity_of(const MessageSource& m, const SignalSource& s) {
+  if (s.quantity != SignalQuantity::none) {
+    return s.quantity;
+  }
+  const SignalSource* builtin = builtin_signal(m.name, s.name);
+  return builtin != nullptr && builtin->unit == s.unit ? builtin->quantity : SignalQuantity::none;
+}
+
+const std::optional<SiConversion::Converted>& SiConversion::converted(const MessageSource& m,
+                                                                      const SignalSource& s) {
+  const auto known = converted_.find(&s);
+  if (known != converted_.end()) {
+    return known->second;
+  }
+  std::optional<Converted>& c = converted_[&s];
+  if (const SignalQuantity q = quantity_of(m, s); q != SignalQuantity::none) {
+    const SiSignal si = si_of_(s, q);
+    c = Converted{s, si.per_unit};
+    c->definition.name = si.name;
+    c->definition.unit = si.unit;
+    c->definition.scale *= si.per_unit;
+    c->definition.offset *= si.per_unit;
+    c->definition.min *= si.per_unit;
+    c->definition.max *= si.per_unit;
+  }
+  return c;
+}
+
+void SiConversion::convert(DecodedLog& log) {
+  for (auto& f : log.frames) {
+    for (auto& s : f.decoding.signals) {
+      if (const auto& c = converted(*f.decoding.message, *s.definition)) {
+        s.definition = &c->definition;
+        s.value *= c->per_unit;
+      }
+    }
+  }
 }
 
 }  // namespace slimo::can

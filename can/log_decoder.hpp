@@ -10,12 +10,15 @@
 #include <filesystem>
 #include <functional>
 #include <istream>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "can/candump_log.hpp"
 #include "can/dbc_reader.hpp"
 #include "can/protocol_source.hpp"
+#include "firmware/parameter_set.hpp"
 
 namespace slimo::can {
 
@@ -83,5 +86,46 @@ struct DecodedLog {
 // CandumpError for one that cannot be read.
 [[nodiscard]] DecodedLog decode_log_file(const std::filesystem::path& path,
                                          const FrameDecoder& decode);
+
+// The parameter set the drive ran, from the log's ParameterValue frames (the preamble of a SIL
+// log, by either decoder): the first complete set of words whose CRC and the firmware's
+// validation pass; nothing when the log holds none.
+[[nodiscard]] std::optional<firmware::ParameterSet> logged_parameters(const DecodedLog& log);
+
+// What a per-unit signal of a decoded DBC's is one per-unit of: its own quantity (the built-in
+// definitions give one), else that of the built-in signal of its message and name (slimo.dbc
+// and sil_bridge.dbc are written from them), else none.
+[[nodiscard]] SignalQuantity quantity_of(const MessageSource& m, const SignalSource& s);
+
+// A per-unit signal in SI: its value times `per_unit`, under `name` and `unit`
+// ("position_rad", "rad").
+struct SiSignal {
+  double per_unit = 1.0;
+  std::string name, unit;
+};
+// The SI of a per-unit signal of quantity q (never none): the caller's bases and conventions.
+using SiOf = std::function<SiSignal(const SignalSource& s, SignalQuantity q)>;
+
+// Converts decoded logs to SI (`slimo decode --units si`): every per-unit signal (quantity_of)
+// to its SI, the others (flags, codes, counters, times) left as they are. A converted signal
+// points to a definition of its SI name and unit that this object holds: it must outlive the
+// logs it converts.
+class SiConversion {
+ public:
+  explicit SiConversion(SiOf si_of) : si_of_(std::move(si_of)) {}
+  void convert(DecodedLog& log);
+
+ private:
+  struct Converted {
+    SignalSource definition;  // the per-unit one's, with its SI name, unit and range
+    double per_unit = 1.0;
+  };
+  SiOf si_of_;
+  // By the per-unit definition (node-based: the pointers stay); nothing for a signal that is
+  // not per-unit.
+  std::map<const SignalSource*, std::optional<Converted>> converted_;
+  [[nodiscard]] const std::optional<Converted>& converted(const MessageSource& m,
+                                                          const SignalSource& s);
+};
 
 }  // namespace slimo::can

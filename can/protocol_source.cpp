@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
+#include <ranges>
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "firmware/protocol/protocol_definition.hpp"
 #include "parameters/toml_reader.hpp"
@@ -104,10 +107,37 @@ bool optional_flag(const TomlReader& r, const toml::table& t, const char* key,
   return *n.value<bool>();
 }
 
+// The quantities a "p.u." signal may be one per-unit of, for messages.
+std::string quantity_names() {
+  return fmt::format("{}", fmt::join(names_of<SignalQuantity>() | std::views::drop(1), ", "));
+}
+
+// A per-unit signal says what it is one per-unit of, so that a decoded log converts it to SI:
+// one with the unit "p.u." needs its `quantity`, and only it has one.
+SignalQuantity read_quantity(const TomlReader& r, const toml::table& t, const std::string& where,
+                             const SignalSource& s) {
+  constexpr std::string_view kPerUnit = "p.u.";
+  if (!t.contains("quantity")) {
+    if (s.unit == kPerUnit) {
+      r.fail(t, fmt::format("{} {}: a \"p.u.\" signal needs its 'quantity' ({})", where, s.name,
+                            quantity_names()));
+    }
+    return SignalQuantity::none;
+  }
+  const std::string name = r.text(t, "quantity", where);
+  const std::optional<SignalQuantity> q = parse_name<SignalQuantity>(name);
+  if (!q || *q == SignalQuantity::none || s.unit != kPerUnit) {
+    r.fail(*t.get("quantity"),
+           fmt::format("{} {}: 'quantity' = '{}': a \"p.u.\" signal's quantity is one of {}", where,
+                       s.name, name, quantity_names()));
+  }
+  return *q;
+}
+
 SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::string& where) {
   r.only(t, where,
          {"name", "start", "bits", "signed", "scale", "offset", "min", "max", "unit", "comment",
-          "values", "timing", "other_senders", "enum", "enum_header"});
+          "values", "timing", "other_senders", "enum", "enum_header", "quantity"});
   SignalSource s;
   s.name = r.text(t, "name", where);
   if (!identifier(s.name)) {
@@ -131,6 +161,7 @@ SignalSource read_signal(const TomlReader& r, const toml::table& t, const std::s
                           s.min, s.max, s.is_signed ? "signed" : "unsigned", s.bits, s.scale));
   }
   s.unit = optional_text(r, t, "unit", where);
+  s.quantity = read_quantity(r, t, where, s);
   s.comment = optional_text(r, t, "comment", where);
   read_values(r, t, where, s);
   s.firmware_enum = optional_text(r, t, "enum", where);

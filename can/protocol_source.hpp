@@ -9,7 +9,19 @@
 #include <string_view>
 #include <vector>
 
+#include "firmware/enum_names.hpp"
+
 namespace slimo::can {
+
+// What one per-unit of a per-unit signal (unit "p.u.") is: the definition's `quantity`, which
+// `slimo decode --units si` converts on a plant's bases (docs/units.md).
+enum class SignalQuantity : std::uint8_t {
+  none,               // not per-unit: a flag, a code, a counter, a time
+  position,           // theta: Theta_n
+  speed,              // n: Omega_n
+  current_reference,  // w_1 and the limiter chain's e_n, w_n, e_1: k_i I_n (i = w / k_i)
+  set_point,          // theta_c, e, x_R: Theta_n, or Omega_n when the set points are speeds
+};
 
 struct SignalSource {
   std::string name;
@@ -18,6 +30,7 @@ struct SignalSource {
   bool is_signed = false;
   double scale = 1.0, offset = 0.0, min = 0.0, max = 0.0;
   std::string unit, comment;
+  SignalQuantity quantity = SignalQuantity::none;  // given for every "p.u." signal, only them
   std::vector<std::pair<std::int64_t, std::string>> values;  // value tables (DBC VAL_)
   bool processor_timing = false;  // `timing = true`: measured by the processor (replays skip it)
   // `other_senders = true`: counts what every sender put on the bus (replays skip it too).
@@ -60,7 +73,8 @@ struct ProtocolSource {
 
 // Reads and checks the definition; throws parameters::ParameterFileError "file:line: reason"
 // for an unknown key, a duplicate name or command, overlapping signals, a field outside its
-// frame, a range its bits cannot hold, or an unknown node.
+// frame, a range its bits cannot hold, an unknown node, or a "p.u." signal without its
+// `quantity` (or a quantity on another).
 [[nodiscard]] ProtocolSource read_protocol(const std::filesystem::path& path);
 // The same from the definition's text (one built into slimo); `file` names it in errors.
 [[nodiscard]] ProtocolSource read_protocol_text(std::string_view text, const std::string& file);
@@ -69,3 +83,19 @@ struct ProtocolSource {
 [[nodiscard]] std::string generate_tables_header(const ProtocolSource& p);
 
 }  // namespace slimo::can
+
+namespace slimo {
+
+// The names of `quantity = ...` in a definition.
+template <>
+struct EnumNames<can::SignalQuantity> {
+  static constexpr std::array entries{
+      EnumName{can::SignalQuantity::none, "none"},
+      EnumName{can::SignalQuantity::position, "position"},
+      EnumName{can::SignalQuantity::speed, "speed"},
+      EnumName{can::SignalQuantity::current_reference, "current_reference"},
+      EnumName{can::SignalQuantity::set_point, "set_point"},
+  };
+};
+
+}  // namespace slimo

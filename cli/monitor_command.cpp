@@ -79,9 +79,11 @@ void interrupt(int /*signal*/) {
 using Clock = std::chrono::steady_clock;
 
 // On a terminal the view replaces the last one (cursor home, clear below); else each view is
-// written after the last, a blank line between, for a log or a test to read.
-void show(const std::string& view, bool in_place) {
+// written after the last, a blank line between, for a log or a test to read. False when it
+// could not be written (stdout closed, a full disk): the monitor stops then, not at Ctrl-C.
+bool show(const std::string& view, bool in_place) {
   std::cout << (in_place ? "\x1b[H\x1b[J" + view : view + "\n") << std::flush;
+  return static_cast<bool>(std::cout);
 }
 
 int run(const MonitorOptions& o) {
@@ -89,10 +91,16 @@ int run(const MonitorOptions& o) {
     if (!o.plot_live.empty()) {
       (void)plot::outputs_for(o.plot_live, "--plot-live");  // a format gnuplot writes, first
     }
-    const std::unique_ptr<can::CanBus> bus = can::open_bus(o.bus);
     can::DriveMonitor monitor(static_cast<std::uint8_t>(o.node));
-    const bool in_place = !o.plain && isatty(STDOUT_FILENO) == 1;
     const std::string title = fmt::format("slimo monitor: node {} on {}", o.node, o.bus);
+    const auto draw = [&] {
+      if (!o.plot_live.empty()) {
+        draw_live(o.plot_live, monitor, title);
+      }
+    };
+    draw();  // its (empty) data file: a missing or unwritable folder is refused before the bus
+    const std::unique_ptr<can::CanBus> bus = can::open_bus(o.bus);
+    const bool in_place = !o.plain && isatty(STDOUT_FILENO) == 1;
     std::signal(SIGINT, interrupt);
     std::signal(SIGTERM, interrupt);
     const Clock::time_point start = Clock::now();
@@ -100,14 +108,15 @@ int run(const MonitorOptions& o) {
       return std::chrono::duration<double>(Clock::now() - start).count();
     };
     std::int64_t now_us = 0;  // the bus's time: the latest frame's
-    show(monitor.render(title, now_us, bus->refusals()), in_place);  // listening from here on
+    // A view that cannot be written ends the run (main says so).
+    const auto shown = [&] {
+      return show(monitor.render(title, now_us, bus->refusals()), in_place);
+    };
+    if (!shown()) {  // listening from here on
+      return kExitBadInput;
+    }
     Clock::time_point next = start + std::chrono::milliseconds(o.refresh_ms);
     Clock::time_point next_plot = start + kPlotPeriod;
-    const auto draw = [&] {
-      if (!o.plot_live.empty()) {
-        draw_live(o.plot_live, monitor, title);
-      }
-    };
     while (interrupted == 0 && (o.duration <= 0.0 || elapsed() < o.duration)) {
       can::BusFrame f;
       if (bus->receive(f, std::chrono::milliseconds(20))) {
@@ -115,7 +124,9 @@ int run(const MonitorOptions& o) {
         now_us = std::max(now_us, f.time_us);
       }
       if (Clock::now() >= next) {
-        show(monitor.render(title, now_us, bus->refusals()), in_place);
+        if (!shown()) {
+          return kExitBadInput;
+        }
         next += std::chrono::milliseconds(o.refresh_ms);
       }
       if (Clock::now() >= next_plot) {
@@ -123,7 +134,9 @@ int run(const MonitorOptions& o) {
         next_plot += kPlotPeriod;
       }
     }
-    show(monitor.render(title, now_us, bus->refusals()), in_place);
+    if (!shown()) {
+      return kExitBadInput;
+    }
     draw();
     if (monitor.frames() == monitor.unknown()) {
       report_failure(

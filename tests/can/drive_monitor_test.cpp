@@ -2,14 +2,18 @@
 // message's latest signals with their units and labels, its frame count and age on the bus's
 // clock, and the frames of no definition counted by reason.
 #include <chrono>
+#include <filesystem>
 #include <string>
+#include <utility>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "can/can_bus.hpp"
 #include "can/drive_monitor.hpp"
 #include "firmware/protocol/protocol_definition.hpp"
 #include "tests/support/can_frames.hpp"
+#include "tests/support/run_slimo.hpp"
 
 namespace slimo {
 namespace {
@@ -54,6 +58,49 @@ TEST(DriveMonitor, ShowsEachMessagesLatestSignalsAndCountsTheRest) {
   const std::string empty = can::DriveMonitor(1).render("t", 0, {{"not msgpack", 2}});
   EXPECT_NE(empty.find("  no frame of the drive yet\n"), std::string::npos) << empty;
   EXPECT_NE(empty.find("refused by the transport: "), std::string::npos) << empty;
+}
+
+// `slimo monitor` refuses what it cannot do at once, with exit 2, never after running on: a
+// live figure in a missing folder (before the bus opens), a view it cannot write (stdout
+// closed or full: it stops, as at Ctrl-C, but failed), bad numbers.
+constexpr const char* kQuietBus = "--bus udp:239.74.163.211:43199";
+
+testing::CommandRun monitor(const std::string& args) {
+  return testing::run_slimo(std::string("monitor ") + kQuietBus + " " + args);
+}
+
+TEST(MonitorCli, ALiveFigureInAMissingFolderIsRefusedBeforeTheBusOpens) {
+  const auto r = monitor("--duration 5 --plot-live /nonexistent/folder/live.png");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err,
+            "slimo monitor: error: cannot write /nonexistent/folder/live.live.csv: No such file or "
+            "directory\n");
+  EXPECT_TRUE(r.out.empty()) << "not one view: " << r.out;
+}
+
+TEST(MonitorCli, AViewItCannotWriteEndsTheRunWithExit2) {
+  for (const char* output : {"> /dev/full", ">&-"}) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = testing::run_command(
+        fmt::format("sh -c '{} monitor {} --duration 30 {}'", SLIMO_BINARY, kQuietBus, output));
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10)) << output;
+    EXPECT_EQ(r.status, 2) << output;
+    EXPECT_EQ(r.err,
+              "slimo monitor: error: cannot write the output to standard output (a full disk?)\n")
+        << output;
+  }
+}
+
+TEST(MonitorCli, BadNumbersAreRefused) {
+  for (const auto& [flag, says] :
+       {std::pair{"--duration nan", "'nan' is not a finite number"},
+        std::pair{"--duration inf", "'inf' is not a finite number"},
+        std::pair{"--refresh nan", "--refresh"}, std::pair{"--refresh 1e12", "--refresh"},
+        std::pair{"--node 0", "--node"}, std::pair{"--node 64", "--node"}}) {
+    const auto r = monitor(flag);
+    EXPECT_EQ(r.status, 2) << flag;
+    EXPECT_NE(r.err.find(says), std::string::npos) << flag << ": " << r.err;
+  }
 }
 
 }  // namespace

@@ -65,6 +65,28 @@ TEST(LogDecoder, TheBuiltInDefinitionsAndTheGeneratedDbcsDecodeEveryMessageAlike
   }
 }
 
+// --units si converts what the definitions call per-unit, by DBC as by them: a DBC signal
+// takes the quantity of the built-in signal of its message and name, and only a "p.u." one.
+TEST(LogDecoder, EveryPerUnitSignalHasItsQuantityAndADbcsTheBuiltInOne) {
+  std::size_t per_unit = 0;
+  for (const auto& m : generated_dbcs().messages) {
+    for (const auto& s : m.definition.signals) {
+      EXPECT_EQ(s.quantity, can::SignalQuantity::none) << "a DBC has no quantity of its own";
+      const can::SignalQuantity q = can::quantity_of(m.definition, s);
+      EXPECT_EQ(q != can::SignalQuantity::none, s.unit == "p.u.")
+          << m.definition.name << "." << s.name;
+      per_unit += q != can::SignalQuantity::none ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(per_unit, 13U);
+  can::SignalSource renamed;  // another DBC's p.u. signal that slimo does not define stays so
+  renamed.name = "position_of_something_else";
+  renamed.unit = "p.u.";
+  can::MessageSource telemetry;
+  telemetry.name = "Telemetry";
+  EXPECT_EQ(can::quantity_of(telemetry, renamed), can::SignalQuantity::none);
+}
+
 TEST(LogDecoder, PhysicalValuesAreTheDecimalsOfTheWire) {
   const can::FrameDecoding d = can::builtin_decoder(1)(
       frame(fw::frame_id(1, 3), {0xB6, 0x02, 0, 0, 0xD2, 0x04, 0xF0, 0xD8}));  // Telemetry

@@ -293,6 +293,19 @@ TEST(Protocol, BadDefinitionsNameTheFileAndLine) {
           "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1, "
           "values = { 0 = \"Off\" }, enum = \"firmware::X\" }]\n",
       "enum.toml:12: message A signal x: 'enum' needs 'enum_header' and 'values'");
+  expect_definition_error(
+      "quantity.toml",
+      std::string(kMessage) +
+          "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1, unit = \"p.u.\" }]\n",
+      "quantity.toml:12: message A signal x: a \"p.u.\" signal needs its 'quantity' (position, "
+      "speed, current_reference, set_point)");
+  expect_definition_error(
+      "not_per_unit.toml",
+      std::string(kMessage) +
+          "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1, "
+          "unit = \"ms\", quantity = \"speed\" }]\n",
+      "not_per_unit.toml:12: message A signal x: 'quantity' = 'speed': a \"p.u.\" signal's "
+      "quantity is one of position, speed, current_reference, set_point");
 }
 
 // "Message.signal" of every signal of every definition that `marked` says.

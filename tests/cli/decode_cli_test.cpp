@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -189,6 +191,181 @@ TEST(DecodeCli, TheGeneratedDbcsDecodeTheLogAsTheBuiltInDefinitions) {
             std::string::npos);
 }
 
+// --units si, checked against bases the test computes itself (docs/units.md): the thesis
+// bench's I_n = 20 A, Omega_n = 1900 rpm, Theta_n = 0.2 turn, or the Maxon preset's.
+struct Bases {
+  double position_rad, speed_rad_s, current_A;
+};
+constexpr double kTwoPi = 6.283185307179586;
+constexpr Bases kBench{0.2 * kTwoPi, 1900.0 * kTwoPi / 60.0, 20.0};
+
+// Every per-unit signal of the protocol and what it is one per-unit of, written out here and
+// not taken from the definitions, so that a wrong `quantity` in them fails: {base, SI unit}.
+std::pair<double, std::string> si_of(const std::string& signal, const Bases& b, double k_i,
+                                     bool speed_set_points) {
+  const std::pair set_point = speed_set_points ? std::pair{b.speed_rad_s, std::string("rad/s")}
+                                               : std::pair{b.position_rad, std::string("rad")};
+  const std::map<std::string, std::pair<double, std::string>> table{
+      {"position", {b.position_rad, "rad"}},
+      {"speed", {b.speed_rad_s, "rad/s"}},
+      {"motor_speed", {b.speed_rad_s, "rad/s"}},
+      {"load_speed", {b.speed_rad_s, "rad/s"}},
+      {"current_reference", {b.current_A / k_i, "A"}},  // the current w_1 asks for
+      {"speed_limiter_input", {b.current_A / k_i, "A"}},
+      {"speed_limiter_output", {b.current_A / k_i, "A"}},
+      {"current_limiter_input", {b.current_A / k_i, "A"}},
+      {"setpoint", set_point},
+      {"error", set_point},
+      {"reference", set_point},
+      {"integrator", set_point},
+      {"correction", set_point},
+  };
+  return table.at(signal);
+}
+
+std::string si_name(const std::string& signal, std::string unit) {
+  std::ranges::replace(unit, '/', '_');
+  return signal + "_" + unit;
+}
+
+// The SI decode of `log` is its per-unit decode, signal by signal, times the bases; the other
+// signals are as they were. Returns how many signals were converted.
+std::size_t expect_si_decode(const fs::path& log, const std::string& flags, const Bases& b,
+                             double k_i, bool speed_set_points) {
+  const auto pu = run_slimo("decode --json " + log.string());
+  const auto si = run_slimo("decode --json --units si " + flags + " " + log.string());
+  EXPECT_EQ(pu.status, 0) << pu.err;
+  EXPECT_EQ(si.status, 0) << si.err;
+  EXPECT_TRUE(si.err.empty()) << si.err;
+  const auto p = pu.json();
+  const auto s = si.json();
+  EXPECT_EQ(s.at("units"), "si");
+  EXPECT_EQ(s.at("si_basis").at("drive_parameters"), "log");
+  EXPECT_EQ(s.at("si_basis").at("k_i"), k_i);
+  EXPECT_EQ(s.at("si_basis").at("set_points"), speed_set_points ? "speed" : "position");
+  EXPECT_EQ(s.at("frames").size(), p.at("frames").size());
+  std::size_t converted = 0;
+  for (std::size_t k = 0; k < p.at("frames").size(); ++k) {
+    const auto& pu_signals = p.at("frames").at(k).at("signals");
+    const auto& si_signals = s.at("frames").at(k).at("signals");
+    EXPECT_EQ(si_signals.size(), pu_signals.size());
+    for (const auto& [name, v] : pu_signals.items()) {
+      if (v.at("unit") != "p.u.") {
+        EXPECT_EQ(si_signals.at(name), v) << name << " is not per-unit: as it was";
+        continue;
+      }
+      const auto [base, unit] = si_of(name, b, k_i, speed_set_points);
+      const auto& c = si_signals.at(si_name(name, unit));
+      EXPECT_EQ(c.at("unit"), unit) << name;
+      EXPECT_DOUBLE_EQ(c.at("value").get<double>(), v.at("value").get<double>() * base) << name;
+      ++converted;
+    }
+  }
+  return converted;
+}
+
+TEST(DecodeCli, UnitsSiIsThePerUnitDecodeTimesThePlantsBases) {
+  const fs::path log = recorded("decode_si.log");
+  EXPECT_GT(expect_si_decode(log, "", kBench, 1.0, false), 200U);
+  // The drive's k_i comes from the log's parameter set: w_1 = 0.5 is the current 0.5 / k_i.
+  const fs::path k_i = output("decode_si_k_i.log");
+  ASSERT_EQ(
+      run_slimo("sil --duration 0.03 --json --gains k_i=0.5 --candump " + k_i.string()).status, 0);
+  EXPECT_GT(expect_si_decode(k_i, "", kBench, 0.5, false), 100U);
+  // The speed structure's set points, errors and references are speeds.
+  const fs::path speed = output("decode_si_speed.log");
+  ASSERT_EQ(
+      run_slimo("sil --duration 0.03 --json --structure speed --candump " + speed.string()).status,
+      0);
+  EXPECT_GT(expect_si_decode(speed, "", kBench, 1.0, true), 100U);
+  // Another plant's bases: the Maxon preset (5.87 A, 2740 rpm, 1 turn).
+  const fs::path maxon = output("decode_si_maxon.log");
+  ASSERT_EQ(
+      run_slimo("sil --duration 0.03 --json --plant maxon-f2260-881 --candump " + maxon.string())
+          .status,
+      0);
+  EXPECT_GT(expect_si_decode(maxon, "--plant maxon-f2260-881",
+                             {kTwoPi, 2740.0 * kTwoPi / 60.0, 5.87}, 1.0, false),
+            100U);
+  // --set changes the bases as it does for slimo sil
+  EXPECT_GT(expect_si_decode(log, "--set I_n=10", {kBench.position_rad, kBench.speed_rad_s, 10.0},
+                             1.0, false),
+            200U);
+}
+
+TEST(DecodeCli, UnitsSiNamesEachSignalWithItsUnitInTextAndCsvAndByTheDbcsAlike) {
+  const fs::path log = recorded("decode_si_text.log");
+  const auto text = run_slimo("decode --units si " + log.string());
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_TRUE(has_line(lines_of(text.out),
+                       "0.000000  can0  0x022  PositionSetpoint  Host  "
+                       "setpoint_rad=31.41592653589793 rad"));
+  EXPECT_TRUE(has_line(lines_of(text.out),
+                       "0.002500  can0  0x023  Telemetry  Drive  "
+                       "position_rad=0.0008721061206365265 rad  speed_rad_s=1.1938052083641215 "
+                       "rad/s  current_reference_A=20 A"));
+  EXPECT_TRUE(has_line(lines_of(text.out),
+                       "0.002500  can0  0x030  SilSample  Plant  sequence=2  motor_counts=1  "
+                       "load_counts=1  run_tag=231"))
+      << "counters stay as they are";
+  const auto csv = run_slimo("decode --csv --units si " + log.string());
+  EXPECT_TRUE(
+      has_line(lines_of(csv.out), "0.002500,can0,0x023,Telemetry,Drive,current_reference_A,20,A"));
+  for (const std::string format : {"", "--csv", "--json"}) {
+    const auto dbc =
+        run_slimo(fmt::format("decode --units si {} {} {}", log.string(), format, kGeneratedDbcs));
+    EXPECT_EQ(dbc.out, run_slimo(fmt::format("decode --units si {} {}", log.string(), format)).out)
+        << format;
+  }
+  // --units pu is the default, byte for byte
+  for (const std::string format : {"", "--csv", "--json"}) {
+    EXPECT_EQ(run_slimo(fmt::format("decode --units pu {} {}", log.string(), format)).out,
+              run_slimo(fmt::format("decode {} {}", log.string(), format)).out);
+  }
+  // docs/units.md names every signal decode converts, with its unit
+  const std::string units_page = slurp(fs::path(SLIMO_SOURCE_DIR) / "docs" / "units.md");
+  for (const auto& frame :
+       run_slimo("decode --json --units si " + log.string()).json().at("frames")) {
+    for (const auto& [name, v] : frame.at("signals").items()) {
+      if (v.at("unit") == "rad" || v.at("unit") == "rad/s" || v.at("unit") == "A") {
+        EXPECT_NE(units_page.find("`" + name + "`"), std::string::npos) << name;
+      }
+    }
+  }
+}
+
+// A log without the drive's parameter set (a bench recording started after the preamble):
+// k_i = 1 and position set points, said on stderr and in the JSON.
+TEST(DecodeCli, UnitsSiWithoutTheDrivesParameterSetSaysWhatItAssumes) {
+  const fs::path full = recorded("decode_si_no_set.log.sil");
+  const fs::path log = output("decode_si_no_set.log");
+  std::ofstream out(log);
+  for (const auto& line : lines_of(slurp(full))) {
+    if (line.find(" can0 029#") == std::string::npos) {  // no ParameterValue
+      out << line << "\n";
+    }
+  }
+  out.close();
+  const auto text = run_slimo("decode --units si " + log.string());
+  EXPECT_EQ(text.status, 0);
+  EXPECT_EQ(text.err, "slimo decode: " + log.string() +
+                          ": no parameter set of the drive in the log (ParameterValue frames): "
+                          "--units si takes k_i = 1 and position set points\n");
+  const auto json = run_slimo("decode --json --units si " + log.string());
+  EXPECT_TRUE(json.err.empty()) << json.err;
+  EXPECT_EQ(json.json().at("si_basis").at("drive_parameters"), "assumed");
+  // a set whose CRC does not check is none either
+  std::string corrupted = slurp(full);
+  const std::size_t word = corrupted.find(" can0 029#05") + 12;
+  corrupted[word] = corrupted[word] == '0' ? '1' : '0';
+  std::ofstream(log) << corrupted;
+  EXPECT_EQ(run_slimo("decode --json --units si " + log.string())
+                .json()
+                .at("si_basis")
+                .at("drive_parameters"),
+            "assumed");
+}
+
 // A SIL log's first lines, then a frame of another node (node 5's heartbeat), a line the
 // reader rejects, a frame of the wrong length and one whose value is outside its range.
 fs::path flawed_log(const std::string& name) {
@@ -290,6 +467,56 @@ TEST(DecodeCli, BadInputIsRefusedWithExit2) {
   expect_refused(run_slimo("decode " + log.string() + " --out /nonexistent/x.txt"),
                  "cannot write /nonexistent/x.txt");
   EXPECT_EQ(can::read_candump_file(log).rejections.total(), 0U) << "the log is left as it was";
+}
+
+TEST(DecodeCli, UnitsSiNeedsAMotorPlantAndTheRunsPlant) {
+  const fs::path log = recorded("decode_si_refused.log");
+  const fs::path plant = output("decode_si_state_space.toml");
+  std::ofstream(plant) << "[state_space]\nstates = [\"x1\", \"x2\"]\n"
+                          "A = [[0, 1], [0, -1]]\nb = [0, 1]\nc = [1, 0]\n";
+  expect_refused(
+      run_slimo(fmt::format("decode {} --units si --plant {}", log.string(), plant.string())),
+      "is a state-space plant, which has no nominal values");
+  expect_refused(run_slimo("decode " + log.string() + " --units si --plant maxon-f2260-881"),
+                 "ran a plant with T_theta = 0.006316 s (Theta_n / Omega_n), the plant "
+                 "maxon-f2260-881 has 0.0218978 s");
+  expect_refused(run_slimo("decode " + log.string() + " --plant two-mass"),
+                 "--plant and --set give the bases of --units si");
+  expect_refused(run_slimo("decode " + log.string() + " --units SI"), "the units are pu");
+  expect_refused(run_slimo("decode " + log.string() + " --units si --set I_n=-1"), "I_n");
+  expect_refused(run_slimo("decode " + log.string() + " --units si --plant nope"),
+                 "unknown plant 'nope'");
+}
+
+// What a hostile user may hand decode: each refused or counted with its reason, never a crash,
+// a silent exit 0 or a terminal driven by the log's bytes.
+TEST(DecodeCli, AnEmptyLogIsRefusedNotDecodedToNothing) {
+  const fs::path log = output("decode_empty.log");
+  std::ofstream(log) << "\n\n";
+  expect_refused(run_slimo("decode " + log.string()), log.string() + ": holds no frame");
+}
+
+TEST(DecodeCli, ControlBytesOfARejectedLineAreEscapedOnStderr) {
+  const fs::path log = output("decode_escape.log");
+  std::ofstream(log) << "\x1b]0;title\x07 \x01\n";
+  const auto r = run_slimo("decode " + log.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'\\x1B]0;title\\x07'"), std::string::npos) << r.err;
+}
+
+TEST(DecodeCli, AnOutputItCannotWriteIsExit2) {
+  const fs::path log = recorded("decode_full.log");
+  for (const char* output : {"> /dev/full", ">&-"}) {
+    const auto r = testing::run_command(
+        fmt::format("sh -c '{} decode {} --csv {}'", SLIMO_BINARY, log.string(), output));
+    EXPECT_EQ(r.status, 2) << output;
+    EXPECT_EQ(r.err,
+              "slimo decode: error: cannot write the output to standard output (a full disk?)\n")
+        << output;
+  }
+  expect_refused(run_slimo("decode " + log.string() + " --out /dev/full"),
+                 "cannot write /dev/full");
 }
 
 }  // namespace
