@@ -68,7 +68,7 @@ class ContinuousRun {
     B_ = StateVector::Zero(n_);
     B_(kI) = rigid_.current_input_gain();
     rigid_.settle_friction(0.0);
-    result_.step_time = s.setpoints.empty() ? 0.0 : s.setpoints.front().t;
+    result_ = result_for(s.plant, s.loop, s.setpoints, s.resistant_torque, s.speed_control);
     reference_ = value_at(s.setpoints, 0.0);
     config_ = decide(x_);
     rebuild();

@@ -70,8 +70,8 @@ class HybridRun {
     law_.a = plant_models::StateRow::Zero(states);
     law_.a(SwitchedPlant::kI) = -static_cast<double>(s.parameters.gains.k_i);  // s = w_1 - k_i i
     plant_model_->settle_friction(m_r_);
-    result_.two_mass = s.plant.kind == plant_models::PlantKind::TwoMass;
-    result_.step_time = s.setpoints.empty() ? 0.0 : s.setpoints.front().t;
+    result_ = result_for(s.plant, s.loop, s.setpoints, s.resistant_torque,
+                         firmware::is_speed_control(s.parameters.structure));
   }
 
   SimulationResult run() {

@@ -54,9 +54,10 @@ class TraceWriter {
 // The data file the plot of `plot` reads: its rows are streamed there during the run.
 [[nodiscard]] std::filesystem::path plot_data_path(const std::filesystem::path& plot);
 
-// Renders the figure like the thesis' (theta, n, i and w_1, s over time, and a zoom on the
-// switching after the step) from plot_data_path(path) with gnuplot: FILE.png / FILE.svg, or
-// both for another name.
+// Renders the figure like the thesis' (theta, n, i and w_1, m_t on the two-mass axis, s over
+// the run; a zoom of a few bridge periods on the switching after the step: i and w_1, s, u;
+// the torque steps marked) from plot_data_path(path), per-unit, with gnuplot: FILE.png /
+// FILE.svg, or both for another name; the script beside it (plot::script_for).
 void write_plot(const std::filesystem::path& path, const SimulationResult& r,
                 const std::string& title);
 

@@ -1,5 +1,6 @@
 #include "sil/simulation_types.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace slimo::sil {
@@ -31,6 +32,19 @@ Outcome outcome_of(const SimulationResult& r) {
     return Outcome::Faulted;
   }
   return r.metrics.settling_time_s ? Outcome::Settled : Outcome::NotSettled;
+}
+
+SimulationResult result_for(const plant_models::PlantParameters& plant,
+                            const CurrentLoopSettings& loop,
+                            const std::vector<TimedValue>& setpoints,
+                            const std::vector<TimedValue>& resistant_torque, bool speed_control) {
+  SimulationResult r;
+  r.step_time = setpoints.empty() ? 0.0 : setpoints.front().t;
+  r.two_mass = plant.kind == plant_models::PlantKind::TwoMass;
+  r.speed_control = speed_control;
+  r.u_max = std::max(loop.u_max, -loop.u_min);
+  r.resistant_torque = resistant_torque;
+  return r;
 }
 
 double first_torque_step(const std::vector<TimedValue>& resistant_torque) {

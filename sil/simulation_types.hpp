@@ -125,7 +125,20 @@ struct SimulationResult {
   std::vector<double> switching_times;  // bridge transitions, likewise
   double step_time = 0.0;               // of the first set point (the plot's zoom)
   bool two_mass = false;
+  // What the plot draws besides the rows: the set points' quantity (a speed for the speed
+  // structure), the bridge's ±u_max (its frame) and the load-torque steps (its marks).
+  bool speed_control = false;
+  double u_max = 1.0;  // the bridge's largest |u|
+  std::vector<TimedValue> resistant_torque;
 };
+
+// A result before its run: what the run was asked (the plot's step time, plant kind, set-point
+// quantity, bridge and torque steps), the rest left to the run.
+[[nodiscard]] SimulationResult result_for(const plant_models::PlantParameters& plant,
+                                          const CurrentLoopSettings& loop,
+                                          const std::vector<TimedValue>& setpoints,
+                                          const std::vector<TimedValue>& resistant_torque,
+                                          bool speed_control);
 
 // aborted, else faulted, else settled when the settling time was reached, else not_settled.
 [[nodiscard]] Outcome outcome_of(const SimulationResult& r);
