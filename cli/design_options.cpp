@@ -64,6 +64,30 @@ double limit_per_unit(const parameters::DesignFields& f,
   return per_unit;
 }
 
+// The largest current the amplifier of a plant file delivers, when it says (the default
+// i_max is 1, the nominal current, otherwise).
+constexpr double kDefaultCurrentLimit = 1.0;
+
+// i_max: as given, within the amplifier's current limit, or that limit by default.
+double current_limit(const parameters::DesignFields& f, const plant_models::PlantParameters& p) {
+  const std::optional<double> amplifier = p.defaults.current_limit;
+  if (!f.i_max) {
+    return amplifier.value_or(kDefaultCurrentLimit);
+  }
+  const double i_max = limit_per_unit(f, f.i_max, "i_max", "--i-max",
+                                      plant_models::Quantity::Current, p, "the current limit");
+  if (amplifier && i_max > *amplifier * (1.0 + 1e-12)) {
+    const double I_n = p.nominal.I_n;
+    throw design::DesignError(fmt::format(
+        "{}: the current limit i_max = {:.4g} ({:.4g} A) is above the amplifier's current_limit "
+        "{:.4g} A ({:.4g} per-unit) of the plant file: the drive cannot deliver it; give at most "
+        "that, or leave i_max out to take it",
+        parameters::source_of(f.origins, "i_max", "--i-max", fmt::format("{}", f.i_max->value)),
+        i_max, i_max * I_n, *amplifier * I_n, *amplifier));
+  }
+  return i_max;
+}
+
 // Runs parse on a value a file gave, prefixing its refusal with the file's line and key (a
 // flag's refusal names the flag already).
 template <typename Parse>
@@ -88,17 +112,16 @@ parameters::DesignFields design_defaults() {
   d.kw = "zi";
   d.method = "sampled";
   d.design_model = "elastic";
-  d.i_max = plant_models::PhysicalValue{1.0, false};
   d.n_max = plant_models::PhysicalValue{0.6, false};
   d.m_r_max = plant_models::PhysicalValue{1.0, false};
-  return d;  // structure, poles, speed model and speed limit: chosen by the plant or structure
+  // structure, poles, speed model, speed limit and i_max: chosen by the plant or structure
+  return d;
 }
 
 design::Limits design_limits(const parameters::DesignFields& f, const design::DesignRequest& r) {
   design::Limits l;
   using plant_models::Quantity;
-  l.i_max = limit_per_unit(f, f.i_max, "i_max", "--i-max", Quantity::Current, r.plant,
-                           "the current limit");
+  l.i_max = current_limit(f, r.plant);
   l.n_max =
       limit_per_unit(f, f.n_max, "n_max", "--n-max", Quantity::Speed, r.plant, "the speed limit");
   l.m_r_max = limit_per_unit(f, f.m_r_max, "m_r_max", "--mr-max", Quantity::Torque, r.plant);
@@ -233,8 +256,10 @@ void DesignOptions::add_to(CLI::App& cmd, const char* step_help) {
                  "two-mass-load only: elastic, or rigid (design on T_m = T_M + T_L, 6.14.2)")
       ->default_str(*d.design_model);
   using plant_models::Quantity;
-  add_limit_option(cmd, "--i-max", "current limit: per-unit, or 2.5A, 800mA", Quantity::Current,
-                   g.i_max, d.i_max->value);
+  add_limit_option(cmd, "--i-max",
+                   "current limit: per-unit, or 2.5A, 800mA (default: the plant file's "
+                   "amplifier current_limit, else 1)",
+                   Quantity::Current, g.i_max, kDefaultCurrentLimit);
   add_limit_option(cmd, "--n-max", "speed limit: per-unit, or 3000rpm, 314rad/s", Quantity::Speed,
                    g.n_max, d.n_max->value);
   cmd.add_option("--speed-limit", g.speed_limit,

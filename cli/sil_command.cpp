@@ -208,8 +208,31 @@ std::vector<sil::TimedValue> setpoints_of(const Run& run) {
   return given.empty() ? std::vector<sil::TimedValue>{{0.0, run.step}} : timed(given);
 }
 
-plant_models::Friction friction_of(const parameters::FrictionFields& f) {
-  return {f.viscous.value(), f.coulomb.value(), f.stiction.value()};
+// The run's friction; a value neither a flag nor the scenario gives is the plant file's
+// ([friction], [motor_friction]), else 0. The flags and the scenario check their own values;
+// a mix of theirs and the file's must still hold stiction >= coulomb (6.9.1).
+plant_models::Friction friction_of(const parameters::FrictionFields& f, double coulomb,
+                                   double stiction, std::string_view table) {
+  const plant_models::Friction out{f.viscous.value_or(0.0), f.coulomb.value_or(coulomb),
+                                   f.stiction.value_or(stiction)};
+  if (out.stiction < out.coulomb) {
+    throw std::runtime_error(fmt::format(
+        "[{}]: stiction {} < coulomb {} once the plant file's values fill the ones not given; "
+        "give both",
+        table, out.stiction, out.coulomb));
+  }
+  return out;
+}
+
+plant_models::Friction load_friction(const parameters::RunFields& f,
+                                     const plant_models::PlantParameters& p) {
+  return friction_of(f.friction, p.defaults.coulomb, p.defaults.stiction, "friction");
+}
+
+plant_models::Friction motor_friction(const parameters::RunFields& f,
+                                      const plant_models::PlantParameters& p) {
+  return friction_of(f.motor_friction, p.defaults.motor_coulomb, p.defaults.motor_stiction,
+                     "motor_friction");
 }
 
 // The torque steps, and the constant --torque from t = 0 before them.
@@ -250,7 +273,7 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
   sil::ContinuousSetup setup = sil::continuous_setup(result, a.segments, a.k_mn, limits.i_max);
   setup.setpoints = setpoints_of(run);
   setup.resistant_torque = torque_of(run);
-  setup.friction = friction_of(run.fields.run.friction);
+  setup.friction = load_friction(run.fields.run, request.plant);
   setup.loop.kind = sil::loop_kind(mode);
   setup.loop.delta_sh = request.plant.delta_sh;
   setup.loop.u_max = request.plant.u_max;
@@ -283,8 +306,8 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   parameters::check_current_limit_fits_dac(setup.parameters, f.dac_full_scale.value(), origin);
   setup.setpoints = setpoints_of(run);
   setup.resistant_torque = torque_of(run);
-  setup.friction = friction_of(f.friction);
-  setup.motor_friction = friction_of(f.motor_friction);
+  setup.friction = load_friction(f, setup.plant);
+  setup.motor_friction = motor_friction(f, setup.plant);
   setup.dac = {f.dac_bits.value(), f.dac_full_scale.value()};
   setup.loop.kind = sil::loop_kind(mode);
   setup.loop.delta_sh = setup.plant.delta_sh;  // the analog loop is the simulated plant's

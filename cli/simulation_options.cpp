@@ -186,8 +186,7 @@ parameters::Scenario run_defaults() {
   parameters::Scenario s;
   s.design = design_defaults();
   parameters::RunFields& r = s.run;
-  r.friction = {0.0, 0.0, 0.0};
-  r.motor_friction = {0.0, 0.0, 0.0};
+  // friction: the plant file's, else none (cli/sil_command.cpp)
   r.mode = "hybrid-real";
   r.delay = 0.0;
   const sil::DacSettings dac;

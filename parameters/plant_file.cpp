@@ -31,7 +31,8 @@ plant_models::DatasheetMotor read_datasheet(const TomlReader& r, const toml::tab
                                             const std::filesystem::path& path) {
   r.only(t, "datasheet",
          {"name", "R", "L", "J", "torque_constant", "U_n", "I_n", "Omega_n", "Theta_n",
-          "counts_per_turn", "encoder_lines", "bridge_voltage", "delta_sh", "hysteresis_A"});
+          "counts_per_turn", "encoder_lines", "bridge_voltage", "current_limit", "delta_sh",
+          "hysteresis_A"});
   plant_models::DatasheetMotor m;
   m.name = t.contains("name") ? r.text(t, "name", "datasheet") : path.stem().string();
   m.R = r.real(t, "R", "datasheet");
@@ -49,6 +50,12 @@ plant_models::DatasheetMotor read_datasheet(const TomlReader& r, const toml::tab
   if (t.contains("bridge_voltage")) {
     m.bridge_voltage = r.real(t, "bridge_voltage", "datasheet");
   }
+  if (t.contains("current_limit")) {
+    m.current_limit = r.real(t, "current_limit", "datasheet");
+    if (!(m.current_limit > 0.0)) {
+      r.fail(*t.get("current_limit"), "'current_limit' in [datasheet] must be > 0 [A]");
+    }
+  }
   // The hysteresis of the switching law s = w_1 - k_i i in amperes of current (k_i = 1, the
   // designs' current-loop gain): per-unit on I_n (1.76, 5.3).
   const auto [hysteresis, given] = one_of(r, t, "delta_sh", "hysteresis_A");
@@ -58,6 +65,45 @@ plant_models::DatasheetMotor read_datasheet(const TomlReader& r, const toml::tab
     m.delta_sh = r.real(t, "delta_sh", "datasheet");
   }
   return m;
+}
+
+// The value of `key` if the table gives it, else `otherwise`.
+double real_or(const TomlReader& r, const toml::table& t, std::string_view key,
+               std::string_view section, double otherwise) {
+  return t.contains(key) ? r.real(t, key, section) : otherwise;
+}
+
+// [load]: a rotary load (J, gear_ratio, K_theta) or a table on a screw (mass, screw_lead, K_l),
+// and its relative damping delta_0.
+plant_models::ElasticLoad read_load(const TomlReader& r, const toml::table& t) {
+  r.only(t, "load", {"J", "gear_ratio", "K_theta", "mass", "screw_lead", "K_l", "delta_0"});
+  plant_models::ElasticLoad l;
+  l.J = real_or(r, t, "J", "load", 0.0);
+  l.gear_ratio = real_or(r, t, "gear_ratio", "load", 1.0);
+  l.K_theta = real_or(r, t, "K_theta", "load", 0.0);
+  l.mass = real_or(r, t, "mass", "load", 0.0);
+  l.screw_lead = real_or(r, t, "screw_lead", "load", 0.0);
+  l.K_l = real_or(r, t, "K_l", "load", 0.0);
+  l.delta_0 = r.real(t, "delta_0", "load");
+  if (l.linear() && t.contains("gear_ratio")) {
+    r.fail(*t.get("gear_ratio"),
+           "[load] gear_ratio is for a rotary load (J, K_theta); a table on a screw has its "
+           "screw_lead");
+  }
+  return l;
+}
+
+// [friction] or [motor_friction]: coulomb and stiction (default: coulomb) in N m, or on a
+// screw's table in N (`unit` says which the file must use, in the key's name).
+plant_models::SiFriction read_si_friction(const TomlReader& r, const toml::table& t,
+                                          std::string_view section, std::string_view unit) {
+  const std::string coulomb = fmt::format("coulomb_{}", unit);
+  const std::string stiction = fmt::format("stiction_{}", unit);
+  r.only(t, section, {coulomb, stiction});
+  plant_models::SiFriction f;
+  f.coulomb = real_or(r, t, coulomb, section, 0.0);
+  f.stiction = real_or(r, t, stiction, section, f.coulomb);
+  return f;
 }
 
 std::vector<double> numbers(const TomlReader& r, const toml::node& n, std::string_view key) {
@@ -132,28 +178,55 @@ plant_models::LinearModel read_state_space(const TomlReader& r, const toml::tabl
   return m;
 }
 
+// A motor's plant file: [datasheet], and [load], [friction], [motor_friction] if given.
+plant_models::DatasheetMotor read_motor(const TomlReader& r, const toml::table& root,
+                                        const std::filesystem::path& path) {
+  plant_models::DatasheetMotor m = read_datasheet(r, r.table(root, "datasheet", "top level"), path);
+  if (root.contains("load")) {
+    m.load = read_load(r, r.table(root, "load", "top level"));
+  }
+  // A table's friction is a force on its screw; every other body's a torque at its shaft.
+  const bool table = m.load && m.load->linear();
+  if (root.contains("friction")) {
+    m.friction =
+        read_si_friction(r, r.table(root, "friction", "top level"), "friction", table ? "N" : "Nm");
+  }
+  if (root.contains("motor_friction")) {
+    m.motor_friction =
+        read_si_friction(r, r.table(root, "motor_friction", "top level"), "motor_friction", "Nm");
+  }
+  return m;
+}
+
 }  // namespace
 
 plant_models::DatasheetMotor read_datasheet_file(const std::filesystem::path& path) {
   const TomlReader r(path.string());
   const toml::table root = r.parse();
-  r.only(root, "top level", {"datasheet"});
-  return read_datasheet(r, r.table(root, "datasheet", "top level"), path);
+  r.only(root, "top level", {"datasheet", "load", "friction", "motor_friction"});
+  return read_motor(r, root, path);
 }
 
 plant_models::PlantParameters read_plant_file(const std::filesystem::path& path) {
   const TomlReader r(path.string());
   const toml::table root = r.parse();
-  r.only(root, "top level", {"datasheet", "state_space"});
+  r.only(root, "top level", {"datasheet", "state_space", "load", "friction", "motor_friction"});
   plant_models::PlantParameters p;
   if (root.contains("state_space")) {
+    for (const auto& [key, node] : root) {
+      if (key.str() != "state_space") {
+        r.fail(node, fmt::format("[{}] is for a motor's [datasheet]; a [state_space] plant takes "
+                                 "no other table",
+                                 key.str()));
+      }
+    }
     p.kind = plant_models::PlantKind::StateSpace;
     p.preset = path.stem().string();
     p.state_space = std::make_shared<const plant_models::LinearModel>(
         read_state_space(r, r.table(root, "state_space", "top level")));
     return p;
   }
-  const auto sheet = read_datasheet(r, r.table(root, "datasheet", "top level"), path);
+  const auto sheet = read_motor(r, root, path);
   if (const auto problem = plant_models::to_per_unit(sheet, p)) {
     throw ParameterFileError(fmt::format("{}: {}", path.string(), *problem));
   }

@@ -10,6 +10,25 @@
 
 namespace slimo::plant_models {
 
+// A load behind an elastic transmission (6.2, 6.3): a rotary load behind a gear, or a table
+// on a screw. Either J and K_theta, or mass, screw_lead and K_l.
+struct ElasticLoad {
+  double J = 0.0;           // rotary load: its inertia at its own shaft [kg m^2]
+  double gear_ratio = 1.0;  // motor turns per load turn (1: a direct coupling)
+  double K_theta = 0.0;     // torsional stiffness at the load's shaft [N m/rad] (6.6)
+  double mass = 0.0;        // linear axis: the table's mass [kg]
+  double screw_lead = 0.0;  // the table's travel per turn of the screw [m] (6.1)
+  double K_l = 0.0;         // stiffness of the screw and its nut [N/m] (6.6)
+  double delta_0 = 0.0;     // relative damping of the free oscillation (6.6, 6.57b)
+  [[nodiscard]] bool linear() const { return mass > 0.0 || screw_lead > 0.0 || K_l > 0.0; }
+};
+
+// Dry friction in SI: torques at the body's shaft [N m], or on a screw's table forces [N].
+struct SiFriction {
+  double coulomb = 0.0;
+  double stiction = 0.0;
+};
+
 struct DatasheetMotor {
   std::string name;
   double R = 0.0;                // terminal resistance [Ohm]
@@ -23,10 +42,16 @@ struct DatasheetMotor {
   double counts_per_turn = 0.0;  // encoder counts per turn (after quadrature)
   double bridge_voltage = 0.0;   // DC-link voltage U_e [V]; 0 means U_n
   double delta_sh = 0.1;         // hysteresis threshold of the switching law (per-unit)
+  double current_limit = 0.0;    // the amplifier's current limit [A]; 0: none given
+  // With a load, J is the motor side only (rotor, coupling, screw) and the plant two-mass.
+  std::optional<ElasticLoad> load;
+  SiFriction friction;        // on the load (rigid: the motor shaft)
+  SiFriction motor_friction;  // two-mass: on the motor side [N m]
 };
 
-// Converts to the per-unit rigid plant (5.9, 5.15, 5.16); returns an error naming the first
-// value that is missing or not strictly positive.
+// Converts to the per-unit plant (5.9, 5.15, 5.16; with a load the two-mass axis, 6.19-6.21,
+// referred to the motor shaft by 6.1-6.7); returns an error naming the first value that is
+// missing or out of range.
 [[nodiscard]] std::optional<std::string> to_per_unit(const DatasheetMotor& m, PlantParameters& out);
 
 // Maxon F2260, winding 881 (course B. Bayle, annex C, table C.1), with a 500-line encoder

@@ -27,6 +27,14 @@ struct NominalValues {
   double Theta_n_turn = 0.2;    // nominal displacement [turn]
 };
 
+// What a plant file says of the runs on it, per-unit on its bases (parameters/plant_file.hpp):
+// dry friction, and the amplifier's current limit. A run's own friction and limit override it.
+struct PlantFileDefaults {
+  double coulomb = 0.0, stiction = 0.0;              // the load (rigid: the motor), (6.9.1)
+  double motor_coulomb = 0.0, motor_stiction = 0.0;  // the two-mass axis' motor side
+  std::optional<double> current_limit;               // |i| the amplifier delivers at most
+};
+
 struct PlantParameters {
   PlantKind kind = PlantKind::Rigid;
   std::string preset;  // name it was built from ("rigid", "two-mass", a datasheet file ...)
@@ -51,6 +59,7 @@ struct PlantParameters {
   double delta_sh = 0.1;      // hysteresis threshold of the switching law (1.76)
 
   NominalValues nominal;
+  PlantFileDefaults defaults;
 
   // The model of a StateSpace plant (A, b, c, state names); null for the motor plants.
   std::shared_ptr<const LinearModel> state_space;

@@ -28,7 +28,7 @@ slimo_test(thesis_chapter5_sil_test thesis/chapter5_sil_test.cpp)
 add_dependencies(thesis_chapter5_sil_test slimo)
 slimo_test(thesis_chapter6_sil_test thesis/chapter6_sil_test.cpp)
 add_dependencies(thesis_chapter6_sil_test slimo)
-slimo_test(parameters_test parameters/parameter_file_test.cpp)
+slimo_test(parameters_test parameters/parameter_file_test.cpp parameters/plant_file_test.cpp)
 slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp
            cli/design_text_test.cpp cli/numbers_test.cpp cli/scenario_overlay_test.cpp
            cli/params_cli_test.cpp cli/verdict_cli_test.cpp cli/bounds_cli_test.cpp

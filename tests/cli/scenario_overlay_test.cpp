@@ -53,9 +53,10 @@ TEST(ScenarioOverlay, DefaultsWhenNeitherFileNorFlagSays) {
   EXPECT_TRUE(s.run.gains.empty());
   EXPECT_TRUE(s.run.setpoints.empty());  // the run's step is the design's default
   EXPECT_TRUE(s.run.torque.empty());
-  EXPECT_EQ(s.run.friction.viscous, 0.0);
-  EXPECT_EQ(s.run.friction.coulomb, 0.0);
-  EXPECT_EQ(s.run.friction.stiction, 0.0);
+  EXPECT_FALSE(s.run.friction.viscous);  // the plant file's, else none
+  EXPECT_FALSE(s.run.friction.coulomb);
+  EXPECT_FALSE(s.run.friction.stiction);
+  EXPECT_FALSE(s.design.i_max);      // the amplifier's current limit, else 1
   EXPECT_FALSE(s.design.structure);  // chosen by the plant
   EXPECT_FALSE(s.run.duration);      // chosen by the step
 }

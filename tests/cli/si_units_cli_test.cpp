@@ -218,3 +218,47 @@ TEST(SiUnitsCli, ASweepsGainsAreTheDesignsInSi) {
 
 }  // namespace
 }  // namespace slimo
+
+namespace slimo {
+namespace {
+
+// The thesis' two-mass bench (6.6) as an SI plant file, with the friction and the amplifier's
+// current limit a real axis' file gives.
+std::string bench_plant_file(const std::string& name, const std::string& extra) {
+  const auto path = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / name;
+  std::ofstream(path) << "[datasheet]\nR = 0.307\nL = 8.148e-3\nJ = 0.026872\n"
+                         "torque_constant = 1.0052\nU_n = 200.0\nI_n = 20.0\nOmega_n = 1900.0\n"
+                         "Theta_n = 0.2\ncounts_per_turn = 7200\ncurrent_limit = 24\n"
+                         "[load]\nJ = 0.0012123\nK_theta = 166.3\ndelta_0 = 0.4\n"
+                      << extra;
+  return path.string();
+}
+
+TEST(SiPlantFileCli, TheAmplifiersCurrentLimitIsTheDefaultAndTheCeilingOfI_max) {
+  const std::string plant = "design --plant " + bench_plant_file("amp.toml", "") + " --json";
+  const auto d = run_slimo(plant);
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_DOUBLE_EQ(d.json()["limits"]["i_max"].get<double>(), 1.2);  // 24 A on I_n = 20 A
+  const auto within = run_slimo(plant + " --i-max 15A");
+  ASSERT_EQ(within.status, 0) << within.err;
+  EXPECT_DOUBLE_EQ(within.json()["limits"]["i_max"].get<double>(), 0.75);
+  const auto beyond = run_slimo(plant + " --i-max 1.3");
+  EXPECT_EQ(beyond.status, 2);
+  EXPECT_NE(beyond.err.find("above the amplifier's current_limit 24 A"), std::string::npos)
+      << beyond.err;
+}
+
+TEST(SiPlantFileCli, ThePlantFilesFrictionRunsUnlessTheRunGivesItsOwn) {
+  const std::string run =
+      "sil --step 0.05 --duration 0.3 --json --plant " +
+      bench_plant_file("rubbing.toml", "[friction]\ncoulomb_Nm = 1.0\nstiction_Nm = 1.5\n");
+  const auto rubbing = run_slimo(run);
+  ASSERT_EQ(rubbing.status, 0) << rubbing.err;
+  EXPECT_GT(rubbing.json()["load_stick_slip_transitions"].get<int>(), 0);
+  const auto free = run_slimo(run + " --friction 0");
+  ASSERT_EQ(free.status, 0) << free.err;
+  EXPECT_EQ(free.json()["load_stick_slip_transitions"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace slimo
