@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <iterator>
 #include <optional>
-#include <ranges>
 #include <set>
 
 #include <fmt/format.h>
@@ -107,9 +107,10 @@ bool optional_flag(const TomlReader& r, const toml::table& t, const char* key,
   return *n.value<bool>();
 }
 
-// The quantities a "p.u." signal may be one per-unit of, for messages.
+// The quantities a "p.u." signal may be one per-unit of, for messages: all but the first, none.
 std::string quantity_names() {
-  return fmt::format("{}", fmt::join(names_of<SignalQuantity>() | std::views::drop(1), ", "));
+  const auto names = names_of<SignalQuantity>();
+  return fmt::format("{}", fmt::join(std::next(names.begin()), names.end(), ", "));
 }
 
 // A per-unit signal says what it is one per-unit of, so that a decoded log converts it to SI:

@@ -7,7 +7,19 @@ if [ $# -ne 1 ]; then
   echo "usage: $0 BUILD_DIR (the build whose bin/slimo draws the figures)" >&2
   exit 2
 fi
-slimo="$(cd "$1" && pwd)/bin/slimo"
+if ! build="$(cd "$1" 2>/dev/null && pwd)"; then
+  echo "$0: $1: no such build directory" >&2
+  exit 2
+fi
+slimo="$build/bin/slimo"
+if [ ! -x "$slimo" ]; then
+  echo "$0: $slimo: not found: give a build directory in which slimo is built (cmake --build)" >&2
+  exit 2
+fi
+if ! command -v gnuplot >/dev/null 2>&1; then
+  echo "$0: gnuplot is not on the PATH: slimo draws the figures with it (install gnuplot)" >&2
+  exit 2
+fi
 gallery="$(cd "$(dirname "$0")" && pwd)"
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT

@@ -17,7 +17,7 @@ DesignRequest request(const char* preset, Structure s, double T_E = 2.5e-3) {
   return r;
 }
 
-double share(DesignRequest r) {
+double share(const DesignRequest& r) {
   return quantization_share(design_controller(r));
 }
 
