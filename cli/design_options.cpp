@@ -206,16 +206,19 @@ void add_limit_option(CLI::App& cmd, const char* flag, const char* help, plant_m
          flag,
          [&field, q](const std::string& text) { field = plant_models::parse_physical(text, q); },
          help)
-      ->check(CLI::Validator(
-          [q](const std::string& text) {
-            std::string why;
-            return plant_models::parse_physical(text, q, &why) ? std::string() : why;
-          },
-          "", ""))
+      ->check(physical_check(q))
       ->default_str(fmt::format("{}", default_value));
 }
 
 }  // namespace
+
+CLI::Validator physical_check(plant_models::Quantity q) {
+  return {[q](const std::string& text) {
+            std::string why;
+            return plant_models::parse_physical(text, q, &why) ? std::string() : why;
+          },
+          "", ""};
+}
 
 CLI::Validator units_check() {
   return {[](const std::string& text) {

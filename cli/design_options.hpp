@@ -31,6 +31,8 @@ struct DesignOptions {
 
 // --units: "pu" or "si", refused otherwise with the two names.
 [[nodiscard]] CLI::Validator units_check();
+// A value of quantity q: a bare per-unit number, or one with a unit of q ("2.5A", "1.5Nm").
+[[nodiscard]] CLI::Validator physical_check(plant_models::Quantity q);
 
 // What a design flag means when neither it nor a scenario says.
 [[nodiscard]] parameters::DesignFields design_defaults();

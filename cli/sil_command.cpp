@@ -208,38 +208,69 @@ std::vector<sil::TimedValue> setpoints_of(const Run& run) {
   return given.empty() ? std::vector<sil::TimedValue>{{0.0, run.step}} : timed(given);
 }
 
+// A torque per-unit on the plant's bases (6.14), within the drive's range; `where` names it.
+double per_unit_torque(const plant_models::PhysicalValue& v, const plant_models::PlantParameters& p,
+                       const std::string& where) {
+  double m = 0.0;
+  try {
+    m = v.per_unit(plant_models::Quantity::Torque, p);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(fmt::format("{}: {}", where, e.what()));
+  }
+  if (v.si) {
+    check_torque(m, fmt::format("{} = {} Nm ({} per-unit)", where, v.value, m));
+  }
+  return m;
+}
+
 // The run's friction; a value neither a flag nor the scenario gives is the plant file's
 // ([friction], [motor_friction]), else 0. The flags and the scenario check their own values;
 // a mix of theirs and the file's must still hold stiction >= coulomb (6.9.1).
 plant_models::Friction friction_of(const parameters::FrictionFields& f, double coulomb,
-                                   double stiction, std::string_view table) {
-  const plant_models::Friction out{f.viscous.value_or(0.0), f.coulomb.value_or(coulomb),
-                                   f.stiction.value_or(stiction)};
+                                   double stiction, std::string_view table,
+                                   const plant_models::PlantParameters& p) {
+  const auto torque = [&](const auto& given, double otherwise) {
+    return given ? per_unit_torque(*given, p, fmt::format("[{}] (--friction)", table)) : otherwise;
+  };
+  const plant_models::Friction out{f.viscous.value_or(0.0), torque(f.coulomb, coulomb),
+                                   torque(f.stiction, stiction)};
   if (out.stiction < out.coulomb) {
-    throw std::runtime_error(fmt::format(
-        "[{}]: stiction {} < coulomb {} once the plant file's values fill the ones not given; "
-        "give both",
-        table, out.stiction, out.coulomb));
+    throw std::runtime_error(
+        fmt::format("[{}] (--friction, the scenario, the plant file for what they leave out): "
+                    "stiction {:.6g} < coulomb {:.6g} per-unit on the plant's bases; stiction "
+                    "must be >= coulomb",
+                    table, out.stiction, out.coulomb));
   }
   return out;
 }
 
 plant_models::Friction load_friction(const parameters::RunFields& f,
                                      const plant_models::PlantParameters& p) {
-  return friction_of(f.friction, p.defaults.coulomb, p.defaults.stiction, "friction");
+  return friction_of(f.friction, p.defaults.coulomb, p.defaults.stiction, "friction", p);
 }
 
 plant_models::Friction motor_friction(const parameters::RunFields& f,
                                       const plant_models::PlantParameters& p) {
   return friction_of(f.motor_friction, p.defaults.motor_coulomb, p.defaults.motor_stiction,
-                     "motor_friction");
+                     "motor_friction", p);
 }
 
-// The torque steps, and the constant --torque from t = 0 before them.
-std::vector<sil::TimedValue> torque_of(const Run& run) {
-  std::vector<sil::TimedValue> steps = timed(run.fields.run.torque);
-  if (run.options.torque != 0.0) {
-    steps.insert(steps.begin(), {0.0, run.options.torque});
+// The torque steps, and the constant --torque from t = 0 before them, per-unit on the
+// simulated plant's bases (an SI torque is referred to the motor shaft: m = M / M_n).
+std::vector<sil::TimedValue> torque_of(const Run& run, const plant_models::PlantParameters& p) {
+  std::vector<sil::TimedValue> steps;
+  const auto& given = run.fields.run.torque;
+  steps.reserve(given.size() + 1);
+  const plant_models::PhysicalValue& constant = run.options.torque;
+  if (constant.value != 0.0) {
+    steps.push_back({0.0, per_unit_torque(constant, p, "--torque")});
+  }
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    const auto& s = given[i];
+    const auto origin = parameters::origin_of(run.fields.run.origins, fmt::format("torque.{}", i));
+    steps.push_back(
+        {s.t, per_unit_torque({s.value, s.si}, p,
+                              origin ? *origin : fmt::format("--torque-step {}", s.t))});
   }
   return steps;
 }
@@ -272,7 +303,7 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
   set_out = parameters::from_design(result, a, limits);
   sil::ContinuousSetup setup = sil::continuous_setup(result, a.segments, a.k_mn, limits.i_max);
   setup.setpoints = setpoints_of(run);
-  setup.resistant_torque = torque_of(run);
+  setup.resistant_torque = torque_of(run, request.plant);
   setup.friction = load_friction(run.fields.run, request.plant);
   setup.loop.kind = sil::loop_kind(mode);
   setup.loop.delta_sh = request.plant.delta_sh;
@@ -305,7 +336,7 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   setup.parameters = parameters::to_valid_firmware(set, origin);
   parameters::check_current_limit_fits_dac(setup.parameters, f.dac_full_scale.value(), origin);
   setup.setpoints = setpoints_of(run);
-  setup.resistant_torque = torque_of(run);
+  setup.resistant_torque = torque_of(run, setup.plant);
   setup.friction = load_friction(f, setup.plant);
   setup.motor_friction = motor_friction(f, setup.plant);
   setup.dac = {f.dac_bits.value(), f.dac_full_scale.value()};

@@ -28,6 +28,15 @@ std::vector<std::pair<std::string, double>> gain_list(const std::string& list) {
   return gains;
 }
 
+// A torque: per-unit, or in N m with its unit ("0.5Nm", "500mNm").
+plant_models::PhysicalValue parse_torque(const std::string& text, std::string_view what) {
+  std::string why;
+  if (const auto v = plant_models::parse_physical(text, plant_models::Quantity::Torque, &why)) {
+    return *v;
+  }
+  throw std::runtime_error(fmt::format("{} '{}': {}", what, text, why));
+}
+
 // --torque-step T0:M_R: the load torque becomes M_R at t = T0.
 parameters::ScenarioStep torque_step(const std::string& flag) {
   const auto colon = flag.find(':');
@@ -35,11 +44,11 @@ parameters::ScenarioStep torque_step(const std::string& flag) {
     throw std::runtime_error(fmt::format("--torque-step '{}': write T0:M_R", flag));
   }
   const double t0 = parse_number(flag.substr(0, colon), "--torque-step T0");
-  const double m_r = parse_number(flag.substr(colon + 1), "--torque-step M_R");
+  const plant_models::PhysicalValue m_r = parse_torque(flag.substr(colon + 1), "--torque-step M_R");
   if (!(t0 >= 0.0)) {
     throw std::runtime_error(fmt::format("--torque-step '{}': T0 must be >= 0", flag));
   }
-  return {t0, m_r};
+  return {t0, m_r.value, m_r.si};
 }
 
 // The torque steps in time order (a stable sort: steps at one time keep the flags' order).
@@ -60,13 +69,15 @@ parameters::FrictionFields parse_friction(const std::string& flag) {
     return {};
   }
   const auto comma = flag.find(',');
-  const double stiction = parse_number(flag.substr(0, comma), "--friction STATIC");
-  const double coulomb = comma == std::string::npos
-                             ? stiction
-                             : parse_number(flag.substr(comma + 1), "--friction COULOMB");
-  if (!(coulomb >= 0.0) || !(stiction >= coulomb)) {
-    throw std::runtime_error(
-        fmt::format("--friction {}: needs STATIC >= COULOMB >= 0 (per-unit torques)", flag));
+  const auto stiction = parse_torque(flag.substr(0, comma), "--friction STATIC");
+  const auto coulomb = comma == std::string::npos
+                           ? stiction
+                           : parse_torque(flag.substr(comma + 1), "--friction COULOMB");
+  // In one unit the order is checked here; a per-unit and an SI value, once on the plant.
+  if (!(coulomb.value >= 0.0) || !(stiction.value >= 0.0) ||
+      (coulomb.si == stiction.si && !(stiction.value >= coulomb.value))) {
+    throw std::runtime_error(fmt::format(
+        "--friction {}: needs STATIC >= COULOMB >= 0 (per-unit torques, or in N m)", flag));
   }
   return {std::nullopt, coulomb, stiction};
 }
@@ -136,7 +147,7 @@ void check_steps(const std::vector<parameters::ScenarioStep>& steps, const param
       throw std::runtime_error(fmt::format("{}: the time {} s is beyond the longest run ({} s); {}",
                                            where, s.t, sil::kMaxDurationS, kSplit));
     }
-    if (std::abs(s.value) > max_value) {
+    if (!s.si && std::abs(s.value) > max_value) {  // an SI torque: once on the plant
       throw std::runtime_error(
           fmt::format("{}: |value| must be <= {:g} (per-unit); give a value in the drive's range",
                       where, max_value));
@@ -146,7 +157,7 @@ void check_steps(const std::vector<parameters::ScenarioStep>& steps, const param
 
 }  // namespace
 
-void check_run_bounds(const parameters::RunFields& f, double torque) {
+void check_run_bounds(const parameters::RunFields& f, const plant_models::PhysicalValue& torque) {
   if (f.duration && !(*f.duration > 0.0 && *f.duration <= sil::kMaxDurationS)) {
     throw std::runtime_error(fmt::format(
         "{}: the duration must be > 0 and <= {} s (the longest run); {}",
@@ -155,11 +166,16 @@ void check_run_bounds(const parameters::RunFields& f, double torque) {
   }
   check_steps(f.setpoints, f.origins, "setpoint", "--step", sil::kMaxSetpoint);
   check_steps(f.torque, f.origins, "torque", "--torque-step", sil::kMaxTorque);
-  if (std::abs(torque) > sil::kMaxTorque) {
+  if (!torque.si) {  // an SI torque: once on the plant
+    check_torque(torque.value, fmt::format("--torque {}", torque.value));
+  }
+}
+
+void check_torque(double per_unit, const std::string& where) {
+  if (!(std::abs(per_unit) <= sil::kMaxTorque)) {
     throw std::runtime_error(
-        fmt::format("--torque {}: |m_r| must be <= {:g} (per-unit); give a torque in the "
-                    "drive's range",
-                    torque, sil::kMaxTorque));
+        fmt::format("{}: |m_r| must be <= {:g} (per-unit); give a torque in the drive's range",
+                    where, sil::kMaxTorque));
   }
 }
 
@@ -251,12 +267,16 @@ void SimulationOptions::add_to(CLI::App& cmd) {
                  "default: the parameter set's: observer for a design on the instantaneous "
                  "speed (the rigid drive), difference for one that models it (the two-mass "
                  "axis)");
-  cmd.add_option("--torque", torque, "constant resistant torque m_r (per-unit)")
-      ->check(finite_number_check());
+  cmd.add_option_function<std::string>(
+         "--torque", [this](const std::string& text) { torque = parse_torque(text, "--torque"); },
+         "constant resistant torque m_r: per-unit, or in N m (0.5Nm, 500mNm)")
+      ->check(physical_check(plant_models::Quantity::Torque));
   cmd.add_option("--torque-step", torque_steps,
-                 "T0:M_R: the load torque becomes M_R at t = T0 (repeatable)");
+                 "T0:M_R: the load torque becomes M_R (per-unit, or 0.5Nm) at t = T0 "
+                 "(repeatable)");
   cmd.add_option("--friction", friction,
-                 "STATIC[,COULOMB]: dry friction with stiction on the load (rigid: the motor)");
+                 "STATIC[,COULOMB]: dry friction with stiction on the load (rigid: the motor), "
+                 "per-unit torques or in N m (1.5Nm,1Nm); default: the plant file's");
   cmd.add_option("--delay", given.delay, "computation delay sampling -> DAC [s]")
       ->check(finite_number_check())
       ->default_str(fmt::format("{}", *d.run.delay));

@@ -30,12 +30,12 @@ struct SimulationOptions {
   std::vector<std::string> torque_steps;  // --torque-step T0:M_R
   std::string friction;                   // --friction STATIC[,COULOMB]
   bool json = false;
-  bool trace_events = false;  // --trace-events
-  std::string params;         // run this parameter set instead of designing
-  double torque = 0.0;
-  std::string candump;   // record the bus traffic (candump log)
-  int node = 1;          // the controller's node id
-  TraceSink trace_sink;  // none from the command line
+  bool trace_events = false;           // --trace-events
+  std::string params;                  // run this parameter set instead of designing
+  plant_models::PhysicalValue torque;  // --torque: per-unit, or N m
+  std::string candump;                 // record the bus traffic (candump log)
+  int node = 1;                        // the controller's node id
+  TraceSink trace_sink;                // none from the command line
 
   void add_to(CLI::App& command);
   // --candump and --node, after the command's own way to the controller in the help.
@@ -52,7 +52,9 @@ struct SimulationOptions {
 // Refuses a run whose numbers exceed the bounds of sil/run_bounds.hpp (a duration, a set
 // point or a load step, their count, the constant --torque), naming the flag or the file's
 // line and key; throws std::runtime_error.
-void check_run_bounds(const parameters::RunFields& f, double torque);
+void check_run_bounds(const parameters::RunFields& f, const plant_models::PhysicalValue& torque);
+// |m_r| within the drive's range (sil::kMaxTorque), or an error naming `where`.
+void check_torque(double per_unit, const std::string& where);
 
 // The run's duration: the one given, or `fallback` (the default for its step); refuses one
 // above kMaxDurationS, or one of more than kMaxControlSteps samplings of T_E.

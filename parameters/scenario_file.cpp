@@ -80,7 +80,14 @@ std::vector<ScenarioStep> steps(const TomlReader& r, const toml::table& root,
   for (const auto& item : *n->as_array()) {
     const toml::table& t = *item.as_table();
     r.only(t, key, {"t", "value"});
-    const ScenarioStep s{r.real(t, "t", key), r.real(t, "value", key)};
+    // A resistant torque may carry its unit ("0.5Nm"); a set point is per-unit.
+    const auto value = key == "torque"
+                           ? physical(r, t, "value", key, plant_models::Quantity::Torque)
+                           : std::optional(plant_models::PhysicalValue{r.real(t, "value", key)});
+    if (!value) {
+      r.missing(t, key, "value");
+    }
+    const ScenarioStep s{r.real(t, "t", key), value->value, value->si};
     if (s.t < 0.0 || s.t < previous) {
       r.fail(t, fmt::format("[[{}]] times must be >= 0 and in increasing order", key));
     }
@@ -107,15 +114,22 @@ FrictionFields friction(const TomlReader& r, const toml::table& root, std::strin
   if (t == nullptr) {
     return f;
   }
-  for (const char* name : {"viscous", "coulomb", "stiction"}) {
-    if (t->contains(name) && r.real(*t, name, key) < 0.0) {
+  f.viscous = real(r, *t, "viscous", key);
+  f.coulomb = physical(r, *t, "coulomb", key, plant_models::Quantity::Torque);
+  f.stiction = t->contains("stiction")
+                   ? physical(r, *t, "stiction", key, plant_models::Quantity::Torque)
+                   : f.coulomb;
+  const auto negative = [](const auto& v) { return v && v->value < 0.0; };
+  for (const auto& [name, below] :
+       {std::pair{"viscous", f.viscous && *f.viscous < 0.0},
+        std::pair{"coulomb", negative(f.coulomb)}, std::pair{"stiction", negative(f.stiction)}}) {
+    if (below) {
       r.fail(*t->get(name), fmt::format("'{}' in [{}] must be >= 0", name, key));
     }
   }
-  f.viscous = real(r, *t, "viscous", key);
-  f.coulomb = real(r, *t, "coulomb", key);
-  f.stiction = t->contains("stiction") ? real(r, *t, "stiction", key) : f.coulomb;
-  if (f.stiction.value_or(0.0) < f.coulomb.value_or(0.0)) {
+  // In one unit the order is checked here; a per-unit and an SI value, once on the plant.
+  if (f.coulomb && f.stiction && f.coulomb->si == f.stiction->si &&
+      f.stiction->value < f.coulomb->value) {
     r.fail(*t, fmt::format("[{}] stiction must be >= coulomb", key));
   }
   return f;

@@ -29,15 +29,20 @@
 
 namespace slimo::parameters {
 
+// A set point or a resistant torque from time t. A torque may be in N m (si: "0.5Nm"),
+// converted on the simulated plant's bases; a set point is per-unit.
 struct ScenarioStep {
   double t = 0.0;
   double value = 0.0;
+  bool si = false;
 };
 
 // Dry friction, each value optional (a scenario's stiction defaults to its coulomb, a flag's
-// coulomb to its stiction: each source resolves its own default).
+// coulomb to its stiction: each source resolves its own default). The torques are per-unit
+// or in N m; the viscous coefficient per-unit.
 struct FrictionFields {
-  std::optional<double> viscous, coulomb, stiction;
+  std::optional<double> viscous;
+  std::optional<plant_models::PhysicalValue> coulomb, stiction;
 };
 
 // Where a value came from, for the message that refuses it: "FILE:LINE: KEY" for each value

@@ -74,8 +74,8 @@ TEST(ScenarioOverlay, FileOverDefaults) {
   ASSERT_EQ(s.run.torque.size(), 1u);
   EXPECT_EQ(s.run.torque[0].t, 0.1);
   EXPECT_EQ(s.run.friction.viscous, 0.01);
-  EXPECT_EQ(s.run.friction.coulomb, 0.02);
-  EXPECT_EQ(s.run.friction.stiction, 0.02);  // the file's stiction defaults to its coulomb
+  EXPECT_EQ(s.run.friction.coulomb->value, 0.02);
+  EXPECT_EQ(s.run.friction.stiction->value, 0.02);  // the file's stiction defaults to its coulomb
 }
 
 TEST(ScenarioOverlay, FlagsOverFile) {
@@ -94,9 +94,9 @@ TEST(ScenarioOverlay, FlagsOverFile) {
   ASSERT_EQ(s.run.torque.size(), 1u);  // --torque-step replaces the file's torque steps
   EXPECT_EQ(s.run.torque[0].t, 0.3);
   EXPECT_EQ(s.run.torque[0].value, 0.1);
-  EXPECT_EQ(s.run.friction.viscous, 0.01);  // --friction gives the dry part only
-  EXPECT_EQ(s.run.friction.coulomb, 0.05);  // and its coulomb defaults to its stiction
-  EXPECT_EQ(s.run.friction.stiction, 0.05);
+  EXPECT_EQ(s.run.friction.viscous, 0.01);         // --friction gives the dry part only
+  EXPECT_EQ(s.run.friction.coulomb->value, 0.05);  // and its coulomb defaults to its stiction
+  EXPECT_EQ(s.run.friction.stiction->value, 0.05);
 }
 
 TEST(ScenarioOverlay, FlagsOverDefaults) {

@@ -9,7 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tests/support/run_slimo.hpp"
 
@@ -258,6 +260,70 @@ TEST(SiPlantFileCli, ThePlantFilesFrictionRunsUnlessTheRunGivesItsOwn) {
   const auto free = run_slimo(run + " --friction 0");
   ASSERT_EQ(free.status, 0) << free.err;
   EXPECT_EQ(free.json()["load_stick_slip_transitions"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace slimo
+
+namespace slimo {
+namespace {
+
+// M_n of the thesis bench: U_n I_n / Omega_n (6.24).
+const double kBenchTorqueBase = 200.0 * 20.0 / (1900.0 * 2.0 * std::numbers::pi / 60.0);
+
+std::string in_newton_metres(double per_unit) {
+  return fmt::format("{:.17g}Nm", per_unit * kBenchTorqueBase);
+}
+
+// A run's metrics without what differs between two runs of one scenario (its id, its time).
+nlohmann::json metrics(const std::string& args) {
+  const auto r = run_slimo(args);
+  EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
+  nlohmann::json j = r.status == 0 ? r.json() : nlohmann::json::object();
+  j.erase("run_id");
+  j.erase("wall_seconds");
+  return j;
+}
+
+// A torque or a friction in N m is the per-unit one times M_n: the same run, to the last digit.
+TEST(SiTorqueCli, TorquesAndFrictionInNewtonMetresAreThePerUnitOnesTimesM_n) {
+  const std::string run = "sil --duration 0.5 --json ";
+  const std::vector<std::pair<std::string, std::string>> same = {
+      {"--torque 0.125", "--torque " + in_newton_metres(0.125)},
+      {"--torque-step 0.3:0.25", "--torque-step 0.3:" + in_newton_metres(0.25)},
+      {"--friction 0.125,0.0625",
+       "--friction " + in_newton_metres(0.125) + "," + in_newton_metres(0.0625)},
+  };
+  for (const auto& [pu, si] : same) {
+    EXPECT_EQ(metrics(run + pu), metrics(run + si)) << pu << " against " << si;
+  }
+  const auto scenario = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "si_torque.toml";
+  std::ofstream(scenario) << "[friction]\ncoulomb = \"" << in_newton_metres(0.0625)
+                          << "\"\nstiction = 0.125\n[[setpoint]]\nt = 0\nvalue = 25\n"
+                          << "[[torque]]\nt = 0.3\nvalue = \"" << in_newton_metres(0.25) << "\"\n";
+  EXPECT_EQ(metrics(run + "--scenario " + scenario.string()),
+            metrics(run + "--friction 0.125,0.0625 --torque-step 0.3:0.25"));
+}
+
+TEST(SiTorqueCli, ATorqueInAnotherUnitOrBeyondTheRangeIsRefusedByName) {
+  const auto unit = run_slimo("sil --torque 5A");
+  EXPECT_EQ(unit.status, 2);
+  EXPECT_NE(unit.err.find("--torque: '5A': A is not a unit of a torque"), std::string::npos)
+      << unit.err;
+  const auto huge = run_slimo("sil --torque-step 0.1:1e6Nm");
+  EXPECT_EQ(huge.status, 2);
+  EXPECT_NE(huge.err.find("--torque-step 0.1 = 1000000 Nm"), std::string::npos) << huge.err;
+  EXPECT_NE(huge.err.find("|m_r| must be <= 1000 (per-unit)"), std::string::npos) << huge.err;
+  const auto order = run_slimo("sil --friction 1Nm,0.2");  // 0.05 per-unit < 0.2
+  EXPECT_EQ(order.status, 2);
+  EXPECT_NE(order.err.find("stiction must be >= coulomb"), std::string::npos) << order.err;
+  const auto scenario = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "si_torque_bad.toml";
+  std::ofstream(scenario) << "[[setpoint]]\nt = 0\nvalue = 25\n[[torque]]\nt = 0.3\n"
+                             "value = \"2 volts\"\n";
+  const auto bad = run_slimo("sil --scenario " + scenario.string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("si_torque_bad.toml:6: 'value' in [torque]"), std::string::npos)
+      << bad.err;
 }
 
 }  // namespace
