@@ -234,6 +234,7 @@ plant_models::Friction friction_of(const parameters::FrictionFields& f, double c
   };
   const plant_models::Friction out{f.viscous.value_or(0.0), torque(f.coulomb, coulomb),
                                    torque(f.stiction, stiction)};
+  check_torque(out.stiction, fmt::format("[{}] stiction {:.6g} per-unit", table, out.stiction));
   if (out.stiction < out.coulomb) {
     throw std::runtime_error(
         fmt::format("[{}] (--friction, the scenario, the plant file for what they leave out): "

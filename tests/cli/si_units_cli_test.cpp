@@ -314,6 +314,11 @@ TEST(SiTorqueCli, ATorqueInAnotherUnitOrBeyondTheRangeIsRefusedByName) {
   EXPECT_EQ(huge.status, 2);
   EXPECT_NE(huge.err.find("--torque-step 0.1 = 1000000 Nm"), std::string::npos) << huge.err;
   EXPECT_NE(huge.err.find("|m_r| must be <= 1000 (per-unit)"), std::string::npos) << huge.err;
+  const auto stuck = run_slimo("sil --friction 1e5");
+  EXPECT_EQ(stuck.status, 2);
+  EXPECT_NE(stuck.err.find("[friction] stiction 100000 per-unit: |m_r| must be <= 1000"),
+            std::string::npos)
+      << stuck.err;
   const auto order = run_slimo("sil --friction 1Nm,0.2");  // 0.05 per-unit < 0.2
   EXPECT_EQ(order.status, 2);
   EXPECT_NE(order.err.find("stiction must be >= coulomb"), std::string::npos) << order.err;

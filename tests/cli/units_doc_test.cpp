@@ -76,5 +76,13 @@ TEST(UnitsDoc, NamesEveryTraceColumnAndResultKey) {
   }
 }
 
+// The README's complete SI plant file is the example file itself, every line of it.
+TEST(UnitsDoc, TheReadmesPlantFileIsTheExampleFile) {
+  const std::string readme = testing::slurp(fs::path(SLIMO_SOURCE_DIR) / "README.md");
+  const std::string file =
+      testing::slurp(fs::path(SLIMO_SOURCE_DIR) / "scenarios/plants/maxon-f2260-881.toml");
+  EXPECT_NE(readme.find("```toml\n" + file + "```"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace slimo
