@@ -108,30 +108,35 @@ void expect_refused(const std::string& name, const std::string& body, const std:
 }
 
 TEST(PlantFile, ABadLoadFrictionOrLimitIsRefusedByName) {
+  struct Case {
+    const char* file;
+    std::string body;
+    const char* message;
+  };
   const std::string m = kBenchMotor;
-  expect_refused("mixed.toml",
-                 m + "[load]\nJ = 1\nmass = 2\nscrew_lead = 0.01\nK_l = 1\ndelta_0 = 0\n",
-                 "gives both J (a rotary load) and mass");
-  expect_refused("screw_gear.toml",
-                 m + "[load]\nmass = 2\nscrew_lead = 0.01\nK_l = 1\ngear_ratio = 2\ndelta_0 = 0\n",
-                 "screw_gear.toml:15: [load] gear_ratio is for a rotary load");
-  expect_refused("no_damping.toml", m + "[load]\nJ = 1\nK_theta = 1\n",
-                 "no_damping.toml:11: missing key 'delta_0' in [load]");
-  expect_refused("no_stiffness.toml", m + "[load]\nJ = 1\ndelta_0 = 0.4\n",
-                 "K_theta = 0 is out of range");
-  expect_refused("force_unit.toml",
-                 m + "[load]\nmass = 2\nscrew_lead = 0.01\nK_l = 1\ndelta_0 = 0\n"
-                     "[friction]\ncoulomb_Nm = 1\n",
-                 "unknown key 'coulomb_Nm' in [friction]");
-  expect_refused("stiction.toml", m + "[friction]\ncoulomb_Nm = 2\nstiction_Nm = 1\n",
-                 "[friction] needs stiction >= coulomb >= 0");
-  expect_refused("motor_side.toml", m + "[motor_friction]\ncoulomb_Nm = 1\n",
-                 "[motor_friction] is the motor side of a plant with a [load]");
-  expect_refused("limit.toml", m + "current_limit = 0\n",
-                 "limit.toml:11: 'current_limit' in [datasheet] must be > 0 [A]");
-  expect_refused("state_space_load.toml",
-                 "[state_space]\nstates = [\"x\"]\nA = [[0]]\nb = [1]\nc = [1]\n[load]\nJ = 1\n",
-                 "[load] is for a motor's [datasheet]");
+  const std::string table = m + "[load]\nmass = 2\nscrew_lead = 0.01\nK_l = 1\ndelta_0 = 0\n";
+  const Case cases[] = {
+      {"mixed.toml", table + "J = 1\n", "gives both J (a rotary load) and mass"},
+      {"screw_gear.toml", table + "gear_ratio = 2\n",
+       "screw_gear.toml:16: [load] gear_ratio is for a rotary load"},
+      {"no_damping.toml", m + "[load]\nJ = 1\nK_theta = 1\n",
+       "no_damping.toml:11: missing key 'delta_0' in [load]"},
+      {"no_stiffness.toml", m + "[load]\nJ = 1\ndelta_0 = 0.4\n", "K_theta = 0 is out of range"},
+      {"force_unit.toml", table + "[friction]\ncoulomb_Nm = 1\n",
+       "unknown key 'coulomb_Nm' in [friction]"},
+      {"stiction.toml", m + "[friction]\ncoulomb_Nm = 2\nstiction_Nm = 1\n",
+       "[friction] needs stiction >= coulomb >= 0"},
+      {"motor_side.toml", m + "[motor_friction]\ncoulomb_Nm = 1\n",
+       "[motor_friction] is the motor side of a plant with a [load]"},
+      {"limit.toml", m + "current_limit = 0\n",
+       "limit.toml:11: 'current_limit' in [datasheet] must be > 0 [A]"},
+      {"state_space_load.toml",
+       "[state_space]\nstates = [\"x\"]\nA = [[0]]\nb = [1]\nc = [1]\n[load]\nJ = 1\n",
+       "[load] is for a motor's [datasheet]"},
+  };
+  for (const auto& c : cases) {
+    expect_refused(c.file, c.body, c.message);
+  }
 }
 
 }  // namespace
