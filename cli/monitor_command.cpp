@@ -8,10 +8,13 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include "can/bus_factory.hpp"
@@ -78,11 +81,72 @@ void interrupt(int /*signal*/) {
 
 using Clock = std::chrono::steady_clock;
 
-// On a terminal the view replaces the last one (cursor home, clear below); else each view is
-// written after the last, a blank line between, for a log or a test to read. False when it
-// could not be written (stdout closed, a full disk): the monitor stops then, not at Ctrl-C.
-bool show(const std::string& view, bool in_place) {
-  std::cout << (in_place ? "\x1b[H\x1b[J" + view : view + "\n") << std::flush;
+// The view cut to a terminal of these columns and rows, so that redrawing it in place never
+// scrolls: a line longer than the terminal is cut (its last column '>'), as a wrapped line
+// would push the view's top off the screen, and a view taller than rows - 1 lines ends with a
+// line saying how many more there are (the cursor stays on the last row: no scroll either).
+std::string fit_view(const std::string& view, int columns, int rows) {
+  std::vector<std::string> lines;
+  for (std::size_t at = 0; at < view.size();) {
+    const std::size_t end = std::min(view.find('\n', at), view.size());
+    lines.push_back(view.substr(at, end - at));
+    at = end + 1;
+  }
+  const auto shown = static_cast<std::size_t>(std::max(rows - 1, 1));
+  if (lines.size() > shown) {
+    const std::size_t more = lines.size() - shown + 1;
+    lines.resize(shown - 1);
+    lines.push_back(fmt::format("  ... {} more lines (a taller terminal shows them)", more));
+  }
+  std::string fitted;
+  for (const std::string& line : lines) {
+    int column = 0;  // characters, not bytes: a UTF-8 character takes one column
+    std::size_t cut = line.size();
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if ((static_cast<unsigned char>(line[i]) & 0xC0U) == 0x80U) {
+        continue;  // a continuation byte
+      }
+      if (++column == columns && i + 1 < line.size()) {
+        std::size_t next = i + 1;  // is there a character after this one?
+        while (next < line.size() && (static_cast<unsigned char>(line[next]) & 0xC0U) == 0x80U) {
+          ++next;
+        }
+        if (next < line.size()) {
+          cut = i;
+        }
+        break;
+      }
+    }
+    fitted += cut < line.size() ? line.substr(0, cut) + ">\n" : line + "\n";
+  }
+  return fitted;
+}
+
+// On a terminal the view replaces the last one, cut to the terminal's size of the moment (a
+// resized window is followed): the first clears the screen (what was on it goes to the
+// scrollback, as with `clear`); the later ones overwrite it from the top left, each line then
+// erased to its end and the screen below the view cleared, so that no copy of a view reaches
+// the scrollback (a terminal such as tmux keeps a screen cleared from its top left there).
+// Off a terminal each view is written after the last, a blank line between, for a log or a
+// test to read. False when it could not be written (stdout closed, a full disk): the monitor
+// stops then, not at Ctrl-C.
+bool show(const std::string& view, bool in_place, bool first) {
+  if (in_place) {
+    winsize size{};
+    const bool known =
+        ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0 && size.ws_row > 0;
+    const std::string fitted = known ? fit_view(view, size.ws_col, size.ws_row) : view;
+    std::string screen = first ? "\x1b[H\x1b[2J" : "\x1b[H";
+    for (std::size_t at = 0; at < fitted.size();) {
+      const std::size_t end = std::min(fitted.find('\n', at), fitted.size());
+      screen += fitted.substr(at, end - at) + "\x1b[K\n";
+      at = end + 1;
+    }
+    std::cout << screen << "\x1b[J";
+  } else {
+    std::cout << view << "\n";
+  }
+  std::cout << std::flush;
   return static_cast<bool>(std::cout);
 }
 
@@ -98,6 +162,12 @@ int run(const MonitorOptions& o) {
         draw_live(o.plot_live, monitor, title);
       }
     };
+    if (o.bus == can::kInprocBus) {
+      throw std::invalid_argument(
+          "--bus inproc is the bus inside one process (one `slimo sil`): no other process can "
+          "watch it; run the SIL on a bus processes share (--bus udp:GROUP[:PORT]) and monitor "
+          "that");
+    }
     draw();  // its (empty) data file: a missing or unwritable folder is refused before the bus
     const std::unique_ptr<can::CanBus> bus = can::open_bus(o.bus);
     const bool in_place = !o.plain && isatty(STDOUT_FILENO) == 1;
@@ -109,8 +179,11 @@ int run(const MonitorOptions& o) {
     };
     std::int64_t now_us = 0;  // the bus's time: the latest frame's
     // A view that cannot be written ends the run (main says so).
+    bool first = true;
     const auto shown = [&] {
-      return show(monitor.render(title, now_us, bus->refusals()), in_place);
+      const bool written = show(monitor.render(title, now_us, bus->refusals()), in_place, first);
+      first = false;
+      return written;
     };
     if (!shown()) {  // listening from here on
       return kExitBadInput;

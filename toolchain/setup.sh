@@ -25,6 +25,7 @@ packages=(
   qemu-system-x86 busybox-static cpio  # the SocketCAN test VM (tests/can/socketcan_vm.sh)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M4F image
   qemu-system-arm          # the image on an emulated mps2-an386 (slimo pil)
+  tmux                     # drives the terminal view of slimo monitor in its tests
 )
 
 missing=()
