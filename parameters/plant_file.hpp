@@ -1,5 +1,6 @@
 // A plant given in a TOML file (for --plant FILE.toml), either an SI datasheet of a DC motor
-// (converted to the per-unit plant of 5.2.3) or a general single-input linear system:
+// (converted to the per-unit plant of 5.2.3) or a general single-input linear system. Every
+// key, its unit and its meaning: docs/units.md.
 //
 //   [datasheet]                       |  [state_space]
 //   name = "maxon-f2260-881"          |  states = ["x1", "x2", "x3"]
@@ -9,11 +10,21 @@
 //   torque_constant = 0.0501  # [Nm/A]
 //   U_n = 15.0       # [V]
 //   I_n = 5.87       # [A]
-//   Omega_n = 2740.0 # [rpm]
+//   Omega_n = 2740.0 # [rpm], the speed n = 1 means (the Maxon preset: no-load)
 //   Theta_n = 1.0    # [turn]
 //   counts_per_turn = 2000.0  # or encoder_lines = 500 (4 counts a line)
 //   bridge_voltage = 15.0  # optional, default U_n
+//   current_limit = 10.0   # optional: the amplifier's [A], the default i_max and its ceiling
 //   delta_sh = 0.1         # optional; or hysteresis_A = 0.587 (delta_sh I_n, k_i = 1)
+//
+//   [load]            # optional: the two-mass axis (6.3); J above is then the motor side only
+//   J = 1.2e-3        # a rotary load's inertia [kg m^2], gear_ratio = g (motor turns a turn),
+//   K_theta = 166.3   #   its stiffness at the load's shaft [N m/rad]; or a table on a screw:
+//   delta_0 = 0.4     #   mass [kg], screw_lead [m], K_l [N/m] (6.1-6.7); damping (6.6)
+//
+//   [friction]        # optional: the runs' friction unless they give theirs, on the load
+//   coulomb_Nm = 1.0  #   (rigid: the motor shaft) [N m]; a table's coulomb_N, stiction_N [N]
+//   stiction_Nm = 1.5 # [motor_friction]: the two-mass motor side, coulomb_Nm, stiction_Nm
 #pragma once
 
 #include <filesystem>
