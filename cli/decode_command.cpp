@@ -173,23 +173,55 @@ nlohmann::json basis_json(const SiBasis& b) {
           {"drive_parameters", b.from_log ? "log" : "assumed"}};
 }
 
-std::string json_text(const can::DecodedLog& log, const SiBasis* si) {
-  nlohmann::json frames = nlohmann::json::array();
-  for (const auto& f : log.frames) {
-    frames.push_back(frame_json(f));
+// A log's interface names and a DBC's units are bytes, not always UTF-8: replaced, never fatal.
+// The value as nlohmann's dump(2) writes it `level` levels deep: its later lines indented.
+void append_dump(std::string& out, const nlohmann::json& value, int level) {
+  const std::string text = value.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  const std::string indent(static_cast<std::size_t>(2 * level), ' ');
+  for (const char c : text) {
+    out += c;
+    if (c == '\n') {
+      out += indent;
+    }
   }
+}
+
+// The whole object, as one dump(2) would write it, but each frame built and written in turn:
+// a long log never holds the tree of all its frames (ten times the log's size), only the text.
+std::string json_text(const can::DecodedLog& log, const SiBasis* si) {
   nlohmann::json listed = nlohmann::json::array();
   for (const auto& r : log.first_rejected) {
     listed.push_back(
         {{"line", r.line}, {"reason", can::describe(r.error.reason)}, {"detail", r.error.detail}});
   }
-  nlohmann::json j{{"frames", frames}, {"counts", counts_json(log)}, {"rejected_lines", listed}};
+  nlohmann::json j{{"frames", nullptr}, {"counts", counts_json(log)}, {"rejected_lines", listed}};
   if (si != nullptr) {
     j["units"] = "si";
     j["si_basis"] = basis_json(*si);
   }
-  // A log's interface names and a DBC's units are bytes, not always UTF-8: replaced, never fatal.
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  std::string out = "{";
+  const char* separator = "\n";
+  for (const auto& [key, value] : j.items()) {  // in key order, as dump() writes them
+    out += fmt::format("{}  \"{}\": ", separator, key);
+    separator = ",\n";
+    if (key != "frames") {
+      append_dump(out, value, 1);
+      continue;
+    }
+    if (log.frames.empty()) {
+      out += "[]";
+      continue;
+    }
+    out += "[";
+    const char* item = "\n    ";
+    for (const auto& f : log.frames) {
+      out += item;
+      item = ",\n    ";
+      append_dump(out, frame_json(f), 2);
+    }
+    out += "\n  ]";
+  }
+  return out + "\n}\n";
 }
 
 std::string formatted(const DecodeOptions& o, const can::DecodedLog& log, const SiBasis* si) {

@@ -383,6 +383,22 @@ fs::path flawed_log(const std::string& name) {
   return log;
 }
 
+// The JSON is written a frame at a time (a long log never holds the tree of all its frames),
+// yet it is what one dump(2) of the whole object writes, to the byte: for a clean log, a log
+// with unknown frames and rejected lines, an SI decode, and a log of no decodable frame.
+TEST(DecodeCli, JsonWrittenFrameByFrameIsTheWholeObjectsDump) {
+  const std::string clean = recorded("decode_stream.log").string();
+  const std::string flawed = flawed_log("decode_stream_flawed.log").string();
+  const fs::path garbage = output("decode_stream_garbage.log");
+  std::ofstream(garbage) << "not a frame\n";
+  for (const std::string& args :
+       {clean, clean + " --units si", flawed, flawed + " --units si", garbage.string()}) {
+    const auto r = run_slimo("decode " + args + " --json");
+    ASSERT_FALSE(r.out.empty()) << args << "\n" << r.err;
+    EXPECT_EQ(r.out, nlohmann::json::parse(r.out).dump(2) + "\n") << args;
+  }
+}
+
 TEST(DecodeCli, UnknownFramesAndRejectedLinesAreCountedAndExit1) {
   const fs::path log = flawed_log("decode_flawed.log");
   for (const std::string& definitions : {std::string(), kGeneratedDbcs}) {
