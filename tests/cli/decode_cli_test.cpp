@@ -324,8 +324,9 @@ TEST(DecodeCli, UnitsSiNamesEachSignalWithItsUnitInTextAndCsvAndByTheDbcsAlike) 
   }
   // docs/units.md names every signal decode converts, with its unit
   const std::string units_page = slurp(fs::path(SLIMO_SOURCE_DIR) / "docs" / "units.md");
-  for (const auto& frame :
-       run_slimo("decode --json --units si " + log.string()).json().at("frames")) {
+  // The decoded object outlives the loop (a range over a temporary's member would not).
+  const auto decoded = run_slimo("decode --json --units si " + log.string()).json();
+  for (const auto& frame : decoded.at("frames")) {
     for (const auto& [name, v] : frame.at("signals").items()) {
       if (v.at("unit") == "rad" || v.at("unit") == "rad/s" || v.at("unit") == "A") {
         EXPECT_NE(units_page.find("`" + name + "`"), std::string::npos) << name;
