@@ -81,45 +81,54 @@ void interrupt(int /*signal*/) {
 
 using Clock = std::chrono::steady_clock;
 
-// The view cut to a terminal of these columns and rows, so that redrawing it in place never
-// scrolls: a line longer than the terminal is cut (its last column '>'), as a wrapped line
-// would push the view's top off the screen, and a view taller than rows - 1 lines ends with a
-// line saying how many more there are (the cursor stays on the last row: no scroll either).
-std::string fit_view(const std::string& view, int columns, int rows) {
+// The lines of a text, without their '\n'.
+std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
-  for (std::size_t at = 0; at < view.size();) {
-    const std::size_t end = std::min(view.find('\n', at), view.size());
-    lines.push_back(view.substr(at, end - at));
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    lines.push_back(text.substr(at, end - at));
     at = end + 1;
   }
+  return lines;
+}
+
+bool continuation_byte(char c) {
+  return (static_cast<unsigned char>(c) & 0xC0U) == 0x80U;
+}
+
+// A line within `columns` characters (a UTF-8 character takes one column): a longer one is cut,
+// its last column '>'.
+std::string cut_to(const std::string& line, int columns) {
+  int column = 0;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if (continuation_byte(line[i]) || ++column < columns) {
+      continue;
+    }
+    std::size_t next = i + 1;  // is there a character after this one?
+    while (next < line.size() && continuation_byte(line[next])) {
+      ++next;
+    }
+    return next < line.size() ? line.substr(0, i) + ">" : line;
+  }
+  return line;
+}
+
+// The view's lines cut to a terminal of these columns and rows, so that redrawing it in place
+// never scrolls: a wrapped line would push the view's top off the screen, and a view taller
+// than rows - 1 lines ends with a line saying how many more there are (the cursor stays on the
+// last row: no scroll either).
+std::vector<std::string> fit_view(const std::string& view, int columns, int rows) {
+  std::vector<std::string> lines = lines_of(view);
   const auto shown = static_cast<std::size_t>(std::max(rows - 1, 1));
   if (lines.size() > shown) {
     const std::size_t more = lines.size() - shown + 1;
     lines.resize(shown - 1);
     lines.push_back(fmt::format("  ... {} more lines (a taller terminal shows them)", more));
   }
-  std::string fitted;
-  for (const std::string& line : lines) {
-    int column = 0;  // characters, not bytes: a UTF-8 character takes one column
-    std::size_t cut = line.size();
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      if ((static_cast<unsigned char>(line[i]) & 0xC0U) == 0x80U) {
-        continue;  // a continuation byte
-      }
-      if (++column == columns && i + 1 < line.size()) {
-        std::size_t next = i + 1;  // is there a character after this one?
-        while (next < line.size() && (static_cast<unsigned char>(line[next]) & 0xC0U) == 0x80U) {
-          ++next;
-        }
-        if (next < line.size()) {
-          cut = i;
-        }
-        break;
-      }
-    }
-    fitted += cut < line.size() ? line.substr(0, cut) + ">\n" : line + "\n";
+  for (std::string& line : lines) {
+    line = cut_to(line, columns);
   }
-  return fitted;
+  return lines;
 }
 
 // On a terminal the view replaces the last one, cut to the terminal's size of the moment (a
@@ -135,12 +144,10 @@ bool show(const std::string& view, bool in_place, bool first) {
     winsize size{};
     const bool known =
         ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0 && size.ws_row > 0;
-    const std::string fitted = known ? fit_view(view, size.ws_col, size.ws_row) : view;
     std::string screen = first ? "\x1b[H\x1b[2J" : "\x1b[H";
-    for (std::size_t at = 0; at < fitted.size();) {
-      const std::size_t end = std::min(fitted.find('\n', at), fitted.size());
-      screen += fitted.substr(at, end - at) + "\x1b[K\n";
-      at = end + 1;
+    for (const std::string& line :
+         known ? fit_view(view, size.ws_col, size.ws_row) : lines_of(view)) {
+      screen += line + "\x1b[K\n";
     }
     std::cout << screen << "\x1b[J";
   } else {
