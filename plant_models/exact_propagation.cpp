@@ -212,6 +212,18 @@ void rigid_taylor_matrices(const TransitionCache::Matrix& A, RigidTaylor& M) {
   }
 }
 
+// ||M_k||_inf, k = 2 ... 16, over the two columns M_k has: ||c_k|| <= ||M_k|| max(|v_0|, |v_1|)
+// bounds a term of the series before it is computed (flip_pass).
+void rigid_taylor_norms(const RigidTaylor& M,
+                        std::array<double, ExactPropagator::kTerms + 2>& norm) {
+  norm.fill(0.0);
+  for (std::size_t k = 2; k < M.size(); ++k) {
+    for (const auto& row : M[k]) {
+      norm[k] = std::max(norm[k], std::abs(row[0]) + std::abs(row[1]));
+    }
+  }
+}
+
 // The series over a sparsity pattern.
 template <std::size_t N, Pattern<N> P>
 int pattern_series(const TransitionCache::Matrix& matrix, Coefficients& c, Magnitudes& magnitude,
@@ -321,6 +333,7 @@ void ExactPropagator::set_matrix(const StateMatrix& A) {
                                                      : Kernel::Dense;
   if (kernel_ == Kernel::Rigid) {
     rigid_taylor_matrices(A_, taylor_);
+    rigid_taylor_norms(taylor_, taylor_norm_);
   }
 }
 
@@ -516,6 +529,18 @@ void horner(const Coefficients& c, int n, int terms, double t, double* out) {
   }
 }
 
+// Whether an event function of this direction (+1 rising, -1 falling, 0 either) crosses zero
+// from `before` to `after`.
+bool crosses(int direction, double before, double after) {
+  const bool rises = before < 0.0 && after >= 0.0, falls = before > 0.0 && after <= 0.0;
+  return direction > 0 ? rises : direction < 0 ? falls : rises || falls;
+}
+
+// An event on the current alone (the comparator's s = w_1 - k_i i) of a 3-state plant.
+bool on_current_alone(const LinearEvent& e) {
+  return e.a.size() == 3 && e.a(0) != 0.0 && e.a(1) == 0.0 && e.a(2) == 0.0;
+}
+
 }  // namespace
 
 void ExactPropagator::state_at(double t, StateVector& out) const {
@@ -612,8 +637,7 @@ template <int N>
 std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<LinearEvent>& events,
                                                            double h) const {
   const int size = N > 0 ? N : n_;
-  constexpr int kSamples = 8;           // sign changes searched on h / 8 sub-intervals
-  constexpr double kTolerance = 1e-12;  // s
+  constexpr int kSamples = 8;  // sign changes searched on h / 8 sub-intervals
   std::optional<EventHit> best;
   double best_t = h;
   for (const auto& e : events) {
@@ -639,7 +663,7 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
     double power = best_t;  // best_t^(degree+1)
     int degree = 1;
     while (degree < terms_ && 1.5 * a_norm * magnitude_[degree + 1] * power * best_t >
-                                  0.02 * kTolerance * std::abs(p[1])) {
+                                  0.02 * kEventTolerance * std::abs(p[1])) {
       ++degree;
       power *= best_t;
     }
@@ -662,15 +686,6 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
     if (std::abs(p[0]) > bound) {
       continue;
     }
-    const auto crosses = [&](double before, double after) {
-      if (e.direction > 0) {
-        return before < 0.0 && after >= 0.0;
-      }
-      if (e.direction < 0) {
-        return before > 0.0 && after <= 0.0;
-      }
-      return (before < 0.0 && after >= 0.0) || (before > 0.0 && after <= 0.0);
-    };
     const double v_start = p[0];
     const double slope_min = std::abs(p[1]) - rest;
     // Monotonic: the end points decide, with a single crossing to locate.
@@ -680,9 +695,9 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
         project(degree + 1, terms_, p);
         v_end = event_value(p, best_t);
       }
-      if (crosses(v_start, v_end)) {
+      if (crosses(e.direction, v_start, v_end)) {
         best_t = locate(p, degree, {0.0, v_start, best_t, v_end},
-                        {slope_min, curvature, truncation}, kTolerance);
+                        {slope_min, curvature, truncation}, kEventTolerance);
         best = EventHit{best_t, e.id};
       }
       continue;
@@ -694,8 +709,8 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
     for (int s = 1; s <= kSamples; ++s) {
       const double t1 = best_t * s / kSamples;
       const double v1 = s == kSamples ? v_end : event_value(p, t1);
-      if (crosses(v0, v1)) {
-        best_t = locate(p, terms_, {t0, v0, t1, v1}, {}, kTolerance);
+      if (crosses(e.direction, v0, v1)) {
+        best_t = locate(p, terms_, {t0, v0, t1, v1}, {}, kEventTolerance);
         best = EventHit{best_t, e.id};
         break;
       }
@@ -704,6 +719,132 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
     }
   }
   return best;
+}
+
+ExactPropagator::Pass ExactPropagator::advance(const StateVector& g, StateVector& x, double h,
+                                               const std::vector<LinearEvent>& events) {
+  Pass pass;
+  if (kernel_ == Kernel::Rigid && events.size() == 1 && h <= horizon_ &&
+      on_current_alone(events.front()) && flip_pass(g, x, h, events.front(), pass)) {
+    ++flip_passes_;
+    return pass;
+  }
+  if (start_or_step(g, x, h, events)) {
+    return {Pass::End::Step, horizon_, 0};
+  }
+  const double span = std::min(h, horizon_);
+  const auto hit = first_event(events, span);
+  state_at(hit ? hit->t : span, x);
+  return hit ? Pass{Pass::End::Event, hit->t, hit->id} : Pass{Pass::End::Span, span, 0};
+}
+
+// The general path's series, event search and state at the event for the one case that
+// makes most of a run's passes, in plain locals: the rigid drive's three states (theta's
+// column of A zero) and one event on the current. The argument is the general one:
+// - the terms: ||c_k|| h^k <= ||M_k|| max(|v_0|, |v_1|) h^k, from the Taylor matrices' norms,
+//   stops the series where sum_series would at the latest (a bound of the term it tests);
+// - the event function p = alpha z_0 + b is searched on all the terms (nothing truncated)
+//   with first_event's bounds on [0, h]: no crossing when |p(0)| exceeds the rest of the
+//   polynomial, else a monotonic p (|p'(0)| above the bound of p' - p'(0)) crosses at most
+//   once, decided by the end points and located by locate(); a p not known monotonic goes
+//   back to the general path, which samples it.
+bool ExactPropagator::flip_pass(const StateVector& g, StateVector& x, double h,
+                                const LinearEvent& e, Pass& out) {
+  FlipStart f;
+  for (int i = 0; i < 3; ++i) {  // balanced: z = D^-1 x
+    f.z[i] = x(i) * inverse_d_[i];
+    f.w[i] = g(i) * inverse_d_[i];
+  }
+  const auto& A = A_;  // c_1 = A z + w over the rigid pattern
+  f.v[0] = f.w[0] + (A[0][0] * f.z[0] + A[0][1] * f.z[1]);
+  f.v[1] = f.w[1] + (A[1][0] * f.z[0] + A[1][1] * f.z[1]);
+  f.v[2] = f.w[2] + A[2][1] * f.z[1];
+  double scale = 1e-300;  // as sum_series: relative to the largest state in the plant's units
+  for (int i = 0; i < 3; ++i) {
+    scale = std::max(scale, d_[i] * (std::abs(f.z[i]) + std::abs(f.v[i]) * h));
+  }
+  const double threshold = kSeriesTolerance * scale;
+  const double rate = std::max(std::abs(f.v[0]), std::abs(f.v[1]));
+  int terms = 2;
+  double power = h * h;
+  while (terms < kTerms &&
+         taylor_norm_[static_cast<std::size_t>(terms)] * rate * power >= threshold) {
+    ++terms;
+    power *= h;
+  }
+  f.alpha = e.a(0) * d_[0];  // the event's row in balanced coordinates
+  f.h = h;
+  return flip_terms(terms, f, e, x, out);
+}
+
+// flip_pass' series of K terms: every loop over the terms unrolled.
+template <int K>
+bool ExactPropagator::flip_series(const FlipStart& f, const LinearEvent& e, StateVector& x,
+                                  Pass& out) const {
+  const double h = f.h;
+  double c[K + 1][3];  // c_k = M_k c_1
+  for (int i = 0; i < 3; ++i) {
+    c[0][i] = f.z[i];
+    c[1][i] = f.v[i];
+  }
+  std::array<double, kTerms + 1> p;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  p[0] = f.alpha * f.z[0] + e.b;
+  p[1] = f.alpha * f.v[0];
+  // Bounds on [0, h] of p - p_0, of p' - p_1 and of |p''| (first_event's, with no truncation).
+  double bound = std::abs(p[1]) * h, rest = 0.0, curvature = 0.0;
+  double v_end = p[1] * h;  // p(h) - p_0, from the same powers (no Horner chain to wait on)
+  double previous = 1.0;    // h^(k-2)
+  double power = h;         // h^(k-1)
+#pragma GCC unroll 16
+  for (int k = 2; k <= K; ++k) {
+    const auto& m = taylor_[static_cast<std::size_t>(k)];
+    for (int i = 0; i < 3; ++i) {
+      c[k][i] = m[i][0] * f.v[0] + m[i][1] * f.v[1];
+    }
+    const double magnitude = std::abs(p[static_cast<std::size_t>(k)] = f.alpha * c[k][0]);
+    rest += static_cast<double>(k) * magnitude * power;
+    curvature += static_cast<double>(k * (k - 1)) * magnitude * previous;
+    previous = power;
+    power *= h;
+    bound += magnitude * power;
+    v_end += p[static_cast<std::size_t>(k)] * power;
+  }
+  v_end += p[0];
+  double t_end = h;
+  out = {Pass::End::Span, h, 0};
+  if (std::abs(p[0]) <= bound) {
+    const double slope_min = std::abs(p[1]) - rest;
+    if (slope_min <= 0.0) {
+      return false;
+    }
+    if (crosses(e.direction, p[0], v_end)) {
+      t_end = locate(p, K, {0.0, p[0], h, v_end}, {slope_min, curvature, 0.0}, kEventTolerance);
+      out = {Pass::End::Event, t_end, e.id};
+    }
+  }
+  double state[3] = {c[K][0], c[K][1], c[K][2]};
+#pragma GCC unroll 16
+  for (int k = K - 1; k >= 0; --k) {  // Horner
+    for (int i = 0; i < 3; ++i) {
+      state[i] = state[i] * t_end + c[k][i];
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    x(i) = state[i] * d_[i];
+  }
+  return true;
+}
+
+bool ExactPropagator::flip_terms(int terms, const FlipStart& f, const LinearEvent& e,
+                                 StateVector& x, Pass& out) const {
+  // The instantiations K = 2 ... kTerms, indexed by the number of terms.
+  using Series =
+      bool (ExactPropagator::*)(const FlipStart&, const LinearEvent&, StateVector&, Pass&) const;
+  static constexpr auto kSeries = []<int... K>(std::integer_sequence<int, K...> /*terms*/) {
+    return std::array<Series, sizeof...(K)>{&ExactPropagator::flip_series<K + 2>...};
+  }
+  (std::make_integer_sequence<int, kTerms - 1>{});
+  return (this->*kSeries[static_cast<std::size_t>(terms - 2)])(f, e, x, out);
 }
 
 }  // namespace slimo::plant_models

@@ -269,33 +269,26 @@ class ContinuousRun {
       }
       events_.insert(events_.end(), chain_events_.begin(), chain_events_.end());
       propagator_.set_matrix(closed.A);
-      if (propagator_.start_or_step(closed.g, x_, t_end - t_, events_)) {
-        t_ += propagator_.horizon();  // a cached step: no event can occur in it
+      using End = plant_models::ExactPropagator::Pass::End;
+      const auto pass = propagator_.advance(closed.g, x_, t_end - t_, events_);
+      if (pass.end != End::Event) {  // a cached step or the span: no event in it
+        t_ = pass.end == End::Span && pass.t == t_end - t_ ? t_end : t_ + pass.t;
         record();
         continue;
       }
-      const double h = std::min(t_end - t_, propagator_.horizon());
-      const auto hit = propagator_.first_event(events_, h);
-      if (!hit) {
-        propagator_.state_at(h, x_);
-        t_ = h == t_end - t_ ? t_end : t_ + h;
-        record();
-        continue;
-      }
-      propagator_.state_at(hit->t, x_);
-      t_ += hit->t;
+      t_ += pass.t;
       sync_plant();
-      if (hit->id >= kChainEvents) {
-        config_ = next_configuration(hit->id - kChainEvents);
+      if (pass.id >= kChainEvents) {
+        config_ = next_configuration(pass.id - kChainEvents);
         rebuild();
         loop_.on_law_change(plant_, B_, law_, x_);
-      } else if (hit->id >= kFrictionEvents) {
-        rigid_.on_friction_event(hit->id - kFrictionEvents, m_r_);
+      } else if (pass.id >= kFrictionEvents) {
+        rigid_.on_friction_event(pass.id - kFrictionEvents, m_r_);
         x_.head(3) = rigid_.state();
         rebuild();
         loop_.on_law_change(plant_, B_, law_, x_);
       } else {
-        loop_.on_event(hit->id - kLoopEvents, plant_, B_, law_, x_);
+        loop_.on_event(pass.id - kLoopEvents, plant_, B_, law_, x_);
       }
       record();
     }

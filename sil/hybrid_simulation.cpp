@@ -173,33 +173,31 @@ class HybridRun {
       // searches twice as far).
       const int side = loop_.comparator() > 0 ? 1 : 0;
       const double span = std::min(t_end - t_, 1.05 * event_gap_[side]);
-      if (propagator_.start_or_step(closed_.g, plant_model_->state(), span, *events_)) {
-        t_ += propagator_.horizon();  // a cached step: no event can occur in it
+      using End = plant_models::ExactPropagator::Pass::End;
+      const auto pass = propagator_.advance(closed_.g, plant_model_->state(), span, *events_);
+      if (pass.end == End::Step) {  // a cached step: no event can occur in it
+        t_ += pass.t;
         record();
         continue;
       }
-      const double h = std::min(span, propagator_.horizon());
-      const auto hit = propagator_.first_event(*events_, h);
-      if (!hit) {
+      if (pass.end == End::Span) {
         event_gap_[side] *= 2.0;  // a gap too short to predict the next event grows back
-        propagator_.state_at(h, plant_model_->state());
-        t_ = h == t_end - t_ ? t_end : t_ + h;
+        t_ = pass.t == t_end - t_ ? t_end : t_ + pass.t;
         if (!followed_by_time_event_row(t_end)) {
           record();
         }
         continue;
       }
-      propagator_.state_at(hit->t, plant_model_->state());
-      t_ += hit->t;
+      t_ += pass.t;
       event_gap_[side] = t_ - last_event_;
       last_event_ = t_;
-      if (hit->id >= kFrictionEvents) {
-        plant_model_->on_friction_event(hit->id - kFrictionEvents, m_r_);
+      if (pass.id >= kFrictionEvents) {
+        plant_model_->on_friction_event(pass.id - kFrictionEvents, m_r_);
         dirty_ = rebuild_ = true;
         refresh();
         loop_.on_law_change(plant_, B_, law_, plant_model_->state());
       } else {
-        loop_.on_event(hit->id - kLoopEvents, plant_, B_, law_, plant_model_->state());
+        loop_.on_event(pass.id - kLoopEvents, plant_, B_, law_, plant_model_->state());
       }
       dirty_ = true;
       record();

@@ -204,7 +204,7 @@ void RunRecorder::row(const TraceRow& r, bool switching_bridge, SimulationResult
   }
   last_u_ = r.u;
   metrics_.add(r);
-  if (recording_.rate == 0.0 || recording_.events) {
+  if (wants_signals() && (recording_.rate == 0.0 || recording_.events)) {
     emit(r, result);
   }
 }

@@ -3,6 +3,7 @@
 #include "plant_models/exact_propagation.hpp"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -120,6 +121,81 @@ TEST(ExactPropagation, LocatesClosedFormCrossingsToAPicosecond) {
       ASSERT_TRUE(hit) << tau << " " << fraction;
       EXPECT_NEAR(hit->t, t_star, 1e-12) << tau << " " << fraction;
       EXPECT_GE(prop.state_at(hit->t)(0), threshold) << tau << " " << fraction;
+    }
+  }
+}
+
+// The rigid drive's pattern (theta's column zero, 5.47-5.49) with a closed form: the current
+// and the speed relax with their own time constants, theta integrates the speed.
+struct RelaxingDrive {
+  double tau = 1e-3, i_inf = 2.0, n_inf = 0.3, k_theta = 0.5;
+  [[nodiscard]] AffineDynamics dynamics() const {
+    AffineDynamics d{plant_models::StateMatrix::Zero(3, 3), StateVector::Zero(3)};
+    d.A(0, 0) = -1.0 / tau;
+    d.A(1, 1) = -0.5 / tau;
+    d.A(2, 1) = k_theta;
+    d.g << i_inf / tau, 0.5 * n_inf / tau, 0.0;
+    return d;
+  }
+  [[nodiscard]] StateVector at(const StateVector& x0, double t) const {
+    const double slow = std::exp(-0.5 * t / tau);
+    StateVector x(3);
+    x << i_inf + (x0(0) - i_inf) * std::exp(-t / tau), n_inf + (x0(1) - n_inf) * slow,
+        x0(2) + k_theta * (n_inf * t + (x0(1) - n_inf) * 2.0 * tau * (1.0 - slow));
+    return x;
+  }
+};
+
+// advance() takes its own path for the comparator flip (the rigid pattern, one event on the
+// current): rising and falling crossings from barely past the start to near the end of the
+// horizon are located within the 1e-12 s tolerance and past the crossing, the state there is
+// the closed form's, a crossing beyond the span leaves the state at its end, and the general
+// path (the same event beside one that never fires) gives the same passes.
+TEST(ExactPropagation, TheComparatorFlipsPathIsExactAndAgreesWithTheGeneralOne) {
+  for (const double tau : {1e-4, 1e-3, 0.1}) {
+    const RelaxingDrive drive{tau};
+    const AffineDynamics d = drive.dynamics();
+    for (const double i0 : {0.5, 3.0}) {  // rising to i_inf = 2, or falling
+      StateVector x0(3);
+      x0 << i0, 1.0, -1.0;
+      plant_models::ExactPropagator prop;
+      prop.set_matrix(d.A);
+      const double h = prop.horizon();
+      for (const double fraction : {1e-6, 0.01, 0.3, 0.7, 0.99, 1.5}) {
+        const double t_star = fraction * h;
+        const double threshold = drive.at(x0, t_star)(0);
+        plant_models::LinearEvent e;
+        e.a = plant_models::StateRow::Zero(3);
+        e.a(0) = 1.0;
+        e.b = -threshold;
+        e.direction = i0 < drive.i_inf ? +1 : -1;
+        e.id = 7;
+        plant_models::LinearEvent never = e;
+        never.b = -1e6;
+        never.id = 8;
+        StateVector x = x0, general = x0;
+        const long flips = prop.flip_passes();
+        const auto pass = prop.advance(d.g, x, h, {e});
+        EXPECT_EQ(prop.flip_passes(), flips + 1);
+        const auto reference = prop.advance(d.g, general, h, {e, never});
+        EXPECT_EQ(prop.flip_passes(), flips + 1);  // two events: the general path
+        using End = plant_models::ExactPropagator::Pass::End;
+        const std::string where =
+            std::to_string(tau) + " " + std::to_string(i0) + " " + std::to_string(fraction);
+        EXPECT_EQ(pass.end, reference.end) << where;
+        EXPECT_NEAR(pass.t, reference.t, 1e-12) << where;
+        const StateVector expected = drive.at(x0, pass.t);
+        EXPECT_LT((x - expected).lpNorm<Eigen::Infinity>(), 1e-13) << where;
+        if (fraction > 1.0) {
+          EXPECT_EQ(pass.end, End::Span) << where;
+          EXPECT_EQ(pass.t, h) << where;
+          continue;
+        }
+        ASSERT_EQ(pass.end, End::Event) << where;
+        EXPECT_EQ(pass.id, 7);
+        EXPECT_NEAR(pass.t, t_star, 1e-12) << where;
+        EXPECT_GE(e.direction * (x(0) - threshold), 0.0) << where;  // the crossing has happened
+      }
     }
   }
 }
