@@ -41,16 +41,20 @@ double positive(const parameters::DesignFields& f, std::string_view key, std::st
 
 // The limit `key` (i_max, n_max, m_r_max) per-unit: as given, or from its SI value on the
 // plant's bases (5.7), which a state-space plant does not have. With `what`, it must be > 0.
+// Where a limit was given and its value as written, with its unit ("--i-max 30A").
+std::string limit_source(const parameters::DesignFields& f, const plant_models::PhysicalValue& v,
+                         std::string_view key, std::string_view flag, plant_models::Quantity q) {
+  return parameters::source_of(
+      f.origins, key, flag,
+      fmt::format("{}{}", v.value, v.si ? plant_models::si_unit(q) : std::string_view()));
+}
+
 double limit_per_unit(const parameters::DesignFields& f,
                       const std::optional<plant_models::PhysicalValue>& given, std::string_view key,
                       std::string_view flag, plant_models::Quantity q,
                       const plant_models::PlantParameters& plant, const char* what = nullptr) {
   const plant_models::PhysicalValue& v = given.value();
-  const auto source = [&] {
-    return parameters::source_of(
-        f.origins, key, flag,
-        fmt::format("{}{}", v.value, v.si ? plant_models::si_unit(q) : std::string_view()));
-  };
+  const auto source = [&] { return limit_source(f, v, key, flag, q); };
   double per_unit = 0.0;
   try {
     per_unit = v.per_unit(q, plant);
@@ -82,8 +86,8 @@ double current_limit(const parameters::DesignFields& f, const plant_models::Plan
         "{}: the current limit i_max = {:.4g} ({:.4g} A) is above the amplifier's current_limit "
         "{:.4g} A ({:.4g} per-unit) of the plant file: the drive cannot deliver it; give at most "
         "that, or leave i_max out to take it",
-        parameters::source_of(f.origins, "i_max", "--i-max", fmt::format("{}", f.i_max->value)),
-        i_max, i_max * I_n, *amplifier * I_n, *amplifier));
+        limit_source(f, *f.i_max, "i_max", "--i-max", plant_models::Quantity::Current), i_max,
+        i_max * I_n, *amplifier * I_n, *amplifier));
   }
   return i_max;
 }

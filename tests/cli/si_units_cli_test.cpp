@@ -248,6 +248,11 @@ TEST(SiPlantFileCli, TheAmplifiersCurrentLimitIsTheDefaultAndTheCeilingOfI_max) 
   EXPECT_EQ(beyond.status, 2);
   EXPECT_NE(beyond.err.find("above the amplifier's current_limit 24 A"), std::string::npos)
       << beyond.err;
+  const auto beyond_si = run_slimo(plant + " --i-max 30A");  // named as written, unit and all
+  EXPECT_EQ(beyond_si.status, 2);
+  EXPECT_NE(beyond_si.err.find("--i-max 30A: the current limit i_max = 1.5 (30 A) is above"),
+            std::string::npos)
+      << beyond_si.err;
 }
 
 TEST(SiPlantFileCli, ThePlantFilesFrictionRunsUnlessTheRunGivesItsOwn) {
