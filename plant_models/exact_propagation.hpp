@@ -83,7 +83,8 @@ class ExactPropagator {
   // under the input g to the earliest of `events` within h (End::Event), or by
   // min(h, horizon()) when none occurs there (End::Span), or by the horizon from the cache
   // (End::Step). The rigid drive's comparator flip, the commonest pass of a SIL run, takes
-  // a path of its own with the same exactness argument (flip_pass).
+  // a path of its own with the same exactness argument (flip_pass); it leaves no series
+  // behind, so that state_at() after advance() is not defined.
   struct Pass {
     enum class End { Event, Span, Step };
     End end = End::Span;
@@ -116,9 +117,9 @@ class ExactPropagator {
   // false when the event function is not known monotonic on [0, h] (advance() then takes the
   // general path, which samples it).
   bool flip_pass(const StateVector& g, StateVector& x, double h, const LinearEvent& e, Pass& out);
-  struct FlipStart {          // flip_pass' first terms, balanced
-    double z[3], w[3], v[3];  // c_0 = z, the input w, c_1 = v = A z + w
-    double alpha, h;          // the event's row on z_0; the span
+  struct FlipStart {                         // flip_pass' first terms, balanced
+    double z[3] = {}, w[3] = {}, v[3] = {};  // c_0 = z, the input w, c_1 = v = A z + w
+    double alpha = 0.0, h = 0.0;             // the event's row on z_0; the span
   };
   bool flip_terms(int terms, const FlipStart& f, const LinearEvent& e, StateVector& x,
                   Pass& out) const;
