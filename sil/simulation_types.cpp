@@ -56,7 +56,7 @@ double first_torque_step(const std::vector<TimedValue>& resistant_torque) {
   return -1.0;
 }
 
-void ProgressReport::update(double t, double duration) {
+void ProgressReport::report(double t, double duration) {
   const double wall = seconds_since(start_);
   if (wall >= next_) {
     std::fprintf(stderr, "slimo %s: %.0f %% (%.3g of %.3g s simulated)\n", command_.c_str(),

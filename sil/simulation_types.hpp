@@ -176,12 +176,22 @@ void run_until_aborted(SimulationResult& result, Loop&& loop) {
 class ProgressReport {
  public:
   explicit ProgressReport(std::string command) : command_(std::move(command)) {}
-  void update(double t, double duration);
+  // Called at every time event: the clock is read at one call in kCallsPerClockRead (a read
+  // costs some 25 ns here, as much as a PWM edge's whole bookkeeping; 1024 calls are well
+  // under a millisecond of any run).
+  void update(double t, double duration) {
+    if (++calls_ % kCallsPerClockRead == 0) {
+      report(t, duration);
+    }
+  }
 
  private:
+  static constexpr unsigned kCallsPerClockRead = 1024;
+  void report(double t, double duration);
   std::string command_;  // names the lines: "slimo sil: 40 % ..."
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double next_ = 2.0;  // s of wall time
+  unsigned calls_ = 0;
 };
 
 // The first change of the resistant torque after t = 0 (a disturbance), or -1.

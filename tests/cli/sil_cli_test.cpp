@@ -34,6 +34,17 @@ TEST(SilCli, BenchByDefaultWithEveryMetric) {
   EXPECT_EQ(j["structure"], "position-integrator");
 }
 
+// A run longer than two seconds of wall time says how far it is on stderr (the clock is read
+// once in 1024 time events, so that the report costs nothing between them); its result is
+// unchanged on stdout.
+TEST(SilCli, ALongRunReportsItsProgressOnStderr) {
+  const auto r = run_slimo("sil --mode hybrid-pwm --duration 900 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("slimo sil: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" of 900 s simulated)"), std::string::npos) << r.err;
+  EXPECT_DOUBLE_EQ(r.json()["sim_seconds"].get<double>(), 900.0);
+}
+
 TEST(SilCli, TraceAndPlot) {
   const fs::path trace = fs::path(SLIMO_TEST_OUTPUT_DIR) / "sil_trace.csv";
   const fs::path plot = fs::path(SLIMO_TEST_OUTPUT_DIR) / "sil_plot";
