@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sil/floor_of.hpp"
+
 namespace slimo::sil {
 
 using plant_models::AffineDynamics;
@@ -32,7 +34,7 @@ double HysteresisCurrentLoop::level(double t) const {
   // The carrier's phase in [0, 1), exactly (the fraction of a double is one), as next_edge
   // reads it: a tenth of fmod's cost, on every edge.
   const double cycles = t * s_.pwm_frequency + s_.pwm_phase;
-  const double phase = cycles - std::floor(cycles);
+  const double phase = cycles - floor_of(cycles);
   return phase < duty_high ? s_.u_max : s_.u_min;
 }
 
@@ -42,7 +44,7 @@ double HysteresisCurrentLoop::next_edge(double t) const {
   }
   const double duty_high = 0.5 * (1.0 + comparator_ * s_.pwm_duty);
   const double cycles = t * s_.pwm_frequency + s_.pwm_phase;
-  const double start = std::floor(cycles);
+  const double start = floor_of(cycles);
   const double phase = cycles - start;
   const double next = phase < duty_high ? start + duty_high : start + 1.0;
   // Guard against rounding at an edge: always strictly later.
