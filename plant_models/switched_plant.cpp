@@ -44,7 +44,7 @@ void SwitchedPlant::on_friction_event(int which, double m_r) {
       bodies_[other].settle(x_, driving_torque(static_cast<int>(other), m_r).at(x_));
     }
   }
-  count_load_change(was_stuck);
+  note_bodies(was_stuck);
 }
 
 void SwitchedPlant::settle_friction(double m_r) {
@@ -52,7 +52,7 @@ void SwitchedPlant::settle_friction(double m_r) {
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     bodies_[k].settle(x_, driving_torque(static_cast<int>(k), m_r).at(x_));
   }
-  count_load_change(was_stuck);  // a load torque step that breaks the load loose, or holds it
+  note_bodies(was_stuck);  // a load torque step that breaks the load loose, or holds it
 }
 
 void SwitchedPlant::start_at_rest() {
@@ -60,16 +60,12 @@ void SwitchedPlant::start_at_rest() {
   load_transitions_ = 0;  // the structure at rest is where the run starts, not a transition
 }
 
-void SwitchedPlant::count_load_change(bool was_stuck) {
+void SwitchedPlant::note_bodies(bool was_stuck) {
   load_transitions_ += load_stuck() != was_stuck ? 1 : 0;
-}
-
-int SwitchedPlant::structure() const {
-  int bits = 0;
+  structure_ = 0;
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
-    bits |= bodies_[k].stuck() ? 1 << k : 0;
+    structure_ |= bodies_[k].stuck() ? 1 << k : 0;
   }
-  return bits;
 }
 
 std::unique_ptr<SwitchedPlant> make_switched_plant(const PlantParameters& p,

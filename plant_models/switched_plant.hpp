@@ -44,8 +44,9 @@ class SwitchedPlant {
   void on_friction_event(int which, double m_r);
   // Decides every body's friction structure at the present state (start, torque steps).
   void settle_friction(double m_r);
-  // Which bodies are stuck, one bit each: the plant's structure.
-  [[nodiscard]] int structure() const;
+  // Which bodies are stuck, one bit each: the plant's structure (kept as the bodies change:
+  // a run reads it at every event).
+  [[nodiscard]] int structure() const { return structure_; }
   [[nodiscard]] bool load_stuck() const { return bodies_[load_body_].stuck(); }
   // Changes of the load between stuck and moving since the start.
   [[nodiscard]] int load_stick_slip_transitions() const { return load_transitions_; }
@@ -67,8 +68,10 @@ class SwitchedPlant {
   StateVector x_;
 
  private:
-  void count_load_change(bool was_stuck);
+  // After a body's friction was decided: the transition count and the structure.
+  void note_bodies(bool was_stuck);
   std::vector<DryFriction> bodies_;
+  int structure_ = 0;
   int load_body_ = 0;
   int load_transitions_ = 0;
 };

@@ -3,8 +3,6 @@
 #include <cmath>
 #include <limits>
 
-#include "sil/floor_of.hpp"
-
 namespace slimo::sil {
 
 using plant_models::AffineDynamics;
@@ -26,25 +24,13 @@ SlidingTerms terms(const AffineDynamics& plant, const plant_models::StateVector&
 
 }  // namespace
 
-double HysteresisCurrentLoop::level(double t) const {
-  if (s_.kind != CurrentLoopKind::Pwm) {
-    return comparator_ > 0 ? s_.u_max : s_.u_min;
-  }
-  const double duty_high = 0.5 * (1.0 + comparator_ * s_.pwm_duty);  // fraction at u_max
-  // The carrier's phase in [0, 1), exactly (the fraction of a double is one), as next_edge
-  // reads it: a tenth of fmod's cost, on every edge.
-  const double cycles = t * s_.pwm_frequency + s_.pwm_phase;
-  const double phase = cycles - floor_of(cycles);
-  return phase < duty_high ? s_.u_max : s_.u_min;
-}
-
 double HysteresisCurrentLoop::next_edge(double t) const {
   if (s_.kind != CurrentLoopKind::Pwm) {
     return std::numeric_limits<double>::infinity();
   }
   const double duty_high = 0.5 * (1.0 + comparator_ * s_.pwm_duty);
   const double cycles = t * s_.pwm_frequency + s_.pwm_phase;
-  const double start = floor_of(cycles);
+  const double start = std::floor(cycles);
   const double phase = cycles - start;
   const double next = phase < duty_high ? start + duty_high : start + 1.0;
   // Guard against rounding at an edge: always strictly later.
@@ -57,12 +43,6 @@ double HysteresisCurrentLoop::u_eq(const AffineDynamics& plant, const plant_mode
                                    const plant_models::StateVector& x) const {
   const SlidingTerms k = terms(plant, B, law);
   return -(k.aA.dot(x) + k.ag0) / k.aB;  // ds/dt = 0 (1.15)
-}
-
-double HysteresisCurrentLoop::u(const AffineDynamics& plant, const plant_models::StateVector& B,
-                                const SwitchingLaw& law, const plant_models::StateVector& x,
-                                double t) const {
-  return sliding_ ? u_eq(plant, B, law, x) : level(t);
 }
 
 AffineDynamics HysteresisCurrentLoop::dynamics(const AffineDynamics& plant,

@@ -13,6 +13,7 @@
 // plant is dx/dt = A x + g0 + B u.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -65,7 +66,9 @@ class HysteresisCurrentLoop {
   // The bridge voltage (the equivalent one while sliding).
   [[nodiscard]] double u(const plant_models::AffineDynamics& plant,
                          const plant_models::StateVector& B, const SwitchingLaw& law,
-                         const plant_models::StateVector& x, double t) const;
+                         const plant_models::StateVector& x, double t) const {
+    return sliding_ ? u_eq(plant, B, law, x) : level(t);
+  }
   [[nodiscard]] double u_eq(const plant_models::AffineDynamics& plant,
                             const plant_models::StateVector& B, const SwitchingLaw& law,
                             const plant_models::StateVector& x) const;
@@ -74,7 +77,19 @@ class HysteresisCurrentLoop {
   [[nodiscard]] const CurrentLoopSettings& settings() const { return s_; }
 
  private:
-  [[nodiscard]] double level(double t) const;  // bridge level of the real/pwm variants
+  // The bridge level of the real and pwm variants; inline, as a run asks for it at every
+  // switching.
+  [[nodiscard]] double level(double t) const {
+    if (s_.kind != CurrentLoopKind::Pwm) {
+      return comparator_ > 0 ? s_.u_max : s_.u_min;
+    }
+    const double duty_high = 0.5 * (1.0 + comparator_ * s_.pwm_duty);  // fraction at u_max
+    // The carrier's phase in [0, 1), exactly (the fraction of a double is one), as next_edge
+    // reads it: a tenth of fmod's cost, on every edge.
+    const double cycles = t * s_.pwm_frequency + s_.pwm_phase;
+    const double phase = cycles - std::floor(cycles);
+    return phase < duty_high ? s_.u_max : s_.u_min;
+  }
   void decide_ideal(const plant_models::AffineDynamics& plant, const plant_models::StateVector& B,
                     const SwitchingLaw& law, const plant_models::StateVector& x);
   CurrentLoopSettings s_;

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "sil/floor_of.hpp"
-
 namespace slimo::sil {
 
 namespace {
@@ -116,7 +114,7 @@ void MetricsAccumulator::track_bands(const TraceRow& row, double y, double comma
   if (s_.speed_control || row.t < step_time_) {
     return;
   }
-  const double measured = floor_of(y * s_.counts_per_unit);  // the encoder reading, counts
+  const double measured = std::floor(y * s_.counts_per_unit);  // the encoder reading, counts
   const double measured_error = std::abs(commanded * s_.counts_per_unit - measured);
   if (measured_error > s_.in_position_band) {
     in_position_since_.reset();

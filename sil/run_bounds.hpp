@@ -36,10 +36,20 @@ inline constexpr std::uint64_t kMaxEventsPerWindow = 20'000;
 class EventRateGuard {
  public:
   // One event at simulated time t [s]; throws RunAborted naming the cause and the time when
-  // the window holding t has more than kMaxEventsPerWindow.
-  void count(double t);
+  // the window holding t has more than kMaxEventsPerWindow. Inline: every pass of a run
+  // counts, and only the refusal is out of line.
+  void count(double t) {
+    if (t >= window_start_ + kEventWindowS) {
+      window_start_ = t;
+      in_window_ = 0;
+    }
+    if (++in_window_ > kMaxEventsPerWindow) {
+      chattering(t);
+    }
+  }
 
  private:
+  [[noreturn]] static void chattering(double t);
   double window_start_ = 0.0;
   std::uint64_t in_window_ = 0;
 };
