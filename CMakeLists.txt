@@ -37,6 +37,16 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # test) under ASan and UBSan, any report fatal; and gcov line coverage for the firmware figure.
 option(SLIMO_SANITIZE "Build the host code with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLIMO_COVERAGE "Instrument the host build for gcov line coverage" OFF)
+# slimo with libstdc++ and libgcc linked in: a process then maps libc and libm only. Start-up
+# is most of a short run's time, and on this machine most of start-up is page faults (about
+# 20 us each), 40 % of them the dynamic loader's mapping and relocating of shared libraries.
+# Off under the sanitizers, whose runtimes expect the shared C++ runtime.
+if(SLIMO_SANITIZE)
+  set(slimo_static_runtime_default OFF)
+else()
+  set(slimo_static_runtime_default ON)
+endif()
+option(SLIMO_STATIC_RUNTIME "Link the C++ runtime into slimo" ${slimo_static_runtime_default})
 if(SLIMO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -O1)
@@ -58,7 +68,14 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# toml++ header-only: Debian ships it as a shared library besides the headers, which would
+# pull libstdc++.so into slimo (see SLIMO_STATIC_RUNTIME in cli/CMakeLists.txt); fmt is used
+# header-only for the same reason (fmt::fmt-header-only).
 find_package(tomlplusplus REQUIRED)
+get_target_property(slimo_toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+add_library(slimo_toml INTERFACE)
+target_include_directories(slimo_toml SYSTEM INTERFACE ${slimo_toml_include})
+target_compile_definitions(slimo_toml INTERFACE TOML_HEADER_ONLY=1)
 find_package(msgpack REQUIRED CONFIG)  # the python-can udp_multicast wire format (libmsgpack-cxx-dev)
 
 add_subdirectory(firmware)

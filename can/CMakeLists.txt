@@ -8,7 +8,7 @@ add_library(slimo_protocol_source STATIC
   dbc_writer.cpp
   protocol_reference.cpp)
 target_include_directories(slimo_protocol_source PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_protocol_source PUBLIC slimo_toml_reader PRIVATE fmt::fmt
+target_link_libraries(slimo_protocol_source PUBLIC slimo_toml_reader PRIVATE fmt::fmt-header-only
                                             slimo_warnings)
 add_executable(slimo-protocol-gen protocol_gen.cpp)
 target_link_libraries(slimo-protocol-gen PRIVATE slimo_protocol_source slimo_io slimo_warnings)
@@ -47,7 +47,7 @@ pkg_check_modules(LIBSOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
 target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR}
                                      PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(slimo_can PUBLIC slimo_firmware slimo_protocol_source nlohmann_json::nlohmann_json
-                                PRIVATE slimo_toml_reader slimo_io fmt::fmt msgpackc-cxx
+                                PRIVATE slimo_toml_reader slimo_io fmt::fmt-header-only msgpackc-cxx
                                         PkgConfig::LIBSOCKETCAN slimo_warnings)
 target_compile_definitions(slimo_can PRIVATE MSGPACK_NO_BOOST)
 

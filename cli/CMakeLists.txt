@@ -20,7 +20,7 @@ add_library(slimo_cli
   completion_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_sil slimo_can slimo_pil CLI11::CLI11
-                                PRIVATE fmt::fmt nlohmann_json::nlohmann_json slimo_plot slimo_warnings)
+                                PRIVATE fmt::fmt-header-only nlohmann_json::nlohmann_json slimo_plot slimo_warnings)
 
 # The text of `slimo --version`, remade at every build with the sources' git revision; only
 # the executable holds it, so that a new commit relinks slimo and nothing else.
@@ -37,4 +37,7 @@ add_custom_target(slimo_version_info
 add_executable(slimo main.cpp version.cpp ${version_info_cpp})
 add_dependencies(slimo slimo_version_info)
 target_include_directories(slimo PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo PRIVATE slimo_cli fmt::fmt slimo_warnings)
+target_link_libraries(slimo PRIVATE slimo_cli fmt::fmt-header-only slimo_warnings)
+if(SLIMO_STATIC_RUNTIME)
+  target_link_options(slimo PRIVATE -static-libstdc++ -static-libgcc)
+endif()

@@ -15,6 +15,6 @@ add_library(slimo_design
   sweep_table.cpp
   root_locus_plot.cpp)
 target_include_directories(slimo_design PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_design PUBLIC slimo_plant_models slimo_io Eigen3::Eigen fmt::fmt
+target_link_libraries(slimo_design PUBLIC slimo_plant_models slimo_io Eigen3::Eigen fmt::fmt-header-only
                                           nlohmann_json::nlohmann_json
                                    PRIVATE slimo_plot slimo_warnings)

@@ -2,8 +2,8 @@
 # generator in can/ reads its definition with it.
 add_library(slimo_toml_reader toml_reader.cpp)
 target_include_directories(slimo_toml_reader PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_toml_reader PUBLIC tomlplusplus::tomlplusplus
-                                        PRIVATE slimo_io fmt::fmt slimo_warnings)
+target_link_libraries(slimo_toml_reader PUBLIC slimo_toml
+                                        PRIVATE slimo_io fmt::fmt-header-only slimo_warnings)
 
 # Host parameter, plant and scenario files (TOML) and the firmware parameter set they make.
 add_library(slimo_parameters
@@ -13,4 +13,4 @@ add_library(slimo_parameters
   scenario_file.cpp)
 target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_parameters PUBLIC slimo_toml_reader slimo_design slimo_firmware slimo_io
-                                       PRIVATE fmt::fmt slimo_warnings)
+                                       PRIVATE fmt::fmt-header-only slimo_warnings)

@@ -10,4 +10,4 @@ add_library(slimo_plant_models
   two_mass_plant.cpp
   per_unit_bases.cpp)
 target_include_directories(slimo_plant_models PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_plant_models PUBLIC Eigen3::Eigen PRIVATE fmt::fmt slimo_warnings)
+target_link_libraries(slimo_plant_models PUBLIC Eigen3::Eigen PRIVATE fmt::fmt-header-only slimo_warnings)

@@ -34,7 +34,7 @@ pybind11_add_module(_slimo
   candump_bindings.cpp)
 set_target_properties(_slimo PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/slimo)
 target_include_directories(_slimo PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(_slimo PRIVATE slimo_cli slimo_parameters slimo_can fmt::fmt
+target_link_libraries(_slimo PRIVATE slimo_cli slimo_parameters slimo_can fmt::fmt-header-only
                                      nlohmann_json::nlohmann_json slimo_warnings)
 # The pure-Python layer beside the module, copied at every build so that an edit shows.
 add_custom_command(TARGET _slimo POST_BUILD

@@ -15,7 +15,7 @@ add_library(slimo_sil
 target_include_directories(slimo_sil PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_sil PUBLIC slimo_design slimo_plant_models slimo_firmware slimo_can
                                        slimo_parameters slimo_io Eigen3::Eigen
-                                       nlohmann_json::nlohmann_json fmt::fmt
+                                       nlohmann_json::nlohmann_json fmt::fmt-header-only
                                 PRIVATE slimo_plot slimo_warnings)
 
 # Processor in the loop: the firmware image in QEMU against the host plant, over SLCAN.
@@ -23,4 +23,4 @@ add_library(slimo_pil
   pil/qemu_target.cpp
   pil/pil_run.cpp)
 target_include_directories(slimo_pil PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_pil PUBLIC slimo_sil PRIVATE fmt::fmt slimo_warnings)
+target_link_libraries(slimo_pil PUBLIC slimo_sil PRIVATE fmt::fmt-header-only slimo_warnings)

@@ -22,6 +22,6 @@ endfunction()
 fuzz_target(fuzz_drive_frames fuzz_drive_frames.cpp ${FIRMWARE_SOURCES})
 # Lines of a candump log: the parser, and write-then-read of what it accepts.
 fuzz_target(fuzz_candump_line fuzz_candump_line.cpp ${SLIMO_SOURCE_DIR}/can/candump_log.cpp)
-target_link_libraries(fuzz_candump_line PRIVATE fmt::fmt)
+target_link_libraries(fuzz_candump_line PRIVATE fmt::fmt-header-only)
 # Bytes of an SLCAN stream: the firmware's line decoder, and write-then-read of its frames.
 fuzz_target(fuzz_slcan_decoder fuzz_slcan_decoder.cpp ${SLIMO_SOURCE_DIR}/firmware/protocol/slcan.cpp)
