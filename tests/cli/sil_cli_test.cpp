@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 using testing::run_slimo;
 
 fs::path write(const std::string& name, const std::string& body) {
-  const fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
+  fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
   std::ofstream(path) << body;
   return path;
 }
