@@ -122,20 +122,44 @@ constexpr std::array<double, ExactPropagator::kTerms + 1> kInverse = [] {
   return inv;
 }();
 
+// The size below which a term of the series at h is negligible: kSeriesTolerance of the
+// largest state in the plant's own units (weight: the balancing D, x = D z) over [0, h], from
+// c_0 and c_1; the terms' norms are in the balanced units, whose decay the horizon proves, and
+// D <= 1, so that no state's error exceeds it.
+double series_threshold(int size, const double* weight, const double* c0, const double* c1,
+                        double h) {
+  double scale = 1e-300;
+  for (int i = 0; i < size; ++i) {
+    scale = std::max(scale, weight[i] * (std::abs(c0[i]) + std::abs(c1[i]) * h));
+  }
+  return kSeriesTolerance * scale;
+}
+
+// Bounds on [0, h] of an event polynomial's terms after p_0, fed |p_k| for k = 1, 2, ... in
+// turn (first_event's monotonicity test): of their sum (no root when |p(0)| exceeds it), of
+// the derivative's terms after p_1 (monotonic when |p'(0)| exceeds it) and of |p''|. The
+// start values carry what a truncated tail may add to each.
+struct TermBounds {
+  double h;
+  double bound = 0.0, rest = 0.0, curvature = 0.0;
+  double power = 1.0;  // h^(k-1)
+  double lower = 0.0;  // h^(k-2), nothing for k = 1
+  void add(int k, double magnitude) {
+    bound += magnitude * power * h;
+    rest += k > 1 ? k * magnitude * power : 0.0;
+    curvature += k * (k - 1) * magnitude * lower;
+    lower = power;
+    power *= h;
+  }
+};
+
 // The terms c_k from k = 2 on, until they are negligible at h; returns the number of terms.
 // term(k) sets c[k] (c_k = A c_(k-1) / k, or the same from the Taylor matrices).
 template <int N, typename Term>
 int sum_series(int n, Coefficients& c, Magnitudes& magnitude, double h, const double* weight,
                const Term& term) {
   const int size = N > 0 ? N : n;
-  // The tolerance is relative to the largest state in the plant's own units (weight: the
-  // balancing D, x = D z), the terms' norms in the balanced ones, whose decay the horizon
-  // proves; D <= 1, so that no state's error exceeds it.
-  double scale = 1e-300;
-  for (int i = 0; i < size; ++i) {
-    scale = std::max(scale, weight[i] * (std::abs(c[0][i]) + std::abs(c[1][i]) * h));
-  }
-  const double threshold = kSeriesTolerance * scale;
+  const double threshold = series_threshold(size, weight, c[0], c[1], h);
   double power = h;  // h^k
   for (int k = 2; k <= ExactPropagator::kTerms; ++k) {
     term(k);
@@ -671,23 +695,17 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
     project(2, degree, p);
     // Bounds on [0, best_t]: of the terms after p_0 (no root when |p(0)| exceeds it), of p'
     // after p_1 (monotonic when |p'(0)| exceeds it) and of |p''|.
-    double bound = truncation, rest = truncation * (degree + 1) / best_t;
-    double curvature = rest * degree / best_t;
-    power = 1.0;         // best_t^(k-1)
-    double lower = 0.0;  // best_t^(k-2), nothing for k = 1
+    const double rest = truncation * (degree + 1) / best_t;
+    TermBounds b{best_t, truncation, rest, rest * degree / best_t};
     for (int k = 1; k <= degree; ++k) {
-      const double magnitude = std::abs(p[static_cast<std::size_t>(k)]);
-      bound += magnitude * power * best_t;
-      rest += k > 1 ? k * magnitude * power : 0.0;
-      curvature += k * (k - 1) * magnitude * lower;
-      lower = power;
-      power *= best_t;
+      b.add(k, std::abs(p[static_cast<std::size_t>(k)]));
     }
-    if (std::abs(p[0]) > bound) {
+    if (std::abs(p[0]) > b.bound) {
       continue;
     }
     const double v_start = p[0];
-    const double slope_min = std::abs(p[1]) - rest;
+    const double slope_min = std::abs(p[1]) - b.rest;
+    const double curvature = b.curvature;
     // Monotonic: the end points decide, with a single crossing to locate.
     if (slope_min > 0.0) {
       double v_end = polynomial(p, degree, best_t);
@@ -759,11 +777,7 @@ bool ExactPropagator::flip_pass(const StateVector& g, StateVector& x, double h,
   f.v[0] = f.w[0] + (A[0][0] * f.z[0] + A[0][1] * f.z[1]);
   f.v[1] = f.w[1] + (A[1][0] * f.z[0] + A[1][1] * f.z[1]);
   f.v[2] = f.w[2] + A[2][1] * f.z[1];
-  double scale = 1e-300;  // as sum_series: relative to the largest state in the plant's units
-  for (int i = 0; i < 3; ++i) {
-    scale = std::max(scale, d_[i] * (std::abs(f.z[i]) + std::abs(f.v[i]) * h));
-  }
-  const double threshold = kSeriesTolerance * scale;
+  const double threshold = series_threshold(3, d_, f.z, f.v, h);
   const double rate = std::max(std::abs(f.v[0]), std::abs(f.v[1]));
   int terms = 2;
   double power = h * h;
@@ -790,35 +804,29 @@ bool ExactPropagator::flip_series(const FlipStart& f, const LinearEvent& e, Stat
   std::array<double, kTerms + 1> p;  // NOLINT(cppcoreguidelines-pro-type-member-init)
   p[0] = f.alpha * f.z[0] + e.b;
   p[1] = f.alpha * f.v[0];
-  // Bounds on [0, h] of p - p_0, of p' - p_1 and of |p''| (first_event's, with no truncation).
-  double bound = std::abs(p[1]) * h, rest = 0.0, curvature = 0.0;
+  TermBounds b{h};  // first_event's, with nothing truncated
+  b.add(1, std::abs(p[1]));
   double v_end = p[1] * h;  // p(h) - p_0, from the same powers (no Horner chain to wait on)
-  double previous = 1.0;    // h^(k-2)
-  double power = h;         // h^(k-1)
 #pragma GCC unroll 16
   for (int k = 2; k <= K; ++k) {
     const auto& m = taylor_[static_cast<std::size_t>(k)];
     for (int i = 0; i < 3; ++i) {
       c[k][i] = m[i][0] * f.v[0] + m[i][1] * f.v[1];
     }
-    const double magnitude = std::abs(p[static_cast<std::size_t>(k)] = f.alpha * c[k][0]);
-    rest += static_cast<double>(k) * magnitude * power;
-    curvature += static_cast<double>(k * (k - 1)) * magnitude * previous;
-    previous = power;
-    power *= h;
-    bound += magnitude * power;
-    v_end += p[static_cast<std::size_t>(k)] * power;
+    const double term = p[static_cast<std::size_t>(k)] = f.alpha * c[k][0];
+    b.add(k, std::abs(term));
+    v_end += term * b.power;  // b.power: h^k once term k is in
   }
   v_end += p[0];
   double t_end = h;
   out = {Pass::End::Span, h, 0};
-  if (std::abs(p[0]) <= bound) {
-    const double slope_min = std::abs(p[1]) - rest;
+  if (std::abs(p[0]) <= b.bound) {
+    const double slope_min = std::abs(p[1]) - b.rest;
     if (slope_min <= 0.0) {
       return false;
     }
     if (crosses(e.direction, p[0], v_end)) {
-      t_end = locate(p, K, {0.0, p[0], h, v_end}, {slope_min, curvature, 0.0}, kEventTolerance);
+      t_end = locate(p, K, {0.0, p[0], h, v_end}, {slope_min, b.curvature, 0.0}, kEventTolerance);
       out = {Pass::End::Event, t_end, e.id};
     }
   }
