@@ -18,6 +18,7 @@
 #include "design/design_error.hpp"
 #include "design/design_report.hpp"
 #include "design/design_units.hpp"
+#include "parameters/firmware_parameters.hpp"
 #include "parameters/parameter_file.hpp"
 #include "sil/simulation_types.hpp"
 
@@ -84,14 +85,20 @@ int run(const DesignCommandOptions& options) {
     const design::DesignResult d = design::design_controller(request);
     // The warnings are the result's (its text or its JSON), said once: not on stderr as well.
     design::DesignAnalysis a = design::analyse(d, limits, o.step);
-    if (!options.params_out.empty() && request.plant.kind == plant_models::PlantKind::StateSpace) {
+    const bool motor_plant = request.plant.kind != plant_models::PlantKind::StateSpace;
+    if (!options.params_out.empty() && !motor_plant) {
       throw design::DesignError(
           "--params-out needs a motor plant (rigid or two-mass): the firmware runs those");
     }
-    if (!options.params_out.empty()) {
+    if (motor_plant) {
+      // A design the firmware would refuse (a limit beyond float32, a gain it cannot hold)
+      // is no design: the same validation as a download's, whether or not a file is asked.
       const parameters::ParameterFile set = parameters::from_design(d, a, limits);
-      parameters::write_parameter_file(options.params_out, set);
-      warn_if_beyond_default_dac(set, a.warnings);
+      (void)parameters::to_valid_firmware(set, "the design");
+      if (!options.params_out.empty()) {
+        parameters::write_parameter_file(options.params_out, set);
+        warn_if_beyond_default_dac(set, a.warnings);
+      }
     }
     const nlohmann::json per_unit = design::design_json(d, a, limits);
     const bool si = options.units == "si";

@@ -1,5 +1,7 @@
 #include "parameters/firmware_parameters.hpp"
 
+#include <limits>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -89,6 +91,10 @@ std::string remedy(const firmware::ValidationResult& r, const ParameterFile& p) 
   if (r.error == firmware::ParameterError::InconsistentWithGains) {
     return fmt::format(": set k_mn = {} (the speed gains' sum), or design anew",
                        p.gains.record.K_nM + p.gains.record.K_nL);
+  }
+  if (r.error == firmware::ParameterError::NotFinite) {
+    return fmt::format(" (the firmware holds float32 numbers, at most {:.3g} in magnitude)",
+                       static_cast<double>(std::numeric_limits<float>::max()));
   }
   return {};
 }

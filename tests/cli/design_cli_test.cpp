@@ -129,6 +129,26 @@ TEST(DesignCli, ErrorsNameTheProblem) {
       "the design is unstable: the non-imposed pole");
 }
 
+// A design whose numbers the firmware cannot hold is refused, as a run of it would be, and
+// with or without --params-out: a current limit beyond float32 was once a silent exit 0.
+TEST(DesignCli, ADesignTheFirmwareCannotHoldIsRefused) {
+  const fs::path out = fs::path(SLIMO_TEST_OUTPUT_DIR) / "never-written.toml";
+  fs::remove(out);
+  for (const std::string& args :
+       {std::string("design --i-max 1e300"), std::string("design --i-max 1e300A --json"),
+        "design --i-max 1e39 --params-out " + out.string()}) {
+    SCOPED_TRACE(args);
+    const CommandRun r = slimo(args);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("the design: the firmware rejects the parameter set: field i_max: not "
+                         "a finite number (the firmware holds float32 numbers, at most 3.4e+38"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(slimo("design --i-max 1e30").status, 0);  // large, but a float32 holds it
+}
+
 fs::path write_plant(const std::string& name, const std::string& body) {
   const fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
   std::ofstream(path) << body;
