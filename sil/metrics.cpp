@@ -38,6 +38,8 @@ MetricsAccumulator::MetricsAccumulator(MetricsSetup setup) : s_(std::move(setup)
                                                    : std::numeric_limits<double>::infinity();
   const double one_count = s_.speed_control ? 0.0 : 1.0 / s_.counts_per_unit;
   settling_band_ = magnitude_ > 0.0 ? 0.02 * magnitude_ : one_count;
+  limit_ = s_.current_limit * (1.0 - 1e-6);
+  rms_from_ = 0.8 * s_.duration;
 }
 
 double MetricsAccumulator::output(const TraceRow& row) const {
@@ -70,7 +72,7 @@ void MetricsAccumulator::add(const TraceRow& row) {
     track_surface(row);
     // The RMS is time-weighted: the trace is held piecewise between rows, so a limit cycle
     // around the set point shows as a non-zero value.
-    const double from = std::max(previous_.t, 0.8 * s_.duration);
+    const double from = std::max(previous_.t, rms_from_);
     if (row.t > from) {
       rms_sum_ += previous_error_ * previous_error_ * (row.t - from);
       rms_span_ += row.t - from;
@@ -139,8 +141,7 @@ void MetricsAccumulator::track_surface(const TraceRow& row) {
 
 // Current-limit reversals: w_1 saturated at one limit, later at the opposite one.
 void MetricsAccumulator::track_current_limit(const TraceRow& row) {
-  const double limit = s_.current_limit * (1.0 - 1e-6);
-  const int at = row.w1 >= limit ? 1 : row.w1 <= -limit ? -1 : 0;
+  const int at = row.w1 >= limit_ ? 1 : row.w1 <= -limit_ ? -1 : 0;
   if (at != 0 && at != last_limit_) {
     limit_reversals_ += last_limit_ != 0 ? 1 : 0;
     last_limit_ = at;
@@ -149,18 +150,21 @@ void MetricsAccumulator::track_current_limit(const TraceRow& row) {
 
 // The largest switching frequency over 1 ms windows: a period has two transitions.
 void MetricsAccumulator::add_switching(double t) {
-  if (switching_first_ > 0 && switching_first_ * 2 >= switching_window_.size()) {
-    switching_window_.erase(
-        switching_window_.begin(),
-        switching_window_.begin() + static_cast<std::ptrdiff_t>(switching_first_));
+  if (switching_count_ == switching_ring_.size()) {  // full: twice the size, oldest first
+    std::rotate(switching_ring_.begin(),
+                switching_ring_.begin() + static_cast<std::ptrdiff_t>(switching_first_),
+                switching_ring_.end());
     switching_first_ = 0;
+    switching_ring_.resize(2 * switching_ring_.size());
   }
-  switching_window_.push_back(t);
-  while (t - switching_window_[switching_first_] > kSwitchingWindow) {
-    ++switching_first_;
+  const std::size_t mask = switching_ring_.size() - 1;
+  switching_ring_[(switching_first_ + switching_count_) & mask] = t;
+  ++switching_count_;
+  while (t - switching_ring_[switching_first_] > kSwitchingWindow) {
+    switching_first_ = (switching_first_ + 1) & mask;
+    --switching_count_;
   }
-  max_switching_in_window_ =
-      std::max(max_switching_in_window_, switching_window_.size() - switching_first_ - 1);
+  max_switching_in_window_ = std::max(max_switching_in_window_, switching_count_ - 1);
 }
 
 Metrics MetricsAccumulator::finish(double end_time) const {

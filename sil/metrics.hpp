@@ -79,11 +79,13 @@ class MetricsAccumulator {
   std::optional<double> t_hg_;
   double rms_sum_ = 0.0, rms_span_ = 0.0;
   std::optional<double> torque_deviation_;
-  // The transitions of the last 1 ms: times from switching_first_ on (the older ones are
-  // dropped in bulk, so that a transition costs no allocation once the window has grown).
-  std::vector<double> switching_window_;
-  std::size_t switching_first_ = 0;
+  // The transitions of the last 1 ms, oldest first, in a ring whose size is a power of two:
+  // once it has grown to the busiest window a transition costs a store and a compare.
+  std::vector<double> switching_ring_ = std::vector<double>(64);
+  std::size_t switching_first_ = 0, switching_count_ = 0;
   std::size_t max_switching_in_window_ = 0;
+  double limit_ = 0.0;     // w_1 at a current limit: k_i i_max, less a relative 1e-6
+  double rms_from_ = 0.0;  // the RMS window's start: the last 20 % of the planned duration
   int last_limit_ = 0, limit_reversals_ = 0;
   double peak_current_ = 0.0, peak_speed_ = 0.0;
 };

@@ -1,7 +1,10 @@
 // The verdict of a run: the metrics computed row by row against the commanded set points,
 // empty when not reached; the faults the drive latched; a RunAborted turned into an outcome.
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -111,6 +114,34 @@ TEST(VerdictMetrics, SwitchingFrequencyOverOneMillisecondWindows) {
     m.add_switching(k * 1e-4);  // a transition every 0.1 ms: 5 kHz
   }
   EXPECT_NEAR(m.finish(0.01).max_switching_hz, 5000.0, 1e-6);
+}
+
+// A stretch that wraps the window's ring at its first size (64 transitions), a burst that
+// grows it to hold 300 (each growth from a wrapped ring), a quiet gap, then a lighter burst:
+// the window keeps its transitions oldest first through each growth and counts what a
+// direct count does.
+TEST(VerdictMetrics, SwitchingFrequencyOfBurstsIsTheDirectCount) {
+  std::vector<double> times;
+  double t = 0.0;
+  for (const auto& [count, per_window, quiet] :
+       {std::tuple{100, 40.0, 0.0}, std::tuple{1000, 300.0, 3e-3}, std::tuple{400, 150.0, 0.0}}) {
+    for (int k = 0; k < count; ++k) {
+      times.push_back(t += 1e-3 / per_window);
+    }
+    t += quiet;
+  }
+  MetricsAccumulator m(position_step(1.0, t));
+  std::size_t direct = 0;  // the most transitions within 1 ms before and at one of them
+  for (std::size_t j = 0; j < times.size(); ++j) {
+    m.add_switching(times[j]);
+    std::size_t in = 0;
+    for (std::size_t k = 0; k <= j; ++k) {
+      in += times[j] - times[k] <= 1e-3 ? 1 : 0;
+    }
+    direct = std::max(direct, in - 1);
+  }
+  EXPECT_EQ(direct, 299U);  // the burst of 300 a window
+  EXPECT_EQ(m.finish(t).max_switching_hz, static_cast<double>(direct) / 2.0 / 1e-3);
 }
 
 // The bench (5.7.12.3) with a 50 ms command watchdog: the set point is given once, so the
