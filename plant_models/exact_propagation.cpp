@@ -43,7 +43,8 @@ bool inside(const TransitionCache::Matrix& A, const Pattern<N>& P) {
 
 // Row I of A times v over the pattern's entries only.
 template <std::size_t N, Pattern<N> P, std::size_t I, std::size_t... J>
-double pattern_row(const double (&A)[N][N], const double* v, std::index_sequence<J...> /*all*/) {
+[[gnu::always_inline]] inline double pattern_row(const double (&A)[N][N], const double* v,
+                                                 std::index_sequence<J...> /*all*/) {
   double sum = 0.0;
   ((((P[I] >> J) & 1U) != 0U ? void(sum += A[I][J] * v[J]) : void()), ...);
   return sum;
@@ -51,8 +52,10 @@ double pattern_row(const double (&A)[N][N], const double* v, std::index_sequence
 
 // out = scale A v over the pattern, or out = A v + g when g is given.
 template <std::size_t N, Pattern<N> P, std::size_t... I>
-void pattern_product(const double (&A)[N][N], const double* __restrict v, double scale,
-                     const double* g, double* __restrict out, std::index_sequence<I...> /*rows*/) {
+[[gnu::always_inline]] inline void pattern_product(const double (&A)[N][N],
+                                                   const double* __restrict v, double scale,
+                                                   const double* g, double* __restrict out,
+                                                   std::index_sequence<I...> /*rows*/) {
   constexpr auto columns = std::make_index_sequence<N>{};
   if (g != nullptr) {
     ((out[I] = g[I] + pattern_row<N, P, I>(A, v, columns)), ...);
@@ -237,7 +240,7 @@ void rigid_taylor_matrices(const TransitionCache::Matrix& A, RigidTaylor& M) {
 }
 
 // ||M_k||_inf, k = 2 ... 16, over the two columns M_k has: ||c_k|| <= ||M_k|| max(|v_0|, |v_1|)
-// bounds a term of the series before it is computed (flip_pass).
+// bounds a term of the series before it is computed (lean_pass).
 void rigid_taylor_norms(const RigidTaylor& M,
                         std::array<double, ExactPropagator::kTerms + 2>& norm) {
   norm.fill(0.0);
@@ -245,6 +248,42 @@ void rigid_taylor_norms(const RigidTaylor& M,
     for (const auto& row : M[k]) {
       norm[k] = std::max(norm[k], std::abs(row[0]) + std::abs(row[1]));
     }
+  }
+}
+
+// ||M_k||_inf of M_k = A^(k-1) / k!, k = 2 ... 16, of an N-state matrix (M_k = A M_(k-1) / k):
+// ||c_k|| <= ||M_k|| ||c_1|| bounds a term of the series before it is computed (lean_pass).
+template <std::size_t N>
+void taylor_norms(const TransitionCache::Matrix& A,
+                  std::array<double, ExactPropagator::kTerms + 2>& norm) {
+  norm.fill(0.0);
+  double M[N][N], next[N][N];
+  for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t j = 0; j < N; ++j) {
+      M[i][j] = A[i][j] * 0.5;
+    }
+  }
+  for (std::size_t k = 2;; ++k) {
+    for (const auto& row : M) {
+      double sum = 0.0;
+      for (const double m : row) {
+        sum += std::abs(m);
+      }
+      norm[k] = std::max(norm[k], sum);
+    }
+    if (k == ExactPropagator::kTerms) {
+      return;
+    }
+    for (std::size_t i = 0; i < N; ++i) {
+      for (std::size_t j = 0; j < N; ++j) {
+        double sum = 0.0;
+        for (std::size_t m = 0; m < N; ++m) {
+          sum += A[i][m] * M[m][j];
+        }
+        next[i][j] = sum * kInverse[k + 1];
+      }
+    }
+    std::copy(&next[0][0], &next[0][0] + N * N, &M[0][0]);
   }
 }
 
@@ -358,6 +397,8 @@ void ExactPropagator::set_matrix(const StateMatrix& A) {
   if (kernel_ == Kernel::Rigid) {
     rigid_taylor_matrices(A_, taylor_);
     rigid_taylor_norms(taylor_, taylor_norm_);
+  } else if (kernel_ == Kernel::TwoMass) {
+    taylor_norms<6>(A_, taylor_norm_);
   }
 }
 
@@ -560,11 +601,6 @@ bool crosses(int direction, double before, double after) {
   return direction > 0 ? rises : direction < 0 ? falls : rises || falls;
 }
 
-// An event on the current alone (the comparator's s = w_1 - k_i i) of a 3-state plant.
-bool on_current_alone(const LinearEvent& e) {
-  return e.a.size() == 3 && e.a(0) != 0.0 && e.a(1) == 0.0 && e.a(2) == 0.0;
-}
-
 }  // namespace
 
 void ExactPropagator::state_at(double t, StateVector& out) const {
@@ -742,9 +778,9 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
 ExactPropagator::Pass ExactPropagator::advance(const StateVector& g, StateVector& x, double h,
                                                const std::vector<LinearEvent>& events) {
   Pass pass;
-  if (kernel_ == Kernel::Rigid && events.size() == 1 && h <= horizon_ &&
-      on_current_alone(events.front()) && flip_pass(g, x, h, events.front(), pass)) {
-    ++flip_passes_;
+  if (h <= horizon_ && ((kernel_ == Kernel::Rigid && lean_pass<3>(g, x, h, events, pass)) ||
+                        (kernel_ == Kernel::TwoMass && lean_pass<6>(g, x, h, events, pass)))) {
+    ++lean_passes_;
     return pass;
   }
   if (start_or_step(g, x, h, events)) {
@@ -756,103 +792,170 @@ ExactPropagator::Pass ExactPropagator::advance(const StateVector& g, StateVector
   return hit ? Pass{Pass::End::Event, hit->t, hit->id} : Pass{Pass::End::Span, span, 0};
 }
 
-// The general path's series, event search and state at the event for the one case that
-// makes most of a run's passes, in plain locals: the rigid drive's three states (theta's
-// column of A zero) and one event on the current. The argument is the general one:
-// - the terms: ||c_k|| h^k <= ||M_k|| max(|v_0|, |v_1|) h^k, from the Taylor matrices' norms,
-//   stops the series where sum_series would at the latest (a bound of the term it tests);
-// - the event function p = alpha z_0 + b is searched on all the terms (nothing truncated)
-//   with first_event's bounds on [0, h]: no crossing when |p(0)| exceeds the rest of the
-//   polynomial, else a monotonic p (|p'(0)| above the bound of p' - p'(0)) crosses at most
-//   once, decided by the end points and located by locate(); a p not known monotonic goes
-//   back to the general path, which samples it.
-bool ExactPropagator::flip_pass(const StateVector& g, StateVector& x, double h,
-                                const LinearEvent& e, Pass& out) {
-  FlipStart f;
-  for (int i = 0; i < 3; ++i) {  // balanced: z = D^-1 x
-    f.z[i] = x(i) * inverse_d_[i];
-    f.w[i] = g(i) * inverse_d_[i];
+namespace {
+
+// The sparsity pattern of a lean kernel's states: the rigid drive's or the two-mass axis'.
+template <int N>
+constexpr auto kLeanPattern = [] {
+  if constexpr (N == 3) {
+    return kRigidPattern;
+  } else {
+    return kTwoMassPattern;
   }
-  const auto& A = A_;  // c_1 = A z + w over the rigid pattern
-  f.v[0] = f.w[0] + (A[0][0] * f.z[0] + A[0][1] * f.z[1]);
-  f.v[1] = f.w[1] + (A[1][0] * f.z[0] + A[1][1] * f.z[1]);
-  f.v[2] = f.w[2] + A[2][1] * f.z[1];
-  const double threshold = series_threshold(3, d_, f.z, f.v, h);
-  const double rate = std::max(std::abs(f.v[0]), std::abs(f.v[1]));
+}();
+
+}  // namespace
+
+template <int N>
+struct ExactPropagator::LeanStart {
+  double z[N] = {}, v[N] = {};  // c_0 = z, c_1 = v = A z + w
+  double rate = 0.0, h = 0.0;   // ||v||_inf; the span
+};
+
+// The general path's series, event search and state at the event in plain locals, for the
+// passes that make nearly all of a run: the rigid drive's or the two-mass axis' states, any
+// events, h within the horizon. The argument is the general one:
+// - the terms: ||c_k|| h^k <= ||M_k|| ||c_1|| h^k, from the Taylor matrices' norms (over the
+//   columns M_k has), stops the series where sum_series would at the latest (a bound of the
+//   term it tests);
+// - each event function p = a z + b is first ruled out, as first_event does, when it is
+//   further from zero than the rate can carry it in h; else it is searched on all the terms
+//   (nothing truncated) with first_event's bounds on [0, h]: no crossing when |p(0)| exceeds
+//   the rest of the polynomial, else a monotonic p (|p'(0)| above the bound of p' - p'(0))
+//   crosses at most once, decided by the end points and located by locate(); the earliest
+//   crossing ends the pass. A p not known monotonic goes back to the general path, which
+//   samples it.
+template <int N>
+bool ExactPropagator::lean_pass(const StateVector& g, StateVector& x, double h,
+                                const std::vector<LinearEvent>& events, Pass& out) {
+  LeanStart<N> f;
+  double w[N];
+  for (int i = 0; i < N; ++i) {  // balanced: z = D^-1 x
+    f.z[i] = x(i) * inverse_d_[i];
+    w[i] = g(i) * inverse_d_[i];
+  }
+  pattern_product<N, kLeanPattern<N>>(LocalMatrix<N>(A_).A, f.z, 1.0, w, f.v,
+                                      std::make_index_sequence<N>{});
+  for (int i = 0; i < N; ++i) {
+    f.rate = std::max(f.rate, std::abs(f.v[i]));
+  }
+  // ||v|| over the columns the Taylor matrices have: the rigid drive's lack theta's.
+  const double columns = N == 3 ? std::max(std::abs(f.v[0]), std::abs(f.v[1])) : f.rate;
+  const double threshold = series_threshold(N, d_, f.z, f.v, h);
   int terms = 2;
   double power = h * h;
   while (terms < kTerms &&
-         taylor_norm_[static_cast<std::size_t>(terms)] * rate * power >= threshold) {
+         taylor_norm_[static_cast<std::size_t>(terms)] * columns * power >= threshold) {
     ++terms;
     power *= h;
   }
-  f.alpha = e.a(0) * d_[0];  // the event's row in balanced coordinates
   f.h = h;
-  return flip_terms(terms, f, e, x, out);
+  // The instantiations K = 2 ... kTerms, indexed by the number of terms.
+  using Series = bool (ExactPropagator::*)(const LeanStart<N>&, const std::vector<LinearEvent>&,
+                                           StateVector&, Pass&) const;
+  static constexpr auto kSeries = []<int... K>(std::integer_sequence<int, K...> /*terms*/) {
+    return std::array<Series, sizeof...(K)>{&ExactPropagator::lean_series<N, K + 2>...};
+  }
+  (std::make_integer_sequence<int, kTerms - 1>{});
+  return (this->*kSeries[static_cast<std::size_t>(terms - 2)])(f, events, x, out);
 }
 
-// flip_pass' series of K terms: every loop over the terms unrolled.
-template <int K>
-bool ExactPropagator::flip_series(const FlipStart& f, const LinearEvent& e, StateVector& x,
-                                  Pass& out) const {
+// lean_pass' series of K terms: every loop over the terms unrolled.
+template <int N, int K>
+bool ExactPropagator::lean_series(const LeanStart<N>& f, const std::vector<LinearEvent>& events,
+                                  StateVector& x, Pass& out) const {
   const double h = f.h;
-  double c[K + 1][3];  // c_k = M_k c_1
-  for (int i = 0; i < 3; ++i) {
+  [[maybe_unused]] const LocalMatrix<N> matrix(A_);  // the two-mass series' recursion reads it
+  double c[K + 1][N];
+  for (int i = 0; i < N; ++i) {
     c[0][i] = f.z[i];
     c[1][i] = f.v[i];
   }
-  std::array<double, kTerms + 1> p;  // NOLINT(cppcoreguidelines-pro-type-member-init)
-  p[0] = f.alpha * f.z[0] + e.b;
-  p[1] = f.alpha * f.v[0];
-  TermBounds b{h};  // first_event's, with nothing truncated
-  b.add(1, std::abs(p[1]));
-  double v_end = p[1] * h;  // p(h) - p_0, from the same powers (no Horner chain to wait on)
 #pragma GCC unroll 16
   for (int k = 2; k <= K; ++k) {
-    const auto& m = taylor_[static_cast<std::size_t>(k)];
-    for (int i = 0; i < 3; ++i) {
-      c[k][i] = m[i][0] * f.v[0] + m[i][1] * f.v[1];
+    if constexpr (N == 3) {
+      // c_k = M_k c_1: independent terms, which the processor computes side by side (the
+      // recursion is a chain of dependent products, whose latency is the cost on 3 states).
+      const auto& M = taylor_[static_cast<std::size_t>(k)];
+      for (int i = 0; i < N; ++i) {
+        c[k][i] = M[i][0] * f.v[0] + M[i][1] * f.v[1];
+      }
+    } else {  // c_k = A c_(k-1) / k over the pattern
+      pattern_product<N, kLeanPattern<N>>(matrix.A, c[k - 1], kInverse[static_cast<std::size_t>(k)],
+                                          nullptr, c[k], std::make_index_sequence<N>{});
     }
-    const double term = p[static_cast<std::size_t>(k)] = f.alpha * c[k][0];
-    b.add(k, std::abs(term));
-    v_end += term * b.power;  // b.power: h^k once term k is in
   }
-  v_end += p[0];
   double t_end = h;
   out = {Pass::End::Span, h, 0};
-  if (std::abs(p[0]) <= b.bound) {
+  // One event's search, its polynomial's terms from at(k) = p_k; false when the event
+  // function is not known monotonic on [0, h].
+  const auto search = [&](const LinearEvent& e, double row_norm, const auto& at) {
+    std::array<double, kTerms + 1> p;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+    p[0] = at(0) + e.b;
+    p[1] = at(1);
+    // first_event's: the state moves from z + v t by at most 0.137 ||v|| t on [0, h].
+    if (std::abs(p[0]) > h * (std::abs(p[1]) + 0.14 * row_norm * f.rate)) {
+      return true;
+    }
+    TermBounds b{h};  // first_event's, with nothing truncated
+    b.add(1, std::abs(p[1]));
+    double v_end = p[1] * h;  // p(h) - p_0, from the same powers (no Horner chain to wait on)
+#pragma GCC unroll 16
+    for (int k = 2; k <= K; ++k) {
+      const double term = p[static_cast<std::size_t>(k)] = at(k);
+      b.add(k, std::abs(term));
+      v_end += term * b.power;  // b.power: h^k once term k is in
+    }
+    v_end += p[0];
+    if (std::abs(p[0]) > b.bound) {
+      return true;
+    }
     const double slope_min = std::abs(p[1]) - b.rest;
     if (slope_min <= 0.0) {
       return false;
     }
     if (crosses(e.direction, p[0], v_end)) {
-      t_end = locate(p, K, {0.0, p[0], h, v_end}, {slope_min, b.curvature, 0.0}, kEventTolerance);
-      out = {Pass::End::Event, t_end, e.id};
+      const double t =
+          locate(p, K, {0.0, p[0], h, v_end}, {slope_min, b.curvature, 0.0}, kEventTolerance);
+      if (t < t_end || out.end == Pass::End::Span) {
+        t_end = t;
+        out = {Pass::End::Event, t, e.id};
+      }
+    }
+    return true;
+  };
+  for (const auto& e : events) {
+    const SparseRow row(e.a.data(), d_, N);
+    // Most events depend on one state (the comparator's s on the current, a body's speed).
+    const bool known =
+        row.count == 1
+            ? search(e, row.norm,
+                     [&, i = row.index[0], a = row.value[0]](int k) { return a * c[k][i]; })
+            : search(e, row.norm, [&](int k) {
+                double v = 0.0;
+                for (int m = 0; m < row.count; ++m) {
+                  v += row.value[m] * c[k][row.index[m]];
+                }
+                return v;
+              });
+    if (!known) {
+      return false;
     }
   }
-  double state[3] = {c[K][0], c[K][1], c[K][2]};
+  double state[N];
+  for (int i = 0; i < N; ++i) {
+    state[i] = c[K][i];
+  }
 #pragma GCC unroll 16
   for (int k = K - 1; k >= 0; --k) {  // Horner
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < N; ++i) {
       state[i] = state[i] * t_end + c[k][i];
     }
   }
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < N; ++i) {
     x(i) = state[i] * d_[i];
   }
   return true;
-}
-
-bool ExactPropagator::flip_terms(int terms, const FlipStart& f, const LinearEvent& e,
-                                 StateVector& x, Pass& out) const {
-  // The instantiations K = 2 ... kTerms, indexed by the number of terms.
-  using Series =
-      bool (ExactPropagator::*)(const FlipStart&, const LinearEvent&, StateVector&, Pass&) const;
-  static constexpr auto kSeries = []<int... K>(std::integer_sequence<int, K...> /*terms*/) {
-    return std::array<Series, sizeof...(K)>{&ExactPropagator::flip_series<K + 2>...};
-  }
-  (std::make_integer_sequence<int, kTerms - 1>{});
-  return (this->*kSeries[static_cast<std::size_t>(terms - 2)])(f, e, x, out);
 }
 
 }  // namespace slimo::plant_models

@@ -82,9 +82,9 @@ class ExactPropagator {
   // One pass of a run, start_or_step, first_event and state_at in one call: x advances
   // under the input g to the earliest of `events` within h (End::Event), or by
   // min(h, horizon()) when none occurs there (End::Span), or by the horizon from the cache
-  // (End::Step). The rigid drive's comparator flip, the commonest pass of a SIL run, takes
-  // a path of its own with the same exactness argument (flip_pass); it leaves no series
-  // behind, so that state_at() after advance() is not defined.
+  // (End::Step). A pass of the rigid drive or the two-mass axis within the horizon, nearly
+  // every pass of a SIL run, takes a lean path with the same exactness argument (lean_pass);
+  // it leaves no series behind, so that state_at() after advance() is not defined.
   struct Pass {
     enum class End { Event, Span, Step };
     End end = End::Span;
@@ -93,7 +93,7 @@ class ExactPropagator {
   };
   Pass advance(const StateVector& g, StateVector& x, double h,
                const std::vector<LinearEvent>& events);
-  [[nodiscard]] long flip_passes() const { return flip_passes_; }  // advance()'s by flip_pass
+  [[nodiscard]] long lean_passes() const { return lean_passes_; }  // advance()'s by lean_pass
   // The earliest event in (0, h], h <= horizon().
   [[nodiscard]] std::optional<EventHit> first_event(const std::vector<LinearEvent>& events,
                                                     double h) const;
@@ -113,18 +113,17 @@ class ExactPropagator {
   void begin_series(const StateVector& g, const StateVector& x0);  // c_0, c_1
   void finish_series(double h);  // c_2 ... for use on [0, min(h, horizon)]
   [[nodiscard]] bool no_event_within_horizon(const std::vector<LinearEvent>& events) const;
-  // advance() for the rigid kernel and one event on the current alone within h <= horizon;
-  // false when the event function is not known monotonic on [0, h] (advance() then takes the
+  // advance() for the rigid (N = 3) or two-mass (N = 6) kernel within h <= horizon; false
+  // when an event function is not known monotonic on [0, h] (advance() then takes the
   // general path, which samples it).
-  bool flip_pass(const StateVector& g, StateVector& x, double h, const LinearEvent& e, Pass& out);
-  struct FlipStart {                         // flip_pass' first terms, balanced
-    double z[3] = {}, w[3] = {}, v[3] = {};  // c_0 = z, the input w, c_1 = v = A z + w
-    double alpha = 0.0, h = 0.0;             // the event's row on z_0; the span
-  };
-  bool flip_terms(int terms, const FlipStart& f, const LinearEvent& e, StateVector& x,
-                  Pass& out) const;
-  template <int K>
-  bool flip_series(const FlipStart& f, const LinearEvent& e, StateVector& x, Pass& out) const;
+  template <int N>
+  bool lean_pass(const StateVector& g, StateVector& x, double h,
+                 const std::vector<LinearEvent>& events, Pass& out);
+  template <int N>
+  struct LeanStart;  // lean_pass' first terms, balanced
+  template <int N, int K>
+  bool lean_series(const LeanStart<N>& f, const std::vector<LinearEvent>& events, StateVector& x,
+                   Pass& out) const;
   // first_event for N states (0: any): every loop over the state unrolled.
   template <int N>
   [[nodiscard]] std::optional<EventHit> first_event_sized(const std::vector<LinearEvent>& events,
@@ -134,7 +133,8 @@ class ExactPropagator {
   double magnitude_[kTerms + 2] = {};  // ||c_k||_inf; 0 after the last term
   TransitionCache::Matrix A_ = {};     // D^-1 A D: the series, the horizon and the cache use it
   RigidTaylor taylor_ = {};            // (D^-1 A D)^(k-1) / k! of the rigid drive's kernel
-  std::array<double, kTerms + 2> taylor_norm_ = {};  // ||M_k||_inf over its two columns
+  // ||M_k||_inf, M_k = (D^-1 A D)^(k-1) / k! (the rigid drive's over its two nonzero columns)
+  std::array<double, kTerms + 2> taylor_norm_ = {};
   double d_[kMaxStates] = {};  // the balancing D (powers of two, at most 1): x = D z
   double inverse_d_[kMaxStates] = {};
   // The series' kernels: over the sparsity pattern of a plant of the SIL, or dense.
@@ -144,7 +144,7 @@ class ExactPropagator {
   int transition_ = -1;  // of A_ over the horizon in the cache; -1: not looked up yet
   double norm_ = 0.0;    // ||A||_inf
   int n_ = 0;
-  long flip_passes_ = 0;
+  long lean_passes_ = 0;
   int terms_ = kTerms;
   double horizon_ = 0.0;
 };

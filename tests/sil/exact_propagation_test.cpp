@@ -2,8 +2,11 @@
 // propagation with its events agrees to the reference's own accuracy.
 #include "plant_models/exact_propagation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -125,76 +128,115 @@ TEST(ExactPropagation, LocatesClosedFormCrossingsToAPicosecond) {
   }
 }
 
-// The rigid drive's pattern (theta's column zero, 5.47-5.49) with a closed form: the current
-// and the speed relax with their own time constants, theta integrates the speed.
-struct RelaxingDrive {
-  double tau = 1e-3, i_inf = 2.0, n_inf = 0.3, k_theta = 0.5;
+// Closed forms inside the lean kernels' patterns: states that relax at their own rates
+// (lambda_j, to x_inf,j) and positions that integrate one of them (theta' = k n). The rigid
+// drive's pattern (i, n, theta; theta's column zero, 5.47-5.49) and the two-mass axis' (i, m_t,
+// n_M, n_L, theta_M, theta_L; 6.48-6.50) both hold such a system.
+struct Relaxing {
+  std::vector<double> rate, target;             // of the relaxing states 0 ... r-1
+  std::vector<std::pair<int, int>> integrates;  // (position, the relaxing state it integrates)
+  double k = 0.5;
+  [[nodiscard]] int size() const { return static_cast<int>(rate.size() + integrates.size()); }
   [[nodiscard]] AffineDynamics dynamics() const {
-    AffineDynamics d{plant_models::StateMatrix::Zero(3, 3), StateVector::Zero(3)};
-    d.A(0, 0) = -1.0 / tau;
-    d.A(1, 1) = -0.5 / tau;
-    d.A(2, 1) = k_theta;
-    d.g << i_inf / tau, 0.5 * n_inf / tau, 0.0;
+    AffineDynamics d{plant_models::StateMatrix::Zero(size(), size()), StateVector::Zero(size())};
+    for (std::size_t j = 0; j < rate.size(); ++j) {
+      d.A(static_cast<int>(j), static_cast<int>(j)) = -rate[j];
+      d.g(static_cast<int>(j)) = rate[j] * target[j];
+    }
+    for (const auto& [position, state] : integrates) {
+      d.A(position, state) = k;
+    }
     return d;
   }
   [[nodiscard]] StateVector at(const StateVector& x0, double t) const {
-    const double slow = std::exp(-0.5 * t / tau);
-    StateVector x(3);
-    x << i_inf + (x0(0) - i_inf) * std::exp(-t / tau), n_inf + (x0(1) - n_inf) * slow,
-        x0(2) + k_theta * (n_inf * t + (x0(1) - n_inf) * 2.0 * tau * (1.0 - slow));
+    StateVector x = x0;
+    for (std::size_t j = 0; j < rate.size(); ++j) {
+      const int i = static_cast<int>(j);
+      x(i) = target[j] + (x0(i) - target[j]) * std::exp(-rate[j] * t);
+    }
+    for (const auto& [position, state] : integrates) {
+      const auto j = static_cast<std::size_t>(state);
+      x(position) =
+          x0(position) +
+          k * (target[j] * t + (x0(state) - target[j]) * (1.0 - std::exp(-rate[j] * t)) / rate[j]);
+    }
     return x;
   }
 };
 
-// advance() takes its own path for the comparator flip (the rigid pattern, one event on the
-// current): rising and falling crossings from barely past the start to near the end of the
-// horizon are located within the 1e-12 s tolerance and past the crossing, the state there is
-// the closed form's, a crossing beyond the span leaves the state at its end, and the general
-// path (the same event beside one that never fires) gives the same passes.
-TEST(ExactPropagation, TheComparatorFlipsPathIsExactAndAgreesWithTheGeneralOne) {
+Relaxing rigid_pattern(double tau) {
+  return {{1.0 / tau, 0.5 / tau}, {2.0, 0.3}, {{2, 1}}};
+}
+Relaxing two_mass_pattern(double tau) {
+  return {{1.0 / tau, 0.7 / tau, 0.5 / tau, 0.3 / tau}, {2.0, -0.4, 0.3, -0.6}, {{4, 2}, {5, 3}}};
+}
+
+plant_models::LinearEvent threshold_event(int size, int state, double threshold, int direction,
+                                          int id) {
+  plant_models::LinearEvent e;
+  e.a = plant_models::StateRow::Zero(size);
+  e.a(state) = 1.0;
+  e.b = -threshold;
+  e.direction = direction;
+  e.id = id;
+  return e;
+}
+
+// advance() takes a lean path for the rigid drive's and the two-mass axis' kernels: rising and
+// falling crossings, of the current and of a second state, from barely past the start to near
+// the end of the horizon, are located within the 1e-12 s tolerance and past the crossing, the
+// earliest of two ends the pass, the state there is the closed form's, a crossing beyond the
+// span leaves the state at its end, and the general path (start, first_event, state_at) gives
+// the same passes.
+TEST(ExactPropagation, TheLeanPathIsExactAndAgreesWithTheGeneralOne) {
+  using End = plant_models::ExactPropagator::Pass::End;
   for (const double tau : {1e-4, 1e-3, 0.1}) {
-    const RelaxingDrive drive{tau};
-    const AffineDynamics d = drive.dynamics();
-    for (const double i0 : {0.5, 3.0}) {  // rising to i_inf = 2, or falling
-      StateVector x0(3);
-      x0 << i0, 1.0, -1.0;
-      plant_models::ExactPropagator prop;
-      prop.set_matrix(d.A);
-      const double h = prop.horizon();
-      for (const double fraction : {1e-6, 0.01, 0.3, 0.7, 0.99, 1.5}) {
-        const double t_star = fraction * h;
-        const double threshold = drive.at(x0, t_star)(0);
-        plant_models::LinearEvent e;
-        e.a = plant_models::StateRow::Zero(3);
-        e.a(0) = 1.0;
-        e.b = -threshold;
-        e.direction = i0 < drive.i_inf ? +1 : -1;
-        e.id = 7;
-        plant_models::LinearEvent never = e;
-        never.b = -1e6;
-        never.id = 8;
-        StateVector x = x0, general = x0;
-        const long flips = prop.flip_passes();
-        const auto pass = prop.advance(d.g, x, h, {e});
-        EXPECT_EQ(prop.flip_passes(), flips + 1);
-        const auto reference = prop.advance(d.g, general, h, {e, never});
-        EXPECT_EQ(prop.flip_passes(), flips + 1);  // two events: the general path
-        using End = plant_models::ExactPropagator::Pass::End;
-        const std::string where =
-            std::to_string(tau) + " " + std::to_string(i0) + " " + std::to_string(fraction);
-        EXPECT_EQ(pass.end, reference.end) << where;
-        EXPECT_NEAR(pass.t, reference.t, 1e-12) << where;
-        const StateVector expected = drive.at(x0, pass.t);
-        EXPECT_LT((x - expected).lpNorm<Eigen::Infinity>(), 1e-13) << where;
-        if (fraction > 1.0) {
-          EXPECT_EQ(pass.end, End::Span) << where;
-          EXPECT_EQ(pass.t, h) << where;
-          continue;
+    for (const Relaxing& system : {rigid_pattern(tau), two_mass_pattern(tau)}) {
+      const AffineDynamics d = system.dynamics();
+      const int n = system.size();
+      const int second = n == 3 ? 1 : 3;    // the speed (rigid) or the load's speed (two-mass)
+      for (const double i0 : {0.5, 3.0}) {  // rising to the target 2, or falling
+        StateVector x0 = StateVector::Zero(n);
+        x0(0) = i0;
+        x0(second) = 1.0;  // falling to its target
+        x0(n - 1) = -1.0;
+        plant_models::ExactPropagator prop;
+        prop.set_matrix(d.A);
+        const double h = prop.horizon();
+        for (const double fraction : {1e-6, 0.01, 0.3, 0.7, 0.99, 1.5}) {
+          for (const double other : {0.5, 2.0}) {  // the second event's time, in fractions
+            const double t_star = fraction * h, t_other = other * h;
+            const auto e =
+                threshold_event(n, 0, system.at(x0, t_star)(0), i0 < system.target[0] ? +1 : -1, 7);
+            const auto e2 = threshold_event(n, second, system.at(x0, t_other)(second), -1, 8);
+            StateVector x = x0;
+            const long lean = prop.lean_passes();
+            const auto pass = prop.advance(d.g, x, h, {e, e2});
+            EXPECT_EQ(prop.lean_passes(), lean + 1);
+            plant_models::ExactPropagator general;
+            general.start(d, x0, h);
+            const auto hit = general.first_event({e, e2}, h);
+            const std::string where = std::to_string(tau) + " " + std::to_string(n) + " " +
+                                      std::to_string(i0) + " " + std::to_string(fraction) + " " +
+                                      std::to_string(other);
+            ASSERT_EQ(pass.end == End::Event, hit.has_value()) << where;
+            EXPECT_NEAR(pass.t, hit ? hit->t : h, 1e-12) << where;
+            EXPECT_LT((x - general.state_at(pass.t)).lpNorm<Eigen::Infinity>(), 1e-13) << where;
+            EXPECT_LT((x - system.at(x0, pass.t)).lpNorm<Eigen::Infinity>(), 1e-13) << where;
+            const double first = std::min(t_star, t_other);
+            if (first > h) {
+              EXPECT_EQ(pass.end, End::Span) << where;
+              EXPECT_EQ(pass.t, h) << where;
+              continue;
+            }
+            ASSERT_EQ(pass.end, End::Event) << where;
+            EXPECT_EQ(pass.id, t_star < t_other ? 7 : 8) << where;
+            EXPECT_EQ(hit->id, pass.id) << where;
+            EXPECT_NEAR(pass.t, first, 1e-12) << where;
+            const auto& fired = t_star < t_other ? e : e2;
+            EXPECT_GE(fired.direction * (fired.a.dot(x) + fired.b), 0.0) << where;  // crossed
+          }
         }
-        ASSERT_EQ(pass.end, End::Event) << where;
-        EXPECT_EQ(pass.id, 7);
-        EXPECT_NEAR(pass.t, t_star, 1e-12) << where;
-        EXPECT_GE(e.direction * (x(0) - threshold), 0.0) << where;  // the crossing has happened
       }
     }
   }
