@@ -9,16 +9,6 @@ namespace slimo::sil {
 namespace {
 
 constexpr double kSignificantOvershootPct = 1.0;
-constexpr double kSwitchingWindow = 1e-3;  // s
-
-// Time at which y crosses `level` between (t0, y0) and (t1, y1) (linear interpolation).
-double crossing(double t0, double y0, double t1, double y1, double level) {
-  if (y1 == y0) {
-    return t1;
-  }
-  return t0 + (level - y0) / (y1 - y0) * (t1 - t0);
-}
-
 nlohmann::json or_null(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
@@ -42,10 +32,6 @@ MetricsAccumulator::MetricsAccumulator(MetricsSetup setup) : s_(std::move(setup)
   rms_from_ = 0.8 * s_.duration;
 }
 
-double MetricsAccumulator::output(const TraceRow& row) const {
-  return s_.speed_control ? row.n : row.theta;
-}
-
 double MetricsAccumulator::commanded(double t) const {
   double v = 0.0;
   for (const auto& sp : s_.setpoints) {
@@ -54,117 +40,13 @@ double MetricsAccumulator::commanded(double t) const {
   return v;
 }
 
-double MetricsAccumulator::commanded_at(double t) {
-  while (next_setpoint_ < s_.setpoints.size() && s_.setpoints[next_setpoint_].t <= t) {
-    setpoint_ = s_.setpoints[next_setpoint_++].value;
-  }
-  return setpoint_;
-}
-
-void MetricsAccumulator::add(const TraceRow& row) {
-  const double y = output(row);
-  const double commanded = commanded_at(row.t);
-  const double error = commanded - y;
-  peak_current_ = std::max(peak_current_, std::abs(row.i));
-  peak_speed_ = std::max(peak_speed_, std::abs(row.n));
-  if (started_) {
-    track_response(row, y);
-    track_surface(row);
-    // The RMS is time-weighted: the trace is held piecewise between rows, so a limit cycle
-    // around the set point shows as a non-zero value.
-    const double from = std::max(previous_.t, rms_from_);
-    if (row.t > from) {
-      rms_sum_ += previous_error_ * previous_error_ * (row.t - from);
-      rms_span_ += row.t - from;
-    }
-  }
-  track_bands(row, y, commanded, std::abs(error));
-  if (s_.torque_step_time >= 0.0 && row.t >= s_.torque_step_time) {
-    torque_deviation_ = std::max(torque_deviation_.value_or(0.0), std::abs(error));
-  }
-  track_current_limit(row);
-  previous_ = {row.t, y, row.s, row.sliding};
-  previous_error_ = error;
-  started_ = true;
-}
-
-void MetricsAccumulator::track_response(const TraceRow& row, double y) {
-  if (row.t < step_time_) {
-    return;
-  }
-  if (row.t < response_end_) {
-    peak_ = peak_seen_ ? std::max(peak_, sign_ * y) : sign_ * y;
-    peak_seen_ = true;
-  }
-  const double y0 = sign_ * previous_.y, y1 = sign_ * y;
-  for (auto [level, time] :
-       {std::pair{0.9 * magnitude_, &crossing_90_}, std::pair{magnitude_, &crossing_100_}}) {
-    if (!*time && magnitude_ > 0.0 && y0 < level && y1 >= level) {
-      *time = crossing(previous_.t, y0, row.t, y1, level);
-    }
-  }
-}
-
-// The 2 % band (settling) and the in-position band on the measured error: their last entries.
-void MetricsAccumulator::track_bands(const TraceRow& row, double y, double commanded,
-                                     double error) {
-  if (error > settling_band_) {
-    in_band_since_.reset();
-  } else if (!in_band_since_) {
-    in_band_since_ = row.t;
-  }
-  if (s_.speed_control || row.t < step_time_) {
-    return;
-  }
-  const double measured = std::floor(y * s_.counts_per_unit);  // the encoder reading, counts
-  const double measured_error = std::abs(commanded * s_.counts_per_unit - measured);
-  if (measured_error > s_.in_position_band) {
-    in_position_since_.reset();
-  } else if (!in_position_since_) {
-    in_position_since_ = row.t;
-  }
-}
-
-// t_hg: from the step until s first changes sign (reaches the switching surface).
-void MetricsAccumulator::track_surface(const TraceRow& row) {
-  if (t_hg_ || row.t <= step_time_ || previous_.t < step_time_) {
-    return;
-  }
-  if ((previous_.s > 0.0) != (row.s > 0.0) || row.sliding) {
-    const double s0 = previous_.s, s1 = row.s;
-    const double t = row.sliding && !previous_.sliding
-                         ? row.t
-                         : previous_.t + s0 / (s0 - s1) * (row.t - previous_.t);
-    t_hg_ = t - step_time_;
-  }
-}
-
-// Current-limit reversals: w_1 saturated at one limit, later at the opposite one.
-void MetricsAccumulator::track_current_limit(const TraceRow& row) {
-  const int at = row.w1 >= limit_ ? 1 : row.w1 <= -limit_ ? -1 : 0;
-  if (at != 0 && at != last_limit_) {
-    limit_reversals_ += last_limit_ != 0 ? 1 : 0;
-    last_limit_ = at;
-  }
-}
-
-// The largest switching frequency over 1 ms windows: a period has two transitions.
-void MetricsAccumulator::add_switching(double t) {
-  if (switching_count_ == switching_ring_.size()) {  // full: twice the size, oldest first
-    std::rotate(switching_ring_.begin(),
-                switching_ring_.begin() + static_cast<std::ptrdiff_t>(switching_first_),
-                switching_ring_.end());
-    switching_first_ = 0;
-    switching_ring_.resize(2 * switching_ring_.size());
-  }
-  const std::size_t mask = switching_ring_.size() - 1;
-  switching_ring_[(switching_first_ + switching_count_) & mask] = t;
-  ++switching_count_;
-  while (t - switching_ring_[switching_first_] > kSwitchingWindow) {
-    switching_first_ = (switching_first_ + 1) & mask;
-    --switching_count_;
-  }
-  max_switching_in_window_ = std::max(max_switching_in_window_, switching_count_ - 1);
+// The ring full: twice its size, its transitions oldest first.
+void MetricsAccumulator::grow_switching_ring() {
+  std::rotate(switching_ring_.begin(),
+              switching_ring_.begin() + static_cast<std::ptrdiff_t>(switching_first_),
+              switching_ring_.end());
+  switching_first_ = 0;
+  switching_ring_.resize(2 * switching_ring_.size());
 }
 
 Metrics MetricsAccumulator::finish(double end_time) const {
@@ -202,17 +84,6 @@ Metrics MetricsAccumulator::finish(double end_time) const {
   return m;
 }
 
-void RunRecorder::row(const TraceRow& r, bool switching_bridge, SimulationResult& result) {
-  if (switching_bridge && r.u != last_u_) {
-    switching(r.t, result);
-  }
-  last_u_ = r.u;
-  metrics_.add(r);
-  if (wants_signals() && (recording_.rate == 0.0 || recording_.events)) {
-    emit(r, result);
-  }
-}
-
 void RunRecorder::instant(const TraceRow& r, SimulationResult& result) {
   emit(r, result);
 }
@@ -223,13 +94,6 @@ void RunRecorder::emit(const TraceRow& r, SimulationResult& result) const {
   }
   if (recording_.keep_trace) {
     result.trace.push_back(r);
-  }
-}
-
-void RunRecorder::switching(double t, SimulationResult& result) {
-  metrics_.add_switching(t);
-  if (recording_.keep_trace) {
-    result.switching_times.push_back(t);
   }
 }
 

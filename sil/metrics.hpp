@@ -23,6 +23,9 @@
 // The final error, peaks, switching and reversals are always what happened.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "sil/simulation_types.hpp"
@@ -31,6 +34,16 @@ namespace slimo::sil {
 
 // How long an error must stay inside its band to count as settled or in position.
 inline constexpr double kHoldTime = 0.02;  // s
+// The window of the largest switching frequency (max_switching_hz).
+inline constexpr double kSwitchingWindow = 1e-3;  // s
+
+// Time at which y crosses `level` between (t0, y0) and (t1, y1) (linear interpolation).
+inline double crossing(double t0, double y0, double t1, double y1, double level) {
+  if (y1 == y0) {
+    return t1;
+  }
+  return t0 + (level - y0) / (y1 - y0) * (t1 - t0);
+}
 
 struct MetricsSetup {
   std::vector<TimedValue> setpoints;  // the commanded steps; 0 before the first
@@ -59,6 +72,7 @@ class MetricsAccumulator {
   void track_bands(const TraceRow& row, double y, double commanded, double error);
   void track_surface(const TraceRow& row);
   void track_current_limit(const TraceRow& row);
+  void grow_switching_ring();
 
   MetricsSetup s_;
   double step_time_ = 0.0, magnitude_ = 0.0, sign_ = 1.0, response_end_ = 0.0;
@@ -112,6 +126,139 @@ class RunRecorder {
   MetricsAccumulator metrics_;
   double last_u_ = 0.0;  // the bridge voltage of the last event's row
 };
+
+// The per-row work, inline: a run calls it at every event.
+
+inline double MetricsAccumulator::output(const TraceRow& row) const {
+  return s_.speed_control ? row.n : row.theta;
+}
+
+inline double MetricsAccumulator::commanded_at(double t) {
+  while (next_setpoint_ < s_.setpoints.size() && s_.setpoints[next_setpoint_].t <= t) {
+    setpoint_ = s_.setpoints[next_setpoint_++].value;
+  }
+  return setpoint_;
+}
+
+inline void MetricsAccumulator::add(const TraceRow& row) {
+  const double y = output(row);
+  const double commanded = commanded_at(row.t);
+  const double error = commanded - y;
+  peak_current_ = std::max(peak_current_, std::abs(row.i));
+  peak_speed_ = std::max(peak_speed_, std::abs(row.n));
+  if (started_) {
+    track_response(row, y);
+    track_surface(row);
+    // The RMS is time-weighted: the trace is held piecewise between rows, so a limit cycle
+    // around the set point shows as a non-zero value.
+    const double from = std::max(previous_.t, rms_from_);
+    if (row.t > from) {
+      rms_sum_ += previous_error_ * previous_error_ * (row.t - from);
+      rms_span_ += row.t - from;
+    }
+  }
+  track_bands(row, y, commanded, std::abs(error));
+  if (s_.torque_step_time >= 0.0 && row.t >= s_.torque_step_time) {
+    torque_deviation_ = std::max(torque_deviation_.value_or(0.0), std::abs(error));
+  }
+  track_current_limit(row);
+  previous_ = {row.t, y, row.s, row.sliding};
+  previous_error_ = error;
+  started_ = true;
+}
+
+inline void MetricsAccumulator::track_response(const TraceRow& row, double y) {
+  if (row.t < step_time_) {
+    return;
+  }
+  if (row.t < response_end_) {
+    peak_ = peak_seen_ ? std::max(peak_, sign_ * y) : sign_ * y;
+    peak_seen_ = true;
+  }
+  const double y0 = sign_ * previous_.y, y1 = sign_ * y;
+  for (auto [level, time] :
+       {std::pair{0.9 * magnitude_, &crossing_90_}, std::pair{magnitude_, &crossing_100_}}) {
+    if (!*time && magnitude_ > 0.0 && y0 < level && y1 >= level) {
+      *time = crossing(previous_.t, y0, row.t, y1, level);
+    }
+  }
+}
+
+// The 2 % band (settling) and the in-position band on the measured error: their last entries.
+inline void MetricsAccumulator::track_bands(const TraceRow& row, double y, double commanded,
+                                            double error) {
+  if (error > settling_band_) {
+    in_band_since_.reset();
+  } else if (!in_band_since_) {
+    in_band_since_ = row.t;
+  }
+  if (s_.speed_control || row.t < step_time_) {
+    return;
+  }
+  const double measured = std::floor(y * s_.counts_per_unit);  // the encoder reading, counts
+  const double measured_error = std::abs(commanded * s_.counts_per_unit - measured);
+  if (measured_error > s_.in_position_band) {
+    in_position_since_.reset();
+  } else if (!in_position_since_) {
+    in_position_since_ = row.t;
+  }
+}
+
+// t_hg: from the step until s first changes sign (reaches the switching surface).
+inline void MetricsAccumulator::track_surface(const TraceRow& row) {
+  if (t_hg_ || row.t <= step_time_ || previous_.t < step_time_) {
+    return;
+  }
+  if ((previous_.s > 0.0) != (row.s > 0.0) || row.sliding) {
+    const double s0 = previous_.s, s1 = row.s;
+    const double t = row.sliding && !previous_.sliding
+                         ? row.t
+                         : previous_.t + s0 / (s0 - s1) * (row.t - previous_.t);
+    t_hg_ = t - step_time_;
+  }
+}
+
+// Current-limit reversals: w_1 saturated at one limit, later at the opposite one.
+inline void MetricsAccumulator::track_current_limit(const TraceRow& row) {
+  const int at = row.w1 >= limit_ ? 1 : row.w1 <= -limit_ ? -1 : 0;
+  if (at != 0 && at != last_limit_) {
+    limit_reversals_ += last_limit_ != 0 ? 1 : 0;
+    last_limit_ = at;
+  }
+}
+
+// The largest switching frequency over 1 ms windows: a period has two transitions.
+inline void MetricsAccumulator::add_switching(double t) {
+  if (switching_count_ == switching_ring_.size()) {
+    grow_switching_ring();
+  }
+  const std::size_t mask = switching_ring_.size() - 1;
+  switching_ring_[(switching_first_ + switching_count_) & mask] = t;
+  ++switching_count_;
+  while (t - switching_ring_[switching_first_] > kSwitchingWindow) {
+    switching_first_ = (switching_first_ + 1) & mask;
+    --switching_count_;
+  }
+  max_switching_in_window_ = std::max(max_switching_in_window_, switching_count_ - 1);
+}
+
+inline void RunRecorder::row(const TraceRow& r, bool switching_bridge, SimulationResult& result) {
+  if (switching_bridge && r.u != last_u_) {
+    switching(r.t, result);
+  }
+  last_u_ = r.u;
+  metrics_.add(r);
+  if (wants_signals() && (recording_.rate == 0.0 || recording_.events)) {
+    emit(r, result);
+  }
+}
+
+inline void RunRecorder::switching(double t, SimulationResult& result) {
+  metrics_.add_switching(t);
+  if (recording_.keep_trace) {
+    result.switching_times.push_back(t);
+  }
+}
 
 [[nodiscard]] nlohmann::json metrics_json(const Metrics& m);
 
