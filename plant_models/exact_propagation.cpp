@@ -1,6 +1,7 @@
 #include "plant_models/exact_propagation.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -628,11 +629,11 @@ double ExactPropagator::event_value(const std::array<double, kTerms + 1>& p, dou
   return polynomial(p, terms_, t);
 }
 
-double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, int degree,
-                               const Bracket& b, const MonotonicBounds& bounds,
-                               double tolerance) const {
-  // Newton from the secant point, kept inside the bracket [lo, hi] that holds the crossing;
-  // the returned time is on the far side of the crossing (the event has happened there).
+// Newton from the secant point, kept inside the bracket [lo, hi] that holds the crossing;
+// the returned time is on the far side of the crossing (the event has happened there).
+template <typename Evaluate>
+double ExactPropagator::newton_in_bracket(const Evaluate& evaluate, const Bracket& b,
+                                          const MonotonicBounds& bounds, double tolerance) {
   double lo = b.lo, hi = b.hi;
   const bool before_negative = b.vlo < 0.0;
   const auto on_before_side = [&](double v) { return before_negative ? v < 0.0 : v > 0.0; };
@@ -648,12 +649,7 @@ double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, int degr
   const double budget = 0.25 * tolerance - shift;
   double t = lo - b.vlo * (hi - lo) / (b.vhi - b.vlo);
   for (int it = 0; it < 60 && hi - lo > tolerance; ++it) {
-    double v = p[static_cast<std::size_t>(degree)];  // value and slope in one Horner pass
-    double slope = 0.0;
-    for (int k = degree - 1; k >= 0; --k) {
-      slope = slope * t + v;
-      v = v * t + p[static_cast<std::size_t>(k)];
-    }
+    const auto [v, slope] = evaluate(t);
     if (on_before_side(v)) {
       lo = t;
     } else {
@@ -670,13 +666,29 @@ double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, int degr
     }
     if (std::abs(next - t) < 0.25 * tolerance) {  // converged: close the bracket around it
       const double after = next + 0.5 * tolerance;
-      if (after <= hi && !on_before_side(polynomial(p, degree, after))) {
+      if (after <= hi && !on_before_side(evaluate(after).first)) {
         return std::min(after + shift, b.hi);
       }
     }
     t = next;
   }
   return std::min(hi + shift, b.hi);
+}
+
+double ExactPropagator::locate(const std::array<double, kTerms + 1>& p, int degree,
+                               const Bracket& b, const MonotonicBounds& bounds,
+                               double tolerance) const {
+  return newton_in_bracket(
+      [&](double t) {
+        double v = p[static_cast<std::size_t>(degree)];  // value and slope in one Horner pass
+        double slope = 0.0;
+        for (int k = degree - 1; k >= 0; --k) {
+          slope = slope * t + v;
+          v = v * t + p[static_cast<std::size_t>(k)];
+        }
+        return std::pair{v, slope};
+      },
+      b, bounds, tolerance);
 }
 
 std::optional<EventHit> ExactPropagator::first_event(const std::vector<LinearEvent>& events,
@@ -793,6 +805,32 @@ ExactPropagator::Pass ExactPropagator::advance(const StateVector& g, StateVector
 }
 
 namespace {
+
+// Estrin's scheme: sum over k < N of a[k stride] t^k, from the powers pw[j] = t^(2^j). The
+// halves are independent, so that the latency is that of about log2 N products rather than
+// Horner's chain of N (the passes of a run wait on it: the event time, then the state there).
+template <int N>
+[[gnu::always_inline]] inline double estrin(const double* a, std::ptrdiff_t stride,
+                                            const double* pw) {
+  if constexpr (N == 1) {
+    return a[0];
+  } else {
+    constexpr int kHalf = static_cast<int>(std::bit_floor(static_cast<unsigned>(N - 1)));
+    constexpr int kPower = std::countr_zero(static_cast<unsigned>(kHalf));
+    return estrin<kHalf>(a, stride, pw) +
+           pw[kPower] * estrin<N - kHalf>(a + kHalf * stride, stride, pw);
+  }
+}
+
+// t^(2^j) for j < the powers Estrin's scheme needs for N coefficients.
+template <int N>
+[[gnu::always_inline]] inline void estrin_powers(double t, double* pw) {
+  constexpr int kPowers = static_cast<int>(std::bit_width(static_cast<unsigned>(N - 1)));
+  pw[0] = t;
+  for (int j = 1; j < kPowers; ++j) {
+    pw[j] = pw[j - 1] * pw[j - 1];
+  }
+}
 
 // The sparsity pattern of a lean kernel's states: the rigid drive's or the two-mass axis'.
 template <int N>
@@ -915,8 +953,17 @@ bool ExactPropagator::lean_series(const LeanStart<N>& f, const std::vector<Linea
       return false;
     }
     if (crosses(e.direction, p[0], v_end)) {
-      const double t =
-          locate(p, K, {0.0, p[0], h, v_end}, {slope_min, b.curvature, 0.0}, kEventTolerance);
+      double slope[K];  // p' = sum of (k + 1) p_(k+1) t^k
+      for (int k = 0; k < K; ++k) {
+        slope[k] = (k + 1) * p[static_cast<std::size_t>(k + 1)];
+      }
+      const auto evaluate = [&](double t) {
+        double pw[5];
+        estrin_powers<K + 1>(t, pw);
+        return std::pair{estrin<K + 1>(p.data(), 1, pw), estrin<K>(slope, 1, pw)};
+      };
+      const double t = newton_in_bracket(evaluate, {0.0, p[0], h, v_end},
+                                         {slope_min, b.curvature, 0.0}, kEventTolerance);
       if (t < t_end || out.end == Pass::End::Span) {
         t_end = t;
         out = {Pass::End::Event, t, e.id};
@@ -942,18 +989,10 @@ bool ExactPropagator::lean_series(const LeanStart<N>& f, const std::vector<Linea
       return false;
     }
   }
-  double state[N];
+  double pw[5];
+  estrin_powers<K + 1>(t_end, pw);
   for (int i = 0; i < N; ++i) {
-    state[i] = c[K][i];
-  }
-#pragma GCC unroll 16
-  for (int k = K - 1; k >= 0; --k) {  // Horner
-    for (int i = 0; i < N; ++i) {
-      state[i] = state[i] * t_end + c[k][i];
-    }
-  }
-  for (int i = 0; i < N; ++i) {
-    x(i) = state[i] * d_[i];
+    x(i) = estrin<K + 1>(&c[0][i], N, pw) * d_[i];
   }
   return true;
 }

@@ -108,6 +108,11 @@ class ExactPropagator {
     double curvature_max = 0.0;  // |p''| <= curvature_max
     double truncation = 0.0;     // |p - p truncated to the degree searched| <= truncation
   };
+  // locate()'s search, evaluate(t) giving the event function and its slope at t (by Horner's
+  // rule, or by Estrin's scheme for a degree known at compile time).
+  template <typename Evaluate>
+  [[nodiscard]] static double newton_in_bracket(const Evaluate& evaluate, const Bracket& b,
+                                                const MonotonicBounds& bounds, double tolerance);
   [[nodiscard]] double locate(const std::array<double, kTerms + 1>& p, int degree, const Bracket& b,
                               const MonotonicBounds& bounds, double tolerance) const;
   void begin_series(const StateVector& g, const StateVector& x0);  // c_0, c_1
