@@ -304,7 +304,7 @@ class HybridRun {
     }
   }
 
-  TraceRow make_row() {
+  [[gnu::always_inline]] TraceRow make_row() {
     refresh();
     const plant_models::StateVector& x = plant_model_->state();
     const plant_models::SensedMotion m = plant_model_->motion();

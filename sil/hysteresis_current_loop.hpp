@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 
 #include "plant_models/exact_propagation.hpp"
+#include "sil/floor_exact.hpp"
 
 namespace slimo::sil {
 
@@ -87,7 +88,7 @@ class HysteresisCurrentLoop {
     // The carrier's phase in [0, 1), exactly (the fraction of a double is one), as next_edge
     // reads it: a tenth of fmod's cost, on every edge.
     const double cycles = t * s_.pwm_frequency + s_.pwm_phase;
-    const double phase = cycles - std::floor(cycles);
+    const double phase = cycles - floor_exact(cycles);
     return phase < duty_high ? s_.u_max : s_.u_min;
   }
   void decide_ideal(const plant_models::AffineDynamics& plant, const plant_models::StateVector& B,

@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sil/floor_exact.hpp"
 #include "sil/simulation_types.hpp"
 
 namespace slimo::sil {
@@ -195,7 +196,7 @@ inline void MetricsAccumulator::track_bands(const TraceRow& row, double y, doubl
   if (s_.speed_control || row.t < step_time_) {
     return;
   }
-  const double measured = std::floor(y * s_.counts_per_unit);  // the encoder reading, counts
+  const double measured = floor_exact(y * s_.counts_per_unit);  // the encoder reading, counts
   const double measured_error = std::abs(commanded * s_.counts_per_unit - measured);
   if (measured_error > s_.in_position_band) {
     in_position_since_.reset();
