@@ -989,10 +989,27 @@ bool ExactPropagator::lean_series(const LeanStart<N>& f, const std::vector<Linea
       return false;
     }
   }
-  double pw[5];
-  estrin_powers<K + 1>(t_end, pw);
-  for (int i = 0; i < N; ++i) {
-    x(i) = estrin<K + 1>(&c[0][i], N, pw) * d_[i];
+  if constexpr (N == 3) {  // by Estrin's scheme: the three states' chains are what a pass waits on
+    double pw[5];
+    estrin_powers<K + 1>(t_end, pw);
+    for (int i = 0; i < N; ++i) {
+      x(i) = estrin<K + 1>(&c[0][i], N, pw) * d_[i];
+    }
+  } else {  // by Horner's rule: six chains side by side already fill the processor (Estrin's
+            // scheme measured 9 % slower on the two-mass axis)
+    double state[N];
+    for (int i = 0; i < N; ++i) {
+      state[i] = c[K][i];
+    }
+#pragma GCC unroll 16
+    for (int k = K - 1; k >= 0; --k) {
+      for (int i = 0; i < N; ++i) {
+        state[i] = state[i] * t_end + c[k][i];
+      }
+    }
+    for (int i = 0; i < N; ++i) {
+      x(i) = state[i] * d_[i];
+    }
   }
   return true;
 }
