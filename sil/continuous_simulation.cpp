@@ -345,7 +345,8 @@ class ContinuousRun {
   }
 
   void record() {
-    recorder_.row(make_row(), loop_.settings().kind != CurrentLoopKind::Ideal, result_);
+    recorder_.record([&] { return make_row(); }, loop_.settings().kind != CurrentLoopKind::Ideal,
+                     result_);
   }
 
   // The row of the trace's rate at t_, when t_ is one of its instants (TraceRecording::rate).

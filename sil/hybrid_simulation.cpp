@@ -294,7 +294,8 @@ class HybridRun {
   // kept) are not computed: the metrics need the time, the current, the motion, s, sliding
   // and w_1.
   void record() {
-    recorder_.row(make_row(), loop_.settings().kind != CurrentLoopKind::Ideal, result_);
+    recorder_.record([&] { return make_row(); }, loop_.settings().kind != CurrentLoopKind::Ideal,
+                     result_);
   }
 
   // The row of the trace's rate at t_, when t_ is one of its instants (TraceRecording::rate).

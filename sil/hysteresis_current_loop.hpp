@@ -28,7 +28,13 @@ enum class CurrentLoopKind { Real, Pwm, Ideal };
 struct SwitchingLaw {
   plant_models::StateRow a;
   double b = 0.0;
-  [[nodiscard]] double at(const plant_models::StateVector& x) const { return a.dot(x) + b; }
+  [[nodiscard]] double at(const plant_models::StateVector& x) const {
+    double s = b;  // a plain loop: Eigen's dot of a dynamic size pays its alignment logic
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      s += a(i) * x(i);
+    }
+    return s;
+  }
 };
 
 struct CurrentLoopSettings {

@@ -17,6 +17,7 @@ nlohmann::json or_null(const std::optional<double>& v) {
 
 MetricsAccumulator::MetricsAccumulator(MetricsSetup setup) : s_(std::move(setup)) {
   if (!s_.setpoints.empty()) {
+    next_setpoint_time_ = s_.setpoints.front().t;
     step_time_ = s_.setpoints.front().t;
     const double step = s_.setpoints.front().value;  // from rest at 0
     magnitude_ = std::abs(step);

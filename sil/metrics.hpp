@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -85,6 +86,7 @@ class MetricsAccumulator {
   } previous_;
   double previous_error_ = 0.0;
   std::size_t next_setpoint_ = 0;  // of s_.setpoints: the first not yet in force
+  double next_setpoint_time_ = std::numeric_limits<double>::infinity();  // its time
   double setpoint_ = 0.0;
   double peak_ = 0.0;  // sign * output, in the step's response window
   bool peak_seen_ = false;
@@ -114,6 +116,17 @@ class RunRecorder {
   // change of the bridge voltage u from the last row is a transition (a switching) when the
   // loop has a bridge that switches (not the ideal loop, whose u is continuous).
   void row(const TraceRow& r, bool switching_bridge, SimulationResult& result);
+  // row() of the row make() returns. When no row leaves the run the row goes to the metrics
+  // alone, so that a row made inline stays in registers, and what the metrics do not read
+  // is never stored.
+  template <typename Make>
+  void record(const Make& make, bool switching_bridge, SimulationResult& result) {
+    if (wants_signals()) {
+      row(make(), switching_bridge, result);
+    } else {
+      measure(make(), switching_bridge, result);
+    }
+  }
   // A row at an instant of the trace's rate: out of the run only.
   void instant(const TraceRow& r, SimulationResult& result);
   // Whether rows leave the run: else only the metrics read them.
@@ -123,6 +136,8 @@ class RunRecorder {
  private:
   void emit(const TraceRow& r, SimulationResult& result) const;
   void switching(double t, SimulationResult& result);
+  [[gnu::always_inline]] void measure(const TraceRow& r, bool switching_bridge,
+                                      SimulationResult& result);  // the metrics
   const TraceRecording& recording_;
   MetricsAccumulator metrics_;
   double last_u_ = 0.0;  // the bridge voltage of the last event's row
@@ -135,8 +150,11 @@ inline double MetricsAccumulator::output(const TraceRow& row) const {
 }
 
 inline double MetricsAccumulator::commanded_at(double t) {
-  while (next_setpoint_ < s_.setpoints.size() && s_.setpoints[next_setpoint_].t <= t) {
+  while (t >= next_setpoint_time_) {
     setpoint_ = s_.setpoints[next_setpoint_++].value;
+    next_setpoint_time_ = next_setpoint_ < s_.setpoints.size()
+                              ? s_.setpoints[next_setpoint_].t
+                              : std::numeric_limits<double>::infinity();
   }
   return setpoint_;
 }
@@ -243,12 +261,17 @@ inline void MetricsAccumulator::add_switching(double t) {
   max_switching_in_window_ = std::max(max_switching_in_window_, switching_count_ - 1);
 }
 
-inline void RunRecorder::row(const TraceRow& r, bool switching_bridge, SimulationResult& result) {
+inline void RunRecorder::measure(const TraceRow& r, bool switching_bridge,
+                                 SimulationResult& result) {
   if (switching_bridge && r.u != last_u_) {
     switching(r.t, result);
   }
   last_u_ = r.u;
   metrics_.add(r);
+}
+
+inline void RunRecorder::row(const TraceRow& r, bool switching_bridge, SimulationResult& result) {
+  measure(r, switching_bridge, result);
   if (wants_signals() && (recording_.rate == 0.0 || recording_.events)) {
     emit(r, result);
   }
