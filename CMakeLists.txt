@@ -37,17 +37,16 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # test) under ASan and UBSan, any report fatal; and gcov line coverage for the firmware figure.
 option(SLIMO_SANITIZE "Build the host code with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLIMO_COVERAGE "Instrument the host build for gcov line coverage" OFF)
-# slimo linked statically (libc, libm, libstdc++, libgcc and libsocketcan in): a process maps
-# no shared library and runs no dynamic loader. Start-up is most of a short run's time, and on
-# this machine most of start-up is page faults (about 20 us each) and the loader's mapping and
-# relocating: a static slimo starts about 1.5 ms sooner than one with libc, libm and
-# libsocketcan shared. Off under the sanitizers, whose runtimes expect a dynamic executable.
+# slimo with libstdc++ and libgcc linked in: a process then maps libc and libm only. Start-up
+# is most of a short run's time, and on this machine most of start-up is page faults (about
+# 20 us each), 40 % of them the dynamic loader's mapping and relocating of shared libraries.
+# Off under the sanitizers, whose runtimes expect the shared C++ runtime.
 if(SLIMO_SANITIZE)
   set(slimo_static_runtime_default OFF)
 else()
   set(slimo_static_runtime_default ON)
 endif()
-option(SLIMO_STATIC_RUNTIME "Link slimo statically" ${slimo_static_runtime_default})
+option(SLIMO_STATIC_RUNTIME "Link the C++ runtime into slimo" ${slimo_static_runtime_default})
 if(SLIMO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -O1)

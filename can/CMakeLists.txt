@@ -44,24 +44,11 @@ add_library(slimo_can
   socketcan_netlink.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
-# A fully static slimo (cli/CMakeLists.txt: the property SLIMO_STATIC_LINK) takes libsocketcan's
-# archive; every other consumer (the tests, the Python module) the shared library, since the
-# archive is not position-independent.
-set(slimo_socketcan PkgConfig::LIBSOCKETCAN)
-if(SLIMO_STATIC_RUNTIME)
-  find_library(LIBSOCKETCAN_ARCHIVE NAMES libsocketcan.a HINTS ${LIBSOCKETCAN_LIBRARY_DIRS})
-  if(NOT LIBSOCKETCAN_ARCHIVE)
-    message(FATAL_ERROR "SLIMO_STATIC_RUNTIME links slimo statically and needs libsocketcan.a "
-                        "(Debian's libsocketcan-dev ships it), or -DSLIMO_STATIC_RUNTIME=OFF")
-  endif()
-  set(slimo_socketcan
-      "$<IF:$<BOOL:$<TARGET_PROPERTY:SLIMO_STATIC_LINK>>,${LIBSOCKETCAN_ARCHIVE},PkgConfig::LIBSOCKETCAN>")
-endif()
 target_include_directories(slimo_can PUBLIC ${PROJECT_SOURCE_DIR}
                                      PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(slimo_can PUBLIC slimo_firmware slimo_protocol_source nlohmann_json::nlohmann_json
                                 PRIVATE slimo_toml_reader slimo_io fmt::fmt-header-only msgpackc-cxx
-                                        ${slimo_socketcan} slimo_warnings)
+                                        PkgConfig::LIBSOCKETCAN slimo_warnings)
 target_compile_definitions(slimo_can PRIVATE MSGPACK_NO_BOOST)
 
 # Regenerates the committed protocol files from their definitions in one step: for each,

@@ -39,9 +39,5 @@ add_dependencies(slimo slimo_version_info)
 target_include_directories(slimo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo PRIVATE slimo_cli fmt::fmt-header-only slimo_warnings)
 if(SLIMO_STATIC_RUNTIME)
-  # Fully static (see SLIMO_STATIC_RUNTIME in the top-level CMakeLists.txt). glibc's linker
-  # warning about getaddrinfo is expected: the slcan bus' TCP host names then resolve with the
-  # NSS modules of the glibc that built slimo (numeric addresses need none).
-  set_target_properties(slimo PROPERTIES SLIMO_STATIC_LINK ON)
-  target_link_options(slimo PRIVATE -static)
+  target_link_options(slimo PRIVATE -static-libstdc++ -static-libgcc)
 endif()

@@ -76,7 +76,7 @@ INIT
   chmod +x "$1"
 }
 
-# SLIMO goes in with the libraries and the loader ldd names (none for the static build).
+# SLIMO is linked dynamically: it goes in with the libraries and the loader ldd names.
 copy_with_libraries() {  # BINARY ROOT
   cp "$1" "$2/bin/slimo"
   local lib
