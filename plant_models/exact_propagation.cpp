@@ -955,7 +955,7 @@ bool ExactPropagator::lean_series(const LeanStart<N>& f, const std::vector<Linea
     if (crosses(e.direction, p[0], v_end)) {
       double slope[K];  // p' = sum of (k + 1) p_(k+1) t^k
       for (int k = 0; k < K; ++k) {
-        slope[k] = (k + 1) * p[static_cast<std::size_t>(k + 1)];
+        slope[k] = (k + 1) * p[static_cast<std::size_t>(k) + 1];
       }
       const auto evaluate = [&](double t) {
         double pw[5];

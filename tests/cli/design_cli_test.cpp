@@ -150,7 +150,7 @@ TEST(DesignCli, ADesignTheFirmwareCannotHoldIsRefused) {
 }
 
 fs::path write_plant(const std::string& name, const std::string& body) {
-  const fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
+  fs::path path = fs::path(SLIMO_TEST_OUTPUT_DIR) / name;
   std::ofstream(path) << body;
   return path;
 }
