@@ -472,8 +472,13 @@ void ExactPropagator::finish_series(double h) {
 namespace {
 
 // With c_1 = A x + g and z = ||A|| t <= 1/4 on [0, h]: ||x(t) - x - c_1 t|| <= ||c_1|| t
-// (e^z - 1 - z) / z <= 0.137 ||c_1|| t, so an event function moves by at most
-// h (|a c_1| + 0.14 ||a||_1 ||c_1||) and cannot reach zero from further away.
+// (e^z - 1 - z) / z <= 0.137 ||c_1|| t, so an event function a x + b moves by at most
+// h (|a c_1| + 0.14 ||a||_1 ||c_1||) and cannot reach zero from further away. slope = a c_1,
+// a_norm = ||a||_1 and rate = ||c_1||, all in the balanced coordinates.
+double reach(double slope, double a_norm, double rate, double h) {
+  return h * (std::abs(slope) + 0.14 * a_norm * rate);
+}
+
 template <int N>
 bool no_event_within(const Coefficients& c, int n, double rate_norm,
                      const std::vector<LinearEvent>& events, double h, const double* d) {
@@ -487,7 +492,7 @@ bool no_event_within(const Coefficients& c, int n, double rate_norm,
       slope += ad * c[1][i];
       a_norm += std::abs(ad);
     }
-    if (std::abs(value) <= h * (std::abs(slope) + 0.14 * a_norm * rate_norm)) {
+    if (std::abs(value) <= reach(slope, a_norm, rate_norm, h)) {
       return false;
     }
   }
@@ -724,7 +729,7 @@ std::optional<EventHit> ExactPropagator::first_event_sized(const std::vector<Lin
     p[0] += e.b;
     // Far from zero: the bound of no_event_within (the state moves from x + c_1 t by at most
     // 0.137 ||c_1|| t on [0, best_t] <= horizon) rules the event out before any more terms.
-    if (std::abs(p[0]) > best_t * (std::abs(p[1]) + 0.14 * a_norm * magnitude_[1])) {
+    if (std::abs(p[0]) > reach(p[1], a_norm, magnitude_[1], best_t)) {
       continue;
     }
     // The polynomial is searched to the lowest degree whose remaining terms stay under 2 % of
@@ -931,8 +936,7 @@ bool ExactPropagator::lean_series(const LeanStart<N>& f, const std::vector<Linea
     std::array<double, kTerms + 1> p;  // NOLINT(cppcoreguidelines-pro-type-member-init)
     p[0] = at(0) + e.b;
     p[1] = at(1);
-    // first_event's: the state moves from z + v t by at most 0.137 ||v|| t on [0, h].
-    if (std::abs(p[0]) > h * (std::abs(p[1]) + 0.14 * row_norm * f.rate)) {
+    if (std::abs(p[0]) > reach(p[1], row_norm, f.rate, h)) {  // first_event's test
       return true;
     }
     TermBounds b{h};  // first_event's, with nothing truncated

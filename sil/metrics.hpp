@@ -39,14 +39,6 @@ inline constexpr double kHoldTime = 0.02;  // s
 // The window of the largest switching frequency (max_switching_hz).
 inline constexpr double kSwitchingWindow = 1e-3;  // s
 
-// Time at which y crosses `level` between (t0, y0) and (t1, y1) (linear interpolation).
-inline double crossing(double t0, double y0, double t1, double y1, double level) {
-  if (y1 == y0) {
-    return t1;
-  }
-  return t0 + (level - y0) / (y1 - y0) * (t1 - t0);
-}
-
 struct MetricsSetup {
   std::vector<TimedValue> setpoints;  // the commanded steps; 0 before the first
   double torque_step_time = -1.0;     // first load-torque step after t = 0; < 0: none
@@ -75,6 +67,13 @@ class MetricsAccumulator {
   void track_surface(const TraceRow& row);
   void track_current_limit(const TraceRow& row);
   void grow_switching_ring();
+  // Time at which y crosses `level` between (t0, y0) and (t1, y1) (linear interpolation).
+  static double crossing(double t0, double y0, double t1, double y1, double level) {
+    if (y1 == y0) {
+      return t1;
+    }
+    return t0 + (level - y0) / (y1 - y0) * (t1 - t0);
+  }
 
   MetricsSetup s_;
   double step_time_ = 0.0, magnitude_ = 0.0, sign_ = 1.0, response_end_ = 0.0;
