@@ -23,6 +23,8 @@ std::string_view exit_class(ExitStatus status) {
       return "bad_input";
     case kExitRunFailed:
       return "run_failed";
+    case kExitNotSettled:
+      return "not_settled";
   }
   return "unknown";
 }

@@ -15,6 +15,7 @@ enum ExitStatus : int {
   kExitDivergence = 1,  // the input disagrees with its reference: replay --check, decode, monitor
   kExitBadInput = 2,    // a bad flag, file, design or bus; a failed write
   kExitRunFailed = 3,   // a run that faulted or was aborted
+  kExitNotSettled = 4,  // with --require-settled: a run that did not settle
 };
 
 // The class's name in a JSON report: "mismatch", "bad_input", "run_failed" ("ok" for 0).
@@ -26,7 +27,8 @@ inline constexpr const char* kExitStatusHelp =
     "a mismatch (replay --check: the firmware's answers differ from the log; decode: frames no "
     "definition has; monitor: no frame of the drive came); 2 bad input (a flag, file, design or "
     "bus) or a failed write; 3 a run "
-    "that faulted or was aborted. With --json a failure is one JSON object on stderr: "
+    "that faulted or was aborted; 4 a run that did not settle, when --require-settled asks it "
+    "to. With --json a failure is one JSON object on stderr: "
     "{\"command\", \"exit_status\", \"class\", \"message\"}.";
 
 // Whether failures are reported as JSON: main decides it once, from the command line.

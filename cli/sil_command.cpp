@@ -371,10 +371,13 @@ std::string refusals_line(const nlohmann::json& j) {
   return "  " + can::refusals_text(refusals) + "\n";
 }
 
-// 0 for a run that settled or was short (not_settled), 3 for one that faulted or was aborted.
-ExitStatus exit_status(sil::Outcome outcome) {
-  const bool failed = outcome == sil::Outcome::Faulted || outcome == sil::Outcome::Aborted;
-  return failed ? kExitRunFailed : kExitOk;
+// 0 for a run that settled or was short (not_settled), 3 for one that faulted or was aborted;
+// 4 for not_settled when the user requires the run to settle.
+ExitStatus exit_status(sil::Outcome outcome, bool require_settled) {
+  if (outcome == sil::Outcome::Faulted || outcome == sil::Outcome::Aborted) {
+    return kExitRunFailed;
+  }
+  return outcome == sil::Outcome::NotSettled && require_settled ? kExitNotSettled : kExitOk;
 }
 
 // Refuses two files of the run on one path: the inputs and every output.
@@ -455,9 +458,12 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     } else {
       std::cout << sil::metrics_text(result, j, std::string(command), units) << refusals_line(j);
     }
-    const ExitStatus status = exit_status(sil::outcome_of(result));
+    const ExitStatus status = exit_status(sil::outcome_of(result), o.require_settled);
     if (status != kExitOk) {  // said on stderr too, for a user who reads only the JSON's exit
-      report_failure(command, status, "the run " + sil::outcome_text(result));
+      report_failure(command, status,
+                     (status == kExitNotSettled ? "the run did not settle (--require-settled): "
+                                                : "the run ") +
+                         sil::outcome_text(result));
     }
     return status;
   });
@@ -605,8 +611,8 @@ constexpr const char* kVerdictHelp =
     "and name) or aborted (abort_reason); final_state is the drive's state at the end. "
     "Metrics refer to the commanded set points; one the run did not reach is null in JSON and "
     "\"not reached\" in text.\n"
-    "Exit status: 0 settled or not_settled, 3 faulted or aborted, 2 bad input or a failed "
-    "write.";
+    "Exit status: 0 settled or not_settled, 3 faulted or aborted, 4 not_settled with "
+    "--require-settled, 2 bad input or a failed write.";
 
 // A run command's flags: the run's, the command's own way to the controller, the link's.
 template <typename Options>

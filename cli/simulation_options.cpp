@@ -298,6 +298,9 @@ void SimulationOptions::add_to(CLI::App& cmd) {
   cmd.add_flag("--trace-events", trace_events,
                "with --trace-rate: every event's row too (each switching of the bridge)");
   cmd.add_flag("--json", json, "print the metrics as one JSON object");
+  cmd.add_flag("--require-settled", require_settled,
+               "exit 4 (not_settled) when the run did not settle, for a check that needs the "
+               "axis in position (else not_settled exits 0: a run may be short on purpose)");
   cmd.add_option("--units", given.units,
                  "pu (per-unit, the thesis' and the default) or si: the result and the trace "
                  "in SI on the plant's bases, each key and column named with its unit "

@@ -31,6 +31,7 @@ struct SimulationOptions {
   std::string friction;                   // --friction STATIC[,COULOMB]
   bool json = false;
   bool trace_events = false;           // --trace-events
+  bool require_settled = false;        // --require-settled: not_settled exits 4
   std::string params;                  // run this parameter set instead of designing
   plant_models::PhysicalValue torque;  // --torque: per-unit, or N m
   std::string candump;                 // record the bus traffic (candump log)

@@ -103,6 +103,26 @@ TEST(VerdictCli, AShortRunReachesNothingItDidNotReach) {
   EXPECT_NE(text.out.find("outcome            not_settled"), std::string::npos) << text.out;
 }
 
+// A check that needs the axis in position asks for it: not_settled is then exit 4, said on
+// stderr as the other verdicts are; a run that settled still exits 0.
+TEST(VerdictCli, ARequiredSettlingThatDidNotHappenIsExitFour) {
+  const auto r = run_slimo("sil --duration 0.05 --require-settled --json");
+  ASSERT_EQ(r.status, 4) << r.err;
+  EXPECT_EQ(r.json()["outcome"], "not_settled");
+  const auto failure = nlohmann::json::parse(r.err);
+  EXPECT_EQ(failure["exit_status"], 4);
+  EXPECT_EQ(failure["class"], "not_settled");
+  const auto text = run_slimo("sil --duration 0.05 --require-settled");
+  EXPECT_EQ(text.status, 4);
+  EXPECT_NE(text.err.find("slimo sil: the run did not settle"), std::string::npos) << text.err;
+  const auto settled = run_slimo("sil --duration 0.8 --require-settled --json");
+  EXPECT_EQ(settled.status, 0) << settled.err;
+  EXPECT_EQ(settled.json()["outcome"], "settled");
+  // A fault stays exit 3 whether settling is required or not.
+  const auto aborted = run_slimo("sil --set delta_sh=1e-7 --duration 0.05 --require-settled");
+  EXPECT_EQ(aborted.status, 3) << aborted.err;
+}
+
 TEST(VerdictCli, AnOverwhelmingTorqueIsNeverInPosition) {
   const auto r = run_slimo("sil --torque 1e30 --json");
   ASSERT_TRUE(r.status == 0 || r.status == 2 || r.status == 3) << r.err;

@@ -55,3 +55,10 @@ def test_trace_rate_thins_the_trace():
 
 def test_bad_mode_raises_the_cli_message(cli):
     expect_refused_as_cli(cli, slimo.sil, ["sil", "--mode", "warp"], mode="warp")
+
+
+def test_a_required_settling_is_the_exit_status():
+    short = slimo.sil(duration=0.05, trace=False, require_settled=True)
+    assert short["outcome"] == "not_settled"
+    assert short.status == 4
+    assert slimo.sil(duration=0.05, trace=False).status == 0
