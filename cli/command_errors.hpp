@@ -18,7 +18,8 @@ enum ExitStatus : int {
   kExitNotSettled = 4,  // with --require-settled: a run that did not settle
 };
 
-// The class's name in a JSON report: "mismatch", "bad_input", "run_failed" ("ok" for 0).
+// The class's name in a JSON report: "mismatch", "bad_input", "run_failed", "not_settled"
+// ("ok" for 0).
 [[nodiscard]] std::string_view exit_class(ExitStatus status);
 
 // The classes, for `slimo --help`.

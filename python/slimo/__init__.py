@@ -65,8 +65,9 @@ def design(**options):
 
 class SilRun:
     """A SIL run: result (the dict `slimo sil --json` prints), status (its exit status: 0
-    settled or not_settled, 3 faulted or aborted, 4 not_settled with require_settled=True) and trace (the --trace columns as NumPy
-    arrays by name, in the run's units; None when not asked for)."""
+    settled or not_settled, 3 faulted or aborted, 4 not_settled with require_settled=True)
+    and trace (the --trace columns as NumPy arrays by name, in the run's units; None when not
+    asked for)."""
 
     def __init__(self, result, status, trace):
         self.result = result
