@@ -8,6 +8,7 @@
 
 #include "can/protocol_catalog.hpp"
 #include "firmware/drive_can_node.hpp"
+#include "firmware/parameter_validation.hpp"
 
 namespace slimo::can {
 
@@ -18,10 +19,9 @@ const std::string& name_of(fw::Command c) {
   return source_of(*fw::message_of(c)).name;
 }
 
-// The name the definition gives ParameterStatus.result's value, or the number.
-std::string result_name(std::int64_t result) {
-  const SignalSource* s =
-      drive_protocol().message(static_cast<int>(fw::Command::ParameterStatus))->signal("result");
+// The name the definition gives a status message's result value, or the number.
+std::string result_name(fw::Command status, std::int64_t result) {
+  const SignalSource* s = drive_protocol().message(static_cast<int>(status))->signal("result");
   for (const auto& [value, name] : s->values) {
     if (value == result) {
       return name;
@@ -48,21 +48,36 @@ std::uint32_t read_parameter_word(CanBus& bus, const RequestSettings& s, std::ui
       index));
 }
 
-// Sends c and waits for the ParameterStatus it causes; throws unless it is Accepted.
+// The printed name of a status' field code: a parameter's or an identification set's.
+std::string field_name(fw::Command status, std::int64_t field) {
+  const auto code = static_cast<std::uint8_t>(field);
+  const std::string_view name =
+      status == fw::Command::IdentificationStatus
+          ? slimo::name_of(static_cast<firmware::IdentificationField>(code))
+          : slimo::name_of(static_cast<firmware::ParameterField>(code));
+  return name.empty() ? std::to_string(field) : fmt::format("{} ({})", name, field);
+}
+
+// Sends c and waits for the status it causes (ParameterStatus or IdentificationStatus, whose
+// result 0 is Accepted and whose second signal the field refused); throws unless Accepted.
 void expect_accepted(CanBus& bus, const RequestSettings& settings, fw::Command c,
-                     const RawSignals& raw, const std::function<void()>& pump) {
-  const auto status = ask(bus, settings, c, raw, fw::Command::ParameterStatus, 0, pump);
+                     const RawSignals& raw, const std::function<void()>& pump,
+                     fw::Command status_command = fw::Command::ParameterStatus) {
+  static_assert(fw::signal::ParameterStatus::result == fw::signal::IdentificationStatus::result &&
+                fw::signal::ParameterStatus::field == fw::signal::IdentificationStatus::field);
+  const auto status = ask(bus, settings, c, raw, status_command, 0, pump);
   if (!status) {
     throw std::runtime_error(
         fmt::format("controller node {} did not answer {}", settings.node_id, name_of(c)));
   }
   const auto result = status->integer(fw::signal::ParameterStatus::result);
-  if (result == static_cast<std::int64_t>(fw::ParameterStatusResult::Accepted)) {
+  if (result == 0) {
     return;
   }
-  throw std::runtime_error(fmt::format("controller node {} refused {}: {} (field {})",
-                                       settings.node_id, name_of(c), result_name(result),
-                                       status->integer(fw::signal::ParameterStatus::field)));
+  throw std::runtime_error(
+      fmt::format("controller node {} refused {}: {} (field {})", settings.node_id, name_of(c),
+                  result_name(status_command, result),
+                  field_name(status_command, status->integer(fw::signal::ParameterStatus::field))));
 }
 
 }  // namespace
@@ -121,6 +136,19 @@ void download_parameters(CanBus& bus, const RequestSettings& settings,
     expect_accepted(bus, settings, fw::Command::ParameterWrite, RawSignals{k, words[k]}, pump);
   }
   expect_accepted(bus, settings, fw::Command::ParameterCommit, RawSignals{set.crc}, pump);
+}
+
+void start_identification(CanBus& bus, const RequestSettings& settings,
+                          const firmware::IdentificationSet& set,
+                          const std::function<void()>& pump) {
+  std::array<std::uint32_t, firmware::kIdentificationWords> words{};
+  std::memcpy(words.data(), &set, sizeof(set));
+  for (std::uint8_t k = 0; k < firmware::kIdentificationWords; ++k) {
+    expect_accepted(bus, settings, fw::Command::IdentificationWrite, RawSignals{k, words[k]}, pump,
+                    fw::Command::IdentificationStatus);
+  }
+  expect_accepted(bus, settings, fw::Command::IdentificationStart, RawSignals{set.crc}, pump,
+                  fw::Command::IdentificationStatus);
 }
 
 }  // namespace slimo::can

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "can/can_bus.hpp"
+#include "firmware/identification_set.hpp"
 #include "firmware/parameter_set.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 
@@ -58,5 +59,12 @@ void await_controller(CanBus& bus, const RequestSettings& settings);
 // pump lets an in-process controller run; empty for one in another process or on a board.
 void download_parameters(CanBus& bus, const RequestSettings& settings,
                          const firmware::ParameterSet& set, const std::function<void()>& pump);
+
+// Stages an identification set at the drive (every word) and starts it (the CRC), each frame
+// answered by an IdentificationStatus; throws with the drive's reason when one is refused
+// (not READY, the field of the set it cannot run).
+void start_identification(CanBus& bus, const RequestSettings& settings,
+                          const firmware::IdentificationSet& set,
+                          const std::function<void()>& pump);
 
 }  // namespace slimo::can

@@ -9,6 +9,8 @@ add_library(slimo_firmware STATIC
   measurement.cpp
   speed_observer.cpp
   supervisor.cpp
+  identification_set.cpp
+  identification_excitation.cpp
   protocol/signal_codec.cpp
   protocol/slcan.cpp)
 target_include_directories(slimo_firmware PUBLIC ${PROJECT_SOURCE_DIR})

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "firmware/identification_set.hpp"
 #include "firmware/parameter_set.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "firmware/step_clock.hpp"
@@ -86,6 +87,11 @@ class DriveCanNode {
       emit_telemetry();
       next_telemetry_ = now + steps_in(telemetry_period_, T_E);
     }
+    if (t.identification_step) {
+      emit_identification_sample();
+    } else {
+      identification_sequence_ = 0;  // the next experiment's first sample is 0
+    }
   }
 
   // The oldest frame waiting to be sent; false when none.
@@ -134,6 +140,13 @@ class DriveCanNode {
         break;
       case protocol::Command::ParameterRead:
         read(static_cast<std::uint8_t>(d.integer(0)));
+        break;
+      case protocol::Command::IdentificationWrite:
+        write_identification(static_cast<std::uint8_t>(d.integer(0)),
+                             static_cast<std::uint32_t>(d.integer(1)));
+        break;
+      case protocol::Command::IdentificationStart:
+        start_identification(static_cast<std::uint32_t>(d.integer(0)));
         break;
       default:  // a frame this node sends, or a board's request (hal/) on the host
         ++rejected_.refused_commands;
@@ -223,6 +236,58 @@ class DriveCanNode {
     emit(protocol::Command::ParameterStatus, Raw{static_cast<std::int64_t>(r), field});
   }
 
+  // The identification set is staged word by word in any state; only its start needs READY.
+  void write_identification(std::uint8_t index, std::uint32_t word) {
+    if (index >= kIdentificationWords) {
+      answer_identification(protocol::IdentificationStatusResult::BadIndex, 0);
+      return;
+    }
+    identification_staging_[index] = word;
+    answer_identification(protocol::IdentificationStatusResult::Accepted, 0);
+  }
+
+  void start_identification(std::uint32_t crc) {
+    IdentificationSet staged{};
+    std::memcpy(&staged, identification_staging_.data(), sizeof(IdentificationSet));
+    if (staged.crc != crc || compute_crc(staged) != crc) {
+      answer_identification(protocol::IdentificationStatusResult::BadCrc, 0);
+      return;
+    }
+    const auto start = drive_.identify(staged);
+    switch (start.status) {
+      case CommandStatus::Accepted:
+        answer_identification(protocol::IdentificationStatusResult::Accepted, 0);
+        return;
+      case CommandStatus::RejectedValue:
+        answer_identification(protocol::IdentificationStatusResult::Invalid,
+                              static_cast<std::uint8_t>(start.field));
+        return;
+      default:
+        answer_identification(protocol::IdentificationStatusResult::NotReady, 0);
+        return;
+    }
+  }
+
+  void answer_identification(protocol::IdentificationStatusResult r, std::uint8_t field) {
+    if (r != protocol::IdentificationStatusResult::Accepted) {
+      ++rejected_.refused_commands;
+    }
+    emit(protocol::Command::IdentificationStatus, Raw{static_cast<std::int64_t>(r), field});
+  }
+
+  void emit_identification_sample() {
+    const auto& t = drive_.telemetry();
+    const auto* m = protocol::message_of(protocol::Command::IdentificationSample);
+    const auto low = [&](std::int32_t counts) {
+      return static_cast<std::int64_t>(static_cast<std::uint32_t>(counts) &
+                                       static_cast<std::uint32_t>(m->signals[1].raw_max));
+    };
+    emit(protocol::Command::IdentificationSample,
+         Raw{identification_sequence_, low(t.motor_counts), low(t.load_counts),
+             clamped(m->signals[3], t.w1_output)});
+    identification_sequence_ = static_cast<std::uint8_t>(identification_sequence_ + 1U);
+  }
+
   void emit_heartbeat() {
     const auto& t = drive_.telemetry();
     emit(protocol::Command::Heartbeat,
@@ -301,8 +366,10 @@ class DriveCanNode {
   FaultCode reported_fault_ = FaultCode::None;
   bool unlocked_ = false;
   std::array<std::uint32_t, kParameterWords> staging_{};
-  float telemetry_period_ = 0.0F;  // 0: off (TelemetryConfig)
-  StepCount next_heartbeat_ = 0;   // controller steps
+  std::array<std::uint32_t, kIdentificationWords> identification_staging_{};
+  std::uint8_t identification_sequence_ = 0;  // IdentificationSample.sequence of the next
+  float telemetry_period_ = 0.0F;             // 0: off (TelemetryConfig)
+  StepCount next_heartbeat_ = 0;              // controller steps
   StepCount next_telemetry_ = 0;
   std::array<protocol::CanFrame, kOutboxSize> outbox_{};
   std::size_t head_ = 0;

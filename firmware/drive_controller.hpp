@@ -14,6 +14,8 @@
 #include <span>
 
 #include "firmware/control_law.hpp"
+#include "firmware/identification_excitation.hpp"
+#include "firmware/identification_set.hpp"
 #include "firmware/measurement.hpp"
 #include "firmware/parameter_set.hpp"
 #include "firmware/parameter_validation.hpp"
@@ -38,7 +40,16 @@ struct Telemetry {
   ControlOutput control;
   float x_R = 0.0F;
   std::int32_t dac_code = 0;
+  float w1_output = 0.0F;                          // the w_1 the DAC's code outputs
+  std::int32_t motor_counts = 0, load_counts = 0;  // the encoders, as the step read them
+  bool identification_step = false;  // this step's w_1 was an identification's excitation
   StepTiming timing;
+};
+
+// The answer to an identification request: refused for the drive's state, or for a field.
+struct IdentificationStart {
+  CommandStatus status = CommandStatus::Accepted;
+  IdentificationField field = IdentificationField::None;
 };
 
 struct ParameterLoad {
@@ -123,6 +134,20 @@ class DriveController {
     apply_bridge();
     return s;
   }
+  // Starts an identification experiment at the next step, from READY, with a set valid for
+  // the running parameters at the present position.
+  IdentificationStart identify(const IdentificationSet& s) {
+    if (supervisor_.state() != DriveState::Ready || !valid_) {
+      return {CommandStatus::RejectedState, IdentificationField::None};
+    }
+    const IdentificationField field = validate(s, parameters_, measured_.theta_y);
+    if (field != IdentificationField::None) {
+      return {CommandStatus::RejectedValue, field};
+    }
+    identification_.start(s, parameters_.T_E, measured_.theta_y);
+    return {supervisor_.identify(), IdentificationField::None};
+  }
+
   // A set point applied at the next step; it also feeds the command watchdog.
   CommandStatus set_setpoint(float value) {
     if (supervisor_.state() != DriveState::Ready && supervisor_.state() != DriveState::Running) {
@@ -173,7 +198,10 @@ class DriveController {
     apply_due_setpoints();
     detect_faults();
     ControlOutput out;
-    if (supervisor_.controlling() && valid_) {
+    excited_ = false;
+    if (supervisor_.identifying()) {
+      out = excite();
+    } else if (supervisor_.controlling() && valid_) {
       out = control();
     } else {
       track();
@@ -364,6 +392,38 @@ class DriveController {
     return out;
   }
 
+  // The identification's step: its excitation while the axis stays inside the window and
+  // below the speed limit, else a controlled stop with the fault that says which it left;
+  // after its duration, READY. The reference and the integrator follow the axis, so that
+  // every way out of the experiment is bumpless.
+  ControlOutput excite() {
+    const IdentificationSet& s = identification_.set();
+    const float speed = std::fmax(std::fabs(measured_.n_M), std::fabs(measured_.n_L));
+    FaultCode abort = FaultCode::None;
+    if (std::fabs(measured_.theta_y - identification_.theta_0()) > s.travel) {
+      abort = FaultCode::IdentificationTravel;
+    } else if (speed > s.speed_limit) {
+      abort = FaultCode::IdentificationSpeed;
+    }
+    hold_here();
+    if (abort != FaultCode::None) {
+      supervisor_.on_fault(abort, FaultAction::ControlledStop);
+      return control();
+    }
+    if (identification_.finished()) {
+      supervisor_.on_identification_end();
+      return control();
+    }
+    const float n_y = two_mass() ? measured_.n_L : measured_.n_M;
+    const float limit = parameters_.gains.k_i * parameters_.i_max;
+    const float w = identification_.step(measured_.theta_y, n_y);
+    ControlOutput out;
+    out.w1 = w > limit ? limit : w < -limit ? -limit : w;
+    out.current.active = out.w1 != w;
+    excited_ = true;
+    return out;
+  }
+
   // One count per step: the speed quantum of (3.9) with m = 1.
   [[nodiscard]] float standstill_speed() const {
     return parameters_.T_theta / (parameters_.N_cap * parameters_.T_E);
@@ -388,11 +448,10 @@ class DriveController {
     }
     dac.write_code(code);
     dac_code_ = code;
+    dac_w1_ = static_cast<float>(code) * dac.full_scale() / static_cast<float>(dac.max_code());
     if (valid_ && parameters_.speed_source == SpeedSource::Observer) {
       // In sliding mode the current equals its reference (4.11): i = w_1 / k_i.
-      const float dac_w1 =
-          static_cast<float>(code) * dac.full_scale() / static_cast<float>(dac.max_code());
-      const float current = supervisor_.controlling() ? dac_w1 / parameters_.gains.k_i : 0.0F;
+      const float current = supervisor_.controlling() ? dac_w1_ / parameters_.gains.k_i : 0.0F;
       observer_M_.predict(current);
       observer_L_.predict(current);
     }
@@ -414,6 +473,10 @@ class DriveController {
     telemetry_.control = out;
     telemetry_.x_R = state_.x_R;
     telemetry_.dac_code = dac_code_;
+    telemetry_.w1_output = dac_w1_;
+    telemetry_.motor_counts = motor_.counts();
+    telemetry_.load_counts = load_.counts();
+    telemetry_.identification_step = excited_;
   }
 
   Hal& hal_;
@@ -435,6 +498,9 @@ class DriveController {
   StepCount timeout_steps_ = 1;       // command_timeout in steps
   float stop_time_ = 0.0F;
   std::int32_t dac_code_ = 0;
+  float dac_w1_ = 0.0F;
+  IdentificationExcitation identification_;
+  bool excited_ = false;  // this step's w_1 came from identification_
   Telemetry telemetry_;
 };
 

@@ -33,7 +33,8 @@ CommandStatus Supervisor::disable() {
 }
 
 CommandStatus Supervisor::controlled_stop() {
-  if (state_ != DriveState::Ready && state_ != DriveState::Running) {
+  if (state_ != DriveState::Ready && state_ != DriveState::Running &&
+      state_ != DriveState::Identifying) {
     return CommandStatus::RejectedState;
   }
   state_ = DriveState::Stopping;
@@ -51,6 +52,20 @@ CommandStatus Supervisor::clear_faults(bool cause_gone) {
   fault_ = FaultCode::None;
   bridge_ = false;
   return CommandStatus::Accepted;
+}
+
+CommandStatus Supervisor::identify() {
+  if (state_ != DriveState::Ready) {
+    return CommandStatus::RejectedState;
+  }
+  state_ = DriveState::Identifying;
+  return CommandStatus::Accepted;
+}
+
+void Supervisor::on_identification_end() {
+  if (state_ == DriveState::Identifying) {
+    state_ = DriveState::Ready;
+  }
 }
 
 void Supervisor::on_setpoint() {

@@ -2,11 +2,13 @@
 //
 //   DISABLED --enable (valid parameters)--> READY --set point--> RUNNING
 //   READY or RUNNING --controlled_stop--> STOPPING --standstill--> READY
+//   READY --identify (a valid identification set)--> IDENTIFYING --its duration--> READY
+//   IDENTIFYING --controlled_stop, or leaving its window (fault)--> STOPPING
 //   any active state --fault, action Coast--> FAULT (bridge inhibited)
 //   any active state --fault, action ControlledStop--> STOPPING --standstill--> FAULT (holding)
 //   FAULT --clear_faults, once the cause is gone--> DISABLED
-//   disable: from READY/RUNNING/STOPPING to DISABLED (bridge inhibited); in FAULT it only
-//   inhibits the bridge. A fault latches its code; only clear_faults leaves FAULT, and only
+//   disable: from READY/RUNNING/IDENTIFYING/STOPPING to DISABLED (bridge inhibited); in FAULT it
+//   only inhibits the bridge. A fault latches its code; only clear_faults leaves FAULT, and only
 //   once its cause is gone.
 //
 // Fault action (parameter): Coast inhibits the bridge at once; ControlledStop ramps the speed
@@ -27,7 +29,8 @@ enum class DriveState : std::uint8_t {
   Ready = 1,
   Running = 2,
   Stopping = 3,
-  Fault = 4
+  Fault = 4,
+  Identifying = 5,  // an identification experiment (identification_set.hpp) drives w_1
 };
 
 // Stable fault codes (README fault table). Append only.
@@ -36,12 +39,14 @@ enum class FaultCode : std::uint8_t {
   ControlStepOverrun = 1,  // the step took longer than T_E
   MotorEncoderJump = 2,    // motor encoder moved more than max_speed allows in one step
   LoadEncoderJump = 3,
-  OverCurrentTrip = 4,    // the power stage's over-current input
-  CommandTimeout = 5,     // no valid set point for command_timeout while RUNNING
-  InvalidParameters = 6,  // enable without a valid parameter set
-  TravelLimit = 7,        // theta_y outside [travel_min, travel_max]
-  BridgeFrameLoss = 8,    // SIL bridge samples lost or repeated too many times in a row
-  ProcessorFault = 9,     // a CPU fault exception reset the board: latched at the next enable
+  OverCurrentTrip = 4,        // the power stage's over-current input
+  CommandTimeout = 5,         // no valid set point for command_timeout while RUNNING
+  InvalidParameters = 6,      // enable without a valid parameter set
+  TravelLimit = 7,            // theta_y outside [travel_min, travel_max]
+  BridgeFrameLoss = 8,        // SIL bridge samples lost or repeated too many times in a row
+  ProcessorFault = 9,         // a CPU fault exception reset the board: latched at the next enable
+  IdentificationTravel = 10,  // an identification left its window theta_0 +- travel
+  IdentificationSpeed = 11,   // an identification exceeded its speed limit
 };
 
 // Limit-active conditions are flags, not faults.
@@ -67,11 +72,17 @@ class Supervisor {
   [[nodiscard]] bool holding_in_fault() const { return state_ == DriveState::Fault && bridge_; }
   // The loop runs (computes w_1) whenever the bridge is on.
   [[nodiscard]] bool controlling() const { return bridge_; }
+  // An identification experiment, not the control law, computes w_1.
+  [[nodiscard]] bool identifying() const { return state_ == DriveState::Identifying; }
 
   CommandStatus enable(bool parameters_valid);
   CommandStatus disable();
   CommandStatus controlled_stop();
   CommandStatus clear_faults(bool cause_gone);
+  // READY -> IDENTIFYING (the set has been validated by the caller).
+  CommandStatus identify();
+  // The experiment has run its duration: IDENTIFYING -> READY.
+  void on_identification_end();
   // A valid set point arrived: READY -> RUNNING.
   void on_setpoint();
   // A fault was detected during a step (the first one latches).
@@ -99,6 +110,7 @@ struct EnumNames<firmware::DriveState> {
       EnumName{firmware::DriveState::Running, "RUNNING"},
       EnumName{firmware::DriveState::Stopping, "STOPPING"},
       EnumName{firmware::DriveState::Fault, "FAULT"},
+      EnumName{firmware::DriveState::Identifying, "IDENTIFYING"},
   };
 };
 
@@ -115,6 +127,8 @@ struct EnumNames<firmware::FaultCode> {
       EnumName{firmware::FaultCode::TravelLimit, "position outside the travel"},
       EnumName{firmware::FaultCode::BridgeFrameLoss, "bridge frames lost"},
       EnumName{firmware::FaultCode::ProcessorFault, "processor fault exception"},
+      EnumName{firmware::FaultCode::IdentificationTravel, "identification left its travel"},
+      EnumName{firmware::FaultCode::IdentificationSpeed, "identification exceeded its speed"},
   };
 };
 

@@ -48,7 +48,8 @@ slimo_test(firmware_test
   firmware/speed_observer_test.cpp
   firmware/drive_can_node_test.cpp
   firmware/slcan_test.cpp
-  firmware/structures_test.cpp)
+  firmware/structures_test.cpp
+  firmware/identification_test.cpp)
 slimo_test(sil_test sil/exact_propagation_test.cpp sil/verdict_test.cpp sil/trace_rate_test.cpp
            sil/floor_exact_test.cpp)
 slimo_test(io_test io/output_file_test.cpp io/output_paths_test.cpp)

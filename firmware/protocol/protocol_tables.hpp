@@ -26,8 +26,12 @@ enum class Command : std::uint8_t {
   LimiterTelemetry = 12,
   ReferenceTelemetry = 13,
   IntegratorTelemetry = 14,
+  IdentificationWrite = 15,
   BoardStatusRequest = 19,
   BoardStatus = 20,
+  IdentificationStart = 25,
+  IdentificationStatus = 26,
+  IdentificationSample = 27,
 };
 
 enum class DriveCommandAction : std::int64_t {
@@ -49,6 +53,7 @@ static_assert(static_cast<std::int64_t>(firmware::DriveState::Ready) == 1);
 static_assert(static_cast<std::int64_t>(firmware::DriveState::Running) == 2);
 static_assert(static_cast<std::int64_t>(firmware::DriveState::Stopping) == 3);
 static_assert(static_cast<std::int64_t>(firmware::DriveState::Fault) == 4);
+static_assert(static_cast<std::int64_t>(firmware::DriveState::Identifying) == 5);
 // Heartbeat.fault carries firmware::FaultCode (firmware/supervisor.hpp): the same names and values.
 static_assert(static_cast<std::int64_t>(firmware::FaultCode::None) == 0);
 static_assert(static_cast<std::int64_t>(firmware::FaultCode::ControlStepOverrun) == 1);
@@ -60,8 +65,10 @@ static_assert(static_cast<std::int64_t>(firmware::FaultCode::InvalidParameters) 
 static_assert(static_cast<std::int64_t>(firmware::FaultCode::TravelLimit) == 7);
 static_assert(static_cast<std::int64_t>(firmware::FaultCode::BridgeFrameLoss) == 8);
 static_assert(static_cast<std::int64_t>(firmware::FaultCode::ProcessorFault) == 9);
+static_assert(static_cast<std::int64_t>(firmware::FaultCode::IdentificationTravel) == 10);
+static_assert(static_cast<std::int64_t>(firmware::FaultCode::IdentificationSpeed) == 11);
 inline constexpr SignalDefinition kHeartbeatSignals[] = {
-    {0, 8, false, 1.0F, 0.0F, 1.0F, 0, 4},
+    {0, 8, false, 1.0F, 0.0F, 1.0F, 0, 5},
     {8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},
     {16, 1, false, 1.0F, 0.0F, 1.0F, 0, 1},
     {17, 1, false, 1.0F, 0.0F, 1.0F, 0, 1},
@@ -206,6 +213,15 @@ inline constexpr std::uint8_t integrator = 0;
 inline constexpr std::uint8_t correction = 1;
 }  // namespace signal::IntegratorTelemetry
 
+inline constexpr SignalDefinition kIdentificationWriteSignals[] = {
+    {0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},
+    {8, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295},
+};
+namespace signal::IdentificationWrite {
+inline constexpr std::uint8_t index = 0;
+inline constexpr std::uint8_t word = 1;
+}  // namespace signal::IdentificationWrite
+
 enum class BoardStatusProcessorFault : std::int64_t {
   None = 0,
   HardFault = 1,
@@ -226,6 +242,42 @@ inline constexpr std::uint8_t processor_fault = 2;
 inline constexpr std::uint8_t timer_khz = 3;
 }  // namespace signal::BoardStatus
 
+inline constexpr SignalDefinition kIdentificationStartSignals[] = {
+    {0, 32, false, 1.0F, 0.0F, 1.0F, 0, 4294967295},
+};
+namespace signal::IdentificationStart {
+inline constexpr std::uint8_t crc = 0;
+}  // namespace signal::IdentificationStart
+
+enum class IdentificationStatusResult : std::int64_t {
+  Accepted = 0,
+  NotReady = 1,
+  BadCrc = 2,
+  Invalid = 3,
+  BadIndex = 4,
+};
+inline constexpr SignalDefinition kIdentificationStatusSignals[] = {
+    {0, 8, false, 1.0F, 0.0F, 1.0F, 0, 4},
+    {8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},
+};
+namespace signal::IdentificationStatus {
+inline constexpr std::uint8_t result = 0;
+inline constexpr std::uint8_t field = 1;
+}  // namespace signal::IdentificationStatus
+
+inline constexpr SignalDefinition kIdentificationSampleSignals[] = {
+    {0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},
+    {8, 20, false, 1.0F, 0.0F, 1.0F, 0, 1048575},
+    {28, 20, false, 1.0F, 0.0F, 1.0F, 0, 1048575},
+    {48, 16, true, 0.0001F, 0.0F, 10000.0F, -32768, 32767},
+};
+namespace signal::IdentificationSample {
+inline constexpr std::uint8_t sequence = 0;
+inline constexpr std::uint8_t motor_counts = 1;
+inline constexpr std::uint8_t load_counts = 2;
+inline constexpr std::uint8_t current_reference = 3;
+}  // namespace signal::IdentificationSample
+
 inline constexpr MessageDefinition kMessages[] = {
     {0, 1, kDriveCommandSignals, 1},  // DriveCommand
     {1, 6, kHeartbeatSignals, 8},  // Heartbeat
@@ -242,13 +294,17 @@ inline constexpr MessageDefinition kMessages[] = {
     {12, 8, kLimiterTelemetrySignals, 2},  // LimiterTelemetry
     {13, 8, kReferenceTelemetrySignals, 2},  // ReferenceTelemetry
     {14, 8, kIntegratorTelemetrySignals, 2},  // IntegratorTelemetry
+    {15, 5, kIdentificationWriteSignals, 2},  // IdentificationWrite
     {19, 0, nullptr, 0},  // BoardStatusRequest
     {20, 7, kBoardStatusSignals, 4},  // BoardStatus
+    {25, 4, kIdentificationStartSignals, 1},  // IdentificationStart
+    {26, 2, kIdentificationStatusSignals, 2},  // IdentificationStatus
+    {27, 8, kIdentificationSampleSignals, 4},  // IdentificationSample
 };
 
-inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, -1, -1, -1, -1, 15, 16, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, -1, -1, -1, 16, 17, -1, -1, -1, -1, 18, 19, 20, -1, -1, -1, -1};
 
-inline constexpr ProtocolDefinition kProtocol{kMessages, 17, kMessageByCommand};
+inline constexpr ProtocolDefinition kProtocol{kMessages, 21, kMessageByCommand};
 // The definition a command belongs to (message_of and encode_raw find it by the type).
 [[nodiscard]] constexpr const ProtocolDefinition& definition_of(Command) {
   return kProtocol;

@@ -106,7 +106,7 @@ TEST(Protocol, TheTwoDefinitionsCommandsAreDisjoint) {
       ++messages;
     }
   }
-  EXPECT_EQ(messages, 24U);
+  EXPECT_EQ(messages, 28U);
   for (std::uint8_t c = 0; c < fw::kCommandCount; ++c) {  // and so the compiled tables
     EXPECT_FALSE(fw::message_in(fw::kProtocol, c) != nullptr &&
                  fw::message_in(fw::sil_bridge::kProtocol, c) != nullptr)
@@ -195,7 +195,7 @@ TEST(Protocol, MalformedFramesAreRefusedWithTheirReason) {
   };
   EXPECT_EQ(fw::decode(ok, 2, d), FrameStatus::NotForThisNode);
   EXPECT_EQ(with([](auto& f) { f.length = 2; }), FrameStatus::WrongLength);
-  EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 15); }), FrameStatus::UnknownCommand);
+  EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 28); }), FrameStatus::UnknownCommand);
   // A SIL bridge frame is not the drive protocol's, but the bus decodes it.
   fw::CanFrame sample;
   ASSERT_TRUE(fw::encode_raw(fw::sil_bridge::SilBridgeCommand::SilSample, 1, {1, 2, 3, 4}, sample));

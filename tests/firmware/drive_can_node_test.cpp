@@ -318,5 +318,103 @@ TEST(DriveCanNode, AFloodOfMalformedFramesChangesNothing) {
   EXPECT_GT(n.can.rejected().by_status[static_cast<int>(FrameStatus::NotProtocol)], 0U);
 }
 
+// The identification set by frames, as a host downloads it, then started by CRC.
+std::vector<std::uint32_t> words_of(const IdentificationSet& s) {
+  std::vector<std::uint32_t> w(kIdentificationWords);
+  std::memcpy(w.data(), &s, sizeof(s));
+  return w;
+}
+
+IdentificationSet small_steps() {
+  IdentificationSet s{};
+  s.kind = ExcitationKind::Steps;
+  s.amplitude = 0.2F;
+  s.duration = 0.1F;  // 40 steps
+  s.travel = 0.5F;
+  s.speed_limit = 0.9F;
+  s.period = 0.02F;
+  seal(s);
+  return s;
+}
+
+std::int64_t last_identification_result(const std::vector<protocol::DecodedFrame>& frames) {
+  std::int64_t r = -1;
+  for (const auto& d : frames) {
+    if (d.message == protocol::message_of(Command::IdentificationStatus)) {
+      r = d.integer(protocol::signal::IdentificationStatus::result);
+    }
+  }
+  return r;
+}
+
+TEST(DriveCanNode, IdentificationIsStagedStartedByCrcAndStreamsEveryStep) {
+  Node n;
+  const IdentificationSet s = small_steps();
+  n.send(Command::DriveCommand, {1});
+  for (std::uint8_t k = 0; k < kIdentificationWords; ++k) {
+    n.send(Command::IdentificationWrite, {k, words_of(s)[k]});
+  }
+  EXPECT_EQ(Node::count(n.drain(), Command::IdentificationStatus), kIdentificationWords);
+  n.send(Command::IdentificationStart, {s.crc ^ 1U});  // not the staged set's
+  EXPECT_EQ(last_identification_result(n.drain()),
+            static_cast<std::int64_t>(protocol::IdentificationStatusResult::BadCrc));
+  EXPECT_EQ(n.drive.state(), DriveState::Ready);
+  n.send(Command::IdentificationStart, {s.crc});
+  EXPECT_EQ(last_identification_result(n.drain()),
+            static_cast<std::int64_t>(protocol::IdentificationStatusResult::Accepted));
+  n.steps(60);
+  const auto frames = n.drain();
+  std::vector<protocol::DecodedFrame> samples;
+  for (const auto& d : frames) {
+    if (d.message == protocol::message_of(Command::IdentificationSample)) {
+      samples.push_back(d);
+    }
+  }
+  ASSERT_EQ(samples.size(), 40U);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    EXPECT_EQ(samples[k].integer(protocol::signal::IdentificationSample::sequence),
+              static_cast<std::int64_t>(k));
+    // 4 steps of +0.2, 4 of -0.2 (the period is 8 steps), as the DAC outputs it.
+    const float w = samples[k].value(protocol::signal::IdentificationSample::current_reference);
+    EXPECT_NEAR(w, (k / 4) % 2 == 0 ? 0.2F : -0.2F, 1e-3F) << k;
+  }
+  EXPECT_EQ(n.drive.state(), DriveState::Ready);
+  // The heartbeats said IDENTIFYING while it ran, at once when it began and ended.
+  bool identifying = false;
+  for (const auto& d : frames) {
+    if (d.message == protocol::message_of(Command::Heartbeat)) {
+      identifying = identifying || d.integer(protocol::signal::Heartbeat::state) ==
+                                       static_cast<std::int64_t>(DriveState::Identifying);
+    }
+  }
+  EXPECT_TRUE(identifying);
+}
+
+TEST(DriveCanNode, IdentificationRefusalsSayWhy) {
+  Node n;
+  IdentificationSet s = small_steps();
+  const auto start = [&](const IdentificationSet& set) {
+    for (std::uint8_t k = 0; k < kIdentificationWords; ++k) {
+      n.send(Command::IdentificationWrite, {k, words_of(set)[k]});
+    }
+    n.send(Command::IdentificationStart, {set.crc});
+    return n.drain();
+  };
+  using R = protocol::IdentificationStatusResult;
+  EXPECT_EQ(last_identification_result(start(s)), static_cast<std::int64_t>(R::NotReady));
+  n.send(Command::DriveCommand, {1});
+  s.duration = -1.0F;
+  seal(s);
+  const auto frames = start(s);
+  EXPECT_EQ(last_identification_result(frames), static_cast<std::int64_t>(R::Invalid));
+  EXPECT_EQ(frames.back().integer(protocol::signal::IdentificationStatus::field),
+            static_cast<std::int64_t>(IdentificationField::Duration));
+  const auto refused = n.can.rejected().refused_commands;
+  n.send(Command::IdentificationWrite, {kIdentificationWords, 0});
+  EXPECT_EQ(last_identification_result(n.drain()), static_cast<std::int64_t>(R::BadIndex));
+  EXPECT_EQ(n.can.rejected().refused_commands, refused + 1U);
+  EXPECT_EQ(n.drive.state(), DriveState::Ready);
+}
+
 }  // namespace
 }  // namespace slimo::firmware

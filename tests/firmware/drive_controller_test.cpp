@@ -313,5 +313,123 @@ TEST(DriveController, DacCodeQuantizesAndSaturates) {
   EXPECT_EQ(rig.drive.telemetry().limit_flags & kCurrentLimitActive, kCurrentLimitActive);
 }
 
+// --- identification (identification_set.hpp) ------------------------------------------------
+
+IdentificationSet identification(float duration) {
+  IdentificationSet s{};
+  s.kind = ExcitationKind::Steps;
+  s.amplitude = 0.3F;
+  s.duration = duration;
+  s.travel = 0.2F;
+  s.speed_limit = 0.9F;
+  s.period = 0.2F;
+  s.k_p = 6.0F;   // with the bench's 1 / (T_m T_theta) = 570: 58 rad/s,
+  s.k_d = 10.0F;  // damping 0.3
+  seal(s);
+  return s;
+}
+
+TEST(DriveController, IdentificationRunsItsDurationThenHoldsReady) {
+  Rig rig(bench());
+  (void)rig.drive.enable();
+  rig.run(4);
+  ASSERT_EQ(rig.drive.identify(identification(0.5F)).status, CommandStatus::Accepted);
+  EXPECT_EQ(rig.drive.state(), DriveState::Identifying);
+  EXPECT_EQ(rig.drive.set_setpoint(0.01F), CommandStatus::RejectedState);  // not now
+  int excited = 0;
+  double peak = 0.0;
+  for (int k = 0; k < 400 && rig.drive.state() == DriveState::Identifying; ++k) {
+    rig.run(1);
+    excited += rig.drive.telemetry().identification_step ? 1 : 0;
+    peak = std::max(peak, std::abs(rig.plant.x(1)));
+  }
+  EXPECT_EQ(excited, 200);  // 0.5 s of T_E steps, each streamed
+  EXPECT_EQ(rig.drive.state(), DriveState::Ready);
+  EXPECT_EQ(rig.drive.fault(), FaultCode::None);
+  EXPECT_GT(peak, 0.02);  // the axis moved, inside its window
+  EXPECT_LT(peak, 0.2);
+  rig.run(400);  // then the controller holds it where the experiment left it
+  EXPECT_LT(std::abs(rig.plant.x(0)), 1e-3);
+  EXPECT_FALSE(rig.drive.telemetry().identification_step);
+}
+
+TEST(DriveController, IdentificationOnlyFromReadyWithAValidSet) {
+  Rig rig(bench());
+  EXPECT_EQ(rig.drive.identify(identification(1.0F)).status, CommandStatus::RejectedState);
+  (void)rig.drive.enable();
+  IdentificationSet bad = identification(1.0F);
+  bad.speed_limit = -1.0F;
+  seal(bad);
+  const auto refused = rig.drive.identify(bad);
+  EXPECT_EQ(refused.status, CommandStatus::RejectedValue);
+  EXPECT_EQ(refused.field, IdentificationField::SpeedLimit);
+  EXPECT_EQ(rig.drive.state(), DriveState::Ready);
+  (void)rig.drive.set_setpoint(0.01F);
+  EXPECT_EQ(rig.drive.identify(identification(1.0F)).status, CommandStatus::RejectedState);
+}
+
+TEST(DriveController, IdentificationLeavingItsWindowStopsWithItsFault) {
+  struct Case {
+    FaultCode fault;
+    float travel, speed_limit;
+  };
+  for (const Case c : {Case{FaultCode::IdentificationTravel, 0.01F, 0.9F},
+                       Case{FaultCode::IdentificationSpeed, 0.2F, 0.01F}}) {
+    ParameterSet p = bench();
+    p.fault_action = FaultAction::Coast;  // the experiment's abort stops under control anyway
+    seal(p);
+    Rig rig(p);
+    (void)rig.drive.enable();
+    IdentificationSet s = identification(2.0F);
+    s.travel = c.travel;
+    s.speed_limit = c.speed_limit;
+    seal(s);
+    ASSERT_EQ(rig.drive.identify(s).status, CommandStatus::Accepted);
+    for (int k = 0; k < 800 && rig.drive.state() == DriveState::Identifying; ++k) {
+      rig.run(1);
+    }
+    EXPECT_EQ(rig.drive.state(), DriveState::Stopping) << name_of(c.fault);
+    EXPECT_TRUE(rig.hal.power.on);
+    rig.run(800);
+    EXPECT_EQ(rig.drive.state(), DriveState::Fault);
+    EXPECT_EQ(rig.drive.fault(), c.fault);
+    EXPECT_TRUE(rig.hal.power.on) << "holding";
+    EXPECT_LT(std::abs(rig.plant.x(0)), 1e-3);
+  }
+}
+
+TEST(DriveController, IdentificationStoppedByTheHostEndsReady) {
+  Rig rig(bench());
+  (void)rig.drive.enable();
+  ASSERT_EQ(rig.drive.identify(identification(2.0F)).status, CommandStatus::Accepted);
+  rig.run(50);
+  EXPECT_EQ(rig.drive.controlled_stop(), CommandStatus::Accepted);
+  rig.run(1);
+  EXPECT_FALSE(rig.drive.telemetry().identification_step);
+  rig.run(800);
+  EXPECT_EQ(rig.drive.state(), DriveState::Ready);
+  EXPECT_EQ(rig.drive.fault(), FaultCode::None);
+}
+
+TEST(DriveController, IdentificationCurrentStaysWithinTheLimit) {
+  const ParameterSet p = bench();
+  const float limit = p.gains.k_i * p.i_max;
+  Rig rig(p);
+  (void)rig.drive.enable();
+  IdentificationSet s = identification(1.0F);
+  s.amplitude = limit;  // the centring adds to it: clamped
+  s.travel = 0.5F;
+  seal(s);
+  ASSERT_EQ(rig.drive.identify(s).status, CommandStatus::Accepted);
+  bool limited = false;
+  while (rig.drive.state() == DriveState::Identifying) {
+    rig.run(1);
+    EXPECT_LE(std::abs(rig.drive.telemetry().control.w1), limit);
+    limited = limited || (rig.drive.telemetry().limit_flags & kCurrentLimitActive) != 0;
+  }
+  EXPECT_TRUE(limited);
+  EXPECT_EQ(rig.drive.fault(), FaultCode::None);
+}
+
 }  // namespace
 }  // namespace slimo::firmware

@@ -170,6 +170,44 @@ TEST(Supervisor, AStopCompleteOutsideAStopChangesNothing) {
   EXPECT_FALSE(f.bridge_enabled());
 }
 
+TEST(Supervisor, IdentifyingOnlyFromReadyAndBackToReady) {
+  Supervisor s;
+  EXPECT_EQ(s.identify(), CommandStatus::RejectedState);  // disabled
+  EXPECT_EQ(s.enable(true), CommandStatus::Accepted);
+  EXPECT_EQ(s.identify(), CommandStatus::Accepted);
+  EXPECT_TRUE(s.identifying());
+  EXPECT_TRUE(s.controlling());
+  s.on_setpoint();  // a set point does not interrupt it
+  EXPECT_EQ(s.state(), S::Identifying);
+  s.on_identification_end();
+  EXPECT_EQ(s.state(), S::Ready);
+  EXPECT_EQ(running().identify(), CommandStatus::RejectedState);
+}
+
+TEST(Supervisor, AnIdentificationStopsForTheHostOrAFault) {
+  Supervisor s;
+  (void)s.enable(true);
+  (void)s.identify();
+  EXPECT_EQ(s.controlled_stop(), CommandStatus::Accepted);
+  EXPECT_EQ(s.state(), S::Stopping);
+  s.on_stop_complete();
+  EXPECT_EQ(s.state(), S::Ready);
+  (void)s.identify();
+  s.on_fault(FaultCode::IdentificationTravel, FaultAction::ControlledStop);
+  EXPECT_EQ(s.state(), S::Stopping);
+  s.on_identification_end();  // too late: the stop goes on
+  EXPECT_EQ(s.state(), S::Stopping);
+  s.on_stop_complete();
+  EXPECT_EQ(s.state(), S::Fault);
+  EXPECT_EQ(s.fault(), FaultCode::IdentificationTravel);
+  Supervisor d;
+  (void)d.enable(true);
+  (void)d.identify();
+  EXPECT_EQ(d.disable(), CommandStatus::Accepted);
+  EXPECT_EQ(d.state(), S::Disabled);
+  EXPECT_FALSE(d.bridge_enabled());
+}
+
 TEST(Supervisor, StableNamesAndCodes) {
   EXPECT_EQ(static_cast<int>(FaultCode::ControlStepOverrun), 1);
   EXPECT_EQ(static_cast<int>(FaultCode::MotorEncoderJump), 2);
@@ -178,7 +216,11 @@ TEST(Supervisor, StableNamesAndCodes) {
   EXPECT_EQ(static_cast<int>(FaultCode::CommandTimeout), 5);
   EXPECT_EQ(static_cast<int>(FaultCode::InvalidParameters), 6);
   EXPECT_EQ(static_cast<int>(FaultCode::TravelLimit), 7);
+  EXPECT_EQ(static_cast<int>(FaultCode::IdentificationTravel), 10);
+  EXPECT_EQ(static_cast<int>(FaultCode::IdentificationSpeed), 11);
+  EXPECT_EQ(static_cast<int>(S::Identifying), 5);
   EXPECT_EQ(name_of(S::Stopping), "STOPPING");
+  EXPECT_EQ(name_of(S::Identifying), "IDENTIFYING");
   EXPECT_EQ(name_of(FaultCode::OverCurrentTrip), "over-current trip");
 }
 

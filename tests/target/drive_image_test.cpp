@@ -248,5 +248,49 @@ TEST(DriveImage, RunsToASetPointOnItsTick) {
       << t.seconds << " s of virtual time";
 }
 
+// An identification on the board's tick: staged and started by frames as a host tool does
+// it, the square wave of current steps written to its DAC at every T_E (the encoders at rest,
+// so the centring adds nothing) and streamed step by step; then READY again.
+TEST(DriveImage, RunsAnIdentificationOnItsTickAndStreamsEveryStep) {
+  DriveBoard b;
+  can::download_parameters(*b.bus, b.requests, testing::firmware_set(testing::bench_spec()), {});
+  const auto ready = can::ask(*b.bus, b.requests, fw::Command::DriveCommand,
+                              Raw{static_cast<std::int64_t>(fw::DriveCommandAction::Enable)},
+                              fw::Command::Heartbeat, 0, {}, [](const fw::DecodedFrame& d) {
+                                return d.integer(fw::signal::Heartbeat::state) ==
+                                       static_cast<std::int64_t>(firmware::DriveState::Ready);
+                              });
+  ASSERT_TRUE(ready);
+  firmware::IdentificationSet set{};
+  set.kind = firmware::ExcitationKind::Steps;
+  set.amplitude = 0.25F;
+  set.duration = 0.75F;  // 300 steps
+  set.travel = 0.1F;
+  set.speed_limit = 0.5F;
+  set.period = 0.05F;  // the sign changes every 10 steps
+  set.k_p = 5.0F;
+  firmware::seal(set);
+  can::start_identification(*b.bus, b.requests, set, {});
+  std::vector<fw::DecodedFrame> samples;
+  collect(*b.bus, b.requests.node_id, fw::Command::IdentificationSample, 300,
+          std::chrono::seconds(2), samples);
+  ASSERT_EQ(samples.size(), 300U);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    EXPECT_EQ(samples[k].integer(fw::signal::IdentificationSample::sequence),
+              static_cast<std::int64_t>(k % 256))
+        << "one sample per step, none lost";
+    EXPECT_EQ(samples[k].integer(fw::signal::IdentificationSample::motor_counts), 0);
+    EXPECT_NEAR(samples[k].value(fw::signal::IdentificationSample::current_reference),
+                (k / 10) % 2 == 0 ? 0.25F : -0.25F, 1e-3F)
+        << k;
+  }
+  std::vector<fw::DecodedFrame> beats;
+  collect(*b.bus, b.requests.node_id, fw::Command::Heartbeat, 1, std::chrono::seconds(2), beats);
+  ASSERT_EQ(beats.size(), 1U);
+  EXPECT_EQ(beats[0].integer(fw::signal::Heartbeat::state),
+            static_cast<std::int64_t>(firmware::DriveState::Ready));
+  EXPECT_EQ(beats[0].integer(fw::signal::Heartbeat::fault), 0);
+}
+
 }  // namespace
 }  // namespace slimo
