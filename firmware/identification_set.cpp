@@ -1,17 +1,13 @@
 #include "firmware/identification_set.hpp"
 
 #include <cmath>
-#include <cstring>
-#include <span>
 
 #include "firmware/crc32.hpp"
 
 namespace slimo::firmware {
 
 std::uint32_t compute_crc(const IdentificationSet& s) {
-  std::byte bytes[sizeof(IdentificationSet)];
-  std::memcpy(bytes, &s, sizeof(IdentificationSet));
-  return crc32(std::span<const std::byte>(bytes, offsetof(IdentificationSet, crc)));
+  return crc32_before_crc(s);
 }
 
 void seal(IdentificationSet& s) {
