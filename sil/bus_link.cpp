@@ -189,6 +189,9 @@ void BusLink::start(std::int64_t time_us) {
   if (settings_.telemetry) {
     send(fw::Command::TelemetryConfig, Raw{1}, time_us);  // every step (period 1 ms)
   }
+  if (setup_.identification) {
+    can::start_identification(bus_, settings_, *setup_.identification, pump_);
+  }
   started_ = true;
 }
 
@@ -238,6 +241,7 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
     if (pump_) {
       pump_();
     }
+    outputs_.identification.reset();  // this step's, if it streams one
     if (await_dac()) {
       return outputs_;
     }
@@ -295,6 +299,13 @@ void BusLink::take_telemetry(const fw::DecodedFrame& d) {
     case fw::Command::Heartbeat:
       outputs_.state = static_cast<firmware::DriveState>(d.integer(fw::signal::Heartbeat::state));
       outputs_.fault = static_cast<firmware::FaultCode>(d.integer(fw::signal::Heartbeat::fault));
+      break;
+    case fw::Command::IdentificationSample:
+      outputs_.identification = IdentificationReading{
+          static_cast<std::uint8_t>(d.integer(fw::signal::IdentificationSample::sequence)),
+          static_cast<std::uint32_t>(d.integer(fw::signal::IdentificationSample::motor_counts)),
+          static_cast<std::uint32_t>(d.integer(fw::signal::IdentificationSample::load_counts)),
+          static_cast<double>(d.value(fw::signal::IdentificationSample::current_reference))};
       break;
     default:
       break;  // parameters: not part of the trace

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 #include "firmware/drive_controller.hpp"
 #include "hal/host/host_hal.hpp"
@@ -31,6 +34,13 @@ class DirectLink final : public ControllerLink {
     for (const auto& sp : s.setpoints) {
       (void)drive_.queue_setpoint(nearest_step(sp.t, T_E), static_cast<float>(sp.value));
     }
+    if (s.identification) {
+      const auto start = drive_.identify(*s.identification);
+      if (start.status != firmware::CommandStatus::Accepted) {
+        throw std::runtime_error(fmt::format("the drive refused the identification experiment: {}",
+                                             name_of(start.field)));
+      }
+    }
   }
 
   ControllerOutputs step(double /*t*/, const SensorReadings& in) override {
@@ -52,12 +62,19 @@ class DirectLink final : public ControllerLink {
     out.current_limited = tel.control.current.active;
     out.state = drive_.state();
     out.fault = drive_.fault();
+    if (tel.identification_step) {  // as its IdentificationSample carries it
+      out.identification = IdentificationReading{
+          sequence_++, static_cast<std::uint32_t>(tel.motor_counts) & kIdentificationCountsMask,
+          static_cast<std::uint32_t>(tel.load_counts) & kIdentificationCountsMask,
+          static_cast<double>(tel.w1_output)};
+    }
     return out;
   }
 
  private:
   hal::host::HostHal hal_;
   firmware::DriveController<hal::host::HostHal> drive_;
+  std::uint8_t sequence_ = 0;  // of the identification's next sample
 };
 
 }  // namespace

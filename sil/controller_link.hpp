@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "firmware/supervisor.hpp"
 
@@ -18,6 +19,16 @@ struct SensorReadings {
   float n_M = 0.0F, n_L = 0.0F;                     // speed sensors (the sampled true speeds)
 };
 
+// What an identifying drive streams at a step (its IdentificationSample frame).
+struct IdentificationReading {
+  std::uint8_t sequence = 0;                        // the step of the experiment, mod 256
+  std::uint32_t motor_counts = 0, load_counts = 0;  // the encoder counters' low 20 bits
+  double w1 = 0.0;                                  // what its DAC outputs until the next step
+};
+
+// The low bits of an encoder counter an IdentificationSample carries.
+inline constexpr std::uint32_t kIdentificationCountsMask = (1U << 20U) - 1U;
+
 struct ControllerOutputs {
   std::int32_t dac_code = 0;
   bool bridge_enabled = false;
@@ -27,6 +38,8 @@ struct ControllerOutputs {
   // The supervisor's state and latched fault (the verdict of the run).
   firmware::DriveState state = firmware::DriveState::Disabled;
   firmware::FaultCode fault = firmware::FaultCode::None;
+  // An identification experiment's sample of this step, while the drive is IDENTIFYING.
+  std::optional<IdentificationReading> identification;
 };
 
 class ControllerLink {
@@ -40,7 +53,7 @@ class ControllerLink {
 };
 
 // The firmware (DriveController<HostHal>) called directly: parameters loaded, enabled, the
-// set points queued with their times.
+// set points queued with their times, the identification experiment started if one is set.
 [[nodiscard]] std::unique_ptr<ControllerLink> direct_link(const HybridSetup& setup);
 
 }  // namespace slimo::sil

@@ -226,6 +226,9 @@ class HybridRun {
     in.n_M = static_cast<float>(m.n_M);
     in.n_L = static_cast<float>(m.n_L);
     controller_ = link_->step(t_, in);
+    if (controller_.identification) {
+      result_.identification.emplace_back(t_, *controller_.identification);
+    }
     note_drive_state();
     const bool was_on = bridge_on_;
     bridge_on_ = controller_.bridge_enabled;

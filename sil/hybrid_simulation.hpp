@@ -6,7 +6,9 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 
+#include "firmware/identification_set.hpp"
 #include "sil/controller_link.hpp"
 #include "sil/metrics.hpp"
 #include "sil/simulation_types.hpp"
@@ -19,6 +21,9 @@ struct HybridSetup {
   plant_models::Friction motor_friction;     // two-mass: on the motor side
   std::vector<TimedValue> resistant_torque;  // m_r steps (t, value) on the load; 0 before
   std::vector<TimedValue> setpoints;         // theta_c (or n_c) steps
+  // An identification experiment the drive runs from the start instead of following set
+  // points; its samples are the result's identification.
+  std::optional<firmware::IdentificationSet> identification;
   firmware::ParameterSet parameters;
   CurrentLoopSettings loop;
   DacSettings dac;

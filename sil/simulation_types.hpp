@@ -16,6 +16,7 @@
 #include "firmware/supervisor.hpp"
 #include "plant_models/dry_friction.hpp"
 #include "plant_models/plant_parameters.hpp"
+#include "sil/controller_link.hpp"
 #include "sil/hysteresis_current_loop.hpp"
 
 namespace slimo::sil {
@@ -123,7 +124,9 @@ struct SimulationResult {
   std::string abort_reason;
   std::vector<TraceRow> trace;          // only with TraceRecording::keep_trace
   std::vector<double> switching_times;  // bridge transitions, likewise
-  double step_time = 0.0;               // of the first set point (the plot's zoom)
+  // What an identifying drive streamed, at each sampling instant t it streamed.
+  std::vector<std::pair<double, IdentificationReading>> identification;
+  double step_time = 0.0;  // of the first set point (the plot's zoom)
   bool two_mass = false;
   // What the plot draws besides the rows: the set points' quantity (a speed for the speed
   // structure), the bridge's ±u_max (its frame) and the load-torque steps (its marks).

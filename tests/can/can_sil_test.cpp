@@ -56,6 +56,48 @@ TEST(CanSil, InprocBusGivesTheDirectRunExactly) {
   EXPECT_EQ(direct.metrics.load_stick_slip_transitions, bus.metrics.load_stick_slip_transitions);
 }
 
+// An identification experiment in the SIL: the drive runs it from the start, over the bus as
+// in the direct call, and streams every step of it; the bench's axis moves and comes back.
+TEST(CanSil, AnIdentificationRunsOverTheBusAsInTheDirectCall) {
+  sil::HybridSetup setup;
+  setup.plant = *plant_models::preset("rigid");
+  setup.parameters = testing::firmware_set(testing::bench_spec());
+  setup.duration = 0.6;
+  firmware::IdentificationSet id{};
+  id.kind = firmware::ExcitationKind::Steps;
+  id.amplitude = 0.3F;
+  id.duration = 0.5F;  // 200 steps
+  id.travel = 0.2F;
+  id.speed_limit = 0.9F;
+  id.period = 0.1F;
+  id.k_p = 6.0F;
+  id.k_d = 10.0F;
+  firmware::seal(id);
+  setup.identification = id;
+  const auto direct = sil::run_hybrid(setup);
+  const auto bus = sil::run_hybrid_on_bus(setup, {});
+  ASSERT_EQ(direct.identification.size(), 200U);
+  ASSERT_EQ(bus.identification.size(), 200U);
+  std::uint32_t furthest = 0;
+  for (std::size_t k = 0; k < 200; ++k) {
+    const auto& [t, a] = direct.identification[k];
+    const auto& [t_bus, b] = bus.identification[k];
+    EXPECT_EQ(t, t_bus);
+    EXPECT_DOUBLE_EQ(t, static_cast<double>(k) * static_cast<double>(setup.parameters.T_E));
+    EXPECT_EQ(a.sequence, static_cast<std::uint8_t>(k));
+    EXPECT_EQ(b.sequence, a.sequence);
+    EXPECT_EQ(b.motor_counts, a.motor_counts) << k;
+    EXPECT_NEAR(b.w1, a.w1, 5e-5) << k;  // the frame's 1e-4 p.u.
+    const auto counts = static_cast<std::int32_t>(a.motor_counts << 12U) >> 12;  // 20-bit signed
+    furthest = std::max(furthest, static_cast<std::uint32_t>(std::abs(counts)));
+  }
+  EXPECT_GT(furthest, 20U);  // counts of 1/1440: the axis moved
+  for (const auto* r : {&direct, &bus}) {
+    EXPECT_TRUE(r->faults.empty());
+    EXPECT_EQ(r->final_state, firmware::DriveState::Ready);
+  }
+}
+
 TEST(CanSil, CandumpLogOpensWithTheParameterSetThenTheLockstepPairs) {
   const sil::HybridSetup setup = two_mass_step();
   const auto path = std::filesystem::path(SLIMO_TEST_OUTPUT_DIR) / "can_sil.log";
