@@ -16,6 +16,7 @@
 #include "firmware/protocol/sil_bridge_tables.hpp"
 #include "sil/can_sil.hpp"
 #include "tests/support/firmware_sets.hpp"
+#include "tests/support/identification_sets.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
@@ -63,17 +64,8 @@ TEST(CanSil, AnIdentificationRunsOverTheBusAsInTheDirectCall) {
   setup.plant = *plant_models::preset("rigid");
   setup.parameters = testing::firmware_set(testing::bench_spec());
   setup.duration = 0.6;
-  firmware::IdentificationSet id{};
-  id.kind = firmware::ExcitationKind::Steps;
-  id.amplitude = 0.3F;
-  id.duration = 0.5F;  // 200 steps
-  id.travel = 0.2F;
-  id.speed_limit = 0.9F;
-  id.period = 0.1F;
-  id.k_p = 6.0F;
-  id.k_d = 10.0F;
-  firmware::seal(id);
-  setup.identification = id;
+  setup.identification =  // 200 steps
+      testing::steps_experiment({.duration = 0.5F, .period = 0.1F, .k_p = 6.0F, .k_d = 10.0F});
   const auto direct = sil::run_hybrid(setup);
   const auto bus = sil::run_hybrid_on_bus(setup, {});
   ASSERT_EQ(direct.identification.size(), 200U);

@@ -13,6 +13,7 @@
 #include "firmware/drive_controller.hpp"
 #include "hal/host/host_hal.hpp"
 #include "tests/support/firmware_sets.hpp"
+#include "tests/support/identification_sets.hpp"
 
 namespace slimo::firmware {
 namespace {
@@ -325,16 +326,9 @@ std::vector<std::uint32_t> words_of(const IdentificationSet& s) {
   return w;
 }
 
-IdentificationSet small_steps() {
-  IdentificationSet s{};
-  s.kind = ExcitationKind::Steps;
-  s.amplitude = 0.2F;
-  s.duration = 0.1F;  // 40 steps
-  s.travel = 0.5F;
-  s.speed_limit = 0.9F;
-  s.period = 0.02F;
-  seal(s);
-  return s;
+IdentificationSet small_steps() {  // 40 steps
+  return testing::steps_experiment(
+      {.amplitude = 0.2F, .duration = 0.1F, .travel = 0.5F, .period = 0.02F});
 }
 
 std::int64_t last_identification_result(const std::vector<protocol::DecodedFrame>& frames) {

@@ -8,6 +8,7 @@
 #include "design/zero_order_hold.hpp"
 #include "hal/host/host_hal.hpp"
 #include "tests/support/firmware_sets.hpp"
+#include "tests/support/identification_sets.hpp"
 
 namespace slimo::firmware {
 namespace {
@@ -315,18 +316,9 @@ TEST(DriveController, DacCodeQuantizesAndSaturates) {
 
 // --- identification (identification_set.hpp) ------------------------------------------------
 
+// The centring: with the bench's 1 / (T_m T_theta) = 570, 58 rad/s and damping 0.3.
 IdentificationSet identification(float duration) {
-  IdentificationSet s{};
-  s.kind = ExcitationKind::Steps;
-  s.amplitude = 0.3F;
-  s.duration = duration;
-  s.travel = 0.2F;
-  s.speed_limit = 0.9F;
-  s.period = 0.2F;
-  s.k_p = 6.0F;   // with the bench's 1 / (T_m T_theta) = 570: 58 rad/s,
-  s.k_d = 10.0F;  // damping 0.3
-  seal(s);
-  return s;
+  return testing::steps_experiment({.duration = duration, .k_p = 6.0F, .k_d = 10.0F});
 }
 
 TEST(DriveController, IdentificationRunsItsDurationThenHoldsReady) {

@@ -8,6 +8,7 @@
 #include "firmware/identification_set.hpp"
 #include "tests/support/enum_names_check.hpp"
 #include "tests/support/firmware_sets.hpp"
+#include "tests/support/identification_sets.hpp"
 
 namespace slimo::firmware {
 namespace {
@@ -17,17 +18,8 @@ ParameterSet bench() {
 }
 
 IdentificationSet steps_set() {
-  IdentificationSet s{};
-  s.kind = ExcitationKind::Steps;
-  s.amplitude = 0.3F;
-  s.duration = 2.0F;
-  s.travel = 0.05F;
-  s.speed_limit = 0.5F;
-  s.period = 0.2F;
-  s.k_p = 6.0F;
-  s.k_d = 0.5F;
-  seal(s);
-  return s;
+  return testing::steps_experiment(
+      {.duration = 2.0F, .travel = 0.05F, .speed_limit = 0.5F, .k_p = 6.0F, .k_d = 0.5F});
 }
 
 TEST(IdentificationSet, AValidSetIsAccepted) {

@@ -24,6 +24,7 @@
 #include "firmware/supervisor.hpp"
 #include "sil/pil/qemu_target.hpp"
 #include "tests/support/firmware_sets.hpp"
+#include "tests/support/identification_sets.hpp"
 
 namespace slimo {
 namespace {
@@ -261,15 +262,13 @@ TEST(DriveImage, RunsAnIdentificationOnItsTickAndStreamsEveryStep) {
                                        static_cast<std::int64_t>(firmware::DriveState::Ready);
                               });
   ASSERT_TRUE(ready);
-  firmware::IdentificationSet set{};
-  set.kind = firmware::ExcitationKind::Steps;
-  set.amplitude = 0.25F;
-  set.duration = 0.75F;  // 300 steps
-  set.travel = 0.1F;
-  set.speed_limit = 0.5F;
-  set.period = 0.05F;  // the sign changes every 10 steps
-  set.k_p = 5.0F;
-  firmware::seal(set);
+  // 300 steps, the sign changing every 10.
+  const firmware::IdentificationSet set = testing::steps_experiment({.amplitude = 0.25F,
+                                                                     .duration = 0.75F,
+                                                                     .travel = 0.1F,
+                                                                     .speed_limit = 0.5F,
+                                                                     .period = 0.05F,
+                                                                     .k_p = 5.0F});
   can::start_identification(*b.bus, b.requests, set, {});
   std::vector<fw::DecodedFrame> samples;
   collect(*b.bus, b.requests.node_id, fw::Command::IdentificationSample, 300,
