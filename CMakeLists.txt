@@ -86,6 +86,7 @@ add_subdirectory(design)
 add_subdirectory(parameters)
 add_subdirectory(can)
 add_subdirectory(sil)
+add_subdirectory(identification)
 add_subdirectory(cli)
 add_subdirectory(python)
 

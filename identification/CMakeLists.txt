@@ -1,0 +1,8 @@
+# Identification of an unknown axis from an experiment its drive ran (issue 17): the record of
+# the drive's samples and the fit of the plant's mechanics.
+add_library(slimo_identification
+  experiment_record.cpp
+  rigid_identification.cpp)
+target_include_directories(slimo_identification PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(slimo_identification PUBLIC slimo_sil Eigen3::Eigen
+                                           PRIVATE fmt::fmt-header-only slimo_warnings)

@@ -1,0 +1,58 @@
+#include "identification/experiment_record.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace slimo::identification {
+
+namespace {
+
+// The signed step between two readings of a 20-bit counter: far smaller than half its range
+// between two samples (max_speed bounds it).
+std::int64_t counter_step(std::uint32_t previous, std::uint32_t now) {
+  constexpr std::uint32_t kMask = sil::kIdentificationCountsMask;
+  std::uint32_t step = (now - previous) & kMask;
+  if ((step & ((kMask >> 1U) + 1U)) != 0) {
+    step |= ~kMask;
+  }
+  return static_cast<std::int32_t>(step);
+}
+
+}  // namespace
+
+ExperimentRecord record_of(
+    const std::vector<std::pair<double, sil::IdentificationReading>>& samples, double T_E,
+    std::size_t minimum) {
+  if (samples.size() < minimum) {
+    throw std::invalid_argument(fmt::format(
+        "the experiment has {} samples, fewer than the {} a fit needs: no identification "
+        "experiment ran (is the drive READY with valid parameters?), or it was cut short",
+        samples.size(), minimum));
+  }
+  ExperimentRecord r;
+  r.T_E = T_E;
+  r.w1.reserve(samples.size());
+  std::int64_t motor = 0, load = 0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const auto& [t, s] = samples[k];
+    if (k > 0) {
+      const auto& previous = samples[k - 1].second;
+      if (static_cast<std::uint8_t>(previous.sequence + 1U) != s.sequence) {
+        throw std::invalid_argument(fmt::format(
+            "identification sample lost at t = {:.4f} s (sequence {} after {}): the record is "
+            "not continuous; record the bus again (a logger that keeps up, a quieter bus)",
+            t, s.sequence, previous.sequence));
+      }
+      motor += counter_step(previous.motor_counts, s.motor_counts);
+      load += counter_step(previous.load_counts, s.load_counts);
+    }
+    r.motor.push_back(motor);
+    r.load.push_back(load);
+    r.w1.push_back(s.w1);
+  }
+  return r;
+}
+
+}  // namespace slimo::identification

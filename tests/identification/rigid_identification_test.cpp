@@ -1,0 +1,132 @@
+// The rigid mechanics identified from an experiment the drive runs in the SIL, which sees
+// only what the drive sees (counts, its w_1), on plants drawn at random within the ranges of
+// issue 17 (T_m 0.1-1 s, Coulomb 0-0.05, a resistant torque), with the real analog loop, dry
+// friction with sticking and the encoder's quantization: T_m within 2 %, the Coulomb friction
+// within 10 % of its value or 0.003.
+#include "identification/rigid_identification.hpp"
+
+#include <random>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "sil/hybrid_simulation.hpp"
+#include "tests/support/firmware_sets.hpp"
+
+namespace slimo::identification {
+namespace {
+
+struct Axis {
+  double T_m = 0.278, viscous = 0.0, coulomb = 0.0, resistant = 0.0;
+};
+
+KnownDrive known_drive() {
+  KnownDrive d;
+  d.plant = *plant_models::preset("rigid");
+  d.parameters = testing::firmware_set(testing::bench_spec());
+  return d;
+}
+
+// The drive's experiment on the true axis: 3 s of current steps held near the start.
+ExperimentRecord experiment(const KnownDrive& d, const Axis& a) {
+  sil::HybridSetup s;
+  s.plant = d.plant;
+  s.plant.T_m = a.T_m;
+  s.friction = {a.viscous, a.coulomb, a.coulomb};
+  if (a.resistant != 0.0) {
+    s.resistant_torque = {{0.0, a.resistant}};
+  }
+  s.parameters = d.parameters;
+  s.duration = 3.05;
+  s.identification = rigid_experiment();
+  const sil::SimulationResult r = sil::run_hybrid(s);
+  EXPECT_TRUE(r.faults.empty());
+  return record_of(r.identification, static_cast<double>(d.parameters.T_E));
+}
+
+void expect_identified(const Axis& a, const RigidIdentification& id) {
+  const std::string axis =
+      fmt::format("T_m {}, coulomb {}, m_r {}: ", a.T_m, a.coulomb, a.resistant);
+  EXPECT_NEAR(id.estimate.T_m, a.T_m, 0.02 * a.T_m)
+      << axis << ::testing::PrintToString(id.warnings);
+  EXPECT_NEAR(id.estimate.coulomb, a.coulomb, std::max(0.1 * a.coulomb, 0.003)) << axis;
+  EXPECT_NEAR(id.estimate.resistant_torque, a.resistant, 0.003) << axis;
+  EXPECT_GT(id.half_width.T_m, 0.0);
+  EXPECT_LT(id.half_width.T_m, 0.01 * a.T_m);
+  EXPECT_LT(id.rms_residual, 0.5) << "counts: the fit is as good as the quantization";
+}
+
+TEST(RigidIdentification, TheBenchWithFrictionAndAResistantTorque) {
+  const KnownDrive d = known_drive();
+  const Axis a{0.278, 0.0, 0.02, 0.01};
+  const RigidIdentification id = identify_rigid(d, experiment(d, a));
+  expect_identified(a, id);
+  EXPECT_GE(id.runs_forward, 10);
+  EXPECT_GE(id.runs_backward, 10);
+  // Speeds that small do not tell a viscous term from the runs' starts: said, and left out.
+  ASSERT_EQ(id.warnings.size(), 1U);
+  EXPECT_NE(id.warnings[0].find("viscous friction is not determined"), std::string::npos);
+  EXPECT_EQ(id.estimate.viscous, 0.0);
+}
+
+TEST(RigidIdentification, RandomAxesWithinTheStatedRanges) {
+  const KnownDrive d = known_drive();
+  std::mt19937 rng(1717);
+  std::uniform_real_distribution<double> T_m(0.1, 1.0), coulomb(0.0, 0.05), m_r(-0.02, 0.02);
+  for (int k = 0; k < 40; ++k) {
+    const Axis a{T_m(rng), 0.0, coulomb(rng), m_r(rng)};
+    expect_identified(a, identify_rigid(d, experiment(d, a)));
+  }
+}
+
+TEST(RigidIdentification, AnExperimentThatMovesOneWayOnlyIsRefused) {
+  const KnownDrive d = known_drive();
+  ExperimentRecord r;
+  r.T_E = 2.5e-3;
+  for (int k = 0; k < 400; ++k) {
+    r.w1.push_back(0.1);
+    r.motor.push_back(k * k / 100);  // accelerating forward
+    r.load.push_back(0);
+  }
+  try {
+    (void)identify_rigid(d, r);
+    FAIL() << "no error";
+  } catch (const IdentificationError& e) {
+    EXPECT_NE(std::string(e.what()).find("0 backward"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RigidIdentification, AnExperimentThatBarelyMovesIsRefusedWithWhatToChange) {
+  const KnownDrive d = known_drive();
+  ExperimentRecord r;
+  r.T_E = 2.5e-3;
+  r.w1.assign(400, 0.01);
+  r.motor.assign(400, 0);
+  r.load.assign(400, 0);
+  r.motor[200] = 5;
+  try {
+    (void)identify_rigid(d, r);
+    FAIL() << "no error";
+  } catch (const IdentificationError& e) {
+    EXPECT_NE(std::string(e.what()).find("raise the amplitude"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentRecord, UnwrapsTheCountersAndRefusesAGap) {
+  std::vector<std::pair<double, sil::IdentificationReading>> samples;
+  for (std::uint32_t k = 0; k < 30; ++k) {  // through the 20-bit counter's wrap, downward
+    const auto counts = static_cast<std::uint32_t>(3 - static_cast<std::int32_t>(k)) &
+                        sil::kIdentificationCountsMask;
+    samples.push_back({k * 2.5e-3, {static_cast<std::uint8_t>(k + 250U), counts, 0, 0.1}});
+  }
+  const ExperimentRecord r = record_of(samples, 2.5e-3);
+  ASSERT_EQ(r.size(), 30U);
+  EXPECT_EQ(r.motor.back(), -29);
+  samples.erase(samples.begin() + 10);
+  EXPECT_THROW((void)record_of(samples, 2.5e-3), std::invalid_argument);
+  samples.resize(5);
+  EXPECT_THROW((void)record_of(samples, 2.5e-3), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slimo::identification
