@@ -79,37 +79,33 @@ TEST(RigidIdentification, RandomAxesWithinTheStatedRanges) {
   }
 }
 
-TEST(RigidIdentification, AnExperimentThatMovesOneWayOnlyIsRefused) {
-  const KnownDrive d = known_drive();
+// A record of 400 samples at rest but for `motor` counts; refused with a message holding `says`.
+void expect_refused(const std::vector<std::int64_t>& motor, const std::string& says) {
   ExperimentRecord r;
   r.T_E = 2.5e-3;
-  for (int k = 0; k < 400; ++k) {
-    r.w1.push_back(0.1);
-    r.motor.push_back(k * k / 100);  // accelerating forward
-    r.load.push_back(0);
-  }
+  r.w1.assign(motor.size(), 0.1);
+  r.motor = motor;
+  r.load.assign(motor.size(), 0);
   try {
-    (void)identify_rigid(d, r);
+    (void)identify_rigid(known_drive(), r);
     FAIL() << "no error";
   } catch (const IdentificationError& e) {
-    EXPECT_NE(std::string(e.what()).find("0 backward"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
   }
 }
 
-TEST(RigidIdentification, AnExperimentThatBarelyMovesIsRefusedWithWhatToChange) {
-  const KnownDrive d = known_drive();
-  ExperimentRecord r;
-  r.T_E = 2.5e-3;
-  r.w1.assign(400, 0.01);
-  r.motor.assign(400, 0);
-  r.load.assign(400, 0);
-  r.motor[200] = 5;
-  try {
-    (void)identify_rigid(d, r);
-    FAIL() << "no error";
-  } catch (const IdentificationError& e) {
-    EXPECT_NE(std::string(e.what()).find("raise the amplitude"), std::string::npos) << e.what();
+TEST(RigidIdentification, AnExperimentThatMovesOneWayOnlyIsRefused) {
+  std::vector<std::int64_t> accelerating;
+  for (std::int64_t k = 0; k < 400; ++k) {
+    accelerating.push_back(k * k / 100);
   }
+  expect_refused(accelerating, "0 backward");
+}
+
+TEST(RigidIdentification, AnExperimentThatBarelyMovesIsRefusedWithWhatToChange) {
+  std::vector<std::int64_t> still(400, 0);
+  still[200] = 5;
+  expect_refused(still, "raise the amplitude");
 }
 
 TEST(ExperimentRecord, UnwrapsTheCountersAndRefusesAGap) {
