@@ -7,6 +7,18 @@
 
 namespace slimo::firmware {
 
+// The signed step between two readings of a counter that keeps only the bits of `mask` (a
+// frame's low bits of an encoder): its difference modulo the counter's range, read as signed,
+// for steps far smaller than half that range.
+[[nodiscard]] constexpr std::int32_t counter_step(std::uint32_t previous, std::uint32_t now,
+                                                  std::uint32_t mask) {
+  std::uint32_t step = (now - previous) & mask;
+  if ((step & ((mask >> 1U) + 1U)) != 0) {
+    step |= ~mask;  // negative
+  }
+  return static_cast<std::int32_t>(step);
+}
+
 // Accumulates a wrapping 32-bit encoder counter into a signed position in counts: the
 // difference of two readings is taken modulo 2^32 (wrap-safe).
 class EncoderPosition {

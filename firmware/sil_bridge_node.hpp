@@ -23,6 +23,7 @@
 
 #include "firmware/drive_can_node.hpp"
 #include "firmware/drive_controller.hpp"
+#include "firmware/measurement.hpp"
 #include "firmware/protocol/sil_bridge_tables.hpp"
 #include "hal/sil_bridge_io.hpp"
 
@@ -101,11 +102,9 @@ class SilBridgeNode {
   [[nodiscard]] static std::uint32_t unwrap(std::uint32_t previous, std::int64_t low) {
     constexpr auto kMask = static_cast<std::uint32_t>(
         bridge::kSilSampleSignals[bridge::signal::SilSample::motor_counts].raw_max);
-    std::uint32_t step = (static_cast<std::uint32_t>(low) - previous) & kMask;
-    if ((step & ((kMask >> 1U) + 1U)) != 0) {
-      step |= ~kMask;  // negative
-    }
-    return previous + step;  // the first sample counts from the power-up reading, 0
+    // The first sample counts from the power-up reading, 0.
+    return previous + static_cast<std::uint32_t>(
+                          counter_step(previous, static_cast<std::uint32_t>(low), kMask));
   }
 
   void take(bridge::SilBridgeCommand c, const protocol::DecodedFrame& d) {

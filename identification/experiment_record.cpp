@@ -5,22 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "firmware/measurement.hpp"
+
 namespace slimo::identification {
-
-namespace {
-
-// The signed step between two readings of a 20-bit counter: far smaller than half its range
-// between two samples (max_speed bounds it).
-std::int64_t counter_step(std::uint32_t previous, std::uint32_t now) {
-  constexpr std::uint32_t kMask = sil::kIdentificationCountsMask;
-  std::uint32_t step = (now - previous) & kMask;
-  if ((step & ((kMask >> 1U) + 1U)) != 0) {
-    step |= ~kMask;
-  }
-  return static_cast<std::int32_t>(step);
-}
-
-}  // namespace
 
 ExperimentRecord record_of(
     const std::vector<std::pair<double, sil::IdentificationReading>>& samples, double T_E,
@@ -45,8 +32,10 @@ ExperimentRecord record_of(
             "not continuous; record the bus again (a logger that keeps up, a quieter bus)",
             t, s.sequence, previous.sequence));
       }
-      motor += counter_step(previous.motor_counts, s.motor_counts);
-      load += counter_step(previous.load_counts, s.load_counts);
+      motor += firmware::counter_step(previous.motor_counts, s.motor_counts,
+                                      sil::kIdentificationCountsMask);
+      load += firmware::counter_step(previous.load_counts, s.load_counts,
+                                     sil::kIdentificationCountsMask);
     }
     r.motor.push_back(motor);
     r.load.push_back(load);

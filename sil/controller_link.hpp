@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "firmware/protocol/protocol_tables.hpp"
 #include "firmware/supervisor.hpp"
 
 namespace slimo::sil {
@@ -27,7 +28,10 @@ struct IdentificationReading {
 };
 
 // The low bits of an encoder counter an IdentificationSample carries.
-inline constexpr std::uint32_t kIdentificationCountsMask = (1U << 20U) - 1U;
+inline constexpr auto kIdentificationCountsMask =
+    static_cast<std::uint32_t>(firmware::protocol::kIdentificationSampleSignals
+                                   [firmware::protocol::signal::IdentificationSample::motor_counts]
+                                       .raw_max);
 
 struct ControllerOutputs {
   std::int32_t dac_code = 0;
