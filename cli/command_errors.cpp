@@ -25,6 +25,8 @@ std::string_view exit_class(ExitStatus status) {
       return "run_failed";
     case kExitNotSettled:
       return "not_settled";
+    case kExitNotIdentified:
+      return "not_identified";
   }
   return "unknown";
 }

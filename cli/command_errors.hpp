@@ -16,10 +16,11 @@ enum ExitStatus : int {
   kExitBadInput = 2,    // a bad flag, file, design or bus; a failed write
   kExitRunFailed = 3,   // a run that faulted or was aborted
   kExitNotSettled = 4,  // with --require-settled: a run that did not settle
+  kExitNotIdentified = 5,  // identify: the experiment's data do not determine the plant
 };
 
-// The class's name in a JSON report: "mismatch", "bad_input", "run_failed", "not_settled"
-// ("ok" for 0).
+// The class's name in a JSON report: "mismatch", "bad_input", "run_failed", "not_settled",
+// "not_identified" ("ok" for 0).
 [[nodiscard]] std::string_view exit_class(ExitStatus status);
 
 // The classes, for `slimo --help`.
@@ -29,7 +30,8 @@ inline constexpr const char* kExitStatusHelp =
     "definition has; monitor: no frame of the drive came); 2 bad input (a flag, file, design or "
     "bus) or a failed write; 3 a run "
     "that faulted or was aborted; 4 a run that did not settle, when --require-settled asks it "
-    "to. With --json a failure is one JSON object on stderr: "
+    "to; 5 an identification the experiment's data do not determine (identify). With --json a "
+    "failure is one JSON object on stderr: "
     "{\"command\", \"exit_status\", \"class\", \"message\"}.";
 
 // Whether failures are reported as JSON: main decides it once, from the command line.

@@ -7,6 +7,7 @@
 #include "cli/controller_command.hpp"
 #include "cli/decode_command.hpp"
 #include "cli/design_command.hpp"
+#include "cli/identify_command.hpp"
 #include "cli/monitor_command.hpp"
 #include "cli/params_command.hpp"
 #include "cli/replay_command.hpp"
@@ -24,6 +25,7 @@ constexpr std::array kCommands{
     Command{"plant", add_plant_command},
     Command{"pil", add_pil_command},
     Command{"sweep", add_sweep_command},
+    Command{"identify", add_identify_command},
     Command{"can", add_can_command},
     Command{"replay", add_replay_command},
     Command{"decode", add_decode_command},

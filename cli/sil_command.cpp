@@ -23,6 +23,7 @@
 #include "cli/simulation_options.hpp"
 #include "design/design_error.hpp"
 #include "io/output_paths.hpp"
+#include "parameters/experiment_file.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "parameters/parameter_file.hpp"
 #include "parameters/scenario_file.hpp"
@@ -224,15 +225,16 @@ double per_unit_torque(const plant_models::PhysicalValue& v, const plant_models:
 }
 
 // The run's friction; a value neither a flag nor the scenario gives is the plant file's
-// ([friction], [motor_friction]), else 0. The flags and the scenario check their own values;
-// a mix of theirs and the file's must still hold stiction >= coulomb (6.9.1).
-plant_models::Friction friction_of(const parameters::FrictionFields& f, double coulomb,
-                                   double stiction, std::string_view table,
+// ([friction], [motor_friction]; a per-unit plant's viscous too), else 0. The flags and the
+// scenario check their own values; a mix of theirs and the file's must still hold stiction >=
+// coulomb (6.9.1).
+plant_models::Friction friction_of(const parameters::FrictionFields& f, double viscous,
+                                   double coulomb, double stiction, std::string_view table,
                                    const plant_models::PlantParameters& p) {
   const auto torque = [&](const auto& given, double otherwise) {
     return given ? per_unit_torque(*given, p, fmt::format("[{}] (--friction)", table)) : otherwise;
   };
-  const plant_models::Friction out{f.viscous.value_or(0.0), torque(f.coulomb, coulomb),
+  const plant_models::Friction out{f.viscous.value_or(viscous), torque(f.coulomb, coulomb),
                                    torque(f.stiction, stiction)};
   check_torque(out.stiction, fmt::format("[{}] stiction {:.6g} per-unit", table, out.stiction));
   if (out.stiction < out.coulomb) {
@@ -247,12 +249,13 @@ plant_models::Friction friction_of(const parameters::FrictionFields& f, double c
 
 plant_models::Friction load_friction(const parameters::RunFields& f,
                                      const plant_models::PlantParameters& p) {
-  return friction_of(f.friction, p.defaults.coulomb, p.defaults.stiction, "friction", p);
+  return friction_of(f.friction, p.defaults.viscous, p.defaults.coulomb, p.defaults.stiction,
+                     "friction", p);
 }
 
 plant_models::Friction motor_friction(const parameters::RunFields& f,
                                       const plant_models::PlantParameters& p) {
-  return friction_of(f.motor_friction, p.defaults.motor_coulomb, p.defaults.motor_stiction,
+  return friction_of(f.motor_friction, 0.0, p.defaults.motor_coulomb, p.defaults.motor_stiction,
                      "motor_friction", p);
 }
 
@@ -638,7 +641,50 @@ void add_bus_command(CLI::App& app, int& exit_code, const char* name, const char
   });
 }
 
+// The experiment as run_hybrid_mode would run the axis, the drive IDENTIFYING from t = 0
+// instead of following set points, over the in-process bus (its candump the options').
+sil::SimulationResult run_experiment(const Run& run, const parameters::ExperimentFile& experiment,
+                                     IdentificationRun& out) {
+  const sil::SimulationMode mode = parse_mode(run.fields.run);
+  RunFiles files(run.fields.run, run.options.trace_sink);
+  parameters::ParameterFile set;
+  nlohmann::json extra;
+  const BusOptions bus;
+  return run_hybrid_mode(
+      run, mode,
+      [&](const sil::HybridSetup& setup, nlohmann::json& report) {
+        if (const auto refused =
+                parameters::experiment_refusal(experiment, setup.parameters, 0.0F)) {
+          throw std::runtime_error(*refused);
+        }
+        sil::HybridSetup s = setup;
+        s.identification = experiment.set;
+        s.setpoints.clear();
+        // the experiment and the sample its last step streams
+        s.duration = static_cast<double>(experiment.set.duration) +
+                     2.0 * static_cast<double>(setup.parameters.T_E);
+        out.plant = s.plant;
+        out.parameters = s.parameters;
+        out.friction = s.friction;
+        out.resistant_torque = s.resistant_torque.empty() ? 0.0 : s.resistant_torque.back().value;
+        return bus.run(s, run.options, true, report);
+      },
+      set, files, extra);
+}
+
 }  // namespace
+
+sil::SimulationResult run_identification_experiment(const SimulationOptions& o,
+                                                    const parameters::ExperimentFile& experiment,
+                                                    IdentificationRun& out) {
+  Run run{"identify", o, o.fields()};
+  check_run_bounds(run.fields.run, o.torque);
+  check_paths(o, run.fields.run);
+  if (!sil::is_hybrid(parse_mode(run.fields.run))) {
+    throw std::runtime_error("the drive runs its identification experiment in a hybrid mode");
+  }
+  return run_experiment(run, experiment, out);
+}
 
 void add_sil_command(CLI::App& app, int& exit_code) {
   add_sil_command(app, exit_code, {});

@@ -2,7 +2,9 @@
 # the drive's samples and the fit of the plant's mechanics.
 add_library(slimo_identification
   experiment_record.cpp
+  identification_plot.cpp
+  logged_experiment.cpp
   rigid_identification.cpp)
 target_include_directories(slimo_identification PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_identification PUBLIC slimo_sil Eigen3::Eigen
+target_link_libraries(slimo_identification PUBLIC slimo_sil slimo_can Eigen3::Eigen
                                            PRIVATE fmt::fmt-header-only slimo_warnings)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <Eigen/Dense>
@@ -20,6 +22,8 @@ using Vector4 = Eigen::Matrix<double, kShared, 1>;
 // Samples next to a reversal left out of a run, and the fewest a run keeps.
 constexpr std::size_t kTrim = 2;
 constexpr std::size_t kRunMinimum = 8;
+constexpr int kFewestRuns = 3;
+constexpr double kFitWarning = 1.0;  // counts rms
 constexpr double kViscousMargin = 3.0;
 constexpr double kViscousGain = 0.9;
 
@@ -97,6 +101,7 @@ CurrentIntegrals current_integrals(const KnownDrive& d, const ExperimentRecord& 
 // One run's contribution once its start (1, t) is projected out: R'R and R'y, and what the
 // residuals need.
 struct RunSystem {
+  Run run;
   Matrix4 normal = Matrix4::Zero();
   Vector4 right = Vector4::Zero();
   Eigen::MatrixXd R;  // the projected regressors
@@ -126,6 +131,7 @@ RunSystem run_system(const KnownDrive& d, const ExperimentRecord& r, const Curre
     return M - Z * (Z.transpose() * Z).ldlt().solve(Z.transpose() * M);
   };
   RunSystem s;
+  s.run = run;
   s.R = project(R);
   s.y = project(y);
   s.normal = s.R.transpose() * s.R;
@@ -159,7 +165,19 @@ Vector4 solve(const Matrix4& normal, const Vector4& right, const std::array<bool
 }
 
 RigidMechanics mechanics_of(const Vector4& c, double T_theta) {
-  return {c(0) / T_theta, c(kViscous), 0.5 * (c(1) - c(2)), 0.5 * (c(1) + c(2))};
+  return {c(0) / T_theta, c(kViscous), 0.5 * (c(1) - c(2)), 0.5 * (c(1) + c(2)), c(1), -c(2)};
+}
+
+// The estimates as one list, for the jackknife's arithmetic.
+constexpr std::size_t kEstimates = 6;
+using Estimates = std::array<double, kEstimates>;
+
+Estimates estimates_of(const RigidMechanics& m) {
+  return {m.T_m, m.viscous, m.coulomb, m.resistant_torque, m.coulomb_forward, m.coulomb_backward};
+}
+
+RigidMechanics mechanics_of(const Estimates& e) {
+  return {e[0], e[1], e[2], e[3], e[4], e[5]};
 }
 
 // The jackknife's half-widths of the 95 % intervals: each run left out in turn.
@@ -167,31 +185,41 @@ RigidMechanics jackknife(const std::vector<RunSystem>& systems, const Matrix4& n
                          const Vector4& right, const std::array<bool, kShared>& used,
                          double T_theta) {
   const auto J = static_cast<double>(systems.size());
-  std::vector<std::array<double, 4>> leave_out;
-  std::array<double, 4> mean{};
+  std::vector<Estimates> leave_out;
+  Estimates mean{};
   for (const auto& s : systems) {
-    const RigidMechanics m = mechanics_of(solve(normal - s.normal, right - s.right, used), T_theta);
-    leave_out.push_back({m.T_m, m.viscous, m.coulomb, m.resistant_torque});
-    for (std::size_t q = 0; q < 4; ++q) {
+    leave_out.push_back(
+        estimates_of(mechanics_of(solve(normal - s.normal, right - s.right, used), T_theta)));
+    for (std::size_t q = 0; q < kEstimates; ++q) {
       mean[q] += leave_out.back()[q] / J;
     }
   }
-  std::array<double, 4> half{};
-  for (std::size_t q = 0; q < 4; ++q) {
+  Estimates half{};
+  for (std::size_t q = 0; q < kEstimates; ++q) {
     double sum = 0.0;
     for (const auto& l : leave_out) {
       sum += (l[q] - mean[q]) * (l[q] - mean[q]);
     }
     half[q] = 1.96 * std::sqrt((J - 1.0) / J * sum);
   }
-  return {half[0], half[1], half[2], half[3]};
+  return mechanics_of(half);
 }
 
-// A run's residual, per-unit position: its start solved, against the measured positions.
-double run_rms(const RunSystem& sys, const RigidMechanics& m, double T_theta) {
+Vector4 coefficients_of(const RigidMechanics& m, double T_theta) {
   Vector4 c;
   c << m.T_m * T_theta, m.resistant_torque + m.coulomb, m.resistant_torque - m.coulomb, m.viscous;
-  return std::sqrt((sys.y - sys.R * c).squaredNorm() / static_cast<double>(sys.y.size())) / c(0);
+  return c;
+}
+
+// A run's residuals, per-unit position: its start solved, the model less the measured.
+Eigen::VectorXd run_residuals(const RunSystem& sys, const RigidMechanics& m, double T_theta) {
+  const Vector4 c = coefficients_of(m, T_theta);
+  return (sys.y - sys.R * c) / c(0);
+}
+
+double run_rms(const RunSystem& sys, const RigidMechanics& m, double T_theta) {
+  return std::sqrt(run_residuals(sys, m, T_theta).squaredNorm() /
+                   static_cast<double>(sys.y.size()));
 }
 
 // The residual over every run, per-unit position.
@@ -245,16 +273,21 @@ void check_motion(const ExperimentRecord& r) {
   }
 }
 
-void count_runs(const std::vector<Run>& runs, RigidIdentification& id) {
+// Refuses fewer than `fewest` runs in a direction: each direction's friction, and its
+// jackknife interval, need runs of their own.
+void count_runs(const std::vector<Run>& runs, int fewest, std::string_view which,
+                RigidIdentification& id) {
+  id.runs_forward = 0;
+  id.runs_backward = 0;
   for (const auto& run : runs) {
     (run.s > 0 ? id.runs_forward : id.runs_backward) += 1;
   }
-  if (id.runs_forward < 3 || id.runs_backward < 3) {
+  if (id.runs_forward < fewest || id.runs_backward < fewest) {
     throw IdentificationError(fmt::format(
-        "the axis made {} runs forward and {} backward long enough to fit ({} samples or more "
-        "between reversals): the friction of each direction needs 3 of each; use a longer "
-        "experiment, a larger amplitude, or softer centring",
-        id.runs_forward, id.runs_backward, kRunMinimum + 2 * kTrim));
+        "the axis made {} runs forward and {} backward {} ({} samples or more between "
+        "reversals): the friction of each direction needs {} of each; use a longer experiment, "
+        "a larger amplitude, or softer centring",
+        id.runs_forward, id.runs_backward, which, kRunMinimum + 2 * kTrim, fewest));
   }
 }
 
@@ -324,6 +357,14 @@ void warn(const KnownDrive& drive, const ExperimentRecord& record, int runs,
         "middle of a run, or a resonance)",
         id.runs_left_out, runs));
   }
+  // The quantization alone leaves 1/sqrt(12) = 0.29 counts rms.
+  if (id.rms_residual > kFitWarning) {
+    id.warnings.push_back(fmt::format(
+        "the rigid model fits the counts to {:.3g} counts rms (the encoder's quantization alone "
+        "leaves 0.29): the axis is not that rigid model (a resonance, backlash) or the "
+        "experiment too fast for it; the estimates may be biased beyond their intervals",
+        id.rms_residual));
+  }
   const double limit = static_cast<double>(drive.parameters.gains.k_i * drive.parameters.i_max);
   const auto saturated = std::count_if(record.w1.begin(), record.w1.end(),
                                        [&](double w) { return std::abs(w) >= 0.999 * limit; });
@@ -333,6 +374,22 @@ void warn(const KnownDrive& drive, const ExperimentRecord& record, int runs,
         "followed it; lower the amplitude or the centring gains",
         saturated, record.size()));
   }
+}
+
+// Each fitted run's positions from the model, in counts on the record's scale (the counts
+// are the integer part of N_cap theta; measured() took their middle).
+std::vector<double> model_counts(const KnownDrive& drive, const ExperimentRecord& record,
+                                 const std::vector<RunSystem>& systems, const RigidMechanics& m) {
+  std::vector<double> out(record.size(), std::numeric_limits<double>::quiet_NaN());
+  const double N_cap = drive.plant.N_cap;
+  for (const auto& sys : systems) {
+    const Eigen::VectorXd e = run_residuals(sys, m, drive.plant.T_theta);
+    for (Eigen::Index j = 0; j < e.size(); ++j) {
+      const std::size_t k = sys.run.first + static_cast<std::size_t>(j);
+      out[k] = (measured(drive, record, k) + e(j)) * N_cap - 0.5;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -355,10 +412,15 @@ RigidIdentification identify_rigid(const KnownDrive& drive, const ExperimentReco
   check_motion(record);
   RigidIdentification id;
   const std::vector<Run> runs = runs_of(record);
-  count_runs(runs, id);
+  count_runs(runs, kFewestRuns, "long enough to fit", id);
   std::vector<RunSystem> systems = run_systems(drive, record, runs);
   const double T_theta = drive.plant.T_theta;
   id.estimate = fit_leaving_out_misfits(systems, T_theta, drive.plant.N_cap, id);
+  std::vector<Run> kept;
+  for (const auto& sys : systems) {
+    kept.push_back(sys.run);
+  }
+  count_runs(kept, kFewestRuns, "that the rigid model fits", id);
   if (!(id.estimate.T_m > 0.0) || !std::isfinite(id.estimate.T_m)) {
     throw IdentificationError(
         "the recorded motion does not follow the current (no or a negative inertia): is the "
@@ -368,6 +430,7 @@ RigidIdentification identify_rigid(const KnownDrive& drive, const ExperimentReco
     id.samples_used += static_cast<std::size_t>(sys.y.size());
   }
   id.rms_residual = total_rms(systems, id.estimate, T_theta) * drive.plant.N_cap;
+  id.model_counts = model_counts(drive, record, systems, id.estimate);
   warn(drive, record, static_cast<int>(runs.size()), id);
   return id;
 }

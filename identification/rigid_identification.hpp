@@ -41,6 +41,10 @@ struct RigidMechanics {
   double viscous = 0.0;           // k_v, per-unit torque per per-unit speed
   double coulomb = 0.0;           // m_c
   double resistant_torque = 0.0;  // m_r (positive: against a positive speed)
+  // The dry friction each direction meets, m_r + m_c forward and m_c - m_r backward: the data
+  // tell these two apart, not a constant load from an asymmetric friction (both are constant
+  // torques of one sign per direction).
+  double coulomb_forward = 0.0, coulomb_backward = 0.0;
 };
 
 struct RigidIdentification {
@@ -51,6 +55,9 @@ struct RigidIdentification {
   int runs_left_out = 0;            // runs the model did not fit
   bool viscous_determined = false;  // else left out of the fit (0, its interval kept)
   std::size_t samples_used = 0;
+  // The fitted position of each sample of the record, in counts (NaN outside the runs fitted):
+  // each run's equation of motion from its own fitted start, for the plot against the counts.
+  std::vector<double> model_counts;
   std::vector<std::string> warnings;  // what the data do not determine, saturation
 };
 

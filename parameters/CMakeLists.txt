@@ -9,6 +9,7 @@ target_link_libraries(slimo_toml_reader PUBLIC slimo_toml
 add_library(slimo_parameters
   parameter_file.cpp
   plant_file.cpp
+  experiment_file.cpp
   firmware_parameters.cpp
   scenario_file.cpp)
 target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})

@@ -178,6 +178,56 @@ plant_models::LinearModel read_state_space(const TomlReader& r, const toml::tabl
   return m;
 }
 
+// [per_unit]: a rigid or two-mass plant as its per-unit parameters, every one of its kind
+// given (a file slimo identify wrote, or one written by hand: nothing taken from a preset
+// unsaid).
+plant_models::PlantParameters read_per_unit(const TomlReader& r, const toml::table& t,
+                                            const std::filesystem::path& path) {
+  const std::string kind_name = r.text(t, "kind", "per_unit");
+  const auto kind = parse_name<plant_models::PlantKind>(kind_name);
+  if (!kind || *kind == plant_models::PlantKind::StateSpace) {
+    r.fail(*t.get("kind"), "'kind' in [per_unit] is \"rigid\" or \"two-mass\"");
+  }
+  plant_models::PlantParameters p;
+  p.kind = *kind;
+  p.preset = t.contains("name") ? r.text(t, "name", "per_unit") : path.stem().string();
+  KeySet allowed{"kind", "name"};
+  for (const auto* d : plant_models::parameters_of(p.kind)) {
+    allowed.emplace(d->name);
+  }
+  r.only(t, "per_unit", allowed);
+  for (const auto* d : plant_models::parameters_of(p.kind)) {
+    if (const auto problem =
+            plant_models::set_parameter(p, d->name, r.real(t, d->name, "per_unit"))) {
+      r.fail(*t.get(d->name), *problem);
+    }
+  }
+  return p;
+}
+
+// [friction] of a per-unit plant: coulomb, stiction (default: coulomb) and viscous, per-unit
+// on the plant's bases (6.9.1).
+void read_per_unit_friction(const TomlReader& r, const toml::table& t,
+                            plant_models::PlantFileDefaults& d) {
+  r.only(t, "friction", {"coulomb", "stiction", "viscous"});
+  d.coulomb = real_or(r, t, "coulomb", "friction", 0.0);
+  d.stiction = real_or(r, t, "stiction", "friction", d.coulomb);
+  d.viscous = real_or(r, t, "viscous", "friction", 0.0);
+  if (!(d.coulomb >= 0.0) || !(d.stiction >= d.coulomb) || !(d.viscous >= 0.0)) {
+    r.fail(t, "[friction] needs stiction >= coulomb >= 0 and viscous >= 0 (per-unit)");
+  }
+}
+
+plant_models::PlantParameters read_per_unit_file(const TomlReader& r, const toml::table& root,
+                                                 const std::filesystem::path& path) {
+  r.only(root, "top level", {"per_unit", "friction"});
+  plant_models::PlantParameters p = read_per_unit(r, r.table(root, "per_unit", "top level"), path);
+  if (root.contains("friction")) {
+    read_per_unit_friction(r, r.table(root, "friction", "top level"), p.defaults);
+  }
+  return p;
+}
+
 // A motor's plant file: [datasheet], and [load], [friction], [motor_friction] if given.
 plant_models::DatasheetMotor read_motor(const TomlReader& r, const toml::table& root,
                                         const std::filesystem::path& path) {
@@ -210,7 +260,11 @@ plant_models::DatasheetMotor read_datasheet_file(const std::filesystem::path& pa
 plant_models::PlantParameters read_plant_file(const std::filesystem::path& path) {
   const TomlReader r(path.string());
   const toml::table root = r.parse();
-  r.only(root, "top level", {"datasheet", "state_space", "load", "friction", "motor_friction"});
+  if (root.contains("per_unit")) {
+    return read_per_unit_file(r, root, path);
+  }
+  r.only(root, "top level",
+         {"datasheet", "state_space", "per_unit", "load", "friction", "motor_friction"});
   plant_models::PlantParameters p;
   if (root.contains("state_space")) {
     for (const auto& [key, node] : root) {
@@ -231,6 +285,29 @@ plant_models::PlantParameters read_plant_file(const std::filesystem::path& path)
     throw ParameterFileError(fmt::format("{}: {}", path.string(), *problem));
   }
   return p;
+}
+
+}  // namespace slimo::parameters
+
+namespace slimo::parameters {
+
+std::string per_unit_plant_text(const plant_models::PlantParameters& p,
+                                const std::vector<std::string>& comments) {
+  std::string out;
+  for (const auto& c : comments) {
+    out += fmt::format("# {}\n", c);
+  }
+  out += fmt::format("[per_unit]\nkind = \"{}\"\nname = \"{}\"\n", name_of(p.kind), p.preset);
+  for (const auto* d : plant_models::parameters_of(p.kind)) {
+    out += fmt::format("{} = {:.9g}  # {} [{}]\n", d->name, plant_models::get_parameter(p, *d),
+                       d->meaning, d->unit);
+  }
+  const auto& f = p.defaults;
+  out += fmt::format(
+      "\n[friction]  # per-unit torques on the plant's bases (6.9.1)\ncoulomb = {:.9g}\n"
+      "stiction = {:.9g}\nviscous = {:.9g}\n",
+      f.coulomb, f.stiction, f.viscous);
+  return out;
 }
 
 }  // namespace slimo::parameters

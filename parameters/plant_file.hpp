@@ -25,9 +25,17 @@
 //   [friction]        # optional: the runs' friction unless they give theirs, on the load
 //   coulomb_Nm = 1.0  #   (rigid: the motor shaft) [N m]; a table's coulomb_N, stiction_N [N]
 //   stiction_Nm = 1.5 # [motor_friction]: the two-mass motor side, coulomb_Nm, stiction_Nm
+//
+// Or the per-unit plant itself, as slimo identify writes it (every parameter of its kind):
+//   [per_unit]
+//   kind = "rigid"    # or "two-mass"
+//   T_a = 0.02654 ... # each name --set takes, per-unit or in s (docs/units.md)
+//   [friction]        # optional, per-unit torques: coulomb, stiction (default coulomb), viscous
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "plant_models/datasheet_motor.hpp"
 #include "plant_models/plant_parameters.hpp"
@@ -37,7 +45,12 @@ namespace slimo::parameters {
 // Throws ParameterFileError with file:line and the key.
 [[nodiscard]] plant_models::DatasheetMotor read_datasheet_file(const std::filesystem::path& path);
 
-// Either kind of plant file; throws ParameterFileError.
+// Any kind of plant file; throws ParameterFileError.
 [[nodiscard]] plant_models::PlantParameters read_plant_file(const std::filesystem::path& path);
+
+// The [per_unit] plant file of a rigid or two-mass plant, its friction the plant's defaults;
+// each of `comments` a comment line at the top (where the values come from).
+[[nodiscard]] std::string per_unit_plant_text(const plant_models::PlantParameters& p,
+                                              const std::vector<std::string>& comments);
 
 }  // namespace slimo::parameters

@@ -32,7 +32,8 @@ struct NominalValues {
 struct PlantFileDefaults {
   double coulomb = 0.0, stiction = 0.0;              // the load (rigid: the motor), (6.9.1)
   double motor_coulomb = 0.0, motor_stiction = 0.0;  // the two-mass axis' motor side
-  std::optional<double> current_limit;               // |i| the amplifier delivers at most
+  double viscous = 0.0;                 // k_v, the load's (rigid: the motor's) viscous friction
+  std::optional<double> current_limit;  // |i| the amplifier delivers at most
 };
 
 struct PlantParameters {

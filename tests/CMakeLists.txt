@@ -28,13 +28,15 @@ slimo_test(thesis_chapter5_sil_test thesis/chapter5_sil_test.cpp)
 add_dependencies(thesis_chapter5_sil_test slimo)
 slimo_test(thesis_chapter6_sil_test thesis/chapter6_sil_test.cpp)
 add_dependencies(thesis_chapter6_sil_test slimo)
-slimo_test(parameters_test parameters/parameter_file_test.cpp parameters/plant_file_test.cpp)
+slimo_test(parameters_test parameters/parameter_file_test.cpp parameters/plant_file_test.cpp
+           parameters/experiment_file_test.cpp)
 slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_test.cpp
            cli/design_text_test.cpp cli/numbers_test.cpp cli/scenario_overlay_test.cpp
            cli/params_cli_test.cpp cli/verdict_cli_test.cpp cli/bounds_cli_test.cpp
            cli/version_cli_test.cpp cli/decode_cli_test.cpp cli/exit_status_cli_test.cpp
            cli/completion_cli_test.cpp cli/units_doc_test.cpp cli/si_limits_cli_test.cpp
-           cli/si_units_cli_test.cpp cli/sil_plot_cli_test.cpp cli/monitor_terminal_test.cpp)
+           cli/si_units_cli_test.cpp cli/sil_plot_cli_test.cpp cli/monitor_terminal_test.cpp
+           cli/identify_cli_test.cpp)
 target_compile_definitions(cli_test PRIVATE SLIMO_PROJECT_VERSION="${PROJECT_VERSION}"
                                             SLIMO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 slimo_test(firmware_test

@@ -5,6 +5,7 @@
 // within 10 % of its value or 0.003.
 #include "identification/rigid_identification.hpp"
 
+#include <cmath>
 #include <random>
 
 #include <fmt/format.h>
@@ -44,13 +45,34 @@ ExperimentRecord experiment(const KnownDrive& d, const Axis& a) {
   return record_of(r.identification, static_cast<double>(d.parameters.T_E));
 }
 
-void expect_identified(const Axis& a, const RigidIdentification& id) {
+// The model's positions, where it has them, against the counts: the fitted runs' rms.
+double model_rms(const ExperimentRecord& r, const RigidIdentification& id) {
+  EXPECT_EQ(id.model_counts.size(), r.size());
+  double squares = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    if (!std::isnan(id.model_counts[k])) {
+      squares += std::pow(id.model_counts[k] - static_cast<double>(r.motor[k]), 2);
+      ++n;
+    }
+  }
+  EXPECT_EQ(n, id.samples_used);
+  return std::sqrt(squares / static_cast<double>(n));
+}
+
+void expect_identified(const Axis& a, const ExperimentRecord& r) {
+  const RigidIdentification id = identify_rigid(known_drive(), r);
   const std::string axis =
       fmt::format("T_m {}, coulomb {}, m_r {}: ", a.T_m, a.coulomb, a.resistant);
   EXPECT_NEAR(id.estimate.T_m, a.T_m, 0.02 * a.T_m)
       << axis << ::testing::PrintToString(id.warnings);
   EXPECT_NEAR(id.estimate.coulomb, a.coulomb, std::max(0.1 * a.coulomb, 0.003)) << axis;
   EXPECT_NEAR(id.estimate.resistant_torque, a.resistant, 0.003) << axis;
+  // Each direction's dry friction: the load adds to one, takes from the other.
+  EXPECT_NEAR(id.estimate.coulomb_forward, a.coulomb + a.resistant, 0.006) << axis;
+  EXPECT_NEAR(id.estimate.coulomb_backward, a.coulomb - a.resistant, 0.006) << axis;
+  EXPECT_GT(id.half_width.coulomb_forward, 0.0);
+  EXPECT_NEAR(model_rms(r, id), id.rms_residual, 0.3) << axis;
   EXPECT_GT(id.half_width.T_m, 0.0);
   EXPECT_LT(id.half_width.T_m, 0.01 * a.T_m);
   EXPECT_LT(id.rms_residual, 0.5) << "counts: the fit is as good as the quantization";
@@ -59,8 +81,9 @@ void expect_identified(const Axis& a, const RigidIdentification& id) {
 TEST(RigidIdentification, TheBenchWithFrictionAndAResistantTorque) {
   const KnownDrive d = known_drive();
   const Axis a{0.278, 0.0, 0.02, 0.01};
-  const RigidIdentification id = identify_rigid(d, experiment(d, a));
-  expect_identified(a, id);
+  const ExperimentRecord r = experiment(d, a);
+  expect_identified(a, r);
+  const RigidIdentification id = identify_rigid(d, r);
   EXPECT_GE(id.runs_forward, 10);
   EXPECT_GE(id.runs_backward, 10);
   // Speeds that small do not tell a viscous term from the runs' starts: said, and left out.
@@ -75,7 +98,7 @@ TEST(RigidIdentification, RandomAxesWithinTheStatedRanges) {
   std::uniform_real_distribution<double> T_m(0.1, 1.0), coulomb(0.0, 0.05), m_r(-0.02, 0.02);
   for (int k = 0; k < 40; ++k) {
     const Axis a{T_m(rng), 0.0, coulomb(rng), m_r(rng)};
-    expect_identified(a, identify_rigid(d, experiment(d, a)));
+    expect_identified(a, experiment(d, a));
   }
 }
 

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "parameters/toml_reader.hpp"
@@ -133,6 +134,55 @@ TEST(PlantFile, ABadLoadFrictionOrLimitIsRefusedByName) {
       {"state_space_load.toml",
        "[state_space]\nstates = [\"x\"]\nA = [[0]]\nb = [1]\nc = [1]\n[load]\nJ = 1\n",
        "[load] is for a motor's [datasheet]"},
+  };
+  for (const auto& c : cases) {
+    expect_refused(c.file, c.body, c.message);
+  }
+}
+
+TEST(PlantFile, APerUnitPlantReadsBackAsItWasWritten) {
+  for (const char* name : {"rigid", "two-mass"}) {
+    plant_models::PlantParameters p = *plant_models::preset(name);
+    p.T_m = 0.4321;
+    p.T_L = 0.0345;
+    p.preset = "identified";
+    p.defaults.coulomb = 0.0123;
+    p.defaults.stiction = 0.0123;
+    p.defaults.viscous = 0.004;
+    const std::string text = per_unit_plant_text(p, {"identified by a test", "second line"});
+    EXPECT_TRUE(text.starts_with("# identified by a test\n# second line\n[per_unit]\n")) << text;
+    const auto back = read_plant_file(write(fmt::format("per_unit_{}.toml", name), text));
+    EXPECT_EQ(back.kind, p.kind);
+    EXPECT_EQ(back.preset, "identified");
+    for (const auto* d : plant_models::parameters_of(p.kind)) {
+      EXPECT_NEAR(plant_models::get_parameter(back, *d), plant_models::get_parameter(p, *d),
+                  1e-8 * std::abs(plant_models::get_parameter(p, *d)))
+          << d->name;
+    }
+    EXPECT_DOUBLE_EQ(back.defaults.coulomb, 0.0123);
+    EXPECT_DOUBLE_EQ(back.defaults.viscous, 0.004);
+  }
+}
+
+TEST(PlantFile, APerUnitPlantMustGiveEveryParameterOfItsKind) {
+  const std::string rigid = per_unit_plant_text(*plant_models::preset("rigid"), {});
+  std::string no_T_m = rigid;
+  no_T_m.erase(no_T_m.find("T_m = "),
+               no_T_m.find('\n', no_T_m.find("T_m = ")) - no_T_m.find("T_m = ") + 1);
+  struct Case {
+    const char* file;
+    std::string body;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"pu_missing.toml", no_T_m, "missing key 'T_m' in [per_unit]"},
+      {"pu_kind.toml", "[per_unit]\nkind = \"state-space\"\n", "is \"rigid\" or \"two-mass\""},
+      {"pu_foreign.toml", "[per_unit]\nkind = \"rigid\"\nk_t = 3\n",
+       "unknown key 'k_t' in [per_unit]"},
+      {"pu_friction.toml",
+       rigid.substr(0, rigid.find("[friction]")) + "[friction]\ncoulomb = 0.02\nstiction = 0.01\n",
+       "[friction] needs stiction >= coulomb >= 0"},
+      {"pu_datasheet.toml", rigid + std::string(kBenchMotor), "unknown key 'datasheet'"},
   };
   for (const auto& c : cases) {
     expect_refused(c.file, c.body, c.message);

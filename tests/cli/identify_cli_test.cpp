@@ -1,0 +1,139 @@
+// `slimo identify` (issue 17): the rigid mechanics of a simulated axis from the drive's own
+// experiment, the same from the candump log of it, the plant file `slimo design --plant`
+// takes, the plot, and a clear answer with its exit status for each bad experiment.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/run_slimo.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_slimo;
+
+const fs::path kOut = SLIMO_TEST_OUTPUT_DIR;
+
+fs::path experiment_file(const std::string& name, const std::string& table) {
+  const fs::path path = kOut / name;
+  std::ofstream(path) << "[experiment]\n" << table;
+  return path;
+}
+
+void expect_said(const testing::CommandRun& r, int status, const std::string& says) {
+  EXPECT_EQ(r.status, status) << r.out << r.err;
+  EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+}
+
+TEST(IdentifyCli, TheSimulatedAxisIsIdentifiedAndItsLogGivesTheSame) {
+  const fs::path log = kOut / "identify_axis.log";
+  const fs::path plant = kOut / "identify_axis.toml";
+  const auto r = run_slimo(
+      "identify --sil --set T_m=0.7 --friction 0.03 --torque=-0.01 --json "
+      "--candump " +
+      log.string() + " --out " + plant.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["kind"], "rigid");
+  const auto& p = j["parameters"];
+  EXPECT_NEAR(p["T_m"].get<double>(), 0.7, 0.02 * 0.7);
+  EXPECT_NEAR(p["coulomb"].get<double>(), 0.03, 0.003);
+  EXPECT_NEAR(p["resistant_torque"].get<double>(), -0.01, 0.003);
+  EXPECT_NEAR(p["coulomb_forward"].get<double>(), 0.02, 0.006);
+  EXPECT_NEAR(p["coulomb_backward"].get<double>(), 0.04, 0.006);
+  for (const auto& [name, half] : j["confidence"].items()) {
+    EXPECT_GT(half.get<double>(), 0.0) << name;
+  }
+  EXPECT_LT(j["confidence"]["T_m"].get<double>(), 0.01 * 0.7);
+  EXPECT_DOUBLE_EQ(j["simulated"]["T_m"].get<double>(), 0.7);
+  EXPECT_DOUBLE_EQ(j["experiment"]["duration_s"].get<double>(), 3.0);
+  EXPECT_LE(j["experiment"]["travel"].get<double>(), 0.3);
+  EXPECT_GT(j["experiment"]["peak_current"].get<double>(), 0.3);
+  EXPECT_LT(j["fit"]["rms_residual"].get<double>(), 0.5);
+  EXPECT_EQ(j["plant_file"], plant.string());
+
+  // The bench's log of the same experiment gives the same plant.
+  const auto from_log = run_slimo("identify " + log.string() + " --kind rigid --json");
+  ASSERT_EQ(from_log.status, 0) << from_log.err;
+  EXPECT_EQ(from_log.json()["parameters"], j["parameters"]);
+  EXPECT_EQ(from_log.json()["source"], log.string());
+
+  // The plant file is one `slimo design --plant` takes, its T_m the identified one.
+  const auto design = run_slimo("design --plant " + plant.string() + " --json");
+  ASSERT_EQ(design.status, 0) << design.err;
+  EXPECT_NEAR(design.json()["plant"]["parameters"]["T_m"].get<double>(), p["T_m"].get<double>(),
+              1e-8);
+}
+
+TEST(IdentifyCli, ThePlotShowsTheMeasuredCountsAgainstTheModel) {
+  const fs::path plot = kOut / "identify_plot.svg";
+  const auto r = run_slimo("identify --sil --friction 0.01 --plot " + plot.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("T_m "), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(plot));
+  std::ifstream data(kOut / "identify_plot.plot.csv");
+  std::string line;
+  std::getline(data, line);
+  EXPECT_EQ(line, "t_s,motor_counts,model_counts,w1");
+  int fitted = 0, rows = 0;
+  while (std::getline(data, line)) {
+    ++rows;
+    fitted += line.find(",,") == std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(rows, 1200);
+  EXPECT_GT(fitted, 800);  // the runs of motion; the samples next to a reversal have no model
+}
+
+TEST(IdentifyCli, AnExperimentTheDriveRefusesNamesItsKeyAndLine) {
+  const fs::path big = experiment_file("identify_big.toml", "kind = \"steps\"\namplitude = 5\n");
+  expect_said(run_slimo("identify --sil --experiment " + big.string()), 2,
+              big.string() +
+                  ":3: amplitude: refused by the drive: amplitude 5 must be in (0, "
+                  "k_i i_max = ");
+  const fs::path unknown = experiment_file("identify_unknown.toml", "amplitud = 0.2\n");
+  expect_said(run_slimo("identify --sil --experiment " + unknown.string()), 2,
+              "unknown key 'amplitud' in [experiment]");
+  const fs::path kind = experiment_file("identify_kind.toml", "kind = \"sine\"\n");
+  expect_said(run_slimo("identify --sil --experiment " + kind.string()), 2,
+              "'kind' in [experiment] is one of steps, prbs, chirp");
+}
+
+TEST(IdentifyCli, AnExperimentThatLeavesItsWindowFaultsWithWhatToChange) {
+  const fs::path narrow =
+      experiment_file("identify_narrow.toml", "travel = 0.01\nk_p = 0\nk_d = 0\n");
+  expect_said(run_slimo("identify --sil --experiment " + narrow.string()), 3,
+              "(10): the axis left its window; widen the experiment's travel");
+}
+
+TEST(IdentifyCli, TooLittleExcitationIsNotIdentifiedAndSaysWhatToChange) {
+  const fs::path weak =
+      experiment_file("identify_weak.toml", "amplitude = 0.02\nk_p = 40\nk_d = 10\n");
+  const auto r = run_slimo("identify --sil --friction 0.01 --json --experiment " + weak.string());
+  EXPECT_EQ(r.status, 5) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.err);
+  EXPECT_EQ(j["class"], "not_identified");
+  EXPECT_NE(j["message"].get<std::string>().find("raise the amplitude"), std::string::npos)
+      << j["message"];
+}
+
+TEST(IdentifyCli, ALineThatDoesNotSayWhatToIdentifyIsRefused) {
+  expect_said(run_slimo("identify"), 2, "name the experiment's data: --sil");
+  expect_said(run_slimo("identify --sil --kind two-mass"), 2,
+              "the two-mass identification (resonance, k_t, delta_0) is not built yet");
+  const fs::path log = kOut / "identify_plain_sil.log";
+  ASSERT_EQ(run_slimo("sil --duration 0.1 --candump " + log.string()).status, 0);
+  expect_said(run_slimo("identify " + log.string()), 2, "give --kind rigid");
+  expect_said(run_slimo("identify " + log.string() + " --kind rigid --friction 0.1"), 2,
+              "--friction describes the simulated run (--sil)");
+  expect_said(run_slimo("identify " + log.string() + " --kind rigid"), 2,
+              "no IdentificationSample frame of node 1");
+  expect_said(run_slimo("identify --sil --out " + log.string() + " --candump " + log.string()), 2,
+              "");
+}
+
+}  // namespace
+}  // namespace slimo
