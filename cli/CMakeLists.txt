@@ -11,7 +11,9 @@ add_library(slimo_cli
   params_command.cpp
   sweep_options.cpp
   sweep_command.cpp
+  identification_run.cpp
   identify_command.cpp
+  commission_command.cpp
   can_command.cpp
   replay_command.cpp
   decode_command.cpp

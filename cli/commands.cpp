@@ -3,6 +3,7 @@
 #include <array>
 
 #include "cli/can_command.hpp"
+#include "cli/commission_command.hpp"
 #include "cli/completion_command.hpp"
 #include "cli/controller_command.hpp"
 #include "cli/decode_command.hpp"
@@ -26,6 +27,7 @@ constexpr std::array kCommands{
     Command{"pil", add_pil_command},
     Command{"sweep", add_sweep_command},
     Command{"identify", add_identify_command},
+    Command{"commission", add_commission_command},
     Command{"can", add_can_command},
     Command{"replay", add_replay_command},
     Command{"decode", add_decode_command},

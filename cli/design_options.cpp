@@ -153,8 +153,14 @@ design::Limits design_limits(const parameters::DesignFields& f, const design::De
 }
 
 design::DesignRequest design_request(const parameters::DesignFields& f) {
+  return design_request(
+      f, located(f, "preset", [&] { return build_plant(f.plant.value(), f.plant_set); }));
+}
+
+design::DesignRequest design_request(const parameters::DesignFields& f,
+                                     const plant_models::PlantParameters& plant) {
   design::DesignRequest r;
-  r.plant = located(f, "preset", [&] { return build_plant(f.plant.value(), f.plant_set); });
+  r.plant = plant;
   const auto default_structure = [&] {
     switch (r.plant.kind) {
       case plant_models::PlantKind::Rigid:

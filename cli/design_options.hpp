@@ -40,6 +40,9 @@ struct DesignOptions {
 // From fields over design_defaults(). Throw DesignError or std::runtime_error with a sentence
 // naming the problem.
 [[nodiscard]] design::DesignRequest design_request(const parameters::DesignFields& f);
+// The same for a plant already built (an identified one): f's plant and set are not read.
+[[nodiscard]] design::DesignRequest design_request(const parameters::DesignFields& f,
+                                                   const plant_models::PlantParameters& plant);
 [[nodiscard]] design::Limits design_limits(const parameters::DesignFields& f,
                                            const design::DesignRequest& r);
 

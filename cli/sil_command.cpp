@@ -23,7 +23,6 @@
 #include "cli/simulation_options.hpp"
 #include "design/design_error.hpp"
 #include "io/output_paths.hpp"
-#include "parameters/experiment_file.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "parameters/parameter_file.hpp"
 #include "parameters/scenario_file.hpp"
@@ -641,49 +640,30 @@ void add_bus_command(CLI::App& app, int& exit_code, const char* name, const char
   });
 }
 
-// The experiment as run_hybrid_mode would run the axis, the drive IDENTIFYING from t = 0
-// instead of following set points, over the in-process bus (its candump the options').
-sil::SimulationResult run_experiment(const Run& run, const parameters::ExperimentFile& experiment,
-                                     IdentificationRun& out) {
+}  // namespace
+
+sil::SimulationResult run_on_axis(std::string_view command, const SimulationOptions& o,
+                                  const AxisChange& change, bool download, nlohmann::json& extra) {
+  Run run{command, o, o.fields()};
+  check_run_bounds(run.fields.run, o.torque);
+  check_paths(o, run.fields.run);
   const sil::SimulationMode mode = parse_mode(run.fields.run);
-  RunFiles files(run.fields.run, run.options.trace_sink);
+  if (!sil::is_hybrid(mode)) {
+    throw std::runtime_error(
+        fmt::format("{}: the drive's firmware runs in a hybrid mode", command));
+  }
+  RunFiles files(run.fields.run, o.trace_sink);
   parameters::ParameterFile set;
-  nlohmann::json extra;
-  const BusOptions bus;
+  BusOptions bus;
+  bus.download_parameters = download;
   return run_hybrid_mode(
       run, mode,
       [&](const sil::HybridSetup& setup, nlohmann::json& report) {
-        if (const auto refused =
-                parameters::experiment_refusal(experiment, setup.parameters, 0.0F)) {
-          throw std::runtime_error(*refused);
-        }
-        sil::HybridSetup s = setup;
-        s.identification = experiment.set;
-        s.setpoints.clear();
-        // the experiment and the sample its last step streams
-        s.duration = static_cast<double>(experiment.set.duration) +
-                     2.0 * static_cast<double>(setup.parameters.T_E);
-        out.plant = s.plant;
-        out.parameters = s.parameters;
-        out.friction = s.friction;
-        out.resistant_torque = s.resistant_torque.empty() ? 0.0 : s.resistant_torque.back().value;
-        return bus.run(s, run.options, true, report);
+        sil::HybridSetup changed = setup;
+        change(changed);
+        return bus.run(changed, run.options, true, report);
       },
       set, files, extra);
-}
-
-}  // namespace
-
-sil::SimulationResult run_identification_experiment(const SimulationOptions& o,
-                                                    const parameters::ExperimentFile& experiment,
-                                                    IdentificationRun& out) {
-  Run run{"identify", o, o.fields()};
-  check_run_bounds(run.fields.run, o.torque);
-  check_paths(o, run.fields.run);
-  if (!sil::is_hybrid(parse_mode(run.fields.run))) {
-    throw std::runtime_error("the drive runs its identification experiment in a hybrid mode");
-  }
-  return run_experiment(run, experiment, out);
 }
 
 void add_sil_command(CLI::App& app, int& exit_code) {

@@ -2,12 +2,14 @@
 // analog current loop, in-process, over a bus, or as the image in QEMU.
 #pragma once
 
+#include <functional>
+#include <string_view>
+
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli/simulation_options.hpp"
-#include "parameters/experiment_file.hpp"
-#include "plant_models/dry_friction.hpp"
-#include "sil/simulation_types.hpp"
+#include "sil/hybrid_simulation.hpp"
 
 namespace slimo::cli {
 
@@ -20,20 +22,18 @@ void add_plant_command(CLI::App& app, int& exit_code);
 // `slimo pil`: the firmware image on the emulated Cortex-M4F over SLCAN.
 void add_pil_command(CLI::App& app, int& exit_code);
 
-// What the drive and the axis of an identification experiment were (the SIL's truth).
-struct IdentificationRun {
-  plant_models::PlantParameters plant;
-  firmware::ParameterSet parameters{};
-  plant_models::Friction friction;
-  double resistant_torque = 0.0;  // the last load step's (per-unit)
-};
+// Changes a run's setup (the axis and the drive slimo sil would run) before it runs.
+using AxisChange = std::function<void(sil::HybridSetup&)>;
 
-// `slimo identify --sil`: the experiment run on the axis `o` describes as `slimo sil` would
-// (the plant, --set, the friction and torque, the in-process bus and its --candump), the
-// drive IDENTIFYING from t = 0. Throws std::runtime_error for bad options and for an
-// experiment the drive refuses (naming its key).
-[[nodiscard]] sil::SimulationResult run_identification_experiment(
-    const SimulationOptions& o, const parameters::ExperimentFile& experiment,
-    IdentificationRun& out);
+// A run on the axis `o` describes as `slimo sil` would build it (the plant, --set, the
+// friction and torque, the set designed or --params), its setup then changed by `change`
+// (an identification experiment, another parameter set, other set points), over the
+// in-process bus with o's --candump; `download`: the drive's set is written over the bus
+// first, as to a bare board. `extra` gets the bus' figures. Throws std::runtime_error for bad
+// options (and what `change` throws).
+[[nodiscard]] sil::SimulationResult run_on_axis(std::string_view command,
+                                                const SimulationOptions& o,
+                                                const AxisChange& change, bool download,
+                                                nlohmann::json& extra);
 
 }  // namespace slimo::cli

@@ -1,0 +1,428 @@
+#include "cli/commission_command.hpp"
+#include "cli/command_errors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/design_options.hpp"
+#include "cli/identification_run.hpp"
+#include "cli/numbers.hpp"
+#include "cli/plant_options.hpp"
+#include "cli/sil_command.hpp"
+#include "design/controller_design.hpp"
+#include "design/design_analysis.hpp"
+#include "design/design_error.hpp"
+#include "design/polynomial.hpp"
+#include "io/output_file.hpp"
+#include "io/output_paths.hpp"
+#include "parameters/firmware_parameters.hpp"
+#include "parameters/parameter_file.hpp"
+#include "sil/metrics.hpp"
+#include "sil/run_bounds.hpp"
+
+namespace slimo::cli {
+
+namespace {
+
+using identification::RigidIdentification;
+
+// The checks of the verification step against its prediction, and of the design on the
+// identified plant against the one on the true axis (issue 17): a pole within 5 %, the
+// overshoot within 1 percentage point, the rise time within 10 %.
+constexpr double kPoleTolerance = 0.05;
+constexpr double kOvershootTolerancePp = 1.0;
+constexpr double kRiseTolerance = 0.10;
+
+struct CommissionOptions {
+  IdentifyOptions axis;
+  double step = 25.0;
+  std::string params_out;
+};
+
+// A design by the thesis' rules for a rigid axis: the position controller with integrator
+// (5.5), the poles by the default rule (design/default_poles.hpp: the thesis' poles scaled so
+// that the largest fed-back gain takes the bench's share of its quantization maximum, 5.4.6),
+// the speed limit in the bench's six segments (5.6.8, 5.7.15) when they fit the plant, else a
+// fixed limit.
+struct Design {
+  design::DesignResult result;
+  design::Limits limits;
+  std::string speed_limit;
+  parameters::ParameterFile set;
+};
+
+Design design_for(const plant_models::PlantParameters& plant) {
+  for (const char* speed_limit : {"segments:6", "fixed"}) {
+    parameters::DesignFields d = design_defaults();
+    d.speed_limit = speed_limit;
+    try {
+      Design out;
+      const design::DesignRequest request = design_request(d, plant);
+      out.limits = design_limits(d, request);
+      out.result = design::design_controller(request);
+      out.speed_limit = speed_limit;
+      out.set = parameters::from_design(
+          out.result, design::analyse(out.result, out.limits, std::nullopt), out.limits);
+      return out;
+    } catch (const design::DesignError&) {
+      if (std::string_view(speed_limit) == "fixed") {
+        throw;
+      }
+    }
+  }
+  throw design::DesignError("no design");  // not reached: the fixed limit rethrows
+}
+
+// The closed-loop poles of `gains` on `plant` (the sampled loop that runs, s = ln z / T_E).
+design::Roots poles_on(const Design& d, const plant_models::PlantParameters& plant) {
+  const design::SampledLoop loop =
+      design::sampled_loop(d.result.request.structure, plant, d.result.speed_model,
+                           d.result.request.T_E, d.result.gains);
+  return design::to_continuous(design::eigenvalues(loop.closed_loop()), d.result.request.T_E);
+}
+
+// Each pole of `designed` against the nearest one left of `reference`: the largest relative
+// distance.
+double largest_pole_error(design::Roots designed, design::Roots reference) {
+  double worst = 0.0;
+  for (const auto& p : reference) {
+    const auto nearest = std::min_element(designed.begin(), designed.end(), [&](auto a, auto b) {
+      return std::abs(a - p) < std::abs(b - p);
+    });
+    worst = std::max(worst, std::abs(*nearest - p) / std::abs(p));
+    designed.erase(nearest);
+  }
+  return worst;
+}
+
+nlohmann::json poles_json(const design::Roots& r) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& p : r) {
+    out.push_back({p.real(), p.imag()});
+  }
+  return out;
+}
+
+double default_duration(const parameters::ParameterFile& set, double step) {
+  const double n = set.limits.speed_limit == design::SpeedLimitMode::None ? 1.0 : set.limits.n_max;
+  return 0.5 + std::abs(step) * set.plant.T_theta / n;
+}
+
+// A verification step: the run, and its time to 90 % of the step. The compared rise time is
+// that one: the run's own (to the crossing once it overshoots) jumps where the overshoot
+// passes zero, and the crossing of a slow approach is ill-conditioned (a tangent).
+struct StepRun {
+  sil::SimulationResult result;
+  std::optional<double> t_90;
+};
+
+// The first time the output reaches 90 % of the step, from the rows (between two of them,
+// linearly: the rows are every switching, well below a millisecond apart).
+class NinetyPercent {
+ public:
+  explicit NinetyPercent(double step) : level_(0.9 * step), up_(step >= 0.0) {}
+  void row(const sil::TraceRow& r) {
+    const double y = up_ ? r.theta - level_ : level_ - r.theta;
+    if (!reached_ && y >= 0.0) {
+      reached_ =
+          before_y_ < 0.0 ? before_t_ + (r.t - before_t_) * (-before_y_) / (y - before_y_) : r.t;
+    }
+    before_t_ = r.t;
+    before_y_ = y;
+  }
+  [[nodiscard]] std::optional<double> reached() const { return reached_; }
+
+ private:
+  double level_;
+  bool up_;
+  double before_t_ = 0.0, before_y_ = 0.0;
+  std::optional<double> reached_;
+};
+
+// The step of `set` on the axis, changed by `axis` (the identified model instead of the true
+// axis); `download`: the set goes over the bus first, as to a bare drive.
+StepRun step_run(const CommissionOptions& o, const parameters::ParameterFile& set,
+                 const AxisChange& axis, bool download, const std::string& candump,
+                 nlohmann::json& extra) {
+  SimulationOptions so = axis_options(o.axis);
+  so.candump = candump;
+  const firmware::ParameterSet firmware = parameters::to_valid_firmware(set, "the design");
+  NinetyPercent ninety(o.step);
+  sil::SimulationResult r = run_on_axis(
+      "commission", so,
+      [&](sil::HybridSetup& s) {
+        axis(s);
+        parameters::check_current_limit_fits_dac(firmware, s.dac.full_scale, "the design");
+        s.parameters = firmware;
+        s.identification.reset();
+        s.setpoints = {{0.0, o.step}};
+        s.duration = default_duration(set, o.step);
+        s.recording.on_row = [&ninety](const sil::TraceRow& row) { ninety.row(row); };
+      },
+      download, extra);
+  return {std::move(r), ninety.reached()};
+}
+
+nlohmann::json step_json(const StepRun& run) {
+  const sil::Metrics& m = run.result.metrics;
+  const auto optional = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  return {{"outcome", name_of(sil::outcome_of(run.result))},
+          {"overshoot_pct", optional(m.overshoot_pct)},
+          {"rise_time_s", optional(m.rise_time_s)},
+          {"rise_time_90_s", optional(run.t_90)},
+          {"settling_time_s", optional(m.settling_time_s)},
+          {"final_error", m.final_error}};
+}
+
+// The checks of `measured` against `expected` (each a step_json): the overshoot and the rise
+// time within their tolerances, both settled. Appends a sentence per failed check.
+bool steps_agree(const nlohmann::json& measured, const nlohmann::json& expected,
+                 const std::string& against, std::vector<std::string>& failed) {
+  const std::size_t before = failed.size();
+  if (measured["outcome"] != "settled" || expected["outcome"] != "settled") {
+    failed.push_back(fmt::format("the step did not settle ({}: {}, measured: {})", against,
+                                 expected["outcome"].get<std::string>(),
+                                 measured["outcome"].get<std::string>()));
+    return false;
+  }
+  const double os =
+      measured["overshoot_pct"].is_null() ? 0.0 : measured["overshoot_pct"].get<double>();
+  const double os_expected =
+      expected["overshoot_pct"].is_null() ? 0.0 : expected["overshoot_pct"].get<double>();
+  if (std::abs(os - os_expected) > kOvershootTolerancePp) {
+    failed.push_back(fmt::format("overshoot {:.3g} % against {:.3g} % ({}): beyond {} point", os,
+                                 os_expected, against, kOvershootTolerancePp));
+  }
+  const double rise = measured["rise_time_90_s"].get<double>();
+  const double rise_expected = expected["rise_time_90_s"].get<double>();
+  if (std::abs(rise - rise_expected) > kRiseTolerance * rise_expected) {
+    failed.push_back(fmt::format("rise time to 90 % {:.4g} s against {:.4g} s ({}): beyond {} %",
+                                 rise, rise_expected, against, 100.0 * kRiseTolerance));
+  }
+  return failed.size() == before;
+}
+
+// The candump log of the verification beside the experiment's: LOG-verification.EXT.
+std::string verification_log(const std::string& candump) {
+  if (candump.empty()) {
+    return "";
+  }
+  const std::filesystem::path p = candump;
+  return (p.parent_path() / (p.stem().string() + "-verification" + p.extension().string()))
+      .string();
+}
+
+nlohmann::json design_json(const Design& d) {
+  nlohmann::json gains = nlohmann::json::object();
+  for (const auto& [name, value] : d.result.gains.named()) {
+    gains[name] = value;
+  }
+  return {{"structure", design::info(d.result.request.structure).name},
+          {"speed_limit", d.speed_limit},
+          {"poles", poles_json(d.result.request.poles)},
+          {"poles_chosen", d.result.request.pole_choice.reason},
+          {"closed_loop_poles", poles_json(d.result.sampled_closed_loop_poles)},
+          {"gains", gains}};
+}
+
+std::string step_text(const nlohmann::json& s) {
+  const auto number = [&](const char* key, const char* format) {
+    return s[key].is_null() ? std::string("none")
+                            : fmt::format(fmt::runtime(format), s[key].get<double>());
+  };
+  return fmt::format("overshoot {}, rise to 90 % {}, settling {} ({})",
+                     number("overshoot_pct", "{:.3g} %"), number("rise_time_90_s", "{:.4g} s"),
+                     number("settling_time_s", "{:.4g} s"), s["outcome"].get<std::string>());
+}
+
+std::string report_text(const nlohmann::json& j) {
+  const auto& p = j["identified"]["parameters"];
+  const auto& h = j["identified"]["confidence"];
+  const auto& d = j["design"];
+  std::string gains;
+  for (const auto& [name, value] : d["gains"].items()) {
+    gains += fmt::format("{}{} {:.5g}", gains.empty() ? "" : ", ", name, value.get<double>());
+  }
+  std::string text = fmt::format(
+      "slimo commission: the rigid axis from the SIL, step {}\n"
+      "  identified         T_m {:.5g} s +- {:.2g}, coulomb {:.4g} +- {:.2g}, resistant torque "
+      "{:.4g} +- {:.2g}\n"
+      "  design             {}, speed limit {}; poles {}\n"
+      "  gains              {}\n"
+      "  downloaded         the parameter set, over the bus (words, CRC commit)\n"
+      "  predicted step     {}\n"
+      "  measured step      {}\n",
+      j["step"].get<double>(), p["T_m"].get<double>(), h["T_m"].get<double>(),
+      p["coulomb"].get<double>(), h["coulomb"].get<double>(), p["resistant_torque"].get<double>(),
+      h["resistant_torque"].get<double>(), d["structure"].get<std::string>(),
+      d["speed_limit"].get<std::string>(), d["poles_chosen"].get<std::string>(), gains,
+      step_text(j["predicted"]), step_text(j["measured"]));
+  if (j.contains("true_axis")) {
+    const auto& t = j["true_axis"];
+    text += fmt::format(
+        "  true-axis design   poles within {:.3g} % of the design on the true axis; its step: {}\n",
+        100.0 * t["largest_pole_error"].get<double>(), step_text(t["step"]));
+  }
+  for (const auto& w : j["warnings"]) {
+    text += fmt::format("  warning: {}\n", w.get<std::string>());
+  }
+  for (const auto& f : j["failed_checks"]) {
+    text += fmt::format("  failed: {}\n", f.get<std::string>());
+  }
+  return text + fmt::format("  verdict            {}\n", j["verdict"].get<std::string>());
+}
+
+ExitStatus verdict_status(const std::string& verdict) {
+  if (verdict == "commissioned") {
+    return kExitOk;
+  }
+  return verdict == "faulted" ? kExitRunFailed : kExitDivergence;
+}
+
+int commission(const CommissionOptions& o) {
+  if (!o.axis.sil) {
+    throw std::runtime_error(
+        "give --sil: slimo commission runs on the simulated axis (a drive on a bus, --bus, is "
+        "not built yet)");
+  }
+  check_kind(o.axis, known_plant(o.axis));
+  io::check_distinct({{"--experiment", o.axis.experiment},
+                      {"--candump", o.axis.candump},
+                      {"the verification's candump", verification_log(o.axis.candump)},
+                      {"--out", o.axis.out},
+                      {"--params-out", o.params_out}});
+  Experiment e;
+  try {
+    e = run_experiment(o.axis);
+  } catch (const ExperimentFailed& failed) {
+    report_failure("commission", kExitRunFailed, failed.what());
+    return kExitRunFailed;
+  }
+  RigidIdentification id;
+  try {
+    id = identification::identify_rigid(e.drive, e.record);
+  } catch (const identification::IdentificationError& error) {
+    report_failure("commission", kExitNotIdentified, error.what());
+    return kExitNotIdentified;
+  }
+  const plant_models::PlantParameters identified = identified_plant(e, id);
+  const Design design = design_for(identified);
+  nlohmann::json j;
+  j["step"] = o.step;
+  j["identified"] = identification_json(o.axis, e, id);
+  j["design"] = design_json(design);
+  nlohmann::json extra;
+  const StepRun predicted = step_run(
+      o, design.set,
+      [&](sil::HybridSetup& s) {
+        s.plant = identified;
+        s.friction = {id.estimate.viscous, identified.defaults.coulomb,
+                      identified.defaults.coulomb};
+        s.resistant_torque = {{0.0, id.estimate.resistant_torque}};
+      },
+      false, "", extra);
+  const StepRun measured = step_run(
+      o, design.set, [](sil::HybridSetup&) {}, true, verification_log(o.axis.candump), extra);
+  j["predicted"] = step_json(predicted);
+  j["measured"] = step_json(measured);
+  j["foreign_frames"] = extra.value("foreign_frames", nlohmann::json());
+  std::vector<std::string> failed;
+  std::string verdict = "commissioned";
+  const sil::Outcome outcome = sil::outcome_of(measured.result);
+  if (outcome == sil::Outcome::Faulted || outcome == sil::Outcome::Aborted) {
+    failed.push_back(experiment_failure(measured.result));
+    verdict = "faulted";
+  } else if (!steps_agree(j["measured"], j["predicted"], "predicted", failed)) {
+    verdict = "mismatch";
+  }
+  if (e.truth) {  // the SIL knows the axis: the design on it, for the accuracy of the whole
+    const Design reference = design_for(e.truth->plant);
+    const StepRun truth = step_run(
+        o, reference.set, [](sil::HybridSetup&) {}, false, "", extra);
+    const double pole_error = largest_pole_error(poles_on(design, e.truth->plant),
+                                                 reference.result.sampled_closed_loop_poles);
+    nlohmann::json& t = j["true_axis"];
+    t["largest_pole_error"] = pole_error;
+    t["poles"] = poles_json(reference.result.sampled_closed_loop_poles);
+    t["step"] = step_json(truth);
+    std::vector<std::string> against;
+    t["step_agrees"] =
+        steps_agree(j["measured"], t["step"], "the design on the true axis", against);
+    t["checks_failed"] = against;
+    t["poles_agree"] = pole_error <= kPoleTolerance;
+  }
+  j["warnings"] = j["identified"]["warnings"];
+  j["failed_checks"] = failed;
+  j["verdict"] = verdict;
+  j["plant_file"] = o.axis.out.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.axis.out);
+  j["parameter_file"] =
+      o.params_out.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.params_out);
+  if (!o.axis.out.empty()) {
+    io::write_file(o.axis.out, plant_file_text(e, id));
+  }
+  if (!o.params_out.empty()) {
+    parameters::write_parameter_file(o.params_out, design.set);
+  }
+  std::cout << (o.axis.json ? j.dump(2) + "\n" : report_text(j));
+  const ExitStatus status = verdict_status(verdict);
+  if (status != kExitOk) {
+    report_failure("commission", status,
+                   fmt::format("the verification step: {}", fmt::join(failed, "; ")));
+  }
+  return status;
+}
+
+}  // namespace
+
+void add_commission_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<CommissionOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "commission",
+      "commission an axis: identify it (slimo identify), design its controller from the "
+      "identified plant, download the set over the bus, make a verification step, report");
+  cmd->footer(
+      "The design follows the thesis' rules for the rigid axis: the position controller with "
+      "integrator (5.5), the default poles (the thesis' scaled to the plant's quantization, "
+      "5.4.6), six speed-limit segments when they fit, else a fixed limit. The predicted step "
+      "is the SIL's on the identified model; the measured one the drive's on the axis after "
+      "the download. In the SIL the design on the true axis is compared too (poles, step).\n"
+      "Exit status: 0 commissioned (the measured step within 1 point of overshoot and 10 % of "
+      "rise time of the prediction); 1 a mismatch; 2 bad input; 3 the experiment or the step "
+      "faulted; 5 the experiment does not determine the plant.");
+  IdentifyOptions& a = o->axis;
+  cmd->add_flag("--sil", a.sil, "commission the simulated axis --plant/--set say");
+  add_plant_flags(*cmd, a.plant, "rigid", a.set);
+  cmd->add_option("--friction", a.friction,
+                  "dry friction on the simulated axis, STATIC[,COULOMB] (per-unit or N m)");
+  cmd->add_option("--torque", a.torque,
+                  "a constant resistant torque on the simulated axis (per-unit or N m)")
+      ->check(physical_check(plant_models::Quantity::Torque));
+  cmd->add_option("--experiment", a.experiment,
+                  "the identification experiment, a TOML [experiment] table");
+  cmd->add_option("--step", o->step, "the verification step's set point theta_c (per-unit)")
+      ->check(bounded_number_check(-sil::kMaxSetpoint, sil::kMaxSetpoint, "a per-unit position"))
+      ->capture_default_str();
+  cmd->add_option("--candump", a.candump,
+                  "record the experiment's bus traffic; the verification's (the download and the "
+                  "step) goes to LOG-verification beside it");
+  cmd->add_option("--out", a.out, "write the identified plant as a plant file (TOML)");
+  cmd->add_option("--params-out", o->params_out, "write the designed parameter set (TOML)");
+  cmd->add_flag("--json", a.json, "print the report as JSON");
+  cmd->callback(
+      [o, &exit_code] { exit_code = report_errors("commission", [&] { return commission(*o); }); });
+}
+
+}  // namespace slimo::cli

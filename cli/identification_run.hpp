@@ -1,0 +1,82 @@
+// The identification of an axis as `slimo identify` and `slimo commission` run it: the
+// experiment on the simulated axis (--sil) or from a candump log, what the drive was, and the
+// result as JSON and as the identified plant.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/simulation_options.hpp"
+#include "identification/experiment_record.hpp"
+#include "identification/rigid_identification.hpp"
+#include "plant_models/dry_friction.hpp"
+#include "plant_models/plant_parameters.hpp"
+#include "sil/simulation_types.hpp"
+
+namespace slimo::cli {
+
+// The flags that say which axis, which experiment and which data.
+struct IdentifyOptions {
+  std::string log;  // a candump log of the experiment; empty with --sil
+  bool sil = false;
+  std::optional<std::string> plant;
+  std::vector<std::string> set;
+  std::string friction, torque, kind, experiment, candump, out, plot, params;
+  int node = 1;
+  bool json = false;
+};
+
+// An experiment or a run that ended in a fault or was aborted: a verdict (exit 3), not bad
+// input.
+class ExperimentFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The simulated axis (--sil): what the identification should find.
+struct SimulatedAxis {
+  plant_models::PlantParameters plant;
+  plant_models::Friction friction;
+  double resistant_torque = 0.0;  // the last load step's (per-unit)
+};
+
+// What an identification starts from: the drive that ran the experiment and what it measured.
+struct Experiment {
+  identification::KnownDrive drive;
+  identification::ExperimentRecord record;
+  std::string source;                  // "the SIL" or the log's path
+  std::optional<SimulatedAxis> truth;  // --sil
+  std::vector<std::string> warnings;
+};
+
+// The plant the drive's known side comes from: --params' or --plant/--set's.
+[[nodiscard]] plant_models::PlantParameters known_plant(const IdentifyOptions& o);
+// Refuses an axis kind slimo does not identify (the two-mass one, by name).
+void check_kind(const IdentifyOptions& o, const plant_models::PlantParameters& plant);
+// Refuses a line that names no source, or both, and flags that belong to the other source.
+void check_sources(const IdentifyOptions& o);
+
+// The run options of the simulated axis (what `slimo sil` would take for it).
+[[nodiscard]] SimulationOptions axis_options(const IdentifyOptions& o);
+// The first fault of a run that ended in one (or its abort), said with what to change.
+[[nodiscard]] std::string experiment_failure(const sil::SimulationResult& r);
+
+// The experiment on the simulated axis or from the log; throws ExperimentFailed for one that
+// faulted, std::runtime_error for bad input.
+[[nodiscard]] Experiment run_experiment(const IdentifyOptions& o);
+
+// The result as `slimo identify --json` gives it (docs/identification.md).
+[[nodiscard]] nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e,
+                                                 const identification::RigidIdentification& id);
+// The known plant with the identified mechanics and friction (stiction: the Coulomb friction).
+[[nodiscard]] plant_models::PlantParameters identified_plant(
+    const Experiment& e, const identification::RigidIdentification& id);
+// identified_plant() as a plant file, with where it comes from and its intervals.
+[[nodiscard]] std::string plant_file_text(const Experiment& e,
+                                          const identification::RigidIdentification& id);
+
+}  // namespace slimo::cli

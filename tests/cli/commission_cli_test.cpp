@@ -1,0 +1,93 @@
+// `slimo commission --sil` (issue 17, deliverables 3 and 4): identify the axis, design from
+// the identified plant, download the set over the bus, make the verification step, report.
+// On axes drawn at random within the issue's ranges, the design from the identified plant,
+// evaluated on the true axis, has every closed-loop pole within 5 % of the design on the true
+// parameters, and its step's overshoot within 1 point and rise time within 10 % of that
+// design's.
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "tests/support/run_slimo.hpp"
+
+namespace slimo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_slimo;
+
+const fs::path kOut = SLIMO_TEST_OUTPUT_DIR;
+
+void expect_commissioned(const std::string& axis) {
+  const auto r = run_slimo("commission --sil --json " + axis);
+  ASSERT_EQ(r.status, 0) << axis << "\n" << r.out << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["verdict"], "commissioned") << axis;
+  const auto& t = j["true_axis"];
+  EXPECT_LE(t["largest_pole_error"].get<double>(), 0.05) << axis;
+  EXPECT_TRUE(t["poles_agree"].get<bool>()) << axis;
+  EXPECT_TRUE(t["step_agrees"].get<bool>()) << axis << t["checks_failed"];
+  // No overshoot is null (the set point never crossed): 0 points.
+  const auto overshoot = [](const nlohmann::json& v) {
+    return v.is_null() ? 0.0 : v.get<double>();
+  };
+  EXPECT_NEAR(overshoot(j["measured"]["overshoot_pct"]), overshoot(t["step"]["overshoot_pct"]), 1.0)
+      << axis;
+  const double rise = t["step"]["rise_time_90_s"].get<double>();
+  EXPECT_NEAR(j["measured"]["rise_time_90_s"].get<double>(), rise, 0.1 * rise) << axis;
+}
+
+TEST(CommissionCli, RandomAxesAreCommissionedAsTheirTrueDesignWouldBe) {
+  std::mt19937 rng(17171);
+  std::uniform_real_distribution<double> T_m(0.1, 1.0), coulomb(0.0, 0.05), m_r(-0.02, 0.02);
+  for (int k = 0; k < 6; ++k) {
+    expect_commissioned(
+        fmt::format("--set T_m={} --friction {} --torque={}", T_m(rng), coulomb(rng), m_r(rng)));
+  }
+}
+
+TEST(CommissionCli, TheReportSaysWhatWasIdentifiedDesignedDownloadedAndMeasured) {
+  const fs::path log = kOut / "commission.log";
+  const fs::path set = kOut / "commission_set.toml";
+  const fs::path plant = kOut / "commission_plant.toml";
+  const auto r =
+      run_slimo("commission --sil --set T_m=0.4 --friction 0.02 --step 10 --candump " +
+                log.string() + " --params-out " + set.string() + " --out " + plant.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* line : {"identified         T_m 0.4", "design             position-integrator",
+                           "gains              ", "downloaded         the parameter set",
+                           "predicted step     overshoot", "measured step      overshoot",
+                           "verdict            commissioned"}) {
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  }
+  // The verification's log holds the download: the unlock and the CRC commit of the set.
+  const auto decoded = run_slimo("decode " + (kOut / "commission-verification.log").string());
+  EXPECT_NE(decoded.out.find("ParameterUnlock"), std::string::npos);
+  EXPECT_NE(decoded.out.find("ParameterCommit"), std::string::npos);
+  // The set written is the one that ran: slimo sil --params runs it on the same axis.
+  const auto again =
+      run_slimo("sil --params " + set.string() + " --friction 0.02 --set T_m=0.4 --step 10 --json");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(again.json()["outcome"], "settled");
+  EXPECT_TRUE(fs::exists(plant));
+}
+
+TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {
+  const auto no_sil = run_slimo("commission");
+  EXPECT_EQ(no_sil.status, 2);
+  EXPECT_NE(no_sil.err.find("give --sil"), std::string::npos) << no_sil.err;
+  const auto two_mass = run_slimo("commission --sil --plant two-mass");
+  EXPECT_EQ(two_mass.status, 2);
+  EXPECT_NE(two_mass.err.find("two-mass identification"), std::string::npos) << two_mass.err;
+  const auto still = run_slimo("commission --sil --set T_m=1e9");
+  EXPECT_EQ(still.status, 5) << still.err;
+  const auto step = run_slimo("commission --sil --step nan");
+  EXPECT_EQ(step.status, 2) << step.err;
+}
+
+}  // namespace
+}  // namespace slimo
