@@ -36,11 +36,15 @@ set_target_properties(_slimo PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT
 target_include_directories(_slimo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(_slimo PRIVATE slimo_cli slimo_parameters slimo_can fmt::fmt-header-only
                                      nlohmann_json::nlohmann_json slimo_warnings)
-# The pure-Python layer beside the module, copied at every build so that an edit shows.
-add_custom_command(TARGET _slimo POST_BUILD
+# The pure-Python layer beside the module, copied whenever it changes (a build that does not
+# relink the module copies it too, so that an edit shows).
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/slimo/__init__.py
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/slimo/__init__.py
           ${CMAKE_CURRENT_BINARY_DIR}/slimo/__init__.py
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/slimo/__init__.py
   VERBATIM)
+add_custom_target(slimo_python_layer ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/slimo/__init__.py)
+add_dependencies(_slimo slimo_python_layer)
 
 # `cmake --install` puts the package in PREFIX/lib/pythonX.Y/site-packages; Debian's own
 # python3 looks in dist-packages: give that with -DSLIMO_PYTHON_INSTALL_DIR.

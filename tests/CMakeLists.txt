@@ -179,7 +179,7 @@ add_test(NAME architecture_check_refuses_drift
 # The Python package (python/, docs/python.md): pytest on the module in the build tree, each
 # answer compared with the slimo executable's; and the example of docs/python.md run as written.
 if(TARGET _slimo)
-  foreach(part design sil parameters candump doc_example)
+  foreach(part design sil parameters candump identify doc_example)
     add_test(NAME python_${part}
              COMMAND ${SLIMO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)

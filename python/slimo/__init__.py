@@ -12,8 +12,18 @@ import warnings
 from . import _slimo
 from ._slimo import ParameterSet, read_parameter_file, write_parameter_file
 
-__all__ = ["design", "sil", "SilRun", "ParameterSet", "read_parameter_file",
-           "write_parameter_file", "read_candump"]
+__all__ = ["design", "sil", "SilRun", "identify", "commission", "NotIdentified",
+           "ExperimentFailed", "ParameterSet", "read_parameter_file", "write_parameter_file",
+           "read_candump"]
+
+
+class NotIdentified(ValueError):
+    """The experiment's data do not determine the plant (exit status 5): the message says what
+    to change."""
+
+
+class ExperimentFailed(RuntimeError):
+    """The identification experiment (or commissioning's step) faulted (exit status 3)."""
 
 
 def _pole(p):
@@ -46,12 +56,19 @@ def _command_line(options):
     return [w for name, value in options.items() for w in _flag_words(name, value)]
 
 
-def _run(command, options, trace=False):
+def _failure(run):
+    return json.loads(run["stderr"].strip().splitlines()[-1])["message"]
+
+
+def _run(command, options, trace=False, positional=()):
     """The command's result: its --json output; ValueError for bad input."""
-    run = _slimo.run_command(command, ["--json", *_command_line(options)], trace)
+    run = _slimo.run_command(command, [*positional, "--json", *_command_line(options)], trace)
     if run["status"] == 2:
-        failure = run["stderr"].strip().splitlines()[-1]
-        raise ValueError(json.loads(failure)["message"])
+        raise ValueError(_failure(run))
+    if run["status"] == 5:
+        raise NotIdentified(_failure(run))
+    if not run["stdout"].strip():  # a verdict with no result: the experiment faulted
+        raise ExperimentFailed(_failure(run))
     return json.loads(run["stdout"]), run
 
 
@@ -88,6 +105,21 @@ def sil(trace=True, **options):
     """
     result, run = _run("sil", options, trace)
     return SilRun(result, run["status"], run["trace"] if trace else None)
+
+
+def identify(log=None, **options):
+    """`slimo identify --json`: the axis' mechanics from the drive's experiment, on the
+    simulated axis (sil=True, plant=..., set={...}, friction=..., torque=...) or from a
+    candump log (log=PATH, kind="rigid"). Raises NotIdentified when the data do not
+    determine the plant, ExperimentFailed when the experiment faulted (docs/identification.md).
+    """
+    return _run("identify", options, positional=() if log is None else (str(log),))[0]
+
+
+def commission(**options):
+    """`slimo commission --json` (sil=True, ...): identify, design, download, verification
+    step; the report's "verdict" is commissioned, mismatch or faulted."""
+    return _run("commission", options)[0]
 
 
 def read_candump(path, node=1):
