@@ -248,6 +248,7 @@ nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e
                                    const RigidIdentification& id) {
   nlohmann::json j;
   j["kind"] = "rigid";
+  j["units"] = "pu";
   j["source"] = o.sil ? "sil" : o.log;
   j["plant"] = e.drive.plant.preset;
   j["method"] =
@@ -299,6 +300,40 @@ std::string plant_file_text(const Experiment& e, const RigidIdentification& id) 
           fmt::format("resistant torque m_r = {:.6g} +-{:.3g} (a run's --torque, not the "
                       "plant's); stiction not identified: taken as coulomb",
                       id.estimate.resistant_torque, h.resistant_torque)});
+}
+
+nlohmann::json identification_in_si(nlohmann::json j, const plant_models::PlantParameters& p) {
+  const plant_models::PerUnitBases b = plant_models::bases_of(p);
+  // T_m = J Omega_n / M_n (5.13); a torque m = M / M_n; k_v per unit of speed (6.9.1).
+  const struct {
+    const char* key;
+    const char* si;
+    double factor;
+  } kConversions[] = {
+      {"T_m", "J_kg_m2", b.torque_Nm / b.speed_rad_s},
+      {"coulomb", "coulomb_Nm", b.torque_Nm},
+      {"coulomb_forward", "coulomb_forward_Nm", b.torque_Nm},
+      {"coulomb_backward", "coulomb_backward_Nm", b.torque_Nm},
+      {"stiction", "stiction_Nm", b.torque_Nm},
+      {"resistant_torque", "resistant_torque_Nm", b.torque_Nm},
+      {"viscous", "viscous_Nm_s_per_rad", b.torque_Nm / b.speed_rad_s},
+      {"travel", "travel_rad", b.position_rad},
+      {"peak_current", "peak_current_A", b.current_A},
+  };
+  for (const char* group : {"parameters", "confidence", "simulated", "experiment"}) {
+    if (!j.contains(group)) {
+      continue;
+    }
+    nlohmann::json& g = j[group];
+    for (const auto& c : kConversions) {
+      if (g.contains(c.key)) {
+        g[c.si] = g[c.key].get<double>() * c.factor;
+        g.erase(c.key);
+      }
+    }
+  }
+  j["units"] = "si";
+  return j;
 }
 
 }  // namespace slimo::cli

@@ -28,6 +28,7 @@ struct IdentifyOptions {
   std::string friction, torque, kind, experiment, candump, out, plot, params;
   int node = 1;
   bool json = false;
+  std::string units = "pu";
 };
 
 // An experiment or a run that ended in a fault or was aborted: a verdict (exit 3), not bad
@@ -72,6 +73,11 @@ void check_sources(const IdentifyOptions& o);
 // The result as `slimo identify --json` gives it (docs/identification.md).
 [[nodiscard]] nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e,
                                                  const identification::RigidIdentification& id);
+// identification_json() in SI on the plant's bases (--units si): T_m as the inertia J [kg m^2]
+// (T_m = J Omega_n / M_n, 5.13), torques in N m, k_v in N m s/rad, the travel in rad, the
+// peak current in A; "units": "si".
+[[nodiscard]] nlohmann::json identification_in_si(nlohmann::json j,
+                                                  const plant_models::PlantParameters& p);
 // The known plant with the identified mechanics and friction (stiction: the Coulomb friction).
 [[nodiscard]] plant_models::PlantParameters identified_plant(
     const Experiment& e, const identification::RigidIdentification& id);

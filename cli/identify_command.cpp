@@ -38,18 +38,25 @@ void check_paths(const IdentifyOptions& o) {
 std::string identification_text(const nlohmann::json& j) {
   const auto& p = j["parameters"];
   const auto& h = j["confidence"];
-  const auto row = [&](const char* name, const char* label, const char* unit) {
-    return fmt::format("  {:<18} {:<12.6g} +- {:.3g}{}\n", label, p[name].get<double>(),
-                       h[name].get<double>(), unit);
+  const bool si = j["units"] == "si";
+  // A parameter by its per-unit key, or in SI by its SI key with its unit.
+  const auto row = [&](const char* name, const char* si_name, const char* label, const char* unit) {
+    const char* key = si ? si_name : name;
+    return fmt::format("  {:<18} {:<12.6g} +- {:.3g}{}\n", label, p[key].get<double>(),
+                       h[key].get<double>(), unit);
   };
+  const char* torque = si ? " N m" : "";
   const std::string source = j["source"].get<std::string>();
   std::string text = fmt::format("slimo identify: {} axis from {} ({:.6g} s, {} samples)\n",
                                  j["kind"].get<std::string>(), source == "sil" ? "the SIL" : source,
                                  j["experiment"]["duration_s"].get<double>(),
                                  j["experiment"]["samples"].get<std::size_t>());
-  text += row("T_m", "T_m", " s") + row("coulomb", "coulomb", "") +
-          row("coulomb_forward", "  forward", "") + row("coulomb_backward", "  backward", "") +
-          row("resistant_torque", "resistant torque", "") + row("viscous", "viscous", "");
+  text += (si ? row("T_m", "J_kg_m2", "J", " kg m^2") : row("T_m", "", "T_m", " s")) +
+          row("coulomb", "coulomb_Nm", "coulomb", torque) +
+          row("coulomb_forward", "coulomb_forward_Nm", "  forward", torque) +
+          row("coulomb_backward", "coulomb_backward_Nm", "  backward", torque) +
+          row("resistant_torque", "resistant_torque_Nm", "resistant torque", torque) +
+          row("viscous", "viscous_Nm_s_per_rad", "viscous", si ? " N m s/rad" : "");
   const auto& fit = j["fit"];
   text += fmt::format(
       "  fit                rms {:.3g} counts over {} samples, runs {} forward, "
@@ -58,12 +65,11 @@ std::string identification_text(const nlohmann::json& j) {
       fit["runs_forward"].get<int>(), fit["runs_backward"].get<int>(),
       fit["runs_left_out"].get<int>());
   if (j.contains("simulated")) {
-    const auto& s = j["simulated"];
-    text += fmt::format(
-        "  simulated axis     T_m {:.6g} s, coulomb {:.6g}, viscous {:.6g}, "
-        "resistant torque {:.6g}\n",
-        s["T_m"].get<double>(), s["coulomb"].get<double>(), s["viscous"].get<double>(),
-        s["resistant_torque"].get<double>());
+    std::string values;
+    for (const auto& [name, value] : j["simulated"].items()) {
+      values += fmt::format("{}{} {:.6g}", values.empty() ? "" : ", ", name, value.get<double>());
+    }
+    text += fmt::format("  simulated axis     {}\n", values);
   }
   for (const auto& w : j["warnings"]) {
     text += fmt::format("  warning: {}\n", w.get<std::string>());
@@ -94,6 +100,9 @@ int identify(const IdentifyOptions& o) {
     return kExitNotIdentified;
   }
   nlohmann::json j = identification_json(o, e, id);
+  if (o.units == "si") {
+    j = identification_in_si(std::move(j), e.drive.plant);
+  }
   j["plant_file"] = o.out.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.out);
   if (!o.out.empty()) {
     io::write_file(o.out, plant_file_text(e, id));
@@ -150,6 +159,11 @@ void add_identify_command(CLI::App& app, int& exit_code) {
                   "render the measured counts against the model's with gnuplot (FILE.png, .svg, "
                   ".pdf; no extension: both .png and .svg)");
   cmd->add_flag("--json", o->json, "print the result as JSON");
+  cmd->add_option("--units", o->units,
+                  "the result per-unit (pu: as --set names them) or in SI on the plant's bases "
+                  "(si: J in kg m^2, torques in N m)")
+      ->check(units_check())
+      ->capture_default_str();
   cmd->callback(
       [o, &exit_code] { exit_code = report_errors("identify", [&] { return identify(*o); }); });
 }

@@ -69,6 +69,30 @@ TEST(IdentifyCli, TheSimulatedAxisIsIdentifiedAndItsLogGivesTheSame) {
               1e-8);
 }
 
+TEST(IdentifyCli, InSiTheInertiaAndTorquesAreOnThePlantsBases) {
+  const std::string axis = "identify --sil --set T_m=0.4 --friction 0.02 --json";
+  const auto pu = run_slimo(axis);
+  const auto si = run_slimo(axis + " --units si");
+  ASSERT_EQ(pu.status, 0) << pu.err;
+  ASSERT_EQ(si.status, 0) << si.err;
+  const auto p = pu.json(), s = si.json();
+  EXPECT_EQ(p["units"], "pu");
+  EXPECT_EQ(s["units"], "si");
+  // The bench's bases: M_n = U_n I_n / Omega_n, J = T_m M_n / Omega_n (5.13).
+  const double omega_n = 1900.0 * 2.0 * 3.14159265358979 / 60.0;
+  const double M_n = 200.0 * 20.0 / omega_n;
+  EXPECT_NEAR(s["parameters"]["J_kg_m2"].get<double>(),
+              p["parameters"]["T_m"].get<double>() * M_n / omega_n, 1e-9);
+  EXPECT_NEAR(s["parameters"]["coulomb_Nm"].get<double>(),
+              p["parameters"]["coulomb"].get<double>() * M_n, 1e-9);
+  EXPECT_NEAR(s["confidence"]["J_kg_m2"].get<double>(),
+              p["confidence"]["T_m"].get<double>() * M_n / omega_n, 1e-9);
+  EXPECT_NEAR(s["simulated"]["coulomb_Nm"].get<double>(), 0.02 * M_n, 1e-9);
+  EXPECT_FALSE(s["parameters"].contains("T_m"));
+  const auto text = run_slimo("identify --sil --set T_m=0.4 --units si");
+  EXPECT_NE(text.out.find(" kg m^2"), std::string::npos) << text.out;
+}
+
 TEST(IdentifyCli, ThePlotShowsTheMeasuredCountsAgainstTheModel) {
   const fs::path plot = kOut / "identify_plot.svg";
   const auto r = run_slimo("identify --sil --friction 0.01 --plot " + plot.string());
