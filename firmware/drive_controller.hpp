@@ -47,7 +47,7 @@ struct Telemetry {
 };
 
 // The answer to an identification request: refused for the drive's state, or for a field.
-struct IdentificationStart {
+struct IdentificationAnswer {
   CommandStatus status = CommandStatus::Accepted;
   IdentificationField field = IdentificationField::None;
 };
@@ -136,7 +136,7 @@ class DriveController {
   }
   // Starts an identification experiment at the next step, from READY, with a set valid for
   // the running parameters at the present position.
-  IdentificationStart identify(const IdentificationSet& s) {
+  IdentificationAnswer identify(const IdentificationSet& s) {
     if (supervisor_.state() != DriveState::Ready || !valid_) {
       return {CommandStatus::RejectedState, IdentificationField::None};
     }

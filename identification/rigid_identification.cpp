@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <Eigen/Dense>
 
+#include "identification/steps_experiment.hpp"
+
 namespace slimo::identification {
 
 namespace {
@@ -395,17 +397,7 @@ std::vector<double> model_counts(const KnownDrive& drive, const ExperimentRecord
 }  // namespace
 
 firmware::IdentificationSet rigid_experiment() {
-  firmware::IdentificationSet s{};
-  s.kind = firmware::ExcitationKind::Steps;
-  s.amplitude = 0.3F;
-  s.duration = 3.0F;
-  s.travel = 0.3F;
-  s.speed_limit = 0.9F;
-  s.period = 0.15F;
-  s.k_p = 6.0F;
-  s.k_d = 10.0F;
-  firmware::seal(s);
-  return s;
+  return steps_experiment({});
 }
 
 RigidIdentification identify_rigid(const KnownDrive& drive, const ExperimentRecord& record) {

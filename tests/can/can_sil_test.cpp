@@ -14,9 +14,9 @@
 #include "can/replay.hpp"
 #include "firmware/drive_can_node.hpp"
 #include "firmware/protocol/sil_bridge_tables.hpp"
+#include "identification/steps_experiment.hpp"
 #include "sil/can_sil.hpp"
 #include "tests/support/firmware_sets.hpp"
-#include "tests/support/identification_sets.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
@@ -65,7 +65,7 @@ TEST(CanSil, AnIdentificationRunsOverTheBusAsInTheDirectCall) {
   setup.parameters = testing::firmware_set(testing::bench_spec());
   setup.duration = 0.6;
   setup.identification =  // 200 steps
-      testing::steps_experiment({.duration = 0.5F, .period = 0.1F, .k_p = 6.0F, .k_d = 10.0F});
+      identification::steps_experiment({.duration = 0.5F, .travel = 0.2F, .period = 0.1F});
   const auto direct = sil::run_hybrid(setup);
   const auto bus = sil::run_hybrid_on_bus(setup, {});
   ASSERT_EQ(direct.identification.size(), 200U);

@@ -12,8 +12,8 @@
 
 #include "firmware/drive_controller.hpp"
 #include "hal/host/host_hal.hpp"
+#include "identification/steps_experiment.hpp"
 #include "tests/support/firmware_sets.hpp"
-#include "tests/support/identification_sets.hpp"
 
 namespace slimo::firmware {
 namespace {
@@ -327,8 +327,12 @@ std::vector<std::uint32_t> words_of(const IdentificationSet& s) {
 }
 
 IdentificationSet small_steps() {  // 40 steps
-  return testing::steps_experiment(
-      {.amplitude = 0.2F, .duration = 0.1F, .travel = 0.5F, .period = 0.02F});
+  return identification::steps_experiment({.amplitude = 0.2F,
+                                           .duration = 0.1F,
+                                           .travel = 0.5F,
+                                           .period = 0.02F,
+                                           .k_p = 0.0F,
+                                           .k_d = 0.0F});
 }
 
 std::int64_t last_identification_result(const std::vector<protocol::DecodedFrame>& frames) {

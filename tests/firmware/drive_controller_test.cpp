@@ -7,8 +7,8 @@
 
 #include "design/zero_order_hold.hpp"
 #include "hal/host/host_hal.hpp"
+#include "identification/steps_experiment.hpp"
 #include "tests/support/firmware_sets.hpp"
-#include "tests/support/identification_sets.hpp"
 
 namespace slimo::firmware {
 namespace {
@@ -318,7 +318,7 @@ TEST(DriveController, DacCodeQuantizesAndSaturates) {
 
 // The centring: with the bench's 1 / (T_m T_theta) = 570, 58 rad/s and damping 0.3.
 IdentificationSet identification(float duration) {
-  return testing::steps_experiment({.duration = duration, .k_p = 6.0F, .k_d = 10.0F});
+  return identification::steps_experiment({.duration = duration, .travel = 0.2F, .period = 0.2F});
 }
 
 TEST(DriveController, IdentificationRunsItsDurationThenHoldsReady) {

@@ -6,9 +6,9 @@
 
 #include "firmware/identification_excitation.hpp"
 #include "firmware/identification_set.hpp"
+#include "identification/steps_experiment.hpp"
 #include "tests/support/enum_names_check.hpp"
 #include "tests/support/firmware_sets.hpp"
-#include "tests/support/identification_sets.hpp"
 
 namespace slimo::firmware {
 namespace {
@@ -18,8 +18,8 @@ ParameterSet bench() {
 }
 
 IdentificationSet steps_set() {
-  return testing::steps_experiment(
-      {.duration = 2.0F, .travel = 0.05F, .speed_limit = 0.5F, .k_p = 6.0F, .k_d = 0.5F});
+  return identification::steps_experiment(
+      {.duration = 2.0F, .travel = 0.05F, .speed_limit = 0.5F, .period = 0.2F, .k_d = 0.5F});
 }
 
 TEST(IdentificationSet, AValidSetIsAccepted) {

@@ -22,9 +22,9 @@
 #include "can/protocol_catalog.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "firmware/supervisor.hpp"
+#include "identification/steps_experiment.hpp"
 #include "sil/pil/qemu_target.hpp"
 #include "tests/support/firmware_sets.hpp"
-#include "tests/support/identification_sets.hpp"
 
 namespace slimo {
 namespace {
@@ -263,12 +263,13 @@ TEST(DriveImage, RunsAnIdentificationOnItsTickAndStreamsEveryStep) {
                               });
   ASSERT_TRUE(ready);
   // 300 steps, the sign changing every 10.
-  const firmware::IdentificationSet set = testing::steps_experiment({.amplitude = 0.25F,
-                                                                     .duration = 0.75F,
-                                                                     .travel = 0.1F,
-                                                                     .speed_limit = 0.5F,
-                                                                     .period = 0.05F,
-                                                                     .k_p = 5.0F});
+  const firmware::IdentificationSet set = identification::steps_experiment({.amplitude = 0.25F,
+                                                                            .duration = 0.75F,
+                                                                            .travel = 0.1F,
+                                                                            .speed_limit = 0.5F,
+                                                                            .period = 0.05F,
+                                                                            .k_p = 5.0F,
+                                                                            .k_d = 0.0F});
   can::start_identification(*b.bus, b.requests, set, {});
   std::vector<fw::DecodedFrame> samples;
   collect(*b.bus, b.requests.node_id, fw::Command::IdentificationSample, 300,
