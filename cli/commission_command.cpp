@@ -6,6 +6,7 @@
 #include <complex>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -92,11 +93,14 @@ design::Roots poles_on(const Design& d, const plant_models::PlantParameters& pla
   return design::to_continuous(design::eigenvalues(loop.closed_loop()), d.result.request.T_E);
 }
 
-// Each pole of `designed` against the nearest one left of `reference`: the largest relative
-// distance.
-double largest_pole_error(design::Roots designed, design::Roots reference) {
+// Each pole of `reference` against the nearest one of `designed` not yet taken: the largest
+// relative distance.
+double largest_pole_error(design::Roots designed, const design::Roots& reference) {
   double worst = 0.0;
   for (const auto& p : reference) {
+    if (designed.empty()) {  // not the same loop: no pole to compare with
+      return std::numeric_limits<double>::infinity();
+    }
     const auto nearest = std::min_element(designed.begin(), designed.end(), [&](auto a, auto b) {
       return std::abs(a - p) < std::abs(b - p);
     });
@@ -305,18 +309,9 @@ int commission(const CommissionOptions& o) {
                       {"--out", o.axis.out},
                       {"--params-out", o.params_out}});
   Experiment e;
-  try {
-    e = run_experiment(o.axis);
-  } catch (const ExperimentFailed& failed) {
-    report_failure("commission", kExitRunFailed, failed.what());
-    return kExitRunFailed;
-  }
   RigidIdentification id;
-  try {
-    id = identification::identify_rigid(e.drive, e.record);
-  } catch (const identification::IdentificationError& error) {
-    report_failure("commission", kExitNotIdentified, error.what());
-    return kExitNotIdentified;
+  if (const ExitStatus failed = identify_axis("commission", o.axis, e, id); failed != kExitOk) {
+    return failed;
   }
   const plant_models::PlantParameters identified = identified_plant(e, id);
   const Design design = design_for(identified);
@@ -403,21 +398,12 @@ void add_commission_command(CLI::App& app, int& exit_code) {
       "rise time of the prediction); 1 a mismatch; 2 bad input; 3 the experiment or the step "
       "faulted; 5 the experiment does not determine the plant.");
   IdentifyOptions& a = o->axis;
-  cmd->add_flag("--sil", a.sil, "commission the simulated axis --plant/--set say");
-  add_plant_flags(*cmd, a.plant, "rigid", a.set);
-  cmd->add_option("--friction", a.friction,
-                  "dry friction on the simulated axis, STATIC[,COULOMB] (per-unit or N m)");
-  cmd->add_option("--torque", a.torque,
-                  "a constant resistant torque on the simulated axis (per-unit or N m)")
-      ->check(physical_check(plant_models::Quantity::Torque));
-  cmd->add_option("--experiment", a.experiment,
-                  "the identification experiment, a TOML [experiment] table");
+  add_axis_flags(*cmd, a,
+                 "--sil: record the experiment's bus traffic; the verification's (the download "
+                 "and the step) goes to LOG-verification beside it");
   cmd->add_option("--step", o->step, "the verification step's set point theta_c (per-unit)")
       ->check(bounded_number_check(-sil::kMaxSetpoint, sil::kMaxSetpoint, "a per-unit position"))
       ->capture_default_str();
-  cmd->add_option("--candump", a.candump,
-                  "record the experiment's bus traffic; the verification's (the download and the "
-                  "step) goes to LOG-verification beside it");
   cmd->add_option("--out", a.out, "write the identified plant as a plant file (TOML)");
   cmd->add_option("--params-out", o->params_out, "write the designed parameter set (TOML)");
   cmd->add_flag("--json", a.json, "print the report as JSON");

@@ -336,4 +336,35 @@ nlohmann::json identification_in_si(nlohmann::json j, const plant_models::PlantP
   return j;
 }
 
+void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help) {
+  cmd.add_flag("--sil", o.sil, "run the experiment on the simulated axis --plant/--set say");
+  add_plant_flags(cmd, o.plant, "rigid", o.set);
+  cmd.add_option("--friction", o.friction,
+                 "--sil: dry friction on the simulated axis, STATIC[,COULOMB] (per-unit or N m)");
+  cmd.add_option("--torque", o.torque,
+                 "--sil: a constant resistant torque on the simulated axis (per-unit or N m)")
+      ->check(physical_check(plant_models::Quantity::Torque));
+  cmd.add_option("--experiment", o.experiment,
+                 "--sil: the experiment, a TOML [experiment] table (keys it leaves out: the "
+                 "default, 3 s of current steps of +-0.3)");
+  cmd.add_option("--candump", o.candump, candump_help);
+}
+
+ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o, Experiment& e,
+                         RigidIdentification& id) {
+  try {
+    e = run_experiment(o);
+  } catch (const ExperimentFailed& failed) {
+    report_failure(command, kExitRunFailed, failed.what());
+    return kExitRunFailed;
+  }
+  try {
+    id = identification::identify_rigid(e.drive, e.record);
+  } catch (const identification::IdentificationError& error) {
+    report_failure(command, kExitNotIdentified, error.what());
+    return kExitNotIdentified;
+  }
+  return kExitOk;
+}
+
 }  // namespace slimo::cli

@@ -6,10 +6,13 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli/command_errors.hpp"
 #include "cli/simulation_options.hpp"
 #include "identification/experiment_record.hpp"
 #include "identification/rigid_identification.hpp"
@@ -54,6 +57,10 @@ struct Experiment {
   std::vector<std::string> warnings;
 };
 
+// The flags of the axis and its experiment: --sil, --plant, --set, --friction, --torque,
+// --experiment, --candump (its help `candump_help`).
+void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help);
+
 // The plant the drive's known side comes from: --params' or --plant/--set's.
 [[nodiscard]] plant_models::PlantParameters known_plant(const IdentifyOptions& o);
 // Refuses an axis kind slimo does not identify (the two-mass one, by name).
@@ -69,6 +76,12 @@ void check_sources(const IdentifyOptions& o);
 // The experiment on the simulated axis or from the log; throws ExperimentFailed for one that
 // faulted, std::runtime_error for bad input.
 [[nodiscard]] Experiment run_experiment(const IdentifyOptions& o);
+
+// The experiment and the identification of the rigid mechanics from it, into e and id; a
+// verdict is reported for `command` and returned: kExitRunFailed for an experiment that
+// faulted, kExitNotIdentified for data that do not determine the plant; else kExitOk.
+[[nodiscard]] ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o,
+                                       Experiment& e, identification::RigidIdentification& id);
 
 // The result as `slimo identify --json` gives it (docs/identification.md).
 [[nodiscard]] nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e,

@@ -87,17 +87,8 @@ int identify(const IdentifyOptions& o) {
   check_kind(o, known_plant(o));
   Experiment e;
   RigidIdentification id;
-  try {
-    e = run_experiment(o);
-  } catch (const ExperimentFailed& failed) {
-    report_failure("identify", kExitRunFailed, failed.what());
-    return kExitRunFailed;
-  }
-  try {
-    id = identification::identify_rigid(e.drive, e.record);
-  } catch (const identification::IdentificationError& error) {
-    report_failure("identify", kExitNotIdentified, error.what());
-    return kExitNotIdentified;
+  if (const ExitStatus failed = identify_axis("identify", o, e, id); failed != kExitOk) {
+    return failed;
   }
   nlohmann::json j = identification_json(o, e, id);
   if (o.units == "si") {
@@ -135,19 +126,9 @@ void add_identify_command(CLI::App& app, int& exit_code) {
       "determine the plant (too little motion, too few runs in a direction), with what to "
       "change.");
   cmd->add_option("LOG", o->log, "a candump log of the experiment (a bench's; --kind required)");
-  cmd->add_flag("--sil", o->sil, "run the experiment on the simulated axis --plant/--set say");
-  add_plant_flags(*cmd, o->plant, "rigid", o->set);
+  add_axis_flags(*cmd, *o, "--sil: record the bus traffic as a candump log");
   cmd->add_option("--kind", o->kind, "the axis to identify: rigid (two-mass: not yet)")
       ->check(CLI::IsMember({"rigid", "two-mass"}));
-  cmd->add_option("--friction", o->friction,
-                  "--sil: dry friction on the simulated axis, STATIC[,COULOMB] (per-unit or N m)");
-  cmd->add_option("--torque", o->torque,
-                  "--sil: a constant resistant torque on the simulated axis (per-unit or N m)")
-      ->check(physical_check(plant_models::Quantity::Torque));
-  cmd->add_option("--experiment", o->experiment,
-                  "--sil: the experiment, a TOML [experiment] table (keys it leaves out: the "
-                  "default, 3 s of current steps of +-0.3)");
-  cmd->add_option("--candump", o->candump, "--sil: record the bus traffic as a candump log");
   cmd->add_option("--params", o->params,
                   "the drive's parameter set (TOML): --sil runs it; a LOG's drive ran it "
                   "(default: the log's own, else the design for --plant)");

@@ -409,6 +409,7 @@ RigidIdentification identify_rigid(const KnownDrive& drive, const ExperimentReco
   const double T_theta = drive.plant.T_theta;
   id.estimate = fit_leaving_out_misfits(systems, T_theta, drive.plant.N_cap, id);
   std::vector<Run> kept;
+  kept.reserve(systems.size());
   for (const auto& sys : systems) {
     kept.push_back(sys.run);
   }
