@@ -26,12 +26,12 @@ enum ExitStatus : int {
 // The classes, for `slimo --help`.
 inline constexpr const char* kExitStatusHelp =
     "Exit status, by class, for every command: 0 done (a run that settled, or not_settled); 1 "
-    "a mismatch (replay --check: the firmware's answers differ from the log; decode: frames no "
-    "definition has; monitor: no frame of the drive came); 2 bad input (a flag, file, design or "
-    "bus) or a failed write; 3 a run "
-    "that faulted or was aborted; 4 a run that did not settle, when --require-settled asks it "
-    "to; 5 an identification the experiment's data do not determine (identify). With --json a "
-    "failure is one JSON object on stderr: "
+    "a mismatch (commission: the measured step differs from the prediction; replay --check: "
+    "the firmware's answers differ from the log; decode: frames no definition has; monitor: no "
+    "frame of the drive came); 2 bad input (a flag, file, design or bus) or a failed write; 3 "
+    "a run that faulted or was aborted; 4 a run that did not settle, when --require-settled "
+    "asks it to; 5 an identification the experiment's data do not determine (identify, "
+    "commission). With --json a failure is one JSON object on stderr: "
     "{\"command\", \"exit_status\", \"class\", \"message\"}.";
 
 // Whether failures are reported as JSON: main decides it once, from the command line.
