@@ -118,11 +118,6 @@ nlohmann::json poles_json(const design::Roots& r) {
   return out;
 }
 
-double default_duration(const parameters::ParameterFile& set, double step) {
-  const double n = set.limits.speed_limit == design::SpeedLimitMode::None ? 1.0 : set.limits.n_max;
-  return 0.5 + std::abs(step) * set.plant.T_theta / n;
-}
-
 // A verification step: the run, and its time to 90 % of the step. The compared rise time is
 // that one: the run's own (to the crossing once it overshoots) jumps where the overshoot
 // passes zero, and the crossing of a slow approach is ill-conditioned (a tangent).

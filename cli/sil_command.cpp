@@ -185,6 +185,8 @@ sil::OutputUnits output_units(const Run& run, const parameters::ParameterFile& s
                            set.gains.record.k_i, design::info(set.structure).speed_control);
 }
 
+}  // namespace
+
 double default_duration(const parameters::ParameterFile& p, double step) {
   if (design::info(p.structure).speed_control) {
     return 0.2;
@@ -193,6 +195,8 @@ double default_duration(const parameters::ParameterFile& p, double step) {
   const double n = p.limits.speed_limit == design::SpeedLimitMode::None ? 1.0 : p.limits.n_max;
   return 0.5 + std::abs(step) * p.plant.T_theta / n;
 }
+
+namespace {
 
 std::vector<sil::TimedValue> timed(const std::vector<parameters::ScenarioStep>& steps) {
   std::vector<sil::TimedValue> out;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/simulation_options.hpp"
+#include "parameters/parameter_file.hpp"
 #include "sil/hybrid_simulation.hpp"
 
 namespace slimo::cli {
@@ -21,6 +22,10 @@ void add_sil_command(CLI::App& app, int& exit_code, TraceSink sink);
 void add_plant_command(CLI::App& app, int& exit_code);
 // `slimo pil`: the firmware image on the emulated Cortex-M4F over SLCAN.
 void add_pil_command(CLI::App& app, int& exit_code);
+
+// The duration of a run of set p with this first set point when none is given: 0.2 s for a
+// speed structure, else the travel at the speed limit plus 0.5 s to settle.
+[[nodiscard]] double default_duration(const parameters::ParameterFile& p, double step);
 
 // Changes a run's setup (the axis and the drive slimo sil would run) before it runs.
 using AxisChange = std::function<void(sil::HybridSetup&)>;
