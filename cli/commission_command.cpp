@@ -297,22 +297,30 @@ int commission(const CommissionOptions& o) {
         "give --sil: slimo commission runs on the simulated axis (a drive on a bus, --bus, is "
         "not built yet)");
   }
-  check_kind(o.axis, known_plant(o.axis));
+  if (axis_kind(o.axis, known_plant(o.axis)) == AxisKind::TwoMass) {
+    throw std::runtime_error(
+        "the two-mass axis' commissioning is not built yet: slimo identify --kind two-mass "
+        "identifies it (--out PLANT.toml), slimo design --plant PLANT.toml designs for it; "
+        "slimo commission takes a rigid axis (--kind rigid: a two-mass axis as its rigid "
+        "equivalent)");
+  }
   io::check_distinct({{"--experiment", o.axis.experiment},
                       {"--candump", o.axis.candump},
                       {"the verification's candump", verification_log(o.axis.candump)},
                       {"--out", o.axis.out},
                       {"--params-out", o.params_out}});
   Experiment e;
-  RigidIdentification id;
-  if (const ExitStatus failed = identify_axis("commission", o.axis, e, id); failed != kExitOk) {
+  Identification found;
+  if (const ExitStatus failed = identify_axis("commission", o.axis, AxisKind::Rigid, e, found);
+      failed != kExitOk) {
     return failed;
   }
-  const plant_models::PlantParameters identified = identified_plant(e, id);
+  const auto& id = std::get<RigidIdentification>(found);
+  const plant_models::PlantParameters identified = identified_plant(e, found);
   const Design design = design_for(identified);
   nlohmann::json j;
   j["step"] = o.step;
-  j["identified"] = identification_json(o.axis, e, id);
+  j["identified"] = identification_json(o.axis, e, found);
   j["design"] = design_json(design);
   nlohmann::json extra;
   const StepRun predicted = step_run(
@@ -361,7 +369,7 @@ int commission(const CommissionOptions& o) {
   j["parameter_file"] =
       o.params_out.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.params_out);
   if (!o.axis.out.empty()) {
-    io::write_file(o.axis.out, plant_file_text(e, id));
+    io::write_file(o.axis.out, plant_file_text(e, found));
   }
   if (!o.params_out.empty()) {
     parameters::write_parameter_file(o.params_out, design.set);

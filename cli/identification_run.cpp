@@ -21,15 +21,25 @@ namespace slimo::cli {
 
 using identification::RigidIdentification;
 using identification::RigidMechanics;
+using identification::TwoMassIdentification;
+using identification::TwoMassMechanics;
 
 namespace {
 
-parameters::ExperimentFile experiment_of(const IdentifyOptions& o) {
-  const firmware::IdentificationSet defaults = identification::rigid_experiment();
+parameters::ExperimentFile experiment_of(const IdentifyOptions& o, AxisKind kind) {
+  const firmware::IdentificationSet defaults = kind == AxisKind::TwoMass
+                                                   ? identification::two_mass_experiment()
+                                                   : identification::rigid_experiment();
   if (o.experiment.empty()) {
     return {defaults, "", {}};
   }
   return parameters::read_experiment_file(o.experiment, defaults);
+}
+
+nlohmann::json mechanics_json(const TwoMassMechanics& m) {
+  return {{"T_M", m.T_M},         {"T_L", m.T_L},          {"k_t", m.k_t},
+          {"delta_0", m.delta_0}, {"coulomb", m.coulomb},  {"motor_coulomb", m.motor_coulomb},
+          {"omega_0", m.omega_0}, {"omega_0L", m.omega_0L}};
 }
 
 nlohmann::json mechanics_json(const RigidMechanics& m) {
@@ -42,8 +52,8 @@ nlohmann::json mechanics_json(const RigidMechanics& m) {
 }
 
 // The experiment run on the simulated axis; its truth kept for the report.
-Experiment sil_experiment(const IdentifyOptions& o) {
-  const parameters::ExperimentFile experiment = experiment_of(o);
+Experiment sil_experiment(const IdentifyOptions& o, AxisKind kind) {
+  const parameters::ExperimentFile experiment = experiment_of(o, kind);
   Experiment e;
   nlohmann::json extra;
   const sil::SimulationResult r = run_on_axis(
@@ -154,20 +164,15 @@ plant_models::PlantParameters known_plant(const IdentifyOptions& o) {
                           : parameters::read_parameter_file(o.params).plant;
 }
 
-// The axis to identify: --kind, else the plant's kind. The one kind identified so far is the
-// rigid one (a two-mass axis as its rigid equivalent with --kind rigid, T_m = T_M + T_L).
-void check_kind(const IdentifyOptions& o, const plant_models::PlantParameters& plant) {
+// The axis to identify: --kind, else the plant's kind (a two-mass axis as its rigid
+// equivalent with --kind rigid, T_m = T_M + T_L).
+AxisKind axis_kind(const IdentifyOptions& o, const plant_models::PlantParameters& plant) {
   const std::string kind = o.kind.empty() ? std::string(name_of(plant.kind)) : o.kind;
   if (kind == "rigid") {
-    return;
+    return AxisKind::Rigid;
   }
   if (kind == "two-mass") {
-    throw std::runtime_error(fmt::format(
-        "{}: the two-mass identification (resonance, k_t, delta_0) is not built yet; slimo "
-        "identifies the rigid mechanics (--kind rigid: a two-mass axis as its rigid "
-        "equivalent)",
-        o.kind.empty() ? fmt::format("--plant {} is a two-mass axis", plant.preset)
-                       : std::string("--kind two-mass")));
+    return AxisKind::TwoMass;
   }
   throw std::runtime_error(
       fmt::format("--plant {}: a {} plant has no mechanics to identify", plant.preset, kind));
@@ -240,30 +245,38 @@ SimulationOptions axis_options(const IdentifyOptions& o) {
   return so;
 }
 
-Experiment run_experiment(const IdentifyOptions& o) {
-  return o.sil ? sil_experiment(o) : log_experiment(o);
+Experiment run_experiment(const IdentifyOptions& o, AxisKind kind) {
+  return o.sil ? sil_experiment(o, kind) : log_experiment(o);
 }
 
-nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e,
-                                   const RigidIdentification& id) {
+namespace {
+
+nlohmann::json common_json(const IdentifyOptions& o, const Experiment& e, const char* kind,
+                           const std::vector<std::string>& found) {
   nlohmann::json j;
-  j["kind"] = "rigid";
+  j["kind"] = kind;
   j["units"] = "pu";
   j["source"] = o.sil ? "sil" : o.log;
   j["plant"] = e.drive.plant.preset;
+  j["experiment"] = experiment_json(e);
+  std::vector<std::string> warnings = e.warnings;
+  warnings.insert(warnings.end(), found.begin(), found.end());
+  j["warnings"] = warnings;
+  return j;
+}
+
+nlohmann::json rigid_json(const IdentifyOptions& o, const Experiment& e,
+                          const RigidIdentification& id) {
+  nlohmann::json j = common_json(o, e, "rigid", id.warnings);
   j["method"] =
       "equation error on the runs of motion (the equation of motion integrated twice, each "
       "run's start projected out); 95 % intervals by the jackknife over the runs";
   j["parameters"] = mechanics_json(id.estimate);
   j["confidence"] = mechanics_json(id.half_width);
   j["viscous_determined"] = id.viscous_determined;
-  j["experiment"] = experiment_json(e);
   j["fit"] = {{"rms_residual", id.rms_residual},   {"rms_residual_unit", "counts"},
               {"samples_used", id.samples_used},   {"runs_forward", id.runs_forward},
               {"runs_backward", id.runs_backward}, {"runs_left_out", id.runs_left_out}};
-  std::vector<std::string> warnings = e.warnings;
-  warnings.insert(warnings.end(), id.warnings.begin(), id.warnings.end());
-  j["warnings"] = warnings;
   if (e.truth) {
     j["simulated"] = {{"T_m", e.truth->plant.T_m},
                       {"coulomb", e.truth->friction.coulomb},
@@ -274,9 +287,50 @@ nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e
   return j;
 }
 
+nlohmann::json two_mass_json(const IdentifyOptions& o, const Experiment& e,
+                             const TwoMassIdentification& id) {
+  nlohmann::json j = common_json(o, e, "two-mass", id.warnings);
+  j["method"] =
+      "output error: the exact sampled two-mass model (a rigid body and the twist's "
+      "oscillator, driven by the current) fitted to both encoders' counts, its linear unknowns "
+      "by least squares inside, omega_0, delta_0 and T_L / T_M by Levenberg-Marquardt from a "
+      "grid; 95 % intervals from the fit's Jacobian, clustered over 0.15 s";
+  j["parameters"] = mechanics_json(id.estimate);
+  j["confidence"] = mechanics_json(id.half_width);
+  j["fit"] = {{"rms_residual", id.rms_residual},
+              {"rms_residual_unit", "counts"},
+              {"samples_used", id.samples_used},
+              {"segments", id.segments},
+              {"iterations", id.iterations}};
+  if (e.truth) {
+    const plant_models::PlantParameters& p = e.truth->plant;
+    const plant_models::TwoMassEigenfrequencies f = plant_models::two_mass_eigenfrequencies(p);
+    j["simulated"] = {{"T_M", p.T_M},
+                      {"T_L", p.T_L},
+                      {"k_t", p.k_t},
+                      {"delta_0", p.delta_0},
+                      {"omega_0", f.omega_0},
+                      {"omega_0L", f.omega_0L},
+                      {"coulomb", e.truth->friction.coulomb},
+                      {"stiction", e.truth->friction.stiction}};
+  }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e,
+                                   const Identification& id) {
+  if (const auto* two_mass = std::get_if<TwoMassIdentification>(&id)) {
+    return two_mass_json(o, e, *two_mass);
+  }
+  return rigid_json(o, e, std::get<RigidIdentification>(id));
+}
+
+namespace {
+
 // The plant file of the identified axis: the known plant with the identified mechanics and
 // friction (stiction unknown: taken as the Coulomb friction).
-
 plant_models::PlantParameters identified_plant(const Experiment& e, const RigidIdentification& id) {
   plant_models::PlantParameters p = e.drive.plant;
   p.kind = plant_models::PlantKind::Rigid;
@@ -288,18 +342,84 @@ plant_models::PlantParameters identified_plant(const Experiment& e, const RigidI
   return p;
 }
 
+plant_models::PlantParameters identified_plant(const Experiment& e,
+                                               const TwoMassIdentification& id) {
+  plant_models::PlantParameters p = e.drive.plant;
+  p.kind = plant_models::PlantKind::TwoMass;
+  p.preset = "identified";
+  p.T_M = id.estimate.T_M;
+  p.T_L = id.estimate.T_L;
+  p.k_t = id.estimate.k_t;
+  p.delta_0 = id.estimate.delta_0;
+  p.defaults.coulomb = std::max(id.estimate.coulomb, 0.0);
+  p.defaults.stiction = p.defaults.coulomb;
+  p.defaults.motor_coulomb = std::max(id.estimate.motor_coulomb, 0.0);
+  p.defaults.motor_stiction = p.defaults.motor_coulomb;
+  p.defaults.viscous = 0.0;
+  return p;
+}
+
+std::string source_comment(const Experiment& e) {
+  return fmt::format(
+      "identified by slimo identify from {} (the electrical side and the encoder: plant {})",
+      e.source, e.drive.plant.preset);
+}
+
+std::string plant_file_text(const Experiment& e, const TwoMassIdentification& id) {
+  const TwoMassMechanics& h = id.half_width;
+  return parameters::per_unit_plant_text(
+      identified_plant(e, id),
+      {source_comment(e),
+       fmt::format("95 % intervals: T_M +-{:.3g} s, T_L +-{:.3g} s, k_t +-{:.3g}, delta_0 "
+                   "+-{:.3g}, coulomb +-{:.3g}, motor coulomb +-{:.3g}",
+                   h.T_M, h.T_L, h.k_t, h.delta_0, h.coulomb, h.motor_coulomb),
+       fmt::format("resonance omega_0 = {:.6g} +-{:.3g} rad/s, antiresonance omega_0L = {:.6g} "
+                   "+-{:.3g} rad/s; stiction not identified: taken as coulomb; no viscous term",
+                   id.estimate.omega_0, h.omega_0, id.estimate.omega_0L, h.omega_0L)});
+}
+
 std::string plant_file_text(const Experiment& e, const RigidIdentification& id) {
   const plant_models::PlantParameters p = identified_plant(e, id);
   const RigidMechanics& h = id.half_width;
   return parameters::per_unit_plant_text(
-      p, {fmt::format("identified by slimo identify from {} (the electrical side and the "
-                      "encoder: plant {})",
-                      e.source, e.drive.plant.preset),
+      p, {source_comment(e),
           fmt::format("95 % intervals: T_m +-{:.3g} s, coulomb +-{:.3g}, viscous +-{:.3g}", h.T_m,
                       h.coulomb, h.viscous),
           fmt::format("resistant torque m_r = {:.6g} +-{:.3g} (a run's --torque, not the "
                       "plant's); stiction not identified: taken as coulomb",
                       id.estimate.resistant_torque, h.resistant_torque)});
+}
+
+}  // namespace
+
+plant_models::PlantParameters identified_plant(const Experiment& e, const Identification& id) {
+  return std::visit([&](const auto& found) { return identified_plant(e, found); }, id);
+}
+
+std::string plant_file_text(const Experiment& e, const Identification& id) {
+  return std::visit([&](const auto& found) { return plant_file_text(e, found); }, id);
+}
+
+identification::IdentificationFigure identification_figure(const Experiment& e,
+                                                           const Identification& id) {
+  identification::IdentificationFigure f;
+  if (const auto* two_mass = std::get_if<TwoMassIdentification>(&id)) {
+    const TwoMassMechanics& m = two_mass->estimate;
+    f.title = fmt::format(
+        "slimo identify: the two-mass axis from {}, T_M = {:.4g} s, T_L = {:.4g} s, k_t = {:.4g}, "
+        "delta_0 = {:.3g}",
+        e.source, m.T_M, m.T_L, m.k_t, m.delta_0);
+    f.model_motor = two_mass->model_motor_counts;
+    f.model_load = two_mass->model_load_counts;
+    f.motor_response = two_mass->motor_response;
+    f.load_response = two_mass->load_response;
+    return f;
+  }
+  const auto& rigid = std::get<RigidIdentification>(id);
+  f.title = fmt::format("slimo identify: the rigid axis from {}, T_m = {:.4g} s", e.source,
+                        rigid.estimate.T_m);
+  f.model_motor = rigid.model_counts;
+  return f;
 }
 
 nlohmann::json identification_in_si(nlohmann::json j, const plant_models::PlantParameters& p) {
@@ -311,6 +431,10 @@ nlohmann::json identification_in_si(nlohmann::json j, const plant_models::PlantP
     double factor;
   } kConversions[] = {
       {"T_m", "J_kg_m2", b.torque_Nm / b.speed_rad_s},
+      {"T_M", "J_M_kg_m2", b.torque_Nm / b.speed_rad_s},
+      {"T_L", "J_L_kg_m2", b.torque_Nm / b.speed_rad_s},
+      {"k_t", "K_theta_Nm_per_rad", b.torque_Nm / b.position_rad},
+      {"motor_coulomb", "motor_coulomb_Nm", b.torque_Nm},
       {"coulomb", "coulomb_Nm", b.torque_Nm},
       {"coulomb_forward", "coulomb_forward_Nm", b.torque_Nm},
       {"coulomb_backward", "coulomb_backward_Nm", b.torque_Nm},
@@ -346,20 +470,24 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
       ->check(physical_check(plant_models::Quantity::Torque));
   cmd.add_option("--experiment", o.experiment,
                  "--sil: the experiment, a TOML [experiment] table (keys it leaves out: the "
-                 "default, 3 s of current steps of +-0.3)");
+                 "default, 3 s of current steps of +-0.3; two-mass: 3 s of a PRBS of +-0.6)");
   cmd.add_option("--candump", o.candump, candump_help);
 }
 
-ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o, Experiment& e,
-                         RigidIdentification& id) {
+ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o, AxisKind kind,
+                         Experiment& e, Identification& id) {
   try {
-    e = run_experiment(o);
+    e = run_experiment(o, kind);
   } catch (const ExperimentFailed& failed) {
     report_failure(command, kExitRunFailed, failed.what());
     return kExitRunFailed;
   }
   try {
-    id = identification::identify_rigid(e.drive, e.record);
+    if (kind == AxisKind::TwoMass) {
+      id = identification::identify_two_mass(e.drive, e.record);
+    } else {
+      id = identification::identify_rigid(e.drive, e.record);
+    }
   } catch (const identification::IdentificationError& error) {
     report_failure(command, kExitNotIdentified, error.what());
     return kExitNotIdentified;

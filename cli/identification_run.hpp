@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -15,7 +16,9 @@
 #include "cli/command_errors.hpp"
 #include "cli/simulation_options.hpp"
 #include "identification/experiment_record.hpp"
+#include "identification/identification_plot.hpp"
 #include "identification/rigid_identification.hpp"
+#include "identification/two_mass_identification.hpp"
 #include "plant_models/dry_friction.hpp"
 #include "plant_models/plant_parameters.hpp"
 #include "sil/simulation_types.hpp"
@@ -48,6 +51,12 @@ struct SimulatedAxis {
   double resistant_torque = 0.0;  // the last load step's (per-unit)
 };
 
+enum class AxisKind { Rigid, TwoMass };
+
+// What the identification found: the rigid mechanics or the two-mass axis'.
+using Identification =
+    std::variant<identification::RigidIdentification, identification::TwoMassIdentification>;
+
 // What an identification starts from: the drive that ran the experiment and what it measured.
 struct Experiment {
   identification::KnownDrive drive;
@@ -63,8 +72,9 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
 
 // The plant the drive's known side comes from: --params' or --plant/--set's.
 [[nodiscard]] plant_models::PlantParameters known_plant(const IdentifyOptions& o);
-// Refuses an axis kind slimo does not identify (the two-mass one, by name).
-void check_kind(const IdentifyOptions& o, const plant_models::PlantParameters& plant);
+// The axis to identify: --kind, else the plant's kind; refuses a plant with no mechanics.
+[[nodiscard]] AxisKind axis_kind(const IdentifyOptions& o,
+                                 const plant_models::PlantParameters& plant);
 // Refuses a line that names no source, or both, and flags that belong to the other source.
 void check_sources(const IdentifyOptions& o);
 
@@ -73,29 +83,31 @@ void check_sources(const IdentifyOptions& o);
 // The first fault of a run that ended in one (or its abort), said with what to change.
 [[nodiscard]] std::string experiment_failure(const sil::SimulationResult& r);
 
-// The experiment on the simulated axis or from the log; throws ExperimentFailed for one that
-// faulted, std::runtime_error for bad input.
-[[nodiscard]] Experiment run_experiment(const IdentifyOptions& o);
+// The experiment for the axis kind on the simulated axis or from the log; throws
+// ExperimentFailed for one that faulted, std::runtime_error for bad input.
+[[nodiscard]] Experiment run_experiment(const IdentifyOptions& o, AxisKind kind);
 
-// The experiment and the identification of the rigid mechanics from it, into e and id; a
+// The experiment and the identification of the axis' mechanics from it, into e and id; a
 // verdict is reported for `command` and returned: kExitRunFailed for an experiment that
 // faulted, kExitNotIdentified for data that do not determine the plant; else kExitOk.
 [[nodiscard]] ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o,
-                                       Experiment& e, identification::RigidIdentification& id);
+                                       AxisKind kind, Experiment& e, Identification& id);
 
 // The result as `slimo identify --json` gives it (docs/identification.md).
 [[nodiscard]] nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e,
-                                                 const identification::RigidIdentification& id);
-// identification_json() in SI on the plant's bases (--units si): T_m as the inertia J [kg m^2]
-// (T_m = J Omega_n / M_n, 5.13), torques in N m, k_v in N m s/rad, the travel in rad, the
-// peak current in A; "units": "si".
+                                                 const Identification& id);
+// identification_json() in SI on the plant's bases (--units si): the time constants as
+// inertias [kg m^2] (T = J Omega_n / M_n, 5.13, 6.19), k_t as K_theta [N m/rad] (6.21), torques
+// in N m, k_v in N m s/rad, the travel in rad, the peak current in A; "units": "si".
 [[nodiscard]] nlohmann::json identification_in_si(nlohmann::json j,
                                                   const plant_models::PlantParameters& p);
 // The known plant with the identified mechanics and friction (stiction: the Coulomb friction).
-[[nodiscard]] plant_models::PlantParameters identified_plant(
-    const Experiment& e, const identification::RigidIdentification& id);
+[[nodiscard]] plant_models::PlantParameters identified_plant(const Experiment& e,
+                                                             const Identification& id);
 // identified_plant() as a plant file, with where it comes from and its intervals.
-[[nodiscard]] std::string plant_file_text(const Experiment& e,
-                                          const identification::RigidIdentification& id);
+[[nodiscard]] std::string plant_file_text(const Experiment& e, const Identification& id);
+// The figure --plot draws of it.
+[[nodiscard]] identification::IdentificationFigure identification_figure(const Experiment& e,
+                                                                         const Identification& id);
 
 }  // namespace slimo::cli

@@ -22,14 +22,12 @@ namespace slimo::cli {
 
 namespace {
 
-using identification::RigidIdentification;
-
-void check_paths(const IdentifyOptions& o) {
+void check_paths(const IdentifyOptions& o, AxisKind kind) {
   std::vector<io::NamedPath> paths = {{"LOG", o.log},         {"--experiment", o.experiment},
                                       {"--params", o.params}, {"--candump", o.candump},
                                       {"--out", o.out},       {"--plant", o.plant.value_or("")}};
   if (!o.plot.empty()) {
-    const auto plot = identification::identification_plot_files(o.plot);
+    const auto plot = identification::identification_plot_files(o.plot, kind == AxisKind::TwoMass);
     paths.insert(paths.end(), plot.begin(), plot.end());
   }
   io::check_distinct(paths);
@@ -51,19 +49,33 @@ std::string identification_text(const nlohmann::json& j) {
                                  j["kind"].get<std::string>(), source == "sil" ? "the SIL" : source,
                                  j["experiment"]["duration_s"].get<double>(),
                                  j["experiment"]["samples"].get<std::size_t>());
-  text += (si ? row("T_m", "J_kg_m2", "J", " kg m^2") : row("T_m", "", "T_m", " s")) +
-          row("coulomb", "coulomb_Nm", "coulomb", torque) +
-          row("coulomb_forward", "coulomb_forward_Nm", "  forward", torque) +
-          row("coulomb_backward", "coulomb_backward_Nm", "  backward", torque) +
-          row("resistant_torque", "resistant_torque_Nm", "resistant torque", torque) +
-          row("viscous", "viscous_Nm_s_per_rad", "viscous", si ? " N m s/rad" : "");
   const auto& fit = j["fit"];
-  text += fmt::format(
-      "  fit                rms {:.3g} counts over {} samples, runs {} forward, "
-      "{} backward, {} left out\n",
-      fit["rms_residual"].get<double>(), fit["samples_used"].get<std::size_t>(),
-      fit["runs_forward"].get<int>(), fit["runs_backward"].get<int>(),
-      fit["runs_left_out"].get<int>());
+  if (j["kind"] == "two-mass") {
+    const char* inertia = si ? " kg m^2" : " s";
+    text += row("T_M", "J_M_kg_m2", si ? "J_M" : "T_M", inertia) +
+            row("T_L", "J_L_kg_m2", si ? "J_L" : "T_L", inertia) +
+            row("k_t", "K_theta_Nm_per_rad", si ? "K_theta" : "k_t", si ? " N m/rad" : "") +
+            row("delta_0", "delta_0", "delta_0", "") +
+            row("omega_0", "omega_0", "resonance omega_0", " rad/s") +
+            row("omega_0L", "omega_0L", "  omega_0L", " rad/s") +
+            row("coulomb", "coulomb_Nm", "coulomb (load)", torque) +
+            row("motor_coulomb", "motor_coulomb_Nm", "coulomb (motor)", torque);
+    text += fmt::format("  fit                rms {:.3g} counts over {} samples of both encoders\n",
+                        fit["rms_residual"].get<double>(), fit["samples_used"].get<std::size_t>());
+  } else {
+    text += (si ? row("T_m", "J_kg_m2", "J", " kg m^2") : row("T_m", "", "T_m", " s")) +
+            row("coulomb", "coulomb_Nm", "coulomb", torque) +
+            row("coulomb_forward", "coulomb_forward_Nm", "  forward", torque) +
+            row("coulomb_backward", "coulomb_backward_Nm", "  backward", torque) +
+            row("resistant_torque", "resistant_torque_Nm", "resistant torque", torque) +
+            row("viscous", "viscous_Nm_s_per_rad", "viscous", si ? " N m s/rad" : "");
+    text += fmt::format(
+        "  fit                rms {:.3g} counts over {} samples, runs {} forward, "
+        "{} backward, {} left out\n",
+        fit["rms_residual"].get<double>(), fit["samples_used"].get<std::size_t>(),
+        fit["runs_forward"].get<int>(), fit["runs_backward"].get<int>(),
+        fit["runs_left_out"].get<int>());
+  }
   if (j.contains("simulated")) {
     std::string values;
     for (const auto& [name, value] : j["simulated"].items()) {
@@ -83,11 +95,11 @@ std::string identification_text(const nlohmann::json& j) {
 
 int identify(const IdentifyOptions& o) {
   check_sources(o);
-  check_paths(o);
-  check_kind(o, known_plant(o));
+  const AxisKind kind = axis_kind(o, known_plant(o));
+  check_paths(o, kind);
   Experiment e;
-  RigidIdentification id;
-  if (const ExitStatus failed = identify_axis("identify", o, e, id); failed != kExitOk) {
+  Identification id;
+  if (const ExitStatus failed = identify_axis("identify", o, kind, e, id); failed != kExitOk) {
     return failed;
   }
   nlohmann::json j = identification_json(o, e, id);
@@ -99,10 +111,7 @@ int identify(const IdentifyOptions& o) {
     io::write_file(o.out, plant_file_text(e, id));
   }
   if (!o.plot.empty()) {
-    identification::write_identification_plot(
-        o.plot, e.record, id.model_counts,
-        fmt::format("slimo identify: the rigid axis from {}, T_m = {:.4g} s", e.source,
-                    id.estimate.T_m));
+    identification::write_identification_plot(o.plot, e.record, identification_figure(e, id));
   }
   std::cout << (o.json ? j.dump(2) + "\n" : identification_text(j));
   return kExitOk;
@@ -118,16 +127,18 @@ void add_identify_command(CLI::App& app, int& exit_code) {
       "(--sil), or from a candump LOG of one; JSON, a plant file for slimo design --plant, a "
       "plot");
   cmd->footer(
-      "The drive runs the experiment in its IDENTIFYING state (current steps held near the "
-      "start by a centring loop; docs/identification.md) and streams its encoder counts and "
-      "w_1 at every T_E; the identification sees only that. Per-unit on the plant's bases.\n"
+      "The drive runs the experiment in its IDENTIFYING state (current steps, or a PRBS for a "
+      "two-mass axis, held near the start by a centring loop; docs/identification.md) and "
+      "streams its encoder counts and w_1 at every T_E; the identification sees only that. "
+      "Per-unit on the plant's bases.\n"
       "Exit status: 0 identified; 2 bad input (a flag, file, log) or a failed write; 3 the "
       "experiment faulted (the axis left its window or its speed limit); 5 the data do not "
       "determine the plant (too little motion, too few runs in a direction), with what to "
       "change.");
   cmd->add_option("LOG", o->log, "a candump log of the experiment (a bench's; --kind required)");
   add_axis_flags(*cmd, *o, "--sil: record the bus traffic as a candump log");
-  cmd->add_option("--kind", o->kind, "the axis to identify: rigid (two-mass: not yet)")
+  cmd->add_option("--kind", o->kind,
+                  "the axis to identify: rigid or two-mass (default: the plant's kind)")
       ->check(CLI::IsMember({"rigid", "two-mass"}));
   cmd->add_option("--params", o->params,
                   "the drive's parameter set (TOML): --sil runs it; a LOG's drive ran it "
@@ -137,12 +148,13 @@ void add_identify_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--out", o->out, "write the identified plant as a plant file (TOML)");
   cmd->add_option("--plot", o->plot,
-                  "render the measured counts against the model's with gnuplot (FILE.png, .svg, "
-                  ".pdf; no extension: both .png and .svg)");
+                  "render the measured counts against the model's with gnuplot, and a two-mass "
+                  "axis' frequency response (FILE.png, .svg, .pdf; no extension: both .png and "
+                  ".svg)");
   cmd->add_flag("--json", o->json, "print the result as JSON");
   cmd->add_option("--units", o->units,
                   "the result per-unit (pu: as --set names them) or in SI on the plant's bases "
-                  "(si: J in kg m^2, torques in N m)")
+                  "(si: inertias in kg m^2, torques in N m, K_theta in N m/rad)")
       ->check(units_check())
       ->capture_default_str();
   cmd->callback(

@@ -67,35 +67,28 @@ std::vector<Run> runs_of(const ExperimentRecord& r) {
   return runs;
 }
 
-// phi i integrated once and twice from the first sample, at every sample: the current rises
-// at the bridge's full voltage, di/dt = u_max / (r_a T_a) (5.47, the back-EMF and the
-// resistive drop small beside it during the rise), until it reaches w_1 / k_i.
+// phi i integrated once and twice from the first sample, at every sample, exactly on the
+// current's ramps and holds (current_model.hpp).
 struct CurrentIntegrals {
   std::vector<double> once, twice;
 };
 
 CurrentIntegrals current_integrals(const KnownDrive& d, const ExperimentRecord& r) {
   const double T_E = static_cast<double>(d.parameters.T_E);
-  const double k_i = static_cast<double>(d.parameters.gains.k_i);
-  const double slope = d.plant.u_max / (d.plant.r_a * d.plant.T_a);
   const double phi = d.plant.phi;
   CurrentIntegrals c{std::vector<double>(r.size()), std::vector<double>(r.size())};
-  double i = 0.0, once = 0.0, twice = 0.0;
+  double once = 0.0, twice = 0.0;
   // Adds a stretch of length h on which the current starts at i with slope sigma.
-  const auto add = [&](double h, double sigma) {
+  const auto add = [&](double h, double i, double sigma) {
     twice += once * h + phi * (i * h * h / 2.0 + sigma * h * h * h / 6.0);
     once += phi * (i * h + sigma * h * h / 2.0);
-    i += sigma * h;
   };
+  const std::vector<CurrentInterval> current = current_intervals(d, r);
   for (std::size_t k = 0; k < r.size(); ++k) {
     c.once[k] = once;
     c.twice[k] = twice;
-    const double reference = r.w1[k] / k_i;
-    const double gap = reference - i;
-    const double rise = std::min(T_E, std::abs(gap) / slope);
-    add(rise, std::copysign(slope, gap));
-    i = rise < T_E ? reference : i;  // reached: held from there on
-    add(T_E - rise, 0.0);
+    add(current[k].rise, current[k].start, current[k].slope);
+    add(T_E - current[k].rise, current[k].end, 0.0);
   }
   return c;
 }
@@ -367,14 +360,8 @@ void warn(const KnownDrive& drive, const ExperimentRecord& record, int runs,
         "experiment too fast for it; the estimates may be biased beyond their intervals",
         id.rms_residual));
   }
-  const double limit = static_cast<double>(drive.parameters.gains.k_i * drive.parameters.i_max);
-  const auto saturated = std::count_if(record.w1.begin(), record.w1.end(),
-                                       [&](double w) { return std::abs(w) >= 0.999 * limit; });
-  if (saturated > 0) {
-    id.warnings.push_back(fmt::format(
-        "w_1 was at the current limit in {} of {} samples: the drive's current may not have "
-        "followed it; lower the amplitude or the centring gains",
-        saturated, record.size()));
+  if (const auto s = saturation_warning(drive, record)) {
+    id.warnings.push_back(*s);
   }
 }
 

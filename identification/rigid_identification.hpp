@@ -25,16 +25,9 @@
 
 #include "firmware/identification_set.hpp"
 #include "firmware/parameter_set.hpp"
-#include "identification/experiment_record.hpp"
-#include "plant_models/plant_parameters.hpp"
+#include "identification/current_model.hpp"
 
 namespace slimo::identification {
-
-// What is known of the drive that ran the experiment.
-struct KnownDrive {
-  plant_models::PlantParameters plant;  // r_a, T_a, phi, u_max, T_theta, N_cap (T_m ignored)
-  firmware::ParameterSet parameters;    // k_i, T_E, the current limit
-};
 
 struct RigidMechanics {
   double T_m = 0.0;               // s

@@ -218,12 +218,32 @@ void read_per_unit_friction(const TomlReader& r, const toml::table& t,
   }
 }
 
+// [motor_friction] of a per-unit two-mass plant: the motor side's coulomb and stiction.
+void read_per_unit_motor_friction(const TomlReader& r, const toml::table& t,
+                                  plant_models::PlantParameters& p) {
+  if (p.kind != plant_models::PlantKind::TwoMass) {
+    r.fail(t,
+           "[motor_friction] is the motor side of a two-mass plant; a rigid plant's friction "
+           "is [friction]");
+  }
+  r.only(t, "motor_friction", {"coulomb", "stiction"});
+  auto& d = p.defaults;
+  d.motor_coulomb = real_or(r, t, "coulomb", "motor_friction", 0.0);
+  d.motor_stiction = real_or(r, t, "stiction", "motor_friction", d.motor_coulomb);
+  if (!(d.motor_coulomb >= 0.0) || !(d.motor_stiction >= d.motor_coulomb)) {
+    r.fail(t, "[motor_friction] needs stiction >= coulomb >= 0 (per-unit)");
+  }
+}
+
 plant_models::PlantParameters read_per_unit_file(const TomlReader& r, const toml::table& root,
                                                  const std::filesystem::path& path) {
-  r.only(root, "top level", {"per_unit", "friction"});
+  r.only(root, "top level", {"per_unit", "friction", "motor_friction"});
   plant_models::PlantParameters p = read_per_unit(r, r.table(root, "per_unit", "top level"), path);
   if (root.contains("friction")) {
     read_per_unit_friction(r, r.table(root, "friction", "top level"), p.defaults);
+  }
+  if (root.contains("motor_friction")) {
+    read_per_unit_motor_friction(r, r.table(root, "motor_friction", "top level"), p);
   }
   return p;
 }
@@ -307,6 +327,11 @@ std::string per_unit_plant_text(const plant_models::PlantParameters& p,
       "\n[friction]  # per-unit torques on the plant's bases (6.9.1)\ncoulomb = {:.9g}\n"
       "stiction = {:.9g}\nviscous = {:.9g}\n",
       f.coulomb, f.stiction, f.viscous);
+  if (p.kind == plant_models::PlantKind::TwoMass) {
+    out += fmt::format(
+        "\n[motor_friction]  # the motor side's, per-unit\ncoulomb = {:.9g}\nstiction = {:.9g}\n",
+        f.motor_coulomb, f.motor_stiction);
+  }
   return out;
 }
 

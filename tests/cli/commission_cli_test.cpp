@@ -82,7 +82,9 @@ TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {
   EXPECT_NE(no_sil.err.find("give --sil"), std::string::npos) << no_sil.err;
   const auto two_mass = run_slimo("commission --sil --plant two-mass");
   EXPECT_EQ(two_mass.status, 2);
-  EXPECT_NE(two_mass.err.find("two-mass identification"), std::string::npos) << two_mass.err;
+  EXPECT_NE(two_mass.err.find("the two-mass axis' commissioning is not built yet"),
+            std::string::npos)
+      << two_mass.err;
   const auto still = run_slimo("commission --sil --set T_m=1e9");
   EXPECT_EQ(still.status, 5) << still.err;
   const auto step = run_slimo("commission --sil --step nan");

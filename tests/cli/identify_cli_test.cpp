@@ -146,8 +146,6 @@ TEST(IdentifyCli, TooLittleExcitationIsNotIdentifiedAndSaysWhatToChange) {
 
 TEST(IdentifyCli, ALineThatDoesNotSayWhatToIdentifyIsRefused) {
   expect_said(run_slimo("identify"), 2, "name the experiment's data: --sil");
-  expect_said(run_slimo("identify --sil --kind two-mass"), 2,
-              "the two-mass identification (resonance, k_t, delta_0) is not built yet");
   const fs::path log = kOut / "identify_plain_sil.log";
   ASSERT_EQ(run_slimo("sil --duration 0.1 --candump " + log.string()).status, 0);
   expect_said(run_slimo("identify " + log.string()), 2, "give --kind rigid");

@@ -25,8 +25,8 @@ def test_a_refused_identification_raises_with_what_to_change():
 
 
 def test_a_bad_flag_raises_as_the_cli_refuses_it(cli):
-    expect_refused_as_cli(cli, slimo.identify, ["identify", "--sil", "--kind", "two-mass"],
-                          sil=True, kind="two-mass")
+    expect_refused_as_cli(cli, slimo.identify, ["identify", "--sil", "--kind", "three-mass"],
+                          sil=True, kind="three-mass")
 
 
 def test_commission_reports_its_verdict(cli):
