@@ -14,6 +14,7 @@ namespace {
 // record holds the clipped w_1, which the current followed: only the excitation is poorer).
 constexpr double kUnreachedShare = 0.01;
 constexpr double kClippedShare = 0.2;
+constexpr double kFitWarning = 1.0;  // counts rms
 
 // The motor's speed at sample k from the counts either side, per-unit (n = T_theta dtheta/dt).
 double motor_speed(const KnownDrive& d, const ExperimentRecord& r, std::size_t k) {
@@ -72,6 +73,18 @@ std::optional<std::string> saturation_warning(const KnownDrive& d, const Experim
         clipped, r.size());
   }
   return std::nullopt;
+}
+
+std::optional<std::string> residual_warning(double rms_counts, std::string_view model, double floor,
+                                            std::string_view unlike) {
+  if (!(rms_counts > kFitWarning)) {
+    return std::nullopt;
+  }
+  return fmt::format(
+      "the {} model fits the counts to {:.3g} counts rms (the quantization alone leaves {:.2g}): "
+      "the axis is not that model ({}) or the experiment too fast for it; the estimates may be "
+      "biased beyond their intervals",
+      model, rms_counts, floor, unlike);
 }
 
 }  // namespace slimo::identification

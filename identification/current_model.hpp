@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "firmware/parameter_set.hpp"
@@ -37,5 +38,10 @@ struct CurrentInterval {
 // samples (the excitation clipped), else nullopt.
 [[nodiscard]] std::optional<std::string> saturation_warning(const KnownDrive& d,
                                                             const ExperimentRecord& r);
+
+// The warning when a model fits the counts worse than a count rms (`floor`: what the
+// quantization alone leaves; `unlike`: what an axis unlike the model has), else nullopt.
+[[nodiscard]] std::optional<std::string> residual_warning(double rms_counts, std::string_view model,
+                                                          double floor, std::string_view unlike);
 
 }  // namespace slimo::identification

@@ -79,17 +79,19 @@ std::string time_panels(const IdentificationFigure& f, const std::string& data) 
 // The frequency response's panels: magnitude and phase, measured points and model lines.
 std::string response_panels(const std::string& response) {
   return fmt::format(
-      "set logscale x\nset format x ''\nset xlabel ''\n"
+      "set logscale x\nset autoscale xfix\nset format x ''\nset xlabel ''\n"
       "set ylabel '|theta / phi i| [dB]' noenhanced\n"
       "plot {0} using 1:2 with points pt 7 ps 0.5 lc rgb '#1f77b4' title 'motor, measured', '' "
       "using 1:3 with lines lw 2 lc rgb '#d62728' title 'motor, model', '' using 1:6 with "
       "points pt 7 ps 0.5 lc rgb '#9467bd' title 'load, measured', '' using 1:7 with lines lw 2 "
       "lc rgb '#ff7f0e' title 'load, model'\n"
       "set format x '%g'\nset xlabel 'f [Hz]'\nset ylabel 'phase [deg]'\n"
+      // the phase where an encoder's response is down in its quantization wanders: kept in view
+      "set yrange [-900:180]\nset ytics 180\n"
       "plot {0} using 1:4 with points pt 7 ps 0.5 lc rgb '#1f77b4' title 'motor, measured', '' "
       "using 1:5 with lines lw 2 lc rgb '#d62728' title 'motor, model', '' using 1:8 with "
       "points pt 7 ps 0.5 lc rgb '#9467bd' title 'load, measured', '' using 1:9 with lines lw 2 "
-      "lc rgb '#ff7f0e' title 'load, model'\nunset logscale x\n",
+      "lc rgb '#ff7f0e' title 'load, model'\nunset logscale x\nset autoscale\n",
       response);
 }
 

@@ -25,7 +25,6 @@ using Vector4 = Eigen::Matrix<double, kShared, 1>;
 constexpr std::size_t kTrim = 2;
 constexpr std::size_t kRunMinimum = 8;
 constexpr int kFewestRuns = 3;
-constexpr double kFitWarning = 1.0;  // counts rms
 constexpr double kViscousMargin = 3.0;
 constexpr double kViscousGain = 0.9;
 
@@ -353,12 +352,8 @@ void warn(const KnownDrive& drive, const ExperimentRecord& record, int runs,
         id.runs_left_out, runs));
   }
   // The quantization alone leaves 1/sqrt(12) = 0.29 counts rms.
-  if (id.rms_residual > kFitWarning) {
-    id.warnings.push_back(fmt::format(
-        "the rigid model fits the counts to {:.3g} counts rms (the encoder's quantization alone "
-        "leaves 0.29): the axis is not that rigid model (a resonance, backlash) or the "
-        "experiment too fast for it; the estimates may be biased beyond their intervals",
-        id.rms_residual));
+  if (const auto w = residual_warning(id.rms_residual, "rigid", 0.29, "a resonance, backlash")) {
+    id.warnings.push_back(*w);
   }
   if (const auto s = saturation_warning(drive, record)) {
     id.warnings.push_back(*s);

@@ -20,9 +20,9 @@ namespace {
 // body of some ten counts over 0.3 s, but not of the twist, an oscillator that forgets it.
 constexpr double kSegment = 0.05;
 constexpr std::size_t kFewestPerSegment = 8;
-constexpr double kFitWarning = 1.0;    // counts rms
 constexpr double kUndetermined = 0.5;  // a half-width beyond half the value
 constexpr int kMaxIterations = 60;
+constexpr std::int64_t kFewestTwistCounts = 3;
 constexpr double kCluster = 0.15;  // s: the residual's correlated stretches
 // Refits with each side's direction of motion from the fitted model instead of the counts.
 constexpr int kDirectionPasses = 2;
@@ -279,7 +279,7 @@ struct Converged {
 };
 
 // Levenberg-Marquardt on the projected residual (variable projection).
-Converged levenberg_marquardt(const Inputs& in, Nonlinear q) {
+Converged levenberg_marquardt(const Inputs& in, const Nonlinear& q) {
   Converged c{q, solve(in, q)};
   double lambda = 1e-3;
   for (c.iterations = 0; c.iterations < kMaxIterations; ++c.iterations) {
@@ -416,6 +416,39 @@ void check_record(const ExperimentRecord& r) {
         "the load's encoder did not move in the experiment: a two-mass identification needs "
         "both encoders (is the axis rigid? then --kind rigid)");
   }
+  std::int64_t twist = 0;
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    twist = std::max(twist, std::abs(r.motor[k] - r.load[k]));
+  }
+  if (twist < kFewestTwistCounts) {
+    throw IdentificationError(fmt::format(
+        "the encoders never differed by more than {} counts in the experiment: no twist to "
+        "measure a resonance from (is the axis rigid? then --kind rigid; else raise the "
+        "amplitude)",
+        twist));
+  }
+}
+
+// A fit that did not converge, or one that ends on a bound of the resonance or the damping,
+// found no resonance the model explains: refused, saying what to change.
+void check_converged(const Converged& c, double T_E) {
+  if (!c.converged) {
+    throw IdentificationError(fmt::format(
+        "the fit did not converge in {} iterations: the data do not determine the two-mass "
+        "model; a longer experiment or a larger amplitude gives it more to fit",
+        c.iterations));
+  }
+  const Nonlinear limits_low = bounded(Nonlinear(-1e9, -1e9, -1e9), T_E);
+  const Nonlinear limits_high = bounded(Nonlinear(1e9, 1e9, 1e9), T_E);
+  for (int j = 0; j < 3; ++j) {
+    if (std::abs(c.q(j) - limits_low(j)) < 1e-3 || std::abs(c.q(j) - limits_high(j)) < 1e-3) {
+      throw IdentificationError(fmt::format(
+          "the fit found no resonance it explains: it ends on a bound ({} Hz, delta_0 {:.3g}, "
+          "T_L / T_M {:.3g}); is the axis rigid (--kind rigid), or its resonance beyond the "
+          "Nyquist frequency of T_E ({:.4g} Hz)?",
+          std::exp(c.q(0)) / (2.0 * std::numbers::pi), c.q(1), std::exp(c.q(2)), 0.5 / T_E));
+    }
+  }
 }
 
 std::vector<double> counts_of(const Eigen::VectorXd& model, Eigen::Index first, Eigen::Index n,
@@ -456,27 +489,31 @@ double twist_rms(const TwoMassIdentification& id, double N_cap) {
                    static_cast<double>(std::max<std::size_t>(1, id.model_motor_counts.size())));
 }
 
-void warn(const KnownDrive& drive, const ExperimentRecord& record, const Converged& c,
-          double drive_torque, TwoMassIdentification& id) {
-  if (!c.converged) {
-    id.warnings.push_back(fmt::format(
-        "the fit stopped after {} iterations without converging: the estimates may not be the "
-        "best; a longer experiment or a larger amplitude gives it more to fit",
-        c.iterations));
-  }
-  const auto undetermined = [&](const char* name, double value, double half) {
+void warn(const KnownDrive& drive, const ExperimentRecord& record, double drive_torque,
+          TwoMassIdentification& id) {
+  // A parameter whose interval is wider than the accuracy a design needs (issue 17's: 2 % on
+  // the frequencies, 5 % on the inertias and the stiffness, 30 % on the damping) is said.
+  const auto imprecise = [&](const char* name, double value, double half, double needed) {
     if (!(half <= kUndetermined * std::abs(value))) {
       id.warnings.push_back(
           fmt::format("{} is not determined by this experiment ({:.3g} +- {:.2g}): excite the "
                       "axis harder or longer to measure it",
                       name, value, half));
+    } else if (half > needed * std::abs(value)) {
+      id.warnings.push_back(fmt::format(
+          "{} is known to +-{:.2g} % only (95 %), wider than the {:.0f} % a design needs: excite "
+          "the axis harder or longer",
+          name, 100.0 * half / std::abs(value), 100.0 * needed));
     }
   };
   const auto& e = id.estimate;
   const auto& h = id.half_width;
-  undetermined("T_L", e.T_L, h.T_L);
-  undetermined("k_t", e.k_t, h.k_t);
-  undetermined("delta_0", e.delta_0, h.delta_0);
+  imprecise("omega_0", e.omega_0, h.omega_0, 0.02);
+  imprecise("omega_0L", e.omega_0L, h.omega_0L, 0.02);
+  imprecise("T_M", e.T_M, h.T_M, 0.05);
+  imprecise("T_L", e.T_L, h.T_L, 0.05);
+  imprecise("k_t", e.k_t, h.k_t, 0.05);
+  imprecise("delta_0", e.delta_0, h.delta_0, 0.3);
   const double load_share = drive_torque * e.T_L / (e.T_M + e.T_L);
   if (e.coulomb > kStickingShare * load_share) {
     id.warnings.push_back(fmt::format(
@@ -494,12 +531,10 @@ void warn(const KnownDrive& drive, const ExperimentRecord& record, const Converg
         "axis more",
         e.coulomb, e.coulomb / twist_torque, twist_torque));
   }
-  if (id.rms_residual > kFitWarning) {
-    id.warnings.push_back(fmt::format(
-        "the two-mass model fits the counts to {:.3g} counts rms (the quantization alone "
-        "leaves 0.41 on the twist): the axis is not that model (backlash, a second resonance) "
-        "or the experiment too fast for it; the estimates may be biased beyond their intervals",
-        id.rms_residual));
+  // The quantization leaves 0.29 counts rms on each encoder, 0.41 on their difference.
+  if (const auto w =
+          residual_warning(id.rms_residual, "two-mass", 0.29, "backlash, a second resonance")) {
+    id.warnings.push_back(*w);
   }
   if (const auto s = saturation_warning(drive, record)) {
     id.warnings.push_back(*s);
@@ -534,6 +569,7 @@ TwoMassIdentification identify_two_mass(const KnownDrive& drive, const Experimen
     project_out_segments(in, in.y_projected);
     c = levenberg_marquardt(in, c.q);
   }
+  check_converged(c, in.T_E);
   const Solution& s = c.solution;
   Unknowns v;
   v << c.q(0), c.q(1), c.q(2), s.beta(kA), s.beta(kMotorFriction), s.beta(kLoadFriction);
@@ -565,7 +601,7 @@ TwoMassIdentification identify_two_mass(const KnownDrive& drive, const Experimen
   };
   id.motor_response = compare_responses(current, part(in.y, 0), part(model, 0), in.T_E);
   id.load_response = compare_responses(current, part(in.y, n), part(model, n), in.T_E);
-  warn(drive, record, c, rms(current), id);
+  warn(drive, record, rms(current), id);
   return id;
 }
 

@@ -91,7 +91,7 @@ bool says_why(const TwoMassIdentification& id) {
   for (const auto& w : id.warnings) {
     if (w.find("the load sticks") != std::string::npos ||
         w.find("delta_0 comes out high") != std::string::npos ||
-        w.find("counts rms") != std::string::npos) {
+        w.find("% only (95 %)") != std::string::npos || w.find("counts rms") != std::string::npos) {
       return true;
     }
   }
@@ -177,13 +177,14 @@ void expect_refused(const std::vector<std::int64_t>& motor, const std::vector<st
   }
 }
 
-TEST(TwoMassIdentification, ARecordWithoutTheLoadsMotionOrWithoutMotionIsRefused) {
+TEST(TwoMassIdentification, ARecordWithoutMotionTheLoadsOrATwistIsRefused) {
   std::vector<std::int64_t> moving;
   for (std::int64_t k = 0; k < 400; ++k) {
     moving.push_back(static_cast<std::int64_t>(40.0 * std::sin(0.05 * static_cast<double>(k))));
   }
   expect_refused(moving, std::vector<std::int64_t>(400, 0), "--kind rigid");
   expect_refused(std::vector<std::int64_t>(400, 3), moving, "raise the amplitude");
+  expect_refused(moving, moving, "no twist to measure a resonance from");
 }
 
 // The oscillator's closed form against a fine Runge-Kutta integration of the same equation.

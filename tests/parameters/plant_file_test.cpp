@@ -149,6 +149,8 @@ TEST(PlantFile, APerUnitPlantReadsBackAsItWasWritten) {
     p.defaults.coulomb = 0.0123;
     p.defaults.stiction = 0.0123;
     p.defaults.viscous = 0.004;
+    p.defaults.motor_coulomb = 0.0021;
+    p.defaults.motor_stiction = 0.003;
     const std::string text = per_unit_plant_text(p, {"identified by a test", "second line"});
     EXPECT_TRUE(text.starts_with("# identified by a test\n# second line\n[per_unit]\n")) << text;
     const auto back = read_plant_file(write(fmt::format("per_unit_{}.toml", name), text));
@@ -161,11 +163,17 @@ TEST(PlantFile, APerUnitPlantReadsBackAsItWasWritten) {
     }
     EXPECT_DOUBLE_EQ(back.defaults.coulomb, 0.0123);
     EXPECT_DOUBLE_EQ(back.defaults.viscous, 0.004);
+    // The motor side's friction: a two-mass plant's own table, none on a rigid one.
+    const bool two_mass = p.kind == plant_models::PlantKind::TwoMass;
+    EXPECT_EQ(text.find("[motor_friction]") != std::string::npos, two_mass);
+    EXPECT_DOUBLE_EQ(back.defaults.motor_coulomb, two_mass ? 0.0021 : 0.0);
+    EXPECT_DOUBLE_EQ(back.defaults.motor_stiction, two_mass ? 0.003 : 0.0);
   }
 }
 
 TEST(PlantFile, APerUnitPlantMustGiveEveryParameterOfItsKind) {
   const std::string rigid = per_unit_plant_text(*plant_models::preset("rigid"), {});
+  const std::string two_mass = per_unit_plant_text(*plant_models::preset("two-mass"), {});
   std::string no_T_m = rigid;
   no_T_m.erase(no_T_m.find("T_m = "),
                no_T_m.find('\n', no_T_m.find("T_m = ")) - no_T_m.find("T_m = ") + 1);
@@ -183,6 +191,12 @@ TEST(PlantFile, APerUnitPlantMustGiveEveryParameterOfItsKind) {
        rigid.substr(0, rigid.find("[friction]")) + "[friction]\ncoulomb = 0.02\nstiction = 0.01\n",
        "[friction] needs stiction >= coulomb >= 0"},
       {"pu_datasheet.toml", rigid + std::string(kBenchMotor), "unknown key 'datasheet'"},
+      {"pu_motor_side.toml", rigid + "[motor_friction]\ncoulomb = 0.01\n",
+       "[motor_friction] is the motor side of a two-mass plant"},
+      {"pu_motor_stiction.toml",
+       two_mass.substr(0, two_mass.find("[motor_friction]")) +
+           "[motor_friction]\ncoulomb = 0.02\nstiction = 0.01\n",
+       "[motor_friction] needs stiction >= coulomb >= 0"},
   };
   for (const auto& c : cases) {
     expect_refused(c.file, c.body, c.message);

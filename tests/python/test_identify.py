@@ -19,6 +19,16 @@ def test_identify_equals_the_cli(cli, tmp_path):
     assert slimo.identify(log, kind="rigid")["parameters"] == result["parameters"]
 
 
+def test_a_two_mass_axis_is_identified_as_the_cli_does(cli):
+    status, out, err = cli("identify", "--sil", "--plant", "two-mass", "--set", "T_L=0.1",
+                           "--json")
+    assert status == 0, err
+    result = slimo.identify(sil=True, plant="two-mass", set={"T_L": 0.1})
+    assert result == json.loads(out)
+    assert result["kind"] == "two-mass"
+    assert abs(result["parameters"]["T_L"] - 0.1) < 0.005
+
+
 def test_a_refused_identification_raises_with_what_to_change():
     with pytest.raises(slimo.NotIdentified, match="raise the amplitude"):
         slimo.identify(sil=True, set={"T_m": 1e9})
