@@ -24,12 +24,14 @@
 #include "design/controller_design.hpp"
 #include "design/design_analysis.hpp"
 #include "design/design_error.hpp"
+#include "design/design_units.hpp"
 #include "design/polynomial.hpp"
 #include "io/output_file.hpp"
 #include "io/output_paths.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "parameters/parameter_file.hpp"
 #include "sil/metrics.hpp"
+#include "sil/output_units.hpp"
 #include "sil/run_bounds.hpp"
 
 namespace slimo::cli {
@@ -247,28 +249,49 @@ std::string step_text(const nlohmann::json& s) {
                      number("settling_time_s", "{:.4g} s"), s["outcome"].get<std::string>());
 }
 
+// The identified parameters the report names, each with its interval, per-unit or in SI.
+std::string identified_text(const nlohmann::json& identified) {
+  const auto& p = identified["parameters"];
+  const auto& h = identified["confidence"];
+  const bool si = identified["units"] == "si";
+  const struct {
+    const char* label;
+    const char* key;
+    const char* si_key;
+    const char* unit;
+    const char* si_unit;
+  } kShown[] = {{"T_m", "T_m", "J_kg_m2", " s", " kg m^2"},
+                {"coulomb", "coulomb", "coulomb_Nm", "", " N m"},
+                {"resistant torque", "resistant_torque", "resistant_torque_Nm", "", " N m"}};
+  std::string text;
+  for (const auto& s : kShown) {
+    const char* key = si ? s.si_key : s.key;
+    text +=
+        fmt::format("{}{} {:.5g}{} +- {:.2g}", text.empty() ? "" : ", ", si ? s.si_key : s.label,
+                    p[key].get<double>(), si ? s.si_unit : s.unit, h[key].get<double>());
+  }
+  return text;
+}
+
 std::string report_text(const nlohmann::json& j) {
-  const auto& p = j["identified"]["parameters"];
-  const auto& h = j["identified"]["confidence"];
   const auto& d = j["design"];
   std::string gains;
   for (const auto& [name, value] : d["gains"].items()) {
     gains += fmt::format("{}{} {:.5g}", gains.empty() ? "" : ", ", name, value.get<double>());
   }
+  const bool si = j["units"] == "si";
   std::string text = fmt::format(
-      "slimo commission: the rigid axis from the SIL, step {}\n"
-      "  identified         T_m {:.5g} s +- {:.2g}, coulomb {:.4g} +- {:.2g}, resistant torque "
-      "{:.4g} +- {:.2g}\n"
+      "slimo commission: the rigid axis from the SIL, step {:.6g}{}\n"
+      "  identified         {}\n"
       "  design             {}, speed limit {}; poles {}\n"
       "  gains              {}\n"
       "  downloaded         the parameter set, over the bus (words, CRC commit)\n"
       "  predicted step     {}\n"
       "  measured step      {}\n",
-      j["step"].get<double>(), p["T_m"].get<double>(), h["T_m"].get<double>(),
-      p["coulomb"].get<double>(), h["coulomb"].get<double>(), p["resistant_torque"].get<double>(),
-      h["resistant_torque"].get<double>(), d["structure"].get<std::string>(),
-      d["speed_limit"].get<std::string>(), d["poles_chosen"].get<std::string>(), gains,
-      step_text(j["predicted"]), step_text(j["measured"]));
+      j[si ? "step_rad" : "step"].get<double>(), si ? " rad" : "", identified_text(j["identified"]),
+      d["structure"].get<std::string>(), d["speed_limit"].get<std::string>(),
+      d["poles_chosen"].get<std::string>(), gains, step_text(j["predicted"]),
+      step_text(j["measured"]));
   if (j.contains("true_axis")) {
     const auto& t = j["true_axis"];
     text += fmt::format(
@@ -282,6 +305,23 @@ std::string report_text(const nlohmann::json& j) {
     text += fmt::format("  failed: {}\n", f.get<std::string>());
   }
   return text + fmt::format("  verdict            {}\n", j["verdict"].get<std::string>());
+}
+
+// The report in SI on the identified plant's bases (--units si): the identification as
+// `slimo identify --units si` gives it, the gains as `slimo design --units si`, the step and
+// the steps' final errors in rad (sil/output_units.hpp); times, overshoots and poles keep
+// their units.
+void report_in_si(nlohmann::json& j, const plant_models::PlantParameters& plant, double k_i) {
+  const sil::OutputUnits u = sil::si_units(plant, k_i, false);
+  j["identified"] = identification_in_si(j["identified"], plant);
+  j["design"]["gains"] = design::gains_in_si(j["design"]["gains"], plant, false);
+  for (const char* step : {"predicted", "measured"}) {
+    sil::convert_result(j[step], u);
+  }
+  if (j.contains("true_axis")) {
+    sil::convert_result(j["true_axis"]["step"], u);
+  }
+  sil::convert_result(j, u);  // "step" -> "step_rad", "units"
 }
 
 ExitStatus verdict_status(const std::string& verdict) {
@@ -320,6 +360,7 @@ int commission(const CommissionOptions& o) {
   const Design design = design_for(identified);
   nlohmann::json j;
   j["step"] = o.step;
+  j["units"] = "pu";
   j["identified"] = identification_json(o.axis, e, found);
   j["design"] = design_json(design);
   nlohmann::json extra;
@@ -374,6 +415,9 @@ int commission(const CommissionOptions& o) {
   if (!o.params_out.empty()) {
     parameters::write_parameter_file(o.params_out, design.set);
   }
+  if (o.axis.units == "si") {
+    report_in_si(j, identified, design.result.gains.record.k_i);
+  }
   std::cout << (o.axis.json ? j.dump(2) + "\n" : report_text(j));
   const ExitStatus status = verdict_status(verdict);
   if (status != kExitOk) {
@@ -410,6 +454,12 @@ void add_commission_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", a.out, "write the identified plant as a plant file (TOML)");
   cmd->add_option("--params-out", o->params_out, "write the designed parameter set (TOML)");
   cmd->add_flag("--json", a.json, "print the report as JSON");
+  cmd->add_option("--units", a.units,
+                  "the report per-unit (pu) or in SI on the identified plant's bases (si: the "
+                  "identification as slimo identify's, the gains as slimo design's, the step in "
+                  "rad)")
+      ->check(units_check())
+      ->capture_default_str();
   cmd->callback(
       [o, &exit_code] { exit_code = report_errors("commission", [&] { return commission(*o); }); });
 }

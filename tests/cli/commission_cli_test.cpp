@@ -4,6 +4,7 @@
 // evaluated on the true axis, has every closed-loop pole within 5 % of the design on the true
 // parameters, and its step's overshoot within 1 point and rise time within 10 % of that
 // design's.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -74,6 +75,33 @@ TEST(CommissionCli, TheReportSaysWhatWasIdentifiedDesignedDownloadedAndMeasured)
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(again.json()["outcome"], "settled");
   EXPECT_TRUE(fs::exists(plant));
+}
+
+TEST(CommissionCli, InSiTheReportIsOnTheIdentifiedPlantsBases) {
+  const std::string axis = "commission --sil --set T_m=0.4 --step 10 --json";
+  const auto pu = run_slimo(axis);
+  const auto si = run_slimo(axis + " --units si");
+  ASSERT_EQ(pu.status, 0) << pu.err;
+  ASSERT_EQ(si.status, 0) << si.err;
+  const auto p = pu.json(), s = si.json();
+  EXPECT_EQ(p["units"], "pu");
+  EXPECT_EQ(s["units"], "si");
+  // The bench's bases: Theta_n = 0.2 turn, M_n / Omega_n = U_n I_n / Omega_n^2.
+  const double theta_n = 0.2 * 2.0 * M_PI, omega_n = 1900.0 * 2.0 * M_PI / 60.0;
+  EXPECT_NEAR(s["step_rad"].get<double>(), 10.0 * theta_n, 1e-9);
+  EXPECT_FALSE(s.contains("step"));
+  EXPECT_NEAR(s["identified"]["parameters"]["J_kg_m2"].get<double>(),
+              p["identified"]["parameters"]["T_m"].get<double>() * 4000.0 / (omega_n * omega_n),
+              1e-9);
+  EXPECT_NEAR(s["measured"]["final_error_rad"].get<double>(),
+              p["measured"]["final_error"].get<double>() * theta_n, 1e-9);
+  EXPECT_EQ(s["measured"]["overshoot_pct"], p["measured"]["overshoot_pct"]);
+  // The gains as slimo design --units si names them: amperes per SI unit.
+  EXPECT_TRUE(s["design"]["gains"].contains("K_theta_A_per_rad")) << s["design"]["gains"];
+  EXPECT_EQ(s["verdict"], p["verdict"]);
+  const auto text = run_slimo("commission --sil --set T_m=0.4 --step 10 --units si");
+  EXPECT_NE(text.out.find("identified         J_kg_m2 0.04"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("step 12.5664 rad"), std::string::npos) << text.out;
 }
 
 TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {

@@ -45,3 +45,11 @@ def test_commission_reports_its_verdict(cli):
     report = slimo.commission(sil=True, set={"T_m": 0.4})
     assert report["verdict"] == "commissioned"
     assert report["design"] == json.loads(out)["design"]
+
+
+def test_commission_reports_in_si_as_the_cli(cli):
+    status, out, err = cli("commission", "--sil", "--set", "T_m=0.4", "--units", "si", "--json")
+    assert status == 0, err
+    report = slimo.commission(sil=True, set={"T_m": 0.4}, units="si")
+    assert report == json.loads(out)
+    assert report["units"] == "si" and "step_rad" in report
