@@ -16,6 +16,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "can/bus_factory.hpp"
 #include "cli/design_options.hpp"
 #include "cli/identification_run.hpp"
 #include "cli/numbers.hpp"
@@ -152,7 +153,8 @@ class NinetyPercent {
 };
 
 // The step of `set` on the axis, changed by `axis` (the identified model instead of the true
-// axis); `download`: the set goes over the bus first, as to a bare drive.
+// axis); `download`: on the drive (--bus, else its firmware in this process), the set
+// written over the bus first, as to a bare drive; else a model's run, in this process.
 StepRun step_run(const CommissionOptions& o, const parameters::ParameterFile& set,
                  const AxisChange& axis, bool download, const std::string& candump,
                  nlohmann::json& extra) {
@@ -171,7 +173,7 @@ StepRun step_run(const CommissionOptions& o, const parameters::ParameterFile& se
         s.duration = default_duration(set, o.step);
         s.recording.on_row = [&ninety](const sil::TraceRow& row) { ninety.row(row); };
       },
-      download, extra);
+      download, extra, download ? o.axis.bus : std::string(can::kInprocBus));
   return {std::move(r), ninety.reached()};
 }
 
@@ -281,17 +283,17 @@ std::string report_text(const nlohmann::json& j) {
   }
   const bool si = j["units"] == "si";
   std::string text = fmt::format(
-      "slimo commission: the rigid axis from the SIL, step {:.6g}{}\n"
+      "slimo commission: the rigid axis from {}, step {:.6g}{}\n"
       "  identified         {}\n"
       "  design             {}, speed limit {}; poles {}\n"
       "  gains              {}\n"
       "  downloaded         the parameter set, over the bus (words, CRC commit)\n"
       "  predicted step     {}\n"
       "  measured step      {}\n",
-      j[si ? "step_rad" : "step"].get<double>(), si ? " rad" : "", identified_text(j["identified"]),
-      d["structure"].get<std::string>(), d["speed_limit"].get<std::string>(),
-      d["poles_chosen"].get<std::string>(), gains, step_text(j["predicted"]),
-      step_text(j["measured"]));
+      source_text(j["identified"]), j[si ? "step_rad" : "step"].get<double>(), si ? " rad" : "",
+      identified_text(j["identified"]), d["structure"].get<std::string>(),
+      d["speed_limit"].get<std::string>(), d["poles_chosen"].get<std::string>(), gains,
+      step_text(j["predicted"]), step_text(j["measured"]));
   if (j.contains("true_axis")) {
     const auto& t = j["true_axis"];
     text += fmt::format(
@@ -334,8 +336,8 @@ ExitStatus verdict_status(const std::string& verdict) {
 int commission(const CommissionOptions& o) {
   if (!o.axis.sil) {
     throw std::runtime_error(
-        "give --sil: slimo commission runs on the simulated axis (a drive on a bus, --bus, is "
-        "not built yet)");
+        "give --sil: slimo commission runs on the simulated axis (--bus B: the drive's "
+        "firmware on a board against it); a drive on its own axis is not built yet");
   }
   if (axis_kind(o.axis, known_plant(o.axis)) == AxisKind::TwoMass) {
     throw std::runtime_error(

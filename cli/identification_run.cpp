@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "can/bus_factory.hpp"
 #include "can/log_decoder.hpp"
 #include "cli/design_options.hpp"
 #include "cli/plant_options.hpp"
@@ -71,7 +72,7 @@ Experiment sil_experiment(const IdentifyOptions& o, AxisKind kind) {
         e.truth = SimulatedAxis{s.plant, s.friction,
                                 s.resistant_torque.empty() ? 0.0 : s.resistant_torque.back().value};
       },
-      false, extra);
+      false, extra, o.bus);
   if (r.abort_time || !r.faults.empty()) {
     throw ExperimentFailed(experiment_failure(r));
   }
@@ -194,7 +195,8 @@ void check_sources(const IdentifyOptions& o) {
   }
   for (const auto& [flag, value] :
        {std::pair{"--friction", o.friction}, std::pair{"--torque", o.torque},
-        std::pair{"--experiment", o.experiment}, std::pair{"--candump", o.candump}}) {
+        std::pair{"--experiment", o.experiment}, std::pair{"--candump", o.candump},
+        std::pair{"--bus", o.bus == can::kInprocBus ? std::string() : o.bus}}) {
     if (!value.empty()) {
       throw std::runtime_error(fmt::format(
           "{} describes the simulated run (--sil); a LOG's experiment ran already", flag));
@@ -257,6 +259,7 @@ nlohmann::json common_json(const IdentifyOptions& o, const Experiment& e, const 
   j["kind"] = kind;
   j["units"] = "pu";
   j["source"] = o.sil ? "sil" : o.log;
+  j["drive_bus"] = o.sil ? nlohmann::json(o.bus) : nlohmann::json(nullptr);
   j["plant"] = e.drive.plant.preset;
   j["experiment"] = experiment_json(e);
   std::vector<std::string> warnings = e.warnings;
@@ -318,6 +321,15 @@ nlohmann::json two_mass_json(const IdentifyOptions& o, const Experiment& e,
 }
 
 }  // namespace
+
+std::string source_text(const nlohmann::json& identification) {
+  std::string source = identification["source"].get<std::string>();
+  if (source != "sil") {
+    return source;
+  }
+  const std::string bus = identification["drive_bus"].get<std::string>();
+  return bus == can::kInprocBus ? "the SIL" : fmt::format("the SIL, the drive on {}", bus);
+}
 
 nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e,
                                    const Identification& id) {
@@ -471,6 +483,12 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
   cmd.add_option("--experiment", o.experiment,
                  "--sil: the experiment, a TOML [experiment] table (keys it leaves out: the "
                  "default, 3 s of current steps of +-0.3; two-mass: 3 s of a PRBS of +-0.6)");
+  cmd.add_option("--bus", o.bus,
+                 "--sil: the bus to the drive: inproc (its firmware in this process), or a "
+                 "drive's own, which then runs the experiment against the simulated axis "
+                 "(slcan:tcp:HOST:PORT: the image in QEMU; slcan:PATH[@BAUD], socketcan:IFACE, "
+                 "udp:GROUP[:PORT]); the drive gets its parameter set first")
+      ->capture_default_str();
   cmd.add_option("--candump", o.candump, candump_help);
 }
 

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "can/bus_factory.hpp"
 #include "cli/command_errors.hpp"
 #include "cli/simulation_options.hpp"
 #include "identification/experiment_record.hpp"
@@ -35,6 +36,7 @@ struct IdentifyOptions {
   int node = 1;
   bool json = false;
   std::string units = "pu";
+  std::string bus = can::kInprocBus;  // --sil: the drive's bus (inproc: its firmware here)
 };
 
 // An experiment or a run that ended in a fault or was aborted: a verdict (exit 3), not bad
@@ -67,7 +69,7 @@ struct Experiment {
 };
 
 // The flags of the axis and its experiment: --sil, --plant, --set, --friction, --torque,
-// --experiment, --candump (its help `candump_help`).
+// --experiment, --bus, --candump (its help `candump_help`).
 void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help);
 
 // The plant the drive's known side comes from: --params' or --plant/--set's.
@@ -96,6 +98,9 @@ void check_sources(const IdentifyOptions& o);
 // The result as `slimo identify --json` gives it (docs/identification.md).
 [[nodiscard]] nlohmann::json identification_json(const IdentifyOptions& o, const Experiment& e,
                                                  const Identification& id);
+// Where identification_json()'s data came from, in words: the log, or the SIL with the drive
+// in this process or on a bus.
+[[nodiscard]] std::string source_text(const nlohmann::json& identification);
 // identification_json() in SI on the plant's bases (--units si): the time constants as
 // inertias [kg m^2] (T = J Omega_n / M_n, 5.13, 6.19), k_t as K_theta [N m/rad] (6.21), torques
 // in N m, k_v in N m s/rad, the travel in rad, the peak current in A; "units": "si".

@@ -44,9 +44,8 @@ std::string identification_text(const nlohmann::json& j) {
                        h[key].get<double>(), unit);
   };
   const char* torque = si ? " N m" : "";
-  const std::string source = j["source"].get<std::string>();
   std::string text = fmt::format("slimo identify: {} axis from {} ({:.6g} s, {} samples)\n",
-                                 j["kind"].get<std::string>(), source == "sil" ? "the SIL" : source,
+                                 j["kind"].get<std::string>(), source_text(j),
                                  j["experiment"]["duration_s"].get<double>(),
                                  j["experiment"]["samples"].get<std::size_t>());
   const auto& fit = j["fit"];

@@ -647,7 +647,8 @@ void add_bus_command(CLI::App& app, int& exit_code, const char* name, const char
 }  // namespace
 
 sil::SimulationResult run_on_axis(std::string_view command, const SimulationOptions& o,
-                                  const AxisChange& change, bool download, nlohmann::json& extra) {
+                                  const AxisChange& change, bool download, nlohmann::json& extra,
+                                  const std::string& bus) {
   Run run{command, o, o.fields()};
   check_run_bounds(run.fields.run, o.torque);
   check_paths(o, run.fields.run);
@@ -658,14 +659,16 @@ sil::SimulationResult run_on_axis(std::string_view command, const SimulationOpti
   }
   RunFiles files(run.fields.run, o.trace_sink);
   parameters::ParameterFile set;
-  BusOptions bus;
-  bus.download_parameters = download;
+  BusOptions options;
+  options.bus = bus;
+  const bool here = bus == can::kInprocBus;
+  options.download_parameters = download || !here;  // a drive elsewhere: a bare board's path
   return run_hybrid_mode(
       run, mode,
       [&](const sil::HybridSetup& setup, nlohmann::json& report) {
         sil::HybridSetup changed = setup;
         change(changed);
-        return bus.run(changed, run.options, true, report);
+        return options.run(changed, run.options, here, report);
       },
       set, files, extra);
 }

@@ -32,13 +32,15 @@ using AxisChange = std::function<void(sil::HybridSetup&)>;
 
 // A run on the axis `o` describes as `slimo sil` would build it (the plant, --set, the
 // friction and torque, the set designed or --params), its setup then changed by `change`
-// (an identification experiment, another parameter set, other set points), over the
-// in-process bus with o's --candump; `download`: the drive's set is written over the bus
-// first, as to a bare board. `extra` gets the bus' figures. Throws std::runtime_error for bad
-// options (and what `change` throws).
+// (an identification experiment, another parameter set, other set points), with o's
+// --candump, over `bus`: inproc (the drive's firmware in this process), or the bus of a drive
+// that runs elsewhere (slcan:tcp:HOST:PORT for the image in QEMU, a board on a serial line,
+// socketcan:IFACE, udp:GROUP[:PORT]), whose set is then always written first; `download`:
+// the drive's set is written over the bus first, as to a bare board. `extra` gets the bus'
+// figures. Throws std::runtime_error for bad options (and what `change` throws).
 [[nodiscard]] sil::SimulationResult run_on_axis(std::string_view command,
                                                 const SimulationOptions& o,
                                                 const AxisChange& change, bool download,
-                                                nlohmann::json& extra);
+                                                nlohmann::json& extra, const std::string& bus);
 
 }  // namespace slimo::cli

@@ -15,7 +15,8 @@
 // on the samples tagged with the run's low byte: the frames of another run, or of none (a
 // stale plant, a second plant on the bus), are refused and counted as foreign. A node that
 // served its run answers every later SilOpen "Ended": the host's node starts afresh for the
-// next run (`slimo controller --serve`), a board is restarted.
+// next run (`slimo controller --serve`), a board restarts itself at that SilOpen
+// (hal/mps2_an386/sil_bridge_main.cpp) and answers its next attempt.
 #pragma once
 
 #include <array>

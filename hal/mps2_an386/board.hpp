@@ -67,6 +67,15 @@ class Board {
   [[nodiscard]] Hal& hal() { return hal_; }
   [[nodiscard]] Drive& drive() { return drive_; }
 
+  // A clean reset (no fault record): the board starts afresh, its stored parameter set kept.
+  [[noreturn]] static void restart() {
+    asm volatile("dsb" ::: "memory");
+    reg(scb::kAircr) = scb::kAircrResetRequest;
+    for (;;) {
+      asm volatile("wfi");  // until the reset takes effect
+    }
+  }
+
   template <MainLoop Loop>
   [[noreturn]] void run(Loop& loop) {
     for (;;) {

@@ -26,14 +26,23 @@ class SilBridgeLoop {
 
   // BoardClock is this loop's; everything else goes to the bridge node, masked as the step
   // would run at the top priority of a timer interrupt: the cost a SilDac reports is the
-  // step's alone.
+  // step's alone. The node serves one run; the next run's SilOpen restarts the board, which
+  // answers that SilOpen's next attempt afresh (as `slimo controller --serve` starts a node
+  // afresh for each run), so that a host runs one run after another on it (an identification
+  // experiment, then the verification step); until then the served run's board stays as it
+  // ended, its status readable.
   void on_frame(const fw::CanFrame& f) {
     fw::DecodedFrame d;
-    if (fw::decode(bridge::kProtocol, f, SilBridgeBoard::kNodeId, d) == fw::FrameStatus::Accepted &&
-        d.message == fw::message_of(bridge::SilBridgeCommand::BoardClock)) {
-      set_clock(
-          static_cast<bridge::BoardClockSource>(d.integer(bridge::signal::BoardClock::source)));
-      return;
+    if (fw::decode(bridge::kProtocol, f, SilBridgeBoard::kNodeId, d) == fw::FrameStatus::Accepted) {
+      if (d.message == fw::message_of(bridge::SilBridgeCommand::BoardClock)) {
+        set_clock(
+            static_cast<bridge::BoardClockSource>(d.integer(bridge::signal::BoardClock::source)));
+        return;
+      }
+      if (d.message == fw::message_of(bridge::SilBridgeCommand::SilOpen) &&
+          node_.run_phase() == firmware::RunPhase::Ended) {
+        SilBridgeBoard::restart();
+      }
     }
     masked([&] { node_.receive(f); });
   }

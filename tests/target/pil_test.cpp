@@ -250,6 +250,33 @@ TEST(TargetImage, SlimoPlantRunsInLockstepWithTheBoard) {
   EXPECT_NE(refused.err.find("another parameter set"), std::string::npos) << refused.err;
 }
 
+// Issue 17 on the board: `slimo identify --sil --bus` runs the drive's experiment on the
+// firmware in QEMU against the simulated axis, and `slimo commission --sil --bus` the
+// experiment and the verification step on it, one run after the other (the board restarts at
+// the next run's SilOpen): the numbers are those of the firmware in the host's process.
+TEST(TargetImage, IdentifyAndCommissionRunOnTheBoard) {
+  pil::QemuSettings q;
+  q.image = kImage;
+  pil::QemuTarget target(q);
+  const std::string axis = " --sil --set T_m=0.5 --friction 0.02 --json";
+  const auto on_board = run_slimo("identify --bus " + target.bus() + axis);
+  const auto here = run_slimo("identify" + axis);
+  ASSERT_EQ(on_board.status, 0) << on_board.err;
+  ASSERT_EQ(here.status, 0) << here.err;
+  EXPECT_EQ(on_board.json()["parameters"], here.json()["parameters"]);
+  EXPECT_EQ(on_board.json()["drive_bus"], target.bus());
+
+  // The same board again: its served run ended, the commission's runs restart it.
+  const auto commissioned = run_slimo("commission --bus " + target.bus() + axis);
+  const auto reference = run_slimo("commission" + axis);
+  ASSERT_EQ(commissioned.status, 0) << commissioned.err;
+  ASSERT_EQ(reference.status, 0) << reference.err;
+  const auto c = commissioned.json(), r = reference.json();
+  EXPECT_EQ(c["verdict"], "commissioned");
+  EXPECT_EQ(c["measured"], r["measured"]);
+  EXPECT_EQ(c["identified"]["parameters"], r["identified"]["parameters"]);
+}
+
 // The board speaks the SLCAN of python-can: its slcan interface opens the link (C, S8, O:
 // acknowledged), asks for a parameter word and the board's status, and decodes the answers.
 TEST(TargetImage, PythonCanSlcanTalksToTheBoard) {
