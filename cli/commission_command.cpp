@@ -47,6 +47,9 @@ using identification::RigidIdentification;
 constexpr double kPoleTolerance = 0.05;
 constexpr double kOvershootTolerancePp = 1.0;
 constexpr double kRiseTolerance = 0.10;
+// s added to a two-mass axis' step beyond slimo sil's default duration (travel and 0.5 s):
+// its partial design rings for longer (settling measured up to 1.2 s on the thesis' bench).
+constexpr double kTwoMassRinging = 1.5;
 
 struct CommissionOptions {
   IdentifyOptions axis;
@@ -54,31 +57,37 @@ struct CommissionOptions {
   std::string params_out;
 };
 
-// A design by the thesis' rules for a rigid axis: the position controller with integrator
-// (5.5), the poles by the default rule (design/default_poles.hpp: the thesis' poles scaled so
-// that the largest fed-back gain takes the bench's share of its quantization maximum, 5.4.6),
-// the speed limit in the bench's six segments (5.6.8, 5.7.15) when they fit the plant, else a
-// fixed limit.
+// A design by the thesis' rules. A rigid axis: the position controller with integrator (5.5),
+// the poles by the default rule (design/default_poles.hpp: the thesis' poles scaled so that
+// the largest fed-back gain takes the bench's share of its quantization maximum, 5.4.6), the
+// speed limit in the bench's six segments (5.6.8, 5.7.15) when they fit the plant, else a
+// fixed limit. A two-mass axis: the partial structure (6.12) by the rule of 6.12.2 below.
 struct Design {
   design::DesignResult result;
   design::Limits limits;
   std::string speed_limit;
   parameters::ParameterFile set;
+  std::string poles_chosen;  // how, in words
 };
 
-Design design_for(const plant_models::PlantParameters& plant) {
+Design design_with(const parameters::DesignFields& d, const plant_models::PlantParameters& plant) {
+  Design out;
+  const design::DesignRequest request = design_request(d, plant);
+  out.limits = design_limits(d, request);
+  out.result = design::design_controller(request);
+  out.speed_limit = d.speed_limit.value_or("");
+  out.set = parameters::from_design(
+      out.result, design::analyse(out.result, out.limits, std::nullopt), out.limits);
+  out.poles_chosen = out.result.request.pole_choice.reason;
+  return out;
+}
+
+Design rigid_design(const plant_models::PlantParameters& plant) {
   for (const char* speed_limit : {"segments:6", "fixed"}) {
     parameters::DesignFields d = design_defaults();
     d.speed_limit = speed_limit;
     try {
-      Design out;
-      const design::DesignRequest request = design_request(d, plant);
-      out.limits = design_limits(d, request);
-      out.result = design::design_controller(request);
-      out.speed_limit = speed_limit;
-      out.set = parameters::from_design(
-          out.result, design::analyse(out.result, out.limits, std::nullopt), out.limits);
-      return out;
+      return design_with(d, plant);
     } catch (const design::DesignError&) {
       if (std::string_view(speed_limit) == "fixed") {
         throw;
@@ -86,6 +95,111 @@ Design design_for(const plant_models::PlantParameters& plant) {
     }
   }
   throw design::DesignError("no design");  // not reached: the fixed limit rethrows
+}
+
+// How far the nearest pole the design did not impose (nor the speed measurement's -2/T_E) is
+// from the imposed poles' real part -rho, relative to rho: the closed-loop poles less the one
+// nearest each imposed pole and the measurement's.
+double misalignment(const design::DesignResult& r, double rho) {
+  design::Roots others = r.closed_loop_poles;
+  design::Roots taken = r.request.poles;
+  taken.emplace_back(-2.0 / r.request.T_E, 0.0);
+  for (const auto& p : taken) {
+    if (others.empty()) {
+      break;
+    }
+    others.erase(std::min_element(others.begin(), others.end(), [&](auto a, auto b) {
+      return std::abs(a - p) < std::abs(b - p);
+    }));
+  }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& p : others) {
+    nearest = std::min(nearest, std::abs(p.real() + rho) / rho);
+  }
+  return nearest;
+}
+
+bool stable_within_maxima(const design::DesignResult& r) {
+  for (const auto& p : r.sampled_closed_loop_poles) {
+    if (!(p.real() < 0.0)) {
+      return false;
+    }
+  }
+  for (const auto& q : design::quantization_maxima(r)) {
+    if (!(std::abs(q.value) <= q.maximum)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The thesis' rule for the partial two-mass structure (6.12.2): four poles aligned as fig.
+// 6.5, -rho +- j rho/2 and -rho +- j rho, the other three computed, rho such that one of them
+// is aligned with the four (the bench: rho = 148, the remaining pair -147 +- j233), every gain
+// within its quantization maximum (6.96) and the loop stable; K_w cancels a pole at -rho
+// (zi:-rho). Searched over rho from 20 to 600 rad/s in steps of 2 %; a fixed speed limit.
+// The partial design at rho, if there is one stable within the maxima, and its misalignment.
+std::optional<std::pair<Design, double>> aligned_design(const plant_models::PlantParameters& plant,
+                                                        double rho) {
+  parameters::DesignFields d = design_defaults();
+  d.speed_limit = "fixed";
+  d.poles = fmt::format("-{0:.9g}+{1:.9g}j,-{0:.9g}+{0:.9g}j", rho, 0.5 * rho);
+  d.kw = fmt::format("zi:-{:.9g}", rho);
+  try {
+    Design candidate = design_with(d, plant);
+    if (!stable_within_maxima(candidate.result)) {
+      return std::nullopt;
+    }
+    const double off = misalignment(candidate.result, rho);
+    return std::pair{std::move(candidate), off};
+  } catch (const design::DesignError&) {  // no such design at this rho
+    return std::nullopt;
+  }
+}
+
+// The thesis' rule for the partial two-mass structure (6.12.2): four poles aligned as fig.
+// 6.5, -rho +- j rho/2 and -rho +- j rho, the other three computed, rho such that one of them
+// is aligned with the four (the bench: rho = 148, the remaining pair -147 +- j233), every gain
+// within its quantization maximum (6.96) and the loop stable; K_w cancels a pole at -rho
+// (zi:-rho). Searched over rho from 20 to 600 rad/s in steps of 2 %, then to 0.05 % around the
+// best, so that rho follows the plant smoothly; a fixed speed limit.
+Design two_mass_design(const plant_models::PlantParameters& plant) {
+  constexpr double kLowest = 20.0, kHighest = 600.0, kStep = 1.02, kFine = 5e-4;
+  constexpr int kFineSteps = 40;
+  std::optional<Design> best;
+  double best_rho = 0.0, best_misalignment = std::numeric_limits<double>::infinity();
+  const auto consider = [&](double rho) {
+    if (auto found = aligned_design(plant, rho); found && found->second < best_misalignment) {
+      best = std::move(found->first);
+      best_rho = rho;
+      best_misalignment = found->second;
+    }
+  };
+  for (double rho = kLowest; rho <= kHighest; rho *= kStep) {
+    consider(rho);
+  }
+  const double coarse = best_rho;
+  for (int k = -kFineSteps; k <= kFineSteps && best; ++k) {
+    consider(coarse * (1.0 + kFine * k));
+  }
+  if (!best) {
+    throw design::DesignError(fmt::format(
+        "no partial two-mass design (6.12.2) with poles aligned at -rho, rho {}-{} rad/s, is "
+        "stable with every gain within its quantization maximum (6.96) on this axis: design it "
+        "by hand (slimo design --plant PLANT.toml --poles ...)",
+        kLowest, kHighest));
+  }
+  best->poles_chosen = fmt::format(
+      "rho = {:.5g} rad/s (6.12.2): four poles aligned, -rho +- j rho/2 and -rho +- j rho, the "
+      "nearest other pole's real part within {:.2g} % of -rho, every gain within its "
+      "quantization maximum (6.96)",
+      best_rho, 100.0 * best_misalignment);
+  return std::move(*best);
+}
+
+Design design_for(const plant_models::PlantParameters& plant) {
+  return plant.kind == plant_models::PlantKind::TwoMass ? two_mass_design(plant)
+                                                        : rigid_design(plant);
 }
 
 // The closed-loop poles of `gains` on `plant` (the sampled loop that runs, s = ln z / T_E).
@@ -170,7 +284,8 @@ StepRun step_run(const CommissionOptions& o, const parameters::ParameterFile& se
         s.parameters = firmware;
         s.identification.reset();
         s.setpoints = {{0.0, o.step}};
-        s.duration = default_duration(set, o.step);
+        s.duration = default_duration(set, o.step) +
+                     (set.plant.kind == plant_models::PlantKind::TwoMass ? kTwoMassRinging : 0.0);
         s.recording.on_row = [&ninety](const sil::TraceRow& row) { ninety.row(row); };
       },
       download, extra, download ? o.axis.bus : std::string(can::kInprocBus));
@@ -236,7 +351,7 @@ nlohmann::json design_json(const Design& d) {
   return {{"structure", design::info(d.result.request.structure).name},
           {"speed_limit", d.speed_limit},
           {"poles", poles_json(d.result.request.poles)},
-          {"poles_chosen", d.result.request.pole_choice.reason},
+          {"poles_chosen", d.poles_chosen},
           {"closed_loop_poles", poles_json(d.result.sampled_closed_loop_poles)},
           {"gains", gains}};
 }
@@ -256,21 +371,26 @@ std::string identified_text(const nlohmann::json& identified) {
   const auto& p = identified["parameters"];
   const auto& h = identified["confidence"];
   const bool si = identified["units"] == "si";
-  const struct {
-    const char* label;
+  struct Shown {
     const char* key;
     const char* si_key;
     const char* unit;
     const char* si_unit;
-  } kShown[] = {{"T_m", "T_m", "J_kg_m2", " s", " kg m^2"},
-                {"coulomb", "coulomb", "coulomb_Nm", "", " N m"},
-                {"resistant torque", "resistant_torque", "resistant_torque_Nm", "", " N m"}};
+  };
+  static const std::vector<Shown> kRigid = {
+      {"T_m", "J_kg_m2", " s", " kg m^2"},
+      {"coulomb", "coulomb_Nm", "", " N m"},
+      {"resistant_torque", "resistant_torque_Nm", "", " N m"}};
+  static const std::vector<Shown> kTwoMass = {{"T_M", "J_M_kg_m2", " s", " kg m^2"},
+                                              {"T_L", "J_L_kg_m2", " s", " kg m^2"},
+                                              {"k_t", "K_theta_Nm_per_rad", "", " N m/rad"},
+                                              {"delta_0", "delta_0", "", ""},
+                                              {"coulomb", "coulomb_Nm", "", " N m"}};
   std::string text;
-  for (const auto& s : kShown) {
+  for (const auto& s : identified["kind"] == "rigid" ? kRigid : kTwoMass) {
     const char* key = si ? s.si_key : s.key;
-    text +=
-        fmt::format("{}{} {:.5g}{} +- {:.2g}", text.empty() ? "" : ", ", si ? s.si_key : s.label,
-                    p[key].get<double>(), si ? s.si_unit : s.unit, h[key].get<double>());
+    text += fmt::format("{}{} {:.5g}{} +- {:.2g}", text.empty() ? "" : ", ", key,
+                        p[key].get<double>(), si ? s.si_unit : s.unit, h[key].get<double>());
   }
   return text;
 }
@@ -283,17 +403,18 @@ std::string report_text(const nlohmann::json& j) {
   }
   const bool si = j["units"] == "si";
   std::string text = fmt::format(
-      "slimo commission: the rigid axis from {}, step {:.6g}{}\n"
+      "slimo commission: the {} axis from {}, step {:.6g}{}\n"
       "  identified         {}\n"
       "  design             {}, speed limit {}; poles {}\n"
       "  gains              {}\n"
       "  downloaded         the parameter set, over the bus (words, CRC commit)\n"
       "  predicted step     {}\n"
       "  measured step      {}\n",
-      source_text(j["identified"]), j[si ? "step_rad" : "step"].get<double>(), si ? " rad" : "",
-      identified_text(j["identified"]), d["structure"].get<std::string>(),
-      d["speed_limit"].get<std::string>(), d["poles_chosen"].get<std::string>(), gains,
-      step_text(j["predicted"]), step_text(j["measured"]));
+      j["identified"]["kind"].get<std::string>(), source_text(j["identified"]),
+      j[si ? "step_rad" : "step"].get<double>(), si ? " rad" : "", identified_text(j["identified"]),
+      d["structure"].get<std::string>(), d["speed_limit"].get<std::string>(),
+      d["poles_chosen"].get<std::string>(), gains, step_text(j["predicted"]),
+      step_text(j["measured"]));
   if (j.contains("true_axis")) {
     const auto& t = j["true_axis"];
     text += fmt::format(
@@ -333,19 +454,27 @@ ExitStatus verdict_status(const std::string& verdict) {
   return verdict == "faulted" ? kExitRunFailed : kExitDivergence;
 }
 
+// The SIL's axis as identified: the plant, its friction (stiction: the Coulomb friction), the
+// rigid axis' resistant torque.
+void identified_axis(sil::HybridSetup& s, const plant_models::PlantParameters& identified,
+                     const Identification& found) {
+  const plant_models::PlantFileDefaults& f = identified.defaults;
+  s.plant = identified;
+  s.friction = {f.viscous, f.coulomb, f.stiction};
+  s.motor_friction = {0.0, f.motor_coulomb, f.motor_stiction};
+  s.resistant_torque.clear();
+  if (const auto* rigid = std::get_if<RigidIdentification>(&found)) {
+    s.resistant_torque = {{0.0, rigid->estimate.resistant_torque}};
+  }
+}
+
 int commission(const CommissionOptions& o) {
   if (!o.axis.sil) {
     throw std::runtime_error(
         "give --sil: slimo commission runs on the simulated axis (--bus B: the drive's "
         "firmware on a board against it); a drive on its own axis is not built yet");
   }
-  if (axis_kind(o.axis, known_plant(o.axis)) == AxisKind::TwoMass) {
-    throw std::runtime_error(
-        "the two-mass axis' commissioning is not built yet: slimo identify --kind two-mass "
-        "identifies it (--out PLANT.toml), slimo design --plant PLANT.toml designs for it; "
-        "slimo commission takes a rigid axis (--kind rigid: a two-mass axis as its rigid "
-        "equivalent)");
-  }
+  const AxisKind kind = axis_kind(o.axis, known_plant(o.axis));
   io::check_distinct({{"--experiment", o.axis.experiment},
                       {"--candump", o.axis.candump},
                       {"the verification's candump", verification_log(o.axis.candump)},
@@ -353,11 +482,10 @@ int commission(const CommissionOptions& o) {
                       {"--params-out", o.params_out}});
   Experiment e;
   Identification found;
-  if (const ExitStatus failed = identify_axis("commission", o.axis, AxisKind::Rigid, e, found);
+  if (const ExitStatus failed = identify_axis("commission", o.axis, kind, e, found);
       failed != kExitOk) {
     return failed;
   }
-  const auto& id = std::get<RigidIdentification>(found);
   const plant_models::PlantParameters identified = identified_plant(e, found);
   const Design design = design_for(identified);
   nlohmann::json j;
@@ -367,14 +495,8 @@ int commission(const CommissionOptions& o) {
   j["design"] = design_json(design);
   nlohmann::json extra;
   const StepRun predicted = step_run(
-      o, design.set,
-      [&](sil::HybridSetup& s) {
-        s.plant = identified;
-        s.friction = {id.estimate.viscous, identified.defaults.coulomb,
-                      identified.defaults.coulomb};
-        s.resistant_torque = {{0.0, id.estimate.resistant_torque}};
-      },
-      false, "", extra);
+      o, design.set, [&](sil::HybridSetup& s) { identified_axis(s, identified, found); }, false, "",
+      extra);
   const StepRun measured = step_run(
       o, design.set, [](sil::HybridSetup&) {}, true, verification_log(o.axis.candump), extra);
   j["predicted"] = step_json(predicted);

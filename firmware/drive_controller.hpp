@@ -144,7 +144,8 @@ class DriveController {
     if (field != IdentificationField::None) {
       return {CommandStatus::RejectedValue, field};
     }
-    identification_.start(s, parameters_.T_E, measured_.theta_y);
+    window_origin_ = measured_.theta_y;
+    identification_.start(s, parameters_.T_E, theta_M_);  // centred on the motor side
     return {supervisor_.identify(), IdentificationField::None};
   }
 
@@ -400,7 +401,7 @@ class DriveController {
     const IdentificationSet& s = identification_.set();
     const float speed = std::fmax(std::fabs(measured_.n_M), std::fabs(measured_.n_L));
     FaultCode abort = FaultCode::None;
-    if (std::fabs(measured_.theta_y - identification_.theta_0()) > s.travel) {
+    if (std::fabs(measured_.theta_y - window_origin_) > s.travel) {
       abort = FaultCode::IdentificationTravel;
     } else if (speed > s.speed_limit) {
       abort = FaultCode::IdentificationSpeed;
@@ -414,9 +415,11 @@ class DriveController {
       supervisor_.on_identification_end();
       return control();
     }
-    const float n_y = two_mass() ? measured_.n_L : measured_.n_M;
+    // The centring loop on the motor's position and speed, collocated with the current: a PD
+    // on the motor side of an elastic axis damps it whatever the resonance; on the load's it
+    // may drive the resonance unstable (non-collocated).
     const float limit = parameters_.gains.k_i * parameters_.i_max;
-    const float w = identification_.step(measured_.theta_y, n_y);
+    const float w = identification_.step(theta_M_, measured_.n_M);
     ControlOutput out;
     out.w1 = w > limit ? limit : w < -limit ? -limit : w;
     out.current.active = out.w1 != w;
@@ -500,7 +503,8 @@ class DriveController {
   std::int32_t dac_code_ = 0;
   float dac_w1_ = 0.0F;
   IdentificationExcitation identification_;
-  bool excited_ = false;  // this step's w_1 came from identification_
+  float window_origin_ = 0.0F;  // the controlled position the experiment started at
+  bool excited_ = false;        // this step's w_1 came from identification_
   Telemetry telemetry_;
 };
 

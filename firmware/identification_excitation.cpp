@@ -57,8 +57,8 @@ float IdentificationExcitation::open_loop() {
   return 0.0F;  // validate() admits no other kind
 }
 
-float IdentificationExcitation::step(float theta_y, float n_y) {
-  const float w = open_loop() - set_.k_p * (theta_y - theta_0_) - set_.k_d * n_y;
+float IdentificationExcitation::step(float theta_M, float n_M) {
+  const float w = open_loop() - set_.k_p * (theta_M - theta_0_) - set_.k_d * n_M;
   ++step_;
   return w;
 }

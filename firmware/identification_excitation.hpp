@@ -11,14 +11,13 @@ namespace slimo::firmware {
 
 class IdentificationExcitation {
  public:
-  // The experiment starts at the next step, the axis at theta_0.
+  // The experiment starts at the next step, the motor at theta_0.
   void start(const IdentificationSet& s, float T_E, float theta_0);
-  // w_1 for the step (before the current limit), from the controlled position theta_y and
-  // its speed n_y; advances the experiment by one step.
-  [[nodiscard]] float step(float theta_y, float n_y);
+  // w_1 for the step (before the current limit), from the motor's position theta_M and its
+  // speed n_M; advances the experiment by one step.
+  [[nodiscard]] float step(float theta_M, float n_M);
   // Every step of the duration has been output.
   [[nodiscard]] bool finished() const { return step_ >= steps_; }
-  [[nodiscard]] float theta_0() const { return theta_0_; }
   [[nodiscard]] const IdentificationSet& set() const { return set_; }
 
  private:

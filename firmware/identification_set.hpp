@@ -11,11 +11,13 @@
 //          (broad-band: the two-mass resonance);
 //   chirp  amplitude sin(phase), the frequency swept linearly from f_start to f_end over the
 //          duration (the resonance, swept);
-// and the centring loop -k_p (theta_y - theta_0) - k_d n_y holds the axis near its start
-// position theta_0 (on a double integrator any positive gains are stable), so that an
-// excitation of zero mean does not drift out of the travel. The experiment stays inside the
-// window theta_0 +- travel and below the speed limit: leaving either aborts it to a controlled
-// stop with a fault (IdentificationTravel, IdentificationSpeed).
+// and the centring loop -k_p (theta_M - theta_M0) - k_d n_M holds the axis near its start
+// (on the motor side, collocated with the current: on a double integrator, and on the motor
+// of an elastic axis, any positive gains are stable), so that an excitation of zero mean does
+// not drift out of the travel. The experiment stays inside the window theta_0 +- travel of the
+// controlled position (the load's on a two-mass axis) and below the speed limit of motor and
+// load: leaving either aborts it to a controlled stop with a fault (IdentificationTravel,
+// IdentificationSpeed).
 #pragma once
 
 #include <cstddef>

@@ -77,6 +77,24 @@ TEST(CommissionCli, TheReportSaysWhatWasIdentifiedDesignedDownloadedAndMeasured)
   EXPECT_TRUE(fs::exists(plant));
 }
 
+// The thesis' two-mass bench (6.6): identified from both encoders, designed by the partial
+// structure's rule (6.12.2: rho found near the thesis' 148), the step measured as predicted.
+TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
+  const auto r = run_slimo("commission --sil --plant two-mass --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["verdict"], "commissioned");
+  EXPECT_EQ(j["identified"]["kind"], "two-mass");
+  EXPECT_EQ(j["design"]["structure"], "two-mass-partial");
+  const std::string chosen = j["design"]["poles_chosen"].get<std::string>();
+  ASSERT_EQ(chosen.rfind("rho = ", 0), 0U) << chosen;
+  EXPECT_NEAR(std::stod(chosen.substr(6)), 148.0, 5.0) << chosen;
+  const auto& t = j["true_axis"];
+  EXPECT_TRUE(t["step_agrees"].get<bool>()) << t["checks_failed"];
+  EXPECT_LE(t["largest_pole_error"].get<double>(), 0.05);
+  EXPECT_EQ(j["measured"]["outcome"], "settled");
+}
+
 TEST(CommissionCli, InSiTheReportIsOnTheIdentifiedPlantsBases) {
   const std::string axis = "commission --sil --set T_m=0.4 --step 10 --json";
   const auto pu = run_slimo(axis);
@@ -108,11 +126,13 @@ TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {
   const auto no_sil = run_slimo("commission");
   EXPECT_EQ(no_sil.status, 2);
   EXPECT_NE(no_sil.err.find("give --sil"), std::string::npos) << no_sil.err;
-  const auto two_mass = run_slimo("commission --sil --plant two-mass");
-  EXPECT_EQ(two_mass.status, 2);
-  EXPECT_NE(two_mass.err.find("the two-mass axis' commissioning is not built yet"),
-            std::string::npos)
-      << two_mass.err;
+  // An axis the partial structure's rule (6.12.2) finds no design for: said, with what to do.
+  const auto undesignable = run_slimo(
+      "commission --sil --plant two-mass --set T_M=0.5 --set T_L=0.05 --set k_t=5 "
+      "--set delta_0=0.05");
+  EXPECT_EQ(undesignable.status, 2);
+  EXPECT_NE(undesignable.err.find("no partial two-mass design (6.12.2)"), std::string::npos)
+      << undesignable.err;
   const auto still = run_slimo("commission --sil --set T_m=1e9");
   EXPECT_EQ(still.status, 5) << still.err;
   const auto step = run_slimo("commission --sil --step nan");

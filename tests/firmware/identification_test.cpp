@@ -159,7 +159,7 @@ TEST(IdentificationExcitation, TheCentringLoopPullsBackToTheStart) {
   IdentificationExcitation e;
   e.start(s, kT_E, 0.4F);
   EXPECT_FLOAT_EQ(e.step(0.41F, 0.1F), 0.3F - 6.0F * 0.01F - 0.5F * 0.1F);
-  EXPECT_FLOAT_EQ(e.theta_0(), 0.4F);
+  EXPECT_FLOAT_EQ(e.step(0.4F, 0.0F), 0.3F);  // at the start, at rest: the excitation alone
 }
 
 }  // namespace

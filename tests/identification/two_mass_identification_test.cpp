@@ -42,15 +42,19 @@ plant_models::PlantParameters plant_of(const Axis& a) {
   return p;
 }
 
-ExperimentRecord experiment(const Axis& a) {
-  const KnownDrive d = known_drive();
+sil::SimulationResult run_experiment(const Axis& a, const firmware::ParameterSet& parameters) {
   sil::HybridSetup s;
   s.plant = plant_of(a);
   s.friction = {0.0, a.coulomb, a.coulomb};
-  s.parameters = d.parameters;
+  s.parameters = parameters;
   s.duration = 3.05;
   s.identification = two_mass_experiment();
-  const sil::SimulationResult r = sil::run_hybrid(s);
+  return sil::run_hybrid(s);
+}
+
+ExperimentRecord experiment(const Axis& a) {
+  const KnownDrive d = known_drive();
+  const sil::SimulationResult r = run_experiment(a, d.parameters);
   EXPECT_TRUE(r.faults.empty());
   return record_of(r.identification, static_cast<double>(d.parameters.T_E));
 }
@@ -159,6 +163,17 @@ TEST(TwoMassIdentification, TheModelsCountsAndFrequencyResponseFollowTheMeasured
     }
   }
   EXPECT_GT(compared, 4);
+}
+
+// A drive set for a two-mass axis controls the load; the experiment's centring loop still
+// holds the motor (collocated with the current): on the load, this lightly damped axis
+// (delta_0 0.01) rang out of its window before 3 s.
+TEST(TwoMassIdentification, TheCentringHoldsALightlyDampedAxisOnItsMotorSide) {
+  const Axis a{0.5832, 0.2689, 23.58, 0.0104, 0.0};
+  const sil::SimulationResult r =
+      run_experiment(a, testing::firmware_set(testing::two_mass_partial_spec()));
+  EXPECT_TRUE(r.faults.empty()) << static_cast<int>(r.faults.front().code);
+  EXPECT_EQ(record_of(r.identification, 2.5e-3).size(), 1200U);
 }
 
 // A record of 400 samples with the given counts; refused with a message holding `says`.
