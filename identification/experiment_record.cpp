@@ -44,4 +44,14 @@ ExperimentRecord record_of(
   return r;
 }
 
+std::vector<int> directions(const std::vector<std::int64_t>& counts) {
+  constexpr std::size_t m = 3;
+  std::vector<int> s(counts.size(), 0);
+  for (std::size_t k = m; k + m < counts.size(); ++k) {
+    const std::int64_t moved = counts[k + m] - counts[k - m];
+    s[k] = moved >= 2 ? 1 : moved <= -2 ? -1 : 0;
+  }
+  return s;
+}
+
 }  // namespace slimo::identification

@@ -28,4 +28,8 @@ struct ExperimentRecord {
     const std::vector<std::pair<double, sil::IdentificationReading>>& samples, double T_E,
     std::size_t minimum = 20);
 
+// The direction of motion around each sample of an encoder's counts, from the counts 6 samples
+// apart: +1, -1, or 0 near rest (fewer than two counts moved).
+[[nodiscard]] std::vector<int> directions(const std::vector<std::int64_t>& counts);
+
 }  // namespace slimo::identification

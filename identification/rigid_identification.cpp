@@ -33,25 +33,13 @@ double measured(const KnownDrive& d, const ExperimentRecord& r, std::size_t k) {
   return (static_cast<double>(r.motor[k]) + 0.5) / d.plant.N_cap;
 }
 
-// The direction of motion around each sample, from the counts 2m samples apart: +1, -1, or 0
-// near rest (fewer than two counts moved).
-std::vector<int> directions(const ExperimentRecord& r) {
-  constexpr std::size_t m = 3;
-  std::vector<int> s(r.size(), 0);
-  for (std::size_t k = m; k + m < r.size(); ++k) {
-    const std::int64_t moved = r.motor[k + m] - r.motor[k - m];
-    s[k] = moved >= 2 ? 1 : moved <= -2 ? -1 : 0;
-  }
-  return s;
-}
-
 struct Run {
   std::size_t first = 0, last = 0;  // samples, both kept
   int s = 0;                        // the direction
 };
 
 std::vector<Run> runs_of(const ExperimentRecord& r) {
-  const std::vector<int> s = directions(r);
+  const std::vector<int> s = directions(r.motor);
   std::vector<Run> runs;
   for (std::size_t k = 0; k < r.size();) {
     std::size_t end = k;

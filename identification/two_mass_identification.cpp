@@ -48,18 +48,6 @@ struct Inputs {
   [[nodiscard]] std::size_t size() const { return u.size(); }
 };
 
-// The direction of motion around each sample from the counts 2m samples apart: +1, -1, or 0
-// near rest (fewer than two counts moved).
-std::vector<int> directions(const std::vector<std::int64_t>& counts) {
-  constexpr std::size_t m = 3;
-  std::vector<int> s(counts.size(), 0);
-  for (std::size_t k = m; k + m < counts.size(); ++k) {
-    const std::int64_t moved = counts[k + m] - counts[k - m];
-    s[k] = moved >= 2 ? 1 : moved <= -2 ? -1 : 0;
-  }
-  return s;
-}
-
 // The double integral from the first sample at every sample of an input that ramps, then
 // holds, over each interval.
 std::vector<double> double_integral(const std::vector<CurrentInterval>& u, double T_E) {
