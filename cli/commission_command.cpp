@@ -53,7 +53,7 @@ constexpr double kTwoMassRinging = 1.5;
 
 struct CommissionOptions {
   IdentifyOptions axis;
-  double step = 25.0;
+  std::optional<double> step;  // the verification step; default: verification_step()
   std::string params_out;
 };
 
@@ -97,10 +97,11 @@ Design rigid_design(const plant_models::PlantParameters& plant) {
   throw design::DesignError("no design");  // not reached: the fixed limit rethrows
 }
 
-// How far the nearest pole the design did not impose (nor the speed measurement's -2/T_E) is
-// from the imposed poles' real part -rho, relative to rho: the closed-loop poles less the one
-// nearest each imposed pole and the measurement's.
-double misalignment(const design::DesignResult& r, double rho) {
+// How much slower than the imposed poles' real part -rho the slowest pole the design did not
+// impose (nor the speed measurement's -2/T_E) decays, relative to rho: negative when every
+// one is faster. The closed-loop poles less the one nearest each imposed pole and the
+// measurement's.
+double lag(const design::DesignResult& r, double rho) {
   design::Roots others = r.closed_loop_poles;
   design::Roots taken = r.request.poles;
   taken.emplace_back(-2.0 / r.request.T_E, 0.0);
@@ -112,94 +113,11 @@ double misalignment(const design::DesignResult& r, double rho) {
       return std::abs(a - p) < std::abs(b - p);
     }));
   }
-  double nearest = std::numeric_limits<double>::infinity();
+  double slowest = -std::numeric_limits<double>::infinity();
   for (const auto& p : others) {
-    nearest = std::min(nearest, std::abs(p.real() + rho) / rho);
+    slowest = std::max(slowest, (p.real() + rho) / rho);
   }
-  return nearest;
-}
-
-bool stable_within_maxima(const design::DesignResult& r) {
-  for (const auto& p : r.sampled_closed_loop_poles) {
-    if (!(p.real() < 0.0)) {
-      return false;
-    }
-  }
-  for (const auto& q : design::quantization_maxima(r)) {
-    if (!(std::abs(q.value) <= q.maximum)) {
-      return false;
-    }
-  }
-  return true;
-}
-
-// The thesis' rule for the partial two-mass structure (6.12.2): four poles aligned as fig.
-// 6.5, -rho +- j rho/2 and -rho +- j rho, the other three computed, rho such that one of them
-// is aligned with the four (the bench: rho = 148, the remaining pair -147 +- j233), every gain
-// within its quantization maximum (6.96) and the loop stable; K_w cancels a pole at -rho
-// (zi:-rho). Searched over rho from 20 to 600 rad/s in steps of 2 %; a fixed speed limit.
-// The partial design at rho, if there is one stable within the maxima, and its misalignment.
-std::optional<std::pair<Design, double>> aligned_design(const plant_models::PlantParameters& plant,
-                                                        double rho) {
-  parameters::DesignFields d = design_defaults();
-  d.speed_limit = "fixed";
-  d.poles = fmt::format("-{0:.9g}+{1:.9g}j,-{0:.9g}+{0:.9g}j", rho, 0.5 * rho);
-  d.kw = fmt::format("zi:-{:.9g}", rho);
-  try {
-    Design candidate = design_with(d, plant);
-    if (!stable_within_maxima(candidate.result)) {
-      return std::nullopt;
-    }
-    const double off = misalignment(candidate.result, rho);
-    return std::pair{std::move(candidate), off};
-  } catch (const design::DesignError&) {  // no such design at this rho
-    return std::nullopt;
-  }
-}
-
-// The thesis' rule for the partial two-mass structure (6.12.2): four poles aligned as fig.
-// 6.5, -rho +- j rho/2 and -rho +- j rho, the other three computed, rho such that one of them
-// is aligned with the four (the bench: rho = 148, the remaining pair -147 +- j233), every gain
-// within its quantization maximum (6.96) and the loop stable; K_w cancels a pole at -rho
-// (zi:-rho). Searched over rho from 20 to 600 rad/s in steps of 2 %, then to 0.05 % around the
-// best, so that rho follows the plant smoothly; a fixed speed limit.
-Design two_mass_design(const plant_models::PlantParameters& plant) {
-  constexpr double kLowest = 20.0, kHighest = 600.0, kStep = 1.02, kFine = 5e-4;
-  constexpr int kFineSteps = 40;
-  std::optional<Design> best;
-  double best_rho = 0.0, best_misalignment = std::numeric_limits<double>::infinity();
-  const auto consider = [&](double rho) {
-    if (auto found = aligned_design(plant, rho); found && found->second < best_misalignment) {
-      best = std::move(found->first);
-      best_rho = rho;
-      best_misalignment = found->second;
-    }
-  };
-  for (double rho = kLowest; rho <= kHighest; rho *= kStep) {
-    consider(rho);
-  }
-  const double coarse = best_rho;
-  for (int k = -kFineSteps; k <= kFineSteps && best; ++k) {
-    consider(coarse * (1.0 + kFine * k));
-  }
-  if (!best) {
-    throw design::DesignError(fmt::format(
-        "no partial two-mass design (6.12.2) with poles aligned at -rho, rho {}-{} rad/s, is "
-        "stable with every gain within its quantization maximum (6.96) on this axis: design it "
-        "by hand (slimo design --plant PLANT.toml --poles ...)",
-        kLowest, kHighest));
-  }
-  best->poles_chosen = fmt::format(
-      "rho = {:.5g} rad/s (6.12.2): four poles aligned, -rho +- j rho/2 and -rho +- j rho, the "
-      "nearest other pole's real part within {:.2g} % of -rho, every gain within its "
-      "quantization maximum (6.96)",
-      best_rho, 100.0 * best_misalignment);
-  return std::move(*best);
-}
-
-Design design_for(const plant_models::PlantParameters& plant) {
-  return plant.kind == plant_models::PlantKind::TwoMass ? two_mass_design(plant)
-                                                        : rigid_design(plant);
+  return slowest;
 }
 
 // The closed-loop poles of `gains` on `plant` (the sampled loop that runs, s = ln z / T_E).
@@ -225,6 +143,167 @@ double largest_pole_error(design::Roots designed, const design::Roots& reference
     designed.erase(nearest);
   }
   return worst;
+}
+
+// How far the identification's intervals leave the design's closed-loop poles: each pole's
+// largest shift, relative to it, when one identified parameter is at an end of its 95 %
+// interval (the design's gains held): T_m of a rigid axis; k_t, T_M, or T_L with T_M + T_L
+// held, of a two-mass axis. One parameter at a time: the intervals are each parameter's.
+struct PoleUncertainty {
+  double largest_shift = 0.0;
+  std::string by;  // the parameter that moves them most
+};
+
+PoleUncertainty pole_uncertainty(const Design& d, const plant_models::PlantParameters& plant,
+                                 const nlohmann::json& confidence) {
+  PoleUncertainty out;
+  const bool two_mass = plant.kind == plant_models::PlantKind::TwoMass;
+  for (const char* name :
+       two_mass ? std::vector<const char*>{"k_t", "T_M", "T_L"} : std::vector<const char*>{"T_m"}) {
+    const double half_width = confidence.value(name, 0.0);
+    for (const double sign : {-1.0, 1.0}) {
+      plant_models::PlantParameters off = plant;
+      const std::string_view n = name;
+      if (n == "k_t") {
+        off.k_t += sign * half_width;
+      } else if (n == "T_M") {
+        off.T_M += sign * half_width;
+      } else if (n == "T_L") {  // the rigid body's inertia is what the experiment knows best
+        off.T_L += sign * half_width;
+        off.T_M -= sign * half_width;
+      } else {
+        off.T_m += sign * half_width;
+      }
+      if (!(off.k_t > 0.0 && off.T_M > 0.0 && off.T_L > 0.0 && off.T_m > 0.0)) {
+        return {std::numeric_limits<double>::infinity(), name};  // an interval reaching 0
+      }
+      const double shift = largest_pole_error(poles_on(d, off), d.result.sampled_closed_loop_poles);
+      if (shift > out.largest_shift) {
+        out = {shift, name};
+      }
+    }
+  }
+  return out;
+}
+
+bool stable(const design::DesignResult& r) {
+  return std::all_of(r.sampled_closed_loop_poles.begin(), r.sampled_closed_loop_poles.end(),
+                     [](const auto& p) { return p.real() < 0.0; });
+}
+
+// A stable partial design at one rho: how much slower than -rho its computed poles are (lag),
+// and its fed-back gain nearest (or furthest beyond) its quantization maximum (6.96), as a
+// share of that maximum.
+struct AlignedCandidate {
+  Design design;
+  double rho = 0.0;
+  double lag = 0.0;
+  design::QuantizationMaximum largest;
+  [[nodiscard]] double share() const { return std::abs(largest.value) / largest.maximum; }
+  // The rule's conditions: within the maxima, no computed pole slower than -rho (to kAligned).
+  [[nodiscard]] bool aligned() const { return lag <= kAligned; }
+  [[nodiscard]] bool acceptable() const { return aligned() && share() <= 1.0; }
+  static constexpr double kAligned = 0.01;
+};
+
+// The partial design at rho (four poles -rho +- j rho/2 and -rho +- j rho, K_w zi:-rho, a
+// fixed speed limit), if there is one and it is stable.
+std::optional<AlignedCandidate> aligned_design(const plant_models::PlantParameters& plant,
+                                               double rho) {
+  parameters::DesignFields d = design_defaults();
+  d.speed_limit = "fixed";
+  d.poles = fmt::format("-{0:.9g}+{1:.9g}j,-{0:.9g}+{0:.9g}j", rho, 0.5 * rho);
+  d.kw = fmt::format("zi:-{:.9g}", rho);
+  try {
+    AlignedCandidate c{design_with(d, plant), rho, 0.0, {}};
+    if (!stable(c.design.result)) {
+      return std::nullopt;
+    }
+    c.lag = lag(c.design.result, rho);
+    for (const auto& q : design::quantization_maxima(c.design.result)) {
+      if (c.largest.maximum == 0.0 || std::abs(q.value) / q.maximum > c.share()) {
+        c.largest = q;
+      }
+    }
+    return c;
+  } catch (const design::DesignError&) {  // no such design at this rho
+    return std::nullopt;
+  }
+}
+
+// The thesis' rule for the partial two-mass structure (6.12.2): four poles aligned as fig.
+// 6.5, -rho +- j rho/2 and -rho +- j rho, the other three computed, rho such that they are
+// aligned with the four (the bench: rho = 148, the remaining pair -147 +- j233), every gain
+// within its quantization maximum (6.96), the loop stable, K_w cancelling a pole at -rho
+// (zi:-rho), a fixed speed limit. Made well-posed: rho is the largest at which no computed
+// pole is slower than -rho (1 % allowed), so that the slowest pole of the loop decays as fast
+// as the rule can make it; where it is reached a computed pole aligns, or a gain reaches its
+// maximum. (The nearest computed pole's alignment alone has several solutions on many axes,
+// among them designs with a pole near 0, and the choice jumps between them with the plant.)
+// Searched over rho from 20 to 600 rad/s in steps of 2 %, the last acceptable step refined by
+// bisection. When no rho is acceptable, the refusal names the aligned stable design that
+// comes closest to the maxima.
+Design two_mass_design(const plant_models::PlantParameters& plant) {
+  constexpr double kLowest = 20.0, kHighest = 600.0, kStep = 1.02;
+  constexpr int kBisections = 14;  // 2 % / 2^14: rho to about 1e-6
+  std::optional<AlignedCandidate> best, closest;
+  double above = 0.0;  // the coarse rho after the best: not acceptable
+  for (double rho = kLowest; rho <= kHighest; rho *= kStep) {
+    auto found = aligned_design(plant, rho);
+    if (found && found->aligned() && (!closest || found->share() < closest->share())) {
+      closest = *found;
+    }
+    if (found && found->acceptable()) {
+      best = std::move(found);
+      above = rho * kStep;
+    }
+  }
+  for (int k = 0; k < kBisections && best && above <= kHighest; ++k) {
+    const double rho = 0.5 * (best->rho + above);
+    if (auto found = aligned_design(plant, rho); found && found->acceptable()) {
+      best = std::move(found);
+    } else {
+      above = rho;
+    }
+  }
+  if (!best) {
+    throw design::DesignError(fmt::format(
+        "no partial two-mass design (6.12.2) with poles aligned at -rho, rho {}-{} rad/s, is "
+        "stable with every gain within its quantization maximum (6.96) on this axis{}: design it "
+        "by hand (slimo design --plant PLANT.toml --poles ...), or raise the maxima (a finer "
+        "encoder, a longer T_E)",
+        kLowest, kHighest,
+        closest ? fmt::format(" (the closest, rho = {:.4g} rad/s, needs {} = {:.4g}, {:.3g} times "
+                              "its maximum {:.4g})",
+                              closest->rho, closest->largest.gain, closest->largest.value,
+                              closest->share(), closest->largest.maximum)
+                : std::string(" (none is stable with its computed poles aligned)")));
+  }
+  best->design.poles_chosen = fmt::format(
+      "rho = {:.5g} rad/s (6.12.2): four poles aligned, -rho +- j rho/2 and -rho +- j rho, the "
+      "largest rho at which no computed pole is slower than -rho (1 % allowed; the slowest at "
+      "Re = -{:.3g} rho), every gain within its quantization maximum (6.96)",
+      best->rho, 1.0 - best->lag);
+  return std::move(best->design);
+}
+
+Design design_for(const plant_models::PlantParameters& plant) {
+  return plant.kind == plant_models::PlantKind::TwoMass ? two_mass_design(plant)
+                                                        : rigid_design(plant);
+}
+
+// The warning of a design whose poles the identification's intervals leave uncertain by more
+// than the 5 % a comparison of poles needs, or none.
+std::optional<std::string> uncertainty_warning(const PoleUncertainty& u,
+                                               const nlohmann::json& confidence) {
+  if (u.largest_shift <= kPoleTolerance) {
+    return std::nullopt;
+  }
+  return fmt::format(
+      "the identification leaves the design's closed-loop poles uncertain by up to {:.3g} % ({} "
+      "at an end of its interval, +-{:.3g}; the gains held): the step, not the poles one by "
+      "one, says how the design behaves; a longer or stronger experiment narrows them",
+      100.0 * u.largest_shift, u.by, confidence.value(u.by, 0.0));
 }
 
 nlohmann::json poles_json(const design::Roots& r) {
@@ -269,13 +348,13 @@ class NinetyPercent {
 // The step of `set` on the axis, changed by `axis` (the identified model instead of the true
 // axis); `download`: on the drive (--bus, else its firmware in this process), the set
 // written over the bus first, as to a bare drive; else a model's run, in this process.
-StepRun step_run(const CommissionOptions& o, const parameters::ParameterFile& set,
+StepRun step_run(const CommissionOptions& o, double step, const parameters::ParameterFile& set,
                  const AxisChange& axis, bool download, const std::string& candump,
                  nlohmann::json& extra) {
   SimulationOptions so = axis_options(o.axis);
   so.candump = candump;
   const firmware::ParameterSet firmware = parameters::to_valid_firmware(set, "the design");
-  NinetyPercent ninety(o.step);
+  NinetyPercent ninety(step);
   sil::SimulationResult r = run_on_axis(
       "commission", so,
       [&](sil::HybridSetup& s) {
@@ -283,8 +362,8 @@ StepRun step_run(const CommissionOptions& o, const parameters::ParameterFile& se
         parameters::check_current_limit_fits_dac(firmware, s.dac.full_scale, "the design");
         s.parameters = firmware;
         s.identification.reset();
-        s.setpoints = {{0.0, o.step}};
-        s.duration = default_duration(set, o.step) +
+        s.setpoints = {{0.0, step}};
+        s.duration = default_duration(set, step) +
                      (set.plant.kind == plant_models::PlantKind::TwoMass ? kTwoMassRinging : 0.0);
         s.recording.on_row = [&ninety](const sil::TraceRow& row) { ninety.row(row); };
       },
@@ -403,7 +482,7 @@ std::string report_text(const nlohmann::json& j) {
   }
   const bool si = j["units"] == "si";
   std::string text = fmt::format(
-      "slimo commission: the {} axis from {}, step {:.6g}{}\n"
+      "slimo commission: the {} axis from {}, step {:.6g}{} ({})\n"
       "  identified         {}\n"
       "  design             {}, speed limit {}; poles {}\n"
       "  gains              {}\n"
@@ -411,7 +490,8 @@ std::string report_text(const nlohmann::json& j) {
       "  predicted step     {}\n"
       "  measured step      {}\n",
       j["identified"]["kind"].get<std::string>(), source_text(j["identified"]),
-      j[si ? "step_rad" : "step"].get<double>(), si ? " rad" : "", identified_text(j["identified"]),
+      j[si ? "step_rad" : "step"].get<double>(), si ? " rad" : "",
+      j["step_chosen"].get<std::string>(), identified_text(j["identified"]),
       d["structure"].get<std::string>(), d["speed_limit"].get<std::string>(),
       d["poles_chosen"].get<std::string>(), gains, step_text(j["predicted"]),
       step_text(j["measured"]));
@@ -468,6 +548,28 @@ void identified_axis(sil::HybridSetup& s, const plant_models::PlantParameters& i
   }
 }
 
+// The verification step when --step is not given, and why. A rigid axis: the thesis bench's
+// 25 (fig. 5.34: the limiters and the speed segments are part of what is verified). A
+// two-mass axis: the partial structure is a linear design (6.12; the thesis' steps of fig.
+// 6.19 are 0.04), so a step whose position error asks K_thetaL step = half the current limit,
+// and at least kSettlingCounts encoder counts, so that the 2 % band holds two of them.
+std::pair<double, std::string> verification_step(const Design& d,
+                                                 const plant_models::PlantParameters& plant) {
+  constexpr double kRigidStep = 25.0, kLinearShare = 0.5, kSettlingCounts = 100.0;
+  const double* k_theta = d.result.gains.find("K_thetaL");
+  if (plant.kind != plant_models::PlantKind::TwoMass || k_theta == nullptr || *k_theta == 0.0) {
+    return {kRigidStep, "the thesis bench's, fig. 5.34"};
+  }
+  const double linear = kLinearShare * d.limits.i_max / std::abs(*k_theta);
+  const double counted = kSettlingCounts / plant.N_cap;
+  return linear >= counted
+             ? std::pair{linear, std::string("K_thetaL step = half the current limit: the "
+                                             "partial structure's linear range (6.12)")}
+             : std::pair{counted, fmt::format("{:g} encoder counts, the smallest step whose 2 % "
+                                              "band holds two of them",
+                                              kSettlingCounts)};
+}
+
 int commission(const CommissionOptions& o) {
   if (!o.axis.sil) {
     throw std::runtime_error(
@@ -489,16 +591,19 @@ int commission(const CommissionOptions& o) {
   const plant_models::PlantParameters identified = identified_plant(e, found);
   const Design design = design_for(identified);
   nlohmann::json j;
-  j["step"] = o.step;
+  const auto [step, step_why] =
+      o.step ? std::pair{*o.step, std::string("--step")} : verification_step(design, identified);
+  j["step"] = step;
+  j["step_chosen"] = step_why;
   j["units"] = "pu";
   j["identified"] = identification_json(o.axis, e, found);
   j["design"] = design_json(design);
   nlohmann::json extra;
   const StepRun predicted = step_run(
-      o, design.set, [&](sil::HybridSetup& s) { identified_axis(s, identified, found); }, false, "",
-      extra);
+      o, step, design.set, [&](sil::HybridSetup& s) { identified_axis(s, identified, found); },
+      false, "", extra);
   const StepRun measured = step_run(
-      o, design.set, [](sil::HybridSetup&) {}, true, verification_log(o.axis.candump), extra);
+      o, step, design.set, [](sil::HybridSetup&) {}, true, verification_log(o.axis.candump), extra);
   j["predicted"] = step_json(predicted);
   j["measured"] = step_json(measured);
   j["foreign_frames"] = extra.value("foreign_frames", nlohmann::json());
@@ -514,7 +619,7 @@ int commission(const CommissionOptions& o) {
   if (e.truth) {  // the SIL knows the axis: the design on it, for the accuracy of the whole
     const Design reference = design_for(e.truth->plant);
     const StepRun truth = step_run(
-        o, reference.set, [](sil::HybridSetup&) {}, false, "", extra);
+        o, step, reference.set, [](sil::HybridSetup&) {}, false, "", extra);
     const double pole_error = largest_pole_error(poles_on(design, e.truth->plant),
                                                  reference.result.sampled_closed_loop_poles);
     nlohmann::json& t = j["true_axis"];
@@ -528,6 +633,16 @@ int commission(const CommissionOptions& o) {
     t["poles_agree"] = pole_error <= kPoleTolerance;
   }
   j["warnings"] = j["identified"]["warnings"];
+  const PoleUncertainty uncertain =
+      pole_uncertainty(design, identified, j["identified"]["confidence"]);
+  j["design"]["pole_uncertainty"] = {
+      {"largest_pole_shift", std::isfinite(uncertain.largest_shift)
+                                 ? nlohmann::json(uncertain.largest_shift)
+                                 : nlohmann::json(nullptr)},
+      {"by", uncertain.by}};
+  if (const auto warning = uncertainty_warning(uncertain, j["identified"]["confidence"])) {
+    j["warnings"].push_back(*warning);
+  }
   j["failed_checks"] = failed;
   j["verdict"] = verdict;
   j["plant_file"] = o.axis.out.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.axis.out);
@@ -562,9 +677,13 @@ void add_commission_command(CLI::App& app, int& exit_code) {
   cmd->footer(
       "The design follows the thesis' rules for the rigid axis: the position controller with "
       "integrator (5.5), the default poles (the thesis' scaled to the plant's quantization, "
-      "5.4.6), six speed-limit segments when they fit, else a fixed limit. The predicted step "
-      "is the SIL's on the identified model; the measured one the drive's on the axis after "
-      "the download. In the SIL the design on the true axis is compared too (poles, step).\n"
+      "5.4.6), six speed-limit segments when they fit, else a fixed limit; for the two-mass axis: "
+      "the partial structure (6.12), rho the largest at which its four aligned poles (6.12.2) "
+      "leave no computed pole slower. The predicted step is the SIL's on the identified model; "
+      "the measured one the drive's on the axis after the download. In the SIL the design on "
+      "the true axis is compared too (poles, step). The step (--step): by default 25 (the "
+      "thesis bench's) on a rigid axis, on a two-mass axis one in the linear design's range "
+      "(K_thetaL step = half the current limit, at least 100 encoder counts).\n"
       "Exit status: 0 commissioned (the measured step within 1 point of overshoot and 10 % of "
       "rise time of the prediction); 1 a mismatch; 2 bad input; 3 the experiment or the step "
       "faulted; 5 the experiment does not determine the plant.");
@@ -572,9 +691,10 @@ void add_commission_command(CLI::App& app, int& exit_code) {
   add_axis_flags(*cmd, a,
                  "--sil: record the experiment's bus traffic; the verification's (the download "
                  "and the step) goes to LOG-verification beside it");
-  cmd->add_option("--step", o->step, "the verification step's set point theta_c (per-unit)")
-      ->check(bounded_number_check(-sil::kMaxSetpoint, sil::kMaxSetpoint, "a per-unit position"))
-      ->capture_default_str();
+  cmd->add_option("--step", o->step,
+                  "the verification step's set point theta_c (per-unit; default: 25 on a rigid "
+                  "axis, the linear range on a two-mass one)")
+      ->check(bounded_number_check(-sil::kMaxSetpoint, sil::kMaxSetpoint, "a per-unit position"));
   cmd->add_option("--out", a.out, "write the identified plant as a plant file (TOML)");
   cmd->add_option("--params-out", o->params_out, "write the designed parameter set (TOML)");
   cmd->add_flag("--json", a.json, "print the report as JSON");

@@ -4,6 +4,7 @@
 // evaluated on the true axis, has every closed-loop pole within 5 % of the design on the true
 // parameters, and its step's overshoot within 1 point and rise time within 10 % of that
 // design's.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -77,6 +78,31 @@ TEST(CommissionCli, TheReportSaysWhatWasIdentifiedDesignedDownloadedAndMeasured)
   EXPECT_TRUE(fs::exists(plant));
 }
 
+// The rule's rho (6.12.2): no closed-loop pole decays slower than -rho (1 % allowed; rho as
+// the report prints it, to 5 digits).
+void expect_no_pole_slower_than_rho(const nlohmann::json& design) {
+  const std::string chosen = design["poles_chosen"].get<std::string>();
+  ASSERT_EQ(chosen.rfind("rho = ", 0), 0U) << chosen;
+  const double rho = std::stod(chosen.substr(6));
+  for (const auto& p : design["closed_loop_poles"]) {
+    EXPECT_LE(p[0].get<double>(), -0.99 * rho * (1.0 - 1e-4)) << design["closed_loop_poles"];
+  }
+}
+
+// An axis on which a computed pole aligns with the four at two values of rho, one of them
+// leaving another pole near 0 (-0.46 rad/s at rho = 126: a step that creeps for seconds): the
+// rule takes the largest rho with no slower pole (about 95), and the step settles.
+TEST(CommissionCli, TheTwoMassRuleLeavesNoPoleSlowerThanRho) {
+  const auto r = run_slimo(
+      "commission --sil --plant two-mass --set T_M=0.1087 --set T_L=0.08125 --set k_t=11.48 "
+      "--set delta_0=0.1808 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  expect_no_pole_slower_than_rho(j["design"]);
+  EXPECT_EQ(j["measured"]["outcome"], "settled");
+  EXPECT_EQ(j["true_axis"]["step"]["outcome"], "settled");
+}
+
 // The thesis' two-mass bench (6.6): identified from both encoders, designed by the partial
 // structure's rule (6.12.2: rho found near the thesis' 148), the step measured as predicted.
 TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
@@ -89,10 +115,59 @@ TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
   const std::string chosen = j["design"]["poles_chosen"].get<std::string>();
   ASSERT_EQ(chosen.rfind("rho = ", 0), 0U) << chosen;
   EXPECT_NEAR(std::stod(chosen.substr(6)), 148.0, 5.0) << chosen;
+  expect_no_pole_slower_than_rho(j["design"]);
+  // The verification step stays in the linear design's range: K_thetaL step = half the
+  // current limit, or 100 encoder counts if that is more (the bench: 1440 counts per unit).
+  const double k_theta = j["design"]["gains"]["K_thetaL"].get<double>();
+  EXPECT_DOUBLE_EQ(j["step"].get<double>(), std::max(0.5 / k_theta, 100.0 / 1440.0));
+  EXPECT_LT(j["measured"]["overshoot_pct"].get<double>(), 15.0);  // fig. 6.19a: about 10 %
   const auto& t = j["true_axis"];
   EXPECT_TRUE(t["step_agrees"].get<bool>()) << t["checks_failed"];
   EXPECT_LE(t["largest_pole_error"].get<double>(), 0.05);
   EXPECT_EQ(j["measured"]["outcome"], "settled");
+}
+
+// Two-mass axes drawn at random (T_L / T_M 0.05-1, k_t 3-30, delta_0 0.01-0.2, the sum of
+// the time constants 0.1-1 s): each is commissioned with its step as the design on the true
+// axis makes it, or refused with the reason. Its poles on the true axis are within 5 % of the
+// true design's, or the report says that the identification's intervals leave them uncertain
+// by more (measured: most two-mass designs move their poles 3-10 times a parameter's error):
+// no silent miss.
+TEST(CommissionCli, RandomTwoMassAxesMatchTheirTrueDesignOrSayTheirPolesAreUncertain) {
+  std::mt19937 rng(1706);
+  std::uniform_real_distribution<double> J(0.1, 1.0), ratio(0.05, 1.0), k_t(3.0, 30.0),
+      delta_0(0.01, 0.2);
+  int designed = 0, within = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double sum = J(rng), r = ratio(rng);
+    const std::string axis =
+        fmt::format("--plant two-mass --set T_M={} --set T_L={} --set k_t={} --set delta_0={}",
+                    sum / (1.0 + r), sum * r / (1.0 + r), k_t(rng), delta_0(rng));
+    const auto run = run_slimo("commission --sil --json " + axis);
+    if (run.status == 2) {
+      EXPECT_NE(run.err.find("no partial two-mass design (6.12.2)"), std::string::npos) << axis;
+      continue;
+    }
+    ASSERT_EQ(run.status, 0) << axis << "\n" << run.err;
+    const auto j = run.json();
+    ++designed;
+    EXPECT_EQ(j["verdict"], "commissioned") << axis;
+    EXPECT_TRUE(j["true_axis"]["step_agrees"].get<bool>()) << axis;
+    const auto& u = j["design"]["pole_uncertainty"];
+    bool warned = false;
+    for (const auto& w : j["warnings"]) {
+      warned = warned || w.get<std::string>().find("poles uncertain by up to") != std::string::npos;
+    }
+    EXPECT_EQ(warned,
+              u["largest_pole_shift"].is_null() || u["largest_pole_shift"].get<double>() > 0.05)
+        << axis;
+    const double error = j["true_axis"]["largest_pole_error"].get<double>();
+    within += error <= 0.05 ? 1 : 0;
+    EXPECT_TRUE(error <= 0.05 || warned) << axis << " pole error " << error;
+  }
+  EXPECT_GE(designed, 5);  // the draw holds designable axes, with poles within 5 % and not
+  EXPECT_GE(within, 1);
+  EXPECT_GE(designed - within, 1);
 }
 
 TEST(CommissionCli, InSiTheReportIsOnTheIdentifiedPlantsBases) {
@@ -133,6 +208,9 @@ TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {
   EXPECT_EQ(undesignable.status, 2);
   EXPECT_NE(undesignable.err.find("no partial two-mass design (6.12.2)"), std::string::npos)
       << undesignable.err;
+  // ... naming the stable design that comes closest and the gain it needs beyond its maximum.
+  EXPECT_NE(undesignable.err.find("the closest, rho = "), std::string::npos) << undesignable.err;
+  EXPECT_NE(undesignable.err.find("needs K_nM = "), std::string::npos) << undesignable.err;
   const auto still = run_slimo("commission --sil --set T_m=1e9");
   EXPECT_EQ(still.status, 5) << still.err;
   const auto step = run_slimo("commission --sil --step nan");
