@@ -36,6 +36,7 @@ add_library(slimo_can
   can_bus.cpp
   controller_node.cpp
   drive_requests.cpp
+  recording_bus.cpp
   replay.cpp
   bus_factory.cpp
   udp_bus.cpp

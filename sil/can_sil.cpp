@@ -17,9 +17,8 @@
 
 #include "can/bus_factory.hpp"
 #include "can/can_bus.hpp"
-#include "can/candump_log.hpp"
 #include "can/controller_node.hpp"
-#include "io/output_file.hpp"
+#include "can/recording_bus.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "sil/bus_link.hpp"
 #include "sil/exec_program.hpp"
@@ -27,39 +26,6 @@
 namespace slimo::sil {
 
 namespace {
-
-// The plant's connection to the bus, recording what it sends and receives: on a bus of two
-// nodes that is all the traffic, in the order this node saw it. The plant is the time master,
-// so a frame it receives is stamped with the virtual time of the last one it sent (the
-// controller answers within that step); a transport's own receive clock (a serial link's
-// wall clock) never enters the log.
-class RecordingBus final : public can::CanBus {
- public:
-  RecordingBus(can::CanBus& inner, const std::filesystem::path& path, std::string interface)
-      : inner_(inner), file_(path), interface_(std::move(interface)) {}
-  void send(const can::BusFrame& f) override {
-    log({f.time_us, interface_, f.frame});
-    now_us_ = f.time_us;
-    inner_.send(f);
-  }
-  bool receive(can::BusFrame& out, std::chrono::milliseconds timeout) override {
-    if (!inner_.receive(out, timeout)) {
-      return false;
-    }
-    log({now_us_, interface_, out.frame});
-    return true;
-  }
-  // The end of the log: a failed flush or close (a full disk) is an io::OutputError.
-  void close() { file_.close(); }
-
- private:
-  void log(const can::LoggedFrame& f) { file_.write(can::format_candump_line(f) + '\n'); }
-
-  can::CanBus& inner_;
-  io::OutputFile file_;
-  std::string interface_;
-  std::int64_t now_us_ = 0;  // virtual time of the last frame sent
-};
 
 // `slimo controller` as a child process for the run, stopped when the run ends; it never
 // outlives this process (exec_program). The parameter set goes over a memory file the child
@@ -132,10 +98,10 @@ SimulationResult run_plant(HybridSetup setup, can::CanBus& bus, const BusRun& ru
   if (run.report != nullptr) {
     run.report->run_id = settings.run_id;
   }
-  std::optional<RecordingBus> recording;
+  std::optional<can::RecordingBus> recording;
   can::CanBus* plant = &bus;
   if (!run.candump.empty()) {
-    plant = &recording.emplace(bus, run.candump, run.interface);
+    plant = &recording.emplace(bus, run.candump, run.interface, can::RecordingBus::Stamp::Virtual);
   }
   StepCost* cost = run.cost;
   setup.link = [plant, settings, pump, cost](const HybridSetup& s) {
