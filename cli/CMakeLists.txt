@@ -12,6 +12,7 @@ add_library(slimo_cli
   sweep_options.cpp
   sweep_command.cpp
   identification_run.cpp
+  drive_experiment.cpp
   identify_command.cpp
   commission_command.cpp
   can_command.cpp

@@ -9,6 +9,7 @@
 #include "can/bus_factory.hpp"
 #include "can/log_decoder.hpp"
 #include "cli/design_options.hpp"
+#include "cli/drive_experiment.hpp"
 #include "cli/plant_options.hpp"
 #include "cli/sil_command.hpp"
 #include "identification/logged_experiment.hpp"
@@ -25,8 +26,6 @@ using identification::RigidMechanics;
 using identification::TwoMassIdentification;
 using identification::TwoMassMechanics;
 
-namespace {
-
 parameters::ExperimentFile experiment_of(const IdentifyOptions& o, AxisKind kind) {
   const firmware::IdentificationSet defaults = kind == AxisKind::TwoMass
                                                    ? identification::two_mass_experiment()
@@ -36,6 +35,12 @@ parameters::ExperimentFile experiment_of(const IdentifyOptions& o, AxisKind kind
   }
   return parameters::read_experiment_file(o.experiment, defaults);
 }
+
+bool on_drive(const IdentifyOptions& o) {
+  return !o.sil && o.log.empty() && o.bus != can::kInprocBus;
+}
+
+namespace {
 
 nlohmann::json mechanics_json(const TwoMassMechanics& m) {
   return {{"T_M", m.T_M},         {"T_L", m.T_L},          {"k_t", m.k_t},
@@ -181,25 +186,39 @@ AxisKind axis_kind(const IdentifyOptions& o, const plant_models::PlantParameters
 
 // Refuses a line that names no source, or both, and flags that belong to the other source.
 void check_sources(const IdentifyOptions& o) {
-  if (o.sil == !o.log.empty()) {
-    throw std::runtime_error(
-        o.sil ? "give either --sil or a LOG, not both"
-              : "name the experiment's data: --sil (run it on a simulated axis) or a candump LOG");
+  if (o.sil && !o.log.empty()) {
+    throw std::runtime_error("give either --sil or a LOG, not both");
   }
-  if (o.log.empty()) {
+  if (!o.sil && o.log.empty() && !on_drive(o)) {
+    throw std::runtime_error(
+        "name the experiment's data: --sil (run it on a simulated axis), --bus B (run it on a "
+        "drive's own axis) or a candump LOG");
+  }
+  if (o.sil) {
     return;
   }
   if (o.kind.empty()) {
     throw std::runtime_error(
-        "a LOG does not say which axis it is: give --kind rigid (or two-mass)");
+        fmt::format("{} does not say which axis it is: give --kind rigid (or two-mass)",
+                    on_drive(o) ? "a drive's axis" : "a LOG"));
   }
   for (const auto& [flag, value] :
-       {std::pair{"--friction", o.friction}, std::pair{"--torque", o.torque},
-        std::pair{"--experiment", o.experiment}, std::pair{"--candump", o.candump},
+       {std::pair{"--friction", o.friction}, std::pair{"--torque", o.torque}}) {
+    if (!value.empty()) {
+      throw std::runtime_error(
+          fmt::format("{} describes the simulated axis (--sil); {}", flag,
+                      on_drive(o) ? "a drive's axis is what it is" : "a LOG's ran already"));
+    }
+  }
+  if (on_drive(o)) {
+    return;
+  }
+  for (const auto& [flag, value] :
+       {std::pair{"--experiment", o.experiment}, std::pair{"--candump", o.candump},
         std::pair{"--bus", o.bus == can::kInprocBus ? std::string() : o.bus}}) {
     if (!value.empty()) {
-      throw std::runtime_error(fmt::format(
-          "{} describes the simulated run (--sil); a LOG's experiment ran already", flag));
+      throw std::runtime_error(
+          fmt::format("{} describes a run (--sil or --bus); a LOG's experiment ran already", flag));
     }
   }
 }
@@ -248,7 +267,10 @@ SimulationOptions axis_options(const IdentifyOptions& o) {
 }
 
 Experiment run_experiment(const IdentifyOptions& o, AxisKind kind) {
-  return o.sil ? sil_experiment(o, kind) : log_experiment(o);
+  if (o.sil) {
+    return sil_experiment(o, kind);
+  }
+  return on_drive(o) ? drive_experiment(o, experiment_of(o, kind)) : log_experiment(o);
 }
 
 namespace {
@@ -258,8 +280,8 @@ nlohmann::json common_json(const IdentifyOptions& o, const Experiment& e, const 
   nlohmann::json j;
   j["kind"] = kind;
   j["units"] = "pu";
-  j["source"] = o.sil ? "sil" : o.log;
-  j["drive_bus"] = o.sil ? nlohmann::json(o.bus) : nlohmann::json(nullptr);
+  j["source"] = o.sil ? "sil" : on_drive(o) ? "drive" : o.log;
+  j["drive_bus"] = o.sil || on_drive(o) ? nlohmann::json(o.bus) : nlohmann::json(nullptr);
   j["plant"] = e.drive.plant.preset;
   j["experiment"] = experiment_json(e);
   std::vector<std::string> warnings = e.warnings;
@@ -324,10 +346,13 @@ nlohmann::json two_mass_json(const IdentifyOptions& o, const Experiment& e,
 
 std::string source_text(const nlohmann::json& identification) {
   std::string source = identification["source"].get<std::string>();
-  if (source != "sil") {
+  if (source != "sil" && source != "drive") {
     return source;
   }
   const std::string bus = identification["drive_bus"].get<std::string>();
+  if (source == "drive") {
+    return fmt::format("the drive on {}, its own axis", bus);
+  }
   return bus == can::kInprocBus ? "the SIL" : fmt::format("the SIL, the drive on {}", bus);
 }
 
@@ -480,14 +505,17 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
   cmd.add_option("--torque", o.torque,
                  "--sil: a constant resistant torque on the simulated axis (per-unit or N m)")
       ->check(physical_check(plant_models::Quantity::Torque));
-  cmd.add_option("--experiment", o.experiment,
-                 "--sil: the experiment, a TOML [experiment] table (keys it leaves out: the "
-                 "default, 3 s of current steps of +-0.3; two-mass: 3 s of a PRBS of +-0.6)");
+  cmd.add_option(
+      "--experiment", o.experiment,
+      "--sil or --bus: the experiment, a TOML [experiment] table (keys it leaves out: the "
+      "default, 3 s of current steps of +-0.3; two-mass: 3 s of a PRBS of +-0.6)");
   cmd.add_option("--bus", o.bus,
-                 "--sil: the bus to the drive: inproc (its firmware in this process), or a "
+                 "the bus to the drive. With --sil: inproc (its firmware in this process), or a "
                  "drive's own, which then runs the experiment against the simulated axis "
                  "(slcan:tcp:HOST:PORT: the image in QEMU; slcan:PATH[@BAUD], socketcan:IFACE, "
-                 "udp:GROUP[:PORT]); the drive gets its parameter set first")
+                 "udp:GROUP[:PORT]); the drive gets its parameter set first. Without --sil: the "
+                 "drive runs the experiment on its own axis, with --params' set (downloaded) or "
+                 "the one it holds")
       ->capture_default_str();
   cmd.add_option("--candump", o.candump, candump_help);
 }

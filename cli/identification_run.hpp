@@ -20,6 +20,7 @@
 #include "identification/identification_plot.hpp"
 #include "identification/rigid_identification.hpp"
 #include "identification/two_mass_identification.hpp"
+#include "parameters/experiment_file.hpp"
 #include "plant_models/dry_friction.hpp"
 #include "plant_models/plant_parameters.hpp"
 #include "sil/simulation_types.hpp"
@@ -85,7 +86,12 @@ void check_sources(const IdentifyOptions& o);
 // The first fault of a run that ended in one (or its abort), said with what to change.
 [[nodiscard]] std::string experiment_failure(const sil::SimulationResult& r);
 
-// The experiment for the axis kind on the simulated axis or from the log; throws
+// The experiment the drive runs for the axis kind: --experiment's, else the kind's default.
+[[nodiscard]] parameters::ExperimentFile experiment_of(const IdentifyOptions& o, AxisKind kind);
+// Whether the experiment runs on a drive's own axis (--bus B, neither --sil nor a LOG).
+[[nodiscard]] bool on_drive(const IdentifyOptions& o);
+
+// The experiment for the axis kind on the simulated axis, on a drive's axis or from the log; throws
 // ExperimentFailed for one that faulted, std::runtime_error for bad input.
 [[nodiscard]] Experiment run_experiment(const IdentifyOptions& o, AxisKind kind);
 

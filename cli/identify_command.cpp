@@ -123,25 +123,28 @@ void add_identify_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "identify",
       "identify the axis' mechanics from an experiment the drive runs on it: in the SIL "
-      "(--sil), or from a candump LOG of one; JSON, a plant file for slimo design --plant, a "
-      "plot");
+      "(--sil), on a drive's own axis (--bus B), or from a candump LOG of one; JSON, a plant "
+      "file for slimo design --plant, a plot");
   cmd->footer(
       "The drive runs the experiment in its IDENTIFYING state (current steps, or a PRBS for a "
       "two-mass axis, held near the start by a centring loop; docs/identification.md) and "
       "streams its encoder counts and w_1 at every T_E; the identification sees only that. "
       "Per-unit on the plant's bases.\n"
       "Exit status: 0 identified; 2 bad input (a flag, file, log) or a failed write; 3 the "
-      "experiment faulted (the axis left its window or its speed limit); 5 the data do not "
+      "experiment faulted (the axis left its window or its speed limit; a drive's link failed "
+      "or it fell silent); 5 the data do not "
       "determine the plant (too little motion, too few runs in a direction), with what to "
       "change.");
   cmd->add_option("LOG", o->log, "a candump log of the experiment (a bench's; --kind required)");
-  add_axis_flags(*cmd, *o, "--sil: record the bus traffic as a candump log");
+  add_axis_flags(*cmd, *o, "--sil or --bus: record the bus traffic as a candump log");
   cmd->add_option("--kind", o->kind,
-                  "the axis to identify: rigid or two-mass (default: the plant's kind)")
+                  "the axis to identify: rigid or two-mass (default with --sil: the plant's "
+                  "kind; required for a drive's axis or a LOG)")
       ->check(CLI::IsMember({"rigid", "two-mass"}));
   cmd->add_option("--params", o->params,
-                  "the drive's parameter set (TOML): --sil runs it; a LOG's drive ran it "
-                  "(default: the log's own, else the design for --plant)");
+                  "the drive's parameter set (TOML): --sil runs it; --bus downloads it to the "
+                  "drive (default: the set the drive holds); a LOG's drive ran it (default: the "
+                  "log's own, else the design for --plant)");
   cmd->add_option("--node", o->node, "the drive's node id")
       ->check(CLI::Range(1, 63))
       ->capture_default_str();

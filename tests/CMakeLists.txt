@@ -159,10 +159,11 @@ if(NOT SLIMO_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
                    -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_unknown_board
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_unknown_board.cmake)
-  # Both images of the mps2-an386 boot in QEMU: the SIL-bridge image in the PIL runs
-  # (pil_test.cpp), the plain drive image on its own tick (drive_image_test.cpp).
+  # The images of the mps2-an386 boot in QEMU: the SIL-bridge image in the PIL runs
+  # (pil_test.cpp), the plain drive image on its own tick (drive_image_test.cpp), it and the
+  # emulated-axis image as a drive on its own axis (own_axis_test.cpp).
   set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED target_image TIMEOUT 300 RUN_SERIAL TRUE)
-  slimo_test(target_test target/pil_test.cpp target/drive_image_test.cpp)
+  slimo_test(target_test target/pil_test.cpp target/drive_image_test.cpp target/own_axis_test.cpp)
   target_compile_definitions(target_test PRIVATE SLIMO_TARGET_IMAGE_DIR="${TARGET_BUILD}/bin")
   add_dependencies(target_test slimo)
   unset(SLIMO_TEST_PROPERTIES)

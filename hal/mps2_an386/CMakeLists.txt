@@ -33,6 +33,9 @@ endfunction()
 slimo_board_image(slimo-mps2-an386 sil_bridge_main.cpp)
 # The plain drive image: the drive's CAN node on the board's own T_E tick, as a real board.
 slimo_board_image(slimo-mps2-an386-drive drive_main.cpp)
+# The plain drive on an emulated rigid axis (emulated_axis.hpp): tests of a drive on its own
+# axis (tests/target).
+slimo_board_image(slimo-mps2-an386-emulated-axis emulated_axis_main.cpp)
 
 # A test image for the fault handlers (tests/target): the same startup code, a main that
 # faults once and reports the record after the reset.

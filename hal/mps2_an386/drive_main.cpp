@@ -1,58 +1,11 @@
 // The plain drive image of the mps2-an386 (slimo-mps2-an386-drive.elf): the main loop of a
-// real drive board. The drive's CAN node (firmware/drive_can_node.hpp) serves the host's
-// frames (parameters, commands, set points, telemetry configuration) over the board's CAN
-// link, and TIMER0's T_E tick paces the step: each tick the drive reads the board's encoders,
-// runs the control step and writes its DAC (Mps2DriveHal: on this board the encoders read a
-// motor at rest), then the node sends the heartbeat and telemetry that are due. No SIL
-// bridge: no frame from the host paces or feeds the step. The board's start, link and
-// super-loop are board.hpp's.
-#include "firmware/drive_can_node.hpp"
-#include "firmware/protocol/signal_codec.hpp"
-#include "hal/mps2_an386/board.hpp"
-#include "hal/mps2_an386/board_timers.hpp"
+// real drive board (drive_loop.hpp) on the board's own inputs (Mps2DriveHal: on this board the
+// encoders read a motor at rest).
+#include "hal/mps2_an386/drive_loop.hpp"
 #include "hal/mps2_an386/mps2_hal.hpp"
-
-namespace slimo::hal::mps2_an386 {
-namespace {
-
-using firmware::protocol::CanFrame;
-using DriveBoard = Board<Mps2DriveHal>;
-
-class DriveLoop {
- public:
-  explicit DriveLoop(DriveBoard& board) : board_(board) { follow_parameters(); }
-
-  void on_frame(const CanFrame& f) {
-    (void)node_.receive(f);  // a refusal is counted in the heartbeat
-    follow_parameters();
-  }
-
-  bool tick() { return board_.step_on_tick(node_); }
-
-  bool pop(CanFrame& f) { return node_.pop(f); }
-
- private:
-  // The tick runs at the T_E of the drive's parameter set, from when a valid one is there (the
-  // stored set at boot, or a host's download); without one there is no T_E and no step.
-  void follow_parameters() {
-    const auto& drive = board_.drive();
-    const float period = drive.parameters_valid() ? drive.parameters().T_E : 0.0F;
-    if (period != tick_period_) {
-      ControlTick::start(period);  // 0 stops it
-      tick_period_ = period;
-    }
-  }
-
-  DriveBoard& board_;
-  firmware::DriveCanNode<DriveBoard::Drive> node_{board_.drive(), DriveBoard::kNodeId};
-  float tick_period_ = 0.0F;
-};
-
-}  // namespace
-}  // namespace slimo::hal::mps2_an386
 
 // Entered from reset_handler once RAM is set up (C++ does not let a program call main).
 extern "C" [[noreturn]] void firmware_main() {
-  slimo::hal::mps2_an386::run_board<slimo::hal::mps2_an386::Mps2DriveHal,
-                                    slimo::hal::mps2_an386::DriveLoop>();
+  using namespace slimo::hal::mps2_an386;
+  run_board<Mps2DriveHal, DriveLoop<Mps2DriveHal>>();
 }

@@ -9,6 +9,9 @@
 //  - Mps2DriveHal (drive_main.cpp, the plain drive image): the board's own inputs, which on
 //    this board read what a motor at rest would give, and its DAC and enable, held in memory
 //    where a real board writes a DAC register and a gate-driver pin.
+//  - Mps2EmulatedAxisHal (emulated_axis_main.cpp, the emulated-axis image): the plain drive
+//    on an emulated rigid axis (emulated_axis.hpp) that its DAC and enable drive and its
+//    encoders read, for tests of a drive on its own axis.
 // The step is timed by TIMER1 and the parameter "NVM" is RAM that survives a reset (.noinit),
 // as the board has no flash to write.
 #pragma once
@@ -21,6 +24,7 @@
 
 #include "hal/drive_hal.hpp"
 #include "hal/mps2_an386/board_timers.hpp"
+#include "hal/mps2_an386/emulated_axis.hpp"
 #include "hal/sil_bridge_io.hpp"
 
 namespace slimo::hal::mps2_an386 {
@@ -93,5 +97,23 @@ class Mps2DriveHal : public Mps2BoardParts {
 };
 
 static_assert(DriveHal<Mps2DriveHal>);
+
+class Mps2EmulatedAxisHal : public Mps2BoardParts {
+ public:
+  EmulatedEncoder& motor_encoder() { return motor; }
+  EmulatedEncoder& load_encoder() { return load; }  // the same shaft: a rigid axis
+  EmulatedCurrentReference& current_reference() { return dac; }
+  EmulatedBridge& bridge() { return power; }
+  SpeedSensorAtRest& motor_speed_sensor() { return motor_speed; }  // no tachometer
+  SpeedSensorAtRest& load_speed_sensor() { return load_speed; }
+
+  EmulatedAxis axis{clock};
+  EmulatedEncoder motor{axis}, load{axis};
+  EmulatedCurrentReference dac{axis, {}};
+  EmulatedBridge power{dac};
+  SpeedSensorAtRest motor_speed, load_speed;
+};
+
+static_assert(DriveHal<Mps2EmulatedAxisHal>);
 
 }  // namespace slimo::hal::mps2_an386

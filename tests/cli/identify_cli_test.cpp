@@ -150,7 +150,9 @@ TEST(IdentifyCli, ALineThatDoesNotSayWhatToIdentifyIsRefused) {
   ASSERT_EQ(run_slimo("sil --duration 0.1 --candump " + log.string()).status, 0);
   expect_said(run_slimo("identify " + log.string()), 2, "give --kind rigid");
   expect_said(run_slimo("identify " + log.string() + " --kind rigid --friction 0.1"), 2,
-              "--friction describes the simulated run (--sil)");
+              "--friction describes the simulated axis (--sil)");
+  expect_said(run_slimo("identify " + log.string() + " --kind rigid --candump other.log"), 2,
+              "--candump describes a run (--sil or --bus)");
   expect_said(run_slimo("identify " + log.string() + " --kind rigid"), 2,
               "no IdentificationSample frame of node 1");
   expect_said(run_slimo("identify --sil --out " + log.string() + " --candump " + log.string()), 2,
