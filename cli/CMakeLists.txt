@@ -13,6 +13,8 @@ add_library(slimo_cli
   sweep_command.cpp
   identification_run.cpp
   drive_experiment.cpp
+  drive_session.cpp
+  drive_step.cpp
   identify_command.cpp
   commission_command.cpp
   can_command.cpp

@@ -18,6 +18,7 @@
 
 #include "can/bus_factory.hpp"
 #include "cli/design_options.hpp"
+#include "cli/drive_step.hpp"
 #include "cli/identification_run.hpp"
 #include "cli/numbers.hpp"
 #include "cli/plant_options.hpp"
@@ -345,6 +346,12 @@ class NinetyPercent {
   std::optional<double> reached_;
 };
 
+// How long a verification step runs: slimo sil's default for it, and a two-mass axis' ringing.
+double step_duration(const parameters::ParameterFile& set, double step) {
+  return default_duration(set, step) +
+         (set.plant.kind == plant_models::PlantKind::TwoMass ? kTwoMassRinging : 0.0);
+}
+
 // The step of `set` on the axis, changed by `axis` (the identified model instead of the true
 // axis); `download`: on the drive (--bus, else its firmware in this process), the set
 // written over the bus first, as to a bare drive; else a model's run, in this process.
@@ -363,12 +370,28 @@ StepRun step_run(const CommissionOptions& o, double step, const parameters::Para
         s.parameters = firmware;
         s.identification.reset();
         s.setpoints = {{0.0, step}};
-        s.duration = default_duration(set, step) +
-                     (set.plant.kind == plant_models::PlantKind::TwoMass ? kTwoMassRinging : 0.0);
+        s.duration = step_duration(set, step);
         s.recording.on_row = [&ninety](const sil::TraceRow& row) { ninety.row(row); };
       },
       download, extra, download ? o.axis.bus : std::string(can::kInprocBus));
   return {std::move(r), ninety.reached()};
+}
+
+// The step of `set` on a drive's own axis (--bus B without --sil), from where it stands.
+StepRun drive_step_run(const CommissionOptions& o, double step,
+                       const parameters::ParameterFile& set, const std::string& candump) {
+  NinetyPercent ninety(step);
+  DriveStepRequest r;
+  r.bus = o.axis.bus;
+  r.candump = candump;
+  r.node = o.axis.node;
+  r.set = parameters::to_valid_firmware(set, "the design");
+  r.N_cap = set.plant.N_cap;
+  r.step = step;
+  r.duration = step_duration(set, step);
+  sil::SimulationResult result =
+      drive_step(r, [&ninety](const sil::TraceRow& row) { ninety.row(row); });
+  return {std::move(result), ninety.reached()};
 }
 
 nlohmann::json step_json(const StepRun& run) {
@@ -571,11 +594,12 @@ std::pair<double, std::string> verification_step(const Design& d,
 }
 
 int commission(const CommissionOptions& o) {
-  if (!o.axis.sil) {
+  if (!o.axis.sil && !on_drive(o.axis)) {
     throw std::runtime_error(
-        "give --sil: slimo commission runs on the simulated axis (--bus B: the drive's "
-        "firmware on a board against it); a drive on its own axis is not built yet");
+        "give --sil (the simulated axis; with --bus B the drive's firmware on a board against "
+        "it) or --bus B (a drive on its own axis)");
   }
+  check_sources(o.axis);
   const AxisKind kind = axis_kind(o.axis, known_plant(o.axis));
   io::check_distinct({{"--experiment", o.axis.experiment},
                       {"--candump", o.axis.candump},
@@ -602,8 +626,19 @@ int commission(const CommissionOptions& o) {
   const StepRun predicted = step_run(
       o, step, design.set, [&](sil::HybridSetup& s) { identified_axis(s, identified, found); },
       false, "", extra);
-  const StepRun measured = step_run(
-      o, step, design.set, [](sil::HybridSetup&) {}, true, verification_log(o.axis.candump), extra);
+  std::optional<StepRun> measured_run;
+  try {
+    measured_run = on_drive(o.axis)
+                       ? drive_step_run(o, step, design.set, verification_log(o.axis.candump))
+                       : step_run(
+                             o, step, design.set, [](sil::HybridSetup&) {}, true,
+                             verification_log(o.axis.candump), extra);
+  } catch (const ExperimentFailed& failed) {  // a drive's link failed, or it fell silent
+    report_failure("commission", kExitRunFailed,
+                   fmt::format("the verification step: {}", failed.what()));
+    return kExitRunFailed;
+  }
+  const StepRun& measured = *measured_run;
   j["predicted"] = step_json(predicted);
   j["measured"] = step_json(measured);
   j["foreign_frames"] = extra.value("foreign_frames", nlohmann::json());
@@ -680,17 +715,19 @@ void add_commission_command(CLI::App& app, int& exit_code) {
       "5.4.6), six speed-limit segments when they fit, else a fixed limit; for the two-mass axis: "
       "the partial structure (6.12), rho the largest at which its four aligned poles (6.12.2) "
       "leave no computed pole slower. The predicted step is the SIL's on the identified model; "
-      "the measured one the drive's on the axis after the download. In the SIL the design on "
-      "the true axis is compared too (poles, step). The step (--step): by default 25 (the "
+      "the measured one the drive's on the axis after the download: the simulated axis (--sil), "
+      "or a drive's own (--bus B without --sil: the step from where the axis stands, its "
+      "figures from the drive's telemetry). In the SIL the design on the true axis is compared "
+      "too (poles, step). The step (--step): by default 25 (the "
       "thesis bench's) on a rigid axis, on a two-mass axis one in the linear design's range "
       "(K_thetaL step = half the current limit, at least 100 encoder counts).\n"
       "Exit status: 0 commissioned (the measured step within 1 point of overshoot and 10 % of "
       "rise time of the prediction); 1 a mismatch; 2 bad input; 3 the experiment or the step "
-      "faulted; 5 the experiment does not determine the plant.");
+      "faulted (or a drive's link failed); 5 the experiment does not determine the plant.");
   IdentifyOptions& a = o->axis;
   add_axis_flags(*cmd, a,
-                 "--sil: record the experiment's bus traffic; the verification's (the download "
-                 "and the step) goes to LOG-verification beside it");
+                 "record the experiment's bus traffic; the verification's (the download and the "
+                 "step) goes to LOG-verification beside it");
   cmd->add_option("--step", o->step,
                   "the verification step's set point theta_c (per-unit; default: 25 on a rigid "
                   "axis, the linear range on a two-mass one)")

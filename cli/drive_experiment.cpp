@@ -2,17 +2,13 @@
 
 #include <chrono>
 #include <cmath>
-#include <memory>
-#include <optional>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 
 #include <fmt/format.h>
 
-#include "can/bus_factory.hpp"
 #include "can/drive_requests.hpp"
-#include "can/recording_bus.hpp"
+#include "cli/drive_session.hpp"
 #include "firmware/parameter_validation.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 #include "firmware/supervisor.hpp"
@@ -25,13 +21,6 @@ namespace {
 
 namespace fw = firmware::protocol;
 using Clock = std::chrono::steady_clock;
-
-// The interface a log of the bus names: a SocketCAN interface's own, else can0 (as a log of the
-// SIL names it).
-std::string log_interface(const std::string& bus) {
-  constexpr std::string_view kSocketCan = "socketcan:";
-  return bus.starts_with(kSocketCan) ? bus.substr(kSocketCan.size()) : std::string("can0");
-}
 
 // The set the drive runs the experiment with and the plant its known side comes from:
 // --params' (downloaded to the drive, as to a bare drive), else the set the drive holds (its
@@ -62,54 +51,25 @@ identification::KnownDrive drive_set(const IdentifyOptions& o, can::CanBus& bus,
   return {plant, held};
 }
 
-// Sends the drive command and waits until the drive's heartbeat says `state`.
-void command(can::CanBus& bus, const can::RequestSettings& requests, const IdentifyOptions& o,
-             fw::DriveCommandAction action, firmware::DriveState state) {
-  const auto reached = can::ask(
-      bus, requests, fw::Command::DriveCommand, can::RawSignals{static_cast<std::int64_t>(action)},
-      fw::Command::Heartbeat, 0, {}, [state](const fw::DecodedFrame& d) {
-        return d.integer(fw::signal::Heartbeat::state) == static_cast<std::int64_t>(state);
-      });
-  if (!reached) {
-    throw std::runtime_error(fmt::format(
-        "the drive (node {}) on {} did not become {} when asked: `slimo monitor --bus {}` "
-        "shows its state and fault",
-        o.node, o.bus, name_of(state), o.bus));
-  }
-}
-
-// The next frame, false when none came within `quiet`; a link that fails during the
-// experiment (the peer gone) is a failed experiment, not bad input.
-bool receive(can::CanBus& bus, can::BusFrame& f, std::chrono::milliseconds quiet,
-             std::size_t received, std::size_t count) {
-  try {
-    return bus.receive(f, quiet);
-  } catch (const std::runtime_error& e) {
-    throw ExperimentFailed(
-        fmt::format("the link to the drive failed after {} of the "
-                    "experiment's {} samples: {}",
-                    received, count, e.what()));
-  }
-}
-
 // The samples the drive streams, in order, until there are `count`; throws ExperimentFailed
 // when its heartbeat says it faulted, or when it falls silent for `quiet`.
 std::vector<std::pair<double, sil::IdentificationReading>> collect_samples(
-    can::CanBus& bus, std::uint8_t node, std::size_t count, double T_E,
-    std::chrono::milliseconds quiet) {
+    DriveSession& session, std::size_t count, double T_E, std::chrono::milliseconds quiet) {
   namespace S = fw::signal::IdentificationSample;
   namespace H = fw::signal::Heartbeat;
   std::vector<std::pair<double, sil::IdentificationReading>> samples;
   samples.reserve(count);
   can::BusFrame f;
   while (samples.size() < count) {
-    if (!receive(bus, f, quiet, samples.size(), count)) {
+    if (!session.receive(
+            f, quiet,
+            fmt::format("after {} of the experiment's {} samples", samples.size(), count))) {
       throw ExperimentFailed(fmt::format(
           "the drive fell silent after {} of the experiment's {} samples ({} ms without a frame)",
           samples.size(), count, quiet.count()));
     }
     fw::DecodedFrame d;
-    if (fw::decode(f.frame, node, d) != fw::FrameStatus::Accepted) {
+    if (fw::decode(f.frame, session.node(), d) != fw::FrameStatus::Accepted) {
       continue;  // another node's, or a frame the codec refuses
     }
     const auto c = static_cast<fw::Command>(d.message->command);
@@ -136,35 +96,23 @@ std::vector<std::pair<double, sil::IdentificationReading>> collect_samples(
 
 Experiment drive_experiment(const IdentifyOptions& o,
                             const parameters::ExperimentFile& experiment) {
-  const std::unique_ptr<can::CanBus> opened = can::open_bus(o.bus);
-  std::optional<can::RecordingBus> recording;
-  can::CanBus* bus = opened.get();
-  if (!o.candump.empty()) {
-    bus = &recording.emplace(*opened, o.candump, log_interface(o.bus),
-                             can::RecordingBus::Stamp::Wall);
-  }
-  can::RequestSettings requests;
-  requests.node_id = static_cast<std::uint8_t>(o.node);
-  can::await_controller(*bus, requests);
+  DriveSession session(o.bus, o.node, o.candump);
   Experiment e;
   e.source = fmt::format("the drive on {}", o.bus);
-  e.drive = drive_set(o, *bus, requests, e.warnings);
+  e.drive = drive_set(o, session.bus(), session.requests(), e.warnings);
   if (const auto refused = parameters::experiment_refusal(experiment, e.drive.parameters, 0.0F)) {
     throw std::runtime_error(*refused);
   }
-  command(*bus, requests, o, fw::DriveCommandAction::Enable, firmware::DriveState::Ready);
-  can::start_identification(*bus, requests, experiment.set, {});
+  session.command(fw::DriveCommandAction::Enable, firmware::DriveState::Ready);
+  can::start_identification(session.bus(), session.requests(), experiment.set, {});
   const double T_E = static_cast<double>(e.drive.parameters.T_E);
   const auto count =
       static_cast<std::size_t>(std::lround(static_cast<double>(experiment.set.duration) / T_E));
   constexpr std::chrono::milliseconds kQuiet(2000);  // the heartbeat's period is far shorter
-  e.record =
-      identification::record_of(collect_samples(*bus, requests.node_id, count, T_E, kQuiet), T_E);
+  e.record = identification::record_of(collect_samples(session, count, T_E, kQuiet), T_E);
   // The experiment over, the drive is left as a bare drive is: disabled, its bridge inhibited.
-  command(*bus, requests, o, fw::DriveCommandAction::Disable, firmware::DriveState::Disabled);
-  if (recording) {
-    recording->close();
-  }
+  session.command(fw::DriveCommandAction::Disable, firmware::DriveState::Disabled);
+  session.close();
   return e;
 }
 

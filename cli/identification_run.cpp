@@ -518,6 +518,17 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
                  "the one it holds")
       ->capture_default_str();
   cmd.add_option("--candump", o.candump, candump_help);
+  cmd.add_option("--kind", o.kind,
+                 "the axis to identify: rigid or two-mass (default with --sil: the plant's "
+                 "kind; required for a drive's axis or a LOG)")
+      ->check(CLI::IsMember({"rigid", "two-mass"}));
+  cmd.add_option("--params", o.params,
+                 "the drive's parameter set (TOML): --sil runs it; --bus downloads it to the "
+                 "drive (default: the set the drive holds); a LOG's drive ran it (default: the "
+                 "log's own, else the design for --plant)");
+  cmd.add_option("--node", o.node, "the drive's node id")
+      ->check(CLI::Range(1, 63))
+      ->capture_default_str();
 }
 
 ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o, AxisKind kind,

@@ -137,17 +137,6 @@ void add_identify_command(CLI::App& app, int& exit_code) {
       "change.");
   cmd->add_option("LOG", o->log, "a candump log of the experiment (a bench's; --kind required)");
   add_axis_flags(*cmd, *o, "--sil or --bus: record the bus traffic as a candump log");
-  cmd->add_option("--kind", o->kind,
-                  "the axis to identify: rigid or two-mass (default with --sil: the plant's "
-                  "kind; required for a drive's axis or a LOG)")
-      ->check(CLI::IsMember({"rigid", "two-mass"}));
-  cmd->add_option("--params", o->params,
-                  "the drive's parameter set (TOML): --sil runs it; --bus downloads it to the "
-                  "drive (default: the set the drive holds); a LOG's drive ran it (default: the "
-                  "log's own, else the design for --plant)");
-  cmd->add_option("--node", o->node, "the drive's node id")
-      ->check(CLI::Range(1, 63))
-      ->capture_default_str();
   cmd->add_option("--out", o->out, "write the identified plant as a plant file (TOML)");
   cmd->add_option("--plot", o->plot,
                   "render the measured counts against the model's with gnuplot, and a two-mass "

@@ -67,6 +67,35 @@ TEST(OwnAxis, TheEmulatedAxisIsIdentifiedByItsDrive) {
   EXPECT_NE(monitor.out.find("bridge_enabled=0"), std::string::npos) << monitor.out;
 }
 
+// `slimo commission --bus B` without --sil: identified on the drive's own axis, designed,
+// downloaded and verified by a step the drive makes from where the axis stands, its figures
+// from the drive's telemetry; the prediction is the identified model's in the SIL.
+TEST(OwnAxis, TheEmulatedAxisIsCommissionedOnItsDrive) {
+  pil::QemuTarget target(image("slimo-mps2-an386-emulated-axis.elf"));
+  const fs::path log = kOut / "own_axis_commission.log";
+  const auto r = run_slimo("commission --bus " + target.bus() + " --kind rigid --params " +
+                           experiment_set().string() + " --candump " + log.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.err << target.log();
+  const auto j = r.json();
+  EXPECT_EQ(j["verdict"], "commissioned");
+  EXPECT_FALSE(j.contains("true_axis"));  // only the SIL knows the axis
+  EXPECT_NEAR(j["identified"]["parameters"]["T_m"].get<double>(), 0.5, 0.01);
+  const auto& measured = j["measured"];
+  const auto& predicted = j["predicted"];
+  EXPECT_EQ(measured["outcome"], "settled");
+  EXPECT_NEAR(measured["overshoot_pct"].get<double>(), predicted["overshoot_pct"].get<double>(),
+              1.0);
+  const double rise = predicted["rise_time_90_s"].get<double>();
+  EXPECT_NEAR(measured["rise_time_90_s"].get<double>(), rise, 0.1 * rise);
+  // The verification's log: the designed set's download, the step's set point, the telemetry
+  // of every step (the run's duration over T_E), decoded whole.
+  const auto decoded =
+      run_slimo("decode " + (kOut / "own_axis_commission-verification.log").string());
+  EXPECT_EQ(decoded.status, 0) << decoded.err;
+  EXPECT_NE(decoded.out.find("ParameterCommit"), std::string::npos);
+  EXPECT_NE(decoded.out.find("PositionSetpoint"), std::string::npos);
+}
+
 // The plain drive image's encoders read a motor at rest: the experiment runs, the drive
 // streams its samples, and the identification says the axis did not move (exit 5).
 TEST(OwnAxis, AnAxisThatDoesNotMoveIsNotIdentified) {
