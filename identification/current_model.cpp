@@ -50,6 +50,23 @@ std::vector<CurrentInterval> current_intervals(const KnownDrive& d, const Experi
   return out;
 }
 
+RampIntegrals integrals_of(const std::vector<CurrentInterval>& u, double T_E, double gain) {
+  RampIntegrals out{std::vector<double>(u.size()), std::vector<double>(u.size())};
+  double once = 0.0, twice = 0.0;
+  // Adds a stretch of length h on which the input starts at `start` with slope `slope`.
+  const auto add = [&](double h, double start, double slope) {
+    twice += once * h + gain * (start * h * h / 2.0 + slope * h * h * h / 6.0);
+    once += gain * (start * h + slope * h * h / 2.0);
+  };
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    out.once[k] = once;
+    out.twice[k] = twice;
+    add(u[k].rise, u[k].start, u[k].slope);
+    add(T_E - u[k].rise, u[k].end, 0.0);
+  }
+  return out;
+}
+
 std::optional<std::string> saturation_warning(const KnownDrive& d, const ExperimentRecord& r) {
   const double T_E = static_cast<double>(d.parameters.T_E);
   const std::vector<CurrentInterval> current = current_intervals(d, r);

@@ -33,6 +33,14 @@ struct CurrentInterval {
 [[nodiscard]] std::vector<CurrentInterval> current_intervals(const KnownDrive& d,
                                                              const ExperimentRecord& r);
 
+// An input that ramps, then holds, over each interval (as CurrentInterval), times `gain`,
+// integrated once and twice from the first sample: the values at every sample, exactly.
+struct RampIntegrals {
+  std::vector<double> once, twice;
+};
+[[nodiscard]] RampIntegrals integrals_of(const std::vector<CurrentInterval>& u, double T_E,
+                                         double gain);
+
 // The warning when the current could not follow w_1 (the bridge's voltage short of it) in
 // more than 1 % of the intervals, or w_1 sat at the current limit in more than 20 % of the
 // samples (the excitation clipped), else nullopt.

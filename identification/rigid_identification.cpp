@@ -56,28 +56,8 @@ std::vector<Run> runs_of(const ExperimentRecord& r) {
 
 // phi i integrated once and twice from the first sample, at every sample, exactly on the
 // current's ramps and holds (current_model.hpp).
-struct CurrentIntegrals {
-  std::vector<double> once, twice;
-};
-
-CurrentIntegrals current_integrals(const KnownDrive& d, const ExperimentRecord& r) {
-  const double T_E = static_cast<double>(d.parameters.T_E);
-  const double phi = d.plant.phi;
-  CurrentIntegrals c{std::vector<double>(r.size()), std::vector<double>(r.size())};
-  double once = 0.0, twice = 0.0;
-  // Adds a stretch of length h on which the current starts at i with slope sigma.
-  const auto add = [&](double h, double i, double sigma) {
-    twice += once * h + phi * (i * h * h / 2.0 + sigma * h * h * h / 6.0);
-    once += phi * (i * h + sigma * h * h / 2.0);
-  };
-  const std::vector<CurrentInterval> current = current_intervals(d, r);
-  for (std::size_t k = 0; k < r.size(); ++k) {
-    c.once[k] = once;
-    c.twice[k] = twice;
-    add(current[k].rise, current[k].start, current[k].slope);
-    add(T_E - current[k].rise, current[k].end, 0.0);
-  }
-  return c;
+RampIntegrals current_integrals(const KnownDrive& d, const ExperimentRecord& r) {
+  return integrals_of(current_intervals(d, r), static_cast<double>(d.parameters.T_E), d.plant.phi);
 }
 
 // One run's contribution once its start (1, t) is projected out: R'R and R'y, and what the
@@ -90,7 +70,7 @@ struct RunSystem {
   Eigen::VectorXd y;
 };
 
-RunSystem run_system(const KnownDrive& d, const ExperimentRecord& r, const CurrentIntegrals& c,
+RunSystem run_system(const KnownDrive& d, const ExperimentRecord& r, const RampIntegrals& c,
                      const std::vector<double>& theta1, const Run& run) {
   const double T_E = static_cast<double>(d.parameters.T_E);
   const auto n = static_cast<Eigen::Index>(run.last - run.first + 1);
@@ -275,7 +255,7 @@ void count_runs(const std::vector<Run>& runs, int fewest, std::string_view which
 
 std::vector<RunSystem> run_systems(const KnownDrive& drive, const ExperimentRecord& record,
                                    const std::vector<Run>& runs) {
-  const CurrentIntegrals c = current_integrals(drive, record);
+  const RampIntegrals c = current_integrals(drive, record);
   const double T_E = static_cast<double>(drive.parameters.T_E);
   std::vector<double> theta1(record.size(), 0.0);
   for (std::size_t k = 1; k < record.size(); ++k) {  // the trapezoidal integral of theta

@@ -51,18 +51,7 @@ struct Inputs {
 // The double integral from the first sample at every sample of an input that ramps, then
 // holds, over each interval.
 std::vector<double> double_integral(const std::vector<CurrentInterval>& u, double T_E) {
-  std::vector<double> out(u.size());
-  double once = 0.0, twice = 0.0;
-  const auto add = [&](double h, double start, double slope) {
-    twice += once * h + start * h * h / 2.0 + slope * h * h * h / 6.0;
-    once += start * h + slope * h * h / 2.0;
-  };
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    out[k] = twice;
-    add(u[k].rise, u[k].start, u[k].slope);
-    add(T_E - u[k].rise, u[k].end, 0.0);
-  }
-  return out;
+  return integrals_of(u, T_E, 1.0).twice;
 }
 
 std::vector<CurrentInterval> held(const std::vector<int>& s, double scale) {

@@ -14,12 +14,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/per_unit_and_si.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::per_unit_and_si;
 using testing::run_slimo;
 
 const fs::path kOut = SLIMO_TEST_OUTPUT_DIR;
@@ -171,14 +173,7 @@ TEST(CommissionCli, RandomTwoMassAxesMatchTheirTrueDesignOrSayTheirPolesAreUncer
 }
 
 TEST(CommissionCli, InSiTheReportIsOnTheIdentifiedPlantsBases) {
-  const std::string axis = "commission --sil --set T_m=0.4 --step 10 --json";
-  const auto pu = run_slimo(axis);
-  const auto si = run_slimo(axis + " --units si");
-  ASSERT_EQ(pu.status, 0) << pu.err;
-  ASSERT_EQ(si.status, 0) << si.err;
-  const auto p = pu.json(), s = si.json();
-  EXPECT_EQ(p["units"], "pu");
-  EXPECT_EQ(s["units"], "si");
+  const auto [p, s] = per_unit_and_si("commission --sil --set T_m=0.4 --step 10");
   // The bench's bases: Theta_n = 0.2 turn, M_n / Omega_n = U_n I_n / Omega_n^2.
   const double theta_n = 0.2 * 2.0 * M_PI, omega_n = 1900.0 * 2.0 * M_PI / 60.0;
   EXPECT_NEAR(s["step_rad"].get<double>(), 10.0 * theta_n, 1e-9);

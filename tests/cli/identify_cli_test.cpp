@@ -8,12 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/per_unit_and_si.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::per_unit_and_si;
 using testing::run_slimo;
 
 const fs::path kOut = SLIMO_TEST_OUTPUT_DIR;
@@ -70,14 +72,7 @@ TEST(IdentifyCli, TheSimulatedAxisIsIdentifiedAndItsLogGivesTheSame) {
 }
 
 TEST(IdentifyCli, InSiTheInertiaAndTorquesAreOnThePlantsBases) {
-  const std::string axis = "identify --sil --set T_m=0.4 --friction 0.02 --json";
-  const auto pu = run_slimo(axis);
-  const auto si = run_slimo(axis + " --units si");
-  ASSERT_EQ(pu.status, 0) << pu.err;
-  ASSERT_EQ(si.status, 0) << si.err;
-  const auto p = pu.json(), s = si.json();
-  EXPECT_EQ(p["units"], "pu");
-  EXPECT_EQ(s["units"], "si");
+  const auto [p, s] = per_unit_and_si("identify --sil --set T_m=0.4 --friction 0.02");
   // The bench's bases: M_n = U_n I_n / Omega_n, J = T_m M_n / Omega_n (5.13).
   const double omega_n = 1900.0 * 2.0 * 3.14159265358979 / 60.0;
   const double M_n = 200.0 * 20.0 / omega_n;

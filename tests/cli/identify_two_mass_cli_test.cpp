@@ -11,12 +11,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/per_unit_and_si.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::per_unit_and_si;
 using testing::run_slimo;
 
 const fs::path kOut = SLIMO_TEST_OUTPUT_DIR;
@@ -75,13 +77,9 @@ TEST(IdentifyTwoMassCli, TheSimulatedAxisIsIdentifiedAndItsLogGivesTheSame) {
 }
 
 TEST(IdentifyTwoMassCli, InSiTheInertiasAndTheStiffnessAreOnThePlantsBases) {
-  const std::string axis = "identify --sil --plant two-mass --set T_L=0.1 --json";
-  const auto pu = run_slimo(axis);
-  const auto si = run_slimo(axis + " --units si");
-  ASSERT_EQ(pu.status, 0) << pu.err;
-  ASSERT_EQ(si.status, 0) << si.err;
-  const auto p = pu.json()["parameters"];
-  const auto s = si.json()["parameters"];
+  const auto [pu, si] = per_unit_and_si("identify --sil --plant two-mass --set T_L=0.1");
+  const auto& p = pu["parameters"];
+  const auto& s = si["parameters"];
   // The preset's bases: M_n = U_n I_n / Omega_n, Theta_n = 0.2 turn (6.19, 6.21).
   const double omega_n = 1900.0 * 2.0 * M_PI / 60.0, M_n = 200.0 * 20.0 / omega_n;
   const double theta_n = 0.2 * 2.0 * M_PI;

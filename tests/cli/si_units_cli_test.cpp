@@ -13,12 +13,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/per_unit_and_si.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::per_unit_and_si;
 using testing::run_slimo;
 
 // The bench's bases (5.3, docs/units.md); k_i = 1.
@@ -93,19 +95,6 @@ TEST(SiUnitsCli, TheTraceIsInSiWithTheUnitInEveryColumn) {
     EXPECT_EQ(si.header, names) << plant;
     expect_scaled(pu, si, scale);
   }
-}
-
-// The JSON results of `command --json`, per-unit and with --units si, each saying its units.
-std::pair<nlohmann::json, nlohmann::json> per_unit_and_si(const std::string& command) {
-  const auto pu = run_slimo(command + " --json");
-  const auto si = run_slimo(command + " --json --units si");
-  EXPECT_EQ(pu.status, 0) << pu.err;
-  EXPECT_EQ(si.status, 0) << si.err;
-  const auto p = pu.json();
-  const auto s = si.json();
-  EXPECT_EQ(p["units"], "pu");
-  EXPECT_EQ(s["units"], "si");
-  return {p, s};
 }
 
 TEST(SiUnitsCli, TheResultsKeysAreInSiWithTheirUnit) {
