@@ -85,8 +85,8 @@ std::vector<std::pair<double, sil::IdentificationReading>> collect_samples(
                d.integer(H::state) == static_cast<std::int64_t>(firmware::DriveState::Fault)) {
       const auto code = static_cast<firmware::FaultCode>(d.integer(H::fault));
       throw ExperimentFailed(
-          fmt::format("the drive faulted after {} of the experiment's {} samples with {} ({})",
-                      samples.size(), count, name_of(code), static_cast<int>(code)));
+          fmt::format("the drive faulted after {} of the experiment's {} samples with {}",
+                      samples.size(), count, fault_text(code)));
     }
   }
   return samples;
@@ -99,6 +99,12 @@ Experiment drive_experiment(const IdentifyOptions& o,
   DriveSession session(o.bus, o.node, o.candump);
   Experiment e;
   e.source = fmt::format("the drive on {}", o.bus);
+  if (const auto cleared = session.clear_old_fault(o.clear_faults)) {
+    e.warnings.push_back(
+        fmt::format("the drive was latched in {} ({}) from before: cleared "
+                    "(--clear-faults)",
+                    name_of(*cleared), static_cast<int>(*cleared)));
+  }
   e.drive = drive_set(o, session.bus(), session.requests(), e.warnings);
   if (const auto refused = parameters::experiment_refusal(experiment, e.drive.parameters, 0.0F)) {
     throw std::runtime_error(*refused);

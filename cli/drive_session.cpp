@@ -15,6 +15,9 @@ namespace {
 
 namespace fw = firmware::protocol;
 
+// How long status() waits for a heartbeat: several of the protocol's periods.
+constexpr std::chrono::milliseconds kHeartbeatWait(500);
+
 // The interface a log of the bus names: a SocketCAN interface's own, else can0 (as a log of the
 // SIL names it).
 std::string log_interface(const std::string& bus) {
@@ -56,6 +59,47 @@ bool DriveSession::receive(can::BusFrame& f, std::chrono::milliseconds quiet,
   } catch (const std::runtime_error& e) {
     throw ExperimentFailed(fmt::format("the link to the drive failed {}: {}", during, e.what()));
   }
+}
+
+std::optional<DriveSession::Status> DriveSession::status() {
+  namespace H = fw::signal::Heartbeat;
+  const auto deadline = std::chrono::steady_clock::now() + kHeartbeatWait;
+  can::BusFrame f;
+  while (std::chrono::steady_clock::now() < deadline &&
+         receive(f, std::chrono::milliseconds(100), "before the run")) {
+    fw::DecodedFrame d;
+    if (fw::decode(f.frame, requests_.node_id, d) == fw::FrameStatus::Accepted &&
+        d.message->command == static_cast<std::uint8_t>(fw::Command::Heartbeat)) {
+      return Status{static_cast<firmware::DriveState>(d.integer(H::state)),
+                    static_cast<firmware::FaultCode>(d.integer(H::fault))};
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<firmware::FaultCode> DriveSession::clear_old_fault(bool clear_faults) {
+  auto s = status();
+  const auto latched = [&] {
+    return s &&
+           (s->state == firmware::DriveState::Fault || s->state == firmware::DriveState::Stopping);
+  };
+  if (!latched()) {
+    return std::nullopt;
+  }
+  if (!clear_faults) {
+    throw std::runtime_error(fmt::format(
+        "the drive (node {}) on {} is {} with {} ({}) from before: give --clear-faults to clear "
+        "it (once its cause is gone), or see it with `slimo monitor --bus {}`",
+        requests_.node_id, spec_, name_of(s->state), name_of(s->fault), static_cast<int>(s->fault),
+        spec_));
+  }
+  const firmware::FaultCode fault = s->fault;
+  // A controlled stop ends in FAULT once the axis stands (the heartbeats say when).
+  for (int beat = 0; beat < 50 && s && s->state == firmware::DriveState::Stopping; ++beat) {
+    s = status();
+  }
+  command(fw::DriveCommandAction::ClearFaults, firmware::DriveState::Disabled);
+  return fault;
 }
 
 void DriveSession::close() {

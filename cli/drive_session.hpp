@@ -31,6 +31,16 @@ class DriveSession {
   // Sends the drive command and waits until the drive's heartbeat says `state`; throws
   // std::runtime_error when it does not.
   void command(firmware::protocol::DriveCommandAction action, firmware::DriveState state);
+  // The drive's state and latched fault, from its next heartbeat; none when no heartbeat comes
+  // within 0.5 s (a drive without a valid set does not step, and sends none).
+  struct Status {
+    firmware::DriveState state = firmware::DriveState::Disabled;
+    firmware::FaultCode fault = firmware::FaultCode::None;
+  };
+  [[nodiscard]] std::optional<Status> status();
+  // Readies the drive for a run: a fault it latched before is cleared when `clear_faults`
+  // (returned, to be said), else refused with its name (std::runtime_error).
+  std::optional<firmware::FaultCode> clear_old_fault(bool clear_faults);
   // The next frame, false when none came within `quiet`; throws ExperimentFailed when the link
   // fails, `during` saying what was under way.
   bool receive(can::BusFrame& f, std::chrono::milliseconds quiet, const std::string& during);

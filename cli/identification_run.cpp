@@ -230,16 +230,19 @@ std::string experiment_failure(const sil::SimulationResult& r) {
                        r.abort_reason);
   }
   const auto& f = r.faults.front();
+  return fmt::format("the drive faulted at t = {:.4g} s with {}", f.t, fault_text(f.code));
+}
+
+std::string fault_text(firmware::FaultCode code) {
   const std::string change =
-      f.code == firmware::FaultCode::IdentificationTravel
+      code == firmware::FaultCode::IdentificationTravel
           ? ": the axis left its window; widen the experiment's travel, or lower its amplitude "
             "or raise k_p"
-      : f.code == firmware::FaultCode::IdentificationSpeed
+      : code == firmware::FaultCode::IdentificationSpeed
           ? ": the axis ran faster than the speed limit; lower the amplitude or the period, or "
             "raise k_d"
           : "";
-  return fmt::format("the drive faulted at t = {:.4g} s with {} ({}){}", f.t, name_of(f.code),
-                     static_cast<int>(f.code), change);
+  return fmt::format("{} ({}){}", name_of(code), static_cast<int>(code), change);
 }
 
 SimulationOptions axis_options(const IdentifyOptions& o) {
@@ -526,6 +529,9 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
                  "the drive's parameter set (TOML): --sil runs it; --bus downloads it to the "
                  "drive (default: the set the drive holds); a LOG's drive ran it (default: the "
                  "log's own, else the design for --plant)");
+  cmd.add_flag("--clear-faults", o.clear_faults,
+               "--bus without --sil: clear a fault the drive latched before the run (said in the "
+               "result); without it such a drive is refused, its fault named");
   cmd.add_option("--node", o.node, "the drive's node id")
       ->check(CLI::Range(1, 63))
       ->capture_default_str();

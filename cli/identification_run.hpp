@@ -36,6 +36,7 @@ struct IdentifyOptions {
   std::string friction, torque, kind, experiment, candump, out, plot, params;
   int node = 1;
   bool json = false;
+  bool clear_faults = false;  // a drive's own axis: clear a fault it latched before
   std::string units = "pu";
   std::string bus = can::kInprocBus;  // --sil: the drive's bus (inproc: its firmware here)
 };
@@ -83,6 +84,8 @@ void check_sources(const IdentifyOptions& o);
 
 // The run options of the simulated axis (what `slimo sil` would take for it).
 [[nodiscard]] SimulationOptions axis_options(const IdentifyOptions& o);
+// A fault's name and code, with what to change for the experiment's own faults.
+[[nodiscard]] std::string fault_text(firmware::FaultCode code);
 // The first fault of a run that ended in one (or its abort), said with what to change.
 [[nodiscard]] std::string experiment_failure(const sil::SimulationResult& r);
 

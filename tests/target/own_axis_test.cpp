@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "can/bus_factory.hpp"
@@ -94,6 +95,30 @@ TEST(OwnAxis, TheEmulatedAxisIsCommissionedOnItsDrive) {
   EXPECT_EQ(decoded.status, 0) << decoded.err;
   EXPECT_NE(decoded.out.find("ParameterCommit"), std::string::npos);
   EXPECT_NE(decoded.out.find("PositionSetpoint"), std::string::npos);
+}
+
+// An experiment whose window is too small faults on the drive (exit 3, with what to change);
+// the next run finds the fault latched and names it, and clears it only when asked.
+TEST(OwnAxis, AFaultFromBeforeIsNamedAndClearedOnlyWhenAsked) {
+  pil::QemuTarget target(image("slimo-mps2-an386-emulated-axis.elf"));
+  const fs::path narrow = kOut / "own_axis_narrow.toml";
+  {
+    std::ofstream f(narrow);
+    f << "[experiment]\ntravel = 0.005\n";
+  }
+  const std::string run =
+      "identify --bus " + target.bus() + " --kind rigid --params " + experiment_set().string();
+  const auto faulted = run_slimo(run + " --experiment " + narrow.string());
+  EXPECT_EQ(faulted.status, 3) << faulted.err << target.log();
+  EXPECT_NE(faulted.err.find("widen the experiment's travel"), std::string::npos) << faulted.err;
+  const auto latched = run_slimo(run);
+  EXPECT_EQ(latched.status, 2) << latched.err;
+  EXPECT_NE(latched.err.find("is FAULT with identification left its travel (10) from before"),
+            std::string::npos)
+      << latched.err;
+  const auto cleared = run_slimo(run + " --clear-faults --json");
+  ASSERT_EQ(cleared.status, 0) << cleared.err;
+  EXPECT_NE(cleared.json()["warnings"].dump().find("cleared (--clear-faults)"), std::string::npos);
 }
 
 // The plain drive image's encoders read a motor at rest: the experiment runs, the drive
