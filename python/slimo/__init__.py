@@ -109,16 +109,18 @@ def sil(trace=True, **options):
 
 def identify(log=None, **options):
     """`slimo identify --json`: the axis' mechanics from the drive's experiment, on the
-    simulated axis (sil=True, plant=..., set={...}, friction=..., torque=...) or from a
-    candump log (log=PATH, kind="rigid"). Raises NotIdentified when the data do not
+    simulated axis (sil=True, plant=..., set={...}, friction=..., torque=...), on a drive's own
+    axis (bus="slcan:tcp:HOST:PORT", kind="rigid", params=SET.toml) or from a candump log
+    (log=PATH, kind="rigid"). Raises NotIdentified when the data do not
     determine the plant, ExperimentFailed when the experiment faulted (docs/identification.md).
     """
     return _run("identify", options, positional=() if log is None else (str(log),))[0]
 
 
 def commission(**options):
-    """`slimo commission --json` (sil=True, ...): identify, design, download, verification
-    step; the report's "verdict" is commissioned, mismatch or faulted."""
+    """`slimo commission --json` (sil=True, ..., or bus=B, kind=... for a drive's own axis):
+    identify, design, download, verification step; the report's "verdict" is commissioned,
+    mismatch or faulted."""
     return _run("commission", options)[0]
 
 
