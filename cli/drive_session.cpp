@@ -15,6 +15,7 @@ namespace {
 
 namespace fw = firmware::protocol;
 
+constexpr std::chrono::milliseconds kAnswerTimeout(1000);
 // How long status() waits for a heartbeat: several of the protocol's periods.
 constexpr std::chrono::milliseconds kHeartbeatWait(500);
 
@@ -35,6 +36,9 @@ DriveSession::DriveSession(const std::string& bus, int node, const std::string& 
   }
   requests_.node_id = static_cast<std::uint8_t>(node);
   can::await_controller(*bus_, requests_);
+  // Once it answers, a drive on a slow link (a serial adapter, a loaded host) is given longer
+  // for each answer (a commit checks and stores the whole set) than the wait for it to come up.
+  requests_.timeout = kAnswerTimeout;
 }
 
 void DriveSession::command(fw::DriveCommandAction action, firmware::DriveState state) {

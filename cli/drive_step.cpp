@@ -112,7 +112,10 @@ sil::SimulationResult drive_step(const DriveStepRequest& r,
     }
   }
   result.metrics = metrics.finish(static_cast<double>(k) * T_E);
-  if (result.faults.empty()) {  // a fault stays latched for the user to read
+  // The drive as a bare drive is: no telemetry, disabled (a fault stays latched to be read).
+  can::send_request(session.bus(), session.node(), fw::Command::TelemetryConfig, can::RawSignals{0},
+                    0);
+  if (result.faults.empty()) {
     session.command(fw::DriveCommandAction::Disable, firmware::DriveState::Disabled);
   }
   session.close();

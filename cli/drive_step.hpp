@@ -2,7 +2,8 @@
 // without --sil): the designed set downloaded, the drive enabled, its telemetry at every step,
 // theta_c = theta_0 + step commanded (theta_0: where the axis stands) and held; the step's
 // figures from the positions the drive reports, by the metrics a SIL run computes
-// (sil/metrics.hpp), its rows at k T_E after the step. The drive is left disabled.
+// (sil/metrics.hpp), its rows at k T_E after the step. The drive is left disabled, its
+// telemetry off.
 #pragma once
 
 #include <functional>
