@@ -20,7 +20,6 @@ namespace slimo::cli {
 namespace {
 
 namespace fw = firmware::protocol;
-using Clock = std::chrono::steady_clock;
 
 // The set the drive runs the experiment with and the plant its known side comes from:
 // --params' (downloaded to the drive, as to a bare drive), else the set the drive holds (its

@@ -16,7 +16,6 @@ namespace slimo::cli {
 namespace {
 
 namespace fw = firmware::protocol;
-using Clock = std::chrono::steady_clock;
 
 constexpr std::chrono::milliseconds kQuiet(2000);  // the drive's frames come every T_E
 // The set point is sent again this often: the command watchdog of a RUNNING drive
