@@ -193,30 +193,36 @@ bool stable(const design::DesignResult& r) {
 }
 
 // A stable partial design at one rho: how much slower than -rho its computed poles are (lag),
-// and its fed-back gain nearest (or furthest beyond) its quantization maximum (6.96), as a
-// share of that maximum.
+// its fed-back gain nearest (or furthest beyond) its quantization maximum (6.96), as a share
+// of that maximum, and how far the identification's intervals leave its poles.
 struct AlignedCandidate {
   Design design;
   double rho = 0.0;
   double lag = 0.0;
   design::QuantizationMaximum largest;
+  PoleUncertainty uncertain;
   [[nodiscard]] double share() const { return std::abs(largest.value) / largest.maximum; }
-  // The rule's conditions: within the maxima, no computed pole slower than -rho (to kAligned).
+  // The thesis' conditions: within the maxima, no computed pole slower than -rho (to kAligned).
   [[nodiscard]] bool aligned() const { return lag <= kAligned; }
-  [[nodiscard]] bool acceptable() const { return aligned() && share() <= 1.0; }
+  [[nodiscard]] bool fits() const { return aligned() && share() <= 1.0; }
+  // And the poles known: the intervals move none of them by more than `shift`.
+  [[nodiscard]] bool acceptable(double shift) const {
+    return fits() && uncertain.largest_shift <= shift;
+  }
   static constexpr double kAligned = 0.01;
 };
 
 // The partial design at rho (four poles -rho +- j rho/2 and -rho +- j rho, K_w zi:-rho, a
-// fixed speed limit), if there is one and it is stable.
+// fixed speed limit), if there is one and it is stable; its poles' uncertainty under the
+// identification's `confidence` (none: known exactly).
 std::optional<AlignedCandidate> aligned_design(const plant_models::PlantParameters& plant,
-                                               double rho) {
+                                               double rho, const nlohmann::json& confidence) {
   parameters::DesignFields d = design_defaults();
   d.speed_limit = "fixed";
   d.poles = fmt::format("-{0:.9g}+{1:.9g}j,-{0:.9g}+{0:.9g}j", rho, 0.5 * rho);
   d.kw = fmt::format("zi:-{:.9g}", rho);
   try {
-    AlignedCandidate c{design_with(d, plant), rho, 0.0, {}};
+    AlignedCandidate c{design_with(d, plant), rho, 0.0, {}, {}};
     if (!stable(c.design.result)) {
       return std::nullopt;
     }
@@ -226,6 +232,7 @@ std::optional<AlignedCandidate> aligned_design(const plant_models::PlantParamete
         c.largest = q;
       }
     }
+    c.uncertain = pole_uncertainty(c.design, plant, confidence);
     return c;
   } catch (const design::DesignError&) {  // no such design at this rho
     return std::nullopt;
@@ -241,33 +248,38 @@ std::optional<AlignedCandidate> aligned_design(const plant_models::PlantParamete
 // as the rule can make it; where it is reached a computed pole aligns, or a gain reaches its
 // maximum. (The nearest computed pole's alignment alone has several solutions on many axes,
 // among them designs with a pole near 0, and the choice jumps between them with the plant.)
-// Searched over rho from 20 to 600 rad/s in steps of 2 %, the last acceptable step refined by
-// bisection. When no rho is acceptable, the refusal names the aligned stable design that
-// comes closest to the maxima.
-Design two_mass_design(const plant_models::PlantParameters& plant) {
-  constexpr double kLowest = 20.0, kHighest = 600.0, kStep = 1.02;
+// And made robust (the thesis' own caveat, 6.11.1: the design holds only if the parameters
+// are known well enough): rho is also no larger than the identification's intervals allow,
+// none of them moving a pole by more than 3 %. Where the computed poles align the loop is
+// fragile (on random axes a 0.5 % error of T_M moves a pole 50-130 % there, 4 % at half that
+// rho), so the known plant, not the maxima, usually sets rho.
+// Searched over rho from 10 to 600 rad/s in steps of 2 %, the last acceptable step refined by
+// bisection. Should no rho keep the poles within 3 % (a parameter the experiment determines
+// poorly: the thesis' bench, T_L / T_M = 0.05, leaves T_L +-13 %), the largest rho that
+// leaves them at most 10 % more uncertain than the least uncertain rho (a flat minimum: the
+// fastest of the nearly equal), and the report warns above 5 %. When no rho fits the thesis'
+// conditions, the refusal names the aligned stable design that comes closest to the maxima.
+Design two_mass_design(const plant_models::PlantParameters& plant,
+                       const nlohmann::json& confidence) {
+  constexpr double kLowest = 10.0, kHighest = 600.0, kStep = 1.02;
   constexpr int kBisections = 14;  // 2 % / 2^14: rho to about 1e-6
-  std::optional<AlignedCandidate> best, closest;
-  double above = 0.0;  // the coarse rho after the best: not acceptable
+  constexpr double kNearlyLeast = 1.1;
+  // Within 3 %, a margin under the 5 % compared: the intervals are taken one at a time, and a
+  // fit's errors combine (on 38 random axes, at 5 %: 3 missed by 5.1-8.4 % unwarned; at 3 %:
+  // 2, by 5.1-5.3 %).
+  constexpr double kKnownShift = 0.03;
+  std::vector<AlignedCandidate> scanned;  // those that fit, rising rho
+  std::optional<AlignedCandidate> closest;
   for (double rho = kLowest; rho <= kHighest; rho *= kStep) {
-    auto found = aligned_design(plant, rho);
+    auto found = aligned_design(plant, rho, confidence);
     if (found && found->aligned() && (!closest || found->share() < closest->share())) {
       closest = *found;
     }
-    if (found && found->acceptable()) {
-      best = std::move(found);
-      above = rho * kStep;
+    if (found && found->fits()) {
+      scanned.push_back(std::move(*found));
     }
   }
-  for (int k = 0; k < kBisections && best && above <= kHighest; ++k) {
-    const double rho = 0.5 * (best->rho + above);
-    if (auto found = aligned_design(plant, rho); found && found->acceptable()) {
-      best = std::move(found);
-    } else {
-      above = rho;
-    }
-  }
-  if (!best) {
+  if (scanned.empty()) {
     throw design::DesignError(fmt::format(
         "no partial two-mass design (6.12.2) with poles aligned at -rho, rho {}-{} rad/s, is "
         "stable with every gain within its quantization maximum (6.96) on this axis{}: design it "
@@ -280,16 +292,43 @@ Design two_mass_design(const plant_models::PlantParameters& plant) {
                               closest->share(), closest->largest.maximum)
                 : std::string(" (none is stable with its computed poles aligned)")));
   }
-  best->design.poles_chosen = fmt::format(
-      "rho = {:.5g} rad/s (6.12.2): four poles aligned, -rho +- j rho/2 and -rho +- j rho, the "
-      "largest rho at which no computed pole is slower than -rho (1 % allowed; the slowest at "
-      "Re = -{:.3g} rho), every gain within its quantization maximum (6.96)",
-      best->rho, 1.0 - best->lag);
-  return std::move(best->design);
+  double least = std::numeric_limits<double>::infinity();
+  for (const auto& c : scanned) {
+    least = std::min(least, c.uncertain.largest_shift);
+  }
+  const bool known = least <= kKnownShift;
+  const double allowed = known ? kKnownShift : kNearlyLeast * least;
+  const auto last = std::find_if(scanned.rbegin(), scanned.rend(),
+                                 [&](const auto& c) { return c.acceptable(allowed); });
+  AlignedCandidate best = *last;
+  double above = best.rho * kStep;  // the coarse rho after the best: not acceptable
+  for (int k = 0; k < kBisections && above <= kHighest; ++k) {
+    const double rho = 0.5 * (best.rho + above);
+    if (auto found = aligned_design(plant, rho, confidence); found && found->acceptable(allowed)) {
+      best = std::move(*found);
+    } else {
+      above = rho;
+    }
+  }
+  best.design.poles_chosen = fmt::format(
+      "rho = {:.5g} rad/s (6.12.2): four poles aligned, -rho +- j rho/2 and -rho +- j rho, {}, "
+      "no computed pole slower than -rho (1 % allowed; the slowest at Re = -{:.3g} rho), every "
+      "gain within its quantization maximum (6.96)",
+      best.rho,
+      known ? std::string("the largest rho at which the identification's intervals move no pole "
+                          "by more than 3 %")
+            : fmt::format("the largest rho at which the identification's intervals move the "
+                          "poles by no more than 1.1 times the least they can ({:.3g} %; none "
+                          "keeps them within 3 %)",
+                          100.0 * least),
+      1.0 - best.lag);
+  return std::move(best.design);
 }
 
-Design design_for(const plant_models::PlantParameters& plant) {
-  return plant.kind == plant_models::PlantKind::TwoMass ? two_mass_design(plant)
+// The design of the identified plant, its poles known within `confidence` (the
+// identification's intervals, applied to the true axis' design too: one rule for both).
+Design design_for(const plant_models::PlantParameters& plant, const nlohmann::json& confidence) {
+  return plant.kind == plant_models::PlantKind::TwoMass ? two_mass_design(plant, confidence)
                                                         : rigid_design(plant);
 }
 
@@ -613,14 +652,15 @@ int commission(const CommissionOptions& o) {
     return failed;
   }
   const plant_models::PlantParameters identified = identified_plant(e, found);
-  const Design design = design_for(identified);
   nlohmann::json j;
+  j["identified"] = identification_json(o.axis, e, found);
+  const nlohmann::json confidence = j["identified"]["confidence"];
+  const Design design = design_for(identified, confidence);
   const auto [step, step_why] =
       o.step ? std::pair{*o.step, std::string("--step")} : verification_step(design, identified);
   j["step"] = step;
   j["step_chosen"] = step_why;
   j["units"] = "pu";
-  j["identified"] = identification_json(o.axis, e, found);
   j["design"] = design_json(design);
   nlohmann::json extra;
   const StepRun predicted = step_run(
@@ -652,7 +692,7 @@ int commission(const CommissionOptions& o) {
     verdict = "mismatch";
   }
   if (e.truth) {  // the SIL knows the axis: the design on it, for the accuracy of the whole
-    const Design reference = design_for(e.truth->plant);
+    const Design reference = design_for(e.truth->plant, confidence);
     const StepRun truth = step_run(
         o, step, reference.set, [](sil::HybridSetup&) {}, false, "", extra);
     const double pole_error = largest_pole_error(poles_on(design, e.truth->plant),
@@ -668,14 +708,13 @@ int commission(const CommissionOptions& o) {
     t["poles_agree"] = pole_error <= kPoleTolerance;
   }
   j["warnings"] = j["identified"]["warnings"];
-  const PoleUncertainty uncertain =
-      pole_uncertainty(design, identified, j["identified"]["confidence"]);
+  const PoleUncertainty uncertain = pole_uncertainty(design, identified, confidence);
   j["design"]["pole_uncertainty"] = {
       {"largest_pole_shift", std::isfinite(uncertain.largest_shift)
                                  ? nlohmann::json(uncertain.largest_shift)
                                  : nlohmann::json(nullptr)},
       {"by", uncertain.by}};
-  if (const auto warning = uncertainty_warning(uncertain, j["identified"]["confidence"])) {
+  if (const auto warning = uncertainty_warning(uncertain, confidence)) {
     j["warnings"].push_back(*warning);
   }
   j["failed_checks"] = failed;

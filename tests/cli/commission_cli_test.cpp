@@ -106,7 +106,9 @@ TEST(CommissionCli, TheTwoMassRuleLeavesNoPoleSlowerThanRho) {
 }
 
 // The thesis' two-mass bench (6.6): identified from both encoders, designed by the partial
-// structure's rule (6.12.2: rho found near the thesis' 148), the step measured as predicted.
+// structure's rule (6.12.2). Its load is light (T_L / T_M = 0.05) and the experiment leaves
+// T_L and k_t +-13 %: no rho keeps the poles within 3 %, so rho is the fastest of those that
+// leave them nearly the least uncertain, below the thesis' 148 (the rule's conditions alone).
 TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
   const auto r = run_slimo("commission --sil --plant two-mass --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -116,7 +118,9 @@ TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
   EXPECT_EQ(j["design"]["structure"], "two-mass-partial");
   const std::string chosen = j["design"]["poles_chosen"].get<std::string>();
   ASSERT_EQ(chosen.rfind("rho = ", 0), 0U) << chosen;
-  EXPECT_NEAR(std::stod(chosen.substr(6)), 148.0, 5.0) << chosen;
+  EXPECT_GT(std::stod(chosen.substr(6)), 90.0) << chosen;
+  EXPECT_LT(std::stod(chosen.substr(6)), 148.0) << chosen;
+  EXPECT_NE(chosen.find("none keeps them within 3 %"), std::string::npos) << chosen;
   expect_no_pole_slower_than_rho(j["design"]);
   // The verification step stays in the linear design's range: K_thetaL step = half the
   // current limit, or 100 encoder counts if that is more (the bench: 1440 counts per unit).
@@ -131,10 +135,9 @@ TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
 
 // Two-mass axes drawn at random (T_L / T_M 0.05-1, k_t 3-30, delta_0 0.01-0.2, the sum of
 // the time constants 0.1-1 s): each is commissioned with its step as the design on the true
-// axis makes it, or refused with the reason. Its poles on the true axis are within 5 % of the
-// true design's, or the report says that the identification's intervals leave them uncertain
-// by more (measured: most two-mass designs move their poles 3-10 times a parameter's error):
-// no silent miss.
+// axis makes it, or refused with the reason. rho is as large as the identification's
+// intervals allow (its poles within 3 % of them), so the poles on the true axis are within 5 %
+// of the true design's, or the report says that the intervals leave them uncertain by more.
 TEST(CommissionCli, RandomTwoMassAxesMatchTheirTrueDesignOrSayTheirPolesAreUncertain) {
   std::mt19937 rng(1706);
   std::uniform_real_distribution<double> J(0.1, 1.0), ratio(0.05, 1.0), k_t(3.0, 30.0),
@@ -167,9 +170,8 @@ TEST(CommissionCli, RandomTwoMassAxesMatchTheirTrueDesignOrSayTheirPolesAreUncer
     within += error <= 0.05 ? 1 : 0;
     EXPECT_TRUE(error <= 0.05 || warned) << axis << " pole error " << error;
   }
-  EXPECT_GE(designed, 5);  // the draw holds designable axes, with poles within 5 % and not
-  EXPECT_GE(within, 1);
-  EXPECT_GE(designed - within, 1);
+  EXPECT_GE(designed, 5);  // the draw holds designable axes
+  EXPECT_EQ(within, designed);
 }
 
 TEST(CommissionCli, InSiTheReportIsOnTheIdentifiedPlantsBases) {
