@@ -62,7 +62,8 @@ struct CommissionOptions {
 // the poles by the default rule (design/default_poles.hpp: the thesis' poles scaled so that
 // the largest fed-back gain takes the bench's share of its quantization maximum, 5.4.6), the
 // speed limit in the bench's six segments (5.6.8, 5.7.15) when they fit the plant, else a
-// fixed limit. A two-mass axis: the partial structure (6.12) by the rule of 6.12.2 below.
+// fixed limit. A two-mass axis: the partial structure (6.12) by the rule of 6.12.2 below, or
+// the complete one (6.10) where the partial cannot serve it.
 struct Design {
   design::DesignResult result;
   design::Limits limits;
@@ -161,7 +162,14 @@ PoleUncertainty pole_uncertainty(const Design& d, const plant_models::PlantParam
   const bool two_mass = plant.kind == plant_models::PlantKind::TwoMass;
   for (const char* name :
        two_mass ? std::vector<const char*>{"k_t", "T_M", "T_L"} : std::vector<const char*>{"T_m"}) {
-    const double half_width = confidence.value(name, 0.0);
+    const auto width = confidence.find(name);
+    const double half_width = width == confidence.end() ? 0.0
+                              : width->is_number()
+                                  ? width->get<double>()
+                                  : std::numeric_limits<double>::infinity();  // undetermined
+    if (!std::isfinite(half_width)) {
+      return {std::numeric_limits<double>::infinity(), name};
+    }
     for (const double sign : {-1.0, 1.0}) {
       plant_models::PlantParameters off = plant;
       const std::string_view n = name;
@@ -178,7 +186,10 @@ PoleUncertainty pole_uncertainty(const Design& d, const plant_models::PlantParam
       if (!(off.k_t > 0.0 && off.T_M > 0.0 && off.T_L > 0.0 && off.T_m > 0.0)) {
         return {std::numeric_limits<double>::infinity(), name};  // an interval reaching 0
       }
-      const double shift = largest_pole_error(poles_on(d, off), d.result.sampled_closed_loop_poles);
+      double shift = largest_pole_error(poles_on(d, off), d.result.sampled_closed_loop_poles);
+      if (std::isnan(shift)) {
+        shift = std::numeric_limits<double>::infinity();
+      }
       if (shift > out.largest_shift) {
         out = {shift, name};
       }
@@ -212,14 +223,24 @@ struct AlignedCandidate {
   static constexpr double kAligned = 0.01;
 };
 
-// The partial design at rho (four poles -rho +- j rho/2 and -rho +- j rho, K_w zi:-rho, a
-// fixed speed limit), if there is one and it is stable; its poles' uncertainty under the
-// identification's `confidence` (none: known exactly).
+// The two-mass structures commissioning designs: the partial (6.12), and the complete (6.10)
+// where the partial cannot keep its gains within their maxima. Both by the pattern of fig.
+// 6.5 at -rho: the partial imposes four poles, -rho +- j rho/2 and -rho +- j rho (6.12.2), the
+// complete also the real -rho (6.10.5: -148, -148 +- j74, -148 +- j148 on the bench).
+enum class TwoMassStructure { Partial, Complete };
+
+// The design of `structure` at rho (its imposed poles, K_w zi:-rho, a fixed speed limit), if
+// there is one and it is stable; its poles' uncertainty under the identification's
+// `confidence` (none: known exactly).
 std::optional<AlignedCandidate> aligned_design(const plant_models::PlantParameters& plant,
-                                               double rho, const nlohmann::json& confidence) {
+                                               TwoMassStructure structure, double rho,
+                                               const nlohmann::json& confidence) {
   parameters::DesignFields d = design_defaults();
   d.speed_limit = "fixed";
-  d.poles = fmt::format("-{0:.9g}+{1:.9g}j,-{0:.9g}+{0:.9g}j", rho, 0.5 * rho);
+  d.structure = structure == TwoMassStructure::Partial ? "two-mass-partial" : "two-mass-complete";
+  d.poles = fmt::format(
+      "{2}-{0:.9g}+{1:.9g}j,-{0:.9g}+{0:.9g}j", rho, 0.5 * rho,
+      structure == TwoMassStructure::Partial ? std::string() : fmt::format("-{:.9g},", rho));
   d.kw = fmt::format("zi:-{:.9g}", rho);
   try {
     AlignedCandidate c{design_with(d, plant), rho, 0.0, {}, {}};
@@ -239,6 +260,48 @@ std::optional<AlignedCandidate> aligned_design(const plant_models::PlantParamete
   }
 }
 
+// rho searched from 10 to 600 rad/s in steps of 2 %.
+constexpr double kLowestRho = 10.0, kHighestRho = 600.0, kRhoStep = 1.02;
+
+// A structure's designs over the rho searched: those that fit the thesis' conditions (rising
+// rho), and the aligned stable one nearest its maxima (for a refusal).
+struct RhoScan {
+  std::vector<AlignedCandidate> fitting;
+  std::optional<AlignedCandidate> closest;
+};
+
+RhoScan scan_rho(const plant_models::PlantParameters& plant, TwoMassStructure structure,
+                 const nlohmann::json& confidence) {
+  RhoScan out;
+  for (double rho = kLowestRho; rho <= kHighestRho; rho *= kRhoStep) {
+    auto found = aligned_design(plant, structure, rho, confidence);
+    if (found && found->aligned() && (!out.closest || found->share() < out.closest->share())) {
+      out.closest = *found;
+    }
+    if (found && found->fits()) {
+      out.fitting.push_back(std::move(*found));
+    }
+  }
+  return out;
+}
+
+// The refusal of an axis neither structure designs within the maxima, naming the partial
+// structure's closest design.
+design::DesignError no_two_mass_design(const RhoScan& partial) {
+  const auto& closest = partial.closest;
+  return design::DesignError(fmt::format(
+      "no partial two-mass design (6.12.2) with poles aligned at -rho, rho {}-{} rad/s, is "
+      "stable with every gain within its quantization maximum (6.96) on this axis{}, nor a "
+      "complete one (6.10.5): design it by hand (slimo design --plant PLANT.toml --poles ...), "
+      "or raise the maxima (a finer encoder, a longer T_E)",
+      kLowestRho, kHighestRho,
+      closest ? fmt::format(" (the closest, rho = {:.4g} rad/s, needs {} = {:.4g}, {:.3g} times "
+                            "its maximum {:.4g})",
+                            closest->rho, closest->largest.gain, closest->largest.value,
+                            closest->share(), closest->largest.maximum)
+              : std::string(" (none is stable with its computed poles aligned)")));
+}
+
 // The thesis' rule for the partial two-mass structure (6.12.2): four poles aligned as fig.
 // 6.5, -rho +- j rho/2 and -rho +- j rho, the other three computed, rho such that they are
 // aligned with the four (the bench: rho = 148, the remaining pair -147 +- j233), every gain
@@ -253,75 +316,68 @@ std::optional<AlignedCandidate> aligned_design(const plant_models::PlantParamete
 // none of them moving a pole by more than 3 %. Where the computed poles align the loop is
 // fragile (on random axes a 0.5 % error of T_M moves a pole 50-130 % there, 4 % at half that
 // rho), so the known plant, not the maxima, usually sets rho.
-// Searched over rho from 10 to 600 rad/s in steps of 2 %, the last acceptable step refined by
-// bisection. Should no rho keep the poles within 3 % (a parameter the experiment determines
-// poorly: the thesis' bench, T_L / T_M = 0.05, leaves T_L +-13 %), the largest rho that
-// leaves them at most 10 % more uncertain than the least uncertain rho (a flat minimum: the
-// fastest of the nearly equal), and the report warns above 5 %. When no rho fits the thesis'
-// conditions, the refusal names the aligned stable design that comes closest to the maxima.
+// The last acceptable step of the scan is refined by bisection. Should no rho keep the poles
+// within 3 % (a parameter the experiment determines poorly: the thesis' bench, T_L / T_M =
+// 0.05, leaves T_L +-13 %), the largest rho that leaves them at most 10 % more uncertain than
+// the least uncertain rho (a flat minimum: the fastest of the nearly equal), and the report
+// warns above 5 %. Where no partial design fits the maxima at any rho (a heavy motor: K_nM
+// beyond its maximum at every rho, the computed poles fast), the complete structure (6.10),
+// every pole imposed, by the same rule; where neither does, the refusal names the partial
+// design that comes closest to the maxima.
 Design two_mass_design(const plant_models::PlantParameters& plant,
                        const nlohmann::json& confidence) {
-  constexpr double kLowest = 10.0, kHighest = 600.0, kStep = 1.02;
   constexpr int kBisections = 14;  // 2 % / 2^14: rho to about 1e-6
   constexpr double kNearlyLeast = 1.1;
   // Within 3 %, a margin under the 5 % compared: the intervals are taken one at a time, and a
   // fit's errors combine (on 38 random axes, at 5 %: 3 missed by 5.1-8.4 % unwarned; at 3 %:
   // 2, by 5.1-5.3 %).
   constexpr double kKnownShift = 0.03;
-  std::vector<AlignedCandidate> scanned;  // those that fit, rising rho
-  std::optional<AlignedCandidate> closest;
-  for (double rho = kLowest; rho <= kHighest; rho *= kStep) {
-    auto found = aligned_design(plant, rho, confidence);
-    if (found && found->aligned() && (!closest || found->share() < closest->share())) {
-      closest = *found;
+  TwoMassStructure structure = TwoMassStructure::Partial;
+  RhoScan scan = scan_rho(plant, structure, confidence);
+  if (scan.fitting.empty()) {
+    structure = TwoMassStructure::Complete;
+    const RhoScan complete = scan_rho(plant, structure, confidence);
+    if (complete.fitting.empty()) {
+      throw no_two_mass_design(scan);
     }
-    if (found && found->fits()) {
-      scanned.push_back(std::move(*found));
-    }
-  }
-  if (scanned.empty()) {
-    throw design::DesignError(fmt::format(
-        "no partial two-mass design (6.12.2) with poles aligned at -rho, rho {}-{} rad/s, is "
-        "stable with every gain within its quantization maximum (6.96) on this axis{}: design it "
-        "by hand (slimo design --plant PLANT.toml --poles ...), or raise the maxima (a finer "
-        "encoder, a longer T_E)",
-        kLowest, kHighest,
-        closest ? fmt::format(" (the closest, rho = {:.4g} rad/s, needs {} = {:.4g}, {:.3g} times "
-                              "its maximum {:.4g})",
-                              closest->rho, closest->largest.gain, closest->largest.value,
-                              closest->share(), closest->largest.maximum)
-                : std::string(" (none is stable with its computed poles aligned)")));
+    scan = complete;
   }
   double least = std::numeric_limits<double>::infinity();
-  for (const auto& c : scanned) {
+  for (const auto& c : scan.fitting) {
     least = std::min(least, c.uncertain.largest_shift);
   }
   const bool known = least <= kKnownShift;
   const double allowed = known ? kKnownShift : kNearlyLeast * least;
-  const auto last = std::find_if(scanned.rbegin(), scanned.rend(),
+  const auto last = std::find_if(scan.fitting.rbegin(), scan.fitting.rend(),
                                  [&](const auto& c) { return c.acceptable(allowed); });
   AlignedCandidate best = *last;
-  double above = best.rho * kStep;  // the coarse rho after the best: not acceptable
-  for (int k = 0; k < kBisections && above <= kHighest; ++k) {
+  double above = best.rho * kRhoStep;  // the coarse rho after the best: not acceptable
+  for (int k = 0; k < kBisections && above <= kHighestRho; ++k) {
     const double rho = 0.5 * (best.rho + above);
-    if (auto found = aligned_design(plant, rho, confidence); found && found->acceptable(allowed)) {
+    if (auto found = aligned_design(plant, structure, rho, confidence);
+        found && found->acceptable(allowed)) {
       best = std::move(*found);
     } else {
       above = rho;
     }
   }
+  const bool partial = structure == TwoMassStructure::Partial;
   best.design.poles_chosen = fmt::format(
-      "rho = {:.5g} rad/s (6.12.2): four poles aligned, -rho +- j rho/2 and -rho +- j rho, {}, "
-      "no computed pole slower than -rho (1 % allowed; the slowest at Re = -{:.3g} rho), every "
-      "gain within its quantization maximum (6.96)",
-      best.rho,
+      "rho = {:.5g} rad/s ({}): {}, {}, no computed pole slower than -rho (1 % allowed; the "
+      "slowest at Re = -{:.3g} rho), every gain within its quantization maximum (6.96){}",
+      best.rho, partial ? "6.12.2" : "6.10.5",
+      partial ? "four poles aligned, -rho +- j rho/2 and -rho +- j rho"
+              : "five poles aligned, -rho, -rho +- j rho/2 and -rho +- j rho",
       known ? std::string("the largest rho at which the identification's intervals move no pole "
                           "by more than 3 %")
             : fmt::format("the largest rho at which the identification's intervals move the "
                           "poles by no more than 1.1 times the least they can ({:.3g} %; none "
                           "keeps them within 3 %)",
                           100.0 * least),
-      1.0 - best.lag);
+      1.0 - best.lag,
+      partial ? ""
+              : "; the complete structure (6.10): no partial design (6.12.2) keeps its gains "
+                "within their maxima on this axis");
   return std::move(best.design);
 }
 
@@ -339,11 +395,19 @@ std::optional<std::string> uncertainty_warning(const PoleUncertainty& u,
   if (u.largest_shift <= kPoleTolerance) {
     return std::nullopt;
   }
+  const auto width = confidence.find(u.by);
+  const std::string interval =
+      width != confidence.end() && width->is_number() && std::isfinite(width->get<double>())
+          ? fmt::format("{} at an end of its interval, +-{:.3g}", u.by, width->get<double>())
+          : fmt::format("{} undetermined by the experiment", u.by);
+  const std::string by = std::isfinite(u.largest_shift)
+                             ? fmt::format("up to {:.3g} %", 100.0 * u.largest_shift)
+                             : std::string("any amount");
   return fmt::format(
-      "the identification leaves the design's closed-loop poles uncertain by up to {:.3g} % ({} "
-      "at an end of its interval, +-{:.3g}; the gains held): the step, not the poles one by "
-      "one, says how the design behaves; a longer or stronger experiment narrows them",
-      100.0 * u.largest_shift, u.by, confidence.value(u.by, 0.0));
+      "the identification leaves the design's closed-loop poles uncertain by {} ({}; the gains "
+      "held): the step, not the poles one by one, says how the design behaves; a longer or "
+      "stronger experiment narrows them",
+      by, interval);
 }
 
 nlohmann::json poles_json(const design::Roots& r) {
@@ -612,7 +676,7 @@ void identified_axis(sil::HybridSetup& s, const plant_models::PlantParameters& i
 
 // The verification step when --step is not given, and why. A rigid axis: the thesis bench's
 // 25 (fig. 5.34: the limiters and the speed segments are part of what is verified). A
-// two-mass axis: the partial structure is a linear design (6.12; the thesis' steps of fig.
+// two-mass axis: its structures are linear designs (6.10, 6.12; the thesis' steps of fig.
 // 6.19 are 0.04), so a step whose position error asks K_thetaL step = half the current limit,
 // and at least kSettlingCounts encoder counts, so that the 2 % band holds two of them.
 std::pair<double, std::string> verification_step(const Design& d,
@@ -626,7 +690,7 @@ std::pair<double, std::string> verification_step(const Design& d,
   const double counted = kSettlingCounts / plant.N_cap;
   return linear >= counted
              ? std::pair{linear, std::string("K_thetaL step = half the current limit: the "
-                                             "partial structure's linear range (6.12)")}
+                                             "linear design's range (6.10, 6.12)")}
              : std::pair{counted, fmt::format("{:g} encoder counts, the smallest step whose 2 % "
                                               "band holds two of them",
                                               kSettlingCounts)};
@@ -753,7 +817,9 @@ void add_commission_command(CLI::App& app, int& exit_code) {
       "integrator (5.5), the default poles (the thesis' scaled to the plant's quantization, "
       "5.4.6), six speed-limit segments when they fit, else a fixed limit; for the two-mass axis: "
       "the partial structure (6.12), rho the largest at which its four aligned poles (6.12.2) "
-      "leave no computed pole slower. The predicted step is the SIL's on the identified model; "
+      "leave no computed pole slower and the identification's intervals move no pole more than "
+      "3 %; the complete structure (6.10.5) where the partial cannot keep its gains within their "
+      "maxima. The predicted step is the SIL's on the identified model; "
       "the measured one the drive's on the axis after the download: the simulated axis (--sil), "
       "or a drive's own (--bus B without --sil: the step from where the axis stands, its "
       "figures from the drive's telemetry). In the SIL the design on the true axis is compared "

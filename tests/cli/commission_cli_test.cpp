@@ -82,6 +82,13 @@ TEST(CommissionCli, TheReportSaysWhatWasIdentifiedDesignedDownloadedAndMeasured)
 
 // The rule's rho (6.12.2): no closed-loop pole decays slower than -rho (1 % allowed; rho as
 // the report prints it, to 5 digits).
+// Whether a commission report warns that the identification leaves its poles uncertain.
+bool warns_of_uncertain_poles(const nlohmann::json& report) {
+  return std::any_of(report["warnings"].begin(), report["warnings"].end(), [](const auto& w) {
+    return w.template get<std::string>().find("poles uncertain by") != std::string::npos;
+  });
+}
+
 void expect_no_pole_slower_than_rho(const nlohmann::json& design) {
   const std::string chosen = design["poles_chosen"].get<std::string>();
   ASSERT_EQ(chosen.rfind("rho = ", 0), 0U) << chosen;
@@ -93,7 +100,7 @@ void expect_no_pole_slower_than_rho(const nlohmann::json& design) {
 
 // An axis on which a computed pole aligns with the four at two values of rho, one of them
 // leaving another pole near 0 (-0.46 rad/s at rho = 126: a step that creeps for seconds): the
-// rule takes the largest rho with no slower pole (about 95), and the step settles.
+// rule takes no rho beyond the largest with no slower pole (about 95), and the step settles.
 TEST(CommissionCli, TheTwoMassRuleLeavesNoPoleSlowerThanRho) {
   const auto r = run_slimo(
       "commission --sil --plant two-mass --set T_M=0.1087 --set T_L=0.08125 --set k_t=11.48 "
@@ -133,16 +140,46 @@ TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
   EXPECT_EQ(j["measured"]["outcome"], "settled");
 }
 
+// An axis whose partial design (6.12.2) needs K_nM beyond its maximum at every rho (a heavy
+// motor: its computed poles stay fast) is designed by the complete structure (6.10), every
+// pole imposed, by the same rule; its step settles as predicted, and the report says how
+// uncertain its poles are (this structure's gain on the torsion makes them sensitive to T_L).
+TEST(CommissionCli, AnAxisThePartialStructureCannotServeIsDesignedByTheCompleteOne) {
+  const auto r = run_slimo(
+      "commission --sil --plant two-mass --set T_M=0.5 --set T_L=0.05 --set k_t=5 "
+      "--set delta_0=0.05 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["design"]["structure"], "two-mass-complete");
+  const std::string chosen = j["design"]["poles_chosen"].get<std::string>();
+  EXPECT_NE(chosen.find("five poles aligned, -rho, -rho +- j rho/2 and -rho +- j rho"),
+            std::string::npos)
+      << chosen;
+  EXPECT_NE(chosen.find("no partial design (6.12.2) keeps its gains within their maxima"),
+            std::string::npos)
+      << chosen;
+  expect_no_pole_slower_than_rho(j["design"]);
+  EXPECT_EQ(j["verdict"], "commissioned");
+  EXPECT_EQ(j["measured"]["outcome"], "settled");
+  EXPECT_TRUE(j["true_axis"]["step_agrees"].get<bool>()) << j["true_axis"]["checks_failed"];
+  const double uncertain = j["design"]["pole_uncertainty"]["largest_pole_shift"].get<double>();
+  const bool warned = warns_of_uncertain_poles(j);
+  EXPECT_EQ(warned, uncertain > 0.05);
+  EXPECT_TRUE(j["true_axis"]["largest_pole_error"].get<double>() <= 0.05 || warned);
+}
+
 // Two-mass axes drawn at random (T_L / T_M 0.05-1, k_t 3-30, delta_0 0.01-0.2, the sum of
 // the time constants 0.1-1 s): each is commissioned with its step as the design on the true
 // axis makes it, or refused with the reason. rho is as large as the identification's
 // intervals allow (its poles within 3 % of them), so the poles on the true axis are within 5 %
-// of the true design's, or the report says that the intervals leave them uncertain by more.
+// of the true design's, or the report says that the intervals leave them uncertain by more:
+// every partial design's are within (measured: 54 of 57 on 80 axes), the complete
+// structure's, fragile, are said.
 TEST(CommissionCli, RandomTwoMassAxesMatchTheirTrueDesignOrSayTheirPolesAreUncertain) {
   std::mt19937 rng(1706);
   std::uniform_real_distribution<double> J(0.1, 1.0), ratio(0.05, 1.0), k_t(3.0, 30.0),
       delta_0(0.01, 0.2);
-  int designed = 0, within = 0;
+  int partial = 0, within = 0, complete = 0;
   for (int k = 0; k < 12; ++k) {
     const double sum = J(rng), r = ratio(rng);
     const std::string axis =
@@ -155,23 +192,22 @@ TEST(CommissionCli, RandomTwoMassAxesMatchTheirTrueDesignOrSayTheirPolesAreUncer
     }
     ASSERT_EQ(run.status, 0) << axis << "\n" << run.err;
     const auto j = run.json();
-    ++designed;
+    const bool is_partial = j["design"]["structure"] == "two-mass-partial";
+    ++(is_partial ? partial : complete);
     EXPECT_EQ(j["verdict"], "commissioned") << axis;
     EXPECT_TRUE(j["true_axis"]["step_agrees"].get<bool>()) << axis;
     const auto& u = j["design"]["pole_uncertainty"];
-    bool warned = false;
-    for (const auto& w : j["warnings"]) {
-      warned = warned || w.get<std::string>().find("poles uncertain by up to") != std::string::npos;
-    }
+    const bool warned = warns_of_uncertain_poles(j);
     EXPECT_EQ(warned,
               u["largest_pole_shift"].is_null() || u["largest_pole_shift"].get<double>() > 0.05)
         << axis;
     const double error = j["true_axis"]["largest_pole_error"].get<double>();
-    within += error <= 0.05 ? 1 : 0;
+    within += is_partial && error <= 0.05 ? 1 : 0;
     EXPECT_TRUE(error <= 0.05 || warned) << axis << " pole error " << error;
   }
-  EXPECT_GE(designed, 5);  // the draw holds designable axes
-  EXPECT_EQ(within, designed);
+  EXPECT_GE(partial, 5);  // the draw holds axes of both structures
+  EXPECT_GE(complete, 1);
+  EXPECT_EQ(within, partial);
 }
 
 TEST(CommissionCli, InSiTheReportIsOnTheIdentifiedPlantsBases) {
@@ -198,9 +234,10 @@ TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {
   const auto no_sil = run_slimo("commission");
   EXPECT_EQ(no_sil.status, 2);
   EXPECT_NE(no_sil.err.find("give --sil"), std::string::npos) << no_sil.err;
-  // An axis the partial structure's rule (6.12.2) finds no design for: said, with what to do.
+  // An axis neither two-mass structure's rule (6.12.2, 6.10.5) finds a design for (a heavy
+  // motor, a light load): said, with what to do.
   const auto undesignable = run_slimo(
-      "commission --sil --plant two-mass --set T_M=0.5 --set T_L=0.05 --set k_t=5 "
+      "commission --sil --plant two-mass --set T_M=0.9 --set T_L=0.08 --set k_t=26 "
       "--set delta_0=0.05");
   EXPECT_EQ(undesignable.status, 2);
   EXPECT_NE(undesignable.err.find("no partial two-mass design (6.12.2)"), std::string::npos)
@@ -208,6 +245,8 @@ TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {
   // ... naming the stable design that comes closest and the gain it needs beyond its maximum.
   EXPECT_NE(undesignable.err.find("the closest, rho = "), std::string::npos) << undesignable.err;
   EXPECT_NE(undesignable.err.find("needs K_nM = "), std::string::npos) << undesignable.err;
+  EXPECT_NE(undesignable.err.find("nor a complete one (6.10.5)"), std::string::npos)
+      << undesignable.err;
   const auto still = run_slimo("commission --sil --set T_m=1e9");
   EXPECT_EQ(still.status, 5) << still.err;
   const auto step = run_slimo("commission --sil --step nan");
