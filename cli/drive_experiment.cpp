@@ -58,19 +58,9 @@ std::vector<std::pair<double, sil::IdentificationReading>> collect_samples(
   namespace H = fw::signal::Heartbeat;
   std::vector<std::pair<double, sil::IdentificationReading>> samples;
   samples.reserve(count);
-  can::BusFrame f;
   while (samples.size() < count) {
-    if (!session.receive(
-            f, quiet,
-            fmt::format("after {} of the experiment's {} samples", samples.size(), count))) {
-      throw ExperimentFailed(fmt::format(
-          "the drive fell silent after {} of the experiment's {} samples ({} ms without a frame)",
-          samples.size(), count, quiet.count()));
-    }
-    fw::DecodedFrame d;
-    if (fw::decode(f.frame, session.node(), d) != fw::FrameStatus::Accepted) {
-      continue;  // another node's, or a frame the codec refuses
-    }
+    const fw::DecodedFrame d = session.next(
+        quiet, fmt::format("after {} of the experiment's {} samples", samples.size(), count));
     const auto c = static_cast<fw::Command>(d.message->command);
     if (c == fw::Command::IdentificationSample) {
       // The time of a sample is its step's (T_E apart): a bus' arrival times are not the

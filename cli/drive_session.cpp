@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "can/bus_factory.hpp"
+#include "can/protocol_catalog.hpp"
 #include "cli/identification_run.hpp"
 #include "firmware/protocol/signal_codec.hpp"
 
@@ -58,10 +59,37 @@ void DriveSession::command(fw::DriveCommandAction action, firmware::DriveState s
 
 bool DriveSession::receive(can::BusFrame& f, std::chrono::milliseconds quiet,
                            const std::string& during) {
+  bool got = false;
   try {
-    return bus_->receive(f, quiet);
+    got = bus_->receive(f, quiet);
   } catch (const std::runtime_error& e) {
     throw ExperimentFailed(fmt::format("the link to the drive failed {}: {}", during, e.what()));
+  }
+  fw::DecodedFrame d;
+  // A bus hands a node the others' frames only (SocketCAN, SLCAN, UDP drop one's own): a
+  // request to the drive seen here is another host's.
+  if (got && fw::decode(f.frame, requests_.node_id, d) == fw::FrameStatus::Accepted &&
+      can::source_of(*d.message).sender == "Host") {
+    throw ExperimentFailed(fmt::format(
+        "another host on {} sent the drive (node {}) a {} frame {}: the run is not this "
+        "session's alone, and its result would not be the axis'; stop the other host (`slimo "
+        "monitor --bus {}` shows who is on the bus) and run again",
+        spec_, requests_.node_id, can::source_of(*d.message).name, during, spec_));
+  }
+  return got;
+}
+
+fw::DecodedFrame DriveSession::next(std::chrono::milliseconds quiet, const std::string& during) {
+  can::BusFrame f;
+  for (;;) {
+    if (!receive(f, quiet, during)) {
+      throw ExperimentFailed(
+          fmt::format("the drive fell silent {} ({} ms without a frame)", during, quiet.count()));
+    }
+    fw::DecodedFrame d;
+    if (fw::decode(f.frame, requests_.node_id, d) == fw::FrameStatus::Accepted) {
+      return d;
+    }
   }
 }
 

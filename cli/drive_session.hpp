@@ -42,8 +42,13 @@ class DriveSession {
   // (returned, to be said), else refused with its name (std::runtime_error).
   std::optional<firmware::FaultCode> clear_old_fault(bool clear_faults);
   // The next frame, false when none came within `quiet`; throws ExperimentFailed when the link
-  // fails, `during` saying what was under way.
+  // fails, `during` saying what was under way, and when another host addresses the drive (a
+  // request to its node that this session did not send: the run is no longer the drive's and
+  // this session's alone).
   bool receive(can::BusFrame& f, std::chrono::milliseconds quiet, const std::string& during);
+  // The drive's next frame, decoded (another node's, or one the codec refuses, skipped);
+  // throws ExperimentFailed as receive() does, and when none comes within `quiet`.
+  firmware::protocol::DecodedFrame next(std::chrono::milliseconds quiet, const std::string& during);
   // The end of the log (a full disk: an io::OutputError).
   void close();
 

@@ -30,21 +30,6 @@ void send_setpoint(DriveSession& session, double theta_c) {
       0);
 }
 
-// The drive's next frame of interest, decoded; ExperimentFailed when it falls silent.
-fw::DecodedFrame next_frame(DriveSession& session, const std::string& during) {
-  can::BusFrame f;
-  for (;;) {
-    if (!session.receive(f, kQuiet, during)) {
-      throw ExperimentFailed(
-          fmt::format("the drive fell silent {} ({} ms without a frame)", during, kQuiet.count()));
-    }
-    fw::DecodedFrame d;
-    if (fw::decode(f.frame, session.node(), d) == fw::FrameStatus::Accepted) {
-      return d;
-    }
-  }
-}
-
 bool is(const fw::DecodedFrame& d, fw::Command c) {
   return d.message->command == static_cast<std::uint8_t>(c);
 }
@@ -61,9 +46,9 @@ sil::SimulationResult drive_step(const DriveStepRequest& r,
   // Telemetry at every step: a period shorter than T_E is one frame per step.
   can::send_request(session.bus(), session.node(), fw::Command::TelemetryConfig, can::RawSignals{1},
                     0);
-  fw::DecodedFrame d = next_frame(session, "before the step");
+  fw::DecodedFrame d = session.next(kQuiet, "before the step");
   while (!is(d, fw::Command::Telemetry)) {
-    d = next_frame(session, "before the step");
+    d = session.next(kQuiet, "before the step");
   }
   const double theta_0 = static_cast<double>(d.value(T::position));
   const double theta_c = theta_0 + r.step;
@@ -81,7 +66,7 @@ sil::SimulationResult drive_step(const DriveStepRequest& r,
   const double k_i = static_cast<double>(r.set.gains.k_i);
   long k = 0;
   while (k < steps) {
-    d = next_frame(session, fmt::format("{:.4g} s into the step", static_cast<double>(k) * T_E));
+    d = session.next(kQuiet, fmt::format("{:.4g} s into the step", static_cast<double>(k) * T_E));
     if (is(d, fw::Command::Heartbeat)) {
       const auto state = static_cast<firmware::DriveState>(d.integer(H::state));
       result.final_state = state;

@@ -37,7 +37,7 @@ slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_t
            cli/completion_cli_test.cpp cli/units_doc_test.cpp cli/si_limits_cli_test.cpp
            cli/si_units_cli_test.cpp cli/sil_plot_cli_test.cpp cli/monitor_terminal_test.cpp
            cli/identify_cli_test.cpp cli/identify_two_mass_cli_test.cpp
-           cli/commission_cli_test.cpp)
+           cli/commission_cli_test.cpp cli/drive_session_test.cpp)
 target_compile_definitions(cli_test PRIVATE SLIMO_PROJECT_VERSION="${PROJECT_VERSION}"
                                             SLIMO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 slimo_test(firmware_test
