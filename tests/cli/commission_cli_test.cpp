@@ -143,7 +143,8 @@ TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
 // An axis whose partial design (6.12.2) needs K_nM beyond its maximum at every rho (a heavy
 // motor: its computed poles stay fast) is designed by the complete structure (6.10), every
 // pole imposed, by the same rule; its step settles as predicted, and the report says how
-// uncertain its poles are (this structure's gain on the torsion makes them sensitive to T_L).
+// uncertain its poles are (its five dominant poles, imposed close together, split apart under
+// a small error of T_L: +1.2 % moves them up to 66 % here).
 TEST(CommissionCli, AnAxisThePartialStructureCannotServeIsDesignedByTheCompleteOne) {
   const auto r = run_slimo(
       "commission --sil --plant two-mass --set T_M=0.5 --set T_L=0.05 --set k_t=5 "
