@@ -26,10 +26,10 @@ struct CurrentInterval {
   double start = 0.0, rise = 0.0, slope = 0.0, end = 0.0;
 };
 
-// Interval k runs from sample k to k + 1. The current rises at di/dt = u_max / (r_a T_a)
-// (5.47, the back-EMF and the resistive drop small beside it during the rise) until it
-// reaches w_1 / k_i, then holds it on average (the hysteresis band's middle, 4.11); it starts
-// at 0.
+// Interval k runs from sample k to k + 1. The current rises at the bridge's full voltage,
+// r_a T_a di/dt = +-u_max - phi n - r_a i (5.8, 5.47: n the motor's speed from its encoder,
+// i the rise's mean current), until it reaches w_1 / k_i, then holds it on average (the
+// hysteresis band's middle, 4.11); it starts at 0.
 [[nodiscard]] std::vector<CurrentInterval> current_intervals(const KnownDrive& d,
                                                              const ExperimentRecord& r);
 
