@@ -151,6 +151,19 @@ double largest_pole_error(design::Roots designed, const design::Roots& reference
 // largest shift, relative to it, when one identified parameter is at an end of its 95 %
 // interval (the design's gains held): T_m of a rigid axis; k_t, T_M, or T_L with T_M + T_L
 // held, of a two-mass axis. One parameter at a time: the intervals are each parameter's.
+// An identified parameter's 95 % half-width in `confidence`: 0 when it is not there (not
+// identified: known), none when it is there but not a finite number (undetermined).
+std::optional<double> half_width_of(const nlohmann::json& confidence, const std::string& name) {
+  const auto width = confidence.find(name);
+  if (width == confidence.end()) {
+    return 0.0;
+  }
+  if (width->is_number() && std::isfinite(width->get<double>())) {
+    return width->get<double>();
+  }
+  return std::nullopt;
+}
+
 struct PoleUncertainty {
   double largest_shift = 0.0;
   std::string by;  // the parameter that moves them most
@@ -162,14 +175,11 @@ PoleUncertainty pole_uncertainty(const Design& d, const plant_models::PlantParam
   const bool two_mass = plant.kind == plant_models::PlantKind::TwoMass;
   for (const char* name :
        two_mass ? std::vector<const char*>{"k_t", "T_M", "T_L"} : std::vector<const char*>{"T_m"}) {
-    const auto width = confidence.find(name);
-    const double half_width = width == confidence.end() ? 0.0
-                              : width->is_number()
-                                  ? width->get<double>()
-                                  : std::numeric_limits<double>::infinity();  // undetermined
-    if (!std::isfinite(half_width)) {
+    const std::optional<double> width = half_width_of(confidence, name);
+    if (!width) {
       return {std::numeric_limits<double>::infinity(), name};
     }
+    const double half_width = *width;
     for (const double sign : {-1.0, 1.0}) {
       plant_models::PlantParameters off = plant;
       const std::string_view n = name;
@@ -336,11 +346,11 @@ Design two_mass_design(const plant_models::PlantParameters& plant,
   RhoScan scan = scan_rho(plant, structure, confidence);
   if (scan.fitting.empty()) {
     structure = TwoMassStructure::Complete;
-    const RhoScan complete = scan_rho(plant, structure, confidence);
+    RhoScan complete = scan_rho(plant, structure, confidence);
     if (complete.fitting.empty()) {
       throw no_two_mass_design(scan);
     }
-    scan = complete;
+    scan = std::move(complete);
   }
   double least = std::numeric_limits<double>::infinity();
   for (const auto& c : scan.fitting) {
@@ -395,11 +405,10 @@ std::optional<std::string> uncertainty_warning(const PoleUncertainty& u,
   if (u.largest_shift <= kPoleTolerance) {
     return std::nullopt;
   }
-  const auto width = confidence.find(u.by);
+  const std::optional<double> width = half_width_of(confidence, u.by);
   const std::string interval =
-      width != confidence.end() && width->is_number() && std::isfinite(width->get<double>())
-          ? fmt::format("{} at an end of its interval, +-{:.3g}", u.by, width->get<double>())
-          : fmt::format("{} undetermined by the experiment", u.by);
+      width ? fmt::format("{} at an end of its interval, +-{:.3g}", u.by, *width)
+            : fmt::format("{} undetermined by the experiment", u.by);
   const std::string by = std::isfinite(u.largest_shift)
                              ? fmt::format("up to {:.3g} %", 100.0 * u.largest_shift)
                              : std::string("any amount");
