@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -28,24 +29,89 @@ double motor_speed(const KnownDrive& d, const ExperimentRecord& r, std::size_t k
          (static_cast<double>(after - before) * static_cast<double>(d.parameters.T_E));
 }
 
+// The analog loop over one sample interval, emulated as the SIL's real variant runs it
+// (sil/hysteresis_current_loop.hpp): the comparator flips when s = w_1 - k_i i leaves the
+// band +-delta_sh (5.6), the bridge holds +-u_max between flips, and on each piece the current
+// follows L di/dt = u - phi n - r_a i exactly, an exponential towards (u - phi n) / r_a (5.8).
+class AnalogLoop {
+ public:
+  explicit AnalogLoop(const KnownDrive& d)
+      : T_a_(d.plant.T_a),
+        r_a_(d.plant.r_a),
+        phi_(d.plant.phi),
+        u_max_(d.plant.u_max),
+        T_E_(static_cast<double>(d.parameters.T_E)),
+        k_i_(static_cast<double>(d.parameters.gains.k_i)),
+        half_band_(d.plant.delta_sh / k_i_) {}
+
+  // The interval that starts now with the reference w_1 and the motor's speed n over it.
+  CurrentInterval interval(double w1, double n) {
+    const double middle = w1 / k_i_;
+    if (i_ <= middle - half_band_) {  // s >= delta_sh: the comparator re-decides (5.6)
+      comparator_ = +1;
+    } else if (i_ >= middle + half_band_) {
+      comparator_ = -1;
+    }
+    CurrentInterval out{i_, T_E_, 0.0, 0.0};
+    double t = 0.0, area = 0.0;
+    bool risen = false;
+    // Bounded: a flip takes at least the time the full band takes at the largest slope, but a
+    // hostile record (a band of nothing) must not hang the fit.
+    for (int piece = 0; piece < kMostPieces && t < T_E_; ++piece) {
+      const double edge = middle + comparator_ * half_band_;  // where the comparator flips
+      const double target = (comparator_ * u_max_ - phi_ * n) / r_a_;
+      const double h = std::min(T_E_ - t, time_to(edge, target));
+      const double decay = std::exp(-h / T_a_);
+      area += target * h + (i_ - target) * T_a_ * (1.0 - decay);  // the piece's integral
+      i_ = target + (i_ - target) * decay;
+      t += h;
+      if (t < T_E_) {
+        i_ = edge;  // the flip's instant, exactly
+        comparator_ = -comparator_;
+        if (!risen) {  // the current reached the band: the rise is over
+          risen = true;
+          out.rise = t;
+          out.slope = t > 0.0 ? (i_ - out.start) / t : 0.0;  // the rise's chord
+        }
+      }
+    }
+    if (!risen) {
+      out.slope = (i_ - out.start) / T_E_;
+      out.end = i_;
+      return out;
+    }
+    // Held from the rise on at the level that gives the interval the loop's own integral: the
+    // ripple's partial period included (the input the mechanics integrates, 4.11).
+    const double ramp = out.rise * (out.start + 0.5 * out.slope * out.rise);
+    out.end = (area - ramp) / (T_E_ - out.rise);
+    return out;
+  }
+
+ private:
+  static constexpr int kMostPieces = 10000;
+
+  // The time the current takes from i_ to `edge` on its exponential towards `target`; infinite
+  // when it never gets there.
+  [[nodiscard]] double time_to(double edge, double target) const {
+    const double from = i_ - target, to = edge - target;
+    if (!(from * to > 0.0) || !(std::abs(to) < std::abs(from))) {
+      return (edge - i_) * comparator_ <= 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+    }
+    return T_a_ * std::log(from / to);
+  }
+
+  double T_a_, r_a_, phi_, u_max_, T_E_, k_i_, half_band_;
+  double i_ = 0.0;
+  int comparator_ = +1;  // as the SIL's loop starts
+};
+
 }  // namespace
 
 std::vector<CurrentInterval> current_intervals(const KnownDrive& d, const ExperimentRecord& r) {
-  const double T_E = static_cast<double>(d.parameters.T_E);
-  const double k_i = static_cast<double>(d.parameters.gains.k_i);
-  const double L = d.plant.r_a * d.plant.T_a;  // per-unit inductance
   std::vector<CurrentInterval> out(r.size());
-  double i = 0.0;
+  AnalogLoop loop(d);
   for (std::size_t k = 0; k < r.size(); ++k) {
-    const double reference = r.w1[k] / k_i;
-    const double gap = reference - i;
-    // L di/dt = u - phi n - r_a i, at the rise's mean current (5.8).
-    const double drop = d.plant.phi * motor_speed(d, r, k) + d.plant.r_a * 0.5 * (i + reference);
-    const double slope = (std::copysign(d.plant.u_max, gap) - drop) / L;
-    const double rise = slope * gap > 0.0 ? std::min(T_E, gap / slope) : 0.0;
-    const double end = rise < T_E ? reference : i + slope * rise;  // reached: held from there
-    out[k] = {i, rise, rise > 0.0 ? slope : 0.0, end};
-    i = end;
+    out[k] = loop.interval(r.w1[k], motor_speed(d, r, k));
   }
   return out;
 }

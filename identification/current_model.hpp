@@ -20,16 +20,19 @@ struct KnownDrive {
   firmware::ParameterSet parameters;    // k_i, T_E, the current limit
 };
 
-// The current over one sample interval: from `start` it ramps at the bridge's full voltage
-// for `rise` seconds, di/dt = slope, then holds `end` to the interval's end.
+// The current over one sample interval: from `start` it rises to the hysteresis band for
+// `rise` seconds (the chord, di/dt = slope), then holds `end` to the interval's end: the
+// level that gives the interval the current's own integral, the ripple's partial periods
+// included. rise = T_E when the current does not reach the band within the interval.
 struct CurrentInterval {
   double start = 0.0, rise = 0.0, slope = 0.0, end = 0.0;
 };
 
-// Interval k runs from sample k to k + 1. The current rises at the bridge's full voltage,
-// r_a T_a di/dt = +-u_max - phi n - r_a i (5.8, 5.47: n the motor's speed from its encoder,
-// i the rise's mean current), until it reaches w_1 / k_i, then holds it on average (the
-// hysteresis band's middle, 4.11); it starts at 0.
+// Interval k runs from sample k to k + 1. The analog loop emulated over the record as the
+// board runs it (4.11, 5.6): the comparator flips where s = w_1 - k_i i leaves +-delta_sh, the
+// bridge holds +-u_max between flips, and each piece is the exact exponential of
+// r_a T_a di/dt = +-u_max - phi n - r_a i (5.8, n the motor's speed from its encoder); the
+// ripple's phase carries from interval to interval; it starts at 0 with the comparator high.
 [[nodiscard]] std::vector<CurrentInterval> current_intervals(const KnownDrive& d,
                                                              const ExperimentRecord& r);
 
