@@ -233,11 +233,47 @@ struct AlignedCandidate {
   static constexpr double kAligned = 0.01;
 };
 
-// The two-mass structures commissioning designs: the partial (6.12), and the complete (6.10)
-// where the partial cannot keep its gains within their maxima. Both by the pattern of fig.
-// 6.5 at -rho: the partial imposes four poles, -rho +- j rho/2 and -rho +- j rho (6.12.2), the
-// complete also the real -rho (6.10.5: -148, -148 +- j74, -148 +- j148 on the bench).
-enum class TwoMassStructure { Partial, Complete };
+// The two-mass structures commissioning designs: the partial (6.12), the complete (6.10)
+// where the partial cannot keep its gains within their maxima, and the load side's alone
+// (6.14) where neither can. The first two by the pattern of fig. 6.5 at -rho: the partial
+// imposes four poles, -rho +- j rho/2 and -rho +- j rho (6.12.2), the complete also the real
+// -rho (6.10.5: -148, -148 +- j74, -148 +- j148 on the bench); the load side's three, -rho and
+// -rho +- j rho (6.105), its oscillating pair computed.
+enum class TwoMassStructure { Partial, Complete, Load };
+
+struct StructureRule {
+  const char* name;      // as --structure names it
+  const char* section;   // the thesis' rule
+  const char* imposed;   // the poles it imposes, in words
+  const char* fallback;  // why it was taken, after those before it
+};
+
+StructureRule rule_of(TwoMassStructure s) {
+  switch (s) {
+    case TwoMassStructure::Partial:
+      return {"two-mass-partial", "6.12.2", "four poles aligned, -rho +- j rho/2 and -rho +- j rho",
+              ""};
+    case TwoMassStructure::Complete:
+      return {"two-mass-complete", "6.10.5",
+              "five poles aligned, -rho, -rho +- j rho/2 and -rho +- j rho",
+              "; the complete structure (6.10): no partial design (6.12.2) keeps its gains within "
+              "their maxima on this axis"};
+    case TwoMassStructure::Load:
+      break;
+  }
+  return {"two-mass-load", "6.14.2", "three poles aligned, -rho and -rho +- j rho (6.105)",
+          "; the load side's alone (6.14): neither a partial (6.12.2) nor a complete design "
+          "(6.10.5) fits on this axis; its oscillating poles as damped as the others, for a "
+          "quasi-rigid response (6.14.2)"};
+}
+
+std::string imposed_poles(TwoMassStructure s, double rho) {
+  if (s == TwoMassStructure::Load) {
+    return fmt::format("-{0:.9g},-{0:.9g}+{0:.9g}j", rho);
+  }
+  return fmt::format("{2}-{0:.9g}+{1:.9g}j,-{0:.9g}+{0:.9g}j", rho, 0.5 * rho,
+                     s == TwoMassStructure::Partial ? std::string() : fmt::format("-{:.9g},", rho));
+}
 
 // The design of `structure` at rho (its imposed poles, K_w zi:-rho, a fixed speed limit), if
 // there is one and it is stable; its poles' uncertainty under the identification's
@@ -247,10 +283,8 @@ std::optional<AlignedCandidate> aligned_design(const plant_models::PlantParamete
                                                const nlohmann::json& confidence) {
   parameters::DesignFields d = design_defaults();
   d.speed_limit = "fixed";
-  d.structure = structure == TwoMassStructure::Partial ? "two-mass-partial" : "two-mass-complete";
-  d.poles = fmt::format(
-      "{2}-{0:.9g}+{1:.9g}j,-{0:.9g}+{0:.9g}j", rho, 0.5 * rho,
-      structure == TwoMassStructure::Partial ? std::string() : fmt::format("-{:.9g},", rho));
+  d.structure = rule_of(structure).name;
+  d.poles = imposed_poles(structure, rho);
   d.kw = fmt::format("zi:-{:.9g}", rho);
   try {
     AlignedCandidate c{design_with(d, plant), rho, 0.0, {}, {}};
@@ -302,8 +336,9 @@ design::DesignError no_two_mass_design(const RhoScan& partial) {
   return design::DesignError(fmt::format(
       "no partial two-mass design (6.12.2) with poles aligned at -rho, rho {}-{} rad/s, is "
       "stable with every gain within its quantization maximum (6.96) on this axis{}, nor a "
-      "complete one (6.10.5): design it by hand (slimo design --plant PLANT.toml --poles ...), "
-      "or raise the maxima (a finer encoder, a longer T_E)",
+      "complete one (6.10.5), nor one on the load side alone (6.14.2) with its oscillating "
+      "poles as damped as the others: design it by hand (slimo design --plant PLANT.toml "
+      "--poles ...), or raise the maxima (a finer encoder, a longer T_E)",
       kLowestRho, kHighestRho,
       closest ? fmt::format(" (the closest, rho = {:.4g} rad/s, needs {} = {:.4g}, {:.3g} times "
                             "its maximum {:.4g})",
@@ -332,25 +367,41 @@ design::DesignError no_two_mass_design(const RhoScan& partial) {
 // the least uncertain rho (a flat minimum: the fastest of the nearly equal), and the report
 // warns above 5 %. Where no partial design fits the maxima at any rho (a heavy motor: K_nM
 // beyond its maximum at every rho, the computed poles fast), the complete structure (6.10),
-// every pole imposed, by the same rule; where neither does, the refusal names the partial
-// design that comes closest to the maxima.
-Design two_mass_design(const plant_models::PlantParameters& plant,
-                       const nlohmann::json& confidence) {
+// every pole imposed, by the same rule; where neither does, the load side's alone (6.14), its
+// three poles imposed (6.105) and its oscillating pair no slower than -rho (the quasi-rigid
+// response of 6.14.2); where none does, the refusal names the partial design that comes
+// closest to the maxima. `only`: that structure alone (the true axis' reference design).
+Design two_mass_design(const plant_models::PlantParameters& plant, const nlohmann::json& confidence,
+                       std::optional<TwoMassStructure> only) {
   constexpr int kBisections = 14;  // 2 % / 2^14: rho to about 1e-6
   constexpr double kNearlyLeast = 1.1;
   // Within 3 %, a margin under the 5 % compared: the intervals are taken one at a time, and a
   // fit's errors combine (on 38 random axes, at 5 %: 3 missed by 5.1-8.4 % unwarned; at 3 %:
   // 2, by 5.1-5.3 %).
   constexpr double kKnownShift = 0.03;
+  std::optional<RhoScan> partial;
   TwoMassStructure structure = TwoMassStructure::Partial;
-  RhoScan scan = scan_rho(plant, structure, confidence);
-  if (scan.fitting.empty()) {
-    structure = TwoMassStructure::Complete;
-    RhoScan complete = scan_rho(plant, structure, confidence);
-    if (complete.fitting.empty()) {
-      throw no_two_mass_design(scan);
+  RhoScan scan;
+  for (const TwoMassStructure s :
+       {TwoMassStructure::Partial, TwoMassStructure::Complete, TwoMassStructure::Load}) {
+    if (only && s != *only) {
+      continue;
     }
-    scan = std::move(complete);
+    structure = s;
+    scan = scan_rho(plant, s, confidence);
+    if (!scan.fitting.empty()) {
+      break;
+    }
+    if (s == TwoMassStructure::Partial) {
+      partial = scan;
+    }
+  }
+  if (scan.fitting.empty()) {
+    if (!partial) {
+      throw design::DesignError(fmt::format("no {} design ({}) on this axis",
+                                            rule_of(structure).name, rule_of(structure).section));
+    }
+    throw no_two_mass_design(*partial);
   }
   double least = std::numeric_limits<double>::infinity();
   for (const auto& c : scan.fitting) {
@@ -371,31 +422,55 @@ Design two_mass_design(const plant_models::PlantParameters& plant,
       above = rho;
     }
   }
-  const bool partial = structure == TwoMassStructure::Partial;
+  const StructureRule rule = rule_of(structure);
   best.design.poles_chosen = fmt::format(
       "rho = {:.5g} rad/s ({}): {}, {}, no computed pole slower than -rho (1 % allowed; the "
       "slowest at Re = -{:.3g} rho), every gain within its quantization maximum (6.96){}",
-      best.rho, partial ? "6.12.2" : "6.10.5",
-      partial ? "four poles aligned, -rho +- j rho/2 and -rho +- j rho"
-              : "five poles aligned, -rho, -rho +- j rho/2 and -rho +- j rho",
+      best.rho, rule.section, rule.imposed,
       known ? std::string("the largest rho at which the identification's intervals move no pole "
                           "by more than 3 %")
             : fmt::format("the largest rho at which the identification's intervals move the "
                           "poles by no more than 1.1 times the least they can ({:.3g} %; none "
                           "keeps them within 3 %)",
                           100.0 * least),
-      1.0 - best.lag,
-      partial ? ""
-              : "; the complete structure (6.10): no partial design (6.12.2) keeps its gains "
-                "within their maxima on this axis");
+      1.0 - best.lag, rule.fallback);
   return std::move(best.design);
+}
+
+// The two-mass structure a design has.
+TwoMassStructure two_mass_structure_of(const Design& d) {
+  switch (d.result.gains.structure) {
+    case design::Structure::TwoMassComplete:
+      return TwoMassStructure::Complete;
+    case design::Structure::TwoMassLoad:
+      return TwoMassStructure::Load;
+    default:
+      break;
+  }
+  return TwoMassStructure::Partial;
 }
 
 // The design of the identified plant, its poles known within `confidence` (the
 // identification's intervals, applied to the true axis' design too: one rule for both).
 Design design_for(const plant_models::PlantParameters& plant, const nlohmann::json& confidence) {
-  return plant.kind == plant_models::PlantKind::TwoMass ? two_mass_design(plant, confidence)
-                                                        : rigid_design(plant);
+  return plant.kind == plant_models::PlantKind::TwoMass
+             ? two_mass_design(plant, confidence, std::nullopt)
+             : rigid_design(plant);
+}
+
+// The design on the true axis that the identified one is compared with: by the same rule and,
+// a two-mass axis, of the same structure (poles of two structures do not compare), else by
+// the rule alone where that structure has no design on the true axis.
+Design reference_design(const plant_models::PlantParameters& truth, const Design& identified,
+                        const nlohmann::json& confidence) {
+  if (truth.kind != plant_models::PlantKind::TwoMass) {
+    return rigid_design(truth);
+  }
+  try {
+    return two_mass_design(truth, confidence, two_mass_structure_of(identified));
+  } catch (const design::DesignError&) {
+    return two_mass_design(truth, confidence, std::nullopt);
+  }
 }
 
 // The warning of a design whose poles the identification's intervals leave uncertain by more
@@ -765,7 +840,7 @@ int commission(const CommissionOptions& o) {
     verdict = "mismatch";
   }
   if (e.truth) {  // the SIL knows the axis: the design on it, for the accuracy of the whole
-    const Design reference = design_for(e.truth->plant, confidence);
+    const Design reference = reference_design(e.truth->plant, design, confidence);
     const StepRun truth = step_run(
         o, step, reference.set, [](sil::HybridSetup&) {}, false, "", extra);
     const double pole_error = largest_pole_error(poles_on(design, e.truth->plant),

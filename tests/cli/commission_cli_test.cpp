@@ -169,6 +169,31 @@ TEST(CommissionCli, AnAxisThePartialStructureCannotServeIsDesignedByTheCompleteO
   EXPECT_TRUE(j["true_axis"]["largest_pole_error"].get<double>() <= 0.05 || warned);
 }
 
+// An axis neither the partial nor the complete structure serves (a light motor, a very light
+// stiff load: its resonance, 800 rad/s, beyond what T_E = 2.5 ms controls, 3.23) is designed
+// on the load side alone (6.14): three poles aligned at -rho (6.105), rho such that the
+// oscillating pair is no slower (the quasi-rigid response, 6.14.2); compared with the design
+// of that structure on the true axis.
+TEST(CommissionCli, AnAxisNeitherFullStructureServesIsDesignedOnTheLoadSide) {
+  const auto r = run_slimo(
+      "commission --sil --plant two-mass --set T_M=0.128 --set T_L=0.0077 --set k_t=29.5 "
+      "--set delta_0=0.066 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["design"]["structure"], "two-mass-load");
+  const std::string chosen = j["design"]["poles_chosen"].get<std::string>();
+  EXPECT_NE(chosen.find("three poles aligned, -rho and -rho +- j rho (6.105)"), std::string::npos)
+      << chosen;
+  EXPECT_NE(chosen.find("neither a partial (6.12.2) nor a complete design (6.10.5) fits"),
+            std::string::npos)
+      << chosen;
+  expect_no_pole_slower_than_rho(j["design"]);
+  EXPECT_EQ(j["verdict"], "commissioned");
+  EXPECT_EQ(j["measured"]["outcome"], "settled");
+  EXPECT_TRUE(j["true_axis"]["step_agrees"].get<bool>()) << j["true_axis"]["checks_failed"];
+  EXPECT_LE(j["true_axis"]["largest_pole_error"].get<double>(), 0.05);
+}
+
 // Two-mass axes drawn at random (T_L / T_M 0.05-1, k_t 3-30, delta_0 0.01-0.2, the sum of
 // the time constants 0.1-1 s): each is commissioned with its step as the design on the true
 // axis makes it, or refused with the reason. rho is as large as the identification's
@@ -235,7 +260,7 @@ TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {
   const auto no_sil = run_slimo("commission");
   EXPECT_EQ(no_sil.status, 2);
   EXPECT_NE(no_sil.err.find("give --sil"), std::string::npos) << no_sil.err;
-  // An axis neither two-mass structure's rule (6.12.2, 6.10.5) finds a design for (a heavy
+  // An axis no two-mass structure's rule (6.12.2, 6.10.5, 6.14.2) finds a design for (a heavy
   // motor, a light load): said, with what to do.
   const auto undesignable = run_slimo(
       "commission --sil --plant two-mass --set T_M=0.9 --set T_L=0.08 --set k_t=26 "
@@ -246,7 +271,9 @@ TEST(CommissionCli, ABadLineOrAnAxisItCannotIdentifyIsRefused) {
   // ... naming the stable design that comes closest and the gain it needs beyond its maximum.
   EXPECT_NE(undesignable.err.find("the closest, rho = "), std::string::npos) << undesignable.err;
   EXPECT_NE(undesignable.err.find("needs K_nM = "), std::string::npos) << undesignable.err;
-  EXPECT_NE(undesignable.err.find("nor a complete one (6.10.5)"), std::string::npos)
+  EXPECT_NE(undesignable.err.find("nor a complete one (6.10.5), nor one on the load side alone "
+                                  "(6.14.2)"),
+            std::string::npos)
       << undesignable.err;
   const auto still = run_slimo("commission --sil --set T_m=1e9");
   EXPECT_EQ(still.status, 5) << still.err;
