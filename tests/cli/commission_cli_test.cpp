@@ -140,29 +140,34 @@ TEST(CommissionCli, TheTwoMassBenchIsCommissionedByThePartialStructuresRule) {
   EXPECT_EQ(j["measured"]["outcome"], "settled");
 }
 
+// The report of an axis commissioned by a fallback structure: its rule's poles and reason
+// said, no pole slower than -rho, the step settled as on the true axis.
+nlohmann::json expect_commissioned_by(const std::string& axis, const std::string& structure,
+                                      const std::string& imposed, const std::string& why) {
+  const auto r = run_slimo("commission --sil --plant two-mass " + axis + " --json");
+  EXPECT_EQ(r.status, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["design"]["structure"], structure);
+  const std::string chosen = j["design"]["poles_chosen"].get<std::string>();
+  EXPECT_NE(chosen.find(imposed), std::string::npos) << chosen;
+  EXPECT_NE(chosen.find(why), std::string::npos) << chosen;
+  expect_no_pole_slower_than_rho(j["design"]);
+  EXPECT_EQ(j["verdict"], "commissioned");
+  EXPECT_EQ(j["measured"]["outcome"], "settled");
+  EXPECT_TRUE(j["true_axis"]["step_agrees"].get<bool>()) << j["true_axis"]["checks_failed"];
+  return j;
+}
+
 // An axis whose partial design (6.12.2) needs K_nM beyond its maximum at every rho (a heavy
 // motor: its computed poles stay fast) is designed by the complete structure (6.10), every
 // pole imposed, by the same rule; its step settles as predicted, and the report says how
 // uncertain its poles are (its five dominant poles, imposed close together, split apart under
 // a small error of T_L: +1.2 % moves them up to 66 % here).
 TEST(CommissionCli, AnAxisThePartialStructureCannotServeIsDesignedByTheCompleteOne) {
-  const auto r = run_slimo(
-      "commission --sil --plant two-mass --set T_M=0.5 --set T_L=0.05 --set k_t=5 "
-      "--set delta_0=0.05 --json");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const auto j = r.json();
-  EXPECT_EQ(j["design"]["structure"], "two-mass-complete");
-  const std::string chosen = j["design"]["poles_chosen"].get<std::string>();
-  EXPECT_NE(chosen.find("five poles aligned, -rho, -rho +- j rho/2 and -rho +- j rho"),
-            std::string::npos)
-      << chosen;
-  EXPECT_NE(chosen.find("no partial design (6.12.2) keeps its gains within their maxima"),
-            std::string::npos)
-      << chosen;
-  expect_no_pole_slower_than_rho(j["design"]);
-  EXPECT_EQ(j["verdict"], "commissioned");
-  EXPECT_EQ(j["measured"]["outcome"], "settled");
-  EXPECT_TRUE(j["true_axis"]["step_agrees"].get<bool>()) << j["true_axis"]["checks_failed"];
+  const auto j = expect_commissioned_by(
+      "--set T_M=0.5 --set T_L=0.05 --set k_t=5 --set delta_0=0.05", "two-mass-complete",
+      "five poles aligned, -rho, -rho +- j rho/2 and -rho +- j rho",
+      "no partial design (6.12.2) keeps its gains within their maxima");
   const double uncertain = j["design"]["pole_uncertainty"]["largest_pole_shift"].get<double>();
   const bool warned = warns_of_uncertain_poles(j);
   EXPECT_EQ(warned, uncertain > 0.05);
@@ -175,22 +180,10 @@ TEST(CommissionCli, AnAxisThePartialStructureCannotServeIsDesignedByTheCompleteO
 // oscillating pair is no slower (the quasi-rigid response, 6.14.2); compared with the design
 // of that structure on the true axis.
 TEST(CommissionCli, AnAxisNeitherFullStructureServesIsDesignedOnTheLoadSide) {
-  const auto r = run_slimo(
-      "commission --sil --plant two-mass --set T_M=0.128 --set T_L=0.0077 --set k_t=29.5 "
-      "--set delta_0=0.066 --json");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const auto j = r.json();
-  EXPECT_EQ(j["design"]["structure"], "two-mass-load");
-  const std::string chosen = j["design"]["poles_chosen"].get<std::string>();
-  EXPECT_NE(chosen.find("three poles aligned, -rho and -rho +- j rho (6.105)"), std::string::npos)
-      << chosen;
-  EXPECT_NE(chosen.find("neither a partial (6.12.2) nor a complete design (6.10.5) fits"),
-            std::string::npos)
-      << chosen;
-  expect_no_pole_slower_than_rho(j["design"]);
-  EXPECT_EQ(j["verdict"], "commissioned");
-  EXPECT_EQ(j["measured"]["outcome"], "settled");
-  EXPECT_TRUE(j["true_axis"]["step_agrees"].get<bool>()) << j["true_axis"]["checks_failed"];
+  const auto j =
+      expect_commissioned_by("--set T_M=0.128 --set T_L=0.0077 --set k_t=29.5 --set delta_0=0.066",
+                             "two-mass-load", "three poles aligned, -rho and -rho +- j rho (6.105)",
+                             "neither a partial (6.12.2) nor a complete design (6.10.5) fits");
   EXPECT_LE(j["true_axis"]["largest_pole_error"].get<double>(), 0.05);
 }
 
