@@ -106,9 +106,6 @@ FrameDecoding by_dbc(const DbcDatabase& db, const CanFrame& f) {
   return out;
 }
 
-// The words of a parameter set, as ParameterValue carries them.
-constexpr std::size_t kParameterWords = sizeof(firmware::ParameterSet) / 4;
-
 const DecodedSignal* signal_named(const FrameDecoding& d, std::string_view name) {
   for (const auto& s : d.signals) {
     if (s.definition->name == name) {
@@ -118,19 +115,47 @@ const DecodedSignal* signal_named(const FrameDecoding& d, std::string_view name)
   return nullptr;
 }
 
-// The index and word of a ParameterValue frame; nothing for another frame or an index beyond
-// the set.
-std::optional<std::pair<std::size_t, std::uint32_t>> parameter_word(const FrameDecoding& d) {
-  if (d.message == nullptr || d.message->name != "ParameterValue") {
+// The index and word of a frame of `message` (index, word: ParameterValue,
+// IdentificationWrite); nothing for another frame or an index beyond `words`.
+std::optional<std::pair<std::size_t, std::uint32_t>> set_word(const FrameDecoding& d,
+                                                              std::string_view message,
+                                                              std::size_t words) {
+  if (d.message == nullptr || d.message->name != message) {
     return std::nullopt;
   }
   const DecodedSignal* index = signal_named(d, "index");
   const DecodedSignal* word = signal_named(d, "word");
   if (index == nullptr || word == nullptr || index->raw < 0 ||
-      index->raw >= static_cast<std::int64_t>(kParameterWords)) {
+      index->raw >= static_cast<std::int64_t>(words)) {
     return std::nullopt;
   }
   return std::pair{static_cast<std::size_t>(index->raw), static_cast<std::uint32_t>(word->raw)};
+}
+
+// The first complete set of `Set`'s 32-bit words the log's `message` frames carry that
+// `accepted` takes (its CRC and validation), or nothing.
+template <class Set, class Accepted>
+std::optional<Set> logged_set(const DecodedLog& log, std::string_view message,
+                              const Accepted& accepted) {
+  constexpr std::size_t kWords = sizeof(Set) / 4;
+  std::array<std::uint32_t, kWords> words{};
+  std::bitset<kWords> seen;
+  for (const auto& f : log.frames) {
+    const auto word = set_word(f.decoding, message, kWords);
+    if (!word) {
+      continue;
+    }
+    words[word->first] = word->second;
+    seen.set(word->first);
+    if (seen.all()) {
+      Set set{};
+      std::memcpy(&set, words.data(), sizeof(set));
+      if (accepted(set)) {
+        return set;
+      }
+    }
+  }
+  return std::nullopt;
 }
 
 // The built-in signal `signal` of the message named `message` (of either definition), or null.
@@ -202,24 +227,16 @@ DecodedLog decode_log_file(const std::filesystem::path& path, const FrameDecoder
 }
 
 std::optional<firmware::ParameterSet> logged_parameters(const DecodedLog& log) {
-  std::array<std::uint32_t, kParameterWords> words{};
-  std::bitset<kParameterWords> seen;
-  for (const auto& f : log.frames) {
-    const auto word = parameter_word(f.decoding);
-    if (!word) {
-      continue;
-    }
-    words[word->first] = word->second;
-    seen.set(word->first);
-    if (seen.all()) {
-      firmware::ParameterSet p{};
-      std::memcpy(&p, words.data(), sizeof(p));
-      if (firmware::validate(p).ok()) {
-        return p;
-      }
-    }
-  }
-  return std::nullopt;
+  return logged_set<firmware::ParameterSet>(
+      log, "ParameterValue",
+      [](const firmware::ParameterSet& p) { return firmware::validate(p).ok(); });
+}
+
+std::optional<firmware::IdentificationSet> logged_identification_set(const DecodedLog& log) {
+  return logged_set<firmware::IdentificationSet>(
+      log, "IdentificationWrite", [](const firmware::IdentificationSet& s) {
+        return s.magic == firmware::kIdentificationMagic && firmware::compute_crc(s) == s.crc;
+      });
 }
 
 SignalQuantity quantity_of(const MessageSource& m, const SignalSource& s) {

@@ -18,6 +18,7 @@
 #include "can/candump_log.hpp"
 #include "can/dbc_reader.hpp"
 #include "can/protocol_source.hpp"
+#include "firmware/identification_set.hpp"
 #include "firmware/parameter_set.hpp"
 
 namespace slimo::can {
@@ -91,6 +92,10 @@ struct DecodedLog {
 // log, by either decoder): the first complete set of words whose CRC and the firmware's
 // validation pass; nothing when the log holds none.
 [[nodiscard]] std::optional<firmware::ParameterSet> logged_parameters(const DecodedLog& log);
+// The identification experiment the host downloaded, from the log's IdentificationWrite
+// frames: the first complete set of words whose magic and CRC hold; nothing when it holds none.
+[[nodiscard]] std::optional<firmware::IdentificationSet> logged_identification_set(
+    const DecodedLog& log);
 
 // What a per-unit signal of a decoded DBC's is one per-unit of: its own quantity (the built-in
 // definitions give one), else that of the built-in signal of its message and name (slimo.dbc

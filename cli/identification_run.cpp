@@ -1,6 +1,7 @@
 #include "cli/identification_run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +13,7 @@
 #include "cli/drive_experiment.hpp"
 #include "cli/plant_options.hpp"
 #include "cli/sil_command.hpp"
+#include "identification/experiment_replicas.hpp"
 #include "identification/logged_experiment.hpp"
 #include "parameters/experiment_file.hpp"
 #include "parameters/firmware_parameters.hpp"
@@ -84,6 +86,7 @@ Experiment sil_experiment(const IdentifyOptions& o, AxisKind kind) {
   e.record =
       identification::record_of(r.identification, static_cast<double>(e.drive.parameters.T_E));
   e.source = "the SIL";
+  e.experiment = experiment.set;
   return e;
 }
 
@@ -142,6 +145,7 @@ Experiment log_experiment(const IdentifyOptions& o) {
         o.log, log.rejected.total(), log.unknown));
   }
   e.record = identification::record_of(logged.samples, T_E);
+  e.experiment = logged.experiment;
   return e;
 }
 
@@ -273,7 +277,13 @@ Experiment run_experiment(const IdentifyOptions& o, AxisKind kind) {
   if (o.sil) {
     return sil_experiment(o, kind);
   }
-  return on_drive(o) ? drive_experiment(o, experiment_of(o, kind)) : log_experiment(o);
+  if (!on_drive(o)) {
+    return log_experiment(o);
+  }
+  const parameters::ExperimentFile experiment = experiment_of(o, kind);
+  Experiment e = drive_experiment(o, experiment);
+  e.experiment = experiment.set;
+  return e;
 }
 
 namespace {
@@ -537,6 +547,57 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
       ->capture_default_str();
 }
 
+namespace {
+
+// Replicas of the experiment the estimator's error is measured on: 40 give a half-width to
+// about 11 % (a root mean square's relative error, 1 / sqrt(2 n)).
+constexpr int kReplicas = 40;
+
+// The rigid mechanics' estimates, one list for the replicas' arithmetic.
+constexpr std::size_t kRigidFields = 6;
+std::array<double*, kRigidFields> fields_of(RigidMechanics& m) {
+  return {
+      &m.T_m, &m.viscous, &m.coulomb, &m.resistant_torque, &m.coulomb_forward, &m.coulomb_backward};
+}
+
+// Each interval at least as wide as the estimator's error on replicas of the experiment
+// (identification/experiment_replicas.hpp); a log that holds no experiment keeps the fit's
+// intervals, and says so.
+void widen_by_replicas(Experiment& e, RigidIdentification& id) {
+  if (!e.experiment) {
+    id.warnings.push_back(
+        "the log holds no experiment set (no IdentificationWrite frames): the intervals are the "
+        "fit's alone, without the encoders' quantization fed back by the centring loop, which "
+        "on random axes leaves them a third too narrow; record the download too");
+    return;
+  }
+  RigidMechanics m = id.estimate;
+  identification::ReplicaAxis axis;
+  axis.plant = identified_plant(e, id);
+  axis.friction = {m.viscous, m.coulomb, m.coulomb};
+  axis.resistant_torque = m.resistant_torque;
+  std::array<std::vector<double>, kRigidFields> errors;
+  for (auto& replica :
+       identification::experiment_replicas(e.drive, axis, *e.experiment, kReplicas)) {
+    RigidMechanics truth = m;
+    truth.T_m = replica.axis.plant.T_m;
+    try {
+      RigidMechanics found = identification::identify_rigid(e.drive, replica.record).estimate;
+      const auto got = fields_of(found), want = fields_of(truth);
+      for (std::size_t q = 0; q < kRigidFields; ++q) {
+        errors[q].push_back(*got[q] - *want[q]);
+      }
+    } catch (const identification::IdentificationError&) {  // a replica the fit refuses
+    }
+  }
+  const auto widths = fields_of(id.half_width);
+  for (std::size_t q = 0; q < kRigidFields; ++q) {
+    *widths[q] = std::max(*widths[q], identification::replica_half_width(errors[q]));
+  }
+}
+
+}  // namespace
+
 ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o, AxisKind kind,
                          Experiment& e, Identification& id) {
   try {
@@ -549,7 +610,9 @@ ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o, Axi
     if (kind == AxisKind::TwoMass) {
       id = identification::identify_two_mass(e.drive, e.record);
     } else {
-      id = identification::identify_rigid(e.drive, e.record);
+      RigidIdentification rigid = identification::identify_rigid(e.drive, e.record);
+      widen_by_replicas(e, rigid);
+      id = std::move(rigid);
     }
   } catch (const identification::IdentificationError& error) {
     report_failure(command, kExitNotIdentified, error.what());

@@ -68,6 +68,8 @@ struct Experiment {
   std::string source;                  // "the SIL" or the log's path
   std::optional<SimulatedAxis> truth;  // --sil
   std::vector<std::string> warnings;
+  // The experiment the drive ran (a log: the one it was given, if the log holds it).
+  std::optional<firmware::IdentificationSet> experiment;
 };
 
 // The flags of the axis and its experiment: --sil, --plant, --set, --friction, --torque,

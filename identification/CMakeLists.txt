@@ -3,6 +3,7 @@
 add_library(slimo_identification
   current_model.cpp
   experiment_record.cpp
+  experiment_replicas.cpp
   frequency_response.cpp
   identification_plot.cpp
   logged_experiment.cpp

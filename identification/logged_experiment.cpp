@@ -32,6 +32,7 @@ sil::IdentificationReading reading_of(const can::FrameDecoding& d) {
 LoggedExperiment logged_experiment(const can::DecodedLog& log) {
   LoggedExperiment out;
   out.parameters = can::logged_parameters(log);
+  out.experiment = can::logged_identification_set(log);
   for (const auto& f : log.frames) {
     const can::FrameDecoding& d = f.decoding;
     if (d.message == nullptr || d.message->name != "IdentificationSample") {

@@ -1,6 +1,6 @@
-// An identification experiment as a bench recorded it: the drive's IdentificationSample frames
-// and the parameter set it ran, from a candump log (can/log_decoder.hpp decodes it by the
-// built-in definitions for the drive's node).
+// An identification experiment as a bench recorded it: the drive's IdentificationSample frames,
+// the parameter set it ran and the experiment it was given, from a candump log (can/log_decoder.hpp
+// decodes it by the built-in definitions for the drive's node).
 #pragma once
 
 #include <optional>
@@ -15,7 +15,8 @@ namespace slimo::identification {
 
 struct LoggedExperiment {
   std::vector<std::pair<double, sil::IdentificationReading>> samples;  // (t [s], reading)
-  std::optional<firmware::ParameterSet> parameters;  // the set the log's preamble wrote
+  std::optional<firmware::ParameterSet> parameters;       // the set the log's preamble wrote
+  std::optional<firmware::IdentificationSet> experiment;  // the experiment the host downloaded
 };
 
 // The drive's samples in the log's order and the set it ran. Frames of other nodes and other

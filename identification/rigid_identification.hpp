@@ -9,14 +9,15 @@
 //   T_theta T_m theta(t) = PHI2(t) - (m_r + s m_c) t^2 / 2 - k_v T_theta THETA1(t) + alpha + beta t
 // with PHI2 the double integral of phi i, THETA1 that of theta, s the run's direction and
 // (alpha, beta) the run's own start (its position and speed, unknown). The current i is what
-// the analog loop makes of w_1: it rises at the bridge's full voltage (5.47) until it reaches
-// w_1 / k_i, then holds it on average (the hysteresis band's middle, 4.11). The runs' starts
+// the analog loop makes of w_1, emulated (current_model.hpp: the comparator's band, the bridge,
+// the circuit's exponentials, 4.11, 5.6, 5.8). The runs' starts
 // are projected out of each run (Frisch-Waugh-Lovell), so the shared unknowns solve a 4 x 4
 // system; the 95 % intervals are the jackknife's over the runs (each run left out in turn),
-// which does not assume independent samples. The samples next to a reversal, where the axis
-// may stick, are left out. A viscous term its interval does not tell from 0 is left out of
-// the final fit (and said). Known, not identified: the electrical side (r_a, T_a, phi, u_max),
-// T_theta, N_cap, k_i.
+// which does not assume independent samples (the command widens them to the replicas' of
+// experiment_replicas.hpp, which see the quantization the runs share). The samples next to a
+// reversal, where the axis may stick, are left out. A viscous term its interval does not tell from
+// 0 is left out of the final fit (and said). Known, not identified: the electrical side (r_a, T_a,
+// phi, u_max), T_theta, N_cap, k_i.
 #pragma once
 
 #include <stdexcept>

@@ -221,8 +221,8 @@ class HybridRun {
   void sense_and_step() {
     const plant_models::SensedMotion m = plant_model_->motion();
     SensorReadings in;
-    in.motor_counts = encoder_counts(m.theta_M);
-    in.load_counts = encoder_counts(m.theta_L);
+    in.motor_counts = encoder_counts(m.theta_M, s_.motor_encoder_phase);
+    in.load_counts = encoder_counts(m.theta_L, s_.load_encoder_phase);
     in.n_M = static_cast<float>(m.n_M);
     in.n_L = static_cast<float>(m.n_L);
     controller_ = link_->step(t_, in);
@@ -259,9 +259,10 @@ class HybridRun {
     }
   }
 
-  // A wrapping 32-bit counter of N_cap counts per nominal displacement (5.16).
-  std::uint32_t encoder_counts(double theta) const {
-    const double counts = std::floor(theta * s_.plant.N_cap);
+  // A wrapping 32-bit counter of N_cap counts per nominal displacement (5.16), `phase` counts
+  // ahead.
+  std::uint32_t encoder_counts(double theta, double phase) const {
+    const double counts = std::floor(theta * s_.plant.N_cap + phase);
     return static_cast<std::uint32_t>(static_cast<std::int64_t>(counts));
   }
 

@@ -28,6 +28,9 @@ struct HybridSetup {
   CurrentLoopSettings loop;
   DacSettings dac;
   double delay = 0.0;  // sampling to DAC update [s]
+  // Where within a count each encoder reads the axis' start, [0, 1) counts: a real axis starts
+  // anywhere, and the counts' quantization pattern moves with it.
+  double motor_encoder_phase = 0.0, load_encoder_phase = 0.0;
   double duration = 1.0;
   std::string progress;  // the command reporting progress on stderr for long runs; empty: none
   TraceRecording recording;

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
@@ -62,13 +65,61 @@ TEST(IdentifyCli, TheSimulatedAxisIsIdentifiedAndItsLogGivesTheSame) {
   const auto from_log = run_slimo("identify " + log.string() + " --kind rigid --json");
   ASSERT_EQ(from_log.status, 0) << from_log.err;
   EXPECT_EQ(from_log.json()["parameters"], j["parameters"]);
+  EXPECT_EQ(from_log.json()["confidence"], j["confidence"]);  // the log holds the experiment
   EXPECT_EQ(from_log.json()["source"], log.string());
+
+  // A log without the experiment's download keeps the fit's intervals, and says so.
+  const fs::path bare = kOut / "identify_axis_bare.log";
+  {
+    std::ifstream in(log);
+    std::ofstream out(bare);
+    const std::string write = " 02F#";  // IdentificationWrite of node 1: 1 * 32 + 15
+    for (std::string line; std::getline(in, line);) {
+      if (line.find(write) == std::string::npos) {
+        out << line << "\n";
+      }
+    }
+  }
+  const auto from_bare = run_slimo("identify " + bare.string() + " --kind rigid --json");
+  ASSERT_EQ(from_bare.status, 0) << from_bare.err;
+  EXPECT_EQ(from_bare.json()["parameters"], j["parameters"]);
+  EXPECT_LE(from_bare.json()["confidence"]["T_m"].get<double>(),
+            j["confidence"]["T_m"].get<double>());
+  EXPECT_NE(from_bare.json()["warnings"].dump().find("holds no experiment set"), std::string::npos)
+      << from_bare.json()["warnings"];
 
   // The plant file is one `slimo design --plant` takes, its T_m the identified one.
   const auto design = run_slimo("design --plant " + plant.string() + " --json");
   ASSERT_EQ(design.status, 0) << design.err;
   EXPECT_NEAR(design.json()["plant"]["parameters"]["T_m"].get<double>(), p["T_m"].get<double>(),
               1e-8);
+}
+
+// The 95 % intervals hold the error on random axes (T_m 0.1-1 s, Coulomb 0-0.05, m_r
+// +-0.02) as often as they say: the fit's own (the jackknife's over the runs) held T_m's on
+// 67-72 % of them, the replicas' (identification/experiment_replicas.hpp) on 95-96 % of 300.
+// 40 axes: at 95 % the binomial count is 38 +- 1.4; 34 or more is asked.
+TEST(IdentifyCli, TheIntervalsHoldTheErrorOnRandomAxesAsOftenAsTheySay) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> inertia(0.1, 1.0), friction(0.0, 0.05),
+      torque(-0.02, 0.02);
+  int held = 0, friction_held = 0;
+  constexpr int kAxes = 40;
+  for (int k = 0; k < kAxes; ++k) {
+    const double T_m = inertia(rng), coulomb = friction(rng), m_r = torque(rng);
+    const auto r = run_slimo(fmt::format(
+        "identify --sil --set T_m={} --friction {} --torque={} --json", T_m, coulomb, m_r));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = r.json();
+    const auto within = [&](const char* name, double truth) {
+      return std::abs(j["parameters"][name].get<double>() - truth) <=
+             j["confidence"][name].get<double>();
+    };
+    held += within("T_m", T_m) ? 1 : 0;
+    friction_held += within("coulomb", coulomb) ? 1 : 0;
+  }
+  EXPECT_GE(held, 34) << "of " << kAxes;
+  EXPECT_GE(friction_held, 34) << "of " << kAxes;
 }
 
 TEST(IdentifyCli, InSiTheInertiaAndTorquesAreOnThePlantsBases) {
