@@ -553,47 +553,104 @@ namespace {
 // about 11 % (a root mean square's relative error, 1 / sqrt(2 n)).
 constexpr int kReplicas = 40;
 
-// The rigid mechanics' estimates, one list for the replicas' arithmetic.
-constexpr std::size_t kRigidFields = 6;
-std::array<double*, kRigidFields> fields_of(RigidMechanics& m) {
+// Each estimate's field, one list for the replicas' arithmetic.
+std::array<double*, 6> fields_of(RigidMechanics& m) {
   return {
       &m.T_m, &m.viscous, &m.coulomb, &m.resistant_torque, &m.coulomb_forward, &m.coulomb_backward};
+}
+std::array<double*, 8> fields_of(TwoMassMechanics& m) {
+  return {&m.T_M,     &m.T_L,           &m.k_t,     &m.delta_0,
+          &m.coulomb, &m.motor_coulomb, &m.omega_0, &m.omega_0L};
+}
+
+// The identified axis the replicas run on.
+identification::ReplicaAxis replica_axis(const Experiment& e, const RigidIdentification& id) {
+  identification::ReplicaAxis axis;
+  axis.plant = identified_plant(e, id);
+  axis.friction = {id.estimate.viscous, id.estimate.coulomb, id.estimate.coulomb};
+  axis.resistant_torque = id.estimate.resistant_torque;
+  return axis;
+}
+identification::ReplicaAxis replica_axis(const Experiment& e, const TwoMassIdentification& id) {
+  identification::ReplicaAxis axis;
+  axis.plant = identified_plant(e, id);
+  axis.friction = {0.0, axis.plant.defaults.coulomb, axis.plant.defaults.stiction};
+  axis.motor_friction = {0.0, axis.plant.defaults.motor_coulomb,
+                         axis.plant.defaults.motor_stiction};
+  return axis;
+}
+
+// What an identification of a replica should find: the estimate on the replica's inertias.
+RigidMechanics replica_truth(RigidMechanics m, const identification::Replica& r) {
+  m.T_m = r.axis.plant.T_m;
+  return m;
+}
+TwoMassMechanics replica_truth(TwoMassMechanics m, const identification::Replica& r) {
+  m.T_M = r.axis.plant.T_M;
+  m.T_L = r.axis.plant.T_L;
+  const auto f = plant_models::two_mass_eigenfrequencies(r.axis.plant);
+  m.omega_0 = f.omega_0;
+  m.omega_0L = f.omega_0L;
+  return m;
+}
+
+// A replica's estimate: the rigid fit as the axis' own; the two-mass fit started at the
+// estimate (its grid search is the most of its time).
+RigidMechanics replica_estimate(const Experiment& e, const RigidMechanics& /*near*/,
+                                const identification::ExperimentRecord& r) {
+  return identification::identify_rigid(e.drive, r).estimate;
+}
+TwoMassMechanics replica_estimate(const Experiment& e, const TwoMassMechanics& near,
+                                  const identification::ExperimentRecord& r) {
+  return identification::two_mass_estimate(e.drive, r, near);
+}
+
+// The warnings that say how well each parameter is known (a rigid axis' have their own).
+std::vector<std::string> interval_warnings(const RigidIdentification& /*id*/) {
+  return {};
+}
+std::vector<std::string> interval_warnings(const TwoMassIdentification& id) {
+  return identification::precision_warnings(id);
 }
 
 // Each interval at least as wide as the estimator's error on replicas of the experiment
 // (identification/experiment_replicas.hpp); a log that holds no experiment keeps the fit's
 // intervals, and says so.
-void widen_by_replicas(Experiment& e, RigidIdentification& id) {
+template <class Found>
+void widen_by_replicas(const Experiment& e, Found& id) {
   if (!e.experiment) {
     id.warnings.push_back(
         "the log holds no experiment set (no IdentificationWrite frames): the intervals are the "
         "fit's alone, without the encoders' quantization fed back by the centring loop, which "
-        "on random axes leaves them a third too narrow; record the download too");
+        "on random axes leaves them too narrow; record the download too");
     return;
   }
-  RigidMechanics m = id.estimate;
-  identification::ReplicaAxis axis;
-  axis.plant = identified_plant(e, id);
-  axis.friction = {m.viscous, m.coulomb, m.coulomb};
-  axis.resistant_torque = m.resistant_torque;
-  std::array<std::vector<double>, kRigidFields> errors;
-  for (auto& replica :
-       identification::experiment_replicas(e.drive, axis, *e.experiment, kReplicas)) {
-    RigidMechanics truth = m;
-    truth.T_m = replica.axis.plant.T_m;
+  auto estimate = id.estimate;
+  constexpr std::size_t kFields = std::tuple_size_v<decltype(fields_of(estimate))>;
+  std::array<std::vector<double>, kFields> errors;
+  for (const auto& replica : identification::experiment_replicas(e.drive, replica_axis(e, id),
+                                                                 *e.experiment, kReplicas)) {
+    auto truth = replica_truth(id.estimate, replica);
     try {
-      RigidMechanics found = identification::identify_rigid(e.drive, replica.record).estimate;
+      auto found = replica_estimate(e, id.estimate, replica.record);
       const auto got = fields_of(found), want = fields_of(truth);
-      for (std::size_t q = 0; q < kRigidFields; ++q) {
+      for (std::size_t q = 0; q < kFields; ++q) {
         errors[q].push_back(*got[q] - *want[q]);
       }
     } catch (const identification::IdentificationError&) {  // a replica the fit refuses
     }
   }
+  const std::vector<std::string> before = interval_warnings(id);
   const auto widths = fields_of(id.half_width);
-  for (std::size_t q = 0; q < kRigidFields; ++q) {
+  for (std::size_t q = 0; q < kFields; ++q) {
     *widths[q] = std::max(*widths[q], identification::replica_half_width(errors[q]));
   }
+  // Said again for the intervals as they now are.
+  for (const std::string& w : before) {
+    std::erase(id.warnings, w);
+  }
+  const std::vector<std::string> after = interval_warnings(id);
+  id.warnings.insert(id.warnings.begin(), after.begin(), after.end());
 }
 
 }  // namespace
@@ -608,7 +665,9 @@ ExitStatus identify_axis(std::string_view command, const IdentifyOptions& o, Axi
   }
   try {
     if (kind == AxisKind::TwoMass) {
-      id = identification::identify_two_mass(e.drive, e.record);
+      TwoMassIdentification two_mass = identification::identify_two_mass(e.drive, e.record);
+      widen_by_replicas(e, two_mass);
+      id = std::move(two_mass);
     } else {
       RigidIdentification rigid = identification::identify_rigid(e.drive, e.record);
       widen_by_replicas(e, rigid);

@@ -468,29 +468,9 @@ double twist_rms(const TwoMassIdentification& id, double N_cap) {
 
 void warn(const KnownDrive& drive, const ExperimentRecord& record, double drive_torque,
           TwoMassIdentification& id) {
-  // A parameter whose interval is wider than the accuracy a design needs (issue 17's: 2 % on
-  // the frequencies, 5 % on the inertias and the stiffness, 30 % on the damping) is said.
-  const auto imprecise = [&](const char* name, double value, double half, double needed) {
-    if (!(half <= kUndetermined * std::abs(value))) {
-      id.warnings.push_back(
-          fmt::format("{} is not determined by this experiment ({:.3g} +- {:.2g}): excite the "
-                      "axis harder or longer to measure it",
-                      name, value, half));
-    } else if (half > needed * std::abs(value)) {
-      id.warnings.push_back(fmt::format(
-          "{} is known to +-{:.2g} % only (95 %), wider than the {:.0f} % a design needs: excite "
-          "the axis harder or longer",
-          name, 100.0 * half / std::abs(value), 100.0 * needed));
-    }
-  };
+  const std::vector<std::string> imprecise = precision_warnings(id);
+  id.warnings.insert(id.warnings.end(), imprecise.begin(), imprecise.end());
   const auto& e = id.estimate;
-  const auto& h = id.half_width;
-  imprecise("omega_0", e.omega_0, h.omega_0, 0.02);
-  imprecise("omega_0L", e.omega_0L, h.omega_0L, 0.02);
-  imprecise("T_M", e.T_M, h.T_M, 0.05);
-  imprecise("T_L", e.T_L, h.T_L, 0.05);
-  imprecise("k_t", e.k_t, h.k_t, 0.05);
-  imprecise("delta_0", e.delta_0, h.delta_0, 0.3);
   const double load_share = drive_torque * e.T_L / (e.T_M + e.T_L);
   if (e.coulomb > kStickingShare * load_share) {
     id.warnings.push_back(fmt::format(
@@ -534,10 +514,12 @@ firmware::IdentificationSet two_mass_experiment() {
   return s;
 }
 
-TwoMassIdentification identify_two_mass(const KnownDrive& drive, const ExperimentRecord& record) {
-  check_record(record);
-  Inputs in = inputs_of(drive, record);
-  Converged c = levenberg_marquardt(in, grid_start(in));
+namespace {
+
+// The fit from `start`: Levenberg-Marquardt, then refitted with each side's direction of
+// motion from the fitted model (kDirectionPasses); the unknowns at convergence into v.
+Converged fit(Inputs& in, const Nonlinear& start, Unknowns& v) {
+  Converged c = levenberg_marquardt(in, start);
   for (int pass = 0; pass < kDirectionPasses; ++pass) {
     const Eigen::VectorXd model = in.y + c.solution.residual;
     const auto n = static_cast<Eigen::Index>(in.size());
@@ -548,13 +530,56 @@ TwoMassIdentification identify_two_mass(const KnownDrive& drive, const Experimen
   }
   check_converged(c, in.T_E);
   const Solution& s = c.solution;
-  Unknowns v;
   v << c.q(0), c.q(1), c.q(2), s.beta(kA), s.beta(kMotorFriction), s.beta(kLoadFriction);
   if (!(v(3) > 0.0) || !std::isfinite(v(3))) {
     throw IdentificationError(
         "the recorded motion does not follow the current (no or a negative inertia): are both "
         "encoders counting the motor's way, and did the drive run the experiment?");
   }
+  return c;
+}
+
+// The nonlinear unknowns of a two-mass axis, as the fit moves them.
+Nonlinear nonlinear_of(const TwoMassMechanics& m) {
+  return {std::log(m.omega_0), m.delta_0, std::log(m.T_L / m.T_M)};
+}
+
+}  // namespace
+
+std::vector<std::string> precision_warnings(const TwoMassIdentification& id) {
+  std::vector<std::string> out;
+  for (const DesignAccuracy& a : kDesignAccuracies) {
+    const double value = id.estimate.*a.member, half = id.half_width.*a.member;
+    if (!(half <= kUndetermined * std::abs(value))) {
+      out.push_back(
+          fmt::format("{} is not determined by this experiment ({:.3g} +- {:.2g}): excite the "
+                      "axis harder or longer to measure it",
+                      a.name, value, half));
+    } else if (half > a.needed * std::abs(value)) {
+      out.push_back(fmt::format(
+          "{} is known to +-{:.2g} % only (95 %), wider than the {:.0f} % a design needs: excite "
+          "the axis harder or longer",
+          a.name, 100.0 * half / std::abs(value), 100.0 * a.needed));
+    }
+  }
+  return out;
+}
+
+TwoMassMechanics two_mass_estimate(const KnownDrive& drive, const ExperimentRecord& record,
+                                   const TwoMassMechanics& near) {
+  check_record(record);
+  Inputs in = inputs_of(drive, record);
+  Unknowns v;
+  (void)fit(in, bounded(nonlinear_of(near), in.T_E), v);
+  return mechanics_of(v, in.T_theta);
+}
+
+TwoMassIdentification identify_two_mass(const KnownDrive& drive, const ExperimentRecord& record) {
+  check_record(record);
+  Inputs in = inputs_of(drive, record);
+  Unknowns v;
+  const Converged c = fit(in, grid_start(in), v);
+  const Solution& s = c.solution;
   TwoMassIdentification id;
   id.estimate = mechanics_of(v, in.T_theta);
   id.half_width = half_widths(in, c, v);

@@ -21,6 +21,7 @@
 // samples than samples). Known, not identified: the electrical side, T_theta, N_cap, k_i.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "firmware/identification_set.hpp"
@@ -62,5 +63,29 @@ struct TwoMassIdentification {
 // the mechanics: too little motion or twist, no load encoder, a fit that does not converge.
 [[nodiscard]] TwoMassIdentification identify_two_mass(const KnownDrive& drive,
                                                       const ExperimentRecord& record);
+
+// The accuracy a design needs of each parameter, relative (issue 17's targets: 2 % on the
+// frequencies, 5 % on the inertias and the stiffness, 30 % on the damping).
+struct DesignAccuracy {
+  const char* name;
+  double TwoMassMechanics::*member;
+  double needed;
+};
+inline constexpr DesignAccuracy kDesignAccuracies[] = {
+    {"omega_0", &TwoMassMechanics::omega_0, 0.02}, {"omega_0L", &TwoMassMechanics::omega_0L, 0.02},
+    {"T_M", &TwoMassMechanics::T_M, 0.05},         {"T_L", &TwoMassMechanics::T_L, 0.05},
+    {"k_t", &TwoMassMechanics::k_t, 0.05},         {"delta_0", &TwoMassMechanics::delta_0, 0.3}};
+
+// The warnings of the parameters whose intervals are wider than the accuracy a design needs
+// (kDesignAccuracies), or that the experiment does not determine; identify_two_mass gives them
+// too.
+[[nodiscard]] std::vector<std::string> precision_warnings(const TwoMassIdentification& id);
+
+// The estimate alone, the fit started `near` an axis instead of from its grid (a replica of an
+// identified axis' experiment, experiment_replicas.hpp: some ten times faster); throws as
+// identify_two_mass.
+[[nodiscard]] TwoMassMechanics two_mass_estimate(const KnownDrive& drive,
+                                                 const ExperimentRecord& record,
+                                                 const TwoMassMechanics& near);
 
 }  // namespace slimo::identification

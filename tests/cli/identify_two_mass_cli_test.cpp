@@ -6,8 +6,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <random>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
@@ -74,6 +79,36 @@ TEST(IdentifyTwoMassCli, TheSimulatedAxisIsIdentifiedAndItsLogGivesTheSame) {
             "t_s,motor_counts,model_counts,w1,load_counts,model_load_counts");
   EXPECT_EQ(first_line(fs::path(plot).replace_extension(".frf.csv")).substr(0, 24),
             "f_Hz,motor_magnitude_dB,");
+}
+
+// The 95 % intervals hold the error on random frictionless axes (T_M + T_L 0.1-1 s, T_L/T_M
+// 0.05-1, k_t 3-30, delta_0 0.01-0.2) as often as they say: the fit's own held omega_0's on
+// 81 % of 100, the replicas' (identification/experiment_replicas.hpp) every parameter's on
+// 95-96 % of 80. 30 axes: at 95 % the binomial count is 28.5 +- 1.2; 26 or more is asked of
+// each parameter.
+TEST(IdentifyTwoMassCli, TheIntervalsHoldTheErrorOnRandomAxesAsOftenAsTheySay) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> inertia(0.1, 1.0), ratio(0.05, 1.0), stiffness(3.0, 30.0),
+      damping(0.01, 0.2);
+  const std::vector<std::string> names{"T_M", "T_L", "k_t", "delta_0", "omega_0", "omega_0L"};
+  std::map<std::string, int> held;
+  constexpr int kAxes = 30;
+  for (int k = 0; k < kAxes; ++k) {
+    const double J = inertia(rng), r = ratio(rng), k_t = stiffness(rng), d = damping(rng);
+    const auto run = run_slimo(
+        fmt::format("identify --sil --plant two-mass --set T_M={} --set T_L={} --set k_t={} "
+                    "--set delta_0={} --json",
+                    J / (1.0 + r), J * r / (1.0 + r), k_t, d));
+    ASSERT_EQ(run.status, 0) << run.err;
+    const auto j = run.json();
+    for (const auto& name : names) {
+      const double error = j["parameters"][name].get<double>() - j["simulated"][name].get<double>();
+      held[name] += std::abs(error) <= j["confidence"][name].get<double>() ? 1 : 0;
+    }
+  }
+  for (const auto& name : names) {
+    EXPECT_GE(held[name], 26) << name << " of " << kAxes;
+  }
 }
 
 TEST(IdentifyTwoMassCli, InSiTheInertiasAndTheStiffnessAreOnThePlantsBases) {

@@ -70,19 +70,20 @@ Axis draw(std::mt19937& rng, double largest_coulomb) {
 std::string misses(const Axis& a, const TwoMassIdentification& id) {
   const plant_models::TwoMassEigenfrequencies f =
       plant_models::two_mass_eigenfrequencies(plant_of(a));
-  const TwoMassMechanics& m = id.estimate;
+  TwoMassMechanics truth = id.estimate;  // the frequencies, inertias, stiffness, damping
+  truth.omega_0 = f.omega_0;
+  truth.omega_0L = f.omega_0L;
+  truth.T_M = a.T_M;
+  truth.T_L = a.T_L;
+  truth.k_t = a.k_t;
+  truth.delta_0 = a.delta_0;
   std::string out;
-  const auto check = [&](const char* name, double found, double truth, double tolerance) {
-    if (!(std::abs(found / truth - 1.0) <= tolerance)) {
-      out += fmt::format(" {} {:.4g} for {:.4g};", name, found, truth);
+  for (const DesignAccuracy& target : kDesignAccuracies) {
+    const double found = id.estimate.*target.member, wanted = truth.*target.member;
+    if (!(std::abs(found / wanted - 1.0) <= target.needed)) {
+      out += fmt::format(" {} {:.4g} for {:.4g};", target.name, found, wanted);
     }
-  };
-  check("omega_0", m.omega_0, f.omega_0, 0.02);
-  check("omega_0L", m.omega_0L, f.omega_0L, 0.02);
-  check("T_M", m.T_M, a.T_M, 0.05);
-  check("T_L", m.T_L, a.T_L, 0.05);
-  check("k_t", m.k_t, a.k_t, 0.05);
-  check("delta_0", m.delta_0, a.delta_0, 0.3);
+  }
   return out;
 }
 
