@@ -640,6 +640,13 @@ void widen_by_replicas(const Experiment& e, Found& id) {
     } catch (const identification::IdentificationError&) {  // a replica the fit refuses
     }
   }
+  if (const std::size_t used = errors[0].size(); 2 * used < static_cast<std::size_t>(kReplicas)) {
+    id.warnings.push_back(fmt::format(
+        "only {} of the experiment's {} replicas on the identified axis ran and could be "
+        "identified (they left the window or the fit refused them): the intervals are mostly "
+        "the fit's alone, and may be too narrow",
+        used, kReplicas));
+  }
   const std::vector<std::string> before = interval_warnings(id);
   const auto widths = fields_of(id.half_width);
   for (std::size_t q = 0; q < kFields; ++q) {
