@@ -567,7 +567,8 @@ std::array<double*, 8> fields_of(TwoMassMechanics& m) {
 identification::ReplicaAxis replica_axis(const Experiment& e, const RigidIdentification& id) {
   identification::ReplicaAxis axis;
   axis.plant = identified_plant(e, id);
-  axis.friction = {id.estimate.viscous, id.estimate.coulomb, id.estimate.coulomb};
+  const plant_models::PlantFileDefaults& f = axis.plant.defaults;  // friction of no sign
+  axis.friction = {f.viscous, f.coulomb, f.stiction};
   axis.resistant_torque = id.estimate.resistant_torque;
   return axis;
 }
@@ -580,14 +581,20 @@ identification::ReplicaAxis replica_axis(const Experiment& e, const TwoMassIdent
   return axis;
 }
 
-// What an identification of a replica should find: the estimate on the replica's inertias.
+// What an identification of a replica should find: its axis.
 RigidMechanics replica_truth(RigidMechanics m, const identification::Replica& r) {
   m.T_m = r.axis.plant.T_m;
+  m.viscous = r.axis.friction.viscous;
+  m.coulomb = r.axis.friction.coulomb;
+  m.coulomb_forward = m.resistant_torque + m.coulomb;
+  m.coulomb_backward = m.coulomb - m.resistant_torque;
   return m;
 }
 TwoMassMechanics replica_truth(TwoMassMechanics m, const identification::Replica& r) {
   m.T_M = r.axis.plant.T_M;
   m.T_L = r.axis.plant.T_L;
+  m.coulomb = r.axis.friction.coulomb;
+  m.motor_coulomb = r.axis.motor_friction.coulomb;
   const auto f = plant_models::two_mass_eigenfrequencies(r.axis.plant);
   m.omega_0 = f.omega_0;
   m.omega_0L = f.omega_0L;
@@ -625,8 +632,7 @@ void widen_by_replicas(const Experiment& e, Found& id) {
         "on random axes leaves them too narrow; record the download too");
     return;
   }
-  auto estimate = id.estimate;
-  constexpr std::size_t kFields = std::tuple_size_v<decltype(fields_of(estimate))>;
+  constexpr std::size_t kFields = std::tuple_size_v<decltype(fields_of(id.estimate))>;
   std::array<std::vector<double>, kFields> errors;
   for (const auto& replica : identification::experiment_replicas(e.drive, replica_axis(e, id),
                                                                  *e.experiment, kReplicas)) {
