@@ -70,13 +70,8 @@ Axis draw(std::mt19937& rng, double largest_coulomb) {
 std::string misses(const Axis& a, const TwoMassIdentification& id) {
   const plant_models::TwoMassEigenfrequencies f =
       plant_models::two_mass_eigenfrequencies(plant_of(a));
-  TwoMassMechanics truth = id.estimate;  // the frequencies, inertias, stiffness, damping
-  truth.omega_0 = f.omega_0;
-  truth.omega_0L = f.omega_0L;
-  truth.T_M = a.T_M;
-  truth.T_L = a.T_L;
-  truth.k_t = a.k_t;
-  truth.delta_0 = a.delta_0;
+  const TwoMassMechanics truth{a.T_M,     a.T_L, a.k_t,     a.delta_0,  // the load's friction
+                               a.coulomb, 0.0,   f.omega_0, f.omega_0L};
   std::string out;
   for (const DesignAccuracy& target : kDesignAccuracies) {
     const double found = id.estimate.*target.member, wanted = truth.*target.member;
