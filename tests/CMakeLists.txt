@@ -56,7 +56,8 @@ slimo_test(firmware_test
 slimo_test(sil_test sil/exact_propagation_test.cpp sil/verdict_test.cpp sil/trace_rate_test.cpp
            sil/floor_exact_test.cpp)
 slimo_test(identification_test identification/rigid_identification_test.cpp
-           identification/two_mass_identification_test.cpp identification/current_model_test.cpp)
+           identification/two_mass_identification_test.cpp identification/current_model_test.cpp
+           identification/experiment_replicas_test.cpp)
 target_link_libraries(identification_test PRIVATE slimo_identification)
 slimo_test(io_test io/output_file_test.cpp io/output_paths_test.cpp)
 target_link_libraries(io_test PRIVATE slimo_io)
