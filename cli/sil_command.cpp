@@ -22,6 +22,7 @@
 #include "cli/plant_options.hpp"
 #include "cli/simulation_options.hpp"
 #include "design/design_error.hpp"
+#include "design/time_optimal_bound.hpp"
 #include "io/output_paths.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "parameters/parameter_file.hpp"
@@ -365,6 +366,50 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   return controller(setup, extra);
 }
 
+// The bound of the run's first step (design/time_optimal_bound.hpp): the simulated plant, the
+// set's limits, the load torque in force at the step and the run's friction; and the
+// in-position time's ratio to it. A speed structure has none; a move the limits cannot make
+// says why in the model's place.
+nlohmann::json time_optimal_json(const Run& run, const parameters::ParameterFile& set,
+                                 const sil::Metrics& m) {
+  nlohmann::json j{{"time_optimal_bound_s", nullptr},
+                   {"time_optimal_ratio", nullptr},
+                   {"time_optimal_bound_model", nullptr}};
+  if (design::info(set.structure).speed_control) {
+    return j;
+  }
+  design::BoundRequest r;
+  r.plant = simulated_plant(run, set);
+  const std::vector<sil::TimedValue> setpoints = setpoints_of(run);
+  r.step = setpoints.front().value;
+  r.i_max = set.limits.i_max;
+  if (set.limits.speed_limit != design::SpeedLimitMode::None) {
+    r.n_max = set.limits.n_max;
+  }
+  for (const auto& torque : torque_of(run, r.plant)) {
+    if (torque.t <= setpoints.front().t) {
+      r.load_torque = torque.value;
+    }
+  }
+  const plant_models::Friction load = load_friction(run.fields.run, r.plant);
+  r.coulomb = load.coulomb;
+  r.viscous = load.viscous;
+  if (r.plant.kind == plant_models::PlantKind::TwoMass) {
+    r.coulomb += motor_friction(run.fields.run, r.plant).coulomb;
+  }
+  try {
+    const design::TimeOptimalBound b = design::time_optimal_bound(r);
+    j["time_optimal_bound_s"] = b.time_s;
+    j["time_optimal_bound_model"] = b.rigid_equivalent ? "rigid equivalent (T_M + T_L)" : "rigid";
+    if (m.in_position_time_s) {
+      j["time_optimal_ratio"] = *m.in_position_time_s / b.time_s;
+    }
+  } catch (const design::DesignError& e) {
+    j["time_optimal_bound_model"] = fmt::format("none ({})", e.what());
+  }
+  return j;
+}
+
 // The text report's line for the datagrams the bus refused (`refused_datagrams`), if any.
 std::string refusals_line(const nlohmann::json& j) {
   if (!j.contains("refused_datagrams")) {
@@ -456,6 +501,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     // The fed-back speed the firmware ran with (--speed's names); the continuous regulator
     // feeds back the true speed.
     j["speed"] = sil::is_hybrid(mode) ? speed_name(set.measurement.speed_source) : "ideal";
+    j.update(time_optimal_json(run, set, result.metrics));
     j.update(extra);
     const sil::OutputUnits units = output_units(run, set);
     if (f.json.value()) {

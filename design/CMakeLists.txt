@@ -7,6 +7,7 @@ add_library(slimo_design
   reference_gain.cpp
   controller_design.cpp
   speed_limit_segments.cpp
+  time_optimal_bound.cpp
   design_analysis.cpp
   default_poles.cpp
   design_report.cpp

@@ -119,6 +119,25 @@ std::vector<LimitationPoles> continuous_limit_poles(const DesignResult& d, const
   return out;
 }
 
+// The step's time-optimal bound, or a warning saying why the limits cannot make the move.
+void time_optimal(const plant_models::PlantParameters& p, const Limits& limits, double step,
+                  DesignAnalysis& a) {
+  BoundRequest r;
+  r.plant = p;
+  r.step = step;
+  r.i_max = limits.i_max;
+  if (limits.speed_limit != SpeedLimitMode::None) {
+    r.n_max = limits.n_max;
+  }
+  r.coulomb = p.defaults.coulomb + (p.kind == PlantKind::TwoMass ? p.defaults.motor_coulomb : 0.0);
+  r.viscous = p.defaults.viscous;
+  try {
+    a.time_optimal_bound = time_optimal_bound(r);
+  } catch (const DesignError& e) {
+    a.warnings.emplace_back(e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<QuantizationMaximum> quantization_maxima(const DesignResult& d) {
@@ -325,6 +344,9 @@ DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optiona
   if (step) {
     const double w1 = std::min(std::abs(d.gains.record.K_w * *step), limits.i_max);
     a.t_hg_step_s = w1 * p.r_a * p.T_a / p.u_max;  // (5.37, 5.63), bounded by (5.46)
+    if (position_structure) {
+      time_optimal(p, limits, *step, a);
+    }
   }
   quantization(d, a);
   sampling_conditions(d, a);

@@ -9,6 +9,7 @@
 
 #include "design/controller_design.hpp"
 #include "design/speed_limit_segments.hpp"
+#include "design/time_optimal_bound.hpp"
 #include "firmware/parameter_set.hpp"
 #include "plant_models/plant_parameters.hpp"
 
@@ -52,6 +53,9 @@ struct DesignAnalysis {
   double f_c_at_n_max_hz = 0.0;       // (1.76) at u_eq = phi n_max
   double t_hg_max_s = 0.0;            // out of sliding mode when entering current limitation (5.46)
   std::optional<double> t_hg_step_s;  // for the given step (5.37, 5.63)
+  // The time-optimal bound of the given step (time_optimal_bound.hpp): the plant's friction,
+  // no load torque; the two-mass axis' is the rigid bound of T_M + T_L. Position structures.
+  std::optional<TimeOptimalBound> time_optimal_bound;
 
   std::vector<std::pair<std::string, double>> quantization_maxima;  // (5.4.6, 6.96)
   double command_noise_bound = 0.0;                                 // (6.102), per-unit

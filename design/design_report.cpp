@@ -112,6 +112,11 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
   if (a.t_hg_step_s) {
     out["t_hg_step_s"] = *a.t_hg_step_s;
   }
+  if (a.time_optimal_bound) {
+    out["time_optimal_bound_s"] = a.time_optimal_bound->time_s;
+    out["time_optimal_bound_model"] =
+        a.time_optimal_bound->rigid_equivalent ? "rigid equivalent (T_M + T_L)" : "rigid";
+  }
   json maxima = json::object();
   for (const auto& [name, value] : a.quantization_maxima) {
     maxima[name] = value;
@@ -210,6 +215,14 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
                   a.t_hg_step_s
                       ? fmt::format(", {:.3g} ms for the step (5.63)", *a.t_hg_step_s * 1e3)
                       : std::string()));
+  if (a.time_optimal_bound) {
+    add(fmt::format(
+        "Time-optimal bound of the step: {:.1f} ms ({}; bang-bang at i_max{}, the "
+        "current's rise included)",
+        a.time_optimal_bound->time_s * 1e3,
+        a.time_optimal_bound->rigid_equivalent ? "the rigid equivalent T_M + T_L" : "rigid drive",
+        limits.speed_limit != SpeedLimitMode::None ? " and n_max" : ""));
+  }
   add(fmt::format("Command noise from encoder quantization: u_q,max = {:.3g} % (6.102)",
                   a.command_noise_bound * 100));
   std::string maxima;

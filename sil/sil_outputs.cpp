@@ -357,6 +357,26 @@ std::vector<io::NamedPath> plot_files(const std::filesystem::path& path) {
   return files;
 }
 
+namespace {
+
+// The time-optimal bound's line: its time and model, and the in-position time's ratio to it.
+std::string bound_text(const nlohmann::json& info) {
+  const auto bound = info.find("time_optimal_bound_s");
+  if (bound == info.end() || bound->is_null()) {
+    const auto model = info.find("time_optimal_bound_model");
+    return model != info.end() && model->is_string() ? model->get<std::string>()
+                                                     : std::string("none (a speed structure)");
+  }
+  const auto& ratio = info["time_optimal_ratio"];
+  return fmt::format("{:.1f} ms ({}); {}", bound->get<double>() * 1e3,
+                     info["time_optimal_bound_model"].get<std::string>(),
+                     ratio.is_null()
+                         ? std::string("not in position")
+                         : fmt::format("in position at {:.3f} x it", ratio.get<double>()));
+}
+
+}  // namespace
+
 std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
                          const std::string& command, const OutputUnits& u) {
   const Metrics& m = r.metrics;
@@ -374,6 +394,7 @@ std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
       "  overshoot          {}\n"
       "  settling (2 %)     {}\n"
       "  in position        {}\n"
+      "  time-optimal bound {}\n"
       "  t_hg               {}\n"
       "  max switching      {:.0f} Hz\n"
       "  current-limit reversals {}\n"
@@ -384,8 +405,8 @@ std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
       in(info["step"].get<double>(), u.controlled, u.controlled_unit),
       info["te"].get<double>() * 1e3, outcome_text(r), milliseconds(m.rise_time_s),
       figure(m.overshoot_pct, " %"), milliseconds(m.settling_time_s),
-      milliseconds(m.in_position_time_s), milliseconds(m.t_hg_s), m.max_switching_hz,
-      m.current_limit_reversals, in(m.peak_current, u.current, "A"),
+      milliseconds(m.in_position_time_s), bound_text(info), milliseconds(m.t_hg_s),
+      m.max_switching_hz, m.current_limit_reversals, in(m.peak_current, u.current, "A"),
       in(m.peak_speed, u.speed, "rad/s"), error(m.final_error), error(m.final_error_rms),
       m.load_stick_slip_transitions,
       m.torque_step_peak_deviation ? error(m.torque_step_peak_deviation)

@@ -20,7 +20,8 @@ slimo_test(design_test
   design/zero_order_hold_test.cpp
   design/reference_gain_test.cpp
   design/default_poles_test.cpp
-  design/sensitivity_sweep_test.cpp)
+  design/sensitivity_sweep_test.cpp
+  design/time_optimal_bound_test.cpp)
 slimo_test(thesis_chapter5_test thesis/chapter5_design_test.cpp)
 slimo_test(thesis_chapter6_test thesis/chapter6_design_test.cpp)
 slimo_test(thesis_chapter6_sweep_test thesis/chapter6_sweep_test.cpp)

@@ -35,6 +35,18 @@ TEST(DesignCli, ThesisBenchByDefault) {
   EXPECT_NE(r.out.find("K_R       = 1.0912"), std::string::npos) << r.out;
 }
 
+// `--step` adds the step's time-optimal bound (no load torque; the two-mass axis' on T_M + T_L).
+TEST(DesignCli, AStepHasItsTimeOptimalBound) {
+  const auto j = json_of(slimo("design --step 25 --json"));
+  EXPECT_NEAR(j["time_optimal_bound_s"].get<double>(), 0.4304, 5e-4);
+  EXPECT_EQ(j["time_optimal_bound_model"], "rigid");
+  EXPECT_FALSE(json_of(slimo("design --json")).contains("time_optimal_bound_s"));
+  const auto two_mass = json_of(slimo("design --plant two-mass --step 0.05 --json"));
+  EXPECT_EQ(two_mass["time_optimal_bound_model"], "rigid equivalent (T_M + T_L)");
+  const CommandRun text = slimo("design --step 25");
+  EXPECT_NE(text.out.find("Time-optimal bound of the step: 430."), std::string::npos) << text.out;
+}
+
 TEST(DesignCli, JsonContractRigid) {
   const CommandRun r = slimo(
       "design --plant rigid --structure position-integrator --te 0.0025 "

@@ -34,6 +34,35 @@ TEST(SilCli, BenchByDefaultWithEveryMetric) {
   EXPECT_EQ(j["structure"], "position-integrator");
 }
 
+// Every run reports its first step's time-optimal bound (design/time_optimal_bound.hpp, tested
+// there against 5.85-5.88) for the simulated plant, the set's limits and the run's load, and
+// the in-position time over it; a load the current cannot hold says why instead.
+TEST(SilCli, EveryRunReportsItsTimeOptimalBoundAndTheRatioToIt) {
+  const auto bench = run_slimo("sil --json").json();
+  EXPECT_NEAR(bench["time_optimal_bound_s"].get<double>(), 0.4304, 5e-4);
+  EXPECT_EQ(bench["time_optimal_bound_model"], "rigid");
+  EXPECT_DOUBLE_EQ(
+      bench["time_optimal_ratio"].get<double>(),
+      bench["in_position_time_s"].get<double>() / bench["time_optimal_bound_s"].get<double>());
+  // A resisting load, a heavier axis than designed (the bound is of the simulated one) and a
+  // lower current limit each make the move longer.
+  for (const char* slower : {"--torque 0.3", "--set T_m=0.33", "--i-max 0.7"}) {
+    const auto j = run_slimo(std::string("sil --json ") + slower).json();
+    EXPECT_GT(j["time_optimal_bound_s"].get<double>(),
+              bench["time_optimal_bound_s"].get<double>() + 0.005)
+        << slower;
+  }
+  const auto held = run_slimo("sil --json --torque 1.2 --duration 0.2");
+  const auto none = held.json();
+  EXPECT_TRUE(none["time_optimal_bound_s"].is_null()) << held.out;
+  EXPECT_NE(none["time_optimal_bound_model"].get<std::string>().find("exceeds what the current"),
+            std::string::npos)
+      << none;
+  EXPECT_TRUE(run_slimo("sil --json --structure speed").json()["time_optimal_bound_s"].is_null());
+  const auto text = run_slimo("sil");
+  EXPECT_NE(text.out.find("time-optimal bound 430."), std::string::npos) << text.out;
+}
+
 // A run longer than two seconds of wall time says how far it is on stderr (the clock is read
 // once in 1024 time events, so that the report costs nothing between them); its result is
 // unchanged on stdout.
