@@ -122,6 +122,21 @@ parameters::DesignFields design_defaults() {
   return d;
 }
 
+// braking-curve[:SHARE]: the braking current i_b as a share of i_max, 0.9 by default (the
+// margin of about 10 % on the current of 5.6.8).
+double braking_share(const std::string& mode, const std::string& where) {
+  constexpr std::string_view prefix = "braking-curve:";
+  if (!mode.starts_with(prefix)) {
+    return design::kDefaultBrakingShare;
+  }
+  const auto share = finite_number(mode.substr(prefix.size()));
+  if (!share || !(*share > 0.0) || *share > 1.0) {
+    throw design::DesignError(fmt::format(
+        "{}: braking-curve:SHARE needs the braking current's share of i_max in (0, 1]", where));
+  }
+  return *share;
+}
+
 design::Limits design_limits(const parameters::DesignFields& f, const design::DesignRequest& r) {
   design::Limits l;
   using plant_models::Quantity;
@@ -146,8 +161,12 @@ design::Limits design_limits(const parameters::DesignFields& f, const design::De
       throw design::DesignError(fmt::format("{}: segments:N needs a whole number N >= 1", where));
     }
     l.segment_count = static_cast<int>(*n);
+  } else if (mode == "braking-curve" || mode.starts_with("braking-curve:")) {
+    l.speed_limit = design::SpeedLimitMode::BrakingCurve;
+    l.braking_current = braking_share(mode, where) * l.i_max;
   } else {
-    throw design::DesignError(fmt::format("{}: use none, fixed or segments:N", where));
+    throw design::DesignError(
+        fmt::format("{}: use none, fixed, segments:N or braking-curve[:SHARE]", where));
   }
   return l;
 }
@@ -276,8 +295,9 @@ void DesignOptions::add_to(CLI::App& cmd, const char* step_help) {
   add_limit_option(cmd, "--n-max", "speed limit: per-unit, or 3000rpm, 314rad/s", Quantity::Speed,
                    g.n_max, d.n_max->value);
   cmd.add_option("--speed-limit", g.speed_limit,
-                 "none, fixed or segments:N (default: segments:6 for the thesis bench, else "
-                 "fixed)");
+                 "none, fixed, segments:N, or braking-curve[:SHARE] (braking on the ideal "
+                 "characteristic of 5.6.4 with SHARE of i_max, default 0.9) (default: "
+                 "segments:6 for the thesis bench, else fixed)");
   add_limit_option(cmd, "--mr-max",
                    "largest resistant torque the speed segments must hold (5.6.8): per-unit, "
                    "or 1.5Nm, 800mNm",

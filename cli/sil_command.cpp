@@ -305,6 +305,11 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
         name_of(request.plant.kind)));
   }
   const design::Limits limits = design_limits(d, request);
+  if (limits.speed_limit == design::SpeedLimitMode::BrakingCurve) {
+    throw std::runtime_error(
+        "--speed-limit braking-curve: the braking curve is the firmware's "
+        "(firmware/braking_curve.hpp); run it with --mode hybrid-real, hybrid-ideal or hybrid-pwm");
+  }
   design::DesignResult result = design::design_controller(request);
   const design::DesignAnalysis a = design::analyse(result, limits, std::nullopt);
   apply_gains(run.fields.run, *result.continuous_gains);
@@ -367,16 +372,12 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
 }
 
 // The bound of the run's first step (design/time_optimal_bound.hpp): the simulated plant, the
-// set's limits, the load torque in force at the step and the run's friction; and the
-// in-position time's ratio to it. A speed structure has none; a move the limits cannot make
-// says why in the model's place.
-nlohmann::json time_optimal_json(const Run& run, const parameters::ParameterFile& set,
-                                 const sil::Metrics& m) {
-  nlohmann::json j{{"time_optimal_bound_s", nullptr},
-                   {"time_optimal_ratio", nullptr},
-                   {"time_optimal_bound_model", nullptr}};
+// set's limits, the load torque in force at the step and the run's friction. A speed
+// structure has none.
+std::optional<design::BoundRequest> bound_request(const Run& run,
+                                                  const parameters::ParameterFile& set) {
   if (design::info(set.structure).speed_control) {
-    return j;
+    return std::nullopt;
   }
   design::BoundRequest r;
   r.plant = simulated_plant(run, set);
@@ -397,8 +398,21 @@ nlohmann::json time_optimal_json(const Run& run, const parameters::ParameterFile
   if (r.plant.kind == plant_models::PlantKind::TwoMass) {
     r.coulomb += motor_friction(run.fields.run, r.plant).coulomb;
   }
+  return r;
+}
+
+// The bound, the in-position time's ratio to it, and what it is of; a move the limits cannot
+// make says why in the model's place.
+nlohmann::json time_optimal_json(const std::optional<design::BoundRequest>& r,
+                                 const sil::Metrics& m) {
+  nlohmann::json j{{"time_optimal_bound_s", nullptr},
+                   {"time_optimal_ratio", nullptr},
+                   {"time_optimal_bound_model", nullptr}};
+  if (!r) {
+    return j;
+  }
   try {
-    const design::TimeOptimalBound b = design::time_optimal_bound(r);
+    const design::TimeOptimalBound b = design::time_optimal_bound(*r);
     j["time_optimal_bound_s"] = b.time_s;
     j["time_optimal_bound_model"] = b.rigid_equivalent ? "rigid equivalent (T_M + T_L)" : "rigid";
     if (m.in_position_time_s) {
@@ -408,6 +422,24 @@ nlohmann::json time_optimal_json(const Run& run, const parameters::ParameterFile
     j["time_optimal_bound_model"] = fmt::format("none ({})", e.what());
   }
   return j;
+}
+
+// The bound's profile's sampling for a plot: finer than the bridge's fastest switching.
+constexpr double kBoundProfilePeriod = 1e-4;  // s
+
+// The bound's profile for the run's plot, when the move has one.
+std::optional<sil::BoundOverlay> bound_overlay(const std::optional<design::BoundRequest>& r) {
+  if (!r) {
+    return std::nullopt;
+  }
+  try {
+    const bool rigid_equivalent = r->plant.kind == plant_models::PlantKind::TwoMass;
+    return sil::BoundOverlay{
+        design::time_optimal_profile(*r, kBoundProfilePeriod),
+        rigid_equivalent ? "time-optimal bound (rigid T_M + T_L)" : "time-optimal bound"};
+  } catch (const design::DesignError&) {
+    return std::nullopt;  // the JSON says why
+  }
 }
 
 // The text report's line for the datagrams the bus refused (`refused_datagrams`), if any.
@@ -487,10 +519,12 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
         sil::is_hybrid(mode) ? run_hybrid_mode(run, mode, controller, set, files, extra)
                              : run_continuous_mode(run, mode, set, files);
     files.close();
+    const std::optional<design::BoundRequest> bound = bound_request(run, set);
     if (!f.plot.value_or("").empty()) {
       sil::write_plot(*f.plot, result,
                       fmt::format("slimo {}: {} {}, step {}, {}", command, name_of(set.plant.kind),
-                                  design::info(set.structure).name, run.step, mode_text));
+                                  design::info(set.structure).name, run.step, mode_text),
+                      bound_overlay(bound));
     }
     nlohmann::json j = sil::result_json(result);
     j["mode"] = mode_text;
@@ -501,7 +535,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     // The fed-back speed the firmware ran with (--speed's names); the continuous regulator
     // feeds back the true speed.
     j["speed"] = sil::is_hybrid(mode) ? speed_name(set.measurement.speed_source) : "ideal";
-    j.update(time_optimal_json(run, set, result.metrics));
+    j.update(time_optimal_json(bound, result.metrics));
     j.update(extra);
     const sil::OutputUnits units = output_units(run, set);
     if (f.json.value()) {

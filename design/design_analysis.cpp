@@ -79,6 +79,45 @@ std::vector<LimitationPoles> sampled_limit_poles(const DesignResult& d, const De
   return out;
 }
 
+// The braking curve of a rigid position structure: its ideal characteristic (5.93) from n_max
+// down by halves to the landing speed, with the tangent loop's poles at each point (5.95).
+BrakingCurveAnalysis braking_curve_analysis(const DesignResult& d, const Limits& limits,
+                                            double k_mn) {
+  const auto& p = d.request.plant;
+  if (p.kind != PlantKind::Rigid || info(d.request.structure).speed_control) {
+    throw DesignError(
+        "the braking curve brakes the rigid drive's inertia (5.6.4): use it with the position "
+        "structures of a rigid plant; the two-mass axis runs fixed or segments:N");
+  }
+  if (!(limits.braking_current > 0.0) || limits.braking_current > limits.i_max) {
+    throw DesignError(fmt::format("the braking current {} must be in (0, i_max = {}]",
+                                  limits.braking_current, limits.i_max));
+  }
+  BrakingCurveAnalysis b;
+  b.braking_current = limits.braking_current;
+  b.deceleration = p.phi * b.braking_current / p.T_m;  // (5.85)
+  const double T_E = d.request.T_E;
+  b.braking_error = ideal_braking_error(limits.n_max, p.T_m, p.T_theta, p.phi, b.braking_current);
+  b.landing_speed = b.deceleration * T_E;
+  b.landing_error = b.landing_speed * b.landing_speed / (2.0 * p.T_theta * b.deceleration);
+  b.stable_down_to = b.braking_error;
+  for (double n = limits.n_max; n >= b.landing_speed && b.points.size() < 40; n *= 0.5) {
+    BrakingCurvePoint point;
+    point.n_lim = n;
+    point.e = ideal_braking_error(n, p.T_m, p.T_theta, p.phi, b.braking_current);  // (5.93)
+    point.slope = n / (2.0 * point.e);                                             // (5.95b)
+    point.z = sampled_limitation(d.loop, true, k_mn * point.slope);
+    point.s = to_continuous(point.z, T_E);
+    point.stable = std::all_of(point.z.begin(), point.z.end(),
+                               [](const std::complex<double>& z) { return std::abs(z) < 1.0; });
+    if (point.stable && point.e < b.stable_down_to) {
+      b.stable_down_to = point.e;
+    }
+    b.points.push_back(point);
+  }
+  return b;
+}
+
 // Continuous sliding mode in limitation (2.43a, 2.44): A*_silim = M_silim A_s with
 // k_silim = [k_i, coefficients below the limiter] + k_mi p_i c_s.
 std::vector<LimitationPoles> continuous_limit_poles(const DesignResult& d, const DesignAnalysis& a,
@@ -316,7 +355,8 @@ DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optiona
   a.k_mn = speed_limiter_coefficient(d.gains);
   if (position_structure && !limits.segments.empty()) {
     a.segments = limits.segments;
-  } else if (position_structure && limits.speed_limit != SpeedLimitMode::None) {
+  } else if (position_structure && (limits.speed_limit == SpeedLimitMode::Fixed ||
+                                    limits.speed_limit == SpeedLimitMode::Segments)) {
     SegmentRequest s;
     s.i_lim = limits.i_max;
     s.m_r_max = limits.m_r_max;
@@ -327,6 +367,10 @@ DesignAnalysis analyse(const DesignResult& d, const Limits& limits, std::optiona
     s.T_theta = p.T_theta;
     s.phi = p.phi;
     a.segments = speed_limit_segments(s);
+  }
+  if (position_structure && limits.speed_limit == SpeedLimitMode::BrakingCurve) {
+    a.segments = {{0.0, limits.n_max, 0.0}};  // away from braking the limit is n_max
+    a.braking_curve = braking_curve_analysis(d, limits, a.k_mn);
   }
   a.limit_poles = sampled_limit_poles(d, a, position_structure);
   a.limit_poles_continuous = continuous_limit_poles(d, a, position_structure);

@@ -18,6 +18,9 @@ namespace slimo::design {
 // The firmware's speed limiter modes (firmware/parameter_set.hpp), named there.
 using SpeedLimitMode = firmware::SpeedLimitMode;
 
+// The braking curve's default current: 90 % of i_max, the margin of about 10 % of 5.6.8.
+inline constexpr double kDefaultBrakingShare = 0.9;
+
 // The limits the controller will run with (part of the parameter set).
 struct Limits {
   double i_max = 1.0;  // current limit |w_1| <= k_i i_max
@@ -25,6 +28,7 @@ struct Limits {
   double n_max = 0.6;
   int segment_count = 6;
   double m_r_max = 1.0;                     // resistant torque the segments must hold (5.6.8)
+  double braking_current = 0.0;             // braking curve: i_b (5.93), 0 < i_b <= i_max
   std::vector<SpeedLimitSegment> segments;  // an explicit table; empty: generated (5.6.8)
 };
 
@@ -35,6 +39,26 @@ struct LimitationPoles {
   double e_start = 0.0;
   Roots z;  // sampled (4.53a), without the corrected integrator (z_0, 4.55)
   Roots s;  // ln z / T_E, or A*_ilim for the continuous analysis (2.44)
+};
+
+// The braking curve along the ideal characteristic (5.93) at one speed, and the poles of the
+// loop in speed limitation on its tangent there (5.94-5.95, as 5.6.5 does for the ideal
+// limitation): slope p = n_lim / (2 e), the sampled loop with k_mn p (4.53a).
+struct BrakingCurvePoint {
+  double n_lim = 0.0, e = 0.0, slope = 0.0;
+  Roots z, s;
+  bool stable = false;  // every |z| < 1
+};
+
+// What the braking curve (firmware/braking_curve.hpp) implies for a design.
+struct BrakingCurveAnalysis {
+  double braking_current = 0.0;
+  double deceleration = 0.0;   // a_b = phi i_b / T_m, per-unit speed per second (no load)
+  double braking_error = 0.0;  // |e| at which braking from n_max begins (5.93)
+  double landing_speed = 0.0;  // a_b T_E: below it the stop falls within a sample
+  double landing_error = 0.0;  // its |e| on the curve: a_b T_E^2 / (2 T_theta)
+  std::vector<BrakingCurvePoint> points;  // n_max / 2^j down to the landing speed
+  double stable_down_to = 0.0;  // the smallest |e| of the points whose tangent loop is stable
 };
 
 // Above this largest switching frequency (1.77) a design is flagged: what a drive's bridge
@@ -48,6 +72,7 @@ struct DesignAnalysis {
   double integrator_correction_z = 0.0;  // z_0 = 1 - k_ci K_R with k_ci = 1/K_R (4.55)
   double k_mn = 0.0;                     // speed-limiter coefficient (2.24, 5.73b, 6.81)
   std::vector<SpeedLimitSegment> segments;
+  std::optional<BrakingCurveAnalysis> braking_curve;
 
   double f_c_max_hz = 0.0;            // (1.77)
   double f_c_at_n_max_hz = 0.0;       // (1.76) at u_eq = phi n_max

@@ -29,6 +29,24 @@ json gains_json(const Gains& g) {
   return out;
 }
 
+json braking_curve_json(const BrakingCurveAnalysis& b) {
+  json points = json::array();
+  for (const auto& p : b.points) {
+    points.push_back({{"n_lim", p.n_lim},
+                      {"e", p.e},
+                      {"slope", p.slope},
+                      {"poles", poles_json(p.s)},
+                      {"stable", p.stable}});
+  }
+  return {{"braking_current", b.braking_current},
+          {"deceleration", b.deceleration},
+          {"braking_error", b.braking_error},
+          {"landing_speed", b.landing_speed},
+          {"landing_error", b.landing_error},
+          {"stable_down_to", b.stable_down_to},
+          {"points", points}};
+}
+
 json limitation_json(const std::vector<LimitationPoles>& all) {
   json out = json::object();
   json segments = json::array();
@@ -111,6 +129,9 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
   }
   if (a.t_hg_step_s) {
     out["t_hg_step_s"] = *a.t_hg_step_s;
+  }
+  if (a.braking_curve) {
+    out["braking_curve"] = braking_curve_json(*a.braking_curve);
   }
   if (a.time_optimal_bound) {
     out["time_optimal_bound_s"] = a.time_optimal_bound->time_s;
@@ -195,6 +216,18 @@ std::string design_text(const DesignResult& d, const DesignAnalysis& a, const Li
                                                        l.e_start, l.slope)
                                          : std::string(),
                     list(l.s)));
+  }
+  if (const auto& b = a.braking_curve) {
+    add(
+        fmt::format("  braking curve (5.93), i_b = {:.4g}: braking from n_max at |e| = {:.4g}, "
+                    "landing within a sample below n = {:.4g} (|e| = {:.3g}); tangent loops "
+                    "(5.95) stable down to |e| = {:.3g}:",
+                    b->braking_current, b->braking_error, b->landing_speed, b->landing_error,
+                    b->stable_down_to));
+    for (const auto& point : b->points) {
+      add(fmt::format("    n_lim = {:<8.4g} |e| = {:<9.4g} slope {:<8.4g} {}{}", point.n_lim,
+                      point.e, point.slope, list(point.s), point.stable ? "" : "  (unstable)"));
+    }
   }
   for (const auto& l : a.limit_poles_continuous) {
     add(fmt::format("  continuous (2.44), {} limiter, slope {:.4g}: {}", l.limiter, l.slope,

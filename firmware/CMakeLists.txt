@@ -5,6 +5,7 @@ add_library(slimo_firmware STATIC
   parameter_set.cpp
   parameter_validation.cpp
   limiter.cpp
+  braking_curve.cpp
   control_law.cpp
   measurement.cpp
   speed_observer.cpp

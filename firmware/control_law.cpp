@@ -1,6 +1,15 @@
 #include "firmware/control_law.hpp"
 
 namespace slimo::firmware {
+namespace {
+
+// The braking curve's place in the speed stage (braking_curve.hpp): in normal running only
+// (a controlled stop ramps the limit itself), on the rigid drive's position structures.
+bool brakes_on_curve(const ParameterSet& p, const ControlInputs& in) {
+  return p.speed_limit_mode == SpeedLimitMode::BrakingCurve && in.speed_limit_scale == 1.0F;
+}
+
+}  // namespace
 
 ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
                            const Measurements& m, const ControlInputs& in) {
@@ -9,12 +18,37 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   const bool integrator = has_integrator(p.structure);
   // The controlled quantity: the speed n (5.21) or the position theta_y (5.51, 6.93).
   out.error = in.reference - (speed_control ? m.n_M : m.theta_y);
+  BrakingDemand braking;
+  braking.next = state.braking;
+  braking.next.phase = BrakingPhase::Off;
+  if (!speed_control && brakes_on_curve(p, in)) {
+    braking = braking_demand(p, out.error, m.n_M, state.braking);
+  }
+  // The hand-over gives the axis to the linear loop at rest on the target, with the load held
+  // (5.114d), from this very step: the integrator it holds with, not the one braking left.
+  const float i_hold = state.braking.i_hold;
+  const float x_R = braking.hand_over ? integrator_at_rest(p, in.reference, i_hold) : state.x_R;
   const float w_top =
-      p.gains.K_w * in.reference + (integrator ? p.gains.K_R * state.x_R : 0.0F);  // (2.4)
+      p.gains.K_w * in.reference + (integrator ? p.gains.K_R * x_R : 0.0F);  // (2.4)
+  const float speed_feedback =
+      p.gains.K_nM * m.n_M + p.gains.K_nL * m.n_L + p.gains.K_mt * m.m_t;  // (2.3)
   float w_n = w_top;
+  bool accelerating = false;  // the stage demands n_max outright (the braking curve's)
   if (!speed_control) {
     out.speed.e = w_top - p.gains.K_theta * m.theta_y;  // (2.3)
-    if (p.speed_limit_mode == SpeedLimitMode::None && !in.force_speed_limit) {
+    if (braking.engaged) {
+      // The stage demands the braking current: w_n puts it on the current limiter's input.
+      out.speed.w = p.gains.k_i * braking.current + speed_feedback;
+      out.speed.active = true;
+      out.braking = true;
+    } else if (brakes_on_curve(p, in) && far_from_target(p, out.error, state.braking)) {
+      // Far from the target the stage demands the speed limit outright (the braking curve
+      // ends the move): the current limit accelerates, as the bound does.
+      const float w_lim = speed_limit(p, out.error);
+      out.speed.w = out.error > 0.0F ? w_lim : -w_lim;
+      out.speed.active = true;
+      accelerating = true;
+    } else if (p.speed_limit_mode == SpeedLimitMode::None && !in.force_speed_limit) {
       out.speed.w = out.speed.e;
     } else {
       const LimiterOutput l =
@@ -24,25 +58,33 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
     }
     w_n = out.speed.w;
   }
-  out.current.e =
-      w_n - p.gains.K_nM * m.n_M - p.gains.K_nL * m.n_L - p.gains.K_mt * m.m_t;  // (2.3)
+  out.current.e = w_n - speed_feedback;  // (2.3)
   const LimiterOutput l1 = apply_limit(out.current.e, p.gains.k_i * p.i_max);
   out.current.w = l1.w;
   out.current.active = l1.active;
   out.w1 = l1.w;
+  out.braking_next = braking.next;
+  if (p.speed_limit_mode == SpeedLimitMode::BrakingCurve) {
+    out.braking_next = learn_acceleration(p, out.braking_next, m.n_M, out.w1, accelerating);
+  }
+  if (p.speed_limit_mode == SpeedLimitMode::BrakingCurve && !out.speed.active &&
+      at_rest(p, out.error, m.n_M)) {
+    out.braking_next.i_hold += kHoldFilter * (out.w1 / p.gains.k_i - i_hold);  // (5.61a)
+  }
   if (integrator) {
     // (2.22): every limiter's difference e_i - w_i, weighted by 1/K_R (k_ci = 1/K_R, 2.20).
     out.correction = ((out.speed.e - out.speed.w) + (out.current.e - out.current.w)) / p.gains.K_R;
-    out.x_R_next = state.x_R + out.error - out.correction;
+    out.x_R_next = x_R + out.error - out.correction;
   }
   return out;
 }
 
-float integrator_at_rest(const ParameterSet& p, float theta_y) {
+float integrator_at_rest(const ParameterSet& p, float theta_y, float i_hold) {
   if (!has_integrator(p.structure)) {
     return 0.0F;
   }
-  return (p.gains.K_theta - p.gains.K_w) * theta_y / p.gains.K_R;  // (5.114d), i^s = 0
+  // (5.114d): at rest e_n = K_w theta + K_R x_R - K_theta theta = k_i i^s.
+  return ((p.gains.K_theta - p.gains.K_w) * theta_y + p.gains.k_i * i_hold) / p.gains.K_R;
 }
 
 }  // namespace slimo::firmware

@@ -23,6 +23,7 @@
 // z = 1 - K_R / K_R = 0 (4.55).
 #pragma once
 
+#include "firmware/braking_curve.hpp"
 #include "firmware/limiter.hpp"
 #include "firmware/parameter_set.hpp"
 
@@ -36,7 +37,8 @@ struct Measurements {
 };
 
 struct ControllerState {
-  float x_R = 0.0F;  // digital integrator (4.39)
+  float x_R = 0.0F;      // digital integrator (4.39)
+  BrakingState braking;  // the braking curve's (braking_curve.hpp)
 };
 
 struct ControlInputs {
@@ -52,19 +54,22 @@ struct StageSignals {
 };
 
 struct ControlOutput {
-  float w1 = 0.0F;          // current reference, |w_1| <= k_i i_max
-  float x_R_next = 0.0F;    // integrator after the step (2.22)
-  float error = 0.0F;       // e = reference - y (2.29)
-  float correction = 0.0F;  // (1/K_R) sum (e_i - w_i)
-  StageSignals speed;       // L_n (not used by the speed structure)
-  StageSignals current;     // L_1
+  float w1 = 0.0F;            // current reference, |w_1| <= k_i i_max
+  float x_R_next = 0.0F;      // integrator after the step (2.22)
+  BrakingState braking_next;  // the braking curve's state after the step
+  float error = 0.0F;         // e = reference - y (2.29)
+  float correction = 0.0F;    // (1/K_R) sum (e_i - w_i)
+  StageSignals speed;         // L_n (not used by the speed structure)
+  bool braking = false;       // the braking curve took the speed stage (speed.active too)
+  StageSignals current;       // L_1
 };
 
 [[nodiscard]] ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
                                          const Measurements& m, const ControlInputs& in);
 
-// x_R for which the position stage is at rest with theta_c = theta_y (5.114d with i = 0):
-// enabling the drive there is bumpless.
-[[nodiscard]] float integrator_at_rest(const ParameterSet& p, float theta_y);
+// x_R for which the position stage is at rest with theta_c = theta_y holding the current
+// i_hold (5.114d): enabling the drive there (i_hold = 0) is bumpless, and so is the braking
+// curve's hand-over to the linear loop.
+[[nodiscard]] float integrator_at_rest(const ParameterSet& p, float theta_y, float i_hold = 0.0F);
 
 }  // namespace slimo::firmware

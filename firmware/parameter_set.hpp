@@ -21,7 +21,7 @@
 namespace slimo::firmware {
 
 inline constexpr std::uint32_t kParameterMagic = 0x4F4D4C53U;  // "SLMO"
-inline constexpr std::uint16_t kParameterVersion = 1;
+inline constexpr std::uint16_t kParameterVersion = 2;          // 2: the braking curve
 inline constexpr int kMaxSegments = 8;
 inline constexpr int kMaxDifferenceSamples = 8;
 
@@ -36,7 +36,9 @@ enum class FaultAction : std::uint8_t {
   ControlledStop = 1,  // ramp the speed limit to zero, then hold position
 };
 
-enum class SpeedLimitMode : std::uint8_t { None = 0, Fixed = 1, Segments = 2 };
+// None: no speed limiter; Fixed: n_max; Segments: x_lim(e) by segments (2.23, 5.6.8);
+// BrakingCurve: n_max, and the ideal braking characteristic of 5.6.4 (firmware/braking_curve.hpp).
+enum class SpeedLimitMode : std::uint8_t { None = 0, Fixed = 1, Segments = 2, BrakingCurve = 3 };
 
 // x_lim = c + p |e| for |e| >= e_start (2.23, 2.27).
 struct LimitSegment {
@@ -74,6 +76,7 @@ struct ParameterSet {
   float n_max;  // fixed speed limit
   float k_mn;   // w_lim = k_mn x_lim (2.24, 6.81)
   LimitSegment segments[kMaxSegments];
+  float braking_current;  // i_b the braking curve plans with (5.93), 0 < i_b <= i_max; else 0
 
   // Supervisor.
   float travel_min;  // allowed position range of theta_y
@@ -87,7 +90,7 @@ struct ParameterSet {
 
 static_assert(std::is_trivially_copyable_v<ParameterSet>);
 static_assert(sizeof(ParameterSet) % 4 == 0);
-static_assert(sizeof(GainRecord<float>) == kGainCount * sizeof(float), "the layout of version 1");
+static_assert(sizeof(GainRecord<float>) == kGainCount * sizeof(float), "the layout of version 2");
 static_assert(offsetof(ParameterSet, crc) == sizeof(ParameterSet) - 4, "no padding");
 
 // Computes and stores the CRC (and magic, version, size).
@@ -122,6 +125,7 @@ struct EnumNames<firmware::SpeedLimitMode> {
       EnumName{firmware::SpeedLimitMode::None, "none"},
       EnumName{firmware::SpeedLimitMode::Fixed, "fixed"},
       EnumName{firmware::SpeedLimitMode::Segments, "segments"},
+      EnumName{firmware::SpeedLimitMode::BrakingCurve, "braking-curve"},
   };
 };
 

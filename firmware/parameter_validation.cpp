@@ -70,7 +70,7 @@ void check_enumerations(const ParameterSet& p, Check& c) {
     c.fail(ParameterError::OutOfRange, ParameterField::FaultAction);
   }
   if (static_cast<std::uint8_t>(p.speed_limit_mode) >
-      static_cast<std::uint8_t>(SpeedLimitMode::Segments)) {
+      static_cast<std::uint8_t>(SpeedLimitMode::BrakingCurve)) {
     c.fail(ParameterError::OutOfRange, ParameterField::SpeedLimitMode);
   }
   if (p.reserved[0] != 0 || p.reserved[1] != 0) {
@@ -203,6 +203,21 @@ void check_speed_structure_limits(const ParameterSet& p, Check& c) {
   c.non_negative(p.n_max, ParameterField::n_max);
 }
 
+// The braking curve (braking_curve.hpp) brakes the rigid drive's inertia T_m with phi i_b:
+// both known, and i_b within the current limit. The two-mass axis' elastic modes are not in
+// its kinematics.
+void check_braking_curve(const ParameterSet& p, Check& c) {
+  if (is_two_mass(p.structure)) {
+    c.fail(ParameterError::InconsistentWithStructure, ParameterField::SpeedLimitMode);
+  }
+  c.positive(p.T_m, ParameterField::T_m);
+  c.positive(p.phi, ParameterField::phi);
+  if (c.positive(p.braking_current, ParameterField::BrakingCurrent) &&
+      p.braking_current > p.i_max) {
+    c.fail(ParameterError::OutOfRange, ParameterField::BrakingCurrent);
+  }
+}
+
 void check_position_structure_limits(const ParameterSet& p, Check& c) {
   // Position structures need k_mn and n_max even without speed limiting: the controlled
   // stop ramps this limit to zero.
@@ -212,6 +227,9 @@ void check_position_structure_limits(const ParameterSet& p, Check& c) {
   c.positive(p.n_max, ParameterField::n_max);
   if (p.speed_limit_mode == SpeedLimitMode::Segments) {
     check_segments(p, c);
+  }
+  if (p.speed_limit_mode == SpeedLimitMode::BrakingCurve) {
+    check_braking_curve(p, c);
   }
 }
 
@@ -223,6 +241,10 @@ void check_limits(const ParameterSet& p, Check& c) {
     check_position_structure_limits(p, c);
   }
   check_unused_segments(p, c);
+  // Without the braking curve its current is no parameter of the set: 0, like unused segments.
+  if (p.speed_limit_mode != SpeedLimitMode::BrakingCurve && p.braking_current != 0.0F) {
+    c.fail(ParameterError::OutOfRange, ParameterField::BrakingCurrent);
+  }
 }
 
 void check_supervisor(const ParameterSet& p, Check& c) {

@@ -47,6 +47,7 @@ enum class ParameterField : std::uint8_t {
   Reserved,
   DacBits,  // the board's converter, checked against the set at load (validate_for_dac)
   DacFullScale,
+  BrakingCurrent,
 };
 
 enum class ParameterError : std::uint8_t {
@@ -147,6 +148,7 @@ struct EnumNames<firmware::ParameterField> {
       EnumName{firmware::ParameterField::Reserved, "reserved"},
       EnumName{firmware::ParameterField::DacBits, "dac_bits"},
       EnumName{firmware::ParameterField::DacFullScale, "dac_full_scale"},
+      EnumName{firmware::ParameterField::BrakingCurrent, "braking_current"},
   };
 };
 

@@ -59,6 +59,9 @@ firmware::ParameterSet to_firmware(const ParameterFile& p) {
   b.i_max = f(p.limits.i_max);
   b.n_max = f(p.limits.n_max);
   b.k_mn = f(p.k_mn);
+  b.braking_current = p.limits.speed_limit == firmware::SpeedLimitMode::BrakingCurve
+                          ? f(p.limits.braking_current)
+                          : 0.0F;
   if (p.speed_segments.size() > static_cast<std::size_t>(firmware::kMaxSegments)) {
     throw ParameterFileError(fmt::format("{} speed-limit segments: the firmware holds at most {}",
                                          p.speed_segments.size(), firmware::kMaxSegments));

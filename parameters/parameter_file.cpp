@@ -93,6 +93,9 @@ std::string to_toml(const ParameterFile& p) {
   line("segment_count", std::to_string(p.limits.segment_count));
   line("m_r_max", number(p.limits.m_r_max));
   line("k_mn", number(p.k_mn));
+  if (p.limits.speed_limit == firmware::SpeedLimitMode::BrakingCurve) {
+    line("braking_current", number(p.limits.braking_current));
+  }
   for (const auto& s : p.speed_segments) {
     out += "\n[[limits.speed_segments]]  # x_lim = c + p |e| for |e| >= e_start (2.23)\n";
     line("e_start", number(s.e_start));
@@ -206,9 +209,30 @@ void read_segments(const TomlReader& r, const toml::table& t, ParameterFile& p) 
   }
 }
 
+// braking_current belongs to the braking curve: required with it, refused without it.
+void read_braking_current(const TomlReader& r, const toml::table& t, ParameterFile& p) {
+  const bool curve = p.limits.speed_limit == firmware::SpeedLimitMode::BrakingCurve;
+  const toml::node* given = t.get("braking_current");
+  if (!curve) {
+    if (given != nullptr) {
+      r.fail(*given, "braking_current is the braking curve's (speed_limit = \"braking-curve\")");
+    }
+    return;
+  }
+  if (given == nullptr) {
+    r.missing(t, "limits", "braking_current");
+  }
+  p.limits.braking_current = r.real(t, "braking_current", "limits");
+  if (!(p.limits.braking_current > 0.0) || p.limits.braking_current > p.limits.i_max) {
+    r.fail(*given, fmt::format("braking_current = {} must be in (0, i_max = {}]",
+                               p.limits.braking_current, p.limits.i_max));
+  }
+}
+
 void read_limits(const TomlReader& r, const toml::table& t, ParameterFile& p) {
   r.only(t, "limits",
-         {"i_max", "speed_limit", "n_max", "segment_count", "m_r_max", "k_mn", "speed_segments"});
+         {"i_max", "speed_limit", "n_max", "segment_count", "m_r_max", "k_mn", "speed_segments",
+          "braking_current"});
   p.limits.i_max = r.real(t, "i_max", "limits");
   if (!(p.limits.i_max > 0.0)) {
     r.fail(*t.get("i_max"), "i_max must be > 0");
@@ -224,6 +248,7 @@ void read_limits(const TomlReader& r, const toml::table& t, ParameterFile& p) {
   p.limits.segment_count = static_cast<int>(count);
   p.limits.m_r_max = r.real(t, "m_r_max", "limits");
   p.k_mn = r.real(t, "k_mn", "limits");
+  read_braking_current(r, t, p);
   read_segments(r, t, p);
   const auto listed = static_cast<std::int64_t>(p.speed_segments.size());
   if (p.limits.segment_count != listed) {

@@ -5,7 +5,9 @@
 //   [motor_friction] the same on the motor side of the two-mass axis
 //   [design]     structure, te, poles, kw, method, speed_model, design_model,
 //                gains = { K_n = 39.91, ... } (explicit values override the design)
-//   [limits]     i_max, n_max, speed_limit ("none", "fixed", "segments:N"), m_r_max
+//   [limits]     i_max, n_max, speed_limit ("none", "fixed", "segments:N",
+//   "braking-curve[:SHARE]"),
+//                m_r_max
 //                (a limit: a per-unit number, or a string with a unit, "2.5A", "3000rpm", "1.5Nm")
 //   [run]        mode, duration, speed ("difference", "observer", "ideal"), delay,
 //                dac_bits, dac_full_scale, in_position_band (counts)

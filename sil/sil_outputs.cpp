@@ -98,6 +98,11 @@ std::filesystem::path plot_data_path(const std::filesystem::path& plot) {
   return data.replace_extension(".plot.csv");
 }
 
+std::filesystem::path bound_data_path(const std::filesystem::path& plot) {
+  std::filesystem::path data = plot;
+  return data.replace_extension(".bound.csv");
+}
+
 namespace {
 
 // The trace figure, laid out like the thesis' (figs. 5.34, 6.19): on the left the whole run (θ,
@@ -120,12 +125,17 @@ constexpr std::string_view kReference = "steps lw 2.2 lc rgb '#d62728'";
 constexpr std::string_view kSetPoint = "lines dt 2 lw 1.5 lc rgb 'black'";
 constexpr std::string_view kBridge = "steps lw 1 lc rgb '#444444'";
 constexpr std::string_view kTorqueStep = "#8e44ad";
+constexpr std::string_view kBound = "lines dt 4 lw 1.8 lc rgb '#ff7f0e'";
+
+// The bound's data file: t (from the run's start), i, n, theta.
+constexpr std::array<std::string_view, 4> kBoundColumns{"t", "i", "n", "theta"};
 
 // A column of the plot's data drawn in a style.
 struct Curve {
-  std::string_view column;  // a per-unit trace column (trace_columns)
+  std::string_view column;  // a per-unit trace column (trace_columns), or of the bound's data
   std::string title;
   std::string_view style;  // gnuplot's "with ..."
+  bool bound = false;      // from the bound's data (kBoundColumns)
 };
 
 struct Panel {
@@ -272,12 +282,20 @@ struct Figure {
   const SimulationResult& r;
   std::string data;  // the data file, quoted
   std::vector<std::string> columns;
+  std::string bound_data;  // the bound's, quoted; empty: none
 };
 
 // The curves of a panel, each a column of the data against the time in the axis' unit.
 std::string curves(const Figure& f, const Panel& p, const TimeAxis& t) {
   std::vector<std::string> plots;
   for (const Curve& c : p.curves) {
+    if (c.bound) {
+      const auto at = std::ranges::find(kBoundColumns, c.column);
+      plots.push_back(fmt::format("{} skip 1 using ($1*{:g}):{} with {} title {}", f.bound_data,
+                                  t.scale(), at - kBoundColumns.begin() + 1, c.style,
+                                  text(c.title)));
+      continue;
+    }
     plots.push_back(fmt::format("{} skip 1 using ($1*{:g}):{} with {} title {}", f.data, t.scale(),
                                 data_column(f.columns, c.column), c.style, text(c.title)));
   }
@@ -310,11 +328,35 @@ std::string column_script(const Figure& f, const std::vector<Panel>& panels, con
   return gp;
 }
 
+// The bound's profile written for the plot, from the run's step time.
+void write_bound_data(const std::filesystem::path& path, const SimulationResult& r,
+                      const BoundOverlay& bound) {
+  std::string csv = fmt::format("{}\n", fmt::join(kBoundColumns, ","));
+  for (const auto& s : bound.profile) {
+    csv += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", r.step_time + s.t, s.i, s.n, s.theta);
+  }
+  io::write_file(path, csv);
+}
+
+// The overview's panels with the bound dashed over theta, n and i.
+std::vector<Panel> with_bound(std::vector<Panel> panels, const std::string& title) {
+  for (std::size_t k = 0; k < 3 && k < panels.size(); ++k) {
+    panels[k].curves.push_back({kBoundColumns[k == 0 ? 3 : k == 1 ? 2 : 1], title, kBound, true});
+  }
+  return panels;
+}
+
 }  // namespace
 
 void write_plot(const std::filesystem::path& path, const SimulationResult& r,
-                const std::string& title) {
-  const Figure figure{r, plot::quote(plot_data_path(path)), trace_columns(r.two_mass)};
+                const std::string& title, const std::optional<BoundOverlay>& bound) {
+  Figure figure{r, plot::quote(plot_data_path(path)), trace_columns(r.two_mass), {}};
+  std::vector<Panel> overview = overview_panels(r);
+  if (bound && !bound->profile.empty()) {
+    write_bound_data(bound_data_path(path), r, *bound);
+    figure.bound_data = plot::quote(bound_data_path(path));
+    overview = with_bound(std::move(overview), bound->title);
+  }
   const double end = r.metrics.sim_seconds;
   const TimeAxis run{0.0, end, end <= kMillisecondsUpTo, "the whole run"};
   const TimeAxis zoom = zoom_axis(r);
@@ -325,7 +367,7 @@ void write_plot(const std::filesystem::path& path, const SimulationResult& r,
         "set datafile separator ','\nset grid\nset offsets 0, 0, graph 0.05, graph 0.05\n"
         "set multiplot title {} noenhanced\n{}{}unset multiplot\n",
         plot::terminal(format, kWidth, kHeight), plot::quote(file), plot::quote(title),
-        column_script(figure, overview_panels(r), run, {0.07, 0.43}),
+        column_script(figure, overview, run, {0.07, 0.43}),
         column_script(figure, zoom_panels(r), zoom, {0.615, 0.875}));
     io::write_file(script, gp);
     plot::run(script);
@@ -354,6 +396,7 @@ std::vector<io::NamedPath> plot_files(const std::filesystem::path& path) {
   data.replace_extension(".plot.csv");
   std::vector<io::NamedPath> files = plot::figure_files(path);
   files.insert(files.begin(), {"--plot's data", data});
+  files.insert(files.begin() + 1, {"--plot's time-optimal bound", bound_data_path(path)});
   return files;
 }
 

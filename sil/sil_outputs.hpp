@@ -13,6 +13,10 @@
 //   speed_limited, current_limited, sliding   flags (0/1)
 #pragma once
 
+#include <optional>
+
+#include "design/time_optimal_bound.hpp"
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -54,12 +58,21 @@ class TraceWriter {
 // The data file the plot of `plot` reads: its rows are streamed there during the run.
 [[nodiscard]] std::filesystem::path plot_data_path(const std::filesystem::path& plot);
 
+// The time-optimal bound's profile drawn beside a run (design/time_optimal_bound.hpp), from the
+// run's step time; `title` names it in the legend.
+struct BoundOverlay {
+  std::vector<design::BoundSample> profile;
+  std::string title;
+};
+
 // Renders the figure like the thesis' (theta, n, i and w_1, m_t on the two-mass axis, s over
 // the run; a zoom of a few bridge periods on the switching after the step: i and w_1, s, u;
 // the torque steps marked) from plot_data_path(path), per-unit, with gnuplot: FILE.png /
-// FILE.svg, or both for another name; the script beside it (plot::script_for).
+// FILE.svg, or both for another name; the script beside it (plot::script_for). With a bound,
+// its theta, n and i dashed over the run's (its data in bound_data_path(path)).
 void write_plot(const std::filesystem::path& path, const SimulationResult& r,
-                const std::string& title);
+                const std::string& title, const std::optional<BoundOverlay>& bound = {});
+[[nodiscard]] std::filesystem::path bound_data_path(const std::filesystem::path& plot);
 
 // The verdict and the metrics as JSON: outcome, faults, final_state (abort_reason and
 // abort_t_s when aborted), and every metric (null when not reached).

@@ -43,6 +43,7 @@ target_compile_definitions(cli_test PRIVATE SLIMO_PROJECT_VERSION="${PROJECT_VER
                                             SLIMO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 slimo_test(firmware_test
   firmware/limiter_test.cpp
+  firmware/braking_curve_test.cpp
   firmware/control_law_test.cpp
   firmware/measurement_test.cpp
   firmware/closed_loop_test.cpp

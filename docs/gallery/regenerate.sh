@@ -35,6 +35,7 @@ figure() {
 }
 
 figure bench sil --plot bench.png
+figure braking-curve sil --speed-limit braking-curve --plot braking-curve.png
 figure two-mass sil --plant two-mass --structure two-mass-partial --kw zi:-148 --speed difference \
   --step 0.05 --torque-step 0.3:0.02 --duration 0.6 --plot two-mass.png
 figure torque-step sil --torque-step 0.6:0.3 --duration 1 --plot torque-step.png

@@ -47,6 +47,33 @@ TEST(DesignCli, AStepHasItsTimeOptimalBound) {
   EXPECT_NE(text.out.find("Time-optimal bound of the step: 430."), std::string::npos) << text.out;
 }
 
+// The braking curve (firmware/braking_curve.hpp): its current, its points on the ideal
+// characteristic (5.93) with the tangent loops' poles (5.95), and what it refuses.
+TEST(DesignCli, TheBrakingCurveReportsItsPointsAndTheirLimitPoles) {
+  const auto j = json_of(slimo("design --speed-limit braking-curve:0.8 --json"));
+  const auto& b = j["braking_curve"];
+  EXPECT_DOUBLE_EQ(b["braking_current"].get<double>(), 0.8);
+  const double a_b = 0.8 / 0.278;  // phi i_b / T_m (5.85)
+  EXPECT_NEAR(b["deceleration"].get<double>(), a_b, 1e-9);
+  // Braking from n_max = 0.6 needs n^2 / (2 T_theta a_b) (5.93).
+  EXPECT_NEAR(b["braking_error"].get<double>(), 0.36 / (2.0 * 6.316e-3 * a_b), 1e-9);
+  ASSERT_GE(b["points"].size(), 5U);
+  for (const auto& point : b["points"]) {
+    EXPECT_NEAR(point["slope"].get<double>(),
+                point["n_lim"].get<double>() / (2.0 * point["e"].get<double>()), 1e-12);  // (5.95b)
+    EXPECT_TRUE(point["stable"].get<bool>()) << point;
+  }
+  EXPECT_EQ(j["limits"]["speed_limit"], "braking-curve");
+  EXPECT_EQ(j["speed_segments"].size(), 1U);  // n_max away from braking
+  for (const char* refused :
+       {"design --speed-limit braking-curve:1.5", "design --speed-limit braking-curve:x",
+        "design --plant two-mass --speed-limit braking-curve"}) {
+    const CommandRun r = slimo(refused);
+    EXPECT_EQ(r.status, 2) << refused;
+    EXPECT_NE(r.err.find("braking"), std::string::npos) << refused << r.err;
+  }
+}
+
 TEST(DesignCli, JsonContractRigid) {
   const CommandRun r = slimo(
       "design --plant rigid --structure position-integrator --te 0.0025 "

@@ -1,4 +1,5 @@
 // The command-line contract of `slimo sil`: outputs, scenarios and their errors.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -63,6 +64,30 @@ TEST(SilCli, EveryRunReportsItsTimeOptimalBoundAndTheRatioToIt) {
   EXPECT_NE(text.out.find("time-optimal bound 430."), std::string::npos) << text.out;
 }
 
+// The bench of fig. 5.34 with the braking curve instead of the six segments: in position
+// (one count) within 1.05 times the time-optimal bound, where the segments take 1.16 times it
+// and overshoot by about 98 counts; the curve's landing leaves at most two counts.
+TEST(SilCli, TheBrakingCurveBringsTheBenchCloseToItsTimeOptimalBound) {
+  const auto segments = run_slimo("sil --json").json();
+  for (const char* step : {"25", "-25", "100"}) {
+    const auto r = run_slimo(std::string("sil --json --speed-limit braking-curve --step ") + step);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = r.json();
+    ASSERT_FALSE(j["time_optimal_ratio"].is_null()) << step << j;
+    EXPECT_LT(j["time_optimal_ratio"].get<double>(), 1.05) << step;
+    const double counts =
+        j["overshoot_pct"].get<double>() / 100.0 * std::abs(std::stod(step)) * 1440;
+    EXPECT_LT(counts, 2.0) << step;
+    EXPECT_LE(j["current_limit_reversals"].get<int>(), 1) << step;
+  }
+  EXPECT_GT(segments["time_optimal_ratio"].get<double>(), 1.12);
+  // The continuous regulator has no braking curve: refused, not run with another limit.
+  const auto continuous = run_slimo("sil --mode continuous-ideal --speed-limit braking-curve");
+  EXPECT_EQ(continuous.status, 2);
+  EXPECT_NE(continuous.err.find("the braking curve is the firmware's"), std::string::npos)
+      << continuous.err;
+}
+
 // A run longer than two seconds of wall time says how far it is on stderr (the clock is read
 // once in 1024 time events, so that the report costs nothing between them); its result is
 // unchanged on stdout.
@@ -87,6 +112,11 @@ TEST(SilCli, TraceAndPlot) {
             "t,i,n,theta,s,u,u_eq,w1,reference,e_n,w_n,e_1,x_R,speed_limited,"
             "current_limited,sliding");
   EXPECT_GT(fs::file_size(fs::path(plot).concat(".png")), 1000u);
+  // The time-optimal bound's profile, dashed over theta, n and i, from its own data.
+  const std::string bound = testing::slurp(fs::path(plot).concat(".bound.csv"));
+  EXPECT_EQ(bound.substr(0, 12), "t,i,n,theta\n");
+  EXPECT_NE(testing::slurp(fs::path(plot).concat(".gp")).find("sil_plot.bound.csv"),
+            std::string::npos);
   EXPECT_GT(fs::file_size(fs::path(plot).concat(".svg")), 1000u);
 }
 

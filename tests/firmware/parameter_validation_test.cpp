@@ -25,6 +25,11 @@ ParameterSet segmented() {
   s.speed_limit = design::SpeedLimitMode::Segments;
   return testing::firmware_set(s);
 }
+ParameterSet curve() {
+  testing::FirmwareSetSpec s = testing::bench_spec();
+  s.speed_limit = design::SpeedLimitMode::BrakingCurve;
+  return testing::firmware_set(s);
+}
 ParameterSet observer() {
   testing::FirmwareSetSpec s = testing::bench_spec();
   s.speed_source = SpeedSource::Observer;
@@ -50,7 +55,7 @@ struct Rule {
 };
 
 TEST(ParameterValidation, ValidSetsPass) {
-  for (const auto& p : {bench(), two_mass(), segmented(), observer(), speed()}) {
+  for (const auto& p : {bench(), two_mass(), segmented(), curve(), observer(), speed()}) {
     EXPECT_TRUE(validate(p).ok()) << parameters::describe(validate(p));
   }
 }
@@ -60,7 +65,7 @@ TEST(ParameterValidation, EveryRuleRejectsNamingItsField) {
   const std::vector<Rule> rules = {
       {"magic", bench, [](ParameterSet& p) { p.magic = 0; },
        "field magic: not a slimo parameter set", false},
-      {"version", bench, [](ParameterSet& p) { p.version = 2; },
+      {"version", bench, [](ParameterSet& p) { p.version = kParameterVersion + 1; },
        "field version: unsupported version", false},
       {"size", bench, [](ParameterSet& p) { p.size = 100; }, "field size: wrong size", false},
       {"crc", bench, [](ParameterSet& p) { p.gains.K_w += 1.0F; }, "field crc: CRC mismatch",
@@ -127,6 +132,22 @@ TEST(ParameterValidation, EveryRuleRejectsNamingItsField) {
       {"segment count 9", bench, [](ParameterSet& p) { p.segment_count = 9; },
        "field segment_count: out of range"},
       {"n_max", bench, [](ParameterSet& p) { p.n_max = 0.0F; }, "field n_max: out of range"},
+      {"braking current 0", curve, [](ParameterSet& p) { p.braking_current = 0.0F; },
+       "field braking_current: out of range"},
+      {"braking current above i_max", curve, [](ParameterSet& p) { p.braking_current = 1.5F; },
+       "field braking_current: out of range"},
+      {"braking current nan", curve, [nan](ParameterSet& p) { p.braking_current = nan; },
+       "field braking_current: not a finite number"},
+      {"braking current without the curve", bench,
+       [](ParameterSet& p) { p.braking_current = 0.5F; }, "field braking_current: out of range"},
+      {"braking curve T_m", curve, [](ParameterSet& p) { p.T_m = 0.0F; },
+       "field T_m: out of range"},
+      {"braking curve on the two-mass axis", two_mass,
+       [](ParameterSet& p) {
+         p.speed_limit_mode = SpeedLimitMode::BrakingCurve;
+         p.braking_current = 0.5F;
+       },
+       "field speed_limit: inconsistent with the structure"},
       {"segment count", segmented, [](ParameterSet& p) { p.segment_count = 0; },
        "field segment_count: out of range"},
       {"segment nan", segmented, [nan](ParameterSet& p) { p.segments[2].p = nan; },

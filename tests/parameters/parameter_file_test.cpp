@@ -199,6 +199,37 @@ TEST(ParameterFile, AFixedLimitCountsItsOneSegment) {
   EXPECT_EQ(read_parameter_file(path).limits.segment_count, p.limits.segment_count);
 }
 
+// The braking curve's current is in the file with the curve, required there and refused
+// elsewhere, and reaches the firmware set.
+TEST(ParameterFile, TheBrakingCurrentBelongsToTheBrakingCurve) {
+  const auto d = testing::make_design({.poles = testing::aligned3(160.0 / 3.0)});
+  design::Limits limits;
+  limits.speed_limit = design::SpeedLimitMode::BrakingCurve;
+  limits.braking_current = 0.85;
+  const ParameterFile p = from_design(d, design::analyse(d, limits, std::nullopt), limits);
+  const std::string text = to_toml(p);
+  const ParameterFile back = read_parameter_file(temp_file("curve.toml", text));
+  EXPECT_EQ(back.limits.speed_limit, design::SpeedLimitMode::BrakingCurve);
+  EXPECT_DOUBLE_EQ(back.limits.braking_current, 0.85);
+  EXPECT_FLOAT_EQ(to_valid_firmware(back, "curve").braking_current, 0.85F);
+  std::string missing = text;
+  missing.replace(missing.find("braking_current = "), 0, "# ");
+  EXPECT_NE(error_of(temp_file("curve_missing.toml", missing)).find("braking_current"),
+            std::string::npos);
+  std::string above = text;
+  above.replace(above.find("braking_current = 0.85"), 22, "braking_current = 1.5");
+  EXPECT_NE(error_of(temp_file("curve_above.toml", above))
+                .find("curve_above.toml:" /* the line follows */),
+            std::string::npos);
+  EXPECT_NE(error_of(temp_file("curve_above.toml", above)).find("must be in (0, i_max = 1]"),
+            std::string::npos);
+  std::string stray = to_toml(bench_set());
+  stray.replace(stray.find("k_mn = "), 0, "braking_current = 0.9\n");
+  EXPECT_NE(
+      error_of(temp_file("curve_stray.toml", stray)).find("braking_current is the braking curve's"),
+      std::string::npos);
+}
+
 TEST(ParameterFile, EncoderCountsMustBeAWholeNumberInRange) {
   const std::string good = to_toml(bench_set());
   for (const std::string value : {"1440.5", "1e30", "0.5"}) {

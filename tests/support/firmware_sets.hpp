@@ -13,6 +13,7 @@ struct FirmwareSetSpec {
   design::SpeedLimitMode speed_limit = design::SpeedLimitMode::Fixed;
   double n_max = 0.6;
   double i_max = 1.0;
+  double braking_share = design::kDefaultBrakingShare;  // with SpeedLimitMode::BrakingCurve
   firmware::SpeedSource speed_source = firmware::SpeedSource::Sensor;
 };
 
@@ -22,6 +23,7 @@ inline parameters::ParameterFile host_set(const FirmwareSetSpec& s) {
   limits.speed_limit = s.speed_limit;
   limits.n_max = s.n_max;
   limits.i_max = s.i_max;
+  limits.braking_current = s.braking_share * s.i_max;
   const auto a = design::analyse(d, limits, std::nullopt);
   auto p = parameters::from_design(d, a, limits);
   p.measurement.speed_source = s.speed_source;

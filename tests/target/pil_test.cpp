@@ -131,6 +131,13 @@ TEST(Pil, BenchOfFig534MatchesTheSil) {
   EXPECT_EQ(r.pil["structure"], "position-integrator");
 }
 
+// The braking curve's step (its sqrtf, the dead-beat landing) on the board: the same move as
+// the host's, within the 1500 instructions a step may take.
+TEST(Pil, TheBrakingCurveRunsOnTheBoardAsInTheSil) {
+  const Runs r = compare_sil_and_pil("braking_curve", "--speed-limit braking-curve");
+  EXPECT_LT(r.pil["time_optimal_ratio"].get<double>(), 1.05);
+}
+
 // The board's CAN traffic, recorded in virtual time, is what the host's firmware produces from
 // the same inputs, frame for frame (but for the step durations, which are the processor's).
 TEST(Pil, TheBoardsRecordingReplaysOnTheHost) {

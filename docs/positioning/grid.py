@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""The README's positioning table: the bench of fig. 5.34 and its variations, run by a build's
+slimo with a speed limit mode, each against its time-optimal bound.
+
+    docs/positioning/grid.py BUILD_DIR MODE     # MODE: segments:6, braking-curve[:SHARE], ...
+
+Each case is designed with the mode and its limits (slimo design --params-out), then run on the
+simulated axis it names (--params with --set T_m=..., --torque): the inertia and the load are
+the axis', not the design's. With a load the axis rests 0.2 s on it before the step, as a drive
+holds its load before it moves; 1.5 per-unit of current needs a DAC of full scale 2. A mode a
+design refuses falls back to one segment fewer (six segments for n_max = 0.3 are refused by
+5.6.8). Prints one line a case: its ratio in_position_time_s / time_optimal_bound_s, the
+overshoot in counts and the current-limit reversals, then how many miss the targets of issue 20
+(ratio <= 1.10, overshoot <= 1 count, at most one reversal).
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+
+T_M = 0.278  # the bench's inertia time constant (5.3)
+T_THETA = 6.316e-3
+COUNTS = 1440
+
+
+def cases():
+    out = [dict(step=s) for s in (1, 5, 25, 100, -25)]
+    out += [dict(n_max=n) for n in (0.3, 0.9)] + [dict(i_max=i) for i in (0.5, 1.5)]
+    out += [dict(tm=t) for t in (0.8, 1.2)] + [dict(load=m) for m in (0.3, -0.3)]
+    out += [dict(step=s, tm=t, load=m) for s in (1, 100) for t in (0.8, 1.2) for m in (0.3, -0.3)]
+    return out
+
+
+def design(slimo, scratch, mode, i_max, n_max):
+    path = os.path.join(scratch, f"set_{mode}_{i_max}_{n_max}.toml")
+    if not os.path.exists(path):
+        done = subprocess.run([slimo, "design", "--i-max", str(i_max), "--n-max", str(n_max),
+                               "--speed-limit", mode, "--params-out", path],
+                              capture_output=True, text=True)
+        if done.returncode != 0:
+            if mode.startswith("segments:") and int(mode[9:]) > 1:
+                return design(slimo, scratch, f"segments:{int(mode[9:]) - 1}", i_max, n_max)
+            raise SystemExit(done.stderr)
+    return path, mode
+
+
+def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0):
+    params, used = design(slimo, scratch, mode, i_max, n_max)
+    start = 0.2 if load else 0.0
+    scenario = os.path.join(scratch, f"run_{os.getpid()}_{step}_{i_max}_{n_max}_{tm}_{load}.toml")
+    with open(scenario, "w") as f:
+        f.write(f"[run]\nduration = {start + 0.6 + abs(step) * T_THETA / n_max}\n")
+        if i_max > 1.25:
+            f.write("dac_full_scale = 2.0\n")
+        f.write(f"\n[[setpoint]]\nt = {start}\nvalue = {step}\n")
+    args = [slimo, "sil", "--json", "--scenario", scenario, "--params", params,
+            "--set", f"T_m={T_M * tm}"]
+    if load:
+        args += ["--torque", str(load * i_max)]
+    j = json.loads(subprocess.run(args, capture_output=True, text=True).stdout)
+    overshoot = (j["overshoot_pct"] or 0.0) / 100.0 * abs(step) * COUNTS
+    return j["time_optimal_ratio"], overshoot, j["current_limit_reversals"], used
+
+
+def main():
+    if len(sys.argv) != 3:
+        raise SystemExit(__doc__)
+    slimo = os.path.join(sys.argv[1], "bin", "slimo")
+    with tempfile.TemporaryDirectory() as scratch, ThreadPoolExecutor(2) as pool:
+        results = list(pool.map(lambda c: run(slimo, scratch, sys.argv[2], **c), cases()))
+    missed = 0
+    for case, (ratio, overshoot, reversals, used) in zip(cases(), results):
+        ok = ratio is not None and ratio <= 1.10 and overshoot <= 1.0 and reversals <= 1
+        missed += not ok
+        shown = f"{ratio:.3f}" if ratio is not None else "not in position"
+        print(f"{case} {used}: ratio {shown}, overshoot {overshoot:.1f} counts, "
+              f"{reversals} reversals{'' if ok else '  (misses)'}")
+    print(f"{missed} of {len(results)} cases miss the targets")
+
+
+if __name__ == "__main__":
+    main()

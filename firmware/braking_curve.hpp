@@ -1,0 +1,95 @@
+// The braking curve: a speed stage that brakes on the ideal characteristic of 5.6.4 instead of
+// the segments that approximate it (5.6.6-5.6.8), and lands the axis on its target.
+//
+// Far from the target (beyond four landing distances) the stage demands n_max outright, so
+// that the current limit accelerates the axis as the time-optimal bound does; nearer, the
+// linear loop's own demand, limited to n_max (2.24). Once the axis, moving toward the target
+// faster than it can brake within a sample, would cross the ideal braking characteristic
+// within the next sample (still accelerating at the current limit below n_max),
+//   |n| >= n_lim(|e|),   n_lim(e) = sqrt(2 T_theta a_b e)                              (5.93)
+// with a_b = (phi i_b + m_r) / T_m the deceleration planned with the braking current i_b and
+// the load torque m_r = phi i_hold along the motion (5.91), the stage demands every sample the
+// current of the constant deceleration that stops the axis on the target from where it is,
+//   a = n^2 / (2 T_theta |e|)                                        (5.88 with n_1 = 0)
+//   phi i = -sign(n) T_m a + phi i_hold                              (5.85)
+// so that a current that lags, a load or an inertia that differ from the model's are corrected
+// at the next sample instead of accumulating (each sample re-plans from the measured state).
+// Within two samples of the stop it lands: the two-sample dead-beat move that ends at rest on
+// the target, a_1 = (T_theta |e| - 1.5 |n| T_E) / T_E^2 now and a_2 = -(|n| + a_1 T_E) / T_E
+// committed for the next sample (its reading, a count coarse at that speed, is not used).
+// Then, or once a braking axis has reached its target (e n <= 0), the linear loop holds the
+// axis with its integrator set to the value at rest on the target with the load held
+// (5.114d) from that very step: the hand-over is bumpless.
+//
+// The distance is taken from the middle of the count read (the encoder reads the count the
+// axis is in, 5.16). i_hold is the current that held the axis at its last rest (5.61a:
+// i^s = m_r / phi), a low-pass of w_1 / k_i while the axis rests within kRestCounts of its set
+// point.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/parameter_set.hpp"
+
+namespace slimo::firmware {
+
+// Within this many counts of its set point, below one count per sample, the axis rests.
+inline constexpr float kRestCounts = 2.0F;
+// The low-pass of the holding current at rest: its share of each new sample (10 samples).
+inline constexpr float kHoldFilter = 0.1F;
+// The low-pass of the acceleration ratio: its share of each sample at the limit (20 samples),
+// and the range it is kept in (an inertia from half to twice the design's).
+inline constexpr float kRatioFilter = 0.05F;
+inline constexpr float kRatioMin = 0.5F, kRatioMax = 2.0F;
+
+enum class BrakingPhase : std::uint8_t {
+  Off = 0,      // the speed limit (or the linear loop) has the stage
+  Braking = 1,  // on the curve, re-planned every sample
+  Landing = 2,  // the dead-beat landing's second sample comes next
+};
+
+// The braking curve's part of the controller state.
+struct BrakingState {
+  BrakingPhase phase = BrakingPhase::Off;
+  float landing_current = 0.0F;  // the committed second sample's current, load excluded
+  float i_hold = 0.0F;           // the current that held the last rest (5.61a)
+  // The acceleration the axis shows at the current limit over the one the set's T_m gives:
+  // T_m / T_m,true for an inertia that differs from the design's (5.85), learned while the
+  // stage accelerates at the limit, kept across moves.
+  float acceleration_ratio = 1.0F;
+  float previous_speed = 0.0F;        // n of the last step
+  std::uint8_t samples_at_limit = 0;  // steps in a row accelerating at the current limit
+};
+
+struct BrakingDemand {
+  bool engaged = false;    // the stage brakes (the speed limiter's place is taken)
+  bool hand_over = false;  // the axis is on its target: the linear loop takes it from here
+  float current = 0.0F;    // the current it demands, signed
+  BrakingState next;       // the state after the step
+};
+
+// The inertia time constant the stage plans with: T_m over the learned acceleration ratio.
+[[nodiscard]] float planned_inertia(const ParameterSet& p, const BrakingState& s);
+
+// The deceleration planned for braking in direction `direction` (+1, -1 of the motion):
+// (phi i_b + m_r) / T_m with the load along the motion, at least a tenth of phi i_b / T_m.
+[[nodiscard]] float planned_deceleration(const ParameterSet& p, float direction,
+                                         const BrakingState& s);
+
+// The state after a step that put w_1 on the current reference `w1` with the speed n: at the
+// current limit in the direction of motion, the ratio learns from the speed's change (a low-pass
+// over kRatioFilter; the first sample, in which the current still rose, is left out).
+[[nodiscard]] BrakingState learn_acceleration(const ParameterSet& p, BrakingState s, float n,
+                                              float w1, bool accelerating_stage);
+
+// The braking stage for the error e = theta_c - theta_y and the speed n (both per-unit).
+[[nodiscard]] BrakingDemand braking_demand(const ParameterSet& p, float e, float n,
+                                           const BrakingState& state);
+
+// Whether the axis is far enough from its set point for the stage to demand n_max outright.
+[[nodiscard]] bool far_from_target(const ParameterSet& p, float e, const BrakingState& s);
+
+// Whether the axis rests at its set point: |e| within kRestCounts, |n| below a count a sample.
+[[nodiscard]] bool at_rest(const ParameterSet& p, float e, float n);
+
+}  // namespace slimo::firmware
