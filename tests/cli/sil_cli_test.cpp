@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "tests/support/run_slimo.hpp"
@@ -86,6 +87,36 @@ TEST(SilCli, TheBrakingCurveBringsTheBenchCloseToItsTimeOptimalBound) {
   EXPECT_EQ(continuous.status, 2);
   EXPECT_NE(continuous.err.find("the braking curve is the firmware's"), std::string::npos)
       << continuous.err;
+}
+
+// The braking curve on axes that differ from its design (README, *Positioning against the
+// time-optimal bound*, docs/positioning/grid.py): an inertia 20 % off and a load of 0.3 either
+// way, the axis resting 0.2 s on its load before the step, stay within 1.06 times their own
+// bound for steps of 25 and 100 (the segments: up to 1.6 times, thousands of counts of
+// overshoot) and within four counts of overshoot. Issue 20's one count is not reached yet.
+TEST(SilCli, TheBrakingCurveLearnsTheInertiaAndTheLoadOfTheAxisItRuns) {
+  const fs::path set = fs::path(SLIMO_TEST_OUTPUT_DIR) / "braking_curve_set.toml";
+  ASSERT_EQ(run_slimo("design --speed-limit braking-curve --params-out " + set.string()).status, 0);
+  struct Axis {
+    double step, inertia, load;
+  };
+  for (const Axis& a : {Axis{25, 1.2, 0.0}, Axis{25, 0.8, 0.0}, Axis{25, 1.0, 0.3},
+                        Axis{25, 1.0, -0.3}, Axis{100, 1.2, -0.3}, Axis{100, 0.8, 0.3}}) {
+    const fs::path scenario = write("braking_curve_axis.toml",
+                                    fmt::format("[run]\nduration = {}\n\n[[setpoint]]\nt = 0.2\n"
+                                                "value = {}\n",
+                                                0.8 + a.step * 6.316e-3 / 0.6, a.step));
+    const auto r =
+        run_slimo(fmt::format("sil --json --params {} --scenario {} --set T_m={} --torque {}",
+                              set.string(), scenario.string(), 0.278 * a.inertia, a.load));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = r.json();
+    const std::string what = fmt::format("step {}, T_m x {}, m_r {}", a.step, a.inertia, a.load);
+    ASSERT_FALSE(j["time_optimal_ratio"].is_null()) << what << j;
+    EXPECT_LT(j["time_optimal_ratio"].get<double>(), 1.06) << what;
+    EXPECT_LT(j["overshoot_pct"].get<double>() / 100.0 * a.step * 1440, 4.0) << what;
+    EXPECT_LE(j["current_limit_reversals"].get<int>(), 1) << what;
+  }
 }
 
 // A run longer than two seconds of wall time says how far it is on stderr (the clock is read
