@@ -21,6 +21,7 @@
 #include "cli/numbers.hpp"
 #include "cli/plant_options.hpp"
 #include "cli/simulation_options.hpp"
+#include "design/design_analysis.hpp"
 #include "design/design_error.hpp"
 #include "design/time_optimal_bound.hpp"
 #include "io/output_paths.hpp"
@@ -379,14 +380,9 @@ std::optional<design::BoundRequest> bound_request(const Run& run,
   if (design::info(set.structure).speed_control) {
     return std::nullopt;
   }
-  design::BoundRequest r;
-  r.plant = simulated_plant(run, set);
   const std::vector<sil::TimedValue> setpoints = setpoints_of(run);
-  r.step = setpoints.front().value;
-  r.i_max = set.limits.i_max;
-  if (set.limits.speed_limit != design::SpeedLimitMode::None) {
-    r.n_max = set.limits.n_max;
-  }
+  design::BoundRequest r =
+      design::step_bound_request(simulated_plant(run, set), set.limits, setpoints.front().value);
   for (const auto& torque : torque_of(run, r.plant)) {
     if (torque.t <= setpoints.front().t) {
       r.load_torque = torque.value;
@@ -414,7 +410,7 @@ nlohmann::json time_optimal_json(const std::optional<design::BoundRequest>& r,
   try {
     const design::TimeOptimalBound b = design::time_optimal_bound(*r);
     j["time_optimal_bound_s"] = b.time_s;
-    j["time_optimal_bound_model"] = b.rigid_equivalent ? "rigid equivalent (T_M + T_L)" : "rigid";
+    j["time_optimal_bound_model"] = design::bound_model(b.rigid_equivalent);
     if (m.in_position_time_s) {
       j["time_optimal_ratio"] = *m.in_position_time_s / b.time_s;
     }

@@ -161,6 +161,17 @@ std::vector<LimitationPoles> continuous_limit_poles(const DesignResult& d, const
 // The step's time-optimal bound, or a warning saying why the limits cannot make the move.
 void time_optimal(const plant_models::PlantParameters& p, const Limits& limits, double step,
                   DesignAnalysis& a) {
+  try {
+    a.time_optimal_bound = time_optimal_bound(step_bound_request(p, limits, step));
+  } catch (const DesignError& e) {
+    a.warnings.emplace_back(e.what());
+  }
+}
+
+}  // namespace
+
+BoundRequest step_bound_request(const plant_models::PlantParameters& p, const Limits& limits,
+                                double step) {
   BoundRequest r;
   r.plant = p;
   r.step = step;
@@ -170,14 +181,8 @@ void time_optimal(const plant_models::PlantParameters& p, const Limits& limits, 
   }
   r.coulomb = p.defaults.coulomb + (p.kind == PlantKind::TwoMass ? p.defaults.motor_coulomb : 0.0);
   r.viscous = p.defaults.viscous;
-  try {
-    a.time_optimal_bound = time_optimal_bound(r);
-  } catch (const DesignError& e) {
-    a.warnings.emplace_back(e.what());
-  }
+  return r;
 }
-
-}  // namespace
 
 std::vector<QuantizationMaximum> quantization_maxima(const DesignResult& d) {
   const auto& p = d.request.plant;

@@ -106,6 +106,12 @@ struct QuantizationMaximum {
 // The largest |gain| / maximum over them: 1 when a gain reaches its maximum.
 [[nodiscard]] double quantization_share(const DesignResult& d);
 
+// The bound's request for a step with these limits on this plant (time_optimal_bound.hpp): i_max,
+// n_max unless the speed is not limited, the plant file's friction (load and motor), no load
+// torque (a run sets its own).
+[[nodiscard]] BoundRequest step_bound_request(const plant_models::PlantParameters& p,
+                                              const Limits& limits, double step);
+
 // step: the set-point step for t_hg (optional).
 [[nodiscard]] DesignAnalysis analyse(const DesignResult& design, const Limits& limits,
                                      std::optional<double> step);

@@ -135,8 +135,7 @@ json design_json(const DesignResult& d, const DesignAnalysis& a, const Limits& l
   }
   if (a.time_optimal_bound) {
     out["time_optimal_bound_s"] = a.time_optimal_bound->time_s;
-    out["time_optimal_bound_model"] =
-        a.time_optimal_bound->rigid_equivalent ? "rigid equivalent (T_M + T_L)" : "rigid";
+    out["time_optimal_bound_model"] = bound_model(a.time_optimal_bound->rigid_equivalent);
   }
   json maxima = json::object();
   for (const auto& [name, value] : a.quantization_maxima) {

@@ -295,21 +295,29 @@ double reversal_instant(BangBang& move, double distance, double T_theta, double 
   return crossing(lo, short_of(lo), hi, short_of(hi), short_of, 1e-12, 1e-12 * distance);
 }
 
-}  // namespace
-
-TimeOptimalBound time_optimal_bound(const BoundRequest& r) {
+// The request's bang-bang move and the reversal instant that stops it on the target.
+std::pair<BangBang, double> solve(const BoundRequest& r) {
   const Problem pb = problem_of(r);
   BangBang move(pb.axis);
   const double t_s = reversal_instant(move, pb.distance, pb.axis.T_theta, pb.axis.n_max);
+  return {move, t_s};
+}
+
+}  // namespace
+
+const char* bound_model(bool rigid_equivalent) {
+  return rigid_equivalent ? "rigid equivalent (T_M + T_L)" : "rigid";
+}
+
+TimeOptimalBound time_optimal_bound(const BoundRequest& r) {
+  auto [move, t_s] = solve(r);
   const Move m = move.run(t_s);
   return {m.t, t_s, m.peak_speed, r.plant.kind == plant_models::PlantKind::TwoMass};
 }
 
 std::vector<BoundSample> time_optimal_profile(const BoundRequest& r, double dt) {
   require(std::isfinite(dt) && dt > 0.0, "the profile's sampling period must be > 0");
-  const Problem pb = problem_of(r);
-  BangBang move(pb.axis);
-  const double t_s = reversal_instant(move, pb.distance, pb.axis.T_theta, pb.axis.n_max);
+  auto [move, t_s] = solve(r);
   std::vector<BoundSample> out;
   move.run(t_s, &out, dt);
   const double direction = r.step > 0.0 ? 1.0 : -1.0;

@@ -50,6 +50,9 @@ struct TimeOptimalBound {
   bool rigid_equivalent = false;  // a two-mass plant's bound, on T_M + T_L
 };
 
+// What a bound is of, as the reports say it: "rigid", or "rigid equivalent (T_M + T_L)".
+[[nodiscard]] const char* bound_model(bool rigid_equivalent);
+
 // Throws DesignError naming why no move exists (the load beyond the current limit, a zero or
 // non-finite step, the bridge unable to drive the current limit).
 [[nodiscard]] TimeOptimalBound time_optimal_bound(const BoundRequest& r);

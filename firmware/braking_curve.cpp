@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "firmware/measurement.hpp"
+
 namespace slimo::firmware {
 namespace {
 
@@ -10,13 +12,19 @@ float landing_distance(const ParameterSet& p, float a_b) {
   return a_b * p.T_E * p.T_E / (2.0F * p.T_theta);
 }
 
+// The acceleration at the current limit in `direction` with the load held at rest, for the
+// inertia time constant T_m: (phi i_max - m_r) / T_m (5.85).
+float limit_acceleration(const ParameterSet& p, float direction, float i_hold, float T_m) {
+  return (p.phi * p.i_max - direction * p.phi * i_hold) / T_m;
+}
+
 // Whether the axis, a sample later, is on or beyond the ideal characteristic (5.93): below
 // n_max the stage still accelerates it at the current limit during that sample.
 bool reaches_curve(const ParameterSet& p, float distance, float speed, float direction, float a_b,
                    const BrakingState& s) {
   const float T = p.T_E;
   const float a_now = speed < 0.98F * p.n_max
-                          ? (p.phi * p.i_max - direction * p.phi * s.i_hold) / planned_inertia(p, s)
+                          ? limit_acceleration(p, direction, s.i_hold, planned_inertia(p, s))
                           : 0.0F;
   const float speed_ahead = speed + a_now * T;
   const float ahead = distance - (speed * T + 0.5F * a_now * T * T) / p.T_theta;
@@ -43,9 +51,9 @@ BrakingState learn_acceleration(const ParameterSet& p, BrakingState s, float n, 
   const bool at_limit = accelerating_stage && direction * w1 >= limit * (1.0F - 1e-6F) &&
                         std::fabs(n) < 0.95F * p.n_max;
   if (at_limit && s.samples_at_limit >= 2) {
-    // The change of n over the last sample at the limit, against (phi i_max - m_r) / T_m (5.85).
+    // The change of n over the last sample at the limit, against the design's T_m's (5.85).
     const float measured = direction * (n - s.previous_speed) / p.T_E;
-    const float modelled = (p.phi * p.i_max - direction * p.phi * s.i_hold) / p.T_m;
+    const float modelled = limit_acceleration(p, direction, s.i_hold, p.T_m);
     if (modelled > 0.0F) {
       float ratio =
           s.acceleration_ratio + kRatioFilter * (measured / modelled - s.acceleration_ratio);
@@ -61,11 +69,26 @@ BrakingState learn_acceleration(const ParameterSet& p, BrakingState s, float n, 
   return s;
 }
 
-BrakingDemand braking_demand(const ParameterSet& p, float e, float n, const BrakingState& state) {
+BrakingState learn_from_step(const ParameterSet& p, BrakingState s, float e, float n, float w1,
+                             bool accelerating_stage, bool stage_limited) {
+  const float i_hold = s.i_hold;
+  s = learn_acceleration(p, s, n, w1, accelerating_stage);
+  if (!stage_limited && at_rest(p, e, n)) {
+    s.i_hold += kHoldFilter * (w1 / p.gains.k_i - i_hold);  // (5.61a)
+  }
+  return s;
+}
+
+BrakingDemand no_braking(const BrakingState& state) {
   BrakingDemand d;
   d.next = state;
   d.next.phase = BrakingPhase::Off;
   d.next.landing_current = 0.0F;
+  return d;
+}
+
+BrakingDemand braking_demand(const ParameterSet& p, float e, float n, const BrakingState& state) {
+  BrakingDemand d = no_braking(state);
   if (state.phase == BrakingPhase::Landing) {  // the landing's committed second sample
     d.engaged = true;
     d.current = state.landing_current + state.i_hold;
@@ -113,8 +136,7 @@ bool far_from_target(const ParameterSet& p, float e, const BrakingState& s) {
 
 bool at_rest(const ParameterSet& p, float e, float n) {
   const float count = 1.0F / p.N_cap;
-  const float count_per_sample = p.T_theta / (p.N_cap * p.T_E);  // (3.9) with m = 1
-  return std::fabs(e) <= kRestCounts * count && std::fabs(n) <= count_per_sample;
+  return std::fabs(e) <= kRestCounts * count && std::fabs(n) <= speed_quantum(p);  // (3.9)
 }
 
 }  // namespace slimo::firmware

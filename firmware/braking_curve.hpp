@@ -82,6 +82,14 @@ struct BrakingDemand {
 [[nodiscard]] BrakingState learn_acceleration(const ParameterSet& p, BrakingState s, float n,
                                               float w1, bool accelerating_stage);
 
+// learn_acceleration, and at rest (the stage out of limitation, within kRestCounts) the
+// holding current's low-pass of w_1 / k_i (5.61a): what a step teaches the braking curve.
+[[nodiscard]] BrakingState learn_from_step(const ParameterSet& p, BrakingState s, float e, float n,
+                                           float w1, bool accelerating_stage, bool stage_limited);
+
+// The stage left to the speed limit: the state with no braking under way.
+[[nodiscard]] BrakingDemand no_braking(const BrakingState& state);
+
 // The braking stage for the error e = theta_c - theta_y and the speed n (both per-unit).
 [[nodiscard]] BrakingDemand braking_demand(const ParameterSet& p, float e, float n,
                                            const BrakingState& state);

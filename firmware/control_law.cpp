@@ -18,12 +18,9 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   const bool integrator = has_integrator(p.structure);
   // The controlled quantity: the speed n (5.21) or the position theta_y (5.51, 6.93).
   out.error = in.reference - (speed_control ? m.n_M : m.theta_y);
-  BrakingDemand braking;
-  braking.next = state.braking;
-  braking.next.phase = BrakingPhase::Off;
-  if (!speed_control && brakes_on_curve(p, in)) {
-    braking = braking_demand(p, out.error, m.n_M, state.braking);
-  }
+  const BrakingDemand braking = !speed_control && brakes_on_curve(p, in)
+                                    ? braking_demand(p, out.error, m.n_M, state.braking)
+                                    : no_braking(state.braking);
   // The hand-over gives the axis to the linear loop at rest on the target, with the load held
   // (5.114d), from this very step: the integrator it holds with, not the one braking left.
   const float i_hold = state.braking.i_hold;
@@ -63,14 +60,10 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   out.current.w = l1.w;
   out.current.active = l1.active;
   out.w1 = l1.w;
-  out.braking_next = braking.next;
-  if (p.speed_limit_mode == SpeedLimitMode::BrakingCurve) {
-    out.braking_next = learn_acceleration(p, out.braking_next, m.n_M, out.w1, accelerating);
-  }
-  if (p.speed_limit_mode == SpeedLimitMode::BrakingCurve && !out.speed.active &&
-      at_rest(p, out.error, m.n_M)) {
-    out.braking_next.i_hold += kHoldFilter * (out.w1 / p.gains.k_i - i_hold);  // (5.61a)
-  }
+  out.braking_next = p.speed_limit_mode == SpeedLimitMode::BrakingCurve
+                         ? learn_from_step(p, braking.next, out.error, m.n_M, out.w1, accelerating,
+                                           out.speed.active)
+                         : braking.next;
   if (integrator) {
     // (2.22): every limiter's difference e_i - w_i, weighted by 1/K_R (k_ci = 1/K_R, 2.20).
     out.correction = ((out.speed.e - out.speed.w) + (out.current.e - out.current.w)) / p.gains.K_R;

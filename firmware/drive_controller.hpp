@@ -428,9 +428,7 @@ class DriveController {
   }
 
   // One count per step: the speed quantum of (3.9) with m = 1.
-  [[nodiscard]] float standstill_speed() const {
-    return parameters_.T_theta / (parameters_.N_cap * parameters_.T_E);
-  }
+  [[nodiscard]] float standstill_speed() const { return speed_quantum(parameters_); }
 
   // Bridge off: follow the plant so that enabling is bumpless.
   void track() {

@@ -17,7 +17,7 @@ std::int32_t EncoderPosition::update(std::uint32_t raw) {
 
 void SpeedByDifference::configure(const ParameterSet& p) {
   m_ = p.difference_samples;
-  scale_ = p.T_theta / (p.N_cap * static_cast<float>(m_) * p.T_E);  // (3.7), (3.9)
+  scale_ = speed_quantum(p, m_);  // (3.7), (3.9)
 }
 
 void SpeedByDifference::reset(std::int32_t counts) {

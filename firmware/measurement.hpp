@@ -50,6 +50,11 @@ class SpeedByDifference {
   float scale_ = 0.0F;  // T_theta / (N_cap m T_E)
 };
 
+// The speed quantum of (3.9): one count over m sampling periods, T_theta / (N_cap m T_E).
+[[nodiscard]] inline float speed_quantum(const ParameterSet& p, std::uint8_t m = 1) {
+  return p.T_theta / (p.N_cap * static_cast<float>(m) * p.T_E);
+}
+
 // theta = counts / N_cap (5.16).
 [[nodiscard]] inline float position_of(std::int32_t counts, float N_cap) {
   return static_cast<float>(counts) / N_cap;

@@ -289,15 +289,14 @@ struct Figure {
 std::string curves(const Figure& f, const Panel& p, const TimeAxis& t) {
   std::vector<std::string> plots;
   for (const Curve& c : p.curves) {
-    if (c.bound) {
-      const auto at = std::ranges::find(kBoundColumns, c.column);
-      plots.push_back(fmt::format("{} skip 1 using ($1*{:g}):{} with {} title {}", f.bound_data,
-                                  t.scale(), at - kBoundColumns.begin() + 1, c.style,
-                                  text(c.title)));
-      continue;
-    }
-    plots.push_back(fmt::format("{} skip 1 using ($1*{:g}):{} with {} title {}", f.data, t.scale(),
-                                data_column(f.columns, c.column), c.style, text(c.title)));
+    const std::size_t column =
+        c.bound ? static_cast<std::size_t>(std::ranges::find(kBoundColumns, c.column) -
+                                           kBoundColumns.begin()) +
+                      1
+                : data_column(f.columns, c.column);
+    plots.push_back(fmt::format("{} skip 1 using ($1*{:g}):{} with {} title {}",
+                                c.bound ? f.bound_data : f.data, t.scale(), column, c.style,
+                                text(c.title)));
   }
   return fmt::format("plot {}\n", fmt::join(plots, ", \\\n     "));
 }
