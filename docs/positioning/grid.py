@@ -2,7 +2,7 @@
 """The README's positioning table: the bench of fig. 5.34 and its variations, run by a build's
 slimo with a speed limit mode, each against its time-optimal bound.
 
-    docs/positioning/grid.py BUILD_DIR MODE     # MODE: segments:6, braking-curve[:SHARE], ...
+    docs/positioning/grid.py BUILD_DIR MODE [DRAWS]   # MODE: segments:6, braking-curve[:SHARE], ...
 
 Each case is designed with the mode and its limits (slimo design --params-out), then run on the
 simulated axis it names (--params with --set T_m=..., --torque): the inertia and the load are
@@ -12,6 +12,12 @@ design refuses falls back to one segment fewer (six segments for n_max = 0.3 are
 5.6.8). Prints one line a case: its ratio in_position_time_s / time_optimal_bound_s, the
 overshoot in counts and the current-limit reversals, then how many miss the targets of issue 20
 (ratio <= 1.10, overshoot <= 1 count, at most one reversal).
+
+With DRAWS > 1 each case runs DRAWS times, its set point moved by (j + 1/2) / DRAWS of a count
+(j = 0 .. DRAWS - 1) away from the count boundary: a landing's error is a fraction of a count and
+its outcome all or nothing (in the band or not, past the far edge or not), so one run decides
+little. A line a case then gives the share of its runs that meet the targets, the median and the
+worst ratio, and the worst overshoot.
 """
 import json
 import os
@@ -46,10 +52,12 @@ def design(slimo, scratch, mode, i_max, n_max):
     return path, mode
 
 
-def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0):
+def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0, offset=0.0):
     params, used = design(slimo, scratch, mode, i_max, n_max)
     start = 0.2 if load else 0.0
-    scenario = os.path.join(scratch, f"run_{os.getpid()}_{step}_{i_max}_{n_max}_{tm}_{load}.toml")
+    name = f"run_{os.getpid()}_{step}_{i_max}_{n_max}_{tm}_{load}_{offset}.toml"
+    scenario = os.path.join(scratch, name)
+    step += (1.0 if step > 0 else -1.0) * offset / COUNTS
     with open(scenario, "w") as f:
         f.write(f"[run]\nduration = {start + 0.6 + abs(step) * T_THETA / n_max}\n")
         if i_max > 1.25:
@@ -64,20 +72,50 @@ def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0):
     return j["time_optimal_ratio"], overshoot, j["current_limit_reversals"], used
 
 
-def main():
-    if len(sys.argv) != 3:
-        raise SystemExit(__doc__)
-    slimo = os.path.join(sys.argv[1], "bin", "slimo")
-    with tempfile.TemporaryDirectory() as scratch, ThreadPoolExecutor(2) as pool:
-        results = list(pool.map(lambda c: run(slimo, scratch, sys.argv[2], **c), cases()))
+def meets(ratio, overshoot, reversals):
+    return ratio is not None and ratio <= 1.10 and overshoot <= 1.0 and reversals <= 1
+
+
+def print_single(results):
     missed = 0
     for case, (ratio, overshoot, reversals, used) in zip(cases(), results):
-        ok = ratio is not None and ratio <= 1.10 and overshoot <= 1.0 and reversals <= 1
+        ok = meets(ratio, overshoot, reversals)
         missed += not ok
         shown = f"{ratio:.3f}" if ratio is not None else "not in position"
         print(f"{case} {used}: ratio {shown}, overshoot {overshoot:.1f} counts, "
               f"{reversals} reversals{'' if ok else '  (misses)'}")
     print(f"{missed} of {len(results)} cases miss the targets")
+
+
+def print_draws(results, draws):
+    met_all = 0
+    for index, case in enumerate(cases()):
+        runs = results[index * draws:(index + 1) * draws]
+        met = sum(meets(*r[:3]) for r in runs)
+        met_all += met
+        ratios = sorted(r[0] if r[0] is not None else float("inf") for r in runs)
+        worst_overshoot = max(r[1] for r in runs)
+        print(f"{case} {runs[0][3]}: {met} of {draws} meet the targets, ratio median "
+              f"{ratios[draws // 2]:.3f} worst {ratios[-1]:.3f}, overshoot worst "
+              f"{worst_overshoot:.1f} counts")
+    print(f"{met_all} of {len(results)} runs meet the targets")
+
+
+def main():
+    if len(sys.argv) not in (3, 4):
+        raise SystemExit(__doc__)
+    slimo = os.path.join(sys.argv[1], "bin", "slimo")
+    draws = int(sys.argv[3]) if len(sys.argv) == 4 else 1
+    if draws < 1:
+        raise SystemExit("DRAWS must be at least 1")
+    offsets = [(j + 0.5) / draws for j in range(draws)] if draws > 1 else [0.0]
+    jobs = [dict(case, offset=o) for case in cases() for o in offsets]
+    with tempfile.TemporaryDirectory() as scratch, ThreadPoolExecutor(2) as pool:
+        results = list(pool.map(lambda c: run(slimo, scratch, sys.argv[2], **c), jobs))
+    if draws == 1:
+        print_single(results)
+    else:
+        print_draws(results, draws)
 
 
 if __name__ == "__main__":
