@@ -1,11 +1,27 @@
 #include "firmware/braking_curve.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "firmware/measurement.hpp"
 
 namespace slimo::firmware {
 namespace {
+
+// floor(c) without the library's call: from 2^23 on every float is a whole number.
+float count_floor(float c) {
+  if (!(std::fabs(c) < 8388608.0F)) {
+    return c;
+  }
+  const auto whole = static_cast<float>(static_cast<std::int32_t>(c));  // toward zero
+  return whole > c ? whole - 1.0F : whole;
+}
+
+// The value within [-limit, limit].
+float clamp(float v, float limit) {
+  return v > limit ? limit : (v < -limit ? -limit : v);
+}
 
 // The distance over which a sample's braking at a_b stops the axis: a_b T_E^2 / (2 T_theta).
 float landing_distance(const ParameterSet& p, float a_b) {
@@ -31,7 +47,136 @@ bool reaches_curve(const ParameterSet& p, float distance, float speed, float dir
   return ahead <= 0.0F || speed_ahead >= std::sqrt(2.0F * p.T_theta * a_b * ahead);  // (5.93)
 }
 
+// The acceleration along the motion `along`, or the nearest the current limit allows with the
+// load held (5.85): the landing's second sample then stops what the first could not.
+float within_current_limit(const ParameterSet& p, float along, float direction, float i_hold,
+                           float T_m) {
+  const float current = direction * T_m * along / p.phi + i_hold;
+  return direction * (clamp(current, p.i_max) - i_hold) * p.phi / T_m;
+}
+
+// The landing's last current: the one whose impulse, from the first sample's current `first`
+// through this sample and back to i_hold when the linear loop takes over, is the sample's
+// `planned` current held for T_E. The analog loop moves its current at current_slew (5.46), so
+// a step u - u_1 gives up (u - u_1) |u - u_1| / (2 slew) of the impulse and the return adds
+// u |u| / (2 slew) (u = i - i_hold): solved by Newton's method, the step within one sample.
+float landing_current(const ParameterSet& p, float first, float planned, float i_hold) {
+  if (!(p.current_slew > 0.0F)) {
+    return planned;
+  }
+  const float S = p.current_slew;
+  const float T = p.T_E;
+  const float u1 = first - i_hold;
+  const float wanted = (planned - i_hold) * T;
+  float u = planned - i_hold;
+  for (int k = 0; k < 2; ++k) {
+    const float rise = clamp(u - u1, S * T);
+    u = u1 + rise;
+    const float impulse =
+        u * T - rise * std::fabs(rise) / (2.0F * S) + u * std::fabs(u) / (2.0F * S);
+    const float slope = T - std::fabs(rise) / S + std::fabs(u) / S;
+    u -= (impulse - wanted) / slope;
+  }
+  return i_hold + u1 + clamp(u - u1, S * T);
+}
+
+// The weights of the least-squares parabola's slope at the newest of kMotionSamples values, the
+// newest at x = 0 and the one j samples older at x = -j: row 1 of the normal matrix' inverse.
+constexpr std::array<float, kMotionSamples> slope_weights() {
+  double S[5] = {};  // sums of x^0 .. x^4
+  for (int j = 0; j < kMotionSamples; ++j) {
+    double power = 1.0;
+    for (double& sum : S) {
+      sum += power;
+      power *= -static_cast<double>(j);
+    }
+  }
+  const double det = S[0] * (S[2] * S[4] - S[3] * S[3]) - S[1] * (S[1] * S[4] - S[2] * S[3]) +
+                     S[2] * (S[1] * S[3] - S[2] * S[2]);
+  const double row[3] = {(S[2] * S[3] - S[1] * S[4]) / det, (S[0] * S[4] - S[2] * S[2]) / det,
+                         (S[1] * S[2] - S[0] * S[3]) / det};
+  std::array<float, kMotionSamples> w{};
+  for (int j = 0; j < kMotionSamples; ++j) {
+    const double x = -static_cast<double>(j);
+    w[static_cast<std::size_t>(j)] = static_cast<float>(row[0] + row[1] * x + row[2] * x * x);
+  }
+  return w;
+}
+
+inline constexpr std::array<float, kMotionSamples> kSlopeWeights = slope_weights();
+
 }  // namespace
+
+float held_target(const ParameterSet& p, float theta_c, float direction) {
+  const float c = theta_c * p.N_cap;
+  const float first = count_floor(c);
+  // Read within one count of theta_c: the count first and the next, and first - 1 when theta_c
+  // lies on a count boundary; the axis in [first - 1 (or first), first + 2) counts.
+  float low = c == first ? first - 1.0F : first;
+  float high = first + 2.0F;
+  if (direction > 0.0F) {  // and not a count past theta_c
+    high = high < c + 1.0F ? high : c + 1.0F;
+  } else {
+    low = low > c - 1.0F ? low : c - 1.0F;
+  }
+  return 0.5F * (low + high) / p.N_cap;
+}
+
+MotionEstimate estimate_motion(const ParameterSet& p, const MotionHistory& r, float theta_y,
+                               float measured_n, MotionHistory& next) {
+  MotionEstimate m;
+  const float newest = theta_y - r.position;  // this reading's residual; r's are one older
+  next.filled =
+      static_cast<std::uint8_t>(r.filled < kMotionSamples ? r.filled + 1U : kMotionSamples);
+  m.valid = next.filled == kMotionSamples;
+  // The residuals' slope per sample: the fit's, or what the measured speed says.
+  float slope = (measured_n - r.speed) * p.T_E / p.T_theta;
+  if (m.valid) {
+    slope = kSlopeWeights[0] * newest;
+    for (std::size_t j = 1; j < kMotionSamples; ++j) {
+      slope += kSlopeWeights[j] * r.residuals[j - 1];
+    }
+  }
+  m.n = r.speed + slope * p.T_theta / p.T_E;
+  // The model anchored on this reading and this speed: its motion moves by a line, which each
+  // fit takes whole, so the residuals (shifted by one, the newest first) lose that line and
+  // stay small.
+  float line = -newest;  // the line's value j samples back, negated: slope j - newest
+  for (std::size_t j = 1; j < kMotionSamples; ++j) {
+    line += slope;
+    next.residuals[j] = r.residuals[j - 1] + line;
+  }
+  next.residuals[0] = 0.0F;
+  next.position = theta_y;
+  next.speed = m.n;
+  next.current = r.current;
+  return m;
+}
+
+void predict_motion(const ParameterSet& p, MotionHistory& h, const BrakingState& s, float current) {
+  const float T = p.T_E;
+  const float g = p.phi / planned_inertia(p, s);  // d n/dt per unit of current (5.85)
+  const float step = current - h.current;
+  float rise = p.current_slew > 0.0F ? std::fabs(step) / p.current_slew : 0.0F;
+  rise = rise < T ? rise : T;
+  const float rate = step > 0.0F ? p.current_slew : -p.current_slew;
+  // The current's rise at the slew (5.46), then the current held for the rest of the sample;
+  // the distance in n seconds, over T_theta at the end (5.15).
+  float distance = 0.0F;
+  if (rise > 0.0F) {
+    const float a = g * (h.current - s.i_hold);
+    distance = rise * (h.speed + rise * (0.5F * a + g * rate * rise / 6.0F));
+    h.speed += rise * (a + 0.5F * g * rate * rise);
+    h.current += rate * rise;
+  } else {
+    h.current = current;
+  }
+  const float held = T - rise;
+  const float a_held = g * (h.current - s.i_hold);
+  distance += held * (h.speed + 0.5F * a_held * held);
+  h.position += distance / p.T_theta;
+  h.speed += a_held * held;
+}
 
 float planned_inertia(const ParameterSet& p, const BrakingState& s) {
   return p.T_m / s.acceleration_ratio;
@@ -44,8 +189,8 @@ float planned_deceleration(const ParameterSet& p, float direction, const Braking
   return (torque > floor ? torque : floor) / planned_inertia(p, s);
 }
 
-BrakingState learn_acceleration(const ParameterSet& p, BrakingState s, float n, float w1,
-                                bool accelerating_stage) {
+void learn_acceleration(const ParameterSet& p, BrakingState& s, float n, float w1,
+                        bool accelerating_stage) {
   const float limit = p.gains.k_i * p.i_max;
   const float direction = n > 0.0F ? 1.0F : -1.0F;
   const bool at_limit = accelerating_stage && direction * w1 >= limit * (1.0F - 1e-6F) &&
@@ -66,17 +211,20 @@ BrakingState learn_acceleration(const ParameterSet& p, BrakingState s, float n, 
           ? static_cast<std::uint8_t>(s.samples_at_limit < 255U ? s.samples_at_limit + 1U : 255U)
           : static_cast<std::uint8_t>(0U);
   s.previous_speed = n;
-  return s;
 }
 
-BrakingState learn_from_step(const ParameterSet& p, BrakingState s, float e, float n, float w1,
-                             bool accelerating_stage, bool stage_limited) {
+void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, float w1,
+                     bool accelerating_stage, bool stage_limited, float i_integrator) {
   const float i_hold = s.i_hold;
-  s = learn_acceleration(p, s, n, w1, accelerating_stage);
-  if (!stage_limited && at_rest(p, e, n)) {
-    s.i_hold += kHoldFilter * (w1 / p.gains.k_i - i_hold);  // (5.61a)
+  learn_acceleration(p, s, n, w1, accelerating_stage);
+  const float near = kRestCounts / p.N_cap;
+  if (!stage_limited && std::fabs(e) <= near) {
+    // The integrator's current, not w_1: its feedback of the count changes in a hold's limit
+    // cycle would bias a low-pass of w_1, the integrator's share is their mean (5.114d).
+    s.i_hold += kHoldFilter * (i_integrator - i_hold);  // (5.61a)
+  } else if (std::fabs(e) > near) {
+    s.approach = e > 0.0F ? 1.0F : -1.0F;
   }
-  return s;
 }
 
 BrakingDemand no_braking(const BrakingState& state) {
@@ -95,7 +243,6 @@ BrakingDemand braking_demand(const ParameterSet& p, float e, float n, const Brak
     d.next.phase = BrakingPhase::Braking;
     return d;
   }
-  e -= 0.5F / p.N_cap;  // from the middle of the count read (5.16)
   const bool toward = e * n > 0.0F;
   if (state.phase == BrakingPhase::Braking && (!toward || at_rest(p, e, n))) {
     d.hand_over = true;  // on the target, or past it by a count's fraction
@@ -119,11 +266,17 @@ BrakingDemand braking_demand(const ParameterSet& p, float e, float n, const Brak
   d.next.phase = BrakingPhase::Braking;
   float along = -a;             // the acceleration along the motion
   if (speed <= 2.0F * a * T) {  // the stop within two samples: the dead-beat landing
-    along = (p.T_theta * distance - 1.5F * speed * T) / (T * T);
+    along = within_current_limit(p, (p.T_theta * distance - 1.5F * speed * T) / (T * T), direction,
+                                 state.i_hold, T_m);
     d.next.phase = BrakingPhase::Landing;
-    d.next.landing_current = -direction * T_m * (speed + along * T) / (T * p.phi);
   }
   d.current = direction * T_m * along / p.phi + state.i_hold;  // (5.85)
+  if (d.next.phase == BrakingPhase::Landing) {
+    // The second sample stops the speed the first leaves, its mean current reached through
+    // the analog loop's rise from the first's.
+    const float second = -direction * T_m * (speed + along * T) / (T * p.phi) + state.i_hold;
+    d.next.landing_current = landing_current(p, d.current, second, state.i_hold) - state.i_hold;
+  }
   return d;
 }
 

@@ -22,9 +22,11 @@
 // (5.114d) from that very step: the hand-over is bumpless.
 //
 // The distance is taken from the middle of the count read (the encoder reads the count the
-// axis is in, 5.16). i_hold is the current that held the axis at its last rest (5.61a:
-// i^s = m_r / phi), a low-pass of w_1 / k_i while the axis rests within kRestCounts of its set
-// point.
+// axis is in, 5.16) to the held target (held_target below), and the speed the stage plans with
+// is the motion estimate's (estimate_motion below), which the counts' noise hides less than
+// the observer's. i_hold is the current that held the axis at its last rest (5.61a:
+// i^s = m_r / phi), a low-pass of the integrator's holding current while the axis is within
+// kRestCounts of its set point.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +34,9 @@
 #include "firmware/parameter_set.hpp"
 
 namespace slimo::firmware {
+
+// The readings the motion estimate fits (estimate_motion).
+inline constexpr std::uint8_t kMotionSamples = 16;
 
 // Within this many counts of its set point, below one count per sample, the axis rests.
 inline constexpr float kRestCounts = 2.0F;
@@ -48,6 +53,21 @@ enum class BrakingPhase : std::uint8_t {
   Landing = 2,  // the dead-beat landing's second sample comes next
 };
 
+// The motion estimate's history: the readings less the motion the demanded currents cause on
+// the planned axis, newest first, and the model's state at the next reading.
+struct MotionHistory {
+  float residuals[kMotionSamples] = {};
+  float position = 0.0F;    // theta the model predicts at the next reading
+  float speed = 0.0F;       // n the model predicts there
+  float current = 0.0F;     // the current the analog loop has reached in the model
+  std::uint8_t filled = 0;  // the residuals read so far, up to kMotionSamples
+};
+
+struct MotionEstimate {
+  bool valid = false;  // kMotionSamples readings seen: n is the fit's
+  float n = 0.0F;      // the speed now
+};
+
 // The braking curve's part of the controller state.
 struct BrakingState {
   BrakingPhase phase = BrakingPhase::Off;
@@ -59,6 +79,7 @@ struct BrakingState {
   float acceleration_ratio = 1.0F;
   float previous_speed = 0.0F;        // n of the last step
   std::uint8_t samples_at_limit = 0;  // steps in a row accelerating at the current limit
+  float approach = 1.0F;              // the direction of the last move toward a set point
 };
 
 struct BrakingDemand {
@@ -76,16 +97,36 @@ struct BrakingDemand {
 [[nodiscard]] float planned_deceleration(const ParameterSet& p, float direction,
                                          const BrakingState& s);
 
-// The state after a step that put w_1 on the current reference `w1` with the speed n: at the
-// current limit in the direction of motion, the ratio learns from the speed's change (a low-pass
-// over kRatioFilter; the first sample, in which the current still rose, is left out).
-[[nodiscard]] BrakingState learn_acceleration(const ParameterSet& p, BrakingState s, float n,
-                                              float w1, bool accelerating_stage);
+// s after a step that put w_1 on the current reference `w1` with the speed n: at the current
+// limit in the direction of motion, the ratio learns from the speed's change (a low-pass over
+// kRatioFilter; the first sample, in which the current still rose, is left out).
+void learn_acceleration(const ParameterSet& p, BrakingState& s, float n, float w1,
+                        bool accelerating_stage);
 
-// learn_acceleration, and at rest (the stage out of limitation, within kRestCounts) the
-// holding current's low-pass of w_1 / k_i (5.61a): what a step teaches the braking curve.
-[[nodiscard]] BrakingState learn_from_step(const ParameterSet& p, BrakingState s, float e, float n,
-                                           float w1, bool accelerating_stage, bool stage_limited);
+// learn_acceleration; near the set point (the stage out of limitation, within kRestCounts) the
+// holding current's low-pass of i_integrator, the current the integrator holds with (5.114d,
+// 5.61a); the direction of a move toward a set point farther than that: what a step teaches
+// the braking curve.
+void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, float w1,
+                     bool accelerating_stage, bool stage_limited, float i_integrator);
+
+// The position the drive holds for the set point theta_c, approached in `direction`: the middle
+// of the positions where the reading is within one count of theta_c and the axis not a count
+// past it (the encoder reads the count the axis is in, 5.16: on a count boundary three counts
+// read in position, inside a count two).
+[[nodiscard]] float held_target(const ParameterSet& p, float theta_c, float direction);
+
+// The speed now from the reading theta_y and the last kMotionSamples - 1 before it: a
+// least-squares parabola through the readings less the motion the demanded currents cause on
+// the planned axis (d n/dt = phi (i - i_hold) / T_m with the analog loop's rise at
+// current_slew, 5.46); its free parabola takes what the model leaves out (an inertia or a load
+// that differ). Until kMotionSamples readings are in, measured_n. `next` is h with the reading,
+// its model anchored on it and on the speed.
+[[nodiscard]] MotionEstimate estimate_motion(const ParameterSet& p, const MotionHistory& h,
+                                             float theta_y, float measured_n, MotionHistory& next);
+
+// h's model advanced over the coming sample with the current demanded now.
+void predict_motion(const ParameterSet& p, MotionHistory& h, const BrakingState& s, float current);
 
 // The stage left to the speed limit: the state with no braking under way.
 [[nodiscard]] BrakingDemand no_braking(const BrakingState& state);

@@ -16,29 +16,37 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   ControlOutput out;
   const bool speed_control = is_speed_control(p.structure);
   const bool integrator = has_integrator(p.structure);
+  // The braking curve's loop regulates the middle of the count read (5.16) to the position it
+  // holds for theta_c (braking_curve.hpp), and plans with the motion estimate's speed; it
+  // brakes in normal running only (brakes_on_curve).
+  const bool curve = !speed_control && p.speed_limit_mode == SpeedLimitMode::BrakingCurve;
+  const float theta_y = curve ? m.theta_y + 0.5F / p.N_cap : m.theta_y;
+  const float reference =
+      curve ? held_target(p, in.reference, state.braking.approach) : in.reference;
+  const float n =
+      curve ? estimate_motion(p, state.motion, m.theta_y, m.n_M, out.motion_next).n : m.n_M;
   // The controlled quantity: the speed n (5.21) or the position theta_y (5.51, 6.93).
-  out.error = in.reference - (speed_control ? m.n_M : m.theta_y);
-  const BrakingDemand braking = !speed_control && brakes_on_curve(p, in)
-                                    ? braking_demand(p, out.error, m.n_M, state.braking)
+  out.error = speed_control ? in.reference - m.n_M : reference - theta_y;
+  const BrakingDemand braking = curve && brakes_on_curve(p, in)
+                                    ? braking_demand(p, out.error, n, state.braking)
                                     : no_braking(state.braking);
   // The hand-over gives the axis to the linear loop at rest on the target, with the load held
   // (5.114d), from this very step: the integrator it holds with, not the one braking left.
   const float i_hold = state.braking.i_hold;
-  const float x_R = braking.hand_over ? integrator_at_rest(p, in.reference, i_hold) : state.x_R;
-  const float w_top =
-      p.gains.K_w * in.reference + (integrator ? p.gains.K_R * x_R : 0.0F);  // (2.4)
+  const float x_R = braking.hand_over ? integrator_at_rest(p, reference, i_hold) : state.x_R;
+  const float w_top = p.gains.K_w * reference + (integrator ? p.gains.K_R * x_R : 0.0F);  // (2.4)
   const float speed_feedback =
       p.gains.K_nM * m.n_M + p.gains.K_nL * m.n_L + p.gains.K_mt * m.m_t;  // (2.3)
   float w_n = w_top;
   bool accelerating = false;  // the stage demands n_max outright (the braking curve's)
   if (!speed_control) {
-    out.speed.e = w_top - p.gains.K_theta * m.theta_y;  // (2.3)
+    out.speed.e = w_top - p.gains.K_theta * theta_y;  // (2.3)
     if (braking.engaged) {
       // The stage demands the braking current: w_n puts it on the current limiter's input.
       out.speed.w = p.gains.k_i * braking.current + speed_feedback;
       out.speed.active = true;
       out.braking = true;
-    } else if (brakes_on_curve(p, in) && far_from_target(p, out.error, state.braking)) {
+    } else if (curve && brakes_on_curve(p, in) && far_from_target(p, out.error, state.braking)) {
       // Far from the target the stage demands the speed limit outright (the braking curve
       // ends the move): the current limit accelerates, as the bound does.
       const float w_lim = speed_limit(p, out.error);
@@ -60,10 +68,14 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   out.current.w = l1.w;
   out.current.active = l1.active;
   out.w1 = l1.w;
-  out.braking_next = p.speed_limit_mode == SpeedLimitMode::BrakingCurve
-                         ? learn_from_step(p, braking.next, out.error, m.n_M, out.w1, accelerating,
-                                           out.speed.active)
-                         : braking.next;
+  out.braking_next = braking.next;
+  if (curve) {
+    // What the integrator holds with at rest on the target (5.114d read backwards).
+    const float i_integrator = (w_top - p.gains.K_theta * reference) / p.gains.k_i;
+    learn_from_step(p, out.braking_next, out.error, n, out.w1, accelerating, out.speed.active,
+                    i_integrator);
+    predict_motion(p, out.motion_next, out.braking_next, out.w1 / p.gains.k_i);
+  }
   if (integrator) {
     // (2.22): every limiter's difference e_i - w_i, weighted by 1/K_R (k_ci = 1/K_R, 2.20).
     out.correction = ((out.speed.e - out.speed.w) + (out.current.e - out.current.w)) / p.gains.K_R;

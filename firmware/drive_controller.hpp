@@ -359,7 +359,7 @@ class DriveController {
   // Reference and integrator that hold the present position without a bump.
   void hold_here() {
     reference_ = is_speed_control(parameters_.structure) ? 0.0F : measured_.theta_y;
-    state_ = {integrator_at_rest(parameters_, measured_.theta_y), {}};  // no load known yet
+    state_ = {integrator_at_rest(parameters_, measured_.theta_y), {}, {}};  // no load known yet
     stop_time_ = 0.0F;
   }
 
@@ -384,7 +384,9 @@ class DriveController {
       }
     }
     const ControlOutput out = control_step(parameters_, state_, measured_, in);
-    state_ = {out.x_R_next, out.braking_next};
+    state_.x_R = out.x_R_next;  // member by member: no temporary state to copy
+    state_.braking = out.braking_next;
+    state_.motion = out.motion_next;
     if (supervisor_.stop_requested() && in.speed_limit_scale == 0.0F &&
         std::fabs(measured_.n_M) <= standstill_speed()) {
       hold_here();

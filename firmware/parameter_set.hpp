@@ -21,7 +21,7 @@
 namespace slimo::firmware {
 
 inline constexpr std::uint32_t kParameterMagic = 0x4F4D4C53U;  // "SLMO"
-inline constexpr std::uint16_t kParameterVersion = 2;          // 2: the braking curve
+inline constexpr std::uint16_t kParameterVersion = 3;  // 2: the braking curve; 3: current_slew
 inline constexpr int kMaxSegments = 8;
 inline constexpr int kMaxDifferenceSamples = 8;
 
@@ -61,12 +61,15 @@ struct ParameterSet {
   std::uint8_t reserved[2];
 
   // Plant and measurement (per-unit, seconds).
-  float T_E;                // sampling period
-  float T_theta;            // Theta_n / Omega_n (5.15)
-  float N_cap;              // encoder counts per nominal displacement (5.16)
-  float k_t;                // stiffness for m_t = k_t (theta_M - theta_L) (6.97)
-  float T_m;                // inertia time constant of the observer model (5.13)
-  float phi;                // per-unit flux (m_e = phi i, 5.11)
+  float T_E;      // sampling period
+  float T_theta;  // Theta_n / Omega_n (5.15)
+  float N_cap;    // encoder counts per nominal displacement (5.16)
+  float k_t;      // stiffness for m_t = k_t (theta_M - theta_L) (6.97)
+  float T_m;      // inertia time constant of the observer model (5.13)
+  float phi;      // per-unit flux (m_e = phi i, 5.11)
+  // How fast the analog loop's current follows a step of its reference, per-unit a second:
+  // u_max / (r_a T_a), the rise of (5.46) (t_hg = |step| r_a T_a / u_max); 0: at once.
+  float current_slew;
   float observer_poles[3];  // s-plane, rad/s
 
   GainRecord<float> gains;  // the digital controller's (upper case, thesis convention)
@@ -90,7 +93,7 @@ struct ParameterSet {
 
 static_assert(std::is_trivially_copyable_v<ParameterSet>);
 static_assert(sizeof(ParameterSet) % 4 == 0);
-static_assert(sizeof(GainRecord<float>) == kGainCount * sizeof(float), "the layout of version 2");
+static_assert(sizeof(GainRecord<float>) == kGainCount * sizeof(float), "the layout of version 3");
 static_assert(offsetof(ParameterSet, crc) == sizeof(ParameterSet) - 4, "no padding");
 
 // Computes and stores the CRC (and magic, version, size).

@@ -102,6 +102,7 @@ void check_plant(const ParameterSet& p, Check& c) {
   } else {
     c.non_negative(p.k_t, ParameterField::k_t);
   }
+  c.non_negative(p.current_slew, ParameterField::CurrentSlew);
   if (p.speed_source == SpeedSource::Observer) {
     c.positive(p.T_m, ParameterField::T_m);
     c.positive(p.phi, ParameterField::phi);

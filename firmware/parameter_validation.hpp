@@ -48,6 +48,7 @@ enum class ParameterField : std::uint8_t {
   DacBits,  // the board's converter, checked against the set at load (validate_for_dac)
   DacFullScale,
   BrakingCurrent,
+  CurrentSlew,
 };
 
 enum class ParameterError : std::uint8_t {
@@ -149,6 +150,7 @@ struct EnumNames<firmware::ParameterField> {
       EnumName{firmware::ParameterField::DacBits, "dac_bits"},
       EnumName{firmware::ParameterField::DacFullScale, "dac_full_scale"},
       EnumName{firmware::ParameterField::BrakingCurrent, "braking_current"},
+      EnumName{firmware::ParameterField::CurrentSlew, "current_slew"},
   };
 };
 

@@ -52,6 +52,7 @@ firmware::ParameterSet to_firmware(const ParameterFile& p) {
   b.k_t = plant.kind == plant_models::PlantKind::TwoMass ? f(plant.k_t) : 0.0F;
   b.T_m = f(plant.total_mechanical_time_constant());
   b.phi = f(plant.phi);
+  b.current_slew = f(plant.u_max / (plant.r_a * plant.T_a));  // (5.46): t_hg = |step| / slew
   for (std::size_t i = 0; i < 3; ++i) {
     b.observer_poles[i] = f(p.measurement.observer_poles[i]);
   }

@@ -39,17 +39,23 @@ def cases():
     return out
 
 
+DESIGNS = {}  # (mode, i_max, n_max) -> (parameter file, mode used), made before the runs
+
+
 def design(slimo, scratch, mode, i_max, n_max):
-    path = os.path.join(scratch, f"set_{mode}_{i_max}_{n_max}.toml")
-    if not os.path.exists(path):
+    key = (mode, i_max, n_max)
+    if key not in DESIGNS:
+        path = os.path.join(scratch, f"set_{mode}_{i_max}_{n_max}.toml")
         done = subprocess.run([slimo, "design", "--i-max", str(i_max), "--n-max", str(n_max),
                                "--speed-limit", mode, "--params-out", path],
                               capture_output=True, text=True)
-        if done.returncode != 0:
-            if mode.startswith("segments:") and int(mode[9:]) > 1:
-                return design(slimo, scratch, f"segments:{int(mode[9:]) - 1}", i_max, n_max)
+        if done.returncode == 0:
+            DESIGNS[key] = (path, mode)
+        elif mode.startswith("segments:") and int(mode[9:]) > 1:
+            DESIGNS[key] = design(slimo, scratch, f"segments:{int(mode[9:]) - 1}", i_max, n_max)
+        else:
             raise SystemExit(done.stderr)
-    return path, mode
+    return DESIGNS[key]
 
 
 def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0, offset=0.0):
@@ -67,7 +73,10 @@ def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0, o
             "--set", f"T_m={T_M * tm}"]
     if load:
         args += ["--torque", str(load * i_max)]
-    j = json.loads(subprocess.run(args, capture_output=True, text=True).stdout)
+    done = subprocess.run(args, capture_output=True, text=True)
+    if not done.stdout:
+        raise SystemExit(f"{' '.join(args)}: exit {done.returncode}: {done.stderr.strip()}")
+    j = json.loads(done.stdout)
     overshoot = (j["overshoot_pct"] or 0.0) / 100.0 * abs(step) * COUNTS
     return j["time_optimal_ratio"], overshoot, j["current_limit_reversals"], used
 
@@ -82,7 +91,7 @@ def print_single(results):
         ok = meets(ratio, overshoot, reversals)
         missed += not ok
         shown = f"{ratio:.3f}" if ratio is not None else "not in position"
-        print(f"{case} {used}: ratio {shown}, overshoot {overshoot:.1f} counts, "
+        print(f"{case} {used}: ratio {shown}, overshoot {overshoot:.2f} counts, "
               f"{reversals} reversals{'' if ok else '  (misses)'}")
     print(f"{missed} of {len(results)} cases miss the targets")
 
@@ -97,7 +106,7 @@ def print_draws(results, draws):
         worst_overshoot = max(r[1] for r in runs)
         print(f"{case} {runs[0][3]}: {met} of {draws} meet the targets, ratio median "
               f"{ratios[draws // 2]:.3f} worst {ratios[-1]:.3f}, overshoot worst "
-              f"{worst_overshoot:.1f} counts")
+              f"{worst_overshoot:.2f} counts")
     print(f"{met_all} of {len(results)} runs meet the targets")
 
 
@@ -111,6 +120,8 @@ def main():
     offsets = [(j + 0.5) / draws for j in range(draws)] if draws > 1 else [0.0]
     jobs = [dict(case, offset=o) for case in cases() for o in offsets]
     with tempfile.TemporaryDirectory() as scratch, ThreadPoolExecutor(2) as pool:
+        for case in cases():  # each design once, before the runs that share it read it
+            design(slimo, scratch, sys.argv[2], case.get("i_max", 1.0), case.get("n_max", 0.6))
         results = list(pool.map(lambda c: run(slimo, scratch, sys.argv[2], **c), jobs))
     if draws == 1:
         print_single(results)

@@ -93,7 +93,8 @@ TEST(SilCli, TheBrakingCurveBringsTheBenchCloseToItsTimeOptimalBound) {
 // time-optimal bound*, docs/positioning/grid.py): an inertia 20 % off and a load of 0.3 either
 // way, the axis resting 0.2 s on its load before the step, stay within 1.06 times their own
 // bound for steps of 25 and 100 (the segments: up to 1.6 times, thousands of counts of
-// overshoot) and within four counts of overshoot. Issue 20's one count is not reached yet.
+// overshoot) and within a quarter count of issue 20's one count of overshoot (1.12 counts at
+// most: the hold's creep, README).
 TEST(SilCli, TheBrakingCurveLearnsTheInertiaAndTheLoadOfTheAxisItRuns) {
   const fs::path set = fs::path(SLIMO_TEST_OUTPUT_DIR) / "braking_curve_set.toml";
   ASSERT_EQ(run_slimo("design --speed-limit braking-curve --params-out " + set.string()).status, 0);
@@ -114,9 +115,34 @@ TEST(SilCli, TheBrakingCurveLearnsTheInertiaAndTheLoadOfTheAxisItRuns) {
     const std::string what = fmt::format("step {}, T_m x {}, m_r {}", a.step, a.inertia, a.load);
     ASSERT_FALSE(j["time_optimal_ratio"].is_null()) << what << j;
     EXPECT_LT(j["time_optimal_ratio"].get<double>(), 1.06) << what;
-    EXPECT_LT(j["overshoot_pct"].get<double>() / 100.0 * a.step * 1440, 4.0) << what;
+    EXPECT_LE(j["overshoot_pct"].get<double>() / 100.0 * a.step * 1440, 1.25) << what;
     EXPECT_LE(j["current_limit_reversals"].get<int>(), 1) << what;
   }
+}
+
+// A set point need not lie on a count boundary: moved by (j + 1/2) / 10 of a count, the bench's
+// step meets issue 20's targets (in position within 1.10 times its bound, at most one count of
+// overshoot and one current-limit reversal) in at least 8 of the 10 runs (README: 17 of 20 in
+// the grid's draws; each run's landing is a draw of a fraction of a count).
+TEST(SilCli, TheBrakingCurveLandsSetPointsInsideACount) {
+  const fs::path set = fs::path(SLIMO_TEST_OUTPUT_DIR) / "braking_curve_set.toml";
+  ASSERT_EQ(run_slimo("design --speed-limit braking-curve --params-out " + set.string()).status, 0);
+  int met = 0;
+  for (int j = 0; j < 10; ++j) {
+    const double step = 25.0 + (j + 0.5) / 10.0 / 1440.0;
+    const fs::path scenario =
+        write("braking_curve_inside.toml",
+              fmt::format("[run]\nduration = 0.85\n\n[[setpoint]]\nt = 0\nvalue = {:.9f}\n", step));
+    const auto r = run_slimo(
+        fmt::format("sil --json --params {} --scenario {}", set.string(), scenario.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j_ = r.json();
+    const double ratio =
+        j_["time_optimal_ratio"].is_null() ? 99.0 : j_["time_optimal_ratio"].get<double>();
+    const double overshoot = j_["overshoot_pct"].get<double>() / 100.0 * step * 1440;
+    met += ratio <= 1.10 && overshoot <= 1.0 && j_["current_limit_reversals"].get<int>() <= 1;
+  }
+  EXPECT_GE(met, 8);
 }
 
 // A run longer than two seconds of wall time says how far it is on stderr (the clock is read

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,11 @@ TEST(ParameterValidation, EveryRuleRejectsNamingItsField) {
       {"k_t two-mass", two_mass, [](ParameterSet& p) { p.k_t = 0.0F; }, "field k_t: out of range"},
       {"T_m observer", observer, [](ParameterSet& p) { p.T_m = 0.0F; }, "field T_m: out of range"},
       {"phi observer", observer, [](ParameterSet& p) { p.phi = -1.0F; }, "field phi: out of range"},
+      {"current slew negative", bench, [](ParameterSet& p) { p.current_slew = -1.0F; },
+       "field current_slew: out of range"},
+      {"current slew inf", bench,
+       [](ParameterSet& p) { p.current_slew = std::numeric_limits<float>::infinity(); },
+       "field current_slew: not a finite number"},
       {"observer pole", observer, [](ParameterSet& p) { p.observer_poles[2] = 10.0F; },
        "field observer_poles: out of range"},
       {"k_i", bench, [](ParameterSet& p) { p.gains.k_i = 0.0F; }, "field k_i: out of range"},

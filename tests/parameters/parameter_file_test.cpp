@@ -230,6 +230,15 @@ TEST(ParameterFile, TheBrakingCurrentBelongsToTheBrakingCurve) {
       std::string::npos);
 }
 
+// The analog loop's slew reaches the firmware from the set's plant: u_max / (r_a T_a), the
+// rise of (5.46) (the bench's t_hg of 0.815 ms for a step of one).
+TEST(ParameterFile, TheCurrentSlewIsThePlantsRise) {
+  const ParameterFile p = bench_set();
+  const double slew = p.plant.u_max / (p.plant.r_a * p.plant.T_a);
+  EXPECT_NEAR(1.0 / slew, 0.815e-3, 1e-6);
+  EXPECT_FLOAT_EQ(to_valid_firmware(p, "bench").current_slew, static_cast<float>(slew));
+}
+
 TEST(ParameterFile, EncoderCountsMustBeAWholeNumberInRange) {
   const std::string good = to_toml(bench_set());
   for (const std::string value : {"1440.5", "1e30", "0.5"}) {
