@@ -178,6 +178,19 @@ void predict_motion(const ParameterSet& p, MotionHistory& h, const BrakingState&
   h.speed += a_held * held;
 }
 
+float motion_speed(const ParameterSet& p, const MotionHistory& h, float theta_y, float measured_n) {
+  MotionHistory next;
+  return estimate_motion(p, h, theta_y, measured_n, next).n;
+}
+
+MotionHistory next_motion(const ParameterSet& p, const MotionHistory& h, const BrakingState& s,
+                          float theta_y, float measured_n, float current) {
+  MotionHistory next;
+  (void)estimate_motion(p, h, theta_y, measured_n, next);
+  predict_motion(p, next, s, current);
+  return next;
+}
+
 float planned_inertia(const ParameterSet& p, const BrakingState& s) {
   return p.T_m / s.acceleration_ratio;
 }

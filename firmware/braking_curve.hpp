@@ -128,6 +128,17 @@ void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, f
 // h's model advanced over the coming sample with the current demanded now.
 void predict_motion(const ParameterSet& p, MotionHistory& h, const BrakingState& s, float current);
 
+// The speed estimate_motion gives for the reading theta_y (the control law plans with it).
+[[nodiscard]] float motion_speed(const ParameterSet& p, const MotionHistory& h, float theta_y,
+                                 float measured_n);
+
+// The history after a step that read theta_y and demanded `current` with the braking state s
+// after it: kept apart from the control law's output, so that the modes without the braking
+// curve neither clear nor copy it every step.
+[[nodiscard]] MotionHistory next_motion(const ParameterSet& p, const MotionHistory& h,
+                                        const BrakingState& s, float theta_y, float measured_n,
+                                        float current);
+
 // The stage left to the speed limit: the state with no braking under way.
 [[nodiscard]] BrakingDemand no_braking(const BrakingState& state);
 

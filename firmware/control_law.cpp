@@ -23,8 +23,7 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   const float theta_y = curve ? m.theta_y + 0.5F / p.N_cap : m.theta_y;
   const float reference =
       curve ? held_target(p, in.reference, state.braking.approach) : in.reference;
-  const float n =
-      curve ? estimate_motion(p, state.motion, m.theta_y, m.n_M, out.motion_next).n : m.n_M;
+  const float n = curve ? motion_speed(p, state.motion, m.theta_y, m.n_M) : m.n_M;
   // The controlled quantity: the speed n (5.21) or the position theta_y (5.51, 6.93).
   out.error = speed_control ? in.reference - m.n_M : reference - theta_y;
   const BrakingDemand braking = curve && brakes_on_curve(p, in)
@@ -74,7 +73,6 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
     const float i_integrator = (w_top - p.gains.K_theta * reference) / p.gains.k_i;
     learn_from_step(p, out.braking_next, out.error, n, out.w1, accelerating, out.speed.active,
                     i_integrator);
-    predict_motion(p, out.motion_next, out.braking_next, out.w1 / p.gains.k_i);
   }
   if (integrator) {
     // (2.22): every limiter's difference e_i - w_i, weighted by 1/K_R (k_ci = 1/K_R, 2.20).

@@ -39,7 +39,7 @@ struct Measurements {
 struct ControllerState {
   float x_R = 0.0F;      // digital integrator (4.39)
   BrakingState braking;  // the braking curve's (braking_curve.hpp)
-  MotionHistory motion;  // the braking curve's motion estimate (braking_curve.hpp)
+  MotionHistory motion;  // the braking curve's motion estimate (braking_curve.hpp, next_motion)
 };
 
 struct ControlInputs {
@@ -58,7 +58,6 @@ struct ControlOutput {
   float w1 = 0.0F;            // current reference, |w_1| <= k_i i_max
   float x_R_next = 0.0F;      // integrator after the step (2.22)
   BrakingState braking_next;  // the braking curve's state after the step
-  MotionHistory motion_next;  // its motion estimate's
   float error = 0.0F;         // e = reference - y (2.29)
   float correction = 0.0F;    // (1/K_R) sum (e_i - w_i)
   StageSignals speed;         // L_n (not used by the speed structure)

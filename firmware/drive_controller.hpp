@@ -198,15 +198,8 @@ class DriveController {
     measure();
     apply_due_setpoints();
     detect_faults();
-    ControlOutput out;
     excited_ = false;
-    if (supervisor_.identifying()) {
-      out = excite();
-    } else if (supervisor_.controlling() && valid_) {
-      out = control();
-    } else {
-      track();
-    }
+    const ControlOutput out = step_output();
     write_output(out);
     const std::uint32_t end = timer.now_ticks();
     const bool overrun = telemetry_.timing.record(start, end, deadline_ticks());
@@ -383,10 +376,14 @@ class DriveController {
         in.reference = reference_ * in.speed_limit_scale;  // ramp the speed set point
       }
     }
-    const ControlOutput out = control_step(parameters_, state_, measured_, in);
+    ControlOutput out = control_step(parameters_, state_, measured_, in);
+    if (parameters_.speed_limit_mode == SpeedLimitMode::BrakingCurve &&
+        !is_speed_control(parameters_.structure)) {  // its motion estimate, from the old state
+      state_.motion = next_motion(parameters_, state_.motion, out.braking_next, measured_.theta_y,
+                                  measured_.n_M, out.w1 / parameters_.gains.k_i);
+    }
     state_.x_R = out.x_R_next;  // member by member: no temporary state to copy
     state_.braking = out.braking_next;
-    state_.motion = out.motion_next;
     if (supervisor_.stop_requested() && in.speed_limit_scale == 0.0F &&
         std::fabs(measured_.n_M) <= standstill_speed()) {
       hold_here();
@@ -427,6 +424,19 @@ class DriveController {
     out.current.active = out.w1 != w;
     excited_ = true;
     return out;
+  }
+
+  // This step's output: the identification's, the control law's, or none while the axis is
+  // tracked (each built in place: no copy of the output in the step).
+  ControlOutput step_output() {
+    if (supervisor_.identifying()) {
+      return excite();
+    }
+    if (supervisor_.controlling() && valid_) {
+      return control();
+    }
+    track();
+    return {};
   }
 
   // One count per step: the speed quantum of (3.9) with m = 1.
