@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "firmware/limiter.hpp"
 #include "firmware/measurement.hpp"
 
 namespace slimo::firmware {
@@ -16,11 +17,6 @@ float count_floor(float c) {
   }
   const auto whole = static_cast<float>(static_cast<std::int32_t>(c));  // toward zero
   return whole > c ? whole - 1.0F : whole;
-}
-
-// The value within [-limit, limit].
-float clamp(float v, float limit) {
-  return v > limit ? limit : (v < -limit ? -limit : v);
 }
 
 // The distance over which a sample's braking at a_b stops the axis: a_b T_E^2 / (2 T_theta).
@@ -52,7 +48,7 @@ bool reaches_curve(const ParameterSet& p, float distance, float speed, float dir
 float within_current_limit(const ParameterSet& p, float along, float direction, float i_hold,
                            float T_m) {
   const float current = direction * T_m * along / p.phi + i_hold;
-  return direction * (clamp(current, p.i_max) - i_hold) * p.phi / T_m;
+  return direction * (apply_limit(current, p.i_max).w - i_hold) * p.phi / T_m;
 }
 
 // The landing's last current: the one whose impulse, from the first sample's current `first`
@@ -70,14 +66,14 @@ float landing_current(const ParameterSet& p, float first, float planned, float i
   const float wanted = (planned - i_hold) * T;
   float u = planned - i_hold;
   for (int k = 0; k < 2; ++k) {
-    const float rise = clamp(u - u1, S * T);
+    const float rise = apply_limit(u - u1, S * T).w;
     u = u1 + rise;
     const float impulse =
         u * T - rise * std::fabs(rise) / (2.0F * S) + u * std::fabs(u) / (2.0F * S);
     const float slope = T - std::fabs(rise) / S + std::fabs(u) / S;
     u -= (impulse - wanted) / slope;
   }
-  return i_hold + u1 + clamp(u - u1, S * T);
+  return i_hold + u1 + apply_limit(u - u1, S * T).w;
 }
 
 // The weights of the least-squares parabola's slope at the newest of kMotionSamples values, the
@@ -107,6 +103,10 @@ inline constexpr std::array<float, kMotionSamples> kSlopeWeights = slope_weights
 
 }  // namespace
 
+bool uses_braking_curve(const ParameterSet& p) {
+  return p.speed_limit_mode == SpeedLimitMode::BrakingCurve && !is_speed_control(p.structure);
+}
+
 float held_target(const ParameterSet& p, float theta_c, float direction) {
   const float c = theta_c * p.N_cap;
   const float first = count_floor(c);
@@ -122,34 +122,35 @@ float held_target(const ParameterSet& p, float theta_c, float direction) {
   return 0.5F * (low + high) / p.N_cap;
 }
 
-MotionEstimate estimate_motion(const ParameterSet& p, const MotionHistory& r, float theta_y,
-                               float measured_n, MotionHistory& next) {
+MotionEstimate estimate_motion(const ParameterSet& p, MotionHistory& h, float theta_y,
+                               float measured_n) {
   MotionEstimate m;
-  const float newest = theta_y - r.position;  // this reading's residual; r's are one older
-  next.filled =
-      static_cast<std::uint8_t>(r.filled < kMotionSamples ? r.filled + 1U : kMotionSamples);
-  m.valid = next.filled == kMotionSamples;
+  const float newest = theta_y - h.position;  // this reading's residual; h's are one older
+  h.filled = static_cast<std::uint8_t>(h.filled < kMotionSamples ? h.filled + 1U : kMotionSamples);
+  m.valid = h.filled == kMotionSamples;
   // The residuals' slope per sample: the fit's, or what the measured speed says.
-  float slope = (measured_n - r.speed) * p.T_E / p.T_theta;
+  float slope = (measured_n - h.speed) * p.T_E / p.T_theta;
   if (m.valid) {
     slope = kSlopeWeights[0] * newest;
     for (std::size_t j = 1; j < kMotionSamples; ++j) {
-      slope += kSlopeWeights[j] * r.residuals[j - 1];
+      slope += kSlopeWeights[j] * h.residuals[j - 1];
     }
   }
-  m.n = r.speed + slope * p.T_theta / p.T_E;
+  m.n = h.speed + slope * p.T_theta / p.T_E;
   // The model anchored on this reading and this speed: its motion moves by a line, which each
   // fit takes whole, so the residuals (shifted by one, the newest first) lose that line and
   // stay small.
-  float line = -newest;  // the line's value j samples back, negated: slope j - newest
+  float line = -newest;          // the line's value j samples back, negated
+  float older = h.residuals[0];  // the residual that moves to j (shifted by one)
   for (std::size_t j = 1; j < kMotionSamples; ++j) {
+    const float here = h.residuals[j];
     line += slope;
-    next.residuals[j] = r.residuals[j - 1] + line;
+    h.residuals[j] = older + line;
+    older = here;
   }
-  next.residuals[0] = 0.0F;
-  next.position = theta_y;
-  next.speed = m.n;
-  next.current = r.current;
+  h.residuals[0] = 0.0F;
+  h.position = theta_y;
+  h.speed = m.n;
   return m;
 }
 
@@ -176,19 +177,6 @@ void predict_motion(const ParameterSet& p, MotionHistory& h, const BrakingState&
   distance += held * (h.speed + 0.5F * a_held * held);
   h.position += distance / p.T_theta;
   h.speed += a_held * held;
-}
-
-float motion_speed(const ParameterSet& p, const MotionHistory& h, float theta_y, float measured_n) {
-  MotionHistory next;
-  return estimate_motion(p, h, theta_y, measured_n, next).n;
-}
-
-MotionHistory next_motion(const ParameterSet& p, const MotionHistory& h, const BrakingState& s,
-                          float theta_y, float measured_n, float current) {
-  MotionHistory next;
-  (void)estimate_motion(p, h, theta_y, measured_n, next);
-  predict_motion(p, next, s, current);
-  return next;
 }
 
 float planned_inertia(const ParameterSet& p, const BrakingState& s) {
@@ -230,13 +218,12 @@ void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, f
                      bool accelerating_stage, bool stage_limited, float i_integrator) {
   const float i_hold = s.i_hold;
   learn_acceleration(p, s, n, w1, accelerating_stage);
-  const float near = kRestCounts / p.N_cap;
-  if (!stage_limited && std::fabs(e) <= near) {
+  if (std::fabs(e) > kRestCounts / p.N_cap) {
+    s.approach = e > 0.0F ? 1.0F : -1.0F;
+  } else if (!stage_limited) {
     // The integrator's current, not w_1: its feedback of the count changes in a hold's limit
     // cycle would bias a low-pass of w_1, the integrator's share is their mean (5.114d).
     s.i_hold += kHoldFilter * (i_integrator - i_hold);  // (5.61a)
-  } else if (std::fabs(e) > near) {
-    s.approach = e > 0.0F ? 1.0F : -1.0F;
   }
 }
 

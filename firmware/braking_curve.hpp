@@ -120,24 +120,16 @@ void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, f
 // least-squares parabola through the readings less the motion the demanded currents cause on
 // the planned axis (d n/dt = phi (i - i_hold) / T_m with the analog loop's rise at
 // current_slew, 5.46); its free parabola takes what the model leaves out (an inertia or a load
-// that differ). Until kMotionSamples readings are in, measured_n. `next` is h with the reading,
-// its model anchored on it and on the speed.
-[[nodiscard]] MotionEstimate estimate_motion(const ParameterSet& p, const MotionHistory& h,
-                                             float theta_y, float measured_n, MotionHistory& next);
+// that differ). Until kMotionSamples readings are in, measured_n. h takes the reading, its
+// model anchored on it and on the speed; the drive keeps h, as it keeps its speed observer.
+[[nodiscard]] MotionEstimate estimate_motion(const ParameterSet& p, MotionHistory& h, float theta_y,
+                                             float measured_n);
 
 // h's model advanced over the coming sample with the current demanded now.
 void predict_motion(const ParameterSet& p, MotionHistory& h, const BrakingState& s, float current);
 
-// The speed estimate_motion gives for the reading theta_y (the control law plans with it).
-[[nodiscard]] float motion_speed(const ParameterSet& p, const MotionHistory& h, float theta_y,
-                                 float measured_n);
-
-// The history after a step that read theta_y and demanded `current` with the braking state s
-// after it: kept apart from the control law's output, so that the modes without the braking
-// curve neither clear nor copy it every step.
-[[nodiscard]] MotionHistory next_motion(const ParameterSet& p, const MotionHistory& h,
-                                        const BrakingState& s, float theta_y, float measured_n,
-                                        float current);
+// Whether the set's control law runs the braking curve: its mode on a position structure.
+[[nodiscard]] bool uses_braking_curve(const ParameterSet& p);
 
 // The stage left to the speed limit: the state with no braking under way.
 [[nodiscard]] BrakingDemand no_braking(const BrakingState& state);

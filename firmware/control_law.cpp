@@ -19,11 +19,11 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   // The braking curve's loop regulates the middle of the count read (5.16) to the position it
   // holds for theta_c (braking_curve.hpp), and plans with the motion estimate's speed; it
   // brakes in normal running only (brakes_on_curve).
-  const bool curve = !speed_control && p.speed_limit_mode == SpeedLimitMode::BrakingCurve;
+  const bool curve = uses_braking_curve(p);
   const float theta_y = curve ? m.theta_y + 0.5F / p.N_cap : m.theta_y;
   const float reference =
       curve ? held_target(p, in.reference, state.braking.approach) : in.reference;
-  const float n = curve ? motion_speed(p, state.motion, m.theta_y, m.n_M) : m.n_M;
+  const float n = curve ? m.n_plan : m.n_M;
   // The controlled quantity: the speed n (5.21) or the position theta_y (5.51, 6.93).
   out.error = speed_control ? in.reference - m.n_M : reference - theta_y;
   const BrakingDemand braking = curve && brakes_on_curve(p, in)

@@ -34,12 +34,12 @@ struct Measurements {
   float n_M = 0.0F;      // motor speed as measured (rigid: the speed n)
   float n_L = 0.0F;      // load speed as measured
   float m_t = 0.0F;      // transmitted torque k_t (theta_M - theta_L) (6.97)
+  float n_plan = 0.0F;   // the braking curve's motion estimate of n (estimate_motion)
 };
 
 struct ControllerState {
   float x_R = 0.0F;      // digital integrator (4.39)
   BrakingState braking;  // the braking curve's (braking_curve.hpp)
-  MotionHistory motion;  // the braking curve's motion estimate (braking_curve.hpp, next_motion)
 };
 
 struct ControlInputs {

@@ -352,7 +352,8 @@ class DriveController {
   // Reference and integrator that hold the present position without a bump.
   void hold_here() {
     reference_ = is_speed_control(parameters_.structure) ? 0.0F : measured_.theta_y;
-    state_ = {integrator_at_rest(parameters_, measured_.theta_y), {}, {}};  // no load known yet
+    state_ = {integrator_at_rest(parameters_, measured_.theta_y), {}};  // no load known yet
+    motion_ = {};
     stop_time_ = 0.0F;
   }
 
@@ -376,11 +377,13 @@ class DriveController {
         in.reference = reference_ * in.speed_limit_scale;  // ramp the speed set point
       }
     }
+    const bool curve = uses_braking_curve(parameters_);
+    if (curve) {  // the speed the braking curve plans with, then the motion of this step's w_1
+      measured_.n_plan = estimate_motion(parameters_, motion_, measured_.theta_y, measured_.n_M).n;
+    }
     ControlOutput out = control_step(parameters_, state_, measured_, in);
-    if (parameters_.speed_limit_mode == SpeedLimitMode::BrakingCurve &&
-        !is_speed_control(parameters_.structure)) {  // its motion estimate, from the old state
-      state_.motion = next_motion(parameters_, state_.motion, out.braking_next, measured_.theta_y,
-                                  measured_.n_M, out.w1 / parameters_.gains.k_i);
+    if (curve) {
+      predict_motion(parameters_, motion_, out.braking_next, out.w1 / parameters_.gains.k_i);
     }
     state_.x_R = out.x_R_next;  // member by member: no temporary state to copy
     state_.braking = out.braking_next;
@@ -502,6 +505,7 @@ class DriveController {
   SetpointQueue queue_;
   ControllerState state_;
   Measurements measured_;
+  MotionHistory motion_;  // the braking curve's motion estimate (estimate_motion)
   FaultCode encoder_jump_ = FaultCode::None;
   float theta_M_ = 0.0F, theta_L_ = 0.0F;
   float reference_ = 0.0F;

@@ -166,8 +166,8 @@ TEST(BrakingCurve, TheControlLawPutsTheDemandOnTheCurrentLimiterAndHandsOverBump
   BrakingState braking_state;
   braking_state.phase = BrakingPhase::Braking;
   braking_state.i_hold = 0.05F;
-  const ControllerState s{100.0F, braking_state, {}};
-  const ControlOutput braking = control_step(p, s, {theta_c - e, n, 0.0F, 0.0F}, {theta_c});
+  const ControllerState s{100.0F, braking_state};
+  const ControlOutput braking = control_step(p, s, {theta_c - e, n, 0.0F, 0.0F, n}, {theta_c});
   ASSERT_TRUE(braking.braking);
   EXPECT_TRUE(braking.speed.active);
   // The error from the middle of the count read (theta_c on a count boundary is held).
@@ -185,13 +185,13 @@ TEST(BrakingCurve, TheControlLawPutsTheDemandOnTheCurrentLimiterAndHandsOverBump
 TEST(BrakingCurve, AtRestTheHoldingCurrentIsLearnedFromTheIntegrator) {
   const ParameterSet p = curve_set();
   const float theta_c = 1.0F, i_s = 0.3F;
-  ControllerState s{integrator_at_rest(p, theta_c, i_s), {}, {}};
+  ControllerState s{integrator_at_rest(p, theta_c, i_s), {}};
   for (int k = 0; k < 100; ++k) {  // the integrator holds the load with k_i i_s (5.114d)
     s.braking = control_step(p, s, {theta_c, 0.0F, 0.0F, 0.0F}, {theta_c}).braking_next;
   }
   EXPECT_NEAR(s.braking.i_hold, i_s, 1e-3F);
   // Moving, nothing is learned.
-  const ControlOutput moving = control_step(p, s, {0.5F, 0.1F, 0.0F, 0.0F}, {theta_c});
+  const ControlOutput moving = control_step(p, s, {0.5F, 0.1F, 0.0F, 0.0F, 0.1F}, {theta_c});
   EXPECT_FLOAT_EQ(moving.braking_next.i_hold, s.braking.i_hold);
 }
 
@@ -226,16 +226,14 @@ TEST(BrakingCurve, TheMotionEstimateSeesTheSpeedTheCountsHide) {
     const float reading = std::floor(static_cast<float>(theta) * p.N_cap) / p.N_cap;
     const float difference = k > 0 ? (reading - previous) * p.T_theta / p.T_E : 0.0F;  // (3.7)
     previous = reading;
-    MotionHistory next;
-    const MotionEstimate m = estimate_motion(p, history, reading, difference, next);
+    const MotionEstimate m = estimate_motion(p, history, reading, difference);
     if (k >= kMotionSamples) {
       ASSERT_TRUE(m.valid);
       worst = std::fmax(worst, std::fabs(m.n - static_cast<float>(n)));
       worst_difference = std::fmax(worst_difference, std::fabs(difference - static_cast<float>(n)));
     }
     const float current = -0.3F - 0.1F * static_cast<float>(k % 3);
-    predict_motion(p, next, s, current);
-    history = next;
+    predict_motion(p, history, s, current);
     const double a = (p.phi * current - load) / T_m;  // the true axis (5.13), exactly
     theta += (n * T + 0.5 * a * T * T) / p.T_theta;
     n += a * T;

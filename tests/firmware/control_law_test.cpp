@@ -16,7 +16,7 @@ ParameterSet bench() {
 TEST(ControlLaw, ChainOutOfLimitationIsTheStateFeedback) {
   const ParameterSet p = bench();
   const Measurements m{0.01F, 0.002F, 0.0F, 0.0F};
-  const ControllerState s{0.3F, {}, {}};
+  const ControllerState s{0.3F, {}};
   const ControlOutput out = control_step(p, s, m, {0.04F});
   // w_1 = K_w theta_c + K_R x_R - K_theta theta - K_n n (5.130)
   const float expected =
@@ -33,12 +33,12 @@ TEST(ControlLaw, CorrectionPutsTheActiveLimiterInputOnItsOutput) {
   // by (1/K_R) sum (e_i - w_i) the limiter inputs equal their outputs (2.19-2.22).
   const ParameterSet p = bench();
   const Measurements m{0.2F, 0.1F, 0.0F, 0.0F};
-  const ControllerState s{0.0F, {}, {}};
+  const ControllerState s{0.0F, {}};
   const ControlInputs in{25.0F};
   const ControlOutput out = control_step(p, s, m, in);
   ASSERT_TRUE(out.current.active);
   ASSERT_TRUE(out.speed.active);
-  const ControllerState corrected{s.x_R - out.correction, {}, {}};  // x'_R[k] (2.20)
+  const ControllerState corrected{s.x_R - out.correction, {}};  // x'_R[k] (2.20)
   const ControlOutput again = control_step(p, corrected, m, in);
   EXPECT_NEAR(again.speed.e, again.speed.w, 1e-4F);
   EXPECT_NEAR(again.current.e, again.current.w, 1e-4F);
@@ -53,16 +53,16 @@ TEST(ControlLaw, SampledIntegratorPoleInLimitationIsAtTheOrigin) {
   const ParameterSet p = bench();
   const Measurements m{1.0F, 0.6F, 0.0F, 0.0F};
   const ControlInputs in{25.0F};
-  const float base = control_step(p, {2.0F, {}, {}}, m, in).x_R_next;
-  const float perturbed = control_step(p, {2.5F, {}, {}}, m, in).x_R_next;
-  ASSERT_TRUE(control_step(p, {2.5F, {}, {}}, m, in).speed.active);
+  const float base = control_step(p, {2.0F, {}}, m, in).x_R_next;
+  const float perturbed = control_step(p, {2.5F, {}}, m, in).x_R_next;
+  ASSERT_TRUE(control_step(p, {2.5F, {}}, m, in).speed.active);
   EXPECT_NEAR((perturbed - base) / 0.5F, 0.0F, 1e-4F);
 }
 
 TEST(ControlLaw, CurrentReferenceNeverExceedsTheLimit) {
   const ParameterSet p = bench();
   for (const float theta_c : {-100.0F, -1.0F, 0.0F, 1.0F, 100.0F}) {
-    const ControlOutput out = control_step(p, {0.0F, {}, {}}, {}, {theta_c});
+    const ControlOutput out = control_step(p, {0.0F, {}}, {}, {theta_c});
     EXPECT_LE(std::fabs(out.w1), p.gains.k_i * p.i_max);
   }
 }
@@ -72,7 +72,7 @@ TEST(ControlLaw, ControlledStopRampsTheSpeedLimitToZero) {
   const Measurements m{0.0F, 0.0F, 0.0F, 0.0F};
   ControlInputs in{5.0F};
   in.speed_limit_scale = 0.0F;
-  const ControlOutput out = control_step(p, {0.0F, {}, {}}, m, in);
+  const ControlOutput out = control_step(p, {0.0F, {}}, m, in);
   EXPECT_EQ(out.speed.w, 0.0F);  // no speed allowed: w_n = 0, braking only
   EXPECT_TRUE(out.speed.active);
 }
@@ -84,7 +84,7 @@ TEST(ControlLaw, TwoMassCompleteFeedsBackTheTransmittedTorque) {
   spec.design.poles = testing::aligned5(148);
   const ParameterSet p = testing::firmware_set(spec);
   const Measurements m{0.0F, 0.0F, 0.0F, 0.01F};
-  const ControlOutput out = control_step(p, {integrator_at_rest(p, 0.0F), {}, {}}, m, {0.0F});
+  const ControlOutput out = control_step(p, {integrator_at_rest(p, 0.0F), {}}, m, {0.0F});
   EXPECT_NEAR(out.current.e, -p.gains.K_mt * 0.01F, 1e-6F);  // (6.97)
 }
 
@@ -92,7 +92,7 @@ TEST(ControlLaw, EnablingAtRestIsBumpless) {
   const ParameterSet p = bench();
   const float theta = 3.7F;
   const ControlOutput out =
-      control_step(p, {integrator_at_rest(p, theta), {}, {}}, {theta, 0.0F, 0.0F, 0.0F}, {theta});
+      control_step(p, {integrator_at_rest(p, theta), {}}, {theta, 0.0F, 0.0F, 0.0F}, {theta});
   EXPECT_NEAR(out.w1, 0.0F, 1e-5F);
 }
 
