@@ -30,8 +30,21 @@ float limit_acceleration(const ParameterSet& p, float direction, float i_hold, f
   return (p.phi * p.i_max - direction * p.phi * i_hold) / T_m;
 }
 
-// Whether the axis, a sample later, is on or beyond the ideal characteristic (5.93): below
-// n_max the stage still accelerates it at the current limit during that sample.
+// The distance (in n seconds, T_theta e) the sampled braking at the deceleration d covers from
+// the speed v: N - 1 samples at d and the rest of v in the last, N = ceil(v / (d T_E)) (the
+// current is held through a sample). It is the ideal characteristic's v^2 / (2 d) (5.88) plus
+// d T_E^2 f (1 - f) / 2, f = N - v / (d T_E): at most an eighth of a sample's braking more.
+float sampled_braking_distance(const ParameterSet& p, float v, float d) {
+  const float T = p.T_E;
+  const float samples = v / (d * T);
+  const float f = count_floor(samples) + 1.0F - samples;
+  const float fraction = f < 1.0F ? f : 0.0F;  // samples whole: the last at d too
+  return v * v / (2.0F * d) + d * T * T * fraction * (1.0F - fraction) / 2.0F;
+}
+
+// Whether the axis, a sample later, is on or beyond the sampled braking characteristic at a_b
+// (5.93 in whole samples): below n_max the stage still accelerates it at the current limit
+// during that sample.
 bool reaches_curve(const ParameterSet& p, float distance, float speed, float direction, float a_b,
                    const BrakingState& s) {
   const float T = p.T_E;
@@ -40,40 +53,116 @@ bool reaches_curve(const ParameterSet& p, float distance, float speed, float dir
                           : 0.0F;
   const float speed_ahead = speed + a_now * T;
   const float ahead = distance - (speed * T + 0.5F * a_now * T * T) / p.T_theta;
-  return ahead <= 0.0F || speed_ahead >= std::sqrt(2.0F * p.T_theta * a_b * ahead);  // (5.93)
+  return ahead <= 0.0F || p.T_theta * ahead <= sampled_braking_distance(p, speed_ahead, a_b);
 }
 
-// The acceleration along the motion `along`, or the nearest the current limit allows with the
-// load held (5.85): the landing's second sample then stops what the first could not.
-float within_current_limit(const ParameterSet& p, float along, float direction, float i_hold,
-                           float T_m) {
-  const float current = direction * T_m * along / p.phi + i_hold;
-  return direction * (apply_limit(current, p.i_max).w - i_hold) * p.phi / T_m;
-}
+// The braking that stops the axis on the target from the speed v at the distance e, in whole
+// samples: N - 1 at the deceleration d and the rest of v in the last (sampled_braking_distance),
+// which covers T_theta e = (N - 1/2) v T_E - d T_E^2 N (N - 1) / 2 (5.88 summed sample by
+// sample). N is ceil(r) of r = v / (d T_E), which lies within a quarter sample below the ideal
+// characteristic's 2 T_theta e / (v T_E): the two counts of samples around it are tried.
+struct SampledBraking {
+  float deceleration = 0.0F;
+  float samples = 2.0F;  // N, at least two
+};
 
-// The landing's last current: the one whose impulse, from the first sample's current `first`
-// through this sample and back to i_hold when the linear loop takes over, is the sample's
-// `planned` current held for T_E. The analog loop moves its current at current_slew (5.46), so
-// a step u - u_1 gives up (u - u_1) |u - u_1| / (2 slew) of the impulse and the return adds
-// u |u| / (2 slew) (u = i - i_hold): solved by Newton's method, the step within one sample.
-float landing_current(const ParameterSet& p, float first, float planned, float i_hold) {
-  if (!(p.current_slew > 0.0F)) {
-    return planned;
-  }
-  const float S = p.current_slew;
+SampledBraking sampled_braking(const ParameterSet& p, float e, float v) {
   const float T = p.T_E;
-  const float u1 = first - i_hold;
-  const float wanted = (planned - i_hold) * T;
-  float u = planned - i_hold;
-  for (int k = 0; k < 2; ++k) {
-    const float rise = apply_limit(u - u1, S * T).w;
-    u = u1 + rise;
-    const float impulse =
-        u * T - rise * std::fabs(rise) / (2.0F * S) + u * std::fabs(u) / (2.0F * S);
-    const float slope = T - std::fabs(rise) / S + std::fabs(u) / S;
-    u -= (impulse - wanted) / slope;
+  const float D = p.T_theta * e;
+  const float top = count_floor(2.0F * D / (v * T)) + 1.0F;
+  for (float N = top; N >= top - 1.0F && N >= 2.0F; N -= 1.0F) {
+    const float d = 2.0F * ((N - 0.5F) * v * T - D) / (T * T * N * (N - 1.0F));
+    if (d > 0.0F && (N - 1.0F) * d * T <= v && v <= N * d * T) {
+      return {d, N};
+    }
   }
-  return i_hold + u1 + apply_limit(u - u1, S * T).w;
+  // Within two samples of the stop (or rounding at a whole count of samples): the ideal
+  // characteristic's deceleration (5.88 with n_1 = 0), its samples rounded up.
+  const float ideal = v * v / (2.0F * D);
+  const float N = count_floor(v / (ideal * T)) + 1.0F;
+  return {ideal, N > 2.0F ? N : 2.0F};
+}
+
+// A current's move from a to b begun at tau through the analog loop's slew S (5.46), against
+// an instant step: the charge it leaves out, q = (b - a) |b - a| / (2 S), and that charge's
+// first moment, q tau + (b - a)^3 / (6 S^2) (a triangle whose centroid lies a third of its
+// rise after tau); with their derivatives by b (by a they are the negatives).
+struct SlewDeficit {
+  float charge = 0.0F, moment = 0.0F, d_charge = 0.0F, d_moment = 0.0F;
+};
+
+SlewDeficit slew_deficit(float a, float b, float tau, float S) {
+  SlewDeficit d;
+  if (S > 0.0F) {
+    const float step = b - a;
+    const float size = std::fabs(step);
+    d.charge = step * size / (2.0F * S);
+    d.moment = d.charge * tau + step * step * step / (6.0F * S * S);
+    d.d_charge = size / S;
+    d.d_moment = tau * size / S + step * step / (2.0F * S * S);
+  }
+  return d;
+}
+
+// The landing's two currents along the motion, relative to i_hold: u1 now, u2 the next sample.
+// The current x(t) = i - i_hold, moving through the slew from c0 to u1, to u2 at T_E and back
+// to 0 at 2 T_E when the linear loop takes over, stops the axis moving at v on the target
+// D = T_theta e ahead when  g int x dt = -v  and  g int t x dt = -D  (d n/dt = g x with
+// g = phi / T_m, 5.85; from now to rest the axis covers v t_end + g int (t_end - t) x dt).
+// Newton's method from the instant steps' solution, the two-sample dead beat
+// g u1 = (D - 1.5 v T_E) / T_E^2, g u2 = -(v + g u1 T_E) / T_E. A u1 beyond the current limit
+// is clipped; u2 then stops the speed alone.
+struct LandingCurrents {
+  float first = 0.0F, second = 0.0F;
+};
+
+LandingCurrents landing_currents(const ParameterSet& p, float c0, float v, float D, float g,
+                                 float u1_low, float u1_high) {
+  const float T = p.T_E;
+  const float S = p.current_slew;
+  const float charge = -v / g;              // int x dt
+  const float moment = -D / g;              // int t x dt
+  const float A = charge / T;               // u1 + u2 without slew
+  const float B = 2.0F * moment / (T * T);  // u1 + 3 u2 without slew
+  LandingCurrents u{A - 0.5F * (B - A), 0.5F * (B - A)};
+  bool clipped = false;
+  for (int k = 0; k < 2; ++k) {
+    if (u.first < u1_low || u.first > u1_high) {
+      u.first = u.first < u1_low ? u1_low : u1_high;
+      clipped = true;
+    }
+    const SlewDeficit d1 = slew_deficit(c0, u.first, 0.0F, S);
+    const SlewDeficit d2 = slew_deficit(u.first, u.second, T, S);
+    const SlewDeficit d3 = slew_deficit(u.second, 0.0F, 2.0F * T, S);
+    const float f0 = T * (u.first + u.second) - d1.charge - d2.charge - d3.charge - charge;
+    const float f1 =
+        0.5F * T * T * (u.first + 3.0F * u.second) - d1.moment - d2.moment - d3.moment - moment;
+    const float j02 = T - d2.d_charge + d3.d_charge;
+    if (clipped) {  // the speed alone, with u2
+      u.second -= f0 / j02;
+      continue;
+    }
+    const float j01 = T - d1.d_charge + d2.d_charge;
+    const float j11 = 0.5F * T * T - d1.d_moment + d2.d_moment;
+    const float j12 = 1.5F * T * T - d2.d_moment + d3.d_moment;
+    const float det = j01 * j12 - j02 * j11;
+    u.first -= (f0 * j12 - j02 * f1) / det;
+    u.second -= (j01 * f1 - j11 * f0) / det;
+  }
+  return u;
+}
+
+// The acceleration (twice the x^2 coefficient) of the least-squares parabola through m values
+// y_j at x = j = 0 .. m - 1, from the sums of y, x y and x^2 y: the projection on the discrete
+// orthogonal polynomial of degree 2, P_2(j) = 6 j^2 - 6 (m - 1) j + (m - 1)(m - 2), whose
+// squares sum to m (m^2 - 1)(m^2 - 4) / 5.
+float fitted_acceleration(const float (&sums)[3], float m) {
+  if (m < 3.0F) {
+    return 0.0F;
+  }
+  const float projection =
+      6.0F * sums[2] - 6.0F * (m - 1.0F) * sums[1] + (m - 1.0F) * (m - 2.0F) * sums[0];
+  return 60.0F * projection / (m * (m * m - 1.0F) * (m * m - 4.0F));
 }
 
 // The weights of the least-squares parabola's slope at the newest of kMotionSamples values, the
@@ -190,34 +279,46 @@ float planned_deceleration(const ParameterSet& p, float direction, const Braking
   return (torque > floor ? torque : floor) / planned_inertia(p, s);
 }
 
-void learn_acceleration(const ParameterSet& p, BrakingState& s, float n, float w1,
+void learn_acceleration(const ParameterSet& p, BrakingState& s, float e, float n, float w1,
                         bool accelerating_stage) {
   const float limit = p.gains.k_i * p.i_max;
   const float direction = n > 0.0F ? 1.0F : -1.0F;
   const bool at_limit = accelerating_stage && direction * w1 >= limit * (1.0F - 1e-6F) &&
                         std::fabs(n) < 0.95F * p.n_max;
-  if (at_limit && s.samples_at_limit >= 2) {
-    // The change of n over the last sample at the limit, against the design's T_m's (5.85).
-    const float measured = direction * (n - s.previous_speed) / p.T_E;
-    const float modelled = limit_acceleration(p, direction, s.i_hold, p.T_m);
-    if (modelled > 0.0F) {
-      float ratio =
-          s.acceleration_ratio + kRatioFilter * (measured / modelled - s.acceleration_ratio);
-      ratio = ratio < kRatioMin ? kRatioMin : ratio;
-      s.acceleration_ratio = ratio > kRatioMax ? kRatioMax : ratio;
+  // This reading follows a whole sample at the limit (the first, through the current's rise,
+  // only moves the parabola): the fit takes it, up to kFitSamples.
+  const std::uint8_t j = s.samples_at_limit;
+  if (at_limit && j >= 1U && j <= kFitSamples) {
+    const float y = -direction * e * p.N_cap;  // counts along the motion
+    if (j == 1U) {
+      s.fit_origin = y;
+      s.fit_sums[0] = s.fit_sums[1] = s.fit_sums[2] = 0.0F;
+    }
+    const float x = static_cast<float>(j - 1U);
+    const float rel = y - s.fit_origin;
+    s.fit_sums[0] += rel;
+    s.fit_sums[1] += x * rel;
+    s.fit_sums[2] += x * x * rel;
+    const float a = fitted_acceleration(s.fit_sums, static_cast<float>(j));
+    // Against the acceleration the design's T_m gives at the limit (5.85), in counts a sample
+    // squared (d n/dt T_E^2 N_cap / T_theta).
+    const float modelled =
+        limit_acceleration(p, direction, s.i_hold, p.T_m) * p.T_E * p.T_E * p.N_cap / p.T_theta;
+    if (j >= kFitMinimum && modelled > 0.0F) {
+      const float ratio = a / modelled;
+      s.acceleration_ratio = ratio < kRatioMin ? kRatioMin : ratio > kRatioMax ? kRatioMax : ratio;
     }
   }
   s.samples_at_limit =
       at_limit
           ? static_cast<std::uint8_t>(s.samples_at_limit < 255U ? s.samples_at_limit + 1U : 255U)
           : static_cast<std::uint8_t>(0U);
-  s.previous_speed = n;
 }
 
 void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, float w1,
                      bool accelerating_stage, bool stage_limited, float i_integrator) {
   const float i_hold = s.i_hold;
-  learn_acceleration(p, s, n, w1, accelerating_stage);
+  learn_acceleration(p, s, e, n, w1, accelerating_stage);
   if (std::fabs(e) > kRestCounts / p.N_cap) {
     s.approach = e > 0.0F ? 1.0F : -1.0F;
   } else if (!stage_limited) {
@@ -235,7 +336,8 @@ BrakingDemand no_braking(const BrakingState& state) {
   return d;
 }
 
-BrakingDemand braking_demand(const ParameterSet& p, float e, float n, const BrakingState& state) {
+BrakingDemand braking_demand(const ParameterSet& p, float e, float n, float current_now,
+                             const BrakingState& state) {
   BrakingDemand d = no_braking(state);
   if (state.phase == BrakingPhase::Landing) {  // the landing's committed second sample
     d.engaged = true;
@@ -261,22 +363,22 @@ BrakingDemand braking_demand(const ParameterSet& p, float e, float n, const Brak
     return d;
   }
   const float distance = std::fabs(e);
-  const float a = speed * speed / (2.0F * p.T_theta * distance);  // (5.88): stop on the target
+  // Stop on the target (5.88), in whole samples.
+  const SampledBraking plan = sampled_braking(p, distance, speed);
   d.engaged = true;
   d.next.phase = BrakingPhase::Braking;
-  float along = -a;             // the acceleration along the motion
-  if (speed <= 2.0F * a * T) {  // the stop within two samples: the dead-beat landing
-    along = within_current_limit(p, (p.T_theta * distance - 1.5F * speed * T) / (T * T), direction,
-                                 state.i_hold, T_m);
-    d.next.phase = BrakingPhase::Landing;
+  if (plan.samples > 2.0F) {
+    d.current = -direction * T_m * plan.deceleration / p.phi + state.i_hold;  // (5.85)
+    return d;
   }
-  d.current = direction * T_m * along / p.phi + state.i_hold;  // (5.85)
-  if (d.next.phase == BrakingPhase::Landing) {
-    // The second sample stops the speed the first leaves, its mean current reached through
-    // the analog loop's rise from the first's.
-    const float second = -direction * T_m * (speed + along * T) / (T * p.phi) + state.i_hold;
-    d.next.landing_current = landing_current(p, d.current, second, state.i_hold) - state.i_hold;
-  }
+  // The stop within two samples: the landing, through the current's slew (5.46), committed.
+  const float hold = direction * state.i_hold;  // the current limit along the motion from it
+  const LandingCurrents u =
+      landing_currents(p, direction * (current_now - state.i_hold), speed, p.T_theta * distance,
+                       p.phi / T_m, -p.i_max - hold, p.i_max - hold);
+  d.current = direction * u.first + state.i_hold;
+  d.next.landing_current = direction * u.second;
+  d.next.phase = BrakingPhase::Landing;
   return d;
 }
 

@@ -42,9 +42,11 @@ inline constexpr std::uint8_t kMotionSamples = 16;
 inline constexpr float kRestCounts = 2.0F;
 // The low-pass of the holding current at rest: its share of each new sample (10 samples).
 inline constexpr float kHoldFilter = 0.1F;
-// The low-pass of the acceleration ratio: its share of each sample at the limit (20 samples),
-// and the range it is kept in (an inertia from half to twice the design's).
-inline constexpr float kRatioFilter = 0.05F;
+// The acceleration ratio is fitted to the readings at the current limit: from kFitMinimum of
+// them (within some 2 % for a count's quantization) to kFitSamples (0.03 %), and kept in a
+// range (an inertia from half to twice the design's).
+inline constexpr std::uint8_t kFitMinimum = 6;
+inline constexpr std::uint8_t kFitSamples = 32;
 inline constexpr float kRatioMin = 0.5F, kRatioMax = 2.0F;
 
 enum class BrakingPhase : std::uint8_t {
@@ -77,8 +79,9 @@ struct BrakingState {
   // T_m / T_m,true for an inertia that differs from the design's (5.85), learned while the
   // stage accelerates at the limit, kept across moves.
   float acceleration_ratio = 1.0F;
-  float previous_speed = 0.0F;        // n of the last step
   std::uint8_t samples_at_limit = 0;  // steps in a row accelerating at the current limit
+  float fit_origin = 0.0F;            // the first reading the fit took, counts along the motion
+  float fit_sums[3] = {};             // its sums of y, x y and x^2 y (learn_acceleration)
   float approach = 1.0F;              // the direction of the last move toward a set point
 };
 
@@ -97,10 +100,11 @@ struct BrakingDemand {
 [[nodiscard]] float planned_deceleration(const ParameterSet& p, float direction,
                                          const BrakingState& s);
 
-// s after a step that put w_1 on the current reference `w1` with the speed n: at the current
-// limit in the direction of motion, the ratio learns from the speed's change (a low-pass over
-// kRatioFilter; the first sample, in which the current still rose, is left out).
-void learn_acceleration(const ParameterSet& p, BrakingState& s, float n, float w1,
+// s after a step that put w_1 on the current reference `w1` with the error e and the speed n:
+// while the stage accelerates at the current limit in the direction of motion, the ratio is
+// the curvature of the least-squares parabola through the readings (the error's counts) since
+// the first whole sample at the limit, over the acceleration the design's T_m gives there.
+void learn_acceleration(const ParameterSet& p, BrakingState& s, float e, float n, float w1,
                         bool accelerating_stage);
 
 // learn_acceleration; near the set point (the stage out of limitation, within kRestCounts) the
@@ -136,7 +140,7 @@ void predict_motion(const ParameterSet& p, MotionHistory& h, const BrakingState&
 
 // The braking stage for the error e = theta_c - theta_y and the speed n (both per-unit).
 [[nodiscard]] BrakingDemand braking_demand(const ParameterSet& p, float e, float n,
-                                           const BrakingState& state);
+                                           float current_now, const BrakingState& state);
 
 // Whether the axis is far enough from its set point for the stage to demand n_max outright.
 [[nodiscard]] bool far_from_target(const ParameterSet& p, float e, const BrakingState& s);

@@ -27,7 +27,7 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   // The controlled quantity: the speed n (5.21) or the position theta_y (5.51, 6.93).
   out.error = speed_control ? in.reference - m.n_M : reference - theta_y;
   const BrakingDemand braking = curve && brakes_on_curve(p, in)
-                                    ? braking_demand(p, out.error, n, state.braking)
+                                    ? braking_demand(p, out.error, n, m.i_plan, state.braking)
                                     : no_braking(state.braking);
   // The hand-over gives the axis to the linear loop at rest on the target, with the load held
   // (5.114d), from this very step: the integrator it holds with, not the one braking left.

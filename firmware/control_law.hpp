@@ -35,6 +35,7 @@ struct Measurements {
   float n_L = 0.0F;      // load speed as measured
   float m_t = 0.0F;      // transmitted torque k_t (theta_M - theta_L) (6.97)
   float n_plan = 0.0F;   // the braking curve's motion estimate of n (estimate_motion)
+  float i_plan = 0.0F;   // the current its model has reached now (predict_motion)
 };
 
 struct ControllerState {

@@ -379,6 +379,7 @@ class DriveController {
     }
     const bool curve = uses_braking_curve(parameters_);
     if (curve) {  // the speed the braking curve plans with, then the motion of this step's w_1
+      measured_.i_plan = motion_.current;  // before the estimate re-anchors the model
       measured_.n_plan = estimate_motion(parameters_, motion_, measured_.theta_y, measured_.n_M).n;
     }
     ControlOutput out = control_step(parameters_, state_, measured_, in);
@@ -467,7 +468,13 @@ class DriveController {
     dac_w1_ = static_cast<float>(code) * dac.full_scale() / static_cast<float>(dac.max_code());
     if (valid_ && parameters_.speed_source == SpeedSource::Observer) {
       // In sliding mode the current equals its reference (4.11): i = w_1 / k_i.
-      const float current = supervisor_.controlling() ? dac_w1_ / parameters_.gains.k_i : 0.0F;
+      float current = supervisor_.controlling() ? dac_w1_ / parameters_.gains.k_i : 0.0F;
+      if (uses_braking_curve(parameters_)) {
+        // The inertia the braking curve has seen (T_m over its ratio, 5.85): the observer's
+        // model then brakes as the axis does, so that its torque state keeps no error of
+        // inertia into the hold.
+        current *= state_.braking.acceleration_ratio;
+      }
       observer_M_.predict(current);
       observer_L_.predict(current);
     }

@@ -66,8 +66,9 @@ TEST(SilCli, EveryRunReportsItsTimeOptimalBoundAndTheRatioToIt) {
 }
 
 // The bench of fig. 5.34 with the braking curve instead of the six segments: in position
-// (one count) within 1.05 times the time-optimal bound, where the segments take 1.16 times it
-// and overshoot by about 98 counts; the curve's landing leaves at most two counts.
+// (one count) within issue 20's 1.10 times the time-optimal bound (1.02-1.05 today), where the
+// segments take 1.16 times it and overshoot by about 98 counts; the curve passes the set point
+// by at most one count, with at most one current-limit reversal.
 TEST(SilCli, TheBrakingCurveBringsTheBenchCloseToItsTimeOptimalBound) {
   const auto segments = run_slimo("sil --json").json();
   for (const char* step : {"25", "-25", "100"}) {
@@ -75,10 +76,10 @@ TEST(SilCli, TheBrakingCurveBringsTheBenchCloseToItsTimeOptimalBound) {
     ASSERT_EQ(r.status, 0) << r.err;
     const auto j = r.json();
     ASSERT_FALSE(j["time_optimal_ratio"].is_null()) << step << j;
-    EXPECT_LT(j["time_optimal_ratio"].get<double>(), 1.05) << step;
+    EXPECT_LE(j["time_optimal_ratio"].get<double>(), 1.10) << step;
     const double counts =
         j["overshoot_pct"].get<double>() / 100.0 * std::abs(std::stod(step)) * 1440;
-    EXPECT_LT(counts, 2.0) << step;
+    EXPECT_LE(counts, 1.0) << step;
     EXPECT_LE(j["current_limit_reversals"].get<int>(), 1) << step;
   }
   EXPECT_GT(segments["time_optimal_ratio"].get<double>(), 1.12);

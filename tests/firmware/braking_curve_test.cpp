@@ -3,7 +3,9 @@
 #include "firmware/braking_curve.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -45,60 +47,200 @@ TEST(BrakingCurve, PlansWithTheBrakingCurrentTheLoadAlongTheMotionAndTheInertiaI
                   p.phi * 0.9F / (1.2F * p.T_m));
 }
 
-// Accelerating at the current limit, the speed's change per sample gives the ratio of the
-// axis' acceleration to the design's (5.85): a heavier axis is learned within tens of samples.
-TEST(BrakingCurve, TheAccelerationRatioIsLearnedAtTheCurrentLimit) {
+// Accelerating at the current limit, the readings' parabola gives the ratio of the axis'
+// acceleration to the design's (5.85): a heavier axis is learned within a few samples, to a
+// count's quantization, and it is kept when the stage stops accelerating at the limit.
+TEST(BrakingCurve, TheAccelerationRatioIsLearnedFromTheReadingsAtTheCurrentLimit) {
   const ParameterSet p = curve_set();
   const float limit = p.gains.k_i * p.i_max;
-  const float a_true = p.phi * p.i_max / (1.25F * p.T_m);  // 25 % heavier than designed
-  BrakingState s;
-  float n = 0.0F;
-  for (int k = 0; k < 60; ++k) {
-    learn_acceleration(p, s, n, limit, true);
-    n += a_true * p.T_E;
+  for (const float heavier : {1.25F, 0.8F}) {
+    const double a_true = p.phi * p.i_max / (heavier * p.T_m);
+    const double T = p.T_E, target = 5.0;
+    double theta = 0.37 / p.N_cap, n = 0.0;  // at rest a third of a count into a count
+    BrakingState s;
+    for (int k = 0; k <= kFitSamples + 4; ++k) {
+      // The reading is the count's middle (5.16); the first sample's current still rises.
+      const double reading = (std::floor(theta * p.N_cap) + 0.5) / p.N_cap;
+      learn_acceleration(p, s, static_cast<float>(target - reading), static_cast<float>(n), limit,
+                         true);
+      if (k == kFitMinimum + 1) {
+        EXPECT_NEAR(s.acceleration_ratio, 1.0F / heavier, 0.03F / heavier) << heavier;
+      }
+      const double a = k == 0 ? 0.5 * a_true : a_true;
+      theta += (n * T + 0.5 * a * T * T) / p.T_theta;
+      n += a * T;
+    }
+    ASSERT_LT(n, 0.95 * p.n_max);
+    EXPECT_NEAR(s.acceleration_ratio, 1.0F / heavier, 0.003F / heavier) << heavier;
   }
-  ASSERT_LT(n, 0.95F * p.n_max);
-  EXPECT_NEAR(s.acceleration_ratio, 0.8F, 0.015F);  // 0.95^58 of the first error left
   // Not at the limit, or the stage not accelerating, or at n_max: nothing is learned.
+  BrakingState s;
+  s.acceleration_ratio = 0.9F;
   for (const auto& [w1, stage, speed] :
        {std::tuple{0.5F * limit, true, 0.1F}, std::tuple{limit, false, 0.1F},
         std::tuple{limit, true, p.n_max}}) {
     BrakingState kept = s;
-    learn_acceleration(p, kept, speed, w1, stage);
-    learn_acceleration(p, kept, speed + 0.05F, w1, stage);
+    for (int k = 0; k < 10; ++k) {
+      learn_acceleration(p, kept, 1.0F - 0.01F * static_cast<float>(k * k), speed, w1, stage);
+    }
     EXPECT_FLOAT_EQ(kept.acceleration_ratio, s.acceleration_ratio);
     EXPECT_EQ(kept.samples_at_limit, 0);
   }
-  // The ratio stays within an inertia of half to twice the design's, whatever is measured.
-  BrakingState wild;
-  for (int k = 0; k < 200; ++k) {
-    learn_acceleration(p, wild, 0.01F * static_cast<float>(k % 2) * 50.0F, limit, true);
+  // The ratio stays within an inertia of half to twice the design's, whatever is read.
+  for (const float sign : {1.0F, -1.0F}) {
+    BrakingState wild;
+    for (int k = 0; k < 20; ++k) {
+      learn_acceleration(p, wild, 1.0F - sign * 0.5F * static_cast<float>(k * k), 0.1F, limit,
+                         true);
+    }
+    EXPECT_FLOAT_EQ(wild.acceleration_ratio, sign > 0.0F ? kRatioMax : kRatioMin);
   }
-  EXPECT_GE(wild.acceleration_ratio, kRatioMin);
-  EXPECT_LE(wild.acceleration_ratio, kRatioMax);
 }
 
 TEST(BrakingCurve, BelowTheCurveTheStageIsLeftToTheSpeedLimit) {
   const ParameterSet p = curve_set();
   const float e = 2.0F;
-  const BrakingDemand d = braking_demand(p, e, 0.5F * curve_speed(p, e), {});
+  const BrakingDemand d = braking_demand(p, e, 0.5F * curve_speed(p, e), 0.0F, {});
   EXPECT_FALSE(d.engaged);
   EXPECT_EQ(d.next.phase, BrakingPhase::Off);
   // Moving away from the target, or slower than a sample's braking stops: never.
-  EXPECT_FALSE(braking_demand(p, e, -0.6F, {}).engaged);
-  EXPECT_FALSE(braking_demand(p, 1e-3F, 0.003F, {}).engaged);
+  EXPECT_FALSE(braking_demand(p, e, -0.6F, 0.0F, {}).engaged);
+  EXPECT_FALSE(braking_demand(p, 1e-3F, 0.003F, 0.0F, {}).engaged);
 }
 
-TEST(BrakingCurve, OnTheCurveItDemandsTheDecelerationThatStopsOnTheTarget) {
+// The braking of whole samples: N - 1 at the deceleration d and the rest of the speed in the
+// last (N = ceil(n / (d T_E))) covers (N - 1/2) n T_E - d T_E^2 N (N - 1) / 2 (5.88 summed
+// sample by sample).
+double sampled_distance(const ParameterSet& p, double n, double d) {
+  const double T = p.T_E;
+  const double N = std::ceil(n / (d * T));
+  return (N - 0.5) * n * T - d * T * T * N * (N - 1.0) / 2.0;
+}
+
+TEST(BrakingCurve, OnTheCurveItDemandsTheSampledDecelerationThatStopsOnTheTarget) {
   const ParameterSet p = curve_set();
   for (const float direction : {1.0F, -1.0F}) {
-    const float e = 2.0F, n = 1.01F * curve_speed(p, e);  // n_max is 0.6: cruising
-    const BrakingDemand d = braking_demand(p, direction * e, direction * n, {});
-    ASSERT_TRUE(d.engaged) << direction;
-    const float a = n * n / (2.0F * p.T_theta * e);                              // (5.88)
-    EXPECT_NEAR(d.current, -direction * p.T_m * a / p.phi, 1e-5F) << direction;  // (5.85)
-    EXPECT_EQ(d.next.phase, BrakingPhase::Braking);
+    for (const float e : {2.0F, 0.05F, 0.011F}) {
+      const float n = std::fmin(1.01F * curve_speed(p, e), p.n_max);
+      const BrakingDemand d = braking_demand(p, direction * e, direction * n, 0.0F, {});
+      ASSERT_TRUE(d.engaged) << direction << " " << e;
+      EXPECT_EQ(d.next.phase, BrakingPhase::Braking);
+      const double a = -direction * d.current * p.phi / p.T_m;  // (5.85)
+      // It stops on the target, braking a little harder than the ideal characteristic's
+      // n^2 / (2 T_theta e) (5.88): its distance is at most an eighth of a sample's braking
+      // longer.
+      const double ideal = n * n / (2.0 * p.T_theta * e);
+      EXPECT_NEAR(sampled_distance(p, n, a), p.T_theta * e, 2e-6 * p.T_theta * e);
+      EXPECT_GE(a, ideal * (1.0 - 1e-6));
+      EXPECT_LE(n * n / (2.0 * ideal) - n * n / (2.0 * a), a * p.T_E * p.T_E / 8.0 + 1e-12);
+    }
   }
+}
+
+// A current that follows its reference through the analog loop's slew (5.46): the axis from
+// the speed n at the distance e, sample after sample, the currents given relative to i_hold
+// and along the motion, and the last returning to i_hold. Exact kinematics in fine steps.
+struct Landed {
+  double n = 0.0, e = 0.0;
+};
+
+Landed follow(const ParameterSet& p, double current, std::initializer_list<double> references,
+              double n, double e, double T_m) {
+  const int fine = 20000;
+  const double T = p.T_E, dt = T / fine, S = p.current_slew > 0.0F ? p.current_slew : 1e30;
+  std::vector<double> schedule(references);
+  schedule.push_back(0.0);  // back to i_hold
+  for (const double target : schedule) {
+    for (int k = 0; k < fine; ++k) {
+      const double step = std::fmax(-S * dt, std::fmin(S * dt, target - current));
+      const double before = current;
+      current += step;
+      const double a = p.phi * 0.5 * (before + current) / T_m;
+      e -= (n * dt + 0.5 * a * dt * dt) / p.T_theta;
+      n += a * dt;
+    }
+  }
+  return {n, e};
+}
+
+TEST(BrakingCurve, ItLandsInTwoSamplesThroughTheCurrentsSlewAndHandsOverAtRest) {
+  // The landing's two currents, from the current the analog loop holds now, through its rise
+  // to each and its return to i_hold: at rest on the target within a thousandth of a count.
+  for (const bool slew : {false, true}) {
+    ParameterSet p = curve_set();
+    if (!slew) {
+      p.current_slew = 0.0F;  // the exact two-sample dead beat
+    }
+    for (const float i_hold : {0.0F, 0.1F, -0.25F}) {
+      const float e = 3.0F / p.N_cap, n = 0.008F, now = -0.7F;
+      BrakingState braking;
+      braking.phase = BrakingPhase::Braking;
+      braking.i_hold = i_hold;
+      const BrakingDemand first = braking_demand(p, e, n, now, braking);
+      ASSERT_TRUE(first.engaged);
+      ASSERT_EQ(first.next.phase, BrakingPhase::Landing);
+      const Landed end = follow(p, now - i_hold,
+                                {first.current - i_hold, first.next.landing_current}, n, e, p.T_m);
+      EXPECT_NEAR(end.n, 0.0, 1e-3 * speed_quantum(p)) << slew << " " << i_hold;
+      EXPECT_NEAR(end.e * p.N_cap, 0.0, 1e-3) << slew << " " << i_hold;
+      // The second sample applies the committed current whatever it reads; then the hand-over.
+      const BrakingDemand second = braking_demand(p, 9.0F, 0.5F, 0.0F, first.next);
+      EXPECT_TRUE(second.engaged);
+      EXPECT_FLOAT_EQ(second.current, first.next.landing_current + i_hold);
+      const BrakingDemand third = braking_demand(p, 0.0F, 0.0F, 0.0F, second.next);
+      EXPECT_TRUE(third.hand_over);
+      EXPECT_FALSE(third.engaged);
+      EXPECT_EQ(third.next.phase, BrakingPhase::Off);
+    }
+  }
+}
+
+TEST(BrakingCurve, ALandingBeyondTheCurrentLimitStopsTheSpeedWithinIt) {
+  // Too fast for two samples within the limit: the first at the limit, the second stops the
+  // speed that leaves (the position is the linear loop's to mend).
+  const ParameterSet p = curve_set();
+  const float e = 2.0F / p.N_cap, n = 0.02F;
+  BrakingState braking;
+  braking.phase = BrakingPhase::Braking;
+  const BrakingDemand first = braking_demand(p, e, n, -0.9F, braking);
+  ASSERT_EQ(first.next.phase, BrakingPhase::Landing);
+  EXPECT_FLOAT_EQ(first.current, -p.i_max);
+  const Landed end = follow(p, -0.9, {first.current, first.next.landing_current}, n, e, p.T_m);
+  EXPECT_NEAR(end.n, 0.0, 1e-3 * speed_quantum(p));
+}
+
+TEST(BrakingCurve, SampleBySampleTheBrakingKeepsItsDecelerationAndLandsOnTheTarget) {
+  // From n_max, the stage's currents applied exactly (a current that follows at once): one
+  // deceleration, within the braking current, from the first sample to the landing; at rest on
+  // the target.
+  ParameterSet p = curve_set();
+  p.current_slew = 0.0F;
+  double e = 10.0, n = p.n_max;  // the curve meets n_max 8.8 before the target
+  BrakingState state;
+  float first = 0.0F;
+  int braking = 0;
+  for (int k = 0; k < 400; ++k) {
+    const BrakingDemand d =
+        braking_demand(p, static_cast<float>(e), static_cast<float>(n), 0.0F, state);
+    if (d.hand_over) {
+      break;
+    }
+    const double current = d.engaged ? d.current : 0.0;  // cruising at n_max until it brakes
+    if (d.engaged && d.next.phase == BrakingPhase::Braking &&
+        state.phase != BrakingPhase::Landing) {
+      first = braking == 0 ? d.current : first;
+      EXPECT_NEAR(d.current, first, 2e-3F * std::fabs(first)) << k;
+      ++braking;
+    }
+    EXPECT_LE(std::fabs(current), p.braking_current * (1.0 + 1e-4)) << k;
+    const double a = p.phi * current / p.T_m;
+    e -= (n * p.T_E + 0.5 * a * p.T_E * p.T_E) / p.T_theta;
+    n += a * p.T_E;
+    state = d.next;
+  }
+  EXPECT_GT(braking, 10);
+  EXPECT_NEAR(e * p.N_cap, 0.0, 1e-2);
+  EXPECT_NEAR(n, 0.0, 1e-2 * speed_quantum(p));
 }
 
 TEST(BrakingCurve, AcceleratingItBrakesASampleEarly) {
@@ -107,57 +249,7 @@ TEST(BrakingCurve, AcceleratingItBrakesASampleEarly) {
   const ParameterSet p = curve_set();
   const float e = 0.3F, n = 0.97F * curve_speed(p, e);
   ASSERT_LT(n, p.n_max);
-  EXPECT_TRUE(braking_demand(p, e, n, {}).engaged);
-}
-
-TEST(BrakingCurve, ItLandsInTwoSamplesAndHandsOverAtRestOnTheTarget) {
-  ParameterSet p = curve_set();
-  p.current_slew = 0.0F;  // a current that follows at once: the exact dead-beat
-  const float T = p.T_E;
-  // 3 counts before the target at a speed that stops within two samples.
-  const float e = 3.0F / p.N_cap, n = 0.008F;
-  BrakingState braking;
-  braking.phase = BrakingPhase::Braking;
-  const BrakingDemand first = braking_demand(p, e, n, braking);
-  ASSERT_TRUE(first.engaged);
-  ASSERT_EQ(first.next.phase, BrakingPhase::Landing);
-  // The two currents take the axis to rest on the target (dead-beat, exact kinematics).
-  const float a1 = first.current * p.phi / p.T_m, a2 = first.next.landing_current * p.phi / p.T_m;
-  const float n1 = n + a1 * T;
-  const float e1 = e - (n * T + 0.5F * a1 * T * T) / p.T_theta;
-  EXPECT_NEAR(n1 + a2 * T, 0.0F, 1e-6F);
-  EXPECT_NEAR(e1 - (n1 * T + 0.5F * a2 * T * T) / p.T_theta, 0.0F, 1e-7F);
-  // The second sample applies the committed current whatever it reads; then the hand-over.
-  const BrakingDemand second = braking_demand(p, 9.0F, 0.5F, first.next);
-  EXPECT_TRUE(second.engaged);
-  EXPECT_FLOAT_EQ(second.current, first.next.landing_current);
-  const BrakingDemand third = braking_demand(p, 0.0F, 0.0F, second.next);
-  EXPECT_TRUE(third.hand_over);
-  EXPECT_FALSE(third.engaged);
-  EXPECT_EQ(third.next.phase, BrakingPhase::Off);
-}
-
-TEST(BrakingCurve, TheLandingsLastCurrentMakesUpForTheCurrentsRiseAndReturn) {
-  // The analog loop moves its current at current_slew (5.46): the last sample's current rises
-  // from the first's and returns to i_hold after it; their impulse is the dead-beat's.
-  const ParameterSet p = curve_set();
-  ASSERT_GT(p.current_slew, 0.0F);
-  ParameterSet instant = p;
-  instant.current_slew = 0.0F;
-  const float e = 3.0F / p.N_cap, n = 0.008F, i_hold = 0.1F, S = p.current_slew, T = p.T_E;
-  BrakingState braking;
-  braking.phase = BrakingPhase::Braking;
-  braking.i_hold = i_hold;
-  const BrakingDemand with_rise = braking_demand(p, e, n, braking);
-  const BrakingDemand dead_beat = braking_demand(instant, e, n, braking);
-  ASSERT_EQ(with_rise.next.phase, BrakingPhase::Landing);
-  EXPECT_FLOAT_EQ(with_rise.current, dead_beat.current);
-  const float u1 = with_rise.current - i_hold, u = with_rise.next.landing_current;
-  const float rise = u - u1;
-  EXPECT_LT(std::fabs(rise), S * T);
-  const float impulse = u * T - rise * std::fabs(rise) / (2.0F * S) + u * std::fabs(u) / (2.0F * S);
-  EXPECT_NEAR(impulse, dead_beat.next.landing_current * T, 1e-7F);
-  EXPECT_GT(std::fabs(u - dead_beat.next.landing_current), 1e-3F);  // it does make up for it
+  EXPECT_TRUE(braking_demand(p, e, n, 0.0F, {}).engaged);
 }
 
 TEST(BrakingCurve, TheControlLawPutsTheDemandOnTheCurrentLimiterAndHandsOverBumplessly) {
@@ -172,7 +264,7 @@ TEST(BrakingCurve, TheControlLawPutsTheDemandOnTheCurrentLimiterAndHandsOverBump
   EXPECT_TRUE(braking.speed.active);
   // The error from the middle of the count read (theta_c on a count boundary is held).
   const float half_count = 0.5F / p.N_cap;
-  const BrakingDemand d = braking_demand(p, e - half_count, n, s.braking);
+  const BrakingDemand d = braking_demand(p, e - half_count, n, 0.0F, s.braking);
   EXPECT_NEAR(braking.w1, p.gains.k_i * d.current, 1e-5F);
   // On the target: the linear loop from the integrator at rest holding i_hold (5.114d), the
   // count's middle half a count past theta_c.

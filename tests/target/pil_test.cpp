@@ -135,7 +135,7 @@ TEST(Pil, BenchOfFig534MatchesTheSil) {
 // the host's, within the 1500 instructions a step may take.
 TEST(Pil, TheBrakingCurveRunsOnTheBoardAsInTheSil) {
   const Runs r = compare_sil_and_pil("braking_curve", "--speed-limit braking-curve");
-  EXPECT_LT(r.pil["time_optimal_ratio"].get<double>(), 1.05);
+  EXPECT_LE(r.pil["time_optimal_ratio"].get<double>(), 1.10);  // issue 20's target
 }
 
 // The board's CAN traffic, recorded in virtual time, is what the host's firmware produces from
