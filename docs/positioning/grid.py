@@ -2,7 +2,8 @@
 """The README's positioning table: the bench of fig. 5.34 and its variations, run by a build's
 slimo with a speed limit mode, each against its time-optimal bound.
 
-    docs/positioning/grid.py BUILD_DIR MODE [DRAWS]   # MODE: segments:6, braking-curve[:SHARE], ...
+    docs/positioning/grid.py BUILD_DIR MODE [DRAWS] [--speed SOURCE] [--require SHARE]
+    # MODE: segments:6, braking-curve[:SHARE], ...; SOURCE: observer (the design's), ideal, ...
 
 Each case is designed with the mode and its limits (slimo design --params-out), then run on the
 simulated axis it names (--params with --set T_m=..., --torque): the inertia and the load are
@@ -18,7 +19,12 @@ With DRAWS > 1 each case runs DRAWS times, its set point moved by (j + 1/2) / DR
 its outcome all or nothing (in the band or not, past the far edge or not), so one run decides
 little. A line a case then gives the share of its runs that meet the targets, the median and the
 worst ratio, and the worst overshoot.
+
+--speed runs every case with that fed-back speed (slimo sil --speed). --require SHARE exits 1
+when fewer than that share of the runs (or, without DRAWS, of the cases) meet the targets: the
+suite's guard of what the README states.
 """
+import argparse
 import json
 import os
 import subprocess
@@ -58,7 +64,8 @@ def design(slimo, scratch, mode, i_max, n_max):
     return DESIGNS[key]
 
 
-def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0, offset=0.0):
+def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0, offset=0.0,
+        speed=None):
     params, used = design(slimo, scratch, mode, i_max, n_max)
     start = 0.2 if load else 0.0
     name = f"run_{os.getpid()}_{step}_{i_max}_{n_max}_{tm}_{load}_{offset}.toml"
@@ -71,6 +78,8 @@ def run(slimo, scratch, mode, step=25, i_max=1.0, n_max=0.6, tm=1.0, load=0.0, o
         f.write(f"\n[[setpoint]]\nt = {start}\nvalue = {step}\n")
     args = [slimo, "sil", "--json", "--scenario", scenario, "--params", params,
             "--set", f"T_m={T_M * tm}"]
+    if speed:
+        args += ["--speed", speed]
     if load:
         args += ["--torque", str(load * i_max)]
     done = subprocess.run(args, capture_output=True, text=True)
@@ -86,14 +95,15 @@ def meets(ratio, overshoot, reversals):
 
 
 def print_single(results):
-    missed = 0
+    met = 0
     for case, (ratio, overshoot, reversals, used) in zip(cases(), results):
         ok = meets(ratio, overshoot, reversals)
-        missed += not ok
+        met += ok
         shown = f"{ratio:.3f}" if ratio is not None else "not in position"
         print(f"{case} {used}: ratio {shown}, overshoot {overshoot:.2f} counts, "
               f"{reversals} reversals{'' if ok else '  (misses)'}")
-    print(f"{missed} of {len(results)} cases miss the targets")
+    print(f"{len(results) - met} of {len(results)} cases miss the targets")
+    return met
 
 
 def print_draws(results, draws):
@@ -108,25 +118,38 @@ def print_draws(results, draws):
               f"{ratios[draws // 2]:.3f} worst {ratios[-1]:.3f}, overshoot worst "
               f"{worst_overshoot:.2f} counts")
     print(f"{met_all} of {len(results)} runs meet the targets")
+    return met_all
+
+
+def arguments():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("build")
+    parser.add_argument("mode")
+    parser.add_argument("draws", nargs="?", type=int, default=1)
+    parser.add_argument("--speed")
+    parser.add_argument("--require", type=float)
+    a = parser.parse_args()
+    if a.draws < 1:
+        parser.error("DRAWS must be at least 1")
+    if a.require is not None and not 0.0 <= a.require <= 1.0:
+        parser.error("SHARE must be within 0 to 1")
+    return a
 
 
 def main():
-    if len(sys.argv) not in (3, 4):
-        raise SystemExit(__doc__)
-    slimo = os.path.join(sys.argv[1], "bin", "slimo")
-    draws = int(sys.argv[3]) if len(sys.argv) == 4 else 1
-    if draws < 1:
-        raise SystemExit("DRAWS must be at least 1")
-    offsets = [(j + 0.5) / draws for j in range(draws)] if draws > 1 else [0.0]
-    jobs = [dict(case, offset=o) for case in cases() for o in offsets]
+    a = arguments()
+    slimo = os.path.join(a.build, "bin", "slimo")
+    offsets = [(j + 0.5) / a.draws for j in range(a.draws)] if a.draws > 1 else [0.0]
+    jobs = [dict(case, offset=o, speed=a.speed) for case in cases() for o in offsets]
     with tempfile.TemporaryDirectory() as scratch, ThreadPoolExecutor(2) as pool:
         for case in cases():  # each design once, before the runs that share it read it
-            design(slimo, scratch, sys.argv[2], case.get("i_max", 1.0), case.get("n_max", 0.6))
-        results = list(pool.map(lambda c: run(slimo, scratch, sys.argv[2], **c), jobs))
-    if draws == 1:
-        print_single(results)
-    else:
-        print_draws(results, draws)
+            design(slimo, scratch, a.mode, case.get("i_max", 1.0), case.get("n_max", 0.6))
+        results = list(pool.map(lambda c: run(slimo, scratch, a.mode, **c), jobs))
+    met = print_single(results) if a.draws == 1 else print_draws(results, a.draws)
+    if a.require is not None and met < a.require * len(results):
+        print(f"fewer than {a.require:.0%} meet the targets", file=sys.stderr)
+        sys.exit(1)
 
 
 if __name__ == "__main__":
