@@ -3,23 +3,26 @@
 //
 // Far from the target (beyond four landing distances) the stage demands n_max outright, so
 // that the current limit accelerates the axis as the time-optimal bound does; nearer, the
-// linear loop's own demand, limited to n_max (2.24). Once the axis, moving toward the target
-// faster than it can brake within a sample, would cross the ideal braking characteristic
-// within the next sample (still accelerating at the current limit below n_max),
-//   |n| >= n_lim(|e|),   n_lim(e) = sqrt(2 T_theta a_b e)                              (5.93)
-// with a_b = (phi i_b + m_r) / T_m the deceleration planned with the braking current i_b and
-// the load torque m_r = phi i_hold along the motion (5.91), the stage demands every sample the
-// current of the constant deceleration that stops the axis on the target from where it is,
-//   a = n^2 / (2 T_theta |e|)                                        (5.88 with n_1 = 0)
-//   phi i = -sign(n) T_m a + phi i_hold                              (5.85)
+// linear loop's own demand, limited to n_max (2.24). The current is held through a sample, so
+// the characteristic is taken in whole samples: braking at the deceleration d from the speed n
+// takes N - 1 samples at d and the rest of n in the last, N = ceil(|n| / (d T_E)), over
+//   T_theta |e| = (N - 1/2) |n| T_E - d T_E^2 N (N - 1) / 2        (5.88 summed sample by sample)
+// which is the ideal n^2 / (2 d) plus at most d T_E^2 / 8. Once the axis, moving toward the
+// target faster than it can brake within a sample, would pass that characteristic at
+//   a_b = (phi i_b + m_r) / T_m                                          (5.93 in whole samples)
+// within the next sample (still accelerating at the current limit below n_max), with the
+// braking current i_b and the load torque m_r = phi i_hold along the motion (5.91), the stage
+// demands every sample the current of the d that stops the axis on the target from where it is,
+//   phi i = -sign(n) T_m d + phi i_hold                              (5.85)
 // so that a current that lags, a load or an inertia that differ from the model's are corrected
-// at the next sample instead of accumulating (each sample re-plans from the measured state).
-// Within two samples of the stop it lands: the two-sample dead-beat move that ends at rest on
-// the target, a_1 = (T_theta |e| - 1.5 |n| T_E) / T_E^2 now and a_2 = -(|n| + a_1 T_E) / T_E
-// committed for the next sample (its reading, a count coarse at that speed, is not used).
-// Then, or once a braking axis has reached its target (e n <= 0), the linear loop holds the
-// axis with its integrator set to the value at rest on the target with the load held
-// (5.114d) from that very step: the hand-over is bumpless.
+// at the next sample instead of accumulating (each sample re-plans from the measured state),
+// and an axis that follows keeps one d to the end. Within two samples of the stop it lands:
+// two currents, this sample's and the next's (committed: its reading, a count coarse at that
+// speed, is not used), that bring the axis to rest on the target through the analog loop's
+// slew (5.46) from the current it holds now and back to i_hold (landing_currents). Then, or
+// once a braking axis has reached its target (e n <= 0), the linear loop holds the axis with
+// its integrator set to the value at rest on the target with the load held (5.114d) from that
+// very step: the hand-over is bumpless.
 //
 // The distance is taken from the middle of the count read (the encoder reads the count the
 // axis is in, 5.16) to the held target (held_target below), and the speed the stage plans with

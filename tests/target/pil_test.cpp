@@ -131,8 +131,8 @@ TEST(Pil, BenchOfFig534MatchesTheSil) {
   EXPECT_EQ(r.pil["structure"], "position-integrator");
 }
 
-// The braking curve's step (its sqrtf, the dead-beat landing) on the board: the same move as
-// the host's, within the 1500 instructions a step may take.
+// The braking curve's step (the sampled characteristic, the landing's Newton) on the board: the
+// same move as the host's, within the 1500 instructions a step may take.
 TEST(Pil, TheBrakingCurveRunsOnTheBoardAsInTheSil) {
   const Runs r = compare_sil_and_pil("braking_curve", "--speed-limit braking-curve");
   EXPECT_LE(r.pil["time_optimal_ratio"].get<double>(), 1.10);  // issue 20's target
