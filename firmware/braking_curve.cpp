@@ -53,7 +53,13 @@ bool reaches_curve(const ParameterSet& p, float distance, float speed, float dir
                           : 0.0F;
   const float speed_ahead = speed + a_now * T;
   const float ahead = distance - (speed * T + 0.5F * a_now * T * T) / p.T_theta;
-  return ahead <= 0.0F || p.T_theta * ahead <= sampled_braking_distance(p, speed_ahead, a_b);
+  // The analog loop reverses the current at its slew (5.46): over that time the braking's
+  // deceleration comes on linearly, as if it began half of it later.
+  const float reversal = p.current_slew > 0.0F
+                             ? (a_now + a_b) * planned_inertia(p, s) / (p.phi * p.current_slew)
+                             : 0.0F;
+  return ahead <= 0.0F || p.T_theta * ahead <= sampled_braking_distance(p, speed_ahead, a_b) +
+                                                   0.5F * speed_ahead * reversal;
 }
 
 // The braking that stops the axis on the target from the speed v at the distance e, in whole
@@ -120,6 +126,10 @@ LandingCurrents landing_currents(const ParameterSet& p, float c0, float v, float
                                  float u1_low, float u1_high) {
   const float T = p.T_E;
   const float S = p.current_slew;
+  if (S > 0.0F) {  // this sample's current within what the slew reaches in it
+    u1_low = u1_low > c0 - S * T ? u1_low : c0 - S * T;
+    u1_high = u1_high < c0 + S * T ? u1_high : c0 + S * T;
+  }
   const float charge = -v / g;              // int x dt
   const float moment = -D / g;              // int t x dt
   const float A = charge / T;               // u1 + u2 without slew
@@ -148,6 +158,9 @@ LandingCurrents landing_currents(const ParameterSet& p, float c0, float v, float
     const float det = j01 * j12 - j02 * j11;
     u.first -= (f0 * j12 - j02 * f1) / det;
     u.second -= (j01 * f1 - j11 * f0) / det;
+  }
+  if (S > 0.0F) {  // and the next's within what it reaches from there
+    u.second = u.first + apply_limit(u.second - u.first, S * T).w;
   }
   return u;
 }
@@ -304,7 +317,14 @@ void learn_acceleration(const ParameterSet& p, BrakingState& s, float e, float n
     // squared (d n/dt T_E^2 N_cap / T_theta).
     const float modelled =
         limit_acceleration(p, direction, s.i_hold, p.T_m) * p.T_E * p.T_E * p.N_cap / p.T_theta;
-    if (j >= kFitMinimum && modelled > 0.0F) {
+    // The fit's noise from a count's quantization (a uniform error of 1/sqrt(12) counts on each
+    // reading): 12 / sqrt(12 Q) for the squares' sum Q = m (m^2 - 1)(m^2 - 4) / 5; the ratio
+    // follows the fit once that is within kFitPrecision of the acceleration (at T_E = 2.5 ms
+    // after some 6 readings, at 250 us, where a sample moves a hundred times less, after 35).
+    const float m = static_cast<float>(j);
+    const float squares = m * (m * m - 1.0F) * (m * m - 4.0F) / 5.0F;
+    const bool precise = 12.0F * a * a * squares * kFitPrecision * kFitPrecision >= 144.0F;
+    if (j >= kFitMinimum && precise && modelled > 0.0F) {
       const float ratio = a / modelled;
       s.acceleration_ratio = ratio < kRatioMin ? kRatioMin : ratio > kRatioMax ? kRatioMax : ratio;
     }

@@ -46,10 +46,11 @@ inline constexpr float kRestCounts = 2.0F;
 // The low-pass of the holding current at rest: its share of each new sample (10 samples).
 inline constexpr float kHoldFilter = 0.1F;
 // The acceleration ratio is fitted to the readings at the current limit: from kFitMinimum of
-// them (within some 2 % for a count's quantization) to kFitSamples (0.03 %), and kept in a
-// range (an inertia from half to twice the design's).
+// them, once the fit is within kFitPrecision of the acceleration for a count's quantization, up
+// to kFitSamples, and kept in a range (an inertia from half to twice the design's).
 inline constexpr std::uint8_t kFitMinimum = 6;
-inline constexpr std::uint8_t kFitSamples = 32;
+inline constexpr std::uint8_t kFitSamples = 200;
+inline constexpr float kFitPrecision = 0.02F;
 inline constexpr float kRatioMin = 0.5F, kRatioMax = 2.0F;
 
 enum class BrakingPhase : std::uint8_t {

@@ -58,12 +58,12 @@ TEST(BrakingCurve, TheAccelerationRatioIsLearnedFromTheReadingsAtTheCurrentLimit
     const double T = p.T_E, target = 5.0;
     double theta = 0.37 / p.N_cap, n = 0.0;  // at rest a third of a count into a count
     BrakingState s;
-    for (int k = 0; k <= kFitSamples + 4; ++k) {
+    for (int k = 0; k <= 36; ++k) {
       // The reading is the count's middle (5.16); the first sample's current still rises.
       const double reading = (std::floor(theta * p.N_cap) + 0.5) / p.N_cap;
       learn_acceleration(p, s, static_cast<float>(target - reading), static_cast<float>(n), limit,
                          true);
-      if (k == kFitMinimum + 1) {
+      if (k == kFitMinimum + 4) {  // a few readings past the first the fit may take
         EXPECT_NEAR(s.acceleration_ratio, 1.0F / heavier, 0.03F / heavier) << heavier;
       }
       const double a = k == 0 ? 0.5 * a_true : a_true;
@@ -72,6 +72,30 @@ TEST(BrakingCurve, TheAccelerationRatioIsLearnedFromTheReadingsAtTheCurrentLimit
     }
     ASSERT_LT(n, 0.95 * p.n_max);
     EXPECT_NEAR(s.acceleration_ratio, 1.0F / heavier, 0.003F / heavier) << heavier;
+  }
+  // At T_E = 250 us a sample moves a hundred times less: six readings are no fit (their
+  // quantization alone is some 40 % of the acceleration), the ratio waits for enough of them.
+  {
+    ParameterSet fast = p;
+    fast.T_E = 0.25e-3F;
+    const double a_true = fast.phi * fast.i_max / (1.25F * fast.T_m);
+    const double T = fast.T_E;
+    double theta = 0.37 / fast.N_cap, n = 0.0;
+    BrakingState s;
+    int first = -1;
+    for (int k = 0; k <= 120; ++k) {
+      const double reading = (std::floor(theta * fast.N_cap) + 0.5) / fast.N_cap;
+      learn_acceleration(fast, s, static_cast<float>(5.0 - reading), static_cast<float>(n), limit,
+                         true);
+      if (first < 0 && s.acceleration_ratio != 1.0F) {
+        first = k;
+      }
+      const double a = k == 0 ? 0.5 * a_true : a_true;
+      theta += (n * T + 0.5 * a * T * T) / fast.T_theta;
+      n += a * T;
+    }
+    EXPECT_GT(first, 25);
+    EXPECT_NEAR(s.acceleration_ratio, 0.8F, 0.01F);
   }
   // Not at the limit, or the stage not accelerating, or at n_max: nothing is learned.
   BrakingState s;
