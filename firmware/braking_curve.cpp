@@ -292,6 +292,17 @@ float planned_deceleration(const ParameterSet& p, float direction, const Braking
   return (torque > floor ? torque : floor) / planned_inertia(p, s);
 }
 
+void refresh_ratio(const ParameterSet& p, BrakingState& s) {
+  // The acceleration the design's T_m gives at the limit with the load held (5.85), in counts
+  // a sample squared (d n/dt T_E^2 N_cap / T_theta).
+  const float modelled =
+      limit_acceleration(p, s.fit_direction, s.i_hold, p.T_m) * p.T_E * p.T_E * p.N_cap / p.T_theta;
+  if (s.fit_acceleration > 0.0F && modelled > 0.0F) {
+    const float ratio = s.fit_acceleration / modelled;
+    s.acceleration_ratio = ratio < kRatioMin ? kRatioMin : ratio > kRatioMax ? kRatioMax : ratio;
+  }
+}
+
 void learn_acceleration(const ParameterSet& p, BrakingState& s, float e, float n, float w1,
                         bool accelerating_stage) {
   const float limit = p.gains.k_i * p.i_max;
@@ -313,10 +324,6 @@ void learn_acceleration(const ParameterSet& p, BrakingState& s, float e, float n
     s.fit_sums[1] += x * rel;
     s.fit_sums[2] += x * x * rel;
     const float a = fitted_acceleration(s.fit_sums, static_cast<float>(j));
-    // Against the acceleration the design's T_m gives at the limit (5.85), in counts a sample
-    // squared (d n/dt T_E^2 N_cap / T_theta).
-    const float modelled =
-        limit_acceleration(p, direction, s.i_hold, p.T_m) * p.T_E * p.T_E * p.N_cap / p.T_theta;
     // The fit's noise from a count's quantization (a uniform error of 1/sqrt(12) counts on each
     // reading): 12 / sqrt(12 Q) for the squares' sum Q = m (m^2 - 1)(m^2 - 4) / 5; the ratio
     // follows the fit once that is within kFitPrecision of the acceleration (at T_E = 2.5 ms
@@ -324,9 +331,10 @@ void learn_acceleration(const ParameterSet& p, BrakingState& s, float e, float n
     const float m = static_cast<float>(j);
     const float squares = m * (m * m - 1.0F) * (m * m - 4.0F) / 5.0F;
     const bool precise = 12.0F * a * a * squares * kFitPrecision * kFitPrecision >= 144.0F;
-    if (j >= kFitMinimum && precise && modelled > 0.0F) {
-      const float ratio = a / modelled;
-      s.acceleration_ratio = ratio < kRatioMin ? kRatioMin : ratio > kRatioMax ? kRatioMax : ratio;
+    if (j >= kFitMinimum && precise) {  // against the design's T_m (refresh_ratio)
+      s.fit_acceleration = a;
+      s.fit_direction = direction;
+      refresh_ratio(p, s);
     }
   }
   s.samples_at_limit =
@@ -339,8 +347,20 @@ void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, f
                      bool accelerating_stage, bool stage_limited, float i_integrator) {
   const float i_hold = s.i_hold;
   learn_acceleration(p, s, e, n, w1, accelerating_stage);
+  const bool cruising = accelerating_stage && std::fabs(n) >= 0.97F * p.n_max &&
+                        std::fabs(w1) < p.gains.k_i * p.i_max * (1.0F - 1e-6F);
+  s.cruise_samples =
+      cruising ? static_cast<std::uint8_t>(s.cruise_samples < 255U ? s.cruise_samples + 1U : 255U)
+               : static_cast<std::uint8_t>(0U);
   if (std::fabs(e) > kRestCounts / p.N_cap) {
     s.approach = e > 0.0F ? 1.0F : -1.0F;
+    // Cruising at n_max below the current limit, settled, the loop's current is what holds
+    // the speed against the load (5.61a in motion, friction included): the load a first move
+    // did not know, or one that changed; the inertia the fit saw is re-read with it.
+    if (s.cruise_samples >= kCruiseSettle) {
+      s.i_hold += kHoldFilter * (w1 / p.gains.k_i - i_hold);
+      refresh_ratio(p, s);
+    }
   } else if (!stage_limited) {
     // The integrator's current, not w_1: its feedback of the count changes in a hold's limit
     // cycle would bias a low-pass of w_1, the integrator's share is their mean (5.114d).

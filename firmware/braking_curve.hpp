@@ -52,6 +52,8 @@ inline constexpr std::uint8_t kFitMinimum = 6;
 inline constexpr std::uint8_t kFitSamples = 200;
 inline constexpr float kFitPrecision = 0.02F;
 inline constexpr float kRatioMin = 0.5F, kRatioMax = 2.0F;
+// Steps at n_max below the current limit before the loop's current is taken for the load.
+inline constexpr std::uint8_t kCruiseSettle = 12;
 
 enum class BrakingPhase : std::uint8_t {
   Off = 0,      // the speed limit (or the linear loop) has the stage
@@ -75,18 +77,26 @@ struct MotionEstimate {
 };
 
 // The braking curve's part of the controller state.
-struct BrakingState {
-  BrakingPhase phase = BrakingPhase::Off;
+struct BrakingState {  // the floats first, the bytes together: the law copies it every step
   float landing_current = 0.0F;  // the committed second sample's current, load excluded
   float i_hold = 0.0F;           // the current that held the last rest (5.61a)
   // The acceleration the axis shows at the current limit over the one the set's T_m gives:
   // T_m / T_m,true for an inertia that differs from the design's (5.85), learned while the
   // stage accelerates at the limit, kept across moves.
   float acceleration_ratio = 1.0F;
+  float fit_origin = 0.0F;        // the first reading the fit took, counts along the motion
+  float fit_sums[3] = {};         // its sums of y, x y and x^2 y (learn_acceleration)
+  float fit_acceleration = 0.0F;  // the last fit the ratio took, counts a sample squared
+  float fit_direction = 1.0F;     // that move's direction
+  float approach = 1.0F;          // the direction of the last move toward a set point
+  float linear_target = 0.0F;     // the held target left to the linear loop (linear_only)
+  BrakingPhase phase = BrakingPhase::Off;
   std::uint8_t samples_at_limit = 0;  // steps in a row accelerating at the current limit
-  float fit_origin = 0.0F;            // the first reading the fit took, counts along the motion
-  float fit_sums[3] = {};             // its sums of y, x y and x^2 y (learn_acceleration)
-  float approach = 1.0F;              // the direction of the last move toward a set point
+  std::uint8_t cruise_samples = 0;    // steps in a row at n_max below the current limit
+  // A braking that ended away from its target (a load the drive had not held, pushing it back)
+  // leaves that target to the linear loop until the set point moves: the stage's full-current
+  // moves would only repeat.
+  bool linear_only = false;
 };
 
 struct BrakingDemand {
@@ -110,6 +120,10 @@ struct BrakingDemand {
 // the first whole sample at the limit, over the acceleration the design's T_m gives there.
 void learn_acceleration(const ParameterSet& p, BrakingState& s, float e, float n, float w1,
                         bool accelerating_stage);
+
+// The acceleration ratio from the last fit against the acceleration the design's T_m gives at
+// the current limit with the load held now.
+void refresh_ratio(const ParameterSet& p, BrakingState& s);
 
 // learn_acceleration; near the set point (the stage out of limitation, within kRestCounts) the
 // holding current's low-pass of i_integrator, the current the integrator holds with (5.114d,

@@ -26,9 +26,18 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
   const float n = curve ? m.n_plan : m.n_M;
   // The controlled quantity: the speed n (5.21) or the position theta_y (5.51, 6.93).
   out.error = speed_control ? in.reference - m.n_M : reference - theta_y;
-  const BrakingDemand braking = curve && brakes_on_curve(p, in)
-                                    ? braking_demand(p, out.error, n, m.i_plan, state.braking)
-                                    : no_braking(state.braking);
+  const bool stage = curve && brakes_on_curve(p, in) &&
+                     !(state.braking.linear_only && state.braking.linear_target == reference);
+  BrakingDemand braking =
+      stage ? braking_demand(p, out.error, n, m.i_plan, state.braking) : no_braking(state.braking);
+  if (curve) {
+    if (braking.hand_over && !at_rest(p, out.error, n)) {
+      braking.next.linear_only = true;
+      braking.next.linear_target = reference;
+    } else if (braking.next.linear_target != reference) {
+      braking.next.linear_only = false;
+    }
+  }
   // The hand-over gives the axis to the linear loop at rest on the target, with the load held
   // (5.114d), from this very step: the integrator it holds with, not the one braking left.
   const float i_hold = state.braking.i_hold;
@@ -45,7 +54,7 @@ ControlOutput control_step(const ParameterSet& p, const ControllerState& state,
       out.speed.w = p.gains.k_i * braking.current + speed_feedback;
       out.speed.active = true;
       out.braking = true;
-    } else if (curve && brakes_on_curve(p, in) && far_from_target(p, out.error, state.braking)) {
+    } else if (stage && far_from_target(p, out.error, state.braking)) {
       // Far from the target the stage demands the speed limit outright (the braking curve
       // ends the move): the current limit accelerates, as the bound does.
       const float w_lim = speed_limit(p, out.error);

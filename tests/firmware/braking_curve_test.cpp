@@ -110,15 +110,85 @@ TEST(BrakingCurve, TheAccelerationRatioIsLearnedFromTheReadingsAtTheCurrentLimit
     EXPECT_FLOAT_EQ(kept.acceleration_ratio, s.acceleration_ratio);
     EXPECT_EQ(kept.samples_at_limit, 0);
   }
-  // The ratio stays within an inertia of half to twice the design's, whatever is read.
-  for (const float sign : {1.0F, -1.0F}) {
+  // The ratio stays within an inertia of half to twice the design's, whatever is read; readings
+  // that say the axis slows at the limit are no acceleration to learn from.
+  for (const auto& [step, ratio] : {std::tuple{0.5F, kRatioMax}, std::tuple{3.5e-4F, kRatioMin},
+                                     std::tuple{-0.5F, 1.0F}}) {
     BrakingState wild;
-    for (int k = 0; k < 20; ++k) {
-      learn_acceleration(p, wild, 1.0F - sign * 0.5F * static_cast<float>(k * k), 0.1F, limit,
-                         true);
+    for (int k = 0; k < 40; ++k) {
+      learn_acceleration(p, wild, 1.0F - step * static_cast<float>(k * k), 0.1F, limit, true);
     }
-    EXPECT_FLOAT_EQ(wild.acceleration_ratio, sign > 0.0F ? kRatioMax : kRatioMin);
+    EXPECT_FLOAT_EQ(wild.acceleration_ratio, ratio) << step;
   }
+}
+
+// A first move before the drive held its load: at the current limit the load looks like
+// inertia (an aiding 0.3 accelerates the axis as a 30 % lighter one); cruising at n_max the
+// loop's current holds the speed against it, and once settled it is taken for the load and the
+// inertia re-read: the axis is the design's again.
+TEST(BrakingCurve, CruisingAtTheSpeedLimitTheLoadIsLearnedAndTheInertiaReRead) {
+  const ParameterSet p = curve_set();
+  const float limit = p.gains.k_i * p.i_max, load = -0.3F;  // aiding positive motion
+  const double a_true = p.phi * (p.i_max - load) / p.T_m, T = p.T_E;
+  double theta = 0.0, n = 0.0;
+  BrakingState s;
+  for (int k = 0; k < 40; ++k) {
+    const double reading = (std::floor(theta * p.N_cap) + 0.5) / p.N_cap;
+    learn_from_step(p, s, static_cast<float>(25.0 - reading), static_cast<float>(n), limit, true,
+                    true, 0.0F);
+    const double a = k == 0 ? 0.5 * a_true : a_true;
+    theta += (n * T + 0.5 * a * T * T) / p.T_theta;
+    n += a * T;
+  }
+  EXPECT_NEAR(s.acceleration_ratio, 1.3F, 0.02F);  // the load taken for a lighter axis
+  EXPECT_FLOAT_EQ(s.i_hold, 0.0F);
+  const float cruise_w1 = p.gains.k_i * load;
+  for (int k = 0; k < kCruiseSettle + 60; ++k) {
+    if (k == kCruiseSettle - 1) {
+      EXPECT_FLOAT_EQ(s.i_hold, 0.0F) << "not before it settles";
+    }
+    learn_from_step(p, s, 20.0F, 0.99F * p.n_max, cruise_w1, true, true, 0.0F);
+  }
+  EXPECT_NEAR(s.i_hold, load, 0.01F);
+  EXPECT_NEAR(s.acceleration_ratio, 1.0F, 0.03F);
+  // At the current limit, or below n_max, it is no cruise.
+  BrakingState limited;
+  for (int k = 0; k < 40; ++k) {
+    learn_from_step(p, limited, 20.0F, 0.99F * p.n_max, limit, true, true, 0.0F);
+    learn_from_step(p, limited, 20.0F, 0.5F * p.n_max, cruise_w1, true, true, 0.0F);
+  }
+  EXPECT_FLOAT_EQ(limited.i_hold, 0.0F);
+}
+
+// A braking that ends away from its target, pushed back by a load the drive had not held,
+// leaves that target to the linear loop (its integrator learns the load): no full-current
+// move again until the set point moves.
+TEST(BrakingCurve, ABrakingThatEndsAwayFromItsTargetLeavesItToTheLinearLoop) {
+  const ParameterSet p = curve_set();
+  BrakingState braking;
+  braking.phase = BrakingPhase::Braking;
+  const float theta_c = 5.0F, away = 60.0F / p.N_cap;
+  const ControllerState s{integrator_at_rest(p, theta_c, 0.0F), braking};
+  // Short of the target and pushed back (moving away from it): handed over, not at rest.
+  const ControlOutput handed =
+      control_step(p, s, {theta_c - away, -0.002F, 0.0F, 0.0F, -0.002F}, {theta_c});
+  EXPECT_FALSE(handed.braking);
+  ASSERT_TRUE(handed.braking_next.linear_only);
+  // From there the stage neither accelerates at the limit nor brakes toward that target.
+  const ControllerState after{handed.x_R_next, handed.braking_next};
+  const ControlOutput next =
+      control_step(p, after, {theta_c - away, 0.0F, 0.0F, 0.0F, 0.0F}, {theta_c});
+  EXPECT_FALSE(next.braking);
+  EXPECT_LT(std::fabs(next.w1), p.gains.k_i * p.i_max);
+  EXPECT_TRUE(next.braking_next.linear_only);
+  // A new set point gives the curve back.
+  const ControlOutput moved =
+      control_step(p, after, {theta_c - away, 0.0F, 0.0F, 0.0F, 0.0F}, {theta_c + 1.0F});
+  EXPECT_FALSE(moved.braking_next.linear_only);
+  EXPECT_FLOAT_EQ(moved.w1, p.gains.k_i * p.i_max);  // far from it: the limit
+  // A landing on the target hands over at rest: the curve stays.
+  const ControlOutput landed = control_step(p, s, {theta_c, 0.0F, 0.0F, 0.0F, 0.0F}, {theta_c});
+  EXPECT_FALSE(landed.braking_next.linear_only);
 }
 
 TEST(BrakingCurve, BelowTheCurveTheStageIsLeftToTheSpeedLimit) {
