@@ -165,6 +165,11 @@ LandingCurrents landing_currents(const ParameterSet& p, float c0, float v, float
   return u;
 }
 
+// A count of steps in a row that a condition held: one more while it holds (up to 255), else 0.
+std::uint8_t steps_in_a_row(std::uint8_t count, bool holds) {
+  return holds ? static_cast<std::uint8_t>(count < 255U ? count + 1U : 255U) : std::uint8_t{0};
+}
+
 // The acceleration (twice the x^2 coefficient) of the least-squares parabola through m values
 // y_j at x = j = 0 .. m - 1, from the sums of y, x y and x^2 y: the projection on the discrete
 // orthogonal polynomial of degree 2, P_2(j) = 6 j^2 - 6 (m - 1) j + (m - 1)(m - 2), whose
@@ -337,10 +342,7 @@ void learn_acceleration(const ParameterSet& p, BrakingState& s, float e, float n
       refresh_ratio(p, s);
     }
   }
-  s.samples_at_limit =
-      at_limit
-          ? static_cast<std::uint8_t>(s.samples_at_limit < 255U ? s.samples_at_limit + 1U : 255U)
-          : static_cast<std::uint8_t>(0U);
+  s.samples_at_limit = steps_in_a_row(s.samples_at_limit, at_limit);
 }
 
 void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, float w1,
@@ -349,9 +351,7 @@ void learn_from_step(const ParameterSet& p, BrakingState& s, float e, float n, f
   learn_acceleration(p, s, e, n, w1, accelerating_stage);
   const bool cruising = accelerating_stage && std::fabs(n) >= 0.97F * p.n_max &&
                         std::fabs(w1) < p.gains.k_i * p.i_max * (1.0F - 1e-6F);
-  s.cruise_samples =
-      cruising ? static_cast<std::uint8_t>(s.cruise_samples < 255U ? s.cruise_samples + 1U : 255U)
-               : static_cast<std::uint8_t>(0U);
+  s.cruise_samples = steps_in_a_row(s.cruise_samples, cruising);
   if (std::fabs(e) > kRestCounts / p.N_cap) {
     s.approach = e > 0.0F ? 1.0F : -1.0F;
     // Cruising at n_max below the current limit, settled, the loop's current is what holds

@@ -112,8 +112,8 @@ TEST(BrakingCurve, TheAccelerationRatioIsLearnedFromTheReadingsAtTheCurrentLimit
   }
   // The ratio stays within an inertia of half to twice the design's, whatever is read; readings
   // that say the axis slows at the limit are no acceleration to learn from.
-  for (const auto& [step, ratio] : {std::tuple{0.5F, kRatioMax}, std::tuple{3.5e-4F, kRatioMin},
-                                     std::tuple{-0.5F, 1.0F}}) {
+  for (const auto& [step, ratio] :
+       {std::tuple{0.5F, kRatioMax}, std::tuple{3.5e-4F, kRatioMin}, std::tuple{-0.5F, 1.0F}}) {
     BrakingState wild;
     for (int k = 0; k < 40; ++k) {
       learn_acceleration(p, wild, 1.0F - step * static_cast<float>(k * k), 0.1F, limit, true);
