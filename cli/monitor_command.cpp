@@ -3,6 +3,7 @@
 #include "cli/numbers.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -131,6 +132,26 @@ std::vector<std::string> fit_view(const std::string& view, int columns, int rows
   return lines;
 }
 
+// The whole of a view in as few writes as the terminal takes (one, normally): stdout on a
+// terminal is line-buffered, and a view written line by line is seen half-drawn by whoever
+// looks in between (a user's eye as a flicker, tmux's capture as a missing line). A failure
+// leaves standard output bad, as a failed `std::cout <<` would, for main to say so.
+bool write_whole(const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(STDOUT_FILENO, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) {
+      continue;
+    }
+    if (n <= 0) {
+      std::cout.setstate(std::ios::badbit);
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
 // On a terminal the view replaces the last one, cut to the terminal's size of the moment (a
 // resized window is followed): the first clears the screen (what was on it goes to the
 // scrollback, as with `clear`); the later ones overwrite it from the top left, each line then
@@ -140,21 +161,18 @@ std::vector<std::string> fit_view(const std::string& view, int columns, int rows
 // test to read. False when it could not be written (stdout closed, a full disk): the monitor
 // stops then, not at Ctrl-C.
 bool show(const std::string& view, bool in_place, bool first) {
-  if (in_place) {
-    winsize size{};
-    const bool known =
-        ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0 && size.ws_row > 0;
-    std::string screen = first ? "\x1b[H\x1b[2J" : "\x1b[H";
-    for (const std::string& line :
-         known ? fit_view(view, size.ws_col, size.ws_row) : lines_of(view)) {
-      screen += line + "\x1b[K\n";
-    }
-    std::cout << screen << "\x1b[J";
-  } else {
-    std::cout << view << "\n";
+  if (!in_place) {
+    return write_whole(view + "\n");
   }
-  std::cout << std::flush;
-  return static_cast<bool>(std::cout);
+  winsize size{};
+  const bool known =
+      ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0 && size.ws_row > 0;
+  std::string screen = first ? "\x1b[H\x1b[2J" : "\x1b[H";
+  for (const std::string& line :
+       known ? fit_view(view, size.ws_col, size.ws_row) : lines_of(view)) {
+    screen += line + "\x1b[K\n";
+  }
+  return write_whole(screen + "\x1b[J");
 }
 
 int run(const MonitorOptions& o) {
