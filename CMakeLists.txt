@@ -87,6 +87,7 @@ add_subdirectory(parameters)
 add_subdirectory(can)
 add_subdirectory(sil)
 add_subdirectory(identification)
+add_subdirectory(campaign)
 add_subdirectory(cli)
 add_subdirectory(python)
 

@@ -11,6 +11,7 @@ add_library(slimo_cli
   params_command.cpp
   sweep_options.cpp
   sweep_command.cpp
+  campaign_command.cpp
   identification_run.cpp
   drive_experiment.cpp
   drive_session.cpp
@@ -25,7 +26,7 @@ add_library(slimo_cli
   commands.cpp
   completion_command.cpp)
 target_include_directories(slimo_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_sil slimo_can slimo_pil slimo_identification CLI11::CLI11
+target_link_libraries(slimo_cli PUBLIC slimo_parameters slimo_sil slimo_campaign slimo_can slimo_pil slimo_identification CLI11::CLI11
                                 PRIVATE fmt::fmt-header-only nlohmann_json::nlohmann_json slimo_plot slimo_warnings)
 
 # The text of `slimo --version`, remade at every build with the sources' git revision; only

@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "cli/campaign_command.hpp"
 #include "cli/can_command.hpp"
 #include "cli/commission_command.hpp"
 #include "cli/completion_command.hpp"
@@ -26,6 +27,7 @@ constexpr std::array kCommands{
     Command{"plant", add_plant_command},
     Command{"pil", add_pil_command},
     Command{"sweep", add_sweep_command},
+    Command{"campaign", add_campaign_command},
     Command{"identify", add_identify_command},
     Command{"commission", add_commission_command},
     Command{"can", add_can_command},

@@ -35,6 +35,7 @@
 #include "sil/pil/pil_run.hpp"
 #include "sil/run_bounds.hpp"
 #include "sil/sil_outputs.hpp"
+#include "sil/time_optimal_run.hpp"
 
 namespace slimo::cli {
 
@@ -99,6 +100,12 @@ struct Run {
   parameters::Scenario fields;  // defaults, scenario file, flags
   double step = 0.0;            // the first set point
 };
+
+// The first set point: the scenario's or --step, else the bench's (25, or 0.02 for speed).
+double first_setpoint(const parameters::Scenario& fields) {
+  const bool speed = fields.design.structure == "speed";
+  return !fields.run.setpoints.empty() ? fields.run.setpoints.front().value : speed ? 0.02 : 25.0;
+}
 
 // The files a run streams its rows to as it makes them (--trace, the plot's data), so that
 // no trace is kept in memory whatever the duration.
@@ -372,52 +379,16 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   return controller(setup, extra);
 }
 
-// The bound of the run's first step (design/time_optimal_bound.hpp): the simulated plant, the
-// set's limits, the load torque in force at the step and the run's friction. A speed
-// structure has none.
+// The bound of the run's first step (sil/time_optimal_run.hpp). A speed structure has none.
 std::optional<design::BoundRequest> bound_request(const Run& run,
                                                   const parameters::ParameterFile& set) {
   if (design::info(set.structure).speed_control) {
     return std::nullopt;
   }
-  const std::vector<sil::TimedValue> setpoints = setpoints_of(run);
-  design::BoundRequest r =
-      design::step_bound_request(simulated_plant(run, set), set.limits, setpoints.front().value);
-  for (const auto& torque : torque_of(run, r.plant)) {
-    if (torque.t <= setpoints.front().t) {
-      r.load_torque = torque.value;
-    }
-  }
-  const plant_models::Friction load = load_friction(run.fields.run, r.plant);
-  r.coulomb = load.coulomb;
-  r.viscous = load.viscous;
-  if (r.plant.kind == plant_models::PlantKind::TwoMass) {
-    r.coulomb += motor_friction(run.fields.run, r.plant).coulomb;
-  }
-  return r;
-}
-
-// The bound, the in-position time's ratio to it, and what it is of; a move the limits cannot
-// make says why in the model's place.
-nlohmann::json time_optimal_json(const std::optional<design::BoundRequest>& r,
-                                 const sil::Metrics& m) {
-  nlohmann::json j{{"time_optimal_bound_s", nullptr},
-                   {"time_optimal_ratio", nullptr},
-                   {"time_optimal_bound_model", nullptr}};
-  if (!r) {
-    return j;
-  }
-  try {
-    const design::TimeOptimalBound b = design::time_optimal_bound(*r);
-    j["time_optimal_bound_s"] = b.time_s;
-    j["time_optimal_bound_model"] = design::bound_model(b.rigid_equivalent);
-    if (m.in_position_time_s) {
-      j["time_optimal_ratio"] = *m.in_position_time_s / b.time_s;
-    }
-  } catch (const design::DesignError& e) {
-    j["time_optimal_bound_model"] = fmt::format("none ({})", e.what());
-  }
-  return j;
+  const plant_models::PlantParameters plant = simulated_plant(run, set);
+  return sil::first_step_bound(plant, set.limits, setpoints_of(run), torque_of(run, plant),
+                               load_friction(run.fields.run, plant),
+                               motor_friction(run.fields.run, plant));
 }
 
 // The bound's profile's sampling for a plot: finer than the bridge's fastest switching.
@@ -501,8 +472,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     check_run_bounds(f, o.torque);
     check_paths(o, f);
     check_trace_rate(f, o.trace_sink != nullptr);
-    const bool speed = run.fields.design.structure == "speed";
-    run.step = !f.setpoints.empty() ? f.setpoints.front().value : speed ? 0.02 : 25.0;
+    run.step = first_setpoint(run.fields);
     if (hybrid_only && !sil::is_hybrid(mode)) {
       throw std::runtime_error(fmt::format(
           "--mode {}: a PIL run steps the firmware on the target, so it is a hybrid mode",
@@ -531,7 +501,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     // The fed-back speed the firmware ran with (--speed's names); the continuous regulator
     // feeds back the true speed.
     j["speed"] = sil::is_hybrid(mode) ? speed_name(set.measurement.speed_source) : "ideal";
-    j.update(time_optimal_json(bound, result.metrics));
+    j.update(sil::time_optimal_json(bound, result.metrics));
     j.update(extra);
     const sil::OutputUnits units = output_units(run, set);
     if (f.json.value()) {
@@ -747,6 +717,36 @@ sil::SimulationResult run_on_axis(std::string_view command, const SimulationOpti
         return options.run(changed, run.options, here, report);
       },
       set, files, extra);
+}
+
+PreparedRun prepare_run(std::string_view command, const SimulationOptions& o) {
+  Run run{command, o, o.fields()};
+  const parameters::RunFields& f = run.fields.run;
+  check_run_bounds(f, o.torque);
+  check_paths(o, f);
+  const sil::SimulationMode mode = parse_mode(f);
+  if (!sil::is_hybrid(mode)) {
+    throw std::runtime_error(fmt::format(
+        "--mode {}: {} runs the firmware, so a hybrid mode (hybrid-real, hybrid-ideal or "
+        "hybrid-pwm)",
+        f.mode.value(), command));
+  }
+  run.step = first_setpoint(run.fields);
+  PreparedRun prepared;
+  RunFiles files(f, o.trace_sink);
+  nlohmann::json extra;
+  (void)run_hybrid_mode(
+      run, mode,
+      [&](const sil::HybridSetup& setup, nlohmann::json&) {
+        prepared.setup = setup;
+        return sil::SimulationResult{};
+      },
+      prepared.set, files, extra);
+  prepared.setup.progress.clear();
+  prepared.mode = f.mode.value();
+  prepared.units = f.units.value();
+  prepared.duration_given = f.duration.has_value();
+  return prepared;
 }
 
 void add_sil_command(CLI::App& app, int& exit_code) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
@@ -42,5 +43,17 @@ using AxisChange = std::function<void(sil::HybridSetup&)>;
                                                 const SimulationOptions& o,
                                                 const AxisChange& change, bool download,
                                                 nlohmann::json& extra, const std::string& bus);
+
+// A run as `slimo sil` would build it from `o`, built but not run: its setup with the firmware
+// called directly (no link, no progress line, no files), and the parameter set it runs.
+struct PreparedRun {
+  sil::HybridSetup setup;
+  parameters::ParameterFile set;
+  std::string mode;             // --mode's name
+  std::string units;            // --units: "pu" or "si"
+  bool duration_given = false;  // else the duration follows the step (default_duration)
+};
+// Throws std::runtime_error for bad options, a continuous mode among them.
+[[nodiscard]] PreparedRun prepare_run(std::string_view command, const SimulationOptions& o);
 
 }  // namespace slimo::cli

@@ -245,7 +245,7 @@ parameters::Scenario SimulationOptions::fields() const {
   return parameters::overlay(parameters::overlay(run_defaults(), file), given_flags);
 }
 
-void SimulationOptions::add_to(CLI::App& cmd) {
+void SimulationOptions::add_to(CLI::App& cmd, bool run_outputs) {
   const parameters::Scenario d = run_defaults();
   cmd.add_option("--scenario", scenario,
                  "a scenario TOML file (scenarios/); flags given here override it");
@@ -287,6 +287,21 @@ void SimulationOptions::add_to(CLI::App& cmd) {
                                     "the band is in encoder counts, such as 1", "the band",
                                     "counts, such as 1"))
       ->default_str(fmt::format("{}", *d.run.in_position_band));
+  if (run_outputs) {
+    add_outputs_to(cmd);
+  }
+  cmd.add_flag("--json", json, "print the metrics as one JSON object");
+  cmd.add_flag("--require-settled", require_settled,
+               "exit 4 (not_settled) when the run did not settle, for a check that needs the "
+               "axis in position (else not_settled exits 0: a run may be short on purpose)");
+  cmd.add_option("--units", given.units,
+                 "pu (per-unit, the thesis' and the default) or si: the result and the trace "
+                 "in SI on the plant's bases, each key and column named with its unit "
+                 "(theta_rad, i_A; docs/units.md)")
+      ->check(units_check());
+}
+
+void SimulationOptions::add_outputs_to(CLI::App& cmd) {
   cmd.add_option("--trace", given.trace, "write the trace (CSV): a row at every event");
   cmd.add_option("--plot", given.plot, "render the plot with gnuplot (FILE.png, FILE.svg)");
   cmd.add_option("--trace-rate", given.trace_rate,
@@ -297,15 +312,6 @@ void SimulationOptions::add_to(CLI::App& cmd) {
                                     "the rate", "Hz, such as 1000"));
   cmd.add_flag("--trace-events", trace_events,
                "with --trace-rate: every event's row too (each switching of the bridge)");
-  cmd.add_flag("--json", json, "print the metrics as one JSON object");
-  cmd.add_flag("--require-settled", require_settled,
-               "exit 4 (not_settled) when the run did not settle, for a check that needs the "
-               "axis in position (else not_settled exits 0: a run may be short on purpose)");
-  cmd.add_option("--units", given.units,
-                 "pu (per-unit, the thesis' and the default) or si: the result and the trace "
-                 "in SI on the plant's bases, each key and column named with its unit "
-                 "(theta_rad, i_A; docs/units.md)")
-      ->check(units_check());
 }
 
 void SimulationOptions::add_link_to(CLI::App& cmd) {

@@ -38,7 +38,11 @@ struct SimulationOptions {
   int node = 1;                        // the controller's node id
   TraceSink trace_sink;                // none from the command line
 
-  void add_to(CLI::App& command);
+  // The flags; `run_outputs`: with the run's own files (--trace, --plot, --trace-rate,
+  // --trace-events), which a command of many runs (a campaign) has not.
+  void add_to(CLI::App& command, bool run_outputs = true);
+  // --trace, --plot, --trace-rate, --trace-events.
+  void add_outputs_to(CLI::App& command);
   // --candump and --node, after the command's own way to the controller in the help.
   void add_link_to(CLI::App& command);
   // The flags as the record; throws std::runtime_error naming a malformed flag.

@@ -1,7 +1,6 @@
 #include "cli/sweep_command.hpp"
 #include "cli/command_errors.hpp"
 
-#include <chrono>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -11,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/design_options.hpp"
+#include "cli/progress_line.hpp"
 #include "cli/sweep_options.hpp"
 #include "design/design_error.hpp"
 #include "design/design_units.hpp"
@@ -36,25 +36,6 @@ constexpr const char* kSweepFlags[] = {"--plant",        "--set",  "--structure"
                                        "--poles",        "--kw",   "--method",     "--speed-model",
                                        "--design-model", "--vary", "--scale-gain", "--shard",
                                        "--jobs"};
-
-// Progress on stderr every two seconds, for sweeps that last longer than that.
-class SweepProgress {
- public:
-  void operator()(std::size_t done, std::size_t total) {
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    if (elapsed >= next_ && done < total) {
-      std::cerr << fmt::format("slimo sweep: {} of {} points ({:.0f} %), {:.0f} s\n", done, total,
-                               100.0 * static_cast<double>(done) / static_cast<double>(total),
-                               elapsed);
-      next_ = elapsed + 2.0;
-    }
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  Clock::time_point start_ = Clock::now();
-  double next_ = 2.0;
-};
 
 nlohmann::json coordinates_json(const design::SweepGrid& grid, std::size_t point) {
   const design::GridCoordinates c = grid.at(point);
@@ -227,7 +208,7 @@ void run_sweep(const SweepCommandOptions& o) {
   info.range = design::shard_range(sweep.grid.size(), info.shard);
   design::SweepTableWriter writer(o.out, info.grid);
   design::SweepSummary summary;
-  SweepProgress progress;
+  ProgressLine progress("sweep", "points");
   design::run_sweep(
       sweep, info.range, o.jobs,
       [&](std::size_t point, const design::Roots& poles) {
@@ -237,19 +218,6 @@ void run_sweep(const SweepCommandOptions& o) {
       std::ref(progress));
   writer.finish(info);
   report(o, info, summary);
-}
-
-// A shard of --merge: CLI11 gives a --merge without its tables the next flag as a value.
-CLI::Validator shard_table_check() {
-  return {[](const std::string& text) {
-            return text.starts_with("-")
-                       ? fmt::format(
-                             "'{}' is a flag, not a shard table: name the tables right "
-                             "after --merge (--merge A.csv B.csv --out M.csv)",
-                             text)
-                       : std::string();
-          },
-          ""};
 }
 
 // Refuses two files of the sweep on one path: the shards it merges and every output.
@@ -305,7 +273,7 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
                   "root locus with gnuplot: FILE.png / FILE.svg, or both for another name");
   cmd->add_option("--merge", options->merge,
                   "join these shard tables into --out (no sweep flags: the shards carry them)")
-      ->check(shard_table_check());
+      ->check(shard_tables_check());
   cmd->add_flag("--json", options->json, "print the summary as one JSON object");
   cmd->add_option("--units", options->units,
                   "pu (per-unit, the default) or si: the summary's gains in SI on the plant's "

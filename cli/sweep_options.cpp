@@ -44,6 +44,18 @@ std::optional<design::GridAxis> parse_grid_axis(const std::string& text, const s
                                 number(colon2 + 1, text.size(), "STEP"));
 }
 
+CLI::Validator shard_tables_check() {
+  return {[](const std::string& text) {
+            return text.starts_with("-")
+                       ? fmt::format(
+                             "'{}' is a flag, not a shard table: name the tables right "
+                             "after --merge (--merge A.csv B.csv --out M.csv)",
+                             text)
+                       : std::string();
+          },
+          ""};
+}
+
 design::Shard parse_shard(const std::string& text) {
   if (text.empty()) {
     return {};

@@ -43,14 +43,6 @@ nlohmann::json plant_json(const plant_models::PlantParameters& p) {
   return {{"kind", name_of(p.kind)}, {"preset", p.preset}, {"parameters", values}};
 }
 
-std::string join(const std::vector<std::string>& fields) {
-  std::string out;
-  for (const auto& f : fields) {
-    out += out.empty() ? f : "," + f;
-  }
-  return out;
-}
-
 // point[,value][,scale] of a row.
 std::string row_prefix(const SweepGrid& grid, std::size_t point) {
   const GridCoordinates c = grid.at(point);
@@ -120,15 +112,6 @@ std::string describe_point(const SweepGrid& grid, std::size_t point) {
   return s;
 }
 
-std::string first_difference(const nlohmann::json& a, const nlohmann::json& b) {
-  for (const auto& [key, value] : a.items()) {
-    if (!b.contains(key) || b.at(key) != value) {
-      return key;
-    }
-  }
-  return "poles_per_point";
-}
-
 void write_description(const std::filesystem::path& csv, const SweepTableInfo& info) {
   const nlohmann::json j = {{"format", kFormat},
                             {"sweep", info.identity},
@@ -154,7 +137,7 @@ class PointOwners {
     const auto& file = files_[shard];
     std::ifstream in(file);
     std::string line;
-    const std::string header = join(sweep_columns(ref_.grid));
+    const std::string header = join_fields(sweep_columns(ref_.grid));
     if (!std::getline(in, line) || line != header) {
       throw DesignError(
           fmt::format("{}: the first line is not the header '{}'", file.string(), header));
@@ -231,6 +214,24 @@ class PointOwners {
 
 }  // namespace
 
+std::string join_fields(const std::vector<std::string>& fields) {
+  std::string out;
+  for (const auto& f : fields) {
+    out += out.empty() ? f : "," + f;
+  }
+  return out;
+}
+
+std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
+                             std::string_view otherwise) {
+  for (const auto& [key, value] : a.items()) {
+    if (!b.contains(key) || b.at(key) != value) {
+      return key;
+    }
+  }
+  return std::string(otherwise);
+}
+
 std::filesystem::path description_path(const std::filesystem::path& csv) {
   return std::filesystem::path(csv).concat(".sweep.json");
 }
@@ -264,7 +265,7 @@ std::vector<std::string> sweep_columns(const SweepGrid& grid) {
 
 SweepTableWriter::SweepTableWriter(const std::filesystem::path& csv, const SweepGrid& grid)
     : grid_(grid), out_(csv) {
-  out_.write(join(sweep_columns(grid)) + "\n");
+  out_.write(join_fields(sweep_columns(grid)) + "\n");
 }
 
 void SweepTableWriter::add(std::size_t point, const Roots& poles) {
@@ -318,9 +319,9 @@ SweepSummary merge_sweep_tables(const std::vector<std::filesystem::path>& shards
   for (const auto& file : shards) {
     const SweepTableInfo info = read_description(file);
     if (info.identity != merged.identity || info.poles_per_point != merged.poles_per_point) {
-      throw DesignError(fmt::format("{} and {} are not shards of one sweep ('{}' differs)",
-                                    shards.front().string(), file.string(),
-                                    first_difference(merged.identity, info.identity)));
+      throw DesignError(fmt::format(
+          "{} and {} are not shards of one sweep ('{}' differs)", shards.front().string(),
+          file.string(), first_difference(merged.identity, info.identity, "poles_per_point")));
     }
   }
   PointOwners owners(merged, shards);

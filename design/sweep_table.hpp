@@ -10,6 +10,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +21,13 @@
 #include "io/output_file.hpp"
 
 namespace slimo::design {
+
+// The fields joined by commas (a table's header).
+[[nodiscard]] std::string join_fields(const std::vector<std::string>& fields);
+// The first key of `a` whose value `b` does not share, `otherwise` when they agree: what
+// differs between the descriptions of two shards.
+[[nodiscard]] std::string first_difference(const nlohmann::json& a, const nlohmann::json& b,
+                                           std::string_view otherwise);
 
 // FILE.csv -> FILE.csv.sweep.json
 [[nodiscard]] std::filesystem::path description_path(const std::filesystem::path& csv);

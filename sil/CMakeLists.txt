@@ -10,6 +10,7 @@ add_library(slimo_sil
   run_bounds.cpp
   sil_outputs.cpp
   output_units.cpp
+  time_optimal_run.cpp
   bus_link.cpp
   can_sil.cpp)
 target_include_directories(slimo_sil PUBLIC ${PROJECT_SOURCE_DIR})

@@ -55,6 +55,8 @@ slimo_test(firmware_test
   firmware/slcan_test.cpp
   firmware/structures_test.cpp
   firmware/identification_test.cpp)
+slimo_test(campaign_test campaign/campaign_plan_test.cpp campaign/campaign_cli_test.cpp)
+add_dependencies(campaign_test slimo)
 slimo_test(sil_test sil/exact_propagation_test.cpp sil/verdict_test.cpp sil/trace_rate_test.cpp
            sil/floor_exact_test.cpp)
 slimo_test(identification_test identification/rigid_identification_test.cpp
@@ -199,6 +201,11 @@ endif()
 # the README table's count-boundary set points, and each case with its set point at 20 places
 # inside a count. The shares required are a floor under what the README states, not the
 # issue's whole goal.
+# A campaign as a job array on a real single-node Slurm started by the test (issue 19).
+add_test(NAME slurm_campaign_job_array_equals_one_process
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign/slurm_campaign_test.sh $<TARGET_FILE:slimo>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm-state)
+set_tests_properties(slurm_campaign_job_array_equals_one_process PROPERTIES TIMEOUT 300)
 add_test(NAME positioning_braking_curve_on_count_boundaries
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/docs/positioning/grid.py
                  ${CMAKE_BINARY_DIR} braking-curve --require 0.85)

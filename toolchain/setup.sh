@@ -26,6 +26,7 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M4F image
   qemu-system-arm          # the image on an emulated mps2-an386 (slimo pil)
   tmux                     # drives the terminal view of slimo monitor in its tests
+  slurmctld slurmd slurm-client slurm-wlm-basic-plugins munge  # a real Slurm for the campaigns' job array test
 )
 
 missing=()

@@ -1,4 +1,4 @@
-// What a user gets from the command (issue 15): `slimo sil ... --json` as a whole process,
+// What a user gets from the command (issues 15 and 19): `slimo sil ... --json` as a whole process,
 // start-up, the design and the JSON included, beside the warm in-process loops of
 // sil_benchmark.cpp. Each iteration spawns a fresh process (cold memory, a new address space),
 // reads its JSON and waits for it; sim_s_per_wall_s is the simulated time over the process's
@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -92,9 +93,45 @@ void BM_Command_Sil_TwoMassWithFriction_10s(benchmark::State& s) {
                       "--duration", "10", "--json"});
 }
 
+// A campaign as a whole process (issue 19): runs per second of the process, and per core-second
+// as the campaign's own timing says (its description's runs_per_core_second).
+void measure_campaign(benchmark::State& state, std::vector<std::string> args) {
+  args.insert(args.begin(), "campaign");
+  const auto table = std::filesystem::temp_directory_path() / "slimo_benchmark_campaign.csv";
+  for (const char* a : {"--json", "--jobs", "1", "--out"}) {
+    args.emplace_back(a);
+  }
+  args.push_back(table.string());
+  double runs = 0.0, wall = 0.0, per_core = 0.0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto j = nlohmann::json::parse(run_command(args));
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    runs += j["runs"].get<double>();
+    per_core += j["timing"]["runs_per_core_second"].get<double>();
+  }
+  state.counters["runs_per_s"] = runs / wall;
+  state.counters["internal_runs_per_core_s"] = per_core / static_cast<double>(state.iterations());
+}
+
+// The bench move of fig. 5.34 on 200 inertias drawn around the design (T_m +-10 %, 1 sd).
+void BM_Command_Campaign_Bench_200(benchmark::State& s) {
+  measure_campaign(s, {"--draw", "T_m=normal:0.278:0.0278", "--samples", "200"});
+}
+// The two-mass axis with dry friction on the load, T_L, k_t and the friction drawn (1 s runs).
+void BM_Command_Campaign_TwoMassWithFriction_100(benchmark::State& s) {
+  measure_campaign(s, {"--plant", "two-mass", "--step", "0.05", "--duration", "1", "--draw",
+                       "T_L=uniform:0.0096:0.0144", "--draw", "k_t=uniform:7.28:13.52", "--draw",
+                       "friction=uniform:0.05:0.15", "--samples", "100"});
+}
+
 BENCHMARK(BM_Command_Sil_HybridReal_10s)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Command_Sil_HybridReal_60s)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Command_Sil_HybridPwm_2s)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Command_Sil_TwoMassWithFriction_10s)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Command_Campaign_Bench_200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Command_Campaign_TwoMassWithFriction_100)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
