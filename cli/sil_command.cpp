@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -731,6 +732,14 @@ PreparedRun prepare_run(std::string_view command, const SimulationOptions& o) {
         "hybrid-pwm)",
         f.mode.value(), command));
   }
+  for (const auto& [key, file] : {std::pair{"trace", f.trace}, std::pair{"plot", f.plot}}) {
+    if (file) {  // a scenario's [output]: the command has no such flag
+      throw std::runtime_error(fmt::format(
+          "{}: {} writes one table for all its runs, not a run's {}; drop the key (slimo sil "
+          "writes a single run's)",
+          parameters::source_of(f.origins, key, key, *file), command, key));
+    }
+  }
   run.step = first_setpoint(run.fields);
   PreparedRun prepared;
   RunFiles files(f, o.trace_sink);
@@ -743,6 +752,7 @@ PreparedRun prepare_run(std::string_view command, const SimulationOptions& o) {
       },
       prepared.set, files, extra);
   prepared.setup.progress.clear();
+  prepared.setup.recording.on_row = nullptr;  // its files end here; the metrics stay
   prepared.mode = f.mode.value();
   prepared.units = f.units.value();
   prepared.duration_given = f.duration.has_value();

@@ -216,6 +216,11 @@ TEST(CampaignCli, BadFlagsAreRefusedNamingTheFlag) {
   refused("--vary T_m=0.2:0.3:0.05 --plot-metric speed" + to, "not a metric of the table");
   refused("--vary T_m=0.2:0.3:0.05 --shard 3/2" + to, "I = 3 is above N = 2");
   refused("--draw T_m=uniform:0.2:0.3 --samples 1000001" + to, "--samples");
+  const std::string scenario = out("campaign_trace_scenario.toml");
+  { std::ofstream(scenario) << "[[setpoint]]\nt = 0\nvalue = 25\n\n[output]\ntrace = \"t.csv\"\n"; }
+  refused("--scenario " + scenario + " --vary T_m=0.2:0.3:0.05" + to,
+          "campaign_trace_scenario.toml:6: trace = t.csv: campaign writes one table for all its "
+          "runs");
   // The run's own files are not a campaign's: one table for all runs.
   EXPECT_NE(run_slimo("campaign --vary T_m=0.2:0.3:0.05 --trace t.csv" + to).status, 0);
 }
