@@ -59,9 +59,13 @@ std::string heat_map_script(const CampaignPlan& plan, const std::string& data,
   return fmt::format(
       "set xlabel {} noenhanced\nset ylabel {} noenhanced\nset cblabel {} noenhanced\n"
       "set view map\nset palette rgbformulae 22,13,-31\nset datafile missing 'NaN'\n"
-      "plot {} using 1:2:3 with image notitle\n",
+      "plot {} using 1:2:3 {} notitle\n",
       plot::quote(plan.grid[0].name), plot::quote(plan.grid[1].name),
-      plot::quote(metric + " (worst of the cell; blank: none reached)"), data);
+      plot::quote(metric + " (worst of the cell; blank: none reached)"), data,
+      // An image needs two values on each axis; a single row or column is drawn as squares.
+      plan.grid[0].size >= 2 && plan.grid[1].size >= 2
+          ? "with image"
+          : "with points pointtype 5 pointsize 4 palette");
 }
 
 std::string distribution_script(const std::vector<double>& sorted, const std::string& data,
@@ -69,7 +73,7 @@ std::string distribution_script(const std::vector<double>& sorted, const std::st
   const double lo = sorted.front(), hi = sorted.back();
   const double width = hi > lo ? (hi - lo) / kBins : std::max(std::abs(lo), 1.0) * 1e-3;
   return fmt::format(
-      "set multiplot layout 1,2\n"
+      "{4}set multiplot layout 1,2\n"
       "set xlabel {0} noenhanced\nset ylabel 'runs'\nset style fill solid 0.6\nset boxwidth "
       "{2:.17g}\n"
       "bin(x) = {1:.17g} + {2:.17g} * (floor((x - {1:.17g}) / {2:.17g}) + 0.5)\n"
@@ -77,7 +81,10 @@ std::string distribution_script(const std::vector<double>& sorted, const std::st
       "set ylabel 'share of the runs at or below'\nset yrange [0:1]\n"
       "plot {3} using 1:2 with steps title 'empirical distribution'\n"
       "unset multiplot\n",
-      plot::quote(metric), lo, width, data);
+      plot::quote(metric), lo, width, data,
+      // Every run at one value: a range around it (gnuplot warns of an empty one).
+      hi > lo ? std::string()
+              : fmt::format("set xrange [{:.17g}:{:.17g}]\n", lo - 15 * width, hi + 15 * width));
 }
 
 }  // namespace

@@ -83,9 +83,10 @@ inline std::string terminal(const std::string& format, int width, int height) {
   return fmt::format("set terminal svg size {},{} font 'sans,9'\n", width, height);
 }
 
-// Runs gnuplot on a script; throws std::runtime_error naming the script when it fails.
+// Runs gnuplot on a script; throws std::runtime_error naming the script when it fails. What
+// gnuplot says (a warning) goes to stderr: stdout is the command's result (its JSON).
 inline void run(const std::filesystem::path& script) {
-  const std::string command = "gnuplot " + quote(script) + " 2>&1";
+  const std::string command = "gnuplot " + quote(script) + " 1>&2";
   if (std::system(command.c_str()) != 0) {
     throw std::runtime_error(fmt::format("gnuplot failed on {}", script.string()));
   }
