@@ -301,6 +301,11 @@ TEST(CampaignFindings, ThePartialTwoMassStructureComesToRestWhereTheCompleteOneH
   const nlohmann::json p = partial.json(), c = complete.json();
   EXPECT_GT(p["share_settled"].get<double>(), 0.3);
   EXPECT_EQ(c["share_settled"].get<double>(), 0.0);
+  // In position (one count): most of the partial structure's runs, within two seconds; none
+  // of the complete one's.
+  EXPECT_GE(p["quantiles"]["in_position_time_s"]["runs"].get<int>(), 24);
+  EXPECT_LT(p["quantiles"]["in_position_time_s"]["median"].get<double>(), 0.5);
+  EXPECT_EQ(c["quantiles"]["in_position_time_s"]["runs"].get<int>(), 0);
   const double count = 1.0 / 1440.0;  // a count of the load's encoder, per-unit
   EXPECT_LT(p["quantiles"]["final_error_rms"]["median"].get<double>(), 1.5 * count);
   EXPECT_GT(c["quantiles"]["final_error_rms"]["p05"].get<double>(), 20.0 * count);
