@@ -109,6 +109,8 @@ nlohmann::json identity_of(const campaign::CampaignPlan& plan, const PreparedRun
           {"units", p.units},
           {"run",
            {{"mode", p.mode},
+            {"structure", design::info(p.set.structure).name},
+            {"speed_control", design::info(p.set.structure).speed_control},
             {"plant", {{"kind", name_of(s.plant.kind)}, {"parameters", plant}}},
             {"duration", p.duration_given ? nlohmann::json(s.duration)
                                           : nlohmann::json("the default for each step")},
@@ -129,9 +131,7 @@ campaign::CampaignSummary summary_for(const campaign::CampaignTableInfo& info,
   const auto index = [&](const std::string& name) {
     return static_cast<std::size_t>(std::ranges::find(info.metrics, name) - info.metrics.begin());
   };
-  const bool speed =
-      info.identity.at("parameter_set").get<std::string>().find("structure = \"speed\"") !=
-      std::string::npos;
+  const bool speed = info.identity.at("run").at("speed_control").get<bool>();
   const std::size_t ranking = index(speed ? "settling_time_s" : "in_position_time_s");
   std::size_t figure = ranking;
   if (!figure_metric.empty()) {
@@ -151,8 +151,9 @@ std::string title_of(const campaign::CampaignTableInfo& info) {
     varied += (varied.empty() ? "" : ", ") + n;
   }
   const auto& run = info.identity.at("run");
-  return fmt::format("slimo campaign: {} runs, {} on the {} plant ({}), {} varied",
-                     info.plan.runs(), run.at("mode").get<std::string>(),
+  return fmt::format("slimo campaign: {} runs, {} {} on the {} plant ({}), {} varied",
+                     info.plan.runs(), run.at("structure").get<std::string>(),
+                     run.at("mode").get<std::string>(),
                      run.at("plant").at("kind").get<std::string>(),
                      info.identity.at("units").get<std::string>(), varied);
 }

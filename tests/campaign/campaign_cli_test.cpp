@@ -225,6 +225,16 @@ TEST(CampaignCli, BadFlagsAreRefusedNamingTheFlag) {
   EXPECT_NE(run_slimo("campaign --vary T_m=0.2:0.3:0.05 --trace t.csv" + to).status, 0);
 }
 
+TEST(CampaignCli, ASpeedStructureIsRankedByItsSettlingTimeAndHasNoPositioningBound) {
+  const auto r = run_slimo("campaign --structure speed --vary T_m=0.25:0.3:0.05 --json --out " +
+                           out("campaign_speed.csv"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = r.json();
+  EXPECT_TRUE(j["worst_runs"][0].contains("settling_time_s")) << j.dump(2);
+  EXPECT_EQ(j["quantiles"]["time_optimal_bound_s"]["runs"], 0);
+  EXPECT_EQ(j["outcomes"]["settled"], 2);  // T_m 0.25 and 0.3
+}
+
 TEST(CampaignCli, TheFigureIsAHeatMapOverTwoAxesAndADistributionOtherwise) {
   const std::string heat = out("campaign_heat.png");
   const auto two = run_slimo("campaign --vary T_m=0.25:0.3:0.025 --vary torque=0:0.2:0.1 --out " +
