@@ -15,8 +15,11 @@ set -euo pipefail
 : "${SLIMO:?set SLIMO to the slimo binary}" "${OUT:?set OUT to the shards folder}"
 : "${CAMPAIGN:?set CAMPAIGN to the campaign flags}"
 : "${SLURM_ARRAY_TASK_ID:?submit as a job array: sbatch --array=1-N}"
-index=$((SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN + 1))
-count=$((SLURM_ARRAY_TASK_MAX - SLURM_ARRAY_TASK_MIN + 1))
+# Shard I of N from the array's range (--array=1-N, or a range with a step such as 0-30:2); a
+# list of ids would leave shards out, which the merge then names.
+step=${SLURM_ARRAY_TASK_STEP:-1}
+index=$(((SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) / step + 1))
+count=$(((SLURM_ARRAY_TASK_MAX - SLURM_ARRAY_TASK_MIN) / step + 1))
 mkdir -p "$OUT"
 # shellcheck disable=SC2086  # CAMPAIGN is a list of flags
 exec "$SLIMO" campaign $CAMPAIGN --jobs "${SLURM_CPUS_PER_TASK:-1}" --shard "$index/$count" \

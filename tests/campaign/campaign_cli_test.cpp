@@ -253,6 +253,15 @@ TEST(CampaignCli, TheFigureIsAHeatMapOverTwoAxesAndADistributionOtherwise) {
   EXPECT_NE(slurp(out("campaign_hist.gp")).find("smooth frequency"), std::string::npos);
 }
 
+// The README shows the job script a user runs on a cluster: the file itself, verbatim.
+TEST(CampaignCli, TheReadmeShowsTheJobArrayScriptAsItIs) {
+  const std::string script = slurp(fs::path(SLIMO_SOURCE_DIR) / "campaign/slurm/campaign.sbatch");
+  ASSERT_FALSE(script.empty());
+  const std::string readme = slurp(fs::path(SLIMO_SOURCE_DIR) / "README.md");
+  EXPECT_NE(readme.find("```bash\n" + script + "```\n"), std::string::npos)
+      << "README's copy of campaign/slurm/campaign.sbatch differs from the file";
+}
+
 // README "What campaigns find": the bench's six segments (fig. 5.34) on T_m +-20 % around the
 // design (6.11.1: the mechanical time constants are known to 10-20 %).
 TEST(CampaignFindings, TheSixSegmentsSettleOverTmPlusMinus20PercentButOvershootAboveIt) {
