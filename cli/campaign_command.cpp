@@ -293,7 +293,8 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
                   "the draws' seed: the same seed gives the same table, byte for byte, with "
                   "any --jobs or --shard")
       ->capture_default_str();
-  cmd->add_option("--jobs", o->jobs, "threads (default 0: every core)");
+  cmd->add_option("--jobs", o->jobs, "threads (default 0: every core; at most 256)")
+      ->check(CLI::Range(0U, 256U));
   cmd->add_option("--shard", o->shard,
                   "I/N: run only shard I of N (contiguous blocks of runs), for a cluster's job "
                   "array; --merge joins the shards");

@@ -216,6 +216,7 @@ TEST(CampaignCli, BadFlagsAreRefusedNamingTheFlag) {
   refused("--vary T_m=0.2:0.3:0.05 --plot-metric speed" + to, "not a metric of the table");
   refused("--vary T_m=0.2:0.3:0.05 --shard 3/2" + to, "I = 3 is above N = 2");
   refused("--draw T_m=uniform:0.2:0.3 --samples 1000001" + to, "--samples");
+  refused("--vary T_m=0.2:0.3:0.05 --jobs 100000" + to, "--jobs");
   const std::string scenario = out("campaign_trace_scenario.toml");
   { std::ofstream(scenario) << "[[setpoint]]\nt = 0\nvalue = 25\n\n[output]\ntrace = \"t.csv\"\n"; }
   refused("--scenario " + scenario + " --vary T_m=0.2:0.3:0.05" + to,
