@@ -54,10 +54,8 @@ if(SLIMO_SANITIZE)
 endif()
 if(SLIMO_COVERAGE)
   # Absolute source paths in the notes files, so that gcovr finds every source however the
-  # compiler was called (ccache's base directory makes the paths relative). Atomic counters:
-  # a campaign runs the firmware on several threads at once, and plain increments racing
-  # there left gcov negative counts that gcovr refuses ("branch taken -1").
-  add_compile_options(--coverage -fprofile-abs-path -fprofile-update=atomic)
+  # compiler was called (ccache's base directory makes the paths relative).
+  add_compile_options(--coverage -fprofile-abs-path)
   add_link_options(--coverage)
 endif()
 
