@@ -9,8 +9,13 @@ cd "$(dirname "$0")/.."
 build=${1:-build/sanitize}
 out=$build/coverage
 mkdir -p "$out"
-# firmware/ only, as compiled into the host build; the generated tables are data.
-gcovr --root . --object-directory "$build" --filter 'firmware/' \
+# firmware/ only, as compiled into the host build; the generated tables are data. A campaign
+# steps the firmware on several threads at once, and gcov's plain counters race there: a
+# branch's count can come out negative ("taken -1"), a line gcovr cannot parse. Such lines
+# are skipped and said on stderr (the lines' coverage, what this figure counts, keeps its
+# covered or not); atomic counters (-fprofile-update=atomic) would be exact but make GCC 12
+# reject msgpack's header in the instrumented build (-Wmismatched-new-delete).
+gcovr --root . --object-directory "$build" --filter 'firmware/' --gcov-ignore-parse-errors \
       --exclude 'firmware/protocol/.*_tables\.hpp' \
       --json "$out/firmware_raw.json" --json-summary "$out/firmware.json"
 gcovr --add-tracefile "$out/firmware_raw.json" --txt "$out/firmware.txt" \
