@@ -46,9 +46,13 @@ double drawn(const Draw& d, double u) {
 
 }  // namespace
 
-std::string Draw::text() const {
+const char* distribution_name(Distribution d) {
   constexpr const char* kNames[] = {"normal", "uniform", "lognormal"};
-  return fmt::format("{}={}:{:.17g}:{:.17g}", name, kNames[static_cast<int>(kind)], a, b);
+  return kNames[static_cast<int>(d)];
+}
+
+std::string Draw::text() const {
+  return fmt::format("{}={}:{:.17g}:{:.17g}", name, distribution_name(kind), a, b);
 }
 
 std::size_t CampaignPlan::grid_points() const {

@@ -22,6 +22,8 @@ namespace slimo::campaign {
 inline constexpr std::size_t kMaxRuns = 1'000'000;
 
 enum class Distribution { Normal, Uniform, Lognormal };
+// "normal", "uniform" or "lognormal", as --draw writes it.
+[[nodiscard]] const char* distribution_name(Distribution d);
 
 // NAME=normal:MEAN:SD, NAME=uniform:LO:HI or NAME=lognormal:MEDIAN:SIGMA (the value is
 // MEDIAN exp(SIGMA z), z standard normal: SIGMA is the standard deviation of its logarithm).

@@ -51,9 +51,7 @@ std::string unquoted(std::string_view text) {
 }
 
 nlohmann::json draw_json(const Draw& d) {
-  constexpr const char* kNames[] = {"normal", "uniform", "lognormal"};
-  return {
-      {"name", d.name}, {"distribution", kNames[static_cast<int>(d.kind)]}, {"a", d.a}, {"b", d.b}};
+  return {{"name", d.name}, {"distribution", distribution_name(d.kind)}, {"a", d.a}, {"b", d.b}};
 }
 
 CampaignPlan plan_from_json(const nlohmann::json& j) {
@@ -65,6 +63,7 @@ CampaignPlan plan_from_json(const nlohmann::json& j) {
   }
   for (const auto& d : j.at("draw")) {
     plan.draws.push_back(
+        // Through the flag's parser: a description read back gets the checks --draw gets.
         parse_draw(fmt::format("{}={}:{:.17g}:{:.17g}", d.at("name").get<std::string>(),
                                d.at("distribution").get<std::string>(), d.at("a").get<double>(),
                                d.at("b").get<double>())));
