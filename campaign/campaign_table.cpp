@@ -135,6 +135,7 @@ const std::vector<std::string>& metric_keys() {
                                                 "final_error_rms",
                                                 "t_hg_s",
                                                 "max_switching_hz",
+                                                "current_ripple",
                                                 "torque_step_peak_deviation"};
   return keys;
 }

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "parameters/current_loop_choice.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "sil/output_units.hpp"
 #include "sil/run_bounds.hpp"
@@ -33,6 +34,13 @@ constexpr std::array kRunParameters{
     RunParameter{"dac_bits", "the DAC's bits (a whole number, as --dac-bits)"},
     RunParameter{"dac_full_scale", "w_1 at the DAC's largest code (as --dac-full-scale)"},
     RunParameter{"encoder_phase", "where within a count both encoders read the start, [0, 1)"},
+    RunParameter{"current_rate",
+                 "the digital loop's sampling rate [Hz] (--current-loop digital:FS)"},
+    RunParameter{"current_phase",
+                 "where within its period the digital loop samples at t = 0, [0, 1)"},
+    RunParameter{"adc_bits", "the digital loop's ADC bits (a whole number, as --adc-bits)"},
+    RunParameter{"adc_full_scale", "the current at the ADC's largest code (as --adc-full-scale)"},
+    RunParameter{"adc_delay", "the digital loop's sample to bridge delay [s] (as --adc-delay)"},
 };
 
 bool is_run_parameter(std::string_view name) {
@@ -55,6 +63,40 @@ std::optional<std::string> friction_error(std::string_view name, double value) {
   if (!(value >= 0.0) || !std::isfinite(value) || value > sil::kMaxTorque) {
     return fmt::format("{} = {:.9g}: a friction is from 0 to {:g} (per-unit)", name, value,
                        sil::kMaxTorque);
+  }
+  return std::nullopt;
+}
+
+// A digital loop's value, checked whole with the others by setup_error.
+std::optional<std::string> set_digital_loop_parameter(sil::CurrentLoopSettings& loop,
+                                                      std::string_view name, double v) {
+  if (loop.kind != sil::CurrentLoopKind::Digital) {
+    return fmt::format(
+        "{} = {:.9g}: the campaign runs an analog loop; give --current-loop "
+        "digital:FS to vary the digital loop's {}",
+        name, v, name);
+  }
+  sil::DigitalCurrentLoop& d = loop.digital;
+  if (name == "current_rate") {
+    if (!(v >= parameters::kMinCurrentSampleRate && v <= parameters::kMaxCurrentSampleRate)) {
+      return fmt::format("current_rate = {:.9g} Hz: the rate is {:g} to {:g} Hz", v,
+                         parameters::kMinCurrentSampleRate, parameters::kMaxCurrentSampleRate);
+    }
+    d.sample_rate = v;
+  } else if (name == "current_phase") {
+    if (!(v >= 0.0 && v < 1.0)) {
+      return fmt::format("current_phase = {:.9g}: a phase is in [0, 1) periods", v);
+    }
+    d.sample_phase = v;
+  } else if (name == "adc_bits") {
+    if (v != std::floor(v) || !(std::abs(v) <= 64.0)) {
+      return fmt::format("adc_bits = {:.9g}: the ADC's bits are a whole number", v);
+    }
+    d.adc_bits = static_cast<int>(v);
+  } else if (name == "adc_full_scale") {
+    d.adc_full_scale = v;
+  } else {
+    d.adc_delay = v;
   }
   return std::nullopt;
 }
@@ -102,6 +144,8 @@ std::optional<std::string> set_run_parameter(const CampaignBase& base, sil::Hybr
     s.dac.bits = static_cast<int>(v);
   } else if (name == "dac_full_scale") {
     s.dac.full_scale = v;
+  } else if (name.starts_with("current_") || name.starts_with("adc_")) {
+    return set_digital_loop_parameter(s.loop, name, v);
   } else if (name == "encoder_phase") {
     if (!(v >= 0.0 && v < 1.0)) {
       return fmt::format("encoder_phase = {:.9g}: a phase is in [0, 1) counts", v);
@@ -126,6 +170,15 @@ std::optional<std::string> setup_error(const sil::HybridSetup& s) {
   if (auto e = parameters::dac_settings_error(s.dac.bits, s.dac.full_scale, "dac_bits",
                                               "dac_full_scale")) {
     return e;
+  }
+  if (s.loop.kind == sil::CurrentLoopKind::Digital) {
+    const parameters::AdcSettings adc = sil::adc_settings(s.loop, s.parameters);
+    if (auto e = parameters::adc_settings_error(
+            adc, {fmt::format("adc_bits = {}", adc.bits),
+                  fmt::format("adc_full_scale = {:.9g}", adc.full_scale),
+                  fmt::format("adc_delay = {:.9g} s", adc.delay)})) {
+      return e;
+    }
   }
   try {
     parameters::check_current_limit_fits_dac(s.parameters, s.dac.full_scale, "the campaign");

@@ -6,9 +6,11 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "campaign/campaign_plan.hpp"
@@ -277,12 +279,15 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       "one controller (designed on the nominal plant, or --params), many SIL runs on perturbed "
       "plants: grids (--vary) and Monte Carlo draws (--draw), every core, shards for a cluster");
   o->run.add_to(*cmd, false);
-  cmd->add_option(
-      "--vary", o->vary,
-      "NAME=LO:HI:STEP: a grid axis (repeatable: the product, the last fastest); "
-      "NAME is a plant parameter (as --set) or one of the run's: step, torque, "
-      "friction, stiction, coulomb, viscous, motor_stiction, motor_coulomb, delay, dac_bits, "
-      "dac_full_scale, encoder_phase (per-unit, the delay in s)");
+  std::vector<std::string_view> run_names;
+  for (const auto& p : campaign::run_parameters()) {
+    run_names.push_back(p.name);
+  }
+  cmd->add_option("--vary", o->vary,
+                  fmt::format("NAME=LO:HI:STEP: a grid axis (repeatable: the product, the last "
+                              "fastest); NAME is a plant parameter (as --set) or one of the "
+                              "run's: {} (per-unit, delays in s, rates in Hz)",
+                              fmt::join(run_names, ", ")));
   cmd->add_option("--draw", o->draw,
                   "NAME=normal:MEAN:SD, NAME=uniform:LO:HI or NAME=lognormal:MEDIAN:SIGMA: a "
                   "parameter drawn at random for each of --samples runs (repeatable)");

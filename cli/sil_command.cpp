@@ -26,6 +26,7 @@
 #include "design/design_error.hpp"
 #include "design/time_optimal_bound.hpp"
 #include "io/output_paths.hpp"
+#include "parameters/current_loop_choice.hpp"
 #include "parameters/firmware_parameters.hpp"
 #include "parameters/parameter_file.hpp"
 #include "parameters/scenario_file.hpp"
@@ -292,6 +293,50 @@ std::vector<sil::TimedValue> torque_of(const Run& run, const plant_models::Plant
   return steps;
 }
 
+// The digital loop a run asks for ([run] current_loop, --current-loop), or none (the analog
+// loop of its mode).
+std::optional<double> digital_rate(const parameters::RunFields& f) {
+  const std::string& text = f.current_loop.value();
+  const auto choice = parameters::parse_current_loop(text);
+  if (const auto* why = std::get_if<std::string>(&choice)) {
+    throw std::runtime_error(fmt::format(
+        "{}: {}", parameters::source_of(f.origins, "current_loop", "--current-loop", text), *why));
+  }
+  return std::get<parameters::CurrentLoopChoice>(choice).digital_rate;
+}
+
+// The fully digital sliding mode in place of hybrid-real's comparator, when the run asks for
+// it: its ADC checked against the rate and against the current limit it must read.
+void apply_current_loop(const parameters::RunFields& f, sil::SimulationMode mode,
+                        const firmware::ParameterSet& p, sil::CurrentLoopSettings& loop) {
+  const std::optional<double> rate = digital_rate(f);
+  if (!rate) {
+    return;
+  }
+  const std::string& text = f.current_loop.value();
+  if (mode != sil::SimulationMode::HybridReal) {
+    throw std::runtime_error(fmt::format(
+        "{}: the digital loop samples hybrid-real's law; --mode {} has an analog loop of its "
+        "own: use --mode hybrid-real",
+        parameters::source_of(f.origins, "current_loop", "--current-loop", text), name_of(mode)));
+  }
+  sil::DigitalCurrentLoop& d = loop.digital;
+  d.sample_rate = *rate;
+  d.adc_bits = f.adc_bits.value();
+  d.adc_full_scale = f.adc_full_scale.value();
+  d.adc_delay = f.adc_delay.value();
+  const auto name = [&f](const char* key, const char* flag, auto value) {
+    return parameters::source_of(f.origins, key, flag, fmt::format("{}", value));
+  };
+  if (const auto e = parameters::adc_settings_error(
+          sil::adc_settings(loop, p), {name("adc_bits", "--adc-bits", d.adc_bits),
+                                       name("adc_full_scale", "--adc-full-scale", d.adc_full_scale),
+                                       name("adc_delay", "--adc-delay", d.adc_delay)})) {
+    throw std::runtime_error(*e);
+  }
+  loop.kind = sil::CurrentLoopKind::Digital;
+}
+
 // The continuous regulator (chapter 1): designed with the continuous method, run by
 // run_continuous with its continuous coefficients.
 sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mode,
@@ -305,6 +350,12 @@ sil::SimulationResult run_continuous_mode(const Run& run, sil::SimulationMode mo
   parameters::DesignFields d = run.fields.design;
   if (d.method == "sampled") {
     d.method = "continuous";  // the continuous modes run the chapter-1 coefficients
+  }
+  if (digital_rate(run.fields.run)) {
+    throw std::runtime_error(fmt::format(
+        "{}: the digital loop samples the hybrid controller's law; use --mode hybrid-real",
+        parameters::source_of(run.fields.run.origins, "current_loop", "--current-loop",
+                              run.fields.run.current_loop.value())));
   }
   const design::DesignRequest request = design_request(d);
   if (request.plant.kind != plant_models::PlantKind::Rigid) {
@@ -366,8 +417,18 @@ sil::SimulationResult run_hybrid_mode(const Run& run, sil::SimulationMode mode,
   setup.loop.delta_sh = setup.plant.delta_sh;  // the analog loop is the simulated plant's
   setup.loop.u_max = setup.plant.u_max;
   setup.loop.u_min = setup.plant.u_min();
+  apply_current_loop(f, mode, setup.parameters, setup.loop);
   setup.delay = f.delay.value();
   setup.duration = run_duration(f, default_duration(set, run.step), set.T_E);
+  if (setup.loop.kind == sil::CurrentLoopKind::Digital &&
+      setup.duration * setup.loop.digital.sample_rate > sil::kMaxCurrentSamples) {
+    throw std::runtime_error(fmt::format(
+        "{}: {:.3g} s at {:g} Hz is {:.3g} samples of the current, more than {:g} in one run; "
+        "shorten the run or lower the rate",
+        parameters::source_of(f.origins, "current_loop", "--current-loop", *f.current_loop),
+        setup.duration, setup.loop.digital.sample_rate,
+        setup.duration * setup.loop.digital.sample_rate, sil::kMaxCurrentSamples));
+  }
   setup.progress = run.command;
   if (!(setup.delay >= 0.0) || setup.delay >= set.T_E) {
     throw std::runtime_error(fmt::format(
@@ -495,6 +556,7 @@ int run_simulation(std::string_view command, const SimulationOptions& o, bool hy
     }
     nlohmann::json j = sil::result_json(result);
     j["mode"] = mode_text;
+    j["current_loop"] = f.current_loop.value();
     j["structure"] = design::info(set.structure).name;
     j["step"] = run.step;
     j["te"] = set.T_E;

@@ -208,6 +208,11 @@ parameters::Scenario run_defaults() {
   const sil::DacSettings dac;
   r.dac_bits = dac.bits;
   r.dac_full_scale = dac.full_scale;
+  r.current_loop = "analog";
+  const sil::DigitalCurrentLoop adc;
+  r.adc_bits = adc.adc_bits;
+  r.adc_full_scale = adc.adc_full_scale;
+  r.adc_delay = adc.adc_delay;
   r.in_position_band = sil::TraceRecording{}.in_position_band;
   r.json = false;
   r.units = "pu";
@@ -280,6 +285,22 @@ void SimulationOptions::add_to(CLI::App& cmd, bool run_outputs) {
   cmd.add_option("--delay", given.delay, "computation delay sampling -> DAC [s]")
       ->check(finite_number_check())
       ->default_str(fmt::format("{}", *d.run.delay));
+  cmd.add_option("--current-loop", given.current_loop,
+                 "analog (the mode's emulated analog loop) or digital:FS: the fully digital "
+                 "sliding mode of a board without the analog loop, the current sampled at FS "
+                 "Hz by the ADC below and the bridge switched by the sampled law (hybrid-real)")
+      ->default_str(*d.run.current_loop);
+  cmd.add_option("--adc-bits", given.adc_bits, "digital loop: the current ADC's bits")
+      ->default_str(fmt::format("{}", *d.run.adc_bits));
+  cmd.add_option("--adc-full-scale", given.adc_full_scale,
+                 "digital loop: the current at the ADC's largest code (per-unit)")
+      ->check(finite_number_check())
+      ->default_str(fmt::format("{}", *d.run.adc_full_scale));
+  cmd.add_option("--adc-delay", given.adc_delay,
+                 "digital loop: the sample to the bridge's new state (conversion and "
+                 "interrupt) [s]")
+      ->check(finite_number_check())
+      ->default_str(fmt::format("{}", *d.run.adc_delay));
   cmd.add_option("--in-position-band", given.in_position_band,
                  "in position: the measured error |theta_c - theta_measured| (the encoder "
                  "reading) within this many counts from then to the end, 20 ms at least")

@@ -11,6 +11,7 @@ add_library(slimo_parameters
   plant_file.cpp
   experiment_file.cpp
   firmware_parameters.cpp
+  current_loop_choice.cpp
   scenario_file.cpp)
 target_include_directories(slimo_parameters PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(slimo_parameters PUBLIC slimo_toml_reader slimo_design slimo_firmware slimo_io

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "firmware/parameter_validation.hpp"
+#include "parameters/current_loop_choice.hpp"
 #include "parameters/toml_reader.hpp"
 
 namespace slimo::parameters {
@@ -235,6 +236,38 @@ class Stack {
   const Origins& over_;
 };
 
+// [run] current_loop and the digital loop's ADC; the delay's bound needs the sampling rate,
+// which a flag may give: the command checks it (parameters/current_loop_choice.hpp).
+void read_current_loop(const TomlReader& r, const toml::table& t, RunFields& run) {
+  run.current_loop = text(r, t, "current_loop", "run");
+  if (run.current_loop) {
+    const auto choice = parse_current_loop(*run.current_loop);
+    if (const auto* why = std::get_if<std::string>(&choice)) {
+      r.fail(*t.get("current_loop"), fmt::format("'current_loop' in [run]: {}", *why));
+    }
+  }
+  if (t.contains("adc_bits")) {
+    const auto bits = r.integer(t, "adc_bits", "run");
+    if (bits < kMinAdcBits || bits > kMaxAdcBits) {
+      r.fail(*t.get("adc_bits"),
+             fmt::format("'adc_bits' in [run] must be {} to {}", kMinAdcBits, kMaxAdcBits));
+    }
+    run.adc_bits = static_cast<int>(bits);
+  }
+  run.adc_full_scale = real(r, t, "adc_full_scale", "run");
+  if (run.adc_full_scale &&
+      !(*run.adc_full_scale > 0.0 && *run.adc_full_scale <= kMaxAdcFullScale)) {
+    r.fail(*t.get("adc_full_scale"),
+           fmt::format("'adc_full_scale' in [run] must be > 0 and at most {:g} (the current at "
+                       "the ADC's largest code, per-unit)",
+                       kMaxAdcFullScale));
+  }
+  run.adc_delay = real(r, t, "adc_delay", "run");
+  if (run.adc_delay && !(*run.adc_delay >= 0.0)) {
+    r.fail(*t.get("adc_delay"), "'adc_delay' in [run] must be >= 0 s");
+  }
+}
+
 }  // namespace
 
 Scenario read_scenario(const std::filesystem::path& path) {
@@ -276,9 +309,10 @@ Scenario read_scenario(const std::filesystem::path& path) {
     d.m_r_max = physical(r, *t, "m_r_max", "limits", Quantity::Torque);
     d.speed_limit = text(r, *t, "speed_limit", "limits");
   }
-  if (const auto* t = section(r, root, "run",
-                              {"mode", "duration", "speed", "delay", "dac_bits", "dac_full_scale",
-                               "in_position_band"})) {
+  if (const auto* t = section(
+          r, root, "run",
+          {"mode", "duration", "speed", "delay", "dac_bits", "dac_full_scale", "in_position_band",
+           "current_loop", "adc_bits", "adc_full_scale", "adc_delay"})) {
     run.mode = text(r, *t, "mode", "run");
     run.duration = real(r, *t, "duration", "run");
     run.speed = text(r, *t, "speed", "run");
@@ -299,6 +333,7 @@ Scenario read_scenario(const std::filesystem::path& path) {
                          "largest code, per-unit)",
                          firmware::kMaxDacFullScale));
     }
+    read_current_loop(r, *t, run);
     run.in_position_band = real(r, *t, "in_position_band", "run");
     if (run.in_position_band &&
         !(*run.in_position_band > 0.0 && *run.in_position_band <= kMaxInPositionBand)) {
@@ -383,6 +418,10 @@ Scenario overlay(Scenario under, const Scenario& over) {
   stack.take(u.dac_full_scale, o.dac_full_scale, "dac_full_scale");
   stack.take(u.dac_bits, o.dac_bits, "dac_bits");
   stack.take(u.in_position_band, o.in_position_band, "in_position_band");
+  stack.take(u.current_loop, o.current_loop, "current_loop");
+  stack.take(u.adc_bits, o.adc_bits, "adc_bits");
+  stack.take(u.adc_full_scale, o.adc_full_scale, "adc_full_scale");
+  stack.take(u.adc_delay, o.adc_delay, "adc_delay");
   stack.replace(u.setpoints, o.setpoints, "setpoint");
   stack.replace(u.torque, o.torque, "torque");
   stack.take(u.trace, o.trace, "trace");

@@ -10,7 +10,8 @@
 //                m_r_max
 //                (a limit: a per-unit number, or a string with a unit, "2.5A", "3000rpm", "1.5Nm")
 //   [run]        mode, duration, speed ("difference", "observer", "ideal"), delay,
-//                dac_bits, dac_full_scale, in_position_band (counts)
+//                dac_bits, dac_full_scale, in_position_band (counts), current_loop
+//                ("analog", "digital:FS"), adc_bits, adc_full_scale, adc_delay
 //   [[setpoint]] t, value        (theta_c, or n_c for the speed structure)
 //   [[torque]]   t, value        (resistant torque steps)
 //   [output]     trace, plot, trace_rate, trace_events, json, units ("pu" or "si")
@@ -91,6 +92,9 @@ struct RunFields {
   std::optional<std::string> mode, speed;
   std::optional<double> duration, delay, dac_full_scale;
   std::optional<int> dac_bits;
+  std::optional<std::string> current_loop;  // parameters/current_loop_choice.hpp
+  std::optional<int> adc_bits;
+  std::optional<double> adc_full_scale, adc_delay;
   std::optional<double> in_position_band;       // counts of the encoder reading
   std::vector<ScenarioStep> setpoints, torque;  // a list given replaces the one below
   std::optional<std::string> trace, plot;

@@ -49,6 +49,8 @@ MetricsSetup metrics_setup(const HybridSetup& s) {
   m.counts_per_unit = s.plant.N_cap;
   m.in_position_band = s.recording.in_position_band;
   m.current_limit = static_cast<double>(s.parameters.gains.k_i * s.parameters.i_max);
+  // The ideal loop holds the current on the surface: no ripple.
+  m.k_i = s.loop.kind == CurrentLoopKind::Ideal ? 0.0 : static_cast<double>(s.parameters.gains.k_i);
   m.duration = s.duration;
   m.speed_control = firmware::is_speed_control(s.parameters.structure);
   return m;
@@ -288,8 +290,10 @@ class HybridRun {
       refresh();
       loop_.on_law_change(plant_, B_, law_, plant_model_->state());
     }
+    // A digital loop's sample or decision; the row of a changed bridge level is a switching.
+    const bool digital_switched = loop_.on_time(t_, law_, plant_model_->state());
     dirty_ = true;  // a PWM edge, a new w_1 or bridge state after the firmware step
-    if (loop_.settings().kind == CurrentLoopKind::Pwm) {
+    if (loop_.settings().kind == CurrentLoopKind::Pwm || digital_switched) {
       record();
     }
   }
@@ -398,6 +402,14 @@ class HybridRun {
 };
 
 }  // namespace
+
+parameters::AdcSettings adc_settings(const CurrentLoopSettings& loop,
+                                     const firmware::ParameterSet& p) {
+  const DigitalCurrentLoop& d = loop.digital;
+  const double k_i = static_cast<double>(p.gains.k_i);
+  return {d.adc_bits, d.adc_full_scale, d.adc_delay, d.sample_rate,
+          static_cast<double>(p.i_max) + loop.delta_sh / k_i};
+}
 
 SimulationResult run_hybrid(const HybridSetup& setup) {
   return HybridRun(setup).run();

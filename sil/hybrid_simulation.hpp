@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "firmware/identification_set.hpp"
+#include "parameters/current_loop_choice.hpp"
 #include "sil/controller_link.hpp"
 #include "sil/metrics.hpp"
 #include "sil/simulation_types.hpp"
@@ -37,6 +38,11 @@ struct HybridSetup {
   // How the plant reaches the controller; empty: the firmware called directly.
   std::function<std::unique_ptr<ControllerLink>(const HybridSetup&)> link;
 };
+
+// What a digital loop's ADC must serve in a run of the parameter set `p`: the checks of
+// parameters/current_loop_choice.hpp, for `loop.digital`.
+[[nodiscard]] parameters::AdcSettings adc_settings(const CurrentLoopSettings& loop,
+                                                   const firmware::ParameterSet& p);
 
 // The run, its metrics computed as it goes; a RunAborted thrown inside it (by the link or a
 // check) ends it early with the metrics of the part that ran.

@@ -1,7 +1,10 @@
 #include "sil/hysteresis_current_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "plant_models/switched_plant.hpp"
 
 namespace slimo::sil {
 
@@ -24,7 +27,46 @@ SlidingTerms terms(const AffineDynamics& plant, const plant_models::StateVector&
 
 }  // namespace
 
+double DigitalCurrentLoop::reading(double i) const {
+  const double codes = std::ldexp(1.0, adc_bits - 1);
+  const double step = adc_full_scale / codes;
+  return std::clamp(std::round(i / step), -codes, codes - 1.0) * step;
+}
+
+bool HysteresisCurrentLoop::on_time(double t, const SwitchingLaw& law,
+                                    const plant_models::StateVector& x) {
+  if (s_.kind != CurrentLoopKind::Digital) {
+    return false;
+  }
+  const int before = comparator_;
+  if (t >= decision_time_) {
+    comparator_ = decision_ != 0 ? decision_ : comparator_;
+    decision_time_ = std::numeric_limits<double>::infinity();
+  }
+  if (t >= next_sample_) {
+    take_sample(t, law, x);
+  }
+  return comparator_ != before;
+}
+
+void HysteresisCurrentLoop::take_sample(double t, const SwitchingLaw& law,
+                                        const plant_models::StateVector& x) {
+  // s from the ADC's reading of i instead of i itself: s = w_1 - k_i i (5.6), sampled.
+  constexpr auto kI = plant_models::SwitchedPlant::kI;
+  const double s = law.at(x) + law.a(kI) * (s_.digital.reading(x(kI)) - x(kI));
+  decision_ = s >= s_.delta_sh ? +1 : s <= -s_.delta_sh ? -1 : 0;
+  next_sample_ = sample_time(++sample_);
+  if (s_.digital.adc_delay > 0.0) {
+    decision_time_ = t + s_.digital.adc_delay;
+  } else if (decision_ != 0) {
+    comparator_ = decision_;
+  }
+}
+
 double HysteresisCurrentLoop::next_edge(double t) const {
+  if (s_.kind == CurrentLoopKind::Digital) {
+    return std::min(next_sample_, decision_time_);
+  }
   if (s_.kind != CurrentLoopKind::Pwm) {
     return std::numeric_limits<double>::infinity();
   }
@@ -65,6 +107,9 @@ AffineDynamics HysteresisCurrentLoop::dynamics(const AffineDynamics& plant,
 void HysteresisCurrentLoop::events(const AffineDynamics& plant, const plant_models::StateVector& B,
                                    const SwitchingLaw& law, int first_id,
                                    std::vector<LinearEvent>& out) const {
+  if (s_.kind == CurrentLoopKind::Digital) {
+    return;  // the bridge changes at samples only, time events
+  }
   if (s_.kind != CurrentLoopKind::Ideal) {
     // The comparator flips when s leaves the hysteresis band on the other side (5.6).
     LinearEvent e;
@@ -140,6 +185,9 @@ void HysteresisCurrentLoop::on_law_change(const AffineDynamics& plant,
                                           const plant_models::StateVector& B,
                                           const SwitchingLaw& law,
                                           const plant_models::StateVector& x) {
+  if (s_.kind == CurrentLoopKind::Digital) {
+    return;  // the next sample sees the new law
+  }
   if (s_.kind == CurrentLoopKind::Ideal) {
     decide_ideal(plant, B, law, x);
     return;

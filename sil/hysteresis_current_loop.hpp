@@ -1,5 +1,6 @@
 // The emulated analog board: the switching law s, the comparator with hysteresis and the
-// two-state bridge (thesis 1.6.2, 5.2.2 eq. 5.6), in three variants.
+// two-state bridge (thesis 1.6.2, 5.2.2 eq. 5.6), in three variants, and the fully digital
+// sliding mode of a board without the analog loop (thesis 1.6.4's perspective).
 //
 //   real   s >= +Delta_sh -> u = u_max; s <= -Delta_sh -> u = u_min; in between: unchanged.
 //   pwm    the thesis bench drive: the comparator selects +-96 % duty of an asynchronous
@@ -14,6 +15,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -23,7 +25,7 @@
 
 namespace slimo::sil {
 
-enum class CurrentLoopKind { Real, Pwm, Ideal };
+enum class CurrentLoopKind { Real, Pwm, Ideal, Digital };
 
 struct SwitchingLaw {
   plant_models::StateRow a;
@@ -37,6 +39,17 @@ struct SwitchingLaw {
   }
 };
 
+// The digital loop's sampling (CurrentLoopKind::Digital).
+struct DigitalCurrentLoop {
+  double sample_rate = 40e3;    // Hz: the fast interrupt, one ADC conversion each
+  int adc_bits = 12;            // codes -2^(bits-1) .. 2^(bits-1) - 1
+  double adc_full_scale = 4.0;  // per-unit current at the largest code
+  double adc_delay = 2e-6;      // s: the sample to the bridge's new state, below 1 / sample_rate
+  double sample_phase = 0.37;   // samples at t = 0 of a period (asynchronous to T_E)
+  // The ADC's reading of the current i: rounded to its step, clamped to its codes.
+  [[nodiscard]] double reading(double i) const;
+};
+
 struct CurrentLoopSettings {
   CurrentLoopKind kind = CurrentLoopKind::Real;
   double delta_sh = 0.1;
@@ -45,6 +58,7 @@ struct CurrentLoopSettings {
   double pwm_frequency = 19.6e3;  // Hz (1.6.3)
   double pwm_duty = 0.96;         // |duty| selected by the comparator
   double pwm_phase = 0.37;        // carrier phase at t = 0 (asynchronous to T_E)
+  DigitalCurrentLoop digital;
 };
 
 class HysteresisCurrentLoop {
@@ -67,8 +81,12 @@ class HysteresisCurrentLoop {
   void on_law_change(const plant_models::AffineDynamics& plant, const plant_models::StateVector& B,
                      const SwitchingLaw& law, const plant_models::StateVector& x);
 
-  // PWM edges: the next time > t the bridge changes by itself (infinity for real/ideal).
+  // The loop's own time events: the next time > t a PWM edge or a digital sample or decision
+  // falls (infinity for real/ideal).
   [[nodiscard]] double next_edge(double t) const;
+  // At a time event t of next_edge: a digital sample is taken or its decision applied.
+  // Whether the bridge level changed.
+  bool on_time(double t, const SwitchingLaw& law, const plant_models::StateVector& x);
 
   // The bridge voltage (the equivalent one while sliding).
   [[nodiscard]] double u(const plant_models::AffineDynamics& plant,
@@ -100,8 +118,17 @@ class HysteresisCurrentLoop {
   void decide_ideal(const plant_models::AffineDynamics& plant, const plant_models::StateVector& B,
                     const SwitchingLaw& law, const plant_models::StateVector& x);
   CurrentLoopSettings s_;
+  // The digital loop's next sample and its pending decision (0: keep the bridge's state).
+  void take_sample(double t, const SwitchingLaw& law, const plant_models::StateVector& x);
+  [[nodiscard]] double sample_time(long k) const {
+    return (static_cast<double>(k) + s_.digital.sample_phase) / s_.digital.sample_rate;
+  }
   int comparator_ = +1;  // +1: u_max (or +duty), -1: u_min (or -duty)
   bool sliding_ = false;
+  long sample_ = 0;
+  double next_sample_ = sample_time(0);
+  double decision_time_ = std::numeric_limits<double>::infinity();
+  int decision_ = 0;
 };
 
 }  // namespace slimo::sil

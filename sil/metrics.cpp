@@ -80,6 +80,9 @@ Metrics MetricsAccumulator::finish(double end_time) const {
   m.t_hg_s = t_hg_;
   if (rms_span_ > 0.0 && end_time >= s_.duration) {
     m.final_error_rms = std::sqrt(rms_sum_ / rms_span_);
+    if (s_.k_i > 0.0 && s_high_ >= s_low_) {
+      m.current_ripple = (s_high_ - s_low_) / s_.k_i;  // s = k_i (w_1 / k_i - i)
+    }
   }
   m.torque_step_peak_deviation = torque_deviation_;
   return m;
@@ -110,6 +113,7 @@ nlohmann::json metrics_json(const Metrics& m) {
           {"peak_speed", m.peak_speed},
           {"final_error", m.final_error},
           {"final_error_rms", or_null(m.final_error_rms)},
+          {"current_ripple", or_null(m.current_ripple)},
           {"load_stick_slip_transitions", m.load_stick_slip_transitions},
           {"torque_step_peak_deviation", or_null(m.torque_step_peak_deviation)},
           {"sim_seconds", m.sim_seconds},

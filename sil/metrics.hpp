@@ -19,6 +19,8 @@
 //                 last tiny excursion);
 //   t_hg          s changed sign (or sliding began) after the step;
 //   final_error_rms  the run reached the last 20 % of its planned duration;
+//   current_ripple   likewise, with a bridge that switches (not the ideal loop, not the
+//                    continuous regulator);
 //   torque_step_peak_deviation  the run reached the first torque step after t = 0.
 // The final error, peaks, switching and reversals are always what happened.
 #pragma once
@@ -45,7 +47,8 @@ struct MetricsSetup {
   double counts_per_unit = 1.0;       // N_cap: the encoder's counts per unit of position
   double in_position_band = 1.0;      // counts
   double current_limit = 0.0;         // k_i i_max
-  double duration = 0.0;              // the planned duration (the RMS window)
+  double k_i = 0.0;       // the switching loop's gain (s = w_1 - k_i i); 0: none (current_ripple)
+  double duration = 0.0;  // the planned duration (the RMS window)
   bool speed_control = false;
 };
 
@@ -94,6 +97,9 @@ class MetricsAccumulator {
   std::optional<double> in_position_since_;           // the in-position band, likewise
   std::optional<double> t_hg_;
   double rms_sum_ = 0.0, rms_span_ = 0.0;
+  // s over the RMS window, with a bridge that switches: its extremes are at rows
+  double s_low_ = std::numeric_limits<double>::infinity();
+  double s_high_ = -std::numeric_limits<double>::infinity();
   std::optional<double> torque_deviation_;
   // The transitions of the last 1 ms, oldest first, in a ring whose size is a power of two:
   // once it has grown to the busiest window a transition costs a store and a compare.
@@ -173,6 +179,10 @@ inline void MetricsAccumulator::add(const TraceRow& row) {
     if (row.t > from) {
       rms_sum_ += previous_error_ * previous_error_ * (row.t - from);
       rms_span_ += row.t - from;
+    }
+    if (row.t >= rms_from_) {
+      s_low_ = std::min(s_low_, row.s);
+      s_high_ = std::max(s_high_, row.s);
     }
   }
   track_bands(row, y, commanded, std::abs(error));

@@ -65,6 +65,7 @@ void convert_result(nlohmann::json& j, const OutputUnits& u) {
     j[u.named(key, unit)] = value;  // null (not reached) stays null
   };
   convert("peak_current", u.current, "A");
+  convert("current_ripple", u.current, "A");
   convert("peak_speed", u.speed, "rad/s");
   for (const char* key : {"final_error", "final_error_rms", "torque_step_peak_deviation", "step"}) {
     convert(key, u.controlled, u.controlled_unit);

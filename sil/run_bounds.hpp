@@ -21,6 +21,9 @@ inline constexpr double kMaxSetpoint = 1.0e6;
 inline constexpr double kMaxTorque = 1.0e3;
 // The most set points or load-torque steps one run schedules.
 inline constexpr std::size_t kMaxScheduledSteps = 10'000;
+// The most samples of a digital current loop in one run (--current-loop digital:FS): an hour
+// at 278 kHz, some minutes of wall time.
+inline constexpr double kMaxCurrentSamples = 1.0e9;
 // The largest --pace (times real time); 0 is "as fast as possible".
 inline constexpr double kMaxPace = 1.0e6;
 

@@ -438,7 +438,7 @@ std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
       "  in position        {}\n"
       "  time-optimal bound {}\n"
       "  t_hg               {}\n"
-      "  max switching      {:.0f} Hz\n"
+      "  max switching      {:.0f} Hz, current ripple {}\n"
       "  current-limit reversals {}\n"
       "  peak current {}, peak speed {}, final error {} (RMS {})\n"
       "  load stick-slip transitions {}, largest deviation after a torque step {}\n"
@@ -448,7 +448,10 @@ std::string metrics_text(const SimulationResult& r, const nlohmann::json& info,
       info["te"].get<double>() * 1e3, outcome_text(r), milliseconds(m.rise_time_s),
       figure(m.overshoot_pct, " %"), milliseconds(m.settling_time_s),
       milliseconds(m.in_position_time_s), bound_text(info), milliseconds(m.t_hg_s),
-      m.max_switching_hz, m.current_limit_reversals, in(m.peak_current, u.current, "A"),
+      m.max_switching_hz,
+      m.current_ripple ? in(*m.current_ripple, u.current, "A") + " peak to peak"
+                       : std::string("not reached"),
+      m.current_limit_reversals, in(m.peak_current, u.current, "A"),
       in(m.peak_speed, u.speed, "rad/s"), error(m.final_error), error(m.final_error_rms),
       m.load_stick_slip_transitions,
       m.torque_step_peak_deviation ? error(m.torque_step_peak_deviation)

@@ -107,7 +107,10 @@ struct Metrics {
   double peak_speed = 0.0;
   double final_error = 0.0;               // the commanded set point minus the output at the end
   std::optional<double> final_error_rms;  // over the last 20 % of the planned duration
-  int load_stick_slip_transitions = 0;    // the load (rigid: the motor) sticking or slipping
+  // The current's error w_1 / k_i - i, peak to peak over the same window: at rest in a run
+  // that settles, the band the loop holds (2 Delta_sh / k_i for the comparator, 5.6).
+  std::optional<double> current_ripple;
+  int load_stick_slip_transitions = 0;  // the load (rigid: the motor) sticking or slipping
   std::optional<double> torque_step_peak_deviation;  // largest error after a torque step
   double sim_seconds = 0.0;
   double wall_seconds = 0.0;

@@ -38,7 +38,8 @@ slimo_test(cli_test cli/design_cli_test.cpp cli/sil_cli_test.cpp cli/sweep_cli_t
            cli/completion_cli_test.cpp cli/units_doc_test.cpp cli/si_limits_cli_test.cpp
            cli/si_units_cli_test.cpp cli/sil_plot_cli_test.cpp cli/monitor_terminal_test.cpp
            cli/identify_cli_test.cpp cli/identify_two_mass_cli_test.cpp
-           cli/commission_cli_test.cpp cli/drive_session_test.cpp)
+           cli/commission_cli_test.cpp cli/drive_session_test.cpp
+           cli/digital_current_loop_cli_test.cpp)
 target_compile_definitions(cli_test PRIVATE SLIMO_PROJECT_VERSION="${PROJECT_VERSION}"
                                             SLIMO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 slimo_test(firmware_test
@@ -58,7 +59,7 @@ slimo_test(firmware_test
 slimo_test(campaign_test campaign/campaign_plan_test.cpp campaign/campaign_cli_test.cpp)
 add_dependencies(campaign_test slimo)
 slimo_test(sil_test sil/exact_propagation_test.cpp sil/verdict_test.cpp sil/trace_rate_test.cpp
-           sil/floor_exact_test.cpp)
+           sil/floor_exact_test.cpp sil/digital_current_loop_test.cpp)
 slimo_test(identification_test identification/rigid_identification_test.cpp
            identification/two_mass_identification_test.cpp identification/current_model_test.cpp
            identification/experiment_replicas_test.cpp)
@@ -206,6 +207,11 @@ add_test(NAME slurm_campaign_job_array_equals_one_process
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign/slurm_campaign_test.sh $<TARGET_FILE:slimo>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm-state)
 set_tests_properties(slurm_campaign_job_array_equals_one_process PROPERTIES TIMEOUT 300)
+# Issue 18's lowest sampling rate of the digital current loop for the bench of fig. 5.34
+# (docs/digital_current_loop/lowest_rate.py): the README states it.
+add_test(NAME digital_current_loop_lowest_rate_for_the_bench
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/docs/digital_current_loop/lowest_rate.py
+                 ${CMAKE_BINARY_DIR} --expect 18000)
 add_test(NAME positioning_braking_curve_on_count_boundaries
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/docs/positioning/grid.py
                  ${CMAKE_BINARY_DIR} braking-curve --require 0.85)

@@ -1,7 +1,7 @@
 // The SIL's speed (Google Benchmark): simulated seconds per wall-clock second for the bench
 // move of fig. 5.34 (theta_c = 25, six segments, T_E = 2.5 ms, Delta_sh = 0.1: about 3 kHz
-// switching) in hybrid-real, hybrid-ideal and hybrid-pwm, and the two-mass axis with friction
-// in hybrid-real; trace recording included.
+// switching) in hybrid-real, hybrid-ideal and hybrid-pwm, with the digital current loop at
+// 40 kHz, and the two-mass axis with friction in hybrid-real; trace recording included.
 #include <benchmark/benchmark.h>
 
 #include "sil/can_sil.hpp"
@@ -56,6 +56,10 @@ void BM_Sil_HybridIdeal(benchmark::State& s) {
 void BM_Sil_HybridPwm(benchmark::State& s) {
   run(s, slimo::sil::CurrentLoopKind::Pwm);
 }
+// The digital loop at its default 40 kHz: every sample a time event.
+void BM_Sil_HybridDigital40k(benchmark::State& s) {
+  run(s, slimo::sil::CurrentLoopKind::Digital);
+}
 
 // The two-mass axis of 6.6 under the partial structure (6.12.2), hybrid-real, with dry
 // friction on the load (stiction 0.1, Coulomb 0.08): a 0.05 step, then sticking and slipping.
@@ -81,6 +85,7 @@ BENCHMARK(BM_Sil_HybridRealOverInprocBus)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_TwoMassHybridRealWithFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_HybridIdeal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sil_HybridPwm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Sil_HybridDigital40k)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
