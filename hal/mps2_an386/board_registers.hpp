@@ -1,18 +1,19 @@
-// Every hardware address the mps2-an386 port uses, in one place, with where it is documented:
+// Every address of the mps2-an386's own peripherals, with where it is documented:
 //  - Arm AN386 "Cortex-M4 SMM on V2M-MPS2" (memory map, interrupt assignment, 25 MHz clock),
 //    the same map as AN385, which QEMU's mps2-an386 model follows;
 //  - Arm CMSDK technical reference (DDI 0479): the APB UART and APB timer registers;
-//  - Armv7-M Architecture Reference Manual (DDI 0403): SCB, NVIC, the FPU's CPACR.
+// and the processor's own (SCB, NVIC) from hal/cortex_m/registers.hpp.
 #pragma once
 
 #include <cstdint>
 
+#include "hal/cortex_m/registers.hpp"
+
 namespace slimo::hal::mps2_an386 {
 
-// A memory-mapped 32-bit register.
-inline volatile std::uint32_t& reg(std::uintptr_t address) {
-  return *reinterpret_cast<volatile std::uint32_t*>(address);
-}
+using cortex_m::enable_irq;
+using cortex_m::reg;
+namespace scb = cortex_m::scb;
 
 inline constexpr std::uint32_t kSystemClockHz = 25'000'000;  // AN386: SYSCLK = PCLK = 25 MHz
 
@@ -49,22 +50,5 @@ inline constexpr std::uint32_t kCtrlEnable = 1U << 0U;
 inline constexpr std::uint32_t kCtrlInterruptEnable = 1U << 3U;
 inline constexpr int kTimer0Irq = 8;  // AN386 interrupt map
 }  // namespace timer
-
-// System control block and NVIC (Armv7-M ARM, B3.2 and B3.4).
-namespace scb {
-inline constexpr std::uintptr_t kCpacr = 0xE000ED88;  // coprocessor access: CP10/CP11 = FPU
-inline constexpr std::uint32_t kCpacrFpuFull = 0xFU << 20U;
-inline constexpr std::uintptr_t kAircr = 0xE000ED0C;  // reset request
-inline constexpr std::uint32_t kAircrResetRequest = (0x05FAU << 16U) | (1U << 2U);
-inline constexpr std::uintptr_t kShcsr = 0xE000ED24;  // enables of the configurable faults
-inline constexpr std::uint32_t kShcsrFaultEnables = 7U << 16U;  // MemManage, BusFault, UsageFault
-inline constexpr std::uintptr_t kScr = 0xE000ED10;              // system control: what wakes a WFE
-inline constexpr std::uint32_t kScrSevOnPend = 1U << 4U;  // a newly pending interrupt is an event
-inline constexpr std::uintptr_t kCcr = 0xE000ED14;        // configuration: trap divide by zero
-inline constexpr std::uint32_t kCcrDivideByZeroTrap = 1U << 4U;
-inline constexpr std::uintptr_t kCfsr = 0xE000ED28;       // configurable fault status
-inline constexpr std::uintptr_t kHfsr = 0xE000ED2C;       // hard fault status
-inline constexpr std::uintptr_t kNvicIser0 = 0xE000E100;  // interrupt set-enable, IRQ 0..31
-}  // namespace scb
 
 }  // namespace slimo::hal::mps2_an386

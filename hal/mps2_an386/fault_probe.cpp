@@ -1,11 +1,11 @@
 // A test image, not the product: proves on the emulated board that the fault handlers of
-// startup.cpp record a processor fault and reset the board. First boot (no record): execute
-// an undefined instruction (a UsageFault). After the reset: report the record on UART0 as
+// hal/cortex_m/startup.cpp record a processor fault and reset the board. First boot (no record):
+// execute an undefined instruction (a UsageFault). After the reset: report the record on UART0 as
 // "FAULT <kind> CFSR <hex>\r" and stop.
 #include <array>
 #include <cstdint>
 
-#include "hal/mps2_an386/fault_record.hpp"
+#include "hal/cortex_m/fault_record.hpp"
 #include "hal/mps2_an386/uart.hpp"
 
 namespace {
@@ -25,9 +25,10 @@ void send_hex(slimo::hal::mps2_an386::Uart0& uart, std::uint32_t v) {
 
 extern "C" [[noreturn]] void firmware_main() {
   namespace board = slimo::hal::mps2_an386;
-  const std::uint32_t cfsr = board::fault_record.cfsr;
-  const board::ProcessorFault kind = board::take_fault_record();
-  if (kind == board::ProcessorFault::None) {
+  namespace cortex_m = slimo::hal::cortex_m;
+  const std::uint32_t cfsr = cortex_m::fault_record.cfsr;
+  const cortex_m::ProcessorFault kind = cortex_m::take_fault_record();
+  if (kind == cortex_m::ProcessorFault::None) {
     asm volatile("udf #0");
   }
   board::Uart0 uart;

@@ -22,6 +22,7 @@
 #include <cstring>
 #include <span>
 
+#include "hal/cortex_m/retained_storage.hpp"
 #include "hal/drive_hal.hpp"
 #include "hal/mps2_an386/board_timers.hpp"
 #include "hal/mps2_an386/emulated_axis.hpp"
@@ -33,22 +34,15 @@ struct NoFaultInputs {  // no power stage: nothing trips
   [[nodiscard]] bool over_current_trip() const { return false; }
 };
 
-// A parameter blob kept in RAM across resets (the set's magic and CRC reject garbage).
-class RetainedStorage {
- public:
-  bool write(std::span<const std::byte> in);
-  std::size_t read(std::span<std::byte> out) const;
-};
-
 // The parts both HALs have: the fault input, the step timer, the parameter storage.
 struct Mps2BoardParts {
   NoFaultInputs& fault_inputs() { return faults; }
   StepTimer& timer() { return clock; }
-  RetainedStorage& parameter_storage() { return nvm; }
+  cortex_m::RetainedStorage& parameter_storage() { return nvm; }
 
   NoFaultInputs faults;
   StepTimer clock;
-  RetainedStorage nvm;
+  cortex_m::RetainedStorage nvm;
 };
 
 class Mps2SilBridgeHal : public Mps2BoardParts {

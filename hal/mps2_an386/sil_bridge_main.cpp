@@ -3,22 +3,23 @@
 // the missing power hardware (firmware/sil_bridge_node.hpp): the host plant's SilSample frames
 // pace the step and carry the encoder counts, the SilDac answers carry the DAC code back.
 // A BoardClock frame selects the T_E tick of TIMER0 instead (a run on the board's own clock).
-// The board's start, link and super-loop are board.hpp's.
+// The board's start, link and super-loop are hal/cortex_m/board.hpp's.
 #include <cstdint>
 
 #include "firmware/protocol/signal_codec.hpp"
 #include "firmware/protocol/sil_bridge_tables.hpp"
 #include "firmware/sil_bridge_node.hpp"
-#include "hal/mps2_an386/board.hpp"
-#include "hal/mps2_an386/board_timers.hpp"
+#include "hal/cortex_m/board.hpp"
 #include "hal/mps2_an386/mps2_hal.hpp"
+#include "hal/mps2_an386/platform.hpp"
 
 namespace slimo::hal::mps2_an386 {
 namespace {
 
 namespace fw = firmware::protocol;
 namespace bridge = firmware::protocol::sil_bridge;
-using SilBridgeBoard = Board<Mps2SilBridgeHal>;
+using cortex_m::masked;
+using SilBridgeBoard = cortex_m::Board<Mps2Platform, Mps2SilBridgeHal>;
 
 class SilBridgeLoop {
  public:
@@ -79,6 +80,7 @@ class SilBridgeLoop {
 
 // Entered from reset_handler once RAM is set up (C++ does not let a program call main).
 extern "C" [[noreturn]] void firmware_main() {
-  slimo::hal::mps2_an386::run_board<slimo::hal::mps2_an386::Mps2SilBridgeHal,
-                                    slimo::hal::mps2_an386::SilBridgeLoop>();
+  namespace board = slimo::hal::mps2_an386;
+  slimo::hal::cortex_m::run_board<board::Mps2Platform, board::Mps2SilBridgeHal,
+                                  board::SilBridgeLoop>();
 }

@@ -13,7 +13,7 @@ if(NOT status EQUAL 0)
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -DELF=${ELF} -DMAP=${BUILD}/forbidden_probe.map
                         -DNM=${NM} -DSIZE=${SIZE} -DREPORT=${BUILD}/forbidden_probe.json
-                        -P ${SOURCE}/hal/mps2_an386/image_check.cmake
+                        -P ${SOURCE}/hal/cortex_m/image_check.cmake
                 RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(status EQUAL 0)
   message(FATAL_ERROR "the image check accepted an image that links malloc and printf")

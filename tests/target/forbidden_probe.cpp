@@ -1,5 +1,5 @@
 // Links what the firmware image must never contain (the heap and printf), so that a test can
-// prove the image check (hal/mps2_an386/image_check.cmake) catches them.
+// prove the image check (hal/cortex_m/image_check.cmake) catches them.
 #include <cstdio>
 #include <cstdlib>
 

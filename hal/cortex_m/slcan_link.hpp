@@ -1,4 +1,4 @@
-// The board's CAN link to the host: CAN frames tunnelled over UART0 in the SLCAN framing
+// The board's CAN link to the host: CAN frames tunnelled over a UART in the SLCAN framing
 // (firmware/protocol/slcan.hpp), where a real board has a CAN controller. Polled and never
 // blocking: received bytes are decoded a line at a time, the SLCAN commands (open, close, bit
 // rate, version) answered here and the frames handed to the main loop; frames to send wait
@@ -6,17 +6,29 @@
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
 
 #include "firmware/protocol/slcan.hpp"
-#include "hal/mps2_an386/transmit_queue.hpp"
-#include "hal/mps2_an386/uart.hpp"
+#include "hal/cortex_m/transmit_queue.hpp"
 
-namespace slimo::hal::mps2_an386 {
+namespace slimo::hal::cortex_m {
 
+// A polled UART: start(), read(byte) and write(byte) that never wait (false when nothing was
+// received, or the transmitter is busy), and whether a byte waits or the transmitter has room.
+template <class U>
+concept PolledUart = requires(U& u, std::uint8_t& byte) {
+  {u.start()};
+  { u.read(byte) } -> std::same_as<bool>;
+  { u.write(std::uint8_t{}) } -> std::same_as<bool>;
+  { U::readable() } -> std::same_as<bool>;
+  { U::writable() } -> std::same_as<bool>;
+};
+
+template <PolledUart Uart>
 class SlcanLink {
  public:
   void start() { uart_.start(); }
@@ -54,7 +66,7 @@ class SlcanLink {
 
   // Nothing to move in either direction: the main loop may sleep.
   [[nodiscard]] bool idle() const {
-    return !Uart0::readable() && !(tx_.pending() && Uart0::writable());
+    return !Uart::readable() && !(tx_.pending() && Uart::writable());
   }
 
  private:
@@ -64,10 +76,10 @@ class SlcanLink {
     tx_.push(std::span<const char>(reply.data(), n));
   }
 
-  Uart0 uart_;
+  Uart uart_;
   firmware::protocol::SlcanDecoder decoder_;
   firmware::protocol::SlcanIdentity identity_{};
   TransmitQueue tx_;
 };
 
-}  // namespace slimo::hal::mps2_an386
+}  // namespace slimo::hal::cortex_m

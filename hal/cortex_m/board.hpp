@@ -1,7 +1,8 @@
-// What the main loops of the mps2-an386 share (sil_bridge_main.cpp, drive_main.cpp): the
-// board's start (step timer, link, the fault record the last reset left, the stored parameter
-// set), the super-loop, the board's own request (BoardStatus), the step on the T_E tick, the
-// processor fault latched at the first enable, and the sleep between interrupts.
+// What the main loops of every Cortex-M4F board share (a board's sil_bridge_main.cpp,
+// drive_main.cpp): the board's start (step timer, link, the fault record the last reset left,
+// the stored parameter set), the super-loop, the board's own request (BoardStatus), the step
+// on the T_E tick, the processor fault latched at the first enable, and the sleep between
+// interrupts. A board brings its Platform: its UART, its T_E tick and its step timer.
 //
 // The super-loop never blocks: it moves the link's bytes, hands the host's frames to the main
 // loop's CAN node, lets the loop step when it is due, queues the node's answers, and sleeps
@@ -15,14 +16,13 @@
 
 #include "firmware/drive_controller.hpp"
 #include "firmware/protocol/signal_codec.hpp"
+#include "hal/cortex_m/fault_record.hpp"
+#include "hal/cortex_m/registers.hpp"
+#include "hal/cortex_m/slcan_link.hpp"
+#include "hal/cortex_m/stack_usage.hpp"
 #include "hal/drive_hal.hpp"
-#include "hal/mps2_an386/board_registers.hpp"
-#include "hal/mps2_an386/board_timers.hpp"
-#include "hal/mps2_an386/fault_record.hpp"
-#include "hal/mps2_an386/slcan_link.hpp"
-#include "hal/mps2_an386/stack_usage.hpp"
 
-namespace slimo::hal::mps2_an386 {
+namespace slimo::hal::cortex_m {
 
 template <class L>
 concept MainLoop = requires(L& l, const firmware::protocol::CanFrame& in,
@@ -42,13 +42,27 @@ void masked(F&& f) {
   asm volatile("cpsie i" ::: "memory");
 }
 
-// A DriveHal of this board: its step timer is TIMER1, which the board starts.
-template <class H>
-concept Mps2Hal = DriveHal<H> && requires(H& h) {
-  { h.clock } -> std::same_as<StepTimer&>;
+// A board's parts: its polled UART (the SLCAN link), its T_E tick (static: its interrupt
+// counts ticks) and the free-running timer that times the step (a hal::MonotonicTimer).
+template <class P>
+concept Platform = PolledUart<typename P::Uart> && MonotonicTimer<typename P::Timer> &&
+    requires(float period_s) {
+  {P::Tick::start(period_s)};  // the period nearest T_E; 0 stops it
+  {P::Tick::stop()};
+  { P::Tick::take() } -> std::same_as<std::uint32_t>;  // ticks since the last
+  { P::Tick::pending() } -> std::same_as<bool>;
+  { P::Tick::running() } -> std::same_as<bool>;
 };
 
-template <Mps2Hal Hal>
+// A DriveHal of a board on platform P: its step timer is the platform's, which the board
+// starts.
+template <class H, class P>
+concept BoardHal = DriveHal<H> && requires(H& h) {
+  { h.clock } -> std::same_as<typename P::Timer&>;
+  {h.clock.start()};
+};
+
+template <Platform P, BoardHal<P> Hal>
 class Board {
  public:
   using Drive = firmware::DriveController<Hal>;
@@ -97,12 +111,12 @@ class Board {
     }
   }
 
-  // One step per T_E tick of TIMER0, after_step on the drive's CAN node `can`; true when it
+  // One step per T_E tick of the platform, after_step on the drive's CAN node `can`; true when it
   // stepped. A tick that came while the last one was still waiting means the loop missed a
   // T_E: an overrun the step's own timing cannot see.
   template <class CanNode>
   bool step_on_tick(CanNode& can) {
-    const std::uint32_t ticks = ControlTick::take();
+    const std::uint32_t ticks = P::Tick::take();
     if (ticks == 0) {
       return false;
     }
@@ -148,14 +162,14 @@ class Board {
   // Sleeps until an interrupt (a UART byte in or out, the tick) unless work is waiting;
   // interrupts are masked while deciding, so one arriving then still ends the sleep. While
   // the T_E tick runs the sleep is a WFE, which a pending interrupt ends as a WFI does
-  // (SEVONPEND): under QEMU's -icount a WFI misses every other TIMER0 interrupt (the drive
+  // (SEVONPEND): under QEMU's -icount a WFI misses every other timer interrupt (the drive
   // image's tests saw half the steps per virtual second), while QEMU runs a WFE as a yield.
   void sleep() {
     masked([&] {
-      if (!link_.idle() || ControlTick::pending()) {
+      if (!link_.idle() || P::Tick::pending()) {
         return;
       }
-      if (ControlTick::running()) {
+      if (P::Tick::running()) {
         asm volatile("wfe" ::: "memory");
       } else {
         asm volatile("wfi" ::: "memory");
@@ -165,18 +179,18 @@ class Board {
 
   Hal hal_;
   Drive drive_{hal_};
-  SlcanLink link_;
+  SlcanLink<typename P::Uart> link_;
   ProcessorFault boot_fault_ = ProcessorFault::None;
   bool fault_latched_ = false;
 };
 
 // An image's firmware_main (entered from reset_handler once RAM is set up): the board and its
 // main loop, built on first use, and the super-loop.
-template <Mps2Hal Hal, MainLoop Loop>
+template <Platform P, BoardHal<P> Hal, MainLoop Loop>
 [[noreturn]] void run_board() {
-  static Board<Hal> board;
+  static Board<P, Hal> board;
   static Loop loop(board);
   board.run(loop);
 }
 
-}  // namespace slimo::hal::mps2_an386
+}  // namespace slimo::hal::cortex_m

@@ -1,5 +1,6 @@
-// Reset, vector table and fault handlers of the mps2-an386 (Cortex-M4F) image. No vendor
-// startup code: the Armv7-M exception model (DDI 0403, B1.5) is all this needs.
+// Reset and fault handlers of every Cortex-M4F image (a board's vector table, in its folder,
+// points here). No vendor startup code: the Armv7-M exception model (DDI 0403, B1.5) is all
+// this needs.
 //
 // Reset: enable the FPU (CPACR) before any float instruction, copy .data from its load
 // address, clear .bss, paint the unused stack (for the high-water mark), run the static
@@ -8,9 +9,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "hal/mps2_an386/board_registers.hpp"
-#include "hal/mps2_an386/fault_record.hpp"
-#include "hal/mps2_an386/stack_usage.hpp"
+#include "hal/cortex_m/fault_record.hpp"
+#include "hal/cortex_m/registers.hpp"
+#include "hal/cortex_m/stack_usage.hpp"
 
 extern "C" {
 // Addresses the linker script defines (arrays: they mark memory, they are not objects).
@@ -20,8 +21,6 @@ extern void (*linker_init_array_start[])();
 extern void (*linker_init_array_end[])();
 [[noreturn]] void firmware_main();  // the image's main loop (*_main.cpp, fault_probe.cpp)
 void reset_handler();
-void timer0_handler();  // control_tick.cpp: the T_E tick
-void uart0_handler();   // control_tick.cpp: wakes the main loop
 void hard_fault_handler();
 void mem_manage_handler();
 void bus_fault_handler();
@@ -29,7 +28,7 @@ void usage_fault_handler();
 void unexpected_interrupt();
 }
 
-namespace slimo::hal::mps2_an386 {
+namespace slimo::hal::cortex_m {
 
 FaultRecord fault_record __attribute__((section(".noinit")));
 
@@ -57,9 +56,9 @@ namespace {
 
 }  // namespace
 
-}  // namespace slimo::hal::mps2_an386
+}  // namespace slimo::hal::cortex_m
 
-namespace board = slimo::hal::mps2_an386;
+namespace board = slimo::hal::cortex_m;
 
 // The exception frame is on the stack the faulting code used (MSP here: no RTOS threads).
 #define SLIMO_FAULT_HANDLER(name, kind)                                          \
@@ -103,59 +102,3 @@ extern "C" void reset_handler() {
   }
   firmware_main();
 }
-
-using Handler = void (*)();
-
-// Armv7-M vector table: the initial stack pointer, 15 system exceptions, then the AN386's
-// 32 interrupts (UART0 and the T_E timer are used; the others are unexpected).
-extern "C" __attribute__((section(".vectors"), used)) const Handler vector_table[16 + 32] = {
-    reinterpret_cast<Handler>(linker_stack_top),
-    reset_handler,
-    unexpected_interrupt,  // NMI
-    hard_fault_handler,
-    mem_manage_handler,
-    bus_fault_handler,
-    usage_fault_handler,
-    nullptr,
-    nullptr,
-    nullptr,
-    nullptr,
-    unexpected_interrupt,  // SVCall
-    unexpected_interrupt,  // debug monitor
-    nullptr,
-    unexpected_interrupt,  // PendSV
-    unexpected_interrupt,  // SysTick
-    // IRQ 0..31
-    uart0_handler,
-    uart0_handler,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    timer0_handler,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-};

@@ -1,7 +1,7 @@
-// The plain drive's main loop (slimo-mps2-an386-drive.elf and the emulated-axis image): the
-// drive's CAN node (firmware/drive_can_node.hpp) serves the host's frames (parameters,
-// commands, set points, telemetry configuration) over the board's CAN link, and TIMER0's T_E
-// tick paces the step: each tick the drive reads the board's encoders, runs the control step
+// The plain drive's main loop of every Cortex-M4F board (a board's drive image): the drive's
+// CAN node (firmware/drive_can_node.hpp) serves the host's frames (parameters, commands, set
+// points, telemetry configuration) over the board's CAN link, and the board's T_E tick paces
+// the step: each tick the drive reads the board's encoders, runs the control step
 // and writes its DAC, then the node sends the heartbeat and telemetry that are due. No SIL
 // bridge: no frame from the host paces or feeds the step. The board's start, link and
 // super-loop are board.hpp's.
@@ -9,17 +9,15 @@
 
 #include "firmware/drive_can_node.hpp"
 #include "firmware/protocol/signal_codec.hpp"
-#include "hal/mps2_an386/board.hpp"
-#include "hal/mps2_an386/board_timers.hpp"
+#include "hal/cortex_m/board.hpp"
 
-namespace slimo::hal::mps2_an386 {
+namespace slimo::hal::cortex_m {
 
-// The plain drive's main loop on a board with the HAL Hal (drive_main.cpp,
-// emulated_axis_main.cpp).
-template <Mps2Hal Hal>
+// The plain drive's main loop on a board of platform P with the HAL Hal.
+template <Platform P, BoardHal<P> Hal>
 class DriveLoop {
   using CanFrame = firmware::protocol::CanFrame;
-  using DriveBoard = Board<Hal>;
+  using DriveBoard = Board<P, Hal>;
 
  public:
   explicit DriveLoop(DriveBoard& board) : board_(board) { follow_parameters(); }
@@ -40,7 +38,7 @@ class DriveLoop {
     const auto& drive = board_.drive();
     const float period = drive.parameters_valid() ? drive.parameters().T_E : 0.0F;
     if (period != tick_period_) {
-      ControlTick::start(period);  // 0 stops it
+      P::Tick::start(period);  // 0 stops it
       tick_period_ = period;
     }
   }
@@ -50,4 +48,4 @@ class DriveLoop {
   float tick_period_ = 0.0F;
 };
 
-}  // namespace slimo::hal::mps2_an386
+}  // namespace slimo::hal::cortex_m

@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-namespace slimo::hal::mps2_an386 {
+namespace slimo::hal::cortex_m {
 
 enum class ProcessorFault : std::uint8_t {  // BoardStatus.processor_fault
   None = 0,
@@ -32,4 +32,4 @@ extern FaultRecord fault_record;
 // record so that the next reset does not report it again.
 ProcessorFault take_fault_record();
 
-}  // namespace slimo::hal::mps2_an386
+}  // namespace slimo::hal::cortex_m

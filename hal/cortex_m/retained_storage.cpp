@@ -1,6 +1,10 @@
-#include "hal/mps2_an386/mps2_hal.hpp"
+#include "hal/cortex_m/retained_storage.hpp"
 
-namespace slimo::hal::mps2_an386 {
+#include <array>
+#include <cstdint>
+#include <cstring>
+
+namespace slimo::hal::cortex_m {
 
 namespace {
 
@@ -32,4 +36,4 @@ std::size_t RetainedStorage::read(std::span<std::byte> out) const {
   return n;
 }
 
-}  // namespace slimo::hal::mps2_an386
+}  // namespace slimo::hal::cortex_m

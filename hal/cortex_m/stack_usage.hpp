@@ -7,7 +7,7 @@
 
 extern "C" std::uint32_t linker_stack_bottom[], linker_stack_top[];  // from the linker script
 
-namespace slimo::hal::mps2_an386 {
+namespace slimo::hal::cortex_m {
 
 inline constexpr std::uint32_t kStackPaint = 0xC5C5C5C5U;
 
@@ -44,4 +44,4 @@ inline void paint_stack() {
   return static_cast<std::uint32_t>((words - untouched) * 4U);
 }
 
-}  // namespace slimo::hal::mps2_an386
+}  // namespace slimo::hal::cortex_m

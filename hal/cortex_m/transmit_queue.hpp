@@ -1,14 +1,13 @@
-// The bytes waiting for UART0: a fixed ring the main loop fills with SLCAN lines and drains
-// as the transmitter frees up. Lines are pushed whole or not at all.
+// The bytes waiting for the board's UART: a fixed ring the main loop fills with SLCAN lines
+// and drains as the transmitter frees up. Lines are pushed whole or not at all.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
-#include "hal/mps2_an386/uart.hpp"
-
-namespace slimo::hal::mps2_an386 {
+namespace slimo::hal::cortex_m {
 
 class TransmitQueue {
  public:
@@ -27,8 +26,10 @@ class TransmitQueue {
     }
     return true;
   }
-  // Moves bytes to the UART while it takes them; true when any moved.
-  bool drain(Uart0& uart) {
+  // Moves bytes to the UART (write(byte): false while busy) while it takes them; true when
+  // any moved.
+  template <class Uart>
+  bool drain(Uart& uart) {
     bool moved = false;
     while (count_ > 0 && uart.write(bytes_[head_])) {
       head_ = (head_ + 1) % kSize;
@@ -46,4 +47,4 @@ class TransmitQueue {
   std::uint32_t dropped_ = 0;
 };
 
-}  // namespace slimo::hal::mps2_an386
+}  // namespace slimo::hal::cortex_m
