@@ -2,10 +2,7 @@
 // interface, current DAC, power bridge or power-stage fault input; what it does have (TIMER1,
 // RAM that survives a reset) both types share:
 //  - Mps2SilBridgeHal (sil_bridge_main.cpp, the PIL image): the SIL bridge's parts stand in
-//    for the missing hardware (hal/sil_bridge_io.hpp): the plant's SilSample frames set the
-//    counters and its SilDac answers carry the DAC code and bridge enable back. The DAC is the
-//    bench's: 12 bits signed, full scale 1.25 (the SIL's default; `slimo pil` refuses a
-//    scenario with another).
+//    for the missing hardware (hal/cortex_m/sil_bridge_hal.hpp).
 //  - Mps2DriveHal (drive_main.cpp, the plain drive image): the board's own inputs, which on
 //    this board read what a motor at rest would give, and its DAC and enable, held in memory
 //    where a real board writes a DAC register and a gate-driver pin.
@@ -16,13 +13,9 @@
 // as the board has no flash to write.
 #pragma once
 
-#include <array>
-#include <cstddef>
 #include <cstdint>
-#include <cstring>
-#include <span>
 
-#include "hal/cortex_m/retained_storage.hpp"
+#include "hal/cortex_m/sil_bridge_hal.hpp"
 #include "hal/drive_hal.hpp"
 #include "hal/mps2_an386/board_timers.hpp"
 #include "hal/mps2_an386/emulated_axis.hpp"
@@ -30,35 +23,9 @@
 
 namespace slimo::hal::mps2_an386 {
 
-struct NoFaultInputs {  // no power stage: nothing trips
-  [[nodiscard]] bool over_current_trip() const { return false; }
-};
-
-// The parts both HALs have: the fault input, the step timer, the parameter storage.
-struct Mps2BoardParts {
-  NoFaultInputs& fault_inputs() { return faults; }
-  StepTimer& timer() { return clock; }
-  cortex_m::RetainedStorage& parameter_storage() { return nvm; }
-
-  NoFaultInputs faults;
-  StepTimer clock;
-  cortex_m::RetainedStorage nvm;
-};
-
-class Mps2SilBridgeHal : public Mps2BoardParts {
- public:
-  sil_bridge::Encoder& motor_encoder() { return motor; }
-  sil_bridge::Encoder& load_encoder() { return load; }
-  sil_bridge::CurrentReference& current_reference() { return dac; }
-  sil_bridge::Bridge& bridge() { return power; }
-  sil_bridge::SpeedInput& motor_speed_sensor() { return motor_speed; }
-  sil_bridge::SpeedInput& load_speed_sensor() { return load_speed; }
-
-  sil_bridge::Encoder motor, load;
-  sil_bridge::CurrentReference dac;
-  sil_bridge::Bridge power;
-  sil_bridge::SpeedInput motor_speed, load_speed;
-};
+// The parts both HALs have: the fault input, the step timer (TIMER1), the parameter storage.
+using Mps2BoardParts = cortex_m::BoardParts<StepTimer>;
+using Mps2SilBridgeHal = cortex_m::SilBridgeHal<StepTimer>;
 
 static_assert(sil_bridge::BridgedHal<Mps2SilBridgeHal>);
 

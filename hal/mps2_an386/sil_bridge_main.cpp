@@ -1,86 +1,13 @@
 // The SIL-bridge image of the mps2-an386 (slimo-mps2-an386.elf, the one `slimo pil` runs):
-// the unmodified control step and CAN node (firmware/) with the SIL bridge standing in for
-// the missing power hardware (firmware/sil_bridge_node.hpp): the host plant's SilSample frames
-// pace the step and carry the encoder counts, the SilDac answers carry the DAC code back.
-// A BoardClock frame selects the T_E tick of TIMER0 instead (a run on the board's own clock).
-// The board's start, link and super-loop are hal/cortex_m/board.hpp's.
-#include <cstdint>
-
-#include "firmware/protocol/signal_codec.hpp"
-#include "firmware/protocol/sil_bridge_tables.hpp"
-#include "firmware/sil_bridge_node.hpp"
-#include "hal/cortex_m/board.hpp"
+// hal/cortex_m/sil_bridge_loop.hpp on the board's SIL-bridge HAL.
+#include "hal/cortex_m/sil_bridge_loop.hpp"
 #include "hal/mps2_an386/mps2_hal.hpp"
 #include "hal/mps2_an386/platform.hpp"
-
-namespace slimo::hal::mps2_an386 {
-namespace {
-
-namespace fw = firmware::protocol;
-namespace bridge = firmware::protocol::sil_bridge;
-using cortex_m::masked;
-using SilBridgeBoard = cortex_m::Board<Mps2Platform, Mps2SilBridgeHal>;
-
-class SilBridgeLoop {
- public:
-  explicit SilBridgeLoop(SilBridgeBoard& board) : board_(board) {}
-
-  // BoardClock is this loop's; everything else goes to the bridge node, masked as the step
-  // would run at the top priority of a timer interrupt: the cost a SilDac reports is the
-  // step's alone. The node serves one run; the next run's SilOpen restarts the board, which
-  // answers that SilOpen's next attempt afresh (as `slimo controller --serve` starts a node
-  // afresh for each run), so that a host runs one run after another on it (an identification
-  // experiment, then the verification step); until then the served run's board stays as it
-  // ended, its status readable.
-  void on_frame(const fw::CanFrame& f) {
-    fw::DecodedFrame d;
-    if (fw::decode(bridge::kProtocol, f, SilBridgeBoard::kNodeId, d) == fw::FrameStatus::Accepted) {
-      if (d.message == fw::message_of(bridge::SilBridgeCommand::BoardClock)) {
-        set_clock(
-            static_cast<bridge::BoardClockSource>(d.integer(bridge::signal::BoardClock::source)));
-        return;
-      }
-      if (d.message == fw::message_of(bridge::SilBridgeCommand::SilOpen) &&
-          node_.run_phase() == firmware::RunPhase::Ended) {
-        SilBridgeBoard::restart();
-      }
-    }
-    masked([&] { node_.receive(f); });
-  }
-
-  bool tick() { return timer_paced_ && board_.step_on_tick(node_.can()); }
-
-  bool pop(fw::CanFrame& f) { return node_.pop(f); }
-
- private:
-  void set_clock(bridge::BoardClockSource source) {
-    // The tick's period is T_E: only with a set, and never under way; a refusal is counted
-    // in the heartbeat like the node's own.
-    const auto& drive = board_.drive();
-    if (drive.state() != firmware::DriveState::Disabled || !drive.parameters_valid()) {
-      node_.can().count_refused_command();
-      return;
-    }
-    timer_paced_ = source == bridge::BoardClockSource::Timer;
-    if (timer_paced_) {
-      ControlTick::start(drive.parameters().T_E);
-    } else {
-      ControlTick::stop();
-    }
-  }
-
-  SilBridgeBoard& board_;
-  firmware::SilBridgeNode<Mps2SilBridgeHal> node_{board_.hal(), board_.drive(),
-                                                  SilBridgeBoard::kNodeId, 0};
-  bool timer_paced_ = false;
-};
-
-}  // namespace
-}  // namespace slimo::hal::mps2_an386
 
 // Entered from reset_handler once RAM is set up (C++ does not let a program call main).
 extern "C" [[noreturn]] void firmware_main() {
   namespace board = slimo::hal::mps2_an386;
-  slimo::hal::cortex_m::run_board<board::Mps2Platform, board::Mps2SilBridgeHal,
-                                  board::SilBridgeLoop>();
+  namespace cortex_m = slimo::hal::cortex_m;
+  cortex_m::run_board<board::Mps2Platform, board::Mps2SilBridgeHal,
+                      cortex_m::SilBridgeLoop<board::Mps2Platform, board::Mps2SilBridgeHal>>();
 }
