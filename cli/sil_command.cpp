@@ -663,14 +663,25 @@ struct BusOptions {
 
 // The image in QEMU: `slimo pil`.
 struct TargetOptions {
-  std::string image;  // default: next to slimo
+  std::string machine = "mps2-an386";
+  std::string image;  // default: next to slimo, the machine's
   std::string qemu = "qemu-system-arm";
   int icount_shift = 6;  // QEMU -icount shift: 64 ns per instruction, 0.625 per 40 ns tick
 
   void add_to(CLI::App& cmd) {
+    std::vector<std::string> machines;
+    for (const auto& m : pil::kTargetMachines) {
+      machines.emplace_back(m.name);
+    }
+    cmd.add_option("--machine", machine,
+                   "the QEMU machine: mps2-an386 (Arm's MPS2 board) or netduinoplus2 (an "
+                   "STM32F405, the ODrive v3 port's netduinoplus2 variant)")
+        ->check(CLI::IsMember(machines))
+        ->capture_default_str();
     cmd.add_option("--image", image,
-                   "the firmware image (default: build/cortex-m4f/bin/slimo-mps2-an386.elf "
-                   "beside this slimo's build)");
+                   "the firmware image (default: the machine's SIL-bridge image beside this "
+                   "slimo's build: build/cortex-m4f/bin/slimo-mps2-an386.elf, "
+                   "build/odrive-v3/bin/slimo-odrive-v3-netduinoplus2.elf)");
     cmd.add_option("--qemu", qemu, "the QEMU system emulator to run it in")->capture_default_str();
     cmd.add_option("--icount-shift", icount_shift,
                    "QEMU -icount shift: each instruction takes 2^N ns of virtual time, so the "
@@ -683,15 +694,18 @@ struct TargetOptions {
   sil::SimulationResult run(const sil::HybridSetup& setup, const SimulationOptions& o,
                             nlohmann::json& extra) const {
     pil::PilRun run;
-    run.qemu.image = image.empty()
-                         ? pil::default_image(std::filesystem::canonical("/proc/self/exe"))
-                         : std::filesystem::path(image);
+    const pil::TargetMachine& target = pil::target_machine(machine);
+    run.qemu.machine = target.name;
+    run.qemu.image = image.empty() ? pil::default_image(
+                                         std::filesystem::canonical("/proc/self/exe"), target)
+                                   : std::filesystem::path(image);
     run.qemu.qemu = qemu;
     run.qemu.icount_shift = icount_shift;
     run.candump = o.candump;
     run.node_id = static_cast<std::uint8_t>(o.node);
     pil::PilResult r = pil::run_hybrid_on_target(setup, run);
     extra["image"] = run.qemu.image.string();
+    extra["machine"] = machine;
     extra["icount_shift"] = icount_shift;
     extra["steps"] = r.cost.steps;
     extra["step_ticks_mean"] = r.cost.mean_ticks();

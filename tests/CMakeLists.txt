@@ -155,6 +155,13 @@ if(NOT SLIMO_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${TARGET_BUILD}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/target/build_image.cmake)
   set_tests_properties(target_image_build PROPERTIES FIXTURES_SETUP target_image TIMEOUT 600)
+  # The ODrive v3 port's images (issue 18), its netduinoplus2 variant for the PIL runs.
+  set(ODRIVE_BUILD ${CMAKE_BINARY_DIR}/odrive-v3)
+  add_test(NAME target_image_build_odrive_v3
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${ODRIVE_BUILD}
+                   -DBOARD=odrive_v3 -P ${CMAKE_CURRENT_SOURCE_DIR}/target/build_image.cmake)
+  set_tests_properties(target_image_build_odrive_v3 PROPERTIES FIXTURES_SETUP target_image
+                                                               TIMEOUT 600)
   add_test(NAME target_image_check_refuses_heap_and_printf
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
                    -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_probe -DCXX=arm-none-eabi-g++
@@ -170,7 +177,8 @@ if(NOT SLIMO_SANITIZE)
   # emulated-axis image as a drive on its own axis (own_axis_test.cpp).
   set(SLIMO_TEST_PROPERTIES FIXTURES_REQUIRED target_image TIMEOUT 300 RUN_SERIAL TRUE)
   slimo_test(target_test target/pil_test.cpp target/drive_image_test.cpp target/own_axis_test.cpp)
-  target_compile_definitions(target_test PRIVATE SLIMO_TARGET_IMAGE_DIR="${TARGET_BUILD}/bin")
+  target_compile_definitions(target_test PRIVATE SLIMO_TARGET_IMAGE_DIR="${TARGET_BUILD}/bin"
+                                                 SLIMO_ODRIVE_IMAGE_DIR="${ODRIVE_BUILD}/bin")
   add_dependencies(target_test slimo)
   unset(SLIMO_TEST_PROPERTIES)
 endif()

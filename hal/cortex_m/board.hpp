@@ -169,6 +169,7 @@ class Board {
       if (!link_.idle() || P::Tick::pending()) {
         return;
       }
+      link_.arm_wakeup();
       if (P::Tick::running()) {
         asm volatile("wfe" ::: "memory");
       } else {

@@ -1,5 +1,6 @@
 // The Armv7-M system registers every Cortex-M4F board uses (Armv7-M Architecture Reference
-// Manual, DDI 0403: the SCB in B3.2, the NVIC in B3.4, the FPU's CPACR in B3.2.20), and the
+// Manual, DDI 0403: the SCB in B3.2, SysTick in B3.3, the NVIC in B3.4, the FPU's CPACR in
+// B3.2.20), and the
 // access to a memory-mapped register. A board's own peripherals are in its folder.
 #pragma once
 
@@ -28,6 +29,16 @@ inline constexpr std::uintptr_t kCfsr = 0xE000ED28;       // configurable fault 
 inline constexpr std::uintptr_t kHfsr = 0xE000ED2C;       // hard fault status
 inline constexpr std::uintptr_t kNvicIser0 = 0xE000E100;  // interrupt set-enable, 32 IRQs a word
 }  // namespace scb
+
+// SysTick, the core's 24-bit down counter (B3.3): reloads from RVR at zero, exception 15.
+namespace systick {
+inline constexpr std::uintptr_t kCsr = 0xE000E010;  // control and status
+inline constexpr std::uintptr_t kRvr = 0xE000E014;  // reload value
+inline constexpr std::uintptr_t kCvr = 0xE000E018;  // current value (a write clears it)
+inline constexpr std::uint32_t kCsrEnable = 1U << 0U;
+inline constexpr std::uint32_t kCsrInterrupt = 1U << 1U;  // TICKINT
+inline constexpr std::uint32_t kMaxReload = 0x00FFFFFFU;
+}  // namespace systick
 
 // Enables interrupt `irq` (0 .. 239) in the NVIC.
 inline void enable_irq(int irq) {

@@ -18,10 +18,13 @@
 namespace slimo::hal::cortex_m {
 
 // A polled UART: start(), read(byte) and write(byte) that never wait (false when nothing was
-// received, or the transmitter is busy), and whether a byte waits or the transmitter has room.
+// received, or the transmitter is busy), whether a byte waits or the transmitter has room,
+// and arm_wakeup(sending): called with interrupts masked just before the main loop sleeps,
+// it makes the next byte in (or, while `sending`, the transmitter's room) end the sleep.
 template <class U>
-concept PolledUart = requires(U& u, std::uint8_t& byte) {
+concept PolledUart = requires(U& u, std::uint8_t& byte, bool sending) {
   {u.start()};
+  {U::arm_wakeup(sending)};
   { u.read(byte) } -> std::same_as<bool>;
   { u.write(std::uint8_t{}) } -> std::same_as<bool>;
   { U::readable() } -> std::same_as<bool>;
@@ -68,6 +71,8 @@ class SlcanLink {
   [[nodiscard]] bool idle() const {
     return !Uart::readable() && !(tx_.pending() && Uart::writable());
   }
+  // Just before the sleep (interrupts masked): what is to end it.
+  void arm_wakeup() const { Uart::arm_wakeup(tx_.pending()); }
 
  private:
   void reply(const firmware::protocol::SlcanLine& line) {

@@ -12,6 +12,7 @@
 #include "hal/cortex_m/fault_record.hpp"
 #include "hal/cortex_m/registers.hpp"
 #include "hal/cortex_m/stack_usage.hpp"
+#include "hal/cortex_m/vector_table.hpp"
 
 extern "C" {
 // Addresses the linker script defines (arrays: they mark memory, they are not objects).
@@ -20,12 +21,6 @@ extern std::uint32_t linker_bss_start[], linker_bss_end[];
 extern void (*linker_init_array_start[])();
 extern void (*linker_init_array_end[])();
 [[noreturn]] void firmware_main();  // the image's main loop (*_main.cpp, fault_probe.cpp)
-void reset_handler();
-void hard_fault_handler();
-void mem_manage_handler();
-void bus_fault_handler();
-void usage_fault_handler();
-void unexpected_interrupt();
 }
 
 namespace slimo::hal::cortex_m {

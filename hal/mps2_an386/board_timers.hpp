@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "hal/cortex_m/tick_count.hpp"
 #include "hal/mps2_an386/board_registers.hpp"
 
 namespace slimo::hal::mps2_an386 {
@@ -21,14 +22,11 @@ class StepTimer {
 };
 
 // TIMER0's interrupt every period: counts ticks for the main loop (control_tick.cpp).
-class ControlTick {
+class ControlTick : public cortex_m::TickCount {
  public:
   // Starts the tick at the period nearest T_E [s]; 0 stops it.
   static void start(float period_s);
   static void stop();
-  // Ticks since the last call (more than one: the loop fell behind).
-  static std::uint32_t take();
-  [[nodiscard]] static bool pending();
   [[nodiscard]] static bool running() {
     return (reg(timer::kTimer0 + timer::kCtrl) & timer::kCtrlEnable) != 0U;
   }

@@ -2,10 +2,6 @@
 
 #include <cmath>
 
-namespace {
-volatile std::uint32_t pending_ticks = 0;  // written by the interrupt, taken by the loop
-}
-
 namespace slimo::hal::mps2_an386 {
 
 void ControlTick::start(float period_s) {
@@ -26,18 +22,6 @@ void ControlTick::stop() {
   reg(timer::kTimer0 + timer::kCtrl) = 0;
 }
 
-std::uint32_t ControlTick::take() {
-  asm volatile("cpsid i" ::: "memory");
-  const std::uint32_t n = pending_ticks;
-  pending_ticks = 0;
-  asm volatile("cpsie i" ::: "memory");
-  return n;
-}
-
-bool ControlTick::pending() {
-  return pending_ticks != 0;
-}
-
 }  // namespace slimo::hal::mps2_an386
 
 extern "C" void uart0_handler() {  // wakes the main loop; the loop moves the bytes
@@ -49,5 +33,5 @@ extern "C" void uart0_handler() {  // wakes the main loop; the loop moves the by
 extern "C" void timer0_handler() {
   slimo::hal::mps2_an386::reg(slimo::hal::mps2_an386::timer::kTimer0 +
                               slimo::hal::mps2_an386::timer::kIntClear) = 1;
-  pending_ticks = pending_ticks + 1;
+  slimo::hal::mps2_an386::ControlTick::count();
 }

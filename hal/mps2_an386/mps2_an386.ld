@@ -15,7 +15,8 @@ STACK_SIZE = 4K;
 
 SECTIONS
 {
-  .vectors : { KEEP(*(.vectors)) } > FLASH
+  /* The initial stack pointer, then the vectors from reset on (hal/cortex_m/vector_table.hpp). */
+  .vectors : { LONG(linker_stack_top) KEEP(*(.vectors)) } > FLASH
 
   .text : {
     *(.text .text.*)

@@ -27,6 +27,8 @@ class Uart0 {
   [[nodiscard]] static bool writable() {
     return (reg(uart::kUart0 + uart::kState) & uart::kStateTxFull) == 0U;
   }
+  // Its interrupts stay enabled (uart0_handler clears each): nothing to arm.
+  static void arm_wakeup(bool /*sending*/) {}
   // A received byte, if one is waiting.
   bool read(std::uint8_t& byte) {
     const std::uint32_t state = reg(uart::kUart0 + uart::kState);

@@ -1,72 +1,22 @@
-// The vector table of the mps2-an386 image: the Armv7-M system exceptions (hal/cortex_m/
-// startup.cpp's reset and fault handlers) and the AN386's 32 interrupts, of which UART0 and
-// the T_E timer are used (control_tick.cpp); any other is unexpected, a fault.
-#include <cstdint>
+// The vector table of the mps2-an386 images (hal/cortex_m/vector_table.hpp): the AN386's 32
+// interrupts, of which UART0's receive and transmit (0, 1) and TIMER0, the T_E tick (8), are
+// used (control_tick.cpp); any other, and SysTick, is unexpected: a fault.
+#include <array>
+
+#include "hal/cortex_m/vector_table.hpp"
 
 extern "C" {
-extern std::uint32_t linker_stack_top[];  // from the linker script
-void reset_handler();
-void hard_fault_handler();
-void mem_manage_handler();
-void bus_fault_handler();
-void usage_fault_handler();
-void unexpected_interrupt();
 void timer0_handler();  // control_tick.cpp: the T_E tick
 void uart0_handler();   // control_tick.cpp: wakes the main loop
 }
 
-using Handler = void (*)();
+namespace {
 
-// Armv7-M vector table: the initial stack pointer, 15 system exceptions, then the AN386's
-// 32 interrupts (UART0 and the T_E timer are used; the others are unexpected).
-extern "C" __attribute__((section(".vectors"), used)) const Handler vector_table[16 + 32] = {
-    reinterpret_cast<Handler>(linker_stack_top),
-    reset_handler,
-    unexpected_interrupt,  // NMI
-    hard_fault_handler,
-    mem_manage_handler,
-    bus_fault_handler,
-    usage_fault_handler,
-    nullptr,
-    nullptr,
-    nullptr,
-    nullptr,
-    unexpected_interrupt,  // SVCall
-    unexpected_interrupt,  // debug monitor
-    nullptr,
-    unexpected_interrupt,  // PendSV
-    unexpected_interrupt,  // SysTick
-    // IRQ 0..31
-    uart0_handler,
-    uart0_handler,
+namespace cortex_m = slimo::hal::cortex_m;
+
+[[gnu::section(".vectors"), gnu::used]] constexpr auto kVectors = cortex_m::vector_table<32>(
     unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    timer0_handler,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-    unexpected_interrupt,
-};
+    std::array{cortex_m::IrqHandler{0, uart0_handler}, cortex_m::IrqHandler{1, uart0_handler},
+               cortex_m::IrqHandler{8, timer0_handler}});
+
+}  // namespace

@@ -68,8 +68,9 @@ PilResult run_hybrid_on_target(sil::HybridSetup setup, const PilRun& run) {
   return result;
 }
 
-std::filesystem::path default_image(const std::filesystem::path& slimo) {
-  return slimo.parent_path().parent_path() / "cortex-m4f" / "bin" / "slimo-mps2-an386.elf";
+std::filesystem::path default_image(const std::filesystem::path& slimo,
+                                    const TargetMachine& machine) {
+  return slimo.parent_path().parent_path() / machine.preset / "bin" / machine.image;
 }
 
 }  // namespace slimo::pil

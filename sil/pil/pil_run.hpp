@@ -42,7 +42,9 @@ struct PilResult {
 
 [[nodiscard]] PilResult run_hybrid_on_target(sil::HybridSetup setup, const PilRun& run);
 
-// The image next to a slimo binary in build/bin: build/cortex-m4f/bin/slimo-mps2-an386.elf.
-[[nodiscard]] std::filesystem::path default_image(const std::filesystem::path& slimo);
+// The machine's image next to a slimo binary in build/bin, as build/<preset>/bin/<image>:
+// build/cortex-m4f/bin/slimo-mps2-an386.elf for the mps2-an386.
+[[nodiscard]] std::filesystem::path default_image(const std::filesystem::path& slimo,
+                                                  const TargetMachine& machine);
 
 }  // namespace slimo::pil

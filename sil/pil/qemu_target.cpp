@@ -8,10 +8,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <fstream>
+#include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sil/exec_program.hpp"
 
@@ -37,14 +42,67 @@ int free_loopback_port() {
   return ntohs(a.sin_port);
 }
 
+// The lowest address an ARM ELF32 image loads to (its vector table), or none when the file is
+// no such image (ELF header and program headers: the System V ABI, 32-bit little-endian).
+std::optional<std::uint32_t> load_base(const std::filesystem::path& elf) {
+  std::ifstream in(elf, std::ios::binary);
+  std::array<unsigned char, 52> h{};
+  if (!in.read(reinterpret_cast<char*>(h.data()), h.size()) || h[0] != 0x7F || h[1] != 'E' ||
+      h[2] != 'L' || h[3] != 'F' || h[4] != 1 || h[5] != 1) {
+    return std::nullopt;
+  }
+  const auto u16 = [](const unsigned char* p) {
+    return static_cast<std::uint32_t>(p[0] | p[1] << 8U);
+  };
+  const auto u32 = [&](const unsigned char* p) { return u16(p) | u16(p + 2) << 16U; };
+  const std::uint32_t phoff = u32(&h[28]), phentsize = u16(&h[42]), phnum = u16(&h[44]);
+  std::optional<std::uint32_t> base;
+  for (std::uint32_t k = 0; k < phnum && phentsize >= 32; ++k) {
+    std::array<unsigned char, 32> ph{};
+    in.seekg(phoff + k * phentsize);
+    if (!in.read(reinterpret_cast<char*>(ph.data()), ph.size())) {
+      return std::nullopt;
+    }
+    const bool loads = u32(&ph[0]) == 1U && u32(&ph[16]) > 0U;  // PT_LOAD with file bytes
+    if (loads && (!base || u32(&ph[12]) < *base)) {
+      base = u32(&ph[12]);  // p_paddr: where the loader puts it
+    }
+  }
+  return base;
+}
+
 }  // namespace
+
+const TargetMachine& target_machine(std::string_view name) {
+  for (const auto& m : kTargetMachines) {
+    if (m.name == name) {
+      return m;
+    }
+  }
+  std::vector<std::string_view> names;
+  for (const auto& m : kTargetMachines) {
+    names.push_back(m.name);
+  }
+  throw std::runtime_error(
+      fmt::format("--machine {}: no such target; use one of {}", name, fmt::join(names, ", ")));
+}
 
 QemuTarget::QemuTarget(const QemuSettings& settings) : settings_(settings) {
   if (!std::filesystem::is_regular_file(settings_.image)) {
     throw std::runtime_error(fmt::format(
-        "{}: no firmware image (build it: cmake --preset cortex-m4f && cmake --build --preset "
-        "cortex-m4f)",
-        settings_.image.string()));
+        "{}: no firmware image (build it: cmake --preset {} && cmake --build --preset {})",
+        settings_.image.string(), target_machine(settings_.machine).preset,
+        target_machine(settings_.machine).preset));
+  }
+  const TargetMachine& machine = target_machine(settings_.machine);
+  if (const auto base = load_base(settings_.image); base != machine.code_base) {
+    throw std::runtime_error(fmt::format(
+        "{}: {}, not an image for --machine {} (its code starts at 0x{:08X}); give that "
+        "machine's image, or the machine this one is for",
+        settings_.image.string(),
+        base ? fmt::format("an image whose code starts at 0x{:08X}", *base)
+             : std::string("not an ARM ELF32 image"),
+        machine.name, machine.code_base));
   }
   port_ = free_loopback_port();
   log_ = ::memfd_create("slimo-qemu-log", MFD_CLOEXEC);  // dup2 makes QEMU's copies

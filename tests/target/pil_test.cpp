@@ -1,6 +1,7 @@
-// Processor in the loop (issue 7): the Cortex-M4F image in QEMU (mps2-an386) against the host
-// plant over SLCAN. The PIL trace must match the host SIL's within float32 rounding (1e-5 of
-// each column's full scale), the metrics must agree, and the target reports its cost.
+// Processor in the loop (issue 7): the Cortex-M4F image in QEMU against the host plant over
+// SLCAN, on both machines: the mps2-an386 and the STM32F405 of the ODrive v3 port's
+// netduinoplus2 variant (issue 18). The PIL trace must match the host SIL's within float32 rounding
+// (1e-5 of each column's full scale), the metrics must agree, and the target reports its cost.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -36,6 +37,17 @@ using Raw = std::array<std::int64_t, fw::kMaxSignals>;
 
 const std::filesystem::path kImageDir = SLIMO_TARGET_IMAGE_DIR;
 const std::filesystem::path kImage = kImageDir / "slimo-mps2-an386.elf";
+const std::filesystem::path kOdriveImageDir = SLIMO_ODRIVE_IMAGE_DIR;
+
+// The SIL-bridge image of each QEMU machine.
+struct Machine {
+  std::string name;
+  std::filesystem::path image;
+};
+const std::vector<Machine> kMachines = {
+    {"mps2-an386", kImage},
+    {"netduinoplus2", kOdriveImageDir / "slimo-odrive-v3-netduinoplus2.elf"},
+};
 const std::filesystem::path kOut = SLIMO_TEST_OUTPUT_DIR;
 const std::string kSource = SLIMO_SOURCE_DIR;
 
@@ -84,13 +96,15 @@ struct Runs {
   nlohmann::json sil, pil;
 };
 
-// The same flags to `slimo sil` and `slimo pil`; compares the traces and the metrics.
-Runs compare_sil_and_pil(const std::string& name, const std::string& flags) {
+// The same flags to `slimo sil` and `slimo pil` on `machine`; compares the traces and the
+// metrics.
+Runs compare_sil_and_pil(const std::string& name, const std::string& flags,
+                         const Machine& machine) {
   const auto sil_csv = kOut / ("pil_test_" + name + "_sil.csv");
-  const auto pil_csv = kOut / ("pil_test_" + name + "_pil.csv");
+  const auto pil_csv = kOut / ("pil_test_" + name + "_" + machine.name + "_pil.csv");
   const auto sil = run_slimo("sil --json " + flags + " --trace " + sil_csv.string());
-  const auto pil = run_slimo("pil --json --image " + kImage.string() + " " + flags + " --trace " +
-                             pil_csv.string());
+  const auto pil = run_slimo("pil --json --machine " + machine.name + " --image " +
+                             machine.image.string() + " " + flags + " --trace " + pil_csv.string());
   EXPECT_EQ(sil.status, 0) << sil.err;
   EXPECT_EQ(pil.status, 0) << pil.err;
   Runs r;
@@ -127,15 +141,20 @@ Runs compare_sil_and_pil(const std::string& name, const std::string& flags) {
 }
 
 TEST(Pil, BenchOfFig534MatchesTheSil) {
-  const Runs r = compare_sil_and_pil("bench", "");  // no flags: the bench case, as slimo sil
-  EXPECT_EQ(r.pil["structure"], "position-integrator");
+  for (const Machine& m : kMachines) {
+    const Runs r = compare_sil_and_pil("bench", "", m);  // no flags: the bench, as slimo sil
+    EXPECT_EQ(r.pil["structure"], "position-integrator");
+    EXPECT_EQ(r.pil["machine"], m.name);
+  }
 }
 
 // The braking curve's step (the sampled characteristic, the landing's Newton) on the board: the
 // same move as the host's, within the 1500 instructions a step may take.
 TEST(Pil, TheBrakingCurveRunsOnTheBoardAsInTheSil) {
-  const Runs r = compare_sil_and_pil("braking_curve", "--speed-limit braking-curve");
-  EXPECT_LE(r.pil["time_optimal_ratio"].get<double>(), 1.10);  // issue 20's target
+  for (const Machine& m : kMachines) {
+    const Runs r = compare_sil_and_pil("braking_curve", "--speed-limit braking-curve", m);
+    EXPECT_LE(r.pil["time_optimal_ratio"].get<double>(), 1.10);  // issue 20's target
+  }
 }
 
 // The board's CAN traffic, recorded in virtual time, is what the host's firmware produces from
@@ -152,22 +171,34 @@ TEST(Pil, TheBoardsRecordingReplaysOnTheHost) {
 }
 
 TEST(Pil, TwoMassPartialStepMatchesTheSil) {
-  const Runs r = compare_sil_and_pil(
-      "two_mass",
-      "--scenario " + kSource + "/scenarios/fig-6-19-partial-structure.toml " + "--duration 0.35");
-  EXPECT_EQ(r.pil["structure"], "two-mass-partial");
+  for (const Machine& m : kMachines) {
+    const Runs r = compare_sil_and_pil(
+        "two_mass",
+        "--scenario " + kSource + "/scenarios/fig-6-19-partial-structure.toml --duration 0.35", m);
+    EXPECT_EQ(r.pil["structure"], "two-mass-partial");
+  }
 }
 
 TEST(Pil, RunsAtTe250usWithADesignForThatPeriod) {
-  const Runs r = compare_sil_and_pil("te250us", "--te 0.00025 --step 0.04 --duration 0.12");
-  EXPECT_DOUBLE_EQ(r.pil["te"].get<double>(), 0.00025);
-  EXPECT_NEAR(r.pil["steps"].get<double>(), r.sil["sim_seconds"].get<double>() / 0.00025, 1.0);
+  for (const Machine& m : kMachines) {
+    const Runs r = compare_sil_and_pil("te250us", "--te 0.00025 --step 0.04 --duration 0.12", m);
+    EXPECT_DOUBLE_EQ(r.pil["te"].get<double>(), 0.00025);
+    EXPECT_NEAR(r.pil["steps"].get<double>(), r.sil["sim_seconds"].get<double>() / 0.00025, 1.0);
+  }
 }
 
 TEST(Pil, RefusesWhatItCannotRun) {
   const auto no_image = run_slimo("pil --image /nonexistent/slimo.elf");
   EXPECT_NE(no_image.status, 0);
   EXPECT_NE(no_image.err.find("/nonexistent/slimo.elf"), std::string::npos) << no_image.err;
+  // An image linked for the other machine: refused before QEMU boots it into silence.
+  const auto other = run_slimo("pil --machine netduinoplus2 --image " + kImage.string());
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("an image whose code starts at 0x00000000, not an image for "
+                           "--machine netduinoplus2 (its code starts at 0x08000000)"),
+            std::string::npos)
+      << other.err;
+  EXPECT_EQ(run_slimo("pil --machine vexpress").status, 2);
   const auto no_qemu = run_slimo("pil --image " + kImage.string() + " --qemu /nonexistent/qemu");
   EXPECT_NE(no_qemu.status, 0);
   EXPECT_NE(no_qemu.err.find("/nonexistent/qemu"), std::string::npos) << no_qemu.err;
@@ -184,11 +215,14 @@ TEST(Pil, RefusesWhatItCannotRun) {
 
 // Both images of the board: the SIL bridge's (slimo pil) and the plain drive's.
 TEST(TargetImage, HasEveryFormatAndASizeReport) {
-  for (const std::string image : {"slimo-mps2-an386", "slimo-mps2-an386-drive"}) {
+  for (const auto& [dir, image] :
+       {std::pair{kImageDir, "slimo-mps2-an386"}, std::pair{kImageDir, "slimo-mps2-an386-drive"},
+        std::pair{kOdriveImageDir, "slimo-odrive-v3-netduinoplus2"}}) {
     for (const char* ext : {".elf", ".bin", ".hex", ".map", ".size.json"}) {
-      EXPECT_TRUE(std::filesystem::exists(kImageDir / (image + ext))) << image << ext;
+      EXPECT_TRUE(std::filesystem::exists(dir / (std::string(image) + ext))) << image << ext;
     }
-    const auto report = nlohmann::json::parse(testing::slurp(kImageDir / (image + ".size.json")));
+    const auto report =
+        nlohmann::json::parse(testing::slurp(dir / (std::string(image) + ".size.json")));
     const auto flash = report["flash_bytes"].get<std::uint64_t>();
     const auto ram = report["ram_bytes"].get<std::uint64_t>();
     EXPECT_GT(flash, 10'000U) << image;
@@ -196,7 +230,7 @@ TEST(TargetImage, HasEveryFormatAndASizeReport) {
     EXPECT_GT(ram, 4096U) << image;
     EXPECT_LE(ram, 64U * 1024U) << image;
     // The .bin is what a programmer writes: the flash image, vectors first.
-    EXPECT_EQ(std::filesystem::file_size(kImageDir / (image + ".bin")), flash) << image;
+    EXPECT_EQ(std::filesystem::file_size(dir / (std::string(image) + ".bin")), flash) << image;
     EXPECT_EQ(report["sections"][".stack"].get<std::uint64_t>() / 1024U, 4U) << image;
   }
 }
@@ -321,15 +355,17 @@ std::string symbol_address(const std::filesystem::path& elf, const std::string& 
 // A fault record left by a processor fault (written into .noinit by QEMU's loader, as the
 // handler would have left it before the reset): the board reports the exception in
 // BoardStatus and latches fault 9 (ProcessorFault, coasting) when the drive is enabled.
-TEST(TargetImage, AFaultRecordAtBootIsReportedAndLatched) {
-  const std::string record = symbol_address(kImage, "slimo::hal::mps2_an386::fault_record");
+void expect_a_fault_record_at_boot_reported_and_latched(const Machine& m) {
+  SCOPED_TRACE(m.name);
+  const std::string record = symbol_address(m.image, "slimo::hal::cortex_m::fault_record");
   ASSERT_FALSE(record.empty());
   const auto word = [](const std::string& address, std::uint32_t offset, std::uint32_t value) {
     return "loader,addr=" + std::to_string(std::stoul(address, nullptr, 16) + offset) +
            ",data=" + std::to_string(value) + ",data-len=4";
   };
   pil::QemuSettings q;
-  q.image = kImage;
+  q.machine = m.name;
+  q.image = m.image;
   q.extra_args = {"-device", word(record, 0, 0x464C5453U),  // FaultRecord::kValid
                   "-device", word(record, 4, 2)};           // MemManage
   pil::QemuTarget target(q);
@@ -358,11 +394,19 @@ TEST(TargetImage, AFaultRecordAtBootIsReportedAndLatched) {
             static_cast<std::int64_t>(firmware::DriveState::Fault));
 }
 
-// The board on its own clock: after BoardClock Timer, the T_E tick of TIMER0 steps the
+TEST(TargetImage, AFaultRecordAtBootIsReportedAndLatched) {
+  for (const Machine& m : kMachines) {
+    expect_a_fault_record_at_boot_reported_and_latched(m);
+  }
+}
+
+// The board on its own clock: after BoardClock Timer, the T_E tick (TIMER0, TIM2) steps the
 // drive with no sample from the host, so telemetry keeps coming while the host only listens.
-TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
+void expect_the_timer_tick_paces_the_step(const Machine& m) {
+  SCOPED_TRACE(m.name);
   pil::QemuSettings q;
-  q.image = kImage;
+  q.machine = m.name;
+  q.image = m.image;
   pil::QemuTarget target(q);
   const auto bus = can::open_bus(target.bus());
   sil::BusLinkSettings s;
@@ -397,6 +441,12 @@ TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
     }
   }
   EXPECT_GE(telemetry, 20) << "the tick did not step the drive";
+}
+
+TEST(TargetImage, TheTimerTickPacesTheStepOnBoardClockTimer) {
+  for (const Machine& m : kMachines) {
+    expect_the_timer_tick_paces_the_step(m);
+  }
 }
 
 }  // namespace
