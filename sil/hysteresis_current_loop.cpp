@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "firmware/digital_current_loop.hpp"
 #include "plant_models/switched_plant.hpp"
 
 namespace slimo::sil {
@@ -27,10 +28,17 @@ SlidingTerms terms(const AffineDynamics& plant, const plant_models::StateVector&
 
 }  // namespace
 
-double DigitalCurrentLoop::reading(double i) const {
+double DigitalCurrentLoop::step() const {
+  return adc_full_scale / std::ldexp(1.0, adc_bits - 1);
+}
+
+std::int32_t DigitalCurrentLoop::code(double i) const {
   const double codes = std::ldexp(1.0, adc_bits - 1);
-  const double step = adc_full_scale / codes;
-  return std::clamp(std::round(i / step), -codes, codes - 1.0) * step;
+  return static_cast<std::int32_t>(std::clamp(std::round(i / step()), -codes, codes - 1.0));
+}
+
+double DigitalCurrentLoop::reading(double i) const {
+  return code(i) * step();
 }
 
 bool HysteresisCurrentLoop::on_time(double t, const SwitchingLaw& law,
@@ -51,10 +59,16 @@ bool HysteresisCurrentLoop::on_time(double t, const SwitchingLaw& law,
 
 void HysteresisCurrentLoop::take_sample(double t, const SwitchingLaw& law,
                                         const plant_models::StateVector& x) {
-  // s from the ADC's reading of i instead of i itself: s = w_1 - k_i i (5.6), sampled.
+  // The firmware's own law on the ADC's code of i (firmware/digital_current_loop.hpp): the
+  // hybrid loop's s = w_1 - k_i i, w_1 = law.b, k_i = -law.a(i).
   constexpr auto kI = plant_models::SwitchedPlant::kI;
-  const double s = law.at(x) + law.a(kI) * (s_.digital.reading(x(kI)) - x(kI));
-  decision_ = s >= s_.delta_sh ? +1 : s <= -s_.delta_sh ? -1 : 0;
+  const firmware::CurrentSensing sensing{static_cast<float>(s_.digital.step()), 0,
+                                         static_cast<float>(-law.a(kI)),
+                                         static_cast<float>(s_.delta_sh)};
+  const auto held = comparator_ > 0 ? firmware::BridgeLevel::Max : firmware::BridgeLevel::Min;
+  const firmware::BridgeLevel level = firmware::digital_current_decision(
+      sensing, static_cast<float>(law.b), s_.digital.code(x(kI)), held);
+  decision_ = level == held ? 0 : static_cast<int>(level);
   next_sample_ = sample_time(++sample_);
   if (s_.digital.adc_delay > 0.0) {
     decision_time_ = t + s_.digital.adc_delay;

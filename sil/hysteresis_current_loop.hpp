@@ -8,6 +8,11 @@
 //   ideal  infinite switching frequency: on s = 0 the loop slides with u = u_eq as long as
 //          u_min <= u_eq <= u_max (1.15-1.17), and leaves sliding mode when u_eq reaches a
 //          bound or the reference jumps; out of sliding mode u = u_max for s > 0, u_min else.
+//   digital the law of `real` on samples, the firmware's (firmware/digital_current_loop.hpp):
+//          an ADC of adc_bits over +-adc_full_scale reads i at t_k = (k + sample_phase) /
+//          sample_rate; after adc_delay (conversion and interrupt) the bridge takes u_max if
+//          the sampled s >= +Delta_sh, u_min if <= -Delta_sh, else keeps its state. The bridge
+//          changes at most once a sample: f_c <= sample_rate / 2.
 //
 // The switching law is an affine function of the state, s = a x + b: w_1 - k_i i for the
 // hybrid controller (w_1 from the DAC), the whole -k^T x + k_w w of the continuous one. The
@@ -15,6 +20,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -46,8 +52,10 @@ struct DigitalCurrentLoop {
   double adc_full_scale = 4.0;  // per-unit current at the largest code
   double adc_delay = 2e-6;      // s: the sample to the bridge's new state, below 1 / sample_rate
   double sample_phase = 0.37;   // samples at t = 0 of a period (asynchronous to T_E)
-  // The ADC's reading of the current i: rounded to its step, clamped to its codes.
+  // The ADC's code of the current i: rounded to its step, clamped to its codes; its reading.
+  [[nodiscard]] std::int32_t code(double i) const;
   [[nodiscard]] double reading(double i) const;
+  [[nodiscard]] double step() const;  // per-unit current per code
 };
 
 struct CurrentLoopSettings {

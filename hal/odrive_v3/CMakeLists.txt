@@ -9,3 +9,7 @@ include(${PROJECT_SOURCE_DIR}/hal/cortex_m/board_image.cmake)
 # netduinoplus2`), with the peripherals QEMU lacks behind the HAL (clocks.hpp).
 slimo_board_image(slimo-odrive-v3-netduinoplus2 sil_bridge_main.cpp)
 target_compile_definitions(slimo-odrive-v3-netduinoplus2 PRIVATE SLIMO_ODRIVE_NETDUINOPLUS2)
+
+# A test image (tests/target): the fast current interrupt's cost, measured on QEMU's STM32F405.
+slimo_board_image(slimo-odrive-v3-fast-loop-probe fast_loop_probe.cpp)
+target_compile_definitions(slimo-odrive-v3-fast-loop-probe PRIVATE SLIMO_ODRIVE_NETDUINOPLUS2)

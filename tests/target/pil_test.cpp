@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -265,6 +266,28 @@ TEST(TargetImage, AFaultExceptionIsRecordedAndResetsTheBoard) {
   // The probe faults on an undefined instruction, the handler records it and resets; after
   // the reset the probe reports the record: a UsageFault (4) with CFSR.UNDEFINSTR.
   EXPECT_EQ(read_serial_line(target.bus()), "FAULT 4 CFSR 00010000");
+}
+
+// Issue 18's bound on the fast current interrupt (hal/odrive_v3/fast_current_loop.hpp): at most
+// 300 instructions a call, so that 40 kHz takes under 8 % of the STM32F405 at 168 MHz. The
+// probe times 1000 calls that each switch the bridge with TIM5 (50 MHz in QEMU); under
+// -icount shift=6 an instruction is 64 ns.
+TEST(TargetImage, TheFastCurrentInterruptTakesAtMost300Instructions) {
+  pil::QemuSettings q;
+  q.machine = "netduinoplus2";
+  q.image = kOdriveImageDir / "slimo-odrive-v3-fast-loop-probe.elf";
+  pil::QemuTarget target(q);
+  std::istringstream line(read_serial_line(target.bus()));
+  std::string word;
+  double ticks = 0.0, calls = 0.0;
+  line >> word >> ticks >> calls;
+  ASSERT_EQ(word, "FAST");
+  ASSERT_GT(calls, 0.0);
+  const double instructions = ticks / calls * (1e9 / 50e6) / target.ns_per_instruction();
+  EXPECT_GT(instructions, 10.0);
+  EXPECT_LE(instructions, 300.0);
+  RecordProperty("fast_loop_instructions", std::to_string(instructions));
+  std::cout << "fast current interrupt: " << instructions << " instructions a call\n";
 }
 
 // The board in a QEMU the user started, with `slimo plant` as the other node: the same run.

@@ -1,0 +1,72 @@
+// The fast current interrupt's logic (hal/odrive_v3/fast_current_loop.hpp) on recording
+// register blocks: the sampled law of 5.6 on the ADC's code, TIM1's two channels forced only
+// when the level changes (u_max: phase A high, B low), the end of conversion acknowledged at
+// every call. (Its cost is measured in QEMU: tests/target.)
+#include <map>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hal/odrive_v3/fast_current_loop.hpp"
+
+namespace slimo {
+namespace {
+
+namespace board = hal::odrive_v3;
+
+struct Recorder {
+  std::map<std::uint32_t, std::uint32_t> regs;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> writes;
+};
+
+struct RecordingBlock {
+  Recorder* r;
+  std::uint32_t read(std::uint32_t offset) const { return r->regs[offset]; }
+  void write(std::uint32_t offset, std::uint32_t v) const {
+    r->regs[offset] = v;
+    r->writes.emplace_back(offset, v);
+  }
+};
+
+struct Bench {
+  Recorder adc, tim1;
+  // 12-bit codes around 2048, 0.002 per-unit a code, k_i = 1, Delta_sh = 0.1.
+  board::FastCurrentLoop<RecordingBlock, RecordingBlock> loop{
+      RecordingBlock{&adc}, RecordingBlock{&tim1}, {0.002F, 2048, 1.0F, 0.1F}};
+  firmware::BridgeLevel sample(std::uint32_t code) {
+    adc.regs[board::adc::kJdr1] = code;
+    loop.on_conversion();
+    return loop.level();
+  }
+};
+
+TEST(FastCurrentLoop, SwitchesTheBridgeByTheSampledLawAndHoldsItInTheBand) {
+  Bench b;
+  b.loop.set_reference(0.5F);
+  EXPECT_EQ(b.sample(2048), firmware::BridgeLevel::Max);  // i = 0: s = 0.5 >= 0.1
+  EXPECT_EQ(b.tim1.regs[board::pwm::kCcmr1], board::pwm::kBridgeMax);
+  EXPECT_EQ(b.sample(2048 + 230), firmware::BridgeLevel::Max);  // i = 0.46: s = 0.04, held
+  EXPECT_EQ(b.sample(2048 + 310), firmware::BridgeLevel::Min);  // i = 0.62: s = -0.12
+  EXPECT_EQ(b.tim1.regs[board::pwm::kCcmr1], board::pwm::kBridgeMin);
+  EXPECT_EQ(b.sample(2048 + 230), firmware::BridgeLevel::Min);  // back in the band: held
+}
+
+TEST(FastCurrentLoop, ForcesTim1OnlyWhenTheLevelChangesAndAcknowledgesEveryConversion) {
+  Bench b;
+  b.loop.set_reference(0.5F);
+  for (int k = 0; k < 5; ++k) {
+    b.sample(2048);
+  }
+  EXPECT_EQ(b.tim1.writes.size(), 1U);
+  EXPECT_EQ(b.adc.writes.size(), 5U);
+  for (const auto& [offset, value] : b.adc.writes) {
+    EXPECT_EQ(offset, board::adc::kSr);
+    EXPECT_EQ(value & board::adc::kSrJeoc, 0U);  // rc_w0: JEOC cleared, the rest left
+  }
+  // Channel 1 forced active and channel 2 inactive for u_max; the opposite for u_min.
+  EXPECT_EQ(board::pwm::kBridgeMax, (5U << 4U) | (4U << 12U));
+  EXPECT_EQ(board::pwm::kBridgeMin, (4U << 4U) | (5U << 12U));
+}
+
+}  // namespace
+}  // namespace slimo
