@@ -1,0 +1,92 @@
+// TIM1 as the H-bridge (hal/odrive_v3/bridge_pwm.hpp) and the fast current interrupt forcing
+// it (fast_current_loop.hpp), against the register-level model of TIM1 (tim1_model.hpp): the
+// sampling rate and the dead time set, the bridge off until enabled, the complementary outputs
+// of each level with the dead time before each turn-on, and never both sides of a half-bridge
+// on.
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "hal/odrive_v3/bridge_pwm.hpp"
+#include "hal/odrive_v3/fast_current_loop.hpp"
+#include "tests/hal/tim1_model.hpp"
+
+namespace slimo {
+namespace {
+
+using hal::odrive_v3::BridgePwm;
+using Bridge = BridgePwm<testing::Tim1Registers>;
+
+void expect_no_shoot_through(const testing::Gates& g) {
+  EXPECT_FALSE(g.ch1 && g.ch1n) << "phase A's two sides on at once";
+  EXPECT_FALSE(g.ch2 && g.ch2n) << "phase B's two sides on at once";
+}
+
+TEST(BridgePwm, SamplesAtTheRateAskedWithTheDeadTimeAsked) {
+  testing::Tim1Model tim1;
+  Bridge bridge{testing::Tim1Registers{&tim1}};
+  bridge.start(40e3F, 500e-9F);
+  EXPECT_TRUE(tim1.triggers_adc());
+  EXPECT_NEAR(168e6 / tim1.update_interval_ticks(), 40e3, 1.0);  // two updates a period
+  EXPECT_GE(tim1.dead_time(), 500e-9);
+  EXPECT_LT(tim1.dead_time(), 500e-9 + 1.0 / 168e6);
+  EXPECT_EQ(Bridge::dead_time_code(1e-6F), 0x80U | 20U);  // 2 x (64 + 20) quanta
+  EXPECT_EQ(Bridge::dead_time_code(3e-6F), 0xC0U | 31U);  // 8 x 63
+  EXPECT_EQ(Bridge::dead_time_code(5e-6F), 0xE0U | 21U);  // 16 x 53 >= 840
+}
+
+TEST(BridgePwm, TheBridgeIsOffUntilEnabledThenAtUMin) {
+  testing::Tim1Model tim1;
+  Bridge bridge{testing::Tim1Registers{&tim1}};
+  bridge.start(40e3F, 500e-9F);
+  tim1.elapse(1e-6);
+  const testing::Gates off = tim1.gates();
+  EXPECT_FALSE(off.ch1 || off.ch1n || off.ch2 || off.ch2n);  // all six transistors off
+  EXPECT_FALSE(bridge.enabled());
+  bridge.set_enabled(true);
+  EXPECT_TRUE(bridge.enabled());
+  const testing::Gates on = tim1.gates();  // u_min: phase A low, phase B high
+  EXPECT_TRUE(on.ch1n && on.ch2);
+  EXPECT_FALSE(on.ch1 || on.ch2n);
+  bridge.set_enabled(false);
+  const testing::Gates again = tim1.gates();
+  EXPECT_FALSE(again.ch1 || again.ch1n || again.ch2 || again.ch2n);
+}
+
+struct AdcRegisters {
+  std::map<std::uint32_t, std::uint32_t>* regs;
+  std::uint32_t read(std::uint32_t offset) const { return (*regs)[offset]; }
+  void write(std::uint32_t offset, std::uint32_t v) const { (*regs)[offset] = v; }
+};
+
+TEST(BridgePwm, TheFastLoopsSwitchingWaitsTheDeadTimeAndNeverShootsThrough) {
+  testing::Tim1Model tim1;
+  Bridge bridge{testing::Tim1Registers{&tim1}};
+  bridge.start(40e3F, 500e-9F);
+  bridge.set_enabled(true);
+  tim1.elapse(1e-6);
+  std::map<std::uint32_t, std::uint32_t> adc;
+  hal::odrive_v3::FastCurrentLoop loop{
+      AdcRegisters{&adc}, testing::Tim1Registers{&tim1}, {0.002F, 2048, 1.0F, 0.1F}};
+  for (int k = 0; k < 6; ++k) {
+    loop.set_reference(k % 2 == 0 ? 0.5F : -0.5F);  // every sample switches the bridge
+    adc[hal::odrive_v3::adc::kJdr1] = 2048;
+    loop.on_conversion();
+    const testing::Gates during = tim1.gates();  // within the dead time: nothing turns on
+    expect_no_shoot_through(during);
+    EXPECT_FALSE(during.ch1 && during.ch2n);
+    EXPECT_FALSE(during.ch1n && during.ch2);
+    tim1.elapse(tim1.dead_time() + 1e-9);
+    const testing::Gates after = tim1.gates();
+    expect_no_shoot_through(after);
+    if (k % 2 == 0) {  // u_max: phase A high, phase B low
+      EXPECT_TRUE(after.ch1 && after.ch2n) << k;
+    } else {
+      EXPECT_TRUE(after.ch1n && after.ch2) << k;
+    }
+    tim1.elapse(25e-6);
+  }
+}
+
+}  // namespace
+}  // namespace slimo
