@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "hal/odrive_v3/injected_adc.hpp"
+#include "tests/hal/model_registers.hpp"
 
 namespace slimo::testing {
 
@@ -85,11 +86,7 @@ class AdcModel {
   std::array<std::uint32_t, 0x50 / 4> regs_{};
 };
 
-struct AdcRegisters {
-  AdcModel* model;
-  std::uint32_t read(std::uint32_t offset) const { return model->read(offset); }
-  void write(std::uint32_t offset, std::uint32_t v) const { model->write(offset, v); }
-};
+using AdcRegisters = ModelRegisters<AdcModel>;
 struct AdcCommonRegisters {
   AdcModel* model;
   std::uint32_t read(std::uint32_t offset) const { return model->common.read(offset); }

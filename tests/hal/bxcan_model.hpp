@@ -20,6 +20,7 @@
 
 #include "firmware/protocol/can_frame.hpp"
 #include "hal/odrive_v3/bxcan.hpp"
+#include "tests/hal/model_registers.hpp"
 
 namespace slimo::testing {
 
@@ -345,11 +346,6 @@ class BxCanModel {
   std::uint32_t reads_ = 0;
 };
 
-// The driver's register access to a model it does not own.
-struct ModelRegisters {
-  BxCanModel* model;
-  std::uint32_t read(std::uint32_t offset) const { return model->read(offset); }
-  void write(std::uint32_t offset, std::uint32_t v) const { model->write(offset, v); }
-};
+using BxCanRegisters = ModelRegisters<BxCanModel>;
 
 }  // namespace slimo::testing

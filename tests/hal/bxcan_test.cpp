@@ -15,8 +15,8 @@ using firmware::protocol::CanFrame;
 using hal::odrive_v3::BxCan;
 using hal::odrive_v3::CanStart;
 using testing::BxCanModel;
-using testing::ModelRegisters;
-using Driver = BxCan<ModelRegisters>;
+using testing::BxCanRegisters;
+using Driver = BxCan<BxCanRegisters>;
 
 constexpr std::uint8_t kNode = 5;
 
@@ -32,7 +32,7 @@ CanFrame frame(std::uint32_t id, std::uint8_t length, std::uint8_t first = 0) {
 
 struct Link {
   BxCanModel model;
-  Driver can{ModelRegisters{&model}};
+  Driver can{BxCanRegisters{&model}};
 };
 
 TEST(BxCan, StartsInNormalModeAtOneMegabitWithTheNodesFilter) {

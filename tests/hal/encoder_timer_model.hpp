@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "hal/odrive_v3/quadrature_encoder.hpp"
+#include "tests/hal/model_registers.hpp"
 
 namespace slimo::testing {
 
@@ -82,10 +83,6 @@ class EncoderTimerModel {
   std::uint32_t arr_ = 0xFFFFU;  // RM0090: ARR resets to all ones
 };
 
-struct TimerRegisters {
-  EncoderTimerModel* model;
-  std::uint32_t read(std::uint32_t offset) const { return model->read(offset); }
-  void write(std::uint32_t offset, std::uint32_t v) const { model->write(offset, v); }
-};
+using TimerRegisters = ModelRegisters<EncoderTimerModel>;
 
 }  // namespace slimo::testing

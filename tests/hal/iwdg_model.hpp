@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "hal/odrive_v3/independent_watchdog.hpp"
+#include "tests/hal/model_registers.hpp"
 
 namespace slimo::testing {
 
@@ -85,10 +86,6 @@ class IwdgModel {
   double ticks_ = 0.0;
 };
 
-struct IwdgRegisters {
-  IwdgModel* model;
-  std::uint32_t read(std::uint32_t offset) const { return model->read(offset); }
-  void write(std::uint32_t offset, std::uint32_t v) const { model->write(offset, v); }
-};
+using IwdgRegisters = ModelRegisters<IwdgModel>;
 
 }  // namespace slimo::testing

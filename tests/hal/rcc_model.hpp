@@ -13,6 +13,7 @@
 #include <string>
 
 #include "hal/odrive_v3/clock_tree.hpp"
+#include "tests/hal/model_registers.hpp"
 
 namespace slimo::testing {
 
@@ -110,11 +111,7 @@ class RccModel {
   int hse_reads_ = 0, pll_reads_ = 0;
 };
 
-struct RccRegisters {
-  RccModel* model;
-  std::uint32_t read(std::uint32_t offset) const { return model->read(offset); }
-  void write(std::uint32_t offset, std::uint32_t v) const { model->write(offset, v); }
-};
+using RccRegisters = ModelRegisters<RccModel>;
 struct FlashAcr {
   RccModel* model;
   std::uint32_t read(std::uint32_t) const { return model->acr; }

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "hal/odrive_v3/spi.hpp"
+#include "tests/hal/model_registers.hpp"
 
 namespace slimo::testing {
 
@@ -62,11 +63,7 @@ class SpiModel {
   bool rx_full_ = false;
 };
 
-struct SpiRegisters {
-  SpiModel* model;
-  std::uint32_t read(std::uint32_t offset) const { return model->read(offset); }
-  void write(std::uint32_t offset, std::uint32_t v) const { model->write(offset, v); }
-};
+using SpiRegisters = ModelRegisters<SpiModel>;
 
 struct ModelChipSelect {
   SpiModel* model;

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "hal/odrive_v3/bridge_pwm.hpp"
+#include "tests/hal/model_registers.hpp"
 
 namespace slimo::testing {
 
@@ -104,10 +105,6 @@ class Tim1Model {
   double since_change_ = 1.0;
 };
 
-struct Tim1Registers {
-  Tim1Model* model;
-  std::uint32_t read(std::uint32_t offset) const { return model->read(offset); }
-  void write(std::uint32_t offset, std::uint32_t v) const { model->write(offset, v); }
-};
+using Tim1Registers = ModelRegisters<Tim1Model>;
 
 }  // namespace slimo::testing
