@@ -10,6 +10,7 @@ namespace slimo::hal::cortex_m {
 
 // A memory-mapped 32-bit register.
 inline volatile std::uint32_t& reg(std::uintptr_t address) {
+  // NOLINTNEXTLINE(performance-no-int-to-ptr): a register is an address
   return *reinterpret_cast<volatile std::uint32_t*>(address);
 }
 
@@ -43,7 +44,7 @@ inline constexpr std::uint32_t kMaxReload = 0x00FFFFFFU;
 // Enables interrupt `irq` (0 .. 239) in the NVIC.
 inline void enable_irq(int irq) {
   const auto n = static_cast<std::uint32_t>(irq);
-  reg(scb::kNvicIser0 + 4U * (n / 32U)) = 1U << (n % 32U);
+  reg(scb::kNvicIser0 + std::uintptr_t{4} * (n / 32U)) = 1U << (n % 32U);
 }
 
 }  // namespace slimo::hal::cortex_m

@@ -11,6 +11,7 @@
 // A template over the register access (hal/cortex_m/register_block.hpp).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "hal/cortex_m/register_block.hpp"
@@ -65,7 +66,7 @@ class BridgePwm {
   void start(float sample_hz, float dead_time_s) {
     r_.write(tim1::kCr1, 0);
     r_.write(tim1::kBdtr, tim1::kBdtrOssi | tim1::kBdtrOssr | dead_time_code(dead_time_s));
-    r_.write(tim1::kArr, static_cast<std::uint32_t>(tim1::kClockHz / sample_hz + 0.5F));
+    r_.write(tim1::kArr, static_cast<std::uint32_t>(std::lround(tim1::kClockHz / sample_hz)));
     r_.write(pwm::kCcmr1, pwm::kBridgeMin);
     r_.write(tim1::kCcer, tim1::kCcerBridge);
     r_.write(tim1::kCr2, tim1::kCr2UpdateTrgo);

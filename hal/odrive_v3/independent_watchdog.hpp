@@ -8,6 +8,7 @@
 // 0x4000_3000 on the board, the model of tests/hal/ on the host.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "hal/cortex_m/register_block.hpp"
@@ -55,7 +56,7 @@ class IndependentWatchdog {
       return false;
     }
     const float ticks = timeout_s * iwdg::kLsiHz / static_cast<float>(4U << pr);
-    const auto reload = static_cast<std::uint32_t>(ticks + 0.5F);
+    const auto reload = static_cast<std::uint32_t>(std::lround(ticks));
     r_.write(iwdg::kKr, iwdg::kKeyStart);
     r_.write(iwdg::kKr, iwdg::kKeyUnlock);
     r_.write(iwdg::kPr, pr);

@@ -296,7 +296,8 @@ class BxCanModel {
     if ((fs1r_ & (1U << bank)) == 0U) {
       return false;  // 16-bit scale: not modelled
     }
-    const std::uint32_t r1 = filters_[2 * bank], r2 = filters_[2 * bank + 1];
+    const std::uint32_t r1 = filters_[std::size_t{2} * bank],
+                        r2 = filters_[std::size_t{2} * bank + 1];
     const std::uint32_t id = ir & ~1U;  // TXRQ's bit is not compared
     if ((fm1r_ & (1U << bank)) != 0U) {
       return id == (r1 & ~1U) || id == (r2 & ~1U);  // list mode
@@ -340,7 +341,7 @@ class BxCanModel {
   std::array<std::deque<std::array<std::uint32_t, 4>>, 2> rx_{};
   std::array<bool, 2> overrun_{};
   std::uint32_t fmr_ = 0x2A1C0E01U, fm1r_ = 0, fs1r_ = 0, ffa1r_ = 0, fa1r_ = 0;
-  std::array<std::uint32_t, 2 * kBanks> filters_{};
+  std::array<std::uint32_t, std::size_t{2} * kBanks> filters_{};
   std::uint32_t tec_ = 0, rec_ = 0;
   bool bus_off_ = false;
   std::uint32_t reads_ = 0;

@@ -86,10 +86,10 @@ TEST(FlashStorage, TheDrivesOwnSetComesBackValid) {
   ASSERT_TRUE(f.storage.write(bytes));
   std::vector<std::byte> back(sizeof(firmware::ParameterSet));
   ASSERT_EQ(f.storage.read(back), sizeof(firmware::ParameterSet));
+  EXPECT_EQ(back, bytes);
   firmware::ParameterSet loaded{};
   std::memcpy(&loaded, back.data(), sizeof(loaded));
   EXPECT_EQ(firmware::validate(loaded).error, firmware::ParameterError::None);
-  EXPECT_EQ(std::memcmp(&loaded, &set, sizeof(set)), 0);
 }
 
 }  // namespace

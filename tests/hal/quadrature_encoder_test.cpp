@@ -22,7 +22,7 @@ struct Axis {
 TEST(QuadratureEncoder, CountsEveryEdgeOfBothInputs) {
   Axis a;
   a.encoder.start();
-  a.timer.turn(4 * 360);  // a turn of a 360-line encoder
+  a.timer.turn(std::int64_t{4} * 360);  // a turn of a 360-line encoder
   EXPECT_EQ(a.encoder.read_counts(), 1440U);
 }
 
