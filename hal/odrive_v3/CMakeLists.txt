@@ -4,7 +4,7 @@
 set(LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/odrive_v3.ld)
 set(BOARD_SOURCES vectors.cpp control_tick.cpp bxcan.cpp quadrature_encoder.cpp
                   independent_watchdog.cpp flash_storage.cpp drv8301.cpp bridge_pwm.cpp
-                  injected_adc.cpp clock_tree.cpp)
+                  injected_adc.cpp clock_tree.cpp gpio.cpp)
 include(${PROJECT_SOURCE_DIR}/hal/cortex_m/board_image.cmake)
 
 # The netduinoplus2 variant: the same code on QEMU's STM32F405 (`slimo pil --machine

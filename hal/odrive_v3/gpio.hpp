@@ -1,0 +1,106 @@
+// The STM32F405's GPIO ports (RM0090 chapter 8) and the ODrive v3 axis M0's pins: each pin's
+// mode (input, output, alternate function, analog: MODER), its alternate function (AFRL for
+// pins 0..7, AFRH for 8..15), pull-up or -down (PUPDR), output speed (OSPEEDR), set and reset
+// atomically through BSRR, read through IDR.
+//
+// The pins (ODrive's v3.5+ board header, read as facts): TIM1's CH1..CH2 high sides PA8/PA9
+// and their CH1N..CH2N low sides PB13/PB14 (AF1; phase C, PA10/PB15, the same), the M0
+// encoder on PB4/PB5 (TIM3, AF2) with its index on PC9, the M1 encoder on PB6/PB7 (TIM4, AF2),
+// the current shunt amplifiers' outputs on PC0/PC1 (analog: ADC channels 10, 11), the
+// DRV8301s' chip selects PC13 (M0) and PC14 (M1), EN_GATE on PB12, nFAULT on PD2.
+//
+// A template over each port's registers (hal/cortex_m/register_block.hpp).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "hal/cortex_m/register_block.hpp"
+
+namespace slimo::hal::odrive_v3 {
+
+namespace gpio {
+inline constexpr std::uintptr_t kPortA = 0x40020000;
+inline constexpr std::uintptr_t kPortB = 0x40020400;
+inline constexpr std::uintptr_t kPortC = 0x40020800;
+inline constexpr std::uintptr_t kPortD = 0x40020C00;
+inline constexpr std::uint32_t kModer = 0x00;
+inline constexpr std::uint32_t kOspeedr = 0x08;
+inline constexpr std::uint32_t kPupdr = 0x0C;
+inline constexpr std::uint32_t kIdr = 0x10;
+inline constexpr std::uint32_t kBsrr = 0x18;
+inline constexpr std::uint32_t kAfrl = 0x20;
+inline constexpr std::uint32_t kAfrh = 0x24;
+}  // namespace gpio
+
+enum class PinMode : std::uint32_t { Input = 0, Output = 1, Alternate = 2, Analog = 3 };
+enum class Pull : std::uint32_t { None = 0, Up = 1, Down = 2 };
+
+struct PinSetting {
+  std::uint32_t pin = 0;  // 0..15
+  PinMode mode = PinMode::Input;
+  std::uint32_t alternate = 0;  // AF0..AF15, with PinMode::Alternate
+  Pull pull = Pull::None;
+  bool fast = false;  // OSPEEDR very high (the gate signals)
+  bool high = false;  // an output's level before it is driven
+};
+
+template <cortex_m::RegisterBlock R>
+class GpioPort {
+ public:
+  explicit GpioPort(R regs) : r_(regs) {}
+
+  // An output's level is set before its mode: it never glitches through the other level.
+  void configure(const PinSetting& s) {
+    const std::uint32_t two = 2U * s.pin;
+    if (s.mode == PinMode::Output) {
+      set(s.pin, s.high);
+    }
+    field(gpio::kPupdr, two, 3U, static_cast<std::uint32_t>(s.pull));
+    field(gpio::kOspeedr, two, 3U, s.fast ? 3U : 0U);
+    if (s.mode == PinMode::Alternate) {
+      field(s.pin < 8 ? gpio::kAfrl : gpio::kAfrh, 4U * (s.pin % 8U), 0xFU, s.alternate);
+    }
+    field(gpio::kModer, two, 3U, static_cast<std::uint32_t>(s.mode));
+  }
+  void set(std::uint32_t pin, bool high) {
+    r_.write(gpio::kBsrr, high ? 1U << pin : 1U << (pin + 16U));
+  }
+  [[nodiscard]] bool read(std::uint32_t pin) { return (r_.read(gpio::kIdr) & (1U << pin)) != 0U; }
+
+ private:
+  void field(std::uint32_t offset, std::uint32_t shift, std::uint32_t mask, std::uint32_t v) {
+    r_.write(offset, (r_.read(offset) & ~(mask << shift)) | ((v & mask) << shift));
+  }
+  R r_;
+};
+
+// Axis M0's pins, port by port; EN_GATE low (the gate drivers off) and both chip selects high
+// (deselected) from the first instant they are outputs.
+namespace m0_pins {
+inline constexpr std::array<PinSetting, 2> kPortA{{
+    {8, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH1: phase A high
+    {9, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH2: phase B high
+}};
+inline constexpr std::array<PinSetting, 7> kPortB{{
+    {4, PinMode::Alternate, 2, Pull::None, false, false},  // TIM3_CH1: encoder A
+    {5, PinMode::Alternate, 2, Pull::None, false, false},  // TIM3_CH2: encoder B
+    {6, PinMode::Alternate, 2, Pull::None, false, false},  // TIM4_CH1: M1 encoder A
+    {7, PinMode::Alternate, 2, Pull::None, false, false},  // TIM4_CH2: M1 encoder B
+    {12, PinMode::Output, 0, Pull::None, false, false},    // EN_GATE, low: gates off
+    {13, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH1N: phase A low
+    {14, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH2N: phase B low
+}};
+inline constexpr std::array<PinSetting, 5> kPortC{{
+    {0, PinMode::Analog, 0, Pull::None, false, false},  // phase B's shunt amplifier
+    {1, PinMode::Analog, 0, Pull::None, false, false},  // phase C's
+    {9, PinMode::Input, 0, Pull::None, false, false},   // encoder index (EXTI 9)
+    {13, PinMode::Output, 0, Pull::None, false, true},  // M0 DRV8301 nSCS, high
+    {14, PinMode::Output, 0, Pull::None, false, true},  // M1 DRV8301 nSCS, high
+}};
+inline constexpr std::array<PinSetting, 1> kPortD{{
+    {2, PinMode::Input, 0, Pull::Up, false, false},  // nFAULT (open drain), low on a trip
+}};
+}  // namespace m0_pins
+
+}  // namespace slimo::hal::odrive_v3
