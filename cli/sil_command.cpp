@@ -696,9 +696,9 @@ struct TargetOptions {
     pil::PilRun run;
     const pil::TargetMachine& target = pil::target_machine(machine);
     run.qemu.machine = target.name;
-    run.qemu.image = image.empty() ? pil::default_image(
-                                         std::filesystem::canonical("/proc/self/exe"), target)
-                                   : std::filesystem::path(image);
+    run.qemu.image = image.empty()
+                         ? pil::default_image(std::filesystem::canonical("/proc/self/exe"), target)
+                         : std::filesystem::path(image);
     run.qemu.qemu = qemu;
     run.qemu.icount_shift = icount_shift;
     run.candump = o.candump;
