@@ -67,6 +67,16 @@ std::optional<std::string> friction_error(std::string_view name, double value) {
   return std::nullopt;
 }
 
+// A converter's bits: a whole number (their range is the converter's check, in setup_error).
+std::optional<std::string> set_bits(std::string_view name, double v, std::string_view converter,
+                                    int& bits) {
+  if (v != std::floor(v) || !(std::abs(v) <= 64.0)) {
+    return fmt::format("{} = {:.9g}: the {}'s bits are a whole number", name, v, converter);
+  }
+  bits = static_cast<int>(v);
+  return std::nullopt;
+}
+
 // A digital loop's value, checked whole with the others by setup_error.
 std::optional<std::string> set_digital_loop_parameter(sil::CurrentLoopSettings& loop,
                                                       std::string_view name, double v) {
@@ -89,10 +99,7 @@ std::optional<std::string> set_digital_loop_parameter(sil::CurrentLoopSettings& 
     }
     d.sample_phase = v;
   } else if (name == "adc_bits") {
-    if (v != std::floor(v) || !(std::abs(v) <= 64.0)) {
-      return fmt::format("adc_bits = {:.9g}: the ADC's bits are a whole number", v);
-    }
-    d.adc_bits = static_cast<int>(v);
+    return set_bits(name, v, "ADC", d.adc_bits);
   } else if (name == "adc_full_scale") {
     d.adc_full_scale = v;
   } else {
@@ -138,10 +145,7 @@ std::optional<std::string> set_run_parameter(const CampaignBase& base, sil::Hybr
     }
     s.delay = v;
   } else if (name == "dac_bits") {
-    if (v != std::floor(v) || !(std::abs(v) <= 64.0)) {
-      return fmt::format("dac_bits = {:.9g}: the DAC's bits are a whole number", v);
-    }
-    s.dac.bits = static_cast<int>(v);
+    return set_bits(name, v, "DAC", s.dac.bits);
   } else if (name == "dac_full_scale") {
     s.dac.full_scale = v;
   } else if (name.starts_with("current_") || name.starts_with("adc_")) {
