@@ -1,12 +1,13 @@
 // TIM1, the advanced-control timer (RM0090 chapter 17), as the H-bridge of a DC motor between
-// phases A and B of one ODrive inverter: channels 1 and 2 drive the two half-bridges through
+// phases B and C of one ODrive inverter: channels 2 and 3 drive the two half-bridges through
 // the DRV8301's six inputs, each with its complementary output and a dead time between the
 // high and the low side; the fast current interrupt forces the channels (fast_current_loop.hpp)
 // and the timer itself only paces the current's sampling: counting up and down (centre-aligned
 // mode 1), it issues an update at each end (TRGO, MMS = 010) that starts ADC1's injected
 // conversion, so the current is sampled every ARR ticks of the 168 MHz timer clock. The
 // bridge is enabled by the main output enable (BDTR.MOE); off, every output rests low (OSSI,
-// OISx = 0): all six transistors off.
+// OISx = 0): all four transistors off. Phase A's channel 1 stays disabled and its pins are
+// GPIO outputs held low (gpio.hpp): its two transistors never conduct.
 //
 // A template over the register access (hal/cortex_m/register_block.hpp).
 #pragma once
@@ -27,9 +28,10 @@ inline constexpr std::uint32_t kCcer = 0x20;
 inline constexpr std::uint32_t kArr = 0x2C;
 inline constexpr std::uint32_t kBdtr = 0x44;
 inline constexpr std::uint32_t kCr1Enable = 1U << 0U;
-inline constexpr std::uint32_t kCr1CentreAligned1 = 1U << 5U;                    // CMS = 01
-inline constexpr std::uint32_t kCr2UpdateTrgo = 2U << 4U;                        // MMS = 010
-inline constexpr std::uint32_t kCcerBridge = 1U | 4U | (1U << 4U) | (1U << 6U);  // CC1E/NE, CC2E/NE
+inline constexpr std::uint32_t kCr1CentreAligned1 = 1U << 5U;  // CMS = 01
+inline constexpr std::uint32_t kCr2UpdateTrgo = 2U << 4U;      // MMS = 010
+inline constexpr std::uint32_t kCcerBridge =
+    (1U << 4U) | (1U << 6U) | (1U << 8U) | (1U << 10U);  // CC2E/NE, CC3E/NE
 inline constexpr std::uint32_t kBdtrOssi = 1U << 10U;
 inline constexpr std::uint32_t kBdtrOssr = 1U << 11U;
 inline constexpr std::uint32_t kBdtrMoe = 1U << 15U;
@@ -67,7 +69,8 @@ class BridgePwm {
     r_.write(tim1::kCr1, 0);
     r_.write(tim1::kBdtr, tim1::kBdtrOssi | tim1::kBdtrOssr | dead_time_code(dead_time_s));
     r_.write(tim1::kArr, static_cast<std::uint32_t>(std::lround(tim1::kClockHz / sample_hz)));
-    r_.write(pwm::kCcmr1, pwm::kBridgeMin);
+    r_.write(pwm::kCcmr1, pwm::kPhaseBLow);  // u_min
+    r_.write(pwm::kCcmr2, pwm::kPhaseCHigh);
     r_.write(tim1::kCcer, tim1::kCcerBridge);
     r_.write(tim1::kCr2, tim1::kCr2UpdateTrgo);
     r_.write(tim1::kEgr, 1U);  // UG: ARR and the dead time loaded now

@@ -1,10 +1,15 @@
 // The fast current interrupt of the ODrive v3 port: the fully digital sliding mode
-// (firmware/digital_current_loop.hpp) at the PWM's rate. ADC1's injected conversion, started
-// by TIM1 at the centre of each PWM period (the shunts' quiet instant), ends in this handler:
-// it reads the current's code (JDR1), applies the sampled law of 5.6 to the T_E step's latest
-// w_1, and when the level changes forces TIM1's two channels of the H-bridge: u_max drives
-// phase A high and phase B low (OC1M forced active, OC2M forced inactive), u_min the
-// opposite; the complementary outputs and their dead time are TIM1's (BDTR). Its cost is
+// (firmware/digital_current_loop.hpp) at the PWM's rate. The DC motor is connected between
+// phases B and C of one inverter, the two phases with a shunt in their low side (phase A has
+// none; its transistors are held off). ADC1's injected sequence, started by TIM1 at the centre
+// of each PWM period (the shunts' quiet instant), converts both shunts (JDR1: phase B, JDR2:
+// phase C) and ends in this handler, which reads the shunt of the low side that conducts at
+// that level: at u_max (phase B high, phase C low) the motor current flows down through C's
+// shunt, read as it is; at u_min (B low, C high) it flows up through B's, read mirrored about
+// the offset (2 offset - code). A code above the offset is current flowing down through a low
+// side into ground. The handler applies the sampled law of 5.6 to the T_E step's latest w_1
+// and, when the level changes, forces TIM1's channels 2 (phase B, CCMR1.OC2M) and 3 (phase C,
+// CCMR2.OC3M); the complementary outputs and their dead time are TIM1's (BDTR). Its cost is
 // what issue 18 bounds: measured in QEMU (fast_loop_probe.cpp), at most 300 instructions.
 //
 // A template over the two register blocks (hal/cortex_m/register_block.hpp).
@@ -20,18 +25,22 @@ namespace slimo::hal::odrive_v3 {
 namespace adc {
 inline constexpr std::uintptr_t kAdc1 = 0x40012000;
 inline constexpr std::uint32_t kSr = 0x00;
-inline constexpr std::uint32_t kJdr1 = 0x3C;
+inline constexpr std::uint32_t kJdr1 = 0x3C;        // the sequence's first: phase B's shunt
+inline constexpr std::uint32_t kJdr2 = 0x40;        // its second: phase C's
 inline constexpr std::uint32_t kSrJeoc = 1U << 2U;  // injected conversions done (rc_w0)
 }  // namespace adc
 
 namespace pwm {
 inline constexpr std::uintptr_t kTim1 = 0x40010000;
-inline constexpr std::uint32_t kCcmr1 = 0x18;
+inline constexpr std::uint32_t kCcmr1 = 0x18;        // OC2M in bits 14..12 (RM0090 17.4.7)
+inline constexpr std::uint32_t kCcmr2 = 0x1C;        // OC3M in bits 6..4 (17.4.8)
 inline constexpr std::uint32_t kForceInactive = 4U;  // OCxM = 100
 inline constexpr std::uint32_t kForceActive = 5U;    // OCxM = 101
-// OC1M in bits 6..4, OC2M in bits 14..12 (RM0090 17.4.7).
-inline constexpr std::uint32_t kBridgeMax = (kForceActive << 4U) | (kForceInactive << 12U);
-inline constexpr std::uint32_t kBridgeMin = (kForceInactive << 4U) | (kForceActive << 12U);
+// u_max: phase B (channel 2) high, phase C (channel 3) low; u_min the opposite.
+inline constexpr std::uint32_t kPhaseBHigh = kForceActive << 12U;
+inline constexpr std::uint32_t kPhaseBLow = kForceInactive << 12U;
+inline constexpr std::uint32_t kPhaseCHigh = kForceActive << 4U;
+inline constexpr std::uint32_t kPhaseCLow = kForceInactive << 4U;
 }  // namespace pwm
 
 template <cortex_m::RegisterBlock Adc, cortex_m::RegisterBlock Pwm>
@@ -44,14 +53,19 @@ class FastCurrentLoop {
   // the last one whole).
   void set_reference(float w1) { w1_ = w1; }
 
+  // The parameter set's k_i (5.6), set while the bridge is off.
+  void set_gain(float k_i) { sensing_.k_i = k_i; }
+
   // The end of the injected conversion.
   void on_conversion() {
-    const auto code = static_cast<std::int32_t>(adc_.read(adc::kJdr1) & 0xFFFFU);
+    const bool at_max = level_ == firmware::BridgeLevel::Max;
+    const auto raw =
+        static_cast<std::int32_t>(adc_.read(at_max ? adc::kJdr2 : adc::kJdr1) & 0xFFFFU);
+    const std::int32_t code = at_max ? raw : 2 * sensing_.offset - raw;
     const firmware::BridgeLevel next =
         firmware::digital_current_decision(sensing_, w1_, code, level_);
     if (next != level_) {
-      tim1_.write(pwm::kCcmr1,
-                  next == firmware::BridgeLevel::Max ? pwm::kBridgeMax : pwm::kBridgeMin);
+      force(next);
       level_ = next;
     }
     adc_.write(adc::kSr, ~adc::kSrJeoc);
@@ -60,6 +74,13 @@ class FastCurrentLoop {
   [[nodiscard]] firmware::BridgeLevel level() const { return level_; }
 
  private:
+  // TIM1's two channels at `level`.
+  void force(firmware::BridgeLevel level) {
+    const bool max = level == firmware::BridgeLevel::Max;
+    tim1_.write(pwm::kCcmr1, max ? pwm::kPhaseBHigh : pwm::kPhaseBLow);
+    tim1_.write(pwm::kCcmr2, max ? pwm::kPhaseCLow : pwm::kPhaseCHigh);
+  }
+
   Adc adc_;
   Pwm tim1_;
   firmware::CurrentSensing sensing_;

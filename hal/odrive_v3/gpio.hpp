@@ -75,32 +75,41 @@ class GpioPort {
   R r_;
 };
 
-// Axis M0's pins, port by port; EN_GATE low (the gate drivers off) and both chip selects high
-// (deselected) from the first instant they are outputs.
+// Axis M0's pins, port by port, for a DC motor between phases B and C (fast_current_loop.hpp);
+// phase A's two gate inputs held low, EN_GATE low (the gate drivers off) and both chip selects
+// high (deselected) from the first instant they are outputs.
 namespace m0_pins {
-inline constexpr std::array<PinSetting, 2> kPortA{{
-    {8, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH1: phase A high
-    {9, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH2: phase B high
+inline constexpr std::array<PinSetting, 3> kPortA{{
+    {8, PinMode::Output, 0, Pull::None, false, false},     // phase A high: held off
+    {9, PinMode::Alternate, 1, Pull::None, true, false},   // TIM1_CH2: phase B high
+    {10, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH3: phase C high
 }};
-inline constexpr std::array<PinSetting, 7> kPortB{{
+inline constexpr std::array<PinSetting, 10> kPortB{{
     {4, PinMode::Alternate, 2, Pull::None, false, false},  // TIM3_CH1: encoder A
     {5, PinMode::Alternate, 2, Pull::None, false, false},  // TIM3_CH2: encoder B
     {6, PinMode::Alternate, 2, Pull::None, false, false},  // TIM4_CH1: M1 encoder A
     {7, PinMode::Alternate, 2, Pull::None, false, false},  // TIM4_CH2: M1 encoder B
+    {8, PinMode::Alternate, 9, Pull::None, true, false},   // CAN1_RX (CAN_R)
+    {9, PinMode::Alternate, 9, Pull::None, true, false},   // CAN1_TX (CAN_D)
     {12, PinMode::Output, 0, Pull::None, false, false},    // EN_GATE, low: gates off
-    {13, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH1N: phase A low
+    {13, PinMode::Output, 0, Pull::None, false, false},    // phase A low: held off
     {14, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH2N: phase B low
+    {15, PinMode::Alternate, 1, Pull::None, true, false},  // TIM1_CH3N: phase C low
 }};
-inline constexpr std::array<PinSetting, 5> kPortC{{
-    {0, PinMode::Analog, 0, Pull::None, false, false},  // phase B's shunt amplifier
-    {1, PinMode::Analog, 0, Pull::None, false, false},  // phase C's
-    {9, PinMode::Input, 0, Pull::None, false, false},   // encoder index (EXTI 9)
-    {13, PinMode::Output, 0, Pull::None, false, true},  // M0 DRV8301 nSCS, high
-    {14, PinMode::Output, 0, Pull::None, false, true},  // M1 DRV8301 nSCS, high
+inline constexpr std::array<PinSetting, 8> kPortC{{
+    {0, PinMode::Analog, 0, Pull::None, false, false},     // phase B's shunt amplifier (IN10)
+    {1, PinMode::Analog, 0, Pull::None, false, false},     // phase C's (IN11)
+    {9, PinMode::Input, 0, Pull::None, false, false},      // encoder index Z (EXTI 9)
+    {10, PinMode::Alternate, 6, Pull::None, true, false},  // SPI3_SCK
+    {11, PinMode::Alternate, 6, Pull::None, true, false},  // SPI3_MISO
+    {12, PinMode::Alternate, 6, Pull::None, true, false},  // SPI3_MOSI
+    {13, PinMode::Output, 0, Pull::None, false, true},     // M0 DRV8301 nSCS, high
+    {14, PinMode::Output, 0, Pull::None, false, true},     // M1 DRV8301 nSCS, high
 }};
 inline constexpr std::array<PinSetting, 1> kPortD{{
     {2, PinMode::Input, 0, Pull::Up, false, false},  // nFAULT (open drain), low on a trip
 }};
+inline constexpr std::uint32_t kShuntB = 10, kShuntC = 11;  // their ADC123 channels
 }  // namespace m0_pins
 
 }  // namespace slimo::hal::odrive_v3

@@ -1,10 +1,12 @@
-// ADC1's injected conversion of a shunt amplifier's output (RM0090 chapter 13), started by
-// TIM1's updates (JEXTSEL = TIM1_TRGO, rising edge: bridge_pwm.hpp) and ending in the fast
-// current interrupt (JEOCIE; fast_current_loop.hpp reads JDR1). One conversion a trigger, of
-// one channel: with JL = 0 the sequence is JSQ4 alone (RM0090 13.13.12 — JSQ1 would be
-// ignored). 12 bits; ADCCLK = PCLK2 / 4 = 21 MHz (at most 36 MHz); the sample time the
-// amplifier needs, 15 cycles by default: a conversion then takes (15 + 12) / 21 MHz = 1.3 us,
-// within the digital loop's 2 us delay (`slimo sil --adc-delay`).
+// ADC1's injected conversion of the two shunt amplifiers' outputs (RM0090 chapter 13), started
+// by TIM1's updates (JEXTSEL = TIM1_TRGO, rising edge: bridge_pwm.hpp) and ending in the fast
+// current interrupt (JEOCIE; fast_current_loop.hpp reads JDR1 and JDR2). A sequence of two
+// conversions a trigger, phase B's shunt then phase C's: with JL = 1 the sequence is JSQ3,
+// JSQ4 (RM0090 13.13.12 — JSQ1 and JSQ2 are then ignored), their results JDR1 and JDR2. 12
+// bits; ADCCLK = PCLK2 / 4 = 21 MHz (at most 36 MHz); the sample time the amplifiers need, 15
+// cycles by default: the sequence then takes 2 (15 + 12) / 21 MHz = 2.6 us, which is the
+// digital loop's delay to give the SIL (`slimo sil --adc-delay`, 2 us by default: the
+// conversion the interrupt reads is the sequence's second, 2.6 us after the trigger).
 //
 // A template over ADC1's and the ADCs' common registers (hal/cortex_m/register_block.hpp).
 #pragma once
@@ -30,6 +32,7 @@ inline constexpr std::uint32_t kCr2Tim1Trgo = 1U << 16U;          // JEXTSEL = 0
 inline constexpr std::uint32_t kCr2RisingEdge = 1U << 20U;        // JEXTEN = 01
 inline constexpr std::uint32_t kSample15Cycles = 1U;              // SMP = 001
 inline constexpr double kAdcClockHz = 21e6;
+inline constexpr int kAdcIrq = 18;  // ADC1..3's global interrupt (RM0090 table 61)
 }  // namespace injected
 
 template <cortex_m::RegisterBlock R, cortex_m::RegisterBlock Common>
@@ -37,24 +40,33 @@ class InjectedAdc {
  public:
   InjectedAdc(R adc, Common common) : r_(adc), common_(common) {}
 
-  // Converts `channel` (0..18) at each rising TIM1_TRGO, `sample` the SMP code.
-  void start(std::uint32_t channel, std::uint32_t sample = injected::kSample15Cycles) {
+  // Converts `first` then `second` (channels 0..18) at each rising TIM1_TRGO, `sample` the
+  // SMP code of both.
+  void start(std::uint32_t first, std::uint32_t second,
+             std::uint32_t sample = injected::kSample15Cycles) {
     common_.write(injected::kCcr, injected::kCcrPclk2Over4);
-    const std::uint32_t smpr = channel < 10 ? injected::kSmpr2 : injected::kSmpr1;
-    const std::uint32_t shift = 3U * (channel < 10 ? channel : channel - 10U);
-    r_.write(smpr, (r_.read(smpr) & ~(7U << shift)) | ((sample & 7U) << shift));
-    r_.write(injected::kJsqr, (channel & 0x1FU) << 15U);        // JL = 0: JSQ4 is the sequence
+    set_sample_time(first, sample);
+    set_sample_time(second, sample);
+    // JL = 1 (bits 21..20): JSQ3 (bits 14..10) then JSQ4 (bits 19..15).
+    r_.write(injected::kJsqr, (1U << 20U) | ((first & 0x1FU) << 10U) | ((second & 0x1FU) << 15U));
     r_.write(injected::kCr1, injected::kCr1InjectedInterrupt);  // RES = 00: 12 bits
     r_.write(injected::kCr2, injected::kCr2On | injected::kCr2Tim1Trgo | injected::kCr2RisingEdge);
   }
 
-  // A conversion's duration with SMP code `sample` (3, 15, 28, 56, 84, 112, 144, 480 cycles).
-  static constexpr double conversion_seconds(std::uint32_t sample) {
+  // The sequence's duration with SMP code `sample` (3, 15, 28, 56, 84, 112, 144, 480 cycles):
+  // two conversions of 12 cycles after the sampling each.
+  static constexpr double sequence_seconds(std::uint32_t sample) {
     constexpr std::uint32_t kCycles[] = {3, 15, 28, 56, 84, 112, 144, 480};
-    return (kCycles[sample & 7U] + 12.0) / injected::kAdcClockHz;
+    return 2.0 * (kCycles[sample & 7U] + 12.0) / injected::kAdcClockHz;
   }
 
  private:
+  void set_sample_time(std::uint32_t channel, std::uint32_t sample) {
+    const std::uint32_t smpr = channel < 10 ? injected::kSmpr2 : injected::kSmpr1;
+    const std::uint32_t shift = 3U * (channel < 10 ? channel : channel - 10U);
+    r_.write(smpr, (r_.read(smpr) & ~(7U << shift)) | ((sample & 7U) << shift));
+  }
+
   R r_;
   Common common_;
 };

@@ -1,9 +1,10 @@
 // A register-level model of ADC1's injected group (RM0090 chapter 13), for the host tests of
 // the current sensing (hal/odrive_v3/injected_adc.hpp): ADON, the injected sequence (JL and
-// JSQ1..4: with JL = n - 1 the conversions are JSQ(4-n+1)..JSQ4), the external trigger
-// (JEXTSEL, JEXTEN) answering TIM1's TRGO, the 12-bit resolution (RES), the sample times
-// (SMPR1, SMPR2) and ADCPRE (the common CCR) giving each conversion's duration, JDR1 with the
-// offset JOFR1 taken off, JEOC (rc_w0) and the interrupt it raises with JEOCIE. The analog
+// JSQ1..4: with JL = n - 1 the conversions are JSQ(4-n+1)..JSQ4, their results JDR1..JDRn),
+// the external trigger (JEXTSEL, JEXTEN) answering TIM1's TRGO, the 12-bit resolution (RES),
+// the sample times (SMPR1, SMPR2) and ADCPRE (the common CCR) giving the sequence's duration,
+// JDRk with the offset JOFRk taken off, JEOC (rc_w0, set when the whole sequence is done) and
+// the interrupt it raises with JEOCIE. The analog
 // inputs are volts on 0..3.3 V. Not modelled: the regular group, DMA, the other ADCs,
 // watchdogs.
 #pragma once
@@ -44,7 +45,7 @@ class AdcModel {
   } common;
 
   // TIM1's TRGO rises: the injected sequence converts if the trigger is this one. Returns the
-  // conversion's duration, or a negative number when nothing was started.
+  // sequence's duration, or a negative number when nothing was started.
   double tim1_trgo() {
     namespace a = hal::odrive_v3::injected;
     const std::uint32_t cr2 = at(a::kCr2);
@@ -55,19 +56,24 @@ class AdcModel {
     }
     const std::uint32_t jsqr = at(a::kJsqr);
     const std::uint32_t jl = (jsqr >> 20U) & 3U;
-    const std::uint32_t first = 3U - jl;  // JSQ(4 - JL) .. JSQ4, counted 0..3
-    const std::uint32_t channel = (jsqr >> (5U * first)) & 0x1FU;
     const std::uint32_t bits = 12U - 2U * ((at(a::kCr1) >> 24U) & 3U);
     const double full = std::ldexp(1.0, static_cast<int>(bits)) - 1.0;
-    const auto code = static_cast<std::int32_t>(std::lround(volts.at(channel) / 3.3 * full));
-    at(0x3C) = static_cast<std::uint32_t>(code - static_cast<std::int32_t>(at(0x14) & 0xFFFU));
-    at(0x00) |= 1U << 2U;  // JEOC
-    interrupt = (at(a::kCr1) & a::kCr1InjectedInterrupt) != 0U;
-    const std::uint32_t smp = channel < 10 ? (at(a::kSmpr2) >> (3U * channel)) & 7U
-                                           : (at(a::kSmpr1) >> (3U * (channel - 10U))) & 7U;
     constexpr std::array<double, 8> kCycles{3, 15, 28, 56, 84, 112, 144, 480};
     const double adcclk = 84e6 / (2.0 * (((common.ccr >> 16U) & 3U) + 1.0));
-    return (kCycles[smp] + bits) / adcclk;
+    double duration = 0.0;
+    for (std::uint32_t k = 0; k <= jl; ++k) {
+      const std::uint32_t slot = 3U - jl + k;  // JSQ(4 - JL + k), counted 0..3
+      const std::uint32_t channel = (jsqr >> (5U * slot)) & 0x1FU;
+      const auto code = static_cast<std::int32_t>(std::lround(volts.at(channel) / 3.3 * full));
+      const std::uint32_t offset = at(0x14 + 4U * k) & 0xFFFU;  // JOFRk
+      at(0x3C + 4U * k) = static_cast<std::uint32_t>(code - static_cast<std::int32_t>(offset));
+      const std::uint32_t smp = channel < 10 ? (at(a::kSmpr2) >> (3U * channel)) & 7U
+                                             : (at(a::kSmpr1) >> (3U * (channel - 10U))) & 7U;
+      duration += (kCycles[smp] + bits) / adcclk;
+    }
+    at(0x00) |= 1U << 2U;  // JEOC
+    interrupt = (at(a::kCr1) & a::kCr1InjectedInterrupt) != 0U;
+    return duration;
   }
 
   std::array<double, 19> volts{};  // the analog inputs

@@ -1,8 +1,8 @@
 // TIM1 as the H-bridge (hal/odrive_v3/bridge_pwm.hpp) and the fast current interrupt forcing
 // it (fast_current_loop.hpp), against the register-level model of TIM1 (tim1_model.hpp): the
 // sampling rate and the dead time set, the bridge off until enabled, the complementary outputs
-// of each level with the dead time before each turn-on, and never both sides of a half-bridge
-// on.
+// of each level on phases B and C with the dead time before each turn-on, phase A never on,
+// and never both sides of a half-bridge on.
 #include <map>
 
 #include <gtest/gtest.h>
@@ -18,8 +18,9 @@ using hal::odrive_v3::BridgePwm;
 using Bridge = BridgePwm<testing::Tim1Registers>;
 
 void expect_no_shoot_through(const testing::Gates& g) {
-  EXPECT_FALSE(g.ch1 && g.ch1n) << "phase A's two sides on at once";
-  EXPECT_FALSE(g.ch2 && g.ch2n) << "phase B's two sides on at once";
+  EXPECT_FALSE(g.high[0] || g.low[0]) << "phase A, which the motor does not use, is on";
+  EXPECT_FALSE(g.high[1] && g.low[1]) << "phase B's two sides on at once";
+  EXPECT_FALSE(g.high[2] && g.low[2]) << "phase C's two sides on at once";
 }
 
 TEST(BridgePwm, SamplesAtTheRateAskedWithTheDeadTimeAsked) {
@@ -40,17 +41,16 @@ TEST(BridgePwm, TheBridgeIsOffUntilEnabledThenAtUMin) {
   Bridge bridge{testing::Tim1Registers{&tim1}};
   bridge.start(40e3F, 500e-9F);
   tim1.elapse(1e-6);
-  const testing::Gates off = tim1.gates();
-  EXPECT_FALSE(off.ch1 || off.ch1n || off.ch2 || off.ch2n);  // all six transistors off
+  EXPECT_FALSE(tim1.gates().any());  // all six transistors off
   EXPECT_FALSE(bridge.enabled());
   bridge.set_enabled(true);
   EXPECT_TRUE(bridge.enabled());
-  const testing::Gates on = tim1.gates();  // u_min: phase A low, phase B high
-  EXPECT_TRUE(on.ch1n && on.ch2);
-  EXPECT_FALSE(on.ch1 || on.ch2n);
+  const testing::Gates on = tim1.gates();  // u_min: phase B low, phase C high
+  EXPECT_TRUE(on.low[1] && on.high[2]);
+  EXPECT_FALSE(on.high[1] || on.low[2]);
+  expect_no_shoot_through(on);
   bridge.set_enabled(false);
-  const testing::Gates again = tim1.gates();
-  EXPECT_FALSE(again.ch1 || again.ch1n || again.ch2 || again.ch2n);
+  EXPECT_FALSE(tim1.gates().any());
 }
 
 struct AdcRegisters {
@@ -71,18 +71,18 @@ TEST(BridgePwm, TheFastLoopsSwitchingWaitsTheDeadTimeAndNeverShootsThrough) {
   for (int k = 0; k < 6; ++k) {
     loop.set_reference(k % 2 == 0 ? 0.5F : -0.5F);  // every sample switches the bridge
     adc[hal::odrive_v3::adc::kJdr1] = 2048;
+    adc[hal::odrive_v3::adc::kJdr2] = 2048;
     loop.on_conversion();
     const testing::Gates during = tim1.gates();  // within the dead time: nothing turns on
     expect_no_shoot_through(during);
-    EXPECT_FALSE(during.ch1 && during.ch2n);
-    EXPECT_FALSE(during.ch1n && during.ch2);
+    EXPECT_FALSE(during.any()) << k;
     tim1.elapse(tim1.dead_time() + 1e-9);
     const testing::Gates after = tim1.gates();
     expect_no_shoot_through(after);
-    if (k % 2 == 0) {  // u_max: phase A high, phase B low
-      EXPECT_TRUE(after.ch1 && after.ch2n) << k;
+    if (k % 2 == 0) {  // u_max: phase B high, phase C low
+      EXPECT_TRUE(after.high[1] && after.low[2]) << k;
     } else {
-      EXPECT_TRUE(after.ch1n && after.ch2) << k;
+      EXPECT_TRUE(after.low[1] && after.high[2]) << k;
     }
     tim1.elapse(25e-6);
   }

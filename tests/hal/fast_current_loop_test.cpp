@@ -1,7 +1,8 @@
 // The fast current interrupt's logic (hal/odrive_v3/fast_current_loop.hpp) on recording
-// register blocks: the sampled law of 5.6 on the ADC's code, TIM1's two channels forced only
-// when the level changes (u_max: phase A high, B low), the end of conversion acknowledged at
-// every call. (Its cost is measured in QEMU: tests/target.)
+// register blocks: the sampled law of 5.6 on the conducting low side's shunt (phase C's at
+// u_max, phase B's mirrored at u_min), TIM1's channels 2 and 3 forced only when the level
+// changes (u_max: phase B high, C low), the end of conversion acknowledged at every call. (Its
+// cost is measured in QEMU: tests/target.)
 #include <map>
 #include <vector>
 
@@ -33,8 +34,11 @@ struct Bench {
   // 12-bit codes around 2048, 0.002 per-unit a code, k_i = 1, Delta_sh = 0.1.
   board::FastCurrentLoop<RecordingBlock, RecordingBlock> loop{
       RecordingBlock{&adc}, RecordingBlock{&tim1}, {0.002F, 2048, 1.0F, 0.1F}};
+  // The motor current's code: on the shunt that conducts, the other reading nonsense.
   firmware::BridgeLevel sample(std::uint32_t code) {
-    adc.regs[board::adc::kJdr1] = code;
+    const bool at_max = loop.level() == firmware::BridgeLevel::Max;
+    adc.regs[at_max ? board::adc::kJdr2 : board::adc::kJdr1] = at_max ? code : 4096 - code;
+    adc.regs[at_max ? board::adc::kJdr1 : board::adc::kJdr2] = 4095;
     loop.on_conversion();
     return loop.level();
   }
@@ -44,11 +48,14 @@ TEST(FastCurrentLoop, SwitchesTheBridgeByTheSampledLawAndHoldsItInTheBand) {
   Bench b;
   b.loop.set_reference(0.5F);
   EXPECT_EQ(b.sample(2048), firmware::BridgeLevel::Max);  // i = 0: s = 0.5 >= 0.1
-  EXPECT_EQ(b.tim1.regs[board::pwm::kCcmr1], board::pwm::kBridgeMax);
+  EXPECT_EQ(b.tim1.regs[board::pwm::kCcmr1], board::pwm::kPhaseBHigh);
+  EXPECT_EQ(b.tim1.regs[board::pwm::kCcmr2], board::pwm::kPhaseCLow);
   EXPECT_EQ(b.sample(2048 + 230), firmware::BridgeLevel::Max);  // i = 0.46: s = 0.04, held
   EXPECT_EQ(b.sample(2048 + 310), firmware::BridgeLevel::Min);  // i = 0.62: s = -0.12
-  EXPECT_EQ(b.tim1.regs[board::pwm::kCcmr1], board::pwm::kBridgeMin);
+  EXPECT_EQ(b.tim1.regs[board::pwm::kCcmr1], board::pwm::kPhaseBLow);
+  EXPECT_EQ(b.tim1.regs[board::pwm::kCcmr2], board::pwm::kPhaseCHigh);
   EXPECT_EQ(b.sample(2048 + 230), firmware::BridgeLevel::Min);  // back in the band: held
+  EXPECT_EQ(b.sample(2048 + 140), firmware::BridgeLevel::Max);  // i = 0.28: s = 0.22
 }
 
 TEST(FastCurrentLoop, ForcesTim1OnlyWhenTheLevelChangesAndAcknowledgesEveryConversion) {
@@ -57,15 +64,18 @@ TEST(FastCurrentLoop, ForcesTim1OnlyWhenTheLevelChangesAndAcknowledgesEveryConve
   for (int k = 0; k < 5; ++k) {
     b.sample(2048);
   }
-  EXPECT_EQ(b.tim1.writes.size(), 1U);
+  EXPECT_EQ(b.tim1.writes.size(), 2U);  // the two channels, once
   EXPECT_EQ(b.adc.writes.size(), 5U);
   for (const auto& [offset, value] : b.adc.writes) {
     EXPECT_EQ(offset, board::adc::kSr);
     EXPECT_EQ(value & board::adc::kSrJeoc, 0U);  // rc_w0: JEOC cleared, the rest left
   }
-  // Channel 1 forced active and channel 2 inactive for u_max; the opposite for u_min.
-  EXPECT_EQ(board::pwm::kBridgeMax, (5U << 4U) | (4U << 12U));
-  EXPECT_EQ(board::pwm::kBridgeMin, (4U << 4U) | (5U << 12U));
+  // Channel 2 (OC2M, CCMR1 bits 14..12) forced active and channel 3 (OC3M, CCMR2 bits 6..4)
+  // inactive for u_max; the opposite for u_min.
+  EXPECT_EQ(board::pwm::kPhaseBHigh, 5U << 12U);
+  EXPECT_EQ(board::pwm::kPhaseCLow, 4U << 4U);
+  EXPECT_EQ(board::pwm::kPhaseBLow, 4U << 12U);
+  EXPECT_EQ(board::pwm::kPhaseCHigh, 5U << 4U);
 }
 
 }  // namespace

@@ -22,20 +22,37 @@ void configure(testing::GpioModel& model, const std::array<board::PinSetting, N>
 }
 
 TEST(Gpio, TheBridgesPinsAreTim1sAndTheEncodersTheTimers) {
-  testing::GpioModel a, b;
+  testing::GpioModel a, b, c;
   configure(a, board::m0_pins::kPortA);
   configure(b, board::m0_pins::kPortB);
-  for (const std::uint32_t pin : {8U, 9U}) {
+  configure(c, board::m0_pins::kPortC);
+  for (const std::uint32_t pin : {9U, 10U}) {  // phases B and C high
     EXPECT_EQ(a.mode(pin), board::PinMode::Alternate) << pin;
     EXPECT_EQ(a.alternate(pin), 1U) << pin;  // AFRH: pins 8..15
   }
-  for (const std::uint32_t pin : {13U, 14U}) {
+  for (const std::uint32_t pin : {14U, 15U}) {  // and low
     EXPECT_EQ(b.mode(pin), board::PinMode::Alternate) << pin;
     EXPECT_EQ(b.alternate(pin), 1U) << pin;
   }
   for (const std::uint32_t pin : {4U, 5U, 6U, 7U}) {
     EXPECT_EQ(b.alternate(pin), 2U) << pin;  // AFRL
   }
+  for (const std::uint32_t pin : {8U, 9U}) {
+    EXPECT_EQ(b.alternate(pin), 9U) << pin;  // CAN1
+  }
+  for (const std::uint32_t pin : {10U, 11U, 12U}) {
+    EXPECT_EQ(c.alternate(pin), 6U) << pin;  // SPI3
+  }
+}
+
+TEST(Gpio, PhaseAWhichTheMotorDoesNotUseIsHeldOffFromTheFirstInstant) {
+  testing::GpioModel a, b;
+  configure(a, board::m0_pins::kPortA);
+  configure(b, board::m0_pins::kPortB);
+  EXPECT_EQ(a.mode(8), board::PinMode::Output);
+  EXPECT_EQ(a.levels(8), std::vector<bool>{false});
+  EXPECT_EQ(b.mode(13), board::PinMode::Output);
+  EXPECT_EQ(b.levels(13), std::vector<bool>{false});
 }
 
 TEST(Gpio, TheGatesAreOffAndTheChipsDeselectedFromTheFirstInstant) {

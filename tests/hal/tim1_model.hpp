@@ -1,11 +1,11 @@
 // A register-level model of the STM32F405's TIM1 as an H-bridge (RM0090 chapter 17), for the
 // host tests of the bridge driver (hal/odrive_v3/bridge_pwm.hpp) and the fast current
-// interrupt: CR1 (CEN, CMS), CR2's MMS, ARR, CCMR1's output modes of channels 1 and 2 (forced
-// active, forced inactive, PWM modes counted as not forced), CCER's enables and polarities,
-// BDTR's dead time (DTG decoded in its four ranges), OSSI/OSSR and MOE. What it gives: the four
-// gate signals (CH1, CH1N, CH2, CH2N) after a given time since the last change, with the dead
-// time inserted on each rising edge; the update events (TRGO) of a counter period. Not
-// modelled: the break input, lock levels, repetition counter, the other channels.
+// interrupt: CR1 (CEN, CMS), CR2's MMS, ARR, CCMR1's and CCMR2's output modes of channels 1
+// to 3 (forced active, forced inactive, PWM modes counted as not forced), CCER's enables, BDTR's
+// dead time (DTG decoded in its four ranges), OSSI/OSSR and MOE. What it gives: the six gate
+// signals (CHx, CHxN) after a given time since each channel's last change, with the dead time
+// inserted on each rising edge; the update events (TRGO) of a counter period. Not modelled:
+// the break input, lock levels, repetition counter, polarities, channel 4.
 #pragma once
 
 #include <array>
@@ -17,8 +17,17 @@
 
 namespace slimo::testing {
 
+// The gate signals, channel by channel (index 0: channel 1, phase A).
 struct Gates {
-  bool ch1 = false, ch1n = false, ch2 = false, ch2n = false;
+  std::array<bool, 3> high{}, low{};
+  [[nodiscard]] bool any() const {
+    for (int k = 0; k < 3; ++k) {
+      if (high[k] || low[k]) {
+        return true;
+      }
+    }
+    return false;
+  }
 };
 
 class Tim1Model {
@@ -33,14 +42,22 @@ class Tim1Model {
     if (offset >= regs_.size() * 4) {
       throw std::out_of_range("TIM1 model: write beyond its registers");
     }
-    if (offset == hal::odrive_v3::pwm::kCcmr1 && v != regs_[offset / 4]) {
-      since_change_ = 0.0;  // the reference of a channel moved: dead time from now
-      previous_ = refs();
-    }
+    const std::array<bool, 3> before = refs();
     regs_[offset / 4] = v;
+    const std::array<bool, 3> after = refs();
+    for (std::size_t ch = 0; ch < 3; ++ch) {
+      if (after[ch] != before[ch]) {
+        since_change_[ch] = 0.0;  // the channel's reference moved: its dead time from now
+        previous_[ch] = before[ch];
+      }
+    }
   }
 
-  void elapse(double seconds) { since_change_ += seconds; }
+  void elapse(double seconds) {
+    for (double& t : since_change_) {
+      t += seconds;
+    }
+  }
 
   // The dead time DTG codes for (RM0090 17.4.18), in seconds at 168 MHz.
   [[nodiscard]] double dead_time() const {
@@ -65,18 +82,14 @@ class Tim1Model {
     if ((bdtr & t::kBdtrMoe) == 0U || (regs_[t::kCr1 / 4] & t::kCr1Enable) == 0U) {
       return {};  // idle: OISx = 0, all low
     }
-    const std::array<bool, 2> now = refs();
-    const bool dead = since_change_ < dead_time();
+    const std::array<bool, 3> now = refs();
     Gates g;
-    for (int ch = 0; ch < 2; ++ch) {
+    for (std::size_t ch = 0; ch < 3; ++ch) {
       const bool ref = now[ch];
-      const bool moved = ref != previous_[ch];
-      const bool high = ref && !(dead && moved);  // the rising edge waits the dead time
-      const bool low = !ref && !(dead && moved);
-      const bool pos = (ccer & (1U << (4 * ch))) != 0U && high;
-      const bool neg = (ccer & (4U << (4 * ch))) != 0U && low;
-      (ch == 0 ? g.ch1 : g.ch2) = pos;
-      (ch == 0 ? g.ch1n : g.ch2n) = neg;
+      const bool waiting = since_change_[ch] < dead_time() && ref != previous_[ch];
+      // the rising edge of either side waits the dead time; a disabled output is not driven
+      g.high[ch] = (ccer & (1U << (4 * ch))) != 0U && ref && !waiting;
+      g.low[ch] = (ccer & (4U << (4 * ch))) != 0U && !ref && !waiting;
     }
     return g;
   }
@@ -95,14 +108,15 @@ class Tim1Model {
 
  private:
   // The channels' references: forced active 1, forced inactive 0.
-  [[nodiscard]] std::array<bool, 2> refs() const {
+  [[nodiscard]] std::array<bool, 3> refs() const {
     const std::uint32_t ccmr1 = regs_[hal::odrive_v3::pwm::kCcmr1 / 4];
-    return {((ccmr1 >> 4U) & 7U) == 5U, ((ccmr1 >> 12U) & 7U) == 5U};
+    const std::uint32_t ccmr2 = regs_[hal::odrive_v3::pwm::kCcmr2 / 4];
+    return {((ccmr1 >> 4U) & 7U) == 5U, ((ccmr1 >> 12U) & 7U) == 5U, ((ccmr2 >> 4U) & 7U) == 5U};
   }
 
   std::array<std::uint32_t, 0x50 / 4> regs_{};
-  std::array<bool, 2> previous_{};
-  double since_change_ = 1.0;
+  std::array<bool, 3> previous_{};
+  std::array<double, 3> since_change_{1.0, 1.0, 1.0};
 };
 
 using Tim1Registers = ModelRegisters<Tim1Model>;
