@@ -42,10 +42,28 @@ void masked(F&& f) {
   asm volatile("cpsie i" ::: "memory");
 }
 
-// A board's parts: its polled UART (the SLCAN link), its T_E tick (static: its interrupt
-// counts ticks) and the free-running timer that times the step (a hal::MonotonicTimer).
+// Runs the step with the interrupts of platform P that may wait masked: all of them (PRIMASK,
+// masked()) unless the platform has an interrupt that must not wait for a step — the drive
+// board's fast current interrupt — and names kStepBasepri: then BASEPRI masks the interrupts
+// of that priority value and above, and the more urgent ones preempt the step.
+template <class P, class F>
+void masked_for_step(F&& f) {
+  if constexpr (requires { P::kStepBasepri; }) {
+    std::uint32_t before = 0;
+    asm volatile("mrs %0, basepri" : "=r"(before));
+    asm volatile("msr basepri, %0" ::"r"(std::uint32_t{P::kStepBasepri}) : "memory");
+    f();
+    asm volatile("msr basepri, %0" ::"r"(before) : "memory");
+  } else {
+    masked(f);
+  }
+}
+
+// A board's parts: its link to the host's bus (a FrameLink: SLCAN over a UART, or a CAN
+// controller), its T_E tick (static: its interrupt counts ticks) and the free-running timer
+// that times the step (a hal::MonotonicTimer).
 template <class P>
-concept Platform = PolledUart<typename P::Uart> && MonotonicTimer<typename P::Timer> &&
+concept Platform = FrameLink<typename P::Link> && MonotonicTimer<typename P::Timer> &&
     requires(float period_s) {
   {P::Tick::start(period_s)};  // the period nearest T_E; 0 stops it
   {P::Tick::stop()};
@@ -55,7 +73,8 @@ concept Platform = PolledUart<typename P::Uart> && MonotonicTimer<typename P::Ti
 };
 
 // A DriveHal of a board on platform P: its step timer is the platform's, which the board
-// starts.
+// starts. A HAL may also have service(), which the super-loop calls at each turn (a drive
+// board's watchdog reload: a loop that stops turning resets the board).
 template <class H, class P>
 concept BoardHal = DriveHal<H> && requires(H& h) {
   { h.clock } -> std::same_as<typename P::Timer&>;
@@ -93,6 +112,9 @@ class Board {
   template <MainLoop Loop>
   [[noreturn]] void run(Loop& loop) {
     for (;;) {
+      if constexpr (requires { hal_.service(); }) {
+        hal_.service();
+      }
       const bool received = link_.receive([&](const firmware::protocol::CanFrame& f) {
         if (!board_request(f)) {
           loop.on_frame(f);
@@ -123,7 +145,7 @@ class Board {
     if (ticks > 1U) {
       drive_.report_fault(firmware::FaultCode::ControlStepOverrun);
     }
-    masked([&] { drive_.step(); });
+    masked_for_step<P>([&] { drive_.step(); });
     can.after_step(drive_.telemetry().step);
     return true;
   }
@@ -180,7 +202,7 @@ class Board {
 
   Hal hal_;
   Drive drive_{hal_};
-  SlcanLink<typename P::Uart> link_;
+  typename P::Link link_;
   ProcessorFault boot_fault_ = ProcessorFault::None;
   bool fault_latched_ = false;
 };

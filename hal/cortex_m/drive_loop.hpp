@@ -33,10 +33,19 @@ class DriveLoop {
 
  private:
   // The tick runs at the T_E of the drive's parameter set, from when a valid one is there (the
-  // stored set at boot, or a host's download); without one there is no T_E and no step.
+  // stored set at boot, or a host's download); without one there is no T_E and no step. A
+  // HAL with on_parameters (a drive board's current loop gain, its watchdog) hears of each
+  // new valid set.
   void follow_parameters() {
     const auto& drive = board_.drive();
     const float period = drive.parameters_valid() ? drive.parameters().T_E : 0.0F;
+    if constexpr (requires { board_.hal().on_parameters(drive.parameters()); }) {
+      if (drive.parameters_valid() && (!heard_ || drive.parameters().crc != parameters_crc_)) {
+        board_.hal().on_parameters(drive.parameters());
+        parameters_crc_ = drive.parameters().crc;
+        heard_ = true;
+      }
+    }
     if (period != tick_period_) {
       P::Tick::start(period);  // 0 stops it
       tick_period_ = period;
@@ -46,6 +55,8 @@ class DriveLoop {
   DriveBoard& board_;
   firmware::DriveCanNode<typename DriveBoard::Drive> node_{board_.drive(), DriveBoard::kNodeId};
   float tick_period_ = 0.0F;
+  std::uint32_t parameters_crc_ = 0;  // of the set the HAL last heard of
+  bool heard_ = false;
 };
 
 }  // namespace slimo::hal::cortex_m

@@ -29,6 +29,8 @@ inline constexpr std::uint32_t kCcrDivideByZeroTrap = 1U << 4U;
 inline constexpr std::uintptr_t kCfsr = 0xE000ED28;       // configurable fault status
 inline constexpr std::uintptr_t kHfsr = 0xE000ED2C;       // hard fault status
 inline constexpr std::uintptr_t kNvicIser0 = 0xE000E100;  // interrupt set-enable, 32 IRQs a word
+inline constexpr std::uintptr_t kNvicIpr0 = 0xE000E400;   // interrupt priorities, a byte an IRQ
+inline constexpr std::uintptr_t kShpr3 = 0xE000ED20;      // SysTick's priority in bits 31..24
 }  // namespace scb
 
 // SysTick, the core's 24-bit down counter (B3.3): reloads from RVR at zero, exception 15.
@@ -45,6 +47,17 @@ inline constexpr std::uint32_t kMaxReload = 0x00FFFFFFU;
 inline void enable_irq(int irq) {
   const auto n = static_cast<std::uint32_t>(irq);
   reg(scb::kNvicIser0 + std::uintptr_t{4} * (n / 32U)) = 1U << (n % 32U);
+}
+
+// An interrupt's priority (0 the most urgent; the part implements the upper bits of the byte).
+inline void set_irq_priority(int irq, std::uint8_t priority) {
+  const auto n = static_cast<std::uint32_t>(irq);
+  const std::uintptr_t word = scb::kNvicIpr0 + std::uintptr_t{4} * (n / 4U);
+  const std::uint32_t shift = 8U * (n % 4U);
+  reg(word) = (reg(word) & ~(0xFFU << shift)) | (std::uint32_t{priority} << shift);
+}
+inline void set_systick_priority(std::uint8_t priority) {
+  reg(scb::kShpr3) = (reg(scb::kShpr3) & 0x00FFFFFFU) | (std::uint32_t{priority} << 24U);
 }
 
 }  // namespace slimo::hal::cortex_m

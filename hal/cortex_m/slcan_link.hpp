@@ -31,6 +31,24 @@ concept PolledUart = requires(U& u, std::uint8_t& byte, bool sending) {
   { U::writable() } -> std::same_as<bool>;
 };
 
+// A board's link to the host's CAN bus, as the super-loop (board.hpp) polls it: start(),
+// receive(on_frame) (a frame, or a piece of one, taken; true when anything was), whether a
+// whole frame can be queued, send(f), drain() (queued data moved on; true when any was),
+// idle() (nothing to receive nor to move now) and arm_wakeup(), called with interrupts masked
+// just before the loop sleeps so that the link's next event ends the sleep. SlcanLink below
+// over a UART; a CAN controller's (hal/odrive_v3/can_link.hpp) on a drive board.
+template <class L>
+concept FrameLink = requires(L& l, const firmware::protocol::CanFrame& f,
+                             void (*on_frame)(const firmware::protocol::CanFrame&)) {
+  {l.start()};
+  { l.receive(on_frame) } -> std::same_as<bool>;
+  { l.has_room_for_frame() } -> std::same_as<bool>;
+  {l.send(f)};
+  { l.drain() } -> std::same_as<bool>;
+  { l.idle() } -> std::same_as<bool>;
+  {l.arm_wakeup()};
+};
+
 template <PolledUart Uart>
 class SlcanLink {
  public:

@@ -26,6 +26,7 @@ inline constexpr std::uint32_t kMcr = 0x000;
 inline constexpr std::uint32_t kMsr = 0x004;
 inline constexpr std::uint32_t kTsr = 0x008;
 inline constexpr std::uint32_t kRf0r = 0x00C;
+inline constexpr std::uint32_t kIer = 0x014;
 inline constexpr std::uint32_t kEsr = 0x018;
 inline constexpr std::uint32_t kBtr = 0x01C;
 inline constexpr std::uint32_t kMcrInrq = 1U << 0U;   // initialization request
@@ -39,6 +40,11 @@ inline constexpr std::uint32_t kRf0rFmp = 3U << 0U;   // messages pending in FIF
 inline constexpr std::uint32_t kRf0rFovr = 1U << 4U;  // overrun (write 1 to clear)
 inline constexpr std::uint32_t kRf0rRfom = 1U << 5U;  // release the oldest message
 inline constexpr std::uint32_t kEsrBoff = 1U << 2U;
+inline constexpr std::uint32_t kIerTme = 1U << 0U;      // a mailbox emptied: CAN1_TX (IRQ 19)
+inline constexpr std::uint32_t kIerFmp0 = 1U << 1U;     // a message in FIFO 0: CAN1_RX0 (IRQ 20)
+inline constexpr std::uint32_t kTsrRqcp = 0x00010101U;  // RQCP0..2: a request completed
+inline constexpr int kTxIrq = 19;
+inline constexpr int kRx0Irq = 20;
 // Mailboxes (32.9.3): transmit k at 0x180 + 16 k, FIFO 0's output at 0x1B0.
 inline constexpr std::uint32_t kTxMailbox = 0x180;
 inline constexpr std::uint32_t kMailboxStride = 0x10;
@@ -158,6 +164,24 @@ class BxCan {
   }
 
   [[nodiscard]] bool pending() const { return count_ > 0; }
+  [[nodiscard]] bool full() const { return count_ == kQueue; }
+  // A received frame waits in FIFO 0.
+  [[nodiscard]] bool received() const { return (r_.read(bxcan::kRf0r) & bxcan::kRf0rFmp) != 0U; }
+  // A transmit mailbox is empty.
+  [[nodiscard]] bool mailbox_free() const {
+    return (r_.read(bxcan::kTsr) & (7U * bxcan::kTsrTme0)) != 0U;
+  }
+
+  // The interrupts that end the main loop's sleep: a received frame, and, while frames wait
+  // for a mailbox, a request completed (its RQCP flags cleared first, so that only a later
+  // one raises the line). The handlers disarm them (disarm()): the loop polls.
+  void arm_wakeup() {
+    if (count_ > 0) {
+      r_.write(bxcan::kTsr, bxcan::kTsrRqcp);  // rc_w1
+    }
+    r_.write(bxcan::kIer, bxcan::kIerFmp0 | (count_ > 0 ? bxcan::kIerTme : 0U));
+  }
+  void disarm() { r_.write(bxcan::kIer, 0); }
 
   [[nodiscard]] CanLinkStatus status() {
     const std::uint32_t esr = r_.read(bxcan::kEsr);

@@ -7,8 +7,10 @@
 // FOVR, RFOM; RFLM chooses which message an overrun loses), the 28 filter banks in 32-bit
 // scale, mask or list mode, to either FIFO (written with FINIT or the bank inactive; a 16-bit
 // bank never matches here: the driver uses none), and the error state (TEC, REC, BOFF at
-// TEC > 255, automatic bus-off recovery with ABOM). Not modelled: the timing of the bits, time
-// stamps, interrupts, loop-back and silent modes, CAN2.
+// TEC > 255, automatic bus-off recovery with ABOM), the interrupt enables (IER) and the two
+// lines a driver wakes on: CAN1_RX0 (FMPIE0 with a message in FIFO 0) and CAN1_TX (TMEIE with
+// a request completed). Not modelled: the timing of the bits, time stamps, the other
+// interrupts, loop-back and silent modes, CAN2.
 #pragma once
 
 #include <array>
@@ -46,6 +48,8 @@ class BxCanModel {
         return rfr(1);
       case b::kEsr:
         return esr();
+      case b::kIer:
+        return ier_;
       case b::kBtr:
         return btr_;
       case b::kFmr:
@@ -87,6 +91,9 @@ class BxCanModel {
         return write_rfr(0, v);
       case 0x010:
         return write_rfr(1, v);
+      case b::kIer:
+        ier_ = v;
+        return;
       case b::kBtr:
         if (initializing()) {
           btr_ = v;
@@ -178,6 +185,13 @@ class BxCanModel {
   std::uint32_t ack_delay = 3;  // MSR reads before INAK follows INRQ
   std::vector<CanFrame> sent;   // what the controller put on the bus, in order
   [[nodiscard]] std::uint32_t reads() const { return reads_; }
+  // The interrupt lines (RM0090 32.8): what would wake a core sleeping on them.
+  [[nodiscard]] bool rx0_interrupt() const {
+    return (ier_ & hal::odrive_v3::bxcan::kIerFmp0) != 0U && !rx_[0].empty();
+  }
+  [[nodiscard]] bool tx_interrupt() const {
+    return (ier_ & hal::odrive_v3::bxcan::kIerTme) != 0U && (tsr_flags_ & 0x00010101U) != 0U;
+  }
   [[nodiscard]] std::size_t fifo_level(int fifo) const { return rx_[fifo].size(); }
 
  private:
@@ -335,6 +349,7 @@ class BxCanModel {
   Mode mode_ = Mode::Sleep;
   std::uint32_t polls_since_request_ = 0;
   std::uint32_t btr_ = 0x01230000U;
+  std::uint32_t ier_ = 0;
   std::uint32_t tsr_flags_ = 0;
   std::array<Mailbox, 3> tx_{};
   std::uint64_t requests_ = 0;
