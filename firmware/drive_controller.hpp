@@ -130,6 +130,9 @@ class DriveController {
     return s;
   }
   CommandStatus clear_faults() {
+    if (supervisor_.fault() == FaultCode::OverCurrentTrip) {
+      hal::clear_latched_trip(hal_.fault_inputs());  // a gate driver's own latch (DRV8301)
+    }
     const CommandStatus s = supervisor_.clear_faults(fault_cause_gone());
     apply_bridge();
     return s;
@@ -319,6 +322,8 @@ class DriveController {
     switch (supervisor_.fault()) {
       case FaultCode::OverCurrentTrip:
         return !hal_.fault_inputs().over_current_trip();
+      case FaultCode::PowerStageNotReady:
+        return hal::power_stage_ready(hal_.fault_inputs());
       case FaultCode::TravelLimit:
         return inside_travel();
       case FaultCode::InvalidParameters:
@@ -333,7 +338,9 @@ class DriveController {
       return;
     }
     const FaultAction action = parameters_.fault_action;
-    if (hal_.fault_inputs().over_current_trip()) {
+    if (!hal::power_stage_ready(hal_.fault_inputs())) {
+      supervisor_.on_fault(FaultCode::PowerStageNotReady, action);
+    } else if (hal_.fault_inputs().over_current_trip()) {
       supervisor_.on_fault(FaultCode::OverCurrentTrip, action);
     }
     if (encoder_jump_ != FaultCode::None) {

@@ -78,9 +78,10 @@ void Supervisor::on_fault(FaultCode code, FaultAction action) {
   if (state_ == DriveState::Disabled || code == FaultCode::None) {
     return;  // nothing runs: nothing to protect
   }
-  // Hardware faults, and a board that reset on a processor fault: the drive cannot be
-  // trusted to hold a position.
+  // Hardware faults, a power stage that never came up, and a board that reset on a processor
+  // fault: the drive cannot be trusted to hold a position.
   const bool must_coast = code == FaultCode::OverCurrentTrip ||
+                          code == FaultCode::PowerStageNotReady ||
                           code == FaultCode::MotorEncoderJump ||
                           code == FaultCode::LoadEncoderJump || code == FaultCode::ProcessorFault;
   if (state_ == DriveState::Fault) {

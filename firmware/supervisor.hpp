@@ -47,6 +47,7 @@ enum class FaultCode : std::uint8_t {
   ProcessorFault = 9,         // a CPU fault exception reset the board: latched at the next enable
   IdentificationTravel = 10,  // an identification left its window theta_0 +- travel
   IdentificationSpeed = 11,   // an identification exceeded its speed limit
+  PowerStageNotReady = 12,    // the board's power stage never came up (hal: its gate driver)
 };
 
 // Limit-active conditions are flags, not faults.
@@ -129,6 +130,7 @@ struct EnumNames<firmware::FaultCode> {
       EnumName{firmware::FaultCode::ProcessorFault, "processor fault exception"},
       EnumName{firmware::FaultCode::IdentificationTravel, "identification left its travel"},
       EnumName{firmware::FaultCode::IdentificationSpeed, "identification exceeded its speed"},
+      EnumName{firmware::FaultCode::PowerStageNotReady, "power stage not ready"},
   };
 };
 

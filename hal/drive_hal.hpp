@@ -35,11 +35,33 @@ concept BridgeEnable = requires(B& b, bool on) {
   { b.enabled() } -> std::same_as<bool>;
 };
 
-// Hardware fault inputs latched by the power stage.
+// Hardware fault inputs latched by the power stage. A board whose power stage has a bring-up
+// (a gate driver configured over SPI) may also say whether it came up: power_stage_ready();
+// the firmware then latches PowerStageNotReady rather than a trip the hardware never had. A
+// gate driver that latches its own trip may offer clear_latched_trip(), which the firmware's
+// clear_faults calls before it asks whether the trip's cause is gone.
 template <class F>
 concept FaultInputs = requires(F& f) {
   { f.over_current_trip() } -> std::same_as<bool>;
 };
+
+template <class F>
+[[nodiscard]] bool power_stage_ready(F& f) {
+  if constexpr (requires {
+                  { f.power_stage_ready() } -> std::same_as<bool>;
+                }) {
+    return f.power_stage_ready();
+  } else {
+    return true;
+  }
+}
+
+template <class F>
+void clear_latched_trip(F& f) {
+  if constexpr (requires { f.clear_latched_trip(); }) {
+    f.clear_latched_trip();
+  }
+}
 
 // A monotonic timer for timing the control step.
 template <class T>

@@ -67,6 +67,7 @@ static_assert(static_cast<std::int64_t>(firmware::FaultCode::BridgeFrameLoss) ==
 static_assert(static_cast<std::int64_t>(firmware::FaultCode::ProcessorFault) == 9);
 static_assert(static_cast<std::int64_t>(firmware::FaultCode::IdentificationTravel) == 10);
 static_assert(static_cast<std::int64_t>(firmware::FaultCode::IdentificationSpeed) == 11);
+static_assert(static_cast<std::int64_t>(firmware::FaultCode::PowerStageNotReady) == 12);
 inline constexpr SignalDefinition kHeartbeatSignals[] = {
     {0, 8, false, 1.0F, 0.0F, 1.0F, 0, 5},
     {8, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},

@@ -148,6 +148,59 @@ TEST(DriveController, OverCurrentTripCoastsAndClearsOnlyWhenGone) {
   EXPECT_EQ(rig.drive.state(), DriveState::Disabled);
 }
 
+// A power stage behind a gate driver (hal/odrive_v3/power_stage.hpp): it may fail to come up,
+// and it latches its own trip until the drive releases it.
+struct GateDriverFaults {
+  bool ready = true;
+  bool cause = false;    // the over-current itself
+  bool latched = false;  // the gate driver's latch: nFAULT low
+  int releases = 0;
+  [[nodiscard]] bool over_current_trip() const { return latched || cause; }
+  [[nodiscard]] bool power_stage_ready() const { return ready; }
+  void clear_latched_trip() {
+    ++releases;
+    latched = cause;
+  }
+};
+
+struct GateDriverHal : HostHal {
+  GateDriverFaults& fault_inputs() { return gate_driver; }
+  GateDriverFaults gate_driver;
+};
+
+TEST(DriveController, APowerStageThatNeverCameUpLatchesItsOwnFaultNotATrip) {
+  GateDriverHal hal;
+  hal.gate_driver.ready = false;
+  DriveController<GateDriverHal> drive{hal};
+  ASSERT_EQ(drive.load_parameters(bench()).status, CommandStatus::Accepted);
+  (void)drive.enable();
+  drive.step();
+  EXPECT_EQ(drive.fault(), FaultCode::PowerStageNotReady);
+  EXPECT_FALSE(hal.power.on);
+  EXPECT_EQ(drive.clear_faults(), CommandStatus::RejectedCauseActive);
+  EXPECT_EQ(hal.gate_driver.releases, 0);  // not a trip: nothing to release
+  hal.gate_driver.ready = true;
+  EXPECT_EQ(drive.clear_faults(), CommandStatus::Accepted);
+}
+
+TEST(DriveController, ClearFaultsReleasesTheGateDriversLatchedTrip) {
+  GateDriverHal hal;
+  DriveController<GateDriverHal> drive{hal};
+  ASSERT_EQ(drive.load_parameters(bench()).status, CommandStatus::Accepted);
+  (void)drive.enable();
+  drive.step();
+  hal.gate_driver.cause = true;
+  hal.gate_driver.latched = true;
+  drive.step();
+  ASSERT_EQ(drive.fault(), FaultCode::OverCurrentTrip);
+  EXPECT_EQ(drive.clear_faults(), CommandStatus::RejectedCauseActive);  // still over-current
+  EXPECT_EQ(hal.gate_driver.releases, 1);
+  hal.gate_driver.cause = false;  // gone, but the latch holds nFAULT low until released
+  EXPECT_EQ(drive.clear_faults(), CommandStatus::Accepted);
+  EXPECT_EQ(hal.gate_driver.releases, 2);
+  EXPECT_EQ(drive.state(), DriveState::Disabled);
+}
+
 TEST(DriveController, EncoderJumpBeyondThePhysicalSpeed) {
   Rig rig(bench());
   (void)rig.drive.enable();

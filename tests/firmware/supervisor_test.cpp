@@ -97,8 +97,9 @@ TEST(Supervisor, ControlledStopFaultStopsThenHoldsAndLatches) {
 }
 
 TEST(Supervisor, HardwareAndMeasurementFaultsAlwaysCoast) {
-  for (const FaultCode code : {FaultCode::OverCurrentTrip, FaultCode::MotorEncoderJump,
-                               FaultCode::LoadEncoderJump, FaultCode::ProcessorFault}) {
+  for (const FaultCode code :
+       {FaultCode::OverCurrentTrip, FaultCode::MotorEncoderJump, FaultCode::LoadEncoderJump,
+        FaultCode::ProcessorFault, FaultCode::PowerStageNotReady}) {
     Supervisor s = running();
     s.on_fault(code, FaultAction::ControlledStop);
     EXPECT_EQ(s.state(), S::Fault);
@@ -218,10 +219,12 @@ TEST(Supervisor, StableNamesAndCodes) {
   EXPECT_EQ(static_cast<int>(FaultCode::TravelLimit), 7);
   EXPECT_EQ(static_cast<int>(FaultCode::IdentificationTravel), 10);
   EXPECT_EQ(static_cast<int>(FaultCode::IdentificationSpeed), 11);
+  EXPECT_EQ(static_cast<int>(FaultCode::PowerStageNotReady), 12);
   EXPECT_EQ(static_cast<int>(S::Identifying), 5);
   EXPECT_EQ(name_of(S::Stopping), "STOPPING");
   EXPECT_EQ(name_of(S::Identifying), "IDENTIFYING");
   EXPECT_EQ(name_of(FaultCode::OverCurrentTrip), "over-current trip");
+  EXPECT_EQ(name_of(FaultCode::PowerStageNotReady), "power stage not ready");
 }
 
 }  // namespace
