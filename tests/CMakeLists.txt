@@ -63,7 +63,7 @@ slimo_test(hal_test hal/bxcan_test.cpp hal/quadrature_encoder_test.cpp
            hal/fast_current_loop_test.cpp hal/independent_watchdog_test.cpp
            hal/flash_storage_test.cpp hal/drv8301_test.cpp hal/bridge_pwm_test.cpp
            hal/injected_adc_test.cpp hal/clock_tree_test.cpp
-           hal/gpio_test.cpp)
+           hal/gpio_test.cpp hal/can_link_test.cpp hal/axis_bring_up_test.cpp)
 slimo_test(sil_test sil/exact_propagation_test.cpp sil/verdict_test.cpp sil/trace_rate_test.cpp
            sil/floor_exact_test.cpp sil/digital_current_loop_test.cpp)
 slimo_test(identification_test identification/rigid_identification_test.cpp
@@ -168,6 +168,24 @@ if(NOT SLIMO_SANITIZE)
                    -DBOARD=odrive_v3 -P ${CMAKE_CURRENT_SOURCE_DIR}/target/build_image.cmake)
   set_tests_properties(target_image_build_odrive_v3 PROPERTIES FIXTURES_SETUP target_image
                                                                TIMEOUT 600)
+  # The drive image to flash: its vectors, its board settings' refusals, and its two flashing
+  # targets, which on this machine (no probe, no board) must fail saying so.
+  add_test(NAME odrive_drive_image_vectors_and_settings
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${ODRIVE_BUILD}
+                   -DNM=arm-none-eabi-nm -DOBJCOPY=arm-none-eabi-objcopy -DCXX=${CMAKE_CXX_COMPILER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_odrive_image.cmake)
+  add_test(NAME odrive_flash_through_openocd_without_a_probe_says_so
+           COMMAND ${CMAKE_COMMAND} --build ${ODRIVE_BUILD} --target flash)
+  set_tests_properties(odrive_flash_through_openocd_without_a_probe_says_so PROPERTIES
+                       PASS_REGULAR_EXPRESSION "Error: open failed")
+  add_test(NAME odrive_flash_through_dfu_without_a_board_says_so
+           COMMAND ${CMAKE_COMMAND} --build ${ODRIVE_BUILD} --target flash-dfu)
+  set_tests_properties(odrive_flash_through_dfu_without_a_board_says_so PROPERTIES
+                       PASS_REGULAR_EXPRESSION "No DFU capable USB device available")
+  set_tests_properties(odrive_drive_image_vectors_and_settings
+                       odrive_flash_through_openocd_without_a_probe_says_so
+                       odrive_flash_through_dfu_without_a_board_says_so
+                       PROPERTIES FIXTURES_REQUIRED target_image TIMEOUT 300 RUN_SERIAL TRUE)
   add_test(NAME target_image_check_refuses_heap_and_printf
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
                    -DBUILD=${CMAKE_CURRENT_BINARY_DIR}/target_probe -DCXX=arm-none-eabi-g++

@@ -25,6 +25,7 @@ packages=(
   qemu-system-x86 busybox-static cpio  # the SocketCAN test VM (tests/can/socketcan_vm.sh)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib  # Cortex-M4F image
   qemu-system-arm          # the image on an emulated mps2-an386 (slimo pil)
+  openocd dfu-util         # flashing the ODrive v3 image (cmake --build --preset odrive-v3 --target flash)
   tmux                     # drives the terminal view of slimo monitor in its tests
   slurmctld slurmd slurm-client slurm-wlm-basic-plugins munge  # a real Slurm for the campaigns' job array test
 )

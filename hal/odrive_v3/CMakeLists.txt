@@ -7,6 +7,30 @@ set(BOARD_SOURCES vectors.cpp control_tick.cpp bxcan.cpp quadrature_encoder.cpp
                   injected_adc.cpp clock_tree.cpp gpio.cpp)
 include(${PROJECT_SOURCE_DIR}/hal/cortex_m/board_image.cmake)
 
+# The drive image, to flash to the board (docs/odrive_v3_bring_up.md): axis M0 with a DC motor
+# between phases B and C. Its settings (axis_settings.hpp) are the board build's, checked here
+# and again by the compiler.
+set(SLIMO_ODRIVE_CURRENT_RATE_HZ 40000 CACHE STRING "the digital current loop's sampling rate [Hz], 5000..100000")
+set(SLIMO_ODRIVE_DEAD_TIME_S 500e-9 CACHE STRING "TIM1's dead time [s], 50e-9..5e-6")
+set(SLIMO_ODRIVE_SHUNT_GAIN 40 CACHE STRING "the DRV8301's shunt amplifier gain [V/V]: 10, 20, 40 or 80")
+set(SLIMO_ODRIVE_SHUNT_OHM 0.0005 CACHE STRING "the board's shunt [ohm] (v3.5, v3.6: 0.0005)")
+set(SLIMO_ODRIVE_CURRENT_BASE_A 10 CACHE STRING "the per-unit current base [A]: the motor's rated current")
+set(SLIMO_ODRIVE_DELTA_SH 0.1 CACHE STRING "the digital loop's hysteresis half-width (per-unit), 0..1")
+foreach(setting SLIMO_ODRIVE_CURRENT_RATE_HZ SLIMO_ODRIVE_DEAD_TIME_S SLIMO_ODRIVE_SHUNT_GAIN
+                SLIMO_ODRIVE_SHUNT_OHM SLIMO_ODRIVE_CURRENT_BASE_A SLIMO_ODRIVE_DELTA_SH)
+  if(NOT "${${setting}}" MATCHES "^[0-9]+(\\.[0-9]*)?([eE][-+]?[0-9]+)?$")
+    message(FATAL_ERROR "${setting} = '${${setting}}' is not a positive number")
+  endif()
+endforeach()
+if(NOT SLIMO_ODRIVE_SHUNT_GAIN MATCHES "^(10|20|40|80)$")
+  message(FATAL_ERROR "SLIMO_ODRIVE_SHUNT_GAIN = ${SLIMO_ODRIVE_SHUNT_GAIN}: the DRV8301 has 10, 20, 40 or 80 V/V")
+endif()
+slimo_board_image(slimo-odrive-v3 drive_main.cpp)
+foreach(setting SLIMO_ODRIVE_CURRENT_RATE_HZ SLIMO_ODRIVE_DEAD_TIME_S SLIMO_ODRIVE_SHUNT_GAIN
+                SLIMO_ODRIVE_SHUNT_OHM SLIMO_ODRIVE_CURRENT_BASE_A SLIMO_ODRIVE_DELTA_SH)
+  target_compile_definitions(slimo-odrive-v3 PRIVATE ${setting}=${${setting}})
+endforeach()
+
 # The netduinoplus2 variant: the same code on QEMU's STM32F405 (`slimo pil --machine
 # netduinoplus2`), with the peripherals QEMU lacks behind the HAL (clocks.hpp).
 slimo_board_image(slimo-odrive-v3-netduinoplus2 sil_bridge_main.cpp)
@@ -15,3 +39,29 @@ target_compile_definitions(slimo-odrive-v3-netduinoplus2 PRIVATE SLIMO_ODRIVE_NE
 # A test image (tests/target): the fast current interrupt's cost, measured on QEMU's STM32F405.
 slimo_board_image(slimo-odrive-v3-fast-loop-probe fast_loop_probe.cpp)
 target_compile_definitions(slimo-odrive-v3-fast-loop-probe PRIVATE SLIMO_ODRIVE_NETDUINOPLUS2)
+
+# Flashing the drive image (docs/odrive_v3_bring_up.md): `cmake --build --preset odrive-v3
+# --target flash` through OpenOCD and an ST-Link on the board's SWD header (program, verify,
+# reset), or `--target flash-dfu` through dfu-util with the board in the STM32's USB DFU boot
+# loader (DIP switch to DFU, then reset): the raw image at the flash's start, then leave.
+# Either fails, saying why, when no probe or board is attached.
+find_program(SLIMO_OPENOCD openocd)
+find_program(SLIMO_DFU_UTIL dfu-util)
+set(SLIMO_OPENOCD_INTERFACE interface/stlink.cfg CACHE STRING "OpenOCD's adapter configuration for `flash`")
+set(drive_image_bin $<TARGET_FILE_DIR:slimo-odrive-v3>/slimo-odrive-v3.bin)
+# A flashing target: `tool` with its arguments, or, when it is not installed, a failure saying so.
+function(slimo_flash_target name tool program)
+  if(tool)
+    set(command ${tool} ${ARGN})
+  else()
+    set(command ${CMAKE_COMMAND} -E echo "${program} is not installed: run toolchain/setup.sh"
+        COMMAND ${CMAKE_COMMAND} -E false)
+  endif()
+  add_custom_target(${name} COMMAND ${command} DEPENDS slimo-odrive-v3
+    COMMENT "Flashing slimo-odrive-v3 through ${program}" VERBATIM)
+endfunction()
+slimo_flash_target(flash "${SLIMO_OPENOCD}" openocd
+  -f ${SLIMO_OPENOCD_INTERFACE} -f target/stm32f4x.cfg
+  -c "program $<TARGET_FILE:slimo-odrive-v3> verify reset exit")
+slimo_flash_target(flash-dfu "${SLIMO_DFU_UTIL}" dfu-util
+  -d 0483:df11 -a 0 -s 0x08000000:leave -D ${drive_image_bin})

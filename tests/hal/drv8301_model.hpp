@@ -42,6 +42,8 @@ class Drv8301Model {
 
   // The power stage trips: these Status 1 bits latch (FAULT with them).
   void trip(std::uint16_t status1_bits) { latched_ |= status1_bits; }
+  // The nFAULT output's level: low while a fault is latched.
+  [[nodiscard]] bool n_fault() const { return latched_ == 0U; }
 
   bool powered = true;
   [[nodiscard]] std::uint16_t control(std::uint16_t address) const { return regs_[address]; }

@@ -4,12 +4,15 @@
 // without a crystal), the main PLL's M, N, P, Q and source (written only while it is off),
 // PLLON/PLLRDY (lock only with a VCO of 100..432 MHz and an input of 1..2 MHz), SW/SWS, the
 // AHB/APB prescalers; the frequencies they give; and a violation recorded when SYSCLK is
-// switched above what the flash's wait states allow or APB1/APB2 run above 42/84 MHz. Not
-// modelled: the HSI/LSE/LSI controls, the I2S PLL, the clock security system.
+// switched above what the flash's wait states allow or APB1/APB2 run above 42/84 MHz; the
+// peripheral clock enables AHB1ENR, APB1ENR and APB2ENR (clocked(): whether a peripheral's
+// bit is set). Not modelled: the HSI/LSE/LSI controls, the I2S PLL, the clock security
+// system, the other buses' enables, resets.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "hal/odrive_v3/clock_tree.hpp"
@@ -36,6 +39,9 @@ class RccModel {
     if (offset == c::kCfgr) {
       return cfgr_;
     }
+    if (const auto k = enable_index(offset)) {
+      return enables_[*k];
+    }
     throw std::out_of_range("RCC model: unmodelled register");
   }
   void write(std::uint32_t offset, std::uint32_t v) {
@@ -48,6 +54,10 @@ class RccModel {
       if ((cr_ & c::kCrPllOn) == 0U) {
         pllcfgr_ = v;
       }
+      return;
+    }
+    if (const auto k = enable_index(offset)) {
+      enables_[*k] = v;
       return;
     }
     if (offset != c::kCfgr) {
@@ -75,7 +85,26 @@ class RccModel {
   bool crystal = true;
   std::string violation;  // empty: none
 
+  // Whether `bit` of the enable register at `offset` (AHB1ENR, APB1ENR, APB2ENR) is set.
+  [[nodiscard]] bool clocked(std::uint32_t offset, std::uint32_t bit) const {
+    return (enables_.at(*enable_index(offset)) & (1U << bit)) != 0U;
+  }
+
  private:
+  static std::optional<std::size_t> enable_index(std::uint32_t offset) {
+    namespace c = hal::odrive_v3::rcc_clock;
+    if (offset == c::kAhb1Enr) {
+      return 0;
+    }
+    if (offset == c::kApb1Enr) {
+      return 1;
+    }
+    if (offset == c::kApb2Enr) {
+      return 2;
+    }
+    return std::nullopt;
+  }
+
   [[nodiscard]] double vco() const {
     const double m = pllcfgr_ & 0x3FU, n = (pllcfgr_ >> 6U) & 0x1FFU;
     const double in = ((pllcfgr_ >> 22U) & 1U) != 0U ? 8e6 : 16e6;
@@ -108,6 +137,7 @@ class RccModel {
   }
 
   std::uint32_t cr_ = 0x00000083U, pllcfgr_ = 0x24003010U, cfgr_ = 0;
+  std::array<std::uint32_t, 3> enables_{0x00100000U, 0, 0};  // AHB1ENR: CCMDATARAMEN at reset
   int hse_reads_ = 0, pll_reads_ = 0;
 };
 

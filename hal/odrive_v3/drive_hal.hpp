@@ -1,0 +1,156 @@
+// The hal::DriveHal of the ODrive v3 drive image (drive_main.cpp, slimo-odrive-v3.elf): axis
+// M0's hardware behind the firmware's interfaces, on the board's registers.
+//  - motor and load encoders: TIM3 and TIM4 in encoder mode (quadrature_encoder.hpp);
+//  - the current reference: w_1 handed to the fast current interrupt (fast_current_loop.hpp),
+//    the digital sliding mode at the PWM's rate, in the place of the thesis' DAC;
+//  - the bridge: TIM1's main output enable, refused while the bring-up failed;
+//  - the fault input: the DRV8301's nFAULT (PD2, low on a trip, its latch released by the
+//    drive's clear_faults) or a failed bring-up;
+//  - the step timer TIM5, the parameter set in flash sector 11 (flash_storage.hpp), the
+//    independent watchdog reloaded at every turn of the super-loop from the first valid
+//    parameter set on (from then the T_E tick keeps the loop turning), and during an erase.
+// No tachometer: the speed inputs read zero (the firmware's observer estimates the speeds).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+
+#include "firmware/parameter_set.hpp"
+#include "hal/cortex_m/register_block.hpp"
+#include "hal/drive_hal.hpp"
+#include "hal/odrive_v3/axis_bring_up.hpp"
+#include "hal/odrive_v3/board_timers.hpp"
+#include "hal/odrive_v3/bridge_pwm.hpp"
+#include "hal/odrive_v3/clock_tree.hpp"
+#include "hal/odrive_v3/drv8301.hpp"
+#include "hal/odrive_v3/fast_current_loop.hpp"
+#include "hal/odrive_v3/flash_storage.hpp"
+#include "hal/odrive_v3/gpio.hpp"
+#include "hal/odrive_v3/independent_watchdog.hpp"
+#include "hal/odrive_v3/injected_adc.hpp"
+#include "hal/odrive_v3/power_stage.hpp"
+#include "hal/odrive_v3/quadrature_encoder.hpp"
+#include "hal/odrive_v3/spi.hpp"
+
+namespace slimo::hal::odrive_v3 {
+
+using Mm = cortex_m::MemoryMapped;
+using BoardFastLoop = FastCurrentLoop<Mm, Mm>;
+
+// The current interrupt's loop, for ADC_IRQHandler (drive_main.cpp).
+inline BoardFastLoop* g_fast_loop = nullptr;
+
+inline constexpr float kWatchdogTimeout = 0.05F;  // 20 T_E of 2.5 ms
+
+// The DRV8301 on SPI3, its chip select M0's nSCS (PC13).
+struct GateDriverSpi {
+  SpiMaster<Mm, GpioPin>* spi;
+  std::uint16_t transfer(std::uint16_t out) const { return spi->transfer(out); }
+};
+
+// Axis M0's drivers, as bring_up_axis takes them.
+struct AxisParts {
+  ClockTree<Mm, Mm> clocks{Mm{rcc::kBase}, Mm{flash::kInterface}};
+  GpioPort<Mm> port_a{Mm{gpio::kPortA}}, port_b{Mm{gpio::kPortB}}, port_c{Mm{gpio::kPortC}},
+      port_d{Mm{gpio::kPortD}};
+  BridgePwm<Mm> pwm{Mm{pwm::kTim1}};
+  InjectedAdc<Mm, Mm> adc{Mm{adc::kAdc1}, Mm{injected::kCommon}};
+  QuadratureEncoder<Mm> motor{Mm{encoder_timer::kTim3}}, load{Mm{encoder_timer::kTim4}};
+  SpiMaster<Mm, GpioPin> spi{Mm{spi::kSpi3}, GpioPin{gpio::kPortC, 13}};
+  Drv8301<GateDriverSpi> drv{GateDriverSpi{&spi}};
+};
+using GateDriver = Drv8301<GateDriverSpi>;
+
+// hal::CurrentReferenceOutput: w_1 for the fast interrupt, 16-bit codes over +-4 per-unit.
+class DigitalCurrentReference {
+ public:
+  explicit DigitalCurrentReference(BoardFastLoop& loop) : loop_(loop) {}
+  void write_code(std::int32_t code) {
+    code_ = std::clamp(code, -kMaxCode, kMaxCode);
+    loop_.set_reference(static_cast<float>(code_) * kFullScale / static_cast<float>(kMaxCode));
+  }
+  [[nodiscard]] std::int32_t max_code() const { return kMaxCode; }
+  [[nodiscard]] float full_scale() const { return kFullScale; }
+
+ private:
+  static constexpr std::int32_t kMaxCode = 32767;
+  static constexpr float kFullScale = 4.0F;
+  BoardFastLoop& loop_;
+  std::int32_t code_ = 0;
+};
+
+// The watchdog's reload, once it runs.
+class WatchdogReload {
+ public:
+  explicit WatchdogReload(IndependentWatchdog<Mm>& w) : w_(w) {}
+  void start() { running_ = w_.start(kWatchdogTimeout); }
+  void operator()() const {
+    if (running_) {
+      w_.reload_now();
+    }
+  }
+
+ private:
+  IndependentWatchdog<Mm>& w_;
+  bool running_ = false;
+};
+
+// The flash driver's keep-alive during an erase: the reload above, by reference.
+struct WatchdogKeepAlive {
+  const WatchdogReload* reload;
+  void operator()() const { (*reload)(); }
+};
+
+struct SpeedAtRest {
+  [[nodiscard]] float read_speed() const { return 0.0F; }
+};
+
+class OdriveDriveHal {
+ public:
+  OdriveDriveHal() : state_(bring_up_axis(parts_)) {
+    g_fast_loop = &fast_loop_;
+    if (state_ == BringUp::Ready) {
+      enable_irq(injected::kAdcIrq);  // at priority 0: it preempts the step (platform.hpp)
+    }
+  }
+  OdriveDriveHal(const OdriveDriveHal&) = delete;
+  OdriveDriveHal& operator=(const OdriveDriveHal&) = delete;
+
+  QuadratureEncoder<Mm>& motor_encoder() { return parts_.motor; }
+  QuadratureEncoder<Mm>& load_encoder() { return parts_.load; }
+  DigitalCurrentReference& current_reference() { return reference_; }
+  GatedBridge<Mm>& bridge() { return bridge_; }
+  PowerStageFaults<Mm, GateDriver>& fault_inputs() { return faults_; }
+  StepTimer& timer() { return clock; }
+  FlashStorage<Mm, Mm, WatchdogKeepAlive>& parameter_storage() { return storage_; }
+  SpeedAtRest& motor_speed_sensor() { return speed_; }
+  SpeedAtRest& load_speed_sensor() { return speed_; }
+
+  // hal/cortex_m/drive_loop.hpp: a valid parameter set arrived (the bridge is off).
+  void on_parameters(const firmware::ParameterSet& p) {
+    fast_loop_.set_gain(p.gains.k_i);
+    reload_.start();  // no-op when it runs already: the IWDG cannot be stopped
+  }
+  void service() { reload_(); }
+
+  [[nodiscard]] BringUp bring_up() const { return state_; }
+
+  StepTimer clock;
+
+ private:
+  AxisParts parts_;
+  BringUp state_;
+  BoardFastLoop fast_loop_{Mm{adc::kAdc1}, Mm{pwm::kTim1}, kAxis.sensing};
+  DigitalCurrentReference reference_{fast_loop_};
+  GatedBridge<Mm> bridge_{parts_.pwm, state_};
+  PowerStageFaults<Mm, GateDriver> faults_{parts_.port_d, parts_.drv, state_};
+  IndependentWatchdog<Mm> watchdog_{Mm{iwdg::kIwdg}};
+  WatchdogReload reload_{watchdog_};
+  FlashStorage<Mm, Mm, WatchdogKeepAlive> storage_{Mm{flash::kInterface}, Mm{flash::kSector11},
+                                                   WatchdogKeepAlive{&reload_}};
+  SpeedAtRest speed_;
+};
+
+static_assert(DriveHal<OdriveDriveHal>);
+
+}  // namespace slimo::hal::odrive_v3

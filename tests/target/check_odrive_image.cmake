@@ -1,0 +1,82 @@
+# cmake -DBUILD=<odrive-v3 build> -DSOURCE=<repo> -DNM=nm -DOBJCOPY=objcopy -DCXX=g++
+#       -P check_odrive_image.cmake
+# The ODrive v3 drive image as it will be flashed: its interrupt vectors 18, 19 and 20 are the
+# drive's handlers (the fast current interrupt, the CAN wake-ups), not the weak "unexpected"
+# ones the QEMU images keep; and the board settings a build takes are checked: a gain the
+# DRV8301 does not have or a value that is not a number refused when configuring, a value out
+# of its range refused by the compiler, with the setting's name.
+function(vector_of elf irq out)
+  set(table ${BUILD}/vectors-${irq}.bin)
+  execute_process(COMMAND ${OBJCOPY} -O binary -j .vectors ${elf} ${table} RESULT_VARIABLE s)
+  if(NOT s EQUAL 0)
+    message(FATAL_ERROR "${OBJCOPY} ${elf} failed")
+  endif()
+  math(EXPR offset "(16 + ${irq}) * 4")
+  file(READ ${table} word OFFSET ${offset} LIMIT 4 HEX)  # little-endian bytes
+  file(REMOVE ${table})
+  string(SUBSTRING ${word} 6 2 b3)
+  string(SUBSTRING ${word} 4 2 b2)
+  string(SUBSTRING ${word} 2 2 b1)
+  string(SUBSTRING ${word} 0 2 b0)
+  math(EXPR address "0x${b3}${b2}${b1}${b0} & ~1" OUTPUT_FORMAT HEXADECIMAL)
+  set(${out} ${address} PARENT_SCOPE)
+endfunction()
+
+function(symbol_of elf name out kind_out)
+  execute_process(COMMAND ${NM} ${elf} OUTPUT_VARIABLE symbols)
+  if(NOT symbols MATCHES "([0-9a-f]+) ([TW]) ${name}\n")
+    message(FATAL_ERROR "${elf} has no ${name}")
+  endif()
+  math(EXPR address "0x${CMAKE_MATCH_1}" OUTPUT_FORMAT HEXADECIMAL)
+  set(${out} ${address} PARENT_SCOPE)
+  set(${kind_out} ${CMAKE_MATCH_2} PARENT_SCOPE)
+endfunction()
+
+set(drive ${BUILD}/bin/slimo-odrive-v3.elf)
+set(qemu ${BUILD}/bin/slimo-odrive-v3-netduinoplus2.elf)
+foreach(pair "18;adc_handler" "19;can1_tx_handler" "20;can1_rx0_handler")
+  list(GET pair 0 irq)
+  list(GET pair 1 name)
+  vector_of(${drive} ${irq} vector)
+  symbol_of(${drive} ${name} address kind)
+  if(NOT kind STREQUAL "T" OR NOT vector STREQUAL address)
+    message(FATAL_ERROR "the drive image's IRQ ${irq} is ${vector}, its ${name} ${address} (${kind})")
+  endif()
+  symbol_of(${qemu} ${name} address kind)
+  if(NOT kind STREQUAL "W")
+    message(FATAL_ERROR "the netduinoplus2 image defines ${name}: it has no such interrupt")
+  endif()
+endforeach()
+
+# Configuring: refusals with the setting's name.
+foreach(bad "SLIMO_ODRIVE_SHUNT_GAIN=30;the DRV8301 has 10, 20, 40 or 80"
+            "SLIMO_ODRIVE_CURRENT_BASE_A=ten;is not a positive number")
+  list(GET bad 0 setting)
+  list(GET bad 1 expected)
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${BUILD}-refused
+                          --toolchain ${SOURCE}/toolchain/arm-none-eabi-cortex-m4f.cmake
+                          -DSLIMO_BOARD=odrive_v3 -D${setting}
+                  RESULT_VARIABLE s OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(s EQUAL 0 OR NOT "${out}${err}" MATCHES "${expected}")
+    message(FATAL_ERROR "-D${setting} was not refused as it should be:\n${out}${err}")
+  endif()
+  file(REMOVE_RECURSE ${BUILD}-refused)
+endforeach()
+
+# Compiling: a value out of range names itself; the defaults compile.
+foreach(bad "SLIMO_ODRIVE_CURRENT_RATE_HZ=200000" "SLIMO_ODRIVE_DELTA_SH=1.5"
+            "SLIMO_ODRIVE_DEAD_TIME_S=1e-3")
+  string(REGEX REPLACE "=.*" "" name "${bad}")
+  execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only -I${SOURCE} -D${bad} -x c++
+                          ${SOURCE}/hal/odrive_v3/axis_settings.hpp
+                  RESULT_VARIABLE s ERROR_VARIABLE err)
+  if(s EQUAL 0 OR NOT err MATCHES "${name} must be within")
+    message(FATAL_ERROR "-D${bad} compiled, or without naming the setting:\n${err}")
+  endif()
+endforeach()
+execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only -I${SOURCE} -x c++
+                        ${SOURCE}/hal/odrive_v3/axis_settings.hpp RESULT_VARIABLE s ERROR_VARIABLE err)
+if(NOT s EQUAL 0)
+  message(FATAL_ERROR "the default board settings do not compile:\n${err}")
+endif()
+message(STATUS "the drive image's vectors are its handlers; bad board settings are refused")
