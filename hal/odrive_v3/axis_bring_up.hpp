@@ -4,9 +4,11 @@
 // instant), TIM1 with the bridge off (MOE = 0: all gate inputs low), the two shunts' injected
 // conversions, the encoders, then EN_GATE high and the DRV8301 configured over SPI — its
 // registers only hold while EN_GATE is high, and it answers some milliseconds after it rises,
-// so the configuration is retried a bounded number of times — and its status read. Any
-// failure takes EN_GATE low again and is returned: the drive HAL then reports a power-stage
-// trip at every step (fault inputs), so the bridge is never enabled.
+// so the configuration is retried a bounded number of times — its status read, and the shunt
+// amplifiers' zero-current codes measured (the bridge off, the motor at rest: the DRV8301's
+// output offset, some codes off mid-scale, would otherwise shift the hysteresis band). Any
+// failure takes EN_GATE low again and is returned: the drive HAL then reports the power stage
+// not ready (fault 12) when asked to enable, and the bridge is never enabled.
 //
 // A template over the parts (each a driver of this folder, on MemoryMapped registers on the
 // board, on the register-level models of tests/hal/ on the host).
@@ -17,6 +19,7 @@
 #include "hal/odrive_v3/axis_settings.hpp"
 #include "hal/odrive_v3/clock_tree.hpp"
 #include "hal/odrive_v3/gpio.hpp"
+#include "hal/odrive_v3/injected_adc.hpp"
 
 namespace slimo::hal::odrive_v3 {
 
@@ -25,28 +28,32 @@ enum class BringUp : std::uint8_t {
   NoCrystal,
   NoPllLock,
   NoClockSwitch,
-  GateDriverSilent,  // the DRV8301 never held its settings (not powered: no DC bus?)
-  GateDriverFault,   // it answered with a fault (under-voltage, over-temperature, ...)
+  GateDriverSilent,         // the DRV8301 never held its settings (not powered: no DC bus?)
+  GateDriverFault,          // it answered with a fault (under-voltage, over-temperature, ...)
+  CurrentSensingSilent,     // ADC1 converted no shunt within its bound (TIM1 not triggering)
+  CurrentOffsetOutOfRange,  // a shunt's zero reads beyond kOffsetWindow of mid-scale
+};
+
+// The bring-up's outcome, and the shunts' zero-current codes when it reached them.
+struct AxisState {
+  BringUp result = BringUp::NoCrystal;
+  ShuntOffsets offsets{};
 };
 
 inline constexpr std::uint32_t kEnGatePin = 12;  // port B
 // The DRV8301's start after EN_GATE (datasheet: ~10 ms) in configuration attempts, each six
 // SPI frames (two writes, two reads of two frames) of about 4 us: 5 000 is some 120 ms.
 inline constexpr std::uint32_t kGateDriverAttempts = 5000;
+// The offsets: the mean of 64 sequences (1.6 ms at 40 kHz), each awaited for at most 100 000
+// polls of SR (some 2 ms, longer than a period at the slowest rate, 200 us). The DRV8301's
+// amplifier sits at V_REF/2 within some millivolts; 200 codes (0.16 V) off mid-scale is a
+// broken amplifier, a wrong gain setting or current flowing while the gates are off.
+inline constexpr std::uint32_t kOffsetSequences = 64;
+inline constexpr std::uint32_t kOffsetPolls = 100000;
+inline constexpr std::int32_t kOffsetWindow = 200;
 
 template <class Parts>
-BringUp bring_up_axis(Parts& p, const AxisSettings& s = kAxis) {
-  switch (p.clocks.start()) {
-    case ClockStart::NoCrystal:
-      return BringUp::NoCrystal;
-    case ClockStart::NoPllLock:
-      return BringUp::NoPllLock;
-    case ClockStart::NoSwitch:
-      return BringUp::NoClockSwitch;
-    case ClockStart::Pll168MHz:
-      break;
-  }
-  p.clocks.enable_drive_peripherals();
+void configure_pins(Parts& p) {
   for (const PinSetting& pin : m0_pins::kPortA) {
     p.port_a.configure(pin);
   }
@@ -59,23 +66,59 @@ BringUp bring_up_axis(Parts& p, const AxisSettings& s = kAxis) {
   for (const PinSetting& pin : m0_pins::kPortD) {
     p.port_d.configure(pin);
   }
-  p.pwm.start(s.current_rate_hz, s.dead_time_s);
-  p.adc.start(m0_pins::kShuntB, m0_pins::kShuntC);
-  p.motor.start();
-  p.load.start();
-  p.spi.start();
+}
+
+// EN_GATE high, the DRV8301 configured within its start-up, its status, the shunts' zeros.
+template <class Parts>
+AxisState start_power_stage(Parts& p, const AxisSettings& s) {
   p.port_b.set(kEnGatePin, true);
   bool configured = false;
   for (std::uint32_t k = 0; k < kGateDriverAttempts && !configured; ++k) {
     configured = p.drv.configure(s.gate_driver);
   }
-  const BringUp result = !configured            ? BringUp::GateDriverSilent
-                         : p.drv.status().fault ? BringUp::GateDriverFault
-                                                : BringUp::Ready;
-  if (result != BringUp::Ready) {
+  if (!configured) {
+    return {BringUp::GateDriverSilent, {}};
+  }
+  if (p.drv.status().fault) {
+    return {BringUp::GateDriverFault, {}};
+  }
+  const ShuntOffsets zero = p.adc.measure_offsets(kOffsetSequences, kOffsetPolls);
+  if (!zero.measured) {
+    return {BringUp::CurrentSensingSilent, zero};
+  }
+  const auto off_centre = [&](std::int32_t code) {
+    return code < s.sensing.offset - kOffsetWindow || code > s.sensing.offset + kOffsetWindow;
+  };
+  if (off_centre(zero.b) || off_centre(zero.c)) {
+    return {BringUp::CurrentOffsetOutOfRange, zero};
+  }
+  return {BringUp::Ready, zero};
+}
+
+template <class Parts>
+AxisState bring_up_axis(Parts& p, const AxisSettings& s = kAxis) {
+  switch (p.clocks.start()) {
+    case ClockStart::NoCrystal:
+      return {BringUp::NoCrystal, {}};
+    case ClockStart::NoPllLock:
+      return {BringUp::NoPllLock, {}};
+    case ClockStart::NoSwitch:
+      return {BringUp::NoClockSwitch, {}};
+    case ClockStart::Pll168MHz:
+      break;
+  }
+  p.clocks.enable_drive_peripherals();
+  configure_pins(p);
+  p.pwm.start(s.current_rate_hz, s.dead_time_s);
+  p.adc.start(m0_pins::kShuntB, m0_pins::kShuntC);
+  p.motor.start();
+  p.load.start();
+  p.spi.start();
+  const AxisState state = start_power_stage(p, s);
+  if (state.result != BringUp::Ready) {
     p.port_b.set(kEnGatePin, false);
   }
-  return result;
+  return state;
 }
 
 }  // namespace slimo::hal::odrive_v3

@@ -107,9 +107,12 @@ struct SpeedAtRest {
 
 class OdriveDriveHal {
  public:
-  OdriveDriveHal() : state_(bring_up_axis(parts_)) {
+  OdriveDriveHal() : axis_(bring_up_axis(parts_)) {
+    if (axis_.offsets.measured) {
+      fast_loop_.set_offsets(axis_.offsets.b, axis_.offsets.c);
+    }
     g_fast_loop = &fast_loop_;
-    if (state_ == BringUp::Ready) {
+    if (axis_.result == BringUp::Ready) {
       enable_irq(injected::kAdcIrq);  // at priority 0: it preempts the step (platform.hpp)
     }
   }
@@ -133,17 +136,17 @@ class OdriveDriveHal {
   }
   void service() { reload_(); }
 
-  [[nodiscard]] BringUp bring_up() const { return state_; }
+  [[nodiscard]] const AxisState& bring_up() const { return axis_; }
 
   StepTimer clock;
 
  private:
   AxisParts parts_;
-  BringUp state_;
+  AxisState axis_;
   BoardFastLoop fast_loop_{Mm{adc::kAdc1}, Mm{pwm::kTim1}, kAxis.sensing};
   DigitalCurrentReference reference_{fast_loop_};
-  GatedBridge<Mm> bridge_{parts_.pwm, state_};
-  PowerStageFaults<Mm, GateDriver> faults_{parts_.port_d, parts_.drv, state_};
+  GatedBridge<Mm> bridge_{parts_.pwm, axis_.result};
+  PowerStageFaults<Mm, GateDriver> faults_{parts_.port_d, parts_.drv, axis_.result};
   IndependentWatchdog<Mm> watchdog_{Mm{iwdg::kIwdg}};
   WatchdogReload reload_{watchdog_};
   FlashStorage<Mm, Mm, WatchdogKeepAlive> storage_{Mm{flash::kInterface}, Mm{flash::kSector11},

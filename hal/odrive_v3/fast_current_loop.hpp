@@ -6,11 +6,12 @@
 // phase C) and ends in this handler, which reads the shunt of the low side that conducts at
 // that level: at u_max (phase B high, phase C low) the motor current flows down through C's
 // shunt, read as it is; at u_min (B low, C high) it flows up through B's, read mirrored about
-// the offset (2 offset - code). A code above the offset is current flowing down through a low
-// side into ground. The handler applies the sampled law of 5.6 to the T_E step's latest w_1
-// and, when the level changes, forces TIM1's channels 2 (phase B, CCMR1.OC2M) and 3 (phase C,
-// CCMR2.OC3M); the complementary outputs and their dead time are TIM1's (BDTR). Its cost is
-// what issue 18 bounds: measured in QEMU (fast_loop_probe.cpp), at most 300 instructions.
+// the shunts' offsets (measured at the bring-up: set_offsets). A code above a shunt's offset is
+// current flowing down through its low side into ground. The handler applies the sampled law of 5.6
+// to the T_E step's latest w_1 and, when the level changes, forces TIM1's channels 2 (phase B,
+// CCMR1.OC2M) and 3 (phase C, CCMR2.OC3M); the complementary outputs and their dead time are TIM1's
+// (BDTR). Its cost is what issue 18 bounds: measured in QEMU (fast_loop_probe.cpp), at most 300
+// instructions.
 //
 // A template over the two register blocks (hal/cortex_m/register_block.hpp).
 #pragma once
@@ -19,16 +20,9 @@
 
 #include "firmware/digital_current_loop.hpp"
 #include "hal/cortex_m/register_block.hpp"
+#include "hal/odrive_v3/injected_adc.hpp"
 
 namespace slimo::hal::odrive_v3 {
-
-namespace adc {
-inline constexpr std::uintptr_t kAdc1 = 0x40012000;
-inline constexpr std::uint32_t kSr = 0x00;
-inline constexpr std::uint32_t kJdr1 = 0x3C;        // the sequence's first: phase B's shunt
-inline constexpr std::uint32_t kJdr2 = 0x40;        // its second: phase C's
-inline constexpr std::uint32_t kSrJeoc = 1U << 2U;  // injected conversions done (rc_w0)
-}  // namespace adc
 
 namespace pwm {
 inline constexpr std::uintptr_t kTim1 = 0x40010000;
@@ -56,12 +50,19 @@ class FastCurrentLoop {
   // The parameter set's k_i (5.6), set while the bridge is off.
   void set_gain(float k_i) { sensing_.k_i = k_i; }
 
+  // The shunts' zero-current codes (axis_bring_up.hpp measures them with the bridge off):
+  // phase C's read as it is, phase B's mirrored onto C's scale, offset_c + (offset_b - code).
+  void set_offsets(std::int32_t offset_b, std::int32_t offset_c) {
+    sensing_.offset = offset_c;
+    mirror_ = offset_b + offset_c;
+  }
+
   // The end of the injected conversion.
   void on_conversion() {
     const bool at_max = level_ == firmware::BridgeLevel::Max;
     const auto raw =
         static_cast<std::int32_t>(adc_.read(at_max ? adc::kJdr2 : adc::kJdr1) & 0xFFFFU);
-    const std::int32_t code = at_max ? raw : 2 * sensing_.offset - raw;
+    const std::int32_t code = at_max ? raw : mirror_ - raw;
     const firmware::BridgeLevel next =
         firmware::digital_current_decision(sensing_, w1_, code, level_);
     if (next != level_) {
@@ -84,6 +85,7 @@ class FastCurrentLoop {
   Adc adc_;
   Pwm tim1_;
   firmware::CurrentSensing sensing_;
+  std::int32_t mirror_ = 2 * sensing_.offset;
   volatile float w1_ = 0.0F;
   firmware::BridgeLevel level_ = firmware::BridgeLevel::Min;
 };

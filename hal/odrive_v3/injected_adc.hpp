@@ -17,6 +17,14 @@
 
 namespace slimo::hal::odrive_v3 {
 
+namespace adc {
+inline constexpr std::uintptr_t kAdc1 = 0x40012000;
+inline constexpr std::uint32_t kSr = 0x00;
+inline constexpr std::uint32_t kJdr1 = 0x3C;        // the sequence's first: phase B's shunt
+inline constexpr std::uint32_t kJdr2 = 0x40;        // its second: phase C's
+inline constexpr std::uint32_t kSrJeoc = 1U << 2U;  // injected conversions done (rc_w0)
+}  // namespace adc
+
 namespace injected {
 inline constexpr std::uintptr_t kCommon = 0x40012300;  // CCR at 0x04
 inline constexpr std::uint32_t kCcr = 0x04;
@@ -34,6 +42,14 @@ inline constexpr std::uint32_t kSample15Cycles = 1U;              // SMP = 001
 inline constexpr double kAdcClockHz = 21e6;
 inline constexpr int kAdcIrq = 18;  // ADC1..3's global interrupt (RM0090 table 61)
 }  // namespace injected
+
+// The two shunts' mean codes over a number of sequences; measured false when the ADC did not
+// convert that many within the bound (no trigger: TIM1 not running).
+struct ShuntOffsets {
+  bool measured = false;
+  std::int32_t b = 0;
+  std::int32_t c = 0;
+};
 
 template <cortex_m::RegisterBlock R, cortex_m::RegisterBlock Common>
 class InjectedAdc {
@@ -53,6 +69,24 @@ class InjectedAdc {
     r_.write(injected::kCr2, injected::kCr2On | injected::kCr2Tim1Trgo | injected::kCr2RisingEdge);
   }
 
+  // The mean of `count` sequences' codes, polled (the fast interrupt not yet enabled), each
+  // awaited for at most `polls` reads of SR: at the bring-up, the bridge off and the motor at
+  // rest, the amplifiers' zero-current outputs.
+  ShuntOffsets measure_offsets(std::uint32_t count, std::uint32_t polls) {
+    std::int32_t sum_b = 0;
+    std::int32_t sum_c = 0;
+    for (std::uint32_t k = 0; k < count; ++k) {
+      if (!await_sequence(polls)) {
+        return {};
+      }
+      sum_b += static_cast<std::int32_t>(r_.read(adc::kJdr1) & 0xFFFFU);
+      sum_c += static_cast<std::int32_t>(r_.read(adc::kJdr2) & 0xFFFFU);
+      r_.write(adc::kSr, ~adc::kSrJeoc);
+    }
+    const auto n = static_cast<std::int32_t>(count);
+    return {count > 0, (sum_b + n / 2) / n, (sum_c + n / 2) / n};
+  }
+
   // The sequence's duration with SMP code `sample` (3, 15, 28, 56, 84, 112, 144, 480 cycles):
   // two conversions of 12 cycles after the sampling each.
   static constexpr double sequence_seconds(std::uint32_t sample) {
@@ -61,6 +95,15 @@ class InjectedAdc {
   }
 
  private:
+  bool await_sequence(std::uint32_t polls) {
+    for (std::uint32_t k = 0; k < polls; ++k) {
+      if ((r_.read(adc::kSr) & adc::kSrJeoc) != 0U) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   void set_sample_time(std::uint32_t channel, std::uint32_t sample) {
     const std::uint32_t smpr = channel < 10 ? injected::kSmpr2 : injected::kSmpr1;
     const std::uint32_t shift = 3U * (channel < 10 ? channel : channel - 10U);

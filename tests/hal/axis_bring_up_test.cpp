@@ -46,6 +46,29 @@ struct GatedDrv8301 {
   }
 };
 
+// ADC1's registers as the bring-up polls them: each read of SR takes 50 ns of the board's time,
+// and every TIM1 update in it (when TIM1 runs and its TRGO is the trigger) starts the
+// injected sequence, as the hardware does.
+struct ClockedAdcRegisters {
+  testing::AdcModel* adc;
+  testing::Tim1Model* tim1;
+  double* now;
+  double* next_update;
+  std::uint32_t read(std::uint32_t offset) const {
+    if (offset == board::adc::kSr) {
+      *now += 50e-9;
+      const bool running = (tim1->read(board::tim1::kCr1) & board::tim1::kCr1Enable) != 0U;
+      const double interval = tim1->update_interval_ticks() / 168e6;
+      if (running && tim1->triggers_adc() && interval > 0.0 && *now >= *next_update) {
+        *next_update = *now + interval;
+        (void)adc->tim1_trgo();
+      }
+    }
+    return adc->read(offset);
+  }
+  void write(std::uint32_t offset, std::uint32_t v) const { adc->write(offset, v); }
+};
+
 struct NoSpiSetUp {
   void start() const {}
 };
@@ -59,13 +82,18 @@ struct Bench {
   testing::Drv8301Model chip;
   std::uint32_t frames = 0;
   std::uint32_t transfers = 0;
+  double now = 0.0, next_update = 0.0;
+  Bench() {  // the amplifiers at rest: mid-scale
+    adc.volts[board::m0_pins::kShuntB] = 1.65;
+    adc.volts[board::m0_pins::kShuntC] = 1.65;
+  }
   bool gates_on_during_bring_up = false;
 
   struct Parts {
     board::ClockTree<testing::RccRegisters, testing::FlashAcr> clocks;
     board::GpioPort<testing::GpioRegisters> port_a, port_b, port_c, port_d;
     board::BridgePwm<testing::Tim1Registers> pwm;
-    board::InjectedAdc<testing::AdcRegisters, testing::AdcCommonRegisters> adc;
+    board::InjectedAdc<ClockedAdcRegisters, testing::AdcCommonRegisters> adc;
     board::QuadratureEncoder<testing::TimerRegisters> motor, load;
     NoSpiSetUp spi;
     board::Drv8301<GatedDrv8301> drv;
@@ -79,7 +107,7 @@ struct Bench {
         board::GpioPort<testing::GpioRegisters>{testing::GpioRegisters{&c}},
         board::GpioPort<testing::GpioRegisters>{testing::GpioRegisters{&d}},
         board::BridgePwm<testing::Tim1Registers>{testing::Tim1Registers{&tim1}},
-        {testing::AdcRegisters{&adc}, testing::AdcCommonRegisters{&adc}},
+        {ClockedAdcRegisters{&adc, &tim1, &now, &next_update}, testing::AdcCommonRegisters{&adc}},
         board::QuadratureEncoder<testing::TimerRegisters>{testing::TimerRegisters{&tim3}},
         board::QuadratureEncoder<testing::TimerRegisters>{testing::TimerRegisters{&tim4}},
         {},
@@ -95,7 +123,7 @@ struct Bench {
 TEST(AxisBringUp, ClocksPinsBridgeOffShuntsEncodersThenTheGateDriver) {
   Bench bench;
   auto parts = bench.parts(0);
-  ASSERT_EQ(board::bring_up_axis(parts), BringUp::Ready);
+  ASSERT_EQ(board::bring_up_axis(parts).result, BringUp::Ready);
   EXPECT_DOUBLE_EQ(bench.rcc.sysclk(), 168e6);
   namespace c = board::rcc_clock;
   for (std::uint32_t port = 0; port < 4; ++port) {
@@ -126,14 +154,14 @@ TEST(AxisBringUp, ClocksPinsBridgeOffShuntsEncodersThenTheGateDriver) {
 TEST(AxisBringUp, AGateDriverSlowToStartIsWaitedForWithinItsBound) {
   Bench bench;
   auto parts = bench.parts(400);  // some seventy attempts
-  EXPECT_EQ(board::bring_up_axis(parts), BringUp::Ready);
+  EXPECT_EQ(board::bring_up_axis(parts).result, BringUp::Ready);
   EXPECT_TRUE(bench.en_gate_high());
 }
 
 TEST(AxisBringUp, WithoutTheDcBusTheGateDriverIsSilentAndEverythingStaysOff) {
   Bench bench;
   auto parts = bench.parts(1U << 30U);  // never within the bound
-  const BringUp state = board::bring_up_axis(parts);
+  const BringUp state = board::bring_up_axis(parts).result;
   EXPECT_EQ(state, BringUp::GateDriverSilent);
   EXPECT_FALSE(bench.en_gate_high());
   board::GatedBridge<testing::Tim1Registers> bridge{parts.pwm, state};
@@ -152,7 +180,7 @@ TEST(AxisBringUp, AGateDriverReportingAFaultIsNotEnabled) {
   Bench bench;
   bench.chip.trip(board::drv8301::kStatus1Fault | board::drv8301::kStatus1PvddUnder);
   auto parts = bench.parts(0);
-  EXPECT_EQ(board::bring_up_axis(parts), BringUp::GateDriverFault);
+  EXPECT_EQ(board::bring_up_axis(parts).result, BringUp::GateDriverFault);
   EXPECT_FALSE(bench.en_gate_high());
 }
 
@@ -160,7 +188,7 @@ TEST(AxisBringUp, WithoutTheCrystalNothingOfThePowerStageIsTouched) {
   Bench bench;
   bench.rcc.crystal = false;
   auto parts = bench.parts(0);
-  EXPECT_EQ(board::bring_up_axis(parts), BringUp::NoCrystal);
+  EXPECT_EQ(board::bring_up_axis(parts).result, BringUp::NoCrystal);
   EXPECT_TRUE(bench.b.levels(board::kEnGatePin).empty());  // never an output, never high
   EXPECT_EQ(bench.tim1.read(board::tim1::kCr1), 0U);       // TIM1 never started
 }
@@ -168,7 +196,7 @@ TEST(AxisBringUp, WithoutTheCrystalNothingOfThePowerStageIsTouched) {
 TEST(AxisBringUp, OnAReadyAxisTheBridgeEnablesAndNFaultTrips) {
   Bench bench;
   auto parts = bench.parts(0);
-  const BringUp state = board::bring_up_axis(parts);
+  const BringUp state = board::bring_up_axis(parts).result;
   ASSERT_EQ(state, BringUp::Ready);
   board::GatedBridge<testing::Tim1Registers> bridge{parts.pwm, state};
   bridge.set_enabled(true);
@@ -187,7 +215,7 @@ TEST(AxisBringUp, OnAReadyAxisTheBridgeEnablesAndNFaultTrips) {
 TEST(AxisBringUp, TheGateDriversLatchedTripIsReleasedByClearLatchedTrip) {
   Bench bench;
   auto parts = bench.parts(0);
-  const BringUp state = board::bring_up_axis(parts);
+  const BringUp state = board::bring_up_axis(parts).result;
   ASSERT_EQ(state, BringUp::Ready);
   board::PowerStageFaults<testing::GpioRegisters, board::Drv8301<GatedDrv8301>> faults{
       parts.port_d, parts.drv, state};
@@ -207,7 +235,7 @@ TEST(AxisBringUp, TheGateDriversLatchedTripIsReleasedByClearLatchedTrip) {
 TEST(AxisBringUp, AFailedBringUpIsNeverResetOverSpi) {
   Bench bench;
   auto parts = bench.parts(1U << 30U);
-  const BringUp state = board::bring_up_axis(parts);
+  const BringUp state = board::bring_up_axis(parts).result;
   ASSERT_EQ(state, BringUp::GateDriverSilent);
   board::PowerStageFaults<testing::GpioRegisters, board::Drv8301<GatedDrv8301>> faults{
       parts.port_d, parts.drv, state};
@@ -216,6 +244,49 @@ TEST(AxisBringUp, AFailedBringUpIsNeverResetOverSpi) {
   hal::clear_latched_trip(faults);
   EXPECT_EQ(bench.transfers, transfers);  // no frame: EN_GATE is low, the chip is off
   EXPECT_EQ(bench.b.levels(board::kEnGatePin).size(), en_gate_levels);
+}
+
+// The shunts' zeros, measured with the bridge off: phase B's and C's amplifiers each a little
+// off mid-scale, as real ones are; the fast loop counts with them.
+TEST(AxisBringUp, TheShuntsZeroCurrentCodesAreMeasuredWithTheBridgeOff) {
+  Bench bench;
+  bench.adc.volts[board::m0_pins::kShuntB] = 1.62;  // 2010 of 4095
+  bench.adc.volts[board::m0_pins::kShuntC] = 1.68;  // 2085
+  auto parts = bench.parts(0);
+  const board::AxisState axis = board::bring_up_axis(parts);
+  ASSERT_EQ(axis.result, BringUp::Ready);
+  ASSERT_TRUE(axis.offsets.measured);
+  EXPECT_EQ(axis.offsets.b, 2010);
+  EXPECT_EQ(axis.offsets.c, 2085);
+  EXPECT_FALSE(bench.tim1.gates().any());  // no gate on while measuring
+  // It took the 64 sequences at the update rate: 1.6 ms of board time at 40 kHz.
+  EXPECT_NEAR(bench.now, 64 / board::kAxis.current_rate_hz, 2 / board::kAxis.current_rate_hz);
+}
+
+TEST(AxisBringUp, AnAmplifierFarFromMidScaleIsRefused) {
+  for (const double volts : {1.65 - 0.17, 1.65 + 0.17, 0.0, 3.3}) {
+    Bench bench;
+    bench.adc.volts[board::m0_pins::kShuntC] = volts;
+    auto parts = bench.parts(0);
+    const board::AxisState axis = board::bring_up_axis(parts);
+    EXPECT_EQ(axis.result, BringUp::CurrentOffsetOutOfRange) << volts;
+    EXPECT_FALSE(bench.en_gate_high());
+  }
+  Bench bench;  // within the window: 0.15 V off
+  bench.adc.volts[board::m0_pins::kShuntB] = 1.65 + 0.15;
+  auto parts = bench.parts(0);
+  EXPECT_EQ(board::bring_up_axis(parts).result, BringUp::Ready);
+}
+
+TEST(AxisBringUp, AnAdcThatNeverConvertsIsReportedWithinItsBound) {
+  Bench bench;
+  auto parts = bench.parts(0);
+  bench.next_update = 1e9;  // TIM1's TRGO never reaches the ADC
+  const board::AxisState axis = board::bring_up_axis(parts);
+  EXPECT_EQ(axis.result, BringUp::CurrentSensingSilent);
+  EXPECT_FALSE(axis.offsets.measured);
+  EXPECT_FALSE(bench.en_gate_high());
+  EXPECT_LT(bench.now, 0.01);  // 100 000 polls of 50 ns: 5 ms, not forever
 }
 
 }  // namespace

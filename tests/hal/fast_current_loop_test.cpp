@@ -78,5 +78,28 @@ TEST(FastCurrentLoop, ForcesTim1OnlyWhenTheLevelChangesAndAcknowledgesEveryConve
   EXPECT_EQ(board::pwm::kPhaseCHigh, 5U << 4U);
 }
 
+// Each shunt read about its own measured zero: phase B's amplifier at 2010, C's at 2085.
+TEST(FastCurrentLoop, EachShuntIsReadAboutItsOwnMeasuredZero) {
+  Bench b;
+  b.loop.set_offsets(2010, 2085);
+  b.loop.set_reference(0.5F);
+  b.adc.regs[board::adc::kJdr1] = 2010;  // u_min: phase B's shunt at its zero, i = 0
+  b.loop.on_conversion();
+  ASSERT_EQ(b.loop.level(), firmware::BridgeLevel::Max);  // s = 0.5
+  b.adc.regs[board::adc::kJdr2] = 2085 + 230;             // i = 0.46 on C's: s = 0.04, held
+  b.loop.on_conversion();
+  EXPECT_EQ(b.loop.level(), firmware::BridgeLevel::Max);
+  b.adc.regs[board::adc::kJdr2] = 2085 + 310;  // i = 0.62: s = -0.12
+  b.loop.on_conversion();
+  ASSERT_EQ(b.loop.level(), firmware::BridgeLevel::Min);
+  // At u_min the current flows up through B's shunt: 2010 - 230 is i = +0.46, held.
+  b.adc.regs[board::adc::kJdr1] = 2010 - 230;
+  b.loop.on_conversion();
+  EXPECT_EQ(b.loop.level(), firmware::BridgeLevel::Min);
+  b.adc.regs[board::adc::kJdr1] = 2010 - 140;  // i = 0.28: s = 0.22
+  b.loop.on_conversion();
+  EXPECT_EQ(b.loop.level(), firmware::BridgeLevel::Max);
+}
+
 }  // namespace
 }  // namespace slimo
