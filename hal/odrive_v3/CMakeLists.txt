@@ -16,8 +16,10 @@ set(SLIMO_ODRIVE_SHUNT_GAIN 40 CACHE STRING "the DRV8301's shunt amplifier gain 
 set(SLIMO_ODRIVE_SHUNT_OHM 0.0005 CACHE STRING "the board's shunt [ohm] (v3.5, v3.6: 0.0005)")
 set(SLIMO_ODRIVE_CURRENT_BASE_A 10 CACHE STRING "the per-unit current base [A]: the motor's rated current")
 set(SLIMO_ODRIVE_DELTA_SH 0.1 CACHE STRING "the digital loop's hysteresis half-width (per-unit), 0..1")
+set(SLIMO_ODRIVE_DAC_FULL_SCALE 1.25 CACHE STRING "w_1 (per-unit) at the DAC's upper rail in the external-loop image, 0..16")
 foreach(setting SLIMO_ODRIVE_CURRENT_RATE_HZ SLIMO_ODRIVE_DEAD_TIME_S SLIMO_ODRIVE_SHUNT_GAIN
-                SLIMO_ODRIVE_SHUNT_OHM SLIMO_ODRIVE_CURRENT_BASE_A SLIMO_ODRIVE_DELTA_SH)
+                SLIMO_ODRIVE_SHUNT_OHM SLIMO_ODRIVE_CURRENT_BASE_A SLIMO_ODRIVE_DELTA_SH
+                SLIMO_ODRIVE_DAC_FULL_SCALE)
   if(NOT "${${setting}}" MATCHES "^[0-9]+(\\.[0-9]*)?([eE][-+]?[0-9]+)?$")
     message(FATAL_ERROR "${setting} = '${${setting}}' is not a positive number")
   endif()
@@ -25,11 +27,17 @@ endforeach()
 if(NOT SLIMO_ODRIVE_SHUNT_GAIN MATCHES "^(10|20|40|80)$")
   message(FATAL_ERROR "SLIMO_ODRIVE_SHUNT_GAIN = ${SLIMO_ODRIVE_SHUNT_GAIN}: the DRV8301 has 10, 20, 40 or 80 V/V")
 endif()
-slimo_board_image(slimo-odrive-v3 drive_main.cpp)
+slimo_board_image(slimo-odrive-v3 "drive_main.cpp;can_interrupts.cpp")
 foreach(setting SLIMO_ODRIVE_CURRENT_RATE_HZ SLIMO_ODRIVE_DEAD_TIME_S SLIMO_ODRIVE_SHUNT_GAIN
                 SLIMO_ODRIVE_SHUNT_OHM SLIMO_ODRIVE_CURRENT_BASE_A SLIMO_ODRIVE_DELTA_SH)
   target_compile_definitions(slimo-odrive-v3 PRIVATE ${setting}=${${setting}})
 endforeach()
+
+# The second configuration (external_loop.hpp): the board as the controller of an external
+# analog current loop, w_1 on its DAC; the board's own power stage off.
+slimo_board_image(slimo-odrive-v3-external-loop "external_loop_main.cpp;can_interrupts.cpp")
+target_compile_definitions(slimo-odrive-v3-external-loop PRIVATE
+                           SLIMO_ODRIVE_DAC_FULL_SCALE=${SLIMO_ODRIVE_DAC_FULL_SCALE})
 
 # The netduinoplus2 variant: the same code on QEMU's STM32F405 (`slimo pil --machine
 # netduinoplus2`), with the peripherals QEMU lacks behind the HAL (clocks.hpp).
@@ -48,7 +56,14 @@ target_compile_definitions(slimo-odrive-v3-fast-loop-probe PRIVATE SLIMO_ODRIVE_
 find_program(SLIMO_OPENOCD openocd)
 find_program(SLIMO_DFU_UTIL dfu-util)
 set(SLIMO_OPENOCD_INTERFACE interface/stlink.cfg CACHE STRING "OpenOCD's adapter configuration for `flash`")
-set(drive_image_bin $<TARGET_FILE_DIR:slimo-odrive-v3>/slimo-odrive-v3.bin)
+# Which drive image the targets write: the digital current loop on the board's power stage, or
+# the second configuration (an external analog current loop on the DAC).
+set(SLIMO_ODRIVE_FLASH_IMAGE slimo-odrive-v3 CACHE STRING
+    "the image `flash` and `flash-dfu` write: slimo-odrive-v3 or slimo-odrive-v3-external-loop")
+if(NOT SLIMO_ODRIVE_FLASH_IMAGE MATCHES "^slimo-odrive-v3(-external-loop)?$")
+  message(FATAL_ERROR "SLIMO_ODRIVE_FLASH_IMAGE = '${SLIMO_ODRIVE_FLASH_IMAGE}': slimo-odrive-v3 or slimo-odrive-v3-external-loop")
+endif()
+set(image ${SLIMO_ODRIVE_FLASH_IMAGE})
 # A flashing target: `tool` with its arguments, or, when it is not installed, a failure saying so.
 function(slimo_flash_target name tool program)
   if(tool)
@@ -57,11 +72,11 @@ function(slimo_flash_target name tool program)
     set(command ${CMAKE_COMMAND} -E echo "${program} is not installed: run toolchain/setup.sh"
         COMMAND ${CMAKE_COMMAND} -E false)
   endif()
-  add_custom_target(${name} COMMAND ${command} DEPENDS slimo-odrive-v3
-    COMMENT "Flashing slimo-odrive-v3 through ${program}" VERBATIM)
+  add_custom_target(${name} COMMAND ${command} DEPENDS ${image}
+    COMMENT "Flashing ${image} through ${program}" VERBATIM)
 endfunction()
 slimo_flash_target(flash "${SLIMO_OPENOCD}" openocd
   -f ${SLIMO_OPENOCD_INTERFACE} -f target/stm32f4x.cfg
-  -c "program $<TARGET_FILE:slimo-odrive-v3> verify reset exit")
+  -c "program $<TARGET_FILE:${image}> verify reset exit")
 slimo_flash_target(flash-dfu "${SLIMO_DFU_UTIL}" dfu-util
-  -d 0483:df11 -a 0 -s 0x08000000:leave -D ${drive_image_bin})
+  -d 0483:df11 -a 0 -s 0x08000000:leave -D $<TARGET_FILE_DIR:${image}>/${image}.bin)

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "hal/odrive_v3/axis_settings.hpp"
 #include "hal/odrive_v3/clock_tree.hpp"
@@ -52,20 +53,31 @@ inline constexpr std::uint32_t kOffsetSequences = 64;
 inline constexpr std::uint32_t kOffsetPolls = 100000;
 inline constexpr std::int32_t kOffsetWindow = 200;
 
+// The clock (a board on the HSI must not drive anything: its timing is not T_E's), the
+// peripherals' clocks and every pin of a configuration: what both configurations start with.
 template <class Parts>
-void configure_pins(Parts& p) {
-  for (const PinSetting& pin : m0_pins::kPortA) {
-    p.port_a.configure(pin);
+BringUp start_board(Parts& p, const PinTables& pins) {
+  switch (p.clocks.start()) {
+    case ClockStart::NoCrystal:
+      return BringUp::NoCrystal;
+    case ClockStart::NoPllLock:
+      return BringUp::NoPllLock;
+    case ClockStart::NoSwitch:
+      return BringUp::NoClockSwitch;
+    case ClockStart::Pll168MHz:
+      break;
   }
-  for (const PinSetting& pin : m0_pins::kPortB) {
-    p.port_b.configure(pin);
-  }
-  for (const PinSetting& pin : m0_pins::kPortC) {
-    p.port_c.configure(pin);
-  }
-  for (const PinSetting& pin : m0_pins::kPortD) {
-    p.port_d.configure(pin);
-  }
+  p.clocks.enable_drive_peripherals();
+  const auto configure = [](auto& port, std::span<const PinSetting> table) {
+    for (const PinSetting& pin : table) {
+      port.configure(pin);
+    }
+  };
+  configure(p.port_a, pins.a);
+  configure(p.port_b, pins.b);
+  configure(p.port_c, pins.c);
+  configure(p.port_d, pins.d);
+  return BringUp::Ready;
 }
 
 // EN_GATE high, the DRV8301 configured within its start-up, its status, the shunts' zeros.
@@ -97,18 +109,9 @@ AxisState start_power_stage(Parts& p, const AxisSettings& s) {
 
 template <class Parts>
 AxisState bring_up_axis(Parts& p, const AxisSettings& s = kAxis) {
-  switch (p.clocks.start()) {
-    case ClockStart::NoCrystal:
-      return {BringUp::NoCrystal, {}};
-    case ClockStart::NoPllLock:
-      return {BringUp::NoPllLock, {}};
-    case ClockStart::NoSwitch:
-      return {BringUp::NoClockSwitch, {}};
-    case ClockStart::Pll168MHz:
-      break;
+  if (const BringUp board = start_board(p, kM0Pins); board != BringUp::Ready) {
+    return {board, {}};
   }
-  p.clocks.enable_drive_peripherals();
-  configure_pins(p);
   p.pwm.start(s.current_rate_hz, s.dead_time_s);
   p.adc.start(m0_pins::kShuntB, m0_pins::kShuntC);
   p.motor.start();

@@ -1,7 +1,8 @@
 // Axis M0's settings in the drive image, fixed when the image is built (the CMake cache
 // variables of hal/odrive_v3/CMakeLists.txt, each checked there and again here): the current
 // loop's sampling rate and the bridge's dead time, the DRV8301's shunt amplifier gain, the
-// board's shunt, the per-unit current base, and the digital loop's hysteresis half-width.
+// board's shunt, the per-unit current base, and the digital loop's hysteresis half-width; and
+// the second configuration's DAC full scale (external_loop.hpp).
 // From them the ADC code's per-unit current: 3.3 V over 4096 codes, over R_shunt G, over I_base;
 // zero current at mid-scale (the amplifier's reference is V_REF / 2, DRV8301 datasheet 7.3.6).
 // A code above mid-scale is current flowing down through a low side into ground.
@@ -29,6 +30,9 @@
 #endif
 #ifndef SLIMO_ODRIVE_DELTA_SH
 #define SLIMO_ODRIVE_DELTA_SH 0.1
+#endif
+#ifndef SLIMO_ODRIVE_DAC_FULL_SCALE
+#define SLIMO_ODRIVE_DAC_FULL_SCALE 1.25
 #endif
 
 namespace slimo::hal::odrive_v3 {
@@ -64,6 +68,8 @@ constexpr AxisSettings axis_settings() {
 }
 
 inline constexpr AxisSettings kAxis = axis_settings();
+// The external-loop image's w_1 at the DAC's upper rail (external_loop.hpp).
+inline constexpr float kDacFullScale = static_cast<float>(SLIMO_ODRIVE_DAC_FULL_SCALE);
 
 // The digital loop needs FS well above the bench's 18 kHz (docs/digital_current_loop/) and
 // TIM1's 16-bit period (168 MHz / FS ticks) and the ISR's 300 instructions within a period.
@@ -80,5 +86,7 @@ static_assert(SLIMO_ODRIVE_CURRENT_BASE_A > 0.0 && SLIMO_ODRIVE_CURRENT_BASE_A <
               "SLIMO_ODRIVE_CURRENT_BASE_A must be within 0 .. 200 A");
 static_assert(SLIMO_ODRIVE_DELTA_SH > 0.0 && SLIMO_ODRIVE_DELTA_SH < 1.0,
               "SLIMO_ODRIVE_DELTA_SH must be within 0 .. 1 (per-unit)");
+static_assert(SLIMO_ODRIVE_DAC_FULL_SCALE > 0.0 && SLIMO_ODRIVE_DAC_FULL_SCALE <= 16.0,
+              "SLIMO_ODRIVE_DAC_FULL_SCALE must be within 0 .. 16 (per-unit)");
 
 }  // namespace slimo::hal::odrive_v3

@@ -6,10 +6,7 @@
 //  - the bridge: TIM1's main output enable, refused while the bring-up failed;
 //  - the fault input: the DRV8301's nFAULT (PD2, low on a trip, its latch released by the
 //    drive's clear_faults) or a failed bring-up;
-//  - the step timer TIM5, the parameter set in flash sector 11 (flash_storage.hpp), the
-//    independent watchdog reloaded at every turn of the super-loop from the first valid
-//    parameter set on (from then the T_E tick keeps the loop turning), and during an erase.
-// No tachometer: the speed inputs read zero (the firmware's observer estimates the speeds).
+//  - the step timer, the parameter set, the watchdog and the speed inputs: drive_services.hpp.
 #pragma once
 
 #include <algorithm>
@@ -19,14 +16,12 @@
 #include "hal/cortex_m/register_block.hpp"
 #include "hal/drive_hal.hpp"
 #include "hal/odrive_v3/axis_bring_up.hpp"
-#include "hal/odrive_v3/board_timers.hpp"
 #include "hal/odrive_v3/bridge_pwm.hpp"
 #include "hal/odrive_v3/clock_tree.hpp"
+#include "hal/odrive_v3/drive_services.hpp"
 #include "hal/odrive_v3/drv8301.hpp"
 #include "hal/odrive_v3/fast_current_loop.hpp"
-#include "hal/odrive_v3/flash_storage.hpp"
 #include "hal/odrive_v3/gpio.hpp"
-#include "hal/odrive_v3/independent_watchdog.hpp"
 #include "hal/odrive_v3/injected_adc.hpp"
 #include "hal/odrive_v3/power_stage.hpp"
 #include "hal/odrive_v3/quadrature_encoder.hpp"
@@ -34,13 +29,10 @@
 
 namespace slimo::hal::odrive_v3 {
 
-using Mm = cortex_m::MemoryMapped;
 using BoardFastLoop = FastCurrentLoop<Mm, Mm>;
 
 // The current interrupt's loop, for ADC_IRQHandler (drive_main.cpp).
 inline BoardFastLoop* g_fast_loop = nullptr;
-
-inline constexpr float kWatchdogTimeout = 0.05F;  // 20 T_E of 2.5 ms
 
 // The DRV8301 on SPI3, its chip select M0's nSCS (PC13).
 struct GateDriverSpi {
@@ -79,33 +71,7 @@ class DigitalCurrentReference {
   std::int32_t code_ = 0;
 };
 
-// The watchdog's reload, once it runs.
-class WatchdogReload {
- public:
-  explicit WatchdogReload(IndependentWatchdog<Mm>& w) : w_(w) {}
-  void start() { running_ = w_.start(kWatchdogTimeout); }
-  void operator()() const {
-    if (running_) {
-      w_.reload_now();
-    }
-  }
-
- private:
-  IndependentWatchdog<Mm>& w_;
-  bool running_ = false;
-};
-
-// The flash driver's keep-alive during an erase: the reload above, by reference.
-struct WatchdogKeepAlive {
-  const WatchdogReload* reload;
-  void operator()() const { (*reload)(); }
-};
-
-struct SpeedAtRest {
-  [[nodiscard]] float read_speed() const { return 0.0F; }
-};
-
-class OdriveDriveHal {
+class OdriveDriveHal : public DriveServices {
  public:
   OdriveDriveHal() : axis_(bring_up_axis(parts_)) {
     if (axis_.offsets.measured) {
@@ -116,29 +82,20 @@ class OdriveDriveHal {
       enable_irq(injected::kAdcIrq);  // at priority 0: it preempts the step (platform.hpp)
     }
   }
-  OdriveDriveHal(const OdriveDriveHal&) = delete;
-  OdriveDriveHal& operator=(const OdriveDriveHal&) = delete;
 
   QuadratureEncoder<Mm>& motor_encoder() { return parts_.motor; }
   QuadratureEncoder<Mm>& load_encoder() { return parts_.load; }
   DigitalCurrentReference& current_reference() { return reference_; }
   GatedBridge<Mm>& bridge() { return bridge_; }
   PowerStageFaults<Mm, GateDriver>& fault_inputs() { return faults_; }
-  StepTimer& timer() { return clock; }
-  FlashStorage<Mm, Mm, WatchdogKeepAlive>& parameter_storage() { return storage_; }
-  SpeedAtRest& motor_speed_sensor() { return speed_; }
-  SpeedAtRest& load_speed_sensor() { return speed_; }
 
   // hal/cortex_m/drive_loop.hpp: a valid parameter set arrived (the bridge is off).
   void on_parameters(const firmware::ParameterSet& p) {
     fast_loop_.set_gain(p.gains.k_i);
-    reload_.start();  // no-op when it runs already: the IWDG cannot be stopped
+    start_watchdog();
   }
-  void service() { reload_(); }
 
   [[nodiscard]] const AxisState& bring_up() const { return axis_; }
-
-  StepTimer clock;
 
  private:
   AxisParts parts_;
@@ -147,11 +104,6 @@ class OdriveDriveHal {
   DigitalCurrentReference reference_{fast_loop_};
   GatedBridge<Mm> bridge_{parts_.pwm, axis_.result};
   PowerStageFaults<Mm, GateDriver> faults_{parts_.port_d, parts_.drv, axis_.result};
-  IndependentWatchdog<Mm> watchdog_{Mm{iwdg::kIwdg}};
-  WatchdogReload reload_{watchdog_};
-  FlashStorage<Mm, Mm, WatchdogKeepAlive> storage_{Mm{flash::kInterface}, Mm{flash::kSector11},
-                                                   WatchdogKeepAlive{&reload_}};
-  SpeedAtRest speed_;
 };
 
 static_assert(DriveHal<OdriveDriveHal>);

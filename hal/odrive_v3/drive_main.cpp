@@ -26,15 +26,6 @@ extern "C" void adc_handler() {  // the end of the shunts' injected sequence
   slimo::hal::odrive_v3::g_fast_loop->on_conversion();
 }
 
-extern "C" void can1_tx_handler() {  // a wake-up: disarmed, the loop polls
-  namespace b = slimo::hal::odrive_v3::bxcan;
-  slimo::hal::cortex_m::reg(b::kCan1 + b::kIer) = 0;
-}
-
-extern "C" void can1_rx0_handler() {
-  can1_tx_handler();
-}
-
 // Entered from reset_handler once RAM is set up (C++ does not let a program call main).
 extern "C" [[noreturn]] void firmware_main() {
   namespace board = slimo::hal::odrive_v3;

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "hal/cortex_m/register_block.hpp"
 
@@ -111,5 +112,47 @@ inline constexpr std::array<PinSetting, 1> kPortD{{
 }};
 inline constexpr std::uint32_t kShuntB = 10, kShuntC = 11;  // their ADC123 channels
 }  // namespace m0_pins
+
+// The second configuration's pins (external_loop.hpp): the board's own power stage kept off
+// (EN_GATE, M0's six gate inputs held low, the DRV8301s deselected), w_1 on DAC channel 2
+// (PA5: the board's AUX_TEMP net), the external amplifier's enable on GPIO1 (PA0, low: off)
+// and its fault output on GPIO2 (PA1, pulled up, low on a fault), the encoders and CAN as M0's.
+namespace external_loop_pins {
+inline constexpr std::uint32_t kAmplifierEnable = 0, kAmplifierFault = 1;  // port A
+inline constexpr std::array<PinSetting, 6> kPortA{{
+    {0, PinMode::Output, 0, Pull::None, false, false},  // GPIO1: amplifier enable, low: off
+    {1, PinMode::Input, 0, Pull::Up, false, false},     // GPIO2: amplifier fault, low
+    {5, PinMode::Analog, 0, Pull::None, false, false},  // DAC_OUT2: w_1
+    {8, PinMode::Output, 0, Pull::None, false, false},  // M0's high sides: held off
+    {9, PinMode::Output, 0, Pull::None, false, false},
+    {10, PinMode::Output, 0, Pull::None, false, false},
+}};
+inline constexpr std::array<PinSetting, 10> kPortB{{
+    {4, PinMode::Alternate, 2, Pull::None, false, false},  // TIM3_CH1: encoder A
+    {5, PinMode::Alternate, 2, Pull::None, false, false},  // TIM3_CH2: encoder B
+    {6, PinMode::Alternate, 2, Pull::None, false, false},  // TIM4_CH1: load encoder A
+    {7, PinMode::Alternate, 2, Pull::None, false, false},  // TIM4_CH2: load encoder B
+    {8, PinMode::Alternate, 9, Pull::None, true, false},   // CAN1_RX
+    {9, PinMode::Alternate, 9, Pull::None, true, false},   // CAN1_TX
+    {12, PinMode::Output, 0, Pull::None, false, false},    // EN_GATE, low: the DRV8301s off
+    {13, PinMode::Output, 0, Pull::None, false, false},    // M0's low sides: held off
+    {14, PinMode::Output, 0, Pull::None, false, false},
+    {15, PinMode::Output, 0, Pull::None, false, false},
+}};
+inline constexpr std::array<PinSetting, 3> kPortC{{
+    {9, PinMode::Input, 0, Pull::None, false, false},   // encoder index Z
+    {13, PinMode::Output, 0, Pull::None, false, true},  // M0 DRV8301 nSCS, high
+    {14, PinMode::Output, 0, Pull::None, false, true},  // M1 DRV8301 nSCS, high
+}};
+}  // namespace external_loop_pins
+
+// A configuration's pins, port by port.
+struct PinTables {
+  std::span<const PinSetting> a, b, c, d;
+};
+inline constexpr PinTables kM0Pins{m0_pins::kPortA, m0_pins::kPortB, m0_pins::kPortC,
+                                   m0_pins::kPortD};
+inline constexpr PinTables kExternalLoopPins{
+    external_loop_pins::kPortA, external_loop_pins::kPortB, external_loop_pins::kPortC, {}};
 
 }  // namespace slimo::hal::odrive_v3

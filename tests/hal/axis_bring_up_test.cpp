@@ -129,7 +129,7 @@ TEST(AxisBringUp, ClocksPinsBridgeOffShuntsEncodersThenTheGateDriver) {
   for (std::uint32_t port = 0; port < 4; ++port) {
     EXPECT_TRUE(bench.rcc.clocked(c::kAhb1Enr, port)) << "GPIO port " << port;
   }
-  for (const std::uint32_t bit : {1U, 2U, 15U, 25U}) {  // TIM3, TIM4, SPI3, CAN1
+  for (const std::uint32_t bit : {1U, 2U, 15U, 25U, 29U}) {  // TIM3, TIM4, SPI3, CAN1, DAC
     EXPECT_TRUE(bench.rcc.clocked(c::kApb1Enr, bit)) << bit;
   }
   EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 0));  // TIM1

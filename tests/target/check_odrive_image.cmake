@@ -1,8 +1,9 @@
 # cmake -DBUILD=<odrive-v3 build> -DSOURCE=<repo> -DNM=nm -DOBJCOPY=objcopy -DCXX=g++
 #       -P check_odrive_image.cmake
-# The ODrive v3 drive image as it will be flashed: its interrupt vectors 18, 19 and 20 are the
-# drive's handlers (the fast current interrupt, the CAN wake-ups), not the weak "unexpected"
-# ones the QEMU images keep; and the board settings a build takes are checked: a gain the
+# The ODrive v3 drive images as they will be flashed: the digital-loop image's interrupt
+# vectors 18, 19 and 20 are the drive's handlers (the fast current interrupt, the CAN
+# wake-ups), not the weak "unexpected" ones the QEMU images keep, and the external-loop image's
+# 19 and 20; and the board settings a build takes are checked: a gain the
 # DRV8301 does not have or a value that is not a number refused when configuring, a value out
 # of its range refused by the compiler, with the setting's name.
 function(vector_of elf irq out)
@@ -48,9 +49,27 @@ foreach(pair "18;adc_handler" "19;can1_tx_handler" "20;can1_rx0_handler")
   endif()
 endforeach()
 
+# The external-loop image: its CAN vectors the drive's handlers, the ADC's the weak one (it has
+# no fast interrupt, and never enables the ADC's).
+set(external ${BUILD}/bin/slimo-odrive-v3-external-loop.elf)
+foreach(pair "19;can1_tx_handler" "20;can1_rx0_handler")
+  list(GET pair 0 irq)
+  list(GET pair 1 name)
+  vector_of(${external} ${irq} vector)
+  symbol_of(${external} ${name} address kind)
+  if(NOT kind STREQUAL "T" OR NOT vector STREQUAL address)
+    message(FATAL_ERROR "the external-loop image's IRQ ${irq} is ${vector}, its ${name} ${address} (${kind})")
+  endif()
+endforeach()
+symbol_of(${external} adc_handler address kind)
+if(NOT kind STREQUAL "W")
+  message(FATAL_ERROR "the external-loop image defines adc_handler: it has no fast interrupt")
+endif()
+
 # Configuring: refusals with the setting's name.
 foreach(bad "SLIMO_ODRIVE_SHUNT_GAIN=30;the DRV8301 has 10, 20, 40 or 80"
-            "SLIMO_ODRIVE_CURRENT_BASE_A=ten;is not a positive number")
+            "SLIMO_ODRIVE_CURRENT_BASE_A=ten;is not a positive number"
+            "SLIMO_ODRIVE_DAC_FULL_SCALE=-1;is not a positive number")
   list(GET bad 0 setting)
   list(GET bad 1 expected)
   execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${BUILD}-refused
@@ -65,7 +84,7 @@ endforeach()
 
 # Compiling: a value out of range names itself; the defaults compile.
 foreach(bad "SLIMO_ODRIVE_CURRENT_RATE_HZ=200000" "SLIMO_ODRIVE_DELTA_SH=1.5"
-            "SLIMO_ODRIVE_DEAD_TIME_S=1e-3")
+            "SLIMO_ODRIVE_DEAD_TIME_S=1e-3" "SLIMO_ODRIVE_DAC_FULL_SCALE=20")
   string(REGEX REPLACE "=.*" "" name "${bad}")
   execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only -I${SOURCE} -D${bad} -x c++
                           ${SOURCE}/hal/odrive_v3/axis_settings.hpp
