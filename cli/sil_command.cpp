@@ -295,21 +295,26 @@ std::vector<sil::TimedValue> torque_of(const Run& run, const plant_models::Plant
 
 // The digital loop a run asks for ([run] current_loop, --current-loop), or none (the analog
 // loop of its mode).
-std::optional<double> digital_rate(const parameters::RunFields& f) {
+parameters::CurrentLoopChoice current_loop_choice(const parameters::RunFields& f) {
   const std::string& text = f.current_loop.value();
   const auto choice = parameters::parse_current_loop(text);
   if (const auto* why = std::get_if<std::string>(&choice)) {
     throw std::runtime_error(fmt::format(
         "{}: {}", parameters::source_of(f.origins, "current_loop", "--current-loop", text), *why));
   }
-  return std::get<parameters::CurrentLoopChoice>(choice).digital_rate;
+  return std::get<parameters::CurrentLoopChoice>(choice);
+}
+
+std::optional<double> digital_rate(const parameters::RunFields& f) {
+  return current_loop_choice(f).digital_rate;
 }
 
 // The fully digital sliding mode in place of hybrid-real's comparator, when the run asks for
 // it: its ADC checked against the rate and against the current limit it must read.
 void apply_current_loop(const parameters::RunFields& f, sil::SimulationMode mode,
                         const firmware::ParameterSet& p, sil::CurrentLoopSettings& loop) {
-  const std::optional<double> rate = digital_rate(f);
+  const parameters::CurrentLoopChoice choice = current_loop_choice(f);
+  const std::optional<double> rate = choice.digital_rate;
   if (!rate) {
     return;
   }
@@ -322,6 +327,7 @@ void apply_current_loop(const parameters::RunFields& f, sil::SimulationMode mode
   }
   sil::DigitalCurrentLoop& d = loop.digital;
   d.sample_rate = *rate;
+  d.pwm = choice.pwm;
   d.adc_bits = f.adc_bits.value();
   d.adc_full_scale = f.adc_full_scale.value();
   d.adc_delay = f.adc_delay.value();

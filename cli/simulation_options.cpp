@@ -288,7 +288,9 @@ void SimulationOptions::add_to(CLI::App& cmd, bool run_outputs) {
   cmd.add_option("--current-loop", given.current_loop,
                  "analog (the mode's emulated analog loop) or digital:FS: the fully digital "
                  "sliding mode of a board without the analog loop, the current sampled at FS "
-                 "Hz by the ADC below and the bridge switched by the sampled law (hybrid-real)")
+                 "Hz by the ADC below and the bridge switched by the sampled law (hybrid-real); "
+                 "or digital-pwm:FS: the same law selecting the +-96 % duty of a fixed-frequency "
+                 "PWM whose updates come at FS Hz (the carrier at FS/2)")
       ->default_str(*d.run.current_loop);
   cmd.add_option("--adc-bits", given.adc_bits, "digital loop: the current ADC's bits")
       ->default_str(fmt::format("{}", *d.run.adc_bits));

@@ -11,11 +11,13 @@ namespace slimo::parameters {
 namespace {
 
 constexpr std::string_view kDigital = "digital:";
+constexpr std::string_view kDigitalPwm = "digital-pwm:";
 
 std::string usage() {
   return fmt::format(
-      "use \"analog\" (the mode's analog loop) or \"digital:FS\" (the current sampled at FS Hz, "
-      "{:g} to {:g}, such as digital:40000)",
+      "use \"analog\" (the mode's analog loop), \"digital:FS\" (the current sampled at FS Hz, "
+      "{:g} to {:g}, such as digital:40000) or \"digital-pwm:FS\" (the same law selecting a "
+      "fixed-frequency PWM's duty, its updates at FS Hz)",
       kMinCurrentSampleRate, kMaxCurrentSampleRate);
 }
 
@@ -25,10 +27,11 @@ std::variant<CurrentLoopChoice, std::string> parse_current_loop(std::string_view
   if (text == "analog") {
     return CurrentLoopChoice{};
   }
-  if (!text.starts_with(kDigital)) {
+  const bool pwm = text.starts_with(kDigitalPwm);
+  if (!pwm && !text.starts_with(kDigital)) {
     return fmt::format("unknown current loop \"{}\": {}", text, usage());
   }
-  const std::string_view number = text.substr(kDigital.size());
+  const std::string_view number = text.substr(pwm ? kDigitalPwm.size() : kDigital.size());
   double rate = 0.0;
   const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), rate);
   if (error != std::errc{} || end != number.data() + number.size() || number.empty()) {
@@ -37,7 +40,7 @@ std::variant<CurrentLoopChoice, std::string> parse_current_loop(std::string_view
   if (!(rate >= kMinCurrentSampleRate && rate <= kMaxCurrentSampleRate)) {
     return fmt::format("\"{}\": the sampling rate is out of range; {}", text, usage());
   }
-  return CurrentLoopChoice{rate};
+  return CurrentLoopChoice{rate, pwm};
 }
 
 double adc_largest_reading(int bits, double full_scale) {

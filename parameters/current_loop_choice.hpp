@@ -5,6 +5,8 @@
 //                 hybrid-pwm, the ideal loop of hybrid-ideal)
 //   "digital:FS"  the fully digital sliding mode, the current sampled at FS Hz
 //                 (sil/hysteresis_current_loop.hpp), in place of hybrid-real's comparator
+//   "digital-pwm:FS"  the same law selecting the duty of a fixed-frequency PWM whose
+//                 updates come at FS Hz (the carrier at FS/2, one sample a period)
 #pragma once
 
 #include <optional>
@@ -24,6 +26,7 @@ inline constexpr double kMaxAdcFullScale = 1000.0;  // per-unit current
 
 struct CurrentLoopChoice {
   std::optional<double> digital_rate;  // Hz; none: the analog loop
+  bool pwm = false;                    // digital-pwm: the law selects a fixed-frequency duty
 };
 
 // What `text` names, or the reason it names nothing.

@@ -11,7 +11,7 @@
 //                (a limit: a per-unit number, or a string with a unit, "2.5A", "3000rpm", "1.5Nm")
 //   [run]        mode, duration, speed ("difference", "observer", "ideal"), delay,
 //                dac_bits, dac_full_scale, in_position_band (counts), current_loop
-//                ("analog", "digital:FS"), adc_bits, adc_full_scale, adc_delay
+//                ("analog", "digital:FS", "digital-pwm:FS"), adc_bits, adc_full_scale, adc_delay
 //   [[setpoint]] t, value        (theta_c, or n_c for the speed structure)
 //   [[torque]]   t, value        (resistant torque steps)
 //   [output]     trace, plot, trace_rate, trace_events, json, units ("pu" or "si")

@@ -211,8 +211,7 @@ class HybridRun {
   // changes at the edges), with the same state, so a run that keeps no trace needs one of
   // the two for its metrics, not both (a third of a PWM run's rows). A trace keeps both.
   [[nodiscard]] bool followed_by_time_event_row(double t_end) const {
-    return t_ == t_end && t_end < s_.duration && loop_.settings().kind == CurrentLoopKind::Pwm &&
-           !recorder_.wants_signals();
+    return t_ == t_end && t_end < s_.duration && loop_.pwm_edges() && !recorder_.wants_signals();
   }
 
   // u_eq = -a (A x + g0) / (a B) (1.15), from terms kept by refresh().
@@ -293,7 +292,7 @@ class HybridRun {
     // A digital loop's sample or decision; the row of a changed bridge level is a switching.
     const bool digital_switched = loop_.on_time(t_, law_, plant_model_->state());
     dirty_ = true;  // a PWM edge, a new w_1 or bridge state after the firmware step
-    if (loop_.settings().kind == CurrentLoopKind::Pwm || digital_switched) {
+    if (loop_.pwm_edges() || digital_switched) {
       record();
     }
   }

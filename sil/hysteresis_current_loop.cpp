@@ -47,6 +47,12 @@ bool HysteresisCurrentLoop::on_time(double t, const SwitchingLaw& law,
     return false;
   }
   const int before = comparator_;
+  if (s_.digital.pwm) {
+    if (t >= next_sample_) {
+      pwm_update(law, x);
+    }
+    return comparator_ != before;
+  }
   if (t >= decision_time_) {
     comparator_ = decision_ != 0 ? decision_ : comparator_;
     decision_time_ = std::numeric_limits<double>::infinity();
@@ -57,18 +63,53 @@ bool HysteresisCurrentLoop::on_time(double t, const SwitchingLaw& law,
   return comparator_ != before;
 }
 
+namespace {
+
+// The firmware's own law on the ADC's code of i (firmware/digital_current_loop.hpp): the
+// hybrid loop's s = w_1 - k_i i, w_1 = law.b, k_i = -law.a(i). The level it decides, or 0 to
+// keep `comparator`.
+int sampled_decision(const CurrentLoopSettings& s, const SwitchingLaw& law,
+                     const plant_models::StateVector& x, int comparator) {
+  constexpr auto kI = plant_models::SwitchedPlant::kI;
+  const firmware::CurrentSensing sensing{static_cast<float>(s.digital.step()), 0,
+                                         static_cast<float>(-law.a(kI)),
+                                         static_cast<float>(s.delta_sh)};
+  const auto held = comparator > 0 ? firmware::BridgeLevel::Max : firmware::BridgeLevel::Min;
+  const firmware::BridgeLevel level = firmware::digital_current_decision(
+      sensing, static_cast<float>(law.b), s.digital.code(x(kI)), held);
+  return level == held ? 0 : static_cast<int>(level);
+}
+
+}  // namespace
+
+// A digital PWM's update: the duty decided at the last sample is loaded (the preload), and at
+// the middle of the longer pulse the current is sampled for the next.
+void HysteresisCurrentLoop::pwm_update(const SwitchingLaw& law,
+                                       const plant_models::StateVector& x) {
+  comparator_ = decision_ != 0 ? decision_ : comparator_;
+  decision_ = 0;
+  const bool bottom = sample_ % 2 == 0;
+  if (bottom == (comparator_ > 0)) {
+    decision_ = sampled_decision(s_, law, x, comparator_);
+  }
+  next_sample_ = sample_time(++sample_);
+}
+
+double HysteresisCurrentLoop::next_pwm_edge(double t) const {
+  const double half_high = 0.25 * (1.0 + comparator_ * s_.pwm_duty);
+  const double periods = 0.5 * (t * s_.digital.sample_rate - s_.digital.sample_phase);
+  const double start = floor_exact(periods);
+  const double phase = periods - start;
+  const double next = phase < half_high         ? start + half_high
+                      : phase < 1.0 - half_high ? start + 1.0 - half_high
+                                                : start + 1.0 + half_high;
+  const double edge = (2.0 * next + s_.digital.sample_phase) / s_.digital.sample_rate;
+  return edge > t ? edge : t + 1e-12;  // strictly later, as the analog PWM's
+}
+
 void HysteresisCurrentLoop::take_sample(double t, const SwitchingLaw& law,
                                         const plant_models::StateVector& x) {
-  // The firmware's own law on the ADC's code of i (firmware/digital_current_loop.hpp): the
-  // hybrid loop's s = w_1 - k_i i, w_1 = law.b, k_i = -law.a(i).
-  constexpr auto kI = plant_models::SwitchedPlant::kI;
-  const firmware::CurrentSensing sensing{static_cast<float>(s_.digital.step()), 0,
-                                         static_cast<float>(-law.a(kI)),
-                                         static_cast<float>(s_.delta_sh)};
-  const auto held = comparator_ > 0 ? firmware::BridgeLevel::Max : firmware::BridgeLevel::Min;
-  const firmware::BridgeLevel level = firmware::digital_current_decision(
-      sensing, static_cast<float>(law.b), s_.digital.code(x(kI)), held);
-  decision_ = level == held ? 0 : static_cast<int>(level);
+  decision_ = sampled_decision(s_, law, x, comparator_);
   next_sample_ = sample_time(++sample_);
   if (s_.digital.adc_delay > 0.0) {
     decision_time_ = t + s_.digital.adc_delay;
@@ -78,6 +119,9 @@ void HysteresisCurrentLoop::take_sample(double t, const SwitchingLaw& law,
 }
 
 double HysteresisCurrentLoop::next_edge(double t) const {
+  if (digital_pwm()) {
+    return std::min(next_sample_, next_pwm_edge(t));
+  }
   if (s_.kind == CurrentLoopKind::Digital) {
     return std::min(next_sample_, decision_time_);
   }

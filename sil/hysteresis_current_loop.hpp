@@ -13,6 +13,12 @@
 //          sample_rate; after adc_delay (conversion and interrupt) the bridge takes u_max if
 //          the sampled s >= +Delta_sh, u_min if <= -Delta_sh, else keeps its state. The bridge
 //          changes at most once a sample: f_c <= sample_rate / 2.
+//          With `pwm`, the thesis bench's fixed-frequency drive (1.6.3) on samples: a
+//          centre-aligned PWM whose updates come at sample_rate (the carrier at half of it,
+//          its bottom at the even updates) has the duty (1 + c pwm_duty) / 2 at u_max, c = +-1
+//          the law's last level; the current is sampled once a carrier period, at the
+//          update in the middle of the longer pulse (the bottom for c = +1, the top for -1),
+//          and the level decided there takes effect at the next update (the timer's preload).
 //
 // The switching law is an affine function of the state, s = a x + b: w_1 - k_i i for the
 // hybrid controller (w_1 from the DAC), the whole -k^T x + k_w w of the continuous one. The
@@ -52,6 +58,7 @@ struct DigitalCurrentLoop {
   double adc_full_scale = 4.0;  // per-unit current at the largest code
   double adc_delay = 2e-6;      // s: the sample to the bridge's new state, below 1 / sample_rate
   double sample_phase = 0.37;   // samples at t = 0 of a period (asynchronous to T_E)
+  bool pwm = false;             // the law selects a fixed-frequency PWM's duty (digital-pwm)
   // The ADC's code of the current i: rounded to its step, clamped to its codes; its reading.
   [[nodiscard]] std::int32_t code(double i) const;
   [[nodiscard]] double reading(double i) const;
@@ -108,11 +115,26 @@ class HysteresisCurrentLoop {
   [[nodiscard]] bool sliding() const { return sliding_; }
   [[nodiscard]] int comparator() const { return comparator_; }  // +1 or -1
   [[nodiscard]] const CurrentLoopSettings& settings() const { return s_; }
+  // Whether the bridge switches at time events of its own (a PWM's edges).
+  [[nodiscard]] bool pwm_edges() const { return s_.kind == CurrentLoopKind::Pwm || digital_pwm(); }
 
  private:
+  [[nodiscard]] bool digital_pwm() const {
+    return s_.kind == CurrentLoopKind::Digital && s_.digital.pwm;
+  }
+  // The digital PWM's position in its carrier period, [0, 1) from a bottom (even update).
+  [[nodiscard]] double carrier_phase(double t) const {
+    const double periods = 0.5 * (t * s_.digital.sample_rate - s_.digital.sample_phase);
+    return periods - floor_exact(periods);
+  }
   // The bridge level of the real and pwm variants; inline, as a run asks for it at every
   // switching.
   [[nodiscard]] double level(double t) const {
+    if (digital_pwm()) {  // u_max within (1 + c d) / 4 of a period around each bottom
+      const double half_high = 0.25 * (1.0 + comparator_ * s_.pwm_duty);
+      const double phase = carrier_phase(t);
+      return phase < half_high || phase >= 1.0 - half_high ? s_.u_max : s_.u_min;
+    }
     if (s_.kind != CurrentLoopKind::Pwm) {
       return comparator_ > 0 ? s_.u_max : s_.u_min;
     }
@@ -128,6 +150,8 @@ class HysteresisCurrentLoop {
   CurrentLoopSettings s_;
   // The digital loop's next sample and its pending decision (0: keep the bridge's state).
   void take_sample(double t, const SwitchingLaw& law, const plant_models::StateVector& x);
+  void pwm_update(const SwitchingLaw& law, const plant_models::StateVector& x);
+  [[nodiscard]] double next_pwm_edge(double t) const;
   [[nodiscard]] double sample_time(long k) const {
     return (static_cast<double>(k) + s_.digital.sample_phase) / s_.digital.sample_rate;
   }

@@ -16,10 +16,11 @@ set(SLIMO_ODRIVE_SHUNT_GAIN 40 CACHE STRING "the DRV8301's shunt amplifier gain 
 set(SLIMO_ODRIVE_SHUNT_OHM 0.0005 CACHE STRING "the board's shunt [ohm] (v3.5, v3.6: 0.0005)")
 set(SLIMO_ODRIVE_CURRENT_BASE_A 10 CACHE STRING "the per-unit current base [A]: the motor's rated current")
 set(SLIMO_ODRIVE_DELTA_SH 0.1 CACHE STRING "the digital loop's hysteresis half-width (per-unit), 0..1")
+set(SLIMO_ODRIVE_PWM_DUTY 0 CACHE STRING "0: the digital loop forces the bridge; in (0, 1): it selects the duty (1 +- d) / 2 of a fixed-frequency PWM (the thesis bench's 0.96)")
 set(SLIMO_ODRIVE_DAC_FULL_SCALE 1.25 CACHE STRING "w_1 (per-unit) at the DAC's upper rail in the external-loop image, 0..16")
 foreach(setting SLIMO_ODRIVE_CURRENT_RATE_HZ SLIMO_ODRIVE_DEAD_TIME_S SLIMO_ODRIVE_SHUNT_GAIN
                 SLIMO_ODRIVE_SHUNT_OHM SLIMO_ODRIVE_CURRENT_BASE_A SLIMO_ODRIVE_DELTA_SH
-                SLIMO_ODRIVE_DAC_FULL_SCALE)
+                SLIMO_ODRIVE_PWM_DUTY SLIMO_ODRIVE_DAC_FULL_SCALE)
   if(NOT "${${setting}}" MATCHES "^[0-9]+(\\.[0-9]*)?([eE][-+]?[0-9]+)?$")
     message(FATAL_ERROR "${setting} = '${${setting}}' is not a positive number")
   endif()
@@ -29,7 +30,8 @@ if(NOT SLIMO_ODRIVE_SHUNT_GAIN MATCHES "^(10|20|40|80)$")
 endif()
 slimo_board_image(slimo-odrive-v3 "drive_main.cpp;can_interrupts.cpp")
 foreach(setting SLIMO_ODRIVE_CURRENT_RATE_HZ SLIMO_ODRIVE_DEAD_TIME_S SLIMO_ODRIVE_SHUNT_GAIN
-                SLIMO_ODRIVE_SHUNT_OHM SLIMO_ODRIVE_CURRENT_BASE_A SLIMO_ODRIVE_DELTA_SH)
+                SLIMO_ODRIVE_SHUNT_OHM SLIMO_ODRIVE_CURRENT_BASE_A SLIMO_ODRIVE_DELTA_SH
+                SLIMO_ODRIVE_PWM_DUTY)
   target_compile_definitions(slimo-odrive-v3 PRIVATE ${setting}=${${setting}})
 endforeach()
 

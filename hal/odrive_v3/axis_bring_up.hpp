@@ -21,6 +21,7 @@
 #include "hal/odrive_v3/clock_tree.hpp"
 #include "hal/odrive_v3/gpio.hpp"
 #include "hal/odrive_v3/injected_adc.hpp"
+#include "hal/odrive_v3/pwm_current_loop.hpp"
 
 namespace slimo::hal::odrive_v3 {
 
@@ -112,7 +113,13 @@ AxisState bring_up_axis(Parts& p, const AxisSettings& s = kAxis) {
   if (const BringUp board = start_board(p, kM0Pins); board != BringUp::Ready) {
     return {board, {}};
   }
-  p.pwm.start(s.current_rate_hz, s.dead_time_s);
+  if (s.pwm_duty > 0.0F) {  // the PWM at u_min's duty until the law decides
+    const std::uint32_t arr = BridgePwm<cortex_m::MemoryMapped>::period_ticks(s.current_rate_hz);
+    p.pwm.start_fixed_frequency(s.current_rate_hz, s.dead_time_s,
+                                PwmCompare::of(arr, s.pwm_duty).at_min);
+  } else {
+    p.pwm.start(s.current_rate_hz, s.dead_time_s);
+  }
   p.adc.start(m0_pins::kShuntB, m0_pins::kShuntC);
   p.motor.start();
   p.load.start();

@@ -1,7 +1,8 @@
 // Axis M0's settings in the drive image, fixed when the image is built (the CMake cache
 // variables of hal/odrive_v3/CMakeLists.txt, each checked there and again here): the current
 // loop's sampling rate and the bridge's dead time, the DRV8301's shunt amplifier gain, the
-// board's shunt, the per-unit current base, and the digital loop's hysteresis half-width; and
+// board's shunt, the per-unit current base, the digital loop's hysteresis half-width and its
+// bridge drive (forced, or a fixed-frequency PWM's duty); and
 // the second configuration's DAC full scale (external_loop.hpp).
 // From them the ADC code's per-unit current: 3.3 V over 4096 codes, over R_shunt G, over I_base;
 // zero current at mid-scale (the amplifier's reference is V_REF / 2, DRV8301 datasheet 7.3.6).
@@ -31,6 +32,9 @@
 #ifndef SLIMO_ODRIVE_DELTA_SH
 #define SLIMO_ODRIVE_DELTA_SH 0.1
 #endif
+#ifndef SLIMO_ODRIVE_PWM_DUTY
+#define SLIMO_ODRIVE_PWM_DUTY 0.0
+#endif
 #ifndef SLIMO_ODRIVE_DAC_FULL_SCALE
 #define SLIMO_ODRIVE_DAC_FULL_SCALE 1.25
 #endif
@@ -40,6 +44,9 @@ namespace slimo::hal::odrive_v3 {
 struct AxisSettings {
   float current_rate_hz = 0.0F;  // the fast interrupt's rate: one sample a TIM1 update
   float dead_time_s = 0.0F;
+  // 0: the law forces the bridge at its samples (fast_current_loop.hpp); in (0, 1): the
+  // law selects the duty (1 +- pwm_duty) / 2 of a fixed-frequency PWM (pwm_current_loop.hpp).
+  float pwm_duty = 0.0F;
   Drv8301Settings gate_driver{};
   firmware::CurrentSensing sensing{};  // k_i: the parameter set's, set when it arrives
 };
@@ -58,6 +65,7 @@ constexpr AxisSettings axis_settings() {
   AxisSettings s;
   s.current_rate_hz = static_cast<float>(SLIMO_ODRIVE_CURRENT_RATE_HZ);
   s.dead_time_s = static_cast<float>(SLIMO_ODRIVE_DEAD_TIME_S);
+  s.pwm_duty = static_cast<float>(SLIMO_ODRIVE_PWM_DUTY);
   s.gate_driver.gain = shunt_gain(SLIMO_ODRIVE_SHUNT_GAIN);
   const double amps_per_code =
       kAdcVolts / kAdcCodes / (SLIMO_ODRIVE_SHUNT_OHM * SLIMO_ODRIVE_SHUNT_GAIN);
@@ -86,6 +94,8 @@ static_assert(SLIMO_ODRIVE_CURRENT_BASE_A > 0.0 && SLIMO_ODRIVE_CURRENT_BASE_A <
               "SLIMO_ODRIVE_CURRENT_BASE_A must be within 0 .. 200 A");
 static_assert(SLIMO_ODRIVE_DELTA_SH > 0.0 && SLIMO_ODRIVE_DELTA_SH < 1.0,
               "SLIMO_ODRIVE_DELTA_SH must be within 0 .. 1 (per-unit)");
+static_assert(SLIMO_ODRIVE_PWM_DUTY >= 0.0 && SLIMO_ODRIVE_PWM_DUTY < 1.0,
+              "SLIMO_ODRIVE_PWM_DUTY must be within 0 .. 1 (0: the bridge forced by the law)");
 static_assert(SLIMO_ODRIVE_DAC_FULL_SCALE > 0.0 && SLIMO_ODRIVE_DAC_FULL_SCALE <= 16.0,
               "SLIMO_ODRIVE_DAC_FULL_SCALE must be within 0 .. 16 (per-unit)");
 

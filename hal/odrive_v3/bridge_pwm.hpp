@@ -6,8 +6,13 @@
 // mode 1), it issues an update at each end (TRGO, MMS = 010) that starts ADC1's injected
 // conversion, so the current is sampled every ARR ticks of the 168 MHz timer clock. The
 // bridge is enabled by the main output enable (BDTR.MOE); off, every output rests low (OSSI,
-// OISx = 0): all four transistors off. Phase A's channel 1 stays disabled and its pins are
-// GPIO outputs held low (gpio.hpp): its two transistors never conduct.
+// OISx = 0): all four transistors off. The fixed-frequency variant (start_fixed_frequency,
+// pwm_current_loop.hpp) runs the channels as a bipolar PWM instead: channel 2 in PWM mode 1
+// and channel 3 in PWM mode 2 on the same compare value, so that phase B is high and C low
+// (u_max) while the counter is below CCR — a pulse of CCR / ARR of each period centred on the
+// counter's bottom — and the opposite around its top; CCR preloaded, loaded at each update. Phase
+// A's channel 1 stays disabled and its pins are GPIO outputs held low (gpio.hpp): its two
+// transistors never conduct.
 //
 // A template over the register access (hal/cortex_m/register_block.hpp).
 #pragma once
@@ -26,6 +31,12 @@ inline constexpr std::uint32_t kCr2 = 0x04;
 inline constexpr std::uint32_t kEgr = 0x14;
 inline constexpr std::uint32_t kCcer = 0x20;
 inline constexpr std::uint32_t kArr = 0x2C;
+inline constexpr std::uint32_t kCcr2 = 0x38;
+inline constexpr std::uint32_t kCcr3 = 0x3C;
+inline constexpr std::uint32_t kCr1Down = 1U << 4U;  // DIR, read only in centre-aligned mode
+// Channel 2 in PWM mode 1 (OC2M = 110) and channel 3 in PWM mode 2 (OC3M = 111), preloaded.
+inline constexpr std::uint32_t kCcmr1PhaseBPwm = (6U << 12U) | (1U << 11U);
+inline constexpr std::uint32_t kCcmr2PhaseCPwm = (7U << 4U) | (1U << 3U);
 inline constexpr std::uint32_t kBdtr = 0x44;
 inline constexpr std::uint32_t kCr1Enable = 1U << 0U;
 inline constexpr std::uint32_t kCr1CentreAligned1 = 1U << 5U;  // CMS = 01
@@ -68,13 +79,33 @@ class BridgePwm {
   void start(float sample_hz, float dead_time_s) {
     r_.write(tim1::kCr1, 0);
     r_.write(tim1::kBdtr, tim1::kBdtrOssi | tim1::kBdtrOssr | dead_time_code(dead_time_s));
-    r_.write(tim1::kArr, static_cast<std::uint32_t>(std::lround(tim1::kClockHz / sample_hz)));
+    r_.write(tim1::kArr, period_ticks(sample_hz));
     r_.write(pwm::kCcmr1, pwm::kPhaseBLow);  // u_min
     r_.write(pwm::kCcmr2, pwm::kPhaseCHigh);
     r_.write(tim1::kCcer, tim1::kCcerBridge);
     r_.write(tim1::kCr2, tim1::kCr2UpdateTrgo);
     r_.write(tim1::kEgr, 1U);  // UG: ARR and the dead time loaded now
     r_.write(tim1::kCr1, tim1::kCr1CentreAligned1 | tim1::kCr1Enable);
+  }
+
+  // The same timer for a bipolar PWM at half `sample_hz` (its updates, at both ends of a
+  // period, still start the current's sampling), the compare value `compare` of ARR = 168 MHz /
+  // sample_hz ticks; the bridge off.
+  void start_fixed_frequency(float sample_hz, float dead_time_s, std::uint32_t compare) {
+    r_.write(tim1::kCr1, 0);
+    r_.write(tim1::kBdtr, tim1::kBdtrOssi | tim1::kBdtrOssr | dead_time_code(dead_time_s));
+    r_.write(tim1::kArr, period_ticks(sample_hz));
+    r_.write(pwm::kCcmr1, tim1::kCcmr1PhaseBPwm);
+    r_.write(pwm::kCcmr2, tim1::kCcmr2PhaseCPwm);
+    r_.write(tim1::kCcr2, compare);
+    r_.write(tim1::kCcr3, compare);
+    r_.write(tim1::kCcer, tim1::kCcerBridge);
+    r_.write(tim1::kCr2, tim1::kCr2UpdateTrgo);
+    r_.write(tim1::kEgr, 1U);  // UG: ARR, the compare values and the dead time loaded now
+    r_.write(tim1::kCr1, tim1::kCr1CentreAligned1 | tim1::kCr1Enable);
+  }
+  static std::uint32_t period_ticks(float sample_hz) {
+    return static_cast<std::uint32_t>(std::lround(tim1::kClockHz / sample_hz));
   }
 
   // hal::BridgeEnable: the main output enable.

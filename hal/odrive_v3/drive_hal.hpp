@@ -1,8 +1,9 @@
 // The hal::DriveHal of the ODrive v3 drive image (drive_main.cpp, slimo-odrive-v3.elf): axis
 // M0's hardware behind the firmware's interfaces, on the board's registers.
 //  - motor and load encoders: TIM3 and TIM4 in encoder mode (quadrature_encoder.hpp);
-//  - the current reference: w_1 handed to the fast current interrupt (fast_current_loop.hpp),
-//    the digital sliding mode at the PWM's rate, in the place of the thesis' DAC;
+//  - the current reference: w_1 handed to the fast current interrupt, the digital sliding
+//    mode at the PWM's rate, in the place of the thesis' DAC: forcing the bridge
+//    (fast_current_loop.hpp) or selecting a fixed-frequency PWM's duty (pwm_current_loop.hpp);
 //  - the bridge: TIM1's main output enable, refused while the bring-up failed;
 //  - the fault input: the DRV8301's nFAULT (PD2, low on a trip, its latch released by the
 //    drive's clear_faults) or a failed bring-up;
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 
 #include "firmware/parameter_set.hpp"
 #include "hal/cortex_m/register_block.hpp"
@@ -24,12 +26,27 @@
 #include "hal/odrive_v3/gpio.hpp"
 #include "hal/odrive_v3/injected_adc.hpp"
 #include "hal/odrive_v3/power_stage.hpp"
+#include "hal/odrive_v3/pwm_current_loop.hpp"
 #include "hal/odrive_v3/quadrature_encoder.hpp"
 #include "hal/odrive_v3/spi.hpp"
 
 namespace slimo::hal::odrive_v3 {
 
-using BoardFastLoop = FastCurrentLoop<Mm, Mm>;
+// The fast interrupt the build chose (SLIMO_ODRIVE_PWM_DUTY): the bridge forced by the law, or
+// the law selecting a fixed-frequency PWM's duty.
+inline constexpr bool kFixedFrequency = kAxis.pwm_duty > 0.0F;
+using BoardFastLoop =
+    std::conditional_t<kFixedFrequency, PwmCurrentLoop<Mm, Mm>, FastCurrentLoop<Mm, Mm>>;
+
+template <class Loop = BoardFastLoop>  // a template: only the chosen branch is compiled
+Loop make_board_fast_loop() {
+  if constexpr (std::is_same_v<Loop, PwmCurrentLoop<Mm, Mm>>) {
+    const std::uint32_t arr = BridgePwm<Mm>::period_ticks(kAxis.current_rate_hz);
+    return Loop{Mm{adc::kAdc1}, Mm{pwm::kTim1}, kAxis.sensing, PwmCompare::of(arr, kAxis.pwm_duty)};
+  } else {
+    return Loop{Mm{adc::kAdc1}, Mm{pwm::kTim1}, kAxis.sensing};
+  }
+}
 
 // The current interrupt's loop, for ADC_IRQHandler (drive_main.cpp).
 inline BoardFastLoop* g_fast_loop = nullptr;
@@ -100,7 +117,7 @@ class OdriveDriveHal : public DriveServices {
  private:
   AxisParts parts_;
   AxisState axis_;
-  BoardFastLoop fast_loop_{Mm{adc::kAdc1}, Mm{pwm::kTim1}, kAxis.sensing};
+  BoardFastLoop fast_loop_ = make_board_fast_loop();
   DigitalCurrentReference reference_{fast_loop_};
   GatedBridge<Mm> bridge_{parts_.pwm, axis_.result};
   PowerStageFaults<Mm, GateDriver> faults_{parts_.port_d, parts_.drv, axis_.result};

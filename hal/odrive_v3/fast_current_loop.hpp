@@ -37,11 +37,14 @@ inline constexpr std::uint32_t kPhaseCHigh = kForceActive << 4U;
 inline constexpr std::uint32_t kPhaseCLow = kForceInactive << 4U;
 }  // namespace pwm
 
-template <cortex_m::RegisterBlock Adc, cortex_m::RegisterBlock Pwm>
-class FastCurrentLoop {
+// What both variants of the fast interrupt share (this one, which forces the bridge, and the
+// fixed-frequency PWM of pwm_current_loop.hpp): the T_E step's w_1, the sensing with its k_i
+// and the shunts' zeros, the level last decided, and the law on the shunt that conducts at it.
+template <cortex_m::RegisterBlock Adc>
+class SampledCurrentLaw {
  public:
-  FastCurrentLoop(Adc adc, Pwm tim1, const firmware::CurrentSensing& sensing)
-      : adc_(adc), tim1_(tim1), sensing_(sensing) {}
+  SampledCurrentLaw(Adc adc, const firmware::CurrentSensing& sensing)
+      : adc_(adc), sensing_(sensing) {}
 
   // The T_E step's current reference (a float store is one instruction: the interrupt reads
   // the last one whole).
@@ -57,22 +60,41 @@ class FastCurrentLoop {
     mirror_ = offset_b + offset_c;
   }
 
-  // The end of the injected conversion.
-  void on_conversion() {
+  [[nodiscard]] firmware::BridgeLevel level() const { return level_; }
+
+ protected:
+  // The sampled law (5.6) on the current of the low side that conducts at level_.
+  [[nodiscard]] firmware::BridgeLevel decide() {
     const bool at_max = level_ == firmware::BridgeLevel::Max;
     const auto raw =
         static_cast<std::int32_t>(adc_.read(at_max ? adc::kJdr2 : adc::kJdr1) & 0xFFFFU);
     const std::int32_t code = at_max ? raw : mirror_ - raw;
-    const firmware::BridgeLevel next =
-        firmware::digital_current_decision(sensing_, w1_, code, level_);
-    if (next != level_) {
-      force(next);
-      level_ = next;
-    }
-    adc_.write(adc::kSr, ~adc::kSrJeoc);
+    return firmware::digital_current_decision(sensing_, w1_, code, level_);
   }
+  void acknowledge() { adc_.write(adc::kSr, ~adc::kSrJeoc); }
 
-  [[nodiscard]] firmware::BridgeLevel level() const { return level_; }
+  Adc adc_;
+  firmware::CurrentSensing sensing_;
+  std::int32_t mirror_ = 2 * sensing_.offset;
+  volatile float w1_ = 0.0F;
+  firmware::BridgeLevel level_ = firmware::BridgeLevel::Min;
+};
+
+template <cortex_m::RegisterBlock Adc, cortex_m::RegisterBlock Pwm>
+class FastCurrentLoop : public SampledCurrentLaw<Adc> {
+ public:
+  FastCurrentLoop(Adc adc, Pwm tim1, const firmware::CurrentSensing& sensing)
+      : SampledCurrentLaw<Adc>(adc, sensing), tim1_(tim1) {}
+
+  // The end of the injected conversion.
+  void on_conversion() {
+    const firmware::BridgeLevel next = this->decide();
+    if (next != this->level_) {
+      force(next);
+      this->level_ = next;
+    }
+    this->acknowledge();
+  }
 
  private:
   // TIM1's two channels at `level`.
@@ -82,12 +104,7 @@ class FastCurrentLoop {
     tim1_.write(pwm::kCcmr2, max ? pwm::kPhaseCLow : pwm::kPhaseCHigh);
   }
 
-  Adc adc_;
   Pwm tim1_;
-  firmware::CurrentSensing sensing_;
-  std::int32_t mirror_ = 2 * sensing_.offset;
-  volatile float w1_ = 0.0F;
-  firmware::BridgeLevel level_ = firmware::BridgeLevel::Min;
 };
 
 }  // namespace slimo::hal::odrive_v3

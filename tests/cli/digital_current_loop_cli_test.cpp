@@ -46,6 +46,19 @@ TEST(DigitalCurrentLoopCli, RunsTheSampledLoopAndSaysWhichLoopRan) {
   EXPECT_TRUE(sil("--mode hybrid-ideal")["current_ripple"].is_null());  // no switching
 }
 
+// digital-pwm:FS, the law selecting a fixed-frequency PWM's duty: the bridge at the carrier's
+// frequency, FS / 2, whatever the law decides; the same checks of the ADC as digital:FS.
+TEST(DigitalCurrentLoopCli, TheFixedFrequencyVariantSwitchesAtTheCarriersRate) {
+  const auto pwm = sil("--current-loop digital-pwm:40000");
+  EXPECT_EQ(pwm["current_loop"], "digital-pwm:40000");
+  EXPECT_EQ(pwm["outcome"], "settled");
+  EXPECT_NEAR(pwm["max_switching_hz"].get<double>(), 20000.0, 200.0);
+  expect_error("sil --current-loop digital-pwm:", "the sampling rate is not a number");
+  expect_error("sil --current-loop digital-pwm:20000 --adc-delay 5e-5",
+               "must be in [0, 1/FS");
+  expect_error("sil --current-loop pwm:20000", "digital-pwm:FS");
+}
+
 TEST(DigitalCurrentLoopCli, TheScenarioKeysAreTheFlags) {
   const fs::path file = fs::path(SLIMO_TEST_OUTPUT_DIR) / "digital_loop.toml";
   std::ofstream(file) << "[run]\ncurrent_loop = \"digital:12000\"\nadc_bits = 10\n"

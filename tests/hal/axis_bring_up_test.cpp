@@ -246,6 +246,22 @@ TEST(AxisBringUp, AFailedBringUpIsNeverResetOverSpi) {
   EXPECT_EQ(bench.b.levels(board::kEnGatePin).size(), en_gate_levels);
 }
 
+// A build with SLIMO_ODRIVE_PWM_DUTY: TIM1 starts as the bipolar PWM at u_min's duty, its
+// gates off until the drive enables the bridge.
+TEST(AxisBringUp, TheFixedFrequencyBuildStartsThePwmAtUMinsDutyWithTheGatesOff) {
+  Bench bench;
+  auto parts = bench.parts(0);
+  board::AxisSettings settings = board::kAxis;
+  settings.pwm_duty = 0.96F;
+  ASSERT_EQ(board::bring_up_axis(parts, settings).result, BringUp::Ready);
+  EXPECT_EQ(bench.tim1.read(board::pwm::kCcmr1), board::tim1::kCcmr1PhaseBPwm);
+  EXPECT_EQ(bench.tim1.read(board::pwm::kCcmr2), board::tim1::kCcmr2PhaseCPwm);
+  EXPECT_EQ(bench.tim1.compare(1), 84U);  // 2 % of ARR = 4200: u_min's duty
+  EXPECT_EQ(bench.tim1.compare(2), 84U);
+  bench.tim1.elapse(50e-6);  // a whole carrier period, counting
+  EXPECT_FALSE(bench.tim1.gates().any());
+}
+
 // The shunts' zeros, measured with the bridge off: phase B's and C's amplifiers each a little
 // off mid-scale, as real ones are; the fast loop counts with them.
 TEST(AxisBringUp, TheShuntsZeroCurrentCodesAreMeasuredWithTheBridgeOff) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "hal/odrive_v3/fast_current_loop.hpp"
+#include "hal/odrive_v3/pwm_current_loop.hpp"
 
 namespace slimo {
 namespace {
@@ -99,6 +100,42 @@ TEST(FastCurrentLoop, EachShuntIsReadAboutItsOwnMeasuredZero) {
   b.adc.regs[board::adc::kJdr1] = 2010 - 140;  // i = 0.28: s = 0.22
   b.loop.on_conversion();
   EXPECT_EQ(b.loop.level(), firmware::BridgeLevel::Max);
+}
+
+// The fixed-frequency variant: the law taken once a period, at the middle of the longer pulse
+// (TIM1's bottom while at u_max, its top while at u_min, told by DIR), a new level's compare
+// value written to both channels' preload; every conversion acknowledged.
+struct PwmBench {
+  Recorder adc, tim1;
+  board::PwmCompare compare{4116, 84};
+  board::PwmCurrentLoop<RecordingBlock, RecordingBlock> loop{
+      RecordingBlock{&adc}, RecordingBlock{&tim1}, {0.002F, 2048, 1.0F, 0.1F}, compare};
+  firmware::BridgeLevel update(bool top, std::uint32_t jdr1, std::uint32_t jdr2) {
+    tim1.regs[board::tim1::kCr1] = top ? board::tim1::kCr1Down : 0U;
+    adc.regs[board::adc::kJdr1] = jdr1;
+    adc.regs[board::adc::kJdr2] = jdr2;
+    loop.on_conversion();
+    return loop.level();
+  }
+};
+
+TEST(PwmCurrentLoop, DecidesOnlyAtTheMiddleOfTheLongerPulse) {
+  PwmBench b;
+  b.loop.set_reference(0.5F);
+  // At u_min (the start): the bottom is the short u_max pulse's middle, not sampled.
+  EXPECT_EQ(b.update(false, 2048, 2048), firmware::BridgeLevel::Min);
+  EXPECT_TRUE(b.tim1.writes.empty());
+  // The top: phase B's shunt, mirrored, reads i = 0: s = 0.5, u_max's duty preloaded.
+  EXPECT_EQ(b.update(true, 2048, 4095), firmware::BridgeLevel::Max);
+  EXPECT_EQ(b.tim1.regs[board::tim1::kCcr2], 4116U);
+  EXPECT_EQ(b.tim1.regs[board::tim1::kCcr3], 4116U);
+  // At u_max the top is skipped, even with a reading that would switch.
+  EXPECT_EQ(b.update(true, 0, 0), firmware::BridgeLevel::Max);
+  // The bottom: phase C's shunt, i = 0.62: s = -0.12, u_min's duty.
+  EXPECT_EQ(b.update(false, 4095, 2048 + 310), firmware::BridgeLevel::Min);
+  EXPECT_EQ(b.tim1.regs[board::tim1::kCcr2], 84U);
+  EXPECT_EQ(b.tim1.writes.size(), 4U);  // two channels, twice
+  EXPECT_EQ(b.adc.writes.size(), 4U);   // every conversion acknowledged
 }
 
 }  // namespace

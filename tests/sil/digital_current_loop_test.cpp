@@ -98,5 +98,56 @@ TEST(DigitalCurrentLoop, ALowerRateOrACoarserAdcWidensTheRipple) {
   EXPECT_GT(ripple(digital(20e3, 2e-6, 4)), at_20k + 0.1);
 }
 
+// digital-pwm: the same law selecting the duty of a fixed-frequency, centre-aligned PWM whose
+// updates come at FS (the carrier at FS/2), the thesis bench's +-96 %.
+sil::HybridSetup digital_pwm(double rate) {
+  sil::HybridSetup s = digital(rate);
+  s.loop.digital.pwm = true;
+  return s;
+}
+
+// The carrier's phase of t, [0, 1) from a bottom (an even update).
+double carrier_phase(double t, double rate) {
+  const double periods = 0.5 * (t * rate - sil::DigitalCurrentLoop{}.sample_phase);
+  return periods - std::floor(periods);
+}
+
+TEST(DigitalPwmCurrentLoop, TheBridgeSwitchesOnlyAtTheCarriersTwoDutiesEdges) {
+  const double rate = 40e3, d = sil::CurrentLoopSettings{}.pwm_duty;
+  const auto r = sil::run_hybrid(digital_pwm(rate));
+  // Every edge of a period centred on the bottom: (1 + d) / 4 or (1 - d) / 4 either side.
+  const std::vector<double> edges{0.25 * (1 - d), 0.25 * (1 + d), 1 - 0.25 * (1 + d),
+                                  1 - 0.25 * (1 - d)};
+  ASSERT_GT(r.switching_times.size(), 10000U);
+  for (const double t : r.switching_times) {
+    if (t == 0.0) {
+      continue;
+    }
+    const double phase = carrier_phase(t, rate);
+    double nearest = 1.0;
+    for (const double e : edges) {
+      nearest = std::min(nearest, std::abs(phase - e));
+    }
+    EXPECT_LT(nearest, 1e-6) << t;
+  }
+  // A fixed frequency: two edges a carrier period, whatever the law decides.
+  EXPECT_NEAR(r.metrics.max_switching_hz, rate / 2.0, 0.01 * rate);
+}
+
+TEST(DigitalPwmCurrentLoop, HoldsTheBenchsMoveAndItsCurrentLimit) {
+  const auto analog = sil::run_hybrid(bench());
+  const auto pwm = sil::run_hybrid(digital_pwm(40e3));
+  ASSERT_TRUE(pwm.metrics.rise_time_s && pwm.metrics.in_position_time_s);
+  EXPECT_NEAR(*pwm.metrics.rise_time_s, *analog.metrics.rise_time_s,
+              0.02 * *analog.metrics.rise_time_s);
+  EXPECT_NEAR(*pwm.metrics.t_hg_s, *analog.metrics.t_hg_s, 0.1 * *analog.metrics.t_hg_s);
+  EXPECT_LT(pwm.metrics.peak_current, 1.1 * analog.metrics.peak_current);
+  // One sample a carrier period, its level applied half a period later: a wider band than the
+  // hysteresis loop's at the same rate, narrower at a higher one.
+  const double ripple = pwm.metrics.current_ripple.value();
+  EXPECT_GT(ripple, sil::run_hybrid(digital(40e3)).metrics.current_ripple.value());
+  EXPECT_LT(sil::run_hybrid(digital_pwm(80e3)).metrics.current_ripple.value(), ripple);
+}
+
 }  // namespace
 }  // namespace slimo

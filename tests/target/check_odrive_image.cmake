@@ -33,38 +33,38 @@ function(symbol_of elf name out kind_out)
   set(${kind_out} ${CMAKE_MATCH_2} PARENT_SCOPE)
 endfunction()
 
-set(drive ${BUILD}/bin/slimo-odrive-v3.elf)
-set(qemu ${BUILD}/bin/slimo-odrive-v3-netduinoplus2.elf)
-foreach(pair "18;adc_handler" "19;can1_tx_handler" "20;can1_rx0_handler")
-  list(GET pair 0 irq)
-  list(GET pair 1 name)
-  vector_of(${drive} ${irq} vector)
-  symbol_of(${drive} ${name} address kind)
-  if(NOT kind STREQUAL "T" OR NOT vector STREQUAL address)
-    message(FATAL_ERROR "the drive image's IRQ ${irq} is ${vector}, its ${name} ${address} (${kind})")
-  endif()
-  symbol_of(${qemu} ${name} address kind)
-  if(NOT kind STREQUAL "W")
-    message(FATAL_ERROR "the netduinoplus2 image defines ${name}: it has no such interrupt")
-  endif()
-endforeach()
+# `elf`'s vector of each "IRQ:handler" is that handler, defined (not the weak default).
+function(expect_own_handlers elf label)
+  foreach(pair ${ARGN})
+    string(REGEX REPLACE ":.*" "" irq "${pair}")
+    string(REGEX REPLACE ".*:" "" name "${pair}")
+    vector_of(${elf} ${irq} vector)
+    symbol_of(${elf} ${name} address kind)
+    if(NOT kind STREQUAL "T" OR NOT vector STREQUAL address)
+      message(FATAL_ERROR "the ${label}'s IRQ ${irq} is ${vector}, its ${name} ${address} (${kind})")
+    endif()
+  endforeach()
+endfunction()
 
-# The external-loop image: its CAN vectors the drive's handlers, the ADC's the weak one (it has
-# no fast interrupt, and never enables the ADC's).
-set(external ${BUILD}/bin/slimo-odrive-v3-external-loop.elf)
-foreach(pair "19;can1_tx_handler" "20;can1_rx0_handler")
-  list(GET pair 0 irq)
-  list(GET pair 1 name)
-  vector_of(${external} ${irq} vector)
-  symbol_of(${external} ${name} address kind)
-  if(NOT kind STREQUAL "T" OR NOT vector STREQUAL address)
-    message(FATAL_ERROR "the external-loop image's IRQ ${irq} is ${vector}, its ${name} ${address} (${kind})")
-  endif()
-endforeach()
-symbol_of(${external} adc_handler address kind)
-if(NOT kind STREQUAL "W")
-  message(FATAL_ERROR "the external-loop image defines adc_handler: it has no fast interrupt")
-endif()
+# `elf` keeps the weak default of each handler named: it has no such interrupt.
+function(expect_weak_handlers elf label)
+  foreach(name ${ARGN})
+    symbol_of(${elf} ${name} address kind)
+    if(NOT kind STREQUAL "W")
+      message(FATAL_ERROR "the ${label} defines ${name}: it has no such interrupt")
+    endif()
+  endforeach()
+endfunction()
+
+set(bin ${BUILD}/bin)
+expect_own_handlers(${bin}/slimo-odrive-v3.elf "drive image"
+                    18:adc_handler 19:can1_tx_handler 20:can1_rx0_handler)
+expect_weak_handlers(${bin}/slimo-odrive-v3-netduinoplus2.elf "netduinoplus2 image"
+                     adc_handler can1_tx_handler can1_rx0_handler)
+# The external-loop image: its CAN vectors the drive's handlers; no fast interrupt.
+expect_own_handlers(${bin}/slimo-odrive-v3-external-loop.elf "external-loop image"
+                    19:can1_tx_handler 20:can1_rx0_handler)
+expect_weak_handlers(${bin}/slimo-odrive-v3-external-loop.elf "external-loop image" adc_handler)
 
 # Configuring: refusals with the setting's name.
 foreach(bad "SLIMO_ODRIVE_SHUNT_GAIN=30;the DRV8301 has 10, 20, 40 or 80"
@@ -84,7 +84,8 @@ endforeach()
 
 # Compiling: a value out of range names itself; the defaults compile.
 foreach(bad "SLIMO_ODRIVE_CURRENT_RATE_HZ=200000" "SLIMO_ODRIVE_DELTA_SH=1.5"
-            "SLIMO_ODRIVE_DEAD_TIME_S=1e-3" "SLIMO_ODRIVE_DAC_FULL_SCALE=20")
+            "SLIMO_ODRIVE_DEAD_TIME_S=1e-3" "SLIMO_ODRIVE_DAC_FULL_SCALE=20"
+            "SLIMO_ODRIVE_PWM_DUTY=1")
   string(REGEX REPLACE "=.*" "" name "${bad}")
   execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only -I${SOURCE} -D${bad} -x c++
                           ${SOURCE}/hal/odrive_v3/axis_settings.hpp

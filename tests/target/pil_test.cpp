@@ -270,7 +270,8 @@ TEST(TargetImage, AFaultExceptionIsRecordedAndResetsTheBoard) {
 
 // Issue 18's bound on the fast current interrupt (hal/odrive_v3/fast_current_loop.hpp): at most
 // 300 instructions a call, so that 40 kHz takes under 8 % of the STM32F405 at 168 MHz. The
-// probe times 1000 calls that each switch the bridge with TIM5 (50 MHz in QEMU); under
+// probe times 1000 calls that each switch the bridge with TIM5 (50 MHz in QEMU), of the variant
+// that forces the bridge and of the fixed-frequency PWM's (pwm_current_loop.hpp); under
 // -icount shift=6 an instruction is 64 ns.
 TEST(TargetImage, TheFastCurrentInterruptTakesAtMost300Instructions) {
   pil::QemuSettings q;
@@ -279,15 +280,22 @@ TEST(TargetImage, TheFastCurrentInterruptTakesAtMost300Instructions) {
   pil::QemuTarget target(q);
   std::istringstream line(read_serial_line(target.bus()));
   std::string word;
-  double ticks = 0.0, calls = 0.0;
-  line >> word >> ticks >> calls;
+  double ticks = 0.0, calls = 0.0, pwm_ticks = 0.0;
+  line >> word >> ticks >> calls >> pwm_ticks;
   ASSERT_EQ(word, "FAST");
   ASSERT_GT(calls, 0.0);
-  const double instructions = ticks / calls * (1e9 / 50e6) / target.ns_per_instruction();
-  EXPECT_GT(instructions, 10.0);
-  EXPECT_LE(instructions, 300.0);
-  RecordProperty("fast_loop_instructions", std::to_string(instructions));
-  std::cout << "fast current interrupt: " << instructions << " instructions a call\n";
+  const auto per_call = [&](double t) {
+    return t / calls * (1e9 / 50e6) / target.ns_per_instruction();
+  };
+  for (const auto& [name, instructions] : {std::pair{"forcing the bridge", per_call(ticks)},
+                                           std::pair{"fixed-frequency PWM", per_call(pwm_ticks)}}) {
+    EXPECT_GT(instructions, 10.0) << name;
+    EXPECT_LE(instructions, 300.0) << name;
+    std::cout << "fast current interrupt, " << name << ": " << instructions
+              << " instructions a call\n";
+  }
+  RecordProperty("fast_loop_instructions", std::to_string(per_call(ticks)));
+  RecordProperty("pwm_loop_instructions", std::to_string(per_call(pwm_ticks)));
 }
 
 // The board in a QEMU the user started, with `slimo plant` as the other node: the same run.
