@@ -54,8 +54,7 @@ TEST(DigitalCurrentLoopCli, TheFixedFrequencyVariantSwitchesAtTheCarriersRate) {
   EXPECT_EQ(pwm["outcome"], "settled");
   EXPECT_NEAR(pwm["max_switching_hz"].get<double>(), 20000.0, 200.0);
   expect_error("sil --current-loop digital-pwm:", "the sampling rate is not a number");
-  expect_error("sil --current-loop digital-pwm:20000 --adc-delay 5e-5",
-               "must be in [0, 1/FS");
+  expect_error("sil --current-loop digital-pwm:20000 --adc-delay 5e-5", "must be in [0, 1/FS");
   expect_error("sil --current-loop pwm:20000", "digital-pwm:FS");
 }
 
