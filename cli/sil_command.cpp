@@ -716,13 +716,21 @@ struct TargetOptions {
     extra["steps"] = r.cost.steps;
     extra["step_ticks_mean"] = r.cost.mean_ticks();
     extra["step_ticks_max"] = r.cost.max_ticks;
-    extra["timer_hz"] = r.board.timer_hz;
+    if (!r.board) {  // the run aborted: what the board would have said is unknown
+      for (const char* key :
+           {"timer_hz", "step_instructions_mean", "step_instructions_max",
+            "step_instructions_resolution", "stack_used_bytes", "stack_size_bytes"}) {
+        extra[key] = nullptr;
+      }
+      return std::move(r.simulation);
+    }
+    extra["timer_hz"] = r.board->timer_hz;
     extra["step_instructions_mean"] = r.instructions(r.cost.mean_ticks());
     extra["step_instructions_max"] = r.instructions(r.cost.max_ticks);
     // One timer tick is this many instructions: the counts' resolution.
     extra["step_instructions_resolution"] = r.instructions(1.0);
-    extra["stack_used_bytes"] = r.board.stack_used_bytes;
-    extra["stack_size_bytes"] = r.board.stack_size_bytes;
+    extra["stack_used_bytes"] = r.board->stack_used_bytes;
+    extra["stack_size_bytes"] = r.board->stack_size_bytes;
     return std::move(r.simulation);
   }
 };

@@ -212,9 +212,23 @@ ControllerOutputs BusLink::step(double t, const SensorReadings& in) {
   const auto time_us = static_cast<std::int64_t>(std::llround(t * 1e6));
   now_ = t;
   if (!started_) {
-    start(time_us);
+    start(time_us);  // a controller that never opens the run: bad input, before any result
     wall_start_ = std::chrono::steady_clock::now();
   }
+  // Once the run is under way, a controller that stops answering or a link that fails (a
+  // killed peer, a closed connection) ends the run: its result so far, and the verdict
+  // "aborted" with the reason, rather than an error that loses what ran.
+  try {
+    return exchange(t, time_us, in);
+  } catch (const RunAborted&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw RunAborted(
+        t, fmt::format("the link to controller node {} failed: {}", settings_.node_id, e.what()));
+  }
+}
+
+ControllerOutputs BusLink::exchange(double t, std::int64_t time_us, const SensorReadings& in) {
   if (settings_.pace > 0.0) {
     std::this_thread::sleep_until(wall_start_ +
                                   std::chrono::duration_cast<std::chrono::nanoseconds>(

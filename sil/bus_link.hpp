@@ -80,6 +80,8 @@ class BusLink final : public ControllerLink {
   ControllerOutputs step(double t, const SensorReadings& in) override;
 
  private:
+  // One sample out and its answer in, resent up to the attempts the settings allow.
+  ControllerOutputs exchange(double t, std::int64_t time_us, const SensorReadings& in);
   void start(std::int64_t time_us);
   // The handshake: SilOpen until the controller answers that it serves this run.
   void open_run(std::int64_t time_us);

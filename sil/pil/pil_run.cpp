@@ -56,14 +56,16 @@ PilResult run_hybrid_on_target(sil::HybridSetup setup, const PilRun& run) {
     plant.download_parameters = true;
     plant.cost = &result.cost;
     result.simulation = sil::run_plant_on(*bus, std::move(setup), plant);
-    result.board = read_board_status(*bus, run.node_id);
+    if (!result.simulation.abort_time) {  // an aborted run's board may be gone (QEMU killed)
+      result.board = read_board_status(*bus, run.node_id);
+    }
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("{} (QEMU: {})", e.what(), target.log()));
   }
-  if (result.board.processor_fault != 0) {
+  if (result.board && result.board->processor_fault != 0) {
     throw std::runtime_error(
         fmt::format("the board reset on a processor fault (BoardStatus.processor_fault {})",
-                    result.board.processor_fault));
+                    result.board->processor_fault));
   }
   return result;
 }

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 
 #include "sil/bus_link.hpp"
 #include "sil/hybrid_simulation.hpp"
@@ -31,12 +32,12 @@ struct BoardReport {
 struct PilResult {
   sil::SimulationResult simulation;
   sil::StepCost cost;
-  BoardReport board;
+  std::optional<BoardReport> board;  // none when the run aborted: the board may be gone
   double ns_per_instruction = 1.0;
   // Instructions in `ticks` of the board's timer: with -icount each instruction advances
   // QEMU's clock by ns_per_instruction.
   [[nodiscard]] double instructions(double ticks) const {
-    return ticks * 1e9 / board.timer_hz / ns_per_instruction;
+    return ticks * 1e9 / board->timer_hz / ns_per_instruction;
   }
 };
 

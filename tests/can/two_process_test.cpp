@@ -23,10 +23,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/child_process.hpp"
 #include "tests/support/run_slimo.hpp"
 
 namespace slimo {
 namespace {
+
+using testing::await_child;
+using testing::await_text;
+using testing::running;
+using testing::spawn;
+using testing::wait_exit;
 
 const std::filesystem::path kOut = SLIMO_TEST_OUTPUT_DIR;
 
@@ -56,84 +63,12 @@ TEST(TwoProcesses, SilOverUdpGivesTheInprocTraceAndLogBitForBit) {
   EXPECT_EQ(udp.json()["foreign_frames"], 0);
 }
 
-// Starts slimo with these arguments, its stderr to err_file (if given), its stdout discarded.
-pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& err_file = {}) {
-  std::vector<char*> argv{const_cast<char*>(SLIMO_BINARY)};
-  for (const auto& a : args) {
-    argv.push_back(const_cast<char*>(a.c_str()));
-  }
-  argv.push_back(nullptr);
-  std::error_code ignored;
-  std::filesystem::remove(err_file, ignored);  // an earlier run's text would be read as this one's
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!err_file.empty()) {
-      (void)freopen(err_file.c_str(), "w", stderr);
-    }
-    (void)freopen("/dev/null", "w", stdout);
-    execv(SLIMO_BINARY, argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 pid_t start_controller(const std::string& bus, const std::string& params,
                        const std::filesystem::path& err_file = {},
                        const std::vector<std::string>& more = {}) {
   std::vector<std::string> args = {"controller", "--bus", bus, "--params", params};
   args.insert(args.end(), more.begin(), more.end());
   return spawn(args, err_file);
-}
-
-// Waits up to `seconds` for the process (our child) to exit: its status, -1 if it did not
-// exit normally, -2 if it still runs.
-int wait_exit(pid_t pid, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > end) {
-      return -2;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-// A process that runs (a zombie, its parent gone, runs no more).
-bool running(pid_t pid) {
-  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
-  std::string line;
-  if (!std::getline(stat, line)) {
-    return false;
-  }
-  const auto state = line.find(") ");
-  return state != std::string::npos && line[state + 2] != 'Z';
-}
-
-// Waits up to `seconds` for `text` in the file (a process's stderr).
-bool await_text(const std::filesystem::path& file, const std::string& text, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (testing::slurp(file).find(text) == std::string::npos) {
-    if (std::chrono::steady_clock::now() > end) {
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
-}
-
-// The children of a process (/proc/PID/task/PID/children), once it has one.
-pid_t await_child(pid_t pid, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < end) {
-    std::ifstream children(fmt::format("/proc/{}/task/{}/children", pid, pid));
-    pid_t child = 0;
-    if (children >> child) {
-      return child;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return -1;
 }
 
 // The number a controller's statistics give before `what` (e.g. "foreign frames").
@@ -318,6 +253,31 @@ TEST(TwoProcesses, TwoControllersAnsweringAsOneNodeStopTheRun) {
   stop(b);
   EXPECT_NE(plant.status, 0);
   EXPECT_NE(plant.err.find("two controllers answer as node 1"), std::string::npos) << plant.err;
+}
+
+// A controller killed while it serves a run: the plant ends the run with what ran, the verdict
+// "aborted" and the reason (exit 3), not an error that loses the result.
+TEST(TwoProcesses, AControllerKilledMidRunAbortsTheRunWithItsResult) {
+  const std::string bus = udp_bus(11);
+  const auto params = params_file().string();
+  const auto err = kOut / "killed_controller.err";
+  const pid_t controller = start_controller(bus, params, err);
+  const auto plant_err = kOut / "killed_controller_plant.err";
+  const auto plant_out = kOut / "killed_controller_plant.json";
+  const pid_t plant = spawn(
+      {"plant", "--bus", bus, "--params", params, "--duration", "20", "--pace", "1", "--json"},
+      plant_err, plant_out);
+  ASSERT_TRUE(await_text(err, "serving run 0x", 20)) << testing::slurp(err);
+  ASSERT_TRUE(await_text(plant_err, "% (", 20)) << testing::slurp(plant_err);  // samples crossed
+  kill(controller, SIGKILL);
+  waitpid(controller, nullptr, 0);
+  EXPECT_EQ(wait_exit(plant, 20), 3) << testing::slurp(plant_err);
+  const auto j = nlohmann::json::parse(testing::slurp(plant_out));
+  EXPECT_EQ(j["outcome"], "aborted");
+  EXPECT_NE(j["abort_reason"].get<std::string>().find("the link to controller node 1 failed"),
+            std::string::npos)
+      << j["abort_reason"];
+  EXPECT_GT(j["sim_seconds"].get<double>(), 1.0);  // what ran before is in the result
 }
 
 // The controller child of `slimo sil --bus udp:` dies with it, whatever the signal.

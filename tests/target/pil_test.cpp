@@ -25,6 +25,7 @@
 #include "sil/bus_link.hpp"
 #include "sil/pil/pil_run.hpp"
 #include "sil/pil/qemu_target.hpp"
+#include "tests/support/child_process.hpp"
 #include "tests/support/firmware_sets.hpp"
 #include "tests/support/run_slimo.hpp"
 
@@ -296,6 +297,28 @@ TEST(TargetImage, TheFastCurrentInterruptTakesAtMost300Instructions) {
   }
   RecordProperty("fast_loop_instructions", std::to_string(per_call(ticks)));
   RecordProperty("pwm_loop_instructions", std::to_string(per_call(pwm_ticks)));
+}
+
+// QEMU killed while it runs the board: the run ends with what ran, the verdict "aborted" and
+// the reason (exit 3); what the board would have reported (its stack, the step's cost in
+// instructions) is null, not a figure read from a board that is gone.
+TEST(TargetImage, AKilledQemuAbortsThePilRunWithItsResult) {
+  const auto err = kOut / "pil_killed_qemu.err";
+  const auto out = kOut / "pil_killed_qemu.json";
+  const pid_t pil = testing::spawn({"pil", "--duration", "600", "--json"}, err, out);
+  ASSERT_TRUE(testing::await_text(err, "% (", 60)) << testing::slurp(err);  // under way
+  const pid_t qemu = testing::await_child(pil, 10);
+  ASSERT_GT(qemu, 0);
+  kill(qemu, SIGKILL);
+  EXPECT_EQ(testing::wait_exit(pil, 60), 3) << testing::slurp(err);
+  const auto j = nlohmann::json::parse(testing::slurp(out));
+  EXPECT_EQ(j["outcome"], "aborted");
+  EXPECT_NE(j["abort_reason"].get<std::string>().find("the link to controller node 1 failed"),
+            std::string::npos)
+      << j["abort_reason"];
+  EXPECT_GT(j["sim_seconds"].get<double>(), 0.5);
+  EXPECT_TRUE(j["step_instructions_mean"].is_null());
+  EXPECT_TRUE(j["stack_used_bytes"].is_null());
 }
 
 // The board in a QEMU the user started, with `slimo plant` as the other node: the same run.
