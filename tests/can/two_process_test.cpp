@@ -81,7 +81,7 @@ long statistic(const std::string& err, const std::string& what) {
 }
 
 std::filesystem::path params_file() {
-  const auto params = kOut / "two_process_runs.toml";
+  auto params = kOut / "two_process_runs.toml";
   if (!std::filesystem::exists(params)) {
     EXPECT_EQ(testing::run_slimo("design --params-out " + params.string()).status, 0);
   }
