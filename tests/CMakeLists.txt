@@ -64,7 +64,7 @@ slimo_test(hal_test hal/bxcan_test.cpp hal/quadrature_encoder_test.cpp
            hal/flash_storage_test.cpp hal/drv8301_test.cpp hal/bridge_pwm_test.cpp
            hal/injected_adc_test.cpp hal/clock_tree_test.cpp
            hal/gpio_test.cpp hal/can_link_test.cpp hal/axis_bring_up_test.cpp
-           hal/external_loop_test.cpp)
+           hal/external_loop_test.cpp hal/fault_interrupt_test.cpp)
 slimo_test(sil_test sil/exact_propagation_test.cpp sil/verdict_test.cpp sil/trace_rate_test.cpp
            sil/floor_exact_test.cpp sil/digital_current_loop_test.cpp)
 slimo_test(identification_test identification/rigid_identification_test.cpp

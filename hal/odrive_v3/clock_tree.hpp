@@ -36,15 +36,15 @@ inline constexpr std::uint32_t kCfgrSwsMask = 3U << 2U;
 inline constexpr std::uint32_t kFlashAcr = 0x00;  // in the flash interface
 // The peripherals' clock enables (RM0090 7.3.10, 7.3.13, 7.3.14) the drive images use: GPIO
 // ports A to D; TIM3, TIM4 (the encoders), SPI3 (the DRV8301), CAN1, the DAC (the external
-// loop's w_1); TIM1 (the bridge), ADC1.
+// loop's w_1); TIM1 (the bridge), ADC1, SYSCFG (nFAULT's EXTI line).
 // TIM5 and USART1 are enabled by their own drivers (board_timers.hpp, usart.hpp).
 inline constexpr std::uint32_t kAhb1Enr = 0x30;
 inline constexpr std::uint32_t kApb1Enr = 0x40;
 inline constexpr std::uint32_t kApb2Enr = 0x44;
 inline constexpr std::uint32_t kAhb1Gpio = 0xFU;  // GPIOA..D EN
 inline constexpr std::uint32_t kApb1Drive =
-    (3U << 1U) | (1U << 15U) | (1U << 25U) | (1U << 29U);     // TIM3/4, SPI3, CAN1, DAC
-inline constexpr std::uint32_t kApb2Drive = 1U | (1U << 8U);  // TIM1, ADC1
+    (3U << 1U) | (1U << 15U) | (1U << 25U) | (1U << 29U);  // TIM3/4, SPI3, CAN1, DAC
+inline constexpr std::uint32_t kApb2Drive = 1U | (1U << 8U) | (1U << 14U);  // TIM1, ADC1, SYSCFG
 // LATENCY 5, PRFTEN, ICEN, DCEN.
 inline constexpr std::uint32_t kAcr168MHz = 5U | (1U << 8U) | (1U << 9U) | (1U << 10U);
 }  // namespace rcc_clock

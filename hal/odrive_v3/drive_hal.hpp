@@ -6,7 +6,8 @@
 //    (fast_current_loop.hpp) or selecting a fixed-frequency PWM's duty (pwm_current_loop.hpp);
 //  - the bridge: TIM1's main output enable, refused while the bring-up failed;
 //  - the fault input: the DRV8301's nFAULT (PD2, low on a trip, its latch released by the
-//    drive's clear_faults) or a failed bring-up;
+//    drive's clear_faults; its falling edge takes the bridge off at once, fault_interrupt.hpp)
+//    or a failed bring-up;
 //  - the step timer, the parameter set, the watchdog and the speed inputs: drive_services.hpp.
 #pragma once
 
@@ -23,6 +24,7 @@
 #include "hal/odrive_v3/drive_services.hpp"
 #include "hal/odrive_v3/drv8301.hpp"
 #include "hal/odrive_v3/fast_current_loop.hpp"
+#include "hal/odrive_v3/fault_interrupt.hpp"
 #include "hal/odrive_v3/gpio.hpp"
 #include "hal/odrive_v3/injected_adc.hpp"
 #include "hal/odrive_v3/power_stage.hpp"
@@ -50,6 +52,16 @@ Loop make_board_fast_loop() {
 
 // The current interrupt's loop, for ADC_IRQHandler (drive_main.cpp).
 inline BoardFastLoop* g_fast_loop = nullptr;
+
+// nFAULT's falling edge: the bridge off at once (fault_interrupt.hpp), for EXTI2_IRQHandler.
+struct FaultEdge {
+  FaultInterrupt<Mm, Mm> line{Mm{exti::kSyscfg}, Mm{exti::kExti}};
+  BridgePwm<Mm>* pwm = nullptr;
+  void on_interrupt() {
+    line.on_interrupt([this] { pwm->set_enabled(false); });
+  }
+};
+inline FaultEdge* g_fault_edge = nullptr;
 
 // The DRV8301 on SPI3, its chip select M0's nSCS (PC13).
 struct GateDriverSpi {
@@ -95,8 +107,12 @@ class OdriveDriveHal : public DriveServices {
       fast_loop_.set_offsets(axis_.offsets.b, axis_.offsets.c);
     }
     g_fast_loop = &fast_loop_;
+    fault_edge_.pwm = &parts_.pwm;
+    g_fault_edge = &fault_edge_;
     if (axis_.result == BringUp::Ready) {
-      enable_irq(injected::kAdcIrq);  // at priority 0: it preempts the step (platform.hpp)
+      enable_irq(injected::kAdcIrq);  // at priority 0: they preempt the step (drive_main.cpp)
+      fault_edge_.line.start();
+      enable_irq(exti::kIrq);
     }
   }
 
@@ -118,6 +134,7 @@ class OdriveDriveHal : public DriveServices {
   AxisParts parts_;
   AxisState axis_;
   BoardFastLoop fast_loop_ = make_board_fast_loop();
+  FaultEdge fault_edge_;
   DigitalCurrentReference reference_{fast_loop_};
   GatedBridge<Mm> bridge_{parts_.pwm, axis_.result};
   PowerStageFaults<Mm, GateDriver> faults_{parts_.port_d, parts_.drv, axis_.result};

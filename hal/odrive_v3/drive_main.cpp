@@ -2,8 +2,8 @@
 // of a real drive board (hal/cortex_m/drive_loop.hpp) on axis M0's hardware (drive_hal.hpp),
 // the host's frames on the board's CAN bus (can_link.hpp), the T_E tick from SysTick, the
 // current held by the fast interrupt at the PWM's rate. Interrupt priorities: the fast current
-// interrupt at 0, the most urgent, which the step does not mask (kStepBasepri); SysTick and the
-// CAN wake-ups at kLowPriority, which it does.
+// interrupt and nFAULT's edge at 0, the most urgent, which the step does not mask
+// (kStepBasepri); SysTick and the CAN wake-ups at kLowPriority, which it does.
 #include "hal/cortex_m/drive_loop.hpp"
 #include "hal/odrive_v3/board_timers.hpp"
 #include "hal/odrive_v3/can_link.hpp"
@@ -24,6 +24,10 @@ struct OdriveDrivePlatform {
 
 extern "C" void adc_handler() {  // the end of the shunts' injected sequence
   slimo::hal::odrive_v3::g_fast_loop->on_conversion();
+}
+
+extern "C" void exti2_handler() {  // nFAULT fell: the bridge off now, the step latches fault 4
+  slimo::hal::odrive_v3::g_fault_edge->on_interrupt();
 }
 
 // Entered from reset_handler once RAM is set up (C++ does not let a program call main).

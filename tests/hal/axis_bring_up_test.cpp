@@ -133,7 +133,8 @@ TEST(AxisBringUp, ClocksPinsBridgeOffShuntsEncodersThenTheGateDriver) {
     EXPECT_TRUE(bench.rcc.clocked(c::kApb1Enr, bit)) << bit;
   }
   EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 0));  // TIM1
-  EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 8));  // ADC1
+  EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 8));   // ADC1
+  EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 14));  // SYSCFG
   // EN_GATE low from its first instant, then high; the gates all off (MOE = 0).
   EXPECT_EQ(bench.b.levels(board::kEnGatePin), (std::vector<bool>{false, true}));
   bench.tim1.elapse(1e-6);

@@ -58,13 +58,14 @@ endfunction()
 
 set(bin ${BUILD}/bin)
 expect_own_handlers(${bin}/slimo-odrive-v3.elf "drive image"
-                    18:adc_handler 19:can1_tx_handler 20:can1_rx0_handler)
+                    8:exti2_handler 18:adc_handler 19:can1_tx_handler 20:can1_rx0_handler)
 expect_weak_handlers(${bin}/slimo-odrive-v3-netduinoplus2.elf "netduinoplus2 image"
-                     adc_handler can1_tx_handler can1_rx0_handler)
+                     exti2_handler adc_handler can1_tx_handler can1_rx0_handler)
 # The external-loop image: its CAN vectors the drive's handlers; no fast interrupt.
 expect_own_handlers(${bin}/slimo-odrive-v3-external-loop.elf "external-loop image"
                     19:can1_tx_handler 20:can1_rx0_handler)
-expect_weak_handlers(${bin}/slimo-odrive-v3-external-loop.elf "external-loop image" adc_handler)
+expect_weak_handlers(${bin}/slimo-odrive-v3-external-loop.elf "external-loop image" adc_handler
+                     exti2_handler)
 
 # Configuring: refusals with the setting's name.
 foreach(bad "SLIMO_ODRIVE_SHUNT_GAIN=30;the DRV8301 has 10, 20, 40 or 80"
