@@ -55,7 +55,8 @@ inline BoardFastLoop* g_fast_loop = nullptr;
 
 // nFAULT's falling edge: the bridge off at once (fault_interrupt.hpp), for EXTI2_IRQHandler.
 struct FaultEdge {
-  FaultInterrupt<Mm, Mm> line{Mm{exti::kSyscfg}, Mm{exti::kExti}};
+  EdgeLatch latch;
+  FaultInterrupt<Mm, Mm> line{Mm{exti::kSyscfg}, Mm{exti::kExti}, latch};
   BridgePwm<Mm>* pwm = nullptr;
   void on_interrupt() {
     line.on_interrupt([this] { pwm->set_enabled(false); });
@@ -133,11 +134,12 @@ class OdriveDriveHal : public DriveServices {
  private:
   AxisParts parts_;
   AxisState axis_;
-  BoardFastLoop fast_loop_ = make_board_fast_loop();
   FaultEdge fault_edge_;
+  BoardFastLoop fast_loop_ = make_board_fast_loop();
   DigitalCurrentReference reference_{fast_loop_};
   GatedBridge<Mm> bridge_{parts_.pwm, axis_.result};
-  PowerStageFaults<Mm, GateDriver> faults_{parts_.port_d, parts_.drv, axis_.result};
+  PowerStageFaults<Mm, GateDriver> faults_{parts_.port_d, parts_.drv, axis_.result,
+                                           &fault_edge_.latch};
 };
 
 static_assert(DriveHal<OdriveDriveHal>);

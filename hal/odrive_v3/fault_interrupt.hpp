@@ -2,7 +2,9 @@
 // enable goes off at once, in the handler, rather than at the next T_E step that polls it
 // (power_stage.hpp). The DRV8301 has cut its gates itself by then (latch-off over-current
 // mode); this is the processor's side, for a fault it reports without latching, and within
-// microseconds instead of up to 2.5 ms. The step then latches fault 4 from nFAULT as before.
+// microseconds instead of up to 2.5 ms. The edge is latched (EdgeLatch): the step's fault
+// inputs (power_stage.hpp) report a trip even when nFAULT is high again by then — a pulse
+// shorter than T_E still latches fault 4 — until the drive clears its faults.
 // EXTI line 2 from port D (SYSCFG_EXTICR1.EXTI2 = 0011, RM0090 9.2.3), its falling edge
 // (FTSR), unmasked (IMR); the pending bit cleared by writing 1 (PR); NVIC IRQ 8.
 //
@@ -27,10 +29,16 @@ inline constexpr std::uint32_t kPortD = 3;  // EXTICR's code of port D
 inline constexpr int kIrq = 8;              // EXTI2 (RM0090 table 61)
 }  // namespace exti
 
+// The edge seen, from the interrupt to the step (a bool store and load are single accesses).
+struct EdgeLatch {
+  volatile bool fell = false;
+};
+
 template <cortex_m::RegisterBlock Syscfg, cortex_m::RegisterBlock Exti>
 class FaultInterrupt {
  public:
-  FaultInterrupt(Syscfg syscfg, Exti line) : syscfg_(syscfg), exti_(line) {}
+  FaultInterrupt(Syscfg syscfg, Exti line, EdgeLatch& latch)
+      : syscfg_(syscfg), exti_(line), latch_(latch) {}
 
   // EXTI2 from PD2 on its falling edge, unmasked; a pending edge from before cleared.
   void start() {
@@ -42,16 +50,19 @@ class FaultInterrupt {
     exti_.write(exti::kImr, exti_.read(exti::kImr) | (1U << exti::kLine));
   }
 
-  // The handler's body: the bridge off (`off` the enable's set_enabled(false)), the edge done.
+  // The handler's body: the bridge off (`off` the enable's set_enabled(false)), the edge
+  // latched for the step and acknowledged.
   template <class BridgeOff>
   void on_interrupt(BridgeOff&& off) {
     off();
+    latch_.fell = true;
     exti_.write(exti::kPr, 1U << exti::kLine);
   }
 
  private:
   Syscfg syscfg_;
   Exti exti_;
+  EdgeLatch& latch_;
 };
 
 }  // namespace slimo::hal::odrive_v3

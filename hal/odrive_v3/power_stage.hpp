@@ -10,6 +10,7 @@
 #include "hal/odrive_v3/axis_bring_up.hpp"
 #include "hal/odrive_v3/bridge_pwm.hpp"
 #include "hal/odrive_v3/drv8301.hpp"
+#include "hal/odrive_v3/fault_interrupt.hpp"
 #include "hal/odrive_v3/gpio.hpp"
 
 namespace slimo::hal::odrive_v3 {
@@ -35,14 +36,20 @@ template <cortex_m::RegisterBlock R, class GateDriver>
 class PowerStageFaults {
  public:
   static constexpr std::uint32_t kNFaultPin = 2;
+  // `edge`: nFAULT's interrupt latch (fault_interrupt.hpp), none where it is not taken.
   PowerStageFaults(GpioPort<R>& port_d, GateDriver& drv, const BringUp& state,
-                   const Drv8301Settings& settings = kAxis.gate_driver)
-      : port_d_(port_d), drv_(drv), state_(state), settings_(settings) {}
-  [[nodiscard]] bool over_current_trip() { return !port_d_.read(kNFaultPin); }
+                   EdgeLatch* edge = nullptr, const Drv8301Settings& settings = kAxis.gate_driver)
+      : port_d_(port_d), drv_(drv), state_(state), edge_(edge), settings_(settings) {}
+  [[nodiscard]] bool over_current_trip() {
+    return !port_d_.read(kNFaultPin) || (edge_ != nullptr && edge_->fell);
+  }
   [[nodiscard]] bool power_stage_ready() const { return state_ == BringUp::Ready; }
   void clear_latched_trip() {
     if (power_stage_ready()) {
       drv_.reset_faults(settings_);
+    }
+    if (edge_ != nullptr) {
+      edge_->fell = false;  // nFAULT itself says whether the cause is gone
     }
   }
 
@@ -50,6 +57,7 @@ class PowerStageFaults {
   GpioPort<R>& port_d_;
   GateDriver& drv_;
   const BringUp& state_;
+  EdgeLatch* edge_;
   Drv8301Settings settings_;
 };
 
