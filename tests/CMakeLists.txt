@@ -174,6 +174,7 @@ if(NOT SLIMO_SANITIZE)
   add_test(NAME odrive_drive_image_vectors_and_settings
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${ODRIVE_BUILD}
                    -DNM=arm-none-eabi-nm -DOBJCOPY=arm-none-eabi-objcopy -DCXX=${CMAKE_CXX_COMPILER}
+                   -DARM_CXX=arm-none-eabi-g++
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/target/check_odrive_image.cmake)
   add_test(NAME odrive_flash_through_openocd_without_a_probe_says_so
            COMMAND ${CMAKE_COMMAND} --build ${ODRIVE_BUILD} --target flash)

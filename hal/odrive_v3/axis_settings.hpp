@@ -96,6 +96,13 @@ static_assert(SLIMO_ODRIVE_DELTA_SH > 0.0 && SLIMO_ODRIVE_DELTA_SH < 1.0,
               "SLIMO_ODRIVE_DELTA_SH must be within 0 .. 1 (per-unit)");
 static_assert(SLIMO_ODRIVE_PWM_DUTY >= 0.0 && SLIMO_ODRIVE_PWM_DUTY < 1.0,
               "SLIMO_ODRIVE_PWM_DUTY must be within 0 .. 1 (0: the bridge forced by the law)");
+// The PWM's shorter pulse, (1 - d) / 2 of a carrier period of 2 / FS, must outlast the dead
+// time at its two edges, or that state never reaches the motor.
+static_assert(SLIMO_ODRIVE_PWM_DUTY == 0.0 ||
+                  (1.0 - SLIMO_ODRIVE_PWM_DUTY) / SLIMO_ODRIVE_CURRENT_RATE_HZ >
+                      SLIMO_ODRIVE_DEAD_TIME_S,
+              "SLIMO_ODRIVE_PWM_DUTY must leave a shorter pulse, (1 - d) / FS, longer than "
+              "the dead time: lower the duty, the rate or the dead time");
 static_assert(SLIMO_ODRIVE_DAC_FULL_SCALE > 0.0 && SLIMO_ODRIVE_DAC_FULL_SCALE <= 16.0,
               "SLIMO_ODRIVE_DAC_FULL_SCALE must be within 0 .. 16 (per-unit)");
 

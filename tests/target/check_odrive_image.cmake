@@ -1,5 +1,5 @@
 # cmake -DBUILD=<odrive-v3 build> -DSOURCE=<repo> -DNM=nm -DOBJCOPY=objcopy -DCXX=g++
-#       -P check_odrive_image.cmake
+#       -DARM_CXX=arm-none-eabi-g++ -P check_odrive_image.cmake
 # The ODrive v3 drive images as they will be flashed: the digital-loop image's interrupt
 # vectors 18, 19 and 20 are the drive's handlers (the fast current interrupt, the CAN
 # wake-ups), not the weak "unexpected" ones the QEMU images keep, and the external-loop image's
@@ -86,12 +86,12 @@ endforeach()
 # Compiling: a value out of range names itself; the defaults compile.
 foreach(bad "SLIMO_ODRIVE_CURRENT_RATE_HZ=200000" "SLIMO_ODRIVE_DELTA_SH=1.5"
             "SLIMO_ODRIVE_DEAD_TIME_S=1e-3" "SLIMO_ODRIVE_DAC_FULL_SCALE=20"
-            "SLIMO_ODRIVE_PWM_DUTY=1")
+            "SLIMO_ODRIVE_PWM_DUTY=1" "SLIMO_ODRIVE_PWM_DUTY=0.99")
   string(REGEX REPLACE "=.*" "" name "${bad}")
   execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only -I${SOURCE} -D${bad} -x c++
                           ${SOURCE}/hal/odrive_v3/axis_settings.hpp
                   RESULT_VARIABLE s ERROR_VARIABLE err)
-  if(s EQUAL 0 OR NOT err MATCHES "${name} must be within")
+  if(s EQUAL 0 OR NOT err MATCHES "${name} must ")
     message(FATAL_ERROR "-D${bad} compiled, or without naming the setting:\n${err}")
   endif()
 endforeach()
@@ -99,5 +99,15 @@ execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only -I${SOURCE} -x c++
                         ${SOURCE}/hal/odrive_v3/axis_settings.hpp RESULT_VARIABLE s ERROR_VARIABLE err)
 if(NOT s EQUAL 0)
   message(FATAL_ERROR "the default board settings do not compile:\n${err}")
+endif()
+# The fixed-frequency build (the PWM's fast interrupt, not the preset's): its drive image
+# compiles for the target.
+execute_process(COMMAND ${ARM_CXX} -std=c++20 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard
+                        -mfpu=fpv4-sp-d16 -fno-exceptions -fno-rtti -fsyntax-only -Wall -Werror
+                        -I${SOURCE} -DSLIMO_ODRIVE_PWM_DUTY=0.96
+                        ${SOURCE}/hal/odrive_v3/drive_main.cpp
+                RESULT_VARIABLE s ERROR_VARIABLE err)
+if(NOT s EQUAL 0)
+  message(FATAL_ERROR "the drive image with SLIMO_ODRIVE_PWM_DUTY=0.96 does not compile:\n${err}")
 endif()
 message(STATUS "the drive image's vectors are its handlers; bad board settings are refused")
