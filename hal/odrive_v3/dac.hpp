@@ -48,7 +48,10 @@ class Dac {
 
   // A signed code about mid-scale, -2048 .. 2047 (clamped): 2048 + code into DHR12Rx.
   void write_offset_code(std::int32_t code) {
-    const std::int32_t raw = std::clamp<std::int32_t>(dac::kMidScale + code, 0, dac::kMaxCode);
+    // Clamped before the offset is added: any int32 code, never an overflow.
+    const std::int32_t raw =
+        std::clamp<std::int32_t>(code, -dac::kMidScale, dac::kMaxCode - dac::kMidScale) +
+        dac::kMidScale;
     r_.write(dac::kDhr[ch_], static_cast<std::uint32_t>(raw));
   }
 

@@ -6,6 +6,8 @@
 // own power stage never on, the external amplifier's enable low until the drive enables it
 // and refused when the bring-up failed, its fault output read as the trip. And the firmware's
 // drive on these parts: a set point moves the DAC's voltage as w_1 moves.
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "firmware/drive_controller.hpp"
@@ -49,6 +51,10 @@ TEST(Dac, SignedCodesRideOnMidScaleAndSaturateAtTheRails) {
   dac.write_offset_code(100000);
   EXPECT_EQ(model.read(board::dac::kDhr12r1), 4095U);
   dac.write_offset_code(-100000);
+  EXPECT_EQ(model.read(board::dac::kDhr12r1), 0U);
+  dac.write_offset_code(std::numeric_limits<std::int32_t>::max());  // no overflow on the way
+  EXPECT_EQ(model.read(board::dac::kDhr12r1), 4095U);
+  dac.write_offset_code(std::numeric_limits<std::int32_t>::min());
   EXPECT_EQ(model.read(board::dac::kDhr12r1), 0U);
 }
 
