@@ -73,6 +73,9 @@ class InjectedAdc {
   // awaited for at most `polls` reads of SR: at the bring-up, the bridge off and the motor at
   // rest, the amplifiers' zero-current outputs.
   ShuntOffsets measure_offsets(std::uint32_t count, std::uint32_t polls) {
+    if (count == 0) {
+      return {};  // nothing measured
+    }
     std::int32_t sum_b = 0;
     std::int32_t sum_c = 0;
     for (std::uint32_t k = 0; k < count; ++k) {
@@ -84,7 +87,7 @@ class InjectedAdc {
       r_.write(adc::kSr, ~adc::kSrJeoc);
     }
     const auto n = static_cast<std::int32_t>(count);
-    return {count > 0, (sum_b + n / 2) / n, (sum_c + n / 2) / n};
+    return {true, (sum_b + n / 2) / n, (sum_c + n / 2) / n};
   }
 
   // The sequence's duration with SMP code `sample` (3, 15, 28, 56, 84, 112, 144, 480 cycles):
