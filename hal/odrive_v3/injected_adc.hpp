@@ -76,18 +76,20 @@ class InjectedAdc {
     if (count == 0) {
       return {};  // nothing measured
     }
-    std::int32_t sum_b = 0;
-    std::int32_t sum_c = 0;
+    std::uint64_t sum_b = 0;  // 16-bit codes: no count overflows it
+    std::uint64_t sum_c = 0;
     for (std::uint32_t k = 0; k < count; ++k) {
       if (!await_sequence(polls)) {
         return {};
       }
-      sum_b += static_cast<std::int32_t>(r_.read(adc::kJdr1) & 0xFFFFU);
-      sum_c += static_cast<std::int32_t>(r_.read(adc::kJdr2) & 0xFFFFU);
+      sum_b += r_.read(adc::kJdr1) & 0xFFFFU;
+      sum_c += r_.read(adc::kJdr2) & 0xFFFFU;
       r_.write(adc::kSr, ~adc::kSrJeoc);
     }
-    const auto n = static_cast<std::int32_t>(count);
-    return {true, (sum_b + n / 2) / n, (sum_c + n / 2) / n};
+    const auto mean = [count](std::uint64_t sum) {
+      return static_cast<std::int32_t>((sum + count / 2) / count);  // rounded, at most 65535
+    };
+    return {true, mean(sum_b), mean(sum_c)};
   }
 
   // The sequence's duration with SMP code `sample` (3, 15, 28, 56, 84, 112, 144, 480 cycles):
