@@ -132,7 +132,7 @@ TEST(AxisBringUp, ClocksPinsBridgeOffShuntsEncodersThenTheGateDriver) {
   for (const std::uint32_t bit : {1U, 2U, 15U, 25U, 29U}) {  // TIM3, TIM4, SPI3, CAN1, DAC
     EXPECT_TRUE(bench.rcc.clocked(c::kApb1Enr, bit)) << bit;
   }
-  EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 0));  // TIM1
+  EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 0));   // TIM1
   EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 8));   // ADC1
   EXPECT_TRUE(bench.rcc.clocked(c::kApb2Enr, 14));  // SYSCFG
   // EN_GATE low from its first instant, then high; the gates all off (MOE = 0).
