@@ -114,9 +114,7 @@ AxisState bring_up_axis(Parts& p, const AxisSettings& s = kAxis) {
     return {board, {}};
   }
   if (s.pwm_duty > 0.0F) {  // the PWM at u_min's duty until the law decides
-    const std::uint32_t arr = BridgePwm<cortex_m::MemoryMapped>::period_ticks(s.current_rate_hz);
-    p.pwm.start_fixed_frequency(s.current_rate_hz, s.dead_time_s,
-                                PwmCompare::of(arr, s.pwm_duty).at_min);
+    p.pwm.start_fixed_frequency(s.current_rate_hz, s.dead_time_s, pwm_compare(s).at_min);
   } else {
     p.pwm.start(s.current_rate_hz, s.dead_time_s);
   }

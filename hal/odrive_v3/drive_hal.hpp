@@ -43,8 +43,7 @@ using BoardFastLoop =
 template <class Loop = BoardFastLoop>  // a template: only the chosen branch is compiled
 Loop make_board_fast_loop() {
   if constexpr (std::is_same_v<Loop, PwmCurrentLoop<Mm, Mm>>) {
-    const std::uint32_t arr = BridgePwm<Mm>::period_ticks(kAxis.current_rate_hz);
-    return Loop{Mm{adc::kAdc1}, Mm{pwm::kTim1}, kAxis.sensing, PwmCompare::of(arr, kAxis.pwm_duty)};
+    return Loop{Mm{adc::kAdc1}, Mm{pwm::kTim1}, kAxis.sensing, pwm_compare(kAxis)};
   } else {
     return Loop{Mm{adc::kAdc1}, Mm{pwm::kTim1}, kAxis.sensing};
   }

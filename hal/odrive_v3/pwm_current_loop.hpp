@@ -21,6 +21,7 @@
 
 #include "firmware/digital_current_loop.hpp"
 #include "hal/cortex_m/register_block.hpp"
+#include "hal/odrive_v3/axis_settings.hpp"
 #include "hal/odrive_v3/bridge_pwm.hpp"
 #include "hal/odrive_v3/fast_current_loop.hpp"
 
@@ -36,6 +37,13 @@ struct PwmCompare {
     return {ticks(0.5F * (1.0F + duty)), ticks(0.5F * (1.0F - duty))};
   }
 };
+
+// The compare values a build's settings give (axis_settings.hpp): the bring-up starts TIM1 at
+// u_min's, the fast interrupt switches between the two.
+inline PwmCompare pwm_compare(const AxisSettings& s) {
+  return PwmCompare::of(BridgePwm<cortex_m::MemoryMapped>::period_ticks(s.current_rate_hz),
+                        s.pwm_duty);
+}
 
 template <cortex_m::RegisterBlock Adc, cortex_m::RegisterBlock Pwm>
 class PwmCurrentLoop : public SampledCurrentLaw<Adc> {
