@@ -20,6 +20,7 @@ enum class SignalQuantity : std::uint8_t {
   position,           // theta: Theta_n
   speed,              // n: Omega_n
   current_reference,  // w_1 and the limiter chain's e_n, w_n, e_1: k_i I_n (i = w / k_i)
+  current,            // a measured current i: I_n
   set_point,          // theta_c, e, x_R: Theta_n, or Omega_n when the set points are speeds
 };
 
@@ -94,6 +95,7 @@ struct EnumNames<can::SignalQuantity> {
       EnumName{can::SignalQuantity::position, "position"},
       EnumName{can::SignalQuantity::speed, "speed"},
       EnumName{can::SignalQuantity::current_reference, "current_reference"},
+      EnumName{can::SignalQuantity::current, "current"},
       EnumName{can::SignalQuantity::set_point, "set_point"},
   };
 };

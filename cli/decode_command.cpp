@@ -350,6 +350,8 @@ can::SiSignal si_signal(const sil::OutputUnits& u, const can::SignalSource& s,
         return {u.speed, si_unit(Quantity::Speed)};
       case can::SignalQuantity::current_reference:
         return {u.command, si_unit(Quantity::Current)};
+      case can::SignalQuantity::current:
+        return {u.current, si_unit(Quantity::Current)};
       case can::SignalQuantity::set_point:
         return {u.controlled, u.controlled_unit};
       case can::SignalQuantity::none:

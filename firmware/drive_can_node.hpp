@@ -285,6 +285,12 @@ class DriveCanNode {
     emit(protocol::Command::IdentificationSample,
          Raw{identification_sequence_, low(t.motor_counts), low(t.load_counts),
              clamped(m->signals[3], t.w1_output)});
+    if (t.current.samples > 0) {  // a board that measures its current: the mean over the T_E
+      const auto* c = protocol::message_of(protocol::Command::IdentificationCurrent);
+      emit(
+          protocol::Command::IdentificationCurrent,
+          Raw{identification_sequence_, clamped(c->signals[1], t.current.mean), t.current.samples});
+    }
     identification_sequence_ = static_cast<std::uint8_t>(identification_sequence_ + 1U);
   }
 

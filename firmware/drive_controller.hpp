@@ -43,6 +43,7 @@ struct Telemetry {
   float w1_output = 0.0F;                          // the w_1 the DAC's code outputs
   std::int32_t motor_counts = 0, load_counts = 0;  // the encoders, as the step read them
   bool identification_step = false;  // this step's w_1 was an identification's excitation
+  hal::CurrentMean current;          // the board's current sense over the T_E before the step
   StepTiming timing;
 };
 
@@ -258,6 +259,7 @@ class DriveController {
   void measure() {
     const std::int32_t step_M = motor_.update(hal_.motor_encoder().read_counts());
     const std::int32_t step_L = load_.update(hal_.load_encoder().read_counts());
+    current_ = hal::measured_current(hal_);  // taken at every step: a mean over one T_E
     if (!valid_) {
       return;
     }
@@ -507,6 +509,7 @@ class DriveController {
     telemetry_.motor_counts = motor_.counts();
     telemetry_.load_counts = load_.counts();
     telemetry_.identification_step = excited_;
+    telemetry_.current = current_;
   }
 
   Hal& hal_;
@@ -522,6 +525,7 @@ class DriveController {
   MotionHistory motion_;  // the braking curve's motion estimate (estimate_motion)
   FaultCode encoder_jump_ = FaultCode::None;
   float theta_M_ = 0.0F, theta_L_ = 0.0F;
+  hal::CurrentMean current_;  // the current sense's mean over the T_E before this step
   float reference_ = 0.0F;
   StepCount steps_ = 0;               // steps since boot
   StepCount clock_ = 0;               // steps_ once a set is valid (T_E known), else 0

@@ -1,9 +1,10 @@
 // The drive node of a SIL or PIL run: the drive's CAN interface (DriveCanNode) plus the SIL
 // bridge that stands in for its encoders, speed sensors and DAC (hal/sil_bridge_io.hpp).
-// A SilSample frame sets the encoder counters (SilSpeed the speed sensors), runs one control
-// step and is answered by a SilDac of the same sequence number with the DAC code, the bridge
-// enable and the step's duration in timer ticks. The host (can/controller_node) and the
-// QEMU board (hal/mps2_an386) run this same code. No heap: answers wait in the outboxes.
+// A SilSample frame sets the encoder counters (SilSpeed the speed sensors, SilCurrent the
+// current sense), runs one control step and is answered by a SilDac of the same sequence number
+// with the DAC code, the bridge enable and the step's duration in timer ticks. The host
+// (can/controller_node) and the QEMU board (hal/mps2_an386) run this same code. No heap: answers
+// wait in the outboxes.
 //
 // Lockstep: the plant is the time master; the controller steps once per new sample. A
 // repeated sample (the master retransmits when a SilDac was lost) is answered again without
@@ -123,6 +124,15 @@ class SilBridgeNode {
         }
         hal_.motor_speed.speed = d.value(bridge::signal::SilSpeed::motor_speed);
         hal_.load_speed.speed = d.value(bridge::signal::SilSpeed::load_speed);
+        return;
+      case bridge::SilBridgeCommand::SilCurrent:  // the current sense's mean, for the next step
+        if (phase_ != RunPhase::Open) {
+          ++bridge_.foreign;
+          return;
+        }
+        hal_.current.latest = {
+            d.value(bridge::signal::SilCurrent::mean_current),
+            static_cast<std::uint16_t>(d.integer(bridge::signal::SilCurrent::samples))};
         return;
       case bridge::SilBridgeCommand::SilSample:
         if (phase_ != RunPhase::Open ||

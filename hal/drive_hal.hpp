@@ -83,6 +83,32 @@ concept SpeedSensor = requires(S& s) {
   { s.read_speed() } -> std::same_as<float>;
 };
 
+// An optional sense of the motor current where the board measures it (its shunts' ADC; the
+// SIL's plant): the mean of what it sampled since the last take, per-unit (I_n), with the
+// number of samples (0: none since). A board with a current sense gives current_sense(); the
+// drive takes it at every step (measured_current) and streams it while it identifies.
+struct CurrentMean {
+  float mean = 0.0F;
+  std::uint16_t samples = 0;
+};
+
+template <class C>
+concept CurrentSense = requires(C& c) {
+  { c.take_mean() } -> std::same_as<CurrentMean>;
+};
+
+// The mean since the last call of a board's current sense; none on a board without one.
+template <class H>
+[[nodiscard]] CurrentMean measured_current(H& h) {
+  if constexpr (requires {
+                  { h.current_sense() } -> CurrentSense;
+                }) {
+    return h.current_sense().take_mean();
+  } else {
+    return {};
+  }
+}
+
 // Everything the firmware needs from a board.
 template <class H>
 concept DriveHal = requires(H& h) {

@@ -40,6 +40,17 @@ struct SpeedInput {
   [[nodiscard]] float read_speed() const { return speed; }
 };
 
+// The current sense a bridge sets (SilCurrent) before the step that takes it: a mean is taken
+// once, so that a step without a new SilCurrent measures nothing.
+struct CurrentInput {
+  CurrentMean latest;
+  CurrentMean take_mean() {
+    const CurrentMean m = latest;
+    latest = {};
+    return m;
+  }
+};
+
 // A HAL whose encoders, speed sensors, DAC and bridge are the parts above, reachable by the
 // bridge (firmware/sil_bridge_node.hpp).
 template <class H>
@@ -50,6 +61,7 @@ concept BridgedHal = DriveHal<H> && requires(H& h) {
   { h.power } -> std::same_as<Bridge&>;
   { h.motor_speed } -> std::same_as<SpeedInput&>;
   { h.load_speed } -> std::same_as<SpeedInput&>;
+  { h.current } -> std::same_as<CurrentInput&>;
 };
 
 }  // namespace slimo::hal::sil_bridge

@@ -32,6 +32,7 @@ enum class Command : std::uint8_t {
   IdentificationStart = 25,
   IdentificationStatus = 26,
   IdentificationSample = 27,
+  IdentificationCurrent = 28,
 };
 
 enum class DriveCommandAction : std::int64_t {
@@ -279,6 +280,17 @@ inline constexpr std::uint8_t load_counts = 2;
 inline constexpr std::uint8_t current_reference = 3;
 }  // namespace signal::IdentificationSample
 
+inline constexpr SignalDefinition kIdentificationCurrentSignals[] = {
+    {0, 8, false, 1.0F, 0.0F, 1.0F, 0, 255},
+    {8, 16, true, 0.0002F, 0.0F, 5000.0F, -32768, 32767},
+    {24, 16, false, 1.0F, 0.0F, 1.0F, 1, 65535},
+};
+namespace signal::IdentificationCurrent {
+inline constexpr std::uint8_t sequence = 0;
+inline constexpr std::uint8_t measured_current = 1;
+inline constexpr std::uint8_t samples = 2;
+}  // namespace signal::IdentificationCurrent
+
 inline constexpr MessageDefinition kMessages[] = {
     {0, 1, kDriveCommandSignals, 1},  // DriveCommand
     {1, 6, kHeartbeatSignals, 8},  // Heartbeat
@@ -301,11 +313,12 @@ inline constexpr MessageDefinition kMessages[] = {
     {25, 4, kIdentificationStartSignals, 1},  // IdentificationStart
     {26, 2, kIdentificationStatusSignals, 2},  // IdentificationStatus
     {27, 8, kIdentificationSampleSignals, 4},  // IdentificationSample
+    {28, 5, kIdentificationCurrentSignals, 3},  // IdentificationCurrent
 };
 
-inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, -1, -1, -1, 16, 17, -1, -1, -1, -1, 18, 19, 20, -1, -1, -1, -1};
+inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, -1, -1, -1, 16, 17, -1, -1, -1, -1, 18, 19, 20, 21, -1, -1, -1};
 
-inline constexpr ProtocolDefinition kProtocol{kMessages, 21, kMessageByCommand};
+inline constexpr ProtocolDefinition kProtocol{kMessages, 22, kMessageByCommand};
 // The definition a command belongs to (message_of and encode_raw find it by the type).
 [[nodiscard]] constexpr const ProtocolDefinition& definition_of(Command) {
   return kProtocol;

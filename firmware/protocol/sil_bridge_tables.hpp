@@ -17,6 +17,7 @@ enum class SilBridgeCommand : std::uint8_t {
   SilOpen = 22,
   SilRun = 23,
   SilClose = 24,
+  SilCurrent = 29,
 };
 
 inline constexpr SignalDefinition kSilSampleSignals[] = {
@@ -100,6 +101,15 @@ namespace signal::SilClose {
 inline constexpr std::uint8_t run_id = 0;
 }  // namespace signal::SilClose
 
+inline constexpr SignalDefinition kSilCurrentSignals[] = {
+    {0, 32, true, 1e-07F, 0.0F, 10000000.0F, -2140000000, 2140000000},
+    {32, 16, false, 1.0F, 0.0F, 1.0F, 1, 65535},
+};
+namespace signal::SilCurrent {
+inline constexpr std::uint8_t mean_current = 0;
+inline constexpr std::uint8_t samples = 1;
+}  // namespace signal::SilCurrent
+
 inline constexpr MessageDefinition kMessages[] = {
     {16, 8, kSilSampleSignals, 4},  // SilSample
     {17, 8, kSilDacSignals, 4},  // SilDac
@@ -108,11 +118,12 @@ inline constexpr MessageDefinition kMessages[] = {
     {22, 5, kSilOpenSignals, 2},  // SilOpen
     {23, 8, kSilRunSignals, 4},  // SilRun
     {24, 4, kSilCloseSignals, 1},  // SilClose
+    {29, 6, kSilCurrentSignals, 2},  // SilCurrent
 };
 
-inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 1, 2, -1, -1, 3, 4, 5, 6, -1, -1, -1, -1, -1, -1, -1};
+inline constexpr std::int8_t kMessageByCommand[kCommandCount] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 1, 2, -1, -1, 3, 4, 5, 6, -1, -1, -1, -1, 7, -1, -1};
 
-inline constexpr ProtocolDefinition kProtocol{kMessages, 7, kMessageByCommand};
+inline constexpr ProtocolDefinition kProtocol{kMessages, 8, kMessageByCommand};
 // The definition a command belongs to (message_of and encode_raw find it by the type).
 [[nodiscard]] constexpr const ProtocolDefinition& definition_of(SilBridgeCommand) {
   return kProtocol;

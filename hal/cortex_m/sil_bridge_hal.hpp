@@ -38,11 +38,13 @@ class SilBridgeHal : public BoardParts<Timer> {
   sil_bridge::Bridge& bridge() { return power; }
   sil_bridge::SpeedInput& motor_speed_sensor() { return motor_speed; }
   sil_bridge::SpeedInput& load_speed_sensor() { return load_speed; }
+  sil_bridge::CurrentInput& current_sense() { return current; }
 
   sil_bridge::Encoder motor, load;
   sil_bridge::CurrentReference dac;
   sil_bridge::Bridge power;
   sil_bridge::SpeedInput motor_speed, load_speed;
+  sil_bridge::CurrentInput current;
 };
 
 }  // namespace slimo::hal::cortex_m

@@ -1,9 +1,9 @@
 // The host implementation of the drive HAL, for the SIL and the tests.
 //
 // Every input is a plain member the SIL sets before each step (encoder counters, fault
-// input, speed sensors) and every output one it reads after (DAC code, bridge). The timer is
-// virtual by default (lockstep: the SIL owns time), or the host's steady clock for measuring
-// the real cost of a step. Fixed-size storage only.
+// input, speed sensors, the current sense's mean) and every output one it reads after (DAC code,
+// bridge). The timer is virtual by default (lockstep: the SIL owns time), or the host's steady
+// clock for measuring the real cost of a step. Fixed-size storage only.
 #pragma once
 
 #include <algorithm>
@@ -20,6 +20,7 @@
 namespace slimo::hal::host {
 
 using sil_bridge::Bridge;
+using sil_bridge::CurrentInput;
 using sil_bridge::CurrentReference;
 using sil_bridge::Encoder;
 using sil_bridge::SpeedInput;
@@ -77,6 +78,7 @@ class HostHal {
   Storage& parameter_storage() { return nvm; }
   SpeedInput& motor_speed_sensor() { return motor_speed; }
   SpeedInput& load_speed_sensor() { return load_speed; }
+  CurrentInput& current_sense() { return current; }
 
   Encoder motor, load;
   CurrentReference dac;
@@ -85,6 +87,7 @@ class HostHal {
   Timer clock;
   Storage nvm;
   SpeedInput motor_speed, load_speed;
+  CurrentInput current;
 };
 
 static_assert(sil_bridge::BridgedHal<HostHal>);

@@ -121,6 +121,8 @@ class OdriveDriveHal : public DriveServices {
   DigitalCurrentReference& current_reference() { return reference_; }
   GatedBridge<Mm>& bridge() { return bridge_; }
   PowerStageFaults<Mm, GateDriver>& fault_inputs() { return faults_; }
+  // hal::CurrentSense: the fast interrupt's samples of the motor current, their mean per step.
+  BoardFastLoop& current_sense() { return fast_loop_; }
 
   // hal/cortex_m/drive_loop.hpp: a valid parameter set arrived (the bridge is off).
   void on_parameters(const firmware::ParameterSet& p) {

@@ -20,6 +20,7 @@
 
 #include "firmware/digital_current_loop.hpp"
 #include "hal/cortex_m/register_block.hpp"
+#include "hal/drive_hal.hpp"
 #include "hal/odrive_v3/injected_adc.hpp"
 
 namespace slimo::hal::odrive_v3 {
@@ -62,6 +63,26 @@ class SampledCurrentLaw {
 
   [[nodiscard]] firmware::BridgeLevel level() const { return level_; }
 
+  // hal::CurrentSense, for the step at its lower priority: the mean of the currents this
+  // interrupt sampled since the last take. The interrupt adds into one of two banks; the take
+  // points it at the other (one store), then reads the bank it left: an interrupt between the
+  // take's load of bank_ and its store adds to the bank read, and none after the store
+  // touches it (the interrupt preempts the step, never the reverse).
+  hal::CurrentMean take_mean() {
+    const std::uint32_t left = bank_;
+    bank_ = left ^ 1U;
+    volatile Bank& b = banks_[left];
+    const std::int32_t sum = b.sum;
+    const std::uint32_t count = b.count;
+    b.sum = 0;
+    b.count = 0;
+    if (count == 0) {
+      return {};
+    }
+    return {static_cast<float>(sum) / static_cast<float>(count) * sensing_.amps_per_code,
+            static_cast<std::uint16_t>(count)};
+  }
+
  protected:
   // The sampled law (5.6) on the current of the low side that conducts at level_.
   [[nodiscard]] firmware::BridgeLevel decide() {
@@ -69,6 +90,7 @@ class SampledCurrentLaw {
     const auto raw =
         static_cast<std::int32_t>(adc_.read(at_max ? adc::kJdr2 : adc::kJdr1) & 0xFFFFU);
     const std::int32_t code = at_max ? raw : mirror_ - raw;
+    accumulate(code);
     return firmware::digital_current_decision(sensing_, w1_, code, level_);
   }
   void acknowledge() { adc_.write(adc::kSr, ~adc::kSrJeoc); }
@@ -78,6 +100,26 @@ class SampledCurrentLaw {
   std::int32_t mirror_ = 2 * sensing_.offset;
   volatile float w1_ = 0.0F;
   firmware::BridgeLevel level_ = firmware::BridgeLevel::Min;
+
+ private:
+  // At most this many samples a bank (a step that stopped taking them): 65535 readings of
+  // 12-bit codes about the offset stay within the int32 sum.
+  static constexpr std::uint32_t kMostSamples = 65535;
+  struct Bank {
+    std::int32_t sum = 0;  // of (code - offset)
+    std::uint32_t count = 0;
+  };
+
+  void accumulate(std::int32_t code) {
+    volatile Bank& b = banks_[bank_];
+    if (b.count < kMostSamples) {
+      b.sum = b.sum + (code - sensing_.offset);
+      b.count = b.count + 1U;
+    }
+  }
+
+  volatile Bank banks_[2] = {};
+  volatile std::uint32_t bank_ = 0;  // the bank the interrupt adds into
 };
 
 template <cortex_m::RegisterBlock Adc, cortex_m::RegisterBlock Pwm>

@@ -78,7 +78,7 @@ TEST(LogDecoder, EveryPerUnitSignalHasItsQuantityAndADbcsTheBuiltInOne) {
       per_unit += q != can::SignalQuantity::none ? 1 : 0;
     }
   }
-  EXPECT_EQ(per_unit, 14U);
+  EXPECT_EQ(per_unit, 16U);
   can::SignalSource renamed;  // another DBC's p.u. signal that slimo does not define stays so
   renamed.name = "position_of_something_else";
   renamed.unit = "p.u.";

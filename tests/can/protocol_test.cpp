@@ -106,7 +106,7 @@ TEST(Protocol, TheTwoDefinitionsCommandsAreDisjoint) {
       ++messages;
     }
   }
-  EXPECT_EQ(messages, 28U);
+  EXPECT_EQ(messages, 30U);
   for (std::uint8_t c = 0; c < fw::kCommandCount; ++c) {  // and so the compiled tables
     EXPECT_FALSE(fw::message_in(fw::kProtocol, c) != nullptr &&
                  fw::message_in(fw::sil_bridge::kProtocol, c) != nullptr)
@@ -195,7 +195,7 @@ TEST(Protocol, MalformedFramesAreRefusedWithTheirReason) {
   };
   EXPECT_EQ(fw::decode(ok, 2, d), FrameStatus::NotForThisNode);
   EXPECT_EQ(with([](auto& f) { f.length = 2; }), FrameStatus::WrongLength);
-  EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 28); }), FrameStatus::UnknownCommand);
+  EXPECT_EQ(with([](auto& f) { f.id = fw::frame_id(1, 30); }), FrameStatus::UnknownCommand);
   // A SIL bridge frame is not the drive protocol's, but the bus decodes it.
   fw::CanFrame sample;
   ASSERT_TRUE(fw::encode_raw(fw::sil_bridge::SilBridgeCommand::SilSample, 1, {1, 2, 3, 4}, sample));
@@ -298,14 +298,14 @@ TEST(Protocol, BadDefinitionsNameTheFileAndLine) {
       std::string(kMessage) +
           "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1, unit = \"p.u.\" }]\n",
       "quantity.toml:12: message A signal x: a \"p.u.\" signal needs its 'quantity' (position, "
-      "speed, current_reference, set_point)");
+      "speed, current_reference, current, set_point)");
   expect_definition_error(
       "not_per_unit.toml",
       std::string(kMessage) +
           "signals = [{ name = \"x\", start = 0, bits = 8, min = 0, max = 1, "
           "unit = \"ms\", quantity = \"speed\" }]\n",
       "not_per_unit.toml:12: message A signal x: 'quantity' = 'speed': a \"p.u.\" signal's "
-      "quantity is one of position, speed, current_reference, set_point");
+      "quantity is one of position, speed, current_reference, current, set_point");
 }
 
 // "Message.signal" of every signal of every definition that `marked` says.

@@ -211,6 +211,8 @@ std::pair<double, std::string> si_of(const std::string& signal, const Bases& b, 
       {"motor_speed", {b.speed_rad_s, "rad/s"}},
       {"load_speed", {b.speed_rad_s, "rad/s"}},
       {"current_reference", {b.current_A / k_i, "A"}},  // the current w_1 asks for
+      {"measured_current", {b.current_A, "A"}},
+      {"mean_current", {b.current_A, "A"}},
       {"speed_limiter_input", {b.current_A / k_i, "A"}},
       {"speed_limiter_output", {b.current_A / k_i, "A"}},
       {"current_limiter_input", {b.current_A / k_i, "A"}},

@@ -388,6 +388,46 @@ TEST(DriveCanNode, IdentificationIsStagedStartedByCrcAndStreamsEveryStep) {
   EXPECT_TRUE(identifying);
 }
 
+// A board that measures its current follows each sample with its IdentificationCurrent: the
+// mean its sense took at that step (the T_E before it), with the sample's sequence; a step
+// whose sense has nothing new sends none.
+TEST(DriveCanNode, IdentificationStreamsTheMeasuredCurrentAfterEachSample) {
+  Node n;
+  const IdentificationSet s = small_steps();
+  n.send(Command::DriveCommand, {1});
+  for (std::uint8_t k = 0; k < kIdentificationWords; ++k) {
+    n.send(Command::IdentificationWrite, {k, words_of(s)[k]});
+  }
+  n.send(Command::IdentificationStart, {s.crc});
+  (void)n.drain();
+  std::vector<float> means;
+  for (int k = 0; k < 60; ++k) {
+    const float mean = 0.01F * static_cast<float>(k % 17) - 0.05F;
+    if (k != 20) {  // a step whose sense took no sample
+      n.hal.current.latest = {mean, static_cast<std::uint16_t>(k + 1)};
+    }
+    n.steps(1);
+    means.push_back(mean);
+  }
+  int sample = -1;
+  int followed = 0;
+  for (const auto& d : n.drain()) {
+    if (d.message == protocol::message_of(Command::IdentificationSample)) {
+      sample = static_cast<int>(d.integer(protocol::signal::IdentificationSample::sequence));
+    } else if (d.message == protocol::message_of(Command::IdentificationCurrent)) {
+      namespace C = protocol::signal::IdentificationCurrent;
+      ASSERT_GE(sample, 0);
+      EXPECT_EQ(d.integer(C::sequence), sample);  // it follows its sample at once
+      const auto step = static_cast<std::size_t>(d.integer(C::samples) - 1);
+      EXPECT_NE(step, 20U);
+      EXPECT_NEAR(d.value(C::measured_current), means[step], 1e-4F);
+      ++followed;
+    }
+  }
+  EXPECT_EQ(followed, 39);  // 40 samples, one of them on the step without a measurement
+  EXPECT_EQ(n.hal.current.take_mean().samples, 0);  // each mean is taken once
+}
+
 TEST(DriveCanNode, IdentificationRefusalsSayWhy) {
   Node n;
   IdentificationSet s = small_steps();

@@ -102,6 +102,29 @@ TEST(FastCurrentLoop, EachShuntIsReadAboutItsOwnMeasuredZero) {
   EXPECT_EQ(b.loop.level(), firmware::BridgeLevel::Max);
 }
 
+// hal::CurrentSense: the step takes the mean of the currents the interrupt sampled since the
+// last take, on the conducting shunt about its zero (0.002 per-unit a code); each take starts
+// a new mean, and one without samples says none. The bank the interrupt adds into flips at
+// the take: samples after it go to the next mean.
+TEST(FastCurrentLoop, TheStepTakesTheMeanOfTheSampledCurrent) {
+  Bench b;
+  b.loop.set_reference(0.5F);
+  static_assert(hal::CurrentSense<decltype(b.loop)>);
+  EXPECT_EQ(b.loop.take_mean().samples, 0);
+  for (const std::uint32_t code : {2048U + 100U, 2048U + 200U, 2048U + 240U}) {  // at u_max
+    (void)b.sample(code);
+  }
+  const hal::CurrentMean first = b.loop.take_mean();
+  EXPECT_EQ(first.samples, 3);
+  EXPECT_NEAR(first.mean, 0.002F * 540.0F / 3.0F, 1e-6F);
+  EXPECT_EQ(b.sample(2048 + 310), firmware::BridgeLevel::Min);  // i = 0.62, then at u_min
+  EXPECT_EQ(b.sample(2048 + 230), firmware::BridgeLevel::Min);  // i = 0.46, read on B's shunt
+  const hal::CurrentMean second = b.loop.take_mean();
+  EXPECT_EQ(second.samples, 2);
+  EXPECT_NEAR(second.mean, 0.002F * 540.0F / 2.0F, 1e-6F);
+  EXPECT_EQ(b.loop.take_mean().samples, 0);
+}
+
 // The fixed-frequency variant: the law taken once a period, at the middle of the longer pulse
 // (TIM1's bottom while at u_max, its top while at u_min, told by DIR), a new level's compare
 // value written to both channels' preload; every conversion acknowledged.
