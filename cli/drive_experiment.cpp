@@ -54,22 +54,29 @@ identification::KnownDrive drive_set(const IdentifyOptions& o, can::CanBus& bus,
 // when its heartbeat says it faulted, or when it falls silent for `quiet`.
 std::vector<std::pair<double, sil::IdentificationReading>> collect_samples(
     DriveSession& session, std::size_t count, double T_E, std::chrono::milliseconds quiet) {
-  namespace S = fw::signal::IdentificationSample;
   namespace H = fw::signal::Heartbeat;
   std::vector<std::pair<double, sil::IdentificationReading>> samples;
   samples.reserve(count);
-  while (samples.size() < count) {
+  // A drive that measures its current follows each sample with its IdentificationCurrent:
+  // the last sample's is awaited too (it is the last interval's current).
+  const auto awaiting_current = [&] {
+    return samples.size() >= 2 && samples[samples.size() - 2].second.current &&
+           !samples.back().second.current;
+  };
+  while (samples.size() < count || awaiting_current()) {
     const fw::DecodedFrame d = session.next(
         quiet, fmt::format("after {} of the experiment's {} samples", samples.size(), count));
     const auto c = static_cast<fw::Command>(d.message->command);
     if (c == fw::Command::IdentificationSample) {
+      if (samples.size() == count) {
+        break;  // the next experiment's, or a repeat: the last current was not sent
+      }
       // The time of a sample is its step's (T_E apart): a bus' arrival times are not the
       // drive's clock.
-      samples.push_back({static_cast<double>(samples.size()) * T_E,
-                         {static_cast<std::uint8_t>(d.integer(S::sequence)),
-                          static_cast<std::uint32_t>(d.integer(S::motor_counts)),
-                          static_cast<std::uint32_t>(d.integer(S::load_counts)),
-                          static_cast<double>(d.value(S::current_reference))}});
+      samples.push_back(
+          {static_cast<double>(samples.size()) * T_E, sil::identification_reading(d)});
+    } else if (c == fw::Command::IdentificationCurrent && !samples.empty()) {
+      (void)sil::attach_current(samples.back().second, d);
     } else if (c == fw::Command::Heartbeat &&
                d.integer(H::state) == static_cast<std::int64_t>(firmware::DriveState::Fault)) {
       const auto code = static_cast<firmware::FaultCode>(d.integer(H::fault));

@@ -71,6 +71,7 @@ Experiment sil_experiment(const IdentifyOptions& o, AxisKind kind) {
           throw std::runtime_error(*refused);
         }
         s.identification = experiment.set;
+        s.current_sense = !o.no_current_sense;
         s.setpoints.clear();
         // the experiment and the sample its last step streams
         s.duration = static_cast<double>(experiment.set.duration) +
@@ -85,6 +86,7 @@ Experiment sil_experiment(const IdentifyOptions& o, AxisKind kind) {
   }
   e.record =
       identification::record_of(r.identification, static_cast<double>(e.drive.parameters.T_E));
+  e.drive.current_sense = !e.record.current.empty();
   e.source = "the SIL";
   e.experiment = experiment.set;
   return e;
@@ -145,6 +147,7 @@ Experiment log_experiment(const IdentifyOptions& o) {
         o.log, log.rejected.total(), log.unknown));
   }
   e.record = identification::record_of(logged.samples, T_E);
+  e.drive.current_sense = !e.record.current.empty();
   e.experiment = logged.experiment;
   return e;
 }
@@ -163,7 +166,10 @@ nlohmann::json experiment_json(const Experiment& e) {
   return {{"duration_s", std::round(e.record.duration() * 1e6) / 1e6},
           {"samples", e.record.size()},
           {"travel", static_cast<double>(std::max(std::abs(*low), std::abs(*high))) / N_cap},
-          {"peak_current", peak / k_i}};
+          {"peak_current", peak / k_i},
+          // The mechanics' input: the board's measured current, or the analog loop emulated
+          // from w_1 on the known electrical constants.
+          {"current", e.record.current.empty() ? "emulated from w_1" : "measured"}};
 }
 
 }  // namespace
@@ -530,6 +536,10 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
                  "drive runs the experiment on its own axis, with --params' set (downloaded) or "
                  "the one it holds")
       ->capture_default_str();
+  cmd.add_flag("--no-current-sense", o.no_current_sense,
+               "--sil: a simulated board that does not measure its current (the thesis' analog "
+               "board): the fit then emulates the analog loop from the streamed w_1 (default: "
+               "it measures it and streams the mean over each T_E, IdentificationCurrent)");
   cmd.add_option("--candump", o.candump, candump_help);
   cmd.add_option("--kind", o.kind,
                  "the axis to identify: rigid or two-mass (default with --sil: the plant's "

@@ -36,7 +36,8 @@ struct IdentifyOptions {
   std::string friction, torque, kind, experiment, candump, out, plot, params;
   int node = 1;
   bool json = false;
-  bool clear_faults = false;  // a drive's own axis: clear a fault it latched before
+  bool clear_faults = false;      // a drive's own axis: clear a fault it latched before
+  bool no_current_sense = false;  // --sil: the simulated board does not measure its current
   std::string units = "pu";
   std::string bus = can::kInprocBus;  // --sil: the drive's bus (inproc: its firmware here)
 };

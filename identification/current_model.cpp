@@ -105,13 +105,34 @@ class AnalogLoop {
   int comparator_ = +1;  // as the SIL's loop starts
 };
 
+// The interval with the board's measured mean current: its level from the measurement (the
+// integral the mechanics sees, whatever the loop's real electrical constants), its shape from
+// the emulation (the rise, which a mean alone does not say: it moves the position within the
+// interval, not the speed after it). A current that did not reach its band is a ramp whose
+// slope gives the measured mean from the emulated start.
+CurrentInterval with_mean(CurrentInterval c, double mean, double T_E) {
+  if (c.rise >= T_E) {
+    c.slope = 2.0 * (mean - c.start) / T_E;
+    c.end = c.start + c.slope * T_E;
+    return c;
+  }
+  const double ramp = c.rise * (c.start + 0.5 * c.slope * c.rise);
+  c.end = (mean * T_E - ramp) / (T_E - c.rise);
+  return c;
+}
+
 }  // namespace
 
 std::vector<CurrentInterval> current_intervals(const KnownDrive& d, const ExperimentRecord& r) {
   std::vector<CurrentInterval> out(r.size());
   AnalogLoop loop(d);
+  const bool measured = r.current.size() == r.size();
+  const double T_E = static_cast<double>(d.parameters.T_E);
   for (std::size_t k = 0; k < r.size(); ++k) {
     out[k] = loop.interval(r.w1[k], motor_speed(d, r, k));
+    if (measured) {
+      out[k] = with_mean(out[k], r.current[k], T_E);
+    }
   }
   return out;
 }

@@ -18,6 +18,7 @@ namespace slimo::identification {
 struct KnownDrive {
   plant_models::PlantParameters plant;  // r_a, T_a, phi, u_max, T_theta, N_cap (mechanics ignored)
   firmware::ParameterSet parameters;    // k_i, T_E, the current limit
+  bool current_sense = false;           // it measured its current (the record carries it)
 };
 
 // The current over one sample interval: from `start` it rises to the hysteresis band for
@@ -28,7 +29,9 @@ struct CurrentInterval {
   double start = 0.0, rise = 0.0, slope = 0.0, end = 0.0;
 };
 
-// Interval k runs from sample k to k + 1. The analog loop emulated over the record as the
+// Interval k runs from sample k to k + 1. When the record carries the board's measured current,
+// each interval holds that mean (its rise shaped as the emulation has it); else the analog loop
+// emulated over the record as the
 // board runs it (4.11, 5.6): the comparator flips where s = w_1 - k_i i leaves +-delta_sh, the
 // bridge holds +-u_max between flips, and each piece is the exact exponential of
 // r_a T_a di/dt = +-u_max - phi n - r_a i (5.8, n the motor's speed from its encoder); the

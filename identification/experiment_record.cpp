@@ -1,5 +1,6 @@
 #include "identification/experiment_record.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -8,6 +9,37 @@
 #include "firmware/measurement.hpp"
 
 namespace slimo::identification {
+
+namespace {
+
+// The measured mean current of each interval (sample k + 1's is interval k's), or none when
+// the drive streamed none; a sample missing it, once the others have it, is a lost frame.
+std::vector<double> measured_current(
+    const std::vector<std::pair<double, sil::IdentificationReading>>& samples) {
+  const bool measured =
+      samples.size() > 1 && std::any_of(samples.begin() + 1, samples.end(),
+                                        [](const auto& s) { return s.second.current.has_value(); });
+  if (!measured) {
+    return {};
+  }
+  std::vector<double> current;
+  current.reserve(samples.size());
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    const auto& [t, s] = samples[k];
+    if (!s.current || !std::isfinite(*s.current)) {
+      throw std::invalid_argument(fmt::format(
+          "the measured current of the identification sample at t = {:.4f} s (sequence {}) is "
+          "missing while the others carry it: its IdentificationCurrent frame was lost; record "
+          "the bus again",
+          t, s.sequence));
+    }
+    current.push_back(*s.current);
+  }
+  current.push_back(current.back());  // after the last sample: no value depends on it
+  return current;
+}
+
+}  // namespace
 
 ExperimentRecord record_of(
     const std::vector<std::pair<double, sil::IdentificationReading>>& samples, double T_E,
@@ -41,6 +73,7 @@ ExperimentRecord record_of(
     r.load.push_back(load);
     r.w1.push_back(s.w1);
   }
+  r.current = measured_current(samples);
   return r;
 }
 

@@ -33,6 +33,7 @@ std::vector<Replica> experiment_replicas(const KnownDrive& drive, const ReplicaA
   }
   s.parameters = drive.parameters;
   s.identification = experiment;
+  s.current_sense = drive.current_sense;  // the replicas measure what the drive measured
   s.loop.delta_sh = axis.plant.delta_sh;  // the drive's analog loop (5.6)
   s.loop.u_max = axis.plant.u_max;
   s.loop.u_min = axis.plant.u_min();

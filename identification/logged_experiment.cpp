@@ -12,19 +12,15 @@ namespace {
 
 namespace fw = firmware::protocol;
 
-// The sample as the firmware's codec reads it (its float arithmetic: the same w_1 as a SIL
-// run's over the bus).
-sil::IdentificationReading reading_of(const can::FrameDecoding& d) {
-  namespace S = fw::signal::IdentificationSample;
+// The frame of command c as the firmware's codec reads it (its float arithmetic: the same
+// values as a SIL run's over the bus).
+fw::DecodedFrame firmware_frame(const can::FrameDecoding& d, fw::Command c) {
   fw::DecodedFrame frame;
-  frame.message = fw::message_of(fw::Command::IdentificationSample);
+  frame.message = fw::message_of(c);
   for (std::size_t k = 0; k < d.signals.size() && k < frame.raw.size(); ++k) {
     frame.raw[k] = d.signals[k].raw;
   }
-  return {static_cast<std::uint8_t>(frame.integer(S::sequence)),
-          static_cast<std::uint32_t>(frame.integer(S::motor_counts)),
-          static_cast<std::uint32_t>(frame.integer(S::load_counts)),
-          static_cast<double>(frame.value(S::current_reference))};
+  return frame;
 }
 
 }  // namespace
@@ -35,10 +31,17 @@ LoggedExperiment logged_experiment(const can::DecodedLog& log) {
   out.experiment = can::logged_identification_set(log);
   for (const auto& f : log.frames) {
     const can::FrameDecoding& d = f.decoding;
-    if (d.message == nullptr || d.message->name != "IdentificationSample") {
+    if (d.message == nullptr) {
       continue;
     }
-    out.samples.push_back({static_cast<double>(f.logged.time_us) * 1e-6, reading_of(d)});
+    if (d.message->name == "IdentificationSample") {
+      out.samples.push_back(
+          {static_cast<double>(f.logged.time_us) * 1e-6,
+           sil::identification_reading(firmware_frame(d, fw::Command::IdentificationSample))});
+    } else if (d.message->name == "IdentificationCurrent" && !out.samples.empty()) {
+      (void)sil::attach_current(out.samples.back().second,
+                                firmware_frame(d, fw::Command::IdentificationCurrent));
+    }
   }
   return out;
 }

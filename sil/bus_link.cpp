@@ -32,7 +32,8 @@ constexpr auto kCountsMask = static_cast<std::uint32_t>(
 // The frames only a plant (the time master) sends: seen on the bus, they are another's.
 bool sent_by_plant(const fw::DecodedFrame& d) {
   for (const auto c : {bridge::SilBridgeCommand::SilSample, bridge::SilBridgeCommand::SilSpeed,
-                       bridge::SilBridgeCommand::SilOpen, bridge::SilBridgeCommand::SilClose}) {
+                       bridge::SilBridgeCommand::SilCurrent, bridge::SilBridgeCommand::SilOpen,
+                       bridge::SilBridgeCommand::SilClose}) {
     if (d.message == fw::message_of(c)) {
       return true;
     }
@@ -248,6 +249,13 @@ ControllerOutputs BusLink::exchange(double t, std::int64_t time_us, const Sensor
                       in.n_L)},
            time_us);
     }
+    if (in.current_samples > 0) {  // the current sense's mean, when the run measures it
+      send(bridge::SilBridgeCommand::SilCurrent,
+           Raw{raw_of(bridge::SilBridgeCommand::SilCurrent,
+                      bridge::signal::SilCurrent::mean_current, in.current_mean),
+               in.current_samples},
+           time_us);
+    }
     send(bridge::SilBridgeCommand::SilSample,
          Raw{sequence_, in.motor_counts & kCountsMask, in.load_counts & kCountsMask,
              settings_.run_id & 0xFFU},
@@ -315,11 +323,12 @@ void BusLink::take_telemetry(const fw::DecodedFrame& d) {
       outputs_.fault = static_cast<firmware::FaultCode>(d.integer(fw::signal::Heartbeat::fault));
       break;
     case fw::Command::IdentificationSample:
-      outputs_.identification = IdentificationReading{
-          static_cast<std::uint8_t>(d.integer(fw::signal::IdentificationSample::sequence)),
-          static_cast<std::uint32_t>(d.integer(fw::signal::IdentificationSample::motor_counts)),
-          static_cast<std::uint32_t>(d.integer(fw::signal::IdentificationSample::load_counts)),
-          static_cast<double>(d.value(fw::signal::IdentificationSample::current_reference))};
+      outputs_.identification = identification_reading(d);
+      break;
+    case fw::Command::IdentificationCurrent:  // follows its IdentificationSample
+      if (outputs_.identification) {
+        (void)attach_current(*outputs_.identification, d);
+      }
       break;
     default:
       break;  // parameters: not part of the trace

@@ -48,6 +48,7 @@ class DirectLink final : public ControllerLink {
     hal_.load.counts = in.load_counts;
     hal_.motor_speed.speed = in.n_M;
     hal_.load_speed.speed = in.n_L;
+    hal_.current.latest = {static_cast<float>(in.current_mean), in.current_samples};
     drive_.step();
     const auto& tel = drive_.telemetry();
     ControllerOutputs out;
@@ -66,7 +67,10 @@ class DirectLink final : public ControllerLink {
       out.identification = IdentificationReading{
           sequence_++, static_cast<std::uint32_t>(tel.motor_counts) & kIdentificationCountsMask,
           static_cast<std::uint32_t>(tel.load_counts) & kIdentificationCountsMask,
-          static_cast<double>(tel.w1_output)};
+          static_cast<double>(tel.w1_output), std::nullopt};
+      if (tel.current.samples > 0) {  // as its IdentificationCurrent carries it
+        out.identification->current = static_cast<double>(tel.current.mean);
+      }
     }
     return out;
   }
@@ -78,6 +82,23 @@ class DirectLink final : public ControllerLink {
 };
 
 }  // namespace
+
+IdentificationReading identification_reading(const firmware::protocol::DecodedFrame& sample) {
+  namespace S = firmware::protocol::signal::IdentificationSample;
+  return {static_cast<std::uint8_t>(sample.integer(S::sequence)),
+          static_cast<std::uint32_t>(sample.integer(S::motor_counts)),
+          static_cast<std::uint32_t>(sample.integer(S::load_counts)),
+          static_cast<double>(sample.value(S::current_reference)), std::nullopt};
+}
+
+bool attach_current(IdentificationReading& r, const firmware::protocol::DecodedFrame& current) {
+  namespace C = firmware::protocol::signal::IdentificationCurrent;
+  if (current.integer(C::sequence) != r.sequence) {
+    return false;
+  }
+  r.current = static_cast<double>(current.value(C::measured_current));
+  return true;
+}
 
 std::unique_ptr<ControllerLink> direct_link(const HybridSetup& setup) {
   return std::make_unique<DirectLink>(setup);

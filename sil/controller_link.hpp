@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "firmware/protocol/protocol_tables.hpp"
+#include "firmware/protocol/signal_codec.hpp"
 #include "firmware/supervisor.hpp"
 
 namespace slimo::sil {
@@ -18,6 +19,10 @@ struct HybridSetup;
 struct SensorReadings {
   std::uint32_t motor_counts = 0, load_counts = 0;  // wrapping encoder counters
   float n_M = 0.0F, n_L = 0.0F;                     // speed sensors (the sampled true speeds)
+  // The current sense: the mean of i over the T_E before the sample, when the run measures it
+  // (current_samples > 0: the SIL's exact integral counts as one sample).
+  double current_mean = 0.0;
+  std::uint16_t current_samples = 0;
 };
 
 // What an identifying drive streams at a step (its IdentificationSample frame).
@@ -25,6 +30,9 @@ struct IdentificationReading {
   std::uint8_t sequence = 0;                        // the step of the experiment, mod 256
   std::uint32_t motor_counts = 0, load_counts = 0;  // the encoder counters' low 20 bits
   double w1 = 0.0;                                  // what its DAC outputs until the next step
+  // The board's measured current over the T_E before the step (IdentificationCurrent), when it
+  // measures one.
+  std::optional<double> current;
 };
 
 // The low bits of an encoder counter an IdentificationSample carries.
@@ -32,6 +40,13 @@ inline constexpr auto kIdentificationCountsMask =
     static_cast<std::uint32_t>(firmware::protocol::kIdentificationSampleSignals
                                    [firmware::protocol::signal::IdentificationSample::motor_counts]
                                        .raw_max);
+
+// The reading an IdentificationSample carries, by the firmware's codec.
+[[nodiscard]] IdentificationReading identification_reading(
+    const firmware::protocol::DecodedFrame& sample);
+// The measured current of an IdentificationCurrent frame, into the reading of the sample it
+// follows (the same sequence); false, the reading unchanged, when it follows another.
+bool attach_current(IdentificationReading& r, const firmware::protocol::DecodedFrame& current);
 
 struct ControllerOutputs {
   std::int32_t dac_code = 0;

@@ -176,7 +176,11 @@ class HybridRun {
       const int side = loop_.comparator() > 0 ? 1 : 0;
       const double span = std::min(t_end - t_, 1.05 * event_gap_[side]);
       using End = plant_models::ExactPropagator::Pass::End;
+      const double i_before = plant_model_->state()(SwitchedPlant::kI);
       const auto pass = propagator_.advance(closed_.g, plant_model_->state(), span, *events_);
+      if (s_.current_sense) {
+        sensed_.add(i_before, plant_model_->state()(SwitchedPlant::kI), pass.t);
+      }
       if (pass.end == End::Step) {  // a cached step: no event can occur in it
         t_ += pass.t;
         record();
@@ -226,6 +230,10 @@ class HybridRun {
     in.load_counts = encoder_counts(m.theta_L, s_.load_encoder_phase);
     in.n_M = static_cast<float>(m.n_M);
     in.n_L = static_cast<float>(m.n_L);
+    if (s_.current_sense) {
+      in.current_mean = sensed_.take(t_, plant_model_->state()(SwitchedPlant::kI));
+      in.current_samples = 1;
+    }
     controller_ = link_->step(t_, in);
     if (controller_.identification) {
       result_.identification.emplace_back(t_, *controller_.identification);
@@ -394,6 +402,23 @@ class HybridRun {
   double m_r_ = 0.0;
   double pending_w1_ = 0.0;
   double dac_time_ = std::numeric_limits<double>::infinity();
+  // The board's current sense (HybridSetup::current_sense): the integral of i since the last
+  // sample, by the trapezoid of each pass on the exact trajectory. Within a pass i is one
+  // smooth piece of the loop's exponential, whose rule error h^3 |i''| / 12 (h the pass, i''
+  // about i' / T_a) is largest on a current's rise: some 1e-4 of the mean over a T_E at a step
+  // of w_1 on the bench, under the IdentificationCurrent frame's resolution (0.0002 per-unit).
+  struct CurrentIntegral {
+    double area = 0.0, since = 0.0;
+    void add(double i0, double i1, double h) { area += 0.5 * (i0 + i1) * h; }
+    // The mean since the last take (the present current when no time passed), restarted at t.
+    double take(double t, double i_now) {
+      const double span = t - since;
+      const double mean = span > 0.0 ? area / span : i_now;
+      area = 0.0;
+      since = t;
+      return mean;
+    }
+  } sensed_;
   RunRecorder recorder_;
   TraceClock trace_clock_{s_.recording.rate};
   SimulationResult result_;

@@ -25,6 +25,9 @@ struct HybridSetup {
   // An identification experiment the drive runs from the start instead of following set
   // points; its samples are the result's identification.
   std::optional<firmware::IdentificationSet> identification;
+  // The board measures the motor current (a current sense the drive takes at every step and
+  // streams while it identifies): each sample carries the mean of i over the T_E before it.
+  bool current_sense = false;
   firmware::ParameterSet parameters;
   CurrentLoopSettings loop;
   DacSettings dac;

@@ -95,6 +95,56 @@ TEST(IdentifyCli, TheSimulatedAxisIsIdentifiedAndItsLogGivesTheSame) {
               1e-8);
 }
 
+// A candump log without the frames of one CAN identifier (" 03C#": node 1's command 28): all
+// of them, or only every drop_every-th.
+fs::path without_frames(const fs::path& log, const std::string& name, const std::string& id,
+                        int drop_every = 0) {
+  fs::path out_path = kOut / name;
+  std::ifstream in(log);
+  std::ofstream out(out_path);
+  int seen = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(id) == std::string::npos || (drop_every > 0 && ++seen % drop_every != 0)) {
+      out << line << "\n";
+    }
+  }
+  return out_path;
+}
+
+// A board that measures its current streams it (IdentificationCurrent) and the fit takes the
+// measured mean as the mechanics' input: an identification on wrong electrical constants (a
+// winding's T_a three times the real one, or half the bridge's voltage) still finds T_m within
+// 1 %, where on this axis the analog loop emulated from w_1 on those constants is 2-4 % off. A log
+// that lost one of the current's frames is refused, the frame named.
+TEST(IdentifyCli, TheMeasuredCurrentMakesTheFitIndependentOfTheElectricalConstants) {
+  const fs::path log = kOut / "identify_current.log";
+  const auto r = run_slimo("identify --sil --json --candump " + log.string());  // T_m = 0.278
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.json()["experiment"]["current"], "measured");
+  const fs::path emulated = without_frames(log, "identify_current_emulated.log", " 03C#");
+  for (const char* wrong : {"--set T_a=0.08", "--set u_max=0.5"}) {
+    const auto measured =
+        run_slimo(fmt::format("identify {} --kind rigid {} --json", log.string(), wrong));
+    ASSERT_EQ(measured.status, 0) << measured.err;
+    EXPECT_EQ(measured.json()["experiment"]["current"], "measured");
+    EXPECT_NEAR(measured.json()["parameters"]["T_m"].get<double>(), 0.278, 0.01 * 0.278) << wrong;
+    const auto from_w1 =
+        run_slimo(fmt::format("identify {} --kind rigid {} --json", emulated.string(), wrong));
+    ASSERT_EQ(from_w1.status, 0) << from_w1.err;
+    EXPECT_EQ(from_w1.json()["experiment"]["current"], "emulated from w_1");
+    EXPECT_GT(std::abs(from_w1.json()["parameters"]["T_m"].get<double>() - 0.278), 0.02 * 0.278)
+        << wrong;
+  }
+  const fs::path lost = without_frames(log, "identify_current_lost.log", " 03C#", 700);
+  expect_said(run_slimo("identify " + lost.string() + " --kind rigid"), 2,
+              "its IdentificationCurrent frame was lost");
+  // A simulated board without a current sense: the fit emulates the loop, as on the thesis'.
+  const auto analog = run_slimo("identify --sil --set T_m=0.5 --no-current-sense --json");
+  ASSERT_EQ(analog.status, 0) << analog.err;
+  EXPECT_EQ(analog.json()["experiment"]["current"], "emulated from w_1");
+  EXPECT_NEAR(analog.json()["parameters"]["T_m"].get<double>(), 0.5, 0.01);
+}
+
 // The 95 % intervals hold the error on random axes (T_m 0.1-1 s, Coulomb 0-0.05, m_r
 // +-0.02) as often as they say: the fit's own (the jackknife's over the runs) held T_m's on
 // 67-72 % of them, the replicas' (identification/experiment_replicas.hpp) on 95-96 % of 300.

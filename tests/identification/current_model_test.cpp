@@ -119,5 +119,43 @@ TEST(CurrentModel, TheEmulatedAnalogLoopCarriesTheRipplesPhaseAcrossIntervals) {
   }
 }
 
+// A record with the board's measured current: each interval's integral is the measured mean's
+// (whatever the emulation would make of w_1), its rise the emulation's; a current that does
+// not reach its band within the interval ramps to the measured mean from its emulated start.
+TEST(CurrentModel, AMeasuredCurrentSetsEachIntervalsIntegral) {
+  const KnownDrive d = known_drive();
+  const double T_E = static_cast<double>(d.parameters.T_E);
+  ExperimentRecord r;
+  r.T_E = T_E;
+  for (int k = 0; k < 40; ++k) {
+    r.w1.push_back(k % 10 < 5 ? 0.3 : -0.3);
+    r.motor.push_back(0);
+    r.current.push_back(0.01 * (k % 7) + (k % 10 < 5 ? 0.25 : -0.25));
+  }
+  r.load = r.motor;
+  const std::vector<CurrentInterval> emulated = [&] {
+    ExperimentRecord w = r;
+    w.current.clear();
+    return current_intervals(d, w);
+  }();
+  const std::vector<CurrentInterval> measured = current_intervals(d, r);
+  ASSERT_EQ(measured.size(), r.size());
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    EXPECT_NEAR(area_of(measured[k], T_E), r.current[k] * T_E, 1e-12) << k;
+    EXPECT_EQ(measured[k].rise, emulated[k].rise) << k;
+    EXPECT_EQ(measured[k].start, emulated[k].start) << k;
+  }
+  // A record of w_1 steps the current cannot follow within a sample (a 40-fold inductance).
+  KnownDrive slow = d;
+  slow.plant.T_a *= 40.0;
+  for (const auto& c : current_intervals(slow, r)) {
+    EXPECT_EQ(c.rise, T_E);
+  }
+  const std::vector<CurrentInterval> ramps = current_intervals(slow, r);
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    EXPECT_NEAR(area_of(ramps[k], T_E), r.current[k] * T_E, 1e-12) << k;
+  }
+}
+
 }  // namespace
 }  // namespace slimo::identification

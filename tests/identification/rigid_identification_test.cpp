@@ -136,7 +136,8 @@ TEST(ExperimentRecord, UnwrapsTheCountersAndRefusesAGap) {
   for (std::uint32_t k = 0; k < 30; ++k) {  // through the 20-bit counter's wrap, downward
     const auto counts = static_cast<std::uint32_t>(3 - static_cast<std::int32_t>(k)) &
                         sil::kIdentificationCountsMask;
-    samples.push_back({k * 2.5e-3, {static_cast<std::uint8_t>(k + 250U), counts, 0, 0.1}});
+    samples.push_back(
+        {k * 2.5e-3, {static_cast<std::uint8_t>(k + 250U), counts, 0, 0.1, std::nullopt}});
   }
   const ExperimentRecord r = record_of(samples, 2.5e-3);
   ASSERT_EQ(r.size(), 30U);
@@ -145,6 +146,70 @@ TEST(ExperimentRecord, UnwrapsTheCountersAndRefusesAGap) {
   EXPECT_THROW((void)record_of(samples, 2.5e-3), std::invalid_argument);
   samples.resize(5);
   EXPECT_THROW((void)record_of(samples, 2.5e-3), std::invalid_argument);
+}
+
+// The measured current a sample carries is the mean over the interval before it: interval k's
+// is sample k + 1's (the last interval holds the one before); a sample that lost it, once the
+// others carry it, is refused.
+TEST(ExperimentRecord, TheMeasuredCurrentIsEachIntervalsAndALostOneIsRefused) {
+  std::vector<std::pair<double, sil::IdentificationReading>> samples;
+  for (std::uint32_t k = 0; k < 30; ++k) {
+    samples.push_back(
+        {k * 2.5e-3, {static_cast<std::uint8_t>(k), 0, 0, 0.1, 0.001 * static_cast<double>(k)}});
+  }
+  samples[0].second.current.reset();  // the first sample's is from before the experiment
+  const ExperimentRecord r = record_of(samples, 2.5e-3);
+  ASSERT_EQ(r.current.size(), 30U);
+  for (std::size_t k = 0; k + 1 < r.size(); ++k) {
+    EXPECT_DOUBLE_EQ(r.current[k], 0.001 * static_cast<double>(k + 1)) << k;
+  }
+  EXPECT_DOUBLE_EQ(r.current.back(), r.current[28]);
+  samples[12].second.current.reset();
+  try {
+    (void)record_of(samples, 2.5e-3);
+    ADD_FAILURE() << "a lost current frame was not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sequence 12"), std::string::npos) << e.what();
+  }
+}
+
+// The current a SIL board measures is the mean of the plant's current over each T_E: on a
+// rigid axis without friction or load it is what moves the axis, T_m dn/dt = phi i (5.13), so
+// phi mean T_E is T_m times the speed's change over the interval, to within the frame's
+// resolution (0.0002 per-unit; the trapezoid of the passes is some 1e-4 of the mean at a step).
+TEST(ExperimentRecord, TheSimulatedBoardsCurrentIsTheMeanThatMovesTheAxis) {
+  const KnownDrive d = known_drive();
+  sil::HybridSetup s;
+  s.plant = d.plant;
+  s.parameters = d.parameters;
+  s.duration = 0.5;
+  s.identification = rigid_experiment();
+  s.current_sense = true;
+  s.recording.keep_trace = true;
+  const sil::SimulationResult run = sil::run_hybrid(s);
+  ASSERT_TRUE(run.faults.empty());
+  const double T_E = static_cast<double>(d.parameters.T_E);
+  std::vector<double> speed;  // n at each sample, from the row the sample's DAC made
+  for (const auto& row : run.trace) {
+    const double k = std::round(row.t / T_E);
+    if (row.t == k * T_E && speed.size() == static_cast<std::size_t>(k)) {
+      speed.push_back(row.n);
+    }
+  }
+  ASSERT_GT(run.identification.size(), 100U);
+  int compared = 0;
+  for (std::size_t k = 1; k < run.identification.size(); ++k) {
+    const auto& [t, reading] = run.identification[k];
+    const auto step = static_cast<std::size_t>(std::round(t / T_E));
+    ASSERT_TRUE(reading.current.has_value()) << k;
+    if (step < speed.size()) {
+      EXPECT_NEAR(d.plant.phi * *reading.current * T_E,
+                  d.plant.T_m * (speed[step] - speed[step - 1]), 2e-4 * T_E)
+          << "at " << t;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
 }
 
 }  // namespace

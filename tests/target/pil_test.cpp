@@ -360,6 +360,7 @@ TEST(TargetImage, IdentifyAndCommissionRunOnTheBoard) {
   ASSERT_EQ(here.status, 0) << here.err;
   EXPECT_EQ(on_board.json()["parameters"], here.json()["parameters"]);
   EXPECT_EQ(on_board.json()["drive_bus"], target.bus());
+  EXPECT_EQ(on_board.json()["experiment"]["current"], "measured");  // the board streamed it
 
   // The same board again: its served run ended, the commission's runs restart it.
   const auto commissioned = run_slimo("commission --bus " + target.bus() + axis);
