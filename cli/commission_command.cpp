@@ -599,6 +599,12 @@ nlohmann::json step_json(const StepRun& run) {
 bool steps_agree(const nlohmann::json& measured, const nlohmann::json& expected,
                  const std::string& against, std::vector<std::string>& failed) {
   const std::size_t before = failed.size();
+  if (measured["rise_time_90_s"].is_null() || expected["rise_time_90_s"].is_null()) {
+    failed.push_back(fmt::format("the step did not reach 90 % ({}: {}, measured: {})", against,
+                                 expected["outcome"].get<std::string>(),
+                                 measured["outcome"].get<std::string>()));
+    return false;
+  }
   if (measured["outcome"] != "settled" || expected["outcome"] != "settled") {
     failed.push_back(fmt::format("the step did not settle ({}: {}, measured: {})", against,
                                  expected["outcome"].get<std::string>(),
@@ -620,6 +626,36 @@ bool steps_agree(const nlohmann::json& measured, const nlohmann::json& expected,
                                  rise, rise_expected, against, 100.0 * kRiseTolerance));
   }
   return failed.size() == before;
+}
+
+// A set's step on the true axis averaged over set points a quarter of a count apart (step + k/4
+// count, k = 0..3): one step's overshoot moves by about a count with where the encoder's counts
+// fall (on a 100-count step of a two-mass axis, a fifth of a count of set point moved it by
+// 1.2 points), which a comparison of two designs must not read as theirs. Its outcome is
+// "settled" when each step reached 90 %: the figures compared are the rise's and the
+// overshoot's (whether a step settles, within a count's limit cycle, is the single step's).
+nlohmann::json step_over_a_count(const CommissionOptions& o, double step,
+                                 const parameters::ParameterFile& set, double N_cap,
+                                 nlohmann::json& extra) {
+  constexpr int kOffsets = 4;
+  double overshoot = 0.0, rise = 0.0;
+  int settled = 0;
+  for (int k = 0; k < kOffsets; ++k) {
+    const double at = step + (step < 0.0 ? -1.0 : 1.0) * k / (kOffsets * N_cap);
+    nlohmann::json one = step_json(step_run(
+        o, at, set, [](sil::HybridSetup&) {}, false, "", extra));
+    if (one["rise_time_90_s"].is_null()) {
+      return one;  // steps_agree says it did not rise
+    }
+    overshoot += one["overshoot_pct"].is_null() ? 0.0 : one["overshoot_pct"].get<double>();
+    rise += one["rise_time_90_s"].get<double>();
+    settled += one["outcome"] == "settled" ? 1 : 0;
+  }
+  return {{"outcome", "settled"},
+          {"overshoot_pct", overshoot / kOffsets},
+          {"rise_time_90_s", rise / kOffsets},
+          {"set_points", kOffsets},
+          {"steps_settled", settled}};
 }
 
 // The candump log of the verification beside the experiment's: LOG-verification.EXT.
@@ -653,6 +689,15 @@ std::string step_text(const nlohmann::json& s) {
   return fmt::format("overshoot {}, rise to 90 % {}, settling {} ({})",
                      number("overshoot_pct", "{:.3g} %"), number("rise_time_90_s", "{:.4g} s"),
                      number("settling_time_s", "{:.4g} s"), s["outcome"].get<std::string>());
+}
+
+// A step's overshoot, or its outcome when it did not settle.
+std::string overshoot_text(const nlohmann::json& s) {
+  if (s["outcome"] != "settled") {
+    return s["outcome"].get<std::string>();
+  }
+  return s["overshoot_pct"].is_null() ? std::string("none")
+                                      : fmt::format("{:.3g} %", s["overshoot_pct"].get<double>());
 }
 
 // The identified parameters the report names, each with its interval, per-unit or in SI.
@@ -708,8 +753,12 @@ std::string report_text(const nlohmann::json& j) {
   if (j.contains("true_axis")) {
     const auto& t = j["true_axis"];
     text += fmt::format(
-        "  true-axis design   poles within {:.3g} % of the design on the true axis; its step: {}\n",
-        100.0 * t["largest_pole_error"].get<double>(), step_text(t["step"]));
+        "  true-axis design   poles within {:.3g} % of the design on the true axis; its step: {}\n"
+        "  over a count       overshoot {} against {} (the identified design's and the true "
+        "one's, over 4 set points a quarter count apart)\n",
+        100.0 * t["largest_pole_error"].get<double>(), step_text(t["step"]),
+        overshoot_text(t["step_over_a_count"]["identified_design"]),
+        overshoot_text(t["step_over_a_count"]["true_design"]));
   }
   for (const auto& w : j["warnings"]) {
     text += fmt::format("  warning: {}\n", w.get<std::string>());
@@ -849,9 +898,15 @@ int commission(const CommissionOptions& o) {
     t["largest_pole_error"] = pole_error;
     t["poles"] = poles_json(reference.result.sampled_closed_loop_poles);
     t["step"] = step_json(truth);
+    // The designs compared over a count of set points: the identified one and the true one.
+    const double N_cap = e.truth->plant.N_cap;
+    t["step_over_a_count"] = {
+        {"identified_design", step_over_a_count(o, step, design.set, N_cap, extra)},
+        {"true_design", step_over_a_count(o, step, reference.set, N_cap, extra)}};
     std::vector<std::string> against;
-    t["step_agrees"] =
-        steps_agree(j["measured"], t["step"], "the design on the true axis", against);
+    t["step_agrees"] = steps_agree(
+        t["step_over_a_count"]["identified_design"], t["step_over_a_count"]["true_design"],
+        "the design on the true axis, over a count of set points", against);
     t["checks_failed"] = against;
     t["poles_agree"] = pole_error <= kPoleTolerance;
   }
@@ -907,7 +962,9 @@ void add_commission_command(CLI::App& app, int& exit_code) {
       "the measured one the drive's on the axis after the download: the simulated axis (--sil), "
       "or a drive's own (--bus B without --sil: the step from where the axis stands, its "
       "figures from the drive's telemetry). In the SIL the design on the true axis is compared "
-      "too (poles, step). The step (--step): by default 25 (the "
+      "too (poles; the steps of both designs averaged over four set points a quarter count "
+      "apart, as one step's overshoot moves with where the counts fall). The step (--step): by "
+      "default 25 (the "
       "thesis bench's) on a rigid axis, on a two-mass axis one in the linear design's range "
       "(K_thetaL step = half the current limit, at least 100 encoder counts).\n"
       "Exit status: 0 commissioned (the measured step within 1 point of overshoot and 10 % of "

@@ -62,9 +62,12 @@ TEST(CommissionCli, TheReportSaysWhatWasIdentifiedDesignedDownloadedAndMeasured)
       run_slimo("commission --sil --set T_m=0.4 --friction 0.02 --step 10 --candump " +
                 log.string() + " --params-out " + set.string() + " --out " + plant.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* line : {"identified         T_m 0.4", "design             position-integrator",
-                           "gains              ", "downloaded         the parameter set",
-                           "predicted step     overshoot", "measured step      overshoot",
+  const auto identified = r.out.find("identified         T_m ");
+  ASSERT_NE(identified, std::string::npos) << r.out;
+  EXPECT_NEAR(std::stod(r.out.substr(identified + 23)), 0.4, 0.002) << r.out;
+  for (const char* line : {"design             position-integrator", "gains              ",
+                           "downloaded         the parameter set", "predicted step     overshoot",
+                           "measured step      overshoot", "over a count       overshoot",
                            "verdict            commissioned"}) {
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
   }
@@ -193,7 +196,8 @@ TEST(CommissionCli, AnAxisNeitherFullStructureServesIsDesignedOnTheLoadSide) {
 // intervals allow (its poles within 3 % of them), so the poles on the true axis are within 5 %
 // of the true design's, or the report says that the intervals leave them uncertain by more:
 // every partial design's are within (measured: 54 of 57 on 80 axes), the complete
-// structure's, fragile, are said.
+// structure's, fragile, are said. The steps are compared over a count of set points: one
+// 100-count step's overshoot moves by a point with where the counts fall.
 TEST(CommissionCli, RandomTwoMassAxesMatchTheirTrueDesignOrSayTheirPolesAreUncertain) {
   std::mt19937 rng(1706);
   std::uniform_real_distribution<double> J(0.1, 1.0), ratio(0.05, 1.0), k_t(3.0, 30.0),
