@@ -86,7 +86,6 @@ Experiment sil_experiment(const IdentifyOptions& o, AxisKind kind) {
   }
   e.record =
       identification::record_of(r.identification, static_cast<double>(e.drive.parameters.T_E));
-  e.drive.current_sense = !e.record.current.empty();
   e.source = "the SIL";
   e.experiment = experiment.set;
   return e;
@@ -147,7 +146,6 @@ Experiment log_experiment(const IdentifyOptions& o) {
         o.log, log.rejected.total(), log.unknown));
   }
   e.record = identification::record_of(logged.samples, T_E);
-  e.drive.current_sense = !e.record.current.empty();
   e.experiment = logged.experiment;
   return e;
 }
@@ -279,7 +277,9 @@ SimulationOptions axis_options(const IdentifyOptions& o) {
   return so;
 }
 
-Experiment run_experiment(const IdentifyOptions& o, AxisKind kind) {
+namespace {
+
+Experiment experiment_from_source(const IdentifyOptions& o, AxisKind kind) {
   if (o.sil) {
     return sil_experiment(o, kind);
   }
@@ -289,6 +289,17 @@ Experiment run_experiment(const IdentifyOptions& o, AxisKind kind) {
   const parameters::ExperimentFile experiment = experiment_of(o, kind);
   Experiment e = drive_experiment(o, experiment);
   e.experiment = experiment.set;
+  return e;
+}
+
+}  // namespace
+
+Experiment run_experiment(const IdentifyOptions& o, AxisKind kind) {
+  Experiment e = experiment_from_source(o, kind);
+  if (o.no_current_sense) {  // the fit emulates the loop from w_1, whatever the drive streamed
+    e.record.current.clear();
+  }
+  e.drive.current_sense = !e.record.current.empty();  // and so do the replicas
   return e;
 }
 
@@ -537,9 +548,10 @@ void add_axis_flags(CLI::App& cmd, IdentifyOptions& o, const char* candump_help)
                  "the one it holds")
       ->capture_default_str();
   cmd.add_flag("--no-current-sense", o.no_current_sense,
-               "--sil: a simulated board that does not measure its current (the thesis' analog "
-               "board): the fit then emulates the analog loop from the streamed w_1 (default: "
-               "it measures it and streams the mean over each T_E, IdentificationCurrent)");
+               "the fit emulates the analog loop from the streamed w_1 rather than take the "
+               "board's measured current (IdentificationCurrent, the mean over each T_E): with "
+               "--sil a simulated board without a current sense (the thesis' analog board); with "
+               "a LOG or a drive, its current frames left aside");
   cmd.add_option("--candump", o.candump, candump_help);
   cmd.add_option("--kind", o.kind,
                  "the axis to identify: rigid or two-mass (default with --sil: the plant's "

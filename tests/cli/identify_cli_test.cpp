@@ -135,6 +135,13 @@ TEST(IdentifyCli, TheMeasuredCurrentMakesTheFitIndependentOfTheElectricalConstan
     EXPECT_GT(std::abs(from_w1.json()["parameters"]["T_m"].get<double>() - 0.278), 0.02 * 0.278)
         << wrong;
   }
+  // --no-current-sense on a log leaves its current frames aside: the fit of the log without them.
+  const auto aside =
+      run_slimo("identify " + log.string() + " --kind rigid --no-current-sense --json");
+  const auto stripped = run_slimo("identify " + emulated.string() + " --kind rigid --json");
+  ASSERT_EQ(aside.status, 0) << aside.err;
+  EXPECT_EQ(aside.json()["experiment"]["current"], "emulated from w_1");
+  EXPECT_EQ(aside.json()["parameters"], stripped.json()["parameters"]);
   const fs::path lost = without_frames(log, "identify_current_lost.log", " 03C#", 700);
   expect_said(run_slimo("identify " + lost.string() + " --kind rigid"), 2,
               "its IdentificationCurrent frame was lost");
