@@ -29,8 +29,8 @@ std::vector<double> measured_current(
     if (!s.current || !std::isfinite(*s.current)) {
       throw std::invalid_argument(fmt::format(
           "the measured current of the identification sample at t = {:.4f} s (sequence {}) is "
-          "missing while the others carry it: its IdentificationCurrent frame was lost; record "
-          "the bus again",
+          "missing while the others carry it: its IdentificationCurrent frame was lost (or "
+          "refused: slimo decode lists a log's refused lines); record the bus again",
           t, s.sequence));
     }
     current.push_back(*s.current);

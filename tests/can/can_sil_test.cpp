@@ -66,6 +66,7 @@ TEST(CanSil, AnIdentificationRunsOverTheBusAsInTheDirectCall) {
   setup.duration = 0.6;
   setup.identification =  // 200 steps
       identification::steps_experiment({.duration = 0.5F, .travel = 0.2F, .period = 0.1F});
+  setup.current_sense = true;  // SilCurrent to the drive, IdentificationCurrent back
   const auto direct = sil::run_hybrid(setup);
   const auto bus = sil::run_hybrid_on_bus(setup, {});
   ASSERT_EQ(direct.identification.size(), 200U);
@@ -80,6 +81,8 @@ TEST(CanSil, AnIdentificationRunsOverTheBusAsInTheDirectCall) {
     EXPECT_EQ(b.sequence, a.sequence);
     EXPECT_EQ(b.motor_counts, a.motor_counts) << k;
     EXPECT_NEAR(b.w1, a.w1, 5e-5) << k;  // the frame's 1e-4 p.u.
+    ASSERT_TRUE(a.current && b.current) << k;
+    EXPECT_NEAR(*b.current, *a.current, 1.01e-4) << k;  // the frame's 2e-4 p.u.
     const auto counts = static_cast<std::int32_t>(a.motor_counts << 12U) >> 12;  // 20-bit signed
     furthest = std::max(furthest, static_cast<std::uint32_t>(std::abs(counts)));
   }
@@ -224,15 +227,17 @@ TEST(CanSil, AControllerServesOneRunAndRefusesAndCountsTheFramesOfAnother) {
 
 TEST(CanSil, TheCloseReportsTheForeignFramesTheControllerRefused) {
   PlantByHand plant;
-  plant.sample(1, 0x07);  // a stale plant's, before the run
+  plant.sample(1, 0x07);                                     // a stale plant's, before the run
+  plant.send(bridge::SilBridgeCommand::SilCurrent, {0, 1});  // likewise: no run to take it for
   plant.open(0x0107);
-  EXPECT_EQ(plant.foreign, 1);
+  EXPECT_EQ(plant.foreign, 2);
   plant.sample(1, 0x09);  // another run's
   plant.send(bridge::SilBridgeCommand::SilSpeed, {0, 0});
+  plant.send(bridge::SilBridgeCommand::SilCurrent, {0, 1});
   plant.sample(1, 0x07);
   plant.send(bridge::SilBridgeCommand::SilClose, {0x0107});
   EXPECT_EQ(plant.answers.back(), RunAnswer(bridge::SilRunState::Closed, 0x0107));
-  EXPECT_EQ(plant.foreign, 2);
+  EXPECT_EQ(plant.foreign, 3);
   EXPECT_EQ(static_cast<std::int64_t>(plant.node.bridge().foreign), plant.foreign);
 }
 
