@@ -634,16 +634,19 @@ bool steps_agree(const nlohmann::json& measured, const nlohmann::json& expected,
 // 1.2 points), which a comparison of two designs must not read as theirs. Its outcome is
 // "settled" when each step reached 90 %: the figures compared are the rise's and the
 // overshoot's (whether a step settles, within a count's limit cycle, is the single step's).
+// `first`: the step at `step` itself when it ran already (step_json's), else null.
 nlohmann::json step_over_a_count(const CommissionOptions& o, double step,
                                  const parameters::ParameterFile& set, double N_cap,
-                                 nlohmann::json& extra) {
+                                 const nlohmann::json& first, nlohmann::json& extra) {
   constexpr int kOffsets = 4;
   double overshoot = 0.0, rise = 0.0;
   int settled = 0;
   for (int k = 0; k < kOffsets; ++k) {
     const double at = step + (step < 0.0 ? -1.0 : 1.0) * k / (kOffsets * N_cap);
-    nlohmann::json one = step_json(step_run(
-        o, at, set, [](sil::HybridSetup&) {}, false, "", extra));
+    nlohmann::json one = k == 0 && !first.is_null()
+                             ? first
+                             : step_json(step_run(
+                                   o, at, set, [](sil::HybridSetup&) {}, false, "", extra));
     if (one["rise_time_90_s"].is_null()) {
       return one;  // steps_agree says it did not rise
     }
@@ -901,8 +904,9 @@ int commission(const CommissionOptions& o) {
     // The designs compared over a count of set points: the identified one and the true one.
     const double N_cap = e.truth->plant.N_cap;
     t["step_over_a_count"] = {
-        {"identified_design", step_over_a_count(o, step, design.set, N_cap, extra)},
-        {"true_design", step_over_a_count(o, step, reference.set, N_cap, extra)}};
+        {"identified_design",
+         step_over_a_count(o, step, design.set, N_cap, nlohmann::json(), extra)},
+        {"true_design", step_over_a_count(o, step, reference.set, N_cap, t["step"], extra)}};
     std::vector<std::string> against;
     t["step_agrees"] = steps_agree(
         t["step_over_a_count"]["identified_design"], t["step_over_a_count"]["true_design"],

@@ -259,7 +259,7 @@ class DriveController {
   void measure() {
     const std::int32_t step_M = motor_.update(hal_.motor_encoder().read_counts());
     const std::int32_t step_L = load_.update(hal_.load_encoder().read_counts());
-    current_ = hal::measured_current(hal_);  // taken at every step: a mean over one T_E
+    telemetry_.current = hal::measured_current(hal_);  // taken at every step: one T_E's mean
     if (!valid_) {
       return;
     }
@@ -509,7 +509,6 @@ class DriveController {
     telemetry_.motor_counts = motor_.counts();
     telemetry_.load_counts = load_.counts();
     telemetry_.identification_step = excited_;
-    telemetry_.current = current_;
   }
 
   Hal& hal_;
@@ -525,7 +524,6 @@ class DriveController {
   MotionHistory motion_;  // the braking curve's motion estimate (estimate_motion)
   FaultCode encoder_jump_ = FaultCode::None;
   float theta_M_ = 0.0F, theta_L_ = 0.0F;
-  hal::CurrentMean current_;  // the current sense's mean over the T_E before this step
   float reference_ = 0.0F;
   StepCount steps_ = 0;               // steps since boot
   StepCount clock_ = 0;               // steps_ once a set is valid (T_E known), else 0

@@ -40,6 +40,8 @@ struct Node {
     EXPECT_TRUE(protocol::encode_raw(c, kNode, raw, f));
     return can.receive(f);
   }
+  // An identification set staged word by word (IdentificationWrite).
+  void stage(const IdentificationSet& set);
   // Steps as the board does: control step, cyclic frames, the outbox served to the bus.
   void steps(int n) {
     for (int k = 0; k < n; ++k) {
@@ -345,13 +347,17 @@ std::int64_t last_identification_result(const std::vector<protocol::DecodedFrame
   return r;
 }
 
+void Node::stage(const IdentificationSet& set) {
+  for (std::uint8_t k = 0; k < kIdentificationWords; ++k) {
+    send(Command::IdentificationWrite, {k, words_of(set)[k]});
+  }
+}
+
 TEST(DriveCanNode, IdentificationIsStagedStartedByCrcAndStreamsEveryStep) {
   Node n;
   const IdentificationSet s = small_steps();
   n.send(Command::DriveCommand, {1});
-  for (std::uint8_t k = 0; k < kIdentificationWords; ++k) {
-    n.send(Command::IdentificationWrite, {k, words_of(s)[k]});
-  }
+  n.stage(s);
   EXPECT_EQ(Node::count(n.drain(), Command::IdentificationStatus), kIdentificationWords);
   n.send(Command::IdentificationStart, {s.crc ^ 1U});  // not the staged set's
   EXPECT_EQ(last_identification_result(n.drain()),
@@ -395,9 +401,7 @@ TEST(DriveCanNode, IdentificationStreamsTheMeasuredCurrentAfterEachSample) {
   Node n;
   const IdentificationSet s = small_steps();
   n.send(Command::DriveCommand, {1});
-  for (std::uint8_t k = 0; k < kIdentificationWords; ++k) {
-    n.send(Command::IdentificationWrite, {k, words_of(s)[k]});
-  }
+  n.stage(s);
   n.send(Command::IdentificationStart, {s.crc});
   (void)n.drain();
   std::vector<float> means;
@@ -432,9 +436,7 @@ TEST(DriveCanNode, IdentificationRefusalsSayWhy) {
   Node n;
   IdentificationSet s = small_steps();
   const auto start = [&](const IdentificationSet& set) {
-    for (std::uint8_t k = 0; k < kIdentificationWords; ++k) {
-      n.send(Command::IdentificationWrite, {k, words_of(set)[k]});
-    }
+    n.stage(set);
     n.send(Command::IdentificationStart, {set.crc});
     return n.drain();
   };
